@@ -1,0 +1,1 @@
+//! diff (placeholder; filled in by its owner)

@@ -1,0 +1,1 @@
+//! light (placeholder; filled in by its owner)

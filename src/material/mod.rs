@@ -1,0 +1,1 @@
+//! material (placeholder; filled in by its owner)

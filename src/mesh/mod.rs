@@ -1,0 +1,1 @@
+//! mesh (placeholder; filled in by its owner)

@@ -1,0 +1,3 @@
+//! Rendering: sampler, integrators, film.
+
+pub mod sampling;

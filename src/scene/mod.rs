@@ -1,0 +1,1 @@
+//! scene (placeholder; filled in by its owner)

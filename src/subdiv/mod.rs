@@ -1,0 +1,1 @@
+//! subdiv (placeholder; filled in by its owner)

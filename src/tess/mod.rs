@@ -1,0 +1,1 @@
+//! tess (placeholder; filled in by its owner)
