@@ -1,1 +1,1 @@
-//! cli (placeholder; filled in by its owner)
+//! Subcommands: one file each. Each exposes a clap `Args` struct and `run(&Args)`.

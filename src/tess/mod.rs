@@ -1,1 +1,48 @@
-//! tess (placeholder; filled in by its owner)
+//! Tessellation: subdivision limit surfaces → crack-free triangle meshes whose vertices
+//! lie on the limit surface.
+//!
+//! The seam between subdivision and tessellation is [`LimitSurface`]: the tessellator
+//! only asks a surface for its base faces, their parametric domains and exact limit
+//! evaluation; it never sees masks or crease rules.
+
+use glam::Vec3;
+
+/// The parametric domain of one base (cage) face, in the OpenSubdiv Bfr / Ptex convention.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Domain {
+    /// (u, v) in [0,1]², corners (0,0), (1,0), (1,1), (0,1) at face vertices 0, 1, 2, 3.
+    Quad,
+    /// (u, v) with u, v ≥ 0, u + v ≤ 1; corners (0,0), (1,0), (0,1) at vertices 0, 1, 2.
+    Triangle,
+    /// An n-gon split into n quad sub-faces, one per corner i: (0,0) at vertex i, (1,0) at
+    /// the midpoint of edge i→i+1, (0,1) at the midpoint of edge i−1→i, (1,1) at the centre.
+    SplitNgon(u32),
+}
+
+/// Exact limit position, first derivatives and unit limit normal at a parameter.
+#[derive(Clone, Copy, Debug)]
+pub struct LimitSample {
+    pub position: Vec3,
+    pub du: Vec3,
+    pub dv: Vec3,
+    /// Unit normal, oriented by the face winding (counter-clockwise → outward).
+    pub normal: Vec3,
+}
+
+/// A surface the tessellator can dice. Implemented by `subdiv::SubdivSurface` for every
+/// scheme (and by simple test surfaces).
+pub trait LimitSurface: Sync {
+    /// Number of base faces (cage faces, or whatever faces the scheme's parameterization
+    /// uses, e.g. Doo-Sabin's).
+    fn face_count(&self) -> usize;
+    /// The base face's vertex ids in winding order; edge i runs from vertex i to i+1.
+    /// Two faces share an edge exactly when they share these two ids.
+    fn face_vertices(&self, face: usize) -> &[u32];
+    fn domain(&self, face: usize) -> Domain;
+    /// Hole faces are not tessellated (they still shape their neighbours).
+    fn is_hole(&self, face: usize) -> bool;
+    /// Position of a base-face vertex on the limit surface (for edge-length estimates).
+    fn vertex_limit_position(&self, vertex: u32) -> Vec3;
+    /// Exact limit evaluation. `subface` is `Some(i)` only for `Domain::SplitNgon`.
+    fn evaluate(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> LimitSample;
+}
