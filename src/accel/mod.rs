@@ -1,1 +1,11 @@
-//! accel (placeholder; filled in by its owner)
+//! Ray queries against a scene of triangle meshes: a 4-wide BVH built from obvhs's PLOC
+//! binary tree, traversed by our own code with the watertight triangle test.
+//!
+//! `build` holds construction (obvhs → wide nodes, triangles in leaf order), `node` the
+//! node layout, `traverse` the traversal, so the traversal can be replaced on its own.
+
+mod build;
+mod node;
+mod traverse;
+
+pub use build::{Bvh, BvhStats, Hit};

@@ -3,7 +3,9 @@
 
 pub mod camera;
 pub mod mesh;
+pub mod offset;
 pub mod ray;
+pub mod triangle;
 
 pub use camera::Camera;
 pub use mesh::{SurfaceParam, TriMesh};

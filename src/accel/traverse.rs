@@ -1,0 +1,253 @@
+//! Single-ray traversal of the wide BVH: front-to-back by slab entry distance for the
+//! closest hit, depth-first without ordering for occlusion. Box tests follow Ize 2013,
+//! "Robust BVH Ray Traversal" (far distances scaled by 1 + 2γ₃ so rounding never culls a
+//! box the watertight triangle test would hit), with NaN from `0 · ∞` (origin on a slab
+//! plane, direction component ±0) treated as "no constraint from this axis".
+
+use super::build::{Bvh, Hit};
+use super::node::{ChildRef, WideNode, WIDTH};
+use crate::geometry::offset::gamma;
+use crate::geometry::triangle::WatertightRay;
+use crate::geometry::Ray;
+
+/// Entries on the traversal stack: a child and the distance at which the ray enters it.
+#[derive(Clone, Copy)]
+struct Entry {
+    child: ChildRef,
+    t_near: f32,
+}
+
+const EMPTY_ENTRY: Entry = Entry {
+    child: ChildRef::EMPTY,
+    t_near: 0.0,
+};
+
+/// Stack depth that covers trees up to this many wide levels without a heap allocation.
+const INLINE_STACK: usize = 256;
+
+/// Per-ray constants of the slab test.
+struct SlabRay {
+    origin: [f32; 3],
+    inv_dir: [f32; 3],
+    /// Row of `WideNode::bounds` holding the near plane on each axis (upper when the
+    /// direction is negative, including −0.0, whose reciprocal is −∞).
+    near: [usize; 3],
+    far: [usize; 3],
+}
+
+impl SlabRay {
+    fn new(ray: &Ray) -> Self {
+        let inv_dir = [1.0 / ray.dir.x, 1.0 / ray.dir.y, 1.0 / ray.dir.z];
+        let mut near = [0; 3];
+        let mut far = [0; 3];
+        for axis in 0..3 {
+            let negative = inv_dir[axis].is_sign_negative();
+            near[axis] = if negative { 3 + axis } else { axis };
+            far[axis] = if negative { axis } else { 3 + axis };
+        }
+        SlabRay {
+            origin: ray.origin.to_array(),
+            inv_dir,
+            near,
+            far,
+        }
+    }
+
+    /// Entry distances of the four children and which of them the ray enters in
+    /// `[0, t_max]`.
+    #[inline(always)]
+    fn intersect(&self, node: &WideNode, t_max: f32) -> ([f32; WIDTH], [bool; WIDTH]) {
+        const ROBUST: f32 = 1.0 + 2.0 * gamma(3);
+        let b = &node.bounds;
+        let mut t_near = [0.0f32; WIDTH];
+        let mut t_far = [0.0f32; WIDTH];
+        let (nx, ny, nz) = (&b[self.near[0]], &b[self.near[1]], &b[self.near[2]]);
+        let (fx, fy, fz) = (&b[self.far[0]], &b[self.far[1]], &b[self.far[2]]);
+        let [ox, oy, oz] = self.origin;
+        let [ix, iy, iz] = self.inv_dir;
+        for i in 0..WIDTH {
+            // `max_nan_low(candidate, bound)` keeps `bound` when `candidate` is NaN.
+            let mut lo = max_nan_low((nx[i] - ox) * ix, 0.0);
+            lo = max_nan_low((ny[i] - oy) * iy, lo);
+            lo = max_nan_low((nz[i] - oz) * iz, lo);
+            let mut hi = min_nan_high((fx[i] - ox) * ix, f32::INFINITY);
+            hi = min_nan_high((fy[i] - oy) * iy, hi);
+            hi = min_nan_high((fz[i] - oz) * iz, hi);
+            t_near[i] = lo;
+            t_far[i] = min_nan_high(hi * ROBUST, t_max);
+        }
+        let mut hit = [false; WIDTH];
+        for i in 0..WIDTH {
+            hit[i] = t_near[i] <= t_far[i];
+        }
+        (t_near, hit)
+    }
+}
+
+#[inline(always)]
+fn max_nan_low(candidate: f32, bound: f32) -> f32 {
+    if candidate > bound {
+        candidate
+    } else {
+        bound
+    }
+}
+
+#[inline(always)]
+fn min_nan_high(candidate: f32, bound: f32) -> f32 {
+    if candidate < bound {
+        candidate
+    } else {
+        bound
+    }
+}
+
+/// A NaN or infinite origin or direction would make every box test pass (NaN compares
+/// as "no constraint"), so such rays miss everything up front.
+fn traceable(ray: &Ray) -> bool {
+    ray.origin.is_finite() && ray.dir.is_finite()
+}
+
+impl Bvh {
+    /// The closest hit with `t` in `(0, ray.t_max)`, or `None`.
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        if self.nodes.is_empty() || !traceable(ray) {
+            return None;
+        }
+        let needed = self.stack_size();
+        if needed <= INLINE_STACK {
+            let mut stack = [EMPTY_ENTRY; INLINE_STACK];
+            self.closest_hit(ray, &mut stack)
+        } else {
+            let mut stack = vec![EMPTY_ENTRY; needed];
+            self.closest_hit(ray, &mut stack)
+        }
+    }
+
+    /// Whether anything lies on the ray for `t` in `(0, ray.t_max)`.
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        if self.nodes.is_empty() || !traceable(ray) {
+            return false;
+        }
+        let needed = self.stack_size();
+        if needed <= INLINE_STACK {
+            let mut stack = [ChildRef::EMPTY; INLINE_STACK];
+            self.any_hit(ray, &mut stack)
+        } else {
+            let mut stack = vec![ChildRef::EMPTY; needed];
+            self.any_hit(ray, &mut stack)
+        }
+    }
+
+    /// Each wide level pushes at most `WIDTH - 1` siblings.
+    fn stack_size(&self) -> usize {
+        self.depth * (WIDTH - 1) + 1
+    }
+
+    fn closest_hit(&self, ray: &Ray, stack: &mut [Entry]) -> Option<Hit> {
+        let slab = SlabRay::new(ray);
+        let tri_ray = WatertightRay::new(ray);
+        let mut t_max = ray.t_max;
+        let mut best: Option<(usize, [f32; 3])> = None;
+        let mut sp = 0;
+        let mut current = ChildRef::inner(0);
+        loop {
+            if current.is_leaf() {
+                for i in current.triangles() {
+                    let [p0, p1, p2] = self.corners[i];
+                    if let Some(h) = tri_ray.intersect(p0, p1, p2, t_max) {
+                        t_max = h.t;
+                        best = Some((i, h.b));
+                    }
+                }
+            } else {
+                let node = &self.nodes[current.node_index()];
+                let (t_near, hit) = slab.intersect(node, t_max);
+                // Gather the entered children, nearest last so it is taken first.
+                let mut entered = [EMPTY_ENTRY; WIDTH];
+                let mut count = 0;
+                for lane in 0..WIDTH {
+                    if hit[lane] {
+                        let e = Entry {
+                            child: node.children[lane],
+                            t_near: t_near[lane],
+                        };
+                        // Insertion sort by decreasing entry distance.
+                        let mut j = count;
+                        while j > 0 && entered[j - 1].t_near < e.t_near {
+                            entered[j] = entered[j - 1];
+                            j -= 1;
+                        }
+                        entered[j] = e;
+                        count += 1;
+                    }
+                }
+                if count > 0 {
+                    stack[sp..sp + count - 1].copy_from_slice(&entered[..count - 1]);
+                    sp += count - 1;
+                    current = entered[count - 1].child;
+                    continue;
+                }
+            }
+            // Pop the next child the ray can still reach before the closest hit so far.
+            loop {
+                if sp == 0 {
+                    return best.map(|(i, b)| {
+                        let (mesh, triangle) = self.ids[i];
+                        Hit {
+                            t: t_max,
+                            mesh,
+                            triangle,
+                            b,
+                        }
+                    });
+                }
+                sp -= 1;
+                let e = stack[sp];
+                if e.t_near <= t_max {
+                    current = e.child;
+                    break;
+                }
+            }
+        }
+    }
+
+    fn any_hit(&self, ray: &Ray, stack: &mut [ChildRef]) -> bool {
+        let slab = SlabRay::new(ray);
+        let tri_ray = WatertightRay::new(ray);
+        let t_max = ray.t_max;
+        let mut sp = 0;
+        let mut current = ChildRef::inner(0);
+        loop {
+            if current.is_leaf() {
+                for i in current.triangles() {
+                    let [p0, p1, p2] = self.corners[i];
+                    if tri_ray.intersect(p0, p1, p2, t_max).is_some() {
+                        return true;
+                    }
+                }
+            } else {
+                let node = &self.nodes[current.node_index()];
+                let (_, hit) = slab.intersect(node, t_max);
+                let mut next = None;
+                for (&entered, &child) in hit.iter().zip(&node.children) {
+                    if entered {
+                        if let Some(n) = next.replace(child) {
+                            stack[sp] = n;
+                            sp += 1;
+                        }
+                    }
+                }
+                if let Some(n) = next {
+                    current = n;
+                    continue;
+                }
+            }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            current = stack[sp];
+        }
+    }
+}
