@@ -1,3 +1,4 @@
 //! Rendering: sampler, integrators, film.
 
+pub mod sampler;
 pub mod sampling;
