@@ -1,3 +1,32 @@
+//! The `limn` command line: parse (clap), run a subcommand, map errors to exit codes
+//! (2 for user errors, 1 for internal failures).
+
+use clap::{Parser, Subcommand};
+
+/// limn: a path tracer whose primitives are subdivision surfaces.
+#[derive(Parser)]
+#[command(name = "limn", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene file (or the embedded showcase) to EXR / PNG.
+    Render(limn::cli::render::RenderArgs),
+}
+
 fn main() {
-    std::process::exit(0);
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Render(args) => limn::cli::render::run(args).map(|()| 0),
+    };
+    match result {
+        Ok(code) => std::process::exit(code),
+        Err(e) => {
+            eprintln!("limn: error: {e}");
+            std::process::exit(e.exit_code());
+        }
+    }
 }

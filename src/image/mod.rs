@@ -151,26 +151,27 @@ pub fn read_image(path: &Path, layer: Option<&str>, raw: bool) -> Result<RgbImag
             message: format!("layers exist only in EXR files, not `.{ext}`"),
         });
     }
-    let mut img =
-        match ext.as_str() {
-            "exr" => {
-                let (beauty, aovs) = read_exr_layers(path)?;
-                return match layer {
-                    None => Ok(beauty),
-                    Some(name) => select_layer(path, &beauty, &aovs, name),
-                };
-            }
-            "png" => read_png(path)?,
-            "pfm" => return read_pfm(path),
-            "ppm" | "pnm" | "pgm" => read_ppm(path)?,
-            "tga" => read_tga(path)?,
-            other => return Err(Error::Image {
+    let mut img = match ext.as_str() {
+        "exr" => {
+            let (beauty, aovs) = read_exr_layers(path)?;
+            return match layer {
+                None => Ok(beauty),
+                Some(name) => select_layer(path, &beauty, &aovs, name),
+            };
+        }
+        "png" => read_png(path)?,
+        "pfm" => return read_pfm(path),
+        "ppm" | "pnm" | "pgm" => read_ppm(path)?,
+        "tga" => read_tga(path)?,
+        other => {
+            return Err(Error::Image {
                 path: path.to_path_buf(),
                 message: format!(
                     "unknown image extension `.{other}`; expected .exr, .png, .pfm, .ppm or .tga"
                 ),
-            }),
-        };
+            })
+        }
+    };
     if !raw {
         for p in &mut img.pixels {
             *p = p.map(srgb::eotf);
