@@ -8,6 +8,7 @@
 
 use glam::Vec3;
 
+use super::offset::gamma;
 use super::Ray;
 
 /// The per-ray part of the watertight test: the axis permutation and shear constants
@@ -129,10 +130,42 @@ impl WatertightRay {
         if !inside {
             return None;
         }
+        // A hit this close to the origin may be a rounding artefact of the origin lying on
+        // the triangle's plane (a ray leaving a surface whose error bound is zero on one
+        // axis, e.g. an axis-aligned floor): pbrt-v4's conservative bound on the error of
+        // t (Pharr et al., 4th ed., sec. 6.8.7) rejects it.
+        if t <= self.t_error_bound([ax, bx, cx], [ay, by, cy], [az, bz, cz], [u, v, w], inv_det) {
+            return None;
+        }
         Some(TriangleHit {
             t,
             b: [u * inv_det, v * inv_det, w * inv_det],
         })
+    }
+}
+
+impl WatertightRay {
+    /// δt of pbrt-v4: a bound on the rounding error of the computed hit distance, from the
+    /// sheared corner coordinates, the edge functions and 1/det.
+    #[inline(always)]
+    fn t_error_bound(
+        &self,
+        xs: [f32; 3],
+        ys: [f32; 3],
+        zs: [f32; 3],
+        e: [f32; 3],
+        inv_det: f32,
+    ) -> f32 {
+        let max_abs = |a: [f32; 3]| a[0].abs().max(a[1].abs()).max(a[2].abs());
+        let max_zt = max_abs(zs.map(|z| z * self.sz));
+        let max_xt = max_abs(xs);
+        let max_yt = max_abs(ys);
+        let delta_z = gamma(3) * max_zt;
+        let delta_x = gamma(5) * (max_xt + max_zt);
+        let delta_y = gamma(5) * (max_yt + max_zt);
+        let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        let max_e = max_abs(e);
+        3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs()
     }
 }
 
