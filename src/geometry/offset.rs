@@ -67,7 +67,12 @@ pub fn triangle_hit_point(corners: [Vec3; 3], b: [f32; 3]) -> ErrorBoundedPoint 
 /// pbrt-v4's `OffsetRayOrigin`: push `p` along the geometric normal `n` by the projection of
 /// its error box onto `n`, to the side `w` leaves towards, then round each coordinate one
 /// more ulp away so the offset survives the final addition's own rounding.
+/// `n` must be unit length (the bound is projected onto it); its orientation is free.
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
+    debug_assert!(
+        (n.length_squared() - 1.0).abs() < 1e-3,
+        "offset_ray_origin needs a unit normal, got {n:?}"
+    );
     let d = n.abs().dot(p_error);
     let mut offset = d * n;
     if w.dot(n) < 0.0 {
@@ -84,7 +89,7 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     po
 }
 
-/// A ray leaving a surface point in direction `dir`, unbounded.
+/// A ray leaving a surface point in direction `dir`, unbounded (`n`: unit geometric normal).
 pub fn spawn_ray(p: Vec3, p_error: Vec3, n: Vec3, dir: Vec3) -> Ray {
     Ray::new(offset_ray_origin(p, p_error, n, dir), dir)
 }
