@@ -1,0 +1,9 @@
+#!/bin/sh
+# Build the OpenSubdiv reference generator against Debian's libosd-dev.
+set -e
+cd "$(dirname "$0")"
+if [ ! -f /usr/include/opensubdiv/far/primvarRefiner.h ]; then
+    apt-get update && apt-get install -y libosd-dev g++
+fi
+g++ -O2 -std=c++14 -o osd_ref osd_ref.cpp -losdCPU
+echo "built $(pwd)/osd_ref"

@@ -1,0 +1,281 @@
+//! One level of a subdivision hierarchy (topology + sharpness + holes) and uniform
+//! refinement of a level into the next, with the stencils that carry primvars along.
+//!
+//! Child vertex order (OpenSubdiv's default): first the children of the parent vertices
+//! (so a vertex keeps its index at every level), then face points (quad splits only),
+//! then edge points. Child faces follow their parent face; for a quad split, child i of a
+//! face sits at its corner i as (vertex i, edge point i, face point, edge point i−1); for a
+//! triangle split the corner children are (v0, e0, e2), (e0, v1, e1), (e2, e1, v2) and the
+//! middle child (e1, e2, e0).
+
+use crate::mesh::{CreaseMethod, Topology};
+use crate::Result;
+
+use super::crease::{self, Rule};
+use super::rules::{Rules, Split};
+use super::stencil::{blend, Mask, Stencils};
+
+/// A refinement level: validated topology with per-edge/per-vertex sharpness (boundary
+/// sharpening already applied), hole flags, and the vertex rule each vertex follows.
+#[derive(Clone, Debug)]
+pub struct Level {
+    pub topo: Topology,
+    pub edge_sharpness: Vec<f32>,
+    pub vertex_sharpness: Vec<f32>,
+    pub hole: Vec<bool>,
+    pub rule: Vec<Rule>,
+}
+
+impl Level {
+    pub fn new(
+        topo: Topology,
+        edge_sharpness: Vec<f32>,
+        vertex_sharpness: Vec<f32>,
+        hole: Vec<bool>,
+    ) -> Level {
+        let rule = (0..topo.vertex_count() as u32)
+            .map(|v| {
+                let edges: Vec<f32> = topo
+                    .vertex_edges(v)
+                    .iter()
+                    .map(|&e| edge_sharpness[e as usize])
+                    .collect();
+                crease::vertex_rule(vertex_sharpness[v as usize], &edges)
+            })
+            .collect();
+        Level {
+            topo,
+            edge_sharpness,
+            vertex_sharpness,
+            hole,
+            rule,
+        }
+    }
+
+    /// Sharpness of the edges around `v`, in ring order.
+    pub fn edge_sharpness_around(&self, v: u32) -> Vec<f32> {
+        self.topo
+            .vertex_edges(v)
+            .iter()
+            .map(|&e| self.edge_sharpness[e as usize])
+            .collect()
+    }
+
+    /// Largest finite (semi-sharp) sharpness anywhere: levels needed until rules stop
+    /// changing is its ceiling.
+    pub fn max_semi_sharpness(&self) -> f32 {
+        self.edge_sharpness
+            .iter()
+            .chain(&self.vertex_sharpness)
+            .copied()
+            .filter(|&s| crease::is_semi_sharp(s))
+            .fold(0.0, f32::max)
+    }
+
+    /// True when the vertex has a limit surface: it touches at least one non-hole face.
+    pub fn has_limit(&self, v: u32) -> bool {
+        self.topo.vertex_faces(v).any(|f| !self.hole[f as usize])
+    }
+
+    pub fn all_quads(&self) -> bool {
+        (0..self.topo.face_count()).all(|f| self.topo.face_size(f) == 4)
+    }
+
+    /// Child vertex index of edge `e`'s edge point.
+    pub fn edge_child(&self, split: Split, e: u32) -> u32 {
+        let base = self.topo.vertex_count()
+            + match split {
+                Split::Quads => self.topo.face_count(),
+                Split::Triangles => 0,
+            };
+        (base + e as usize) as u32
+    }
+
+    /// Child vertex index of face `f`'s face point (quad splits).
+    pub fn face_child(&self, f: usize) -> u32 {
+        (self.topo.vertex_count() + f) as u32
+    }
+
+    /// The child faces of face `f`, as their vertex lists (see the module docs).
+    pub fn child_faces(&self, split: Split, f: usize, out: &mut Vec<[u32; 4]>) {
+        let verts = self.topo.face(f);
+        let edges: Vec<u32> = self
+            .topo
+            .face_edges(f)
+            .map(|e| self.edge_child(split, e))
+            .collect();
+        let n = verts.len();
+        match split {
+            Split::Quads => {
+                let fp = self.face_child(f);
+                for i in 0..n {
+                    out.push([verts[i], edges[i], fp, edges[(i + n - 1) % n]]);
+                }
+            }
+            Split::Triangles => {
+                let (v, e) = (verts, &edges);
+                out.push([v[0], e[0], e[2], u32::MAX]);
+                out.push([e[0], v[1], e[1], u32::MAX]);
+                out.push([e[2], e[1], v[2], u32::MAX]);
+                out.push([e[1], e[2], e[0], u32::MAX]);
+            }
+        }
+    }
+
+    /// Refine uniformly once. `source` names the mesh in (unexpected) topology errors.
+    pub fn refine(
+        &self,
+        rules: &dyn Rules,
+        method: CreaseMethod,
+        source: &str,
+    ) -> Result<(Level, Stencils)> {
+        let split = rules.split();
+        let topo = &self.topo;
+        let (nv, nf, ne) = (topo.vertex_count(), topo.face_count(), topo.edge_count());
+        let child_vertex_count = nv + ne + if split == Split::Quads { nf } else { 0 };
+
+        // Child faces and holes.
+        let mut offsets = vec![0u32];
+        let mut indices = Vec::with_capacity(topo.face_indices().len() * 4);
+        let mut hole = Vec::new();
+        let mut children = Vec::with_capacity(8);
+        for f in 0..nf {
+            children.clear();
+            self.child_faces(split, f, &mut children);
+            for c in &children {
+                let k = if c[3] == u32::MAX { 3 } else { 4 };
+                indices.extend_from_slice(&c[..k]);
+                offsets.push(indices.len() as u32);
+                hole.push(self.hole[f]);
+            }
+        }
+        let child_topo = Topology::build(source, child_vertex_count, offsets, indices)?;
+
+        // Child sharpness of each parent edge at each of its ends, in the end's ring order.
+        let child_at_vertex: Vec<Vec<f32>> = (0..nv as u32)
+            .map(|v| {
+                let around = self.edge_sharpness_around(v);
+                around
+                    .iter()
+                    .map(|&s| crease::child_edge_sharpness(method, s, &around))
+                    .collect()
+            })
+            .collect();
+        let child_sharpness_at = |e: u32, v: u32| -> f32 {
+            let ring = topo.vertex_edges(v);
+            let i = ring
+                .iter()
+                .position(|&x| x == e)
+                .expect("edge in its vertex ring");
+            child_at_vertex[v as usize][i]
+        };
+        let mut edge_sharpness = vec![0.0f32; child_topo.edge_count()];
+        for e in 0..ne as u32 {
+            if !crease::is_sharp(self.edge_sharpness[e as usize]) {
+                continue;
+            }
+            let mid = self.edge_child(split, e);
+            for end in topo.edge_vertices(e) {
+                let ce = child_topo
+                    .find_edge(end, mid)
+                    .expect("child edge of a parent edge");
+                edge_sharpness[ce as usize] = child_sharpness_at(e, end);
+            }
+        }
+        let mut vertex_sharpness = vec![0.0f32; child_vertex_count];
+        for (child, &parent) in vertex_sharpness.iter_mut().zip(&self.vertex_sharpness) {
+            *child = crease::decrement(parent);
+        }
+
+        // Stencils, in child vertex order.
+        let mut stencils = Stencils::with_capacity(child_vertex_count);
+        let mut mask: Mask = Vec::with_capacity(32);
+        for v in 0..nv as u32 {
+            mask.clear();
+            self.vertex_point(
+                rules,
+                method,
+                v,
+                &child_at_vertex[v as usize],
+                vertex_sharpness[v as usize],
+                &mut mask,
+            );
+            stencils.push(&mask);
+        }
+        if split == Split::Quads {
+            for f in 0..nf {
+                mask.clear();
+                rules.face_point(self, f, &mut mask);
+                stencils.push(&mask);
+            }
+        }
+        for e in 0..ne as u32 {
+            mask.clear();
+            let s = self.edge_sharpness[e as usize];
+            if !crease::is_sharp(s) {
+                rules.smooth_edge_point(self, e, &mut mask);
+            } else {
+                let [a, b] = topo.edge_vertices(e);
+                let crease_mask: Mask = vec![(a, 0.5), (b, 0.5)];
+                let child_is_crease = crease::is_sharp(child_sharpness_at(e, a))
+                    && crease::is_sharp(child_sharpness_at(e, b));
+                if child_is_crease {
+                    mask.extend_from_slice(&crease_mask);
+                } else {
+                    // The crease decays to smooth this level: blend by the parent sharpness.
+                    let mut smooth = Mask::new();
+                    rules.smooth_edge_point(self, e, &mut smooth);
+                    mask.extend(blend(&crease_mask, &smooth, s as f64));
+                }
+            }
+            stencils.push(&mask);
+        }
+        debug_assert_eq!(stencils.len(), child_vertex_count);
+        Ok((
+            Level::new(child_topo, edge_sharpness, vertex_sharpness, hole),
+            stencils,
+        ))
+    }
+
+    /// The mask of the child of vertex `v` (OpenSubdiv `ComputeVertexVertexMask`).
+    fn vertex_point(
+        &self,
+        rules: &dyn Rules,
+        method: CreaseMethod,
+        v: u32,
+        child_edges: &[f32],
+        child_vertex: f32,
+        mask: &mut Mask,
+    ) {
+        if self.topo.vertex_ring(v).is_empty() {
+            mask.push((v, 1.0));
+            return;
+        }
+        let parent_rule = self.rule[v as usize];
+        let rule_mask = |rule: Rule, edges: &[f32], out: &mut Mask| match rule {
+            Rule::Smooth | Rule::Dart => rules.smooth_vertex_point(self, v, out),
+            Rule::Crease => rules.crease_vertex_point(self, v, crease::crease_pair(edges), out),
+            Rule::Corner => out.push((v, 1.0)),
+        };
+        let parent_edges = self.edge_sharpness_around(v);
+        rule_mask(parent_rule, &parent_edges, mask);
+        if matches!(parent_rule, Rule::Smooth | Rule::Dart) {
+            return;
+        }
+        let child_rule = crease::vertex_rule(child_vertex, child_edges);
+        if child_rule == parent_rule {
+            return;
+        }
+        let mut child_mask = Mask::new();
+        rule_mask(child_rule, child_edges, &mut child_mask);
+        let w = crease::fractional_weight(
+            method,
+            self.vertex_sharpness[v as usize],
+            child_vertex,
+            &parent_edges,
+            child_edges,
+        );
+        let blended = blend(mask, &child_mask, w);
+        *mask = blended;
+    }
+}

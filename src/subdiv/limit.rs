@@ -1,0 +1,157 @@
+//! Limit positions and unit limit normals at the vertices of a level whose rules no
+//! longer change (every sharpness 0 or infinite from here on), from the schemes' limit
+//! and tangent masks.
+//!
+//! Normals: at smooth and dart vertices `t1 × t2`; at crease vertices each side of the
+//! crease has its own tangent plane (along-crease tangent × that side's cross tangent)
+//! and the normal is the normalized mean of the one-sided normals; at corners the same
+//! over the sectors between sharp edges, each sector's plane spanned by its two bounding
+//! crease tangents. All oriented by the face winding.
+
+use glam::DVec3;
+
+use super::crease::{self, Rule};
+use super::level::Level;
+use super::rules::{ring_vertices, Rules};
+use super::stencil::{apply_mask, Mask};
+
+/// A point on the limit surface with its unit normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LimitPoint {
+    pub position: DVec3,
+    pub normal: DVec3,
+    /// The rule the vertex follows (for diagnostics and reference comparisons).
+    pub rule: Rule,
+}
+
+/// Limit position and normal of vertex `v` of `level`, or `None` where there is no limit
+/// surface (isolated vertices, vertices only touching holes).
+pub fn limit_point(
+    level: &Level,
+    rules: &dyn Rules,
+    positions: &[DVec3],
+    v: u32,
+) -> Option<LimitPoint> {
+    if !level.has_limit(v) {
+        return None;
+    }
+    let rule = level.rule[v as usize];
+    let sharp = level.edge_sharpness_around(v);
+    let mut mask = Mask::with_capacity(32);
+    match rule {
+        Rule::Smooth | Rule::Dart => rules.smooth_limit(level, v, &mut mask),
+        Rule::Crease => rules.crease_limit(level, v, crease::crease_pair(&sharp), &mut mask),
+        Rule::Corner => mask.push((v, 1.0)),
+    }
+    let position = apply_mask(&mask, positions);
+    let fan = fan_normal(level, positions, v, 0, usize::MAX);
+    let normal = if rules.is_interpolating() {
+        fan
+    } else {
+        match rule {
+            Rule::Smooth | Rule::Dart => {
+                let (mut t1, mut t2) = (Mask::new(), Mask::new());
+                rules.smooth_tangents(level, v, &mut t1, &mut t2);
+                apply_mask(&t1, positions).cross(apply_mask(&t2, positions))
+            }
+            Rule::Crease => {
+                let [a, b] = crease::crease_pair(&sharp);
+                let mut sum = one_sided_normal(level, rules, positions, v, a, b);
+                if !level.topo.is_boundary_vertex(v) {
+                    sum += one_sided_normal(level, rules, positions, v, b, a);
+                }
+                sum
+            }
+            Rule::Corner => corner_normal(level, positions, v, &sharp),
+        }
+    };
+    let normal = normal
+        .try_normalize()
+        .or(fan.try_normalize())
+        .unwrap_or(DVec3::NAN);
+    Some(LimitPoint {
+        position,
+        normal,
+        rule,
+    })
+}
+
+/// The unit normal of the surface spanned counter-clockwise from ring edge `lead` to `trail`.
+fn one_sided_normal(
+    level: &Level,
+    rules: &dyn Rules,
+    positions: &[DVec3],
+    v: u32,
+    lead: usize,
+    trail: usize,
+) -> DVec3 {
+    let ring = ring_vertices(level, v);
+    let along = positions[ring[lead] as usize] - positions[ring[trail] as usize];
+    let mut t = Mask::new();
+    rules.crease_cross_tangent(level, v, lead, trail, &mut t);
+    let across = apply_mask(&t, positions);
+    along.cross(across).try_normalize().unwrap_or(DVec3::ZERO)
+}
+
+/// Corner: mean over sectors (bounded by consecutive sharp edges) of each sector's plane.
+fn corner_normal(level: &Level, positions: &[DVec3], v: u32, sharp: &[f32]) -> DVec3 {
+    let ring = ring_vertices(level, v);
+    let n_edges = ring.len();
+    let n_faces = level.topo.vertex_ring(v).len();
+    let sharp_edges: Vec<usize> = (0..n_edges)
+        .filter(|&i| crease::is_sharp(sharp[i]))
+        .collect();
+    if sharp_edges.len() < 2 {
+        return fan_normal(level, positions, v, 0, usize::MAX);
+    }
+    let p = positions[v as usize];
+    let mut sum = DVec3::ZERO;
+    for (k, &lead) in sharp_edges.iter().enumerate() {
+        let trail = sharp_edges[(k + 1) % sharp_edges.len()];
+        let span = (trail + n_edges - lead) % n_edges;
+        // At a boundary vertex the span from the last edge back to the first has no faces.
+        if lead >= n_faces || span == 0 {
+            continue;
+        }
+        let fan = fan_normal(level, positions, v, lead, span);
+        let plane = (positions[ring[lead] as usize] - p).cross(positions[ring[trail] as usize] - p);
+        let sector = match plane.try_normalize() {
+            // A sector of nearly π: the two crease tangents do not span a plane.
+            Some(n)
+                if plane.length()
+                    > 1e-3
+                        * (positions[ring[lead] as usize] - p).length()
+                        * (positions[ring[trail] as usize] - p).length() =>
+            {
+                if n.dot(fan) < 0.0 {
+                    -n
+                } else {
+                    n
+                }
+            }
+            _ => fan.try_normalize().unwrap_or(DVec3::ZERO),
+        };
+        sum += sector;
+    }
+    sum
+}
+
+/// Σ of face-corner normals (a − v) × (b − v) over `count` faces of the ring starting at
+/// `first` (all faces when `count` is usize::MAX), skipping holes.
+fn fan_normal(level: &Level, positions: &[DVec3], v: u32, first: usize, count: usize) -> DVec3 {
+    let t = &level.topo;
+    let ring = t.vertex_ring(v);
+    let n = ring.len();
+    let p = positions[v as usize];
+    let mut sum = DVec3::ZERO;
+    for k in 0..count.min(n) {
+        let h = ring[(first + k) % n];
+        if level.hole[t.half_edge(h).face as usize] {
+            continue;
+        }
+        let a = positions[t.dest(h) as usize];
+        let b = positions[t.half_edge(t.prev(h)).origin as usize];
+        sum += (a - p).cross(b - p).try_normalize().unwrap_or(DVec3::ZERO);
+    }
+    sum
+}

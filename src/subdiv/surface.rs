@@ -1,0 +1,333 @@
+//! [`SubdivSurface`]: a validated cage with its tags and options, ready for refinement,
+//! limit evaluation and tessellation.
+
+use glam::{DVec2, DVec3, Vec3};
+
+use crate::geometry::{SurfaceParam, TriMesh};
+use crate::mesh::{BoundaryMode, Cage, CreaseMethod, Tags, Topology};
+use crate::tess::Domain;
+use crate::{Error, Result};
+
+use super::bilinear::Bilinear;
+use super::catmull_clark::CatmullClark;
+use super::crease;
+use super::level::Level;
+use super::limit::{limit_point, LimitPoint};
+use super::loop_scheme::Loop;
+use super::rules::{Rules, Split};
+use super::{Options, Scheme};
+
+/// The rules of a scheme, or an error for schemes this build does not have yet.
+pub fn rules_for(options: &Options, source: &str) -> Result<Box<dyn Rules>> {
+    match options.scheme {
+        Scheme::CatmullClark => Ok(Box::new(CatmullClark)),
+        Scheme::Loop => Ok(Box::new(Loop {
+            weights: options.loop_weights,
+        })),
+        Scheme::Bilinear => Ok(Box::new(Bilinear)),
+        Scheme::DooSabin | Scheme::Butterfly => Err(Error::cage(
+            source,
+            "scheme",
+            format!("the {} scheme is not available yet", options.scheme),
+        )),
+    }
+}
+
+/// A subdivision surface over a validated cage.
+pub struct SubdivSurface {
+    cage: Cage,
+    options: Options,
+    boundary: BoundaryMode,
+    crease_method: CreaseMethod,
+    rules: Box<dyn Rules>,
+    base: Level,
+    base_positions: Vec<DVec3>,
+    /// Limit point per cage vertex (None where there is no limit surface).
+    limits: Vec<Option<LimitPoint>>,
+    limit_positions: Vec<Vec3>,
+}
+
+impl SubdivSurface {
+    /// Validate the cage and tags for the scheme and compute the cage's limit points.
+    pub fn new(cage: Cage, tags: &Tags, options: Options) -> Result<Self> {
+        let source = cage.source.clone();
+        let rules = rules_for(&options, &source)?;
+        let boundary = options.boundary.or(tags.boundary).unwrap_or_default();
+        let crease_method = options
+            .crease_method
+            .or(tags.crease_method)
+            .unwrap_or_default();
+        let topo = Topology::new(&cage)?;
+        if rules.split() == Split::Triangles {
+            if let Some(f) = (0..topo.face_count()).find(|&f| topo.face_size(f) != 3) {
+                return Err(Error::cage(
+                    &source,
+                    format!("face {f}"),
+                    format!(
+                        "the {} scheme needs triangles; this face has {} vertices",
+                        options.scheme,
+                        topo.face_size(f)
+                    ),
+                ));
+            }
+        }
+        let mut features = topo.feature_sharpness(&source, tags)?;
+        // Boundary rules (OpenSubdiv's Far factory): boundary edges are infinitely sharp;
+        // edge-and-corner also pins valence-2 corners; `none` leaves no surface on faces
+        // touching the boundary (for schemes whose vertices move).
+        for e in 0..topo.edge_count() as u32 {
+            if topo.is_boundary_edge(e) {
+                features.edge[e as usize] = crate::mesh::tags::SHARPNESS_INFINITE;
+            }
+        }
+        for v in 0..topo.vertex_count() as u32 {
+            if !topo.is_boundary_vertex(v) {
+                continue;
+            }
+            match boundary {
+                BoundaryMode::EdgeAndCorner if topo.vertex_ring(v).len() == 1 => {
+                    features.vertex[v as usize] = crate::mesh::tags::SHARPNESS_INFINITE;
+                }
+                BoundaryMode::None if !rules.is_interpolating() => {
+                    for f in topo.vertex_faces(v) {
+                        features.hole[f as usize] = true;
+                    }
+                }
+                _ => {}
+            }
+        }
+        let base = Level::new(topo, features.edge, features.vertex, features.hole);
+        let base_positions: Vec<DVec3> = cage.positions.iter().map(|p| p.as_dvec3()).collect();
+        let mut surface = SubdivSurface {
+            cage,
+            options,
+            boundary,
+            crease_method,
+            rules,
+            base,
+            base_positions,
+            limits: Vec::new(),
+            limit_positions: Vec::new(),
+        };
+        surface.limits = surface.limits_of_level(0).1;
+        surface.limit_positions = surface
+            .limits
+            .iter()
+            .map(|l| l.map_or(Vec3::NAN, |l| l.position.as_vec3()))
+            .collect();
+        Ok(surface)
+    }
+
+    pub fn cage(&self) -> &Cage {
+        &self.cage
+    }
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+    pub fn scheme(&self) -> Scheme {
+        self.options.scheme
+    }
+    /// The boundary mode in effect (options, else the cage's tag, else the default).
+    pub fn boundary(&self) -> BoundaryMode {
+        self.boundary
+    }
+    pub fn crease_method(&self) -> CreaseMethod {
+        self.crease_method
+    }
+    pub fn rules(&self) -> &dyn Rules {
+        self.rules.as_ref()
+    }
+    /// Level 0: the cage topology with boundary sharpening applied.
+    pub fn base_level(&self) -> &Level {
+        &self.base
+    }
+    pub fn base_positions(&self) -> &[DVec3] {
+        &self.base_positions
+    }
+    pub fn is_hole(&self, face: usize) -> bool {
+        self.base.hole[face]
+    }
+
+    /// Limit position and unit normal of every cage vertex, in cage order (`None` where
+    /// there is no limit surface).
+    pub fn limit_points(&self) -> &[Option<LimitPoint>] {
+        &self.limits
+    }
+
+    /// Refine `levels` times uniformly: the finest level and its vertex positions.
+    pub fn refine(&self, levels: usize) -> (Level, Vec<DVec3>) {
+        let mut level = self.base.clone();
+        let mut positions = self.base_positions.clone();
+        for _ in 0..levels {
+            let (child, stencils) = level
+                .refine(self.rules.as_ref(), self.crease_method, &self.cage.source)
+                .expect("the refinement of a valid level is valid");
+            positions = stencils.apply(&positions);
+            level = child;
+        }
+        (level, positions)
+    }
+
+    /// Levels after which no rule changes any more and limit masks are exact: enough for
+    /// every semi-sharp feature to decay, and (Catmull-Clark) for every face to be a quad.
+    pub fn stationary_level(&self) -> usize {
+        let semi = self.base.max_semi_sharpness().ceil() as usize;
+        let quads = usize::from(self.rules.limit_needs_quads() && !self.base.all_quads());
+        semi.max(quads)
+    }
+
+    /// The refined level `level` and the limit point of each of its vertices. Vertices
+    /// keep their index under refinement, so the limit of a level-L vertex is taken at
+    /// the first level ≥ L where rules are stationary.
+    pub fn limits_of_level(&self, level: usize) -> (Level, Vec<Option<LimitPoint>>) {
+        let deep = level.max(self.stationary_level());
+        let mut current = self.base.clone();
+        let mut positions = self.base_positions.clone();
+        let mut at_level = None;
+        for l in 0..deep {
+            if l == level {
+                at_level = Some(current.clone());
+            }
+            let (child, stencils) = current
+                .refine(self.rules.as_ref(), self.crease_method, &self.cage.source)
+                .expect("the refinement of a valid level is valid");
+            positions = stencils.apply(&positions);
+            current = child;
+        }
+        let requested = at_level.unwrap_or_else(|| current.clone());
+        let count = requested.topo.vertex_count();
+        let limits = (0..count as u32)
+            .map(|v| {
+                if requested.has_limit(v) {
+                    limit_point(&current, self.rules.as_ref(), &positions, v)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        (requested, limits)
+    }
+
+    /// The parametric domain of a cage face (OpenSubdiv Bfr convention).
+    pub fn face_domain(&self, face: usize) -> Domain {
+        let n = self.base.topo.face_size(face);
+        match (self.rules.split(), n) {
+            (Split::Triangles, _) => Domain::Triangle,
+            (Split::Quads, 4) => Domain::Quad,
+            (Split::Quads, n) => Domain::SplitNgon(n as u32),
+        }
+    }
+
+    /// Refine `level` times, move every vertex to its limit position with its limit
+    /// normal, and triangulate (quads split along their 0–2 diagonal); hole faces are
+    /// skipped. Each vertex carries the (face, sub-face, uv) of one face it lies on.
+    pub fn uniform_limit_mesh(&self, level: usize) -> TriMesh {
+        let (refined, limits) = self.limits_of_level(level);
+        let params = self.face_params(level);
+        let topo = &refined.topo;
+        let mut remap = vec![u32::MAX; topo.vertex_count()];
+        let mut mesh = TriMesh::default();
+        let mut normals = Vec::new();
+        let mut vertex_params = Vec::new();
+        for (f, (base, sub, uv)) in params.iter().enumerate() {
+            if refined.hole[f] {
+                continue;
+            }
+            let face = topo.face(f);
+            let mut ids = [0u32; 4];
+            for (i, &v) in face.iter().enumerate() {
+                if remap[v as usize] == u32::MAX {
+                    // A vertex of a non-hole face always has a limit surface.
+                    let limit = limits[v as usize].expect("vertex of a non-hole face has a limit");
+                    remap[v as usize] = mesh.positions.len() as u32;
+                    mesh.positions.push(limit.position.as_vec3());
+                    normals.push(limit.normal.as_vec3());
+                    vertex_params.push(SurfaceParam {
+                        face: *base,
+                        subface: *sub,
+                        uv: [uv[i].x as f32, uv[i].y as f32],
+                    });
+                }
+                ids[i] = remap[v as usize];
+            }
+            mesh.triangles.push([ids[0], ids[1], ids[2]]);
+            if face.len() == 4 {
+                mesh.triangles.push([ids[0], ids[2], ids[3]]);
+            }
+        }
+        mesh.normals = Some(normals);
+        mesh.params = Some(vertex_params);
+        mesh
+    }
+
+    /// For each face of refined level `level`: its base face, sub-face, and the base-face
+    /// parameter of each of its corners.
+    pub fn face_params(&self, level: usize) -> Vec<(u32, Option<u32>, Vec<DVec2>)> {
+        let split = self.rules.split();
+        let topo = &self.base.topo;
+        let quad = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        let tri = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        let mut faces: Vec<(u32, Option<u32>, Vec<DVec2>)> = (0..topo.face_count())
+            .map(|f| match self.face_domain(f) {
+                Domain::Quad => (f as u32, None, quad.to_vec()),
+                Domain::Triangle => (f as u32, None, tri.to_vec()),
+                // Filled in at the first split: sub-face i is the quad at corner i.
+                Domain::SplitNgon(_) => (f as u32, None, Vec::new()),
+            })
+            .collect();
+        for l in 0..level {
+            let mut children = Vec::with_capacity(faces.len() * 4);
+            for (f, (base, sub, uv)) in faces.iter().enumerate() {
+                let n = if l == 0 { topo.face_size(f) } else { uv.len() };
+                if uv.is_empty() {
+                    for i in 0..n {
+                        children.push((*base, Some(i as u32), quad.to_vec()));
+                    }
+                    continue;
+                }
+                let mid = |a: usize, b: usize| (uv[a] + uv[b]) * 0.5;
+                match split {
+                    Split::Quads => {
+                        let centre = uv.iter().copied().sum::<DVec2>() / n as f64;
+                        for (i, &corner) in uv.iter().enumerate() {
+                            let prev = (i + n - 1) % n;
+                            children.push((
+                                *base,
+                                *sub,
+                                vec![corner, mid(i, (i + 1) % n), centre, mid(prev, i)],
+                            ));
+                        }
+                    }
+                    Split::Triangles => {
+                        let (m01, m12, m20) = (mid(0, 1), mid(1, 2), mid(2, 0));
+                        children.push((*base, *sub, vec![uv[0], m01, m20]));
+                        children.push((*base, *sub, vec![m01, uv[1], m12]));
+                        children.push((*base, *sub, vec![m20, m12, uv[2]]));
+                        children.push((*base, *sub, vec![m12, m20, m01]));
+                    }
+                }
+            }
+            faces = children;
+        }
+        faces
+    }
+
+    /// Limit position of a cage vertex (NaN where there is none).
+    pub fn vertex_limit_position(&self, vertex: u32) -> Vec3 {
+        self.limit_positions[vertex as usize]
+    }
+
+    /// True if `v` of `level` is a semi-sharp or infinitely sharp feature vertex.
+    pub fn is_feature_vertex(level: &Level, v: u32) -> bool {
+        level.rule[v as usize] != crease::Rule::Smooth
+    }
+}
