@@ -1,1 +1,10 @@
-//! diff (placeholder; filled in by its owner)
+//! Image comparison behind `limn diff` and the image-regression tests: pixel metrics,
+//! LDR-FLIP, idiff-style verdicts, error heatmaps and a per-pixel Welch Z-test.
+
+pub mod flip;
+pub mod metrics;
+pub mod verdict;
+
+pub use flip::{flip_error_map, DEFAULT_PPD};
+pub use metrics::{compute, compute_with_flip, max_channel_error, Metrics};
+pub use verdict::{judge, judge_errors, Counts, Thresholds, Verdict};
