@@ -56,7 +56,11 @@ impl Error {
         }
     }
 
-    pub fn cage(file: impl Into<String>, what: impl Into<String>, message: impl Into<String>) -> Self {
+    pub fn cage(
+        file: impl Into<String>,
+        what: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
         Error::Cage {
             file: file.into(),
             what: what.into(),

@@ -7,6 +7,18 @@
 
 use glam::Vec3;
 
+pub mod check;
+pub mod edges;
+pub mod options;
+pub mod pattern;
+pub mod ply;
+pub mod rates;
+pub mod tessellate;
+pub mod test_surfaces;
+
+pub use options::{DicingMode, TessOptions};
+pub use tessellate::{tessellate, TessStats, Tessellation};
+
 /// The parametric domain of one base (cage) face, in the OpenSubdiv Bfr / Ptex convention.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Domain {

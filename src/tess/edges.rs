@@ -1,0 +1,335 @@
+//! The shared skeleton of a tessellation: the points and curves that more than one
+//! patch touches, each with one canonical owner and a canonical direction.
+//!
+//! * A **shared point** is a base vertex, the midpoint of a base edge that a split
+//!   n-gon cuts in two, or the centre of a split n-gon.
+//! * An **edge curve** is an unoriented base edge (key: its (min, max) vertex ids,
+//!   running min → max), a half of a split base edge (key: (end vertex, other vertex),
+//!   running end → midpoint), or an n-gon spoke (key: (face, i), running from the
+//!   midpoint of edge i to the centre).
+//! * A **patch** is one quad or triangle domain: a whole quad/triangle face or one
+//!   sub-face of a split n-gon.
+//!
+//! Every patch that touches a point or curve is recorded as an *incidence* with its own
+//! parameters; the first incidence (lowest face, then sub-face) is the canonical one
+//! that positions are evaluated from, so every patch indexes the same points.
+
+use std::collections::HashMap;
+use std::hash::BuildHasherDefault;
+
+use super::{Domain, LimitSurface};
+use crate::{Error, Result};
+
+/// Deterministic hashing (no per-process random seed).
+pub type DetHashMap<K, V> =
+    HashMap<K, V, BuildHasherDefault<std::collections::hash_map::DefaultHasher>>;
+
+/// Where a shared point or curve sits in one patch's (u, v) domain.
+#[derive(Clone, Copy, Debug)]
+pub struct PatchRef {
+    pub face: u32,
+    pub subface: Option<u32>,
+}
+
+#[derive(Clone, Debug)]
+pub struct PointIncidence {
+    pub patch: PatchRef,
+    pub uv: [f32; 2],
+}
+
+/// A curve seen from one patch: canonical parameter t ∈ [0,1] maps to lerp(uv0, uv1, t).
+#[derive(Clone, Debug)]
+pub struct CurveIncidence {
+    pub patch: PatchRef,
+    pub uv0: [f32; 2],
+    pub uv1: [f32; 2],
+}
+
+impl CurveIncidence {
+    pub fn uv_at(&self, t: f32) -> [f32; 2] {
+        [
+            lerp(self.uv0[0], self.uv1[0], t),
+            lerp(self.uv0[1], self.uv1[1], t),
+        ]
+    }
+}
+
+pub fn lerp(a: f32, b: f32, t: f32) -> f32 {
+    a + (b - a) * t
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct SharedPoint {
+    pub incidences: Vec<PointIncidence>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct EdgeCurve {
+    pub incidences: Vec<CurveIncidence>,
+}
+
+/// One edge curve as a piece of a patch edge.
+#[derive(Clone, Copy, Debug)]
+pub struct Piece {
+    pub curve: u32,
+    /// Which incidence of the curve is this patch's.
+    pub slot: u32,
+    /// The patch edge runs against the curve's canonical direction.
+    pub reversed: bool,
+}
+
+/// A reference to a shared point from one patch.
+#[derive(Clone, Copy, Debug)]
+pub struct PointRef {
+    pub point: u32,
+    pub slot: u32,
+}
+
+/// Patch edge k runs from corner k to corner k+1: one curve, or two halves meeting at
+/// the split midpoint.
+#[derive(Clone, Debug)]
+pub struct PatchEdge {
+    pub pieces: Vec<Piece>,
+    pub midpoint: Option<PointRef>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PatchKind {
+    Quad,
+    Triangle,
+}
+
+#[derive(Clone, Debug)]
+pub struct Patch {
+    pub at: PatchRef,
+    pub kind: PatchKind,
+    pub corners: Vec<PointRef>,
+    pub edges: Vec<PatchEdge>,
+}
+
+impl PatchKind {
+    /// Domain corners in the Bfr convention.
+    pub fn corner_uvs(self) -> &'static [[f32; 2]] {
+        match self {
+            PatchKind::Quad => &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            PatchKind::Triangle => &[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+        }
+    }
+}
+
+pub struct Skeleton {
+    pub points: Vec<SharedPoint>,
+    pub curves: Vec<EdgeCurve>,
+    pub patches: Vec<Patch>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum PointKey {
+    Vertex(u32),
+    Midpoint(u32, u32),
+    Centre(u32),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum CurveKey {
+    /// (min, max) vertex ids, running min → max.
+    Full(u32, u32),
+    /// (end, other): the half of base edge {end, other} at `end`, running end → midpoint.
+    Half(u32, u32),
+    /// (face, i): midpoint of edge i → centre.
+    Spoke(u32, u32),
+}
+
+fn edge_key(a: u32, b: u32) -> (u32, u32) {
+    (a.min(b), a.max(b))
+}
+
+#[derive(Default)]
+struct Builder {
+    point_ids: DetHashMap<PointKey, u32>,
+    curve_ids: DetHashMap<CurveKey, u32>,
+    points: Vec<SharedPoint>,
+    curves: Vec<EdgeCurve>,
+}
+
+impl Builder {
+    fn point(&mut self, key: PointKey, patch: PatchRef, uv: [f32; 2]) -> PointRef {
+        let next = self.points.len() as u32;
+        let id = *self.point_ids.entry(key).or_insert(next);
+        if id == next {
+            self.points.push(SharedPoint::default());
+        }
+        let p = &mut self.points[id as usize];
+        p.incidences.push(PointIncidence { patch, uv });
+        PointRef {
+            point: id,
+            slot: p.incidences.len() as u32 - 1,
+        }
+    }
+
+    /// `uv_from`/`uv_to`: the patch's parameters at the curve's canonical start / end.
+    fn curve(
+        &mut self,
+        key: CurveKey,
+        patch: PatchRef,
+        uv_from: [f32; 2],
+        uv_to: [f32; 2],
+        reversed: bool,
+    ) -> Piece {
+        let next = self.curves.len() as u32;
+        let id = *self.curve_ids.entry(key).or_insert(next);
+        if id == next {
+            self.curves.push(EdgeCurve::default());
+        }
+        let c = &mut self.curves[id as usize];
+        c.incidences.push(CurveIncidence {
+            patch,
+            uv0: uv_from,
+            uv1: uv_to,
+        });
+        Piece {
+            curve: id,
+            slot: c.incidences.len() as u32 - 1,
+            reversed,
+        }
+    }
+}
+
+fn mid(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
+    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+}
+
+/// Builds the skeleton of all non-hole faces, in face order (deterministic).
+pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
+    let faces = surface.face_count();
+    // Base edges that a split n-gon cuts at its midpoint: its neighbours must cut too.
+    let mut split_edges: DetHashMap<(u32, u32), ()> = DetHashMap::default();
+    for f in 0..faces {
+        let verts = surface.face_vertices(f);
+        let n = verts.len();
+        let ok = match surface.domain(f) {
+            Domain::Quad => n == 4,
+            Domain::Triangle => n == 3,
+            Domain::SplitNgon(k) => k as usize == n && n >= 3,
+        };
+        if !ok {
+            return Err(Error::Internal(format!(
+                "face {f}: domain {:?} does not fit its {n} vertices",
+                surface.domain(f)
+            )));
+        }
+        if surface.is_hole(f) {
+            continue;
+        }
+        if let Domain::SplitNgon(_) = surface.domain(f) {
+            for i in 0..n {
+                split_edges.insert(edge_key(verts[i], verts[(i + 1) % n]), ());
+            }
+        }
+    }
+
+    let mut b = Builder::default();
+    let mut patches = Vec::new();
+    for f in 0..faces {
+        if surface.is_hole(f) {
+            continue;
+        }
+        let verts = surface.face_vertices(f);
+        let n = verts.len();
+        let fid = f as u32;
+        match surface.domain(f) {
+            Domain::Quad | Domain::Triangle => {
+                let kind = if n == 4 {
+                    PatchKind::Quad
+                } else {
+                    PatchKind::Triangle
+                };
+                let at = PatchRef {
+                    face: fid,
+                    subface: None,
+                };
+                let uvs = kind.corner_uvs();
+                let corners = (0..n)
+                    .map(|i| b.point(PointKey::Vertex(verts[i]), at, uvs[i]))
+                    .collect();
+                let edges = (0..n)
+                    .map(|i| {
+                        let (va, vb) = (verts[i], verts[(i + 1) % n]);
+                        let (ua, ub) = (uvs[i], uvs[(i + 1) % n]);
+                        let key = edge_key(va, vb);
+                        if split_edges.contains_key(&key) {
+                            let um = mid(ua, ub);
+                            PatchEdge {
+                                pieces: vec![
+                                    b.curve(CurveKey::Half(va, vb), at, ua, um, false),
+                                    b.curve(CurveKey::Half(vb, va), at, ub, um, true),
+                                ],
+                                midpoint: Some(b.point(PointKey::Midpoint(key.0, key.1), at, um)),
+                            }
+                        } else {
+                            let piece = if va <= vb {
+                                b.curve(CurveKey::Full(key.0, key.1), at, ua, ub, false)
+                            } else {
+                                b.curve(CurveKey::Full(key.0, key.1), at, ub, ua, true)
+                            };
+                            PatchEdge {
+                                pieces: vec![piece],
+                                midpoint: None,
+                            }
+                        }
+                    })
+                    .collect();
+                patches.push(Patch {
+                    at,
+                    kind,
+                    corners,
+                    edges,
+                });
+            }
+            Domain::SplitNgon(_) => {
+                for j in 0..n {
+                    let at = PatchRef {
+                        face: fid,
+                        subface: Some(j as u32),
+                    };
+                    let prev = (j + n - 1) % n;
+                    let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
+                    let key_next = edge_key(vj, vnext);
+                    let key_prev = edge_key(vprev, vj);
+                    let [c00, c10, c11, c01] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+                    let corners = vec![
+                        b.point(PointKey::Vertex(vj), at, c00),
+                        b.point(PointKey::Midpoint(key_next.0, key_next.1), at, c10),
+                        b.point(PointKey::Centre(fid), at, c11),
+                        b.point(PointKey::Midpoint(key_prev.0, key_prev.1), at, c01),
+                    ];
+                    let single = |piece| PatchEdge {
+                        pieces: vec![piece],
+                        midpoint: None,
+                    };
+                    let edges = vec![
+                        // vertex j → midpoint of edge j: the half at vj.
+                        single(b.curve(CurveKey::Half(vj, vnext), at, c00, c10, false)),
+                        // midpoint of edge j → centre: spoke j.
+                        single(b.curve(CurveKey::Spoke(fid, j as u32), at, c10, c11, false)),
+                        // centre → midpoint of edge j−1: spoke j−1 backwards.
+                        single(b.curve(CurveKey::Spoke(fid, prev as u32), at, c01, c11, true)),
+                        // midpoint of edge j−1 → vertex j: the half at vj backwards.
+                        single(b.curve(CurveKey::Half(vj, vprev), at, c00, c01, true)),
+                    ];
+                    patches.push(Patch {
+                        at,
+                        kind: PatchKind::Quad,
+                        corners,
+                        edges,
+                    });
+                }
+            }
+        }
+    }
+    Ok(Skeleton {
+        points: b.points,
+        curves: b.curves,
+        patches,
+    })
+}

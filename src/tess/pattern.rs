@@ -1,0 +1,340 @@
+//! Per-patch tessellation patterns (in the spirit of OpenSubdiv `Bfr::Tessellation`):
+//! a regular interior at the patch's inner rate, and an outer ring stitched to whatever
+//! points each edge already has, so unequal edge rates never leave a T-junction.
+//!
+//! Everything here works in the patch's (u, v) domain. Each region that gets
+//! triangulated (a ring strip between an outer edge and the parallel inner side, or
+//! the whole patch when one inner rate is 1) is convex and all its vertices lie on its
+//! boundary, so any zipper between its two sides is a valid triangulation.
+
+use super::edges::PatchKind;
+
+/// A vertex of a patch: bit 31 set = interior vertex (local index), else a shared
+/// (global) vertex index.
+pub type VRef = u32;
+pub const INTERIOR: u32 = 1 << 31;
+
+#[derive(Clone, Copy, Debug)]
+pub struct BoundaryPoint {
+    pub vertex: VRef,
+    pub uv: [f32; 2],
+}
+
+/// Interior vertices to evaluate and triangles (counter-clockwise in (u, v)).
+#[derive(Default, Debug)]
+pub struct PatchPattern {
+    pub interior_uvs: Vec<[f32; 2]>,
+    pub triangles: Vec<[VRef; 3]>,
+}
+
+/// Triangulates one patch. `edges[k]` runs from corner k to corner k+1 and includes
+/// both corners (so `edges[k].len() - 1` is its rate). `inner` is the inner rate per
+/// parametric direction for quads (u, v), or (n, n) for triangles; it should be at
+/// least the rates of the edges along that direction (it is raised to them here).
+pub fn triangulate(
+    kind: PatchKind,
+    edges: &[Vec<BoundaryPoint>],
+    inner: (u32, u32),
+) -> PatchPattern {
+    let rate = |k: usize| (edges[k].len() - 1) as u32;
+    match kind {
+        PatchKind::Quad => {
+            let nu = inner.0.max(rate(0)).max(rate(2));
+            let nv = inner.1.max(rate(1)).max(rate(3));
+            quad(edges, nu, nv)
+        }
+        PatchKind::Triangle => {
+            let n = inner.0.max(rate(0)).max(rate(1)).max(rate(2));
+            triangle(edges, n)
+        }
+    }
+}
+
+fn reversed(points: &[BoundaryPoint]) -> Vec<BoundaryPoint> {
+    points.iter().rev().copied().collect()
+}
+
+fn quad(edges: &[Vec<BoundaryPoint>], nu: u32, nv: u32) -> PatchPattern {
+    let mut out = PatchPattern::default();
+    if nv == 1 {
+        // Edges 1 and 3 are single segments: zip the bottom edge to the top edge.
+        stitch(
+            &edges[0],
+            &reversed(&edges[2]),
+            [1.0, 0.0],
+            &mut out.triangles,
+        );
+        return out;
+    }
+    if nu == 1 {
+        stitch(
+            &edges[1],
+            &reversed(&edges[3]),
+            [0.0, 1.0],
+            &mut out.triangles,
+        );
+        return out;
+    }
+    // Interior grid points (i, j), 1 ≤ i ≤ nu−1, 1 ≤ j ≤ nv−1.
+    let cols = nu - 1;
+    let grid = |i: u32, j: u32| INTERIOR | ((j - 1) * cols + (i - 1));
+    for j in 1..nv {
+        for i in 1..nu {
+            out.interior_uvs
+                .push([i as f32 / nu as f32, j as f32 / nv as f32]);
+        }
+    }
+    for j in 1..nv - 1 {
+        for i in 1..nu - 1 {
+            let (p00, p10, p11, p01) = (
+                grid(i, j),
+                grid(i + 1, j),
+                grid(i + 1, j + 1),
+                grid(i, j + 1),
+            );
+            out.triangles.push([p00, p10, p11]);
+            out.triangles.push([p00, p11, p01]);
+        }
+    }
+    let at = |out: &PatchPattern, i: u32, j: u32| BoundaryPoint {
+        vertex: grid(i, j),
+        uv: out.interior_uvs[(grid(i, j) & !INTERIOR) as usize],
+    };
+    // Inner sides, each in the direction of its outer edge.
+    let bottom: Vec<_> = (1..nu).map(|i| at(&out, i, 1)).collect();
+    let right: Vec<_> = (1..nv).map(|j| at(&out, nu - 1, j)).collect();
+    let top: Vec<_> = (1..nu).rev().map(|i| at(&out, i, nv - 1)).collect();
+    let left: Vec<_> = (1..nv).rev().map(|j| at(&out, 1, j)).collect();
+    let dirs = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
+    for (k, side) in [bottom, right, top, left].iter().enumerate() {
+        stitch(&edges[k], side, dirs[k], &mut out.triangles);
+    }
+    out
+}
+
+fn triangle(edges: &[Vec<BoundaryPoint>], n: u32) -> PatchPattern {
+    let mut out = PatchPattern::default();
+    if n == 1 {
+        out.triangles
+            .push([edges[0][0].vertex, edges[1][0].vertex, edges[2][0].vertex]);
+        return out;
+    }
+    let dirs = [[1.0, 0.0], [-1.0, 1.0], [0.0, -1.0]];
+    if n <= 3 {
+        // Too coarse for an interior ring: fan every edge to the centroid.
+        out.interior_uvs.push([1.0 / 3.0, 1.0 / 3.0]);
+        let centre = [BoundaryPoint {
+            vertex: INTERIOR,
+            uv: out.interior_uvs[0],
+        }];
+        for k in 0..3 {
+            stitch(&edges[k], &centre, dirs[k], &mut out.triangles);
+        }
+        return out;
+    }
+    // Interior grid points (i, j): i, j ≥ 1, i + j ≤ n − 1, stored row by row (j).
+    let row_start = |j: u32| (j - 1) * (n - 1) - (j - 1) * j / 2;
+    let grid = |i: u32, j: u32| INTERIOR | (row_start(j) + (i - 1));
+    for j in 1..n - 1 {
+        for i in 1..n - j {
+            out.interior_uvs
+                .push([i as f32 / n as f32, j as f32 / n as f32]);
+        }
+    }
+    for j in 1..n - 1 {
+        for i in 1..n - j {
+            if i + j + 1 < n {
+                out.triangles
+                    .push([grid(i, j), grid(i + 1, j), grid(i, j + 1)]);
+            }
+            if i + j + 2 < n {
+                out.triangles
+                    .push([grid(i + 1, j), grid(i + 1, j + 1), grid(i, j + 1)]);
+            }
+        }
+    }
+    let at = |out: &PatchPattern, i: u32, j: u32| BoundaryPoint {
+        vertex: grid(i, j),
+        uv: out.interior_uvs[(grid(i, j) & !INTERIOR) as usize],
+    };
+    let bottom: Vec<_> = (1..n - 1).map(|i| at(&out, i, 1)).collect();
+    let diagonal: Vec<_> = (1..n - 1).map(|j| at(&out, n - 1 - j, j)).collect();
+    let left: Vec<_> = (1..n - 1).rev().map(|j| at(&out, 1, j)).collect();
+    for (k, side) in [bottom, diagonal, left].iter().enumerate() {
+        stitch(&edges[k], side, dirs[k], &mut out.triangles);
+    }
+    out
+}
+
+/// Zips the outer polyline `a` to the inner polyline `b` (both running along `dir`,
+/// the region lying to the left of `a`): advance along whichever side's next segment
+/// has the earlier midpoint, so triangles stay as even as the two rates allow.
+fn stitch(a: &[BoundaryPoint], b: &[BoundaryPoint], dir: [f32; 2], tris: &mut Vec<[VRef; 3]>) {
+    let s = |p: &BoundaryPoint| p.uv[0] * dir[0] + p.uv[1] * dir[1];
+    let (mut i, mut j) = (0, 0);
+    while i + 1 < a.len() || j + 1 < b.len() {
+        let advance_a = if i + 1 == a.len() {
+            false
+        } else if j + 1 == b.len() {
+            true
+        } else {
+            s(&a[i]) + s(&a[i + 1]) <= s(&b[j]) + s(&b[j + 1])
+        };
+        if advance_a {
+            tris.push([a[i].vertex, a[i + 1].vertex, b[j].vertex]);
+            i += 1;
+        } else {
+            tris.push([a[i].vertex, b[j + 1].vertex, b[j].vertex]);
+            j += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Boundary of a patch with the given edge rates; shared vertices numbered in order.
+    fn boundary(kind: PatchKind, rates: &[u32]) -> Vec<Vec<BoundaryPoint>> {
+        let corners = kind.corner_uvs();
+        let n = corners.len();
+        let mut next = 0u32;
+        let corner_ids: Vec<u32> = (0..n as u32).collect();
+        next += n as u32;
+        (0..n)
+            .map(|k| {
+                let (a, b) = (corners[k], corners[(k + 1) % n]);
+                let r = rates[k];
+                (0..=r)
+                    .map(|t| {
+                        let f = t as f32 / r as f32;
+                        let vertex = if t == 0 {
+                            corner_ids[k]
+                        } else if t == r {
+                            corner_ids[(k + 1) % n]
+                        } else {
+                            next += 1;
+                            next - 1
+                        };
+                        BoundaryPoint {
+                            vertex,
+                            uv: [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f],
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Checks the triangulation covers the domain exactly once: positive areas summing
+    /// to the domain area, and every edge used once per side (boundary edges once).
+    fn check(kind: PatchKind, rates: &[u32], inner: (u32, u32)) {
+        let edges = boundary(kind, rates);
+        let pattern = triangulate(kind, &edges, inner);
+        let mut uv_of = std::collections::HashMap::new();
+        for e in &edges {
+            for p in e {
+                uv_of.insert(p.vertex, p.uv);
+            }
+        }
+        for (i, uv) in pattern.interior_uvs.iter().enumerate() {
+            uv_of.insert(INTERIOR | i as u32, *uv);
+        }
+        let mut area = 0.0f64;
+        let mut directed = std::collections::HashMap::new();
+        for t in &pattern.triangles {
+            let [a, b, c] = t.map(|v| uv_of[&v]);
+            let cross = (b[0] - a[0]) as f64 * (c[1] - a[1]) as f64
+                - (b[1] - a[1]) as f64 * (c[0] - a[0]) as f64;
+            assert!(
+                cross > 0.0,
+                "{kind:?} {rates:?}: triangle {t:?} not counter-clockwise"
+            );
+            area += 0.5 * cross;
+            for k in 0..3 {
+                *directed.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
+            }
+        }
+        let expected = if kind == PatchKind::Quad { 1.0 } else { 0.5 };
+        assert!(
+            (area - expected).abs() < 1e-5,
+            "{kind:?} {rates:?}: area {area}"
+        );
+        let boundary_edges: std::collections::HashSet<(u32, u32)> = edges
+            .iter()
+            .flat_map(|e| e.windows(2).map(|w| (w[0].vertex, w[1].vertex)))
+            .collect();
+        for (&(a, b), &count) in &directed {
+            assert_eq!(
+                count, 1,
+                "{kind:?} {rates:?}: edge ({a},{b}) used {count} times"
+            );
+            if !boundary_edges.contains(&(a, b)) {
+                assert_eq!(
+                    directed.get(&(b, a)),
+                    Some(&1),
+                    "{kind:?} {rates:?}: interior edge ({a},{b}) has no twin"
+                );
+            }
+        }
+        for e in &boundary_edges {
+            assert!(
+                directed.contains_key(e),
+                "{kind:?} {rates:?}: boundary edge {e:?} missing"
+            );
+        }
+    }
+
+    #[test]
+    fn quad_patterns_tile_the_domain() {
+        for rates in [
+            [1, 1, 1, 1],
+            [2, 1, 1, 1],
+            [1, 3, 1, 1],
+            [2, 2, 2, 2],
+            [1, 64, 1, 1],
+            [64, 1, 1, 1],
+            [5, 3, 7, 2],
+            [1, 2, 1, 64],
+            [8, 8, 8, 8],
+        ] {
+            for inner in [(1, 1), (2, 2), (9, 4)] {
+                check(PatchKind::Quad, &rates, inner);
+            }
+        }
+    }
+
+    #[test]
+    fn triangle_patterns_tile_the_domain() {
+        for rates in [
+            [1, 1, 1],
+            [2, 1, 1],
+            [1, 1, 3],
+            [3, 3, 3],
+            [4, 4, 4],
+            [64, 1, 1],
+            [1, 64, 2],
+            [5, 9, 7],
+        ] {
+            for inner in [(1, 1), (5, 5)] {
+                check(PatchKind::Triangle, &rates, inner);
+            }
+        }
+    }
+
+    #[test]
+    fn uniform_quad_has_two_triangles_per_cell() {
+        let edges = boundary(PatchKind::Quad, &[6, 6, 6, 6]);
+        assert_eq!(
+            triangulate(PatchKind::Quad, &edges, (6, 6)).triangles.len(),
+            72
+        );
+        let edges = boundary(PatchKind::Triangle, &[6, 6, 6]);
+        assert_eq!(
+            triangulate(PatchKind::Triangle, &edges, (6, 6))
+                .triangles
+                .len(),
+            36
+        );
+    }
+}

@@ -1,0 +1,184 @@
+//! Edge rates: how many segments a curve on the limit surface needs. Every rate is a
+//! function of the curve's limit points alone, so both faces of an edge (which ask
+//! about the same canonical curve) get the same answer.
+
+use glam::{Vec2, Vec3};
+
+use super::options::{DicingMode, TessOptions};
+use crate::geometry::Camera;
+
+/// Points sampled along a curve to measure it (4 sub-segments): the length is measured
+/// along the limit curve, not the chord, so a curved edge between close corners is
+/// still diced finely.
+pub const CURVE_SAMPLES: usize = 5;
+
+/// Object-space flatness: splitting a curve of chord deviation d into r segments leaves
+/// about d/r² per segment; triangles spanning two such segments (the diagonal of a grid
+/// cell) deviate up to twice as much on a doubly curved surface, hence the factor.
+const FLATNESS_SAFETY: f32 = 2.0;
+
+/// Fraction of the image added on each side before a segment counts as off-screen, so
+/// that silhouettes just outside the frame are still diced at the full rate.
+const FRUSTUM_MARGIN: f32 = 0.05;
+
+/// Fractional segment count wanted for the curve through `samples` (in order).
+/// Never NaN; may be +∞ (the caller caps it).
+pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
+    let wanted = match &opts.mode {
+        DicingMode::ScreenSpace(camera) => {
+            let pixels: f32 = samples
+                .windows(2)
+                .map(|w| screen_length(camera, w[0], w[1], opts.offscreen))
+                .sum();
+            pixels / opts.dicing_rate
+        }
+        DicingMode::ObjectSpace {
+            max_edge_length,
+            flatness,
+        } => {
+            let mut wanted = 0.0f32;
+            if let Some(max_len) = max_edge_length {
+                let length: f32 = samples.windows(2).map(|w| w[0].distance(w[1])).sum();
+                wanted = wanted.max(length / max_len);
+            }
+            if let Some(tolerance) = flatness {
+                let deviation = chord_deviation(samples);
+                wanted = wanted.max((FLATNESS_SAFETY * deviation / tolerance).sqrt());
+            }
+            wanted
+        }
+    };
+    if wanted.is_nan() {
+        f32::INFINITY
+    } else {
+        wanted
+    }
+}
+
+/// Integer rate in [1, max_rate] from a fractional segment count.
+pub fn to_rate(segments: f32, max_rate: u32) -> u32 {
+    if segments.is_nan() || segments >= max_rate as f32 {
+        max_rate
+    } else if segments <= 1.0 {
+        1
+    } else {
+        segments.ceil() as u32
+    }
+}
+
+/// Pixel length of the segment a–b: its projected length when it is in front of the
+/// camera and overlaps the (widened) image, else its world length in pixels at its
+/// distance from the eye, divided by the off-screen factor. Distances, not depths, so a
+/// segment beside or behind the camera stays finite.
+fn screen_length(camera: &Camera, a: Vec3, b: Vec3, offscreen: f32) -> f32 {
+    if let (Some(ra), Some(rb)) = (camera.project(a), camera.project(b)) {
+        if overlaps_image(camera, ra, rb) {
+            let l = ra.distance(rb);
+            return if l.is_finite() { l } else { f32::INFINITY };
+        }
+    }
+    let distance = camera.position.distance(a).min(camera.position.distance(b));
+    a.distance(b) * camera.pixels_per_unit(distance) / offscreen
+}
+
+/// Does the raster bounding box of a–b overlap the image widened by the margin?
+/// (Conservative: a segment whose box touches the image counts as on-screen.)
+fn overlaps_image(camera: &Camera, ra: Vec2, rb: Vec2) -> bool {
+    let mx = FRUSTUM_MARGIN * camera.width as f32;
+    let my = FRUSTUM_MARGIN * camera.height as f32;
+    let lo = ra.min(rb);
+    let hi = ra.max(rb);
+    hi.x >= -mx
+        && lo.x <= camera.width as f32 + mx
+        && hi.y >= -my
+        && lo.y <= camera.height as f32 + my
+}
+
+/// Largest distance from an interior sample to the chord between the end samples.
+pub fn chord_deviation(samples: &[Vec3]) -> f32 {
+    let (Some(&a), Some(&b)) = (samples.first(), samples.last()) else {
+        return 0.0;
+    };
+    samples[1..samples.len().saturating_sub(1)]
+        .iter()
+        .map(|&p| point_segment_distance(p, a, b))
+        .fold(0.0, f32::max)
+}
+
+pub fn point_segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f32 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + t * ab)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rate_rounds_up_and_caps() {
+        assert_eq!(to_rate(0.0, 64), 1);
+        assert_eq!(to_rate(1.0, 64), 1);
+        assert_eq!(to_rate(1.01, 64), 2);
+        assert_eq!(to_rate(63.5, 64), 64);
+        assert_eq!(to_rate(1e30, 64), 64);
+        assert_eq!(to_rate(f32::INFINITY, 64), 64);
+        assert_eq!(to_rate(f32::NAN, 64), 64);
+    }
+
+    #[test]
+    fn chord_deviation_of_a_circular_arc_is_its_sagitta() {
+        // Quarter circle of radius 2: sagitta = r(1 − cos 45°).
+        let samples: Vec<Vec3> = (0..CURVE_SAMPLES)
+            .map(|i| {
+                let a = std::f32::consts::FRAC_PI_2 * i as f32 / (CURVE_SAMPLES - 1) as f32;
+                Vec3::new(2.0 * a.cos(), 2.0 * a.sin(), 0.0)
+            })
+            .collect();
+        let expected = 2.0 * (1.0 - std::f32::consts::FRAC_PI_4.cos());
+        assert!((chord_deviation(&samples) - expected).abs() < 1e-5);
+    }
+
+    #[test]
+    fn projected_length_matches_pixels_per_unit_face_on() {
+        let camera = Camera::look_at(
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            40.0,
+            200,
+            100,
+        );
+        let opts = TessOptions::screen_space(camera.clone());
+        let samples: Vec<Vec3> = (0..CURVE_SAMPLES)
+            .map(|i| Vec3::new(-0.5 + i as f32 / 4.0, 0.0, 0.0))
+            .collect();
+        let expected = camera.pixels_per_unit(5.0);
+        assert!((curve_segments(&samples, &opts) - expected).abs() < 1e-3 * expected);
+    }
+
+    #[test]
+    fn behind_the_camera_is_finite_and_coarser() {
+        let camera = Camera::look_at(
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            40.0,
+            200,
+            100,
+        );
+        let opts = TessOptions::screen_space(camera.clone());
+        let behind: Vec<Vec3> = (0..CURVE_SAMPLES)
+            .map(|i| Vec3::new(-0.5 + i as f32 / 4.0, 0.0, 10.0))
+            .collect();
+        let s = curve_segments(&behind, &opts);
+        let expected = camera.pixels_per_unit(5.0) / opts.offscreen;
+        assert!(s.is_finite());
+        assert!((s - expected).abs() < 1e-3 * expected, "{s} vs {expected}");
+    }
+}
