@@ -156,3 +156,49 @@ pub fn t_junctions(mesh: &TriMesh, rel_tol: f32) -> usize {
     }
     count
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The square (0,0)–(2,1) split as one triangle below the diagonal and two above it
+    /// meeting at the diagonal's midpoint: a T-junction and two open half-edges.
+    fn t_junction_mesh() -> TriMesh {
+        TriMesh {
+            positions: vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(2.0, 0.0, 0.0),
+                Vec3::new(2.0, 1.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(1.0, 0.5, 0.0),
+            ],
+            triangles: vec![[0, 1, 2], [0, 4, 3], [4, 2, 3]],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn finds_a_t_junction_and_its_crack() {
+        let mesh = t_junction_mesh();
+        assert_eq!(t_junctions(&mesh, 1e-5), 1);
+        let square = |p: Vec3, q: Vec3| {
+            let on = |v: Vec3| v.x == 0.0 || v.x == 2.0 || v.y == 0.0 || v.y == 1.0;
+            on(p) && on(q) && (p.x == q.x || p.y == q.y)
+        };
+        let r = watertight(&mesh, &square);
+        assert_eq!(r.open_edges.len(), 3); // the diagonal and its two halves
+        assert!(!r.is_watertight());
+    }
+
+    #[test]
+    fn a_closed_tetrahedron_is_watertight_and_a_flipped_face_is_not() {
+        let mut mesh = TriMesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z],
+            triangles: vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],
+            ..Default::default()
+        };
+        assert!(watertight(&mesh, &|_, _| false).is_watertight());
+        mesh.triangles[3] = [0, 2, 3];
+        assert_eq!(watertight(&mesh, &|_, _| false).flipped_edges, 3);
+    }
+}
