@@ -211,11 +211,11 @@ fn quadrature(env: &Environment, f: impl Fn(Vec3) -> f32) -> f64 {
 
 #[test]
 fn importance_sampled_estimates_are_unbiased() {
+    type Integrand = Box<dyn Fn(Vec3) -> f32>;
     let env = Environment::Map(Box::new(sky()));
     let normal = Vec3::new(0.2, 0.9, -0.3).normalize();
     let cosine = move |d: Vec3| d.dot(normal).max(0.0);
-    let tests: [(&str, Box<dyn Fn(Vec3) -> f32>); 2] =
-        [("∫L", Box::new(|_| 1.0)), ("∫L cos", Box::new(cosine))];
+    let tests: [(&str, Integrand); 2] = [("∫L", Box::new(|_| 1.0)), ("∫L cos", Box::new(cosine))];
     for (name, f) in tests {
         let (mean, se) = estimate(&env, 1 << 16, &f);
         let reference = quadrature(&env, &f);

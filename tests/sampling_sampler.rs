@@ -59,7 +59,7 @@ fn pixel_offset_ignores_other_dimensions() {
 
 #[test]
 fn values_are_in_the_unit_interval() {
-    assert!(ONE_MINUS_EPSILON < 1.0 && ONE_MINUS_EPSILON + f32::EPSILON / 2.0 == 1.0);
+    assert_eq!(ONE_MINUS_EPSILON.next_up(), 1.0);
     for kind in KINDS {
         let mut hi = 0.0f32;
         for px in 0..4 {

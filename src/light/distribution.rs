@@ -131,7 +131,7 @@ impl Distribution1D {
             0.5
         };
         // Stay strictly below the cell's upper edge so x maps back to `offset`.
-        let x = ((offset as f32 + du) / n as f32).min(next_down((offset + 1) as f32 / n as f32));
+        let x = ((offset as f32 + du) / n as f32).min(((offset + 1) as f32 / n as f32).next_down());
         Sample1D {
             x,
             pdf: self.cell_pdf(offset),
@@ -154,11 +154,6 @@ impl Distribution1D {
             u_remapped,
         }
     }
-}
-
-/// Largest f32 below a positive `x`.
-fn next_down(x: f32) -> f32 {
-    f32::from_bits(x.to_bits() - 1)
 }
 
 /// Piecewise-constant density on [0,1)² over an `nu × nv` grid: a marginal
