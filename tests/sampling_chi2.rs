@@ -8,7 +8,7 @@
 //! independent samples (stratified ones would fit too well to mean anything).
 
 use glam::{Quat, Vec2, Vec3};
-use limn::light::distribution::Distribution2D;
+use limn::light::distribution::{Distribution1D, Distribution2D};
 use limn::light::envmap::EnvironmentMap;
 use limn::render::sampler::{PixelSampler, SamplerKind};
 use limn::render::sampling::*;
@@ -98,7 +98,7 @@ fn chi2_survival(x: f64, dof: usize) -> f64 {
 }
 
 /// Number of χ² tests of correct samplers in this file, for the Šidák correction.
-const CHI2_TESTS: i32 = 9;
+const CHI2_TESTS: i32 = 12;
 const SIGNIFICANCE: f64 = 0.01;
 
 fn sidak_threshold() -> f64 {
@@ -462,6 +462,89 @@ fn chi2_spherical_triangle() {
         2,
     );
     assert_accepted("spherical triangle", r);
+}
+
+/// The same check from a point hovering just above the triangle's interior, where it
+/// covers nearly a hemisphere and Arvo's construction is most stressed.
+#[test]
+fn chi2_spherical_triangle_close_up() {
+    let chart = TriangleChart { tri: TRIANGLE };
+    let normal = (TRIANGLE[1] - TRIANGLE[0])
+        .cross(TRIANGLE[2] - TRIANGLE[0])
+        .normalize();
+    let centroid = (TRIANGLE[0] + TRIANGLE[1] + TRIANGLE[2]) / 3.0;
+    let p = centroid + 0.05 * normal;
+    let mut h = Histogram::new(30, 30, [0.0, 1.0, 0.0, 1.0]);
+    for i in 0..SAMPLES {
+        let s =
+            sample_spherical_triangle(TRIANGLE, p, uniform_2d(15, i)).expect("large solid angle");
+        h.add(Some(chart.chart(s.barycentrics)));
+    }
+    let pdf_w = spherical_triangle_pdf(TRIANGLE, p) as f64;
+    assert!(pdf_w < 1.0 / 5.0, "solid angle {}", 1.0 / pdf_w);
+    let jacobian = 2.0 * chart.area();
+    let r = h.test(
+        &|s: f64, t: f64| {
+            let to_p = (p - chart.point(s, t)).as_dvec3();
+            let d2 = to_p.length_squared();
+            let cos_light = normal.as_dvec3().dot(to_p).abs() / d2.sqrt();
+            pdf_w * cos_light / d2 * jacobian * s
+        },
+        3,
+    );
+    assert_accepted("spherical triangle close up", r);
+}
+
+/// Discrete sampling of a 1D distribution (the light-selection use): counts against
+/// the pmf, and the pmf against the normalized weights.
+#[test]
+fn chi2_distribution_1d_discrete() {
+    let weights: Vec<f32> = (0..40)
+        .map(|i| {
+            if i % 7 == 3 {
+                0.0
+            } else {
+                ((i as f32) * 0.37).sin().abs() + 0.01 * i as f32
+            }
+        })
+        .collect();
+    let d = Distribution1D::new(&weights);
+    let mut observed = vec![0.0; weights.len()];
+    for i in 0..SAMPLES {
+        let s = d.sample_discrete(uniform_2d(16, i).x);
+        assert!(s.pmf > 0.0);
+        observed[s.index] += 1.0;
+    }
+    let expected: Vec<f64> = (0..weights.len())
+        .map(|i| d.pmf(i) as f64 * SAMPLES as f64)
+        .collect();
+    let total: f64 = expected.iter().sum::<f64>() / SAMPLES as f64;
+    assert_accepted(
+        "distribution 1D discrete",
+        (chi2_test(&observed, &expected, SAMPLES), total),
+    );
+    let sum: f32 = weights.iter().sum();
+    for (i, &w) in weights.iter().enumerate() {
+        assert!((d.pmf(i) - w / sum).abs() < 1e-6, "pmf {i}");
+    }
+}
+
+/// The continuous 1D distribution, binned 4 per cell.
+#[test]
+fn chi2_distribution_1d_continuous() {
+    let weights = [0.5f32, 0.0, 3.0, 0.25, 8.0, 0.0, 0.0, 1.0, 2.0];
+    let d = Distribution1D::new(&weights);
+    let n = weights.len();
+    let mut h = Histogram::new(4 * n, 1, [0.0, 1.0, 0.0, 1.0]);
+    for i in 0..SAMPLES {
+        let s = d.sample_continuous(uniform_2d(17, i).x);
+        assert_eq!(s.pdf, d.pdf(s.x));
+        h.add(Some((s.x as f64, 0.5)));
+    }
+    assert_accepted(
+        "distribution 1D continuous",
+        h.test(&|x: f64, _| d.pdf(x as f32) as f64, 1),
+    );
 }
 
 /// A grid function with zero rows, zero cells and a wide dynamic range; bins align with

@@ -101,9 +101,13 @@ impl Distribution1D {
 
     /// Density of the continuous distribution at `x` in [0, 1).
     pub fn pdf(&self, x: f32) -> f32 {
+        self.cell_pdf(self.cell_of(x))
+    }
+
+    /// Cell containing `x` (clamped to the domain).
+    pub fn cell_of(&self, x: f32) -> usize {
         let n = self.func.len();
-        let i = ((x * n as f32) as usize).min(n - 1);
-        self.cell_pdf(i)
+        ((x.max(0.0) * n as f32) as usize).min(n - 1)
     }
 
     fn cell_pdf(&self, i: usize) -> f32 {
@@ -130,8 +134,16 @@ impl Distribution1D {
         } else {
             0.5
         };
-        // Stay strictly below the cell's upper edge so x maps back to `offset`.
-        let x = ((offset as f32 + du) / n as f32).min(((offset + 1) as f32 / n as f32).next_down());
+        // Rounding may put x on a neighbouring cell's side of an edge; step back by ulps
+        // so that `pdf(x)` always reports the cell that was sampled.
+        let mut x =
+            ((offset as f32 + du) / n as f32).min(crate::render::sampler::ONE_MINUS_EPSILON);
+        while self.cell_of(x) > offset {
+            x = x.next_down();
+        }
+        while self.cell_of(x) < offset {
+            x = x.next_up();
+        }
         Sample1D {
             x,
             pdf: self.cell_pdf(offset),
@@ -218,9 +230,8 @@ impl Distribution2D {
     /// Density at `p` in [0, 1)²; the product of marginal and conditional densities, so
     /// exactly what [`Self::sample_continuous`] reports for the same cell.
     pub fn pdf(&self, p: Vec2) -> f32 {
-        let (nu, nv) = self.resolution();
-        let iu = ((p.x * nu as f32) as usize).min(nu - 1);
-        let iv = ((p.y * nv as f32) as usize).min(nv - 1);
+        let iv = self.marginal.cell_of(p.y);
+        let iu = self.conditionals[iv].cell_of(p.x);
         self.marginal.cell_pdf(iv) * self.conditionals[iv].cell_pdf(iu)
     }
 }
@@ -248,6 +259,32 @@ mod tests {
         assert!((s.x - 0.875).abs() < 1e-6 && s.pdf == 2.0);
         let s = d.sample_continuous(crate::render::sampler::ONE_MINUS_EPSILON);
         assert!(s.x < 1.0 && s.offset == 3);
+    }
+
+    /// Near every cell edge of an awkward (non-power-of-two) grid, the sampled point
+    /// maps back to the sampled cell.
+    #[test]
+    fn samples_map_back_to_their_cell() {
+        let func: Vec<f32> = (0..7)
+            .map(|i| if i % 3 == 1 { 0.0 } else { 1.0 + i as f32 })
+            .collect();
+        let d = Distribution1D::new(&func);
+        for i in 0..=7 {
+            let c = if i < 7 { d.cdf[i] } else { 1.0 };
+            let mut u = c;
+            for _ in 0..64 {
+                u = u.next_down();
+            }
+            for _ in 0..128 {
+                if (0.0..1.0).contains(&u) {
+                    let s = d.sample_continuous(u);
+                    assert_eq!(d.cell_of(s.x), s.offset, "u = {u}");
+                    assert!(s.pdf > 0.0 && s.x < 1.0);
+                    assert_eq!(d.pdf(s.x), s.pdf);
+                }
+                u = u.next_up();
+            }
+        }
     }
 
     #[test]
