@@ -20,14 +20,30 @@ use glam::Vec2;
 /// Largest `f32` below 1, i.e. 1 − 2⁻²⁴. Every sample is `<=` this.
 pub const ONE_MINUS_EPSILON: f32 = 1.0 - f32::EPSILON / 2.0;
 
-/// Which point set a [`PixelSampler`] draws from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Which point set a [`PixelSampler`] draws from. Spelled `sobol` / `independent` in
+/// scene files and on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum SamplerKind {
     /// Shuffled Owen-scrambled Sobol (0,2)-sequence, padded per dimension pair.
     #[default]
     Sobol,
     /// Independent uniform numbers from a hash; no stratification.
     Independent,
+}
+
+impl std::str::FromStr for SamplerKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "sobol" => Ok(SamplerKind::Sobol),
+            "independent" => Ok(SamplerKind::Independent),
+            other => Err(format!(
+                "unknown sampler `{other}` (expected `sobol` or `independent`)"
+            )),
+        }
+    }
 }
 
 /// The first dimension that `get_1d` / `get_2d` hand out; dimensions 0 and 1 are the
@@ -263,6 +279,14 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn sampler_names_parse() {
+        assert_eq!("sobol".parse(), Ok(SamplerKind::Sobol));
+        assert_eq!("independent".parse(), Ok(SamplerKind::Independent));
+        let err = "halton".parse::<SamplerKind>().unwrap_err();
+        assert!(err.contains("halton") && err.contains("sobol"), "{err}");
     }
 
     /// Owen scrambling must be a bijection that keeps prefixes: values sharing their

@@ -286,6 +286,20 @@ impl Frame {
         }
     }
 
+    /// Frame with normal `z` and tangent `x` projected to be orthogonal to it (e.g. the
+    /// surface's ∂p/∂u for anisotropic BSDFs); falls back to [`Self::from_z`] when `x`
+    /// is parallel to `z`. Both are unit vectors on return.
+    pub fn from_xz(x: Vec3, z: Vec3) -> Self {
+        match (x - x.dot(z) * z).try_normalize() {
+            Some(x) => Frame {
+                x,
+                y: z.cross(x),
+                z,
+            },
+            None => Frame::from_z(z),
+        }
+    }
+
     /// Components of world vector `v` in this frame.
     pub fn to_local(&self, v: Vec3) -> Vec3 {
         Vec3::new(v.dot(self.x), v.dot(self.y), v.dot(self.z))
@@ -354,6 +368,16 @@ mod tests {
             assert!((f.to_world(f.to_local(v)) - v).length() < 1e-5);
             assert!((f.to_local(n) - Vec3::Z).length() < 1e-5);
         }
+    }
+
+    #[test]
+    fn frame_from_tangent_keeps_its_direction() {
+        let z = Vec3::new(0.0, 0.6, 0.8);
+        let f = Frame::from_xz(Vec3::new(1.0, 0.3, 0.0), z);
+        assert!(f.x.dot(z).abs() < 1e-6 && (f.x.length() - 1.0).abs() < 1e-6);
+        assert!(f.x.dot(Vec3::new(1.0, 0.3, 0.0)) > 0.9);
+        assert!((f.x.cross(f.y) - f.z).length() < 1e-6);
+        assert_eq!(Frame::from_xz(2.0 * z, z), Frame::from_z(z));
     }
 
     #[test]
