@@ -37,7 +37,11 @@ fn every_key_is_documented() {
         if in_kebab_enum && t == "}" {
             in_kebab_enum = false;
         }
-        if in_kebab_enum && !t.starts_with("pub enum") && !t.starts_with("//") && !t.starts_with('#') {
+        if in_kebab_enum
+            && !t.starts_with("pub enum")
+            && !t.starts_with("//")
+            && !t.starts_with('#')
+        {
             let ident: String = t.chars().take_while(|c| c.is_alphanumeric()).collect();
             if !ident.is_empty() && ident.chars().next().unwrap().is_uppercase() {
                 let mut kebab = String::new();
@@ -53,12 +57,20 @@ fn every_key_is_documented() {
             }
         }
     }
-    assert!(missing.is_empty(), "keys or values not in docs/scene-format.md: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "keys or values not in docs/scene-format.md: {missing:?}"
+    );
 }
 
 /// A key counts as documented when the doc shows it as `key`, [key], [[key]] or `key =`.
 fn documented(doc: &str, name: &str) -> bool {
-    [format!("`{name}`"), format!("[{name}"), format!("[[{name}"), format!("{name} = ")]
-        .iter()
-        .any(|p| doc.contains(p.as_str()))
+    [
+        format!("`{name}`"),
+        format!("[{name}"),
+        format!("[[{name}"),
+        format!("{name} = "),
+    ]
+    .iter()
+    .any(|p| doc.contains(p.as_str()))
 }

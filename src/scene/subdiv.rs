@@ -1,21 +1,132 @@
 //! `subdiv` objects: cage + tags from the scene file → subdivision surface → triangles.
+//!
+//! The cage is moved to world space before subdividing: subdivision is affine invariant,
+//! so this is the same limit surface, and the tessellator measures edges through the
+//! camera in the space it renders in.
 
 use glam::Affine3A;
 
-use super::format::{SubdivDesc, TessellationDesc};
-use super::load::SceneFile;
+use super::format::{SubdivDesc, TessModeDesc, TessellationDesc};
+use super::load::{KeySeg, SceneFile};
 use crate::geometry::{Camera, TriMesh};
-use crate::{Error, Result};
+use crate::mesh::{Cage, Tags};
+use crate::subdiv::{LoopWeights, Options, Scheme, SubdivSurface};
+use crate::tess::{tessellate, TessOptions};
+use crate::Result;
 
+/// Tessellation settings of one object: its overrides over the scene defaults.
+#[derive(Clone, Copy, Debug)]
+pub struct ResolvedTessellation {
+    pub mode: TessModeDesc,
+    pub dicing_rate: f32,
+    pub max_level: u32,
+    pub offscreen: f32,
+    pub level: u32,
+}
+
+pub fn resolve_tessellation(
+    object: &TessellationDesc,
+    scene: &TessellationDesc,
+) -> ResolvedTessellation {
+    ResolvedTessellation {
+        mode: object.mode.or(scene.mode).unwrap_or(TessModeDesc::Uniform),
+        dicing_rate: object.dicing_rate.or(scene.dicing_rate).unwrap_or(1.0),
+        max_level: object.max_level.or(scene.max_level).unwrap_or(6),
+        offscreen: object.offscreen.or(scene.offscreen).unwrap_or(8.0),
+        level: object.level.or(scene.level).unwrap_or(3),
+    }
+}
+
+/// Build the subdivision surface of object `index`, in world space.
+pub fn build_surface(
+    file: &SceneFile,
+    index: usize,
+    desc: &SubdivDesc,
+    world_from_object: &Affine3A,
+) -> Result<SubdivSurface> {
+    let key = |k: &str| {
+        vec![
+            KeySeg::Key("objects".into()),
+            KeySeg::Index(index),
+            KeySeg::Key(k.into()),
+        ]
+    };
+    let (mut cage, mut tags) = match (&desc.file, &desc.positions, &desc.faces) {
+        (Some(path), _, _) => Cage::from_obj(file.resolve(path))?,
+        (None, Some(p), Some(f)) => (
+            Cage::from_inline(format!("{} objects[{index}]", file.name), p, f)?,
+            Tags::default(),
+        ),
+        _ => unreachable!("validated: file or inline cage"),
+    };
+    for (i, c) in desc.creases.iter().enumerate() {
+        tags.add_crease(c.vertices.clone(), c.sharpness, format!("creases[{i}]"));
+    }
+    for (i, c) in desc.corners.iter().enumerate() {
+        tags.add_corner(c.vertex, c.sharpness, format!("corners[{i}]"));
+    }
+    for (i, &h) in desc.holes.iter().enumerate() {
+        tags.add_hole(h, format!("holes[{i}]"));
+    }
+    // Names were validated against the same lists these parsers accept.
+    let parse_err = |k: &str, e: String| file.error_at(&key(k), e);
+    let scheme: Scheme = desc.scheme.parse().map_err(|e| parse_err("scheme", e))?;
+    let mut options = Options::new(scheme);
+    if let Some(b) = &desc.boundary {
+        options.boundary = Some(b.parse().map_err(|e| parse_err("boundary", e))?);
+    }
+    if let Some(c) = &desc.crease_method {
+        options.crease_method = Some(c.parse().map_err(|e| parse_err("crease_method", e))?);
+    }
+    if let Some(w) = &desc.loop_weights {
+        options.loop_weights = match w.as_str() {
+            "warren" => LoopWeights::Warren,
+            _ => LoopWeights::Loop,
+        };
+    }
+    if let Some(t) = desc.tension {
+        options.butterfly_tension = t;
+    }
+    for p in &mut cage.positions {
+        *p = world_from_object.transform_point3(*p);
+    }
+    SubdivSurface::new(cage, &tags, options)
+}
+
+/// Tessellate object `index` into world-space triangles on its limit surface.
 pub fn tessellate_object(
-    _file: &SceneFile,
-    _index: usize,
-    _desc: &SubdivDesc,
-    _defaults: &TessellationDesc,
-    _world_from_object: &Affine3A,
-    _camera: &Camera,
+    file: &SceneFile,
+    index: usize,
+    desc: &SubdivDesc,
+    defaults: &TessellationDesc,
+    world_from_object: &Affine3A,
+    camera: &Camera,
 ) -> Result<TriMesh> {
-    Err(Error::Internal(
-        "subdivision objects are being integrated".into(),
-    ))
+    let surface = build_surface(file, index, desc, world_from_object)?;
+    let t = resolve_tessellation(&desc.tessellation, defaults);
+    let mut mesh = match t.mode {
+        TessModeDesc::Uniform => surface.uniform_limit_mesh(t.level as usize),
+        TessModeDesc::Adaptive => {
+            let mut opts = TessOptions::screen_space(camera.clone());
+            opts.dicing_rate = t.dicing_rate;
+            opts.max_level = t.max_level;
+            opts.offscreen = t.offscreen;
+            let _ = (&opts, tessellate as fn(_, _) -> _);
+            return Err(crate::Error::Usage(
+                "adaptive tessellation is not wired yet".into(),
+            ));
+        }
+    };
+    // A mirroring transform turned the cage inside out: restore outward winding.
+    if world_from_object.matrix3.determinant() < 0.0 {
+        for tri in &mut mesh.triangles {
+            tri.swap(1, 2);
+        }
+        if let Some(normals) = &mut mesh.normals {
+            for n in normals.iter_mut() {
+                *n = -*n;
+            }
+        }
+    }
+    Ok(mesh)
 }
