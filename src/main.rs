@@ -15,12 +15,15 @@ struct Cli {
 enum Command {
     /// Render a scene file (or the embedded showcase) to EXR / PNG.
     Render(limn::cli::render::RenderArgs),
+    /// Write the tessellation `render` would use for a subdiv object, as PLY.
+    Tessellate(limn::cli::tessellate::TessellateArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Render(args) => limn::cli::render::run(args).map(|()| 0),
+        Command::Tessellate(args) => limn::cli::tessellate::run(args).map(|()| 0),
     };
     match result {
         Ok(code) => std::process::exit(code),

@@ -1,3 +1,4 @@
 //! Subcommands: one file each. Each exposes a clap `Args` struct and `run(&Args)`.
 
 pub mod render;
+pub mod tessellate;

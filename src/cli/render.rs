@@ -80,6 +80,7 @@ fn run_in_pool(args: &RenderArgs) -> Result<()> {
         &file,
         &BuildOptions {
             resolution: args.resolution,
+            ..BuildOptions::default()
         },
     )?;
     let tess_time = t0.elapsed();

@@ -8,6 +8,7 @@ use glam::{Affine3A, EulerRot, Quat, Vec3};
 
 use super::format::*;
 use super::load::{KeySeg, SceneFile};
+use super::subdiv::Dicing;
 use crate::geometry::{Camera, TriMesh};
 use crate::light::envmap::EnvironmentMap;
 use crate::light::{Environment, Light};
@@ -18,12 +19,31 @@ use crate::{Error, Result};
 #[derive(Clone, Debug, Default)]
 pub struct BuildOptions {
     pub resolution: Option<(u32, u32)>,
+    /// Tessellate subdivision surfaces in object space with these tolerances instead of
+    /// through the camera: (max edge length, flatness).
+    pub object_space: Option<(Option<f32>, Option<f32>)>,
+    /// Build only the object with this name.
+    pub only_object: Option<String>,
+}
+
+impl BuildOptions {
+    fn dicing<'a>(&self, camera: &'a Camera) -> Dicing<'a> {
+        match self.object_space {
+            None => Dicing::Camera(camera),
+            Some((max_edge_length, flatness)) => Dicing::ObjectSpace {
+                max_edge_length,
+                flatness,
+            },
+        }
+    }
 }
 
 /// Per-object numbers for the render summary.
 #[derive(Clone, Debug)]
 pub struct ObjectStats {
     pub name: String,
+    /// A subdivision surface (else a plain mesh).
+    pub is_subdiv: bool,
     pub triangles: usize,
     pub tessellation_time: Duration,
 }
@@ -115,11 +135,14 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
     let mut objects = Vec::new();
     for (i, obj) in desc.objects.iter().enumerate() {
         let start = Instant::now();
-        let (name, material, transform) = match obj {
-            ObjectDesc::Mesh(m) => (&m.name, &m.material, &m.transform),
-            ObjectDesc::Subdiv(s) => (&s.name, &s.material, &s.transform),
+        let (material, transform) = match obj {
+            ObjectDesc::Mesh(m) => (&m.material, &m.transform),
+            ObjectDesc::Subdiv(s) => (&s.material, &s.transform),
         };
-        let name = name.clone().unwrap_or_else(|| format!("object {i}"));
+        let name = object_name(obj, i);
+        if opts.only_object.as_ref().is_some_and(|only| *only != name) {
+            continue;
+        }
         let material = material.as_ref().map_or(0, |m| material_index[m]);
         let world_from_object = transform_matrix(transform);
         let mut mesh = match obj {
@@ -130,7 +153,7 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
                 s,
                 &desc.tessellation,
                 &world_from_object,
-                &camera,
+                &opts.dicing(&camera),
             )?,
         };
         if matches!(obj, ObjectDesc::Mesh(_)) {
@@ -139,12 +162,28 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
         mesh.material = material;
         objects.push(ObjectStats {
             name,
+            is_subdiv: matches!(obj, ObjectDesc::Subdiv(_)),
             triangles: mesh.triangle_count(),
             tessellation_time: start.elapsed(),
         });
         meshes.push(mesh);
     }
 
+    if let Some(only) = &opts.only_object {
+        if objects.is_empty() {
+            let names: Vec<String> = desc
+                .objects
+                .iter()
+                .enumerate()
+                .map(|(i, o)| object_name(o, i))
+                .collect();
+            return Err(Error::Usage(format!(
+                "{}: no object named `{only}` (objects: {})",
+                file.name,
+                names.join(", ")
+            )));
+        }
+    }
     Ok(BuiltScene {
         camera,
         meshes,
@@ -152,6 +191,15 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
         lights,
         objects,
     })
+}
+
+/// An object's name, or `object N` when it has none.
+pub fn object_name(obj: &ObjectDesc, index: usize) -> String {
+    let name = match obj {
+        ObjectDesc::Mesh(m) => &m.name,
+        ObjectDesc::Subdiv(s) => &s.name,
+    };
+    name.clone().unwrap_or_else(|| format!("object {index}"))
 }
 
 fn build_camera(desc: &SceneDesc, opts: &BuildOptions) -> Camera {

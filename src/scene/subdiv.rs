@@ -93,6 +93,17 @@ pub fn build_surface(
     SubdivSurface::new(cage, &tags, options)
 }
 
+/// How a tessellation is measured: through the render camera (what `limn render` does),
+/// or in object space without a camera (`limn tessellate --no-camera`).
+#[derive(Clone, Debug)]
+pub enum Dicing<'a> {
+    Camera(&'a Camera),
+    ObjectSpace {
+        max_edge_length: Option<f32>,
+        flatness: Option<f32>,
+    },
+}
+
 /// Tessellate object `index` into world-space triangles on its limit surface.
 pub fn tessellate_object(
     file: &SceneFile,
@@ -100,17 +111,24 @@ pub fn tessellate_object(
     desc: &SubdivDesc,
     defaults: &TessellationDesc,
     world_from_object: &Affine3A,
-    camera: &Camera,
+    dicing: &Dicing,
 ) -> Result<TriMesh> {
     let surface = build_surface(file, index, desc, world_from_object)?;
     let t = resolve_tessellation(&desc.tessellation, defaults);
     let mut mesh = match t.mode {
         TessModeDesc::Uniform => surface.uniform_limit_mesh(t.level as usize),
         TessModeDesc::Adaptive => {
-            let mut opts = TessOptions::screen_space(camera.clone());
+            let mut opts = match dicing {
+                Dicing::Camera(camera) => TessOptions::screen_space((*camera).clone()),
+                Dicing::ObjectSpace {
+                    max_edge_length,
+                    flatness,
+                } => TessOptions::object_space(*max_edge_length, *flatness),
+            };
             opts.dicing_rate = t.dicing_rate;
             opts.max_level = t.max_level;
             opts.offscreen = t.offscreen;
+            opts.validate()?;
             let _ = (&opts, tessellate as fn(_, _) -> _);
             return Err(crate::Error::Usage(
                 "adaptive tessellation is not wired yet".into(),
