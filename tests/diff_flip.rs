@@ -7,7 +7,9 @@ use limn::diff::{flip_error_map, DEFAULT_PPD};
 use limn::image::read_image;
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/diff/flip").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/diff/flip")
+        .join(name)
 }
 
 fn reference_summary() -> serde_json::Value {
@@ -48,7 +50,15 @@ fn ldr_flip_matches_nvidia_flip_evaluator() {
             "{name}: mean {mean:.7} vs {want_mean:.7}, worst pixel diff {:.2e} at {}",
             worst.0, worst.1
         );
-        assert!(worst.0 <= PIXEL_TOLERANCE, "{name}: pixel {} differs by {}", worst.1, worst.0);
-        assert!((mean - want_mean).abs() <= MEAN_TOLERANCE, "{name}: mean {mean} vs {want_mean}");
+        assert!(
+            worst.0 <= PIXEL_TOLERANCE,
+            "{name}: pixel {} differs by {}",
+            worst.1,
+            worst.0
+        );
+        assert!(
+            (mean - want_mean).abs() <= MEAN_TOLERANCE,
+            "{name}: mean {mean} vs {want_mean}"
+        );
     }
 }

@@ -39,9 +39,21 @@ const WHITE: [f32; 3] = [0.950_428_5, 1.0, 1.088_900_4];
 fn linear_rgb_to_xyz(c: [f32; 3]) -> [f32; 3] {
     // The sRGB primaries' matrix in exact fractions (IEC 61966-2-1, D65).
     let m = [
-        [10135552.0 / 24577794.0, 8788810.0 / 24577794.0, 4435075.0 / 24577794.0],
-        [2613072.0 / 12288897.0, 8788810.0 / 12288897.0, 887015.0 / 12288897.0],
-        [1425312.0 / 73733382.0, 8788810.0 / 73733382.0, 70074185.0 / 73733382.0],
+        [
+            10135552.0 / 24577794.0,
+            8788810.0 / 24577794.0,
+            4435075.0 / 24577794.0,
+        ],
+        [
+            2613072.0 / 12288897.0,
+            8788810.0 / 12288897.0,
+            887015.0 / 12288897.0,
+        ],
+        [
+            1425312.0 / 73733382.0,
+            8788810.0 / 73733382.0,
+            70074185.0 / 73733382.0,
+        ],
     ];
     m.map(|row: [f32; 3]| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
 }
@@ -136,7 +148,9 @@ fn spatial_filters(ppd: f32) -> Vec<[f32; 4]> {
             ]
         })
         .collect();
-    let sum = taps.iter().fold([0.0f32; 4], |s, t| [s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3]]);
+    let sum = taps.iter().fold([0.0f32; 4], |s, t| {
+        [s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3]]
+    });
     // Y and Cx each sum to 1; the Cz pair so that the 2D sum S1² + S2² is 1.
     let cz_norm = 1.0 / (sum[2] * sum[2] + sum[3] * sum[3]).sqrt();
     taps.iter()
@@ -186,38 +200,50 @@ fn separable<const N: usize, const M: usize, T: Copy>(
     let r = radius as i64;
     let clamp = |v: i64, n: usize| v.clamp(0, n as i64 - 1) as usize;
     let mut first = vec![[0.0f32; N]; width * height];
-    first.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
-        for (x, out) in row.iter_mut().enumerate() {
-            let mut acc = [0.0f32; N];
-            for i in -r..=r {
-                let v = horizontal(source(clamp(x as i64 + i, width), y), (i + r) as usize);
-                for k in 0..N {
-                    acc[k] += v[k];
+    first
+        .par_chunks_mut(width)
+        .enumerate()
+        .for_each(|(y, row)| {
+            for (x, out) in row.iter_mut().enumerate() {
+                let mut acc = [0.0f32; N];
+                for i in -r..=r {
+                    let v = horizontal(source(clamp(x as i64 + i, width), y), (i + r) as usize);
+                    for k in 0..N {
+                        acc[k] += v[k];
+                    }
                 }
+                *out = acc;
             }
-            *out = acc;
-        }
-    });
+        });
     let mut second = vec![[0.0f32; M]; width * height];
-    second.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
-        for (x, out) in row.iter_mut().enumerate() {
-            let mut acc = [0.0f32; M];
-            for i in -r..=r {
-                let v = vertical(first[clamp(y as i64 + i, height) * width + x], (i + r) as usize);
-                for k in 0..M {
-                    acc[k] += v[k];
+    second
+        .par_chunks_mut(width)
+        .enumerate()
+        .for_each(|(y, row)| {
+            for (x, out) in row.iter_mut().enumerate() {
+                let mut acc = [0.0f32; M];
+                for i in -r..=r {
+                    let v = vertical(
+                        first[clamp(y as i64 + i, height) * width + x],
+                        (i + r) as usize,
+                    );
+                    for k in 0..M {
+                        acc[k] += v[k];
+                    }
                 }
+                *out = acc;
             }
-            *out = acc;
-        }
-    });
+        });
     second
 }
 
 /// The per-pixel LDR-FLIP error in [0, 1], row-major like the inputs.
 /// Panics if the images differ in size (callers check sizes first).
 pub fn flip_error_map(reference: &RgbImage, test: &RgbImage, ppd: f32) -> Vec<f32> {
-    assert_eq!((reference.width, reference.height), (test.width, test.height));
+    assert_eq!(
+        (reference.width, reference.height),
+        (test.width, test.height)
+    );
     let (w, h) = (reference.width as usize, reference.height as usize);
     if w == 0 || h == 0 {
         return Vec::new();
@@ -293,7 +319,10 @@ pub fn flip_error_map(reference: &RgbImage, test: &RgbImage, ppd: f32) -> Vec<f3
         radius,
         |x, y| {
             let i = y * w + x;
-            ((ref_ycc[i][0] + 16.0) / 116.0, (test_ycc[i][0] + 16.0) / 116.0)
+            (
+                (ref_ycc[i][0] + 16.0) / 116.0,
+                (test_ycc[i][0] + 16.0) / 116.0,
+            )
         },
         |(a, b), i| {
             let f = ff[i];
@@ -322,7 +351,9 @@ pub fn flip_error_map(reference: &RgbImage, test: &RgbImage, ppd: f32) -> Vec<f3
             let point_ref = (v[1] * v[1] + v[3] * v[3]).sqrt();
             let edge_test = (v[4] * v[4] + v[6] * v[6]).sqrt();
             let point_test = (v[5] * v[5] + v[7] * v[7]).sqrt();
-            let diff = (edge_ref - edge_test).abs().max((point_ref - point_test).abs());
+            let diff = (edge_ref - edge_test)
+                .abs()
+                .max((point_ref - point_test).abs());
             let feature = (std::f32::consts::FRAC_1_SQRT_2 * diff).powf(QF);
             color.powf(1.0 - feature)
         })
@@ -343,7 +374,9 @@ mod tests {
         let f = spatial_filters(DEFAULT_PPD);
         // 3·sqrt(0.04 / (2π²))·67.02 = 9.05 → 10.
         assert_eq!(f.len(), 2 * 10 + 1);
-        let s: [f32; 4] = f.iter().fold([0.0; 4], |s, t| [s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3]]);
+        let s: [f32; 4] = f.iter().fold([0.0; 4], |s, t| {
+            [s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3]]
+        });
         assert!((s[0] - 1.0).abs() < 1e-6 && (s[1] - 1.0).abs() < 1e-6);
         assert!((s[2] * s[2] + s[3] * s[3] - 1.0).abs() < 1e-6);
     }
@@ -363,7 +396,12 @@ mod tests {
 
     #[test]
     fn colour_space_round_trip() {
-        for c in [[0.2, 0.5, 0.9], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]] {
+        for c in [
+            [0.2, 0.5, 0.9],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [1.0, 1.0, 1.0],
+        ] {
             let back = xyz_to_linear_rgb(ycxcz_to_xyz(xyz_to_ycxcz(linear_rgb_to_xyz(c))));
             for k in 0..3 {
                 assert!((back[k] - c[k]).abs() < 1e-5, "{c:?} -> {back:?}");
@@ -376,8 +414,12 @@ mod tests {
 
     #[test]
     fn identical_images_have_zero_error_and_black_white_is_large() {
-        let img = RgbImage::from_pixels(8, 8, (0..64).map(|i| [i as f32 / 64.0, 0.5, 0.1]).collect()).unwrap();
-        assert!(flip_error_map(&img, &img, DEFAULT_PPD).iter().all(|&e| e == 0.0));
+        let img =
+            RgbImage::from_pixels(8, 8, (0..64).map(|i| [i as f32 / 64.0, 0.5, 0.1]).collect())
+                .unwrap();
+        assert!(flip_error_map(&img, &img, DEFAULT_PPD)
+            .iter()
+            .all(|&e| e == 0.0));
         let black = RgbImage::new(16, 16);
         let white = RgbImage::from_pixels(16, 16, vec![[1.0; 3]; 256]).unwrap();
         let e = flip_error_map(&black, &white, DEFAULT_PPD);

@@ -54,7 +54,11 @@ pub fn max_channel_error(reference: &RgbImage, test: &RgbImage) -> Vec<f64> {
                 if a[c] == b[c] {
                     continue;
                 }
-                m = if d.is_finite() { m.max(d) } else { f64::INFINITY };
+                m = if d.is_finite() {
+                    m.max(d)
+                } else {
+                    f64::INFINITY
+                };
             }
             m
         })
@@ -64,12 +68,25 @@ pub fn max_channel_error(reference: &RgbImage, test: &RgbImage) -> Vec<f64> {
 /// Computes all metrics. `threshold` is the per-pixel limit for `over_threshold_percent`.
 /// Panics if the sizes differ (see [`super::compare`], which checks).
 pub fn compute(reference: &RgbImage, test: &RgbImage, threshold: f64) -> Metrics {
-    compute_with_flip(reference, test, threshold, &flip_error_map(reference, test, DEFAULT_PPD))
+    compute_with_flip(
+        reference,
+        test,
+        threshold,
+        &flip_error_map(reference, test, DEFAULT_PPD),
+    )
 }
 
 /// [`compute`] with a FLIP map the caller already has (the heatmap needs it too).
-pub fn compute_with_flip(reference: &RgbImage, test: &RgbImage, threshold: f64, flip: &[f32]) -> Metrics {
-    assert_eq!((reference.width, reference.height), (test.width, test.height));
+pub fn compute_with_flip(
+    reference: &RgbImage,
+    test: &RgbImage,
+    threshold: f64,
+    flip: &[f32],
+) -> Metrics {
+    assert_eq!(
+        (reference.width, reference.height),
+        (test.width, test.height)
+    );
     let mut sum_abs = 0.0f64;
     let mut sum_sq = 0.0f64;
     let mut sum_rel = 0.0f64;
@@ -79,7 +96,13 @@ pub fn compute_with_flip(reference: &RgbImage, test: &RgbImage, threshold: f64, 
     let mut nonfinite = 0u64;
     let w = reference.width.max(1);
     for (i, (a, b)) in reference.pixels.iter().zip(&test.pixels).enumerate() {
-        let diffs: [f64; 3] = std::array::from_fn(|c| if a[c] == b[c] { 0.0 } else { b[c] as f64 - a[c] as f64 });
+        let diffs: [f64; 3] = std::array::from_fn(|c| {
+            if a[c] == b[c] {
+                0.0
+            } else {
+                b[c] as f64 - a[c] as f64
+            }
+        });
         if diffs.iter().any(|d| !d.is_finite()) {
             nonfinite += 1;
             continue;
@@ -100,7 +123,10 @@ pub fn compute_with_flip(reference: &RgbImage, test: &RgbImage, threshold: f64, 
     let n = values.max(1) as f64;
     let rmse = (sum_sq / n).sqrt();
     let pixels = reference.pixels.len().max(1) as f64;
-    let over = max_channel_error(reference, test).iter().filter(|&&e| e > threshold).count();
+    let over = max_channel_error(reference, test)
+        .iter()
+        .filter(|&&e| e > threshold)
+        .count();
     let flip_mean = if flip.is_empty() {
         0.0
     } else {

@@ -21,7 +21,7 @@ use crate::{Error, Result};
 
 pub use exr_io::{read_exr_layers, write_exr};
 pub use pfm::{read_pfm, write_pfm};
-pub use png_io::{read_png, write_png};
+pub use png_io::{read_png, write_png, write_png_rgb8};
 pub use ppm::{read_ppm, write_ppm, write_ppm_with};
 pub use tga::read_tga;
 pub use tonemap::{PngOptions, Tonemap};
@@ -151,26 +151,27 @@ pub fn read_image(path: &Path, layer: Option<&str>, raw: bool) -> Result<RgbImag
             message: format!("layers exist only in EXR files, not `.{ext}`"),
         });
     }
-    let mut img =
-        match ext.as_str() {
-            "exr" => {
-                let (beauty, aovs) = read_exr_layers(path)?;
-                return match layer {
-                    None => Ok(beauty),
-                    Some(name) => select_layer(path, &beauty, &aovs, name),
-                };
-            }
-            "png" => read_png(path)?,
-            "pfm" => return read_pfm(path),
-            "ppm" | "pnm" | "pgm" => read_ppm(path)?,
-            "tga" => read_tga(path)?,
-            other => return Err(Error::Image {
+    let mut img = match ext.as_str() {
+        "exr" => {
+            let (beauty, aovs) = read_exr_layers(path)?;
+            return match layer {
+                None => Ok(beauty),
+                Some(name) => select_layer(path, &beauty, &aovs, name),
+            };
+        }
+        "png" => read_png(path)?,
+        "pfm" => return read_pfm(path),
+        "ppm" | "pnm" | "pgm" => read_ppm(path)?,
+        "tga" => read_tga(path)?,
+        other => {
+            return Err(Error::Image {
                 path: path.to_path_buf(),
                 message: format!(
                     "unknown image extension `.{other}`; expected .exr, .png, .pfm, .ppm or .tga"
                 ),
-            }),
-        };
+            })
+        }
+    };
     if !raw {
         for p in &mut img.pixels {
             *p = p.map(srgb::eotf);

@@ -48,6 +48,22 @@ pub fn write_png(path: &Path, img: &RgbImage, opts: &PngOptions) -> Result<()> {
     })
 }
 
+/// Writes already display-encoded 8-bit RGB samples (`width * height * 3` bytes, rows
+/// top first) as PNG, unchanged: for images made of sRGB colours, such as heatmaps.
+pub fn write_png_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<()> {
+    if rgb.len() != width as usize * height as usize * 3 || rgb.is_empty() {
+        return Err(image_error(
+            path,
+            "image is empty or its byte count does not match its size",
+        ));
+    }
+    write_atomically(path, |out| {
+        PngEncoder::new(out)
+            .write_image(rgb, width, height, ExtendedColorType::Rgb8)
+            .map_err(|e| image_error(path, format!("PNG encoding failed: {e}")))
+    })
+}
+
 /// Reads a PNG (any colour type, 8 or 16 bit) as RGB in [0, 1], still sRGB-encoded;
 /// alpha is dropped, grey replicated.
 pub fn read_png(path: &Path) -> Result<RgbImage> {
