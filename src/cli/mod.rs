@@ -1,4 +1,5 @@
 //! Subcommands: one file each. Each exposes a clap `Args` struct and `run(&Args)`.
 
+pub mod diff;
 pub mod render;
 pub mod tessellate;
