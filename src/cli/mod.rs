@@ -1,1 +1,2 @@
 //! Subcommands: one file each. Each exposes a clap `Args` struct and `run(&Args)`.
+pub mod subdiv;
