@@ -20,11 +20,16 @@ pub struct BoundaryPoint {
     pub uv: [f32; 2],
 }
 
-/// Interior vertices to evaluate and triangles (counter-clockwise in (u, v)).
+/// Interior vertices to evaluate, triangles, and interior grid cells (quads, both
+/// counter-clockwise in (u, v)). Cells are left whole so the caller can split each
+/// along its shorter diagonal once the corners are evaluated: on sheared cells (the
+/// acute centre corner of an n-gon sub-face) the longer diagonal deviates most from
+/// the surface.
 #[derive(Default, Debug)]
 pub struct PatchPattern {
     pub interior_uvs: Vec<[f32; 2]>,
     pub triangles: Vec<[VRef; 3]>,
+    pub quads: Vec<[VRef; 4]>,
 }
 
 /// Triangulates one patch. `edges[k]` runs from corner k to corner k+1 and includes
@@ -190,6 +195,97 @@ fn stitch(a: &[BoundaryPoint], b: &[BoundaryPoint], dir: [f32; 2], tris: &mut Ve
     }
 }
 
+/// Edge flips towards shorter 3D diagonals, inside one patch: an edge shared by two of
+/// the patch's triangles is replaced by the other diagonal of their quad when that is
+/// shorter on the surface and the quad is strictly convex in (u, v) (so the result is
+/// still a valid parametric triangulation). Patch-boundary edges have one triangle here
+/// and are never touched, so crack-freeness is unaffected. Two passes in triangle
+/// order: deterministic.
+pub fn flip_long_edges(
+    triangles: &mut [[VRef; 3]],
+    position: &dyn Fn(VRef) -> glam::Vec3,
+    uv: &dyn Fn(VRef) -> [f32; 2],
+) {
+    use std::collections::hash_map::Entry;
+    for _pass in 0..2 {
+        // Edge (min, max) → triangles using it (first two).
+        let mut edges: super::edges::DetHashMap<(VRef, VRef), [u32; 2]> = Default::default();
+        let mut overfull = false;
+        for (t, tri) in triangles.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                match edges.entry((a.min(b), a.max(b))) {
+                    Entry::Vacant(e) => {
+                        e.insert([t as u32, u32::MAX]);
+                    }
+                    Entry::Occupied(mut e) => {
+                        let pair = e.get_mut();
+                        if pair[1] == u32::MAX {
+                            pair[1] = t as u32;
+                        } else {
+                            overfull = true;
+                        }
+                    }
+                }
+            }
+        }
+        if overfull {
+            return; // not a manifold patch (degenerate input): leave it alone
+        }
+        let mut touched = vec![false; triangles.len()];
+        let mut flipped = false;
+        for t in 0..triangles.len() {
+            for k in 0..3 {
+                if touched[t] {
+                    break;
+                }
+                let tri = triangles[t];
+                let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+                let [t1, t2] = edges[&(a.min(b), a.max(b))];
+                let other = if t1 as usize == t { t2 } else { t1 };
+                if other == u32::MAX || touched[other as usize] {
+                    continue;
+                }
+                let o = triangles[other as usize];
+                let Some(d) = o.iter().copied().find(|&v| v != a && v != b) else {
+                    continue;
+                };
+                // The neighbour must run b → a (consistent winding).
+                let ok_winding = (0..3).any(|j| o[j] == b && o[(j + 1) % 3] == a);
+                if !ok_winding || c == d {
+                    continue;
+                }
+                let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
+                if pc.distance_squared(pd) >= pa.distance_squared(pb) * (1.0 - 1e-4) {
+                    continue;
+                }
+                let orient = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
+                    (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+                };
+                let (ua, ub, uc, ud) = (uv(a), uv(b), uv(c), uv(d));
+                // Strictly convex with margin: no new triangle may be a near-sliver.
+                let len = |p: [f32; 2], q: [f32; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
+                let margin = 1e-2 * len(ua, ub) * len(uc, ud);
+                let crosses = orient(uc, ud, ua) < -margin
+                    && orient(uc, ud, ub) > margin
+                    && orient(ua, ub, uc) > margin
+                    && orient(ua, ub, ud) < -margin;
+                if !crosses {
+                    continue;
+                }
+                triangles[t] = [a, d, c];
+                triangles[other as usize] = [d, b, c];
+                touched[t] = true;
+                touched[other as usize] = true;
+                flipped = true;
+            }
+        }
+        if !flipped {
+            return;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -228,7 +324,9 @@ mod tests {
 
     /// Checks the triangulation covers the domain exactly once: positive areas summing
     /// to the domain area, and every edge used once per side (boundary edges once).
-    fn check(kind: PatchKind, rates: &[u32], inner: (u32, u32)) {
+    /// With `flip`, edges are then flipped towards shorter diagonals on a strongly
+    /// anisotropic, curved embedding, which must keep the triangulation valid.
+    fn check(kind: PatchKind, rates: &[u32], inner: (u32, u32), flip: bool) {
         let edges = boundary(kind, rates);
         let pattern = triangulate(kind, &edges, inner);
         let mut uv_of = std::collections::HashMap::new();
@@ -242,7 +340,22 @@ mod tests {
         }
         let mut area = 0.0f64;
         let mut directed = std::collections::HashMap::new();
-        for t in &pattern.triangles {
+        let mut triangles = pattern.triangles.clone();
+        for q in &pattern.quads {
+            triangles.push([q[0], q[1], q[2]]);
+            triangles.push([q[0], q[2], q[3]]);
+        }
+        if flip {
+            let embed = |uv: [f32; 2]| {
+                glam::Vec3::new(
+                    4.0 * uv[0],
+                    uv[1],
+                    (3.0 * uv[0]).sin() * (2.0 * uv[1]).cos(),
+                )
+            };
+            flip_long_edges(&mut triangles, &|v| embed(uv_of[&v]), &|v| uv_of[&v]);
+        }
+        for t in &triangles {
             let [a, b, c] = t.map(|v| uv_of[&v]);
             let cross = (b[0] - a[0]) as f64 * (c[1] - a[1]) as f64
                 - (b[1] - a[1]) as f64 * (c[0] - a[0]) as f64;
@@ -299,7 +412,8 @@ mod tests {
             [8, 8, 8, 8],
         ] {
             for inner in [(1, 1), (2, 2), (9, 4)] {
-                check(PatchKind::Quad, &rates, inner);
+                check(PatchKind::Quad, &rates, inner, false);
+                check(PatchKind::Quad, &rates, inner, true);
             }
         }
     }
@@ -317,9 +431,35 @@ mod tests {
             [5, 9, 7],
         ] {
             for inner in [(1, 1), (5, 5)] {
-                check(PatchKind::Triangle, &rates, inner);
+                check(PatchKind::Triangle, &rates, inner, false);
+                check(PatchKind::Triangle, &rates, inner, true);
             }
         }
+    }
+
+    #[test]
+    fn flips_shorten_long_diagonals() {
+        // A unit cell embedded as a flat rhombus: diagonal 0–2 is 2 long, 1–3 only
+        // 0.4, so the split along 0–2 must be flipped to 1–3.
+        let uv = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let pos = [
+            glam::Vec3::new(0.0, 0.0, 0.0),
+            glam::Vec3::new(1.0, 0.2, 0.0),
+            glam::Vec3::new(2.0, 0.0, 0.0),
+            glam::Vec3::new(1.0, -0.2, 0.0),
+        ];
+        let mut tris = vec![[0, 1, 2], [0, 2, 3]];
+        flip_long_edges(&mut tris, &|v| pos[v as usize], &|v| uv[v as usize]);
+        let mut edges: Vec<(u32, u32)> = tris
+            .iter()
+            .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
+            .collect();
+        edges.sort();
+        edges.dedup();
+        assert!(
+            edges.contains(&(1, 3)) && !edges.contains(&(0, 2)),
+            "{tris:?}"
+        );
     }
 
     #[test]

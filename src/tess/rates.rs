@@ -13,9 +13,16 @@ use crate::geometry::Camera;
 pub const CURVE_SAMPLES: usize = 5;
 
 /// Object-space flatness: splitting a curve of chord deviation d into r segments leaves
-/// about d/r² per segment; triangles spanning two such segments (the diagonal of a grid
-/// cell) deviate up to twice as much on a doubly curved surface, hence the factor.
-const FLATNESS_SAFETY: f32 = 2.0;
+/// about d/r² per segment; a triangle spanning two such segments (the diagonal of a grid
+/// cell) deviates up to twice as much on a doubly curved surface, and the parameter
+/// speed varies inside a measured span (up to ~1.2× the span's average on a radially
+/// projected cube face), hence 2 × 1.25.
+const FLATNESS_SAFETY: f32 = 2.5;
+
+/// Object-space maximum edge length: the parameter speed inside one measured
+/// sub-segment peaks above the sub-segment's average (~1.03× on a radially projected
+/// cube face), so the bound is applied with this margin.
+const SPEED_ALLOWANCE: f32 = 1.1;
 
 /// Fraction of the image added on each side before a segment counts as off-screen, so
 /// that silhouettes just outside the frame are still diced at the full rate.
@@ -36,14 +43,28 @@ pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
             max_edge_length,
             flatness,
         } => {
+            // Rates are spread uniformly in the parameter, so each bound is taken where
+            // the curve is densest per unit parameter (its longest sub-segment, its most
+            // curved half), not on average.
+            let pieces = (samples.len() - 1) as f32;
             let mut wanted = 0.0f32;
             if let Some(max_len) = max_edge_length {
-                let length: f32 = samples.windows(2).map(|w| w[0].distance(w[1])).sum();
-                wanted = wanted.max(length / max_len);
+                let longest = samples
+                    .windows(2)
+                    .map(|w| w[0].distance(w[1]))
+                    .fold(0.0, f32::max);
+                wanted = wanted.max(pieces * longest * SPEED_ALLOWANCE / max_len);
             }
             if let Some(tolerance) = flatness {
-                let deviation = chord_deviation(samples);
-                wanted = wanted.max((FLATNESS_SAFETY * deviation / tolerance).sqrt());
+                // A span of the curve covering a fraction f of the parameter with chord
+                // deviation d needs √(S·d/tol) segments, i.e. that / f over the curve.
+                let whole = (FLATNESS_SAFETY * chord_deviation(samples) / tolerance).sqrt();
+                let span = 2.0 / pieces; // parameter fraction of three consecutive samples
+                let local = samples
+                    .windows(3)
+                    .map(|w| (FLATNESS_SAFETY * chord_deviation(w) / tolerance).sqrt() / span)
+                    .fold(0.0, f32::max);
+                wanted = wanted.max(whole).max(local);
             }
             wanted
         }

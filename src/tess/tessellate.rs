@@ -6,7 +6,9 @@ use std::time::{Duration, Instant};
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::edges::{self, lerp, CurveIncidence, Patch, PatchKind, PatchRef, PointRef, Skeleton};
+use super::edges::{
+    self, lerp, CurveIncidence, DetHashMap, Patch, PatchKind, PatchRef, PointRef, Skeleton,
+};
 use super::options::TessOptions;
 use super::pattern::{self, BoundaryPoint, VRef, INTERIOR};
 use super::rates::{curve_segments, to_rate, CURVE_SAMPLES};
@@ -239,6 +241,18 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
             + point_vertices[r.point as usize].copy_of_slot[r.slot as usize]
     };
 
+    let shared_position = |v: u32| -> Vec3 {
+        // Shared vertices are numbered points first, then curves (see above).
+        let find = |bases: &[u32], v: u32| bases.partition_point(|&b| b <= v) - 1;
+        if v < curve_base.first().copied().unwrap_or(shared_count) {
+            let i = find(&point_base, v);
+            point_vertices[i].copies[(v - point_base[i]) as usize].position
+        } else {
+            let i = find(&curve_base, v);
+            curve_vertices[i].copies[(v - curve_base[i]) as usize].position
+        }
+    };
+
     // 3. Patches, in parallel; interior vertices local to each patch.
     let patterns: Vec<(Vec<Vertex>, Vec<[VRef; 3]>)> = patches
         .par_iter()
@@ -291,7 +305,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
             let (su, sv) = inner_segments(surface, patch, opts);
             let inner = (to_rate(su, max_rate), to_rate(sv, max_rate));
             let pat = pattern::triangulate(patch.kind, &boundary, inner);
-            let vertices = pat
+            let vertices: Vec<Vertex> = pat
                 .interior_uvs
                 .iter()
                 .map(|&uv| {
@@ -303,7 +317,41 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
                     }
                 })
                 .collect();
-            (vertices, pat.triangles)
+            let mut triangles = pat.triangles;
+            triangles.reserve(2 * pat.quads.len());
+            for q in &pat.quads {
+                // Grid cells are interior: all four corners are local vertices.
+                let p = q.map(|v| vertices[(v & !INTERIOR) as usize].position);
+                if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
+                    triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
+                } else {
+                    triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
+                }
+            }
+            // Shared (boundary) vertices of this patch: position and this patch's uv.
+            let mut shared: DetHashMap<VRef, (Vec3, [f32; 2])> = DetHashMap::default();
+            for p in boundary.iter().flatten() {
+                shared.insert(p.vertex, (shared_position(p.vertex), p.uv));
+            }
+            let local = |v: VRef| &vertices[(v & !INTERIOR) as usize];
+            pattern::flip_long_edges(
+                &mut triangles,
+                &|v| {
+                    if v & INTERIOR != 0 {
+                        local(v).position
+                    } else {
+                        shared[&v].0
+                    }
+                },
+                &|v| {
+                    if v & INTERIOR != 0 {
+                        local(v).param.uv
+                    } else {
+                        shared[&v].1
+                    }
+                },
+            );
+            (vertices, triangles)
         })
         .collect();
 
