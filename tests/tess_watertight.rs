@@ -414,3 +414,74 @@ fn zero_area_face_gets_minimal_rates_without_panic() {
         .count();
     assert_eq!(on_zero_edges, 0);
 }
+
+#[test]
+fn very_unequal_edge_rates_stitch_without_t_junctions() {
+    // A strip 8 × 0.125 between a square and a triangle: with segments ≤ 0.125 its long
+    // edges get 64 segments and its short ends 1, and its neighbours' other edges too.
+    let p = |x: f32, y: f32| Vec3::new(x, y, 0.0);
+    let cage = PolygonCage::new(
+        vec![
+            p(0.0, 0.0),
+            p(8.0, 0.0),
+            p(8.0, 0.125),
+            p(0.0, 0.125),
+            p(0.0, 8.125),
+            p(8.0, 8.125),
+            p(4.0, -0.5),
+        ],
+        vec![vec![0, 1, 2, 3], vec![3, 2, 5, 4], vec![0, 6, 1]],
+    );
+    let boundary = on_segments(cage.boundary_edges());
+    let surface = BilinearSurface { cage };
+    for opts in [
+        TessOptions::object_space(Some(0.125), None),
+        TessOptions {
+            max_level: 6,
+            ..TessOptions::object_space(Some(0.125), None)
+        },
+    ] {
+        let t = tessellate(&surface, &opts).unwrap();
+        assert_eq!(t.stats.max_edge_rate, 64);
+        let r = check::watertight(&t.mesh, &*boundary);
+        assert!(r.is_watertight() && r.degenerate_triangles == 0, "{r:?}");
+        assert_eq!(check::t_junctions(&t.mesh, 1e-5), 0);
+        check_vertices("strip", &surface, &t.mesh);
+        // The strip (face 0) has its 2·64 long-edge points and nothing inside (its
+        // inner rate across is 1): 2·64 triangles.
+        let params = t.mesh.params.as_ref().unwrap();
+        let strip_interior = params
+            .iter()
+            .filter(|s| s.face == 0 && s.uv[1] > 0.0 && s.uv[1] < 1.0)
+            .count();
+        assert_eq!(strip_interior, 0);
+    }
+}
+
+#[test]
+fn repeated_vertex_ids_do_not_panic() {
+    // A quad listing vertex 1 twice (a triangle in disguise) next to a normal quad.
+    let p = |x: f32, y: f32| Vec3::new(x, y, 0.0);
+    let cage = PolygonCage::new(
+        vec![
+            p(0.0, 0.0),
+            p(1.0, 0.0),
+            p(1.0, 1.0),
+            p(0.0, 1.0),
+            p(2.0, 0.5),
+        ],
+        vec![vec![0, 1, 2, 3], vec![1, 4, 4, 2]],
+    );
+    let surface = BilinearSurface { cage };
+    let camera = Camera::look_at(
+        Vec3::new(1.0, 0.5, 3.0),
+        Vec3::new(1.0, 0.5, 0.0),
+        Vec3::Y,
+        40.0,
+        32,
+        32,
+    );
+    let t = tessellate(&surface, &TessOptions::screen_space(camera)).unwrap();
+    assert!(t.mesh.positions.iter().all(|p| p.is_finite()));
+    assert!(t.stats.triangles > 0);
+}

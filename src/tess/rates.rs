@@ -19,17 +19,13 @@ pub const CURVE_SAMPLES: usize = 5;
 /// projected cube face), hence 2 × 1.25.
 const FLATNESS_SAFETY: f32 = 2.5;
 
-/// Object-space maximum edge length: the parameter speed inside one measured
-/// sub-segment peaks above the sub-segment's average (~1.03× on a radially projected
-/// cube face), so the bound is applied with this margin.
-const SPEED_ALLOWANCE: f32 = 1.1;
-
 /// Fraction of the image added on each side before a segment counts as off-screen, so
 /// that silhouettes just outside the frame are still diced at the full rate.
 const FRUSTUM_MARGIN: f32 = 0.05;
 
 /// Fractional segment count wanted for the curve through `samples` (in order).
-/// Never NaN; may be +∞ (the caller caps it).
+/// Never NaN (a surface that returns NaN positions gets no refinement); may be +∞ (the
+/// caller caps it).
 pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
     let wanted = match &opts.mode {
         DicingMode::ScreenSpace(camera) => {
@@ -49,11 +45,7 @@ pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
             let pieces = (samples.len() - 1) as f32;
             let mut wanted = 0.0f32;
             if let Some(max_len) = max_edge_length {
-                let longest = samples
-                    .windows(2)
-                    .map(|w| w[0].distance(w[1]))
-                    .fold(0.0, f32::max);
-                wanted = wanted.max(pieces * longest * SPEED_ALLOWANCE / max_len);
+                wanted = wanted.max(pieces * peak_sub_length(samples) / max_len);
             }
             if let Some(tolerance) = flatness {
                 // A span of the curve covering a fraction f of the parameter with chord
@@ -70,7 +62,7 @@ pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
         }
     };
     if wanted.is_nan() {
-        f32::INFINITY
+        0.0
     } else {
         wanted
     }
@@ -78,10 +70,10 @@ pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
 
 /// Integer rate in [1, max_rate] from a fractional segment count.
 pub fn to_rate(segments: f32, max_rate: u32) -> u32 {
-    if segments.is_nan() || segments >= max_rate as f32 {
-        max_rate
-    } else if segments <= 1.0 {
+    if segments.is_nan() || segments <= 1.0 {
         1
+    } else if segments >= max_rate as f32 {
+        max_rate
     } else {
         segments.ceil() as u32
     }
@@ -113,6 +105,25 @@ fn overlaps_image(camera: &Camera, ra: Vec2, rb: Vec2) -> bool {
         && lo.x <= camera.width as f32 + mx
         && hi.y >= -my
         && lo.y <= camera.height as f32 + my
+}
+
+/// The longest sub-segment between consecutive samples, extrapolated by half the
+/// change to its neighbours: the parameter speed peaks above a sub-segment's average
+/// where it varies (a radially projected face is fastest at its centre); exact when the
+/// speed is constant.
+fn peak_sub_length(samples: &[Vec3]) -> f32 {
+    let lengths: Vec<f32> = samples.windows(2).map(|w| w[0].distance(w[1])).collect();
+    (0..lengths.len())
+        .map(|i| {
+            let before = if i > 0 {
+                (lengths[i] - lengths[i - 1]).abs()
+            } else {
+                0.0
+            };
+            let after = lengths.get(i + 1).map_or(0.0, |l| (l - lengths[i]).abs());
+            lengths[i] + 0.5 * before.max(after)
+        })
+        .fold(0.0, f32::max)
 }
 
 /// Largest distance from an interior sample to the chord between the end samples.
@@ -149,7 +160,7 @@ mod tests {
         assert_eq!(to_rate(63.5, 64), 64);
         assert_eq!(to_rate(1e30, 64), 64);
         assert_eq!(to_rate(f32::INFINITY, 64), 64);
-        assert_eq!(to_rate(f32::NAN, 64), 64);
+        assert_eq!(to_rate(f32::NAN, 64), 1);
     }
 
     #[test]
