@@ -13,16 +13,19 @@ use crate::geometry::Camera;
 pub const CURVE_SAMPLES: usize = 5;
 
 /// Object-space flatness: splitting a curve of chord deviation d into r segments leaves
-/// about d/r² per segment; triangles spanning two such segments (the diagonal of a grid
-/// cell) deviate up to twice as much on a doubly curved surface, hence the factor.
-const FLATNESS_SAFETY: f32 = 2.0;
+/// about d/r² per segment; a triangle spanning two such segments (the diagonal of a grid
+/// cell) deviates up to twice as much on a doubly curved surface, and the parameter
+/// speed varies inside a measured span (up to ~1.2× the span's average on a radially
+/// projected cube face), hence 2 × 1.25.
+const FLATNESS_SAFETY: f32 = 2.5;
 
 /// Fraction of the image added on each side before a segment counts as off-screen, so
 /// that silhouettes just outside the frame are still diced at the full rate.
 const FRUSTUM_MARGIN: f32 = 0.05;
 
 /// Fractional segment count wanted for the curve through `samples` (in order).
-/// Never NaN; may be +∞ (the caller caps it).
+/// Never NaN (a surface that returns NaN positions gets no refinement); may be +∞ (the
+/// caller caps it).
 pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
     let wanted = match &opts.mode {
         DicingMode::ScreenSpace(camera) => {
@@ -36,20 +39,30 @@ pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
             max_edge_length,
             flatness,
         } => {
+            // Rates are spread uniformly in the parameter, so each bound is taken where
+            // the curve is densest per unit parameter (its longest sub-segment, its most
+            // curved half), not on average.
+            let pieces = (samples.len() - 1) as f32;
             let mut wanted = 0.0f32;
             if let Some(max_len) = max_edge_length {
-                let length: f32 = samples.windows(2).map(|w| w[0].distance(w[1])).sum();
-                wanted = wanted.max(length / max_len);
+                wanted = wanted.max(pieces * peak_sub_length(samples) / max_len);
             }
             if let Some(tolerance) = flatness {
-                let deviation = chord_deviation(samples);
-                wanted = wanted.max((FLATNESS_SAFETY * deviation / tolerance).sqrt());
+                // A span of the curve covering a fraction f of the parameter with chord
+                // deviation d needs √(S·d/tol) segments, i.e. that / f over the curve.
+                let whole = (FLATNESS_SAFETY * chord_deviation(samples) / tolerance).sqrt();
+                let span = 2.0 / pieces; // parameter fraction of three consecutive samples
+                let local = samples
+                    .windows(3)
+                    .map(|w| (FLATNESS_SAFETY * chord_deviation(w) / tolerance).sqrt() / span)
+                    .fold(0.0, f32::max);
+                wanted = wanted.max(whole).max(local);
             }
             wanted
         }
     };
     if wanted.is_nan() {
-        f32::INFINITY
+        0.0
     } else {
         wanted
     }
@@ -57,10 +70,10 @@ pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
 
 /// Integer rate in [1, max_rate] from a fractional segment count.
 pub fn to_rate(segments: f32, max_rate: u32) -> u32 {
-    if segments.is_nan() || segments >= max_rate as f32 {
-        max_rate
-    } else if segments <= 1.0 {
+    if segments.is_nan() || segments <= 1.0 {
         1
+    } else if segments >= max_rate as f32 {
+        max_rate
     } else {
         segments.ceil() as u32
     }
@@ -92,6 +105,25 @@ fn overlaps_image(camera: &Camera, ra: Vec2, rb: Vec2) -> bool {
         && lo.x <= camera.width as f32 + mx
         && hi.y >= -my
         && lo.y <= camera.height as f32 + my
+}
+
+/// The longest sub-segment between consecutive samples, extrapolated by half the
+/// change to its neighbours: the parameter speed peaks above a sub-segment's average
+/// where it varies (a radially projected face is fastest at its centre); exact when the
+/// speed is constant.
+fn peak_sub_length(samples: &[Vec3]) -> f32 {
+    let lengths: Vec<f32> = samples.windows(2).map(|w| w[0].distance(w[1])).collect();
+    (0..lengths.len())
+        .map(|i| {
+            let before = if i > 0 {
+                (lengths[i] - lengths[i - 1]).abs()
+            } else {
+                0.0
+            };
+            let after = lengths.get(i + 1).map_or(0.0, |l| (l - lengths[i]).abs());
+            lengths[i] + 0.5 * before.max(after)
+        })
+        .fold(0.0, f32::max)
 }
 
 /// Largest distance from an interior sample to the chord between the end samples.
@@ -128,7 +160,7 @@ mod tests {
         assert_eq!(to_rate(63.5, 64), 64);
         assert_eq!(to_rate(1e30, 64), 64);
         assert_eq!(to_rate(f32::INFINITY, 64), 64);
-        assert_eq!(to_rate(f32::NAN, 64), 64);
+        assert_eq!(to_rate(f32::NAN, 64), 1);
     }
 
     #[test]
