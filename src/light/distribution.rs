@@ -151,7 +151,7 @@ impl Distribution1D {
         }
     }
 
-    /// Picks cell i with probability func[i] / Σfunc.
+    /// Picks cell i with probability `func[i] / Σ func`.
     pub fn sample_discrete(&self, u: f32) -> DiscreteSample {
         let index = self.find_cell(u);
         let pmf = self.pmf(index);

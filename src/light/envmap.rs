@@ -26,6 +26,7 @@ use std::path::{Path, PathBuf};
 use glam::{Quat, Vec2, Vec3};
 
 use super::distribution::Distribution2D;
+use crate::render::sampler::ONE_MINUS_EPSILON;
 use crate::render::sampling::{uniform_sphere, uniform_sphere_pdf};
 use crate::{Error, Result};
 
@@ -50,10 +51,7 @@ pub fn equirect_uv(d: Vec3) -> Vec2 {
         u += 1.0;
     }
     let v = d.y.clamp(-1.0, 1.0).acos() / PI;
-    Vec2::new(
-        u.min(crate::render::sampler::ONE_MINUS_EPSILON),
-        v.min(crate::render::sampler::ONE_MINUS_EPSILON),
-    )
+    Vec2::new(u.min(ONE_MINUS_EPSILON), v.min(ONE_MINUS_EPSILON))
 }
 
 /// A direction drawn towards an environment light.

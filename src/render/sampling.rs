@@ -1,4 +1,4 @@
-//! Warping functions from [0,1)^k to the domains integrators sample, each with its pdf,
+//! Warping functions from [0, 1)^k to the domains integrators sample, each with its pdf,
 //! plus the orthonormal [`Frame`] and the multiple-importance-sampling weights.
 //!
 //! Directions are in a local frame with the pole along +z unless stated otherwise;
