@@ -17,6 +17,10 @@ enum Command {
     Render(limn::cli::render::RenderArgs),
     /// Write the tessellation `render` would use for a subdiv object, as PLY.
     Tessellate(limn::cli::tessellate::TessellateArgs),
+    /// Subdivision of a control cage: limit points and normals, refined meshes.
+    Subdiv(limn::cli::subdiv::SubdivArgs),
+    /// Compare two images (EXR, PNG, PFM, PPM); exit codes as OpenImageIO's idiff.
+    Diff(limn::cli::diff::DiffArgs),
 }
 
 fn main() {
@@ -24,6 +28,8 @@ fn main() {
     let result = match &cli.command {
         Command::Render(args) => limn::cli::render::run(args).map(|()| 0),
         Command::Tessellate(args) => limn::cli::tessellate::run(args).map(|()| 0),
+        Command::Subdiv(args) => limn::cli::subdiv::run(args).map(|()| 0),
+        Command::Diff(args) => limn::cli::diff::run(args),
     };
     match result {
         Ok(code) => std::process::exit(code),
