@@ -11,10 +11,12 @@ fn every_key_is_documented() {
         let t = line.trim();
         if let Some(rest) = t.strip_prefix("pub ") {
             if let Some((name, _)) = rest.split_once(':') {
-                if !name.contains(' ') && !name.contains('(') && name != "kind" {
-                    if !documented(doc, name) {
-                        missing.push(name.to_string());
-                    }
+                if !name.contains(' ')
+                    && !name.contains('(')
+                    && name != "kind"
+                    && !documented(doc, name)
+                {
+                    missing.push(name.to_string());
                 }
             }
         }

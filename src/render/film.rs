@@ -48,13 +48,11 @@ impl PixelStats {
         if n < 2.0 {
             return [0.0; 3];
         }
-        let mut v = [0.0f32; 3];
-        for c in 0..3 {
+        std::array::from_fn(|c| {
             let mean = self.sum[c] / n;
             let var = ((self.sum_sq[c] / n - mean * mean) * n / (n - 1.0)).max(0.0);
-            v[c] = (var / n) as f32;
-        }
-        v
+            (var / n) as f32
+        })
     }
 }
 

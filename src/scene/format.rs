@@ -400,7 +400,7 @@ pub enum ObjectDesc {
     /// A polygon mesh rendered as is (polygons fanned into triangles).
     Mesh(MeshDesc),
     /// A subdivision surface over a control cage.
-    Subdiv(SubdivDesc),
+    Subdiv(Box<SubdivDesc>),
 }
 
 /// A `mesh` object.
