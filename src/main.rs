@@ -19,6 +19,9 @@ enum Command {
     Tessellate(limn::cli::tessellate::TessellateArgs),
     /// Subdivision of a control cage: limit points and normals, refined meshes.
     Subdiv(limn::cli::subdiv::SubdivArgs),
+    /// A labelled contact sheet: one subdiv object at several levels, schemes or crease
+    /// sharpnesses side by side.
+    Figure(limn::cli::figure::FigureArgs),
     /// Compare two images (EXR, PNG, PFM, PPM); exit codes as OpenImageIO's idiff.
     Diff(limn::cli::diff::DiffArgs),
 }
@@ -30,6 +33,7 @@ fn main() {
         Command::Tessellate(args) => limn::cli::tessellate::run(args).map(|()| 0),
         Command::Subdiv(args) => limn::cli::subdiv::run(args).map(|()| 0),
         Command::Diff(args) => limn::cli::diff::run(args),
+        Command::Figure(args) => limn::cli::figure::run(args).map(|()| 0),
     };
     match result {
         Ok(code) => std::process::exit(code),

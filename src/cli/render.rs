@@ -3,10 +3,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use crate::image::{write_by_extension, PngOptions, Tonemap};
-use crate::render::sampler::SamplerKind;
-use crate::render::{render, IntegratorSettings, RenderSettings, World};
-use crate::scene::format::{SamplerDesc, TonemapDesc};
+use crate::image::write_by_extension;
+use crate::render::{render, RenderSettings, World};
+use crate::scene::build::png_options;
 use crate::scene::{build_scene, BuildOptions, SceneFile};
 use crate::{Error, Result};
 
@@ -34,7 +33,7 @@ pub struct RenderArgs {
     pub quiet: bool,
 }
 
-fn parse_resolution(s: &str) -> std::result::Result<(u32, u32), String> {
+pub fn parse_resolution(s: &str) -> std::result::Result<(u32, u32), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT"))?;
@@ -87,32 +86,12 @@ fn run_in_pool(args: &RenderArgs) -> Result<()> {
     let objects = scene.objects.clone();
     let world = World::new(scene.camera, scene.meshes, scene.materials, scene.lights);
 
-    let settings = RenderSettings {
-        spp: args.spp.unwrap_or(desc.film.spp),
-        seed: args.seed.unwrap_or(desc.film.seed),
-        sampler: match desc.film.sampler {
-            SamplerDesc::Sobol => SamplerKind::Sobol,
-            SamplerDesc::Independent => SamplerKind::Independent,
-        },
-        integrator: IntegratorSettings {
-            kind: desc.integrator.kind,
-            max_depth: desc.integrator.max_depth,
-            rr_depth: desc.integrator.rr_depth,
-            eyelight_normal: desc.integrator.eyelight_normal,
-        },
-        pixel_corner: desc.integrator.pixel_corner,
-        aovs: desc.film.aovs.clone(),
-        progress: !args.quiet,
-    };
+    let mut settings = RenderSettings::from_scene(desc);
+    settings.spp = args.spp.unwrap_or(settings.spp);
+    settings.seed = args.seed.unwrap_or(settings.seed);
+    settings.progress = !args.quiet;
     let out = render(&world, &settings);
-    let png = PngOptions {
-        exposure: desc.film.exposure,
-        tonemap: match desc.film.tonemap {
-            TonemapDesc::Clamp => Tonemap::Clamp,
-            TonemapDesc::Filmic => Tonemap::Filmic,
-        },
-        bit_depth: desc.film.png_bit_depth,
-    };
+    let png = png_options(&desc.film);
     write_by_extension(&args.output, &out.beauty, &out.aovs, &png)?;
 
     if !args.quiet {

@@ -11,6 +11,7 @@ mod exr_io;
 mod pfm;
 mod png_io;
 mod ppm;
+pub mod sheet;
 pub mod srgb;
 mod tga;
 pub mod tonemap;

@@ -41,6 +41,30 @@ pub struct RenderSettings {
     pub progress: bool,
 }
 
+impl RenderSettings {
+    /// The settings a scene file asks for (command-line overrides are applied on top).
+    pub fn from_scene(desc: &crate::scene::SceneDesc) -> RenderSettings {
+        use crate::scene::format::SamplerDesc;
+        RenderSettings {
+            spp: desc.film.spp,
+            seed: desc.film.seed,
+            sampler: match desc.film.sampler {
+                SamplerDesc::Sobol => SamplerKind::Sobol,
+                SamplerDesc::Independent => SamplerKind::Independent,
+            },
+            integrator: IntegratorSettings {
+                kind: desc.integrator.kind,
+                max_depth: desc.integrator.max_depth,
+                rr_depth: desc.integrator.rr_depth,
+                eyelight_normal: desc.integrator.eyelight_normal,
+            },
+            pixel_corner: desc.integrator.pixel_corner,
+            aovs: desc.film.aovs.clone(),
+            progress: true,
+        }
+    }
+}
+
 /// A finished render.
 pub struct RenderOutput {
     pub beauty: RgbImage,

@@ -193,6 +193,18 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
     })
 }
 
+/// How the film's PNG settings map to the image writer's.
+pub fn png_options(film: &FilmDesc) -> crate::image::PngOptions {
+    crate::image::PngOptions {
+        exposure: film.exposure,
+        tonemap: match film.tonemap {
+            TonemapDesc::Clamp => crate::image::Tonemap::Clamp,
+            TonemapDesc::Filmic => crate::image::Tonemap::Filmic,
+        },
+        bit_depth: film.png_bit_depth,
+    }
+}
+
 /// An object's name, or `object N` when it has none.
 pub fn object_name(obj: &ObjectDesc, index: usize) -> String {
     let name = match obj {

@@ -97,7 +97,9 @@ impl SceneFile {
         }
     }
 
-    fn validate(&self) -> Result<()> {
+    /// Check the values serde cannot (finite numbers, references, ranges). Run by
+    /// [`SceneFile::parse`]; run it again after changing `desc` in code.
+    pub fn validate(&self) -> Result<()> {
         let d = &self.desc;
         let k = |s: &str| KeySeg::Key(s.to_string());
         let check_vec = |path: &[KeySeg], v: &[f32]| -> Result<()> {
