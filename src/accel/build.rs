@@ -10,7 +10,8 @@ use obvhs::bvh2::{builder::build_bvh2_from_tris, Bvh2};
 use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 
-use super::node::{ChildRef, WideNode, MAX_LEAF_TRIANGLES, MAX_TRIANGLES, WIDTH};
+use super::leaf::{TrianglePack, PACK};
+use super::node::{ChildRef, WideNode, MAX_LEAF_TRIANGLES, MAX_PACKS, WIDTH};
 use crate::geometry::TriMesh;
 
 /// The closest hit of a ray: its parameter, the mesh (index into the slice given to
@@ -38,9 +39,9 @@ pub struct BvhStats {
 pub struct Bvh {
     /// Wide nodes, root first, children after their parent (depth-first).
     pub(super) nodes: Vec<WideNode>,
-    /// Triangle corners in leaf order.
-    pub(super) corners: Vec<[Vec3; 3]>,
-    /// (mesh, triangle) of each entry of `corners`.
+    /// Triangle corners in leaf order, four to a pack.
+    pub(super) packs: Vec<TrianglePack>,
+    /// (mesh, triangle) of lane `i % 4` of pack `i / 4`.
     pub(super) ids: Vec<(u32, u32)>,
     /// Deepest wide-node level, to size the traversal stack.
     pub(super) depth: usize,
@@ -51,9 +52,23 @@ pub struct Bvh {
 /// obvhs parameters: PLOC with a medium search radius, reinsertion, SAH collapsing to at
 /// most 4 triangles per leaf (`benches/trace.rs` measured these; see BENCHMARKS.md).
 fn build_params() -> BvhBuildParams {
+    let leaf: u32 = std::env::var("LIMN_LEAF")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(4);
+    let base = match std::env::var("LIMN_Q").as_deref() {
+        Ok("slow") => BvhBuildParams::slow_build(),
+        Ok("fast") => BvhBuildParams::fast_build(),
+        _ => BvhBuildParams::medium_build(),
+    };
+    let cost: f32 = std::env::var("LIMN_COST")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3.0);
     BvhBuildParams {
-        max_prims_per_leaf: 4,
-        ..BvhBuildParams::medium_build()
+        max_prims_per_leaf: leaf,
+        collapse_traversal_cost: cost,
+        ..base
     }
 }
 
@@ -78,15 +93,15 @@ impl Bvh {
             }
         }
         assert!(
-            tris.len() < MAX_TRIANGLES as usize,
-            "scene has {} triangles; the BVH's leaf references address at most {}",
+            tris.len() < MAX_PACKS as usize,
+            "scene has {} triangles; the BVH's leaf references address at most {} packs",
             tris.len(),
-            MAX_TRIANGLES
+            MAX_PACKS
         );
         let triangle_count = tris.len();
         let mut bvh = Bvh {
             nodes: Vec::new(),
-            corners: Vec::with_capacity(triangle_count),
+            packs: Vec::with_capacity(triangle_count / PACK),
             ids: Vec::with_capacity(triangle_count),
             depth: 0,
             triangle_count,
@@ -146,7 +161,7 @@ struct Collapser<'a> {
 }
 
 impl Collapser<'_> {
-    /// Copies the triangles of binary leaf `n` into leaf order and returns its reference.
+    /// Copies the triangles of binary leaf `n` into packs in leaf order, returns its reference.
     fn leaf(&mut self, n: usize) -> ChildRef {
         let node = &self.bvh2.nodes[n];
         let count = node.prim_count;
@@ -154,18 +169,25 @@ impl Collapser<'_> {
             (1..=MAX_LEAF_TRIANGLES).contains(&count),
             "obvhs leaf of {count} triangles exceeds the wide node's {MAX_LEAF_TRIANGLES}"
         );
-        let first = self.out.corners.len() as u32;
+        let first = self.out.packs.len() as u32;
         let range = node.first_index as usize..(node.first_index + count) as usize;
-        for &prim in &self.bvh2.primitive_indices[range] {
-            let tri = &self.tris[prim as usize];
-            self.out
-                .corners
-                .push([tri.v0.into(), tri.v1.into(), tri.v2.into()]);
-            self.out.ids.push(self.ids[prim as usize]);
+        for prims in self.bvh2.primitive_indices[range].chunks(PACK) {
+            let corners: Vec<[Vec3; 3]> = prims
+                .iter()
+                .map(|&p| {
+                    let tri = &self.tris[p as usize];
+                    [tri.v0.into(), tri.v1.into(), tri.v2.into()]
+                })
+                .collect();
+            self.out.packs.push(TrianglePack::new(&corners));
+            for lane in 0..PACK {
+                let prim = prims.get(lane).unwrap_or(&prims[0]);
+                self.out.ids.push(self.ids[*prim as usize]);
+            }
         }
         assert!(
-            self.out.corners.len() < MAX_TRIANGLES as usize,
-            "spatial splits pushed the leaf-ordered triangle count past {MAX_TRIANGLES}"
+            self.out.packs.len() < MAX_PACKS as usize,
+            "spatial splits pushed the triangle pack count past {MAX_PACKS}"
         );
         ChildRef::leaf(first, count)
     }

@@ -6,7 +6,7 @@
 pub const WIDTH: usize = 4;
 
 /// A child reference: an inner node index, or a leaf (high bit set) holding `count`
-/// triangles starting at `first` in the BVH's leaf-ordered triangle arrays.
+/// triangles in consecutive packs of four starting at pack `first`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ChildRef(pub u32);
 
@@ -14,8 +14,8 @@ const LEAF_BIT: u32 = 1 << 31;
 const COUNT_SHIFT: u32 = 27;
 /// Largest triangle count of one leaf (4 bits of count).
 pub const MAX_LEAF_TRIANGLES: u32 = 16;
-/// Triangle indices in a leaf reference have 27 bits.
-pub const MAX_TRIANGLES: u32 = 1 << COUNT_SHIFT;
+/// Pack indices in a leaf reference have 27 bits.
+pub const MAX_PACKS: u32 = 1 << COUNT_SHIFT;
 
 impl ChildRef {
     pub fn inner(node: u32) -> Self {
@@ -23,9 +23,9 @@ impl ChildRef {
         ChildRef(node)
     }
 
-    pub fn leaf(first: u32, count: u32) -> Self {
-        debug_assert!((1..=MAX_LEAF_TRIANGLES).contains(&count) && first < MAX_TRIANGLES);
-        ChildRef(LEAF_BIT | ((count - 1) << COUNT_SHIFT) | first)
+    pub fn leaf(first_pack: u32, count: u32) -> Self {
+        debug_assert!((1..=MAX_LEAF_TRIANGLES).contains(&count) && first_pack < MAX_PACKS);
+        ChildRef(LEAF_BIT | ((count - 1) << COUNT_SHIFT) | first_pack)
     }
 
     /// A slot with no child; its box is empty so it is never entered.
@@ -41,12 +41,12 @@ impl ChildRef {
         self.0 as usize
     }
 
-    /// The triangle range of a leaf.
+    /// A leaf's first pack and triangle count.
     #[inline(always)]
-    pub fn triangles(self) -> std::ops::Range<usize> {
-        let first = (self.0 & (MAX_TRIANGLES - 1)) as usize;
+    pub fn leaf_triangles(self) -> (usize, usize) {
+        let first = (self.0 & (MAX_PACKS - 1)) as usize;
         let count = (((self.0 >> COUNT_SHIFT) & 0xf) + 1) as usize;
-        first..first + count
+        (first, count)
     }
 }
 
@@ -89,10 +89,10 @@ mod tests {
 
     #[test]
     fn leaf_refs_round_trip() {
-        for (first, count) in [(0, 1), (5, 16), (MAX_TRIANGLES - 16, 16), (123_456, 7)] {
+        for (first, count) in [(0, 1), (5, 16), (MAX_PACKS - 1, 16), (123_456, 7)] {
             let r = ChildRef::leaf(first, count);
             assert!(r.is_leaf());
-            assert_eq!(r.triangles(), first as usize..(first + count) as usize);
+            assert_eq!(r.leaf_triangles(), (first as usize, count as usize));
         }
         let r = ChildRef::inner(99);
         assert!(!r.is_leaf());

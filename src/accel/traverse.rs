@@ -5,6 +5,7 @@
 //! plane, direction component ±0) treated as "no constraint from this axis".
 
 use super::build::{Bvh, Hit};
+use super::leaf::PACK;
 use super::node::{ChildRef, WideNode, WIDTH};
 use crate::geometry::offset::gamma;
 use crate::geometry::triangle::WatertightRay;
@@ -23,7 +24,7 @@ const EMPTY_ENTRY: Entry = Entry {
 };
 
 /// Stack depth that covers trees up to this many wide levels without a heap allocation.
-const INLINE_STACK: usize = 256;
+const INLINE_STACK: usize = 64;
 
 /// Per-ray constants of the slab test.
 struct SlabRay {
@@ -153,11 +154,16 @@ impl Bvh {
         let mut current = ChildRef::inner(0);
         loop {
             if current.is_leaf() {
-                for i in current.triangles() {
-                    let [p0, p1, p2] = self.corners[i];
-                    if let Some(h) = tri_ray.intersect(p0, p1, p2, t_max) {
+                let (first, count) = current.leaf_triangles();
+                for (k, pack) in self.packs[first..]
+                    .iter()
+                    .enumerate()
+                    .take(count.div_ceil(PACK))
+                {
+                    let lanes = (count - k * PACK).min(PACK);
+                    if let Some((lane, h)) = tri_ray.intersect_pack(pack, lanes, t_max) {
                         t_max = h.t;
-                        best = Some((i, h.b));
+                        best = Some(((first + k) * PACK + lane, h.b));
                     }
                 }
             } else {
@@ -220,9 +226,14 @@ impl Bvh {
         let mut current = ChildRef::inner(0);
         loop {
             if current.is_leaf() {
-                for i in current.triangles() {
-                    let [p0, p1, p2] = self.corners[i];
-                    if tri_ray.intersect(p0, p1, p2, t_max).is_some() {
+                let (first, count) = current.leaf_triangles();
+                for (k, pack) in self.packs[first..]
+                    .iter()
+                    .enumerate()
+                    .take(count.div_ceil(PACK))
+                {
+                    let lanes = (count - k * PACK).min(PACK);
+                    if tri_ray.occludes_pack(pack, lanes, t_max) {
                         return true;
                     }
                 }

@@ -24,6 +24,20 @@ pub struct WatertightRay {
     pub sx: f32,
     pub sy: f32,
     pub sz: f32,
+    /// Permutation and shear as three rows, so a corner's ray-space coordinates are dot
+    /// products without data-dependent indexing: `x = v[kx] − sx v[kz]` is `v · shear_x`
+    /// with `shear_x = e_kx − sx e_kz`, and the terms with a zero coefficient add exact
+    /// zeros, so the result is bit-identical to the paper's formula.
+    pub(crate) shear_x: Vec3,
+    pub(crate) shear_y: Vec3,
+    pub(crate) shear_z: Vec3,
+}
+
+/// `v · row`, summed in a fixed order (x, y, z) so the same corner always gives the same
+/// bits whichever triangle it belongs to.
+#[inline(always)]
+fn apply(row: Vec3, v: Vec3) -> f32 {
+    v.x * row.x + v.y * row.y + v.z * row.z
 }
 
 /// A ray–triangle hit: the ray parameter and the barycentric weights of the corners,
@@ -51,14 +65,26 @@ impl WatertightRay {
         if d[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
+        let (sx, sy, sz) = (d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
+        let mut shear_x = Vec3::ZERO;
+        shear_x[kx] = 1.0;
+        shear_x[kz] = -sx;
+        let mut shear_y = Vec3::ZERO;
+        shear_y[ky] = 1.0;
+        shear_y[kz] = -sy;
+        let mut shear_z = Vec3::ZERO;
+        shear_z[kz] = sz;
         WatertightRay {
             origin: ray.origin,
             kx,
             ky,
             kz,
-            sx: d[kx] / d[kz],
-            sy: d[ky] / d[kz],
-            sz: 1.0 / d[kz],
+            sx,
+            sy,
+            sz,
+            shear_x,
+            shear_y,
+            shear_z,
         }
     }
 
@@ -67,19 +93,13 @@ impl WatertightRay {
     /// lies outside the interval.
     #[inline(always)]
     pub fn intersect(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriangleHit> {
-        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
-        // Corners relative to the origin, permuted (eq. 3 of the paper).
+        // Corners relative to the origin, permuted and sheared into ray space (eq. 3).
         let a = p0 - self.origin;
         let b = p1 - self.origin;
         let c = p2 - self.origin;
-        let (az, bz, cz) = (a[kz], b[kz], c[kz]);
-        // Shear into ray space.
-        let ax = a[kx] - self.sx * az;
-        let ay = a[ky] - self.sy * az;
-        let bx = b[kx] - self.sx * bz;
-        let by = b[ky] - self.sy * bz;
-        let cx = c[kx] - self.sx * cz;
-        let cy = c[ky] - self.sy * cz;
+        let (ax, ay) = (apply(self.shear_x, a), apply(self.shear_y, a));
+        let (bx, by) = (apply(self.shear_x, b), apply(self.shear_y, b));
+        let (cx, cy) = (apply(self.shear_x, c), apply(self.shear_y, c));
 
         // Scaled barycentrics: edge functions of the edges opposite p0, p1, p2.
         let mut u = cx * by - cy * bx;
@@ -109,8 +129,12 @@ impl WatertightRay {
         }
 
         // Scaled hit distance, tested against the interval before the division.
-        let sz = self.sz;
-        let t_scaled = u * (sz * az) + v * (sz * bz) + w * (sz * cz);
+        let (az, bz, cz) = (
+            apply(self.shear_z, a),
+            apply(self.shear_z, b),
+            apply(self.shear_z, c),
+        );
+        let t_scaled = u * az + v * bz + w * cz;
         let det_sign_neg = det < 0.0;
         let (t_s, det_abs) = if det_sign_neg {
             (-t_scaled, -det)
@@ -239,6 +263,31 @@ mod tests {
             }
         }
         assert!(hits > 1000, "too few hits to mean anything: {hits}");
+    }
+
+    #[test]
+    fn shear_rows_are_bit_identical_to_the_paper_formula() {
+        let mut state = 99u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+        };
+        for _ in 0..10_000 {
+            let ray = Ray::new(
+                Vec3::new(rnd(), rnd(), rnd()),
+                Vec3::new(rnd(), rnd(), rnd()),
+            );
+            let wr = WatertightRay::new(&ray);
+            let v = Vec3::new(rnd(), rnd(), rnd()) * 100.0;
+            let x = v[wr.kx] - wr.sx * v[wr.kz];
+            let y = v[wr.ky] - wr.sy * v[wr.kz];
+            let z = wr.sz * v[wr.kz];
+            assert_eq!(apply(wr.shear_x, v), x);
+            assert_eq!(apply(wr.shear_y, v), y);
+            assert_eq!(apply(wr.shear_z, v), z);
+        }
     }
 
     #[test]
