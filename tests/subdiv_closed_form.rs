@@ -307,3 +307,30 @@ fn loop_rejects_non_triangles_and_refined_topology_is_valid() {
     .unwrap();
     assert_eq!(rebuilt.edge_count(), level.topo.edge_count());
 }
+
+#[test]
+fn dart_limits_are_limits_of_refinement() {
+    // The smooth limit mask applied after k uniform levels converges to the dart's limit
+    // geometrically; limn's dart limit is that limit.
+    use limn::subdiv::limit::limit_point;
+    for (name, scheme, v) in [
+        ("cube_dart.obj", Scheme::CatmullClark, 6u32),
+        ("fan_disk_crease.obj", Scheme::Loop, 0),
+        ("icosahedron_creases.obj", Scheme::Loop, 9),
+    ] {
+        let s = surface(name, scheme);
+        let exact = limit(&s, v as usize);
+        let errors: Vec<f64> = (0..5)
+            .map(|k| {
+                let (level, positions) = s.refine(k + s.stationary_level());
+                let l = limit_point(&level, s.rules(), &positions, v).unwrap();
+                (l.position - exact).length()
+            })
+            .collect();
+        eprintln!("{name}: {errors:?}");
+        for k in 1..errors.len() {
+            assert!(errors[k] < 0.75 * errors[k - 1], "{name}: {errors:?}");
+        }
+        assert!(errors[4] < 0.2 * errors[0]);
+    }
+}

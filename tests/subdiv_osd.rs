@@ -116,6 +116,13 @@ fn check(file: &str) -> usize {
         match (ours, theirs) {
             (None, None) => {}
             (Some(ours), Some((position, normal, rule, boundary))) => {
+                if rule == "dart" {
+                    // OpenSubdiv's Limit applies the smooth mask at darts, which is not the
+                    // dart's eigenvector (limn refines first: see subdiv_closed_form's
+                    // dart_limits_are_limits_of_refinement).
+                    assert_eq!(ours.rule, Rule::Dart, "{file}: vertex {v} rule");
+                    continue;
+                }
                 let d = (ours.position - *position).length();
                 assert!(
                     d <= tolerance,

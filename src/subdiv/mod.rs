@@ -15,9 +15,11 @@
 pub mod bilinear;
 pub mod catmull_clark;
 pub mod crease;
+pub mod eval;
 pub mod level;
 pub mod limit;
 pub mod loop_scheme;
+pub mod patch;
 pub mod rules;
 pub mod stencil;
 pub mod surface;

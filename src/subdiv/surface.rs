@@ -12,7 +12,7 @@ use super::bilinear::Bilinear;
 use super::catmull_clark::CatmullClark;
 use super::crease;
 use super::level::Level;
-use super::limit::{limit_point, LimitPoint};
+use super::limit::LimitPoint;
 use super::loop_scheme::Loop;
 use super::rules::{Rules, Split};
 use super::{Options, Scheme};
@@ -199,7 +199,7 @@ impl SubdivSurface {
         let limits = (0..count as u32)
             .map(|v| {
                 if requested.has_limit(v) {
-                    limit_point(&current, self.rules.as_ref(), &positions, v)
+                    self.exact_limit_point(&current, &positions, v)
                 } else {
                     None
                 }
@@ -329,5 +329,31 @@ impl SubdivSurface {
     /// True if `v` of `level` is a semi-sharp or infinitely sharp feature vertex.
     pub fn is_feature_vertex(level: &Level, v: u32) -> bool {
         level.rule[v as usize] != crease::Rule::Smooth
+    }
+}
+
+impl crate::tess::LimitSurface for SubdivSurface {
+    fn face_count(&self) -> usize {
+        self.cage.face_count()
+    }
+    fn face_vertices(&self, face: usize) -> &[u32] {
+        self.cage.face(face)
+    }
+    fn domain(&self, face: usize) -> Domain {
+        self.face_domain(face)
+    }
+    fn is_hole(&self, face: usize) -> bool {
+        self.base.hole[face]
+    }
+    fn vertex_limit_position(&self, vertex: u32) -> Vec3 {
+        self.limit_positions[vertex as usize]
+    }
+    fn evaluate(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uv: [f32; 2],
+    ) -> crate::tess::LimitSample {
+        self.evaluate_limit(face, subface, uv)
     }
 }

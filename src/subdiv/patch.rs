@@ -1,0 +1,294 @@
+//! Regular patches: the closed-form limit surface where subdivision is stationary and
+//! regular. Catmull-Clark: the uniform bicubic B-spline patch on a 4×4 grid (creases and
+//! boundaries by phantom points 2p₁ − p₂, which reproduce the crease rules). Loop: the
+//! quartic box-spline patch on 12 points (Stam 1998), whose 12 basis polynomials we
+//! derive once from Loop's own rules (see [`loop_basis`]).
+
+use std::sync::OnceLock;
+
+use glam::{DVec2, DVec3};
+
+use super::level::Level;
+use super::loop_scheme::{Loop, LoopWeights};
+use super::rules::Rules;
+use super::stencil::Mask;
+
+/// Position and first derivatives of a patch at a parameter.
+#[derive(Clone, Copy, Debug)]
+pub struct PatchSample {
+    pub position: DVec3,
+    pub du: DVec3,
+    pub dv: DVec3,
+}
+
+/// Uniform cubic B-spline basis and derivative at t ∈ [0, 1].
+fn bspline(t: f64) -> ([f64; 4], [f64; 4]) {
+    let s = 1.0 - t;
+    let b = [
+        s * s * s / 6.0,
+        (3.0 * t * t * t - 6.0 * t * t + 4.0) / 6.0,
+        (-3.0 * t * t * t + 3.0 * t * t + 3.0 * t + 1.0) / 6.0,
+        t * t * t / 6.0,
+    ];
+    let d = [
+        -s * s / 2.0,
+        (3.0 * t * t - 4.0 * t) / 2.0,
+        (-3.0 * t * t + 2.0 * t + 1.0) / 2.0,
+        t * t / 2.0,
+    ];
+    (b, d)
+}
+
+/// Evaluate a bicubic B-spline patch; `grid[i][j]`, i along u, j along v, the patch
+/// spanning grid points 1..2 in both directions.
+pub fn eval_bspline(grid: &[[DVec3; 4]; 4], uv: DVec2) -> PatchSample {
+    let (bu, du) = bspline(uv.x);
+    let (bv, dv) = bspline(uv.y);
+    let mut s = PatchSample {
+        position: DVec3::ZERO,
+        du: DVec3::ZERO,
+        dv: DVec3::ZERO,
+    };
+    for i in 0..4 {
+        for j in 0..4 {
+            let p = grid[i][j];
+            s.position += bu[i] * bv[j] * p;
+            s.du += du[i] * bv[j] * p;
+            s.dv += bu[i] * dv[j] * p;
+        }
+    }
+    s
+}
+
+/// The 12 points of a regular Loop patch, in triangular-lattice coordinates (a, b) with
+/// the patch triangle at (0,0), (1,0), (0,1) and (u, v) = (a, b) inside it.
+pub const LOOP_LATTICE: [(i32, i32); 12] = [
+    (0, 0),
+    (1, 0),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (0, -1),
+    (1, -1),
+    (2, -1),
+    (2, 0),
+    (1, 1),
+    (0, 2),
+    (-1, 2),
+];
+
+/// Lattice directions counter-clockwise, 60° apart.
+pub const LOOP_DIRECTIONS: [(i32, i32); 6] = [(1, 0), (0, 1), (-1, 1), (-1, 0), (0, -1), (1, -1)];
+
+/// Monomials uᵖvᵠ, p + q ≤ 4, in a fixed order.
+const MONOMIALS: [(i32, i32); 15] = [
+    (0, 0),
+    (1, 0),
+    (0, 1),
+    (2, 0),
+    (1, 1),
+    (0, 2),
+    (3, 0),
+    (2, 1),
+    (1, 2),
+    (0, 3),
+    (4, 0),
+    (3, 1),
+    (2, 2),
+    (1, 3),
+    (0, 4),
+];
+
+/// Coefficients of the 12 box-spline basis functions in [`MONOMIALS`].
+///
+/// Derived, not transcribed: on a regular triangulated lattice (valence 6 everywhere)
+/// we put a hat function (1 at one of the 12 points, 0 elsewhere) through two levels of
+/// Loop refinement and take exact limit values (the valence-6 limit mask ½, 1/12) at the
+/// 15 level-2 points (i/4, j/4) of the patch triangle; a quartic is fixed by those 15
+/// values.
+pub fn loop_basis() -> &'static [[f64; 15]; 12] {
+    static BASIS: OnceLock<[[f64; 15]; 12]> = OnceLock::new();
+    BASIS.get_or_init(derive_loop_basis)
+}
+
+fn derive_loop_basis() -> [[f64; 15]; 12] {
+    use crate::mesh::Topology;
+    // A lattice disk of radius R around the patch: 2 refinements disturb 2 rings at
+    // its rim, far from the patch.
+    const R: i32 = 6;
+    let inside = |a: i32, b: i32| {
+        let c = -a - b;
+        a.abs().max(b.abs()).max(c.abs()) <= R
+    };
+    let mut index = std::collections::HashMap::new();
+    let mut points = Vec::new();
+    for a in -R..=R {
+        for b in -R..=R {
+            if inside(a, b) {
+                index.insert((a, b), points.len() as u32);
+                points.push((a, b));
+            }
+        }
+    }
+    let mut offsets = vec![0u32];
+    let mut indices = Vec::new();
+    for &(a, b) in &points {
+        for tri in [
+            [(a, b), (a + 1, b), (a, b + 1)],
+            [(a + 1, b), (a + 1, b + 1), (a, b + 1)],
+        ] {
+            if tri.iter().all(|&(x, y)| inside(x, y)) {
+                indices.extend(tri.iter().map(|k| index[k]));
+                offsets.push(indices.len() as u32);
+            }
+        }
+    }
+    let n = points.len();
+    let topo = Topology::build("loop lattice", n, offsets, indices).expect("lattice is manifold");
+    let ne = topo.edge_count();
+    let nf = topo.face_count();
+    let level = Level::new(topo, vec![0.0; ne], vec![0.0; n], vec![false; nf]);
+    let rules = Loop {
+        weights: LoopWeights::Loop,
+    };
+    let method = crate::mesh::CreaseMethod::Uniform;
+    let (l1, s1) = level
+        .refine(&rules, method, "loop lattice")
+        .expect("refines");
+    let (l2, s2) = l1.refine(&rules, method, "loop lattice").expect("refines");
+    // Lattice coordinates of every level-2 vertex, to find the 15 sample points.
+    let coords0: Vec<DVec2> = points
+        .iter()
+        .map(|&(a, b)| DVec2::new(a as f64, b as f64))
+        .collect();
+    let coords2 = {
+        let mid = |l: &Level, c: &[DVec2]| -> Vec<DVec2> {
+            let mut out = c.to_vec();
+            for e in 0..l.topo.edge_count() as u32 {
+                let [x, y] = l.topo.edge_vertices(e);
+                out.push((c[x as usize] + c[y as usize]) * 0.5);
+            }
+            out
+        };
+        let c1 = mid(&level, &coords0);
+        mid(&l1, &c1)
+    };
+    let samples: Vec<(u32, DVec2)> = (0..=4)
+        .flat_map(|i| (0..=4 - i).map(move |j| DVec2::new(i as f64 / 4.0, j as f64 / 4.0)))
+        .map(|uv| {
+            let v = coords2
+                .iter()
+                .position(|c| (*c - uv).length() < 1e-9)
+                .expect("sample point") as u32;
+            (v, uv)
+        })
+        .collect();
+    let mut basis = [[0.0; 15]; 12];
+    for (k, &(a, b)) in LOOP_LATTICE.iter().enumerate() {
+        let mut hat = vec![0.0f64; n];
+        hat[index[&(a, b)] as usize] = 1.0;
+        let values2 = s2.apply(&s1.apply(&hat));
+        // System: Σ_m c_m · uᵖvᵠ(sample) = limit(sample).
+        let mut rows: Vec<[f64; 16]> = samples
+            .iter()
+            .map(|&(v, uv)| {
+                let mut mask = Mask::new();
+                rules.smooth_limit(&l2, v, &mut mask);
+                let value = super::stencil::apply_mask(&mask, &values2);
+                let mut row = [0.0; 16];
+                for (m, &(p, q)) in MONOMIALS.iter().enumerate() {
+                    row[m] = uv.x.powi(p) * uv.y.powi(q);
+                }
+                row[15] = value;
+                row
+            })
+            .collect();
+        basis[k] = solve15(&mut rows);
+    }
+    basis
+}
+
+/// Gaussian elimination with partial pivoting on a 15×15 augmented system.
+fn solve15(rows: &mut [[f64; 16]]) -> [f64; 15] {
+    for col in 0..15 {
+        let pivot = (col..15)
+            .max_by(|&a, &b| rows[a][col].abs().total_cmp(&rows[b][col].abs()))
+            .unwrap();
+        rows.swap(col, pivot);
+        let pivot_row = rows[col];
+        for (r, row) in rows.iter_mut().enumerate() {
+            if r != col {
+                let f = row[col] / pivot_row[col];
+                for (x, p) in row[col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * p;
+                }
+            }
+        }
+    }
+    std::array::from_fn(|i| rows[i][15] / rows[i][i])
+}
+
+/// Evaluate a regular Loop patch from its 12 points (in [`LOOP_LATTICE`] order).
+pub fn eval_loop(points: &[DVec3; 12], uv: DVec2) -> PatchSample {
+    let basis = loop_basis();
+    let (u, v) = (uv.x, uv.y);
+    let mut s = PatchSample {
+        position: DVec3::ZERO,
+        du: DVec3::ZERO,
+        dv: DVec3::ZERO,
+    };
+    for (k, coeffs) in basis.iter().enumerate() {
+        let (mut b, mut bu, mut bv) = (0.0, 0.0, 0.0);
+        for (m, &(p, q)) in MONOMIALS.iter().enumerate() {
+            let c = coeffs[m];
+            b += c * u.powi(p) * v.powi(q);
+            if p > 0 {
+                bu += c * p as f64 * u.powi(p - 1) * v.powi(q);
+            }
+            if q > 0 {
+                bv += c * q as f64 * u.powi(p) * v.powi(q - 1);
+            }
+        }
+        s.position += b * points[k];
+        s.du += bu * points[k];
+        s.dv += bv * points[k];
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn loop_basis_is_a_partition_of_unity() {
+        for uv in [
+            DVec2::new(0.1, 0.2),
+            DVec2::new(0.5, 0.5),
+            DVec2::new(0.0, 0.0),
+            DVec2::new(0.3, 0.6),
+        ] {
+            let ones = [DVec3::ONE; 12];
+            let s = eval_loop(&ones, uv);
+            assert!((s.position - DVec3::ONE).length() < 1e-9);
+            assert!(s.du.length() < 1e-9 && s.dv.length() < 1e-9);
+        }
+        // Linear precision: lattice coordinates reproduce (u, v).
+        let lin: [DVec3; 12] = std::array::from_fn(|k| {
+            DVec3::new(LOOP_LATTICE[k].0 as f64, LOOP_LATTICE[k].1 as f64, 0.0)
+        });
+        let s = eval_loop(&lin, DVec2::new(0.2, 0.3));
+        assert!((s.position - DVec3::new(0.2, 0.3, 0.0)).length() < 1e-9);
+        assert!((s.du - DVec3::X).length() < 1e-9 && (s.dv - DVec3::Y).length() < 1e-9);
+    }
+
+    #[test]
+    fn bspline_reproduces_linear_functions() {
+        let grid: [[DVec3; 4]; 4] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| DVec3::new(i as f64 - 1.0, j as f64 - 1.0, 0.0))
+        });
+        let s = eval_bspline(&grid, DVec2::new(0.25, 0.75));
+        assert!((s.position - DVec3::new(0.25, 0.75, 0.0)).length() < 1e-12);
+        assert!((s.du - DVec3::X).length() < 1e-12 && (s.dv - DVec3::Y).length() < 1e-12);
+    }
+}
