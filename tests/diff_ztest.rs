@@ -132,7 +132,9 @@ fn a_small_global_bias_shows_in_the_aggregate_z() {
         &mut rng,
     );
     let r = welch_z_test(&reference, &ref_var, &test, &test_var, 0.01, 3);
+    // Measured: 14.07, with no pixel rejected — the per-pixel test alone misses it.
     assert!(r.mean_z_scaled > 6.0, "{}", r.mean_z_scaled);
+    assert_eq!(r.rejected, 0);
 }
 
 #[test]

@@ -328,3 +328,23 @@ fn missing_and_corrupt_files_are_errors() {
     }
     assert!(read_image(Path::new("x.png"), Some("albedo"), false).is_err());
 }
+
+#[test]
+fn absurd_header_sizes_are_errors_not_allocations() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &[u8]); 4] = [
+        ("huge.ppm", b"P6\n4000000000 4000000000\n255\n\x00\x00\x00"),
+        ("huge_ascii.ppm", b"P3 4000000000 4000000000 255 0 0 0"),
+        (
+            "huge.pfm",
+            b"PF\n4000000000 4000000000\n-1.0\n\x00\x00\x00\x00",
+        ),
+        ("zero.ppm", b"P6\n0 1\n255\n"),
+    ];
+    for (name, bytes) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let err = read_image(&path, None, true).unwrap_err();
+        assert!(err.to_string().contains(name), "{err}");
+    }
+}

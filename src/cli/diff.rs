@@ -213,7 +213,7 @@ pub fn run_with_output(args: &DiffArgs, out: &mut dyn Write) -> Result<i32> {
     };
 
     if let Some(path) = &args.heatmap {
-        let (values, opts) = heatmap_values(args, &flip, &errors, metrics.max_abs);
+        let (values, opts) = heatmap_values(args, &flip, &errors, &metrics);
         if let Err(e) = diff::write_heatmap(path, &values, reference.width, reference.height, &opts)
         {
             return report_unreadable(args, out, &e);
@@ -257,12 +257,14 @@ pub fn run_with_output(args: &DiffArgs, out: &mut dyn Write) -> Result<i32> {
     Ok(verdict.exit_code())
 }
 
+/// The heatmap's per-pixel values and legend; the title carries the image-wide mean.
 fn heatmap_values(
     args: &DiffArgs,
     flip: &[f32],
     errors: &[f64],
-    max_abs: f64,
+    m: &diff::Metrics,
 ) -> (Vec<f32>, HeatmapOptions) {
+    let label = |v: f64| diff::heatmap::format_label(v as f32);
     match args.heatmap_metric {
         HeatmapMetric::Flip => (
             flip.to_vec(),
@@ -270,20 +272,25 @@ fn heatmap_values(
                 colormap: args.heatmap_colormap.unwrap_or(Colormap::Magma),
                 min: 0.0,
                 max: args.heatmap_max.unwrap_or(1.0),
-                title: "FLIP".into(),
+                title: format!("FLIP MEAN {}", label(m.flip_mean)),
             },
         ),
         HeatmapMetric::Abs => {
-            let top = args
-                .heatmap_max
-                .unwrap_or(if max_abs > 0.0 { max_abs as f32 } else { 1.0 });
+            let top = args.heatmap_max.unwrap_or(if m.max_abs > 0.0 {
+                m.max_abs as f32
+            } else {
+                1.0
+            });
             (
                 errors.iter().map(|&e| e as f32).collect(),
                 HeatmapOptions {
                     colormap: args.heatmap_colormap.unwrap_or(Colormap::Viridis),
                     min: 0.0,
                     max: top,
-                    title: "ABS ERROR".into(),
+                    title: format!(
+                        "MAX ABS ERROR MEAN {}",
+                        label(errors.iter().sum::<f64>() / errors.len().max(1) as f64)
+                    ),
                 },
             )
         }

@@ -119,8 +119,8 @@ fn sidak_adjust(p: f64, m: f64) -> f64 {
     -((m * (-p).ln_1p()).exp_m1())
 }
 
-/// Runs the test. All four images must have the same size (callers check); `worst_count`
-/// bounds the length of [`ZTestReport::worst`].
+/// Runs the test. `worst_count` bounds the length of [`ZTestReport::worst`].
+/// Panics if the four images differ in size (callers check).
 pub fn welch_z_test(
     reference: &RgbImage,
     reference_variance: &RgbImage,
@@ -129,6 +129,14 @@ pub fn welch_z_test(
     alpha: f64,
     worst_count: usize,
 ) -> ZTestReport {
+    let size = (reference.width, reference.height);
+    for img in [reference_variance, test, test_variance] {
+        assert_eq!(
+            (img.width, img.height),
+            size,
+            "Z-test images differ in size"
+        );
+    }
     let w = reference.width.max(1);
     let mut all: Vec<PixelZ> = Vec::new();
     let mut z_sum = 0.0f64;

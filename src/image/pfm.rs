@@ -55,7 +55,10 @@ pub fn read_pfm(path: &Path) -> Result<RgbImage> {
     }
     let data = header.data_after_single_whitespace()?;
     let (w, h) = (width as usize, height as usize);
-    let expected = w * h * channels * 4;
+    let expected = w
+        .checked_mul(h)
+        .and_then(|n| n.checked_mul(channels * 4))
+        .ok_or_else(|| image_error(path, format!("size {width}x{height} is too large")))?;
     if data.len() < expected {
         return Err(image_error(
             path,

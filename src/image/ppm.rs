@@ -81,7 +81,21 @@ pub fn read_ppm(path: &Path) -> Result<RgbImage> {
             format!("maxval {maxval} outside 1..=65535"),
         ));
     }
-    let count = width as usize * height as usize * channels;
+    let count = (width as usize)
+        .checked_mul(height as usize)
+        .and_then(|n| n.checked_mul(channels))
+        .ok_or_else(|| image_error(path, format!("size {width}x{height} is too large")))?;
+    // Every sample takes at least one byte (binary) or two (ASCII digit and separator), so
+    // a header larger than the file is truncated or corrupt: reject before allocating.
+    if count > bytes.len() {
+        return Err(image_error(
+            path,
+            format!(
+                "data is truncated: {width}x{height} needs more than the file's {} bytes",
+                bytes.len()
+            ),
+        ));
+    }
     let mut samples = Vec::with_capacity(count);
     if ascii {
         for i in 0..count {
