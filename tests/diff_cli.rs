@@ -211,3 +211,31 @@ fn layers_and_raw() {
     assert_eq!(run(&["--layer", "albedo", s(&a), s(&b)]).0, 0);
     assert_eq!(run(&["--layer", "normal", s(&a), s(&b)]).0, 4);
 }
+
+#[test]
+fn flip_mode_follows_the_reference_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.pfm"), dir.path().join("b.pfm"));
+    let (pa, pb) = (dir.path().join("a.png"), dir.path().join("b.png"));
+    let ramp = |k: f32| {
+        RgbImage::from_pixels(16, 8, (0..128).map(|i| [i as f32 / 32.0 * k; 3]).collect()).unwrap()
+    };
+    write_pfm(&a, &ramp(1.0)).unwrap();
+    write_pfm(&b, &ramp(1.2)).unwrap();
+    let opts = limn::image::PngOptions::default();
+    limn::image::write_png(&pa, &ramp(1.0), &opts).unwrap();
+    limn::image::write_png(&pb, &ramp(1.2), &opts).unwrap();
+    let report = |args: &[&str]| -> serde_json::Value {
+        let (_, text) = run(args);
+        serde_json::from_str(text.trim()).unwrap()
+    };
+    let hdr = report(&["--json", s(&a), s(&b)]);
+    assert_eq!(hdr["flip_mode"], "hdr");
+    assert!(hdr["flip_exposures"]["count"].as_u64().unwrap() >= 2);
+    let ldr = report(&["--json", "--flip-mode", "ldr", s(&a), s(&b)]);
+    assert_eq!(ldr["flip_mode"], "ldr");
+    assert!(ldr["flip_exposures"].is_null());
+    // Values up to 4: LDR-FLIP clamps them, HDR-FLIP sees the differences above 1.
+    assert_ne!(hdr["flip_mean"], ldr["flip_mean"]);
+    assert_eq!(report(&["--json", s(&pa), s(&pb)])["flip_mode"], "ldr");
+}

@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 use crate::diff::{
-    self, flip_error_map, judge_errors, max_channel_error, welch_z_test, Colormap, HeatmapOptions,
-    Thresholds, Verdict, ZTestReport,
+    self, flip_error_map, hdr_flip_error_map, judge_errors, max_channel_error, welch_z_test,
+    Colormap, FlipMode, HeatmapOptions, Thresholds, Verdict, ZTestReport,
 };
 use crate::image::read_image;
 use crate::{Error, Result};
@@ -69,6 +69,9 @@ pub struct DiffArgs {
     /// Error at the top of the heatmap's scale [default: 1 for flip, the max error for abs].
     #[arg(long)]
     pub heatmap_max: Option<f32>,
+    /// FLIP variant [default: hdr if the reference is .exr or .pfm, else ldr].
+    #[arg(long, value_enum)]
+    pub flip_mode: Option<FlipMode>,
     /// Pixels per degree of visual angle for FLIP [default: 67.02, the paper's monitor].
     #[arg(long)]
     pub ppd: Option<f32>,
@@ -184,10 +187,29 @@ pub fn run_with_output(args: &DiffArgs, out: &mut dyn Write) -> Result<i32> {
         return Ok(v.exit_code());
     }
 
-    let flip = flip_error_map(&reference, &test, ppd);
+    let flip_mode = args.flip_mode.unwrap_or_else(|| {
+        let ext = args
+            .a
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("exr" | "pfm") => FlipMode::Hdr,
+            _ => FlipMode::Ldr,
+        }
+    });
+    let (flip, exposures) = match flip_mode {
+        FlipMode::Ldr => (flip_error_map(&reference, &test, ppd), None),
+        FlipMode::Hdr => {
+            let (map, e) = hdr_flip_error_map(&reference, &test, ppd);
+            (map, Some(e))
+        }
+    };
     let threshold = thresholds.map_or(Thresholds::default().fail, |t| t.fail);
     let mut metrics = diff::compute_with_flip(&reference, &test, threshold, &flip);
     metrics.flip_ppd = ppd as f64;
+    metrics.flip_mode = flip_mode;
+    metrics.flip_exposures = exposures;
     let errors = max_channel_error(&reference, &test);
     let (mut verdict, counts) = match &thresholds {
         Some(t) => {
@@ -272,7 +294,10 @@ fn heatmap_values(
                 colormap: args.heatmap_colormap.unwrap_or(Colormap::Magma),
                 min: 0.0,
                 max: args.heatmap_max.unwrap_or(1.0),
-                title: format!("FLIP MEAN {}", label(m.flip_mean)),
+                title: match m.flip_mode {
+                    FlipMode::Ldr => format!("FLIP MEAN {}", label(m.flip_mean)),
+                    FlipMode::Hdr => format!("HDR-FLIP MEAN {}", label(m.flip_mean)),
+                },
             },
         ),
         HeatmapMetric::Abs => {
@@ -346,11 +371,18 @@ fn write_summary(
         "  max abs error    {:.6e} at ({}, {}, {channel})",
         m.max_abs, m.max_abs_at[0], m.max_abs_at[1]
     )?;
-    writeln!(
-        out,
-        "  FLIP mean        {:.6} (LDR-FLIP, {:.2} ppd)",
-        m.flip_mean, m.flip_ppd
-    )?;
+    match &m.flip_exposures {
+        None => writeln!(
+            out,
+            "  FLIP mean        {:.6} (LDR-FLIP, {:.2} ppd)",
+            m.flip_mean, m.flip_ppd
+        )?,
+        Some(e) => writeln!(
+            out,
+            "  FLIP mean        {:.6} (HDR-FLIP, {:.2} ppd, {} exposures {:.2} to {:.2} stops)",
+            m.flip_mean, m.flip_ppd, e.count, e.start, e.stop
+        )?,
+    }
     if m.nonfinite_pixels > 0 {
         writeln!(
             out,

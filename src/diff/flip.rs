@@ -360,9 +360,134 @@ pub fn flip_error_map(reference: &RgbImage, test: &RgbImage, ppd: f32) -> Vec<f3
         .collect()
 }
 
+/// Which FLIP variant to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum FlipMode {
+    /// LDR-FLIP on values clamped to [0, 1].
+    Ldr,
+    /// HDR-FLIP: LDR-FLIP over a range of exposures, per-pixel maximum.
+    Hdr,
+}
+
+/// The exposures HDR-FLIP swept, in stops.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct FlipExposures {
+    pub start: f32,
+    pub stop: f32,
+    pub count: u32,
+}
+
+/// ACES filmic curve as fitted by Narkowicz, with the fit's 0.6 pre-exposure folded into
+/// the coefficients (HDR-FLIP's tone mapper): (a x² + b x) / (c x² + d x + e).
+const ACES: [f32; 5] = [
+    0.6 * 0.6 * 2.51,
+    0.6 * 0.03,
+    0.6 * 0.6 * 2.43,
+    0.6 * 0.59,
+    0.14,
+];
+
+fn aces(x: f32) -> f32 {
+    (x * x * ACES[0] + x * ACES[1]) / (x * x * ACES[2] + x * ACES[3] + ACES[4])
+}
+
+fn luminance(c: [f32; 3]) -> f32 {
+    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+}
+
+/// The exposure range of HDR-FLIP (Andersson et al., "Visualizing Errors in Rendered High
+/// Dynamic Range Images", Eurographics 2021, §4): from the exposure at which the reference's
+/// brightest luminance tone-maps to 0.85 to the one at which its median does, in at least
+/// two steps of at most one stop. Where the median luminance is 0 (mostly black renders,
+/// for which the paper's rule has no finite stop), the median of the non-zero luminances
+/// is used instead; an all-black reference gives the single exposure 0 (twice).
+pub fn hdr_flip_exposures(reference: &RgbImage) -> FlipExposures {
+    // Solve tonemap(x) = 0.85 for x: (a − t c) x² + (b − t d) x − t e = 0, larger root.
+    let t = 0.85f32;
+    let (qa, qb, qc) = (ACES[0] - t * ACES[2], ACES[1] - t * ACES[3], -t * ACES[4]);
+    let d1 = -0.5 * (qb / qa);
+    let x_max = d1 + (d1 * d1 - qc / qa).sqrt();
+    let mut lum: Vec<f32> = reference.pixels.iter().map(|&p| luminance(p)).collect();
+    let y_max = lum.iter().copied().fold(f32::MIN, f32::max);
+    if lum.is_empty() || y_max.is_nan() || y_max <= 0.0 {
+        return FlipExposures {
+            start: 0.0,
+            stop: 0.0,
+            count: 2,
+        };
+    }
+    let mid = lum.len() / 2;
+    lum.select_nth_unstable_by(mid, f32::total_cmp);
+    let mut y_median = lum[mid];
+    if y_median <= 0.0 {
+        let mut positive: Vec<f32> = lum.iter().copied().filter(|&v| v > 0.0).collect();
+        let m = positive.len() / 2;
+        positive.select_nth_unstable_by(m, f32::total_cmp);
+        y_median = positive[m];
+    }
+    let start = (x_max / y_max).log2();
+    let stop = (x_max / y_median).log2();
+    FlipExposures {
+        start,
+        stop,
+        count: ((stop - start).ceil() as u32).max(2),
+    }
+}
+
+/// The per-pixel HDR-FLIP error: for each exposure e of [`hdr_flip_exposures`], both
+/// images are scaled by 2^e, tone-mapped with ACES and clamped, and compared with
+/// LDR-FLIP; a pixel's error is its maximum over the exposures. Negative values count as 0.
+pub fn hdr_flip_error_map(
+    reference: &RgbImage,
+    test: &RgbImage,
+    ppd: f32,
+) -> (Vec<f32>, FlipExposures) {
+    let exposures = hdr_flip_exposures(reference);
+    let mut error = vec![0.0f32; reference.pixels.len()];
+    let step = (exposures.stop - exposures.start) / (exposures.count - 1) as f32;
+    for i in 0..exposures.count {
+        let scale = (exposures.start + i as f32 * step).exp2();
+        let tonemap = |img: &RgbImage| RgbImage {
+            pixels: img
+                .pixels
+                .iter()
+                .map(|p| p.map(|v| aces(v.max(0.0) * scale).clamp(0.0, 1.0)))
+                .collect(),
+            ..img.clone()
+        };
+        let ldr = flip_error_map(&tonemap(reference), &tonemap(test), ppd);
+        for (e, v) in error.iter_mut().zip(ldr) {
+            *e = e.max(v);
+        }
+    }
+    (error, exposures)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hdr_exposure_range() {
+        // The tone curve reaches 0.85 at x_max; with luminances 1 (max) and 1/8 (median)
+        // the sweep runs from log2(x_max) over 3 stops.
+        let img = RgbImage::from_pixels(3, 1, vec![[1.0; 3], [0.125; 3], [0.0; 3]]).unwrap();
+        let e = hdr_flip_exposures(&img);
+        assert!((aces(e.start.exp2()) - 0.85).abs() < 1e-5, "{e:?}");
+        assert!(
+            (e.stop - e.start - 3.0).abs() < 1e-5 && e.count == 3,
+            "{e:?}"
+        );
+        // Mostly black: the median of the non-zero pixels stands in.
+        let img = RgbImage::from_pixels(3, 1, vec![[0.0; 3], [0.0; 3], [2.0; 3]]).unwrap();
+        let e = hdr_flip_exposures(&img);
+        assert!(
+            e.start.is_finite() && e.stop == e.start && e.count == 2,
+            "{e:?}"
+        );
+        assert_eq!(hdr_flip_exposures(&RgbImage::new(2, 2)).count, 2);
+    }
 
     #[test]
     fn default_ppd_is_67() {

@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::flip::{flip_error_map, DEFAULT_PPD};
+use super::flip::{flip_error_map, FlipExposures, FlipMode, DEFAULT_PPD};
 use crate::image::RgbImage;
 
 /// Denominator offset of the relative MSE, as in pbrt-v4's `imgtool` and Mitsuba.
@@ -35,9 +35,12 @@ pub struct Metrics {
     pub threshold: f64,
     /// Share of pixels, in percent, whose largest channel difference exceeds `threshold`.
     pub over_threshold_percent: f64,
-    /// Mean LDR-FLIP error in [0, 1] (at `flip_ppd` pixels per degree).
+    /// Mean FLIP error in [0, 1] (`flip_mode`, at `flip_ppd` pixels per degree).
     pub flip_mean: f64,
+    pub flip_mode: FlipMode,
     pub flip_ppd: f64,
+    /// The exposure sweep of HDR-FLIP; `None` for LDR-FLIP.
+    pub flip_exposures: Option<FlipExposures>,
     pub nonfinite_pixels: u64,
 }
 
@@ -76,7 +79,8 @@ pub fn compute(reference: &RgbImage, test: &RgbImage, threshold: f64) -> Metrics
     )
 }
 
-/// [`compute`] with a FLIP map the caller already has (the heatmap needs it too).
+/// [`compute`] with a FLIP map the caller already has (the heatmap needs it too). The
+/// FLIP fields say LDR at the default ppd; a caller with another map sets them.
 pub fn compute_with_flip(
     reference: &RgbImage,
     test: &RgbImage,
@@ -144,7 +148,9 @@ pub fn compute_with_flip(
         threshold,
         over_threshold_percent: 100.0 * over as f64 / pixels,
         flip_mean,
+        flip_mode: FlipMode::Ldr,
         flip_ppd: DEFAULT_PPD as f64,
+        flip_exposures: None,
         nonfinite_pixels: nonfinite,
     }
 }

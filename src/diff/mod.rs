@@ -5,7 +5,9 @@ pub mod flip;
 pub mod metrics;
 pub mod verdict;
 
-pub use flip::{flip_error_map, DEFAULT_PPD};
+pub use flip::{
+    flip_error_map, hdr_flip_error_map, hdr_flip_exposures, FlipExposures, FlipMode, DEFAULT_PPD,
+};
 pub use metrics::{compute, compute_with_flip, max_channel_error, Metrics};
 pub use verdict::{judge, judge_errors, Counts, Thresholds, Verdict};
 pub mod ztest;

@@ -38,6 +38,13 @@ def write_pfm_grey(path, values):
         f.write(values[::-1].astype("<f4").tobytes())
 
 
+def write_pfm_rgb(path, rgb):
+    h, w, _ = rgb.shape
+    with open(path, "wb") as f:
+        f.write(b"PF\n%d %d\n-1.0\n" % (w, h))
+        f.write(rgb[::-1].astype("<f4").tobytes())
+
+
 def to8(x):
     return np.clip(np.round(np.clip(x, 0.0, 1.0) * 255.0), 0, 255).astype(np.uint8)
 
@@ -79,7 +86,33 @@ for name, (ref, test) in pairs.items():
     summary[name] = {"mean": float(mean), "max": float(error_map.max()), "ppd": float(params["ppd"])}
     print(name, summary[name])
 
+# HDR pairs: linear float32 images (stored as PFM, exactly), compared with HDR-FLIP.
+hdr_pairs = {}
+sky = np.stack([0.5 + 3.0 * v, 0.8 + 2.0 * v, 2.0 + 1.0 * u], axis=-1)
+sky[8:12, 30:34] = [60.0, 50.0, 40.0]  # a light source
+hdr_pairs["hdr_sky_scaled_noisy"] = (sky, sky * 1.08 + np.abs(rng.normal(0.0, 0.05, sky.shape)))
+room = 0.02 + 0.3 * ((xx // 8 + yy // 5) % 3)[..., None] * np.array([1.0, 0.8, 0.6])
+room[:, :6] = 0.0  # a black strip: the median stays positive
+hdr_pairs["hdr_room_fireflies"] = (room, room.copy())
+hdr_pairs["hdr_room_fireflies"][1][[5, 17, 33], [40, 11, 25]] = [[25.0, 25.0, 25.0]] * 3
+
+hdr_summary = {}
+for name, (ref, test) in hdr_pairs.items():
+    ref, test = ref.astype(np.float32), test.astype(np.float32)
+    write_pfm_rgb(f"{name}_ref.pfm", ref)
+    write_pfm_rgb(f"{name}_test.pfm", test)
+    error_map, mean, params = flip.evaluate(ref, test, "HDR", applyMagma=False)
+    error_map = np.asarray(error_map, dtype=np.float32)
+    if error_map.ndim == 3:
+        error_map = error_map[..., 0]
+    write_pfm_grey(f"{name}_flip.pfm", error_map)
+    hdr_summary[name] = {"mean": float(mean), "max": float(error_map.max()), "ppd": float(params["ppd"]),
+                         "start_exposure": float(params["startExposure"]),
+                         "stop_exposure": float(params["stopExposure"]),
+                         "exposures": int(params["numExposures"])}
+    print(name, hdr_summary[name])
+
 with open("flip_reference.json", "w") as f:
-    json.dump({"tool": "flip-evaluator 1.7 (pip), flip.evaluate(ref, test, 'LDR')", "pairs": summary},
-              f, indent=2)
+    json.dump({"tool": "flip-evaluator 1.7 (pip), flip.evaluate(ref, test, 'LDR' or 'HDR')",
+               "pairs": summary, "hdr_pairs": hdr_summary}, f, indent=2)
     f.write("\n")
