@@ -20,15 +20,17 @@ pub struct BoundaryPoint {
     pub uv: [f32; 2],
 }
 
-/// Interior vertices to evaluate, triangles, and interior grid cells (quads, both
-/// counter-clockwise in (u, v)). Cells are left whole so the caller can split each
-/// along its shorter diagonal once the corners are evaluated: on sheared cells (the
-/// acute centre corner of an n-gon sub-face) the longer diagonal deviates most from
-/// the surface.
+/// Interior vertices to evaluate, the outer ring's triangles, the regular interior's
+/// triangles (triangle domains) and cells (quad domains), all counter-clockwise in
+/// (u, v). Quad cells are left whole so the caller can split each along its shorter
+/// diagonal once the corners are evaluated, and ring triangles may be flipped (see
+/// [`flip_long_edges`]): on sheared cells (the acute centre corner of an n-gon
+/// sub-face) the longer diagonal deviates most from the surface.
 #[derive(Default, Debug)]
 pub struct PatchPattern {
     pub interior_uvs: Vec<[f32; 2]>,
     pub triangles: Vec<[VRef; 3]>,
+    pub grid_triangles: Vec<[VRef; 3]>,
     pub quads: Vec<[VRef; 4]>,
 }
 
@@ -91,14 +93,12 @@ fn quad(edges: &[Vec<BoundaryPoint>], nu: u32, nv: u32) -> PatchPattern {
     }
     for j in 1..nv - 1 {
         for i in 1..nu - 1 {
-            let (p00, p10, p11, p01) = (
+            out.quads.push([
                 grid(i, j),
                 grid(i + 1, j),
                 grid(i + 1, j + 1),
                 grid(i, j + 1),
-            );
-            out.triangles.push([p00, p10, p11]);
-            out.triangles.push([p00, p11, p01]);
+            ]);
         }
     }
     let at = |out: &PatchPattern, i: u32, j: u32| BoundaryPoint {
@@ -149,11 +149,11 @@ fn triangle(edges: &[Vec<BoundaryPoint>], n: u32) -> PatchPattern {
     for j in 1..n - 1 {
         for i in 1..n - j {
             if i + j + 1 < n {
-                out.triangles
+                out.grid_triangles
                     .push([grid(i, j), grid(i + 1, j), grid(i, j + 1)]);
             }
             if i + j + 2 < n {
-                out.triangles
+                out.grid_triangles
                     .push([grid(i + 1, j), grid(i + 1, j + 1), grid(i, j + 1)]);
             }
         }
@@ -341,6 +341,7 @@ mod tests {
         let mut area = 0.0f64;
         let mut directed = std::collections::HashMap::new();
         let mut triangles = pattern.triangles.clone();
+        triangles.extend(&pattern.grid_triangles);
         for q in &pattern.quads {
             triangles.push([q[0], q[1], q[2]]);
             triangles.push([q[0], q[2], q[3]]);
@@ -465,16 +466,10 @@ mod tests {
     #[test]
     fn uniform_quad_has_two_triangles_per_cell() {
         let edges = boundary(PatchKind::Quad, &[6, 6, 6, 6]);
-        assert_eq!(
-            triangulate(PatchKind::Quad, &edges, (6, 6)).triangles.len(),
-            72
-        );
+        let quad = triangulate(PatchKind::Quad, &edges, (6, 6));
+        assert_eq!(quad.triangles.len() + 2 * quad.quads.len(), 72);
         let edges = boundary(PatchKind::Triangle, &[6, 6, 6]);
-        assert_eq!(
-            triangulate(PatchKind::Triangle, &edges, (6, 6))
-                .triangles
-                .len(),
-            36
-        );
+        let tri = triangulate(PatchKind::Triangle, &edges, (6, 6));
+        assert_eq!(tri.triangles.len() + tri.grid_triangles.len(), 36);
     }
 }

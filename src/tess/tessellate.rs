@@ -318,17 +318,10 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
                 })
                 .collect();
             let mut triangles = pat.triangles;
-            triangles.reserve(2 * pat.quads.len());
-            for q in &pat.quads {
-                // Grid cells are interior: all four corners are local vertices.
-                let p = q.map(|v| vertices[(v & !INTERIOR) as usize].position);
-                if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
-                    triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
-                } else {
-                    triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
-                }
-            }
-            // Shared (boundary) vertices of this patch: position and this patch's uv.
+            // Flips only among the ring (stitched) triangles, where long diagonals arise
+            // (e.g. the acute centre corner of an n-gon sub-face); grid cells were split
+            // along their shorter diagonal. Shared (boundary) vertices: position and this
+            // patch's uv.
             let mut shared: DetHashMap<VRef, (Vec3, [f32; 2])> = DetHashMap::default();
             for p in boundary.iter().flatten() {
                 shared.insert(p.vertex, (shared_position(p.vertex), p.uv));
@@ -351,6 +344,17 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
                     }
                 },
             );
+            triangles.reserve(pat.grid_triangles.len() + 2 * pat.quads.len());
+            triangles.extend(&pat.grid_triangles);
+            for q in &pat.quads {
+                // Grid cells are interior: all four corners are local vertices.
+                let p = q.map(|v| vertices[(v & !INTERIOR) as usize].position);
+                if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
+                    triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
+                } else {
+                    triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
+                }
+            }
             (vertices, triangles)
         })
         .collect();
