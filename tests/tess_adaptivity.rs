@@ -254,3 +254,16 @@ fn invalid_options_are_errors() {
         assert_eq!(err.exit_code(), 2, "{err}");
     }
 }
+
+#[test]
+fn output_too_large_for_32_bit_indices_is_an_error_not_an_allocation() {
+    // 6 faces at 2^16 segments per edge would be ~2.6·10¹⁰ vertices.
+    let opts = TessOptions {
+        max_level: 16,
+        ..screen(camera(2.9), 1e-6)
+    };
+    let err = tessellate(&sphere(), &opts)
+        .err()
+        .expect("must be rejected");
+    assert!(err.to_string().contains("max_level"), "{err}");
+}

@@ -161,8 +161,18 @@ fn check_vertices(name: &str, surface: &dyn LimitSurface, mesh: &TriMesh) {
             "{name}: vertex {i} normal not unit"
         );
     }
-    for t in &mesh.triangles {
+    for (i, t) in mesh.triangles.iter().enumerate() {
         assert!(t.iter().all(|&v| (v as usize) < mesh.positions.len()));
+        // Counter-clockwise seen from the side the limit normals point to.
+        let [a, b, c] = mesh.corners(i);
+        let geometric = (b - a).cross(c - a);
+        let shading: Vec3 = t.iter().map(|&v| normals[v as usize]).sum();
+        if geometric.length() > 1e-9 {
+            assert!(
+                geometric.dot(shading) > 0.0,
+                "{name}: triangle {i} wound against its normals"
+            );
+        }
     }
 }
 

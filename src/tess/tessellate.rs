@@ -253,10 +253,51 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         }
     };
 
+    // Inner rates, and a bound on the output before anything large is allocated: vertex
+    // indices (and the interior flag bit) must fit in 31 bits.
+    let inner_rates: Vec<(u32, u32)> = patches
+        .par_iter()
+        .map(|patch| {
+            let (su, sv) = inner_segments(surface, patch, opts);
+            (to_rate(su, max_rate), to_rate(sv, max_rate))
+        })
+        .collect();
+    let patch_vertices: u64 = patches
+        .iter()
+        .zip(&inner_rates)
+        .map(|(patch, &(iu, iv))| {
+            let edge_rate = |k: usize| -> u64 {
+                let pieces = &patch.edges[k].pieces;
+                pieces.iter().map(|p| rates[p.curve as usize] as u64).sum()
+            };
+            match patch.kind {
+                PatchKind::Quad => {
+                    let nu = (iu as u64).max(edge_rate(0)).max(edge_rate(2));
+                    let nv = (iv as u64).max(edge_rate(1)).max(edge_rate(3));
+                    (nu + 1) * (nv + 1)
+                }
+                PatchKind::Triangle => {
+                    let n = (iu as u64)
+                        .max(edge_rate(0))
+                        .max(edge_rate(1))
+                        .max(edge_rate(2));
+                    (n + 1) * (n + 2) / 2
+                }
+            }
+        })
+        .sum();
+    if patch_vertices >= INTERIOR as u64 {
+        return Err(crate::Error::Usage(format!(
+            "tessellation would have about {patch_vertices} vertices (limit 2^31): lower \
+             max_level or raise the dicing rate"
+        )));
+    }
+
     // 3. Patches, in parallel; interior vertices local to each patch.
     let patterns: Vec<(Vec<Vertex>, Vec<[VRef; 3]>)> = patches
         .par_iter()
-        .map(|patch| {
+        .zip(inner_rates.par_iter())
+        .map(|(patch, &inner)| {
             let corner_uvs = patch.kind.corner_uvs();
             let n = patch.corners.len();
             let boundary: Vec<Vec<BoundaryPoint>> = (0..n)
@@ -302,8 +343,6 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
                     line
                 })
                 .collect();
-            let (su, sv) = inner_segments(surface, patch, opts);
-            let inner = (to_rate(su, max_rate), to_rate(sv, max_rate));
             let pat = pattern::triangulate(patch.kind, &boundary, inner);
             let vertices: Vec<Vertex> = pat
                 .interior_uvs
@@ -363,11 +402,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let interior_total: usize = patterns.iter().map(|(v, _)| v.len()).sum();
     let triangle_total: usize = patterns.iter().map(|(_, t)| t.len()).sum();
     let vertex_total = shared_count as usize + interior_total;
-    if vertex_total >= INTERIOR as usize {
-        return Err(crate::Error::Usage(format!(
-            "tessellation would have {vertex_total} vertices (limit 2^31): lower max_level or raise the dicing rate"
-        )));
-    }
+    debug_assert!(vertex_total < INTERIOR as usize, "bounded above");
     let mut positions = Vec::with_capacity(vertex_total);
     let mut normals = Vec::with_capacity(vertex_total);
     let mut params = Vec::with_capacity(vertex_total);
