@@ -4,6 +4,28 @@
 //! The seam between subdivision and tessellation is [`LimitSurface`]: the tessellator
 //! only asks a surface for its base faces, their parametric domains and exact limit
 //! evaluation; it never sees masks or crease rules.
+//!
+//! * [`edges`]: the shared skeleton (points and edge curves with canonical keys and
+//!   directions, and the patches that use them);
+//! * [`rates`]: edge rates from a screen-space dicing rate or object-space tolerances;
+//! * [`pattern`]: per-patch stitching patterns in (u, v);
+//! * [`tessellate()`]: evaluation once per shared point, patches in parallel, assembly
+//!   in face order; [`ply`] writes the result; [`check`] verifies watertightness.
+//!
+//! See docs/tessellation.md for the conventions and why the output is crack-free.
+//!
+//! ```
+//! use glam::Vec3;
+//! use limn::geometry::Camera;
+//! use limn::tess::test_surfaces::{PolygonCage, SphereSurface};
+//! use limn::tess::{tessellate, TessOptions};
+//!
+//! let surface = SphereSurface { cage: PolygonCage::cube(), radius: 1.0 };
+//! let camera = Camera::look_at(Vec3::new(0.0, -4.0, 0.0), Vec3::ZERO, Vec3::Z, 40.0, 64, 64);
+//! let opts = TessOptions { dicing_rate: 2.0, ..TessOptions::screen_space(camera) };
+//! let t = tessellate(&surface, &opts).unwrap();
+//! assert_eq!(t.stats.triangles, t.mesh.triangle_count());
+//! ```
 
 use glam::Vec3;
 
