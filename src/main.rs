@@ -15,12 +15,15 @@ struct Cli {
 enum Command {
     /// Render a scene file (or the embedded showcase) to EXR / PNG.
     Render(limn::cli::render::RenderArgs),
+    /// Export a scene to Embree 3 tutorial XML or POV-Ray 3.7 SDL (reference renders).
+    Export(limn::cli::export::ExportArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Render(args) => limn::cli::render::run(args).map(|()| 0),
+        Command::Export(args) => limn::cli::export::run(args).map(|()| 0),
     };
     match result {
         Ok(code) => std::process::exit(code),

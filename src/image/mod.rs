@@ -6,7 +6,7 @@
 //! Float formats (EXR, PFM) hold linear values as they are. Every write goes to a
 //! temporary file in the destination directory and is renamed into place.
 
-mod atomic;
+pub mod atomic;
 mod exr_io;
 mod pfm;
 mod png_io;
