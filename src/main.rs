@@ -24,6 +24,8 @@ enum Command {
     Figure(limn::cli::figure::FigureArgs),
     /// Compare two images (EXR, PNG, PFM, PPM); exit codes as OpenImageIO's idiff.
     Diff(limn::cli::diff::DiffArgs),
+    /// Export a scene to Embree 3 tutorial XML or POV-Ray 3.7 SDL (reference renders).
+    Export(limn::cli::export::ExportArgs),
 }
 
 fn main() {
@@ -34,6 +36,7 @@ fn main() {
         Command::Subdiv(args) => limn::cli::subdiv::run(args).map(|()| 0),
         Command::Diff(args) => limn::cli::diff::run(args),
         Command::Figure(args) => limn::cli::figure::run(args).map(|()| 0),
+        Command::Export(args) => limn::cli::export::run(args).map(|()| 0),
     };
     match result {
         Ok(code) => std::process::exit(code),
