@@ -85,10 +85,14 @@ fn nonfinite_values_are_counted_not_averaged() {
     assert!(close(m.mae, 0.25 / 3.0, 1e-12));
     assert_eq!(m.over_threshold_percent, 100.0);
     assert_eq!(max_channel_error(&a, &b)[0], f64::INFINITY);
-    // NaN equal to NaN in the same place is not a difference.
+    // A NaN is always a difference, even against a NaN (a regression test must not pass
+    // a broken reference); equal infinities are not.
     let c = img(1, 1, vec![[f32::NAN, 0.0, 0.0]]);
     assert_eq!(compute(&c, &c, 0.0).nonfinite_pixels, 1);
     assert_eq!(max_channel_error(&c, &c), vec![f64::INFINITY]);
+    let inf = img(1, 1, vec![[f32::INFINITY, 0.0, 0.0]]);
+    assert_eq!(compute(&inf, &inf, 0.0).nonfinite_pixels, 0);
+    assert_eq!(max_channel_error(&inf, &inf), vec![0.0]);
 }
 
 /// The pair measured with idiff: 10x10 grey 0.5, one pixel's red raised to 0.75.

@@ -11,9 +11,9 @@ use crate::image::RgbImage;
 /// Denominator offset of the relative MSE, as in pbrt-v4's `imgtool` and Mitsuba.
 pub const REL_MSE_EPSILON: f64 = 1e-2;
 
-/// Every metric `limn diff` reports. Non-finite differences (a NaN or infinity in either
-/// image where the other differs) are left out of the means and counted in
-/// `nonfinite_pixels`; they always count as over any threshold.
+/// Every metric `limn diff` reports. Pixels with a non-finite difference (any NaN, even
+/// against a NaN, or an infinity against anything but the same infinity) are left out of
+/// the means and counted in `nonfinite_pixels`; they always count as over any threshold.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Metrics {
     pub width: u32,
@@ -69,7 +69,7 @@ pub fn max_channel_error(reference: &RgbImage, test: &RgbImage) -> Vec<f64> {
 }
 
 /// Computes all metrics. `threshold` is the per-pixel limit for `over_threshold_percent`.
-/// Panics if the sizes differ (see [`super::compare`], which checks).
+/// Panics if the sizes differ (callers check, as [`super::judge`] and `limn diff` do).
 pub fn compute(reference: &RgbImage, test: &RgbImage, threshold: f64) -> Metrics {
     compute_with_flip(
         reference,
