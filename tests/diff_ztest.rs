@@ -110,6 +110,11 @@ fn a_biased_patch_fails_and_is_the_worst() {
     assert!(!r.passed);
     assert!(r.p_value < 1e-3, "{}", r.p_value);
     assert!(r.rejected >= 5);
+    // 9 pixels × 3 channels of 4608 tests is 0.59 %: Mitsuba's 0.25 % allowance still fails
+    // it, a 1 % allowance would not.
+    assert!(r.rejected <= 27);
+    assert!(!r.passes_with(0.25));
+    assert!(r.passes_with(1.0));
     assert_eq!(r.worst.len(), 5);
     for p in &r.worst {
         assert!((20..23).contains(&p.x) && (10..13).contains(&p.y), "{p:?}");

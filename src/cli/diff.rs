@@ -85,6 +85,10 @@ pub struct DiffArgs {
     /// Family-wise significance level of the variance test (Šidák-corrected per test).
     #[arg(long, default_value_t = 0.01)]
     pub alpha: f64,
+    /// Percentage of pixel channels the variance test may reject and still pass (Mitsuba 3
+    /// uses 0.25 as a margin for heavy-tailed noise).
+    #[arg(long, default_value_t = 0.0)]
+    pub variance_allow_percent: f64,
 }
 
 impl DiffArgs {
@@ -144,6 +148,12 @@ pub fn run_with_output(args: &DiffArgs, out: &mut dyn Write) -> Result<i32> {
         return Err(Error::Usage(format!(
             "--alpha must lie in (0, 1), got {}",
             args.alpha
+        )));
+    }
+    if !(0.0..=100.0).contains(&args.variance_allow_percent) {
+        return Err(Error::Usage(format!(
+            "--variance-allow-percent must lie in [0, 100], got {}",
+            args.variance_allow_percent
         )));
     }
     let ppd = args.ppd.unwrap_or(diff::DEFAULT_PPD);
@@ -225,7 +235,8 @@ pub fn run_with_output(args: &DiffArgs, out: &mut dyn Write) -> Result<i32> {
             (Ok(a), Ok(b)) => (a, b),
             (Err(e), _) | (_, Err(e)) => return report_unreadable(args, out, &e),
         };
-        let report = welch_z_test(&reference, &rv, &test, &tv, args.alpha, 10);
+        let mut report = welch_z_test(&reference, &rv, &test, &tv, args.alpha, 10);
+        report.passed = report.passes_with(args.variance_allow_percent);
         if !report.passed {
             verdict = verdict.worst(Verdict::Failure);
         }

@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::flip::{flip_error_map, FlipExposures, FlipMode, DEFAULT_PPD};
 use crate::image::RgbImage;
 
-/// Denominator offset of the relative MSE, as in pbrt-v4's `imgtool` and Mitsuba.
+/// Denominator offset of the relative MSE, d² / (ref² + ε): keeps black pixels finite.
 pub const REL_MSE_EPSILON: f64 = 1e-2;
 
 /// Every metric `limn diff` reports. Pixels with a non-finite difference (any NaN, even

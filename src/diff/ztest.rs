@@ -9,7 +9,9 @@
 //! approximately standard normal (central limit theorem, many samples per pixel).
 //! With m tests at family-wise level α, each is run at α₁ = 1 − (1 − α)^(1/m); the
 //! comparison fails if any p-value falls below α₁, i.e. if the Šidák-adjusted smallest
-//! p-value 1 − (1 − p_min)^m is below α.
+//! p-value 1 − (1 − p_min)^m is below α. (Mitsuba counts m in pixels and accepts up to
+//! 0.25 % rejected channels; here m counts pixel channels, the number of tests actually
+//! made, and the allowance is opt-in: [`ZTestReport::passes_with`].)
 
 use serde::Serialize;
 
@@ -46,6 +48,8 @@ pub struct ZTestReport {
     pub p_value: f64,
     /// Tests whose p-value is below α₁.
     pub rejected: u64,
+    /// No test rejected (the strict family-wise test); `limn diff` replaces it with
+    /// [`ZTestReport::passes_with`] its `--variance-allow-percent`.
     pub passed: bool,
     /// Mean z over all tests times sqrt(m): standard normal if pixels are independent and
     /// unbiased; a large |value| hints at a global bias too small for any single pixel.
@@ -117,6 +121,15 @@ fn sidak_adjust(p: f64, m: f64) -> f64 {
         return 1.0;
     }
     -((m * (-p).ln_1p()).exp_m1())
+}
+
+impl ZTestReport {
+    /// Whether at most `allowed_percent` % of the tests were rejected. 0 is the strict
+    /// family-wise test ([`ZTestReport::passed`]); Mitsuba 3's render tests allow 0.25 %
+    /// as a margin for pixels whose few samples make z far from normal (fireflies).
+    pub fn passes_with(&self, allowed_percent: f64) -> bool {
+        self.rejected as f64 <= allowed_percent / 100.0 * self.tests as f64
+    }
 }
 
 /// Runs the test. `worst_count` bounds the length of [`ZTestReport::worst`].
