@@ -29,7 +29,7 @@ pub fn resolve_tessellation(
     scene: &TessellationDesc,
 ) -> ResolvedTessellation {
     ResolvedTessellation {
-        mode: object.mode.or(scene.mode).unwrap_or(TessModeDesc::Uniform),
+        mode: object.mode.or(scene.mode).unwrap_or(TessModeDesc::Adaptive),
         dicing_rate: object.dicing_rate.or(scene.dicing_rate).unwrap_or(1.0),
         max_level: object.max_level.or(scene.max_level).unwrap_or(6),
         offscreen: object.offscreen.or(scene.offscreen).unwrap_or(8.0),
@@ -129,10 +129,7 @@ pub fn tessellate_object(
             opts.max_level = t.max_level;
             opts.offscreen = t.offscreen;
             opts.validate()?;
-            let _ = (&opts, tessellate as fn(_, _) -> _);
-            return Err(crate::Error::Usage(
-                "adaptive tessellation is not wired yet".into(),
-            ));
+            tessellate(&surface, &opts)?.mesh
         }
     };
     // A mirroring transform turned the cage inside out: restore outward winding.
