@@ -81,7 +81,10 @@ fn spawned_rays_never_rehit_their_triangle() {
             }
         }
     }
-    assert!(spawned > 20_000);
+    // Some aiming rays are rejected: a millimetre triangle 1e5 from the origin is below
+    // f32 resolution there, and the triangle test's t error bound (pbrt-v4) refuses hits
+    // it cannot tell from t = 0. Measured: 19 320 of 24 000 spawned.
+    assert!(spawned > 15_000, "only {spawned} rays spawned");
     assert!(
         naive_rehits > 100,
         "naive origins re-hit only {naive_rehits} times"

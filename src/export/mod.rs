@@ -91,8 +91,7 @@ pub fn collect_objects(
         let geometry = match obj {
             ObjectDesc::Subdiv(s) if cages && s.scheme.parse() == Ok(Scheme::CatmullClark) => {
                 let world_from_object = crate::scene::build::transform_matrix(transform);
-                let surface =
-                    crate::scene::subdiv::build_surface(file, i, s, &world_from_object)?;
+                let surface = crate::scene::subdiv::build_surface(file, i, s, &world_from_object)?;
                 let mut cage = refined_cage(&surface, opts.prerefine as usize);
                 if world_from_object.matrix3.determinant() < 0.0 {
                     for f in &mut cage.faces {
@@ -124,7 +123,9 @@ pub fn refined_cage(surface: &crate::subdiv::SubdivSurface, levels: usize) -> Su
         .filter(|&f| level.hole[f as usize])
         .collect();
     let edge_creases = (0..topo.edge_count() as u32)
-        .filter(|&e| !topo.is_boundary_edge(e) && crease::is_sharp(level.edge_sharpness[e as usize]))
+        .filter(|&e| {
+            !topo.is_boundary_edge(e) && crease::is_sharp(level.edge_sharpness[e as usize])
+        })
         .map(|e| (topo.edge_vertices(e), level.edge_sharpness[e as usize]))
         .collect();
     let vertex_creases = (0..topo.vertex_count() as u32)
@@ -210,8 +211,7 @@ pub(crate) fn vec3(v: Vec3) -> String {
 /// Quote an argument for a POSIX shell when it needs it.
 pub(crate) fn shell_quote(s: &str) -> String {
     if !s.is_empty()
-        && s
-            .chars()
+        && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || "-_./=+:,".contains(c))
     {
         s.to_string()
