@@ -44,11 +44,31 @@ impl TrianglePack {
 
 /// Per-lane intermediate values of the watertight test.
 struct Lanes {
+    /// Ray-space corner coordinates `[corner][lane]`, kept for the t error bound.
+    x: [[f32; PACK]; 3],
+    y: [[f32; PACK]; 3],
+    z: [[f32; PACK]; 3],
     u: [f32; PACK],
     v: [f32; PACK],
     w: [f32; PACK],
     t_scaled: [f32; PACK],
     det: [f32; PACK],
+}
+
+impl Lanes {
+    /// pbrt-v4's bound on the rounding error of lane `i`'s hit distance (see
+    /// `WatertightRay::t_error_bound`): hits at or below it are not trusted.
+    #[inline(always)]
+    fn t_error_bound(&self, ray: &WatertightRay, i: usize, inv_det: f32) -> f32 {
+        let c = |a: &[[f32; PACK]; 3]| [a[0][i], a[1][i], a[2][i]];
+        ray.t_error_bound(
+            c(&self.x),
+            c(&self.y),
+            c(&self.z),
+            [self.u[i], self.v[i], self.w[i]],
+            inv_det,
+        )
+    }
 }
 
 /// Bit `lane` set for each lane whose value satisfies `f`.
@@ -82,6 +102,9 @@ impl WatertightRay {
             }
         }
         let mut l = Lanes {
+            x,
+            y,
+            z,
             u: [0.0; PACK],
             v: [0.0; PACK],
             w: [0.0; PACK],
@@ -148,7 +171,7 @@ impl WatertightRay {
             }
             let inv_det = 1.0 / l.det[lane];
             let t = l.t_scaled[lane] * inv_det;
-            if t > 0.0 && t < t_best {
+            if t > 0.0 && t < t_best && t > l.t_error_bound(self, lane, inv_det) {
                 t_best = t;
                 best = Some((
                     lane,
@@ -184,8 +207,9 @@ impl WatertightRay {
         while hit != 0 {
             let lane = hit.trailing_zeros() as usize;
             hit &= hit - 1;
-            let t = l.t_scaled[lane] * (1.0 / l.det[lane]);
-            if t > 0.0 && t < t_max {
+            let inv_det = 1.0 / l.det[lane];
+            let t = l.t_scaled[lane] * inv_det;
+            if t > 0.0 && t < t_max && t > l.t_error_bound(self, lane, inv_det) {
                 return true;
             }
         }

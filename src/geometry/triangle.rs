@@ -170,9 +170,10 @@ impl WatertightRay {
 
 impl WatertightRay {
     /// δt of pbrt-v4: a bound on the rounding error of the computed hit distance, from the
-    /// sheared corner coordinates, the edge functions and 1/det.
+    /// ray-space corner coordinates (z already scaled by `sz`), the edge functions and
+    /// 1/det.
     #[inline(always)]
-    fn t_error_bound(
+    pub(crate) fn t_error_bound(
         &self,
         xs: [f32; 3],
         ys: [f32; 3],
@@ -181,7 +182,7 @@ impl WatertightRay {
         inv_det: f32,
     ) -> f32 {
         let max_abs = |a: [f32; 3]| a[0].abs().max(a[1].abs()).max(a[2].abs());
-        let max_zt = max_abs(zs.map(|z| z * self.sz));
+        let max_zt = max_abs(zs);
         let max_xt = max_abs(xs);
         let max_yt = max_abs(ys);
         let delta_z = gamma(3) * max_zt;
