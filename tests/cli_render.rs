@@ -114,6 +114,7 @@ const BAD_SCENES: &[(&str, &str, &[&str])] = &[
     ("zero spp", "[film]\nspp = 0\n", &["bad.toml:2:", "film.spp"]),
     ("nan", "[camera]\nposition = [nan, 0, 1]\n", &["bad.toml:2:", "camera.position", "finite"]),
     ("fov", "[camera]\nfov = 190\n", &["bad.toml:2:", "camera.fov"]),
+    ("dicing camera", "[tessellation]\ndicing_camera = { position = [0, 0, 1], look_at = [0, 0, 1] }\n", &["bad.toml:2:", "tessellation.dicing_camera.look_at"]),
     ("bad light type", "[[lights]]\ntype = \"laser\"\n", &["bad.toml:", "lights[0]", "laser"]),
     ("unknown material", "[[objects]]\ntype = \"mesh\"\nmaterial = \"gold\"\npositions = [[0,0,0],[1,0,0],[0,1,0]]\nfaces = [[0,1,2]]\n", &["bad.toml:3:", "objects[0].material", "gold"]),
     ("no geometry", "[[objects]]\ntype = \"mesh\"\n", &["bad.toml:1:", "objects[0]", "file"]),

@@ -62,7 +62,12 @@ const DEFAULT_MATERIAL: &str = "<default grey>";
 
 pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> {
     let desc = &file.desc;
-    let camera = build_camera(desc, opts);
+    let camera = build_camera(&desc.camera, desc, opts);
+    let dicing_camera = desc
+        .tessellation
+        .dicing_camera
+        .as_ref()
+        .map(|c| build_camera(c, desc, opts));
 
     // Materials: index 0 is the default grey; named ones follow in name order.
     let mut materials = vec![Material::diffuse(DEFAULT_MATERIAL, Vec3::splat(0.8))];
@@ -153,7 +158,7 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
                 s,
                 &desc.tessellation,
                 &world_from_object,
-                &opts.dicing(&camera),
+                &opts.dicing(dicing_camera.as_ref().unwrap_or(&camera)),
             )?,
         };
         if matches!(obj, ObjectDesc::Mesh(_)) {
@@ -214,8 +219,7 @@ pub fn object_name(obj: &ObjectDesc, index: usize) -> String {
     name.clone().unwrap_or_else(|| format!("object {index}"))
 }
 
-fn build_camera(desc: &SceneDesc, opts: &BuildOptions) -> Camera {
-    let c = &desc.camera;
+fn build_camera(c: &CameraDesc, desc: &SceneDesc, opts: &BuildOptions) -> Camera {
     let (w, h) = opts
         .resolution
         .unwrap_or((desc.film.width, desc.film.height));

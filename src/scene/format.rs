@@ -296,6 +296,11 @@ pub struct TessellationDesc {
     /// Uniform mode: the refinement level. Default 3.
     #[serde(default)]
     pub level: Option<u32>,
+    /// Scene level only: measure dicing rates through this camera instead of the render
+    /// camera (same keys as `[camera]`; the film size is the render's). Lets a fly-through
+    /// or a close-up keep one tessellation.
+    #[serde(default)]
+    pub dicing_camera: Option<CameraDesc>,
 }
 
 /// How a subdivision surface becomes triangles.

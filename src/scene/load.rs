@@ -118,39 +118,9 @@ impl SceneFile {
             }
         };
 
-        // Camera.
-        let cam = &d.camera;
-        check_vec(&[k("camera"), k("position")], &cam.position)?;
-        check_vec(&[k("camera"), k("look_at")], &cam.look_at)?;
-        check_vec(&[k("camera"), k("up")], &cam.up)?;
-        let view = glam::Vec3::from(cam.look_at) - glam::Vec3::from(cam.position);
-        if view.length_squared() == 0.0 {
-            return Err(self.error_at(
-                &[k("camera"), k("look_at")],
-                "must differ from camera.position",
-            ));
-        }
-        if view
-            .normalize()
-            .cross(glam::Vec3::from(cam.up))
-            .length_squared()
-            < 1e-12
-        {
-            return Err(self.error_at(
-                &[k("camera"), k("up")],
-                "must not be parallel to the view direction",
-            ));
-        }
-        if !(cam.fov > 0.0 && cam.fov < 180.0) {
-            return Err(self.error_at(&[k("camera"), k("fov")], "must be in (0, 180) degrees"));
-        }
-        if !(cam.aperture_radius.is_finite() && cam.aperture_radius >= 0.0) {
-            return Err(self.error_at(&[k("camera"), k("aperture_radius")], "must be ≥ 0"));
-        }
-        if let Some(f) = cam.focus_distance {
-            if !(f.is_finite() && f > 0.0) {
-                return Err(self.error_at(&[k("camera"), k("focus_distance")], "must be > 0"));
-            }
+        self.validate_camera(&[k("camera")], &d.camera)?;
+        if let Some(c) = &d.tessellation.dicing_camera {
+            self.validate_camera(&[k("tessellation"), k("dicing_camera")], c)?;
         }
 
         // Film.
@@ -326,6 +296,47 @@ impl SceneFile {
         Ok(())
     }
 
+    fn validate_camera(&self, base: &[KeySeg], cam: &CameraDesc) -> Result<()> {
+        let at = |key: &str| {
+            let mut p = base.to_vec();
+            p.push(KeySeg::Key(key.to_string()));
+            p
+        };
+        for (key, v) in [
+            ("position", cam.position),
+            ("look_at", cam.look_at),
+            ("up", cam.up),
+        ] {
+            if !v.iter().all(|x| x.is_finite()) {
+                return Err(self.error_at(&at(key), "must be finite (no nan or inf)"));
+            }
+        }
+        let view = glam::Vec3::from(cam.look_at) - glam::Vec3::from(cam.position);
+        if view.length_squared() == 0.0 {
+            return Err(self.error_at(&at("look_at"), "must differ from position"));
+        }
+        if view
+            .normalize()
+            .cross(glam::Vec3::from(cam.up))
+            .length_squared()
+            < 1e-12
+        {
+            return Err(self.error_at(&at("up"), "must not be parallel to the view direction"));
+        }
+        if !(cam.fov > 0.0 && cam.fov < 180.0) {
+            return Err(self.error_at(&at("fov"), "must be in (0, 180) degrees"));
+        }
+        if !(cam.aperture_radius.is_finite() && cam.aperture_radius >= 0.0) {
+            return Err(self.error_at(&at("aperture_radius"), "must be ≥ 0"));
+        }
+        if let Some(f) = cam.focus_distance {
+            if !(f.is_finite() && f > 0.0) {
+                return Err(self.error_at(&at("focus_distance"), "must be > 0"));
+            }
+        }
+        Ok(())
+    }
+
     fn validate_tessellation(&self, base: &[KeySeg], t: &TessellationDesc) -> Result<()> {
         let at = |key: &str| {
             let mut p = base.to_vec();
@@ -436,6 +447,14 @@ impl SceneFile {
                     format!("sharpness {} must be ≥ 0 (or inf)", c.sharpness),
                 ));
             }
+        }
+        if s.tessellation.dicing_camera.is_some() {
+            let mut path = at("tessellation");
+            path.push(k("dicing_camera"));
+            return Err(self.error_at(
+                &path,
+                "a dicing camera is set for the whole scene, in [tessellation]",
+            ));
         }
         self.validate_tessellation(&at("tessellation"), &s.tessellation)
     }
