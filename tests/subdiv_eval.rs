@@ -38,6 +38,7 @@ const CASES: &[(&str, Scheme)] = &[
     ("icosahedron.obj", Scheme::Loop),
     ("torus_tris.obj", Scheme::Loop),
     ("icosahedron_creases.obj", Scheme::Loop),
+    ("icosahedron_chaikin.obj", Scheme::Loop),
     ("grid_tris.obj", Scheme::Loop),
     ("fan_disk_crease.obj", Scheme::Loop),
     ("mixed_polygons.obj", Scheme::Bilinear),

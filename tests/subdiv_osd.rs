@@ -259,6 +259,8 @@ osd_tests! {
     loop_icosahedron_creases_chaikin => "icosahedron_creases__loop__chaikin.txt",
     loop_icosahedron_chaikin_tag => "icosahedron_chaikin__loop.txt",
     loop_icosahedron_chaikin_overridden => "icosahedron_chaikin__loop__uniform.txt",
+    loop_icosahedron_chaikin_level4 => "icosahedron_chaikin__loop__chaikin.txt",
+    cc_crease_chaikin_level4 => "cube_crease_chaikin__catmull-clark__chaikin.txt",
     loop_torus => "torus_tris__loop.txt",
     loop_grid_edge_and_corner => "grid_tris__loop.txt",
     loop_grid_edge_only_tag => "grid_tris_edge_only__loop.txt",

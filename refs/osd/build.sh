@@ -6,4 +6,5 @@ if [ ! -f /usr/include/opensubdiv/far/primvarRefiner.h ]; then
     apt-get update && apt-get install -y libosd-dev g++
 fi
 g++ -O2 -std=c++14 -o osd_ref osd_ref.cpp -losdCPU
+g++ -O2 -std=c++14 -o bfr_ref bfr_ref.cpp -losdCPU
 echo "built $(pwd)/osd_ref"

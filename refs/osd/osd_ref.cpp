@@ -10,98 +10,25 @@
 // vertex no longer change, so we first refine ceil(max semi-sharp sharpness) levels
 // (at least 1 for Catmull-Clark cages with non-quads), then apply the limit masks to the
 // descendants of the cage vertices.
-#include <opensubdiv/version.h>
-#include <opensubdiv/far/topologyDescriptor.h>
+#include "cage.h"
+
 #include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <iostream>
-#include <sstream>
-#include <string>
-#include <vector>
-
-using namespace OpenSubdiv;
-
-struct V3 {
-    double x = 0, y = 0, z = 0;
-    void Clear(void* = nullptr) { x = y = z = 0; }
-    void AddWithWeight(V3 const& s, float w) { x += w * s.x; y += w * s.y; z += w * s.z; }
-};
-
-static float sharp(const std::string& w) {
-    if (w == "inf" || w == "+inf" || w == "infinity") return 10.0f;
-    float s = std::stof(w);
-    return s > 10.0f ? 10.0f : s;
-}
 
 int main(int argc, char** argv) {
     if (argc != 5) { std::fprintf(stderr, "usage: osd_ref SCHEME BOUNDARY CREASE_METHOD REFINE_LEVEL < cage.obj\n"); return 2; }
     std::string scheme = argv[1], boundary = argv[2], method = argv[3];
     int refineLevel = std::atoi(argv[4]);
 
-    std::vector<V3> pos;
-    std::vector<int> counts, indices, creasePairs, corners, holes;
-    std::vector<float> creaseW, cornerW;
-    std::string tagBoundary, tagMethod;
-    std::string line;
-    while (std::getline(std::cin, line)) {
-        std::istringstream in(line);
-        std::string kw;
-        if (!(in >> kw)) continue;
-        if (kw == "v") { V3 p; in >> p.x >> p.y >> p.z; pos.push_back(p); }
-        else if (kw == "f") {
-            std::string w; int n = 0;
-            while (in >> w) { indices.push_back(std::stoi(w.substr(0, w.find('/'))) - 1); ++n; }
-            counts.push_back(n);
-        } else if (kw == "t") {
-            std::string name, c; in >> name >> c;
-            int ni = 0, nf = 0, ns = 0; std::sscanf(c.c_str(), "%d/%d/%d", &ni, &nf, &ns);
-            std::vector<int> ints(ni); std::vector<std::string> fl(nf), st(ns);
-            for (auto& i : ints) in >> i;
-            for (auto& f : fl) in >> f;
-            for (auto& s : st) in >> s;
-            if (name == "crease") {
-                for (int k = 0; k + 1 < ni; ++k) {
-                    creasePairs.push_back(ints[k]); creasePairs.push_back(ints[k + 1]);
-                    creaseW.push_back(sharp(fl[nf == 1 ? 0 : k]));
-                }
-            } else if (name == "corner") {
-                for (int k = 0; k < ni; ++k) { corners.push_back(ints[k]); cornerW.push_back(sharp(fl[nf == 1 ? 0 : k])); }
-            } else if (name == "hole") {
-                for (int f : ints) holes.push_back(f);
-            } else if (name == "interpolateboundary") {
-                tagBoundary = ints[0] == 0 ? "none" : ints[0] == 1 ? "edge-and-corner" : "edge-only";
-            } else if (name == "creasemethod") {
-                tagMethod = st[0] == "chaikin" ? "chaikin" : "uniform";
-            }
-        }
-    }
-    if (boundary == "tag") boundary = tagBoundary.empty() ? "edge-and-corner" : tagBoundary;
-    if (method == "tag") method = tagMethod.empty() ? "uniform" : tagMethod;
-
-    Sdc::SchemeType type = scheme == "loop" ? Sdc::SCHEME_LOOP : scheme == "bilinear" ? Sdc::SCHEME_BILINEAR : Sdc::SCHEME_CATMARK;
-    Sdc::Options options;
-    options.SetVtxBoundaryInterpolation(boundary == "none" ? Sdc::Options::VTX_BOUNDARY_NONE
-                                        : boundary == "edge-only" ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
-                                                                  : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
-    options.SetCreasingMethod(method == "chaikin" ? Sdc::Options::CREASE_CHAIKIN : Sdc::Options::CREASE_UNIFORM);
-
-    Far::TopologyDescriptor desc;
-    desc.numVertices = (int)pos.size();
-    desc.numFaces = (int)counts.size();
-    desc.numVertsPerFace = counts.data();
-    desc.vertIndicesPerFace = indices.data();
-    desc.numCreases = (int)creaseW.size();
-    desc.creaseVertexIndexPairs = creasePairs.data();
-    desc.creaseWeights = creaseW.data();
-    desc.numCorners = (int)cornerW.size();
-    desc.cornerVertexIndices = corners.data();
-    desc.cornerWeights = cornerW.data();
-    desc.numHoles = (int)holes.size();
-    desc.holeIndices = holes.data();
+    ObjCage cage = readCage(std::cin);
+    Sdc::Options options = sdcOptions(cage, boundary, method);
+    Sdc::SchemeType type = schemeType(scheme);
+    Far::TopologyDescriptor desc = describe(cage);
+    auto const& pos = cage.pos;
+    auto const& counts = cage.counts;
+    auto const& creaseW = cage.creaseW;
+    auto const& cornerW = cage.cornerW;
 
     typedef Far::TopologyRefinerFactory<Far::TopologyDescriptor> Factory;
     float maxSemi = 0;

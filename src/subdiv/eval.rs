@@ -29,16 +29,26 @@ struct Local {
 }
 
 impl Local {
-    /// Extract face `face` of `level` with every face touching one of its vertices.
-    fn around(level: &Level, positions: &[DVec3], face: usize) -> Local {
+    /// Extract face `face` of `level` with every face touching one of its vertices, and
+    /// with `rings` = 2 also every face touching those: Chaikin creasing decides a child
+    /// edge's sharpness from all edges at its far end, so those must be present too.
+    fn around(level: &Level, positions: &[DVec3], face: usize, rings: usize) -> Local {
         let topo = &level.topo;
         let mut faces = vec![face as u32];
-        for &v in topo.face(face) {
-            for f in topo.vertex_faces(v) {
-                if !faces.contains(&f) {
-                    faces.push(f);
+        let mut ring_start = 0;
+        for _ in 0..rings {
+            let ring_end = faces.len();
+            for k in ring_start..ring_end {
+                let f = faces[k] as usize;
+                for &v in topo.face(f) {
+                    for g in topo.vertex_faces(v) {
+                        if !faces.contains(&g) {
+                            faces.push(g);
+                        }
+                    }
                 }
             }
+            ring_start = ring_end;
         }
         let mut remap = std::collections::HashMap::new();
         let mut local_positions = Vec::new();
@@ -104,7 +114,7 @@ impl SubdivSurface {
             .find(|&&h| !level.hole[topo.half_edge(h).face as usize])?;
         let face = topo.half_edge(h).face as usize;
         let mut corner = topo.corner(h);
-        let mut local = Local::around(level, positions, face);
+        let mut local = Local::around(level, positions, face, self.local_rings(level));
         for _ in 0..DART_DEPTH {
             local = self.refine_local(&local, corner);
             if self.rules().split() == Split::Quads {
@@ -116,6 +126,16 @@ impl SubdivSurface {
         limit_point(&local.level, self.rules(), &local.positions, local_v)
     }
 
+    /// Face rings a local neighbourhood needs (see [`Local::around`]).
+    fn local_rings(&self, level: &Level) -> usize {
+        let chaikin = self.crease_method() == crate::mesh::CreaseMethod::Chaikin;
+        if chaikin && level.max_semi_sharpness() > 0.0 {
+            2
+        } else {
+            1
+        }
+    }
+
     /// Exact limit position, derivatives and unit normal on cage face `face` at `uv`
     /// (for split n-gons, on sub-face `subface`), in the OpenSubdiv Bfr parameterization.
     pub fn evaluate_limit(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> LimitSample {
@@ -125,7 +145,12 @@ impl SubdivSurface {
             self.eval_bilinear(face, subface, uv)
         } else {
             let n = self.base_level().topo.face_size(face);
-            let mut local = Local::around(self.base_level(), self.base_positions(), face);
+            let mut local = Local::around(
+                self.base_level(),
+                self.base_positions(),
+                face,
+                self.local_rings(self.base_level()),
+            );
             if split == Split::Quads && n != 4 {
                 // Sub-face i of an n-gon is child quad i after one refinement.
                 local = self.refine_local(&local, subface.unwrap_or(0) as usize);
@@ -141,7 +166,8 @@ impl SubdivSurface {
             .refine(self.rules(), self.crease_method(), "local patch")
             .expect("the refinement of a valid level is valid");
         let positions = stencils.apply(&local.positions);
-        Local::around(&level, &positions, child)
+        let rings = self.local_rings(&level);
+        Local::around(&level, &positions, child, rings)
     }
 
     fn eval_adaptive(&self, mut local: Local, mut uv: DVec2) -> (PatchSample, Option<DVec3>) {
@@ -165,7 +191,10 @@ impl SubdivSurface {
                         .topo
                         .vertex_faces(v)
                         .all(|f| local.level.topo.face_size(f as usize) == 4);
-                if (stationary_at(&local.level, v) && quads_ok) || depth == MAX_DEPTH {
+                // At a regular vertex keep refining: the child around it becomes a regular
+                // patch with exact derivatives.
+                let irregular = !regular_vertex(&local.level, split, v);
+                if (irregular && stationary_at(&local.level, v) && quads_ok) || depth == MAX_DEPTH {
                     return self.eval_corner(&local, v, uv, c, jac, depth);
                 }
             }
@@ -206,9 +235,14 @@ impl SubdivSurface {
             };
             self.eval_adaptive(local, p).0.position
         };
-        // One-sided differences along two inward directions: [q1 q2] = [∂u ∂v]·[d1 d2].
-        let q1 = (sample_at(uv + d1 * h) - position) / h;
-        let q2 = (sample_at(uv + d2 * h) - position) / h;
+        // One-sided differences along two inward directions, [q1 q2] = [∂u ∂v]·[d1 d2],
+        // Richardson-extrapolated (2·q(h/2) − q(h)) to second order.
+        let q = |d: DVec2| {
+            let coarse = (sample_at(uv + d * h) - position) / h;
+            let fine = (sample_at(uv + d * (h / 2.0)) - position) / (h / 2.0);
+            2.0 * fine - coarse
+        };
+        let (q1, q2) = (q(d1), q(d2));
         let inv = DMat2::from_cols(d1, d2).inverse();
         let du = q1 * inv.x_axis.x + q2 * inv.x_axis.y;
         let dv = q1 * inv.y_axis.x + q2 * inv.y_axis.y;
@@ -367,6 +401,35 @@ fn corner_axes(corners: usize, corner: usize) -> (DVec2, DVec2) {
         (4, 2) => (d(-1.0, 0.0), d(0.0, -1.0)),
         (4, 3) => (d(1.0, 0.0), d(0.0, -1.0)),
         _ => (d(1.0, 0.0), d(0.0, 1.0)),
+    }
+}
+
+/// A vertex around which subdivision is regular: smooth with valence 4 (quad splits) or
+/// 6 (triangle splits), or (quad splits) on a straight infinitely sharp crease/boundary.
+fn regular_vertex(level: &Level, split: Split, v: u32) -> bool {
+    let t = &level.topo;
+    let size = if split == Split::Quads { 4 } else { 3 };
+    if t.vertex_faces(v).any(|f| t.face_size(f as usize) != size) {
+        return false;
+    }
+    let sharp = level.edge_sharpness_around(v);
+    if sharp.iter().any(|&s| crease::is_semi_sharp(s))
+        || crease::is_sharp(level.vertex_sharpness[v as usize])
+    {
+        return false;
+    }
+    match (level.rule[v as usize], split) {
+        (Rule::Smooth, Split::Quads) => !t.is_boundary_vertex(v) && t.valence(v) == 4,
+        (Rule::Smooth, Split::Triangles) => !t.is_boundary_vertex(v) && t.valence(v) == 6,
+        (Rule::Crease, Split::Quads) => {
+            let [i, j] = crease::crease_pair(&sharp);
+            if t.is_boundary_vertex(v) {
+                t.valence(v) == 3
+            } else {
+                t.valence(v) == 4 && j - i == 2
+            }
+        }
+        _ => false,
     }
 }
 
