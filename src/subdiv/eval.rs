@@ -5,6 +5,10 @@
 //! again (as OpenSubdiv's feature-adaptive Far/Bfr patches do). Only the point exactly at
 //! an extraordinary vertex never becomes regular; there the vertex's limit mask is exact.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
 use glam::{DMat2, DVec2, DVec3};
 
 use super::crease::{self, Rule};
@@ -16,6 +20,43 @@ use super::surface::SubdivSurface;
 use crate::mesh::tags::SHARPNESS_INFINITE;
 use crate::mesh::Topology;
 use crate::tess::LimitSample;
+
+/// One node of the per-face local refinement tree: a regular patch, ready to evaluate,
+/// or an irregular neighbourhood to refine further.
+enum Node {
+    Bspline(Box<[[DVec3; 4]; 4]>),
+    BoxSpline(Box<[DVec3; 12]>),
+    Irregular(Local),
+}
+
+/// A node of the refinement tree: surface, base face, sub-face, and the child taken at
+/// each level (2 bits per level).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct NodeKey {
+    surface: u64,
+    face: u32,
+    sub: u32,
+    depth: u8,
+    path: u64,
+}
+
+impl NodeKey {
+    fn child(self, c: usize) -> NodeKey {
+        NodeKey {
+            depth: self.depth + 1,
+            path: self.path | ((c as u64) << (2 * self.depth)),
+            ..self
+        }
+    }
+}
+
+/// Nodes are cached per thread (no shared mutable state): neighbouring samples of a
+/// tessellation walk the same refinement paths. Bounded; cleared when full.
+const NODE_CACHE_LIMIT: usize = 4096;
+
+thread_local! {
+    static NODES: RefCell<HashMap<NodeKey, Rc<Node>>> = RefCell::new(HashMap::new());
+}
 
 /// Refinement depth after which a sample is interpolated from the tiny face's corners
 /// (its size is then 2⁻²⁴ of the base face: far below f32 precision).
@@ -145,19 +186,55 @@ impl SubdivSurface {
             self.eval_bilinear(face, subface, uv)
         } else {
             let n = self.base_level().topo.face_size(face);
-            let mut local = Local::around(
-                self.base_level(),
-                self.base_positions(),
-                face,
-                self.local_rings(self.base_level()),
-            );
-            if split == Split::Quads && n != 4 {
+            let ngon = split == Split::Quads && n != 4;
+            let sub = if ngon { subface.unwrap_or(0) } else { 0 };
+            let key = NodeKey {
+                surface: self.id(),
+                face: face as u32,
+                sub,
+                depth: 0,
+                path: 0,
+            };
+            let root = self.node(key, || {
+                let local = Local::around(
+                    self.base_level(),
+                    self.base_positions(),
+                    face,
+                    self.local_rings(self.base_level()),
+                );
                 // Sub-face i of an n-gon is child quad i after one refinement.
-                local = self.refine_local(&local, subface.unwrap_or(0) as usize);
-            }
-            self.eval_adaptive(local, uv)
+                if ngon {
+                    self.refine_local(&local, sub as usize)
+                } else {
+                    local
+                }
+            });
+            self.eval_adaptive(key, root, uv)
         };
         to_limit_sample(sample)
+    }
+
+    /// The cached node for `key`, built from `make` on a miss.
+    fn node(&self, key: NodeKey, make: impl FnOnce() -> Local) -> Rc<Node> {
+        if let Some(node) = NODES.with(|c| c.borrow().get(&key).cloned()) {
+            return node;
+        }
+        let local = make();
+        let split = self.rules().split();
+        let node = Rc::new(match split {
+            Split::Quads => regular_bspline(&local)
+                .map_or(Node::Irregular(local), |g| Node::Bspline(Box::new(g))),
+            Split::Triangles => regular_loop(&local)
+                .map_or(Node::Irregular(local), |p| Node::BoxSpline(Box::new(p))),
+        });
+        NODES.with(|c| {
+            let mut cache = c.borrow_mut();
+            if cache.len() >= NODE_CACHE_LIMIT {
+                cache.clear();
+            }
+            cache.insert(key, node.clone());
+        });
+        node
     }
 
     fn refine_local(&self, local: &Local, child: usize) -> Local {
@@ -170,18 +247,22 @@ impl SubdivSurface {
         Local::around(&level, &positions, child, rings)
     }
 
-    fn eval_adaptive(&self, mut local: Local, mut uv: DVec2) -> (PatchSample, Option<DVec3>) {
+    fn eval_adaptive(
+        &self,
+        mut key: NodeKey,
+        mut node: Rc<Node>,
+        mut uv: DVec2,
+    ) -> (PatchSample, Option<DVec3>) {
         let split = self.rules().split();
         // d(base uv)/d(local uv) composed so far: [du dv]_base = [du dv]_local · jac.
         let mut jac = DMat2::IDENTITY;
-        for depth in 0..=MAX_DEPTH {
-            let patch = match split {
-                Split::Quads => regular_bspline(&local).map(|g| eval_bspline(&g, uv)),
-                Split::Triangles => regular_loop(&local).map(|p| eval_loop(&p, uv)),
+        loop {
+            let depth = key.depth as usize;
+            let local = match &*node {
+                Node::Bspline(grid) => return (transform(eval_bspline(grid, uv), jac), None),
+                Node::BoxSpline(points) => return (transform(eval_loop(points, uv), jac), None),
+                Node::Irregular(local) => local,
             };
-            if let Some(s) = patch {
-                return (transform(s, jac), None);
-            }
             let corners = local.level.topo.face_size(0);
             if let Some(c) = corner_at(uv, corners) {
                 let v = local.level.topo.face(0)[c];
@@ -194,32 +275,37 @@ impl SubdivSurface {
                 // At a regular vertex keep refining: the child around it becomes a regular
                 // patch with exact derivatives.
                 let irregular = !regular_vertex(&local.level, split, v);
-                if (irregular && stationary_at(&local.level, v) && quads_ok) || depth == MAX_DEPTH {
-                    return self.eval_corner(&local, v, uv, c, jac, depth);
+                if (irregular && stationary_at(&local.level, v) && quads_ok) || depth >= MAX_DEPTH {
+                    return self.eval_corner(key, &node, local, v, uv, c, jac);
                 }
             }
-            if depth == MAX_DEPTH {
-                return (transform(self.interpolate_corners(&local, uv), jac), None);
+            if depth >= MAX_DEPTH {
+                return (transform(self.interpolate_corners(local, uv), jac), None);
             }
             let (child, child_uv, step) = pick_child(split, uv);
-            local = self.refine_local(&local, child);
+            let child_key = key.child(child);
+            let child_node = self.node(child_key, || self.refine_local(local, child));
+            node = child_node;
+            key = child_key;
             uv = child_uv;
             jac = step * jac;
         }
-        unreachable!("the loop returns at MAX_DEPTH")
     }
 
     /// At an extraordinary (or feature) vertex: the limit mask gives the exact position
     /// and normal; derivatives by a one-sided difference a short step inside the face.
+    #[allow(clippy::too_many_arguments)]
     fn eval_corner(
         &self,
+        key: NodeKey,
+        node: &Rc<Node>,
         local: &Local,
         v: u32,
         uv: DVec2,
         corner: usize,
         jac: DMat2,
-        depth: usize,
     ) -> (PatchSample, Option<DVec3>) {
+        let depth = key.depth as usize;
         let limit = self.exact_limit_point(&local.level, &local.positions, v);
         let position = limit.map_or(local.positions[v as usize], |l| l.position);
         let normal = limit.map(|l| l.normal).filter(|n| n.is_finite());
@@ -229,11 +315,7 @@ impl SubdivSurface {
             if depth >= MAX_DEPTH {
                 return position;
             }
-            let local = Local {
-                level: local.level.clone(),
-                positions: local.positions.clone(),
-            };
-            self.eval_adaptive(local, p).0.position
+            self.eval_adaptive(key, node.clone(), p).0.position
         };
         // One-sided differences along two inward directions, [q1 q2] = [∂u ∂v]·[d1 d2],
         // Richardson-extrapolated (2·q(h/2) − q(h)) to second order.

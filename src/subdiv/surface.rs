@@ -2,6 +2,7 @@
 //! limit evaluation and tessellation.
 
 use glam::{DVec2, DVec3, Vec3};
+use rayon::prelude::*;
 
 use crate::geometry::{SurfaceParam, TriMesh};
 use crate::mesh::{BoundaryMode, Cage, CreaseMethod, Tags, Topology};
@@ -35,6 +36,8 @@ pub fn rules_for(options: &Options, source: &str) -> Result<Box<dyn Rules>> {
 
 /// A subdivision surface over a validated cage.
 pub struct SubdivSurface {
+    /// Distinguishes surfaces in the per-thread evaluation cache.
+    id: u64,
     cage: Cage,
     options: Options,
     boundary: BoundaryMode,
@@ -98,7 +101,9 @@ impl SubdivSurface {
         }
         let base = Level::new(topo, features.edge, features.vertex, features.hole);
         let base_positions: Vec<DVec3> = cage.positions.iter().map(|p| p.as_dvec3()).collect();
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         let mut surface = SubdivSurface {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             cage,
             options,
             boundary,
@@ -118,6 +123,9 @@ impl SubdivSurface {
         Ok(surface)
     }
 
+    pub(crate) fn id(&self) -> u64 {
+        self.id
+    }
     pub fn cage(&self) -> &Cage {
         &self.cage
     }
@@ -197,6 +205,7 @@ impl SubdivSurface {
         let requested = at_level.unwrap_or_else(|| current.clone());
         let count = requested.topo.vertex_count();
         let limits = (0..count as u32)
+            .into_par_iter()
             .map(|v| {
                 if requested.has_limit(v) {
                     self.exact_limit_point(&current, &positions, v)
