@@ -26,7 +26,7 @@ use crate::tess::LimitSample;
 enum Node {
     Bspline(Box<[[DVec3; 4]; 4]>),
     BoxSpline(Box<[DVec3; 12]>),
-    Irregular(Local),
+    Irregular(Box<Local>),
 }
 
 /// A node of the refinement tree: surface, base face, sub-face, and the child taken at
@@ -222,10 +222,13 @@ impl SubdivSurface {
         let local = make();
         let split = self.rules().split();
         let node = Rc::new(match split {
-            Split::Quads => regular_bspline(&local)
-                .map_or(Node::Irregular(local), |g| Node::Bspline(Box::new(g))),
+            Split::Quads => regular_bspline(&local).map_or(Node::Irregular(Box::new(local)), |g| {
+                Node::Bspline(Box::new(g))
+            }),
             Split::Triangles => regular_loop(&local)
-                .map_or(Node::Irregular(local), |p| Node::BoxSpline(Box::new(p))),
+                .map_or(Node::Irregular(Box::new(local)), |p| {
+                    Node::BoxSpline(Box::new(p))
+                }),
         });
         NODES.with(|c| {
             let mut cache = c.borrow_mut();
