@@ -240,6 +240,7 @@ osd_tests! {
     cc_crease_chaikin_tag => "cube_crease_chaikin__catmull-clark.txt",
     cc_crease_chaikin_tag_overridden => "cube_crease_chaikin__catmull-clark__uniform.txt",
     cc_corner => "cube_corner__catmull-clark.txt",
+    cc_crease_high => "cube_crease_high__catmull-clark.txt",
     cc_dart => "cube_dart__catmull-clark.txt",
     cc_hole => "cube_hole__catmull-clark.txt",
     cc_torus => "torus_quads__catmull-clark.txt",

@@ -15,7 +15,7 @@ run() { # cage scheme boundary method level
     ./osd_ref "$2" "$3" "$4" "$5" < "$CAGES/$1.obj" > "data/$name.txt"
 }
 for c in cube cube_crease_sharp cube_crease_semi cube_crease_chaikin cube_corner cube_dart cube_hole \
-         torus_quads grid_wavy grid_wavy_edge_only grid_wavy_none mixed_polygons high_valence \
+         cube_crease_high torus_quads grid_wavy grid_wavy_edge_only grid_wavy_none mixed_polygons high_valence \
          tetrahedron icosahedron fan_disk fan_disk_crease; do
     run $c catmull-clark tag tag 2
 done

@@ -136,16 +136,27 @@ impl Local {
 const DART_DEPTH: usize = 32;
 
 impl SubdivSurface {
-    /// The limit point of vertex `v` of a level whose rules are stationary at `v`; exact
-    /// also at darts, which are refined locally first (OpenSubdiv applies the smooth mask
-    /// at the dart directly, which is not exact).
+    /// The exact limit point of vertex `v` of `level`. Where the rules around `v` still
+    /// change (a semi-sharp feature decaying; Catmull-Clark non-quads) its neighbourhood is
+    /// refined locally until they do; darts are refined a further [`DART_DEPTH`] levels
+    /// (OpenSubdiv applies the smooth mask at the dart directly, which is not exact).
     pub fn exact_limit_point(
         &self,
         level: &Level,
         positions: &[DVec3],
         v: u32,
     ) -> Option<super::limit::LimitPoint> {
-        if level.rule[v as usize] != Rule::Dart {
+        if !level.has_limit(v) {
+            return None;
+        }
+        let ready = |l: &Level, v: u32| {
+            stationary_at(l, v)
+                && (!self.rules().limit_needs_quads()
+                    || l.topo
+                        .vertex_faces(v)
+                        .all(|f| l.topo.face_size(f as usize) == 4))
+        };
+        if ready(level, v) && level.rule[v as usize] != Rule::Dart {
             return limit_point(level, self.rules(), positions, v);
         }
         let topo = &level.topo;
@@ -156,7 +167,16 @@ impl SubdivSurface {
         let face = topo.half_edge(h).face as usize;
         let mut corner = topo.corner(h);
         let mut local = Local::around(level, positions, face, self.local_rings(level));
-        for _ in 0..DART_DEPTH {
+        let mut dart_levels = 0;
+        // Sharpness < 10 decays to 0 within 10 levels; +1 for the quads.
+        for _ in 0..(11 + DART_DEPTH) {
+            let lv = local.level.topo.face(0)[corner];
+            if ready(&local.level, lv) {
+                if local.level.rule[lv as usize] != Rule::Dart || dart_levels == DART_DEPTH {
+                    break;
+                }
+                dart_levels += 1;
+            }
             local = self.refine_local(&local, corner);
             if self.rules().split() == Split::Quads {
                 // The corner child of a quad split has the vertex at its corner 0.

@@ -184,37 +184,16 @@ impl SubdivSurface {
         semi.max(quads)
     }
 
-    /// The refined level `level` and the limit point of each of its vertices. Vertices
-    /// keep their index under refinement, so the limit of a level-L vertex is taken at
-    /// the first level ≥ L where rules are stationary.
+    /// The refined level `level` and the exact limit point of each of its vertices
+    /// (neighbourhoods whose rules still change are refined further locally, see
+    /// [`SubdivSurface::exact_limit_point`]).
     pub fn limits_of_level(&self, level: usize) -> (Level, Vec<Option<LimitPoint>>) {
-        let deep = level.max(self.stationary_level());
-        let mut current = self.base.clone();
-        let mut positions = self.base_positions.clone();
-        let mut at_level = None;
-        for l in 0..deep {
-            if l == level {
-                at_level = Some(current.clone());
-            }
-            let (child, stencils) = current
-                .refine(self.rules.as_ref(), self.crease_method, &self.cage.source)
-                .expect("the refinement of a valid level is valid");
-            positions = stencils.apply(&positions);
-            current = child;
-        }
-        let requested = at_level.unwrap_or_else(|| current.clone());
-        let count = requested.topo.vertex_count();
-        let limits = (0..count as u32)
+        let (refined, positions) = self.refine(level);
+        let limits = (0..refined.topo.vertex_count() as u32)
             .into_par_iter()
-            .map(|v| {
-                if requested.has_limit(v) {
-                    self.exact_limit_point(&current, &positions, v)
-                } else {
-                    None
-                }
-            })
+            .map(|v| self.exact_limit_point(&refined, &positions, v))
             .collect();
-        (requested, limits)
+        (refined, limits)
     }
 
     /// The parametric domain of a cage face (OpenSubdiv Bfr convention).
