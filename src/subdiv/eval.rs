@@ -25,7 +25,7 @@ use crate::tess::LimitSample;
 /// or an irregular neighbourhood to refine further.
 enum Node {
     Bspline(Box<[[DVec3; 4]; 4]>),
-    BoxSpline(Box<[DVec3; 12]>),
+    BoxSpline(Box<([DVec3; 12], usize)>),
     Irregular(Box<Local>),
 }
 
@@ -283,7 +283,12 @@ impl SubdivSurface {
             let depth = key.depth as usize;
             let local = match &*node {
                 Node::Bspline(grid) => return (transform(eval_bspline(grid, uv), jac), None),
-                Node::BoxSpline(points) => return (transform(eval_loop(points, uv), jac), None),
+                Node::BoxSpline(patch) => {
+                    return (
+                        transform(eval_loop_rotated(&patch.0, patch.1, uv), jac),
+                        None,
+                    )
+                }
                 Node::Irregular(local) => local,
             };
             let corners = local.level.topo.face_size(0);
@@ -690,21 +695,46 @@ fn regular_bspline(local: &Local) -> Option<[[DVec3; 4]; 4]> {
     grid.iter().flatten().all(|p| p.is_finite()).then_some(grid)
 }
 
-/// The 12 box-spline points of local face 0 if it is a regular Loop patch (three smooth
-/// valence-6 corners).
-fn regular_loop(local: &Local) -> Option<[DVec3; 12]> {
+/// The 12 box-spline points of local face 0 if it is a regular Loop patch, and the
+/// corner that plays lattice (0,0): three smooth valence-6 corners, or one side on a
+/// straight infinitely sharp crease or boundary (its two ends crease vertices of valence
+/// 6, or 4 on a boundary) with a smooth valence-6 opposite corner. Across the crease the
+/// points are phantoms p(a,−1) = p(a,0) + p(a−1,0) − p(a−1,1), which turn the box-spline
+/// rules into the crease rules (midpoint; ¾–⅛–⅛).
+fn regular_loop(local: &Local) -> Option<([DVec3; 12], usize)> {
     let level = &local.level;
     let t = &level.topo;
     let face = t.face(0);
-    for &v in face {
-        if level.rule[v as usize] != Rule::Smooth || t.is_boundary_vertex(v) || t.valence(v) != 6 {
+    let sides: Vec<bool> = t
+        .face_edges(0)
+        .map(|e| infinitely_sharp(level.edge_sharpness[e as usize]))
+        .collect();
+    let rotation = match sides.iter().filter(|&&s| s).count() {
+        0 => 0,
+        1 => sides.iter().position(|&s| s)?,
+        _ => return None,
+    };
+    let crease_side = sides[rotation];
+    for (c, &v) in face.iter().enumerate() {
+        let sharp = level.edge_sharpness_around(v);
+        if sharp.iter().any(|&s| crease::is_semi_sharp(s))
+            || crease::is_sharp(level.vertex_sharpness[v as usize])
+        {
             return None;
         }
-        if level
-            .edge_sharpness_around(v)
-            .iter()
-            .any(|&s| crease::is_sharp(s))
-        {
+        let on_crease = crease_side && (c == rotation || c == (rotation + 1) % 3);
+        let ok = if on_crease {
+            let [i, j] = crease::crease_pair(&sharp);
+            level.rule[v as usize] == Rule::Crease
+                && if t.is_boundary_vertex(v) {
+                    t.valence(v) == 4
+                } else {
+                    t.valence(v) == 6 && j - i == 3
+                }
+        } else {
+            level.rule[v as usize] == Rule::Smooth && !t.is_boundary_vertex(v) && t.valence(v) == 6
+        };
+        if !ok {
             return None;
         }
     }
@@ -712,21 +742,61 @@ fn regular_loop(local: &Local) -> Option<[DVec3; 12]> {
     // Direction index (in LOOP_DIRECTIONS) of each corner's edge along the face.
     let start = [0usize, 2, 4];
     let mut points = [DVec3::NAN; 12];
-    for (c, &v) in face.iter().enumerate() {
+    for c in 0..3 {
+        let v = face[(rotation + c) % 3];
         let ring = t.vertex_ring(v);
         let edges = t.vertex_edges(v);
+        // A boundary ring is the valence-6 ring with its last two slots missing.
         let k = ring.iter().position(|&h| t.half_edge(h).face == 0)?;
         let (cx, cy) = corner_lattice[c];
         points[lattice_index(cx, cy)?] = local.positions[v as usize];
         for m in 0..6 {
             let (dx, dy) = LOOP_DIRECTIONS[(start[c] + m) % 6];
-            if let Some(idx) = lattice_index(cx + dx, cy + dy) {
-                let u = t.other_vertex(edges[(k + m) % 6], v);
-                points[idx] = local.positions[u as usize];
+            let (a, b) = (cx + dx, cy + dy);
+            if crease_side && b < 0 {
+                continue;
+            }
+            if let (Some(idx), Some(&e)) = (lattice_index(a, b), edges.get((k + m) % 6)) {
+                points[idx] = local.positions[t.other_vertex(e, v) as usize];
             }
         }
     }
-    points.iter().all(|p| p.is_finite()).then_some(points)
+    if crease_side {
+        for a in 0..3 {
+            let p = |a: i32, b: i32| lattice_index(a, b).map(|i| points[i]);
+            let phantom = p(a, 0)? + p(a - 1, 0)? - p(a - 1, 1)?;
+            points[lattice_index(a, -1)?] = phantom;
+        }
+    }
+    points
+        .iter()
+        .all(|p| p.is_finite())
+        .then_some((points, rotation))
+}
+
+/// Evaluate a Loop patch whose lattice (0,0) is face corner `rotation`, in the face's
+/// own (u, v).
+fn eval_loop_rotated(points: &[DVec3; 12], rotation: usize, uv: DVec2) -> PatchSample {
+    let (u, v) = (uv.x, uv.y);
+    match rotation {
+        1 => {
+            let s = eval_loop(points, DVec2::new(v, 1.0 - u - v));
+            PatchSample {
+                position: s.position,
+                du: -s.dv,
+                dv: s.du - s.dv,
+            }
+        }
+        2 => {
+            let s = eval_loop(points, DVec2::new(1.0 - u - v, u));
+            PatchSample {
+                position: s.position,
+                du: s.dv - s.du,
+                dv: -s.du,
+            }
+        }
+        _ => eval_loop(points, uv),
+    }
 }
 
 fn lattice_index(a: i32, b: i32) -> Option<usize> {
