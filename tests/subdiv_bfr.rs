@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 use limn::mesh::Cage;
+use limn::subdiv::crease::Rule;
 use limn::subdiv::{Options, SubdivSurface};
 use limn::tess::LimitSurface;
 
@@ -39,6 +40,21 @@ fn check(file: &str) {
         let uv = [n[0] as f32, n[1] as f32];
         let sample = s.evaluate(face, (sub >= 0).then_some(sub as u32), uv);
         let expected = DVec3::new(n[2], n[3], n[4]);
+        // Bfr's limit at a dart is its smooth-mask approximation (see subdiv_osd.rs).
+        let verts = s.face_vertices(face);
+        let corner_vertex = match (sub, uv) {
+            (-1, [0.0, 0.0]) => Some(verts[0]),
+            (-1, [1.0, 0.0]) => Some(verts[1]),
+            (-1, [1.0, 1.0]) if verts.len() == 4 => Some(verts[2]),
+            (-1, [0.0, 1.0]) => Some(verts[verts.len() - 1]),
+            (i, [0.0, 0.0]) if i >= 0 => Some(verts[i as usize]),
+            _ => None,
+        };
+        if corner_vertex
+            .is_some_and(|v| s.limit_points()[v as usize].is_some_and(|l| l.rule == Rule::Dart))
+        {
+            continue;
+        }
         let d = (sample.position.as_dvec3() - expected).length();
         worst = worst.max(d / diag);
         assert!(
@@ -47,7 +63,12 @@ fn check(file: &str) {
             sample.position,
             d / diag
         );
-        if !n[5].is_nan() {
+        // At a face corner that is an extraordinary vertex the parametric derivatives are
+        // 0 or unbounded (the characteristic map scales by λ ≠ ½ per level): both tools
+        // return conventions there, so only the positions are compared.
+        let corner = (uv[0] == 0.0 || uv[0] == 1.0) && (uv[1] == 0.0 || uv[1] == 1.0)
+            || (sub < 0 && uv[0] + uv[1] == 1.0 && uv[0] * uv[1] == 0.0);
+        if !n[5].is_nan() && !corner {
             let du = DVec3::new(n[5], n[6], n[7]);
             let dv = DVec3::new(n[8], n[9], n[10]);
             let scale = du.length().max(dv.length()).max(1e-3 * diag);

@@ -28,9 +28,11 @@ int main(int argc, char** argv) {
     std::vector<double> mesh;
     for (auto const& p : cage.pos) { mesh.push_back(p.x); mesh.push_back(p.y); mesh.push_back(p.z); }
 
-    const double quadUV[][2] = {{0.3, 0.2}, {0.71, 0.45}, {0.13, 0.81}, {0.5, 0.5}, {0.93, 0.07}, {0.5, 0.0}, {0.37, 1.0}};
-    const double triUV[][2] = {{0.3, 0.2}, {0.15, 0.6}, {0.55, 0.3}, {1.0 / 3, 1.0 / 3}, {0.5, 0.0}, {0.0, 0.62}, {0.4, 0.6}};
-    const double subUV[][2] = {{0.3, 0.2}, {0.8, 0.6}, {0.5, 0.5}, {0.45, 0.0}};
+    const double quadUV[][2] = {{0.3, 0.2}, {0.71, 0.45}, {0.13, 0.81}, {0.5, 0.5}, {0.93, 0.07}, {0.5, 0.0}, {0.37, 1.0},
+                                 {0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}};
+    const double triUV[][2] = {{0.3, 0.2}, {0.15, 0.6}, {0.55, 0.3}, {1.0 / 3, 1.0 / 3}, {0.5, 0.0}, {0.0, 0.62}, {0.4, 0.6},
+                                {0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}};
+    const double subUV[][2] = {{0.3, 0.2}, {0.8, 0.6}, {0.5, 0.5}, {0.45, 0.0}, {0.0, 0.0}, {1.0, 1.0}};
 
     std::printf("# OpenSubdiv 3.%d Bfr reference: scheme %s boundary %s crease-method %s\n",
                 OPENSUBDIV_VERSION_MINOR, scheme.c_str(), boundary.c_str(), method.c_str());
