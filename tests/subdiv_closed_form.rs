@@ -334,3 +334,37 @@ fn dart_limits_are_limits_of_refinement() {
         assert!(errors[4] < 0.2 * errors[0]);
     }
 }
+
+#[test]
+fn sharp_creases_get_one_normal_per_side() {
+    // Along the infinitely sharp top loop each side keeps its own tangent plane: vertex
+    // normals follow their triangle's side instead of the average of both sides.
+    for (name, scheme) in [
+        ("cube_crease_sharp.obj", Scheme::CatmullClark),
+        ("icosahedron_creases.obj", Scheme::Loop),
+    ] {
+        let s = surface(name, scheme);
+        let m = s.uniform_limit_mesh(3);
+        let (refined, _) = s.refine(3);
+        let normals = m.normals.as_ref().unwrap();
+        let mut worst = 1.0f32;
+        for t in &m.triangles {
+            let [a, b, c] = t.map(|i| m.positions[i as usize]);
+            let g = (b - a).cross(c - a).normalize();
+            for &i in t {
+                worst = worst.min(normals[i as usize].dot(g));
+            }
+        }
+        let limit = if name == "cube_crease_sharp.obj" {
+            0.95
+        } else {
+            0.5
+        };
+        assert!(worst > limit, "{name}: {worst}");
+        if name == "cube_crease_sharp.obj" {
+            // 4 · 8 level-3 crease vertices per side of the loop are emitted twice.
+            let used = refined.topo.vertex_count();
+            assert_eq!(m.positions.len(), used + 4 * 8);
+        }
+    }
+}

@@ -544,7 +544,7 @@ fn regular_vertex(level: &Level, split: Split, v: u32) -> bool {
 }
 
 /// True when no semi-sharp feature at `v` is still decaying (its limit mask is exact).
-fn stationary_at(level: &Level, v: u32) -> bool {
+pub(crate) fn stationary_at(level: &Level, v: u32) -> bool {
     !crease::is_semi_sharp(level.vertex_sharpness[v as usize])
         && level
             .topo

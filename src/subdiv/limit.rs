@@ -54,15 +54,14 @@ pub fn limit_point(
                 rules.smooth_tangents(level, v, &mut t1, &mut t2);
                 apply_mask(&t1, positions).cross(apply_mask(&t2, positions))
             }
-            Rule::Crease => {
-                let [a, b] = crease::crease_pair(&sharp);
-                let mut sum = one_sided_normal(level, rules, positions, v, a, b);
-                if !level.topo.is_boundary_vertex(v) {
-                    sum += one_sided_normal(level, rules, positions, v, b, a);
+            Rule::Crease | Rule::Corner => {
+                let sectors = sharp_sectors(level, rules, positions, v);
+                if sectors.is_empty() {
+                    fan
+                } else {
+                    sectors.iter().map(|s| s.normal).sum()
                 }
-                sum
             }
-            Rule::Corner => corner_normal(level, positions, v, &sharp),
         }
     };
     let normal = normal
@@ -93,8 +92,26 @@ fn one_sided_normal(
     along.cross(across).try_normalize().unwrap_or(DVec3::ZERO)
 }
 
-/// Corner: mean over sectors (bounded by consecutive sharp edges) of each sector's plane.
-fn corner_normal(level: &Level, positions: &[DVec3], v: u32, sharp: &[f32]) -> DVec3 {
+/// The part of a vertex's neighbourhood between two consecutive sharp edges: faces
+/// `first .. first + count` of its ring (counter-clockwise), with that part's own unit
+/// limit normal. At an infinitely sharp crease or corner each sector is a smooth piece of
+/// surface with its own tangent plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sector {
+    pub first: usize,
+    pub count: usize,
+    pub normal: DVec3,
+}
+
+/// The sectors of a crease or corner vertex (empty for smooth and dart vertices, and for
+/// corners without two sharp edges). Crease sectors: along-crease tangent × the side's
+/// cross tangent; corner sectors: the plane of the two bounding crease tangents.
+pub fn sharp_sectors(level: &Level, rules: &dyn Rules, positions: &[DVec3], v: u32) -> Vec<Sector> {
+    let rule = level.rule[v as usize];
+    if !matches!(rule, Rule::Crease | Rule::Corner) || rules.is_interpolating() {
+        return Vec::new();
+    }
+    let sharp = level.edge_sharpness_around(v);
     let ring = ring_vertices(level, v);
     let n_edges = ring.len();
     let n_faces = level.topo.vertex_ring(v).len();
@@ -102,10 +119,10 @@ fn corner_normal(level: &Level, positions: &[DVec3], v: u32, sharp: &[f32]) -> D
         .filter(|&i| crease::is_sharp(sharp[i]))
         .collect();
     if sharp_edges.len() < 2 {
-        return fan_normal(level, positions, v, 0, usize::MAX);
+        return Vec::new();
     }
     let p = positions[v as usize];
-    let mut sum = DVec3::ZERO;
+    let mut sectors = Vec::new();
     for (k, &lead) in sharp_edges.iter().enumerate() {
         let trail = sharp_edges[(k + 1) % sharp_edges.len()];
         let span = (trail + n_edges - lead) % n_edges;
@@ -114,26 +131,33 @@ fn corner_normal(level: &Level, positions: &[DVec3], v: u32, sharp: &[f32]) -> D
             continue;
         }
         let fan = fan_normal(level, positions, v, lead, span);
-        let plane = (positions[ring[lead] as usize] - p).cross(positions[ring[trail] as usize] - p);
-        let sector = match plane.try_normalize() {
-            // A sector of nearly π: the two crease tangents do not span a plane.
-            Some(n)
-                if plane.length()
-                    > 1e-3
-                        * (positions[ring[lead] as usize] - p).length()
-                        * (positions[ring[trail] as usize] - p).length() =>
-            {
-                if n.dot(fan) < 0.0 {
-                    -n
-                } else {
-                    n
+        let normal = if rule == Rule::Crease {
+            one_sided_normal(level, rules, positions, v, lead, trail)
+        } else {
+            let (a, b) = (
+                positions[ring[lead] as usize] - p,
+                positions[ring[trail] as usize] - p,
+            );
+            let plane = a.cross(b);
+            match plane.try_normalize() {
+                // A sector of nearly π: the two crease tangents do not span a plane.
+                Some(n) if plane.length() > 1e-3 * a.length() * b.length() => {
+                    if n.dot(fan) < 0.0 {
+                        -n
+                    } else {
+                        n
+                    }
                 }
+                _ => fan.try_normalize().unwrap_or(DVec3::ZERO),
             }
-            _ => fan.try_normalize().unwrap_or(DVec3::ZERO),
         };
-        sum += sector;
+        sectors.push(Sector {
+            first: lead,
+            count: span,
+            normal,
+        });
     }
-    sum
+    sectors
 }
 
 /// Σ of face-corner normals (a − v) × (b − v) over `count` faces of the ring starting at

@@ -3,6 +3,7 @@
 
 use glam::{DVec2, DVec3, Vec3};
 use rayon::prelude::*;
+use std::collections::HashMap;
 
 use crate::geometry::{SurfaceParam, TriMesh};
 use crate::mesh::{BoundaryMode, Cage, CreaseMethod, Tags, Topology};
@@ -13,7 +14,7 @@ use super::bilinear::Bilinear;
 use super::catmull_clark::CatmullClark;
 use super::crease;
 use super::level::Level;
-use super::limit::LimitPoint;
+use super::limit::{sharp_sectors, LimitPoint, Sector};
 use super::loop_scheme::Loop;
 use super::rules::{Rules, Split};
 use super::{Options, Scheme};
@@ -208,12 +209,33 @@ impl SubdivSurface {
 
     /// Refine `level` times, move every vertex to its limit position with its limit
     /// normal, and triangulate (quads split along their 0–2 diagonal); hole faces are
-    /// skipped. Each vertex carries the (face, sub-face, uv) of one face it lies on.
+    /// skipped. Each vertex carries the (face, sub-face, uv) of one face it lies on. At
+    /// infinitely sharp creases and corners a vertex is emitted once per sector, with
+    /// that sector's normal, so shading stays sharp there.
     pub fn uniform_limit_mesh(&self, level: usize) -> TriMesh {
-        let (refined, limits) = self.limits_of_level(level);
+        let (refined, positions) = self.refine(level);
+        let limits: Vec<Option<LimitPoint>> = (0..refined.topo.vertex_count() as u32)
+            .into_par_iter()
+            .map(|v| self.exact_limit_point(&refined, &positions, v))
+            .collect();
+        // Infinitely sharp creases and corners have one tangent plane per sector: faces
+        // get the normal of their own sector (vertices are duplicated, positions shared).
+        let sectors: Vec<Vec<Sector>> = (0..refined.topo.vertex_count() as u32)
+            .into_par_iter()
+            .map(|v| {
+                if refined.has_limit(v) && super::eval::stationary_at(&refined, v) {
+                    let s = sharp_sectors(&refined, self.rules.as_ref(), &positions, v);
+                    if s.len() >= 2 {
+                        return s;
+                    }
+                }
+                Vec::new()
+            })
+            .collect();
         let params = self.face_params(level);
         let topo = &refined.topo;
         let mut remap = vec![u32::MAX; topo.vertex_count()];
+        let mut split_remap: HashMap<(u32, usize), u32> = HashMap::new();
         let mut mesh = TriMesh::default();
         let mut normals = Vec::new();
         let mut vertex_params = Vec::new();
@@ -224,19 +246,35 @@ impl SubdivSurface {
             let face = topo.face(f);
             let mut ids = [0u32; 4];
             for (i, &v) in face.iter().enumerate() {
-                if remap[v as usize] == u32::MAX {
-                    // A vertex of a non-hole face always has a limit surface.
-                    let limit = limits[v as usize].expect("vertex of a non-hole face has a limit");
-                    remap[v as usize] = mesh.positions.len() as u32;
+                // A vertex of a non-hole face always has a limit surface.
+                let limit = limits[v as usize].expect("vertex of a non-hole face has a limit");
+                let vs = &sectors[v as usize];
+                let (slot, normal) = if vs.is_empty() {
+                    (&mut remap[v as usize], limit.normal)
+                } else {
+                    let ring = topo.vertex_ring(v);
+                    let k = ring
+                        .iter()
+                        .position(|&h| topo.half_edge(h).face as usize == f)
+                        .expect("face in its vertex's ring");
+                    let n = ring.len();
+                    let s = vs
+                        .iter()
+                        .position(|s| (k + n - s.first) % n < s.count)
+                        .unwrap_or(0);
+                    (split_remap.entry((v, s)).or_insert(u32::MAX), vs[s].normal)
+                };
+                if *slot == u32::MAX {
+                    *slot = mesh.positions.len() as u32;
                     mesh.positions.push(limit.position.as_vec3());
-                    normals.push(limit.normal.as_vec3());
+                    normals.push(normal.as_vec3());
                     vertex_params.push(SurfaceParam {
                         face: *base,
                         subface: *sub,
                         uv: [uv[i].x as f32, uv[i].y as f32],
                     });
                 }
-                ids[i] = remap[v as usize];
+                ids[i] = *slot;
             }
             mesh.triangles.push([ids[0], ids[1], ids[2]]);
             if face.len() == 4 {
