@@ -170,3 +170,16 @@ fn whole_corpus_is_valid() {
     }
     assert!(count >= 15);
 }
+
+#[test]
+fn scene_tags_extend_obj_tags() {
+    let (_, mut tags) = cage("cube_crease_chaikin.obj");
+    let mut scene = Tags::default();
+    scene.add_corner(3, 2.0, "scene corners[0]");
+    scene.boundary = Some(BoundaryMode::EdgeOnly);
+    tags.extend(scene);
+    assert_eq!(tags.corners.len(), 1);
+    assert_eq!(tags.creases.len(), 3);
+    assert_eq!(tags.boundary, Some(BoundaryMode::EdgeOnly));
+    assert_eq!(tags.crease_method, Some(CreaseMethod::Chaikin));
+}

@@ -173,3 +173,27 @@ fn derivatives_match_finite_differences() {
         }
     }
 }
+
+#[test]
+fn normals_at_sharp_crease_corners_are_one_sided() {
+    // A face corner on an infinitely sharp crease takes the normal of its own side: the
+    // same as just inside the face.
+    let s = surface("cube_crease_sharp.obj", Scheme::CatmullClark);
+    for f in 0..s.face_count() {
+        for (corner, inside) in [
+            ([0.0, 0.0], [1e-4, 1e-4]),
+            ([1.0, 0.0], [1.0 - 1e-4, 1e-4]),
+            ([1.0, 1.0], [1.0 - 1e-4, 1.0 - 1e-4]),
+            ([0.0, 1.0], [1e-4, 1.0 - 1e-4]),
+        ] {
+            let at = s.evaluate(f, None, corner);
+            let near = s.evaluate(f, None, inside);
+            assert!(
+                at.normal.dot(near.normal) > 0.99,
+                "face {f} corner {corner:?}: {} vs {}",
+                at.normal,
+                near.normal
+            );
+        }
+    }
+}

@@ -162,6 +162,16 @@ impl Tags {
         self.holes.push((face, origin.into()));
     }
 
+    /// Add every tag of `other` (a scene file's tags on top of the OBJ's); `other`'s
+    /// boundary mode and creasing method win where set.
+    pub fn extend(&mut self, other: Tags) {
+        self.creases.extend(other.creases);
+        self.corners.extend(other.corners);
+        self.holes.extend(other.holes);
+        self.boundary = other.boundary.or(self.boundary);
+        self.crease_method = other.crease_method.or(self.crease_method);
+    }
+
     /// The largest finite (semi-sharp) sharpness of any tag, 0 if none.
     pub fn max_semi_sharpness(&self) -> f32 {
         let edges = self.creases.iter().map(|c| c.sharpness);

@@ -13,7 +13,7 @@ use glam::{DMat2, DVec2, DVec3};
 
 use super::crease::{self, Rule};
 use super::level::Level;
-use super::limit::limit_point;
+use super::limit::{limit_point, sharp_sectors};
 use super::patch::{eval_bspline, eval_loop, PatchSample, LOOP_DIRECTIONS, LOOP_LATTICE};
 use super::rules::Split;
 use super::surface::SubdivSurface;
@@ -336,7 +336,27 @@ impl SubdivSurface {
         let depth = key.depth as usize;
         let limit = self.exact_limit_point(&local.level, &local.positions, v);
         let position = limit.map_or(local.positions[v as usize], |l| l.position);
-        let normal = limit.map(|l| l.normal).filter(|n| n.is_finite());
+        // At an infinitely sharp crease or corner, the normal of this face's own sector.
+        let t = &local.level.topo;
+        let sectors = if stationary_at(&local.level, v) {
+            sharp_sectors(&local.level, self.rules(), &local.positions, v)
+        } else {
+            Vec::new()
+        };
+        let sector_normal = (sectors.len() >= 2)
+            .then(|| {
+                let ring = t.vertex_ring(v);
+                let k = ring.iter().position(|&h| t.half_edge(h).face == 0)?;
+                let n = ring.len();
+                sectors
+                    .iter()
+                    .find(|s| (k + n - s.first) % n < s.count)
+                    .map(|s| s.normal)
+            })
+            .flatten();
+        let normal = sector_normal
+            .or(limit.map(|l| l.normal))
+            .filter(|n| n.is_finite());
         let h = 1e-3;
         let (d1, d2) = corner_axes(local.level.topo.face_size(0), corner);
         let sample_at = |p: DVec2| {
