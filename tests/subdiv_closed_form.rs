@@ -256,6 +256,15 @@ fn uniform_limit_mesh_counts_holes_and_winding() {
     assert_eq!(m.triangles.len(), 6 * 16 * 2);
     let s = surface("cube_hole.obj", Scheme::CatmullClark);
     assert_eq!(s.uniform_limit_mesh(2).triangles.len(), 5 * 16 * 2);
+    // Level 0 keeps the cage's polygons: a pentagon, 5 quads, 5 triangles.
+    let s = surface("mixed_polygons.obj", Scheme::CatmullClark);
+    let m = s.uniform_limit_mesh(0);
+    assert_eq!(m.triangles.len(), 3 + 5 * 2 + 5);
+    assert_eq!(m.positions.len(), 11);
+    for (q, param) in m.positions.iter().zip(m.params.as_ref().unwrap()) {
+        let e = s.evaluate_limit(param.face as usize, param.subface, param.uv);
+        assert!((e.position - *q).length() < 1e-6);
+    }
     for (name, scheme) in [
         ("cube.obj", Scheme::CatmullClark),
         ("torus_tris.obj", Scheme::Loop),

@@ -244,7 +244,7 @@ impl SubdivSurface {
                 continue;
             }
             let face = topo.face(f);
-            let mut ids = [0u32; 4];
+            let mut ids = vec![0u32; face.len()];
             for (i, &v) in face.iter().enumerate() {
                 // A vertex of a non-hole face always has a limit surface.
                 let limit = limits[v as usize].expect("vertex of a non-hole face has a limit");
@@ -268,17 +268,25 @@ impl SubdivSurface {
                     *slot = mesh.positions.len() as u32;
                     mesh.positions.push(limit.position.as_vec3());
                     normals.push(normal.as_vec3());
-                    vertex_params.push(SurfaceParam {
-                        face: *base,
-                        subface: *sub,
-                        uv: [uv[i].x as f32, uv[i].y as f32],
+                    // An unsplit n-gon (level 0): corner i is the origin of sub-face i.
+                    vertex_params.push(match uv.get(i) {
+                        Some(p) => SurfaceParam {
+                            face: *base,
+                            subface: *sub,
+                            uv: [p.x as f32, p.y as f32],
+                        },
+                        None => SurfaceParam {
+                            face: *base,
+                            subface: Some(i as u32),
+                            uv: [0.0, 0.0],
+                        },
                     });
                 }
                 ids[i] = *slot;
             }
-            mesh.triangles.push([ids[0], ids[1], ids[2]]);
-            if face.len() == 4 {
-                mesh.triangles.push([ids[0], ids[2], ids[3]]);
+            // A fan from corner 0: quads split along their 0–2 diagonal.
+            for k in 1..face.len() - 1 {
+                mesh.triangles.push([ids[0], ids[k], ids[k + 1]]);
             }
         }
         mesh.normals = Some(normals);
