@@ -207,7 +207,11 @@ impl SubdivSurface {
         } else {
             let n = self.base_level().topo.face_size(face);
             let ngon = split == Split::Quads && n != 4;
-            let sub = if ngon { subface.unwrap_or(0) } else { 0 };
+            let sub = if ngon {
+                subface.unwrap_or(0).min(n as u32 - 1)
+            } else {
+                0
+            };
             let key = NodeKey {
                 surface: self.id(),
                 face: face as u32,
