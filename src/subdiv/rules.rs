@@ -93,8 +93,3 @@ pub fn ring_opposite_vertices(level: &Level, v: u32) -> Vec<u32> {
         .map(|&h| t.half_edge(t.next(t.next(h))).origin)
         .collect()
 }
-
-/// Index arithmetic on a ring of `n` items (interior vertices wrap around).
-pub fn wrap(i: usize, n: usize) -> usize {
-    i % n
-}

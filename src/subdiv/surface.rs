@@ -12,7 +12,6 @@ use crate::{Error, Result};
 
 use super::bilinear::Bilinear;
 use super::catmull_clark::CatmullClark;
-use super::crease;
 use super::level::Level;
 use super::limit::{sharp_sectors, LimitPoint, Sector};
 use super::loop_scheme::Loop;
@@ -358,11 +357,6 @@ impl SubdivSurface {
     /// Limit position of a cage vertex (NaN where there is none).
     pub fn vertex_limit_position(&self, vertex: u32) -> Vec3 {
         self.limit_positions[vertex as usize]
-    }
-
-    /// True if `v` of `level` is a semi-sharp or infinitely sharp feature vertex.
-    pub fn is_feature_vertex(level: &Level, v: u32) -> bool {
-        level.rule[v as usize] != crease::Rule::Smooth
     }
 }
 
