@@ -325,7 +325,7 @@ impl SubdivSurface {
     }
 
     /// At an extraordinary (or feature) vertex: the limit mask gives the exact position
-    /// and normal; derivatives by a one-sided difference a short step inside the face.
+    /// and normal; derivatives by one-sided differences a short step inside the face.
     #[allow(clippy::too_many_arguments)]
     fn eval_corner(
         &self,
@@ -361,7 +361,9 @@ impl SubdivSurface {
         let normal = sector_normal
             .or(limit.map(|l| l.normal))
             .filter(|n| n.is_finite());
-        let h = 1e-3;
+        // A secant over 1/64 of the current face: at an extraordinary vertex the true
+        // parametric derivatives are 0 or unbounded, so any finite value is a convention.
+        let h = 1.0 / 64.0;
         let (d1, d2) = corner_axes(local.level.topo.face_size(0), corner);
         let sample_at = |p: DVec2| {
             if depth >= MAX_DEPTH {
