@@ -5,17 +5,58 @@
 //! again (as OpenSubdiv's feature-adaptive Far/Bfr patches do). Only the point exactly at
 //! an extraordinary vertex never becomes regular; there the vertex's limit mask is exact.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
 use glam::{DMat2, DVec2, DVec3};
 
 use super::crease::{self, Rule};
 use super::level::Level;
-use super::limit::limit_point;
+use super::limit::{limit_point, sharp_sectors};
 use super::patch::{eval_bspline, eval_loop, PatchSample, LOOP_DIRECTIONS, LOOP_LATTICE};
 use super::rules::Split;
 use super::surface::SubdivSurface;
 use crate::mesh::tags::SHARPNESS_INFINITE;
 use crate::mesh::Topology;
 use crate::tess::LimitSample;
+
+/// One node of the per-face local refinement tree: a regular patch, ready to evaluate,
+/// or an irregular neighbourhood to refine further.
+enum Node {
+    Bspline(Box<[[DVec3; 4]; 4]>),
+    BoxSpline(Box<([DVec3; 12], usize)>),
+    Irregular(Box<Local>),
+}
+
+/// A node of the refinement tree: surface, base face, sub-face, and the child taken at
+/// each level (2 bits per level).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct NodeKey {
+    surface: u64,
+    face: u32,
+    sub: u32,
+    depth: u8,
+    path: u64,
+}
+
+impl NodeKey {
+    fn child(self, c: usize) -> NodeKey {
+        NodeKey {
+            depth: self.depth + 1,
+            path: self.path | ((c as u64) << (2 * self.depth)),
+            ..self
+        }
+    }
+}
+
+/// Nodes are cached per thread (no shared mutable state): neighbouring samples of a
+/// tessellation walk the same refinement paths. Bounded; cleared when full.
+const NODE_CACHE_LIMIT: usize = 4096;
+
+thread_local! {
+    static NODES: RefCell<HashMap<NodeKey, Rc<Node>>> = RefCell::new(HashMap::new());
+}
 
 /// Refinement depth after which a sample is interpolated from the tiny face's corners
 /// (its size is then 2⁻²⁴ of the base face: far below f32 precision).
@@ -29,16 +70,26 @@ struct Local {
 }
 
 impl Local {
-    /// Extract face `face` of `level` with every face touching one of its vertices.
-    fn around(level: &Level, positions: &[DVec3], face: usize) -> Local {
+    /// Extract face `face` of `level` with every face touching one of its vertices, and
+    /// with `rings` = 2 also every face touching those: Chaikin creasing decides a child
+    /// edge's sharpness from all edges at its far end, so those must be present too.
+    fn around(level: &Level, positions: &[DVec3], face: usize, rings: usize) -> Local {
         let topo = &level.topo;
         let mut faces = vec![face as u32];
-        for &v in topo.face(face) {
-            for f in topo.vertex_faces(v) {
-                if !faces.contains(&f) {
-                    faces.push(f);
+        let mut ring_start = 0;
+        for _ in 0..rings {
+            let ring_end = faces.len();
+            for k in ring_start..ring_end {
+                let f = faces[k] as usize;
+                for &v in topo.face(f) {
+                    for g in topo.vertex_faces(v) {
+                        if !faces.contains(&g) {
+                            faces.push(g);
+                        }
+                    }
                 }
             }
+            ring_start = ring_end;
         }
         let mut remap = std::collections::HashMap::new();
         let mut local_positions = Vec::new();
@@ -85,16 +136,27 @@ impl Local {
 const DART_DEPTH: usize = 32;
 
 impl SubdivSurface {
-    /// The limit point of vertex `v` of a level whose rules are stationary at `v`; exact
-    /// also at darts, which are refined locally first (OpenSubdiv applies the smooth mask
-    /// at the dart directly, which is not exact).
+    /// The exact limit point of vertex `v` of `level`. Where the rules around `v` still
+    /// change (a semi-sharp feature decaying; Catmull-Clark non-quads) its neighbourhood is
+    /// refined locally until they do; darts are refined a further [`DART_DEPTH`] levels
+    /// (OpenSubdiv applies the smooth mask at the dart directly, which is not exact).
     pub fn exact_limit_point(
         &self,
         level: &Level,
         positions: &[DVec3],
         v: u32,
     ) -> Option<super::limit::LimitPoint> {
-        if level.rule[v as usize] != Rule::Dart {
+        if !level.has_limit(v) {
+            return None;
+        }
+        let ready = |l: &Level, v: u32| {
+            stationary_at(l, v)
+                && (!self.rules().limit_needs_quads()
+                    || l.topo
+                        .vertex_faces(v)
+                        .all(|f| l.topo.face_size(f as usize) == 4))
+        };
+        if ready(level, v) && level.rule[v as usize] != Rule::Dart {
             return limit_point(level, self.rules(), positions, v);
         }
         let topo = &level.topo;
@@ -104,8 +166,17 @@ impl SubdivSurface {
             .find(|&&h| !level.hole[topo.half_edge(h).face as usize])?;
         let face = topo.half_edge(h).face as usize;
         let mut corner = topo.corner(h);
-        let mut local = Local::around(level, positions, face);
-        for _ in 0..DART_DEPTH {
+        let mut local = Local::around(level, positions, face, self.local_rings(level));
+        let mut dart_levels = 0;
+        // Sharpness < 10 decays to 0 within 10 levels; +1 for the quads.
+        for _ in 0..(11 + DART_DEPTH) {
+            let lv = local.level.topo.face(0)[corner];
+            if ready(&local.level, lv) {
+                if local.level.rule[lv as usize] != Rule::Dart || dart_levels == DART_DEPTH {
+                    break;
+                }
+                dart_levels += 1;
+            }
             local = self.refine_local(&local, corner);
             if self.rules().split() == Split::Quads {
                 // The corner child of a quad split has the vertex at its corner 0.
@@ -114,6 +185,16 @@ impl SubdivSurface {
         }
         let local_v = local.level.topo.face(0)[corner];
         limit_point(&local.level, self.rules(), &local.positions, local_v)
+    }
+
+    /// Face rings a local neighbourhood needs (see [`Local::around`]).
+    fn local_rings(&self, level: &Level) -> usize {
+        let chaikin = self.crease_method() == crate::mesh::CreaseMethod::Chaikin;
+        if chaikin && level.max_semi_sharpness() > 0.0 {
+            2
+        } else {
+            1
+        }
     }
 
     /// Exact limit position, derivatives and unit normal on cage face `face` at `uv`
@@ -125,14 +206,62 @@ impl SubdivSurface {
             self.eval_bilinear(face, subface, uv)
         } else {
             let n = self.base_level().topo.face_size(face);
-            let mut local = Local::around(self.base_level(), self.base_positions(), face);
-            if split == Split::Quads && n != 4 {
+            let ngon = split == Split::Quads && n != 4;
+            let sub = if ngon {
+                subface.unwrap_or(0).min(n as u32 - 1)
+            } else {
+                0
+            };
+            let key = NodeKey {
+                surface: self.id(),
+                face: face as u32,
+                sub,
+                depth: 0,
+                path: 0,
+            };
+            let root = self.node(key, || {
+                let local = Local::around(
+                    self.base_level(),
+                    self.base_positions(),
+                    face,
+                    self.local_rings(self.base_level()),
+                );
                 // Sub-face i of an n-gon is child quad i after one refinement.
-                local = self.refine_local(&local, subface.unwrap_or(0) as usize);
-            }
-            self.eval_adaptive(local, uv)
+                if ngon {
+                    self.refine_local(&local, sub as usize)
+                } else {
+                    local
+                }
+            });
+            self.eval_adaptive(key, root, uv)
         };
         to_limit_sample(sample)
+    }
+
+    /// The cached node for `key`, built from `make` on a miss.
+    fn node(&self, key: NodeKey, make: impl FnOnce() -> Local) -> Rc<Node> {
+        if let Some(node) = NODES.with(|c| c.borrow().get(&key).cloned()) {
+            return node;
+        }
+        let local = make();
+        let split = self.rules().split();
+        let node = Rc::new(match split {
+            Split::Quads => regular_bspline(&local).map_or(Node::Irregular(Box::new(local)), |g| {
+                Node::Bspline(Box::new(g))
+            }),
+            Split::Triangles => regular_loop(&local)
+                .map_or(Node::Irregular(Box::new(local)), |p| {
+                    Node::BoxSpline(Box::new(p))
+                }),
+        });
+        NODES.with(|c| {
+            let mut cache = c.borrow_mut();
+            if cache.len() >= NODE_CACHE_LIMIT {
+                cache.clear();
+            }
+            cache.insert(key, node.clone());
+        });
+        node
     }
 
     fn refine_local(&self, local: &Local, child: usize) -> Local {
@@ -141,21 +270,31 @@ impl SubdivSurface {
             .refine(self.rules(), self.crease_method(), "local patch")
             .expect("the refinement of a valid level is valid");
         let positions = stencils.apply(&local.positions);
-        Local::around(&level, &positions, child)
+        let rings = self.local_rings(&level);
+        Local::around(&level, &positions, child, rings)
     }
 
-    fn eval_adaptive(&self, mut local: Local, mut uv: DVec2) -> (PatchSample, Option<DVec3>) {
+    fn eval_adaptive(
+        &self,
+        mut key: NodeKey,
+        mut node: Rc<Node>,
+        mut uv: DVec2,
+    ) -> (PatchSample, Option<DVec3>) {
         let split = self.rules().split();
         // d(base uv)/d(local uv) composed so far: [du dv]_base = [du dv]_local · jac.
         let mut jac = DMat2::IDENTITY;
-        for depth in 0..=MAX_DEPTH {
-            let patch = match split {
-                Split::Quads => regular_bspline(&local).map(|g| eval_bspline(&g, uv)),
-                Split::Triangles => regular_loop(&local).map(|p| eval_loop(&p, uv)),
+        loop {
+            let depth = key.depth as usize;
+            let local = match &*node {
+                Node::Bspline(grid) => return (transform(eval_bspline(grid, uv), jac), None),
+                Node::BoxSpline(patch) => {
+                    return (
+                        transform(eval_loop_rotated(&patch.0, patch.1, uv), jac),
+                        None,
+                    )
+                }
+                Node::Irregular(local) => local,
             };
-            if let Some(s) = patch {
-                return (transform(s, jac), None);
-            }
             let corners = local.level.topo.face_size(0);
             if let Some(c) = corner_at(uv, corners) {
                 let v = local.level.topo.face(0)[c];
@@ -165,50 +304,81 @@ impl SubdivSurface {
                         .topo
                         .vertex_faces(v)
                         .all(|f| local.level.topo.face_size(f as usize) == 4);
-                if (stationary_at(&local.level, v) && quads_ok) || depth == MAX_DEPTH {
-                    return self.eval_corner(&local, v, uv, c, jac, depth);
+                // At a regular vertex keep refining: the child around it becomes a regular
+                // patch with exact derivatives.
+                let irregular = !regular_vertex(&local.level, split, v);
+                if (irregular && stationary_at(&local.level, v) && quads_ok) || depth >= MAX_DEPTH {
+                    return self.eval_corner(key, &node, local, v, uv, c, jac);
                 }
             }
-            if depth == MAX_DEPTH {
-                return (transform(self.interpolate_corners(&local, uv), jac), None);
+            if depth >= MAX_DEPTH {
+                return (transform(self.interpolate_corners(local, uv), jac), None);
             }
             let (child, child_uv, step) = pick_child(split, uv);
-            local = self.refine_local(&local, child);
+            let child_key = key.child(child);
+            let child_node = self.node(child_key, || self.refine_local(local, child));
+            node = child_node;
+            key = child_key;
             uv = child_uv;
             jac = step * jac;
         }
-        unreachable!("the loop returns at MAX_DEPTH")
     }
 
     /// At an extraordinary (or feature) vertex: the limit mask gives the exact position
-    /// and normal; derivatives by a one-sided difference a short step inside the face.
+    /// and normal; derivatives by one-sided differences a short step inside the face.
+    #[allow(clippy::too_many_arguments)]
     fn eval_corner(
         &self,
+        key: NodeKey,
+        node: &Rc<Node>,
         local: &Local,
         v: u32,
         uv: DVec2,
         corner: usize,
         jac: DMat2,
-        depth: usize,
     ) -> (PatchSample, Option<DVec3>) {
+        let depth = key.depth as usize;
         let limit = self.exact_limit_point(&local.level, &local.positions, v);
         let position = limit.map_or(local.positions[v as usize], |l| l.position);
-        let normal = limit.map(|l| l.normal).filter(|n| n.is_finite());
-        let h = 1e-3;
+        // At an infinitely sharp crease or corner, the normal of this face's own sector.
+        let t = &local.level.topo;
+        let sectors = if stationary_at(&local.level, v) {
+            sharp_sectors(&local.level, self.rules(), &local.positions, v)
+        } else {
+            Vec::new()
+        };
+        let sector_normal = (sectors.len() >= 2)
+            .then(|| {
+                let ring = t.vertex_ring(v);
+                let k = ring.iter().position(|&h| t.half_edge(h).face == 0)?;
+                let n = ring.len();
+                sectors
+                    .iter()
+                    .find(|s| (k + n - s.first) % n < s.count)
+                    .map(|s| s.normal)
+            })
+            .flatten();
+        let normal = sector_normal
+            .or(limit.map(|l| l.normal))
+            .filter(|n| n.is_finite());
+        // A secant over 1/64 of the current face: at an extraordinary vertex the true
+        // parametric derivatives are 0 or unbounded, so any finite value is a convention.
+        let h = 1.0 / 64.0;
         let (d1, d2) = corner_axes(local.level.topo.face_size(0), corner);
         let sample_at = |p: DVec2| {
             if depth >= MAX_DEPTH {
                 return position;
             }
-            let local = Local {
-                level: local.level.clone(),
-                positions: local.positions.clone(),
-            };
-            self.eval_adaptive(local, p).0.position
+            self.eval_adaptive(key, node.clone(), p).0.position
         };
-        // One-sided differences along two inward directions: [q1 q2] = [∂u ∂v]·[d1 d2].
-        let q1 = (sample_at(uv + d1 * h) - position) / h;
-        let q2 = (sample_at(uv + d2 * h) - position) / h;
+        // One-sided differences along two inward directions, [q1 q2] = [∂u ∂v]·[d1 d2],
+        // Richardson-extrapolated (2·q(h/2) − q(h)) to second order.
+        let q = |d: DVec2| {
+            let coarse = (sample_at(uv + d * h) - position) / h;
+            let fine = (sample_at(uv + d * (h / 2.0)) - position) / (h / 2.0);
+            2.0 * fine - coarse
+        };
+        let (q1, q2) = (q(d1), q(d2));
         let inv = DMat2::from_cols(d1, d2).inverse();
         let du = q1 * inv.x_axis.x + q2 * inv.x_axis.y;
         let dv = q1 * inv.y_axis.x + q2 * inv.y_axis.y;
@@ -370,8 +540,37 @@ fn corner_axes(corners: usize, corner: usize) -> (DVec2, DVec2) {
     }
 }
 
+/// A vertex around which subdivision is regular: smooth with valence 4 (quad splits) or
+/// 6 (triangle splits), or (quad splits) on a straight infinitely sharp crease/boundary.
+fn regular_vertex(level: &Level, split: Split, v: u32) -> bool {
+    let t = &level.topo;
+    let size = if split == Split::Quads { 4 } else { 3 };
+    if t.vertex_faces(v).any(|f| t.face_size(f as usize) != size) {
+        return false;
+    }
+    let sharp = level.edge_sharpness_around(v);
+    if sharp.iter().any(|&s| crease::is_semi_sharp(s))
+        || crease::is_sharp(level.vertex_sharpness[v as usize])
+    {
+        return false;
+    }
+    match (level.rule[v as usize], split) {
+        (Rule::Smooth, Split::Quads) => !t.is_boundary_vertex(v) && t.valence(v) == 4,
+        (Rule::Smooth, Split::Triangles) => !t.is_boundary_vertex(v) && t.valence(v) == 6,
+        (Rule::Crease, Split::Quads) => {
+            let [i, j] = crease::crease_pair(&sharp);
+            if t.is_boundary_vertex(v) {
+                t.valence(v) == 3
+            } else {
+                t.valence(v) == 4 && j - i == 2
+            }
+        }
+        _ => false,
+    }
+}
+
 /// True when no semi-sharp feature at `v` is still decaying (its limit mask is exact).
-fn stationary_at(level: &Level, v: u32) -> bool {
+pub(crate) fn stationary_at(level: &Level, v: u32) -> bool {
     !crease::is_semi_sharp(level.vertex_sharpness[v as usize])
         && level
             .topo
@@ -522,21 +721,46 @@ fn regular_bspline(local: &Local) -> Option<[[DVec3; 4]; 4]> {
     grid.iter().flatten().all(|p| p.is_finite()).then_some(grid)
 }
 
-/// The 12 box-spline points of local face 0 if it is a regular Loop patch (three smooth
-/// valence-6 corners).
-fn regular_loop(local: &Local) -> Option<[DVec3; 12]> {
+/// The 12 box-spline points of local face 0 if it is a regular Loop patch, and the
+/// corner that plays lattice (0,0): three smooth valence-6 corners, or one side on a
+/// straight infinitely sharp crease or boundary (its two ends crease vertices of valence
+/// 6, or 4 on a boundary) with a smooth valence-6 opposite corner. Across the crease the
+/// points are phantoms p(a,−1) = p(a,0) + p(a−1,0) − p(a−1,1), which turn the box-spline
+/// rules into the crease rules (midpoint; ¾–⅛–⅛).
+fn regular_loop(local: &Local) -> Option<([DVec3; 12], usize)> {
     let level = &local.level;
     let t = &level.topo;
     let face = t.face(0);
-    for &v in face {
-        if level.rule[v as usize] != Rule::Smooth || t.is_boundary_vertex(v) || t.valence(v) != 6 {
+    let sides: Vec<bool> = t
+        .face_edges(0)
+        .map(|e| infinitely_sharp(level.edge_sharpness[e as usize]))
+        .collect();
+    let rotation = match sides.iter().filter(|&&s| s).count() {
+        0 => 0,
+        1 => sides.iter().position(|&s| s)?,
+        _ => return None,
+    };
+    let crease_side = sides[rotation];
+    for (c, &v) in face.iter().enumerate() {
+        let sharp = level.edge_sharpness_around(v);
+        if sharp.iter().any(|&s| crease::is_semi_sharp(s))
+            || crease::is_sharp(level.vertex_sharpness[v as usize])
+        {
             return None;
         }
-        if level
-            .edge_sharpness_around(v)
-            .iter()
-            .any(|&s| crease::is_sharp(s))
-        {
+        let on_crease = crease_side && (c == rotation || c == (rotation + 1) % 3);
+        let ok = if on_crease {
+            let [i, j] = crease::crease_pair(&sharp);
+            level.rule[v as usize] == Rule::Crease
+                && if t.is_boundary_vertex(v) {
+                    t.valence(v) == 4
+                } else {
+                    t.valence(v) == 6 && j - i == 3
+                }
+        } else {
+            level.rule[v as usize] == Rule::Smooth && !t.is_boundary_vertex(v) && t.valence(v) == 6
+        };
+        if !ok {
             return None;
         }
     }
@@ -544,21 +768,61 @@ fn regular_loop(local: &Local) -> Option<[DVec3; 12]> {
     // Direction index (in LOOP_DIRECTIONS) of each corner's edge along the face.
     let start = [0usize, 2, 4];
     let mut points = [DVec3::NAN; 12];
-    for (c, &v) in face.iter().enumerate() {
+    for c in 0..3 {
+        let v = face[(rotation + c) % 3];
         let ring = t.vertex_ring(v);
         let edges = t.vertex_edges(v);
+        // A boundary ring is the valence-6 ring with its last two slots missing.
         let k = ring.iter().position(|&h| t.half_edge(h).face == 0)?;
         let (cx, cy) = corner_lattice[c];
         points[lattice_index(cx, cy)?] = local.positions[v as usize];
         for m in 0..6 {
             let (dx, dy) = LOOP_DIRECTIONS[(start[c] + m) % 6];
-            if let Some(idx) = lattice_index(cx + dx, cy + dy) {
-                let u = t.other_vertex(edges[(k + m) % 6], v);
-                points[idx] = local.positions[u as usize];
+            let (a, b) = (cx + dx, cy + dy);
+            if crease_side && b < 0 {
+                continue;
+            }
+            if let (Some(idx), Some(&e)) = (lattice_index(a, b), edges.get((k + m) % 6)) {
+                points[idx] = local.positions[t.other_vertex(e, v) as usize];
             }
         }
     }
-    points.iter().all(|p| p.is_finite()).then_some(points)
+    if crease_side {
+        for a in 0..3 {
+            let p = |a: i32, b: i32| lattice_index(a, b).map(|i| points[i]);
+            let phantom = p(a, 0)? + p(a - 1, 0)? - p(a - 1, 1)?;
+            points[lattice_index(a, -1)?] = phantom;
+        }
+    }
+    points
+        .iter()
+        .all(|p| p.is_finite())
+        .then_some((points, rotation))
+}
+
+/// Evaluate a Loop patch whose lattice (0,0) is face corner `rotation`, in the face's
+/// own (u, v).
+fn eval_loop_rotated(points: &[DVec3; 12], rotation: usize, uv: DVec2) -> PatchSample {
+    let (u, v) = (uv.x, uv.y);
+    match rotation {
+        1 => {
+            let s = eval_loop(points, DVec2::new(v, 1.0 - u - v));
+            PatchSample {
+                position: s.position,
+                du: -s.dv,
+                dv: s.du - s.dv,
+            }
+        }
+        2 => {
+            let s = eval_loop(points, DVec2::new(1.0 - u - v, u));
+            PatchSample {
+                position: s.position,
+                du: s.dv - s.du,
+                dv: -s.du,
+            }
+        }
+        _ => eval_loop(points, uv),
+    }
 }
 
 fn lattice_index(a: i32, b: i32) -> Option<usize> {

@@ -2,6 +2,8 @@
 //! limit evaluation and tessellation.
 
 use glam::{DVec2, DVec3, Vec3};
+use rayon::prelude::*;
+use std::collections::HashMap;
 
 use crate::geometry::{SurfaceParam, TriMesh};
 use crate::mesh::{BoundaryMode, Cage, CreaseMethod, Tags, Topology};
@@ -10,9 +12,8 @@ use crate::{Error, Result};
 
 use super::bilinear::Bilinear;
 use super::catmull_clark::CatmullClark;
-use super::crease;
 use super::level::Level;
-use super::limit::LimitPoint;
+use super::limit::{sharp_sectors, LimitPoint, Sector};
 use super::loop_scheme::Loop;
 use super::rules::{Rules, Split};
 use super::{Options, Scheme};
@@ -35,6 +36,8 @@ pub fn rules_for(options: &Options, source: &str) -> Result<Box<dyn Rules>> {
 
 /// A subdivision surface over a validated cage.
 pub struct SubdivSurface {
+    /// Distinguishes surfaces in the per-thread evaluation cache.
+    id: u64,
     cage: Cage,
     options: Options,
     boundary: BoundaryMode,
@@ -98,7 +101,9 @@ impl SubdivSurface {
         }
         let base = Level::new(topo, features.edge, features.vertex, features.hole);
         let base_positions: Vec<DVec3> = cage.positions.iter().map(|p| p.as_dvec3()).collect();
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         let mut surface = SubdivSurface {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             cage,
             options,
             boundary,
@@ -118,6 +123,9 @@ impl SubdivSurface {
         Ok(surface)
     }
 
+    pub(crate) fn id(&self) -> u64 {
+        self.id
+    }
     pub fn cage(&self) -> &Cage {
         &self.cage
     }
@@ -176,36 +184,16 @@ impl SubdivSurface {
         semi.max(quads)
     }
 
-    /// The refined level `level` and the limit point of each of its vertices. Vertices
-    /// keep their index under refinement, so the limit of a level-L vertex is taken at
-    /// the first level ≥ L where rules are stationary.
+    /// The refined level `level` and the exact limit point of each of its vertices
+    /// (neighbourhoods whose rules still change are refined further locally, see
+    /// [`SubdivSurface::exact_limit_point`]).
     pub fn limits_of_level(&self, level: usize) -> (Level, Vec<Option<LimitPoint>>) {
-        let deep = level.max(self.stationary_level());
-        let mut current = self.base.clone();
-        let mut positions = self.base_positions.clone();
-        let mut at_level = None;
-        for l in 0..deep {
-            if l == level {
-                at_level = Some(current.clone());
-            }
-            let (child, stencils) = current
-                .refine(self.rules.as_ref(), self.crease_method, &self.cage.source)
-                .expect("the refinement of a valid level is valid");
-            positions = stencils.apply(&positions);
-            current = child;
-        }
-        let requested = at_level.unwrap_or_else(|| current.clone());
-        let count = requested.topo.vertex_count();
-        let limits = (0..count as u32)
-            .map(|v| {
-                if requested.has_limit(v) {
-                    self.exact_limit_point(&current, &positions, v)
-                } else {
-                    None
-                }
-            })
+        let (refined, positions) = self.refine(level);
+        let limits = (0..refined.topo.vertex_count() as u32)
+            .into_par_iter()
+            .map(|v| self.exact_limit_point(&refined, &positions, v))
             .collect();
-        (requested, limits)
+        (refined, limits)
     }
 
     /// The parametric domain of a cage face (OpenSubdiv Bfr convention).
@@ -220,12 +208,33 @@ impl SubdivSurface {
 
     /// Refine `level` times, move every vertex to its limit position with its limit
     /// normal, and triangulate (quads split along their 0–2 diagonal); hole faces are
-    /// skipped. Each vertex carries the (face, sub-face, uv) of one face it lies on.
+    /// skipped. Each vertex carries the (face, sub-face, uv) of one face it lies on. At
+    /// infinitely sharp creases and corners a vertex is emitted once per sector, with
+    /// that sector's normal, so shading stays sharp there.
     pub fn uniform_limit_mesh(&self, level: usize) -> TriMesh {
-        let (refined, limits) = self.limits_of_level(level);
+        let (refined, positions) = self.refine(level);
+        let limits: Vec<Option<LimitPoint>> = (0..refined.topo.vertex_count() as u32)
+            .into_par_iter()
+            .map(|v| self.exact_limit_point(&refined, &positions, v))
+            .collect();
+        // Infinitely sharp creases and corners have one tangent plane per sector: faces
+        // get the normal of their own sector (vertices are duplicated, positions shared).
+        let sectors: Vec<Vec<Sector>> = (0..refined.topo.vertex_count() as u32)
+            .into_par_iter()
+            .map(|v| {
+                if refined.has_limit(v) && super::eval::stationary_at(&refined, v) {
+                    let s = sharp_sectors(&refined, self.rules.as_ref(), &positions, v);
+                    if s.len() >= 2 {
+                        return s;
+                    }
+                }
+                Vec::new()
+            })
+            .collect();
         let params = self.face_params(level);
         let topo = &refined.topo;
         let mut remap = vec![u32::MAX; topo.vertex_count()];
+        let mut split_remap: HashMap<(u32, usize), u32> = HashMap::new();
         let mut mesh = TriMesh::default();
         let mut normals = Vec::new();
         let mut vertex_params = Vec::new();
@@ -234,25 +243,49 @@ impl SubdivSurface {
                 continue;
             }
             let face = topo.face(f);
-            let mut ids = [0u32; 4];
+            let mut ids = vec![0u32; face.len()];
             for (i, &v) in face.iter().enumerate() {
-                if remap[v as usize] == u32::MAX {
-                    // A vertex of a non-hole face always has a limit surface.
-                    let limit = limits[v as usize].expect("vertex of a non-hole face has a limit");
-                    remap[v as usize] = mesh.positions.len() as u32;
+                // A vertex of a non-hole face always has a limit surface.
+                let limit = limits[v as usize].expect("vertex of a non-hole face has a limit");
+                let vs = &sectors[v as usize];
+                let (slot, normal) = if vs.is_empty() {
+                    (&mut remap[v as usize], limit.normal)
+                } else {
+                    let ring = topo.vertex_ring(v);
+                    let k = ring
+                        .iter()
+                        .position(|&h| topo.half_edge(h).face as usize == f)
+                        .expect("face in its vertex's ring");
+                    let n = ring.len();
+                    let s = vs
+                        .iter()
+                        .position(|s| (k + n - s.first) % n < s.count)
+                        .unwrap_or(0);
+                    (split_remap.entry((v, s)).or_insert(u32::MAX), vs[s].normal)
+                };
+                if *slot == u32::MAX {
+                    *slot = mesh.positions.len() as u32;
                     mesh.positions.push(limit.position.as_vec3());
-                    normals.push(limit.normal.as_vec3());
-                    vertex_params.push(SurfaceParam {
-                        face: *base,
-                        subface: *sub,
-                        uv: [uv[i].x as f32, uv[i].y as f32],
+                    normals.push(normal.as_vec3());
+                    // An unsplit n-gon (level 0): corner i is the origin of sub-face i.
+                    vertex_params.push(match uv.get(i) {
+                        Some(p) => SurfaceParam {
+                            face: *base,
+                            subface: *sub,
+                            uv: [p.x as f32, p.y as f32],
+                        },
+                        None => SurfaceParam {
+                            face: *base,
+                            subface: Some(i as u32),
+                            uv: [0.0, 0.0],
+                        },
                     });
                 }
-                ids[i] = remap[v as usize];
+                ids[i] = *slot;
             }
-            mesh.triangles.push([ids[0], ids[1], ids[2]]);
-            if face.len() == 4 {
-                mesh.triangles.push([ids[0], ids[2], ids[3]]);
+            // A fan from corner 0: quads split along their 0–2 diagonal.
+            for k in 1..face.len() - 1 {
+                mesh.triangles.push([ids[0], ids[k], ids[k + 1]]);
             }
         }
         mesh.normals = Some(normals);
@@ -324,11 +357,6 @@ impl SubdivSurface {
     /// Limit position of a cage vertex (NaN where there is none).
     pub fn vertex_limit_position(&self, vertex: u32) -> Vec3 {
         self.limit_positions[vertex as usize]
-    }
-
-    /// True if `v` of `level` is a semi-sharp or infinitely sharp feature vertex.
-    pub fn is_feature_vertex(level: &Level, v: u32) -> bool {
-        level.rule[v as usize] != crease::Rule::Smooth
     }
 }
 
