@@ -13,8 +13,10 @@
 //! schemes) and one arm in [`surface::rules_for`].
 
 pub mod bilinear;
+pub mod butterfly;
 pub mod catmull_clark;
 pub mod crease;
+pub mod doo_sabin;
 pub mod level;
 pub mod limit;
 pub mod loop_scheme;

@@ -9,27 +9,27 @@ use crate::tess::Domain;
 use crate::{Error, Result};
 
 use super::bilinear::Bilinear;
+use super::butterfly::{self, Butterfly};
 use super::catmull_clark::CatmullClark;
 use super::crease;
+use super::doo_sabin::{self, DooSabin};
 use super::level::Level;
 use super::limit::{limit_point, LimitPoint};
 use super::loop_scheme::Loop;
 use super::rules::{Rules, Split};
+use super::stencil::Stencils;
 use super::{Options, Scheme};
 
 /// The rules of a scheme, or an error for schemes this build does not have yet.
-pub fn rules_for(options: &Options, source: &str) -> Result<Box<dyn Rules>> {
+pub fn rules_for(options: &Options, _source: &str) -> Result<Box<dyn Rules>> {
     match options.scheme {
         Scheme::CatmullClark => Ok(Box::new(CatmullClark)),
         Scheme::Loop => Ok(Box::new(Loop {
             weights: options.loop_weights,
         })),
         Scheme::Bilinear => Ok(Box::new(Bilinear)),
-        Scheme::DooSabin | Scheme::Butterfly => Err(Error::cage(
-            source,
-            "scheme",
-            format!("the {} scheme is not available yet", options.scheme),
-        )),
+        Scheme::DooSabin => Ok(Box::new(DooSabin)),
+        Scheme::Butterfly => Ok(Box::new(Butterfly::new(options.butterfly_tension as f64))),
     }
 }
 
@@ -159,13 +159,29 @@ impl SubdivSurface {
         let mut level = self.base.clone();
         let mut positions = self.base_positions.clone();
         for _ in 0..levels {
-            let (child, stencils) = level
-                .refine(self.rules.as_ref(), self.crease_method, &self.cage.source)
-                .expect("the refinement of a valid level is valid");
+            let (child, stencils) = self.refine_step(&level);
             positions = stencils.apply(&positions);
             level = child;
         }
         (level, positions)
+    }
+
+    /// One uniform step: the primal split of the scheme's rules, or the schemes with
+    /// their own refinement (Doo–Sabin is dual; butterfly's crease edges use the
+    /// 4-point rule).
+    fn refine_step(&self, level: &Level) -> (Level, Stencils) {
+        let source = &self.cage.source;
+        match self.options.scheme {
+            Scheme::DooSabin => doo_sabin::refine(level, self.crease_method, source),
+            Scheme::Butterfly => butterfly::refine(
+                level,
+                self.options.butterfly_tension as f64,
+                self.crease_method,
+                source,
+            ),
+            _ => level.refine(self.rules.as_ref(), self.crease_method, source),
+        }
+        .expect("the refinement of a valid level is valid")
     }
 
     /// Levels after which no rule changes any more and limit masks are exact: enough for
@@ -173,14 +189,22 @@ impl SubdivSurface {
     pub fn stationary_level(&self) -> usize {
         let semi = self.base.max_semi_sharpness().ceil() as usize;
         let quads = usize::from(self.rules.limit_needs_quads() && !self.base.all_quads());
-        semi.max(quads)
+        // Butterfly's one-ring tangent masks are exact at an extraordinary vertex once its
+        // neighbours are regular: after one level.
+        let ring = usize::from(self.options.scheme == Scheme::Butterfly);
+        semi.max(quads).max(ring)
     }
 
     /// The refined level `level` and the limit point of each of its vertices. Vertices
     /// keep their index under refinement, so the limit of a level-L vertex is taken at
     /// the first level ≥ L where rules are stationary.
     pub fn limits_of_level(&self, level: usize) -> (Level, Vec<Option<LimitPoint>>) {
-        let deep = level.max(self.stationary_level());
+        // Doo–Sabin vertices do not persist across levels: its masks act on this level.
+        let deep = if self.options.scheme == Scheme::DooSabin {
+            level
+        } else {
+            level.max(self.stationary_level())
+        };
         let mut current = self.base.clone();
         let mut positions = self.base_positions.clone();
         let mut at_level = None;
@@ -188,9 +212,7 @@ impl SubdivSurface {
             if l == level {
                 at_level = Some(current.clone());
             }
-            let (child, stencils) = current
-                .refine(self.rules.as_ref(), self.crease_method, &self.cage.source)
-                .expect("the refinement of a valid level is valid");
+            let (child, stencils) = self.refine_step(&current);
             positions = stencils.apply(&positions);
             current = child;
         }
@@ -222,6 +244,12 @@ impl SubdivSurface {
     /// normal, and triangulate (quads split along their 0–2 diagonal); hole faces are
     /// skipped. Each vertex carries the (face, sub-face, uv) of one face it lies on.
     pub fn uniform_limit_mesh(&self, level: usize) -> TriMesh {
+        if self.options.scheme == Scheme::DooSabin {
+            let (refined, positions) = self.refine(level);
+            let source = &self.cage.source;
+            let params = doo_sabin::vertex_params(&self.base, level, self.crease_method, source);
+            return doo_sabin::uniform_limit_mesh(&refined, &positions, &params);
+        }
         let (refined, limits) = self.limits_of_level(level);
         let params = self.face_params(level);
         let topo = &refined.topo;
