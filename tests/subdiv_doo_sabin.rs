@@ -525,18 +525,31 @@ fn semi_sharp_creases_are_sharp_while_the_sharpness_lasts() {
 
 #[test]
 fn uniform_limit_mesh_is_closed_and_on_the_limit_surface() {
+    // Closed cages, with creases, corners and darts: every undirected edge used twice.
+    for name in [
+        "mixed_polygons",
+        "cube_crease_sharp",
+        "cube_corner",
+        "cube_dart",
+        "cube_crease_semi",
+    ] {
+        let (cage, tags) = load(name);
+        let mesh = surface(cage, &tags).uniform_limit_mesh(2);
+        let mut edges = std::collections::HashMap::new();
+        for t in &mesh.triangles {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            }
+        }
+        assert!(
+            edges.values().all(|&c| c == 2),
+            "{name}: the limit mesh is not closed"
+        );
+    }
     let (cage, tags) = load("mixed_polygons");
     let s = surface(cage, &tags);
     let mesh = s.uniform_limit_mesh(2);
-    // Closed: every undirected edge used twice.
-    let mut edges = std::collections::HashMap::new();
-    for t in &mesh.triangles {
-        for i in 0..3 {
-            let (a, b) = (t[i], t[(i + 1) % 3]);
-            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
-        }
-    }
-    assert!(edges.values().all(|&c| c == 2), "the limit mesh has holes");
     // Every vertex is a face centroid of the level-3 mesh (a limit point).
     let (l3, p3) = s.refine(3);
     let deep = centroids(&p3, &limn_faces(&l3));
@@ -549,4 +562,36 @@ fn uniform_limit_mesh_is_closed_and_on_the_limit_surface() {
         assert!(d < 1e-5, "limit-mesh vertex {p} is not a limit point ({d})");
     }
     assert_eq!(mesh.params.as_ref().unwrap().len(), mesh.positions.len());
+}
+
+#[test]
+fn every_cage_in_the_corpus_refines_to_a_finite_limit_mesh() {
+    let mut names: Vec<String> = std::fs::read_dir(CAGES)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "obj").then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() > 20);
+    for name in names {
+        let (cage, tags) = load(&name);
+        let s = surface(cage, &tags);
+        for level in 0..3 {
+            let mesh = s.uniform_limit_mesh(level);
+            assert!(
+                !mesh.triangles.is_empty() || name.contains("none"),
+                "{name}: empty at level {level}"
+            );
+            let normals = mesh.normals.as_ref().unwrap();
+            for (p, n) in mesh.positions.iter().zip(normals) {
+                assert!(p.is_finite(), "{name} level {level}: position {p}");
+                assert!(
+                    (n.length() - 1.0).abs() < 1e-4,
+                    "{name} level {level}: normal {n} at {p}"
+                );
+            }
+        }
+    }
 }
