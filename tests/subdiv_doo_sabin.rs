@@ -595,3 +595,26 @@ fn every_cage_in_the_corpus_refines_to_a_finite_limit_mesh() {
         }
     }
 }
+
+#[test]
+fn primal_split_with_doo_sabin_rules_gives_the_child_face_centroids() {
+    // `DooSabin` as `Rules` (face, edge and vertex points = F, E and V-face centroids)
+    // through the primal quad split: the points are the centroids of the Doo–Sabin
+    // child faces, all limit points.
+    use limn::mesh::CreaseMethod;
+    use limn::subdiv::doo_sabin::DooSabin;
+    let (cage, tags) = load("mixed_polygons");
+    let s = surface(cage, &tags);
+    let (_, stencils) = s
+        .base_level()
+        .refine(&DooSabin, CreaseMethod::Uniform, "mixed_polygons")
+        .unwrap();
+    let primal = stencils.apply(s.base_positions());
+    let (l1, p1) = s.refine(1);
+    assert_same_point_set(
+        &primal,
+        &centroids(&p1, &limn_faces(&l1)),
+        1e-12,
+        "centroids",
+    );
+}
