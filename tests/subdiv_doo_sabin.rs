@@ -525,7 +525,8 @@ fn semi_sharp_creases_are_sharp_while_the_sharpness_lasts() {
 
 #[test]
 fn uniform_limit_mesh_is_closed_and_on_the_limit_surface() {
-    // Closed cages, with creases, corners and darts: every undirected edge used twice.
+    // Closed cages, with creases, corners and darts: every undirected edge used twice
+    // (by position: vertices on sharp features have one copy per side, with its normal).
     for name in [
         "mixed_polygons",
         "cube_crease_sharp",
@@ -535,11 +536,14 @@ fn uniform_limit_mesh_is_closed_and_on_the_limit_surface() {
     ] {
         let (cage, tags) = load(name);
         let mesh = surface(cage, &tags).uniform_limit_mesh(2);
+        let key = |i: u32| mesh.positions[i as usize].to_array().map(f32::to_bits);
         let mut edges = std::collections::HashMap::new();
         for t in &mesh.triangles {
             for i in 0..3 {
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+                let (a, b) = (key(t[i]), key(t[(i + 1) % 3]));
+                *edges
+                    .entry(if a < b { (a, b) } else { (b, a) })
+                    .or_insert(0) += 1;
             }
         }
         assert!(
@@ -547,6 +551,25 @@ fn uniform_limit_mesh_is_closed_and_on_the_limit_surface() {
             "{name}: the limit mesh is not closed"
         );
     }
+    // The flat top of the creased cube keeps the up normal right to its crease.
+    let (cage, tags) = load("cube_crease_sharp");
+    let mesh = surface(cage, &tags).uniform_limit_mesh(3);
+    let normals = mesh.normals.as_ref().unwrap();
+    let mut top = 0;
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+        if (b - a).cross(c - a).normalize().z > 0.999 && a.z > 0.999 {
+            top += 1;
+            for &i in t {
+                assert!(
+                    normals[i as usize].z > 0.999,
+                    "top normal {}",
+                    normals[i as usize]
+                );
+            }
+        }
+    }
+    assert!(top >= 32, "{top} top triangles");
     let (cage, tags) = load("mixed_polygons");
     let s = surface(cage, &tags);
     let mesh = s.uniform_limit_mesh(2);

@@ -621,11 +621,13 @@ pub fn vertex_params(
 
 /// The uniform limit mesh of a refined level: every vertex at its limit point with its
 /// limit normal; quads split along their 0–2 diagonal, larger faces fanned around a
-/// vertex at their centroid (a limit point, normal from the face's cos/sin masks).
+/// vertex at their centroid (a limit point, normal from the face's cos/sin masks). A
+/// vertex on a sharp feature gets one copy per sector between its sharp edges, each with
+/// that side's normal (a crease is a normal discontinuity; the copies share a position).
 pub fn uniform_limit_mesh(level: &Level, positions: &[DVec3], params: &[SurfaceParam]) -> TriMesh {
     let limits = limit_points(level, positions);
     let topo = &level.topo;
-    let mut remap = vec![u32::MAX; topo.vertex_count()];
+    let mut remap: std::collections::HashMap<(u32, usize), u32> = Default::default();
     let mut mesh = TriMesh::default();
     let mut normals = Vec::new();
     let mut vertex_params = Vec::new();
@@ -635,15 +637,22 @@ pub fn uniform_limit_mesh(level: &Level, positions: &[DVec3], params: &[SurfaceP
         }
         let face = topo.face(f);
         let mut ids = Vec::with_capacity(face.len());
-        for &v in face {
-            if remap[v as usize] == u32::MAX {
-                let limit = limits[v as usize].expect("vertex of a non-hole face has a limit");
-                remap[v as usize] = mesh.positions.len() as u32;
-                mesh.positions.push(limit.position.as_vec3());
-                normals.push(limit.normal.as_vec3());
-                vertex_params.push(params[v as usize]);
-            }
-            ids.push(remap[v as usize]);
+        for h in topo.face_half_edges(f) {
+            let v = topo.half_edge(h).origin;
+            let sector = sector_of(level, v, h);
+            let id = *remap
+                .entry((v, sector.map_or(usize::MAX, |s| s.0)))
+                .or_insert_with(|| {
+                    let limit = limits[v as usize].expect("vertex of a non-hole face has a limit");
+                    let normal = sector
+                        .and_then(|(lead, trail)| sector_normal(level, positions, v, lead, trail))
+                        .unwrap_or(limit.normal);
+                    mesh.positions.push(limit.position.as_vec3());
+                    normals.push(normal.as_vec3());
+                    vertex_params.push(params[v as usize]);
+                    (mesh.positions.len() - 1) as u32
+                });
+            ids.push(id);
         }
         match ids.len() {
             3 => mesh.triangles.push([ids[0], ids[1], ids[2]]),
@@ -657,8 +666,7 @@ pub fn uniform_limit_mesh(level: &Level, positions: &[DVec3], params: &[SurfaceP
                 let c = mesh.positions.len() as u32;
                 mesh.positions.push(centre.as_vec3());
                 normals.push(normal.as_vec3());
-                let p0 = params[face[0] as usize];
-                vertex_params.push(p0);
+                vertex_params.push(params[face[0] as usize]);
                 for i in 0..n {
                     mesh.triangles.push([c, ids[i], ids[(i + 1) % n]]);
                 }
@@ -668,6 +676,63 @@ pub fn uniform_limit_mesh(level: &Level, positions: &[DVec3], params: &[SurfaceP
     mesh.normals = Some(normals);
     mesh.params = Some(vertex_params);
     mesh
+}
+
+/// For a crease or corner vertex `v`, the sector (lead, trail ring-edge indices,
+/// counter-clockwise) that holds the face of its outgoing half-edge `h`.
+fn sector_of(level: &Level, v: u32, h: u32) -> Option<(usize, usize)> {
+    if !matches!(level.rule[v as usize], Rule::Crease | Rule::Corner) {
+        return None;
+    }
+    let t = &level.topo;
+    let i = t.vertex_ring(v).iter().position(|&x| x == h)?;
+    let sharp: Vec<usize> = (0..t.vertex_edges(v).len())
+        .filter(|&k| is_sharp_edge(level, t.vertex_edges(v)[k]))
+        .collect();
+    if sharp.len() < 2 {
+        return None;
+    }
+    let lead = *sharp
+        .iter()
+        .rev()
+        .find(|&&k| k <= i)
+        .unwrap_or(sharp.last()?);
+    let trail = *sharp.iter().find(|&&k| k > i).unwrap_or(&sharp[0]);
+    Some((lead, trail))
+}
+
+/// One side's normal at a sharp vertex: along-crease × cross tangent at a crease vertex,
+/// the fan of the sector's faces at a corner.
+fn sector_normal(level: &Level, p: &[DVec3], v: u32, lead: usize, trail: usize) -> Option<DVec3> {
+    let t = &level.topo;
+    let ends: Vec<DVec3> = t
+        .vertex_edges(v)
+        .iter()
+        .map(|&e| p[t.other_vertex(e, v) as usize])
+        .collect();
+    let n = if level.rule[v as usize] == Rule::Crease {
+        let mut across = Mask::new();
+        DooSabin.crease_cross_tangent(level, v, lead, trail, &mut across);
+        let across = super::stencil::apply_mask(&across, p);
+        (ends[lead] - ends[trail]).cross(across)
+    } else {
+        let ring = t.vertex_ring(v);
+        let faces = (trail + ends.len() - lead) % ends.len();
+        let faces = if faces == 0 { ring.len() } else { faces };
+        (0..faces)
+            .map(|k| {
+                let h = ring[(lead + k) % ring.len()];
+                let (a, b) = (
+                    p[t.dest(h) as usize],
+                    p[t.half_edge(t.prev(h)).origin as usize],
+                );
+                (a - p[v as usize])
+                    .cross(b - p[v as usize])
+                    .normalize_or_zero()
+            })
+            .sum()
+    };
+    n.try_normalize()
 }
 
 /// The limit point (centroid) and unit normal (cos/sin tangent masks) of a smooth face.
