@@ -369,8 +369,10 @@ fn limit_normals_match_a_deeply_refined_mesh() {
             "vertex {v}: no convergence ({a} → {b})"
         );
     }
-    // Regular vertices (valence 6, perturbed torus): the one-ring masks approximate the
-    // tangent plane (the butterfly stencils reach the two-ring).
+    // Regular vertices (perturbed torus, every vertex valence 6): the masks are the left
+    // eigenvectors of the subdivision matrix on the 4-ring (the butterfly stencils reach
+    // past the one-ring), so here too the refined fan converges to them. (The one-ring
+    // cos/sin masks stall at 0.025 rad on this cage.)
     let (mut cage, tags) = load("torus_tris");
     for (i, p) in cage.positions.iter_mut().enumerate() {
         *p += 0.05
@@ -381,11 +383,58 @@ fn limit_normals_match_a_deeply_refined_mesh() {
             );
     }
     let s = SubdivSurface::new(cage, &tags, butterfly(0.125, None)).unwrap();
-    let worst = normal_errors(&s, 5).into_iter().fold(0.0, f64::max);
-    assert!(
-        worst < 0.05,
-        "regular vertices: worst normal error {worst} rad"
-    );
+    let (e4, e5) = (normal_errors(&s, 4), normal_errors(&s, 5));
+    for (v, (a, b)) in e4.iter().zip(&e5).enumerate() {
+        assert!(
+            *b < 0.01,
+            "regular vertex {v}: limit normal off the refined mesh by {b} rad"
+        );
+        assert!(
+            *b < 0.65 * a + 1e-5,
+            "regular vertex {v}: no convergence ({a} → {b})"
+        );
+    }
+}
+
+#[test]
+fn regular_tangent_masks_are_left_eigenvectors_for_one_half() {
+    // Applied to any positions of a regular patch, a tangent mask gives half as much after
+    // one refinement (the vertex keeps its index, its 4-ring maps onto the child 4-ring).
+    use limn::subdiv::butterfly::Butterfly;
+    let (mut cage, tags) = load("torus_tris");
+    for (i, p) in cage.positions.iter_mut().enumerate() {
+        *p = Vec3::new(
+            (1.3 * i as f32).sin(),
+            (0.9 * i as f32).cos(),
+            (2.7 * i as f32).sin(),
+        );
+    }
+    for tension in [0.125f32, 0.0625] {
+        let s = SubdivSurface::new(cage.clone(), &tags, butterfly(tension, None)).unwrap();
+        let rules = Butterfly::new(tension as f64);
+        let (l1, p1) = s.refine(1);
+        let (l2, p2) = s.refine(2);
+        let tangents = |level: &limn::subdiv::level::Level, p: &[DVec3]| {
+            let (mut t1, mut t2) = (Vec::new(), Vec::new());
+            limn::subdiv::Rules::smooth_tangents(&rules, level, 0, &mut t1, &mut t2);
+            let apply = |m: &[(u32, f64)]| m.iter().map(|&(v, w)| w * p[v as usize]).sum::<DVec3>();
+            (apply(&t1), apply(&t2), t1.len())
+        };
+        let (a1, a2, n) = tangents(&l1, &p1);
+        let (b1, b2, _) = tangents(&l2, &p2);
+        assert!(
+            n > 7,
+            "the regular masks reach past the one-ring ({n} entries)"
+        );
+        assert!(
+            (b1 - 0.5 * a1).length() < 1e-9 * a1.length(),
+            "t = {tension}: {a1} → {b1}"
+        );
+        assert!(
+            (b2 - 0.5 * a2).length() < 1e-9 * a2.length(),
+            "t = {tension}: {a2} → {b2}"
+        );
+    }
 }
 
 #[test]

@@ -17,15 +17,18 @@
 //! - Tension t ≠ 1/8: every mask is midpoint + 8t·(classic mask − midpoint), so t = 0 is
 //!   plain midpoint splitting and the classic rules are exact at t = 1/8.
 //!
-//! Normals come from the cos/sin tangent masks over the one-ring (Loop's masks). Around an
-//! extraordinary vertex whose neighbours are regular the new one-ring depends on the old
-//! one-ring alone and the ring's Fourier mode 1 has eigenvalue ½ for every K, so these
-//! masks are its exact limit tangents; at valence-6 vertices (whose butterfly stencils
-//! reach the two-ring) they approximate the tangent plane.
+//! Normals: at an extraordinary vertex whose neighbours are regular the new one-ring
+//! depends on the old one-ring alone and the ring's Fourier mode 1 has eigenvalue ½ for
+//! every K, so the cos/sin masks over the one-ring (Loop's) are its exact limit tangents.
+//! At a regular vertex with a regular 4-ring the masks are the left eigenvectors for ½ of
+//! the subdivision matrix on that 4-ring ([`RegularTangents`]). Elsewhere the one-ring
+//! masks approximate the tangent plane.
 
 use std::f64::consts::PI;
 
-use crate::mesh::{CreaseMethod, INVALID};
+use std::sync::OnceLock;
+
+use crate::mesh::{CreaseMethod, Topology, INVALID};
 use crate::Result;
 
 use super::crease::{self, Rule};
@@ -39,11 +42,22 @@ pub const CLASSIC_TENSION: f64 = 0.125;
 pub struct Butterfly {
     /// Tension t: weight of the two vertices opposite an edge.
     pub tension: f64,
+    /// Exact tangent masks at regular vertices, computed on first use.
+    regular: OnceLock<RegularTangents>,
 }
 
 impl Butterfly {
     pub fn new(tension: f64) -> Self {
-        Butterfly { tension }
+        Butterfly {
+            tension,
+            regular: OnceLock::new(),
+        }
+    }
+
+    /// The exact regular tangent masks at this tension.
+    pub fn regular_tangents(&self) -> &RegularTangents {
+        self.regular
+            .get_or_init(|| RegularTangents::new(self.tension))
     }
 
     /// The classic (t = 1/8) mask of a smooth interior edge.
@@ -201,6 +215,12 @@ impl Rules for Butterfly {
     }
 
     fn smooth_tangents(&self, level: &Level, v: u32, t1: &mut Mask, t2: &mut Mask) {
+        if let Some(at) = regular_neighbourhood(level, v) {
+            let masks = self.regular_tangents();
+            t1.extend(masks.t1.iter().map(|(c, w)| (at[c], *w)));
+            t2.extend(masks.t2.iter().map(|(c, w)| (at[c], *w)));
+            return;
+        }
         let ring = ring_vertices(level, v);
         let theta = 2.0 * PI / ring.len() as f64;
         for (i, &q) in ring.iter().enumerate() {
@@ -269,4 +289,174 @@ pub fn refine(
     }
     debug_assert_eq!(stencils.len(), child.topo.vertex_count());
     Ok((child, stencils))
+}
+
+/// Axial hex-lattice directions, counter-clockwise (0°, 60°, … in the plane).
+const HEX: [(i32, i32); 6] = [(1, 0), (0, 1), (-1, 1), (-1, 0), (0, -1), (1, -1)];
+
+/// Hex distance of an axial coordinate from the origin.
+fn hex_distance((q, r): (i32, i32)) -> i32 {
+    (q.abs() + r.abs() + (q + r).abs()) / 2
+}
+
+/// Rings of the neighbourhood that carries a regular vertex's exact tangent masks: child
+/// points within 4 rings depend only on parents within 4 rings (2 + 2·½ + … < 4).
+const REGULAR_RADIUS: i32 = 4;
+
+/// The exact limit tangent masks at a regular vertex (valence 6 with a regular, smooth
+/// 4-ring): the left eigenvectors of the butterfly's subdivision matrix on that 4-ring
+/// for eigenvalue ½, cos- and sin-symmetric, over axial lattice coordinates.
+#[derive(Clone, Debug)]
+pub struct RegularTangents {
+    pub t1: Vec<((i32, i32), f64)>,
+    pub t2: Vec<((i32, i32), f64)>,
+}
+
+impl RegularTangents {
+    /// Power iteration on the subdivision matrix of the 4-ring, built by refining a
+    /// larger regular patch once with these rules (at tension `tension`).
+    pub fn new(tension: f64) -> RegularTangents {
+        let patch = 2 * REGULAR_RADIUS;
+        let mut coords = Vec::new();
+        for q in -patch..=patch {
+            for r in -patch..=patch {
+                if hex_distance((q, r)) <= patch {
+                    coords.push((q, r));
+                }
+            }
+        }
+        let index: std::collections::HashMap<(i32, i32), u32> = coords
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| (c, i as u32))
+            .collect();
+        let (mut offsets, mut indices) = (vec![0u32], Vec::new());
+        for &(q, r) in &coords {
+            for tri in [
+                [(q, r), (q + 1, r), (q, r + 1)],
+                [(q + 1, r), (q + 1, r + 1), (q, r + 1)],
+            ] {
+                if let (Some(&a), Some(&b), Some(&c)) =
+                    (index.get(&tri[0]), index.get(&tri[1]), index.get(&tri[2]))
+                {
+                    indices.extend([a, b, c]);
+                    offsets.push(indices.len() as u32);
+                }
+            }
+        }
+        let topo = Topology::build("regular lattice", coords.len(), offsets, indices)
+            .expect("the regular lattice is a manifold");
+        let (ne, nf) = (topo.edge_count(), topo.face_count());
+        let level = Level::new(
+            topo,
+            vec![0.0; ne],
+            vec![0.0; coords.len()],
+            vec![false; nf],
+        );
+        let (_, stencils) = refine(&level, tension, CreaseMethod::Uniform, "regular lattice")
+            .expect("the regular lattice refines");
+        // The 4-ring in a fixed order, and the matrix S (child row, parent column).
+        let ring: Vec<(i32, i32)> = coords
+            .iter()
+            .copied()
+            .filter(|&c| hex_distance(c) <= REGULAR_RADIUS)
+            .collect();
+        let slot: std::collections::HashMap<(i32, i32), usize> =
+            ring.iter().enumerate().map(|(i, &c)| (c, i)).collect();
+        let n = ring.len();
+        let mut s = vec![vec![0.0f64; n]; n];
+        let child_coord = |i: usize| -> (i32, i32) {
+            if i < coords.len() {
+                (2 * coords[i].0, 2 * coords[i].1)
+            } else {
+                let [a, b] = level.topo.edge_vertices((i - coords.len()) as u32);
+                let (a, b) = (coords[a as usize], coords[b as usize]);
+                (a.0 + b.0, a.1 + b.1)
+            }
+        };
+        for i in 0..stencils.len() {
+            let c = child_coord(i);
+            let Some(&row) = slot.get(&c) else { continue };
+            for (v, w) in stencils.mask(i) {
+                let col = slot[&coords[v as usize]];
+                s[row][col] += w;
+            }
+        }
+        let centre = slot[&(0, 0)];
+        let iterate = |start: &dyn Fn(usize) -> f64| -> Vec<((i32, i32), f64)> {
+            let mut l: Vec<f64> = (0..n)
+                .map(|i| {
+                    let k = HEX.iter().position(|&d| d == ring[i]);
+                    k.map_or(0.0, start)
+                })
+                .collect();
+            for _ in 0..80 {
+                let mut next = vec![0.0; n];
+                for (row, &weight) in l.iter().enumerate() {
+                    if weight != 0.0 {
+                        for (col, x) in next.iter_mut().enumerate() {
+                            *x += weight * s[row][col];
+                        }
+                    }
+                }
+                // Remove the λ = 1 part (left eigenvector e_centre, right eigenvector 1).
+                let total: f64 = next.iter().sum();
+                next[centre] -= total;
+                let norm = next.iter().map(|x| x * x).sum::<f64>().sqrt();
+                l = next.into_iter().map(|x| x / norm).collect();
+            }
+            ring.iter()
+                .zip(l)
+                .filter(|(_, w)| w.abs() > 1e-14)
+                .map(|(&c, w)| (c, w))
+                .collect()
+        };
+        let angle = |k: usize| std::f64::consts::PI / 3.0 * k as f64;
+        RegularTangents {
+            t1: iterate(&|k| angle(k).cos()),
+            t2: iterate(&|k| angle(k).sin()),
+        }
+    }
+}
+
+/// The vertices at the axial coordinates of the 4-ring of `v`, if that neighbourhood is
+/// regular and smooth (every vertex within 3 rings interior, valence 6, no sharp edge).
+/// Coordinates may map to the same vertex on small periodic meshes: the masks still hold.
+fn regular_neighbourhood(
+    level: &Level,
+    v: u32,
+) -> Option<std::collections::HashMap<(i32, i32), u32>> {
+    let t = &level.topo;
+    let mut at = std::collections::HashMap::new();
+    at.insert((0, 0), v);
+    let first = *t.vertex_ring(v).first()?;
+    let mut queue = std::collections::VecDeque::from([((0, 0), v, first, 0usize)]);
+    let mut done = std::collections::HashSet::new();
+    while let Some((c, u, h0, d0)) = queue.pop_front() {
+        if !done.insert(c) {
+            continue;
+        }
+        let ring = t.vertex_ring(u);
+        if ring.len() != 6 || t.is_boundary_vertex(u) || level.rule[u as usize] != Rule::Smooth {
+            return None;
+        }
+        let j = ring.iter().position(|&h| h == h0)?;
+        for k in 0..6 {
+            let h = ring[(j + k) % 6];
+            let d = (d0 + k) % 6;
+            let w = t.dest(h);
+            let cw = (c.0 + HEX[d].0, c.1 + HEX[d].1);
+            if *at.entry(cw).or_insert(w) != w {
+                return None;
+            }
+            if hex_distance(cw) < REGULAR_RADIUS && !done.contains(&cw) {
+                let twin = t.half_edge(h).twin;
+                if twin == INVALID {
+                    return None;
+                }
+                queue.push_back((cw, w, twin, (d + 3) % 6));
+            }
+        }
+    }
+    Some(at)
 }
