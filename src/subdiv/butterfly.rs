@@ -217,8 +217,8 @@ impl Rules for Butterfly {
     fn smooth_tangents(&self, level: &Level, v: u32, t1: &mut Mask, t2: &mut Mask) {
         if let Some(at) = regular_neighbourhood(level, v) {
             let masks = self.regular_tangents();
-            t1.extend(masks.t1.iter().map(|(c, w)| (at[c], *w)));
-            t2.extend(masks.t2.iter().map(|(c, w)| (at[c], *w)));
+            t1.extend(masks.t1.iter().map(|&(c, w)| (at[cell(c)], w)));
+            t2.extend(masks.t2.iter().map(|&(c, w)| (at[cell(c)], w)));
             return;
         }
         let ring = ring_vertices(level, v);
@@ -419,21 +419,31 @@ impl RegularTangents {
     }
 }
 
-/// The vertices at the axial coordinates of the 4-ring of `v`, if that neighbourhood is
-/// regular and smooth (every vertex within 3 rings interior, valence 6, no sharp edge).
-/// Coordinates may map to the same vertex on small periodic meshes: the masks still hold.
-fn regular_neighbourhood(
-    level: &Level,
-    v: u32,
-) -> Option<std::collections::HashMap<(i32, i32), u32>> {
+/// Side of the axial-coordinate square that holds a 4-ring.
+const SIDE: usize = 2 * REGULAR_RADIUS as usize + 1;
+
+/// Index of an axial coordinate within 4 rings in a SIDE × SIDE table.
+fn cell((q, r): (i32, i32)) -> usize {
+    (q + REGULAR_RADIUS) as usize * SIDE + (r + REGULAR_RADIUS) as usize
+}
+
+/// The vertex at each axial coordinate of the 4-ring of `v` (a SIDE × SIDE table, see
+/// [`cell`]), if that neighbourhood is regular and smooth: every vertex within 3 rings
+/// interior, valence 6, no sharp edge. Coordinates may map to one vertex on small
+/// periodic meshes: the masks still hold there (the mesh is a quotient of the lattice).
+fn regular_neighbourhood(level: &Level, v: u32) -> Option<[u32; SIDE * SIDE]> {
     let t = &level.topo;
-    let mut at = std::collections::HashMap::new();
-    at.insert((0, 0), v);
+    let mut at = [INVALID; SIDE * SIDE];
+    let mut done = [false; SIDE * SIDE];
+    at[cell((0, 0))] = v;
     let first = *t.vertex_ring(v).first()?;
-    let mut queue = std::collections::VecDeque::from([((0, 0), v, first, 0usize)]);
-    let mut done = std::collections::HashSet::new();
-    while let Some((c, u, h0, d0)) = queue.pop_front() {
-        if !done.insert(c) {
+    let mut queue = Vec::with_capacity(40);
+    queue.push(((0, 0), v, first, 0usize));
+    let mut next = 0;
+    while next < queue.len() {
+        let (c, u, h0, d0) = queue[next];
+        next += 1;
+        if std::mem::replace(&mut done[cell(c)], true) {
             continue;
         }
         let ring = t.vertex_ring(u);
@@ -446,15 +456,18 @@ fn regular_neighbourhood(
             let d = (d0 + k) % 6;
             let w = t.dest(h);
             let cw = (c.0 + HEX[d].0, c.1 + HEX[d].1);
-            if *at.entry(cw).or_insert(w) != w {
+            let slot = &mut at[cell(cw)];
+            if *slot == INVALID {
+                *slot = w;
+            } else if *slot != w {
                 return None;
             }
-            if hex_distance(cw) < REGULAR_RADIUS && !done.contains(&cw) {
+            if hex_distance(cw) < REGULAR_RADIUS && !done[cell(cw)] {
                 let twin = t.half_edge(h).twin;
                 if twin == INVALID {
                     return None;
                 }
-                queue.push_back((cw, w, twin, (d + 3) % 6));
+                queue.push((cw, w, twin, (d + 3) % 6));
             }
         }
     }
