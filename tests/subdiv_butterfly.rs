@@ -485,3 +485,41 @@ fn every_triangle_cage_in_the_corpus_refines_to_a_finite_limit_mesh() {
     }
     assert!(checked >= 8, "{checked} triangle cages");
 }
+
+#[test]
+fn boundary_curves_end_at_pinned_corners_by_reflection() {
+    // Edge-and-corner (default): a valence-2 corner a ends the boundary curve; the point of
+    // boundary edge (a, b) is the 4-point rule with a's missing neighbour reflected,
+    // −1/16 (2a − b) + 9/16 a + 9/16 b − 1/16 c = 7/16 a + 10/16 b − 1/16 c.
+    let (cage, tags) = load("grid_tris");
+    let s = SubdivSurface::new(cage, &tags, butterfly(0.125, None)).unwrap();
+    let base = s.base_level();
+    let t = &base.topo;
+    let p0 = s.base_positions();
+    let (_, p1) = s.refine(1);
+    let mut checked = 0;
+    for a in 0..t.vertex_count() as u32 {
+        if t.valence(a) != 2 {
+            continue;
+        }
+        for &e in t.vertex_edges(a) {
+            let b = t.other_vertex(e, a);
+            let c = t
+                .vertex_edges(b)
+                .iter()
+                .copied()
+                .find(|&x| x != e && t.is_boundary_edge(x))
+                .map(|x| t.other_vertex(x, b))
+                .unwrap();
+            let [pa, pb, pc] = [a, b, c].map(|v| p0[v as usize]);
+            let expected = (7.0 * pa + 10.0 * pb - pc) / 16.0;
+            let got = p1[t.vertex_count() + e as usize];
+            assert!(
+                (got - expected).length() < 1e-12,
+                "edge ({a}, {b}): {got} vs {expected}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 4, "{checked} corner edges");
+}

@@ -641,3 +641,55 @@ fn primal_split_with_doo_sabin_rules_gives_the_child_face_centroids() {
         "centroids",
     );
 }
+
+#[test]
+fn fractional_sharpness_blends_chaikin_with_the_smooth_corner_points() {
+    // Sharpness 0.5 decays to 0 at level 1: each crease point is ½ Chaikin's ¾v + ¼w and
+    // ½ the mean of the two smooth Doo–Sabin corner points it replaces.
+    use limn::subdiv::doo_sabin::corner_mask;
+    let text = std::fs::read_to_string(format!("{CAGES}/cube_crease_sharp.obj")).unwrap();
+    let dir = std::env::temp_dir().join("limn_ds_fractional");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("cube_half.obj");
+    std::fs::write(&path, text.replace("4 inf", "4 0.5")).unwrap();
+    let (cage, tags) = Cage::from_obj(&path).unwrap();
+    let s = surface(cage, &tags);
+    let base = s.base_level();
+    let t = &base.topo;
+    let p0 = s.base_positions();
+    let mut expected = Vec::new();
+    for e in 0..t.edge_count() as u32 {
+        if base.edge_sharpness[e as usize] == 0.0 {
+            continue;
+        }
+        for v in t.edge_vertices(e) {
+            let w = t.other_vertex(e, v);
+            let chaikin = 0.75 * p0[v as usize] + 0.25 * p0[w as usize];
+            let mut smooth = DVec3::ZERO;
+            for h in t.edge_half_edges(e) {
+                let h = if t.half_edge(h).origin == v {
+                    h
+                } else {
+                    t.next(h)
+                };
+                let mut mask = Vec::new();
+                corner_mask(t, h, &mut mask);
+                smooth += 0.5
+                    * mask
+                        .iter()
+                        .map(|&(u, wt)| wt * p0[u as usize])
+                        .sum::<DVec3>();
+            }
+            expected.push(0.5 * chaikin + 0.5 * smooth);
+        }
+    }
+    assert_eq!(expected.len(), 8);
+    let (_, p1) = s.refine(1);
+    for q in &expected {
+        let d = p1
+            .iter()
+            .map(|p| (*p - *q).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!(d < 1e-12, "blended crease point {q} missing ({d})");
+    }
+}
