@@ -20,7 +20,7 @@ use super::rules::{Rules, Split};
 use super::stencil::Stencils;
 use super::{Options, Scheme};
 
-/// The rules of a scheme, or an error for schemes this build does not have yet.
+/// The rules of a scheme (Doo–Sabin and butterfly refine through `SubdivSurface::refine_step`).
 pub fn rules_for(options: &Options, _source: &str) -> Result<Box<dyn Rules>> {
     match options.scheme {
         Scheme::CatmullClark => Ok(Box::new(CatmullClark)),
