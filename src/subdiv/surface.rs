@@ -11,26 +11,26 @@ use crate::tess::Domain;
 use crate::{Error, Result};
 
 use super::bilinear::Bilinear;
+use super::butterfly::{self, Butterfly};
 use super::catmull_clark::CatmullClark;
+use super::doo_sabin::{self, DooSabin};
 use super::level::Level;
-use super::limit::{sharp_sectors, LimitPoint, Sector};
+use super::limit::{limit_point, sharp_sectors, LimitPoint, Sector};
 use super::loop_scheme::Loop;
 use super::rules::{Rules, Split};
+use super::stencil::Stencils;
 use super::{Options, Scheme};
 
-/// The rules of a scheme, or an error for schemes this build does not have yet.
-pub fn rules_for(options: &Options, source: &str) -> Result<Box<dyn Rules>> {
+/// The rules of a scheme (Doo–Sabin and butterfly refine through `SubdivSurface::refine_step`).
+pub fn rules_for(options: &Options, _source: &str) -> Result<Box<dyn Rules>> {
     match options.scheme {
         Scheme::CatmullClark => Ok(Box::new(CatmullClark)),
         Scheme::Loop => Ok(Box::new(Loop {
             weights: options.loop_weights,
         })),
         Scheme::Bilinear => Ok(Box::new(Bilinear)),
-        Scheme::DooSabin | Scheme::Butterfly => Err(Error::cage(
-            source,
-            "scheme",
-            format!("the {} scheme is not available yet", options.scheme),
-        )),
+        Scheme::DooSabin => Ok(Box::new(DooSabin)),
+        Scheme::Butterfly => Ok(Box::new(Butterfly::new(options.butterfly_tension as f64))),
     }
 }
 
@@ -167,13 +167,29 @@ impl SubdivSurface {
         let mut level = self.base.clone();
         let mut positions = self.base_positions.clone();
         for _ in 0..levels {
-            let (child, stencils) = level
-                .refine(self.rules.as_ref(), self.crease_method, &self.cage.source)
-                .expect("the refinement of a valid level is valid");
+            let (child, stencils) = self.refine_step(&level);
             positions = stencils.apply(&positions);
             level = child;
         }
         (level, positions)
+    }
+
+    /// One uniform step: the primal split of the scheme's rules, or the schemes with
+    /// their own refinement (Doo–Sabin is dual; butterfly's crease edges use the
+    /// 4-point rule).
+    fn refine_step(&self, level: &Level) -> (Level, Stencils) {
+        let source = &self.cage.source;
+        match self.options.scheme {
+            Scheme::DooSabin => doo_sabin::refine(level, self.crease_method, source),
+            Scheme::Butterfly => butterfly::refine(
+                level,
+                self.options.butterfly_tension as f64,
+                self.crease_method,
+                source,
+            ),
+            _ => level.refine(self.rules.as_ref(), self.crease_method, source),
+        }
+        .expect("the refinement of a valid level is valid")
     }
 
     /// Levels after which no rule changes any more and limit masks are exact: enough for
@@ -181,19 +197,60 @@ impl SubdivSurface {
     pub fn stationary_level(&self) -> usize {
         let semi = self.base.max_semi_sharpness().ceil() as usize;
         let quads = usize::from(self.rules.limit_needs_quads() && !self.base.all_quads());
-        semi.max(quads)
+        // Butterfly's one-ring tangent masks are exact at an extraordinary vertex once its
+        // neighbours are regular: after one level.
+        let ring = usize::from(self.options.scheme == Scheme::Butterfly);
+        semi.max(quads).max(ring)
     }
 
     /// The refined level `level` and the exact limit point of each of its vertices
     /// (neighbourhoods whose rules still change are refined further locally, see
     /// [`SubdivSurface::exact_limit_point`]).
     pub fn limits_of_level(&self, level: usize) -> (Level, Vec<Option<LimitPoint>>) {
+        if matches!(self.options.scheme, Scheme::DooSabin | Scheme::Butterfly) {
+            return self.limits_of_level_by_refinement(level);
+        }
         let (refined, positions) = self.refine(level);
         let limits = (0..refined.topo.vertex_count() as u32)
             .into_par_iter()
             .map(|v| self.exact_limit_point(&refined, &positions, v))
             .collect();
         (refined, limits)
+    }
+
+    /// Doo–Sabin and butterfly: refine globally to the stationary level (Doo–Sabin: the
+    /// requested level, since its vertices do not persist across levels) and apply the
+    /// limit masks there.
+    fn limits_of_level_by_refinement(&self, level: usize) -> (Level, Vec<Option<LimitPoint>>) {
+        // Doo–Sabin vertices do not persist across levels: its masks act on this level.
+        let deep = if self.options.scheme == Scheme::DooSabin {
+            level
+        } else {
+            level.max(self.stationary_level())
+        };
+        let mut current = self.base.clone();
+        let mut positions = self.base_positions.clone();
+        let mut at_level = None;
+        for l in 0..deep {
+            if l == level {
+                at_level = Some(current.clone());
+            }
+            let (child, stencils) = self.refine_step(&current);
+            positions = stencils.apply(&positions);
+            current = child;
+        }
+        let requested = at_level.unwrap_or_else(|| current.clone());
+        let count = requested.topo.vertex_count();
+        let limits = (0..count as u32)
+            .map(|v| {
+                if requested.has_limit(v) {
+                    limit_point(&current, self.rules.as_ref(), &positions, v)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        (requested, limits)
     }
 
     /// The parametric domain of a cage face (OpenSubdiv Bfr convention).
@@ -212,11 +269,21 @@ impl SubdivSurface {
     /// infinitely sharp creases and corners a vertex is emitted once per sector, with
     /// that sector's normal, so shading stays sharp there.
     pub fn uniform_limit_mesh(&self, level: usize) -> TriMesh {
+        if self.options.scheme == Scheme::DooSabin {
+            let (refined, positions) = self.refine(level);
+            let source = &self.cage.source;
+            let params = doo_sabin::vertex_params(&self.base, level, self.crease_method, source);
+            return doo_sabin::uniform_limit_mesh(&refined, &positions, &params);
+        }
         let (refined, positions) = self.refine(level);
-        let limits: Vec<Option<LimitPoint>> = (0..refined.topo.vertex_count() as u32)
-            .into_par_iter()
-            .map(|v| self.exact_limit_point(&refined, &positions, v))
-            .collect();
+        let limits: Vec<Option<LimitPoint>> = if self.options.scheme == Scheme::Butterfly {
+            self.limits_of_level_by_refinement(level).1
+        } else {
+            (0..refined.topo.vertex_count() as u32)
+                .into_par_iter()
+                .map(|v| self.exact_limit_point(&refined, &positions, v))
+                .collect()
+        };
         // Infinitely sharp creases and corners have one tangent plane per sector: faces
         // get the normal of their own sector (vertices are duplicated, positions shared).
         let sectors: Vec<Vec<Sector>> = (0..refined.topo.vertex_count() as u32)
