@@ -93,7 +93,14 @@ pub fn collect_objects(
                 let world_from_object = crate::scene::build::transform_matrix(transform);
                 let surface =
                     crate::scene::subdiv::build_surface(file, i, s, &world_from_object)?;
-                let mut cage = refined_cage(&surface, opts.prerefine as usize);
+                // Embree's `no_boundary` also drops faces next to holes (it treats hole
+                // edges as boundary), so a pre-refined cage, whose boundary faces are
+                // holes, would lose a ring: such cages go out unrefined, measured exact.
+                let levels = match surface.boundary() {
+                    crate::subdiv::BoundaryMode::None => 0,
+                    _ => opts.prerefine as usize,
+                };
+                let mut cage = refined_cage(&surface, levels);
                 if world_from_object.matrix3.determinant() < 0.0 {
                     for f in &mut cage.faces {
                         f.reverse();
@@ -120,8 +127,14 @@ pub fn refined_cage(surface: &crate::subdiv::SubdivSurface, levels: usize) -> Su
     let faces = (0..topo.face_count())
         .map(|f| topo.face(f).to_vec())
         .collect();
+    // Faces that are holes only because of the `none` boundary mode are left to Embree's
+    // `no_boundary`, which drops them itself (and, given as holes, would drop a ring more).
+    let boundary_hole = |f: u32| {
+        surface.boundary() == crate::subdiv::BoundaryMode::None
+            && topo.face(f as usize).iter().any(|&v| topo.is_boundary_vertex(v))
+    };
     let holes = (0..topo.face_count() as u32)
-        .filter(|&f| level.hole[f as usize])
+        .filter(|&f| level.hole[f as usize] && !boundary_hole(f))
         .collect();
     let edge_creases = (0..topo.edge_count() as u32)
         .filter(|&e| !topo.is_boundary_edge(e) && crease::is_sharp(level.edge_sharpness[e as usize]))

@@ -82,7 +82,9 @@ pub fn pov_export(file: &SceneFile) -> Result<PovExport> {
     let _ = writeln!(
         head,
         "// POV-Ray 3.7 scene written by limn export from {}.\n// Render: povray -D +I<this file> +W{w} +H{h} +O<out>.png +FN16 File_Gamma=1.0 +A0.0 +AM2 +R3 -J",
-        file.name
+        std::path::Path::new(&file.name)
+            .file_name()
+            .map_or(file.name.clone(), |n| n.to_string_lossy().into_owned())
     );
     head.push_str("#version 3.7;\n");
     let camera = format!(
