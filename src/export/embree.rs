@@ -11,8 +11,8 @@ use std::fmt::Write as _;
 use glam::{DVec3, Vec3};
 
 use super::{
-    collect_lights, collect_objects, num, shell_quote, usage, vec3, ExportGeometry,
-    ExportLight, ExportOptions, SubdivCage,
+    collect_lights, collect_objects, num, shell_quote, usage, vec3, ExportGeometry, ExportLight,
+    ExportOptions, SubdivCage,
 };
 use crate::geometry::TriMesh;
 use crate::scene::format::IntegratorKind;
@@ -149,7 +149,11 @@ impl EmbreeExport {
             &format!("{stem}.eyelight.ppm"),
         )));
         s.push('\n');
-        s.push_str(&line(self.viewer_command(xml, "Ng", &format!("{stem}.Ng.ppm"))));
+        s.push_str(&line(self.viewer_command(
+            xml,
+            "Ng",
+            &format!("{stem}.Ng.ppm"),
+        )));
         s.push('\n');
         s.push_str(&line(
             self.pathtracer_command(xml, &format!("{stem}.pathtracer.ppm")),

@@ -91,8 +91,7 @@ pub fn collect_objects(
         let geometry = match obj {
             ObjectDesc::Subdiv(s) if cages && s.scheme.parse() == Ok(Scheme::CatmullClark) => {
                 let world_from_object = crate::scene::build::transform_matrix(transform);
-                let surface =
-                    crate::scene::subdiv::build_surface(file, i, s, &world_from_object)?;
+                let surface = crate::scene::subdiv::build_surface(file, i, s, &world_from_object)?;
                 // Embree's `no_boundary` also drops faces next to holes (it treats hole
                 // edges as boundary), so a pre-refined cage, whose boundary faces are
                 // holes, would lose a ring: such cages go out unrefined, measured exact.
@@ -131,13 +130,18 @@ pub fn refined_cage(surface: &crate::subdiv::SubdivSurface, levels: usize) -> Su
     // `no_boundary`, which drops them itself (and, given as holes, would drop a ring more).
     let boundary_hole = |f: u32| {
         surface.boundary() == crate::subdiv::BoundaryMode::None
-            && topo.face(f as usize).iter().any(|&v| topo.is_boundary_vertex(v))
+            && topo
+                .face(f as usize)
+                .iter()
+                .any(|&v| topo.is_boundary_vertex(v))
     };
     let holes = (0..topo.face_count() as u32)
         .filter(|&f| level.hole[f as usize] && !boundary_hole(f))
         .collect();
     let edge_creases = (0..topo.edge_count() as u32)
-        .filter(|&e| !topo.is_boundary_edge(e) && crease::is_sharp(level.edge_sharpness[e as usize]))
+        .filter(|&e| {
+            !topo.is_boundary_edge(e) && crease::is_sharp(level.edge_sharpness[e as usize])
+        })
         .map(|e| (topo.edge_vertices(e), level.edge_sharpness[e as usize]))
         .collect();
     let vertex_creases = (0..topo.vertex_count() as u32)
@@ -223,8 +227,7 @@ pub(crate) fn vec3(v: Vec3) -> String {
 /// Quote an argument for a POSIX shell when it needs it.
 pub(crate) fn shell_quote(s: &str) -> String {
     if !s.is_empty()
-        && s
-            .chars()
+        && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || "-_./=+:,".contains(c))
     {
         s.to_string()

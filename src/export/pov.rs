@@ -171,14 +171,20 @@ fn write_list(out: &mut String, name: &str, items: impl ExactSizeIterator<Item =
 
 fn write_mesh(out: &mut String, obj: &ExportObject, mesh: &TriMesh) {
     let _ = writeln!(out, "// {}\nmesh2 {{", obj.name);
-    write_list(out, "vertex_vectors", mesh.positions.iter().map(|p| pov_vec(*p)));
+    write_list(
+        out,
+        "vertex_vectors",
+        mesh.positions.iter().map(|p| pov_vec(*p)),
+    );
     if let Some(normals) = &mesh.normals {
         write_list(out, "normal_vectors", normals.iter().map(|n| pov_vec(*n)));
     }
     write_list(
         out,
         "face_indices",
-        mesh.triangles.iter().map(|[a, b, c]| format!("<{a}, {b}, {c}>")),
+        mesh.triangles
+            .iter()
+            .map(|[a, b, c]| format!("<{a}, {b}, {c}>")),
     );
     let _ = writeln!(
         out,

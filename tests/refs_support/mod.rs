@@ -75,7 +75,12 @@ pub fn case(name: &str) -> Case {
 }
 
 /// Render case `name` with limn at the scene's settings, `spp` samples per pixel.
-pub fn render_case(name: &str, spp: u32, drop_environment: bool, aovs: Vec<AovDesc>) -> RenderOutput {
+pub fn render_case(
+    name: &str,
+    spp: u32,
+    drop_environment: bool,
+    aovs: Vec<AovDesc>,
+) -> RenderOutput {
     let path = root().join(format!("scenes/refs/{name}.toml"));
     let file = SceneFile::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let s = build_scene(&file, &BuildOptions::default()).expect("scene builds");
@@ -177,13 +182,17 @@ pub fn check(case: &str, what: &str, reference: &RgbImage, test: &RgbImage, limi
     let mut failures = Vec::new();
     let mut over = |name: &str, value: f64, limit: Option<f64>| {
         if let Some(l) = limit {
-            if !(value <= l) {
+            if value.is_nan() || value > l {
                 failures.push(format!("{name} {value:.5} > {l}"));
             }
         }
     };
     over("mae", m.mae, limits.mae);
-    over("pixels over", m.over_threshold_percent, limits.pixel_percent);
+    over(
+        "pixels over",
+        m.over_threshold_percent,
+        limits.pixel_percent,
+    );
     over("block", block, limits.block);
     over("mean", mean, limits.mean);
     if failures.is_empty() {
@@ -195,7 +204,11 @@ pub fn check(case: &str, what: &str, reference: &RgbImage, test: &RgbImage, limi
     let err_path = dir.join(format!("{case}.{what}.abs_error.png"));
     write_pfm(&limn_path, test).expect("write limn's render");
     let mut err = test.clone();
-    for (e, (p, q)) in err.pixels.iter_mut().zip(reference.pixels.iter().zip(&test.pixels)) {
+    for (e, (p, q)) in err
+        .pixels
+        .iter_mut()
+        .zip(reference.pixels.iter().zip(&test.pixels))
+    {
         *e = std::array::from_fn(|c| ((p[c] - q[c]).abs() * 4.0).min(1.0));
     }
     write_png(&err_path, &err, &PngOptions::default()).expect("write the error map");
@@ -218,7 +231,13 @@ pub fn viewer_case(name: &str) {
             let v = p[0] + p[1];
             *p = [v; 3];
         }
-        check(name, "eyelight", &reference, &truncate_8bit(&out.beauty), limits);
+        check(
+            name,
+            "eyelight",
+            &reference,
+            &truncate_8bit(&out.beauty),
+            limits,
+        );
     }
     if let Some(limits) = &c.ng {
         let reference = read_ref(&format!("embree/{name}.Ng.ppm"));
@@ -247,7 +266,13 @@ pub fn pathtracer_case(name: &str) {
     let limits = c.pathtracer.as_ref().expect("pathtracer limits");
     let out = render_case(name, c.spp.unwrap_or(64), false, Vec::new());
     let reference = read_ref(&format!("embree/{name}.pathtracer.ppm"));
-    check(name, "pathtracer", &reference, &truncate_8bit(&out.beauty), limits);
+    check(
+        name,
+        "pathtracer",
+        &reference,
+        &truncate_8bit(&out.beauty),
+        limits,
+    );
 }
 
 /// POV-Ray direct-pass reference of a case (16-bit linear PNG).
