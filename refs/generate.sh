@@ -74,15 +74,17 @@ for case in "${cases[@]}"; do
         echo "  skipped: $(cat "$WORK/err")" >&2
         continue
     fi
-    cp "$WORK/$case.xml" "$WORK/$case.cmd" "$OUT/embree/"
+    # The command file is kept; the XML (large for tessellated objects) only by its hash.
+    cp "$WORK/$case.cmd" "$OUT/embree/"
     cmds=()
     outputs=()
-    cd "$OUT/embree"
+    cd "$WORK"
     case "$case" in
         ev_*)
             for shader in eyelight Ng; do
                 line="$(grep "^viewer .*--shader $shader " "$case.cmd")"
                 run bash -c "$line"
+                cp "$case.$shader.ppm" "$OUT/embree/"
                 cmds+=("$line")
                 outputs+=("embree/$case.$shader.ppm")
             done
@@ -90,6 +92,7 @@ for case in "${cases[@]}"; do
         pt_*)
             line="$(grep '^pathtracer ' "$case.cmd" | sed "s/--spp [0-9]*/--spp $SPP/")"
             run bash -c "$line"
+            cp "$case.pathtracer.ppm" "$OUT/embree/"
             cmds+=("$line")
             outputs+=("embree/$case.pathtracer.ppm")
             ;;
@@ -111,7 +114,7 @@ for case in "${cases[@]}"; do
     else
         pov_hash=""
     fi
-    e="    $(json_str "$case"): {\n      \"scene\": $(json_str "scenes/refs/$case.toml"),\n      \"scene_sha256\": \"$(hash "$scene")\",\n      \"cage_sha256\": \"$cage_hash\",\n      \"prerefine\": $PREREFINE,\n      \"embree_xml_sha256\": \"$(hash "$OUT/embree/$case.xml")\",\n      \"pov_sha256\": \"$pov_hash\",\n      \"commands\": ["
+    e="    $(json_str "$case"): {\n      \"scene\": $(json_str "scenes/refs/$case.toml"),\n      \"scene_sha256\": \"$(hash "$scene")\",\n      \"cage_sha256\": \"$cage_hash\",\n      \"prerefine\": $PREREFINE,\n      \"embree_xml_sha256\": \"$(hash "$WORK/$case.xml")\",\n      \"pov_sha256\": \"$pov_hash\",\n      \"commands\": ["
     sep=""
     for c in "${cmds[@]}"; do e+="$sep\n        $(json_str "$c")"; sep=","; done
     e+="\n      ],\n      \"outputs\": {"
