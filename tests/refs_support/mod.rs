@@ -17,9 +17,11 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use glam::Vec2;
 use limn::diff;
 use limn::image::{read_image, write_pfm, write_png, PngOptions, RgbImage};
 use limn::light::Light;
+use limn::render::interaction::SurfaceInteraction;
 use limn::render::sampler::SamplerKind;
 use limn::render::{render, IntegratorSettings, RenderOutput, RenderSettings, World};
 use limn::scene::format::AovDesc;
@@ -40,6 +42,9 @@ pub struct Limits {
     pub block: Option<f64>,
     /// Largest difference of the image mean, per channel.
     pub mean: Option<f64>,
+    /// Eyelight only: share of pixels, in percent, where both hit a surface but disagree
+    /// on its side (Embree: green front, red back; limn: the triangle's winding).
+    pub side_percent: Option<f64>,
     /// The values measured when the limits were set, for the record.
     pub measured: Option<String>,
 }
@@ -74,13 +79,8 @@ pub fn case(name: &str) -> Case {
         .unwrap_or_else(|| panic!("refs/cases.toml has no [{name}]"))
 }
 
-/// Render case `name` with limn at the scene's settings, `spp` samples per pixel.
-pub fn render_case(
-    name: &str,
-    spp: u32,
-    drop_environment: bool,
-    aovs: Vec<AovDesc>,
-) -> RenderOutput {
+/// The scene file and limn's world of case `name`.
+pub fn world_case(name: &str, drop_environment: bool) -> (SceneFile, World) {
     let path = root().join(format!("scenes/refs/{name}.toml"));
     let file = SceneFile::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let s = build_scene(&file, &BuildOptions::default()).expect("scene builds");
@@ -90,6 +90,36 @@ pub fn render_case(
         .filter(|l| !(drop_environment && matches!(l, Light::Environment(_))))
         .collect();
     let world = World::new(s.camera, s.meshes, s.materials, lights);
+    (file, world)
+}
+
+/// Which side of the surface the ray through each integer pixel corner (Embree
+/// `viewer`'s ray) sees first: Some(true) front, Some(false) back, None nothing.
+pub fn sides(world: &World) -> Vec<Option<bool>> {
+    let cam = &world.camera;
+    let mut out = Vec::with_capacity((cam.width * cam.height) as usize);
+    for y in 0..cam.height {
+        for x in 0..cam.width {
+            let ray = cam.generate_ray(Vec2::new(x as f32, y as f32), Vec2::ZERO);
+            out.push(
+                world
+                    .bvh
+                    .intersect(&ray)
+                    .map(|hit| SurfaceInteraction::new(&world.meshes, &hit, &ray).front_face),
+            );
+        }
+    }
+    out
+}
+
+/// Render case `name` with limn at the scene's settings, `spp` samples per pixel.
+pub fn render_case(
+    name: &str,
+    spp: u32,
+    drop_environment: bool,
+    aovs: Vec<AovDesc>,
+) -> RenderOutput {
+    let (file, world) = world_case(name, drop_environment);
     let i = &file.desc.integrator;
     let settings = RenderSettings {
         spp,
@@ -238,6 +268,29 @@ pub fn viewer_case(name: &str) {
             &truncate_8bit(&out.beauty),
             limits,
         );
+        let (_, world) = world_case(name, false);
+        let (mut both, mut disagree) = (0usize, 0usize);
+        for (side, p) in sides(&world).iter().zip(&r.pixels) {
+            // A grazing hit truncates to black in both channels: no side to compare.
+            let embree = match (p[0] > 0.0, p[1] > 0.0) {
+                (false, true) => Some(true),
+                (true, false) => Some(false),
+                _ => None,
+            };
+            if let (Some(limn), Some(embree)) = (side, embree) {
+                both += 1;
+                disagree += usize::from(*limn != embree);
+            }
+        }
+        let percent = 100.0 * disagree as f64 / both.max(1) as f64;
+        eprintln!("{name} sides: {percent:.3} % of {both} pixels disagree");
+        assert!(both > 0, "{name}: no pixel where both hit a surface");
+        if let Some(l) = limits.side_percent {
+            assert!(
+                percent <= l,
+                "{name}: {percent:.3} % of pixels see the other side than Embree (limit {l} %)"
+            );
+        }
     }
     if let Some(limits) = &c.ng {
         let reference = read_ref(&format!("embree/{name}.Ng.ppm"));
