@@ -15,6 +15,15 @@ struct Cli {
 enum Command {
     /// Render a scene file (or the embedded showcase) to EXR / PNG.
     Render(limn::cli::render::RenderArgs),
+    /// Write the tessellation `render` would use for a subdiv object, as PLY.
+    Tessellate(limn::cli::tessellate::TessellateArgs),
+    /// Subdivision of a control cage: limit points and normals, refined meshes.
+    Subdiv(limn::cli::subdiv::SubdivArgs),
+    /// A labelled contact sheet: one subdiv object at several levels, schemes or crease
+    /// sharpnesses side by side.
+    Figure(limn::cli::figure::FigureArgs),
+    /// Compare two images (EXR, PNG, PFM, PPM); exit codes as OpenImageIO's idiff.
+    Diff(limn::cli::diff::DiffArgs),
     /// Export a scene to Embree 3 tutorial XML or POV-Ray 3.7 SDL (reference renders).
     Export(limn::cli::export::ExportArgs),
 }
@@ -23,6 +32,10 @@ fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Render(args) => limn::cli::render::run(args).map(|()| 0),
+        Command::Tessellate(args) => limn::cli::tessellate::run(args).map(|()| 0),
+        Command::Subdiv(args) => limn::cli::subdiv::run(args).map(|()| 0),
+        Command::Diff(args) => limn::cli::diff::run(args),
+        Command::Figure(args) => limn::cli::figure::run(args).map(|()| 0),
         Command::Export(args) => limn::cli::export::run(args).map(|()| 0),
     };
     match result {

@@ -11,6 +11,7 @@ mod exr_io;
 mod pfm;
 mod png_io;
 mod ppm;
+pub mod sheet;
 pub mod srgb;
 mod tga;
 pub mod tonemap;
@@ -21,7 +22,7 @@ use crate::{Error, Result};
 
 pub use exr_io::{read_exr_layers, write_exr};
 pub use pfm::{read_pfm, write_pfm};
-pub use png_io::{read_png, write_png};
+pub use png_io::{read_png, write_png, write_png_rgb8};
 pub use ppm::{read_ppm, write_ppm, write_ppm_with};
 pub use tga::read_tga;
 pub use tonemap::{PngOptions, Tonemap};

@@ -29,7 +29,7 @@ pub fn resolve_tessellation(
     scene: &TessellationDesc,
 ) -> ResolvedTessellation {
     ResolvedTessellation {
-        mode: object.mode.or(scene.mode).unwrap_or(TessModeDesc::Uniform),
+        mode: object.mode.or(scene.mode).unwrap_or(TessModeDesc::Adaptive),
         dicing_rate: object.dicing_rate.or(scene.dicing_rate).unwrap_or(1.0),
         max_level: object.max_level.or(scene.max_level).unwrap_or(6),
         offscreen: object.offscreen.or(scene.offscreen).unwrap_or(8.0),
@@ -93,6 +93,17 @@ pub fn build_surface(
     SubdivSurface::new(cage, &tags, options)
 }
 
+/// How a tessellation is measured: through the render camera (what `limn render` does),
+/// or in object space without a camera (`limn tessellate --no-camera`).
+#[derive(Clone, Debug)]
+pub enum Dicing<'a> {
+    Camera(&'a Camera),
+    ObjectSpace {
+        max_edge_length: Option<f32>,
+        flatness: Option<f32>,
+    },
+}
+
 /// Tessellate object `index` into world-space triangles on its limit surface.
 pub fn tessellate_object(
     file: &SceneFile,
@@ -100,21 +111,25 @@ pub fn tessellate_object(
     desc: &SubdivDesc,
     defaults: &TessellationDesc,
     world_from_object: &Affine3A,
-    camera: &Camera,
+    dicing: &Dicing,
 ) -> Result<TriMesh> {
     let surface = build_surface(file, index, desc, world_from_object)?;
     let t = resolve_tessellation(&desc.tessellation, defaults);
     let mut mesh = match t.mode {
         TessModeDesc::Uniform => surface.uniform_limit_mesh(t.level as usize),
         TessModeDesc::Adaptive => {
-            let mut opts = TessOptions::screen_space(camera.clone());
+            let mut opts = match dicing {
+                Dicing::Camera(camera) => TessOptions::screen_space((*camera).clone()),
+                Dicing::ObjectSpace {
+                    max_edge_length,
+                    flatness,
+                } => TessOptions::object_space(*max_edge_length, *flatness),
+            };
             opts.dicing_rate = t.dicing_rate;
             opts.max_level = t.max_level;
             opts.offscreen = t.offscreen;
-            let _ = (&opts, tessellate as fn(_, _) -> _);
-            return Err(crate::Error::Usage(
-                "adaptive tessellation is not wired yet".into(),
-            ));
+            opts.validate()?;
+            tessellate(&surface, &opts)?.mesh
         }
     };
     // A mirroring transform turned the cage inside out: restore outward winding.
