@@ -99,7 +99,7 @@ for case in "${cases[@]}"; do
     esac
     cd - >/dev/null
     if [[ "$case" == pt_direct_* ]]; then
-        # POV-Ray: the direct pass (lights only; the environment pass is approximate).
+        # POV-Ray: the direct pass (lights), and the environment pass when there is one.
         "$LIMN" export "$scene" --to pov -o "$WORK/$case.pov"
         cd "$WORK"
         w="$(sed -n 's/^width = //p' "$scene")"
@@ -107,10 +107,19 @@ for case in "${cases[@]}"; do
         line="povray -D +I$case.pov +W$w +H$h +O$case.png +FN16 File_Gamma=1.0 +A0.0 +AM2 +R3 -J"
         run $line
         cp "$case.png" "$OUT/pov/$case.png"
-        cd - >/dev/null
         cmds+=("$line")
         outputs+=("pov/$case.png")
-        pov_hash="$(hash "$WORK/$case.pov")"
+        if [ -f "$case.env.pov" ]; then
+            # The uniform environment: a radiosity pass, added to the direct pass.
+            # One thread: POV-Ray's radiosity is only deterministic single-threaded.
+            line="povray -D +I$case.env.pov +W$w +H$h +O$case.env.png +FN16 File_Gamma=1.0 +A0.0 +AM2 +R3 -J +WT1"
+            run $line
+            cp "$case.env.png" "$OUT/pov/$case.env.png"
+            cmds+=("$line")
+            outputs+=("pov/$case.env.png")
+        fi
+        cd - >/dev/null
+        pov_hash="$(cat "$WORK/$case.pov" "$WORK/$case.env.pov" 2>/dev/null | sha256sum | cut -d' ' -f1)"
     else
         pov_hash=""
     fi

@@ -63,6 +63,8 @@ pub struct Case {
     pub pathtracer: Option<Limits>,
     #[serde(default)]
     pub pov: Option<Limits>,
+    #[serde(default)]
+    pub pov_full: Option<Limits>,
 }
 
 pub const BLOCK: u32 = 8;
@@ -328,11 +330,23 @@ pub fn pathtracer_case(name: &str) {
     );
 }
 
-/// POV-Ray direct-pass reference of a case (16-bit linear PNG).
+/// POV-Ray references of a case (16-bit linear PNGs): the direct pass against limn
+/// without its environment light (`pov`), and direct + environment (radiosity) passes
+/// against limn's full render (`pov_full`).
 pub fn pov_case(name: &str) {
     let c = case(name);
     let limits = c.pov.as_ref().expect("pov limits");
-    let out = render_case(name, c.spp.unwrap_or(64), true, Vec::new());
-    let reference = read_ref(&format!("pov/{name}.png"));
-    check(name, "pov", &reference, &out.beauty, limits);
+    let spp = c.spp.unwrap_or(64);
+    let direct = read_ref(&format!("pov/{name}.png"));
+    let out = render_case(name, spp, true, Vec::new());
+    check(name, "pov", &direct, &out.beauty, limits);
+    if let Some(limits) = &c.pov_full {
+        let env = read_ref(&format!("pov/{name}.env.png"));
+        let mut full = direct.clone();
+        for (p, q) in full.pixels.iter_mut().zip(&env.pixels) {
+            *p = std::array::from_fn(|i| p[i] + q[i]);
+        }
+        let out = render_case(name, spp, false, Vec::new());
+        check(name, "pov_full", &full, &out.beauty, limits);
+    }
 }
