@@ -44,6 +44,7 @@ pathtracer_cases!(
     pt_gi_catmull_clark,
     pt_gi_loop,
     pt_gi_bilinear,
+    pt_point_catmull_clark,
 );
 
 /// The harness itself: a reference of another boundary mode must fail its limits, and

@@ -251,3 +251,33 @@ fn cli_writes_xml_and_command_file_atomically_beside_it() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn mirrored_cages_keep_outward_winding() {
+    let plain = embree_export(&scene(SHARP_CUBE), &ExportOptions::default()).unwrap();
+    let mirrored_toml = SHARP_CUBE.replace(
+        "file = \"../cages/cube_crease_sharp.obj\"",
+        "file = \"../cages/cube_crease_sharp.obj\"\ntransform = { scale = [-1, 1, 1] }",
+    );
+    let mirrored = embree_export(&scene(&mirrored_toml), &ExportOptions::default()).unwrap();
+    let faces = |xml: &str| -> Vec<Vec<u32>> {
+        element(xml, "position_indices")
+            .iter()
+            .map(|l| l.split(' ').map(|s| s.parse().unwrap()).collect())
+            .collect()
+    };
+    for (a, b) in faces(&plain.xml).iter().zip(faces(&mirrored.xml)) {
+        let mut reversed = a.clone();
+        reversed.reverse();
+        assert_eq!(b, reversed, "a mirrored cage's faces are reversed");
+    }
+    let x = |xml: &str| -> Vec<f32> {
+        element(xml, "positions")
+            .iter()
+            .map(|l| l.split(' ').next().unwrap().parse().unwrap())
+            .collect()
+    };
+    for (a, b) in x(&plain.xml).iter().zip(x(&mirrored.xml)) {
+        assert_eq!(*b, -*a);
+    }
+}
