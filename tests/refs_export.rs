@@ -278,6 +278,6 @@ fn mirrored_cages_keep_outward_winding() {
             .collect()
     };
     for (a, b) in x(&plain.xml).iter().zip(x(&mirrored.xml)) {
-        assert_eq!(*b, -*a);
+        assert_eq!(b, -*a);
     }
 }
