@@ -142,7 +142,7 @@ pub fn pov_export(file: &SceneFile) -> Result<PovExport> {
 
     let environment_sdl = environment.map(|l| {
         let mut s = head;
-        s.push_str("// Environment pass: uniform radiance by one radiosity bounce, no lights.\n");
+        s.push_str("// Environment pass: uniform radiance by one radiosity bounce, no lights; add its\n// linear image to the direct pass. Render with +WT1: radiosity is deterministic only\n// single-threaded.\n");
         let _ = writeln!(
             s,
             "global_settings {{ assumed_gamma 1.0 radiosity {{ recursion_limit 1 brightness 1 count 400 error_bound 0.5 }} }}\nbackground {{ rgb {} }}",
