@@ -33,6 +33,14 @@ need viewer embree-tools
 need pathtracer embree-tools
 need povray povray
 need sha256sum coreutils
+need idiff openimageio-tools
+
+# POV-Ray stamps the render date into its PNGs: keep a committed PNG whose pixels are
+# unchanged, so regenerating does not churn the repository.
+copy_png() { # src dst
+    if [ -f "$2" ] && idiff -q "$1" "$2" >/dev/null 2>&1; then return; fi
+    cp "$1" "$2"
+}
 
 if [ -z "${LIMN:-}" ]; then
     (cd "$ROOT" && cargo build --release --quiet)
@@ -106,7 +114,7 @@ for case in "${cases[@]}"; do
         h="$(sed -n 's/^height = //p' "$scene")"
         line="povray -D +I$case.pov +W$w +H$h +O$case.png +FN16 File_Gamma=1.0 +A0.0 +AM2 +R3 -J"
         run $line
-        cp "$case.png" "$OUT/pov/$case.png"
+        copy_png "$case.png" "$OUT/pov/$case.png"
         cmds+=("$line")
         outputs+=("pov/$case.png")
         if [ -f "$case.env.pov" ]; then
@@ -114,7 +122,7 @@ for case in "${cases[@]}"; do
             # One thread: POV-Ray's radiosity is only deterministic single-threaded.
             line="povray -D +I$case.env.pov +W$w +H$h +O$case.env.png +FN16 File_Gamma=1.0 +A0.0 +AM2 +R3 -J +WT1"
             run $line
-            cp "$case.env.png" "$OUT/pov/$case.env.png"
+            copy_png "$case.env.png" "$OUT/pov/$case.env.png"
             cmds+=("$line")
             outputs+=("pov/$case.env.png")
         fi
