@@ -26,6 +26,7 @@ macro_rules! pathtracer_cases {
 viewer_cases!(
     ev_cube_sharp,
     ev_cube_semi,
+    ev_cube_semi_adaptive,
     ev_cube_corner,
     ev_cube_hole,
     ev_grid_none,
