@@ -82,7 +82,9 @@ pub fn pov_export(file: &SceneFile) -> Result<PovExport> {
     let _ = writeln!(
         head,
         "// POV-Ray 3.7 scene written by limn export from {}.\n// Render: povray -D +I<this file> +W{w} +H{h} +O<out>.png +FN16 File_Gamma=1.0 +A0.0 +AM2 +R3 -J",
-        file.name
+        std::path::Path::new(&file.name)
+            .file_name()
+            .map_or(file.name.clone(), |n| n.to_string_lossy().into_owned())
     );
     head.push_str("#version 3.7;\n");
     let camera = format!(
@@ -140,7 +142,7 @@ pub fn pov_export(file: &SceneFile) -> Result<PovExport> {
 
     let environment_sdl = environment.map(|l| {
         let mut s = head;
-        s.push_str("// Environment pass: uniform radiance by one radiosity bounce, no lights.\n");
+        s.push_str("// Environment pass: uniform radiance by one radiosity bounce, no lights; add its\n// linear image to the direct pass. Render with +WT1: radiosity is deterministic only\n// single-threaded.\n");
         let _ = writeln!(
             s,
             "global_settings {{ assumed_gamma 1.0 radiosity {{ recursion_limit 1 brightness 1 count 400 error_bound 0.5 }} }}\nbackground {{ rgb {} }}",
