@@ -23,7 +23,15 @@ const HEIGHT: u32 = 1024;
 /// Samples along the knot and around its tube: 2 · 2048 · 256 = 1 048 576 triangles.
 const KNOT_SEGMENTS: u32 = 2048;
 const TUBE_SEGMENTS: u32 = 256;
-const REPETITIONS: usize = 5;
+/// Timed repetitions of the trace (best wall time is reported); `TRACE_REPETITIONS`
+/// overrides it.
+fn repetitions() -> usize {
+    std::env::var("TRACE_REPETITIONS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or(5)
+}
 
 /// A (2,3) torus knot tube with a sinusoidal bump displacement.
 fn torus_knot() -> TriMesh {
@@ -192,27 +200,62 @@ fn trace_obvhs(bvh: &obvhs::cwbvh::CwBvh, tris: &[obvhs::triangle::Triangle], v:
         .reduce(Counts::default, |a, b| a + b)
 }
 
-/// Best time of `REPETITIONS` runs (the counts are identical every run).
-fn best_of(mut run: impl FnMut() -> Counts) -> (Counts, Duration) {
+/// CPU time (user + system) of this process so far, from /proc/self/stat (Linux; zero
+/// elsewhere). With other work on the machine, rays per CPU-second is the steadier figure.
+fn process_cpu_time() -> Duration {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return Duration::ZERO;
+    };
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<u64> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .filter_map(|v| v.parse().ok())
+        .collect();
+    // Linux reports these in USER_HZ = 100 ticks per second on every common platform.
+    Duration::from_millis(f.iter().sum::<u64>() * 10)
+}
+
+struct Timing {
+    best_wall: Duration,
+    cpu_per_run: Duration,
+}
+
+/// Best wall time of `repetitions()` runs and their mean CPU time (counts are identical
+/// every run).
+fn best_of(mut run: impl FnMut() -> Counts) -> (Counts, Timing) {
     let mut best = Duration::MAX;
     let mut counts = Counts::default();
-    for _ in 0..REPETITIONS {
+    let cpu_start = process_cpu_time();
+    let reps = repetitions();
+    for _ in 0..reps {
         let start = Instant::now();
         counts = run();
         best = best.min(start.elapsed());
     }
-    (counts, best)
+    let cpu = (process_cpu_time() - cpu_start) / reps as u32;
+    (
+        counts,
+        Timing {
+            best_wall: best,
+            cpu_per_run: cpu,
+        },
+    )
 }
 
-fn report(name: &str, build: Duration, c: Counts, t: Duration) {
+fn report(name: &str, build: Duration, c: Counts, t: Timing) {
     println!(
-        "{name:<8} build {:8.1} ms   trace {:8.1} ms   rays {}   hits {}   shadowed {}   {:6.2} Mrays/s",
+        "{name:<8} build {:8.1} ms   trace {:8.1} ms   rays {}   hits {}   shadowed {}   cpu {:8.1} ms   {:6.2} Mrays/cpu-s   {:6.2} Mrays/s",
         build.as_secs_f64() * 1e3,
-        t.as_secs_f64() * 1e3,
+        t.best_wall.as_secs_f64() * 1e3,
         c.rays,
         c.hits,
         c.shadowed,
-        c.rays as f64 / t.as_secs_f64() / 1e6
+        t.cpu_per_run.as_secs_f64() * 1e3,
+        c.rays as f64 / t.cpu_per_run.as_secs_f64().max(1e-9) / 1e6,
+        c.rays as f64 / t.best_wall.as_secs_f64() / 1e6
     );
 }
 
@@ -267,8 +310,8 @@ fn main() {
     let bvh = Bvh::build(&meshes);
     let stats = bvh.stats();
     println!(
-        "limn BVH: {} wide nodes, depth {}",
-        stats.nodes, stats.depth
+        "limn BVH: {} wide nodes, {} leaves, {} triangle packs, depth {}",
+        stats.nodes, stats.leaves, stats.packs, stats.depth
     );
     let (counts, time) = best_of(|| trace_limn(&bvh, &meshes[0], &v));
     report("limn", bvh.build_time(), counts, time);

@@ -52,6 +52,20 @@ fn rays(rng: &mut Rng, n: usize) -> Vec<Ray> {
 fn bvh_matches_brute_force() {
     let meshes = scene();
     let bvh = Bvh::build(&meshes);
+    check_against_brute_force(&meshes, &bvh);
+}
+
+#[test]
+fn portable_traversal_matches_brute_force() {
+    // On an AVX2 machine `bvh_matches_brute_force` runs the AVX2 copy; this runs the other.
+    let meshes = scene();
+    let mut bvh = Bvh::build(&meshes);
+    bvh.force_portable_traversal();
+    check_against_brute_force(&meshes, &bvh);
+}
+
+fn check_against_brute_force(meshes: &[TriMesh], bvh: &Bvh) {
+    let meshes = meshes.to_vec();
     let total: usize = meshes.iter().map(|m| m.triangle_count()).sum();
     assert_eq!(bvh.triangle_count(), total);
     let mut rng = Rng::new(2);

@@ -19,7 +19,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#define REPETITIONS 5
+/* Timed repetitions (best wall time reported); TRACE_REPETITIONS overrides. */
+static int repetitions = 5;
 
 typedef struct { float x, y, z; } vec3;
 
@@ -104,6 +105,9 @@ int main(int argc, char **argv) {
     else die("unknown option (expected medium, high or robust)");
   }
 
+  const char *reps = getenv("TRACE_REPETITIONS");
+  if (reps && atoi(reps) > 0) repetitions = atoi(reps);
+
   FILE *f = fopen(argv[1], "rb");
   if (!f) die("cannot open the scene file");
   char magic[8];
@@ -143,12 +147,15 @@ int main(int argc, char **argv) {
   double build = now() - t0;
 
   long threads = sysconf(_SC_NPROCESSORS_ONLN);
+  const char *nthreads = getenv("TRACE_THREADS"); /* like RAYON_NUM_THREADS on the Rust side */
+  if (nthreads && atoi(nthreads) > 0) threads = atoi(nthreads);
   if (threads < 1) threads = 1;
   pthread_t *pool = malloc(sizeof(pthread_t) * threads);
   counts *per = malloc(sizeof(counts) * threads);
   double best = INFINITY;
   counts total = {0, 0, 0};
-  for (int rep = 0; rep < REPETITIONS; rep++) {
+  clock_t cpu_start = clock(); /* process CPU time, all threads */
+  for (int rep = 0; rep < repetitions; rep++) {
     atomic_store(&next_row, 0);
     double start = now();
     for (long i = 0; i < threads; i++) pthread_create(&pool[i], NULL, trace_rows, &per[i]);
@@ -162,10 +169,13 @@ int main(int argc, char **argv) {
       total.shadowed += per[i].shadowed;
     }
   }
-  printf("%-8s build %8.1f ms   trace %8.1f ms   rays %llu   hits %llu   shadowed %llu   %6.2f Mrays/s\n",
+  double cpu = (double)(clock() - cpu_start) / CLOCKS_PER_SEC / repetitions;
+  printf("%-8s build %8.1f ms   trace %8.1f ms   rays %llu   hits %llu   shadowed %llu   "
+         "cpu %8.1f ms   %6.2f Mrays/cpu-s   %6.2f Mrays/s\n",
          robust ? "embree-r" : "embree", build * 1e3, best * 1e3,
          (unsigned long long)total.rays, (unsigned long long)total.hits,
-         (unsigned long long)total.shadowed, total.rays / best / 1e6);
+         (unsigned long long)total.shadowed, cpu * 1e3, total.rays / cpu / 1e6,
+         total.rays / best / 1e6);
   printf("embree: %s build quality, %s, %ld threads\n",
          quality == RTC_BUILD_QUALITY_HIGH ? "high" : "medium",
          robust ? "RTC_SCENE_FLAG_ROBUST" : "default flags", threads);

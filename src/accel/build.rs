@@ -1,6 +1,6 @@
 //! Construction: obvhs builds a binary BVH with PLOC (Meister and Bittner 2018) plus
-//! reinsertion and SAH leaf collapsing; we collapse it into 4-wide nodes (open the child
-//! of largest surface area until four children, as in Wald et al. 2008) and copy the
+//! reinsertion and SAH leaf collapsing; we collapse it into 8-wide nodes (open the child
+//! of largest surface area until eight children, as in Wald et al. 2008) and copy the
 //! triangles into leaf order so a leaf's corners sit in one contiguous run of memory.
 
 use std::time::{Duration, Instant};
@@ -30,6 +30,9 @@ pub struct Hit {
 pub struct BvhStats {
     pub triangles: usize,
     pub nodes: usize,
+    /// Leaves and their four-triangle packs (a leaf of n triangles takes ⌈n/4⌉ packs).
+    pub leaves: usize,
+    pub packs: usize,
     /// Levels of wide nodes on the longest root-to-leaf path.
     pub depth: usize,
     pub build_time: Duration,
@@ -47,28 +50,16 @@ pub struct Bvh {
     pub(super) depth: usize,
     triangle_count: usize,
     build_time: Duration,
+    /// The CPU has AVX2: traversal runs the copy compiled for it.
+    pub(super) avx2: bool,
 }
 
 /// obvhs parameters: PLOC with a medium search radius, reinsertion, SAH collapsing to at
 /// most 4 triangles per leaf (`benches/trace.rs` measured these; see BENCHMARKS.md).
 fn build_params() -> BvhBuildParams {
-    let leaf: u32 = std::env::var("LIMN_LEAF")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(4);
-    let base = match std::env::var("LIMN_Q").as_deref() {
-        Ok("slow") => BvhBuildParams::slow_build(),
-        Ok("fast") => BvhBuildParams::fast_build(),
-        _ => BvhBuildParams::medium_build(),
-    };
-    let cost: f32 = std::env::var("LIMN_COST")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(3.0);
     BvhBuildParams {
-        max_prims_per_leaf: leaf,
-        collapse_traversal_cost: cost,
-        ..base
+        max_prims_per_leaf: 4,
+        ..BvhBuildParams::medium_build()
     }
 }
 
@@ -106,6 +97,7 @@ impl Bvh {
             depth: 0,
             triangle_count,
             build_time: Duration::ZERO,
+            avx2: cpu_has_avx2(),
         };
         if !tris.is_empty() {
             let mut core = Duration::ZERO;
@@ -142,13 +134,38 @@ impl Bvh {
         self.build_time
     }
 
+    /// Use the portable traversal even on an AVX2 CPU (both paths are tested against
+    /// each other and against brute force).
+    #[doc(hidden)]
+    pub fn force_portable_traversal(&mut self) {
+        self.avx2 = false;
+    }
+
     pub fn stats(&self) -> BvhStats {
         BvhStats {
             triangles: self.triangle_count,
             nodes: self.nodes.len(),
+            leaves: self
+                .nodes
+                .iter()
+                .flat_map(|n| n.children.iter())
+                .filter(|c| c.is_leaf())
+                .count(),
+            packs: self.packs.len(),
             depth: self.depth,
             build_time: self.build_time,
         }
+    }
+}
+
+fn cpu_has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 

@@ -1,4 +1,4 @@
-//! Ray queries against a scene of triangle meshes: a 4-wide BVH built from obvhs's PLOC
+//! Ray queries against a scene of triangle meshes: an 8-wide BVH built from obvhs's PLOC
 //! binary tree, traversed by our own code with the watertight triangle test.
 //!
 //! `build` holds construction (obvhs → wide nodes, triangles in leaf order), `node` the

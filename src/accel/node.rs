@@ -1,9 +1,10 @@
-//! The wide BVH node: four child boxes in structure-of-arrays form so one slab test
-//! covers all four lanes (the layout of Embree's BVH4 and of Wald et al. 2008,
+//! The wide BVH node: eight child boxes in structure-of-arrays form so one slab test
+//! covers all eight lanes (one AVX2 instruction per step; the layout of Embree's BVH8
+//! and of Wald et al. 2008,
 //! "Getting rid of packets").
 
 /// Children per node.
-pub const WIDTH: usize = 4;
+pub const WIDTH: usize = 8;
 
 /// A child reference: an inner node index, or a leaf (high bit set) holding `count`
 /// triangles in consecutive packs of four starting at pack `first`.
@@ -50,8 +51,8 @@ impl ChildRef {
     }
 }
 
-/// Four child boxes, `bounds[axis]` = lower corners, `bounds[3 + axis]` = upper corners,
-/// and the four child references. 128 bytes, two cache lines.
+/// Eight child boxes, `bounds[axis]` = lower corners, `bounds[3 + axis]` = upper corners,
+/// and the eight child references. 256 bytes, four cache lines.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub struct WideNode {
@@ -59,7 +60,7 @@ pub struct WideNode {
     pub children: [ChildRef; WIDTH],
 }
 
-const _: () = assert!(std::mem::size_of::<WideNode>() == 128);
+const _: () = assert!(std::mem::size_of::<WideNode>() == 256);
 
 impl WideNode {
     /// A node whose slots are all empty (inverted boxes: lower = +∞, upper = −∞).

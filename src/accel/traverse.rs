@@ -37,6 +37,7 @@ struct SlabRay {
 }
 
 impl SlabRay {
+    #[inline(always)]
     fn new(ray: &Ray) -> Self {
         let inv_dir = [1.0 / ray.dir.x, 1.0 / ray.dir.y, 1.0 / ray.dir.z];
         let mut near = [0; 3];
@@ -54,10 +55,10 @@ impl SlabRay {
         }
     }
 
-    /// Entry distances of the four children and which of them the ray enters in
-    /// `[0, t_max]`.
+    /// Entry distances of the children and a bit mask of those the ray enters in
+    /// `[0, t_max]` (bit `lane`).
     #[inline(always)]
-    fn intersect(&self, node: &WideNode, t_max: f32) -> ([f32; WIDTH], [bool; WIDTH]) {
+    fn intersect(&self, node: &WideNode, t_max: f32) -> ([f32; WIDTH], u32) {
         const ROBUST: f32 = 1.0 + 2.0 * gamma(3);
         let b = &node.bounds;
         let mut t_near = [0.0f32; WIDTH];
@@ -77,9 +78,9 @@ impl SlabRay {
             t_near[i] = lo;
             t_far[i] = min_nan_high(hi * ROBUST, t_max);
         }
-        let mut hit = [false; WIDTH];
+        let mut hit = 0;
         for i in 0..WIDTH {
-            hit[i] = t_near[i] <= t_far[i];
+            hit |= ((t_near[i] <= t_far[i]) as u32) << i;
         }
         (t_near, hit)
     }
@@ -115,6 +116,43 @@ impl Bvh {
         if self.nodes.is_empty() || !traceable(ray) {
             return None;
         }
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only when the running CPU reports AVX2 (Bvh::build).
+            return unsafe { self.intersect_avx2(ray) };
+        }
+        self.intersect_portable(ray)
+    }
+
+    /// Whether anything lies on the ray for `t` in `(0, ray.t_max)`.
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        if self.nodes.is_empty() || !traceable(ray) {
+            return false;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: as in `intersect`.
+            return unsafe { self.occluded_avx2(ray) };
+        }
+        self.occluded_portable(ray)
+    }
+
+    /// The same code compiled for AVX2: the eight-lane slab test becomes one instruction
+    /// per step. No FMA: results stay bit-identical to the portable path.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn intersect_avx2(&self, ray: &Ray) -> Option<Hit> {
+        self.intersect_portable(ray)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn occluded_avx2(&self, ray: &Ray) -> bool {
+        self.occluded_portable(ray)
+    }
+
+    #[inline(always)]
+    fn intersect_portable(&self, ray: &Ray) -> Option<Hit> {
         let needed = self.stack_size();
         if needed <= INLINE_STACK {
             let mut stack = [EMPTY_ENTRY; INLINE_STACK];
@@ -125,11 +163,8 @@ impl Bvh {
         }
     }
 
-    /// Whether anything lies on the ray for `t` in `(0, ray.t_max)`.
-    pub fn occluded(&self, ray: &Ray) -> bool {
-        if self.nodes.is_empty() || !traceable(ray) {
-            return false;
-        }
+    #[inline(always)]
+    fn occluded_portable(&self, ray: &Ray) -> bool {
         let needed = self.stack_size();
         if needed <= INLINE_STACK {
             let mut stack = [ChildRef::EMPTY; INLINE_STACK];
@@ -145,6 +180,7 @@ impl Bvh {
         self.depth * (WIDTH - 1) + 1
     }
 
+    #[inline(always)]
     fn closest_hit(&self, ray: &Ray, stack: &mut [Entry]) -> Option<Hit> {
         let slab = SlabRay::new(ray);
         let tri_ray = WatertightRay::new(ray);
@@ -168,12 +204,19 @@ impl Bvh {
                 }
             } else {
                 let node = &self.nodes[current.node_index()];
-                let (t_near, hit) = slab.intersect(node, t_max);
-                // Gather the entered children, nearest last so it is taken first.
-                let mut entered = [EMPTY_ENTRY; WIDTH];
-                let mut count = 0;
-                for lane in 0..WIDTH {
-                    if hit[lane] {
+                let (t_near, mut hit) = slab.intersect(node, t_max);
+                if hit != 0 && hit & (hit - 1) == 0 {
+                    // One child entered: descend without touching the stack.
+                    current = node.children[hit.trailing_zeros() as usize];
+                    continue;
+                }
+                if hit != 0 {
+                    // Several: push them sorted so the nearest is taken first.
+                    let mut entered = [EMPTY_ENTRY; WIDTH];
+                    let mut count = 0;
+                    while hit != 0 {
+                        let lane = hit.trailing_zeros() as usize;
+                        hit &= hit - 1;
                         let e = Entry {
                             child: node.children[lane],
                             t_near: t_near[lane],
@@ -187,8 +230,6 @@ impl Bvh {
                         entered[j] = e;
                         count += 1;
                     }
-                }
-                if count > 0 {
                     stack[sp..sp + count - 1].copy_from_slice(&entered[..count - 1]);
                     sp += count - 1;
                     current = entered[count - 1].child;
@@ -218,6 +259,7 @@ impl Bvh {
         }
     }
 
+    #[inline(always)]
     fn any_hit(&self, ray: &Ray, stack: &mut [ChildRef]) -> bool {
         let slab = SlabRay::new(ray);
         let tri_ray = WatertightRay::new(ray);
@@ -239,18 +281,16 @@ impl Bvh {
                 }
             } else {
                 let node = &self.nodes[current.node_index()];
-                let (_, hit) = slab.intersect(node, t_max);
-                let mut next = None;
-                for (&entered, &child) in hit.iter().zip(&node.children) {
-                    if entered {
-                        if let Some(n) = next.replace(child) {
-                            stack[sp] = n;
-                            sp += 1;
-                        }
+                let (_, mut hit) = slab.intersect(node, t_max);
+                if hit != 0 {
+                    // Descend into the first entered child, push the others.
+                    current = node.children[hit.trailing_zeros() as usize];
+                    hit &= hit - 1;
+                    while hit != 0 {
+                        stack[sp] = node.children[hit.trailing_zeros() as usize];
+                        sp += 1;
+                        hit &= hit - 1;
                     }
-                }
-                if let Some(n) = next {
-                    current = n;
                     continue;
                 }
             }
