@@ -26,6 +26,13 @@ const EMPTY_ENTRY: Entry = Entry {
 /// Stack depth that covers trees up to this many wide levels without a heap allocation.
 const INLINE_STACK: usize = 64;
 
+/// A slab test of one ray against the children of a node: their entry distances and the
+/// bit mask of those entered in `[0, t_max]`.
+trait NodeTest {
+    fn new(ray: &Ray) -> Self;
+    fn test(&self, node: &WideNode, t_max: f32) -> ([f32; WIDTH], u32);
+}
+
 /// Per-ray constants of the slab test.
 struct SlabRay {
     origin: [f32; 3],
@@ -36,7 +43,7 @@ struct SlabRay {
     far: [usize; 3],
 }
 
-impl SlabRay {
+impl NodeTest for SlabRay {
     #[inline(always)]
     fn new(ray: &Ray) -> Self {
         let inv_dir = [1.0 / ray.dir.x, 1.0 / ray.dir.y, 1.0 / ray.dir.z];
@@ -58,7 +65,7 @@ impl SlabRay {
     /// Entry distances of the children and a bit mask of those the ray enters in
     /// `[0, t_max]` (bit `lane`).
     #[inline(always)]
-    fn intersect(&self, node: &WideNode, t_max: f32) -> ([f32; WIDTH], u32) {
+    fn test(&self, node: &WideNode, t_max: f32) -> ([f32; WIDTH], u32) {
         const ROBUST: f32 = 1.0 + 2.0 * gamma(3);
         let b = &node.bounds;
         let mut t_near = [0.0f32; WIDTH];
@@ -137,41 +144,52 @@ impl Bvh {
         self.occluded_portable(ray)
     }
 
-    /// The same code compiled for AVX2: the eight-lane slab test becomes one instruction
-    /// per step. No FMA: results stay bit-identical to the portable path.
+    /// The same traversal compiled for AVX2 with the slab test in AVX intrinsics (one
+    /// instruction per step for all eight children, `movmskps` for the mask). No FMA:
+    /// results stay bit-identical to the portable path.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn intersect_avx2(&self, ray: &Ray) -> Option<Hit> {
-        self.intersect_portable(ray)
+        self.intersect_with::<avx2::SlabRay8>(ray)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn occluded_avx2(&self, ray: &Ray) -> bool {
-        self.occluded_portable(ray)
+        self.occluded_with::<avx2::SlabRay8>(ray)
     }
 
     #[inline(always)]
     fn intersect_portable(&self, ray: &Ray) -> Option<Hit> {
-        let needed = self.stack_size();
-        if needed <= INLINE_STACK {
-            let mut stack = [EMPTY_ENTRY; INLINE_STACK];
-            self.closest_hit(ray, &mut stack)
-        } else {
-            let mut stack = vec![EMPTY_ENTRY; needed];
-            self.closest_hit(ray, &mut stack)
-        }
+        self.intersect_with::<SlabRay>(ray)
     }
 
     #[inline(always)]
     fn occluded_portable(&self, ray: &Ray) -> bool {
+        self.occluded_with::<SlabRay>(ray)
+    }
+
+    #[inline(always)]
+    fn intersect_with<S: NodeTest>(&self, ray: &Ray) -> Option<Hit> {
+        let needed = self.stack_size();
+        if needed <= INLINE_STACK {
+            let mut stack = [EMPTY_ENTRY; INLINE_STACK];
+            self.closest_hit::<S>(ray, &mut stack)
+        } else {
+            let mut stack = vec![EMPTY_ENTRY; needed];
+            self.closest_hit::<S>(ray, &mut stack)
+        }
+    }
+
+    #[inline(always)]
+    fn occluded_with<S: NodeTest>(&self, ray: &Ray) -> bool {
         let needed = self.stack_size();
         if needed <= INLINE_STACK {
             let mut stack = [ChildRef::EMPTY; INLINE_STACK];
-            self.any_hit(ray, &mut stack)
+            self.any_hit::<S>(ray, &mut stack)
         } else {
             let mut stack = vec![ChildRef::EMPTY; needed];
-            self.any_hit(ray, &mut stack)
+            self.any_hit::<S>(ray, &mut stack)
         }
     }
 
@@ -181,8 +199,8 @@ impl Bvh {
     }
 
     #[inline(always)]
-    fn closest_hit(&self, ray: &Ray, stack: &mut [Entry]) -> Option<Hit> {
-        let slab = SlabRay::new(ray);
+    fn closest_hit<S: NodeTest>(&self, ray: &Ray, stack: &mut [Entry]) -> Option<Hit> {
+        let slab = S::new(ray);
         let tri_ray = WatertightRay::new(ray);
         let mut t_max = ray.t_max;
         let mut best: Option<(usize, [f32; 3])> = None;
@@ -204,7 +222,7 @@ impl Bvh {
                 }
             } else {
                 let node = &self.nodes[current.node_index()];
-                let (t_near, mut hit) = slab.intersect(node, t_max);
+                let (t_near, mut hit) = slab.test(node, t_max);
                 if hit != 0 && hit & (hit - 1) == 0 {
                     // One child entered: descend without touching the stack.
                     current = node.children[hit.trailing_zeros() as usize];
@@ -260,8 +278,8 @@ impl Bvh {
     }
 
     #[inline(always)]
-    fn any_hit(&self, ray: &Ray, stack: &mut [ChildRef]) -> bool {
-        let slab = SlabRay::new(ray);
+    fn any_hit<S: NodeTest>(&self, ray: &Ray, stack: &mut [ChildRef]) -> bool {
+        let slab = S::new(ray);
         let tri_ray = WatertightRay::new(ray);
         let t_max = ray.t_max;
         let mut sp = 0;
@@ -281,7 +299,7 @@ impl Bvh {
                 }
             } else {
                 let node = &self.nodes[current.node_index()];
-                let (_, mut hit) = slab.intersect(node, t_max);
+                let (_, mut hit) = slab.test(node, t_max);
                 if hit != 0 {
                     // Descend into the first entered child, push the others.
                     current = node.children[hit.trailing_zeros() as usize];
@@ -299,6 +317,87 @@ impl Bvh {
             }
             sp -= 1;
             current = stack[sp];
+        }
+    }
+}
+
+/// The slab test in AVX intrinsics, used only from the `avx2` traversal copies.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::*;
+
+    use super::{NodeTest, Ray, WideNode, WIDTH};
+    use crate::geometry::offset::gamma;
+
+    const _: () = assert!(WIDTH == 8);
+
+    pub struct SlabRay8 {
+        origin: [__m256; 3],
+        inv_dir: [__m256; 3],
+        near: [usize; 3],
+        far: [usize; 3],
+    }
+
+    impl NodeTest for SlabRay8 {
+        #[inline(always)]
+        fn new(ray: &Ray) -> Self {
+            let inv = [1.0 / ray.dir.x, 1.0 / ray.dir.y, 1.0 / ray.dir.z];
+            let o = ray.origin.to_array();
+            let mut near = [0; 3];
+            let mut far = [0; 3];
+            for axis in 0..3 {
+                let negative = inv[axis].is_sign_negative();
+                near[axis] = if negative { 3 + axis } else { axis };
+                far[axis] = if negative { axis } else { 3 + axis };
+            }
+            // SAFETY: only reached from `#[target_feature(enable = "avx2")]` functions,
+            // which run after the CPU reported AVX2.
+            unsafe {
+                SlabRay8 {
+                    origin: [
+                        _mm256_set1_ps(o[0]),
+                        _mm256_set1_ps(o[1]),
+                        _mm256_set1_ps(o[2]),
+                    ],
+                    inv_dir: [
+                        _mm256_set1_ps(inv[0]),
+                        _mm256_set1_ps(inv[1]),
+                        _mm256_set1_ps(inv[2]),
+                    ],
+                    near,
+                    far,
+                }
+            }
+        }
+
+        /// The same operations as the portable test, lane for lane: `_mm256_max_ps(a, b)`
+        /// returns `b` when either is NaN, which is `max_nan_low(a, b)`.
+        #[inline(always)]
+        fn test(&self, node: &WideNode, t_max: f32) -> ([f32; WIDTH], u32) {
+            const ROBUST: f32 = 1.0 + 2.0 * gamma(3);
+            let b = &node.bounds;
+            // SAFETY: as in `new`; the loads read the node's own 8-float rows and the
+            // store writes a local array of 8 floats.
+            unsafe {
+                let slab = |row: usize, axis: usize| {
+                    let bound = _mm256_loadu_ps(b[row].as_ptr());
+                    _mm256_mul_ps(_mm256_sub_ps(bound, self.origin[axis]), self.inv_dir[axis])
+                };
+                let mut lo = _mm256_max_ps(slab(self.near[0], 0), _mm256_setzero_ps());
+                lo = _mm256_max_ps(slab(self.near[1], 1), lo);
+                lo = _mm256_max_ps(slab(self.near[2], 2), lo);
+                let mut hi = _mm256_min_ps(slab(self.far[0], 0), _mm256_set1_ps(f32::INFINITY));
+                hi = _mm256_min_ps(slab(self.far[1], 1), hi);
+                hi = _mm256_min_ps(slab(self.far[2], 2), hi);
+                hi = _mm256_min_ps(
+                    _mm256_mul_ps(hi, _mm256_set1_ps(ROBUST)),
+                    _mm256_set1_ps(t_max),
+                );
+                let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(lo, hi)) as u32;
+                let mut t_near = [0.0f32; WIDTH];
+                _mm256_storeu_ps(t_near.as_mut_ptr(), lo);
+                (t_near, mask)
+            }
         }
     }
 }
