@@ -29,15 +29,20 @@ for round in $(seq 1 "$ROUNDS"); do
   "$work/embree_trace" "$work/scene.bin" "$QUALITY" robust | tee -a "$work/embree.txt"
 done
 
-best() { grep "^$1 " "$2" | awk '{ if ($(NF-1) > m) m = $(NF-1) } END { print m }'; }
-build() { grep "^$1 " "$2" | awk '{ v = $3; if (m == "" || v < m) m = v } END { print m }'; }
-limn=$(best limn "$work/limn.txt")
-embree=$(best embree "$work/embree.txt")
-robust=$(best embree-r "$work/embree.txt")
+# Fields of a result line: "... cpu X ms   Y Mrays/cpu-s   Z Mrays/s".
+rows() { grep -E "^$1 +build .*Mrays/s" "$2"; }
+best() { rows "$1" "$2" | awk '{ if ($(NF-1) > m) m = $(NF-1) } END { print m }'; }
+best_cpu() { rows "$1" "$2" | awk '{ if ($(NF-3) > m) m = $(NF-3) } END { print m }'; }
+build() { rows "$1" "$2" | awk '{ v = $3; if (m == "" || v < m) m = v } END { print m }'; }
+summary() { # name label file
+  printf "  %-26s %6.2f Mrays/s  %6.2f Mrays/cpu-s  build %7.1f ms\n" "$2" \
+    "$(best "$1" "$3")" "$(best_cpu "$1" "$3")" "$(build "$1" "$3")"
+}
 echo
-echo "best of $ROUNDS rounds (Mrays/s; build ms is the fastest build seen)"
-printf "  limn                     %6.2f Mrays/s  build %7.1f ms\n" "$limn" "$(build limn "$work/limn.txt")"
-printf "  embree (%s)          %6.2f Mrays/s  build %7.1f ms\n" "$QUALITY" "$embree" "$(build embree "$work/embree.txt")"
-printf "  embree (%s, robust)  %6.2f Mrays/s  build %7.1f ms\n" "$QUALITY" "$robust" "$(build embree-r "$work/embree.txt")"
-awk -v a="$limn" -v b="$embree" -v c="$robust" \
-  'BEGIN { printf "  ratio limn/embree = %.2f   limn/embree-robust = %.2f\n", a / b, a / c }'
+echo "best of $ROUNDS rounds (wall-clock Mrays/s, Mrays per CPU-second, fastest build)"
+summary limn "limn" "$work/limn.txt"
+summary embree "embree ($QUALITY)" "$work/embree.txt"
+summary embree-r "embree ($QUALITY, robust)" "$work/embree.txt"
+awk -v a="$(best limn "$work/limn.txt")" -v b="$(best embree "$work/embree.txt")" \
+    -v c="$(best embree-r "$work/embree.txt")" \
+  'BEGIN { printf "  ratio limn/embree = %.2f   limn/embree-robust = %.2f  (wall clock)\n", a / b, a / c }'

@@ -66,19 +66,25 @@ impl WatertightRay {
     /// paper, the same operations as the scalar test).
     #[inline(always)]
     fn pack_lanes(&self, pack: &TrianglePack) -> Lanes {
+        // In structure-of-arrays form the permutation is a choice of rows, so the paper's
+        // formula `x = a[kx] − sx a[kz]` costs two operations (the scalar test's shear
+        // rows give the same bits; see `shear_rows_are_bit_identical_to_the_paper_formula`).
         let o = self.origin.to_array();
-        let (rx, ry, rz) = (self.shear_x, self.shear_y, self.shear_z);
+        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        let (ox, oy, oz) = (o[kx], o[ky], o[kz]);
+        let (sx, sy, sz) = (self.sx, self.sy, self.sz);
         // Sheared corner coordinates: [corner][lane].
         let mut x = [[0.0f32; PACK]; 3];
         let mut y = [[0.0f32; PACK]; 3];
         let mut z = [[0.0f32; PACK]; 3];
         for k in 0..3 {
             let c = &pack.corners[k];
+            let (cx, cy, cz) = (&c[kx], &c[ky], &c[kz]);
             for lane in 0..PACK {
-                let (dx, dy, dz) = (c[0][lane] - o[0], c[1][lane] - o[1], c[2][lane] - o[2]);
-                x[k][lane] = dx * rx.x + dy * rx.y + dz * rx.z;
-                y[k][lane] = dx * ry.x + dy * ry.y + dz * ry.z;
-                z[k][lane] = dx * rz.x + dy * rz.y + dz * rz.z;
+                let dz = cz[lane] - oz;
+                x[k][lane] = (cx[lane] - ox) - sx * dz;
+                y[k][lane] = (cy[lane] - oy) - sy * dz;
+                z[k][lane] = sz * dz;
             }
         }
         let mut l = Lanes {

@@ -228,8 +228,25 @@ impl Bvh {
                     current = node.children[hit.trailing_zeros() as usize];
                     continue;
                 }
+                if hit.count_ones() == 2 {
+                    // Two (the common case): push the farther, take the nearer.
+                    let a = hit.trailing_zeros() as usize;
+                    let b = (hit & (hit - 1)).trailing_zeros() as usize;
+                    let (near, far) = if t_near[b] < t_near[a] {
+                        (b, a)
+                    } else {
+                        (a, b)
+                    };
+                    stack[sp] = Entry {
+                        child: node.children[far],
+                        t_near: t_near[far],
+                    };
+                    sp += 1;
+                    current = node.children[near];
+                    continue;
+                }
                 if hit != 0 {
-                    // Several: push them sorted so the nearest is taken first.
+                    // More: push them sorted so the nearest is taken first.
                     let mut entered = [EMPTY_ENTRY; WIDTH];
                     let mut count = 0;
                     while hit != 0 {
