@@ -40,7 +40,7 @@ pub struct BvhStats {
 
 /// A bounding volume hierarchy over every triangle of a scene's meshes (world space).
 pub struct Bvh {
-    /// Wide nodes, root first, children after their parent (depth-first).
+    /// Wide nodes, root first; the inner children of a node are adjacent.
     pub(super) nodes: Vec<WideNode>,
     /// Triangle corners in leaf order, four to a pack.
     pub(super) packs: Vec<TrianglePack>,
@@ -50,7 +50,7 @@ pub struct Bvh {
     pub(super) depth: usize,
     triangle_count: usize,
     build_time: Duration,
-    /// The CPU has AVX2: traversal runs the copy compiled for it.
+    /// The CPU has AVX2 (and BMI1, POPCNT): traversal runs the copy compiled for it.
     pub(super) avx2: bool,
 }
 
@@ -117,7 +117,8 @@ impl Bvh {
                 collapser.out.nodes.push(node);
                 collapser.out.depth = 1;
             } else {
-                collapser.inner(0, 1);
+                collapser.out.nodes.push(WideNode::empty());
+                collapser.inner(0, 0, 1);
             }
         }
         bvh.build_time = start.elapsed();
@@ -162,6 +163,8 @@ fn cpu_has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::is_x86_feature_detected!("avx2")
+            && std::is_x86_feature_detected!("bmi1")
+            && std::is_x86_feature_detected!("popcnt")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -209,8 +212,10 @@ impl Collapser<'_> {
         ChildRef::leaf(first, count)
     }
 
-    /// Emits the wide node for binary inner node `n` at wide level `level`, returns its index.
-    fn inner(&mut self, n: usize, level: usize) -> u32 {
+    /// Fills wide node `index` (already reserved) from binary inner node `n` at wide level
+    /// `level`. The inner children of a node are reserved side by side before any of them
+    /// is filled, so the nodes a ray enters together sit together in memory.
+    fn inner(&mut self, index: usize, n: usize, level: usize) {
         self.out.depth = self.out.depth.max(level);
         let nodes = &self.bvh2.nodes;
         let first = nodes[n].first_index as usize;
@@ -234,19 +239,23 @@ impl Collapser<'_> {
             children.push(f);
             children.push(f + 1);
         }
-        let index = self.out.nodes.len();
-        self.out.nodes.push(WideNode::empty());
         let mut node = WideNode::empty();
+        let mut inner_children = Vec::new();
         for (lane, &c) in children.iter().enumerate() {
             let child = if nodes[c].is_leaf() {
                 self.leaf(c)
             } else {
-                ChildRef::inner(self.inner(c, level + 1))
+                let reserved = self.out.nodes.len();
+                self.out.nodes.push(WideNode::empty());
+                inner_children.push((reserved, c));
+                ChildRef::inner(reserved as u32)
             };
             let aabb = &nodes[c].aabb;
             node.set_child(lane, aabb.min.into(), aabb.max.into(), child);
         }
         self.out.nodes[index] = node;
-        index as u32
+        for (reserved, c) in inner_children {
+            self.inner(reserved, c, level + 1);
+        }
     }
 }

@@ -125,7 +125,8 @@ impl Bvh {
         }
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
-            // SAFETY: `avx2` is set only when the running CPU reports AVX2 (Bvh::build).
+            // SAFETY: `avx2` is set only when the running CPU reports AVX2, BMI1 and POPCNT
+            // (Bvh::build).
             return unsafe { self.intersect_avx2(ray) };
         }
         self.intersect_portable(ray)
@@ -148,13 +149,13 @@ impl Bvh {
     /// instruction per step for all eight children, `movmskps` for the mask). No FMA:
     /// results stay bit-identical to the portable path.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,bmi1,popcnt")]
     fn intersect_avx2(&self, ray: &Ray) -> Option<Hit> {
         self.intersect_with::<avx2::SlabRay8>(ray)
     }
 
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,bmi1,popcnt")]
     fn occluded_avx2(&self, ray: &Ray) -> bool {
         self.occluded_with::<avx2::SlabRay8>(ray)
     }
@@ -367,7 +368,7 @@ mod avx2 {
                 near[axis] = if negative { 3 + axis } else { axis };
                 far[axis] = if negative { axis } else { 3 + axis };
             }
-            // SAFETY: only reached from `#[target_feature(enable = "avx2")]` functions,
+            // SAFETY: only reached from `#[target_feature(enable = "avx2,bmi1,popcnt")]` functions,
             // which run after the CPU reported AVX2.
             unsafe {
                 SlabRay8 {
