@@ -113,3 +113,36 @@ fn cube_far_from_origin_has_no_gaps() {
     let (escaped, rays) = escapes(tessellated_cube(4, 8.0, c), &interior_origins(c, 4.0), 20.0);
     assert_eq!(escaped, 0, "{escaped} of {rays} rays escaped");
 }
+
+#[test]
+fn the_same_rays_leak_through_a_non_watertight_test() {
+    // Sensitivity check: obvhs's Möller–Trumbore test lets some of these exact vertex/edge
+    // rays through, so zero escapes above is a property of the watertight test.
+    use obvhs::ray::Ray as ORay;
+    use obvhs::triangle::Triangle;
+    let c = Vec3::new(1.0e4, -2.5e4, 7.0e3);
+    let mesh = icosphere(2, 3.0, c);
+    let tris: Vec<Triangle> = (0..mesh.triangle_count())
+        .map(|t| {
+            let p = mesh.corners(t);
+            Triangle {
+                v0: p[0].into(),
+                v1: p[1].into(),
+                v2: p[2].into(),
+            }
+        })
+        .collect();
+    let mut leaks = 0;
+    for o in interior_origins(c, 1.5) {
+        for p in targets(&mesh) {
+            let ray = ORay::new(o.into(), (p - o).into(), 0.0, f32::INFINITY);
+            if tris.iter().all(|t| t.intersect(&ray) == f32::INFINITY) {
+                leaks += 1;
+            }
+        }
+    }
+    assert!(
+        leaks > 0,
+        "Möller–Trumbore leaked no rays: the test rays are too easy"
+    );
+}
