@@ -225,7 +225,11 @@ macro_rules! osd_tests {
             let listed = [$($file),*];
             let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/refs/osd/data");
             for entry in std::fs::read_dir(dir).unwrap() {
-                let name = entry.unwrap().file_name().into_string().unwrap();
+                let entry = entry.unwrap();
+                if entry.file_type().unwrap().is_dir() {
+                    continue; // data/bfr/: tests/tess_subdiv_osd.rs
+                }
+                let name = entry.file_name().into_string().unwrap();
                 assert!(listed.contains(&name.as_str()), "{name} has no test");
             }
         }

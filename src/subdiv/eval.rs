@@ -193,7 +193,20 @@ impl SubdivSurface {
     ) -> (PatchSample, Option<DVec3>) {
         let limit = self.exact_limit_point(&local.level, &local.positions, v);
         let position = limit.map_or(local.positions[v as usize], |l| l.position);
-        let normal = limit.map(|l| l.normal).filter(|n| n.is_finite());
+        // The mask normal is the surface's only where it has one tangent plane at `v`: a
+        // smooth vertex or a dart, a crease on the boundary, a corner of one face. On an
+        // interior crease or a corner shared by several faces each face has its own
+        // one-sided normal (the mask's is their average), so take it from this face's
+        // derivatives (du × dv in `to_limit_sample`).
+        let topo = &local.level.topo;
+        let single_sheet = match local.level.rule[v as usize] {
+            Rule::Smooth | Rule::Dart => true,
+            Rule::Crease => topo.is_boundary_vertex(v),
+            Rule::Corner => topo.vertex_ring(v).len() == 1,
+        };
+        let normal = limit
+            .map(|l| l.normal)
+            .filter(|n| n.is_finite() && single_sheet);
         let h = 1e-3;
         let (d1, d2) = corner_axes(local.level.topo.face_size(0), corner);
         let sample_at = |p: DVec2| {
@@ -206,9 +219,14 @@ impl SubdivSurface {
             };
             self.eval_adaptive(local, p).0.position
         };
-        // One-sided differences along two inward directions: [q1 q2] = [∂u ∂v]·[d1 d2].
-        let q1 = (sample_at(uv + d1 * h) - position) / h;
-        let q2 = (sample_at(uv + d2 * h) - position) / h;
+        // Second-order one-sided differences along two inward directions (the normal of
+        // a face at a crease corner comes from them): [q1 q2] = [∂u ∂v]·[d1 d2].
+        let one_sided = |d: DVec2| {
+            (4.0 * sample_at(uv + d * h) - sample_at(uv + d * (2.0 * h)) - 3.0 * position)
+                / (2.0 * h)
+        };
+        let q1 = one_sided(d1);
+        let q2 = one_sided(d2);
         let inv = DMat2::from_cols(d1, d2).inverse();
         let du = q1 * inv.x_axis.x + q2 * inv.x_axis.y;
         let dv = q1 * inv.y_axis.x + q2 * inv.y_axis.y;
