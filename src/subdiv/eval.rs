@@ -207,12 +207,16 @@ impl SubdivSurface {
         let normal = limit
             .map(|l| l.normal)
             .filter(|n| n.is_finite() && single_sheet);
+        if depth >= MAX_DEPTH {
+            // No room left for differences: the tiny face's chords are this face's
+            // (one-sided) derivatives.
+            let chords = self.interpolate_corners(local, uv);
+            let s = PatchSample { position, ..chords };
+            return (transform(s, jac), normal);
+        }
         let h = 1e-3;
         let (d1, d2) = corner_axes(local.level.topo.face_size(0), corner);
         let sample_at = |p: DVec2| {
-            if depth >= MAX_DEPTH {
-                return position;
-            }
             let local = Local {
                 level: local.level.clone(),
                 positions: local.positions.clone(),

@@ -1,0 +1,377 @@
+//! The adaptive tessellator on the real subdivision surfaces: every scheme that builds on
+//! every cage of scenes/cages/, several dicing rates and cameras (far, close to one
+//! face, half outside the frustum, behind the camera). After merging bit-identical
+//! positions every interior edge has exactly two oppositely wound triangles, boundary
+//! edges lie only on the limit curves of cage boundary edges or hole boundaries, no
+//! vertex lies inside another triangle's edge, and every vertex is the limit surface at
+//! its own (face, sub-face, uv) to the bit (what `limn render` dices).
+
+use std::collections::HashMap;
+
+use glam::Vec3;
+use limn::geometry::{Camera, TriMesh};
+use limn::mesh::Cage;
+use limn::subdiv::{Options, Scheme, SubdivSurface};
+use limn::tess::check;
+use limn::tess::rates::point_segment_distance;
+use limn::tess::{tessellate, Domain, LimitSurface, TessOptions};
+
+const SCHEMES: [Scheme; 5] = [
+    Scheme::CatmullClark,
+    Scheme::Loop,
+    Scheme::Bilinear,
+    Scheme::DooSabin,
+    Scheme::Butterfly,
+];
+
+fn cage_paths() -> Vec<std::path::PathBuf> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 20, "cage corpus missing");
+    paths
+}
+
+/// (u, v) on the domain side of cage edge `edge` (vertex i → i+1) at t ∈ [0, 1], as
+/// (sub-face, uv).
+fn edge_param(domain: Domain, edge: usize, t: f32) -> (Option<u32>, [f32; 2]) {
+    match domain {
+        Domain::Quad => (
+            None,
+            match edge {
+                0 => [t, 0.0],
+                1 => [1.0, t],
+                2 => [1.0 - t, 1.0],
+                _ => [0.0, 1.0 - t],
+            },
+        ),
+        Domain::Triangle => (
+            None,
+            match edge {
+                0 => [t, 0.0],
+                1 => [1.0 - t, t],
+                _ => [0.0, 1.0 - t],
+            },
+        ),
+        Domain::SplitNgon(n) => {
+            // First half on sub-face i's side (0,0)→(1,0); second on sub-face i+1's
+            // side (0,1)→(0,0).
+            if t <= 0.5 {
+                (Some(edge as u32), [2.0 * t, 0.0])
+            } else {
+                (Some((edge as u32 + 1) % n), [0.0, 2.0 - 2.0 * t])
+            }
+        }
+    }
+}
+
+/// Polylines (dense samples of the limit curve) of every edge where the surface ends:
+/// a cage boundary edge, or an edge between a face with surface and a hole.
+fn boundary_curves(surface: &dyn LimitSurface) -> Vec<Vec<Vec3>> {
+    let mut edge_faces: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    for f in 0..surface.face_count() {
+        let vs = surface.face_vertices(f);
+        for i in 0..vs.len() {
+            let (a, b) = (vs[i], vs[(i + 1) % vs.len()]);
+            edge_faces.entry((a.min(b), a.max(b))).or_default().push(f);
+        }
+    }
+    let mut curves = Vec::new();
+    for f in 0..surface.face_count() {
+        if surface.is_hole(f) {
+            continue;
+        }
+        let vs = surface.face_vertices(f);
+        for i in 0..vs.len() {
+            let (a, b) = (vs[i], vs[(i + 1) % vs.len()]);
+            let open = edge_faces[&(a.min(b), a.max(b))]
+                .iter()
+                .all(|&g| g == f || surface.is_hole(g));
+            if open {
+                const SEGMENTS: usize = 128;
+                curves.push(
+                    (0..=SEGMENTS)
+                        .map(|k| {
+                            let (sub, uv) =
+                                edge_param(surface.domain(f), i, k as f32 / SEGMENTS as f32);
+                            surface.evaluate(f, sub, uv).position
+                        })
+                        .collect(),
+                );
+            }
+        }
+    }
+    curves
+}
+
+fn near_curve(curve: &[Vec3], p: Vec3, tol: f32) -> bool {
+    curve
+        .windows(2)
+        .any(|w| point_segment_distance(p, w[0], w[1]) <= tol)
+}
+
+struct Camera4 {
+    name: &'static str,
+    camera: Camera,
+}
+
+/// Cameras placed from the cage's limit bounding box (centre c, radius r).
+fn cameras(lo: Vec3, hi: Vec3) -> Vec<Camera4> {
+    let (w, h) = (48, 36);
+    let c = (lo + hi) * 0.5;
+    let r = (hi - lo).length() * 0.5;
+    let dir = Vec3::new(0.55, -0.7, 0.45).normalize();
+    let up = Vec3::Z;
+    vec![
+        Camera4 {
+            name: "far",
+            camera: Camera::look_at(c + dir * 4.0 * r, c, up, 40.0, w, h),
+        },
+        Camera4 {
+            // Just outside the box, looking at the box's top face region.
+            name: "close to a face",
+            camera: Camera::look_at(
+                Vec3::new(c.x + 0.1 * r, c.y - 0.05 * r, hi.z + 0.15 * r),
+                Vec3::new(c.x + 0.1 * r, c.y, lo.z),
+                Vec3::Y,
+                60.0,
+                w,
+                h,
+            ),
+        },
+        Camera4 {
+            name: "half outside the frustum",
+            camera: Camera::look_at(
+                c + dir * 3.0 * r,
+                c + dir.cross(up).normalize() * 0.9 * r,
+                up,
+                30.0,
+                w,
+                h,
+            ),
+        },
+        Camera4 {
+            name: "behind the camera",
+            camera: Camera::look_at(c + dir * 2.0 * r, c + dir * 5.0 * r, up, 40.0, w, h),
+        },
+    ]
+}
+
+/// Every vertex lies on the limit surface at its own parameter. A shared point is
+/// evaluated once, at its canonical patch: that vertex is `evaluate` at its parameter to
+/// the bit. Copies of the point for other faces (crease duplicates: same position bits,
+/// own normal) keep their own face's parameter, where `evaluate` may differ in the last
+/// bits; they must be within `1e-6 · scale`. Returns the largest such difference.
+fn check_vertices(name: &str, surface: &dyn LimitSurface, mesh: &TriMesh, scale: f32) -> f32 {
+    let params = mesh.params.as_ref().expect("params");
+    let normals = mesh.normals.as_ref().expect("normals");
+    let mut exact: HashMap<[u32; 3], bool> = HashMap::new();
+    let mut worst = 0.0f32;
+    for (i, (p, s)) in mesh.positions.iter().zip(params).enumerate() {
+        let e = surface.evaluate(s.face as usize, s.subface, s.uv);
+        let bits = p.to_array().map(f32::to_bits);
+        let same = e.position.to_array().map(f32::to_bits) == bits;
+        *exact.entry(bits).or_default() |= same;
+        let d = e.position.distance(*p);
+        worst = worst.max(d);
+        assert!(
+            d <= 1e-6 * scale,
+            "{name}: vertex {i} {p:?} at {s:?} is {d:e} off the limit surface there"
+        );
+        assert!(
+            (normals[i].length() - 1.0).abs() < 1e-4,
+            "{name}: vertex {i} at {s:?} normal {:?} (evaluate: {e:?})",
+            normals[i]
+        );
+        assert!(
+            normals[i].dot(e.normal) > 1.0 - 1e-6,
+            "{name}: vertex {i} normal {:?} is not its face's {:?}",
+            normals[i],
+            e.normal
+        );
+    }
+    for (bits, ok) in exact {
+        assert!(
+            ok,
+            "{name}: no copy of point {bits:?} is its own parameter's evaluation"
+        );
+    }
+    worst
+}
+
+/// Vertices lying inside an edge (within `rel_tol` of its length, strictly between its
+/// ends) of a triangle they are not a corner of: T-junctions. (`check::t_junctions`
+/// also counts the third corner of a flat sliver triangle, which a bilinear patch can
+/// legitimately map onto the opposite edge.) Points are bucketed in a grid of cells of
+/// the mean edge length.
+fn t_junctions(mesh: &TriMesh, rel_tol: f32) -> usize {
+    let bits = |p: Vec3| p.to_array().map(f32::to_bits);
+    let mut edges: HashMap<([u32; 3], [u32; 3]), (Vec3, Vec3, Vec<[u32; 3]>)> = HashMap::new();
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b, c) = (
+                mesh.positions[t[k] as usize],
+                mesh.positions[t[(k + 1) % 3] as usize],
+                mesh.positions[t[(k + 2) % 3] as usize],
+            );
+            let key = if bits(a) < bits(b) {
+                (bits(a), bits(b))
+            } else {
+                (bits(b), bits(a))
+            };
+            edges
+                .entry(key)
+                .or_insert((a, b, Vec::new()))
+                .2
+                .push(bits(c));
+        }
+    }
+    let mean =
+        edges.values().map(|(a, b, _)| a.distance(*b)).sum::<f32>() / edges.len().max(1) as f32;
+    let cell = |p: Vec3| (p / mean).floor().as_ivec3().to_array();
+    let mut grid: HashMap<[i32; 3], Vec<Vec3>> = HashMap::new();
+    let mut seen = std::collections::HashSet::new();
+    for p in &mesh.positions {
+        if seen.insert(bits(*p)) {
+            grid.entry(cell(*p)).or_default().push(*p);
+        }
+    }
+    let mut count = 0;
+    for (a, b, thirds) in edges.values() {
+        let len = a.distance(*b);
+        let (lo, hi) = (cell(a.min(*b)), cell(a.max(*b)));
+        for x in lo[0]..=hi[0] {
+            for y in lo[1]..=hi[1] {
+                for z in lo[2]..=hi[2] {
+                    for p in grid.get(&[x, y, z]).into_iter().flatten() {
+                        if p == a || p == b || thirds.contains(&bits(*p)) {
+                            continue;
+                        }
+                        let t = (*p - *a).dot(*b - *a) / (len * len);
+                        if t > 1e-3
+                            && t < 1.0 - 1e-3
+                            && point_segment_distance(*p, *a, *b) <= rel_tol * len
+                        {
+                            count += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    count
+}
+
+fn assert_crack_free(
+    name: &str,
+    surface: &dyn LimitSurface,
+    mesh: &TriMesh,
+    curves: &[Vec<Vec3>],
+    scale: f32,
+) -> f32 {
+    let tol = 1e-4 * scale;
+    let on_boundary = |a: Vec3, b: Vec3| {
+        curves
+            .iter()
+            .any(|c| near_curve(c, a, tol) && near_curve(c, b, tol))
+    };
+    let report = check::watertight(mesh, &on_boundary);
+    assert!(report.is_watertight(), "{name}: {report:?}");
+    assert_eq!(
+        report.degenerate_triangles, 0,
+        "{name}: degenerate triangles"
+    );
+    if curves.is_empty() {
+        assert_eq!(
+            report.boundary_edges, 0,
+            "{name}: closed surface with a boundary"
+        );
+    }
+    assert_eq!(t_junctions(mesh, 1e-5), 0, "{name}: T-junctions");
+    check_vertices(name, surface, mesh, scale)
+}
+
+#[test]
+fn every_scheme_on_every_cage_is_watertight() {
+    let mut built: HashMap<Scheme, usize> = HashMap::new();
+    let mut tessellations = 0;
+    let mut triangles = 0;
+    let mut worst_copy = 0.0f32;
+    for path in cage_paths() {
+        let cage_name = path.file_stem().unwrap().to_string_lossy().to_string();
+        for scheme in SCHEMES {
+            let (cage, tags) = Cage::from_obj(&path).unwrap();
+            let non_triangle = (0..cage.face_count()).find(|&f| cage.face(f).len() != 3);
+            let surface = match SubdivSurface::new(cage, &tags, Options::new(scheme)) {
+                Ok(s) => s,
+                Err(e) => {
+                    // Only triangle schemes on cages with other faces, or schemes this
+                    // build does not have, may be refused — with an error naming the
+                    // cage, never a panic.
+                    let msg = e.to_string();
+                    let triangle_scheme = matches!(scheme, Scheme::Loop | Scheme::Butterfly);
+                    let unavailable = matches!(scheme, Scheme::DooSabin | Scheme::Butterfly);
+                    assert!(
+                        (triangle_scheme && non_triangle.is_some()) || unavailable,
+                        "{cage_name} / {scheme}: rejected: {msg}"
+                    );
+                    assert!(
+                        msg.contains(&cage_name),
+                        "{cage_name} / {scheme}: error {msg}"
+                    );
+                    if triangle_scheme && !unavailable {
+                        let f = non_triangle.unwrap();
+                        assert!(msg.contains(&format!("face {f}")), "{msg}");
+                    }
+                    continue;
+                }
+            };
+            *built.entry(scheme).or_default() += 1;
+            let started = std::time::Instant::now();
+            let curves = boundary_curves(&surface);
+            let mut lo = Vec3::splat(f32::INFINITY);
+            let mut hi = Vec3::splat(f32::NEG_INFINITY);
+            for c in &curves {
+                for p in c {
+                    lo = lo.min(*p);
+                    hi = hi.max(*p);
+                }
+            }
+            let (clo, chi) = surface.cage().bounds();
+            lo = lo.min(clo);
+            hi = hi.max(chi);
+            let scale = (hi - lo).length();
+            for cam in cameras(lo, hi) {
+                for dicing_rate in [3.0, 10.0] {
+                    let mut opts = TessOptions::screen_space(cam.camera.clone());
+                    opts.dicing_rate = dicing_rate;
+                    opts.max_level = 6;
+                    opts.offscreen = 8.0;
+                    let name =
+                        format!("{cage_name} / {scheme} / {} / rate {dicing_rate}", cam.name);
+                    let t = tessellate(&surface, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
+                    assert!(t.stats.triangles > 0, "{name}: no triangles");
+                    let off = assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
+                    worst_copy = worst_copy.max(off / scale);
+                    tessellations += 1;
+                    triangles += t.stats.triangles;
+                }
+            }
+            eprintln!("TIME {cage_name} {scheme} {:?}", started.elapsed());
+        }
+    }
+    eprintln!(
+        "{tessellations} tessellations, {triangles} triangles, schemes built: {built:?}; \
+         crease copies at most {worst_copy:e} of the diagonal from their own parameter's point"
+    );
+    for scheme in [Scheme::CatmullClark, Scheme::Loop, Scheme::Bilinear] {
+        assert!(
+            built.get(&scheme).copied().unwrap_or(0) >= 5,
+            "{scheme} not covered: {built:?}"
+        );
+    }
+}
