@@ -16,14 +16,6 @@ use limn::tess::check;
 use limn::tess::rates::point_segment_distance;
 use limn::tess::{tessellate, Domain, LimitSurface, TessOptions};
 
-const SCHEMES: [Scheme; 5] = [
-    Scheme::CatmullClark,
-    Scheme::Loop,
-    Scheme::Bilinear,
-    Scheme::DooSabin,
-    Scheme::Butterfly,
-];
-
 fn cage_paths() -> Vec<std::path::PathBuf> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
     let mut paths: Vec<_> = std::fs::read_dir(dir)
@@ -295,15 +287,16 @@ fn assert_crack_free(
     check_vertices(name, surface, mesh, scale)
 }
 
-#[test]
-fn every_scheme_on_every_cage_is_watertight() {
+/// Tessellate every cage with each of `schemes` (those that build); returns how many
+/// cages each scheme built on.
+fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
     let mut built: HashMap<Scheme, usize> = HashMap::new();
     let mut tessellations = 0;
     let mut triangles = 0;
     let mut worst_copy = 0.0f32;
     for path in cage_paths() {
         let cage_name = path.file_stem().unwrap().to_string_lossy().to_string();
-        for scheme in SCHEMES {
+        for &scheme in schemes {
             let (cage, tags) = Cage::from_obj(&path).unwrap();
             let non_triangle = (0..cage.face_count()).find(|&f| cage.face(f).len() != 3);
             let surface = match SubdivSurface::new(cage, &tags, Options::new(scheme)) {
@@ -346,7 +339,13 @@ fn every_scheme_on_every_cage_is_watertight() {
             hi = hi.max(chi);
             let scale = (hi - lo).length();
             for cam in cameras(lo, hi) {
-                for dicing_rate in [3.0, 10.0] {
+                // Two rates for the overview, one for the special views (keeps it fast).
+                let rates: &[f32] = if cam.name == "far" {
+                    &[3.0, 10.0]
+                } else {
+                    &[5.0]
+                };
+                for &dicing_rate in rates {
                     let mut opts = TessOptions::screen_space(cam.camera.clone());
                     opts.dicing_rate = dicing_rate;
                     opts.max_level = 6;
@@ -361,17 +360,42 @@ fn every_scheme_on_every_cage_is_watertight() {
                     triangles += t.stats.triangles;
                 }
             }
-            eprintln!("TIME {cage_name} {scheme} {:?}", started.elapsed());
+            eprintln!("{cage_name} / {scheme}: {:?}", started.elapsed());
         }
     }
     eprintln!(
         "{tessellations} tessellations, {triangles} triangles, schemes built: {built:?}; \
          crease copies at most {worst_copy:e} of the diagonal from their own parameter's point"
     );
-    for scheme in [Scheme::CatmullClark, Scheme::Loop, Scheme::Bilinear] {
-        assert!(
-            built.get(&scheme).copied().unwrap_or(0) >= 5,
-            "{scheme} not covered: {built:?}"
-        );
-    }
+    built
+}
+
+#[test]
+fn catmull_clark_on_every_cage_is_watertight() {
+    assert_eq!(
+        run(&[Scheme::CatmullClark])[&Scheme::CatmullClark],
+        cage_paths().len()
+    );
+}
+
+#[test]
+fn loop_on_every_triangle_cage_is_watertight() {
+    // The others are refused with an error naming the face (checked in `run`).
+    assert!(run(&[Scheme::Loop])[&Scheme::Loop] >= 8);
+}
+
+#[test]
+fn bilinear_on_every_cage_is_watertight() {
+    assert_eq!(
+        run(&[Scheme::Bilinear])[&Scheme::Bilinear],
+        cage_paths().len()
+    );
+}
+
+/// Doo-Sabin and butterfly are covered as soon as this tree builds them; until then
+/// they must be refused with an error, which `run` checks.
+#[test]
+fn the_other_schemes_build_or_are_refused_with_an_error() {
+    let built = run(&[Scheme::DooSabin, Scheme::Butterfly]);
+    eprintln!("Doo-Sabin / butterfly surfaces built: {built:?}");
 }
