@@ -204,8 +204,8 @@ fn check(file: &str) {
         let at = format!("face {} sub-face {:?} uv {:?}", s.face, s.subface, s.uv);
         let key = (s.face, s.subface.map_or(-1, |i| i as i32), s.uv[0], s.uv[1]);
         let known = known_list.iter().position(|&&k| k == key);
-        let bad_position = !(d <= POSITION_TOLERANCE);
-        let bad_normal = a.is_some_and(|a| !(a <= NORMAL_TOLERANCE_DEG));
+        let bad_position = d.is_nan() || d > POSITION_TOLERANCE;
+        let bad_normal = a.is_some_and(|a| a.is_nan() || a > NORMAL_TOLERANCE_DEG);
         if let Some(k) = known {
             known_seen[k] = bad_position || bad_normal;
             continue;

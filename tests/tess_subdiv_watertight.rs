@@ -202,7 +202,9 @@ fn check_vertices(name: &str, surface: &dyn LimitSurface, mesh: &TriMesh, scale:
 /// the mean edge length.
 fn t_junctions(mesh: &TriMesh, rel_tol: f32) -> usize {
     let bits = |p: Vec3| p.to_array().map(f32::to_bits);
-    let mut edges: HashMap<([u32; 3], [u32; 3]), (Vec3, Vec3, Vec<[u32; 3]>)> = HashMap::new();
+    // Edge (by its ends' position bits) → its ends and the third corners of its triangles.
+    type Bits = [u32; 3];
+    let mut edges: HashMap<(Bits, Bits), (Vec3, Vec3, Vec<Bits>)> = HashMap::new();
     for t in &mesh.triangles {
         for k in 0..3 {
             let (a, b, c) = (

@@ -1,0 +1,86 @@
+//! Adaptivity on real subdivision surfaces (the cage corpus through `SubdivSurface`):
+//! halving the dicing rate about quadruples the triangles of an object that fills the
+//! view, and an object twice as far gets about a quarter of them (both ± 25 %).
+
+use glam::Vec3;
+use limn::geometry::Camera;
+use limn::mesh::Cage;
+use limn::subdiv::{Options, Scheme, SubdivSurface};
+use limn::tess::{tessellate, TessOptions};
+
+fn surface(cage: &str, scheme: Scheme) -> SubdivSurface {
+    let path = format!("{}/scenes/cages/{cage}.obj", env!("CARGO_MANIFEST_DIR"));
+    let (cage, tags) = Cage::from_obj(path).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(scheme)).unwrap()
+}
+
+/// Centre and radius of the cage's bounding sphere (the limit surface lies inside).
+fn bounds(s: &SubdivSurface) -> (Vec3, f32) {
+    let (lo, hi) = s.cage().bounds();
+    ((lo + hi) * 0.5, (hi - lo).length() * 0.5)
+}
+
+/// 80×80 camera at `distance` bounding radii from the centre, along a generic direction.
+fn camera(s: &SubdivSurface, distance: f32) -> Camera {
+    let (c, r) = bounds(s);
+    let dir = Vec3::new(0.3, -1.0, 0.45).normalize();
+    Camera::look_at(c + dir * distance * r, c, Vec3::Z, 40.0, 80, 80)
+}
+
+fn triangles(s: &SubdivSurface, camera: Camera, dicing_rate: f32) -> usize {
+    let opts = TessOptions {
+        dicing_rate,
+        max_level: 8,
+        ..TessOptions::screen_space(camera)
+    };
+    tessellate(s, &opts).unwrap().stats.triangles
+}
+
+fn assert_ratio(what: &str, got: f64, expected: f64) {
+    eprintln!("{what}: ratio {got:.3} (expected {expected})");
+    assert!(
+        (got / expected - 1.0).abs() <= 0.25,
+        "{what}: ratio {got:.3}, expected {expected} ± 25%"
+    );
+}
+
+const CASES: [(&str, Scheme); 4] = [
+    ("cube", Scheme::CatmullClark),
+    ("torus_quads", Scheme::CatmullClark),
+    ("icosahedron", Scheme::Loop),
+    ("mixed_polygons", Scheme::Bilinear),
+];
+
+#[test]
+fn halving_the_dicing_rate_quadruples_the_triangles() {
+    for (cage, scheme) in CASES {
+        let s = surface(cage, scheme);
+        // At 1.6 bounding radii the object fills most of the 40° view.
+        for rate in [8.0, 4.0] {
+            let coarse = triangles(&s, camera(&s, 1.6), rate);
+            let fine = triangles(&s, camera(&s, 1.6), rate / 2.0);
+            assert_ratio(
+                &format!(
+                    "{cage} / {scheme}: dicing {rate} → {} ({coarse} → {fine})",
+                    rate / 2.0
+                ),
+                fine as f64 / coarse as f64,
+                4.0,
+            );
+        }
+    }
+}
+
+#[test]
+fn twice_as_far_gives_a_quarter_of_the_triangles() {
+    for (cage, scheme) in CASES {
+        let s = surface(cage, scheme);
+        let near = triangles(&s, camera(&s, 1.8), 2.0);
+        let far = triangles(&s, camera(&s, 3.6), 2.0);
+        assert_ratio(
+            &format!("{cage} / {scheme}: distance ×2 ({near} → {far})"),
+            far as f64 / near as f64,
+            0.25,
+        );
+    }
+}
