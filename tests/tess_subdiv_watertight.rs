@@ -113,7 +113,7 @@ struct Camera4 {
 
 /// Cameras placed from the cage's limit bounding box (centre c, radius r).
 fn cameras(lo: Vec3, hi: Vec3) -> Vec<Camera4> {
-    let (w, h) = (48, 36);
+    let (w, h) = (40, 30);
     let c = (lo + hi) * 0.5;
     let r = (hi - lo).length() * 0.5;
     let dir = Vec3::new(0.55, -0.7, 0.45).normalize();
