@@ -107,8 +107,15 @@ impl Local {
             }
             offsets.push(indices.len() as u32);
         }
-        let local = Topology::build("local patch", global.len(), offsets, indices)
-            .expect("a sub-mesh of a valid mesh is valid");
+        let local = match Topology::build("local patch", global.len(), offsets, indices) {
+            Ok(t) => t,
+            // Two rings can pinch at an outer vertex (its faces reached through two
+            // different first-ring faces form two fans), which the half-edge topology
+            // cannot hold. The second ring only feeds Chaikin's sharpness average at the
+            // far ends of edges; fall back to one ring there rather than fail.
+            Err(_) if rings > 1 => return Local::around(level, positions, face, rings - 1),
+            Err(e) => panic!("a one-ring of a valid mesh is a valid mesh: {e}"),
+        };
         let edge_sharpness = (0..local.edge_count() as u32)
             .map(|e| {
                 let [a, b] = local.edge_vertices(e);
@@ -361,16 +368,18 @@ impl SubdivSurface {
         let normal = sector_normal
             .or(limit.map(|l| l.normal))
             .filter(|n| n.is_finite());
+        if depth >= MAX_DEPTH {
+            // No room left for differences: the tiny face's chords are this face's
+            // (one-sided) derivatives.
+            let chords = self.interpolate_corners(local, uv);
+            let s = PatchSample { position, ..chords };
+            return (transform(s, jac), normal);
+        }
         // A secant over 1/64 of the current face: at an extraordinary vertex the true
         // parametric derivatives are 0 or unbounded, so any finite value is a convention.
         let h = 1.0 / 64.0;
         let (d1, d2) = corner_axes(local.level.topo.face_size(0), corner);
-        let sample_at = |p: DVec2| {
-            if depth >= MAX_DEPTH {
-                return position;
-            }
-            self.eval_adaptive(key, node.clone(), p).0.position
-        };
+        let sample_at = |p: DVec2| self.eval_adaptive(key, node.clone(), p).0.position;
         // One-sided differences along two inward directions, [q1 q2] = [∂u ∂v]·[d1 d2],
         // Richardson-extrapolated (2·q(h/2) − q(h)) to second order.
         let q = |d: DVec2| {
