@@ -200,6 +200,10 @@ impl SubdivSurface {
     /// Exact limit position, derivatives and unit normal on cage face `face` at `uv`
     /// (for split n-gons, on sub-face `subface`), in the OpenSubdiv Bfr parameterization.
     pub fn evaluate_limit(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> LimitSample {
+        // Schemes with their own refinement evaluate by it (butterfly_eval, doo_sabin_eval).
+        if self.scheme() == super::Scheme::Butterfly {
+            return super::butterfly_eval::evaluate(self, face, uv);
+        }
         let uv = DVec2::new(uv[0] as f64, uv[1] as f64);
         let split = self.rules().split();
         let sample = if self.scheme() == super::Scheme::Bilinear {

@@ -14,6 +14,7 @@
 
 pub mod bilinear;
 pub mod butterfly;
+pub mod butterfly_eval;
 pub mod catmull_clark;
 pub mod crease;
 pub mod doo_sabin;
