@@ -3,7 +3,7 @@
 //! forms (biquadratic B-spline patches), against normals of a deeply refined mesh, and
 //! watertightness of the adaptive tessellation.
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use limn::geometry::{Camera, TriMesh};
 use limn::mesh::{Cage, Tags};
 use limn::subdiv::{butterfly_eval, Options, Scheme, SubdivSurface};
@@ -38,6 +38,11 @@ fn worst_against_uniform(s: &SubdivSurface, mesh: &TriMesh) -> f64 {
         worst = worst.max(e.position.as_dvec3().distance(p.as_dvec3()) / diag);
     }
     worst
+}
+
+/// The angle between two directions (atan2 stays accurate for tiny angles, acos does not).
+fn angle(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b))
 }
 
 const BUTTERFLY_CAGES: [&str; 6] = [
@@ -84,8 +89,7 @@ fn butterfly_interpolation_error_at_the_default_depth() {
                 let a = butterfly_eval::evaluate_at_depth(&s, face, [u, v], d);
                 let b = butterfly_eval::evaluate_at_depth(&s, face, [u, v], d + 4);
                 worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
-                let cos = a.normal.dot(b.normal).clamp(-1.0, 1.0) as f64;
-                worst_angle = worst_angle.max(cos.acos());
+                worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
             }
         }
         eprintln!("{name}: depth error {worst:e} of diagonal, normal {worst_angle:e} rad");
@@ -109,8 +113,7 @@ fn butterfly_normals_match_the_refined_mesh() {
             // Off the vertices a little (the tangent masks there are the reference).
             let inside = [uv[0] * 0.999 + 0.0003, uv[1] * 0.999 + 0.0003];
             let e = s.evaluate(param.face as usize, param.subface, inside);
-            let cos = e.normal.dot(*n).clamp(-1.0, 1.0) as f64;
-            worst = worst.max(cos.acos());
+            worst = worst.max(angle(e.normal.as_dvec3(), n.as_dvec3()));
         }
         eprintln!("{name}: normal angle {worst:e} rad");
         assert!(worst < 0.05, "{name}: {worst:e} rad");
@@ -155,5 +158,253 @@ fn butterfly_corners_are_the_cage_vertices() {
             assert_eq!(e.position, s.cage().positions[v as usize]);
             assert!(e.normal.is_finite());
         }
+    }
+}
+
+const DOO_SABIN_CAGES: [&str; 4] = ["cube", "mixed_polygons", "high_valence", "torus_quads"];
+
+/// Evaluate at every multiple of `quad_step` on whole quads and of twice that on n-gon
+/// sub-faces (a sub-face spans half a quad).
+fn grid_points(s: &SubdivSurface, quad_step: f32) -> Vec<(Vec3, Vec3)> {
+    let mut out = Vec::new();
+    for face in 0..s.face_count() {
+        let step = if s.domain(face) == Domain::Quad {
+            quad_step
+        } else {
+            2.0 * quad_step
+        };
+        let steps = (1.0 / step).round() as usize;
+        let patches: Vec<Option<u32>> = match s.domain(face) {
+            Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+            _ => vec![None],
+        };
+        for sub in patches {
+            for a in 0..=steps {
+                for b in 0..=steps {
+                    let e = s.evaluate(face, sub, [a as f32 * step, b as f32 * step]);
+                    assert!(
+                        e.position.is_finite() && e.normal.is_finite(),
+                        "face {face}"
+                    );
+                    out.push((e.position, e.normal));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn nearest(p: Vec3, set: &[Vec3]) -> f64 {
+    set.iter()
+        .map(|q| p.as_dvec3().distance(q.as_dvec3()))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Doo–Sabin face centroids are limit points; in this parameterization the centroids of
+/// the level-L faces are exactly the points at multiples of 2^(1−L) of every sub-face.
+#[test]
+fn doo_sabin_refined_face_centroids_are_the_dyadic_points() {
+    for name in DOO_SABIN_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        for level in 1..=3 {
+            let (refined, positions) = s.refine(level);
+            let centroids: Vec<Vec3> = (0..refined.topo.face_count())
+                .map(|f| {
+                    let face = refined.topo.face(f);
+                    let sum: DVec3 = face.iter().map(|&v| positions[v as usize]).sum();
+                    (sum / face.len() as f64).as_vec3()
+                })
+                .collect();
+            let diag = diagonal(&centroids);
+            // Whole quads have twice the sub-face's parameter range.
+            let quad_step = 0.5f32.powi(level as i32);
+            let mut evaluated = Vec::new();
+            for face in 0..s.face_count() {
+                let step = if s.domain(face) == Domain::Quad {
+                    quad_step
+                } else {
+                    2.0 * quad_step
+                };
+                let single = SingleFace { s: &s, face };
+                evaluated.extend(grid_points_of(&single, step));
+            }
+            let mut worst = 0.0f64;
+            for p in &evaluated {
+                worst = worst.max(nearest(*p, &centroids) / diag);
+            }
+            for c in &centroids {
+                worst = worst.max(nearest(*c, &evaluated) / diag);
+            }
+            assert!(
+                worst < 1e-6,
+                "{name} level {level}: {worst:e} of the diagonal"
+            );
+        }
+    }
+}
+
+struct SingleFace<'a> {
+    s: &'a SubdivSurface,
+    face: usize,
+}
+
+fn grid_points_of(f: &SingleFace, step: f32) -> Vec<Vec3> {
+    let steps = (1.0 / step).round() as usize;
+    let patches: Vec<Option<u32>> = match f.s.domain(f.face) {
+        Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+        _ => vec![None],
+    };
+    let mut out = Vec::new();
+    for sub in patches {
+        for a in 0..=steps {
+            for b in 0..=steps {
+                let e =
+                    f.s.evaluate(f.face, sub, [a as f32 * step, b as f32 * step]);
+                assert!(e.position.is_finite() && e.normal.is_finite());
+                out.push(e.position);
+            }
+        }
+    }
+    out
+}
+
+/// Level-1 limit points and their exact normals (V-face tangent masks) at the
+/// parameters `doo_sabin::vertex_params` gives them (faces with four or more sides; its
+/// triangle parameters follow another convention).
+#[test]
+fn doo_sabin_level_one_limit_points_and_normals() {
+    for name in DOO_SABIN_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        let (_, limits) = s.limits_of_level(1);
+        let params =
+            limn::subdiv::doo_sabin::vertex_params(s.base_level(), 1, s.crease_method(), name);
+        let points: Vec<Vec3> = limits
+            .iter()
+            .map(|l| l.unwrap().position.as_vec3())
+            .collect();
+        let diag = diagonal(&points);
+        let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
+        for (limit, param) in limits.iter().zip(&params) {
+            if s.cage().face(param.face as usize).len() == 3 {
+                continue;
+            }
+            let limit = limit.unwrap();
+            let e = s.evaluate(param.face as usize, param.subface, param.uv);
+            worst = worst.max(e.position.as_dvec3().distance(limit.position) / diag);
+            worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), limit.normal));
+        }
+        eprintln!("{name}: {worst:e} of diagonal, normal {worst_angle:e} rad");
+        assert!(worst < 1e-6, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: normal {worst_angle:e} rad");
+    }
+}
+
+/// Normals against those of a level-4 refined mesh: each level-4 face's centroid is a
+/// limit point (a dyadic point of a sub-face) with the normal of the face's cos/sin
+/// masks, matched by position.
+#[test]
+fn doo_sabin_normals_match_the_refined_mesh() {
+    for name in ["cube", "mixed_polygons"] {
+        let s = surface(name, Scheme::DooSabin);
+        let (refined, positions) = s.refine(4);
+        let reference: Vec<(Vec3, DVec3)> = (0..refined.topo.face_count())
+            .map(|f| {
+                let pts: Vec<DVec3> = refined
+                    .topo
+                    .face(f)
+                    .iter()
+                    .map(|&v| positions[v as usize])
+                    .collect();
+                let (c, n) = limn::subdiv::doo_sabin::face_limit(&pts);
+                (c.as_vec3(), n)
+            })
+            .collect();
+        let mut worst = 0.0f64;
+        for (p, n) in grid_points(&s, 1.0 / 16.0) {
+            let (_, rn) = reference
+                .iter()
+                .min_by(|a, b| a.0.distance(p).total_cmp(&b.0.distance(p)))
+                .unwrap();
+            worst = worst.max(angle(n.as_dvec3(), *rn));
+        }
+        eprintln!("{name}: normal angle {worst:e} rad");
+        assert!(worst < 1e-6, "{name}: {worst:e} rad");
+    }
+}
+
+/// On a regular closed grid (the quad torus: every vertex valence 4) Doo–Sabin is the
+/// biquadratic B-spline of the cage: sub-face i of face f is the quadrant towards f of
+/// the patch of vertex i, over the cage's 3×3 grid around vertex i.
+#[test]
+fn doo_sabin_regular_patches_are_biquadratic() {
+    let s = surface("torus_quads", Scheme::DooSabin);
+    let t = &s.base_level().topo;
+    let p = |v: u32| s.cage().positions[v as usize].as_dvec3();
+    let diag = diagonal(&s.cage().positions);
+    let mut worst = 0.0f64;
+    for face in 0..s.face_count() {
+        let verts = s.cage().face(face);
+        // Corner 0 of `face`: its 3×3 grid with the face in the (+u, +v) quadrant.
+        let next = |i: usize| verts[(i + 1) % 4];
+        let (c, a, diag_v, b) = (verts[0], next(0), next(1), next(2));
+        // Across edge c→a and across edge b→c: the neighbouring faces' far vertices.
+        let across = |x: u32, y: u32| -> [u32; 2] {
+            let g = (0..t.face_count())
+                .find(|&g| {
+                    let f = s.cage().face(g);
+                    (0..4).any(|i| f[i] == y && f[(i + 1) % 4] == x)
+                })
+                .unwrap();
+            let f = s.cage().face(g);
+            let i = (0..4).find(|&i| f[i] == y).unwrap();
+            // f: y → x → far1 → far2 (far1 next to x, far2 next to y).
+            [f[(i + 2) % 4], f[(i + 3) % 4]]
+        };
+        let [c_out_a, a_out] = across(c, a); // beyond edge c–a: next to c, next to a
+        let [b_out, c_out_b] = across(b, c); // beyond edge b–c: next to b, next to c
+        let [_, corner_out] = across(c, c_out_a); // diagonal beyond c
+        let mut g = [[DVec3::ZERO; 3]; 3];
+        // i along c→a, j along c→b; c at (1,1).
+        g[1][1] = p(c);
+        g[2][1] = p(a);
+        g[1][2] = p(b);
+        g[2][2] = p(diag_v);
+        g[2][0] = p(a_out);
+        g[1][0] = p(c_out_a);
+        g[0][1] = p(c_out_b);
+        g[0][2] = p(b_out);
+        g[0][0] = p(corner_out);
+        for (u, v) in [
+            (0.1, 0.2),
+            (0.37, 0.05),
+            (0.49, 0.49),
+            (0.25, 0.4),
+            (0.0, 0.3),
+        ] {
+            // Quad quadrant 0 (u, v < ½) is sub-face 0 at (2u, 2v) = patch (½ + u, ½ + v).
+            let e = s.evaluate(face, None, [u as f32, v as f32]);
+            let (bu, _) = quadratic_basis(0.5 + u);
+            let (bv, _) = quadratic_basis(0.5 + v);
+            let mut expect = DVec3::ZERO;
+            for i in 0..3 {
+                for j in 0..3 {
+                    expect += g[i][j] * (bu[i] * bv[j]);
+                }
+            }
+            worst = worst.max(e.position.as_dvec3().distance(expect) / diag);
+        }
+    }
+    assert!(worst < 1e-6, "{worst:e} of the diagonal");
+}
+
+fn quadratic_basis(t: f64) -> ([f64; 3], [f64; 3]) {
+    let b = [0.5 * (1.0 - t).powi(2), 0.5 + t - t * t, 0.5 * t * t];
+    (b, [t - 1.0, 1.0 - 2.0 * t, t])
+}
+
+#[test]
+fn doo_sabin_tessellation_is_watertight() {
+    for name in DOO_SABIN_CAGES {
+        assert_watertight(name, &surface(name, Scheme::DooSabin));
     }
 }

@@ -204,6 +204,11 @@ impl SubdivSurface {
         if self.scheme() == super::Scheme::Butterfly {
             return super::butterfly_eval::evaluate(self, face, uv);
         }
+        if self.scheme() == super::Scheme::DooSabin {
+            if let Some(s) = super::doo_sabin_eval::evaluate(self, face, subface, uv) {
+                return s;
+            }
+        }
         let uv = DVec2::new(uv[0] as f64, uv[1] as f64);
         let split = self.rules().split();
         let sample = if self.scheme() == super::Scheme::Bilinear {

@@ -18,6 +18,7 @@ pub mod butterfly_eval;
 pub mod catmull_clark;
 pub mod crease;
 pub mod doo_sabin;
+pub mod doo_sabin_eval;
 pub mod eval;
 pub mod level;
 pub mod limit;
