@@ -408,3 +408,69 @@ fn doo_sabin_tessellation_is_watertight() {
         assert_watertight(name, &surface(name, Scheme::DooSabin));
     }
 }
+
+/// Eyelight image of a butterfly icosahedron: `level` uniform, or adaptive when `None`.
+fn render_icosahedron(level: Option<u32>) -> limn::image::RgbImage {
+    use limn::render::sampler::SamplerKind;
+    use limn::render::{render, IntegratorSettings, RenderSettings, World};
+    use limn::scene::format::{EyelightNormal, IntegratorKind};
+    use limn::scene::{build_scene, BuildOptions, SceneFile};
+    let tess = level.map_or("{ dicing_rate = 1.0 }".to_string(), |l| {
+        format!("{{ mode = \"uniform\", level = {l} }}")
+    });
+    let scene = format!(
+        r#"
+[camera]
+position = [0.6, -5.5, 1.4]
+look_at = [0, 0, 0]
+fov = 40
+[film]
+width = 48
+height = 48
+[[objects]]
+type = "subdiv"
+file = "cages/icosahedron.obj"
+scheme = "butterfly"
+tessellation = {tess}
+"#
+    );
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
+    let file = SceneFile::parse(&scene, "icosahedron.toml", dir.into()).unwrap();
+    let s = build_scene(&file, &BuildOptions::default()).unwrap();
+    let world = World::new(s.camera, s.meshes, s.materials, s.lights);
+    let settings = RenderSettings {
+        spp: 4,
+        seed: 7,
+        sampler: SamplerKind::Sobol,
+        integrator: IntegratorSettings {
+            kind: IntegratorKind::Eyelight,
+            max_depth: 1,
+            rr_depth: 1,
+            eyelight_normal: EyelightNormal::Shading,
+        },
+        pixel_corner: false,
+        aovs: vec![],
+        progress: false,
+    };
+    render(&world, &settings).beauty
+}
+
+/// The adaptive butterfly surface renders like the uniform level-6 limit mesh; a level-1
+/// mesh, for scale, does not.
+#[test]
+fn adaptive_butterfly_renders_like_the_uniform_limit_mesh() {
+    let reference = render_icosahedron(Some(6));
+    let adaptive = limn::diff::metrics::compute(&reference, &render_icosahedron(None), 0.05);
+    let coarse = limn::diff::metrics::compute(&reference, &render_icosahedron(Some(1)), 0.05);
+    eprintln!(
+        "rmse adaptive {:e}, level 1 {:e}",
+        adaptive.rmse, coarse.rmse
+    );
+    // Measured 6.7e-4 (the primal path this replaced: 4.8e-2).
+    assert!(adaptive.rmse < 5e-3, "adaptive rmse {:e}", adaptive.rmse);
+    assert!(
+        coarse.rmse > 4.0 * adaptive.rmse,
+        "level 1 rmse {:e}",
+        coarse.rmse
+    );
+}

@@ -19,14 +19,17 @@ use super::surface::SubdivSurface;
 use crate::mesh::Topology;
 use crate::tess::LimitSample;
 
-/// Refinement depth of an evaluation: sub-triangles are 2⁻¹⁰ of the base face, where the
-/// linear interpolant is within ~1e-7 of the bounding-box diagonal on the test cages.
+/// Refinement depth of an evaluation: sub-triangles are 2⁻¹⁰ of the base face. Measured
+/// against depth 16 on the test cages: the linear interpolant is within 1.5e-7 – 1.5e-6
+/// of the bounding-box diagonal (the worst next to valence-3 vertices), the sub-triangle
+/// normal within 0.3e-3 – 2.7e-3 rad.
 pub const BUTTERFLY_DEPTH: usize = 10;
 
-/// Vertex rings kept around the current triangle. Two suffice for the 8-point stencil
-/// and Zorin's one-ring rules of every child vertex within two child rings (each level
-/// halves distances); a third covers the crease neighbours of the 4-point rule and the
-/// Chaikin sharpness decay, which look one vertex further.
+/// Vertex rings kept around the current triangle. A child vertex's stencil (8-point or
+/// Zorin's one-ring rule, the 4-point crease rule, Chaikin's sharpness decay) needs the
+/// full stars of its edge's ends and one vertex beyond; three rings cover every child
+/// vertex the next level keeps. (Two are not enough: the uniform-mesh comparison in
+/// tests/subdiv_ds_bfly_eval.rs fails with them.)
 pub const RINGS: usize = 3;
 
 /// A local neighbourhood: local face 0 is the triangle of interest.
