@@ -108,14 +108,20 @@ struct Key {
 }
 
 /// Per-thread (no shared mutable state), bounded, cleared when full: the samples of one
-/// face share the upper levels of their refinement paths.
-const CACHE_LIMIT: usize = 8192;
+/// face share the upper levels of their refinement paths. A node holds a ~100-face
+/// level (≈ 20 kB), so only the shared upper levels are kept; deeper nodes are nearly
+/// always unique to one sample.
+const CACHE_LIMIT: usize = 2048;
+const CACHED_DEPTH: u8 = 6;
 
 thread_local! {
     static NODES: RefCell<HashMap<Key, Rc<LocalMesh>>> = RefCell::new(HashMap::new());
 }
 
 fn cached(key: Key, make: impl FnOnce() -> LocalMesh) -> Rc<LocalMesh> {
+    if key.depth > CACHED_DEPTH {
+        return Rc::new(make());
+    }
     if let Some(node) = NODES.with(|c| c.borrow().get(&key).cloned()) {
         return node;
     }
