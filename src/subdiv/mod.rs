@@ -14,9 +14,11 @@
 
 pub mod bilinear;
 pub mod butterfly;
+pub mod butterfly_eval;
 pub mod catmull_clark;
 pub mod crease;
 pub mod doo_sabin;
+pub mod doo_sabin_eval;
 pub mod eval;
 pub mod level;
 pub mod limit;
