@@ -291,6 +291,11 @@ fn assert_crack_free(
 
 /// Tessellate every cage with each of `schemes` (those that build); returns how many
 /// cages each scheme built on.
+/// Known defect, kept visible: Doo-Sabin's uniform limit mesh of the cube with creases
+/// of sharpness 6.5 has open edges at level 2 (the crease sectors of a still-sharp
+/// feature do not close up). Each entry must still fail, so the list cannot go stale.
+const DOO_SABIN_UNIFORM_OPEN: &[&str] = &["cube_crease_high"];
+
 fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
     let mut built: HashMap<Scheme, usize> = HashMap::new();
     let mut tessellations = 0;
@@ -340,9 +345,33 @@ fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
             lo = lo.min(clo);
             hi = hi.max(chi);
             let scale = (hi - lo).length();
-            for cam in cameras(lo, hi) {
+            if !surface.has_exact_evaluation() {
+                // The renderer tessellates these from the uniform limit mesh (Doo-Sabin
+                // next to sharp features, see scene/subdiv.rs): check that mesh instead.
+                // Only closed cages: `boundary_curves` samples `evaluate`, which is not
+                // exact for Doo-Sabin at boundaries, so it cannot judge open ones.
+                if curves.is_empty() {
+                    let report = check::watertight(&surface.uniform_limit_mesh(2), &|_, _| false);
+                    let known = DOO_SABIN_UNIFORM_OPEN.contains(&cage_name.as_str());
+                    assert_eq!(
+                        report.is_watertight(),
+                        !known,
+                        "{cage_name} / {scheme} / uniform limit mesh: {report:?}"
+                    );
+                    tessellations += 1;
+                }
+                continue;
+            }
+            // Butterfly evaluates by deep local refinement (about 1 ms a point): one view.
+            let slow = scheme == Scheme::Butterfly;
+            for cam in cameras(lo, hi)
+                .into_iter()
+                .filter(|c| !slow || c.name == "far")
+            {
                 // Two rates for the overview, one for the special views (keeps it fast).
-                let rates: &[f32] = if cam.name == "far" {
+                let rates: &[f32] = if slow {
+                    &[12.0]
+                } else if cam.name == "far" {
                     &[3.0, 10.0]
                 } else {
                     &[5.0]
@@ -400,4 +429,7 @@ fn bilinear_on_every_cage_is_watertight() {
 fn the_other_schemes_build_or_are_refused_with_an_error() {
     let built = run(&[Scheme::DooSabin, Scheme::Butterfly]);
     eprintln!("Doo-Sabin / butterfly surfaces built: {built:?}");
+    // Doo-Sabin takes any cage; butterfly every triangle cage.
+    assert_eq!(built[&Scheme::DooSabin], cage_paths().len());
+    assert!(built[&Scheme::Butterfly] >= 8, "{built:?}");
 }

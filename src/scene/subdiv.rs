@@ -117,6 +117,12 @@ pub fn tessellate_object(
     let t = resolve_tessellation(&desc.tessellation, defaults);
     let mut mesh = match t.mode {
         TessModeDesc::Uniform => surface.uniform_limit_mesh(t.level as usize),
+        TessModeDesc::Adaptive if !surface.has_exact_evaluation() => {
+            // No exact evaluation here yet (Doo–Sabin next to sharp features): the uniform
+            // limit mesh (exact limit points) at the level the dicing rate asks for.
+            let level = uniform_level_for(&surface, dicing, &t);
+            surface.uniform_limit_mesh(level as usize)
+        }
         TessModeDesc::Adaptive => {
             let mut opts = match dicing {
                 Dicing::Camera(camera) => TessOptions::screen_space((*camera).clone()),
@@ -144,4 +150,45 @@ pub fn tessellate_object(
         }
     }
     Ok(mesh)
+}
+
+/// The uniform level whose edges meet the dicing rate: cage edges (on the limit surface)
+/// measured as the tessellator measures them, each level halving them; capped by
+/// `max_level` and by 6 (the whole cage is refined: 4^level faces).
+fn uniform_level_for(surface: &SubdivSurface, dicing: &Dicing, t: &ResolvedTessellation) -> u32 {
+    let topo = &surface.base_level().topo;
+    let mut longest = 0.0f32;
+    for e in 0..topo.edge_count() as u32 {
+        let [a, b] = topo.edge_vertices(e);
+        let (pa, pb) = (
+            surface.vertex_limit_position(a),
+            surface.vertex_limit_position(b),
+        );
+        if !(pa.is_finite() && pb.is_finite()) {
+            continue;
+        }
+        let len = match dicing {
+            Dicing::Camera(camera) => {
+                let depth = camera.depth(0.5 * (pa + pb));
+                let scale = if depth > 0.0 {
+                    camera.pixels_per_unit(depth)
+                } else {
+                    0.0
+                };
+                (pa - pb).length() * scale / t.dicing_rate
+            }
+            Dicing::ObjectSpace {
+                max_edge_length: Some(l),
+                ..
+            } => (pa - pb).length() / l,
+            Dicing::ObjectSpace { .. } => 1.0,
+        };
+        longest = longest.max(len);
+    }
+    let level = if longest > 1.0 {
+        longest.log2().ceil() as u32
+    } else {
+        0
+    };
+    level.min(t.max_level).min(6)
 }

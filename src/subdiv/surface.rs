@@ -156,6 +156,21 @@ impl SubdivSurface {
         self.base.hole[face]
     }
 
+    /// Whether `evaluate` (the `LimitSurface` impl) is exact on every face. Doo–Sabin's
+    /// evaluator handles smooth closed regions only: next to creases, corners, boundaries
+    /// and holes it has no exact patch yet (docs/tessellation.md), so callers tessellate
+    /// such surfaces from the uniform limit mesh instead.
+    pub fn has_exact_evaluation(&self) -> bool {
+        if self.options.scheme != Scheme::DooSabin {
+            return true;
+        }
+        let b = &self.base;
+        let sharp_edge = b.edge_sharpness.iter().any(|&s| s > 0.0);
+        let sharp_vertex = b.vertex_sharpness.iter().any(|&s| s > 0.0);
+        let boundary = (0..b.topo.edge_count() as u32).any(|e| b.topo.is_boundary_edge(e));
+        !(sharp_edge || sharp_vertex || boundary || b.hole.iter().any(|&h| h))
+    }
+
     /// Limit position and unit normal of every cage vertex, in cage order (`None` where
     /// there is no limit surface).
     pub fn limit_points(&self) -> &[Option<LimitPoint>] {
