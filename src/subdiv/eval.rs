@@ -51,11 +51,41 @@ impl NodeKey {
 }
 
 /// Nodes are cached per thread (no shared mutable state): neighbouring samples of a
-/// tessellation walk the same refinement paths. Bounded; cleared when full.
-const NODE_CACHE_LIMIT: usize = 4096;
+/// tessellation walk the same refinement paths. Bounded (a B-spline node is ~400 bytes,
+/// so the bound is ~25 MB per thread for a cage's worth of root patches); cleared when
+/// full. Large enough to hold every root of a ~10k-face cage, since a tessellation visits
+/// each face several times (rates, shared points, curves, interiors).
+const NODE_CACHE_LIMIT: usize = 1 << 16;
+
+/// Multiplicative (Fx-style) hashing of the key's few integers: the cache is probed once
+/// per refinement level of every evaluation, and SipHash dominated the profile.
+#[derive(Default)]
+struct NodeHasher(u64);
+
+impl std::hash::Hasher for NodeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u8(&mut self, i: u8) {
+        self.write_u64(i as u64);
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(i as u64);
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+type NodeMap = HashMap<NodeKey, Rc<Node>, std::hash::BuildHasherDefault<NodeHasher>>;
 
 thread_local! {
-    static NODES: RefCell<HashMap<NodeKey, Rc<Node>>> = RefCell::new(HashMap::new());
+    static NODES: RefCell<NodeMap> = RefCell::new(NodeMap::default());
 }
 
 /// Refinement depth after which a sample is interpolated from the tiny face's corners
@@ -220,40 +250,40 @@ impl SubdivSurface {
                 path: 0,
             };
             let root = self.node(key, || {
-                let local = Local::around(
-                    self.base_level(),
-                    self.base_positions(),
-                    face,
-                    self.local_rings(self.base_level()),
-                );
+                let (level, positions) = (self.base_level(), self.base_positions());
+                // A regular face's patch comes straight from the cage, without extracting
+                // a local neighbourhood (most faces of a typical cage).
+                if !ngon {
+                    if let Some(node) = regular_node(split, level, positions, face) {
+                        return node;
+                    }
+                }
+                let local = Local::around(level, positions, face, self.local_rings(level));
                 // Sub-face i of an n-gon is child quad i after one refinement.
-                if ngon {
+                let local = if ngon {
                     self.refine_local(&local, sub as usize)
                 } else {
                     local
-                }
+                };
+                self.classify(local)
             });
             self.eval_adaptive(key, root, uv)
         };
         to_limit_sample(sample)
     }
 
+    /// A regular patch if local face 0 is one, else the irregular neighbourhood itself.
+    fn classify(&self, local: Local) -> Node {
+        regular_node(self.rules().split(), &local.level, &local.positions, 0)
+            .unwrap_or_else(|| Node::Irregular(Box::new(local)))
+    }
+
     /// The cached node for `key`, built from `make` on a miss.
-    fn node(&self, key: NodeKey, make: impl FnOnce() -> Local) -> Rc<Node> {
+    fn node(&self, key: NodeKey, make: impl FnOnce() -> Node) -> Rc<Node> {
         if let Some(node) = NODES.with(|c| c.borrow().get(&key).cloned()) {
             return node;
         }
-        let local = make();
-        let split = self.rules().split();
-        let node = Rc::new(match split {
-            Split::Quads => regular_bspline(&local).map_or(Node::Irregular(Box::new(local)), |g| {
-                Node::Bspline(Box::new(g))
-            }),
-            Split::Triangles => regular_loop(&local)
-                .map_or(Node::Irregular(Box::new(local)), |p| {
-                    Node::BoxSpline(Box::new(p))
-                }),
-        });
+        let node = Rc::new(make());
         NODES.with(|c| {
             let mut cache = c.borrow_mut();
             if cache.len() >= NODE_CACHE_LIMIT {
@@ -316,7 +346,8 @@ impl SubdivSurface {
             }
             let (child, child_uv, step) = pick_child(split, uv);
             let child_key = key.child(child);
-            let child_node = self.node(child_key, || self.refine_local(local, child));
+            let child_node =
+                self.node(child_key, || self.classify(self.refine_local(local, child)));
             node = child_node;
             key = child_key;
             uv = child_uv;
@@ -579,21 +610,28 @@ pub(crate) fn stationary_at(level: &Level, v: u32) -> bool {
             .all(|&e| !crease::is_semi_sharp(level.edge_sharpness[e as usize]))
 }
 
+/// Face `f` of `level` as a ready regular patch of the scheme's split, if it is one.
+fn regular_node(split: Split, level: &Level, positions: &[DVec3], f: usize) -> Option<Node> {
+    match split {
+        Split::Quads => regular_bspline(level, positions, f).map(|g| Node::Bspline(Box::new(g))),
+        Split::Triangles => regular_loop(level, positions, f).map(|p| Node::BoxSpline(Box::new(p))),
+    }
+}
+
 fn infinitely_sharp(s: f32) -> bool {
     s >= SHARPNESS_INFINITE
 }
 
-/// The 4×4 B-spline grid of local face 0 if it is a regular Catmull-Clark patch: every
+/// The 4×4 B-spline grid of face `f` of `level` if it is a regular Catmull-Clark patch: every
 /// corner smooth with valence 4, or on a straight infinitely sharp crease/boundary
 /// running along the face, or a boundary corner; all incident faces quads.
-fn regular_bspline(local: &Local) -> Option<[[DVec3; 4]; 4]> {
-    let level = &local.level;
+fn regular_bspline(level: &Level, positions: &[DVec3], f: usize) -> Option<[[DVec3; 4]; 4]> {
     let t = &level.topo;
-    if t.face_size(0) != 4 {
+    if t.face_size(f) != 4 {
         return None;
     }
-    let face = t.face(0);
-    let face_edges: Vec<u32> = t.face_edges(0).collect();
+    let face = t.face(f);
+    let face_edges: Vec<u32> = t.face_edges(f).collect();
     // Which face sides (edge i from corner i to i+1) are sharp boundaries of the patch.
     let sharp_side: Vec<bool> = face_edges
         .iter()
@@ -646,7 +684,7 @@ fn regular_bspline(local: &Local) -> Option<[[DVec3; 4]; 4]> {
             grid[i as usize][j as usize] = p;
         }
     };
-    let pos = |v: u32| local.positions[v as usize];
+    let pos = |v: u32| positions[v as usize];
     for (c, &v) in face.iter().enumerate() {
         let (bx, by) = bases[c];
         let (ax, ay) = a_axis[c];
@@ -658,8 +696,8 @@ fn regular_bspline(local: &Local) -> Option<[[DVec3; 4]; 4]> {
         let edges = t.vertex_edges(v);
         let k = ring
             .iter()
-            .position(|&h| t.half_edge(h).face == 0)
-            .expect("face 0 in its corner's ring") as i32;
+            .position(|&h| t.half_edge(h).face as usize == f)
+            .expect("the face in its corner's ring") as i32;
         let boundary = t.is_boundary_vertex(v);
         let edge_end = |m: i32| -> Option<u32> {
             let n = edges.len() as i32;
@@ -721,16 +759,15 @@ fn regular_bspline(local: &Local) -> Option<[[DVec3; 4]; 4]> {
     grid.iter().flatten().all(|p| p.is_finite()).then_some(grid)
 }
 
-/// The 12 box-spline points of local face 0 if it is a regular Loop patch, and the
+/// The 12 box-spline points of face `f` of `level` if it is a regular Loop patch, and the
 /// corner that plays lattice (0,0): three smooth valence-6 corners, or one side on a
 /// straight infinitely sharp crease or boundary (its two ends crease vertices of valence
 /// 6, or 4 on a boundary) with a smooth valence-6 opposite corner. Across the crease the
 /// points are phantoms p(a,−1) = p(a,0) + p(a−1,0) − p(a−1,1), which turn the box-spline
 /// rules into the crease rules (midpoint; ¾–⅛–⅛).
-fn regular_loop(local: &Local) -> Option<([DVec3; 12], usize)> {
-    let level = &local.level;
+fn regular_loop(level: &Level, positions: &[DVec3], f: usize) -> Option<([DVec3; 12], usize)> {
     let t = &level.topo;
-    let face = t.face(0);
+    let face = t.face(f);
     let sides: Vec<bool> = t
         .face_edges(0)
         .map(|e| infinitely_sharp(level.edge_sharpness[e as usize]))
@@ -773,9 +810,11 @@ fn regular_loop(local: &Local) -> Option<([DVec3; 12], usize)> {
         let ring = t.vertex_ring(v);
         let edges = t.vertex_edges(v);
         // A boundary ring is the valence-6 ring with its last two slots missing.
-        let k = ring.iter().position(|&h| t.half_edge(h).face == 0)?;
+        let k = ring
+            .iter()
+            .position(|&h| t.half_edge(h).face as usize == f)?;
         let (cx, cy) = corner_lattice[c];
-        points[lattice_index(cx, cy)?] = local.positions[v as usize];
+        points[lattice_index(cx, cy)?] = positions[v as usize];
         for m in 0..6 {
             let (dx, dy) = LOOP_DIRECTIONS[(start[c] + m) % 6];
             let (a, b) = (cx + dx, cy + dy);
@@ -783,7 +822,7 @@ fn regular_loop(local: &Local) -> Option<([DVec3; 12], usize)> {
                 continue;
             }
             if let (Some(idx), Some(&e)) = (lattice_index(a, b), edges.get((k + m) % 6)) {
-                points[idx] = local.positions[t.other_vertex(e, v) as usize];
+                points[idx] = positions[t.other_vertex(e, v) as usize];
             }
         }
     }

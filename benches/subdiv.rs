@@ -1,0 +1,67 @@
+//! Uniform refinement + limit projection of a ~10k-face cage (benches/common/cage.rs):
+//! four levels of Catmull-Clark refinement (2.46M faces) and the exact limit position and
+//! normal of every level-4 vertex, all cores (rayon). Run:
+//!
+//!   cargo bench --bench subdiv [-- --cage-out FILE]
+//!
+//! `--cage-out` writes the cage as OBJ with `t crease` tags, so benches/osd/far_bench.cpp
+//! refines the identical cage with OpenSubdiv Far (benches/osd/compare.sh runs both).
+//! Figures are the best of several repetitions.
+
+use std::time::{Duration, Instant};
+
+use limn::mesh::obj::parse_obj;
+use limn::subdiv::{Options, Scheme, SubdivSurface};
+
+#[path = "common/cage.rs"]
+mod cage;
+
+const LEVEL: usize = 4;
+const REPETITIONS: usize = 3;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let obj = cage::cube_sphere_obj();
+    if let Some(i) = args.iter().position(|a| a == "--cage-out") {
+        let path = args.get(i + 1).expect("--cage-out needs a file");
+        std::fs::write(path, &obj).expect("write cage");
+    }
+    let (cage, tags) = parse_obj("bench cage", &obj).expect("the bench cage parses");
+    let faces = cage.face_count();
+    let surface =
+        SubdivSurface::new(cage, &tags, Options::new(Scheme::CatmullClark)).expect("valid cage");
+
+    let mut refine_best = Duration::MAX;
+    let mut total_best = Duration::MAX;
+    let mut counts = (0, 0);
+    for _ in 0..REPETITIONS {
+        let start = Instant::now();
+        let (level, positions) = surface.refine(LEVEL);
+        let refined = start.elapsed();
+        drop((level, positions));
+        let start = Instant::now();
+        let (level, limits) = surface.limits_of_level(LEVEL);
+        let total = start.elapsed();
+        counts = (
+            level.topo.face_count(),
+            limits.iter().filter(|l| l.is_some()).count(),
+        );
+        refine_best = refine_best.min(refined);
+        total_best = total_best.min(total);
+    }
+    let threads = rayon::current_num_threads();
+    println!("limn subdiv bench: {faces} cage faces, level {LEVEL}: {} faces, {} limit points, {threads} threads",
+        counts.0, counts.1);
+    println!(
+        "  refine only            {:9.1} ms",
+        refine_best.as_secs_f64() * 1e3
+    );
+    println!(
+        "  refine + limit points  {:9.1} ms",
+        total_best.as_secs_f64() * 1e3
+    );
+    println!(
+        "RESULT limn_refine_limit_ms {:.3}",
+        total_best.as_secs_f64() * 1e3
+    );
+}

@@ -1,0 +1,100 @@
+//! Limit triangles per second of `tess::tessellate` on the bench cage
+//! (benches/common/cage.rs, Catmull-Clark) at a fixed uniform rate N on every edge and
+//! every face interior, the same work as OpenSubdiv Bfr `Tessellation(param, N)` in
+//! benches/osd/bfr_bench.cpp. The uniform rate comes from object-space dicing with a
+//! vanishing edge length and `max_level = log2 N`, so every rate clamps to N (the rate
+//! estimation, which evaluates a few samples per edge, is part of the measured time).
+//! Also reports peak heap bytes per output triangle (a counting global allocator).
+//! Run:
+//!
+//!   cargo bench --bench tess [-- --level L] [-- --cage-out FILE]
+//!
+//! with RAYON_NUM_THREADS=1 for the single-thread comparison. Best of several repetitions.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use limn::mesh::obj::parse_obj;
+use limn::subdiv::{Options, Scheme, SubdivSurface};
+use limn::tess::{tessellate, TessOptions};
+
+#[path = "common/cage.rs"]
+mod cage;
+
+/// Counts live heap bytes and their high-water mark.
+struct Counting;
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let p = System.alloc(layout);
+        if !p.is_null() {
+            let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+            PEAK.fetch_max(live, Ordering::Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout);
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+const REPETITIONS: usize = 3;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let level: u32 = args
+        .iter()
+        .position(|a| a == "--level")
+        .and_then(|i| args.get(i + 1))
+        .map_or(3, |s| s.parse().expect("--level takes an integer"));
+    let obj = cage::cube_sphere_obj();
+    if let Some(i) = args.iter().position(|a| a == "--cage-out") {
+        let path = args.get(i + 1).expect("--cage-out needs a file");
+        std::fs::write(path, &obj).expect("write cage");
+    }
+    let (cage, tags) = parse_obj("bench cage", &obj).expect("the bench cage parses");
+    let faces = cage.face_count();
+    let surface =
+        SubdivSurface::new(cage, &tags, Options::new(Scheme::CatmullClark)).expect("valid cage");
+    let opts = TessOptions {
+        max_level: level,
+        ..TessOptions::object_space(Some(1e-9), None)
+    };
+    let mut best = Duration::MAX;
+    let mut triangles = 0;
+    let mut peak_extra = 0;
+    for _ in 0..REPETITIONS {
+        let before = LIVE.load(Ordering::Relaxed);
+        PEAK.store(before, Ordering::Relaxed);
+        let start = Instant::now();
+        let t = tessellate(&surface, &opts).expect("tessellation");
+        best = best.min(start.elapsed());
+        triangles = t.mesh.triangle_count();
+        peak_extra = PEAK.load(Ordering::Relaxed) - before;
+    }
+    let rate = 1u32 << level;
+    let per_s = triangles as f64 / best.as_secs_f64();
+    println!(
+        "limn tess bench: {faces} cage faces, rate {rate}: {triangles} triangles, {} threads",
+        rayon::current_num_threads()
+    );
+    println!("  tessellate        {:9.1} ms", best.as_secs_f64() * 1e3);
+    println!("  triangles/s       {:9.3e}", per_s);
+    println!(
+        "  peak heap         {:9.1} MB ({:.0} bytes/triangle)",
+        peak_extra as f64 / 1e6,
+        peak_extra as f64 / triangles as f64
+    );
+    println!("RESULT limn_tess_tris_per_s {per_s:.1}");
+    println!(
+        "RESULT limn_tess_bytes_per_tri {:.1}",
+        peak_extra as f64 / triangles as f64
+    );
+}
