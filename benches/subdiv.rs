@@ -64,4 +64,38 @@ fn main() {
         "RESULT limn_refine_limit_ms {:.3}",
         total_best.as_secs_f64() * 1e3
     );
+
+    // Per-sample `evaluate` cost on one thread, over a grid of the face (best of four
+    // passes, so the per-face patch data is built, as a tessellation revisits its faces):
+    // a regular face, a face with an extraordinary (valence-3) corner, and exactly that
+    // corner.
+    let per_sample = |face: usize, grid: usize, fixed: Option<[f32; 2]>| {
+        let uvs: Vec<[f32; 2]> = (0..grid * grid)
+            .map(|k| {
+                fixed.unwrap_or([
+                    (k % grid) as f32 / (grid - 1) as f32,
+                    (k / grid) as f32 / (grid - 1) as f32,
+                ])
+            })
+            .collect();
+        let mut sink = 0.0f32;
+        let mut best = Duration::MAX;
+        for _ in 0..4 {
+            let start = Instant::now();
+            for uv in &uvs {
+                sink += surface.evaluate_limit(face, None, *uv).position.x;
+            }
+            best = best.min(start.elapsed());
+        }
+        std::hint::black_box(sink);
+        best.as_secs_f64() * 1e9 / uvs.len() as f64
+    };
+    // Face 0 has a cube corner (valence 3) at its corner 0; face 420 lies inside the
+    // first cube face, away from the corners and creases.
+    let regular = per_sample(420, 64, None);
+    let near = per_sample(0, 64, None);
+    let corner = per_sample(0, 8, Some([0.0, 0.0]));
+    println!("  evaluate, regular face                {regular:9.0} ns/sample");
+    println!("  evaluate, extraordinary face          {near:9.0} ns/sample");
+    println!("  evaluate, at the extraordinary corner {corner:9.0} ns/sample");
 }

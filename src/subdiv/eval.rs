@@ -86,6 +86,9 @@ type NodeMap = HashMap<NodeKey, Rc<Node>, std::hash::BuildHasherDefault<NodeHash
 
 thread_local! {
     static NODES: RefCell<NodeMap> = RefCell::new(NodeMap::default());
+    /// The node found last: consecutive samples of a patch interior ask for the same
+    /// face's root, which this answers without a map probe.
+    static LAST_NODE: RefCell<Option<(NodeKey, Rc<Node>)>> = const { RefCell::new(None) };
 }
 
 /// Refinement depth after which a sample is interpolated from the tiny face's corners
@@ -280,9 +283,24 @@ impl SubdivSurface {
 
     /// The cached node for `key`, built from `make` on a miss.
     fn node(&self, key: NodeKey, make: impl FnOnce() -> Node) -> Rc<Node> {
-        if let Some(node) = NODES.with(|c| c.borrow().get(&key).cloned()) {
+        let last = LAST_NODE.with(|l| {
+            l.borrow()
+                .as_ref()
+                .filter(|(k, _)| *k == key)
+                .map(|(_, n)| n.clone())
+        });
+        if let Some(node) = last {
             return node;
         }
+        let node = match NODES.with(|c| c.borrow().get(&key).cloned()) {
+            Some(node) => node,
+            None => self.insert_node(key, make),
+        };
+        LAST_NODE.with(|l| *l.borrow_mut() = Some((key, node.clone())));
+        node
+    }
+
+    fn insert_node(&self, key: NodeKey, make: impl FnOnce() -> Node) -> Rc<Node> {
         let node = Rc::new(make());
         NODES.with(|c| {
             let mut cache = c.borrow_mut();
