@@ -15,14 +15,13 @@
 //! that positions are evaluated from, so every patch indexes the same points.
 
 use std::collections::HashMap;
-use std::hash::BuildHasherDefault;
 
 use super::{Domain, LimitSurface};
 use crate::{Error, Result};
 
-/// Deterministic hashing (no per-process random seed).
-pub type DetHashMap<K, V> =
-    HashMap<K, V, BuildHasherDefault<std::collections::hash_map::DefaultHasher>>;
+/// Deterministic hashing (no per-process random seed) with the Fx hash: the keys are a
+/// few small integers, where SipHash was 17% of tessellation time (BENCHMARKS.md).
+pub type DetHashMap<K, V> = HashMap<K, V, rustc_hash::FxBuildHasher>;
 
 /// Where a shared point or curve sits in one patch's (u, v) domain.
 #[derive(Clone, Copy, Debug)]
