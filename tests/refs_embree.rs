@@ -36,12 +36,14 @@ viewer_cases!(
     ev_high_valence,
 );
 
-// Doo-Sabin and butterfly cases (pt_*_doo_sabin, pt_*_butterfly) have scene files but no
-// references until those schemes are in limn; refs/README.md says how to add them.
 pathtracer_cases!(
     pt_direct_catmull_clark,
     pt_direct_loop,
     pt_direct_bilinear,
+    pt_direct_doo_sabin,
+    pt_direct_butterfly,
+    pt_gi_doo_sabin,
+    pt_gi_butterfly,
     pt_gi_catmull_clark,
     pt_gi_loop,
     pt_gi_bilinear,

@@ -14,4 +14,10 @@ macro_rules! pov_cases {
     )*};
 }
 
-pov_cases!(pt_direct_catmull_clark, pt_direct_loop, pt_direct_bilinear);
+pov_cases!(
+    pt_direct_catmull_clark,
+    pt_direct_loop,
+    pt_direct_bilinear,
+    pt_direct_doo_sabin,
+    pt_direct_butterfly,
+);
