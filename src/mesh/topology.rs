@@ -7,8 +7,6 @@
 //! from the side the faces' winding points to), face i lying between edges i and i+1;
 //! at a boundary vertex e₀ and the last edge are the two boundary edges.
 
-use std::collections::HashMap;
-
 use super::cage::Cage;
 use super::tags::{check_sharpness, Tags, SHARPNESS_INFINITE};
 use crate::{Error, Result};
@@ -73,7 +71,30 @@ impl Topology {
         let mut half_edges = Vec::with_capacity(indices.len());
         let mut edges: Vec<[u32; 2]> = Vec::with_capacity(indices.len() / 2 + 4);
         let mut edge_half_edges: Vec<[u32; 2]> = Vec::with_capacity(indices.len() / 2 + 4);
-        let mut edge_map: HashMap<(u32, u32), u32> = HashMap::with_capacity(indices.len());
+        // Edges are found through buckets keyed by their smaller vertex id (counted, then
+        // filled; a bucket holds a vertex's few edges), not a hash map: hashing dominated
+        // refinement time (BENCHMARKS.md). Edge ids follow the face order either way.
+        let mut bucket_start = vec![0u32; vertex_count + 1];
+        for f in 0..face_count {
+            let (start, end) = (offsets[f] as usize, offsets[f + 1] as usize);
+            let n = end - start;
+            for i in 0..n {
+                let (a, b) = (indices[start + i], indices[start + (i + 1) % n]);
+                // Out-of-range ids are reported by the cage check before topology is
+                // built; guard anyway so a bad index can never index out of bounds here.
+                let lo = a.min(b) as usize;
+                if lo < vertex_count {
+                    bucket_start[lo + 1] += 1;
+                }
+            }
+        }
+        for v in 0..vertex_count {
+            bucket_start[v + 1] += bucket_start[v];
+        }
+        let mut bucket_len = vec![0u32; vertex_count];
+        // (larger vertex id, edge id) per bucket slot.
+        let mut bucket: Vec<(u32, u32)> =
+            vec![(INVALID, INVALID); bucket_start[vertex_count] as usize];
         for f in 0..face_count {
             let (start, end) = (offsets[f] as usize, offsets[f + 1] as usize);
             let n = end - start;
@@ -82,12 +103,26 @@ impl Topology {
                 let a = indices[start + i];
                 let b = indices[start + (i + 1) % n];
                 let key = (a.min(b), a.max(b));
-                let edge = match edge_map.get(&key) {
+                if key.1 as usize >= vertex_count {
+                    return Err(Error::cage(
+                        source,
+                        format!("face {f}"),
+                        format!("vertex index {} out of range (0..{vertex_count})", key.1),
+                    ));
+                }
+                let lo = key.0 as usize;
+                let slots = bucket_start[lo] as usize..(bucket_start[lo] + bucket_len[lo]) as usize;
+                let found = bucket[slots]
+                    .iter()
+                    .find(|(hi, _)| *hi == key.1)
+                    .map(|(_, e)| e);
+                let edge = match found {
                     None => {
                         let e = edges.len() as u32;
                         edges.push([a, b]);
                         edge_half_edges.push([h, INVALID]);
-                        edge_map.insert(key, e);
+                        bucket[(bucket_start[lo] + bucket_len[lo]) as usize] = (key.1, e);
+                        bucket_len[lo] += 1;
                         e
                     }
                     Some(&e) => {
