@@ -16,7 +16,6 @@ use glam::{DVec2, DVec3};
 use super::butterfly;
 use super::level::Level;
 use super::surface::SubdivSurface;
-use crate::mesh::Topology;
 use crate::tess::LimitSample;
 
 /// Refinement depth of an evaluation: sub-triangles are 2⁻¹⁰ of the base face. Measured
@@ -42,60 +41,8 @@ pub(crate) struct LocalMesh {
 /// faces around them (ring k: every face sharing a vertex with ring k − 1), with their
 /// sharpness, vertex sharpness and holes.
 pub(crate) fn extract(level: &Level, positions: &[DVec3], seed: &[u32], rings: usize) -> LocalMesh {
-    let topo = &level.topo;
-    let mut faces: Vec<u32> = seed.to_vec();
-    let mut in_set: HashMap<u32, ()> = faces.iter().map(|&f| (f, ())).collect();
-    let mut ring_start = 0;
-    for _ in 0..rings {
-        let ring_end = faces.len();
-        for k in ring_start..ring_end {
-            let f = faces[k] as usize;
-            for &v in topo.face(f) {
-                for g in topo.vertex_faces(v) {
-                    if in_set.insert(g, ()).is_none() {
-                        faces.push(g);
-                    }
-                }
-            }
-        }
-        ring_start = ring_end;
-    }
-    let mut remap: HashMap<u32, u32> = HashMap::new();
-    let mut local_positions = Vec::new();
-    let mut global = Vec::new();
-    let mut offsets = vec![0u32];
-    let mut indices = Vec::new();
-    for &f in &faces {
-        for &v in topo.face(f as usize) {
-            let id = *remap.entry(v).or_insert_with(|| {
-                local_positions.push(positions[v as usize]);
-                global.push(v);
-                global.len() as u32 - 1
-            });
-            indices.push(id);
-        }
-        offsets.push(indices.len() as u32);
-    }
-    let local = Topology::build("local patch", global.len(), offsets, indices)
-        .expect("a sub-mesh of a valid mesh is valid");
-    let edge_sharpness = (0..local.edge_count() as u32)
-        .map(|e| {
-            let [a, b] = local.edge_vertices(e);
-            let ge = topo
-                .find_edge(global[a as usize], global[b as usize])
-                .expect("edge exists globally");
-            level.edge_sharpness[ge as usize]
-        })
-        .collect();
-    let vertex_sharpness = global
-        .iter()
-        .map(|&v| level.vertex_sharpness[v as usize])
-        .collect();
-    let hole = faces.iter().map(|&f| level.hole[f as usize]).collect();
-    LocalMesh {
-        level: Level::new(local, edge_sharpness, vertex_sharpness, hole),
-        positions: local_positions,
-    }
+    let (level, positions) = level.extract(positions, seed, rings);
+    LocalMesh { level, positions }
 }
 
 /// Cache key: surface, base face, depth and the child taken at each level (2 bits each).

@@ -18,7 +18,6 @@ use super::patch::{eval_bspline, eval_loop, PatchSample, LOOP_DIRECTIONS, LOOP_L
 use super::rules::Split;
 use super::surface::SubdivSurface;
 use crate::mesh::tags::SHARPNESS_INFINITE;
-use crate::mesh::Topology;
 use crate::tess::LimitSample;
 
 /// One node of the per-face local refinement tree: a regular patch, ready to evaluate,
@@ -107,66 +106,8 @@ impl Local {
     /// with `rings` = 2 also every face touching those: Chaikin creasing decides a child
     /// edge's sharpness from all edges at its far end, so those must be present too.
     fn around(level: &Level, positions: &[DVec3], face: usize, rings: usize) -> Local {
-        let topo = &level.topo;
-        let mut faces = vec![face as u32];
-        let mut ring_start = 0;
-        for _ in 0..rings {
-            let ring_end = faces.len();
-            for k in ring_start..ring_end {
-                let f = faces[k] as usize;
-                for &v in topo.face(f) {
-                    for g in topo.vertex_faces(v) {
-                        if !faces.contains(&g) {
-                            faces.push(g);
-                        }
-                    }
-                }
-            }
-            ring_start = ring_end;
-        }
-        let mut remap = std::collections::HashMap::new();
-        let mut local_positions = Vec::new();
-        let mut global = Vec::new();
-        let mut offsets = vec![0u32];
-        let mut indices = Vec::new();
-        for &f in &faces {
-            for &v in topo.face(f as usize) {
-                let id = *remap.entry(v).or_insert_with(|| {
-                    local_positions.push(positions[v as usize]);
-                    global.push(v);
-                    global.len() as u32 - 1
-                });
-                indices.push(id);
-            }
-            offsets.push(indices.len() as u32);
-        }
-        let local = match Topology::build("local patch", global.len(), offsets, indices) {
-            Ok(t) => t,
-            // Two rings can pinch at an outer vertex (its faces reached through two
-            // different first-ring faces form two fans), which the half-edge topology
-            // cannot hold. The second ring only feeds Chaikin's sharpness average at the
-            // far ends of edges; fall back to one ring there rather than fail.
-            Err(_) if rings > 1 => return Local::around(level, positions, face, rings - 1),
-            Err(e) => panic!("a one-ring of a valid mesh is a valid mesh: {e}"),
-        };
-        let edge_sharpness = (0..local.edge_count() as u32)
-            .map(|e| {
-                let [a, b] = local.edge_vertices(e);
-                let ge = topo
-                    .find_edge(global[a as usize], global[b as usize])
-                    .expect("edge exists globally");
-                level.edge_sharpness[ge as usize]
-            })
-            .collect();
-        let vertex_sharpness = global
-            .iter()
-            .map(|&v| level.vertex_sharpness[v as usize])
-            .collect();
-        let hole = faces.iter().map(|&f| level.hole[f as usize]).collect();
-        Local {
-            level: Level::new(local, edge_sharpness, vertex_sharpness, hole),
-            positions: local_positions,
-        }
+        let (level, positions) = level.extract(positions, &[face as u32], rings);
+        Local { level, positions }
     }
 }
 

@@ -8,6 +8,8 @@
 //! triangle split the corner children are (v0, e0, e2), (e0, v1, e1), (e2, e1, v2) and the
 //! middle child (e1, e2, e0).
 
+use glam::DVec3;
+
 use crate::mesh::{CreaseMethod, Topology};
 use crate::Result;
 
@@ -27,6 +29,105 @@ pub struct Level {
 }
 
 impl Level {
+    /// A local neighbourhood: faces `seed` (they become local faces 0..) and `rings` rings
+    /// of faces around them (ring k: every face sharing a vertex with ring k − 1), with
+    /// their sharpness, vertex sharpness, holes and positions. Where an outer vertex's
+    /// included faces would form two separate fans (a pinch the half-edge topology
+    /// cannot hold), all of its faces are added, until none is pinched.
+    pub fn extract(&self, positions: &[DVec3], seed: &[u32], rings: usize) -> (Level, Vec<DVec3>) {
+        let topo = &self.topo;
+        let mut faces: Vec<u32> = seed.to_vec();
+        let mut included = vec![false; topo.face_count()];
+        for &f in seed {
+            included[f as usize] = true;
+        }
+        let mut ring_start = 0;
+        for _ in 0..rings {
+            let ring_end = faces.len();
+            for k in ring_start..ring_end {
+                for &v in topo.face(faces[k] as usize) {
+                    for g in topo.vertex_faces(v) {
+                        if !std::mem::replace(&mut included[g as usize], true) {
+                            faces.push(g);
+                        }
+                    }
+                }
+            }
+            ring_start = ring_end;
+        }
+        // Close pinches: a vertex whose included faces are not one contiguous run of its
+        // (counter-clockwise) fan gets its whole fan.
+        let mut k = 0;
+        while k < faces.len() {
+            for &v in topo.face(faces[k] as usize) {
+                let fan: Vec<bool> = topo.vertex_faces(v).map(|g| included[g as usize]).collect();
+                let n = fan.len();
+                // Runs of included faces: count starts of runs, cyclically for interior
+                // vertices, linearly on the boundary.
+                let cyclic = !topo.is_boundary_vertex(v);
+                let starts = (0..n)
+                    .filter(|&i| {
+                        let previous_included = if i == 0 {
+                            cyclic && fan[n - 1]
+                        } else {
+                            fan[i - 1]
+                        };
+                        fan[i] && !previous_included
+                    })
+                    .count();
+                let runs = if cyclic && fan.iter().all(|&b| b) {
+                    1
+                } else {
+                    starts
+                };
+                if runs > 1 {
+                    for g in topo.vertex_faces(v) {
+                        if !std::mem::replace(&mut included[g as usize], true) {
+                            faces.push(g);
+                        }
+                    }
+                }
+            }
+            k += 1;
+        }
+        let mut remap = vec![u32::MAX; topo.vertex_count()];
+        let mut local_positions = Vec::new();
+        let mut global = Vec::new();
+        let mut offsets = vec![0u32];
+        let mut indices = Vec::new();
+        for &f in &faces {
+            for &v in topo.face(f as usize) {
+                if remap[v as usize] == u32::MAX {
+                    remap[v as usize] = global.len() as u32;
+                    local_positions.push(positions[v as usize]);
+                    global.push(v);
+                }
+                indices.push(remap[v as usize]);
+            }
+            offsets.push(indices.len() as u32);
+        }
+        let local = Topology::build("local patch", global.len(), offsets, indices)
+            .expect("a neighbourhood without pinched vertices is a valid mesh");
+        let edge_sharpness = (0..local.edge_count() as u32)
+            .map(|e| {
+                let [a, b] = local.edge_vertices(e);
+                let ge = topo
+                    .find_edge(global[a as usize], global[b as usize])
+                    .expect("a local edge is a global edge");
+                self.edge_sharpness[ge as usize]
+            })
+            .collect();
+        let vertex_sharpness = global
+            .iter()
+            .map(|&v| self.vertex_sharpness[v as usize])
+            .collect();
+        let hole = faces.iter().map(|&f| self.hole[f as usize]).collect();
+        (
+            Level::new(local, edge_sharpness, vertex_sharpness, hole),
+            local_positions,
+        )
+    }
+
     pub fn new(
         topo: Topology,
         edge_sharpness: Vec<f32>,
