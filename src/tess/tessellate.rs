@@ -113,6 +113,110 @@ struct CurveVertices {
     index: Vec<u32>,
 }
 
+/// All shared vertices, numbered globally: points first, then curve points.
+struct SharedVertices {
+    points: Vec<PointVertices>,
+    curves: Vec<CurveVertices>,
+    point_base: Vec<u32>,
+    curve_base: Vec<u32>,
+    count: u32,
+}
+
+impl SharedVertices {
+    /// Evaluates every shared point and curve point once, from its canonical incidence.
+    fn evaluate(surface: &dyn LimitSurface, skeleton: &Skeleton, rates: &[u32]) -> SharedVertices {
+        let points: Vec<PointVertices> = skeleton
+            .points
+            .par_iter()
+            .map(|p| {
+                let mut v = PointVertices {
+                    copies: Vec::new(),
+                    copy_of_slot: Vec::with_capacity(p.incidences.len()),
+                };
+                let incidences = p.incidences.iter().map(|i| (i.patch, i.uv));
+                cluster(surface, incidences, &mut v.copies, &mut v.copy_of_slot);
+                v
+            })
+            .collect();
+        let curves: Vec<CurveVertices> = skeleton
+            .curves
+            .par_iter()
+            .zip(rates.par_iter())
+            .map(|(c, &rate)| {
+                let slots = c.incidences.len();
+                let inner = rate as usize - 1;
+                let mut copies = Vec::new();
+                let mut index = vec![0u32; slots * inner];
+                let mut copy_of_slot = Vec::with_capacity(slots);
+                for k in 1..rate {
+                    let t = k as f32 / rate as f32;
+                    copy_of_slot.clear();
+                    let incidences = c.incidences.iter().map(|i| (i.patch, i.uv_at(t)));
+                    cluster(surface, incidences, &mut copies, &mut copy_of_slot);
+                    for (slot, &copy) in copy_of_slot.iter().enumerate() {
+                        index[slot * inner + k as usize - 1] = copy;
+                    }
+                }
+                CurveVertices { copies, index }
+            })
+            .collect();
+        let mut next = 0u32;
+        let mut base = |n: usize| {
+            let b = next;
+            next += n as u32;
+            b
+        };
+        let point_base = points.iter().map(|p| base(p.copies.len())).collect();
+        let curve_base = curves.iter().map(|c| base(c.copies.len())).collect();
+        SharedVertices {
+            points,
+            curves,
+            point_base,
+            curve_base,
+            count: next,
+        }
+    }
+
+    fn point_vertex(&self, r: PointRef) -> u32 {
+        let p = r.point as usize;
+        self.point_base[p] + self.points[p].copy_of_slot[r.slot as usize]
+    }
+
+    /// Vertex of point k (1 ≤ k < rate) of a curve, as seen from incidence `slot`.
+    fn curve_vertex(&self, curve: u32, rate: u32, slot: u32, k: u32) -> u32 {
+        let c = curve as usize;
+        let inner = rate as usize - 1;
+        self.curve_base[c] + self.curves[c].index[slot as usize * inner + k as usize - 1]
+    }
+
+    fn position(&self, v: u32) -> Vec3 {
+        let find = |bases: &[u32]| bases.partition_point(|&b| b <= v) - 1;
+        if v < self.curve_base.first().copied().unwrap_or(self.count) {
+            let i = find(&self.point_base);
+            self.points[i].copies[(v - self.point_base[i]) as usize].position
+        } else {
+            let i = find(&self.curve_base);
+            self.curves[i].copies[(v - self.curve_base[i]) as usize].position
+        }
+    }
+
+    fn crease_duplicates(&self, rates: &[u32]) -> usize {
+        let at_points: usize = self.points.iter().map(|p| p.copies.len() - 1).sum();
+        let on_curves: usize = self
+            .curves
+            .iter()
+            .zip(rates)
+            .map(|(c, &r)| c.copies.len() - (r as usize - 1))
+            .sum();
+        at_points + on_curves
+    }
+
+    fn all(&self) -> impl Iterator<Item = &Vertex> {
+        let points = self.points.iter().flat_map(|p| &p.copies);
+        points.chain(self.curves.iter().flat_map(|c| &c.copies))
+    }
+}
+
 fn curve_samples(surface: &dyn LimitSurface, canonical: &CurveIncidence) -> [Vec3; CURVE_SAMPLES] {
     std::array::from_fn(|i| {
         let t = i as f32 / (CURVE_SAMPLES - 1) as f32;
@@ -147,124 +251,64 @@ fn inner_segments(surface: &dyn LimitSurface, patch: &Patch, opts: &TessOptions)
     }
 }
 
-/// Tessellates every non-hole face of `surface`.
-pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tessellation> {
-    let start = Instant::now();
-    opts.validate()?;
-    let max_rate = opts.max_rate();
-    let Skeleton {
-        points,
-        curves,
-        patches,
-    } = edges::build(surface)?;
-
-    // 1. Rates, from the canonical incidence of each curve (so both sides agree).
-    let rates: Vec<u32> = curves
-        .par_iter()
-        .map(|c| {
-            to_rate(
-                curve_segments(&curve_samples(surface, &c.incidences[0]), opts),
-                max_rate,
-            )
-        })
-        .collect();
-
-    // 2. Shared vertices: each point and curve point evaluated once from its canonical
-    //    incidence; other faces index it (or, on a crease, copy its position bits).
-    let point_vertices: Vec<PointVertices> = points
-        .par_iter()
-        .map(|p| {
-            let mut v = PointVertices {
-                copies: Vec::new(),
-                copy_of_slot: Vec::with_capacity(p.incidences.len()),
-            };
-            cluster(
-                surface,
-                p.incidences.iter().map(|i| (i.patch, i.uv)),
-                &mut v.copies,
-                &mut v.copy_of_slot,
-            );
-            v
-        })
-        .collect();
-    let curve_vertices: Vec<CurveVertices> = curves
-        .par_iter()
-        .zip(rates.par_iter())
-        .map(|(c, &rate)| {
-            let slots = c.incidences.len();
-            let inner = rate as usize - 1;
-            let mut copies = Vec::new();
-            let mut index = vec![0u32; slots * inner];
-            let mut copy_of_slot = Vec::with_capacity(slots);
-            for k in 1..rate {
-                let t = k as f32 / rate as f32;
-                copy_of_slot.clear();
-                cluster(
-                    surface,
-                    c.incidences.iter().map(|i| (i.patch, i.uv_at(t))),
-                    &mut copies,
-                    &mut copy_of_slot,
-                );
-                for (slot, &copy) in copy_of_slot.iter().enumerate() {
-                    index[slot * inner + k as usize - 1] = copy;
+/// The boundary of a patch: per patch edge, the shared vertices from corner k to
+/// corner k+1 (inclusive) with this patch's (u, v) for each.
+fn patch_boundary(
+    patch: &Patch,
+    skeleton: &Skeleton,
+    rates: &[u32],
+    shared: &SharedVertices,
+) -> Vec<Vec<BoundaryPoint>> {
+    let corner_uvs = patch.kind.corner_uvs();
+    let n = patch.corners.len();
+    (0..n)
+        .map(|k| {
+            let (uv_start, uv_end) = (corner_uvs[k], corner_uvs[(k + 1) % n]);
+            let mut line = vec![BoundaryPoint {
+                vertex: shared.point_vertex(patch.corners[k]),
+                uv: uv_start,
+            }];
+            let edge = &patch.edges[k];
+            for (p, piece) in edge.pieces.iter().enumerate() {
+                if let (true, Some(m)) = (p > 0, edge.midpoint) {
+                    line.push(BoundaryPoint {
+                        vertex: shared.point_vertex(m),
+                        uv: [
+                            0.5 * (uv_start[0] + uv_end[0]),
+                            0.5 * (uv_start[1] + uv_end[1]),
+                        ],
+                    });
+                }
+                let rate = rates[piece.curve as usize];
+                let incidence =
+                    &skeleton.curves[piece.curve as usize].incidences[piece.slot as usize];
+                let mut push = |k: u32| {
+                    line.push(BoundaryPoint {
+                        vertex: shared.curve_vertex(piece.curve, rate, piece.slot, k),
+                        uv: incidence.uv_at(k as f32 / rate as f32),
+                    })
+                };
+                if piece.reversed {
+                    (1..rate).rev().for_each(&mut push);
+                } else {
+                    (1..rate).for_each(&mut push);
                 }
             }
-            CurveVertices { copies, index }
+            line.push(BoundaryPoint {
+                vertex: shared.point_vertex(patch.corners[(k + 1) % n]),
+                uv: uv_end,
+            });
+            line
         })
-        .collect();
+        .collect()
+}
 
-    // Global numbering: shared points, then curve points, then patch interiors.
-    let mut point_base = Vec::with_capacity(points.len());
-    let mut curve_base = Vec::with_capacity(curves.len());
-    let mut next = 0u32;
-    for p in &point_vertices {
-        point_base.push(next);
-        next += p.copies.len() as u32;
-    }
-    for c in &curve_vertices {
-        curve_base.push(next);
-        next += c.copies.len() as u32;
-    }
-    let shared_count = next;
-    let crease_duplicates = point_vertices
+/// Upper bound on the vertices of all patches (boundaries included), from the rates
+/// the patterns will use.
+fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) -> u64 {
+    patches
         .iter()
-        .map(|p| p.copies.len().saturating_sub(1))
-        .sum::<usize>()
-        + curve_vertices
-            .iter()
-            .zip(&rates)
-            .map(|(c, &r)| c.copies.len() - (r as usize - 1))
-            .sum::<usize>();
-
-    let point_vertex = |r: PointRef| -> u32 {
-        point_base[r.point as usize]
-            + point_vertices[r.point as usize].copy_of_slot[r.slot as usize]
-    };
-
-    let shared_position = |v: u32| -> Vec3 {
-        // Shared vertices are numbered points first, then curves (see above).
-        let find = |bases: &[u32], v: u32| bases.partition_point(|&b| b <= v) - 1;
-        if v < curve_base.first().copied().unwrap_or(shared_count) {
-            let i = find(&point_base, v);
-            point_vertices[i].copies[(v - point_base[i]) as usize].position
-        } else {
-            let i = find(&curve_base, v);
-            curve_vertices[i].copies[(v - curve_base[i]) as usize].position
-        }
-    };
-
-    // Inner rates, and a bound on the output before anything large is allocated: vertex
-    // indices (and the interior flag bit) must fit in 31 bits.
-    let inner_rates: Vec<(u32, u32)> = patches
-        .par_iter()
-        .map(|patch| {
-            let (su, sv) = inner_segments(surface, patch, opts);
-            (to_rate(su, max_rate), to_rate(sv, max_rate))
-        })
-        .collect();
-    let patch_vertices: u64 = patches
-        .iter()
-        .zip(&inner_rates)
+        .zip(inner_rates)
         .map(|(patch, &(iu, iv))| {
             let edge_rate = |k: usize| -> u64 {
                 let pieces = &patch.edges[k].pieces;
@@ -285,124 +329,121 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
                 }
             }
         })
-        .sum();
-    if patch_vertices >= INTERIOR as u64 {
+        .sum()
+}
+
+/// Dices one patch: its interior vertices (local) and triangles (shared vertices by
+/// global index, interior ones flagged with [`INTERIOR`]).
+fn dice_patch(
+    surface: &dyn LimitSurface,
+    patch: &Patch,
+    inner: (u32, u32),
+    skeleton: &Skeleton,
+    rates: &[u32],
+    shared: &SharedVertices,
+) -> (Vec<Vertex>, Vec<[VRef; 3]>) {
+    let boundary = patch_boundary(patch, skeleton, rates, shared);
+    let pat = pattern::triangulate(patch.kind, &boundary, inner);
+    let vertices: Vec<Vertex> = pat
+        .interior_uvs
+        .iter()
+        .map(|&uv| {
+            let s = eval(surface, patch.at, uv);
+            Vertex {
+                position: s.position,
+                normal: s.normal,
+                param: param(patch.at, uv),
+            }
+        })
+        .collect();
+    let mut triangles = pat.triangles;
+    // Flips only among the ring (stitched) triangles, where long diagonals arise (e.g.
+    // the acute centre corner of an n-gon sub-face); grid cells are split along their
+    // shorter diagonal below.
+    let mut on_boundary: DetHashMap<VRef, (Vec3, [f32; 2])> = DetHashMap::default();
+    for p in boundary.iter().flatten() {
+        on_boundary.insert(p.vertex, (shared.position(p.vertex), p.uv));
+    }
+    let local = |v: VRef| &vertices[(v & !INTERIOR) as usize];
+    let position = |v: VRef| {
+        if v & INTERIOR != 0 {
+            local(v).position
+        } else {
+            on_boundary[&v].0
+        }
+    };
+    let uv = |v: VRef| {
+        if v & INTERIOR != 0 {
+            local(v).param.uv
+        } else {
+            on_boundary[&v].1
+        }
+    };
+    pattern::flip_long_edges(&mut triangles, &position, &uv);
+    triangles.reserve(pat.grid_triangles.len() + 2 * pat.quads.len());
+    triangles.extend(&pat.grid_triangles);
+    for q in &pat.quads {
+        let p = q.map(position);
+        if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
+            triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
+        } else {
+            triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
+        }
+    }
+    (vertices, triangles)
+}
+
+/// Tessellates every non-hole face of `surface`.
+pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tessellation> {
+    let start = Instant::now();
+    opts.validate()?;
+    let max_rate = opts.max_rate();
+    let skeleton = edges::build(surface)?;
+
+    // 1. Rates: each curve from its canonical incidence (so both sides agree), each
+    //    patch interior from its mid-lines.
+    let rates: Vec<u32> = skeleton
+        .curves
+        .par_iter()
+        .map(|c| {
+            let samples = curve_samples(surface, &c.incidences[0]);
+            to_rate(curve_segments(&samples, opts), max_rate)
+        })
+        .collect();
+    let inner_rates: Vec<(u32, u32)> = skeleton
+        .patches
+        .par_iter()
+        .map(|patch| {
+            let (su, sv) = inner_segments(surface, patch, opts);
+            (to_rate(su, max_rate), to_rate(sv, max_rate))
+        })
+        .collect();
+    // Bound the output before anything large is allocated: vertex indices (and the
+    // interior flag bit) must fit in 31 bits.
+    let bound = vertex_bound(&skeleton.patches, &inner_rates, &rates);
+    if bound >= INTERIOR as u64 {
         return Err(crate::Error::Usage(format!(
-            "tessellation would have about {patch_vertices} vertices (limit 2^31): lower \
-             max_level or raise the dicing rate"
+            "tessellation would have about {bound} vertices (limit 2^31): lower max_level \
+             or raise the dicing rate"
         )));
     }
 
+    // 2. Shared vertices: evaluated once; other faces index them (or, on a crease,
+    //    copy their position bits).
+    let shared = SharedVertices::evaluate(surface, &skeleton, &rates);
+
     // 3. Patches, in parallel; interior vertices local to each patch.
-    let patterns: Vec<(Vec<Vertex>, Vec<[VRef; 3]>)> = patches
+    let patterns: Vec<(Vec<Vertex>, Vec<[VRef; 3]>)> = skeleton
+        .patches
         .par_iter()
         .zip(inner_rates.par_iter())
-        .map(|(patch, &inner)| {
-            let corner_uvs = patch.kind.corner_uvs();
-            let n = patch.corners.len();
-            let boundary: Vec<Vec<BoundaryPoint>> = (0..n)
-                .map(|k| {
-                    let mut line = vec![BoundaryPoint {
-                        vertex: point_vertex(patch.corners[k]),
-                        uv: corner_uvs[k],
-                    }];
-                    let edge = &patch.edges[k];
-                    for (p, piece) in edge.pieces.iter().enumerate() {
-                        if p > 0 {
-                            if let Some(m) = edge.midpoint {
-                                let c = corner_uvs[k];
-                                let d = corner_uvs[(k + 1) % n];
-                                line.push(BoundaryPoint {
-                                    vertex: point_vertex(m),
-                                    uv: [0.5 * (c[0] + d[0]), 0.5 * (c[1] + d[1])],
-                                });
-                            }
-                        }
-                        let rate = rates[piece.curve as usize];
-                        let inc = &curves[piece.curve as usize].incidences[piece.slot as usize];
-                        let cv = &curve_vertices[piece.curve as usize];
-                        let base = curve_base[piece.curve as usize];
-                        let inner = rate as usize - 1;
-                        let mut push = |k: u32| {
-                            line.push(BoundaryPoint {
-                                vertex: base
-                                    + cv.index[piece.slot as usize * inner + k as usize - 1],
-                                uv: inc.uv_at(k as f32 / rate as f32),
-                            })
-                        };
-                        if piece.reversed {
-                            (1..rate).rev().for_each(&mut push);
-                        } else {
-                            (1..rate).for_each(&mut push);
-                        }
-                    }
-                    line.push(BoundaryPoint {
-                        vertex: point_vertex(patch.corners[(k + 1) % n]),
-                        uv: corner_uvs[(k + 1) % n],
-                    });
-                    line
-                })
-                .collect();
-            let pat = pattern::triangulate(patch.kind, &boundary, inner);
-            let vertices: Vec<Vertex> = pat
-                .interior_uvs
-                .iter()
-                .map(|&uv| {
-                    let s = eval(surface, patch.at, uv);
-                    Vertex {
-                        position: s.position,
-                        normal: s.normal,
-                        param: param(patch.at, uv),
-                    }
-                })
-                .collect();
-            let mut triangles = pat.triangles;
-            // Flips only among the ring (stitched) triangles, where long diagonals arise
-            // (e.g. the acute centre corner of an n-gon sub-face); grid cells were split
-            // along their shorter diagonal. Shared (boundary) vertices: position and this
-            // patch's uv.
-            let mut shared: DetHashMap<VRef, (Vec3, [f32; 2])> = DetHashMap::default();
-            for p in boundary.iter().flatten() {
-                shared.insert(p.vertex, (shared_position(p.vertex), p.uv));
-            }
-            let local = |v: VRef| &vertices[(v & !INTERIOR) as usize];
-            pattern::flip_long_edges(
-                &mut triangles,
-                &|v| {
-                    if v & INTERIOR != 0 {
-                        local(v).position
-                    } else {
-                        shared[&v].0
-                    }
-                },
-                &|v| {
-                    if v & INTERIOR != 0 {
-                        local(v).param.uv
-                    } else {
-                        shared[&v].1
-                    }
-                },
-            );
-            triangles.reserve(pat.grid_triangles.len() + 2 * pat.quads.len());
-            triangles.extend(&pat.grid_triangles);
-            for q in &pat.quads {
-                // Grid cells are interior: all four corners are local vertices.
-                let p = q.map(|v| vertices[(v & !INTERIOR) as usize].position);
-                if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
-                    triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
-                } else {
-                    triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
-                }
-            }
-            (vertices, triangles)
-        })
+        .map(|(patch, &inner)| dice_patch(surface, patch, inner, &skeleton, &rates, &shared))
         .collect();
 
-    // 4. Assembly in face order.
+    // 4. Assembly in face order: shared vertices, then each patch's interior.
     let interior_total: usize = patterns.iter().map(|(v, _)| v.len()).sum();
     let triangle_total: usize = patterns.iter().map(|(_, t)| t.len()).sum();
-    let vertex_total = shared_count as usize + interior_total;
-    debug_assert!(vertex_total < INTERIOR as usize, "bounded above");
+    let vertex_total = shared.count as usize + interior_total;
     let mut positions = Vec::with_capacity(vertex_total);
     let mut normals = Vec::with_capacity(vertex_total);
     let mut params = Vec::with_capacity(vertex_total);
@@ -411,16 +452,9 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         normals.push(v.normal);
         params.push(v.param);
     };
-    point_vertices
-        .iter()
-        .flat_map(|p| &p.copies)
-        .for_each(&mut push);
-    curve_vertices
-        .iter()
-        .flat_map(|c| &c.copies)
-        .for_each(&mut push);
+    shared.all().for_each(&mut push);
     let mut triangles = Vec::with_capacity(triangle_total);
-    let mut base = shared_count;
+    let mut base = shared.count;
     for (verts, tris) in &patterns {
         verts.iter().for_each(&mut push);
         let resolve = |v: VRef| {
@@ -437,9 +471,9 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let stats = TessStats {
         triangles: triangles.len(),
         vertices: positions.len(),
-        crease_duplicates,
-        patches: patches.len(),
-        edge_curves: curves.len(),
+        crease_duplicates: shared.crease_duplicates(&rates),
+        patches: skeleton.patches.len(),
+        edge_curves: skeleton.curves.len(),
         max_edge_rate: rates.iter().copied().max().unwrap_or(0),
         elapsed: start.elapsed(),
     };
