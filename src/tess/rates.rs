@@ -195,6 +195,34 @@ mod tests {
     }
 
     #[test]
+    fn length_is_measured_along_the_curve_not_the_chord() {
+        // A half circle of diameter 1 between two points 1 apart, seen face-on, against
+        // the straight edge between the same points: the curve needs ≈ π/2 times the
+        // segments (4 chords of the half circle: 4 sin(π/8) ≈ 1.53).
+        let camera = Camera::look_at(
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            40.0,
+            100,
+            100,
+        );
+        let opts = TessOptions::screen_space(camera);
+        let arc: Vec<Vec3> = (0..CURVE_SAMPLES)
+            .map(|i| {
+                let a = std::f32::consts::PI * (1.0 - i as f32 / 4.0);
+                Vec3::new(0.5 * a.cos(), 0.5 * a.sin(), 0.0)
+            })
+            .collect();
+        let chord: Vec<Vec3> = (0..CURVE_SAMPLES)
+            .map(|i| Vec3::new(-0.5 + i as f32 / 4.0, 0.0, 0.0))
+            .collect();
+        let ratio = curve_segments(&arc, &opts) / curve_segments(&chord, &opts);
+        let expected = 4.0 * (std::f32::consts::PI / 8.0).sin();
+        assert!((ratio - expected).abs() < 1e-3, "{ratio} vs {expected}");
+    }
+
+    #[test]
     fn behind_the_camera_is_finite_and_coarser() {
         let camera = Camera::look_at(
             Vec3::new(0.0, 0.0, 5.0),
