@@ -113,7 +113,8 @@ pub fn watertight(mesh: &TriMesh, on_boundary: &dyn Fn(Vec3, Vec3) -> bool) -> W
 
 /// Vertices lying strictly inside a mesh edge (within `rel_tol` of its length) that are
 /// not its end points: T-junctions. Meant for flat surfaces, where an edge's chord is
-/// the surface curve. Brute force over a uniform grid of cells.
+/// the surface curve. Brute force (every edge against every vertex in its bounding
+/// box): meant for test-sized meshes.
 pub fn t_junctions(mesh: &TriMesh, rel_tol: f32) -> usize {
     let (merged, _) = merge_positions(mesh);
     let mut edges: Vec<(u32, u32)> = mesh

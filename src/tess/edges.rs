@@ -24,13 +24,14 @@ use crate::{Error, Result};
 pub type DetHashMap<K, V> =
     HashMap<K, V, BuildHasherDefault<std::collections::hash_map::DefaultHasher>>;
 
-/// Where a shared point or curve sits in one patch's (u, v) domain.
+/// A patch: a whole face, or one sub-face of a split n-gon.
 #[derive(Clone, Copy, Debug)]
 pub struct PatchRef {
     pub face: u32,
     pub subface: Option<u32>,
 }
 
+/// A shared point as seen from one patch: its (u, v) there.
 #[derive(Clone, Debug)]
 pub struct PointIncidence {
     pub patch: PatchRef,
