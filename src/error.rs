@@ -56,11 +56,7 @@ impl Error {
         }
     }
 
-    pub fn cage(
-        file: impl Into<String>,
-        what: impl Into<String>,
-        message: impl Into<String>,
-    ) -> Self {
+    pub fn cage(file: impl Into<String>, what: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Cage {
             file: file.into(),
             what: what.into(),
