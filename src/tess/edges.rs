@@ -23,13 +23,14 @@ use crate::{Error, Result};
 /// few small integers, where SipHash was 17% of tessellation time (BENCHMARKS.md).
 pub type DetHashMap<K, V> = HashMap<K, V, rustc_hash::FxBuildHasher>;
 
-/// Where a shared point or curve sits in one patch's (u, v) domain.
+/// A patch: a whole face, or one sub-face of a split n-gon.
 #[derive(Clone, Copy, Debug)]
 pub struct PatchRef {
     pub face: u32,
     pub subface: Option<u32>,
 }
 
+/// A shared point as seen from one patch: its (u, v) there.
 #[derive(Clone, Debug)]
 pub struct PointIncidence {
     pub patch: PatchRef,
