@@ -13,6 +13,9 @@ use glam::{DVec3, Vec3};
 use limn::mesh::{BoundaryMode, Cage, Tags};
 use limn::subdiv::{Options, Scheme, SubdivSurface};
 
+mod subdiv_support;
+use subdiv_support::{assert_same_point_set, diagonal};
+
 const CAGES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
 
 fn load(name: &str) -> (Cage, Tags) {
@@ -24,32 +27,6 @@ fn butterfly(tension: f32, boundary: Option<BoundaryMode>) -> Options {
     o.butterfly_tension = tension;
     o.boundary = boundary;
     o
-}
-
-fn diagonal(points: &[DVec3]) -> f64 {
-    let lo = points
-        .iter()
-        .fold(DVec3::splat(f64::INFINITY), |a, p| a.min(*p));
-    let hi = points
-        .iter()
-        .fold(DVec3::splat(f64::NEG_INFINITY), |a, p| a.max(*p));
-    (hi - lo).length()
-}
-
-fn assert_same_point_set(a: &[DVec3], b: &[DVec3], tol: f64, what: &str) {
-    assert_eq!(a.len(), b.len(), "{what}: point counts");
-    for (name, x, y) in [("limn", a, b), ("reference", b, a)] {
-        for (i, p) in x.iter().enumerate() {
-            let d = y
-                .iter()
-                .map(|q| (*p - *q).length())
-                .fold(f64::INFINITY, f64::min);
-            assert!(
-                d <= tol,
-                "{what}: {name} point {i} {p} is {d} from the other set"
-            );
-        }
-    }
 }
 
 fn parse_levels(text: &str) -> Vec<(Vec<DVec3>, usize)> {

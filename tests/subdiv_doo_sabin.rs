@@ -12,6 +12,9 @@ use limn::mesh::{BoundaryMode, Cage, Tags};
 use limn::subdiv::crease::Rule;
 use limn::subdiv::{Options, Scheme, SubdivSurface};
 
+mod subdiv_support;
+use subdiv_support::{assert_same_point_set, diagonal};
+
 const CAGES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
 
 fn load(name: &str) -> (Cage, Tags) {
@@ -20,33 +23,6 @@ fn load(name: &str) -> (Cage, Tags) {
 
 fn surface(cage: Cage, tags: &Tags) -> SubdivSurface {
     SubdivSurface::new(cage, tags, Options::new(Scheme::DooSabin)).unwrap()
-}
-
-fn diagonal(points: &[DVec3]) -> f64 {
-    let lo = points
-        .iter()
-        .fold(DVec3::splat(f64::INFINITY), |a, p| a.min(*p));
-    let hi = points
-        .iter()
-        .fold(DVec3::splat(f64::NEG_INFINITY), |a, p| a.max(*p));
-    (hi - lo).length()
-}
-
-/// Every point of `a` has a point of `b` within `tol` and vice versa (same counts).
-fn assert_same_point_set(a: &[DVec3], b: &[DVec3], tol: f64, what: &str) {
-    assert_eq!(a.len(), b.len(), "{what}: point counts");
-    for (name, x, y) in [("limn", a, b), ("reference", b, a)] {
-        for (i, p) in x.iter().enumerate() {
-            let d = y
-                .iter()
-                .map(|q| (*p - *q).length())
-                .fold(f64::INFINITY, f64::min);
-            assert!(
-                d <= tol,
-                "{what}: {name} point {i} {p} is {d} from the other set"
-            );
-        }
-    }
 }
 
 struct Refined {
