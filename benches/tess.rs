@@ -70,14 +70,16 @@ fn main() {
     let mut best = Duration::MAX;
     let mut triangles = 0;
     let mut peak_extra = 0;
+    let mut checksum = 0;
     for _ in 0..REPETITIONS {
         let before = LIVE.load(Ordering::Relaxed);
         PEAK.store(before, Ordering::Relaxed);
         let start = Instant::now();
         let t = tessellate(&surface, &opts).expect("tessellation");
         best = best.min(start.elapsed());
-        triangles = t.mesh.triangle_count();
         peak_extra = PEAK.load(Ordering::Relaxed) - before;
+        triangles = t.mesh.triangle_count();
+        checksum = fingerprint(&t.mesh);
     }
     let rate = 1u32 << level;
     let per_s = triangles as f64 / best.as_secs_f64();
@@ -92,9 +94,34 @@ fn main() {
         peak_extra as f64 / 1e6,
         peak_extra as f64 / triangles as f64
     );
+    println!("  output fingerprint {checksum:016x} (bits of positions, normals, triangles)");
     println!("RESULT limn_tess_tris_per_s {per_s:.1}");
     println!(
         "RESULT limn_tess_bytes_per_tri {:.1}",
         peak_extra as f64 / triangles as f64
     );
+}
+
+/// FNV-1a over the output's bits, so a change that should not move the geometry can be
+/// checked to leave it bit for bit alone.
+fn fingerprint(mesh: &limn::geometry::TriMesh) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u32| {
+        for b in x.to_le_bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    };
+    let normals = mesh.normals.iter().flatten();
+    for c in mesh
+        .positions
+        .iter()
+        .chain(normals)
+        .flat_map(|p| p.to_array())
+    {
+        eat(c.to_bits());
+    }
+    for &i in mesh.triangles.iter().flatten() {
+        eat(i);
+    }
+    h
 }

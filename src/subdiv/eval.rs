@@ -14,7 +14,9 @@ use glam::{DMat2, DVec2, DVec3};
 use super::crease::{self, Rule};
 use super::level::Level;
 use super::limit::{limit_point, sharp_sectors};
-use super::patch::{eval_bspline, eval_loop, PatchSample, LOOP_DIRECTIONS, LOOP_LATTICE};
+use super::patch::{
+    eval_bspline, eval_loop, BsplineRow, PatchSample, LOOP_DIRECTIONS, LOOP_LATTICE,
+};
 use super::rules::Split;
 use super::surface::SubdivSurface;
 use crate::mesh::tags::SHARPNESS_INFINITE;
@@ -181,55 +183,44 @@ impl SubdivSurface {
     /// Exact limit position, derivatives and unit normal on cage face `face` at `uv`
     /// (for split n-gons, on sub-face `subface`), in the OpenSubdiv Bfr parameterization.
     pub fn evaluate_limit(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> LimitSample {
-        // Schemes with their own refinement evaluate by it (butterfly_eval, doo_sabin_eval).
-        if self.scheme() == super::Scheme::Butterfly {
-            return super::butterfly_eval::evaluate(self, face, uv);
-        }
-        if self.scheme() == super::Scheme::DooSabin {
-            if let Some(s) = super::doo_sabin_eval::evaluate(self, face, subface, uv) {
-                return s;
-            }
-        }
-        let uv = DVec2::new(uv[0] as f64, uv[1] as f64);
-        let split = self.rules().split();
-        let sample = if self.scheme() == super::Scheme::Bilinear {
-            self.eval_bilinear(face, subface, uv)
-        } else {
-            let n = self.base_level().topo.face_size(face);
-            let ngon = split == Split::Quads && n != 4;
-            let sub = if ngon {
-                subface.unwrap_or(0).min(n as u32 - 1)
-            } else {
-                0
-            };
-            let key = NodeKey {
-                surface: self.id(),
-                face: face as u32,
-                sub,
-                depth: 0,
-                path: 0,
-            };
-            let root = self.node(key, || {
-                let (level, positions) = (self.base_level(), self.base_positions());
-                // A regular face's patch comes straight from the cage, without extracting
-                // a local neighbourhood (most faces of a typical cage).
-                if !ngon {
-                    if let Some(node) = regular_node(split, level, positions, face) {
-                        return node;
-                    }
+        FaceEvaluator::new(self, face, subface).eval(uv)
+    }
+
+    /// [`Self::evaluate_limit`] at every parameter of `uvs`, appended to `out` (bit for
+    /// bit the same results). The face's patch is looked up once; on a regular B-spline
+    /// patch, consecutive parameters with the same v share one [`BsplineRow`], so grid
+    /// rows cost about a third of independent samples.
+    pub fn evaluate_limit_many(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<LimitSample>,
+    ) {
+        let mut e = FaceEvaluator::new(self, face, subface);
+        out.extend(uvs.iter().map(|&uv| e.eval(uv)));
+    }
+
+    /// The cached root node of a face (sub-face `sub` of a split n-gon).
+    fn root_node(&self, key: NodeKey, split: Split, ngon: bool, face: usize, sub: u32) -> Rc<Node> {
+        self.node(key, || {
+            let (level, positions) = (self.base_level(), self.base_positions());
+            // A regular face's patch comes straight from the cage, without extracting
+            // a local neighbourhood (most faces of a typical cage).
+            if !ngon {
+                if let Some(node) = regular_node(split, level, positions, face) {
+                    return node;
                 }
-                let local = Local::around(level, positions, face, self.local_rings(level));
-                // Sub-face i of an n-gon is child quad i after one refinement.
-                let local = if ngon {
-                    self.refine_local(&local, sub as usize)
-                } else {
-                    local
-                };
-                self.classify(local)
-            });
-            self.eval_adaptive(key, root, uv)
-        };
-        to_limit_sample(sample)
+            }
+            let local = Local::around(level, positions, face, self.local_rings(level));
+            // Sub-face i of an n-gon is child quad i after one refinement.
+            let local = if ngon {
+                self.refine_local(&local, sub as usize)
+            } else {
+                local
+            };
+            self.classify(local)
+        })
     }
 
     /// A regular patch if local face 0 is one, else the irregular neighbourhood itself.
@@ -843,4 +834,84 @@ fn eval_loop_rotated(points: &[DVec3; 12], rotation: usize, uv: DVec2) -> PatchS
 
 fn lattice_index(a: i32, b: i32) -> Option<usize> {
     LOOP_LATTICE.iter().position(|&p| p == (a, b))
+}
+
+/// Evaluation of one face at many parameters: the scheme dispatch and the root patch
+/// lookup happen once, and the v-contraction of a B-spline patch is reused while v stays.
+struct FaceEvaluator<'a> {
+    surface: &'a SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    split: Split,
+    ngon: bool,
+    key: NodeKey,
+    root: Option<Rc<Node>>,
+    /// The row of the last sample, keyed by its v bits.
+    row: Option<(u32, BsplineRow)>,
+}
+
+impl<'a> FaceEvaluator<'a> {
+    fn new(surface: &'a SubdivSurface, face: usize, subface: Option<u32>) -> FaceEvaluator<'a> {
+        let split = surface.rules().split();
+        let n = surface.base_level().topo.face_size(face);
+        let ngon = split == Split::Quads && n != 4;
+        let sub = if ngon {
+            subface.unwrap_or(0).min(n as u32 - 1)
+        } else {
+            0
+        };
+        FaceEvaluator {
+            surface,
+            face,
+            subface,
+            split,
+            ngon,
+            key: NodeKey {
+                surface: surface.id(),
+                face: face as u32,
+                sub,
+                depth: 0,
+                path: 0,
+            },
+            root: None,
+            row: None,
+        }
+    }
+
+    fn eval(&mut self, uv_f: [f32; 2]) -> LimitSample {
+        let s = self.surface;
+        // Schemes with their own refinement evaluate by it (butterfly_eval, doo_sabin_eval).
+        match s.scheme() {
+            super::Scheme::Butterfly => return super::butterfly_eval::evaluate(s, self.face, uv_f),
+            super::Scheme::DooSabin => {
+                if let Some(r) = super::doo_sabin_eval::evaluate(s, self.face, self.subface, uv_f) {
+                    return r;
+                }
+            }
+            _ => {}
+        }
+        let uv = DVec2::new(uv_f[0] as f64, uv_f[1] as f64);
+        if s.scheme() == super::Scheme::Bilinear {
+            return to_limit_sample(s.eval_bilinear(self.face, self.subface, uv));
+        }
+        let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
+        let node = self
+            .root
+            .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
+        let sample = match &**node {
+            Node::Bspline(grid) => {
+                let row = match self.row {
+                    Some((bits, r)) if bits == uv_f[1].to_bits() => r,
+                    _ => {
+                        let r = BsplineRow::new(grid, uv.y);
+                        self.row = Some((uv_f[1].to_bits(), r));
+                        r
+                    }
+                };
+                (transform(row.eval(uv.x), DMat2::IDENTITY), None)
+            }
+            _ => s.eval_adaptive(key, node.clone(), uv),
+        };
+        to_limit_sample(sample)
+    }
 }

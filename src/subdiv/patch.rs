@@ -42,22 +42,44 @@ fn bspline(t: f64) -> ([f64; 4], [f64; 4]) {
 /// Evaluate a bicubic B-spline patch; `grid[i][j]`, i along u, j along v, the patch
 /// spanning grid points 1..2 in both directions.
 pub fn eval_bspline(grid: &[[DVec3; 4]; 4], uv: DVec2) -> PatchSample {
-    let (bu, du) = bspline(uv.x);
-    let (bv, dv) = bspline(uv.y);
-    let mut s = PatchSample {
-        position: DVec3::ZERO,
-        du: DVec3::ZERO,
-        dv: DVec3::ZERO,
-    };
-    for i in 0..4 {
-        for j in 0..4 {
-            let p = grid[i][j];
-            s.position += bu[i] * bv[j] * p;
-            s.du += du[i] * bv[j] * p;
-            s.dv += bu[i] * dv[j] * p;
+    BsplineRow::new(grid, uv.y).eval(uv.x)
+}
+
+/// A B-spline patch contracted along v at one fixed v: the tensor-product basis in v is
+/// applied once per row of samples, leaving a cubic curve (and its v-derivative) in u, so
+/// each sample of the row costs 12 point-weight products instead of 48.
+/// [`eval_bspline`] goes through it too, so a row and single samples agree bit for bit.
+#[derive(Clone, Copy, Debug)]
+pub struct BsplineRow {
+    /// Σ_j B_j(v) P_ij and Σ_j B'_j(v) P_ij, for i along u.
+    curve: [DVec3; 4],
+    curve_dv: [DVec3; 4],
+}
+
+impl BsplineRow {
+    pub fn new(grid: &[[DVec3; 4]; 4], v: f64) -> BsplineRow {
+        let (bv, dv) = bspline(v);
+        let row = |w: &[f64; 4]| -> [DVec3; 4] {
+            std::array::from_fn(|i| {
+                let g = &grid[i];
+                g[0] * w[0] + g[1] * w[1] + g[2] * w[2] + g[3] * w[3]
+            })
+        };
+        BsplineRow {
+            curve: row(&bv),
+            curve_dv: row(&dv),
         }
     }
-    s
+
+    pub fn eval(&self, u: f64) -> PatchSample {
+        let (bu, du) = bspline(u);
+        let (c, d) = (&self.curve, &self.curve_dv);
+        PatchSample {
+            position: c[0] * bu[0] + c[1] * bu[1] + c[2] * bu[2] + c[3] * bu[3],
+            du: c[0] * du[0] + c[1] * du[1] + c[2] * du[2] + c[3] * du[3],
+            dv: d[0] * bu[0] + d[1] * bu[1] + d[2] * bu[2] + d[3] * bu[3],
+        }
+    }
 }
 
 /// The 12 points of a regular Loop patch, in triangular-lattice coordinates (a, b) with

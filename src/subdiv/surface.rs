@@ -466,4 +466,13 @@ impl crate::tess::LimitSurface for SubdivSurface {
     ) -> crate::tess::LimitSample {
         self.evaluate_limit(face, subface, uv)
     }
+    fn evaluate_many(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<crate::tess::LimitSample>,
+    ) {
+        self.evaluate_limit_many(face, subface, uvs, out)
+    }
 }

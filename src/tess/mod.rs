@@ -79,4 +79,16 @@ pub trait LimitSurface: Sync {
     fn vertex_limit_position(&self, vertex: u32) -> Vec3;
     /// Exact limit evaluation. `subface` is `Some(i)` only for `Domain::SplitNgon`.
     fn evaluate(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> LimitSample;
+    /// [`Self::evaluate`] at every parameter of `uvs` of one patch, appended to `out`, with
+    /// the same results. Surfaces with a per-patch setup cost (finding and gathering a
+    /// patch) override it; the tessellator asks for whole rows and edges at once.
+    fn evaluate_many(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<LimitSample>,
+    ) {
+        out.extend(uvs.iter().map(|&uv| self.evaluate(face, subface, uv)));
+    }
 }

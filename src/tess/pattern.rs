@@ -25,70 +25,112 @@ pub struct BoundaryPoint {
 /// (u, v). Quad cells are left whole so the caller can split each along its shorter
 /// diagonal once the corners are evaluated, and ring triangles may be flipped (see
 /// [`flip_long_edges`]): on sheared cells (the acute centre corner of an n-gon
-/// sub-face) the longer diagonal deviates most from the surface.
+/// sub-face) the longer diagonal deviates most from the surface. Reused from patch to
+/// patch ([`triangulate_into`]), so a tessellation allocates per thread, not per patch.
 #[derive(Default, Debug)]
 pub struct PatchPattern {
     pub interior_uvs: Vec<[f32; 2]>,
     pub triangles: Vec<[VRef; 3]>,
     pub grid_triangles: Vec<[VRef; 3]>,
     pub quads: Vec<[VRef; 4]>,
+    /// Scratch: the inner side being stitched.
+    side: Vec<BoundaryPoint>,
+}
+
+impl PatchPattern {
+    fn clear(&mut self) {
+        self.interior_uvs.clear();
+        self.triangles.clear();
+        self.grid_triangles.clear();
+        self.quads.clear();
+        self.side.clear();
+    }
 }
 
 /// Triangulates one patch. `edges[k]` runs from corner k to corner k+1 and includes
 /// both corners (so `edges[k].len() - 1` is its rate). `inner` is the inner rate per
 /// parametric direction for quads (u, v), or (n, n) for triangles; it should be at
 /// least the rates of the edges along that direction (it is raised to them here).
-pub fn triangulate(
+pub fn triangulate(kind: PatchKind, edges: &[&[BoundaryPoint]], inner: (u32, u32)) -> PatchPattern {
+    let mut out = PatchPattern::default();
+    triangulate_into(kind, edges, inner, &mut out);
+    out
+}
+
+/// [`triangulate`] into a pattern whose buffers are reused.
+pub fn triangulate_into(
     kind: PatchKind,
-    edges: &[Vec<BoundaryPoint>],
+    edges: &[&[BoundaryPoint]],
     inner: (u32, u32),
-) -> PatchPattern {
+    out: &mut PatchPattern,
+) {
+    out.clear();
     let rate = |k: usize| (edges[k].len() - 1) as u32;
     match kind {
         PatchKind::Quad => {
             let nu = inner.0.max(rate(0)).max(rate(2));
             let nv = inner.1.max(rate(1)).max(rate(3));
-            quad(edges, nu, nv)
+            quad(edges, nu, nv, out)
         }
         PatchKind::Triangle => {
             let n = inner.0.max(rate(0)).max(rate(1)).max(rate(2));
-            triangle(edges, n)
+            triangle(edges, n, out)
         }
     }
 }
 
-fn reversed(points: &[BoundaryPoint]) -> Vec<BoundaryPoint> {
-    points.iter().rev().copied().collect()
+/// The number of interior vertices and of triangles [`triangulate`] makes for these
+/// edge rates (corner k to k+1) and inner rates, so outputs can be sized exactly
+/// before any patch is diced.
+pub fn sizes(kind: PatchKind, rates: &[u32], inner: (u32, u32)) -> (usize, usize) {
+    let r = |k: usize| rates[k] as usize;
+    match kind {
+        PatchKind::Quad => {
+            let nu = inner.0.max(rates[0]).max(rates[2]) as usize;
+            let nv = inner.1.max(rates[1]).max(rates[3]) as usize;
+            if nv == 1 {
+                (0, r(0) + r(2))
+            } else if nu == 1 {
+                (0, r(1) + r(3))
+            } else {
+                let ring = r(0) + r(1) + r(2) + r(3) + 2 * (nu - 2) + 2 * (nv - 2);
+                ((nu - 1) * (nv - 1), ring + 2 * (nu - 2) * (nv - 2))
+            }
+        }
+        PatchKind::Triangle => {
+            let n = inner.0.max(rates[0]).max(rates[1]).max(rates[2]) as usize;
+            let outer = r(0) + r(1) + r(2);
+            match n {
+                1 => (0, 1),
+                2 | 3 => (1, outer),
+                _ => (
+                    (n - 1) * (n - 2) / 2,
+                    outer + 3 * (n - 3) + (n - 3) * (n - 3),
+                ),
+            }
+        }
+    }
 }
 
-fn quad(edges: &[Vec<BoundaryPoint>], nu: u32, nv: u32) -> PatchPattern {
-    let mut out = PatchPattern::default();
-    if nv == 1 {
-        // Edges 1 and 3 are single segments: zip the bottom edge to the top edge.
-        stitch(
-            &edges[0],
-            &reversed(&edges[2]),
-            [1.0, 0.0],
-            &mut out.triangles,
-        );
-        return out;
-    }
-    if nu == 1 {
-        stitch(
-            &edges[1],
-            &reversed(&edges[3]),
-            [0.0, 1.0],
-            &mut out.triangles,
-        );
-        return out;
+fn quad(edges: &[&[BoundaryPoint]], nu: u32, nv: u32, out: &mut PatchPattern) {
+    if nv == 1 || nu == 1 {
+        // Two opposite edges are single segments: zip the other two directly.
+        let (from, across, dir) = if nv == 1 {
+            (edges[0], edges[2], [1.0, 0.0])
+        } else {
+            (edges[1], edges[3], [0.0, 1.0])
+        };
+        out.side.extend(across.iter().rev());
+        stitch(from, &out.side, dir, &mut out.triangles);
+        return;
     }
     // Interior grid points (i, j), 1 ≤ i ≤ nu−1, 1 ≤ j ≤ nv−1.
     let cols = nu - 1;
     let grid = |i: u32, j: u32| INTERIOR | ((j - 1) * cols + (i - 1));
+    let uv = |i: u32, j: u32| [i as f32 / nu as f32, j as f32 / nv as f32];
     for j in 1..nv {
         for i in 1..nu {
-            out.interior_uvs
-                .push([i as f32 / nu as f32, j as f32 / nv as f32]);
+            out.interior_uvs.push(uv(i, j));
         }
     }
     for j in 1..nv - 1 {
@@ -101,28 +143,29 @@ fn quad(edges: &[Vec<BoundaryPoint>], nu: u32, nv: u32) -> PatchPattern {
             ]);
         }
     }
-    let at = |out: &PatchPattern, i: u32, j: u32| BoundaryPoint {
+    let at = |i: u32, j: u32| BoundaryPoint {
         vertex: grid(i, j),
-        uv: out.interior_uvs[(grid(i, j) & !INTERIOR) as usize],
+        uv: uv(i, j),
     };
     // Inner sides, each in the direction of its outer edge.
-    let bottom: Vec<_> = (1..nu).map(|i| at(&out, i, 1)).collect();
-    let right: Vec<_> = (1..nv).map(|j| at(&out, nu - 1, j)).collect();
-    let top: Vec<_> = (1..nu).rev().map(|i| at(&out, i, nv - 1)).collect();
-    let left: Vec<_> = (1..nv).rev().map(|j| at(&out, 1, j)).collect();
     let dirs = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
-    for (k, side) in [bottom, right, top, left].iter().enumerate() {
-        stitch(&edges[k], side, dirs[k], &mut out.triangles);
+    for (k, dir) in dirs.iter().enumerate() {
+        out.side.clear();
+        match k {
+            0 => out.side.extend((1..nu).map(|i| at(i, 1))),
+            1 => out.side.extend((1..nv).map(|j| at(nu - 1, j))),
+            2 => out.side.extend((1..nu).rev().map(|i| at(i, nv - 1))),
+            _ => out.side.extend((1..nv).rev().map(|j| at(1, j))),
+        }
+        stitch(edges[k], &out.side, *dir, &mut out.triangles);
     }
-    out
 }
 
-fn triangle(edges: &[Vec<BoundaryPoint>], n: u32) -> PatchPattern {
-    let mut out = PatchPattern::default();
+fn triangle(edges: &[&[BoundaryPoint]], n: u32, out: &mut PatchPattern) {
     if n == 1 {
         out.triangles
             .push([edges[0][0].vertex, edges[1][0].vertex, edges[2][0].vertex]);
-        return out;
+        return;
     }
     let dirs = [[1.0, 0.0], [-1.0, 1.0], [0.0, -1.0]];
     if n <= 3 {
@@ -133,17 +176,17 @@ fn triangle(edges: &[Vec<BoundaryPoint>], n: u32) -> PatchPattern {
             uv: out.interior_uvs[0],
         }];
         for k in 0..3 {
-            stitch(&edges[k], &centre, dirs[k], &mut out.triangles);
+            stitch(edges[k], &centre, dirs[k], &mut out.triangles);
         }
-        return out;
+        return;
     }
     // Interior grid points (i, j): i, j ≥ 1, i + j ≤ n − 1, stored row by row (j).
     let row_start = |j: u32| (j - 1) * (n - 1) - (j - 1) * j / 2;
     let grid = |i: u32, j: u32| INTERIOR | (row_start(j) + (i - 1));
+    let uv = |i: u32, j: u32| [i as f32 / n as f32, j as f32 / n as f32];
     for j in 1..n - 1 {
         for i in 1..n - j {
-            out.interior_uvs
-                .push([i as f32 / n as f32, j as f32 / n as f32]);
+            out.interior_uvs.push(uv(i, j));
         }
     }
     for j in 1..n - 1 {
@@ -158,17 +201,19 @@ fn triangle(edges: &[Vec<BoundaryPoint>], n: u32) -> PatchPattern {
             }
         }
     }
-    let at = |out: &PatchPattern, i: u32, j: u32| BoundaryPoint {
+    let at = |i: u32, j: u32| BoundaryPoint {
         vertex: grid(i, j),
-        uv: out.interior_uvs[(grid(i, j) & !INTERIOR) as usize],
+        uv: uv(i, j),
     };
-    let bottom: Vec<_> = (1..n - 1).map(|i| at(&out, i, 1)).collect();
-    let diagonal: Vec<_> = (1..n - 1).map(|j| at(&out, n - 1 - j, j)).collect();
-    let left: Vec<_> = (1..n - 1).rev().map(|j| at(&out, 1, j)).collect();
-    for (k, side) in [bottom, diagonal, left].iter().enumerate() {
-        stitch(&edges[k], side, dirs[k], &mut out.triangles);
+    for (k, dir) in dirs.iter().enumerate() {
+        out.side.clear();
+        match k {
+            0 => out.side.extend((1..n - 1).map(|i| at(i, 1))),
+            1 => out.side.extend((1..n - 1).map(|j| at(n - 1 - j, j))),
+            _ => out.side.extend((1..n - 1).rev().map(|j| at(1, j))),
+        }
+        stitch(edges[k], &out.side, *dir, &mut out.triangles);
     }
-    out
 }
 
 /// Zips the outer polyline `a` to the inner polyline `b` (both running along `dir`,
@@ -195,6 +240,79 @@ fn stitch(a: &[BoundaryPoint], b: &[BoundaryPoint], dir: [f32; 2], tris: &mut Ve
     }
 }
 
+const NONE: u32 = u32::MAX;
+
+/// Edge adjacency of a patch's triangles without hashing: vertices are renumbered
+/// densely (shared ones are small patch-local ids, interior ones carry [`INTERIOR`]) and
+/// each unoriented edge is filed under its lower end in a singly linked list.
+#[derive(Default, Debug)]
+pub struct FlipScratch {
+    head: Vec<u32>,
+    next: Vec<u32>,
+    far: Vec<u32>,
+    /// Per triangle edge (3t + k): the other triangle on it, or NONE.
+    neighbour: Vec<u32>,
+    touched: Vec<bool>,
+}
+
+impl FlipScratch {
+    /// Fills `neighbour`; false when some edge has three or more triangles.
+    fn adjacency(&mut self, triangles: &[[VRef; 3]]) -> bool {
+        let (mut shared, mut interior) = (0u32, 0u32);
+        for &v in triangles.iter().flatten() {
+            if v & INTERIOR != 0 {
+                interior = interior.max((v & !INTERIOR) + 1);
+            } else {
+                shared = shared.max(v + 1);
+            }
+        }
+        let dense = |v: VRef| {
+            if v & INTERIOR != 0 {
+                shared + (v & !INTERIOR)
+            } else {
+                v
+            }
+        };
+        let key = |tri: &[VRef; 3], k: usize| {
+            let (a, b) = (dense(tri[k]), dense(tri[(k + 1) % 3]));
+            (a.min(b), a.max(b))
+        };
+        self.head.clear();
+        self.head.resize((shared + interior) as usize, NONE);
+        self.next.clear();
+        self.far.clear();
+        for tri in triangles {
+            for k in 0..3 {
+                let (lo, hi) = key(tri, k);
+                self.next.push(self.head[lo as usize]);
+                self.far.push(hi);
+                self.head[lo as usize] = (self.far.len() - 1) as u32;
+            }
+        }
+        self.neighbour.clear();
+        self.neighbour.resize(3 * triangles.len(), NONE);
+        for (t, tri) in triangles.iter().enumerate() {
+            for k in 0..3 {
+                let e = (3 * t + k) as u32;
+                let (lo, hi) = key(tri, k);
+                let mut f = self.head[lo as usize];
+                let mut found = 0;
+                while f != NONE {
+                    if f != e && self.far[f as usize] == hi {
+                        found += 1;
+                        if found > 1 {
+                            return false;
+                        }
+                        self.neighbour[e as usize] = f / 3;
+                    }
+                    f = self.next[f as usize];
+                }
+            }
+        }
+        true
+    }
+}
+
 /// Edge flips towards shorter 3D diagonals, inside one patch: an edge shared by two of
 /// the patch's triangles is replaced by the other diagonal of their quad when that is
 /// shorter on the surface and the quad is strictly convex in (u, v) (so the result is
@@ -203,36 +321,17 @@ fn stitch(a: &[BoundaryPoint], b: &[BoundaryPoint], dir: [f32; 2], tris: &mut Ve
 /// order: deterministic.
 pub fn flip_long_edges(
     triangles: &mut [[VRef; 3]],
-    position: &dyn Fn(VRef) -> glam::Vec3,
-    uv: &dyn Fn(VRef) -> [f32; 2],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+    scratch: &mut FlipScratch,
 ) {
-    use std::collections::hash_map::Entry;
     for _pass in 0..2 {
-        // Edge (min, max) → triangles using it (first two).
-        let mut edges: super::edges::DetHashMap<(VRef, VRef), [u32; 2]> = Default::default();
-        let mut overfull = false;
-        for (t, tri) in triangles.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (tri[k], tri[(k + 1) % 3]);
-                match edges.entry((a.min(b), a.max(b))) {
-                    Entry::Vacant(e) => {
-                        e.insert([t as u32, u32::MAX]);
-                    }
-                    Entry::Occupied(mut e) => {
-                        let pair = e.get_mut();
-                        if pair[1] == u32::MAX {
-                            pair[1] = t as u32;
-                        } else {
-                            overfull = true;
-                        }
-                    }
-                }
-            }
-        }
-        if overfull {
+        if !scratch.adjacency(triangles) {
             return; // not a manifold patch (degenerate input): leave it alone
         }
-        let mut touched = vec![false; triangles.len()];
+        let touched = &mut scratch.touched;
+        touched.clear();
+        touched.resize(triangles.len(), false);
         let mut flipped = false;
         for t in 0..triangles.len() {
             for k in 0..3 {
@@ -241,9 +340,8 @@ pub fn flip_long_edges(
                 }
                 let tri = triangles[t];
                 let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
-                let [t1, t2] = edges[&(a.min(b), a.max(b))];
-                let other = if t1 as usize == t { t2 } else { t1 };
-                if other == u32::MAX || touched[other as usize] {
+                let other = scratch.neighbour[3 * t + k];
+                if other == NONE || touched[other as usize] {
                     continue;
                 }
                 let o = triangles[other as usize];
@@ -328,7 +426,19 @@ mod tests {
     /// anisotropic, curved embedding, which must keep the triangulation valid.
     fn check(kind: PatchKind, rates: &[u32], inner: (u32, u32), flip: bool) {
         let edges = boundary(kind, rates);
-        let pattern = triangulate(kind, &edges, inner);
+        let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
+        let pattern = triangulate(kind, &slices, inner);
+        let (interior, total) = sizes(kind, rates, inner);
+        assert_eq!(
+            pattern.interior_uvs.len(),
+            interior,
+            "{kind:?} {rates:?} {inner:?}"
+        );
+        assert_eq!(
+            pattern.triangles.len() + pattern.grid_triangles.len() + 2 * pattern.quads.len(),
+            total,
+            "{kind:?} {rates:?} {inner:?}"
+        );
         let mut uv_of = std::collections::HashMap::new();
         for e in &edges {
             for p in e {
@@ -354,7 +464,13 @@ mod tests {
                     (3.0 * uv[0]).sin() * (2.0 * uv[1]).cos(),
                 )
             };
-            flip_long_edges(&mut triangles, &|v| embed(uv_of[&v]), &|v| uv_of[&v]);
+            let mut scratch = FlipScratch::default();
+            flip_long_edges(
+                &mut triangles,
+                |v| embed(uv_of[&v]),
+                |v| uv_of[&v],
+                &mut scratch,
+            );
         }
         for t in &triangles {
             let [a, b, c] = t.map(|v| uv_of[&v]);
@@ -450,7 +566,13 @@ mod tests {
             glam::Vec3::new(1.0, -0.2, 0.0),
         ];
         let mut tris = vec![[0, 1, 2], [0, 2, 3]];
-        flip_long_edges(&mut tris, &|v| pos[v as usize], &|v| uv[v as usize]);
+        let mut scratch = FlipScratch::default();
+        flip_long_edges(
+            &mut tris,
+            |v| pos[v as usize],
+            |v| uv[v as usize],
+            &mut scratch,
+        );
         let mut edges: Vec<(u32, u32)> = tris
             .iter()
             .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
@@ -466,10 +588,12 @@ mod tests {
     #[test]
     fn uniform_quad_has_two_triangles_per_cell() {
         let edges = boundary(PatchKind::Quad, &[6, 6, 6, 6]);
-        let quad = triangulate(PatchKind::Quad, &edges, (6, 6));
+        let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
+        let quad = triangulate(PatchKind::Quad, &slices, (6, 6));
         assert_eq!(quad.triangles.len() + 2 * quad.quads.len(), 72);
         let edges = boundary(PatchKind::Triangle, &[6, 6, 6]);
-        let tri = triangulate(PatchKind::Triangle, &edges, (6, 6));
+        let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
+        let tri = triangulate(PatchKind::Triangle, &slices, (6, 6));
         assert_eq!(tri.triangles.len() + tri.grid_triangles.len(), 36);
     }
 }

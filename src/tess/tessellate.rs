@@ -6,11 +6,9 @@ use std::time::{Duration, Instant};
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::edges::{
-    self, lerp, CurveIncidence, DetHashMap, Patch, PatchKind, PatchRef, PointRef, Skeleton,
-};
+use super::edges::{self, lerp, Patch, PatchKind, PatchRef, PointRef, Skeleton};
 use super::options::TessOptions;
-use super::pattern::{self, BoundaryPoint, VRef, INTERIOR};
+use super::pattern::{self, BoundaryPoint, FlipScratch, PatchPattern, VRef, INTERIOR};
 use super::rates::{curve_segments, to_rate, CURVE_SAMPLES};
 use super::{LimitSample, LimitSurface};
 use crate::geometry::{SurfaceParam, TriMesh};
@@ -122,8 +120,17 @@ struct SharedVertices {
     count: u32,
 }
 
+/// Per-thread buffers for batches of evaluations.
+#[derive(Default)]
+struct EvalScratch {
+    uvs: Vec<[f32; 2]>,
+    samples: Vec<LimitSample>,
+}
+
 impl SharedVertices {
-    /// Evaluates every shared point and curve point once, from its canonical incidence.
+    /// Evaluates every shared point and curve point once, from its canonical incidence
+    /// (and each other face's normal there, to find creases); a curve's points are
+    /// evaluated as one batch per incidence.
     fn evaluate(surface: &dyn LimitSurface, skeleton: &Skeleton, rates: &[u32]) -> SharedVertices {
         let points: Vec<PointVertices> = skeleton
             .points
@@ -142,19 +149,68 @@ impl SharedVertices {
             .curves
             .par_iter()
             .zip(rates.par_iter())
-            .map(|(c, &rate)| {
+            .map_init(EvalScratch::default, |scratch, (c, &rate)| {
                 let slots = c.incidences.len();
                 let inner = rate as usize - 1;
-                let mut copies = Vec::new();
+                let mut copies = Vec::with_capacity(inner);
                 let mut index = vec![0u32; slots * inner];
-                let mut copy_of_slot = Vec::with_capacity(slots);
-                for k in 1..rate {
-                    let t = k as f32 / rate as f32;
-                    copy_of_slot.clear();
-                    let incidences = c.incidences.iter().map(|i| (i.patch, i.uv_at(t)));
-                    cluster(surface, incidences, &mut copies, &mut copy_of_slot);
-                    for (slot, &copy) in copy_of_slot.iter().enumerate() {
-                        index[slot * inner + k as usize - 1] = copy;
+                if inner == 0 {
+                    return CurveVertices { copies, index };
+                }
+                // samples[slot * inner + k − 1], for the first slot of each face only
+                // (patches of one face share a vertex).
+                scratch.samples.clear();
+                let mut first_of_face: Vec<usize> = Vec::with_capacity(slots);
+                for (slot, inc) in c.incidences.iter().enumerate() {
+                    let earlier = c.incidences[..slot]
+                        .iter()
+                        .position(|i| i.patch.face == inc.patch.face);
+                    first_of_face.push(earlier.unwrap_or(slot));
+                    if earlier.is_some() {
+                        let nan = scratch.samples[0];
+                        scratch.samples.extend(std::iter::repeat_n(nan, inner));
+                        continue;
+                    }
+                    scratch.uvs.clear();
+                    scratch
+                        .uvs
+                        .extend((1..rate).map(|k| inc.uv_at(k as f32 / rate as f32)));
+                    let at = inc.patch;
+                    surface.evaluate_many(
+                        at.face as usize,
+                        at.subface,
+                        &scratch.uvs,
+                        &mut scratch.samples,
+                    );
+                }
+                for k in 0..inner {
+                    let first_copy = copies.len();
+                    let position = scratch.samples[k].position;
+                    for slot in 0..slots {
+                        let owner = first_of_face[slot];
+                        if owner != slot {
+                            index[slot * inner + k] = index[owner * inner + k];
+                            continue;
+                        }
+                        let sample = &scratch.samples[slot * inner + k];
+                        let found = copies[first_copy..].iter().position(|c: &Vertex| {
+                            c.normal.dot(sample.normal) >= SMOOTH_NORMAL_COS
+                        });
+                        index[slot * inner + k] = match found {
+                            Some(j) => (first_copy + j) as u32,
+                            None => {
+                                let inc = &c.incidences[slot];
+                                copies.push(Vertex {
+                                    position,
+                                    normal: sample.normal,
+                                    param: param(
+                                        inc.patch,
+                                        inc.uv_at((k + 1) as f32 / rate as f32),
+                                    ),
+                                });
+                                (copies.len() - 1) as u32
+                            }
+                        };
                     }
                 }
                 CurveVertices { copies, index }
@@ -189,17 +245,6 @@ impl SharedVertices {
         self.curve_base[c] + self.curves[c].index[slot as usize * inner + k as usize - 1]
     }
 
-    fn position(&self, v: u32) -> Vec3 {
-        let find = |bases: &[u32]| bases.partition_point(|&b| b <= v) - 1;
-        if v < self.curve_base.first().copied().unwrap_or(self.count) {
-            let i = find(&self.point_base);
-            self.points[i].copies[(v - self.point_base[i]) as usize].position
-        } else {
-            let i = find(&self.curve_base);
-            self.curves[i].copies[(v - self.curve_base[i]) as usize].position
-        }
-    }
-
     fn crease_duplicates(&self, rates: &[u32]) -> usize {
         let at_points: usize = self.points.iter().map(|p| p.copies.len() - 1).sum();
         let on_curves: usize = self
@@ -217,90 +262,287 @@ impl SharedVertices {
     }
 }
 
-fn curve_samples(surface: &dyn LimitSurface, canonical: &CurveIncidence) -> [Vec3; CURVE_SAMPLES] {
-    std::array::from_fn(|i| {
-        let t = i as f32 / (CURVE_SAMPLES - 1) as f32;
-        eval(surface, canonical.patch, canonical.uv_at(t)).position
-    })
+/// Rates measured by one patch: its inner rates, and the rate of every curve it is the
+/// canonical incidence of (at most two halves per edge).
+struct PatchRates {
+    inner: (u32, u32),
+    owned: [(u32, u32); 8],
+    owned_count: usize,
 }
 
-/// The fractional rates of a patch's interior, from its mid-lines, per direction.
-fn inner_segments(surface: &dyn LimitSurface, patch: &Patch, opts: &TessOptions) -> (f32, f32) {
-    let line = |a: [f32; 2], b: [f32; 2]| {
-        let samples: [Vec3; CURVE_SAMPLES] = std::array::from_fn(|i| {
-            let t = i as f32 / (CURVE_SAMPLES - 1) as f32;
-            eval(
-                surface,
-                patch.at,
-                [lerp(a[0], b[0], t), lerp(a[1], b[1], t)],
-            )
-            .position
-        });
-        curve_segments(&samples, opts)
-    };
-    match patch.kind {
-        PatchKind::Quad => (line([0.0, 0.5], [1.0, 0.5]), line([0.5, 0.0], [0.5, 1.0])),
-        PatchKind::Triangle => {
-            // Each mid-line is half as long as the edge it parallels.
-            let n = 2.0
-                * line([0.5, 0.0], [0.0, 0.5])
-                    .max(line([0.5, 0.0], [0.5, 0.5]))
-                    .max(line([0.0, 0.5], [0.5, 0.5]));
-            (n, n)
+/// Measures a patch in one batch of evaluations: the limit curves it owns (canonical
+/// incidence, [`CURVE_SAMPLES`] points each) and its mid-lines.
+fn measure_patch(
+    surface: &dyn LimitSurface,
+    skeleton: &Skeleton,
+    patch: &Patch,
+    opts: &TessOptions,
+    scratch: &mut EvalScratch,
+) -> PatchRates {
+    let max_rate = opts.max_rate();
+    let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
+    let uvs = &mut scratch.uvs;
+    uvs.clear();
+    let mut owned = [(0u32, 0u32); 8];
+    let mut owned_count = 0;
+    for piece in patch.edges.iter().flat_map(|e| &e.pieces) {
+        if piece.slot == 0 {
+            let canonical = &skeleton.curves[piece.curve as usize].incidences[0];
+            uvs.extend((0..CURVE_SAMPLES).map(|i| canonical.uv_at(t_of(i))));
+            owned[owned_count].0 = piece.curve;
+            owned_count += 1;
         }
+    }
+    let line = |uvs: &mut Vec<[f32; 2]>, a: [f32; 2], b: [f32; 2]| {
+        uvs.extend((0..CURVE_SAMPLES).map(|i| {
+            let t = t_of(i);
+            [lerp(a[0], b[0], t), lerp(a[1], b[1], t)]
+        }))
+    };
+    let lines = match patch.kind {
+        PatchKind::Quad => {
+            line(uvs, [0.0, 0.5], [1.0, 0.5]);
+            line(uvs, [0.5, 0.0], [0.5, 1.0]);
+            2
+        }
+        PatchKind::Triangle => {
+            line(uvs, [0.5, 0.0], [0.0, 0.5]);
+            line(uvs, [0.5, 0.0], [0.5, 0.5]);
+            line(uvs, [0.0, 0.5], [0.5, 0.5]);
+            3
+        }
+    };
+    scratch.samples.clear();
+    let at = patch.at;
+    surface.evaluate_many(at.face as usize, at.subface, uvs, &mut scratch.samples);
+    let segments: Vec<f32> = scratch
+        .samples
+        .chunks_exact(CURVE_SAMPLES)
+        .map(|chunk| {
+            let points: [Vec3; CURVE_SAMPLES] = std::array::from_fn(|i| chunk[i].position);
+            curve_segments(&points, opts)
+        })
+        .collect();
+    for (o, &s) in owned[..owned_count].iter_mut().zip(&segments) {
+        o.1 = to_rate(s, max_rate);
+    }
+    let mid = &segments[owned_count..owned_count + lines];
+    let (su, sv) = if lines == 2 {
+        (mid[0], mid[1])
+    } else {
+        // Each mid-line is half as long as the edge it parallels.
+        let n = 2.0 * mid[0].max(mid[1]).max(mid[2]);
+        (n, n)
+    };
+    PatchRates {
+        inner: (to_rate(su, max_rate), to_rate(sv, max_rate)),
+        owned,
+        owned_count,
     }
 }
 
-/// The boundary of a patch: per patch edge, the shared vertices from corner k to
-/// corner k+1 (inclusive) with this patch's (u, v) for each.
+/// Per-thread buffers for dicing patches.
+#[derive(Default)]
+struct DiceScratch {
+    /// The patch boundary edge by edge, each including both corners; vertices are
+    /// patch-local loop indices into `loop_vertices`.
+    boundary: Vec<BoundaryPoint>,
+    /// Global vertex and position of each boundary loop point.
+    loop_vertices: Vec<u32>,
+    loop_positions: Vec<Vec3>,
+    loop_uvs: Vec<[f32; 2]>,
+    pattern: PatchPattern,
+    flips: FlipScratch,
+    eval: EvalScratch,
+    triangles: Vec<[VRef; 3]>,
+}
+
+/// Fills `s.boundary` (edge k is `s.boundary[starts[k]..starts[k + 1]]`) and the loop.
 fn patch_boundary(
     patch: &Patch,
     skeleton: &Skeleton,
     rates: &[u32],
     shared: &SharedVertices,
-) -> Vec<Vec<BoundaryPoint>> {
+    shared_positions: &[Vec3],
+    s: &mut DiceScratch,
+) -> [usize; 5] {
+    s.boundary.clear();
+    s.loop_vertices.clear();
+    s.loop_positions.clear();
+    s.loop_uvs.clear();
     let corner_uvs = patch.kind.corner_uvs();
     let n = patch.corners.len();
-    (0..n)
-        .map(|k| {
-            let (uv_start, uv_end) = (corner_uvs[k], corner_uvs[(k + 1) % n]);
-            let mut line = vec![BoundaryPoint {
-                vertex: shared.point_vertex(patch.corners[k]),
-                uv: uv_start,
-            }];
-            let edge = &patch.edges[k];
-            for (p, piece) in edge.pieces.iter().enumerate() {
-                if let (true, Some(m)) = (p > 0, edge.midpoint) {
-                    line.push(BoundaryPoint {
-                        vertex: shared.point_vertex(m),
-                        uv: [
-                            0.5 * (uv_start[0] + uv_end[0]),
-                            0.5 * (uv_start[1] + uv_end[1]),
-                        ],
-                    });
-                }
-                let rate = rates[piece.curve as usize];
-                let incidence =
-                    &skeleton.curves[piece.curve as usize].incidences[piece.slot as usize];
-                let mut push = |k: u32| {
-                    line.push(BoundaryPoint {
-                        vertex: shared.curve_vertex(piece.curve, rate, piece.slot, k),
-                        uv: incidence.uv_at(k as f32 / rate as f32),
-                    })
-                };
-                if piece.reversed {
-                    (1..rate).rev().for_each(&mut push);
-                } else {
-                    (1..rate).for_each(&mut push);
-                }
+    let mut starts = [0usize; 5];
+    let push = |s: &mut DiceScratch, vertex: u32, uv: [f32; 2]| {
+        s.boundary.push(BoundaryPoint {
+            vertex: s.loop_vertices.len() as u32,
+            uv,
+        });
+        s.loop_vertices.push(vertex);
+        s.loop_positions.push(shared_positions[vertex as usize]);
+        s.loop_uvs.push(uv);
+    };
+    for k in 0..n {
+        starts[k] = s.boundary.len();
+        let (uv_start, uv_end) = (corner_uvs[k], corner_uvs[(k + 1) % n]);
+        push(s, shared.point_vertex(patch.corners[k]), uv_start);
+        let edge = &patch.edges[k];
+        for (p, piece) in edge.pieces.iter().enumerate() {
+            if let (true, Some(m)) = (p > 0, edge.midpoint) {
+                let uv = [
+                    0.5 * (uv_start[0] + uv_end[0]),
+                    0.5 * (uv_start[1] + uv_end[1]),
+                ];
+                push(s, shared.point_vertex(m), uv);
             }
-            line.push(BoundaryPoint {
-                vertex: shared.point_vertex(patch.corners[(k + 1) % n]),
-                uv: uv_end,
-            });
-            line
-        })
-        .collect()
+            let rate = rates[piece.curve as usize];
+            let incidence = &skeleton.curves[piece.curve as usize].incidences[piece.slot as usize];
+            let mut point = |k: u32| {
+                let vertex = shared.curve_vertex(piece.curve, rate, piece.slot, k);
+                push(s, vertex, incidence.uv_at(k as f32 / rate as f32));
+            };
+            if piece.reversed {
+                (1..rate).rev().for_each(&mut point);
+            } else {
+                (1..rate).for_each(&mut point);
+            }
+        }
+        // The end corner is the next edge's first loop point (the first one for the last).
+        let end = if k + 1 == n {
+            0
+        } else {
+            s.loop_vertices.len() as u32
+        };
+        s.boundary.push(BoundaryPoint {
+            vertex: end,
+            uv: uv_end,
+        });
+    }
+    starts[n] = s.boundary.len();
+    starts
+}
+
+/// Where one patch writes: its interior vertices and its triangles in the output.
+struct PatchOut<'a> {
+    positions: &'a mut [Vec3],
+    normals: &'a mut [Vec3],
+    params: &'a mut [SurfaceParam],
+    triangles: &'a mut [[u32; 3]],
+    /// Global index of the first interior vertex.
+    first_vertex: u32,
+}
+
+impl<'a> PatchOut<'a> {
+    /// The first `vertices` vertices and `triangles` triangles, and the rest.
+    fn split(self, vertices: usize, triangles: usize) -> (PatchOut<'a>, PatchOut<'a>) {
+        let (p, p_rest) = self.positions.split_at_mut(vertices);
+        let (n, n_rest) = self.normals.split_at_mut(vertices);
+        let (q, q_rest) = self.params.split_at_mut(vertices);
+        let (t, t_rest) = self.triangles.split_at_mut(triangles);
+        let first_vertex = self.first_vertex;
+        (
+            PatchOut {
+                positions: p,
+                normals: n,
+                params: q,
+                triangles: t,
+                first_vertex,
+            },
+            PatchOut {
+                positions: p_rest,
+                normals: n_rest,
+                params: q_rest,
+                triangles: t_rest,
+                first_vertex: first_vertex + vertices as u32,
+            },
+        )
+    }
+}
+
+/// Dices one patch straight into the output: interior vertices evaluated as one batch
+/// (grid rows share their v), ring triangles flipped, grid cells split along their
+/// shorter diagonal.
+#[allow(clippy::too_many_arguments)]
+fn dice_patch(
+    surface: &dyn LimitSurface,
+    patch: &Patch,
+    inner: (u32, u32),
+    skeleton: &Skeleton,
+    rates: &[u32],
+    shared: &SharedVertices,
+    shared_positions: &[Vec3],
+    s: &mut DiceScratch,
+    out: PatchOut,
+) {
+    let starts = patch_boundary(patch, skeleton, rates, shared, shared_positions, s);
+    let n = patch.corners.len();
+    let edges: [&[BoundaryPoint]; 4] = std::array::from_fn(|k| {
+        if k < n {
+            &s.boundary[starts[k]..starts[k + 1]]
+        } else {
+            &[]
+        }
+    });
+    pattern::triangulate_into(patch.kind, &edges[..n], inner, &mut s.pattern);
+    let pat = &s.pattern;
+    s.eval.samples.clear();
+    let at = patch.at;
+    surface.evaluate_many(
+        at.face as usize,
+        at.subface,
+        &pat.interior_uvs,
+        &mut s.eval.samples,
+    );
+    let samples = &s.eval.samples;
+    for (i, (sample, &uv)) in samples.iter().zip(&pat.interior_uvs).enumerate() {
+        out.positions[i] = sample.position;
+        out.normals[i] = sample.normal;
+        out.params[i] = param(at, uv);
+    }
+    let loop_positions = &s.loop_positions;
+    let position = |v: VRef| {
+        if v & INTERIOR != 0 {
+            samples[(v & !INTERIOR) as usize].position
+        } else {
+            loop_positions[v as usize]
+        }
+    };
+    let loop_uvs = &s.loop_uvs;
+    let uv = |v: VRef| {
+        if v & INTERIOR != 0 {
+            pat.interior_uvs[(v & !INTERIOR) as usize]
+        } else {
+            loop_uvs[v as usize]
+        }
+    };
+    // Flips only among the ring (stitched) triangles, where long diagonals arise (e.g.
+    // the acute centre corner of an n-gon sub-face); grid cells are split along their
+    // shorter diagonal below.
+    let triangles = &mut s.triangles;
+    triangles.clear();
+    triangles.extend_from_slice(&pat.triangles);
+    pattern::flip_long_edges(triangles, position, uv, &mut s.flips);
+    triangles.extend(&pat.grid_triangles);
+    for q in &pat.quads {
+        let p = q.map(position);
+        if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
+            triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
+        } else {
+            triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
+        }
+    }
+    let resolve = |v: VRef| {
+        if v & INTERIOR != 0 {
+            out.first_vertex + (v & !INTERIOR)
+        } else {
+            s.loop_vertices[v as usize]
+        }
+    };
+    for (o, t) in out.triangles.iter_mut().zip(triangles.iter()) {
+        *o = t.map(resolve);
+    }
+    debug_assert_eq!(out.triangles.len(), triangles.len());
+    debug_assert_eq!(out.positions.len(), samples.len());
 }
 
 /// Upper bound on the vertices of all patches (boundaries included), from the rates
@@ -332,92 +574,32 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
         .sum()
 }
 
-/// Dices one patch: its interior vertices (local) and triangles (shared vertices by
-/// global index, interior ones flagged with [`INTERIOR`]).
-fn dice_patch(
-    surface: &dyn LimitSurface,
-    patch: &Patch,
-    inner: (u32, u32),
-    skeleton: &Skeleton,
-    rates: &[u32],
-    shared: &SharedVertices,
-) -> (Vec<Vertex>, Vec<[VRef; 3]>) {
-    let boundary = patch_boundary(patch, skeleton, rates, shared);
-    let pat = pattern::triangulate(patch.kind, &boundary, inner);
-    let vertices: Vec<Vertex> = pat
-        .interior_uvs
-        .iter()
-        .map(|&uv| {
-            let s = eval(surface, patch.at, uv);
-            Vertex {
-                position: s.position,
-                normal: s.normal,
-                param: param(patch.at, uv),
-            }
-        })
-        .collect();
-    let mut triangles = pat.triangles;
-    // Flips only among the ring (stitched) triangles, where long diagonals arise (e.g.
-    // the acute centre corner of an n-gon sub-face); grid cells are split along their
-    // shorter diagonal below.
-    let mut on_boundary: DetHashMap<VRef, (Vec3, [f32; 2])> = DetHashMap::default();
-    for p in boundary.iter().flatten() {
-        on_boundary.insert(p.vertex, (shared.position(p.vertex), p.uv));
-    }
-    let local = |v: VRef| &vertices[(v & !INTERIOR) as usize];
-    let position = |v: VRef| {
-        if v & INTERIOR != 0 {
-            local(v).position
-        } else {
-            on_boundary[&v].0
-        }
-    };
-    let uv = |v: VRef| {
-        if v & INTERIOR != 0 {
-            local(v).param.uv
-        } else {
-            on_boundary[&v].1
-        }
-    };
-    pattern::flip_long_edges(&mut triangles, &position, &uv);
-    triangles.reserve(pat.grid_triangles.len() + 2 * pat.quads.len());
-    triangles.extend(&pat.grid_triangles);
-    for q in &pat.quads {
-        let p = q.map(position);
-        if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
-            triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
-        } else {
-            triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
-        }
-    }
-    (vertices, triangles)
-}
+/// Patches per parallel job when dicing (each job writes one contiguous output range).
+const DICE_CHUNK: usize = 64;
 
 /// Tessellates every non-hole face of `surface`.
 pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tessellation> {
     let start = Instant::now();
     opts.validate()?;
-    let max_rate = opts.max_rate();
     let skeleton = edges::build(surface)?;
 
     // 1. Rates: each curve from its canonical incidence (so both sides agree), each
-    //    patch interior from its mid-lines.
-    let rates: Vec<u32> = skeleton
-        .curves
-        .par_iter()
-        .map(|c| {
-            let samples = curve_samples(surface, &c.incidences[0]);
-            to_rate(curve_segments(&samples, opts), max_rate)
-        })
-        .collect();
-    let inner_rates: Vec<(u32, u32)> = skeleton
+    //    patch interior from its mid-lines; one batch of evaluations per patch.
+    let measured: Vec<PatchRates> = skeleton
         .patches
         .par_iter()
-        .map(|patch| {
-            let (su, sv) = inner_segments(surface, patch, opts);
-            (to_rate(su, max_rate), to_rate(sv, max_rate))
+        .map_init(EvalScratch::default, |scratch, patch| {
+            measure_patch(surface, &skeleton, patch, opts, scratch)
         })
         .collect();
+    let mut rates = vec![1u32; skeleton.curves.len()];
+    for m in &measured {
+        for &(curve, rate) in &m.owned[..m.owned_count] {
+            rates[curve as usize] = rate;
+        }
+    }
+    let inner_rates: Vec<(u32, u32)> = measured.iter().map(|m| m.inner).collect();
+    drop(measured);
     // Bound the output before anything large is allocated: vertex indices (and the
     // interior flag bit) must fit in 31 bits.
     let bound = vertex_bound(&skeleton.patches, &inner_rates, &rates);
@@ -432,40 +614,79 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     //    copy their position bits).
     let shared = SharedVertices::evaluate(surface, &skeleton, &rates);
 
-    // 3. Patches, in parallel; interior vertices local to each patch.
-    let patterns: Vec<(Vec<Vertex>, Vec<[VRef; 3]>)> = skeleton
+    // 3. Exact output sizes per patch, so every patch writes its own range of
+    //    pre-sized buffers: shared vertices first, then each patch's interior, in face
+    //    order (the same layout for any thread count).
+    let sizes: Vec<(usize, usize)> = skeleton
         .patches
-        .par_iter()
-        .zip(inner_rates.par_iter())
-        .map(|(patch, &inner)| dice_patch(surface, patch, inner, &skeleton, &rates, &shared))
-        .collect();
-
-    // 4. Assembly in face order: shared vertices, then each patch's interior.
-    let interior_total: usize = patterns.iter().map(|(v, _)| v.len()).sum();
-    let triangle_total: usize = patterns.iter().map(|(_, t)| t.len()).sum();
-    let vertex_total = shared.count as usize + interior_total;
-    let mut positions = Vec::with_capacity(vertex_total);
-    let mut normals = Vec::with_capacity(vertex_total);
-    let mut params = Vec::with_capacity(vertex_total);
-    let mut push = |v: &Vertex| {
-        positions.push(v.position);
-        normals.push(v.normal);
-        params.push(v.param);
-    };
-    shared.all().for_each(&mut push);
-    let mut triangles = Vec::with_capacity(triangle_total);
-    let mut base = shared.count;
-    for (verts, tris) in &patterns {
-        verts.iter().for_each(&mut push);
-        let resolve = |v: VRef| {
-            if v & INTERIOR != 0 {
-                base + (v & !INTERIOR)
-            } else {
-                v
+        .iter()
+        .zip(&inner_rates)
+        .map(|(patch, &inner)| {
+            let mut edge_rates = [0u32; 4];
+            for (r, e) in edge_rates.iter_mut().zip(&patch.edges) {
+                *r = e.pieces.iter().map(|p| rates[p.curve as usize]).sum();
             }
+            pattern::sizes(patch.kind, &edge_rates[..patch.edges.len()], inner)
+        })
+        .collect();
+    let shared_count = shared.count as usize;
+    let vertex_total = shared_count + sizes.iter().map(|s| s.0).sum::<usize>();
+    let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
+    let mut positions = vec![Vec3::ZERO; vertex_total];
+    let mut normals = vec![Vec3::ZERO; vertex_total];
+    let unset = SurfaceParam {
+        face: 0,
+        subface: None,
+        uv: [0.0; 2],
+    };
+    let mut params = vec![unset; vertex_total];
+    let mut triangles = vec![[0u32; 3]; triangle_total];
+    for (i, v) in shared.all().enumerate() {
+        positions[i] = v.position;
+        normals[i] = v.normal;
+        params[i] = v.param;
+    }
+
+    // 4. Patches, in parallel chunks, each writing its own output range.
+    {
+        let (shared_positions, patch_positions) = positions.split_at_mut(shared_count);
+        let shared_positions: &[Vec3] = shared_positions;
+        let mut rest = PatchOut {
+            positions: patch_positions,
+            normals: &mut normals[shared_count..],
+            params: &mut params[shared_count..],
+            triangles: &mut triangles[..],
+            first_vertex: shared.count,
         };
-        triangles.extend(tris.iter().map(|t| t.map(resolve)));
-        base += verts.len() as u32;
+        let mut jobs = Vec::with_capacity(skeleton.patches.len().div_ceil(DICE_CHUNK));
+        for first in (0..skeleton.patches.len()).step_by(DICE_CHUNK) {
+            let range = first..(first + DICE_CHUNK).min(skeleton.patches.len());
+            let (nv, nt) = sizes[range.clone()]
+                .iter()
+                .fold((0, 0), |(v, t), s| (v + s.0, t + s.1));
+            let out;
+            (out, rest) = rest.split(nv, nt);
+            jobs.push((range, out));
+        }
+        jobs.into_par_iter()
+            .for_each_init(DiceScratch::default, |scratch, (range, mut rest)| {
+                for p in range {
+                    let (nv, nt) = sizes[p];
+                    let out;
+                    (out, rest) = rest.split(nv, nt);
+                    dice_patch(
+                        surface,
+                        &skeleton.patches[p],
+                        inner_rates[p],
+                        &skeleton,
+                        &rates,
+                        &shared,
+                        shared_positions,
+                        scratch,
+                        out,
+                    );
+                }
+            });
     }
 
     let stats = TessStats {
