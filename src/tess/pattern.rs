@@ -33,8 +33,26 @@ pub struct PatchPattern {
     pub triangles: Vec<[VRef; 3]>,
     pub grid_triangles: Vec<[VRef; 3]>,
     pub quads: Vec<[VRef; 4]>,
+    /// Per ring triangle, its edge (0 or 1) shared with the next ring triangle; edge 2
+    /// is shared with the previous one (see [`stitch`]).
+    pub ring_next: Vec<u8>,
+    pub ring: Ring,
     /// Scratch: the inner side being stitched.
     side: Vec<BoundaryPoint>,
+}
+
+/// How the ring triangles of a pattern neighbour each other.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Ring {
+    /// Each shares an edge with the next, the last with the first, and no other edge
+    /// with a ring triangle (the zipped strips around a grid of at least 2 × 2 points,
+    /// or a fan around one centre).
+    Closed,
+    /// The same without the last–first link (one strip between two opposite edges).
+    Open,
+    /// Anything else (an inner grid one point wide, whose strips meet across it).
+    #[default]
+    General,
 }
 
 impl PatchPattern {
@@ -43,6 +61,8 @@ impl PatchPattern {
         self.triangles.clear();
         self.grid_triangles.clear();
         self.quads.clear();
+        self.ring_next.clear();
+        self.ring = Ring::General;
         self.side.clear();
     }
 }
@@ -121,7 +141,8 @@ fn quad(edges: &[&[BoundaryPoint]], nu: u32, nv: u32, out: &mut PatchPattern) {
             (edges[1], edges[3], [0.0, 1.0])
         };
         out.side.extend(across.iter().rev());
-        stitch(from, &out.side, dir, &mut out.triangles);
+        stitch(from, &out.side, dir, &mut out.triangles, &mut out.ring_next);
+        out.ring = Ring::Open;
         return;
     }
     // Interior grid points (i, j), 1 ≤ i ≤ nu−1, 1 ≤ j ≤ nv−1.
@@ -157,14 +178,27 @@ fn quad(edges: &[&[BoundaryPoint]], nu: u32, nv: u32, out: &mut PatchPattern) {
             2 => out.side.extend((1..nu).rev().map(|i| at(i, nv - 1))),
             _ => out.side.extend((1..nv).rev().map(|j| at(1, j))),
         }
-        stitch(edges[k], &out.side, *dir, &mut out.triangles);
+        stitch(
+            edges[k],
+            &out.side,
+            *dir,
+            &mut out.triangles,
+            &mut out.ring_next,
+        );
     }
+    out.ring = if nu == 2 || nv == 2 {
+        Ring::General
+    } else {
+        Ring::Closed
+    };
 }
 
 fn triangle(edges: &[&[BoundaryPoint]], n: u32, out: &mut PatchPattern) {
     if n == 1 {
         out.triangles
             .push([edges[0][0].vertex, edges[1][0].vertex, edges[2][0].vertex]);
+        out.ring_next.push(0);
+        out.ring = Ring::Open;
         return;
     }
     let dirs = [[1.0, 0.0], [-1.0, 1.0], [0.0, -1.0]];
@@ -176,8 +210,15 @@ fn triangle(edges: &[&[BoundaryPoint]], n: u32, out: &mut PatchPattern) {
             uv: out.interior_uvs[0],
         }];
         for k in 0..3 {
-            stitch(edges[k], &centre, dirs[k], &mut out.triangles);
+            stitch(
+                edges[k],
+                &centre,
+                dirs[k],
+                &mut out.triangles,
+                &mut out.ring_next,
+            );
         }
+        out.ring = Ring::Closed;
         return;
     }
     // Interior grid points (i, j): i, j ≥ 1, i + j ≤ n − 1, stored row by row (j).
@@ -212,14 +253,30 @@ fn triangle(edges: &[&[BoundaryPoint]], n: u32, out: &mut PatchPattern) {
             1 => out.side.extend((1..n - 1).map(|j| at(n - 1 - j, j))),
             _ => out.side.extend((1..n - 1).rev().map(|j| at(1, j))),
         }
-        stitch(edges[k], &out.side, *dir, &mut out.triangles);
+        stitch(
+            edges[k],
+            &out.side,
+            *dir,
+            &mut out.triangles,
+            &mut out.ring_next,
+        );
     }
+    out.ring = Ring::Closed;
 }
 
 /// Zips the outer polyline `a` to the inner polyline `b` (both running along `dir`,
 /// the region lying to the left of `a`): advance along whichever side's next segment
 /// has the earlier midpoint, so triangles stay as even as the two rates allow.
-fn stitch(a: &[BoundaryPoint], b: &[BoundaryPoint], dir: [f32; 2], tris: &mut Vec<[VRef; 3]>) {
+///
+/// Each triangle shares its edge 2 with the previous one and edge 1 (after advancing
+/// `a`) or 0 (after advancing `b`) with the next, recorded in `next`.
+fn stitch(
+    a: &[BoundaryPoint],
+    b: &[BoundaryPoint],
+    dir: [f32; 2],
+    tris: &mut Vec<[VRef; 3]>,
+    next: &mut Vec<u8>,
+) {
     let s = |p: &BoundaryPoint| p.uv[0] * dir[0] + p.uv[1] * dir[1];
     let (mut i, mut j) = (0, 0);
     while i + 1 < a.len() || j + 1 < b.len() {
@@ -232,9 +289,11 @@ fn stitch(a: &[BoundaryPoint], b: &[BoundaryPoint], dir: [f32; 2], tris: &mut Ve
         };
         if advance_a {
             tris.push([a[i].vertex, a[i + 1].vertex, b[j].vertex]);
+            next.push(1);
             i += 1;
         } else {
             tris.push([a[i].vertex, b[j + 1].vertex, b[j].vertex]);
+            next.push(0);
             j += 1;
         }
     }
@@ -313,6 +372,27 @@ impl FlipScratch {
     }
 }
 
+impl FlipScratch {
+    /// Adjacency of a chain of triangles, each sharing edge `next[t]` with its successor
+    /// and edge 2 with its predecessor.
+    fn chain_adjacency(&mut self, next: &[u8], closed: bool) {
+        let n = next.len();
+        self.neighbour.clear();
+        self.neighbour.resize(3 * n, NONE);
+        for (t, &k) in next.iter().enumerate() {
+            let succ = if t + 1 < n {
+                t + 1
+            } else if closed && n > 1 {
+                0
+            } else {
+                continue;
+            };
+            self.neighbour[3 * t + k as usize] = succ as u32;
+            self.neighbour[3 * succ + 2] = t as u32;
+        }
+    }
+}
+
 /// Edge flips towards shorter 3D diagonals, inside one patch: an edge shared by two of
 /// the patch's triangles is replaced by the other diagonal of their quad when that is
 /// shorter on the surface and the quad is strictly convex in (u, v) (so the result is
@@ -325,11 +405,41 @@ pub fn flip_long_edges(
     uv: impl Fn(VRef) -> [f32; 2],
     scratch: &mut FlipScratch,
 ) {
-    for _pass in 0..2 {
-        if !scratch.adjacency(triangles) {
-            return; // not a manifold patch (degenerate input): leave it alone
+    if !scratch.adjacency(triangles) {
+        return; // not a manifold patch (degenerate input): leave it alone
+    }
+    flip_with_adjacency(triangles, position, uv, scratch);
+}
+
+/// [`flip_long_edges`] on the ring triangles of `pattern` (`triangles` is
+/// `pattern.triangles`, copied), with their adjacency read off the zipper instead of
+/// searched for where the pattern knows it. Same result.
+pub fn flip_ring_edges(
+    pattern: &PatchPattern,
+    triangles: &mut [[VRef; 3]],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+    scratch: &mut FlipScratch,
+) {
+    match pattern.ring {
+        Ring::General => flip_long_edges(triangles, position, uv, scratch),
+        ring => {
+            scratch.chain_adjacency(&pattern.ring_next, ring == Ring::Closed);
+            flip_with_adjacency(triangles, position, uv, scratch);
         }
-        let touched = &mut scratch.touched;
+    }
+}
+
+/// The flips, given `scratch.neighbour`, which each flip keeps up to date.
+fn flip_with_adjacency(
+    triangles: &mut [[VRef; 3]],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+    scratch: &mut FlipScratch,
+) {
+    let nb = &mut scratch.neighbour;
+    let touched = &mut scratch.touched;
+    for _pass in 0..2 {
         touched.clear();
         touched.resize(triangles.len(), false);
         let mut flipped = false;
@@ -340,17 +450,20 @@ pub fn flip_long_edges(
                 }
                 let tri = triangles[t];
                 let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
-                let other = scratch.neighbour[3 * t + k];
+                let other = nb[3 * t + k];
                 if other == NONE || touched[other as usize] {
                     continue;
                 }
-                let o = triangles[other as usize];
+                let other = other as usize;
+                let o = triangles[other];
                 let Some(d) = o.iter().copied().find(|&v| v != a && v != b) else {
                     continue;
                 };
                 // The neighbour must run b → a (consistent winding).
-                let ok_winding = (0..3).any(|j| o[j] == b && o[(j + 1) % 3] == a);
-                if !ok_winding || c == d {
+                let Some(j) = (0..3).find(|&j| o[j] == b && o[(j + 1) % 3] == a) else {
+                    continue;
+                };
+                if c == d {
                     continue;
                 }
                 let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
@@ -371,10 +484,35 @@ pub fn flip_long_edges(
                 if !crosses {
                     continue;
                 }
+                // Neighbours across the quad's four sides, before the flip.
+                let n_bc = nb[3 * t + (k + 1) % 3];
+                let n_ca = nb[3 * t + (k + 2) % 3];
+                let n_ad = nb[3 * other + (j + 1) % 3];
+                let n_db = nb[3 * other + (j + 2) % 3];
                 triangles[t] = [a, d, c];
-                triangles[other as usize] = [d, b, c];
+                triangles[other] = [d, b, c];
+                nb[3 * t..3 * t + 3].copy_from_slice(&[n_ad, other as u32, n_ca]);
+                nb[3 * other..3 * other + 3].copy_from_slice(&[n_db, n_bc, t as u32]);
+                // n_ad used to neighbour `other`, n_bc used to neighbour t (both found
+                // before either changes: they may be one triangle).
+                let slot = |nb: &[u32], tri: u32, of: usize| {
+                    (tri != NONE)
+                        .then(|| {
+                            (0..3)
+                                .map(|m| 3 * tri as usize + m)
+                                .find(|&e| nb[e] == of as u32)
+                        })
+                        .flatten()
+                };
+                let (e_ad, e_bc) = (slot(nb, n_ad, other), slot(nb, n_bc, t));
+                if let Some(e) = e_ad {
+                    nb[e] = t as u32;
+                }
+                if let Some(e) = e_bc {
+                    nb[e] = other as u32;
+                }
                 touched[t] = true;
-                touched[other as usize] = true;
+                touched[other] = true;
                 flipped = true;
             }
         }
@@ -455,6 +593,32 @@ mod tests {
         for q in &pattern.quads {
             triangles.push([q[0], q[1], q[2]]);
             triangles.push([q[0], q[2], q[3]]);
+        }
+        if flip {
+            // The ring's own adjacency gives the same flips as the searched one.
+            let embed = |uv: [f32; 2]| {
+                glam::Vec3::new(
+                    4.0 * uv[0],
+                    uv[1],
+                    (3.0 * uv[0]).sin() * (2.0 * uv[1]).cos(),
+                )
+            };
+            let mut scratch = FlipScratch::default();
+            let (mut searched, mut zipped) = (pattern.triangles.clone(), pattern.triangles.clone());
+            flip_long_edges(
+                &mut searched,
+                |v| embed(uv_of[&v]),
+                |v| uv_of[&v],
+                &mut scratch,
+            );
+            flip_ring_edges(
+                &pattern,
+                &mut zipped,
+                |v| embed(uv_of[&v]),
+                |v| uv_of[&v],
+                &mut scratch,
+            );
+            assert_eq!(searched, zipped, "{kind:?} {rates:?} {inner:?}");
         }
         if flip {
             let embed = |uv: [f32; 2]| {

@@ -46,10 +46,6 @@ struct Vertex {
     param: SurfaceParam,
 }
 
-fn eval(surface: &dyn LimitSurface, at: PatchRef, uv: [f32; 2]) -> LimitSample {
-    surface.evaluate(at.face as usize, at.subface, uv)
-}
-
 fn param(at: PatchRef, uv: [f32; 2]) -> SurfaceParam {
     SurfaceParam {
         face: at.face,
@@ -58,66 +54,54 @@ fn param(at: PatchRef, uv: [f32; 2]) -> SurfaceParam {
     }
 }
 
-/// The vertex copies of one shared point and which copy each incidence uses.
-/// `incidences` = (patch, uv) per incidence, canonical first.
+/// The vertex copies of one shared point, given each incidence's face and evaluated
+/// normal (canonical incidence first): incidences of one face share a copy; other faces
+/// join the first copy whose normal is within [`SMOOTH_NORMAL_COS`], else get their own
+/// (a crease). Every copy has the canonical position bits. Writes each slot's copy (an
+/// index into `copies`) to `index[slot * stride]`.
 fn cluster(
-    surface: &dyn LimitSurface,
-    incidences: impl Iterator<Item = (PatchRef, [f32; 2])>,
+    slots: usize,
+    face: impl Fn(usize) -> u32,
+    normal: impl Fn(usize) -> Vec3,
+    vertex: impl Fn(usize, Vec3) -> Vertex,
     copies: &mut Vec<Vertex>,
-    copy_of_slot: &mut Vec<u32>,
+    index: &mut [u32],
+    stride: usize,
 ) {
     let first_copy = copies.len();
-    let mut position = Vec3::ZERO;
-    // (face, copy) of incidences seen so far: patches of one face share a vertex.
-    let mut faces: Vec<(u32, u32)> = Vec::new();
-    for (slot, (at, uv)) in incidences.enumerate() {
-        if let Some(&(_, copy)) = faces.iter().find(|(f, _)| *f == at.face) {
-            copy_of_slot.push(copy);
+    for slot in 0..slots {
+        let f = face(slot);
+        if let Some(earlier) = (0..slot).find(|&e| face(e) == f) {
+            index[slot * stride] = index[earlier * stride];
             continue;
         }
-        let sample = eval(surface, at, uv);
-        if slot == 0 {
-            position = sample.position;
-        }
+        let n = normal(slot);
         let found = copies[first_copy..]
             .iter()
-            .position(|c| c.normal.dot(sample.normal) >= SMOOTH_NORMAL_COS);
-        let copy = match found {
+            .position(|c| c.normal.dot(n) >= SMOOTH_NORMAL_COS);
+        index[slot * stride] = match found {
             Some(k) => (first_copy + k) as u32,
             None => {
-                copies.push(Vertex {
-                    position,
-                    normal: sample.normal,
-                    param: param(at, uv),
-                });
+                copies.push(vertex(slot, n));
                 (copies.len() - 1) as u32
             }
         };
-        faces.push((at.face, copy));
-        copy_of_slot.push(copy);
     }
 }
 
-/// Vertices of one shared point (local copy indices).
-struct PointVertices {
-    copies: Vec<Vertex>,
-    copy_of_slot: Vec<u32>,
-}
-
-/// Vertices of an edge curve's interior points: for incidence `slot` and point k
-/// (1 ≤ k < rate), `index[slot * (rate − 1) + k − 1]` (local copy indices).
-struct CurveVertices {
-    copies: Vec<Vertex>,
-    index: Vec<u32>,
-}
-
-/// All shared vertices, numbered globally: points first, then curve points.
+/// All shared vertices, numbered globally: points first, then curve points, each in
+/// skeleton order with its crease copies together.
 struct SharedVertices {
-    points: Vec<PointVertices>,
-    curves: Vec<CurveVertices>,
-    point_base: Vec<u32>,
-    curve_base: Vec<u32>,
-    count: u32,
+    vertices: Vec<Vertex>,
+    /// Global vertex of point p as seen from incidence `slot`: `point_index[point_slots[p] + slot]`.
+    point_index: Vec<u32>,
+    point_slots: Vec<u32>,
+    /// Global vertex of point k (1 ≤ k < rate) of curve c from incidence `slot`:
+    /// `curve_index[curve_slots[c] + slot * (rate − 1) + k − 1]`.
+    curve_index: Vec<u32>,
+    curve_slots: Vec<u32>,
+    /// Shared points and curve points without their crease copies.
+    distinct: usize,
 }
 
 /// Per-thread buffers for batches of evaluations.
@@ -127,154 +111,184 @@ struct EvalScratch {
     samples: Vec<LimitSample>,
 }
 
+/// Shared points, or curves, per parallel job when clustering.
+const SHARED_CHUNK: usize = 1024;
+
+/// Concatenates per-chunk (copies, chunk-local index) in order, making indices global.
+fn concatenate(
+    chunks: Vec<(Vec<Vertex>, Vec<u32>)>,
+    vertices: &mut Vec<Vertex>,
+    index: &mut Vec<u32>,
+) {
+    for (copies, local) in chunks {
+        let b = vertices.len() as u32;
+        index.extend(local.iter().map(|&i| b + i));
+        vertices.extend(copies);
+    }
+}
+
 impl SharedVertices {
-    /// Evaluates every shared point and curve point once, from its canonical incidence
-    /// (and each other face's normal there, to find creases); a curve's points are
-    /// evaluated as one batch per incidence.
-    fn evaluate(surface: &dyn LimitSurface, skeleton: &Skeleton, rates: &[u32]) -> SharedVertices {
-        let points: Vec<PointVertices> = skeleton
+    /// Clusters every shared point from the samples the patches took of it
+    /// (`point_samples[point_slots[p] + slot]`, position and normal), and evaluates every
+    /// curve point once per incidence face (one batch per incidence): the canonical
+    /// incidence's position, each face's normal to find creases.
+    fn evaluate(
+        surface: &dyn LimitSurface,
+        skeleton: &Skeleton,
+        rates: &[u32],
+        point_slots: Vec<u32>,
+        point_samples: &[(Vec3, Vec3)],
+    ) -> SharedVertices {
+        let point_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = skeleton
             .points
-            .par_iter()
-            .map(|p| {
-                let mut v = PointVertices {
-                    copies: Vec::new(),
-                    copy_of_slot: Vec::with_capacity(p.incidences.len()),
-                };
-                let incidences = p.incidences.iter().map(|i| (i.patch, i.uv));
-                cluster(surface, incidences, &mut v.copies, &mut v.copy_of_slot);
-                v
-            })
-            .collect();
-        let curves: Vec<CurveVertices> = skeleton
-            .curves
-            .par_iter()
-            .zip(rates.par_iter())
-            .map_init(EvalScratch::default, |scratch, (c, &rate)| {
-                let slots = c.incidences.len();
-                let inner = rate as usize - 1;
-                let mut copies = Vec::with_capacity(inner);
-                let mut index = vec![0u32; slots * inner];
-                if inner == 0 {
-                    return CurveVertices { copies, index };
-                }
-                // samples[slot * inner + k − 1], for the first slot of each face only
-                // (patches of one face share a vertex).
-                scratch.samples.clear();
-                let mut first_of_face: Vec<usize> = Vec::with_capacity(slots);
-                for (slot, inc) in c.incidences.iter().enumerate() {
-                    let earlier = c.incidences[..slot]
-                        .iter()
-                        .position(|i| i.patch.face == inc.patch.face);
-                    first_of_face.push(earlier.unwrap_or(slot));
-                    if earlier.is_some() {
-                        let nan = scratch.samples[0];
-                        scratch.samples.extend(std::iter::repeat_n(nan, inner));
-                        continue;
-                    }
-                    scratch.uvs.clear();
-                    scratch
-                        .uvs
-                        .extend((1..rate).map(|k| inc.uv_at(k as f32 / rate as f32)));
-                    let at = inc.patch;
-                    surface.evaluate_many(
-                        at.face as usize,
-                        at.subface,
-                        &scratch.uvs,
-                        &mut scratch.samples,
+            .par_chunks(SHARED_CHUNK)
+            .enumerate()
+            .map(|(chunk, points)| {
+                let mut copies = Vec::with_capacity(points.len());
+                let first = point_slots[chunk * SHARED_CHUNK] as usize;
+                let end = point_slots[chunk * SHARED_CHUNK + points.len()] as usize;
+                let mut index = vec![0u32; end - first];
+                for (i, p) in points.iter().enumerate() {
+                    let at = point_slots[chunk * SHARED_CHUNK + i] as usize;
+                    let samples = &point_samples[at..];
+                    let inc = &p.incidences;
+                    cluster(
+                        inc.len(),
+                        |slot| inc[slot].patch.face,
+                        |slot| samples[slot].1,
+                        |slot, normal| Vertex {
+                            position: samples[0].0,
+                            normal,
+                            param: param(inc[slot].patch, inc[slot].uv),
+                        },
+                        &mut copies,
+                        &mut index[at - first..],
+                        1,
                     );
                 }
-                for k in 0..inner {
-                    let first_copy = copies.len();
-                    let position = scratch.samples[k].position;
-                    for slot in 0..slots {
-                        let owner = first_of_face[slot];
-                        if owner != slot {
-                            index[slot * inner + k] = index[owner * inner + k];
-                            continue;
-                        }
-                        let sample = &scratch.samples[slot * inner + k];
-                        let found = copies[first_copy..].iter().position(|c: &Vertex| {
-                            c.normal.dot(sample.normal) >= SMOOTH_NORMAL_COS
-                        });
-                        index[slot * inner + k] = match found {
-                            Some(j) => (first_copy + j) as u32,
-                            None => {
-                                let inc = &c.incidences[slot];
-                                copies.push(Vertex {
-                                    position,
-                                    normal: sample.normal,
-                                    param: param(
-                                        inc.patch,
-                                        inc.uv_at((k + 1) as f32 / rate as f32),
-                                    ),
-                                });
-                                (copies.len() - 1) as u32
-                            }
-                        };
-                    }
-                }
-                CurveVertices { copies, index }
+                (copies, index)
             })
             .collect();
+        let mut vertices = Vec::new();
+        let mut point_index = Vec::with_capacity(point_samples.len());
+        concatenate(point_chunks, &mut vertices, &mut point_index);
+
+        let mut curve_slots = Vec::with_capacity(skeleton.curves.len() + 1);
         let mut next = 0u32;
-        let mut base = |n: usize| {
-            let b = next;
-            next += n as u32;
-            b
-        };
-        let point_base = points.iter().map(|p| base(p.copies.len())).collect();
-        let curve_base = curves.iter().map(|c| base(c.copies.len())).collect();
+        for (c, &rate) in skeleton.curves.iter().zip(rates) {
+            curve_slots.push(next);
+            next += c.incidences.len() as u32 * (rate - 1);
+        }
+        curve_slots.push(next);
+        let curve_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = skeleton
+            .curves
+            .par_chunks(SHARED_CHUNK)
+            .zip(rates.par_chunks(SHARED_CHUNK))
+            .enumerate()
+            .map_init(EvalScratch::default, |scratch, (chunk, (curves, rates))| {
+                let first = curve_slots[chunk * SHARED_CHUNK] as usize;
+                let end = curve_slots[chunk * SHARED_CHUNK + curves.len()] as usize;
+                let mut index = vec![0u32; end - first];
+                let mut copies = Vec::with_capacity(end - first);
+                for (i, (c, &rate)) in curves.iter().zip(rates).enumerate() {
+                    let inner = rate as usize - 1;
+                    if inner == 0 {
+                        continue;
+                    }
+                    let at = curve_slots[chunk * SHARED_CHUNK + i] as usize - first;
+                    let inc = &c.incidences;
+                    // samples[slot * inner + k − 1], evaluated for the first slot of each
+                    // face only (patches of one face share a vertex).
+                    scratch.samples.clear();
+                    for (slot, incidence) in inc.iter().enumerate() {
+                        let face = incidence.patch.face;
+                        if inc[..slot].iter().any(|e| e.patch.face == face) {
+                            let any = scratch.samples[0];
+                            scratch.samples.extend(std::iter::repeat_n(any, inner));
+                            continue;
+                        }
+                        scratch.uvs.clear();
+                        let t = |k: u32| k as f32 / rate as f32;
+                        scratch.uvs.extend((1..rate).map(|k| incidence.uv_at(t(k))));
+                        let p = incidence.patch;
+                        surface.evaluate_many(
+                            p.face as usize,
+                            p.subface,
+                            &scratch.uvs,
+                            &mut scratch.samples,
+                        );
+                    }
+                    let samples = &scratch.samples;
+                    for k in 0..inner {
+                        let t = (k + 1) as f32 / rate as f32;
+                        cluster(
+                            inc.len(),
+                            |slot| inc[slot].patch.face,
+                            |slot| samples[slot * inner + k].normal,
+                            |slot, normal| Vertex {
+                                position: samples[k].position,
+                                normal,
+                                param: param(inc[slot].patch, inc[slot].uv_at(t)),
+                            },
+                            &mut copies,
+                            &mut index[at + k..],
+                            inner,
+                        );
+                    }
+                }
+                (copies, index)
+            })
+            .collect();
+        let mut curve_index = Vec::with_capacity(next as usize);
+        concatenate(curve_chunks, &mut vertices, &mut curve_index);
+        let distinct = skeleton.points.len() + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
         SharedVertices {
-            points,
-            curves,
-            point_base,
-            curve_base,
-            count: next,
+            vertices,
+            point_index,
+            point_slots,
+            curve_index,
+            curve_slots,
+            distinct,
         }
     }
 
+    fn count(&self) -> u32 {
+        self.vertices.len() as u32
+    }
+
     fn point_vertex(&self, r: PointRef) -> u32 {
-        let p = r.point as usize;
-        self.point_base[p] + self.points[p].copy_of_slot[r.slot as usize]
+        self.point_index[(self.point_slots[r.point as usize] + r.slot) as usize]
     }
 
     /// Vertex of point k (1 ≤ k < rate) of a curve, as seen from incidence `slot`.
     fn curve_vertex(&self, curve: u32, rate: u32, slot: u32, k: u32) -> u32 {
-        let c = curve as usize;
-        let inner = rate as usize - 1;
-        self.curve_base[c] + self.curves[c].index[slot as usize * inner + k as usize - 1]
+        let at = self.curve_slots[curve as usize] + slot * (rate - 1) + k - 1;
+        self.curve_index[at as usize]
     }
 
-    fn crease_duplicates(&self, rates: &[u32]) -> usize {
-        let at_points: usize = self.points.iter().map(|p| p.copies.len() - 1).sum();
-        let on_curves: usize = self
-            .curves
-            .iter()
-            .zip(rates)
-            .map(|(c, &r)| c.copies.len() - (r as usize - 1))
-            .sum();
-        at_points + on_curves
-    }
-
-    fn all(&self) -> impl Iterator<Item = &Vertex> {
-        let points = self.points.iter().flat_map(|p| &p.copies);
-        points.chain(self.curves.iter().flat_map(|c| &c.copies))
+    fn crease_duplicates(&self) -> usize {
+        self.vertices.len() - self.distinct
     }
 }
 
-/// Rates measured by one patch: its inner rates, and the rate of every curve it is the
-/// canonical incidence of (at most two halves per edge).
+/// What one patch measures: its inner rates, the rate of every curve it is the
+/// canonical incidence of (at most two halves per edge), and its samples (position,
+/// normal) of the shared points it touches (corners and split-edge midpoints), with
+/// their index in the flat per-(point, slot) array.
 struct PatchRates {
     inner: (u32, u32),
     owned: [(u32, u32); 8],
     owned_count: usize,
+    points: [(u32, Vec3, Vec3); 8],
+    point_count: usize,
 }
 
 /// Measures a patch in one batch of evaluations: the limit curves it owns (canonical
-/// incidence, [`CURVE_SAMPLES`] points each) and its mid-lines.
+/// incidence, [`CURVE_SAMPLES`] points each), its mid-lines, and its shared points.
 fn measure_patch(
     surface: &dyn LimitSurface,
     skeleton: &Skeleton,
+    point_slots: &[u32],
     patch: &Patch,
     opts: &TessOptions,
     scratch: &mut EvalScratch,
@@ -312,19 +326,35 @@ fn measure_patch(
             3
         }
     };
+    let curve_uvs = uvs.len();
+    let point_refs = patch
+        .corners
+        .iter()
+        .chain(patch.edges.iter().filter_map(|e| e.midpoint.as_ref()));
+    let mut points = [(0u32, Vec3::ZERO, Vec3::ZERO); 8];
+    let mut point_count = 0;
+    for r in point_refs {
+        uvs.push(skeleton.points[r.point as usize].incidences[r.slot as usize].uv);
+        points[point_count].0 = point_slots[r.point as usize] + r.slot;
+        point_count += 1;
+    }
     scratch.samples.clear();
     let at = patch.at;
     surface.evaluate_many(at.face as usize, at.subface, uvs, &mut scratch.samples);
-    let segments: Vec<f32> = scratch
-        .samples
-        .chunks_exact(CURVE_SAMPLES)
-        .map(|chunk| {
-            let points: [Vec3; CURVE_SAMPLES] = std::array::from_fn(|i| chunk[i].position);
-            curve_segments(&points, opts)
-        })
-        .collect();
+    let (curve_samples, point_samples) = scratch.samples.split_at(curve_uvs);
+    let mut segments = [0.0f32; 11];
+    for (s, chunk) in segments
+        .iter_mut()
+        .zip(curve_samples.chunks_exact(CURVE_SAMPLES))
+    {
+        let points: [Vec3; CURVE_SAMPLES] = std::array::from_fn(|i| chunk[i].position);
+        *s = curve_segments(&points, opts);
+    }
     for (o, &s) in owned[..owned_count].iter_mut().zip(&segments) {
         o.1 = to_rate(s, max_rate);
+    }
+    for (p, sample) in points.iter_mut().zip(point_samples) {
+        (p.1, p.2) = (sample.position, sample.normal);
     }
     let mid = &segments[owned_count..owned_count + lines];
     let (su, sv) = if lines == 2 {
@@ -338,6 +368,8 @@ fn measure_patch(
         inner: (to_rate(su, max_rate), to_rate(sv, max_rate)),
         owned,
         owned_count,
+        points,
+        point_count,
     }
 }
 
@@ -521,7 +553,7 @@ fn dice_patch(
     let triangles = &mut s.triangles;
     triangles.clear();
     triangles.extend_from_slice(&pat.triangles);
-    pattern::flip_long_edges(triangles, position, uv, &mut s.flips);
+    pattern::flip_ring_edges(pat, triangles, position, uv, &mut s.flips);
     triangles.extend(&pat.grid_triangles);
     for q in &pat.quads {
         let p = q.map(position);
@@ -584,18 +616,30 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let skeleton = edges::build(surface)?;
 
     // 1. Rates: each curve from its canonical incidence (so both sides agree), each
-    //    patch interior from its mid-lines; one batch of evaluations per patch.
+    //    patch interior from its mid-lines; one batch of evaluations per patch, which
+    //    also samples the patch's corners (and split-edge midpoints).
+    let mut point_slots = Vec::with_capacity(skeleton.points.len() + 1);
+    let mut slots = 0u32;
+    for p in &skeleton.points {
+        point_slots.push(slots);
+        slots += p.incidences.len() as u32;
+    }
+    point_slots.push(slots);
     let measured: Vec<PatchRates> = skeleton
         .patches
         .par_iter()
         .map_init(EvalScratch::default, |scratch, patch| {
-            measure_patch(surface, &skeleton, patch, opts, scratch)
+            measure_patch(surface, &skeleton, &point_slots, patch, opts, scratch)
         })
         .collect();
     let mut rates = vec![1u32; skeleton.curves.len()];
+    let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
     for m in &measured {
         for &(curve, rate) in &m.owned[..m.owned_count] {
             rates[curve as usize] = rate;
+        }
+        for &(at, position, normal) in &m.points[..m.point_count] {
+            point_samples[at as usize] = (position, normal);
         }
     }
     let inner_rates: Vec<(u32, u32)> = measured.iter().map(|m| m.inner).collect();
@@ -612,7 +656,8 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
 
     // 2. Shared vertices: evaluated once; other faces index them (or, on a crease,
     //    copy their position bits).
-    let shared = SharedVertices::evaluate(surface, &skeleton, &rates);
+    let shared = SharedVertices::evaluate(surface, &skeleton, &rates, point_slots, &point_samples);
+    drop(point_samples);
 
     // 3. Exact output sizes per patch, so every patch writes its own range of
     //    pre-sized buffers: shared vertices first, then each patch's interior, in face
@@ -629,7 +674,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
             pattern::sizes(patch.kind, &edge_rates[..patch.edges.len()], inner)
         })
         .collect();
-    let shared_count = shared.count as usize;
+    let shared_count = shared.count() as usize;
     let vertex_total = shared_count + sizes.iter().map(|s| s.0).sum::<usize>();
     let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
     let mut positions = vec![Vec3::ZERO; vertex_total];
@@ -641,7 +686,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     };
     let mut params = vec![unset; vertex_total];
     let mut triangles = vec![[0u32; 3]; triangle_total];
-    for (i, v) in shared.all().enumerate() {
+    for (i, v) in shared.vertices.iter().enumerate() {
         positions[i] = v.position;
         normals[i] = v.normal;
         params[i] = v.param;
@@ -656,7 +701,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
             normals: &mut normals[shared_count..],
             params: &mut params[shared_count..],
             triangles: &mut triangles[..],
-            first_vertex: shared.count,
+            first_vertex: shared.count(),
         };
         let mut jobs = Vec::with_capacity(skeleton.patches.len().div_ceil(DICE_CHUNK));
         for first in (0..skeleton.patches.len()).step_by(DICE_CHUNK) {
@@ -692,7 +737,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let stats = TessStats {
         triangles: triangles.len(),
         vertices: positions.len(),
-        crease_duplicates: shared.crease_duplicates(&rates),
+        crease_duplicates: shared.crease_duplicates(),
         patches: skeleton.patches.len(),
         edge_curves: skeleton.curves.len(),
         max_edge_rate: rates.iter().copied().max().unwrap_or(0),
