@@ -7,7 +7,7 @@
 //! Also reports peak heap bytes per output triangle (a counting global allocator).
 //! Run:
 //!
-//!   cargo bench --bench tess [-- --level L] [-- --cage-out FILE]
+//!   cargo bench --bench tess [-- --level L] [-- --reps N] [-- --cage-out FILE]
 //!
 //! with RAYON_NUM_THREADS=1 for the single-thread comparison. Best of several repetitions.
 
@@ -45,6 +45,7 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
 
+/// Default repetitions (best of), `--reps N` to change.
 const REPETITIONS: usize = 3;
 
 fn main() {
@@ -54,6 +55,11 @@ fn main() {
         .position(|a| a == "--level")
         .and_then(|i| args.get(i + 1))
         .map_or(3, |s| s.parse().expect("--level takes an integer"));
+    let repetitions: usize = args
+        .iter()
+        .position(|a| a == "--reps")
+        .and_then(|i| args.get(i + 1))
+        .map_or(REPETITIONS, |s| s.parse().expect("--reps takes an integer"));
     let obj = cage::cube_sphere_obj();
     if let Some(i) = args.iter().position(|a| a == "--cage-out") {
         let path = args.get(i + 1).expect("--cage-out needs a file");
@@ -71,7 +77,7 @@ fn main() {
     let mut triangles = 0;
     let mut peak_extra = 0;
     let mut checksum = 0;
-    for _ in 0..REPETITIONS {
+    for _ in 0..repetitions {
         let before = LIVE.load(Ordering::Relaxed);
         PEAK.store(before, Ordering::Relaxed);
         let start = Instant::now();

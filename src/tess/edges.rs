@@ -22,6 +22,7 @@ use crate::{Error, Result};
 /// Deterministic hashing (no per-process random seed) with the Fx hash: the keys are a
 /// few small integers, where SipHash was 17% of tessellation time (BENCHMARKS.md).
 pub type DetHashMap<K, V> = HashMap<K, V, rustc_hash::FxBuildHasher>;
+pub type DetHashSet<K> = std::collections::HashSet<K, rustc_hash::FxBuildHasher>;
 
 /// A patch: a whole face, or one sub-face of a split n-gon.
 #[derive(Clone, Copy, Debug)]
@@ -69,7 +70,7 @@ pub struct EdgeCurve {
 }
 
 /// One edge curve as a piece of a patch edge.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Piece {
     pub curve: u32,
     /// Which incidence of the curve is this patch's.
@@ -79,7 +80,7 @@ pub struct Piece {
 }
 
 /// A reference to a shared point from one patch.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct PointRef {
     pub point: u32,
     pub slot: u32,
@@ -87,10 +88,34 @@ pub struct PointRef {
 
 /// Patch edge k runs from corner k to corner k+1: one curve, or two halves meeting at
 /// the split midpoint.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct PatchEdge {
-    pub pieces: Vec<Piece>,
+    pieces: [Piece; 2],
+    piece_count: u8,
     pub midpoint: Option<PointRef>,
+}
+
+impl PatchEdge {
+    fn single(piece: Piece) -> PatchEdge {
+        PatchEdge {
+            pieces: [piece, Piece::default()],
+            piece_count: 1,
+            midpoint: None,
+        }
+    }
+
+    fn split(first: Piece, second: Piece, midpoint: PointRef) -> PatchEdge {
+        PatchEdge {
+            pieces: [first, second],
+            piece_count: 2,
+            midpoint: Some(midpoint),
+        }
+    }
+
+    /// One curve, or the two halves (corner k side first).
+    pub fn pieces(&self) -> &[Piece] {
+        &self.pieces[..self.piece_count as usize]
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,12 +124,25 @@ pub enum PatchKind {
     Triangle,
 }
 
+/// Fixed-size arrays (3 or 4 used): a skeleton of a large cage is built without an
+/// allocation per patch.
 #[derive(Clone, Debug)]
 pub struct Patch {
     pub at: PatchRef,
     pub kind: PatchKind,
-    pub corners: Vec<PointRef>,
-    pub edges: Vec<PatchEdge>,
+    corners: [PointRef; 4],
+    edges: [PatchEdge; 4],
+}
+
+impl Patch {
+    pub fn corners(&self) -> &[PointRef] {
+        &self.corners[..self.kind.corner_uvs().len()]
+    }
+
+    /// Edge k runs from corner k to corner k+1.
+    pub fn edges(&self) -> &[PatchEdge] {
+        &self.edges[..self.kind.corner_uvs().len()]
+    }
 }
 
 impl PatchKind {
@@ -203,7 +241,7 @@ fn mid(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
 pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     let faces = surface.face_count();
     // Base edges that a split n-gon cuts at its midpoint: its neighbours must cut too.
-    let mut split_edges: DetHashMap<(u32, u32), ()> = DetHashMap::default();
+    let mut split_edges: DetHashSet<(u32, u32)> = DetHashSet::default();
     for f in 0..faces {
         let verts = surface.face_vertices(f);
         let n = verts.len();
@@ -223,13 +261,18 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
         }
         if let Domain::SplitNgon(_) = surface.domain(f) {
             for i in 0..n {
-                split_edges.insert(edge_key(verts[i], verts[(i + 1) % n]), ());
+                split_edges.insert(edge_key(verts[i], verts[(i + 1) % n]));
             }
         }
     }
 
+    // Sized for a closed quad mesh (V ≈ F, E ≈ 2F): no rehashing while building.
     let mut b = Builder::default();
-    let mut patches = Vec::new();
+    b.point_ids.reserve(faces + faces / 4);
+    b.curve_ids.reserve(2 * faces + faces / 4);
+    b.points.reserve(faces + faces / 4);
+    b.curves.reserve(2 * faces + faces / 4);
+    let mut patches = Vec::with_capacity(faces);
     for f in 0..faces {
         if surface.is_hole(f) {
             continue;
@@ -249,36 +292,31 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                     subface: None,
                 };
                 let uvs = kind.corner_uvs();
-                let corners = (0..n)
-                    .map(|i| b.point(PointKey::Vertex(verts[i]), at, uvs[i]))
-                    .collect();
-                let edges = (0..n)
-                    .map(|i| {
+                let mut corners = [PointRef::default(); 4];
+                for i in 0..n {
+                    corners[i] = b.point(PointKey::Vertex(verts[i]), at, uvs[i]);
+                }
+                let mut edges = [PatchEdge::default(); 4];
+                for (i, edge) in edges.iter_mut().enumerate().take(n) {
+                    *edge = {
                         let (va, vb) = (verts[i], verts[(i + 1) % n]);
                         let (ua, ub) = (uvs[i], uvs[(i + 1) % n]);
                         let key = edge_key(va, vb);
-                        if split_edges.contains_key(&key) {
+                        if split_edges.contains(&key) {
                             let um = mid(ua, ub);
-                            PatchEdge {
-                                pieces: vec![
-                                    b.curve(CurveKey::Half(va, vb), at, ua, um, false),
-                                    b.curve(CurveKey::Half(vb, va), at, ub, um, true),
-                                ],
-                                midpoint: Some(b.point(PointKey::Midpoint(key.0, key.1), at, um)),
-                            }
+                            let first = b.curve(CurveKey::Half(va, vb), at, ua, um, false);
+                            let second = b.curve(CurveKey::Half(vb, va), at, ub, um, true);
+                            let m = b.point(PointKey::Midpoint(key.0, key.1), at, um);
+                            PatchEdge::split(first, second, m)
                         } else {
-                            let piece = if va <= vb {
+                            PatchEdge::single(if va <= vb {
                                 b.curve(CurveKey::Full(key.0, key.1), at, ua, ub, false)
                             } else {
                                 b.curve(CurveKey::Full(key.0, key.1), at, ub, ua, true)
-                            };
-                            PatchEdge {
-                                pieces: vec![piece],
-                                midpoint: None,
-                            }
+                            })
                         }
-                    })
-                    .collect();
+                    };
+                }
                 patches.push(Patch {
                     at,
                     kind,
@@ -297,17 +335,14 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                     let key_next = edge_key(vj, vnext);
                     let key_prev = edge_key(vprev, vj);
                     let [c00, c10, c11, c01] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-                    let corners = vec![
+                    let corners = [
                         b.point(PointKey::Vertex(vj), at, c00),
                         b.point(PointKey::Midpoint(key_next.0, key_next.1), at, c10),
                         b.point(PointKey::Centre(fid), at, c11),
                         b.point(PointKey::Midpoint(key_prev.0, key_prev.1), at, c01),
                     ];
-                    let single = |piece| PatchEdge {
-                        pieces: vec![piece],
-                        midpoint: None,
-                    };
-                    let edges = vec![
+                    let single = PatchEdge::single;
+                    let edges = [
                         // vertex j → midpoint of edge j: the half at vj.
                         single(b.curve(CurveKey::Half(vj, vnext), at, c00, c10, false)),
                         // midpoint of edge j → centre: spoke j.

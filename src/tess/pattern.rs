@@ -451,7 +451,9 @@ fn flip_with_adjacency(
                 let tri = triangles[t];
                 let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
                 let other = nb[3 * t + k];
-                if other == NONE || touched[other as usize] {
+                // An edge is looked at from its lower triangle only: seen from the higher
+                // one, both are untouched and the test (symmetric up to rounding) failed.
+                if other == NONE || (other as usize) < t || touched[other as usize] {
                     continue;
                 }
                 let other = other as usize;

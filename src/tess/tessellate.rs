@@ -299,7 +299,7 @@ fn measure_patch(
     uvs.clear();
     let mut owned = [(0u32, 0u32); 8];
     let mut owned_count = 0;
-    for piece in patch.edges.iter().flat_map(|e| &e.pieces) {
+    for piece in patch.edges().iter().flat_map(|e| e.pieces()) {
         if piece.slot == 0 {
             let canonical = &skeleton.curves[piece.curve as usize].incidences[0];
             uvs.extend((0..CURVE_SAMPLES).map(|i| canonical.uv_at(t_of(i))));
@@ -328,9 +328,9 @@ fn measure_patch(
     };
     let curve_uvs = uvs.len();
     let point_refs = patch
-        .corners
+        .corners()
         .iter()
-        .chain(patch.edges.iter().filter_map(|e| e.midpoint.as_ref()));
+        .chain(patch.edges().iter().filter_map(|e| e.midpoint.as_ref()));
     let mut points = [(0u32, Vec3::ZERO, Vec3::ZERO); 8];
     let mut point_count = 0;
     for r in point_refs {
@@ -403,7 +403,7 @@ fn patch_boundary(
     s.loop_positions.clear();
     s.loop_uvs.clear();
     let corner_uvs = patch.kind.corner_uvs();
-    let n = patch.corners.len();
+    let n = patch.corners().len();
     let mut starts = [0usize; 5];
     let push = |s: &mut DiceScratch, vertex: u32, uv: [f32; 2]| {
         s.boundary.push(BoundaryPoint {
@@ -417,9 +417,9 @@ fn patch_boundary(
     for k in 0..n {
         starts[k] = s.boundary.len();
         let (uv_start, uv_end) = (corner_uvs[k], corner_uvs[(k + 1) % n]);
-        push(s, shared.point_vertex(patch.corners[k]), uv_start);
-        let edge = &patch.edges[k];
-        for (p, piece) in edge.pieces.iter().enumerate() {
+        push(s, shared.point_vertex(patch.corners()[k]), uv_start);
+        let edge = &patch.edges()[k];
+        for (p, piece) in edge.pieces().iter().enumerate() {
             if let (true, Some(m)) = (p > 0, edge.midpoint) {
                 let uv = [
                     0.5 * (uv_start[0] + uv_end[0]),
@@ -507,7 +507,7 @@ fn dice_patch(
     out: PatchOut,
 ) {
     let starts = patch_boundary(patch, skeleton, rates, shared, shared_positions, s);
-    let n = patch.corners.len();
+    let n = patch.corners().len();
     let edges: [&[BoundaryPoint]; 4] = std::array::from_fn(|k| {
         if k < n {
             &s.boundary[starts[k]..starts[k + 1]]
@@ -585,7 +585,7 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
         .zip(inner_rates)
         .map(|(patch, &(iu, iv))| {
             let edge_rate = |k: usize| -> u64 {
-                let pieces = &patch.edges[k].pieces;
+                let pieces = patch.edges()[k].pieces();
                 pieces.iter().map(|p| rates[p.curve as usize] as u64).sum()
             };
             match patch.kind {
@@ -668,10 +668,10 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         .zip(&inner_rates)
         .map(|(patch, &inner)| {
             let mut edge_rates = [0u32; 4];
-            for (r, e) in edge_rates.iter_mut().zip(&patch.edges) {
-                *r = e.pieces.iter().map(|p| rates[p.curve as usize]).sum();
+            for (r, e) in edge_rates.iter_mut().zip(patch.edges()) {
+                *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
             }
-            pattern::sizes(patch.kind, &edge_rates[..patch.edges.len()], inner)
+            pattern::sizes(patch.kind, &edge_rates[..patch.edges().len()], inner)
         })
         .collect();
     let shared_count = shared.count() as usize;
