@@ -85,7 +85,9 @@ fn main() {
         best = best.min(start.elapsed());
         peak_extra = PEAK.load(Ordering::Relaxed) - before;
         triangles = t.mesh.triangle_count();
-        checksum = fingerprint(&t.mesh);
+        if checksum == 0 {
+            checksum = fingerprint(&t.mesh);
+        }
     }
     let rate = 1u32 << level;
     let per_s = triangles as f64 / best.as_secs_f64();

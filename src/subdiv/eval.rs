@@ -87,9 +87,17 @@ type NodeMap = HashMap<NodeKey, Rc<Node>, std::hash::BuildHasherDefault<NodeHash
 
 thread_local! {
     static NODES: RefCell<NodeMap> = RefCell::new(NodeMap::default());
-    /// The node found last: consecutive samples of a patch interior ask for the same
-    /// face's root, which this answers without a map probe.
-    static LAST_NODE: RefCell<Option<(NodeKey, Rc<Node>)>> = const { RefCell::new(None) };
+    /// The nodes found last, replaced round-robin: a tessellator's batches alternate
+    /// between the few faces around one edge, and an adaptive walk revisits the nodes
+    /// above its sample, which these answer without a map probe.
+    static RECENT: RefCell<Recent> = const { RefCell::new(Recent { nodes: [const { None }; RECENT_NODES], next: 0 }) };
+}
+
+const RECENT_NODES: usize = 8;
+
+struct Recent {
+    nodes: [Option<(NodeKey, Rc<Node>)>; RECENT_NODES],
+    next: usize,
 }
 
 /// Refinement depth after which a sample is interpolated from the tiny face's corners
@@ -231,20 +239,27 @@ impl SubdivSurface {
 
     /// The cached node for `key`, built from `make` on a miss.
     fn node(&self, key: NodeKey, make: impl FnOnce() -> Node) -> Rc<Node> {
-        let last = LAST_NODE.with(|l| {
-            l.borrow()
-                .as_ref()
-                .filter(|(k, _)| *k == key)
+        let recent = RECENT.with(|r| {
+            r.borrow()
+                .nodes
+                .iter()
+                .flatten()
+                .find(|(k, _)| *k == key)
                 .map(|(_, n)| n.clone())
         });
-        if let Some(node) = last {
+        if let Some(node) = recent {
             return node;
         }
         let node = match NODES.with(|c| c.borrow().get(&key).cloned()) {
             Some(node) => node,
             None => self.insert_node(key, make),
         };
-        LAST_NODE.with(|l| *l.borrow_mut() = Some((key, node.clone())));
+        RECENT.with(|r| {
+            let mut r = r.borrow_mut();
+            let i = r.next;
+            r.nodes[i] = Some((key, node.clone()));
+            r.next = (i + 1) % RECENT_NODES;
+        });
         node
     }
 
@@ -900,15 +915,13 @@ impl<'a> FaceEvaluator<'a> {
             .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
         let sample = match &**node {
             Node::Bspline(grid) => {
-                let row = match self.row {
-                    Some((bits, r)) if bits == uv_f[1].to_bits() => r,
-                    _ => {
-                        let r = BsplineRow::new(grid, uv.y);
-                        self.row = Some((uv_f[1].to_bits(), r));
-                        r
-                    }
+                let v_bits = uv_f[1].to_bits();
+                let row = match &mut self.row {
+                    Some((bits, row)) if *bits == v_bits => row,
+                    slot => &slot.insert((v_bits, BsplineRow::new(grid, uv.y))).1,
                 };
-                (transform(row.eval(uv.x), DMat2::IDENTITY), None)
+                // A root patch is in the face's own (u, v): no Jacobian to apply.
+                (row.eval(uv.x), None)
             }
             _ => s.eval_adaptive(key, node.clone(), uv),
         };
