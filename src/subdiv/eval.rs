@@ -95,6 +95,18 @@ thread_local! {
 
 const RECENT_NODES: usize = 8;
 
+/// Root nodes of the (whole, not split) faces of one surface, by face index: the
+/// tessellator asks for each root a handful of times (one batch per patch, per edge),
+/// and a probe of the large node map misses the cache. Cleared with the map.
+struct Roots {
+    surface: u64,
+    nodes: Vec<Option<Rc<Node>>>,
+}
+
+thread_local! {
+    static ROOTS: RefCell<Roots> = const { RefCell::new(Roots { surface: u64::MAX, nodes: Vec::new() }) };
+}
+
 struct Recent {
     nodes: [Option<(NodeKey, Rc<Node>)>; RECENT_NODES],
     next: usize,
@@ -211,6 +223,35 @@ impl SubdivSurface {
 
     /// The cached root node of a face (sub-face `sub` of a split n-gon).
     fn root_node(&self, key: NodeKey, split: Split, ngon: bool, face: usize, sub: u32) -> Rc<Node> {
+        if ngon {
+            return self.make_root(key, split, ngon, face, sub);
+        }
+        let known = ROOTS.with(|r| {
+            let r = r.borrow();
+            (r.surface == key.surface)
+                .then(|| r.nodes.get(face).cloned().flatten())
+                .flatten()
+        });
+        if let Some(node) = known {
+            return node;
+        }
+        let node = self.make_root(key, split, ngon, face, sub);
+        ROOTS.with(|r| {
+            let mut r = r.borrow_mut();
+            if r.surface != key.surface {
+                r.surface = key.surface;
+                r.nodes.clear();
+            }
+            if r.nodes.len() <= face {
+                r.nodes
+                    .resize(self.base_level().topo.face_count().max(face + 1), None);
+            }
+            r.nodes[face] = Some(node.clone());
+        });
+        node
+    }
+
+    fn make_root(&self, key: NodeKey, split: Split, ngon: bool, face: usize, sub: u32) -> Rc<Node> {
         self.node(key, || {
             let (level, positions) = (self.base_level(), self.base_positions());
             // A regular face's patch comes straight from the cage, without extracting
@@ -269,6 +310,7 @@ impl SubdivSurface {
             let mut cache = c.borrow_mut();
             if cache.len() >= NODE_CACHE_LIMIT {
                 cache.clear();
+                ROOTS.with(|r| r.borrow_mut().nodes.clear());
             }
             cache.insert(key, node.clone());
         });
@@ -851,6 +893,9 @@ fn lattice_index(a: i32, b: i32) -> Option<usize> {
     LOOP_LATTICE.iter().position(|&p| p == (a, b))
 }
 
+/// B-spline rows a [`FaceEvaluator`] keeps.
+const ROWS: usize = 8;
+
 /// Evaluation of one face at many parameters: the scheme dispatch and the root patch
 /// lookup happen once, and the v-contraction of a B-spline patch is reused while v stays.
 struct FaceEvaluator<'a> {
@@ -861,8 +906,11 @@ struct FaceEvaluator<'a> {
     ngon: bool,
     key: NodeKey,
     root: Option<Rc<Node>>,
-    /// The row of the last sample, keyed by its v bits.
-    row: Option<(u32, BsplineRow)>,
+    /// Recent rows, keyed by their v bits (replaced round-robin): a batch revisits a
+    /// few v values (edge samples, mid-lines and corners at quarters of the patch).
+    row_v: [Option<u32>; ROWS],
+    rows: [BsplineRow; ROWS],
+    next_row: usize,
 }
 
 impl<'a> FaceEvaluator<'a> {
@@ -889,7 +937,9 @@ impl<'a> FaceEvaluator<'a> {
                 path: 0,
             },
             root: None,
-            row: None,
+            row_v: [None; ROWS],
+            rows: [BsplineRow::default(); ROWS],
+            next_row: 0,
         }
     }
 
@@ -915,11 +965,18 @@ impl<'a> FaceEvaluator<'a> {
             .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
         let sample = match &**node {
             Node::Bspline(grid) => {
-                let v_bits = uv_f[1].to_bits();
-                let row = match &mut self.row {
-                    Some((bits, row)) if *bits == v_bits => row,
-                    slot => &slot.insert((v_bits, BsplineRow::new(grid, uv.y))).1,
+                let v_bits = Some(uv_f[1].to_bits());
+                let r = match self.row_v.iter().position(|&b| b == v_bits) {
+                    Some(r) => r,
+                    None => {
+                        let r = self.next_row;
+                        self.next_row = (r + 1) % ROWS;
+                        self.row_v[r] = v_bits;
+                        self.rows[r].set(grid, uv.y);
+                        r
+                    }
                 };
+                let row = &self.rows[r];
                 // A root patch is in the face's own (u, v): no Jacobian to apply.
                 (row.eval(uv.x), None)
             }

@@ -49,7 +49,7 @@ pub fn eval_bspline(grid: &[[DVec3; 4]; 4], uv: DVec2) -> PatchSample {
 /// applied once per row of samples, leaving a cubic curve (and its v-derivative) in u, so
 /// each sample of the row costs 12 point-weight products instead of 48.
 /// [`eval_bspline`] goes through it too, so a row and single samples agree bit for bit.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct BsplineRow {
     /// Σ_j B_j(v) P_ij and Σ_j B'_j(v) P_ij, for i along u.
     curve: [DVec3; 4],
@@ -58,16 +58,17 @@ pub struct BsplineRow {
 
 impl BsplineRow {
     pub fn new(grid: &[[DVec3; 4]; 4], v: f64) -> BsplineRow {
+        let mut row = BsplineRow::default();
+        row.set(grid, v);
+        row
+    }
+
+    /// [`BsplineRow::new`] in place.
+    pub fn set(&mut self, grid: &[[DVec3; 4]; 4], v: f64) {
         let (bv, dv) = bspline(v);
-        let row = |w: &[f64; 4]| -> [DVec3; 4] {
-            std::array::from_fn(|i| {
-                let g = &grid[i];
-                g[0] * w[0] + g[1] * w[1] + g[2] * w[2] + g[3] * w[3]
-            })
-        };
-        BsplineRow {
-            curve: row(&bv),
-            curve_dv: row(&dv),
+        for (i, g) in grid.iter().enumerate() {
+            self.curve[i] = g[0] * bv[0] + g[1] * bv[1] + g[2] * bv[2] + g[3] * bv[3];
+            self.curve_dv[i] = g[0] * dv[0] + g[1] * dv[1] + g[2] * dv[2] + g[3] * dv[3];
         }
     }
 
