@@ -9,7 +9,9 @@
 //!
 //!   cargo bench --bench tess [-- --level L] [-- --reps N] [-- --cage-out FILE]
 //!
-//! with RAYON_NUM_THREADS=1 for the single-thread comparison. Best of several repetitions.
+//! with RAYON_NUM_THREADS=1 for the single-thread comparison. Best of several repetitions
+//! (the per-thread patch caches of the evaluator are warm after the first; the first
+//! call's time is printed too).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -77,18 +79,26 @@ fn main() {
     let mut triangles = 0;
     let mut peak_extra = 0;
     let mut checksum = 0;
-    for _ in 0..repetitions {
+    let live_before = LIVE.load(Ordering::Relaxed);
+    let mut first = Duration::ZERO;
+    for rep in 0..repetitions {
         let before = LIVE.load(Ordering::Relaxed);
         PEAK.store(before, Ordering::Relaxed);
         let start = Instant::now();
         let t = tessellate(&surface, &opts).expect("tessellation");
-        best = best.min(start.elapsed());
+        let elapsed = start.elapsed();
+        if rep == 0 {
+            first = elapsed;
+        }
+        best = best.min(elapsed);
         peak_extra = PEAK.load(Ordering::Relaxed) - before;
         triangles = t.mesh.triangle_count();
         if checksum == 0 {
             checksum = fingerprint(&t.mesh);
         }
     }
+    // What stays allocated between calls: the evaluator's per-thread patch caches.
+    let cached = LIVE.load(Ordering::Relaxed).saturating_sub(live_before);
     let rate = 1u32 << level;
     let per_s = triangles as f64 / best.as_secs_f64();
     println!(
@@ -96,14 +106,26 @@ fn main() {
         rayon::current_num_threads()
     );
     println!("  tessellate        {:9.1} ms", best.as_secs_f64() * 1e3);
+    println!(
+        "  first call        {:9.1} ms (cold evaluation caches)",
+        first.as_secs_f64() * 1e3
+    );
     println!("  triangles/s       {:9.3e}", per_s);
     println!(
         "  peak heap         {:9.1} MB ({:.0} bytes/triangle)",
         peak_extra as f64 / 1e6,
         peak_extra as f64 / triangles as f64
     );
+    println!(
+        "  patch caches      {:9.1} MB kept between calls (not in the peak above)",
+        cached as f64 / 1e6
+    );
     println!("  output fingerprint {checksum:016x} (bits of positions, normals, triangles)");
     println!("RESULT limn_tess_tris_per_s {per_s:.1}");
+    println!(
+        "RESULT limn_tess_first_tris_per_s {:.1}",
+        triangles as f64 / first.as_secs_f64()
+    );
     println!(
         "RESULT limn_tess_bytes_per_tri {:.1}",
         peak_extra as f64 / triangles as f64

@@ -318,13 +318,19 @@ impl SubdivSurface {
     }
 
     fn refine_local(&self, local: &Local, child: usize) -> Local {
+        let (level, positions) = self.refine_level(local);
+        let rings = self.local_rings(&level);
+        Local::around(&level, &positions, child, rings)
+    }
+
+    /// The neighbourhood refined once (all of it; children are extracted from it).
+    fn refine_level(&self, local: &Local) -> (Level, Vec<DVec3>) {
         let (level, stencils) = local
             .level
             .refine(self.rules(), self.crease_method(), "local patch")
             .expect("the refinement of a valid level is valid");
         let positions = stencils.apply(&local.positions);
-        let rings = self.local_rings(&level);
-        Local::around(&level, &positions, child, rings)
+        (level, positions)
     }
 
     fn eval_adaptive(
@@ -369,8 +375,21 @@ impl SubdivSurface {
             }
             let (child, child_uv, step) = pick_child(split, uv);
             let child_key = key.child(child);
-            let child_node =
-                self.node(child_key, || self.classify(self.refine_local(local, child)));
+            let child_node = self.node(child_key, || {
+                // One refinement yields all four children, and a tessellation visits them
+                // all: cache the siblings from the same refinement.
+                let (level, positions) = self.refine_level(local);
+                let rings = self.local_rings(&level);
+                for sibling in (0..4).filter(|&c| c != child) {
+                    let k = key.child(sibling);
+                    if !NODES.with(|c| c.borrow().contains_key(&k)) {
+                        self.insert_node(k, || {
+                            self.classify(Local::around(&level, &positions, sibling, rings))
+                        });
+                    }
+                }
+                self.classify(Local::around(&level, &positions, child, rings))
+            });
             node = child_node;
             key = child_key;
             uv = child_uv;

@@ -184,6 +184,8 @@ fn edge_key(a: u32, b: u32) -> (u32, u32) {
 
 #[derive(Default)]
 struct Builder {
+    /// Point id of each base vertex (by vertex id; u32::MAX: none yet), other points by key.
+    vertex_points: Vec<u32>,
     point_ids: DetHashMap<PointKey, u32>,
     curve_ids: DetHashMap<CurveKey, u32>,
     points: Vec<SharedPoint>,
@@ -193,7 +195,19 @@ struct Builder {
 impl Builder {
     fn point(&mut self, key: PointKey, patch: PatchRef, uv: [f32; 2]) -> PointRef {
         let next = self.points.len() as u32;
-        let id = *self.point_ids.entry(key).or_insert(next);
+        let id = match key {
+            PointKey::Vertex(v) => {
+                let v = v as usize;
+                if v >= self.vertex_points.len() {
+                    self.vertex_points.resize(v + 1, u32::MAX);
+                }
+                if self.vertex_points[v] == u32::MAX {
+                    self.vertex_points[v] = next;
+                }
+                self.vertex_points[v]
+            }
+            _ => *self.point_ids.entry(key).or_insert(next),
+        };
         if id == next {
             self.points.push(SharedPoint::default());
         }
@@ -268,7 +282,7 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
 
     // Sized for a closed quad mesh (V ≈ F, E ≈ 2F): no rehashing while building.
     let mut b = Builder::default();
-    b.point_ids.reserve(faces + faces / 4);
+    b.point_ids.reserve(faces / 4);
     b.curve_ids.reserve(2 * faces + faces / 4);
     b.points.reserve(faces + faces / 4);
     b.curves.reserve(2 * faces + faces / 4);

@@ -169,7 +169,9 @@ impl SharedVertices {
                 (copies, index)
             })
             .collect();
-        let mut vertices = Vec::new();
+        let distinct = skeleton.points.len() + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
+        // Room for the distinct vertices and a few crease copies, so it rarely grows.
+        let mut vertices = Vec::with_capacity(distinct + distinct / 8);
         let mut point_index = Vec::with_capacity(point_samples.len());
         concatenate(point_chunks, &mut vertices, &mut point_index);
 
@@ -241,7 +243,6 @@ impl SharedVertices {
             .collect();
         let mut curve_index = Vec::with_capacity(next as usize);
         concatenate(curve_chunks, &mut vertices, &mut curve_index);
-        let distinct = skeleton.points.len() + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
         SharedVertices {
             vertices,
             point_index,
