@@ -109,6 +109,7 @@ struct SharedVertices {
 struct EvalScratch {
     uvs: Vec<[f32; 2]>,
     samples: Vec<LimitSample>,
+    index: Vec<u32>,
 }
 
 /// Shared points, or curves, per parallel job when clustering.
@@ -296,38 +297,64 @@ fn measure_patch(
 ) -> PatchRates {
     let max_rate = opts.max_rate();
     let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
-    let uvs = &mut scratch.uvs;
+    let (uvs, index) = (&mut scratch.uvs, &mut scratch.index);
     uvs.clear();
+    index.clear();
+    // Parameters at halves of the domain (corners, edge midpoints, the centre) are asked
+    // for by several curves, mid-lines and points: evaluate each once (same bits).
+    let mut lattice = [[u32::MAX; 3]; 3];
+    let half = |x: f32| {
+        [0.0f32, 0.5, 1.0]
+            .iter()
+            .position(|h| h.to_bits() == x.to_bits())
+    };
+    let mut sample = |uv: [f32; 2]| {
+        let known = match (half(uv[0]), half(uv[1])) {
+            (Some(i), Some(j)) => Some(&mut lattice[i][j]),
+            _ => None,
+        };
+        match known {
+            Some(&mut k) if k != u32::MAX => index.push(k),
+            known => {
+                let k = uvs.len() as u32;
+                uvs.push(uv);
+                index.push(k);
+                if let Some(slot) = known {
+                    *slot = k;
+                }
+            }
+        }
+    };
     let mut owned = [(0u32, 0u32); 8];
     let mut owned_count = 0;
     for piece in patch.edges().iter().flat_map(|e| e.pieces()) {
         if piece.slot == 0 {
             let canonical = &skeleton.curves[piece.curve as usize].incidences[0];
-            uvs.extend((0..CURVE_SAMPLES).map(|i| canonical.uv_at(t_of(i))));
+            (0..CURVE_SAMPLES).for_each(|i| sample(canonical.uv_at(t_of(i))));
             owned[owned_count].0 = piece.curve;
             owned_count += 1;
         }
     }
-    let line = |uvs: &mut Vec<[f32; 2]>, a: [f32; 2], b: [f32; 2]| {
-        uvs.extend((0..CURVE_SAMPLES).map(|i| {
+    let mut line = |a: [f32; 2], b: [f32; 2]| {
+        for i in 0..CURVE_SAMPLES {
             let t = t_of(i);
-            [lerp(a[0], b[0], t), lerp(a[1], b[1], t)]
-        }))
+            sample([lerp(a[0], b[0], t), lerp(a[1], b[1], t)]);
+        }
     };
     let lines = match patch.kind {
         PatchKind::Quad => {
-            line(uvs, [0.0, 0.5], [1.0, 0.5]);
-            line(uvs, [0.5, 0.0], [0.5, 1.0]);
+            line([0.0, 0.5], [1.0, 0.5]);
+            line([0.5, 0.0], [0.5, 1.0]);
             2
         }
         PatchKind::Triangle => {
-            line(uvs, [0.5, 0.0], [0.0, 0.5]);
-            line(uvs, [0.5, 0.0], [0.5, 0.5]);
-            line(uvs, [0.0, 0.5], [0.5, 0.5]);
+            line([0.5, 0.0], [0.0, 0.5]);
+            line([0.5, 0.0], [0.5, 0.5]);
+            line([0.0, 0.5], [0.5, 0.5]);
             3
         }
     };
-    let curve_uvs = uvs.len();
+    let curve_samples = (owned_count + lines) * CURVE_SAMPLES;
     let point_refs = patch
         .corners()
         .iter()
@@ -335,26 +362,29 @@ fn measure_patch(
     let mut points = [(0u32, Vec3::ZERO, Vec3::ZERO); 8];
     let mut point_count = 0;
     for r in point_refs {
-        uvs.push(skeleton.points[r.point as usize].incidences[r.slot as usize].uv);
+        sample(skeleton.points[r.point as usize].incidences[r.slot as usize].uv);
         points[point_count].0 = point_slots[r.point as usize] + r.slot;
         point_count += 1;
     }
     scratch.samples.clear();
     let at = patch.at;
     surface.evaluate_many(at.face as usize, at.subface, uvs, &mut scratch.samples);
-    let (curve_samples, point_samples) = scratch.samples.split_at(curve_uvs);
+    let samples = &scratch.samples;
+    let (curve_index, point_index) = index.split_at(curve_samples);
     let mut segments = [0.0f32; 11];
     for (s, chunk) in segments
         .iter_mut()
-        .zip(curve_samples.chunks_exact(CURVE_SAMPLES))
+        .zip(curve_index.chunks_exact(CURVE_SAMPLES))
     {
-        let points: [Vec3; CURVE_SAMPLES] = std::array::from_fn(|i| chunk[i].position);
+        let points: [Vec3; CURVE_SAMPLES] =
+            std::array::from_fn(|i| samples[chunk[i] as usize].position);
         *s = curve_segments(&points, opts);
     }
     for (o, &s) in owned[..owned_count].iter_mut().zip(&segments) {
         o.1 = to_rate(s, max_rate);
     }
-    for (p, sample) in points.iter_mut().zip(point_samples) {
+    for (p, &i) in points.iter_mut().zip(point_index) {
+        let sample = &samples[i as usize];
         (p.1, p.2) = (sample.position, sample.normal);
     }
     let mid = &segments[owned_count..owned_count + lines];
