@@ -687,7 +687,8 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
 
     // 2. Shared vertices: evaluated once; other faces index them (or, on a crease,
     //    copy their position bits).
-    let shared = SharedVertices::evaluate(surface, &skeleton, &rates, point_slots, &point_samples);
+    let mut shared =
+        SharedVertices::evaluate(surface, &skeleton, &rates, point_slots, &point_samples);
     drop(point_samples);
 
     // 3. Exact output sizes per patch, so every patch writes its own range of
@@ -722,6 +723,10 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         normals[i] = v.normal;
         params[i] = v.param;
     }
+    // The mesh holds them now; patches only need their indices.
+    let crease_duplicates = shared.crease_duplicates();
+    let first_patch_vertex = shared.count();
+    shared.vertices = Vec::new();
 
     // 4. Patches, in parallel chunks, each writing its own output range.
     {
@@ -732,7 +737,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
             normals: &mut normals[shared_count..],
             params: &mut params[shared_count..],
             triangles: &mut triangles[..],
-            first_vertex: shared.count(),
+            first_vertex: first_patch_vertex,
         };
         let mut jobs = Vec::with_capacity(skeleton.patches.len().div_ceil(DICE_CHUNK));
         for first in (0..skeleton.patches.len()).step_by(DICE_CHUNK) {
@@ -768,7 +773,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let stats = TessStats {
         triangles: triangles.len(),
         vertices: positions.len(),
-        crease_duplicates: shared.crease_duplicates(),
+        crease_duplicates,
         patches: skeleton.patches.len(),
         edge_curves: skeleton.curves.len(),
         max_edge_rate: rates.iter().copied().max().unwrap_or(0),
