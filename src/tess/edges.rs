@@ -187,6 +187,11 @@ struct Builder {
     /// Point id of each base vertex (by vertex id; u32::MAX: none yet), other points by key.
     vertex_points: Vec<u32>,
     point_ids: DetHashMap<PointKey, u32>,
+    /// Base-edge curves (whole or half) filed under one end vertex, a linked list per
+    /// vertex through `edge_curves` (other end, half?, curve id, next): no hashing for
+    /// the bulk of the curves. Spokes by key.
+    vertex_curves: Vec<u32>,
+    edge_curves: Vec<(u32, bool, u32, u32)>,
     curve_ids: DetHashMap<CurveKey, u32>,
     points: Vec<SharedPoint>,
     curves: Vec<EdgeCurve>,
@@ -228,9 +233,8 @@ impl Builder {
         uv_to: [f32; 2],
         reversed: bool,
     ) -> Piece {
-        let next = self.curves.len() as u32;
-        let id = *self.curve_ids.entry(key).or_insert(next);
-        if id == next {
+        let id = self.curve_id(key);
+        if id as usize == self.curves.len() {
             self.curves.push(EdgeCurve::default());
         }
         let c = &mut self.curves[id as usize];
@@ -244,6 +248,33 @@ impl Builder {
             slot: c.incidences.len() as u32 - 1,
             reversed,
         }
+    }
+}
+
+impl Builder {
+    /// The id of the curve with this key; the next free id if it is new.
+    fn curve_id(&mut self, key: CurveKey) -> u32 {
+        let next = self.curves.len() as u32;
+        let (at, other, half) = match key {
+            CurveKey::Full(a, b) => (a as usize, b, false),
+            CurveKey::Half(end, other) => (end as usize, other, true),
+            CurveKey::Spoke(..) => return *self.curve_ids.entry(key).or_insert(next),
+        };
+        if at >= self.vertex_curves.len() {
+            self.vertex_curves.resize(at + 1, u32::MAX);
+        }
+        let mut e = self.vertex_curves[at];
+        while e != u32::MAX {
+            let (o, h, id, next_entry) = self.edge_curves[e as usize];
+            if o == other && h == half {
+                return id;
+            }
+            e = next_entry;
+        }
+        self.edge_curves
+            .push((other, half, next, self.vertex_curves[at]));
+        self.vertex_curves[at] = (self.edge_curves.len() - 1) as u32;
+        next
     }
 }
 
@@ -283,7 +314,7 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     // Sized for a closed quad mesh (V ≈ F, E ≈ 2F): no rehashing while building.
     let mut b = Builder::default();
     b.point_ids.reserve(faces / 4);
-    b.curve_ids.reserve(2 * faces + faces / 4);
+    b.edge_curves.reserve(2 * faces + faces / 4);
     b.points.reserve(faces + faces / 4);
     b.curves.reserve(2 * faces + faces / 4);
     let mut patches = Vec::with_capacity(faces);
