@@ -709,15 +709,18 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let shared_count = shared.count() as usize;
     let vertex_total = shared_count + sizes.iter().map(|s| s.0).sum::<usize>();
     let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
-    let mut positions = vec![Vec3::ZERO; vertex_total];
-    let mut normals = vec![Vec3::ZERO; vertex_total];
+    // Filled in parallel, so the first touches (page faults) of the output are shared
+    // among the threads too.
+    let filled = |x, n| -> Vec<_> { rayon::iter::repeat_n(x, n).collect() };
+    let mut positions: Vec<Vec3> = filled(Vec3::ZERO, vertex_total);
+    let mut normals: Vec<Vec3> = filled(Vec3::ZERO, vertex_total);
     let unset = SurfaceParam {
         face: 0,
         subface: None,
         uv: [0.0; 2],
     };
-    let mut params = vec![unset; vertex_total];
-    let mut triangles = vec![[0u32; 3]; triangle_total];
+    let mut params: Vec<SurfaceParam> = rayon::iter::repeat_n(unset, vertex_total).collect();
+    let mut triangles: Vec<[u32; 3]> = rayon::iter::repeat_n([0u32; 3], triangle_total).collect();
     for (i, v) in shared.vertices.iter().enumerate() {
         positions[i] = v.position;
         normals[i] = v.normal;
