@@ -604,8 +604,16 @@ fn dice_patch(
     for (o, t) in out.triangles.iter_mut().zip(triangles.iter()) {
         *o = t.map(resolve);
     }
-    debug_assert_eq!(out.triangles.len(), triangles.len());
-    debug_assert_eq!(out.positions.len(), samples.len());
+    assert_eq!(
+        out.triangles.len(),
+        triangles.len(),
+        "pattern::sizes disagrees"
+    );
+    assert_eq!(
+        out.positions.len(),
+        samples.len(),
+        "pattern::sizes disagrees"
+    );
 }
 
 /// Upper bound on the vertices of all patches (boundaries included), from the rates
