@@ -7,7 +7,7 @@
 
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use glam::{DMat2, DVec2, DVec3};
 
@@ -51,12 +51,22 @@ impl NodeKey {
     }
 }
 
-/// Nodes are cached per thread (no shared mutable state): neighbouring samples of a
-/// tessellation walk the same refinement paths. Bounded (a B-spline node is ~400 bytes,
-/// so the bound is ~25 MB per thread for a cage's worth of root patches); cleared when
-/// full. Large enough to hold every root of a ~10k-face cage, since a tessellation visits
-/// each face several times (rates, shared points, curves, interiors).
+/// Nodes are cached per thread: neighbouring samples of a tessellation walk the same
+/// refinement paths. Bounded (a B-spline node is ~400 bytes, so the bound is ~25 MB per
+/// thread for a cage's worth of root patches); cleared when full. Large enough to hold
+/// every root of a ~10k-face cage, since a tessellation visits each face several times
+/// (rates, shared points, curves, interiors).
 const NODE_CACHE_LIMIT: usize = 1 << 16;
+
+/// Behind the per-thread caches, one cache shared by all threads (same bound): work
+/// stealing hands a thread faces another one has already refined, and an irregular
+/// face's tree costs far more to build than to look up. A node is a pure function of
+/// its key, so which thread built it never changes a result. The lock is held only to
+/// look up or insert, never while a node is built (no lock order, no deadlock).
+fn shared_nodes() -> &'static Mutex<NodeMap> {
+    static SHARED: OnceLock<Mutex<NodeMap>> = OnceLock::new();
+    SHARED.get_or_init(|| Mutex::new(NodeMap::default()))
+}
 
 /// Multiplicative (Fx-style) hashing of the key's few integers: the cache is probed once
 /// per refinement level of every evaluation, and SipHash dominated the profile.
@@ -83,7 +93,7 @@ impl std::hash::Hasher for NodeHasher {
     }
 }
 
-type NodeMap = HashMap<NodeKey, Rc<Node>, std::hash::BuildHasherDefault<NodeHasher>>;
+type NodeMap = HashMap<NodeKey, Arc<Node>, std::hash::BuildHasherDefault<NodeHasher>>;
 
 thread_local! {
     static NODES: RefCell<NodeMap> = RefCell::new(NodeMap::default());
@@ -100,7 +110,7 @@ const RECENT_NODES: usize = 8;
 /// and a probe of the large node map misses the cache. Cleared with the map.
 struct Roots {
     surface: u64,
-    nodes: Vec<Option<Rc<Node>>>,
+    nodes: Vec<Option<Arc<Node>>>,
 }
 
 thread_local! {
@@ -108,7 +118,7 @@ thread_local! {
 }
 
 struct Recent {
-    nodes: [Option<(NodeKey, Rc<Node>)>; RECENT_NODES],
+    nodes: [Option<(NodeKey, Arc<Node>)>; RECENT_NODES],
     next: usize,
 }
 
@@ -222,7 +232,14 @@ impl SubdivSurface {
     }
 
     /// The cached root node of a face (sub-face `sub` of a split n-gon).
-    fn root_node(&self, key: NodeKey, split: Split, ngon: bool, face: usize, sub: u32) -> Rc<Node> {
+    fn root_node(
+        &self,
+        key: NodeKey,
+        split: Split,
+        ngon: bool,
+        face: usize,
+        sub: u32,
+    ) -> Arc<Node> {
         if ngon {
             return self.make_root(key, split, ngon, face, sub);
         }
@@ -251,7 +268,14 @@ impl SubdivSurface {
         node
     }
 
-    fn make_root(&self, key: NodeKey, split: Split, ngon: bool, face: usize, sub: u32) -> Rc<Node> {
+    fn make_root(
+        &self,
+        key: NodeKey,
+        split: Split,
+        ngon: bool,
+        face: usize,
+        sub: u32,
+    ) -> Arc<Node> {
         self.node(key, || {
             let (level, positions) = (self.base_level(), self.base_positions());
             // A regular face's patch comes straight from the cage, without extracting
@@ -279,7 +303,7 @@ impl SubdivSurface {
     }
 
     /// The cached node for `key`, built from `make` on a miss.
-    fn node(&self, key: NodeKey, make: impl FnOnce() -> Node) -> Rc<Node> {
+    fn node(&self, key: NodeKey, make: impl FnOnce() -> Node) -> Arc<Node> {
         let recent = RECENT.with(|r| {
             r.borrow()
                 .nodes
@@ -304,8 +328,17 @@ impl SubdivSurface {
         node
     }
 
-    fn insert_node(&self, key: NodeKey, make: impl FnOnce() -> Node) -> Rc<Node> {
-        let node = Rc::new(make());
+    fn insert_node(&self, key: NodeKey, make: impl FnOnce() -> Node) -> Arc<Node> {
+        let lock = || shared_nodes().lock().unwrap_or_else(|e| e.into_inner());
+        let known = lock().get(&key).cloned();
+        let node = known.unwrap_or_else(|| {
+            let node = Arc::new(make());
+            let mut shared = lock();
+            if shared.len() >= NODE_CACHE_LIMIT {
+                shared.clear();
+            }
+            shared.entry(key).or_insert(node).clone()
+        });
         NODES.with(|c| {
             let mut cache = c.borrow_mut();
             if cache.len() >= NODE_CACHE_LIMIT {
@@ -336,7 +369,7 @@ impl SubdivSurface {
     fn eval_adaptive(
         &self,
         mut key: NodeKey,
-        mut node: Rc<Node>,
+        mut node: Arc<Node>,
         mut uv: DVec2,
     ) -> (PatchSample, Option<DVec3>) {
         let split = self.rules().split();
@@ -403,7 +436,7 @@ impl SubdivSurface {
     fn eval_corner(
         &self,
         key: NodeKey,
-        node: &Rc<Node>,
+        node: &Arc<Node>,
         local: &Local,
         v: u32,
         uv: DVec2,
@@ -924,7 +957,7 @@ struct FaceEvaluator<'a> {
     split: Split,
     ngon: bool,
     key: NodeKey,
-    root: Option<Rc<Node>>,
+    root: Option<Arc<Node>>,
     /// Recent rows, keyed by their v bits (replaced round-robin): a batch revisits a
     /// few v values (edge samples, mid-lines and corners at quarters of the patch).
     row_v: [Option<u32>; ROWS],
