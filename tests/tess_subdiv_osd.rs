@@ -39,11 +39,6 @@ const KNOWN_DEVIATIONS: &[Deviation] = &[
         &[(0, 0, 0.0, 0.0), (1, 0, 0.0, 0.0), (2, 0, 0.0, 0.0), (3, 0, 0.0, 0.0), (4, 0, 0.0, 0.0), (5, 0, 0.0, 0.0), (6, 0, 0.0, 0.0)],
     ),
     (
-        "grid_tris__catmull-clark.txt",
-        "LIMN: boundary vertices with 3 or 4 faces after the first Catmull-Clark step: the crease cross-tangent mask (subdiv/catmull_clark.rs crease_cross_tangent, OpenSubdiv Sdc's mask) is not the eigenvector of the unmodified boundary rules; limn's normal is 0.07 to 0.47 degrees off, Bfr agrees with differences of the surface points to 0.02 degrees",
-        &[(0, 1, 0.0, 0.0), (2, 0, 0.0, 0.0), (2, 1, 0.0, 0.0), (3, 0, 0.0, 0.0), (4, 0, 0.0, 0.0), (4, 1, 0.0, 0.0), (5, 0, 0.0, 0.0), (6, 0, 0.0, 0.0), (6, 2, 0.0, 0.0), (7, 0, 0.0, 0.0), (7, 1, 0.0, 0.0), (14, 1, 0.0, 0.0), (14, 2, 0.0, 0.0), (15, 1, 0.0, 0.0), (22, 1, 0.0, 0.0), (22, 2, 0.0, 0.0), (23, 1, 0.0, 0.0), (24, 2, 0.0, 0.0), (25, 1, 0.0, 0.0), (26, 2, 0.0, 0.0), (27, 1, 0.0, 0.0), (27, 2, 0.0, 0.0), (29, 2, 0.0, 0.0), (30, 1, 0.0, 0.0)],
-    ),
-    (
         "icosahedron_creases__catmull-clark.txt",
         "BFR: vertex 3 (corner 2.2 plus crease 3-9 inf) becomes a dart, as in fan_disk_crease (position 7e-6 of the diagonal, normal up to 1.9 degrees)",
         &[(5, 2, 0.0, 0.0), (10, 0, 0.0, 0.0), (10, 1, 0.0, 0.0), (11, 0, 0.0, 0.0), (12, 0, 0.0, 0.0), (13, 0, 0.0, 0.0), (14, 0, 0.0, 0.0), (14, 2, 0.0, 0.0), (15, 1, 0.0, 0.0), (19, 0, 0.0, 0.0)],
