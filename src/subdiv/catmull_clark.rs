@@ -2,11 +2,12 @@
 //! (1998), limit masks from the eigenstructure (Halstead, Kass, DeRose 1993) and crease
 //! cross-tangents of Biermann, Levin and Zorin (2000).
 
+use std::borrow::Cow;
 use std::f64::consts::PI;
-use std::sync::OnceLock;
 
 use super::level::Level;
 use super::rules::{ring_opposite_vertices, ring_vertices, Rules, Split};
+use super::sector;
 use super::stencil::Mask;
 
 pub struct CatmullClark;
@@ -111,45 +112,33 @@ impl Rules for CatmullClark {
     }
 }
 
-/// Largest sector whose cross-tangent mask is cached; wider sectors compute it per call.
-const CACHED_SECTORS: usize = 32;
-
-/// The cross-tangent mask of a crease sector of `k` quads, over the sector's one ring
-/// ordered (vertex, edge ends e₀…e_k, face diagonals d₀…d_{k−1}), e₀ and e_k on the
-/// crease. It is the left eigenvector of the sector's subdivision matrix under the rules
-/// limn (and OpenSubdiv) refine with — crease vertex ¾–⅛–⅛, crease edges halved, smooth
-/// Catmull-Clark edge and face points — for its largest eigenvalue below 1 that is
-/// symmetric under the sector's reflection (the along-crease tangent is the
-/// antisymmetric one, λ = ½). Biermann, Levin and Zorin's closed-form mask (OpenSubdiv's
-/// `Sdc` crease tangent), used as the starting vector, is the eigenvector only of their
-/// modified rules: under the standard rules it is exact for k = 2 but off by up to half a
-/// degree for k = 3, 4 (measured against OpenSubdiv Bfr, tests/tess_subdiv_osd.rs).
-fn sector_cross_tangent(k: usize) -> std::borrow::Cow<'static, [f64]> {
-    static MASKS: [OnceLock<Vec<f64>>; CACHED_SECTORS + 1] =
-        [const { OnceLock::new() }; CACHED_SECTORS + 1];
-    if k <= CACHED_SECTORS {
-        std::borrow::Cow::Borrowed(MASKS[k].get_or_init(|| sector_eigenvector(k)))
-    } else {
-        std::borrow::Cow::Owned(sector_eigenvector(k))
-    }
+/// The cross-tangent mask of a Catmull-Clark crease sector of `k` quads, over the
+/// sector's one ring ordered (vertex, edge ends e₀…e_k, face diagonals d₀…d_{k−1}), e₀
+/// and e_k on the crease: the eigenvector of the sector's own subdivision matrix (see
+/// [`sector`]). Biermann, Levin and Zorin's closed-form mask (OpenSubdiv's `Sdc` crease
+/// tangent), the starting vector, is the eigenvector only of their modified rules: under
+/// the standard rules it is exact for k = 2 but off by up to half a degree for k = 3, 4
+/// (measured against OpenSubdiv Bfr, tests/tess_subdiv_osd.rs).
+fn sector_cross_tangent(k: usize) -> Cow<'static, [f64]> {
+    static MASKS: sector::Cache = sector::Cache::new();
+    MASKS.get(k, || {
+        sector::cross_tangent(&sector_subdivision_matrix(k), &biermann_cross_tangent(k))
+    })
 }
 
-/// The subdivision matrix of a crease sector of `k` quads (rows: child one ring, columns:
-/// parent one ring, both in [`sector_cross_tangent`]'s order), row-major.
-fn sector_subdivision_matrix(k: usize) -> Vec<f64> {
-    let m = 2 * k + 2;
+/// The subdivision matrix of a crease sector of `k` quads, in [`sector_cross_tangent`]'s
+/// order: crease vertex ¾–⅛–⅛, crease edges halved, smooth edge and face points.
+fn sector_subdivision_matrix(k: usize) -> sector::Matrix {
     let edge = |i: usize| 1 + i;
     let diagonal = |i: usize| k + 2 + i;
-    let mut s = vec![0.0; m * m];
-    let mut add = |row: usize, col: usize, w: f64| s[row * m + col] += w;
-    // Crease vertex and the two crease edges.
-    add(0, 0, 0.75);
-    add(0, edge(0), 0.125);
-    add(0, edge(k), 0.125);
-    for i in [0, k] {
-        add(edge(i), 0, 0.5);
-        add(edge(i), edge(i), 0.5);
-    }
+    let mirror = (0..2 * k + 2)
+        .map(|j| match j {
+            0 => 0,
+            j if j <= k + 1 => k + 2 - j,
+            j => 3 * k + 3 - j,
+        })
+        .collect();
+    let mut s = sector::Matrix::new(2 * k + 2, edge(k), mirror);
     // Face points F_i = (v + e_i + d_i + e_{i+1}) / 4.
     let face_point = |i: usize| {
         [
@@ -161,22 +150,21 @@ fn sector_subdivision_matrix(k: usize) -> Vec<f64> {
     };
     for i in 0..k {
         for (col, w) in face_point(i) {
-            add(diagonal(i), col, w);
+            s.add(diagonal(i), col, w);
         }
     }
     // Smooth edge points (v + e_i + F_{i−1} + F_i) / 4.
     for i in 1..k {
-        add(edge(i), 0, 0.25);
-        add(edge(i), edge(i), 0.25);
+        s.add(edge(i), 0, 0.25);
+        s.add(edge(i), edge(i), 0.25);
         for (col, w) in face_point(i - 1).into_iter().chain(face_point(i)) {
-            add(edge(i), col, 0.25 * w);
+            s.add(edge(i), col, 0.25 * w);
         }
     }
     s
 }
 
-/// Biermann, Levin and Zorin's cross-tangent mask for a crease sector of `k` quads (the
-/// starting vector of [`sector_eigenvector`]).
+/// Biermann, Levin and Zorin's cross-tangent mask for a crease sector of `k` quads.
 fn biermann_cross_tangent(k: usize) -> Vec<f64> {
     let mut w = vec![0.0; 2 * k + 2];
     if k == 1 {
@@ -203,112 +191,38 @@ fn biermann_cross_tangent(k: usize) -> Vec<f64> {
     w
 }
 
-/// Power iteration on the transposed sector matrix within the reflection-symmetric,
-/// zero-sum row vectors (the zero sum removes the eigenvalue 1, whose right eigenvector
-/// is the constant); scaled to the Euclidean length of the starting mask.
-fn sector_eigenvector(k: usize) -> Vec<f64> {
-    let m = 2 * k + 2;
-    let s = sector_subdivision_matrix(k);
-    let start = biermann_cross_tangent(k);
-    let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
-    let start_norm = norm(&start);
-    // The crease limit mask ⅔–⅙–⅙: the left eigenvector of the eigenvalue 1.
-    let mut limit = vec![0.0; m];
-    limit[0] = 2.0 / 3.0;
-    limit[1] = 1.0 / 6.0;
-    limit[1 + k] = 1.0 / 6.0;
-    let mirror = |j: usize| match j {
-        0 => 0,
-        j if j <= k + 1 => k + 2 - j,
-        j => 2 * k + 2 + k + 1 - j,
-    };
-    let mut x: Vec<f64> = start.iter().map(|w| w / start_norm).collect();
-    for _ in 0..100_000 {
-        let mut y = vec![0.0; m];
-        for (row, &xi) in x.iter().enumerate() {
-            for (col, yj) in y.iter_mut().enumerate() {
-                *yj += xi * s[row * m + col];
-            }
-        }
-        let sum: f64 = y.iter().sum();
-        for (yj, lj) in y.iter_mut().zip(&limit) {
-            *yj -= sum * lj;
-        }
-        let y: Vec<f64> = (0..m).map(|j| 0.5 * (y[j] + y[mirror(j)])).collect();
-        let n = norm(&y);
-        let y: Vec<f64> = y.iter().map(|a| a / n).collect();
-        let change = y
-            .iter()
-            .zip(&x)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        x = y;
-        if change < 1e-15 {
-            break;
-        }
-    }
-    x.iter().map(|a| a * start_norm).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// x·S as a row vector.
-    fn left_multiply(x: &[f64], s: &[f64]) -> Vec<f64> {
-        let m = x.len();
-        (0..m)
-            .map(|col| (0..m).map(|row| x[row] * s[row * m + col]).sum())
-            .collect()
-    }
 
     #[test]
     fn sector_masks_are_left_eigenvectors() {
         for k in 1..=12 {
             let s = sector_subdivision_matrix(k);
-            let l = sector_eigenvector(k);
-            let ls = left_multiply(&l, &s);
-            let lambda = ls.iter().zip(&l).map(|(a, b)| a * b).sum::<f64>()
-                / l.iter().map(|a| a * a).sum::<f64>();
-            let residual = ls
-                .iter()
-                .zip(&l)
-                .map(|(a, b)| (a - lambda * b).abs())
-                .fold(0.0, f64::max);
+            let l = sector_cross_tangent(k);
+            let (lambda, residual) = s.rayleigh(&l);
             assert!(residual < 1e-12, "k = {k}: residual {residual}");
             assert!(lambda > 0.0 && lambda < 1.0, "k = {k}: λ = {lambda}");
-            assert!(l.iter().sum::<f64>().abs() < 1e-12, "k = {k}: not zero-sum");
         }
     }
 
     #[test]
     fn regular_sector_mask_is_the_b_spline_cross_tangent() {
         // Two quads: the regular boundary, where Biermann's mask is exact and λ = ½.
-        let l = sector_eigenvector(2);
+        let l = sector_cross_tangent(2);
         let b = biermann_cross_tangent(2);
         for (a, e) in l.iter().zip(&b) {
             assert!((a - e).abs() < 1e-12, "{l:?} vs {b:?}");
         }
-        let ls = left_multiply(&l, &sector_subdivision_matrix(2));
-        for (a, e) in ls.iter().zip(&l) {
-            assert!((a - 0.5 * e).abs() < 1e-12);
-        }
+        let (lambda, _) = sector_subdivision_matrix(2).rayleigh(&l);
+        assert!((lambda - 0.5).abs() < 1e-12);
     }
 
     #[test]
     fn irregular_sector_masks_differ_from_biermann() {
-        // The reason the eigenvector is computed: under the standard rules Biermann's mask
-        // is not an eigenvector for k = 3.
-        let s = sector_subdivision_matrix(3);
-        let b = biermann_cross_tangent(3);
-        let bs = left_multiply(&b, &s);
-        let lambda = bs.iter().zip(&b).map(|(a, c)| a * c).sum::<f64>()
-            / b.iter().map(|a| a * a).sum::<f64>();
-        let residual = bs
-            .iter()
-            .zip(&b)
-            .map(|(a, c)| (a - lambda * c).abs())
-            .fold(0.0, f64::max);
+        // Why the eigenvector is computed: under the standard rules Biermann's mask is not
+        // an eigenvector for k = 3.
+        let (_, residual) = sector_subdivision_matrix(3).rayleigh(&biermann_cross_tangent(3));
         assert!(residual > 1e-4, "residual {residual}");
     }
 }

@@ -2,10 +2,12 @@
 //! OpenSubdiv and RenderMan) or Warren's simplification (as pbrt-v4 and libigl), sharp
 //! rules of Hoppe et al. (1994), and Hoppe et al.'s boundary cross-tangents.
 
+use std::borrow::Cow;
 use std::f64::consts::PI;
 
 use super::level::Level;
 use super::rules::{ring_vertices, Rules, Split};
+use super::sector;
 use super::stencil::Mask;
 
 /// Which smooth vertex weights Loop subdivision uses.
@@ -117,27 +119,92 @@ impl Rules for Loop {
         let ring = ring_vertices(level, v);
         let n = ring.len();
         let span = (trail + n - lead) % n;
-        let edge = |i: usize| ring[(lead + i) % n];
-        let interior = span - 1;
-        match interior {
-            0 => t.extend([(v, -2.0), (edge(0), 1.0), (edge(1), 1.0)]),
-            1 => t.extend([(v, -1.0), (edge(1), 1.0)]),
-            2 => t.extend([
-                (v, -2.0),
-                (edge(0), -1.0),
-                (edge(3), -1.0),
-                (edge(1), 2.0),
-                (edge(2), 2.0),
-            ]),
-            k => {
-                let theta = PI / (k + 1) as f64;
-                t.push((edge(0), -theta.sin()));
-                t.push((edge(k + 1), -theta.sin()));
-                let coeff = -2.0 * (theta.cos() - 1.0);
-                for i in 1..=k {
-                    t.push((edge(i), coeff * (i as f64 * theta).sin()));
-                }
+        let w = sector_cross_tangent(span);
+        t.push((v, w[0]));
+        t.extend((0..=span).map(|i| (ring[(lead + i) % n], w[1 + i])));
+    }
+}
+
+/// The cross-tangent mask of a Loop crease sector of `k` triangles over its one ring
+/// (vertex, edge ends e₀…e_k, e₀ and e_k on the crease): the eigenvector of the sector's
+/// own subdivision matrix (see [`sector`]), from Hoppe et al.'s closed-form mask.
+fn sector_cross_tangent(k: usize) -> Cow<'static, [f64]> {
+    static MASKS: sector::Cache = sector::Cache::new();
+    MASKS.get(k, || {
+        sector::cross_tangent(&sector_subdivision_matrix(k), &hoppe_cross_tangent(k))
+    })
+}
+
+/// The subdivision matrix of a Loop crease sector of `k` triangles: crease vertex
+/// ¾–⅛–⅛, crease edges halved, smooth edge points ⅜–⅜–⅛–⅛ (the β weights only move
+/// vertex points, so the sector matrix is the same for Loop's and Warren's weights).
+fn sector_subdivision_matrix(k: usize) -> sector::Matrix {
+    let mirror = (0..k + 2)
+        .map(|j| if j == 0 { 0 } else { k + 2 - j })
+        .collect();
+    let mut s = sector::Matrix::new(k + 2, k + 1, mirror);
+    for i in 1..k {
+        let e = 1 + i;
+        s.add(e, 0, 0.375);
+        s.add(e, e, 0.375);
+        s.add(e, e - 1, 0.125);
+        s.add(e, e + 1, 0.125);
+    }
+    s
+}
+
+/// Hoppe, DeRose, Duchamp et al. (1994)'s cross-boundary tangent mask for a sector of `k`
+/// triangles (OpenSubdiv's Loop crease tangent).
+fn hoppe_cross_tangent(k: usize) -> Vec<f64> {
+    let mut w = vec![0.0; k + 2];
+    match k {
+        1 => {
+            w[0] = -2.0;
+            w[1] = 1.0;
+            w[2] = 1.0;
+        }
+        2 => {
+            w[0] = -1.0;
+            w[2] = 1.0;
+        }
+        3 => {
+            w[..5].copy_from_slice(&[-2.0, -1.0, 2.0, 2.0, -1.0]);
+        }
+        _ => {
+            let theta = PI / k as f64;
+            w[1] = -theta.sin();
+            w[k + 1] = -theta.sin();
+            let coeff = -2.0 * (theta.cos() - 1.0);
+            for i in 1..k {
+                w[1 + i] = coeff * (i as f64 * theta).sin();
             }
+        }
+    }
+    w
+}
+
+#[cfg(test)]
+mod sector_tests {
+    use super::*;
+
+    #[test]
+    fn sector_masks_are_left_eigenvectors() {
+        for k in 1..=12 {
+            let (lambda, residual) =
+                sector_subdivision_matrix(k).rayleigh(&sector_cross_tangent(k));
+            let (_, hoppe) = sector_subdivision_matrix(k).rayleigh(&hoppe_cross_tangent(k));
+            eprintln!("k {k} lambda {lambda} hoppe residual {hoppe}");
+            assert!(residual < 1e-12, "k = {k}: residual {residual}");
+            assert!(lambda > 0.0 && lambda < 1.0, "k = {k}: λ = {lambda}");
+        }
+    }
+
+    #[test]
+    fn regular_sector_mask_is_the_box_spline_cross_tangent() {
+        let l = sector_cross_tangent(3);
+        let h = hoppe_cross_tangent(3);
+        for (a, e) in l.iter().zip(&h) {
+            assert!((a - e).abs() < 1e-12, "{l:?} vs {h:?}");
         }
     }
 }

@@ -25,6 +25,7 @@ pub mod limit;
 pub mod loop_scheme;
 pub mod patch;
 pub mod rules;
+pub mod sector;
 pub mod stencil;
 pub mod surface;
 
