@@ -14,6 +14,7 @@ use std::rc::Rc;
 use glam::{DVec2, DVec3};
 
 use super::butterfly;
+use super::butterfly_lattice;
 use super::level::Level;
 use super::surface::SubdivSurface;
 use crate::tess::LimitSample;
@@ -35,6 +36,8 @@ pub const RINGS: usize = 3;
 pub(crate) struct LocalMesh {
     pub level: Level,
     pub positions: Vec<DVec3>,
+    /// Face 0's neighbourhood on the lattice (butterfly_lattice), where it is one.
+    lattice: Option<butterfly_lattice::Window>,
 }
 
 /// Extract faces `seed` of `level` (they become local faces 0..) and `rings` rings of
@@ -42,7 +45,12 @@ pub(crate) struct LocalMesh {
 /// sharpness, vertex sharpness and holes.
 pub(crate) fn extract(level: &Level, positions: &[DVec3], seed: &[u32], rings: usize) -> LocalMesh {
     let (level, positions) = level.extract(positions, seed, rings);
-    LocalMesh { level, positions }
+    let lattice = butterfly_lattice::Window::new(&level, &positions);
+    LocalMesh {
+        level,
+        positions,
+        lattice,
+    }
 }
 
 /// Cache key: surface, base face, depth and the child taken at each level (2 bits each).
@@ -111,6 +119,18 @@ pub fn evaluate_at_depth(
     uv: [f32; 2],
     depth: usize,
 ) -> LimitSample {
+    evaluate_with(surface, face, uv, depth, true).0
+}
+
+/// [`evaluate_at_depth`], optionally without the lattice fast path; also returns the
+/// level at which it switched to the lattice (`None`: it did not).
+fn evaluate_with(
+    surface: &SubdivSurface,
+    face: usize,
+    uv: [f32; 2],
+    depth: usize,
+    use_lattice: bool,
+) -> (LimitSample, Option<usize>) {
     let depth = depth.min(30);
     // Clamp into the triangle: the tessellator's points lie in it up to rounding.
     let u = (uv[0] as f64).clamp(0.0, 1.0);
@@ -134,8 +154,26 @@ pub fn evaluate_at_depth(
     });
     // d(local uv)/d(base uv) = sign · 2^level.
     let mut scale = 1.0f64;
-    for d in 0..depth {
+    let mut d = 0;
+    // The lattice window once the neighbourhood is regular.
+    let mut lattice: Option<Vec<DVec3>> = None;
+    while d < depth {
+        let window = node.lattice.as_ref().filter(|_| use_lattice);
+        if let Some(w) = window.and_then(|w| w.regular()) {
+            lattice = Some(w);
+            break;
+        }
         let (child, child_uv, sign) = pick_child(uv);
+        let step = |uv: &mut DVec2, scale: &mut f64, d: &mut usize| {
+            *uv = child_uv;
+            *scale *= 2.0 * sign;
+            *d += 1;
+        };
+        if let Some(w) = window.and_then(|w| w.child(child, tension)) {
+            lattice = Some(w);
+            step(&mut uv, &mut scale, &mut d);
+            break;
+        }
         let child_key = Key {
             depth: key.depth + 1,
             path: key.path | ((child as u64) << (2 * d)),
@@ -150,18 +188,85 @@ pub fn evaluate_at_depth(
             extract(&level, &positions, &[child as u32], RINGS)
         });
         key = child_key;
-        uv = child_uv;
-        scale *= 2.0 * sign;
+        step(&mut uv, &mut scale, &mut d);
     }
-    let corners = node.level.topo.face(0);
-    let [p0, p1, p2] = [0, 1, 2].map(|i| node.positions[corners[i] as usize]);
+    let switched = lattice.as_ref().map(|_| d);
+    let [p0, p1, p2] = match lattice {
+        // A regular neighbourhood: the remaining levels on the lattice window.
+        Some(mut window) => {
+            let mut next = vec![DVec3::ZERO; window.len()];
+            for _ in d..depth {
+                let (child, child_uv, sign) = pick_child(uv);
+                butterfly_lattice::refine(&window, child, tension, &mut next);
+                std::mem::swap(&mut window, &mut next);
+                uv = child_uv;
+                scale *= 2.0 * sign;
+            }
+            butterfly_lattice::corner_indices().map(|k| window[k])
+        }
+        None => {
+            let corners = node.level.topo.face(0);
+            [0, 1, 2].map(|i| node.positions[corners[i] as usize])
+        }
+    };
     let (du, dv) = (p1 - p0, p2 - p0);
     let position = p0 + du * uv.x + dv * uv.y;
     let normal = du.cross(dv).try_normalize().unwrap_or(DVec3::NAN);
-    LimitSample {
-        position: position.as_vec3(),
-        du: (du * scale).as_vec3(),
-        dv: (dv * scale).as_vec3(),
-        normal: normal.as_vec3(),
+    (
+        LimitSample {
+            position: position.as_vec3(),
+            du: (du * scale).as_vec3(),
+            dv: (dv * scale).as_vec3(),
+            normal: normal.as_vec3(),
+        },
+        switched,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Cage;
+    use crate::subdiv::{Options, Scheme};
+
+    fn surface(name: &str) -> SubdivSurface {
+        let path = format!("{}/scenes/cages/{name}", env!("CARGO_MANIFEST_DIR"));
+        let (cage, tags) = Cage::from_obj(path).unwrap();
+        SubdivSurface::new(cage, &tags, Options::new(Scheme::Butterfly)).unwrap()
+    }
+
+    /// The lattice fast path computes the same points as refining local meshes.
+    #[test]
+    fn lattice_matches_local_refinement() {
+        for name in [
+            "icosahedron.obj",
+            "grid_tris.obj",
+            "torus_tris.obj",
+            "icosahedron_creases.obj",
+        ] {
+            let s = surface(name);
+            let diagonal = {
+                let (lo, hi) = s.cage().bounds();
+                (hi - lo).length() as f64
+            };
+            let mut switched = 0;
+            let mut total = 0;
+            for face in 0..s.base_level().topo.face_count().min(12) {
+                for (i, j) in [(1, 1), (3, 2), (7, 5), (10, 3), (2, 13), (5, 5)] {
+                    let uv = [i as f32 / 17.0, j as f32 / 19.0];
+                    let (fast, at) = evaluate_with(&s, face, uv, 8, true);
+                    let (slow, none) = evaluate_with(&s, face, uv, 8, false);
+                    assert!(none.is_none());
+                    switched += usize::from(at.is_some());
+                    total += 1;
+                    let dp = (fast.position - slow.position).length() as f64 / diagonal;
+                    assert!(dp < 1e-6, "{name} face {face} {uv:?}: {dp}");
+                    let dn = fast.normal.angle_between(slow.normal);
+                    assert!(dn < 1e-4, "{name} face {face} {uv:?}: normal {dn}");
+                }
+            }
+            // The comparison is not vacuous: most samples take the fast path.
+            assert!(2 * switched > total, "{name}: {switched} of {total}");
+        }
     }
 }

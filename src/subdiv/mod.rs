@@ -15,6 +15,7 @@
 pub mod bilinear;
 pub mod butterfly;
 pub mod butterfly_eval;
+pub mod butterfly_lattice;
 pub mod catmull_clark;
 pub mod crease;
 pub mod doo_sabin;
