@@ -6,6 +6,16 @@
 //! is exact at dyadic (u, v) of level ≤ [`BUTTERFLY_DEPTH`]; elsewhere it is the linear
 //! interpolant over the level-D sub-triangle (error measured in docs/tessellation.md,
 //! "Butterfly evaluation"). Derivatives and the normal are those of that sub-triangle.
+//!
+//! What a refinement step does to a local mesh — the child's topology, sharpness and
+//! rules, and the stencils from the parent's vertices to the child's — depends on the
+//! local mesh's combinatorics alone, and few distinct ones occur (a regular patch, a
+//! strip along a boundary or crease at a few distances, a star around an extraordinary
+//! vertex at a few offsets, …). So local meshes are interned per thread as [`Shape`]s,
+//! each step is a [`Transition`] computed once per (shape, child) by `butterfly::refine`
+//! and `Level::extract`, and an evaluation only applies the transitions' stencils to
+//! positions. Where the neighbourhood is a patch of the regular lattice the remaining
+//! levels run on [`butterfly_lattice`] windows, which are smaller still.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -17,6 +27,7 @@ use super::butterfly;
 use super::butterfly_lattice;
 use super::level::Level;
 use super::surface::SubdivSurface;
+use crate::mesh::CreaseMethod;
 use crate::tess::LimitSample;
 
 /// Refinement depth of an evaluation: sub-triangles are 2⁻¹⁰ of the base face. Measured
@@ -32,63 +43,219 @@ pub const BUTTERFLY_DEPTH: usize = 10;
 /// tests/subdiv_ds_bfly_eval.rs fails with them.)
 pub const RINGS: usize = 3;
 
-/// A local neighbourhood: local face 0 is the triangle of interest.
-pub(crate) struct LocalMesh {
-    pub level: Level,
-    pub positions: Vec<DVec3>,
-    /// Face 0's neighbourhood on the lattice (butterfly_lattice), where it is one.
+/// The combinatorics of a local mesh (local face 0 is the triangle of interest), with
+/// what depends on them alone: its lattice placement and, filled on first use, its
+/// transitions to each child.
+struct Shape {
+    level: Level,
     lattice: Option<butterfly_lattice::Window>,
+    children: [Option<Rc<Transition>>; 4],
 }
 
-/// Extract faces `seed` of `level` (they become local faces 0..) and `rings` rings of
-/// faces around them (ring k: every face sharing a vertex with ring k − 1), with their
-/// sharpness, vertex sharpness and holes.
-pub(crate) fn extract(level: &Level, positions: &[DVec3], seed: &[u32], rings: usize) -> LocalMesh {
-    let (level, positions) = level.extract(positions, seed, rings);
-    let lattice = butterfly_lattice::Window::new(&level, &positions);
-    LocalMesh {
-        level,
-        positions,
-        lattice,
+/// One refinement step of a shape towards one child: the child's shape (an index into
+/// the same [`Arena`]) and, per child vertex, its stencil over the parent's vertices
+/// (`offsets` into `taps`).
+struct Transition {
+    child: usize,
+    offsets: Vec<u32>,
+    taps: Vec<(u32, f64)>,
+}
+
+impl Transition {
+    fn apply(&self, positions: &[DVec3]) -> Vec<DVec3> {
+        self.offsets
+            .windows(2)
+            .map(|r| {
+                self.taps[r[0] as usize..r[1] as usize]
+                    .iter()
+                    .fold(DVec3::ZERO, |acc, &(v, w)| acc + positions[v as usize] * w)
+            })
+            .collect()
     }
 }
 
-/// Cache key: surface, base face, depth and the child taken at each level (2 bits each).
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
-struct Key {
-    surface: u64,
-    face: u32,
-    depth: u8,
-    path: u64,
+/// The interned shapes of one scheme configuration (tension, creasing method) on one
+/// thread, and the root local mesh of each base face seen. Shapes refer to each other
+/// by index (a regular shape is its own child), so the arena is dropped as a whole when
+/// it grows past its limits, between evaluations.
+#[derive(Default)]
+struct Arena {
+    shapes: Vec<Shape>,
+    by_key: HashMap<Vec<u32>, usize>,
+    roots: HashMap<(u64, u32), Root>,
 }
 
-/// Per-thread (no shared mutable state), bounded, cleared when full: the samples of one
-/// face share the upper levels of their refinement paths. A node holds a ~100-face
-/// level (≈ 20 kB), so only the shared upper levels are kept; deeper nodes are nearly
-/// always unique to one sample.
-const CACHE_LIMIT: usize = 2048;
-const CACHED_DEPTH: u8 = 6;
+/// A base face's local mesh: its shape and positions.
+type Root = (usize, Rc<Vec<DVec3>>);
+
+/// A shape holds a ~100-face level and up to four transitions, ≈ 40 kB.
+const SHAPE_LIMIT: usize = 2048;
+const ROOT_LIMIT: usize = 8192;
 
 thread_local! {
-    static NODES: RefCell<HashMap<Key, Rc<LocalMesh>>> = RefCell::new(HashMap::new());
+    static ARENAS: RefCell<HashMap<(u64, CreaseMethod), Arena>> = RefCell::new(HashMap::new());
 }
 
-fn cached(key: Key, make: impl FnOnce() -> LocalMesh) -> Rc<LocalMesh> {
-    if key.depth > CACHED_DEPTH {
-        return Rc::new(make());
-    }
-    if let Some(node) = NODES.with(|c| c.borrow().get(&key).cloned()) {
-        return node;
-    }
-    let node = Rc::new(make());
-    NODES.with(|c| {
-        let mut cache = c.borrow_mut();
-        if cache.len() >= CACHE_LIMIT {
-            cache.clear();
+/// Everything that determines a local mesh's refinement: faces, edge and vertex
+/// sharpness, holes (rules follow from these).
+fn shape_key(level: &Level) -> Vec<u32> {
+    let topo = &level.topo;
+    let mut key = Vec::with_capacity(
+        2 + topo.face_offsets().len() + topo.face_indices().len() + topo.edge_count(),
+    );
+    key.push(topo.vertex_count() as u32);
+    key.push(topo.face_count() as u32);
+    key.extend_from_slice(topo.face_offsets());
+    key.extend_from_slice(topo.face_indices());
+    key.extend(level.edge_sharpness.iter().map(|s| s.to_bits()));
+    key.extend(level.vertex_sharpness.iter().map(|s| s.to_bits()));
+    key.extend(level.hole.iter().map(|&h| u32::from(h)));
+    key
+}
+
+/// Vertex ids carried through `Level::extract` as positions (exact below 2⁵³), to learn
+/// which refined vertex each local vertex is.
+fn ids(count: usize) -> Vec<DVec3> {
+    (0..count).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect()
+}
+
+/// `level` renumbered so that equal neighbourhoods get equal numbers whatever the
+/// numbering of the mesh they came from: faces breadth-first across edges from face 0
+/// (its corner order kept, it carries (u, v)), each later face starting at the first
+/// vertex of the edge it was reached through, vertices by first appearance. Returns the
+/// renumbered level and, per new vertex, its old index. (`Level::extract` orders faces
+/// by vertex fans, whose starting face depends on the global numbering.)
+fn canonical(level: &Level) -> (Level, Vec<u32>) {
+    let topo = &level.topo;
+    let nf = topo.face_count();
+    let mut start = vec![u32::MAX; nf];
+    start[0] = topo.face_half_edges(0).start;
+    let mut order = vec![0usize];
+    let mut k = 0;
+    while k < order.len() {
+        let f = order[k];
+        k += 1;
+        let first = start[f];
+        let n = topo.face_size(f) as u32;
+        let range = topo.face_half_edges(f);
+        for i in 0..n {
+            let h = range.start + (first - range.start + i) % n;
+            let twin = topo.half_edge(h).twin;
+            if twin == crate::mesh::INVALID {
+                continue;
+            }
+            let g = topo.half_edge(twin).face as usize;
+            if start[g] == u32::MAX {
+                start[g] = twin;
+                order.push(g);
+            }
         }
-        cache.insert(key, node.clone());
-    });
-    node
+    }
+    debug_assert_eq!(order.len(), nf, "a local mesh is edge-connected");
+    let mut new_index = vec![u32::MAX; topo.vertex_count()];
+    let mut old = Vec::with_capacity(topo.vertex_count());
+    let mut offsets = vec![0u32];
+    let mut indices = Vec::with_capacity(topo.face_indices().len());
+    for &f in &order {
+        let range = topo.face_half_edges(f);
+        let n = range.len() as u32;
+        for i in 0..n {
+            let h = range.start + (start[f] - range.start + i) % n;
+            let v = topo.half_edge(h).origin;
+            if new_index[v as usize] == u32::MAX {
+                new_index[v as usize] = old.len() as u32;
+                old.push(v);
+            }
+            indices.push(new_index[v as usize]);
+        }
+        offsets.push(indices.len() as u32);
+    }
+    let renumbered = crate::mesh::Topology::build("local patch", old.len(), offsets, indices)
+        .expect("renumbering a valid mesh keeps it valid");
+    let edge_sharpness = (0..renumbered.edge_count() as u32)
+        .map(|e| {
+            let [a, b] = renumbered.edge_vertices(e);
+            let old_edge = topo
+                .find_edge(old[a as usize], old[b as usize])
+                .expect("a renumbered edge is an edge");
+            level.edge_sharpness[old_edge as usize]
+        })
+        .collect();
+    let vertex_sharpness = old
+        .iter()
+        .map(|&v| level.vertex_sharpness[v as usize])
+        .collect();
+    let hole = order.iter().map(|&f| level.hole[f]).collect();
+    (
+        Level::new(renumbered, edge_sharpness, vertex_sharpness, hole),
+        old,
+    )
+}
+
+impl Arena {
+    fn intern(&mut self, level: Level) -> usize {
+        let key = shape_key(&level);
+        if let Some(&id) = self.by_key.get(&key) {
+            return id;
+        }
+        let id = self.shapes.len();
+        self.shapes.push(Shape {
+            lattice: butterfly_lattice::Window::new(&level),
+            level,
+            children: [None, None, None, None],
+        });
+        self.by_key.insert(key, id);
+        id
+    }
+
+    /// The step from shape `id` to its child `child` (computed once per shape and child).
+    fn transition(
+        &mut self,
+        id: usize,
+        child: usize,
+        tension: f64,
+        method: CreaseMethod,
+    ) -> Rc<Transition> {
+        if let Some(t) = &self.shapes[id].children[child] {
+            return t.clone();
+        }
+        let (refined, stencils) =
+            butterfly::refine(&self.shapes[id].level, tension, method, "local patch")
+                .expect("the refinement of a valid level is valid");
+        let (level, kept) =
+            refined.extract(&ids(refined.topo.vertex_count()), &[child as u32], RINGS);
+        let (level, old) = canonical(&level);
+        let mut offsets = vec![0u32];
+        let mut taps = Vec::new();
+        for &k in &old {
+            taps.extend(stencils.mask(kept[k as usize].x as usize));
+            offsets.push(taps.len() as u32);
+        }
+        let t = Rc::new(Transition {
+            child: self.intern(level),
+            offsets,
+            taps,
+        });
+        self.shapes[id].children[child] = Some(t.clone());
+        t
+    }
+
+    /// The local mesh of base face `face`: its shape and positions.
+    fn root(&mut self, surface: &SubdivSurface, face: usize) -> Root {
+        let key = (surface.id(), face as u32);
+        if let Some(root) = self.roots.get(&key) {
+            return root.clone();
+        }
+        let (level, positions) =
+            surface
+                .base_level()
+                .extract(surface.base_positions(), &[face as u32], RINGS);
+        let (level, old) = canonical(&level);
+        let positions = old.iter().map(|&v| positions[v as usize]).collect();
+        let root = (self.intern(level), Rc::new(positions));
+        self.roots.insert(key, root.clone());
+        root
+    }
 }
 
 /// The child triangle holding `uv` and its parameter there (children as in
@@ -138,77 +305,73 @@ fn evaluate_with(
     let mut uv = DVec2::new(u, v);
     let tension = surface.options().butterfly_tension as f64;
     let method = surface.crease_method();
-    let mut key = Key {
-        surface: surface.id(),
-        face: face as u32,
-        depth: 0,
-        path: 0,
-    };
-    let mut node = cached(key, || {
-        extract(
-            surface.base_level(),
-            surface.base_positions(),
-            &[face as u32],
-            RINGS,
-        )
-    });
-    // d(local uv)/d(base uv) = sign · 2^level.
-    let mut scale = 1.0f64;
-    let mut d = 0;
-    // The lattice window once the neighbourhood is regular.
-    let mut lattice: Option<Vec<DVec3>> = None;
-    while d < depth {
-        let window = node.lattice.as_ref().filter(|_| use_lattice);
-        if let Some(w) = window.and_then(|w| w.regular()) {
-            lattice = Some(w);
-            break;
+    ARENAS.with(|arenas| {
+        let mut arenas = arenas.borrow_mut();
+        let arena = arenas.entry((tension.to_bits(), method)).or_default();
+        if arena.shapes.len() >= SHAPE_LIMIT || arena.roots.len() >= ROOT_LIMIT {
+            *arena = Arena::default();
         }
-        let (child, child_uv, sign) = pick_child(uv);
-        let step = |uv: &mut DVec2, scale: &mut f64, d: &mut usize| {
-            *uv = child_uv;
-            *scale *= 2.0 * sign;
-            *d += 1;
-        };
-        if let Some(w) = window.and_then(|w| w.child(child, tension)) {
-            lattice = Some(w);
-            step(&mut uv, &mut scale, &mut d);
-            break;
-        }
-        let child_key = Key {
-            depth: key.depth + 1,
-            path: key.path | ((child as u64) << (2 * d)),
-            ..key
-        };
-        let parent = node.clone();
-        node = cached(child_key, || {
-            let (level, stencils) =
-                butterfly::refine(&parent.level, tension, method, "local patch")
-                    .expect("the refinement of a valid level is valid");
-            let positions = stencils.apply(&parent.positions);
-            extract(&level, &positions, &[child as u32], RINGS)
-        });
-        key = child_key;
-        step(&mut uv, &mut scale, &mut d);
-    }
-    let switched = lattice.as_ref().map(|_| d);
-    let [p0, p1, p2] = match lattice {
-        // A regular neighbourhood: the remaining levels on the lattice window.
-        Some(mut window) => {
-            let mut next = vec![DVec3::ZERO; window.len()];
-            for _ in d..depth {
-                let (child, child_uv, sign) = pick_child(uv);
-                butterfly_lattice::refine(&window, child, tension, &mut next);
-                std::mem::swap(&mut window, &mut next);
-                uv = child_uv;
-                scale *= 2.0 * sign;
+        let (mut shape, root_positions) = arena.root(surface, face);
+        let mut positions: Option<Vec<DVec3>> = None;
+        // d(local uv)/d(base uv) = sign · 2^level.
+        let mut scale = 1.0f64;
+        let mut d = 0;
+        // The lattice window once the neighbourhood is regular.
+        let mut lattice: Option<Vec<DVec3>> = None;
+        while d < depth {
+            let current = positions.as_deref().unwrap_or(&root_positions);
+            let window = arena.shapes[shape].lattice.as_ref().filter(|_| use_lattice);
+            if let Some(w) = window.and_then(|w| w.regular(current)) {
+                lattice = Some(w);
+                break;
             }
-            butterfly_lattice::corner_indices().map(|k| window[k])
+            let (child, child_uv, sign) = pick_child(uv);
+            if let Some(w) = window.and_then(|w| w.child(child, tension, current)) {
+                lattice = Some(w);
+            } else {
+                let step = arena.transition(shape, child, tension, method);
+                positions = Some(step.apply(current));
+                shape = step.child;
+            }
+            uv = child_uv;
+            scale *= 2.0 * sign;
+            d += 1;
+            if lattice.is_some() {
+                break;
+            }
         }
-        None => {
-            let corners = node.level.topo.face(0);
-            [0, 1, 2].map(|i| node.positions[corners[i] as usize])
-        }
-    };
+        let switched = lattice.as_ref().map(|_| d);
+        let corners = match lattice {
+            // A regular neighbourhood: the remaining levels on the lattice window.
+            Some(mut window) => {
+                let mut next = vec![DVec3::ZERO; window.len()];
+                for _ in d..depth {
+                    let (child, child_uv, sign) = pick_child(uv);
+                    butterfly_lattice::refine(&window, child, tension, &mut next);
+                    std::mem::swap(&mut window, &mut next);
+                    uv = child_uv;
+                    scale *= 2.0 * sign;
+                }
+                butterfly_lattice::corner_indices().map(|k| window[k])
+            }
+            None => {
+                let current = positions.as_deref().unwrap_or(&root_positions);
+                let corners = arena.shapes[shape].level.topo.face(0);
+                [0, 1, 2].map(|i| current[corners[i] as usize])
+            }
+        };
+        sample(corners, uv, scale, switched)
+    })
+}
+
+/// The linear interpolant over the final sub-triangle, its edge vectors scaled to base
+/// parameter units as derivatives.
+fn sample(
+    [p0, p1, p2]: [DVec3; 3],
+    uv: DVec2,
+    scale: f64,
+    switched: Option<usize>,
+) -> (LimitSample, Option<usize>) {
     let (du, dv) = (p1 - p0, p2 - p0);
     let position = p0 + du * uv.x + dv * uv.y;
     let normal = du.cross(dv).try_normalize().unwrap_or(DVec3::NAN);

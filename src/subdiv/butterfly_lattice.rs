@@ -197,12 +197,12 @@ pub fn refine(window: &[DVec3], child: usize, tension: f64, out: &mut [DVec3]) {
     }
 }
 
-/// Face 0's lattice window as far as a local mesh provides it: the positions of the
-/// window points placed consistently on the lattice, and which of them are regular
-/// (smooth, interior, valence 6, no sharp incident edge).
+/// Face 0's lattice window as far as a local mesh provides it: the local vertex at each
+/// window point placed consistently on the lattice ([`INVALID`] where none is), and
+/// which of them are regular (smooth, interior, valence 6, no sharp incident edge). It
+/// depends on the local mesh's combinatorics only, not on positions.
 pub struct Window {
-    positions: Vec<DVec3>,
-    known: Vec<bool>,
+    vertex: Vec<u32>,
     regular: Vec<bool>,
 }
 
@@ -212,13 +212,12 @@ impl Window {
     /// neighbourhood on the lattice, T's corners at face 0's vertices 0, 1, 2. `None`
     /// where the neighbourhood is not a patch of the lattice (an extraordinary vertex
     /// whose fan closes inside the window, a non-triangle).
-    pub fn new(level: &Level, positions: &[DVec3]) -> Option<Window> {
+    pub fn new(level: &Level) -> Option<Window> {
         let topo = &level.topo;
         let t = tables();
         let n = t.points.len();
         let mut window = Window {
-            positions: vec![DVec3::NAN; n],
-            known: vec![false; n],
+            vertex: vec![INVALID; n],
             regular: vec![false; n],
         };
         let mut coords: Vec<Option<[i32; 2]>> = vec![None; topo.vertex_count()];
@@ -229,8 +228,7 @@ impl Window {
                     coords[v as usize] = Some(p);
                     if let Some(k) = t.lookup(p) {
                         let k = k as usize;
-                        window.positions[k] = positions[v as usize];
-                        window.known[k] = true;
+                        window.vertex[k] = v;
                         window.regular[k] = level.rule[v as usize] == Rule::Smooth
                             && level.vertex_sharpness[v as usize] == 0.0
                             && !topo.is_boundary_vertex(v)
@@ -285,26 +283,38 @@ impl Window {
 
     /// The whole window, if the neighbourhood is regular (every point known, every point
     /// within `RADIUS − 1` regular): the coming levels can all run on the lattice.
-    pub fn regular(&self) -> Option<Vec<DVec3>> {
+    pub fn regular(&self, positions: &[DVec3]) -> Option<Vec<DVec3>> {
         let t = tables();
         let ok = t
             .points
             .iter()
             .enumerate()
-            .all(|(k, &p)| self.known[k] && (!inner(p) || self.regular[k]));
-        ok.then(|| self.positions.clone())
+            .all(|(k, &p)| self.known(k) && (!inner(p) || self.regular[k]));
+        ok.then(|| self.gather(positions))
+    }
+
+    fn known(&self, k: usize) -> bool {
+        self.vertex[k] != INVALID
+    }
+
+    /// Window positions from the local mesh's (NaN where unknown; never read then).
+    fn gather(&self, positions: &[DVec3]) -> Vec<DVec3> {
+        self.vertex
+            .iter()
+            .map(|&v| positions.get(v as usize).copied().unwrap_or(DVec3::NAN))
+            .collect()
     }
 
     /// The window of child `child` after one refinement, if every stencil it takes is
     /// the regular one and the child's inner points are regular (then its own next
     /// levels can run on the lattice): saves building the child's local mesh.
-    pub fn child(&self, child: usize, tension: f64) -> Option<Vec<DVec3>> {
+    pub fn child(&self, child: usize, tension: f64, positions: &[DVec3]) -> Option<Vec<DVec3>> {
         let t = tables();
         for (tap, &p) in t.children[child].iter().zip(&t.points) {
             let ok = match *tap {
                 Tap::Vertex(k) => {
                     let k = k as usize;
-                    self.known[k] && (!inner(p) || self.regular[k])
+                    self.known(k) && (!inner(p) || self.regular[k])
                 }
                 Tap::Edge {
                     ends,
@@ -312,11 +322,11 @@ impl Window {
                     wings,
                 } => {
                     ends.iter()
-                        .all(|&k| self.known[k as usize] && self.regular[k as usize])
+                        .all(|&k| self.known(k as usize) && self.regular[k as usize])
                         && opposite
                             .iter()
                             .chain(&wings)
-                            .all(|&k| self.known[k as usize])
+                            .all(|&k| self.known(k as usize))
                 }
             };
             if !ok {
@@ -324,7 +334,7 @@ impl Window {
             }
         }
         let mut out = vec![DVec3::ZERO; t.points.len()];
-        refine(&self.positions, child, tension, &mut out);
+        refine(&self.gather(positions), child, tension, &mut out);
         Some(out)
     }
 }
