@@ -432,4 +432,61 @@ mod tests {
             assert!(2 * switched > total, "{name}: {switched} of {total}");
         }
     }
+
+    /// The canonical form of a neighbourhood does not depend on how the cage numbers its
+    /// vertices and faces or where each face's vertex list starts.
+    #[test]
+    fn canonical_form_ignores_the_cage_numbering() {
+        let s = surface("torus_tris.obj");
+        let cage = s.cage();
+        let (nv, nf) = (cage.vertex_count(), cage.face_offsets().len() - 1);
+        // A scrambled copy: vertices reversed, faces in a strided order, each face's list
+        // rotated by its index.
+        let vertex_new = |v: u32| (nv as u32 - 1) - v;
+        let order: Vec<usize> = (0..nf).map(|i| (i * 7) % nf).collect();
+        assert_ne!(nf % 7, 0);
+        let mut offsets = vec![0u32];
+        let mut indices = Vec::new();
+        for (new_f, &f) in order.iter().enumerate() {
+            let face = &cage.face_indices()
+                [cage.face_offsets()[f] as usize..cage.face_offsets()[f + 1] as usize];
+            let n = face.len();
+            indices.extend((0..n).map(|i| vertex_new(face[(i + new_f) % n])));
+            offsets.push(indices.len() as u32);
+        }
+        let mut positions = vec![glam::Vec3::ZERO; nv];
+        for v in 0..nv {
+            positions[vertex_new(v as u32) as usize] = cage.positions[v];
+        }
+        let scrambled = Cage::from_parts("scrambled", positions, offsets, indices).unwrap();
+        let t = SubdivSurface::new(
+            scrambled,
+            &Default::default(),
+            Options::new(Scheme::Butterfly),
+        )
+        .unwrap();
+        let (mut compared, mut raw_differs) = (0, 0);
+        for (new_f, &f) in order.iter().enumerate() {
+            // Face 0 keeps its corner order (it carries (u, v)), which the scrambling
+            // rotated by new_f: compare the faces it left unrotated.
+            if new_f % 3 != 0 {
+                continue;
+            }
+            let (a, _) = s
+                .base_level()
+                .extract(s.base_positions(), &[f as u32], RINGS);
+            let (b, _) = t
+                .base_level()
+                .extract(t.base_positions(), &[new_f as u32], RINGS);
+            raw_differs += usize::from(shape_key(&a) != shape_key(&b));
+            assert_eq!(
+                shape_key(&canonical(&a).0),
+                shape_key(&canonical(&b).0),
+                "face {f}"
+            );
+            compared += 1;
+        }
+        // Not vacuous: faces were compared, and extraction alone numbers them differently.
+        assert!(compared > 4 && raw_differs > 0, "{compared} {raw_differs}");
+    }
 }
