@@ -30,7 +30,7 @@ type Deviation = (
 const KNOWN_DEVIATIONS: &[Deviation] = &[
     (
         "cube_corner__catmull-clark.txt",
-        "UNRESOLVED: the one-sided normal of each face at the infinitely sharp 3-face corner (vertex 6): limn (second-order differences inside the face) and Bfr (its end patch) differ by 0.11 degrees; differences of limn's interior points do not converge fast enough in f32 to tell which is right",
+        "UNRESOLVED: the one-sided normal of each face at the infinitely sharp 3-face corner (vertex 6, smooth edges): limn and Bfr differ by 0.11 degrees, and no one-sided normal exists to decide by: with the vertex pinned, the ring's rotation-invariant mode (eigenvalue 0.65, e' = e/2 + d/8, d' = e/2 + d/4 relative to the vertex) dominates its first Fourier mode (0.41 at valence 3), so the surface is a cusp tangent to one axis there and a face's normal turns about that axis with the direction of approach",
         &[(1, -1, 1.0, 1.0), (3, -1, 1.0, 1.0), (4, -1, 0.0, 1.0)],
     ),
     (
