@@ -34,10 +34,19 @@ fn main() {
     let mut refine_best = Duration::MAX;
     let mut total_best = Duration::MAX;
     let mut counts = (0, 0);
+    let mut digest = 0;
     for _ in 0..REPETITIONS {
         let start = Instant::now();
         let (level, positions) = surface.refine(LEVEL);
         let refined = start.elapsed();
+        let refine_digest = fnv1a(
+            level.topo.face_indices().iter().map(|&i| i as u64).chain(
+                positions
+                    .iter()
+                    .flat_map(|p| p.to_array())
+                    .map(f64::to_bits),
+            ),
+        );
         drop((level, positions));
         let start = Instant::now();
         let (level, limits) = surface.limits_of_level(LEVEL);
@@ -46,6 +55,12 @@ fn main() {
             level.topo.face_count(),
             limits.iter().filter(|l| l.is_some()).count(),
         );
+        // Bit-exact fingerprint of the results: optimisations must not change it.
+        digest = refine_digest
+            ^ fnv1a(limits.iter().flatten().flat_map(|l| {
+                let (p, n) = (l.position.to_array(), l.normal.to_array());
+                p.into_iter().chain(n).map(f64::to_bits)
+            }));
         refine_best = refine_best.min(refined);
         total_best = total_best.min(total);
     }
@@ -60,6 +75,7 @@ fn main() {
         "  refine + limit points  {:9.1} ms",
         total_best.as_secs_f64() * 1e3
     );
+    println!("  result digest          {digest:016x}");
     println!(
         "RESULT limn_refine_limit_ms {:.3}",
         total_best.as_secs_f64() * 1e3
@@ -98,4 +114,11 @@ fn main() {
     println!("  evaluate, regular face                {regular:9.0} ns/sample");
     println!("  evaluate, extraordinary face          {near:9.0} ns/sample");
     println!("  evaluate, at the extraordinary corner {corner:9.0} ns/sample");
+}
+
+/// FNV-1a over 64-bit words.
+fn fnv1a(words: impl Iterator<Item = u64>) -> u64 {
+    words.fold(0xcbf2_9ce4_8422_2325, |h, w| {
+        (h ^ w).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }

@@ -11,4 +11,4 @@ pub mod topology;
 
 pub use cage::Cage;
 pub use tags::{BoundaryMode, CornerTag, CreaseMethod, EdgeCrease, Tags};
-pub use topology::{Features, HalfEdge, Topology, INVALID};
+pub use topology::{FaceSplit, Features, HalfEdge, Topology, INVALID};

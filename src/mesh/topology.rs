@@ -7,6 +7,8 @@
 //! from the side the faces' winding points to), face i lying between edges i and i+1;
 //! at a boundary vertex e₀ and the last edge are the two boundary edges.
 
+use rayon::prelude::*;
+
 use super::cage::Cage;
 use super::tags::{check_sharpness, Tags, SHARPNESS_INFINITE};
 use crate::{Error, Result};
@@ -29,8 +31,31 @@ pub struct HalfEdge {
 
 const _: () = assert!(std::mem::size_of::<HalfEdge>() == 16);
 
+/// How uniform refinement splits faces; the child numbering (OpenSubdiv's) is described
+/// at the top of `subdiv/level.rs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaceSplit {
+    /// Every n-gon becomes n quads around a face point.
+    Quads,
+    /// Every triangle becomes 4 triangles (all faces must be triangles).
+    Triangles,
+}
+
+/// Below this many parent half-edges a split stays on the calling thread: local
+/// neighbourhoods are split once per evaluation step, where a hand-off to the thread pool
+/// would cost more than the work.
+const PARALLEL_MIN: usize = 1 << 13;
+
+/// Triangle split: offsets (within the 12 child half-edges of a parent triangle) of the
+/// child half-edges covering the first and second half of parent face edge i.
+const TRI_FIRST_HALF: [u32; 3] = [0, 4, 8];
+const TRI_SECOND_HALF: [u32; 3] = [3, 7, 2];
+/// Triangle split: the child half-edges leaving edge point i inside one parent triangle,
+/// counter-clockwise, starting with the one along the parent edge.
+const TRI_EDGE_POINT_FAN: [[u32; 3]; 3] = [[3, 11, 1], [7, 9, 5], [2, 10, 6]];
+
 /// Validated adjacency of a polygon mesh.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Topology {
     vertex_count: usize,
     offsets: Vec<u32>,
@@ -255,6 +280,277 @@ impl Topology {
         Ok(())
     }
 
+    /// This mesh split once uniformly, derived from it by index arithmetic (as OpenSubdiv's
+    /// Vtr refines): child vertices, faces, half-edges, twins, edges and counter-clockwise
+    /// rings are all numbered from parent components, so nothing is looked up or walked.
+    /// Equal, field by field, to [`Topology::build`] of the same child faces (tested);
+    /// `build` stays the constructor for cages and local neighbourhoods. Child vertices are
+    /// the parent vertices, then face points (quads), then edge points; child face `p` of a
+    /// quad split is the corner of parent half-edge `p`, children `4f..4f + 4` of a triangle
+    /// split are those of parent triangle `f`.
+    pub fn split(&self, split: FaceSplit) -> Topology {
+        self.split_on(split, self.half_edges.len() >= PARALLEL_MIN)
+    }
+
+    /// [`Topology::split`] on the thread pool or on the calling thread (same result).
+    fn split_on(&self, split: FaceSplit, parallel: bool) -> Topology {
+        let (nv, nf, ne) = (self.vertex_count, self.face_count(), self.edge_count());
+        let nh = self.half_edges.len();
+        let quads = split == FaceSplit::Quads;
+        assert!(
+            quads
+                || self
+                    .offsets
+                    .iter()
+                    .enumerate()
+                    .all(|(f, &o)| o as usize == 3 * f),
+            "triangle split of a mesh with non-triangles"
+        );
+        let face_point = |f: u32| nv as u32 + f;
+        let edge_point_base = (nv + if quads { nf } else { 0 }) as u32;
+        let edge_point = |e: u32| edge_point_base + e;
+        let child_vertex_count = edge_point_base as usize + ne;
+        let unset = HalfEdge {
+            origin: INVALID,
+            face: INVALID,
+            twin: INVALID,
+            edge: INVALID,
+        };
+        // Every parent half-edge yields 4 child half-edges in either split.
+        let mut half_edges = vec![unset; 4 * nh];
+        if quads {
+            // Child face p (parent half-edge p at corner i of face f) is (v_i, e_i, f,
+            // e_{i−1}); its half-edge 4p + k starts at its vertex k.
+            let quad_children = |(p, child): (usize, &mut [HalfEdge])| {
+                let p = p as u32;
+                let he = self.half_edges[p as usize];
+                let (prev, next) = (self.prev(p), self.next(p));
+                let before = self.half_edges[prev as usize];
+                let origins = [
+                    he.origin,
+                    edge_point(he.edge),
+                    face_point(he.face),
+                    edge_point(before.edge),
+                ];
+                let twins = [
+                    // Across a parent edge: the neighbour's child at the other end.
+                    if he.twin == INVALID {
+                        INVALID
+                    } else {
+                        4 * self.next(he.twin) + 3
+                    },
+                    4 * next + 2,
+                    4 * prev + 1,
+                    if before.twin == INVALID {
+                        INVALID
+                    } else {
+                        4 * before.twin
+                    },
+                ];
+                for (k, c) in child.iter_mut().enumerate() {
+                    *c = HalfEdge {
+                        origin: origins[k],
+                        face: p,
+                        twin: twins[k],
+                        edge: INVALID,
+                    };
+                }
+            };
+            if parallel {
+                half_edges
+                    .par_chunks_mut(4)
+                    .enumerate()
+                    .for_each(quad_children);
+            } else {
+                half_edges.chunks_mut(4).enumerate().for_each(quad_children);
+            }
+        } else {
+            let triangle_children = |(f, child): (usize, &mut [HalfEdge])| {
+                let f = f as u32;
+                let he = [0, 1, 2].map(|i| self.half_edges[(3 * f + i) as usize]);
+                let [v0, v1, v2] = he.map(|h| h.origin);
+                let [e0, e1, e2] = he.map(|h| edge_point(h.edge));
+                let origins = [v0, e0, e2, e0, v1, e1, e2, e1, v2, e1, e2, e0];
+                let mut twins = [INVALID; 12];
+                // Inside the parent triangle: the middle child against the corners.
+                for (a, b) in [(1, 10), (5, 11), (6, 9)] {
+                    twins[a] = 12 * f + b as u32;
+                    twins[b] = 12 * f + a as u32;
+                }
+                for (i, h) in he.iter().enumerate() {
+                    if h.twin != INVALID {
+                        let (g, j) = (h.twin / 3, (h.twin % 3) as usize);
+                        twins[TRI_FIRST_HALF[i] as usize] = 12 * g + TRI_SECOND_HALF[j];
+                        twins[TRI_SECOND_HALF[i] as usize] = 12 * g + TRI_FIRST_HALF[j];
+                    }
+                }
+                for (k, c) in child.iter_mut().enumerate() {
+                    *c = HalfEdge {
+                        origin: origins[k],
+                        face: 4 * f + k as u32 / 3,
+                        twin: twins[k],
+                        edge: INVALID,
+                    };
+                }
+            };
+            if parallel {
+                half_edges
+                    .par_chunks_mut(12)
+                    .enumerate()
+                    .for_each(triangle_children);
+            } else {
+                half_edges
+                    .chunks_mut(12)
+                    .enumerate()
+                    .for_each(triangle_children);
+            }
+        }
+        let face_size = if quads { 4 } else { 3 };
+        let next_in_face = |h: usize| h - h % face_size + (h % face_size + 1) % face_size;
+        let prev_in_face =
+            |h: usize| h - h % face_size + (h % face_size + face_size - 1) % face_size;
+
+        // Edges in order of their first half-edge, as `build` numbers them.
+        let mut edges = Vec::with_capacity(2 * ne + nh);
+        let mut edge_half_edges = Vec::with_capacity(2 * ne + nh);
+        for h in 0..half_edges.len() {
+            let twin = half_edges[h].twin;
+            if twin == INVALID || (h as u32) < twin {
+                half_edges[h].edge = edges.len() as u32;
+                edges.push([half_edges[h].origin, half_edges[next_in_face(h)].origin]);
+                edge_half_edges.push([h as u32, twin]);
+            } else {
+                half_edges[h].edge = half_edges[twin as usize].edge;
+            }
+        }
+
+        // Rings, counter-clockwise; a boundary ring starts at its boundary half-edge, an
+        // interior one ends at its largest half-edge (where `build_rings` puts them).
+        // Vertex points keep the parent ring (child half-edge 4p leaves v along parent
+        // half-edge p in both splits); a face point's ring is its face's children in
+        // corner order; an edge point's is derived from the edge's one or two faces.
+        let edge_point_ring = |e: usize| -> ([u32; 6], usize) {
+            let mut out = [0u32; 6];
+            let mut n = 0;
+            for h in self.edge_half_edges[e] {
+                if h == INVALID {
+                    continue;
+                }
+                if quads {
+                    out[n] = 4 * self.next(h) + 3;
+                    out[n + 1] = 4 * h + 1;
+                    n += 2;
+                } else {
+                    let (f, i) = (h / 3, (h % 3) as usize);
+                    for k in TRI_EDGE_POINT_FAN[i] {
+                        out[n] = 12 * f + k;
+                        n += 1;
+                    }
+                }
+            }
+            if self.edge_half_edges[e][1] != INVALID {
+                let last = (0..n).max_by_key(|&k| out[k]).expect("an edge has a face");
+                out[..n].rotate_left(last + 1);
+            }
+            (out, n)
+        };
+        let per_face = if quads { 2 } else { 3 };
+        let mut ring_offsets = Vec::with_capacity(child_vertex_count + 1);
+        ring_offsets.extend_from_slice(&self.ring_offsets);
+        let mut total = self.ring.len() as u32;
+        if quads {
+            ring_offsets.extend(self.offsets[1..].iter().map(|&o| total + o));
+            total += nh as u32;
+        }
+        for pair in &self.edge_half_edges {
+            total += per_face * if pair[1] == INVALID { 1 } else { 2 };
+            ring_offsets.push(total);
+        }
+        let mut ring = Vec::with_capacity(total as usize);
+        let vertex_point_ring = |&p: &u32| 4 * p;
+        let face_point_ring = |p: u32| 4 * p + 2;
+        let edge_point_fan = |e: usize| {
+            let (fan, n) = edge_point_ring(e);
+            fan.into_iter().take(n)
+        };
+        if parallel {
+            ring.par_extend(self.ring.par_iter().map(vertex_point_ring));
+            if quads {
+                ring.par_extend((0..nh as u32).into_par_iter().map(face_point_ring));
+            }
+            ring.par_extend((0..ne).into_par_iter().flat_map_iter(edge_point_fan));
+        } else {
+            ring.extend(self.ring.iter().map(vertex_point_ring));
+            if quads {
+                ring.extend((0..nh as u32).map(face_point_ring));
+            }
+            ring.extend((0..ne).flat_map(edge_point_fan));
+        }
+        debug_assert_eq!(ring.len(), total as usize);
+
+        let mut boundary_vertex = self.boundary_vertex.clone();
+        boundary_vertex.resize(edge_point_base as usize, false);
+        boundary_vertex.extend(self.edge_half_edges.iter().map(|p| p[1] == INVALID));
+        let mut edge_ring_offsets = Vec::with_capacity(child_vertex_count + 1);
+        edge_ring_offsets.push(0u32);
+        let mut total = 0;
+        for v in 0..child_vertex_count {
+            total += ring_offsets[v + 1] - ring_offsets[v] + u32::from(boundary_vertex[v]);
+            edge_ring_offsets.push(total);
+        }
+        let mut edge_ring = Vec::with_capacity(total as usize);
+        let vertex_edges = |v: usize| {
+            let fan = &ring[ring_offsets[v] as usize..ring_offsets[v + 1] as usize];
+            // A boundary fan ends with the incoming boundary edge.
+            let closing = fan
+                .last()
+                .filter(|_| boundary_vertex[v])
+                .map(|&h| half_edges[prev_in_face(h as usize)].edge);
+            fan.iter()
+                .map(|&h| half_edges[h as usize].edge)
+                .chain(closing)
+        };
+        let indices = if parallel {
+            edge_ring.par_extend(
+                (0..child_vertex_count)
+                    .into_par_iter()
+                    .flat_map_iter(vertex_edges),
+            );
+            half_edges.par_iter().map(|h| h.origin).collect()
+        } else {
+            edge_ring.extend((0..child_vertex_count).flat_map(vertex_edges));
+            half_edges.iter().map(|h| h.origin).collect()
+        };
+        let child_face_count = half_edges.len() / face_size;
+        Topology {
+            vertex_count: child_vertex_count,
+            offsets: (0..=child_face_count as u32)
+                .map(|c| face_size as u32 * c)
+                .collect(),
+            indices,
+            half_edges,
+            edges,
+            edge_half_edges,
+            ring_offsets,
+            ring,
+            edge_ring_offsets,
+            edge_ring,
+            boundary_vertex,
+        }
+    }
+
+    /// The child half-edges covering the first and the second half of half-edge `h` in
+    /// [`Topology::split`]`(split)`.
+    pub fn split_half_edges(&self, split: FaceSplit, h: u32) -> [u32; 2] {
+        match split {
+            FaceSplit::Quads => [4 * h, 4 * self.next(h) + 3],
+            FaceSplit::Triangles => {
+                let (f, i) = (h / 3, (h % 3) as usize);
+                [12 * f + TRI_FIRST_HALF[i], 12 * f + TRI_SECOND_HALF[i]]
+            }
+        }
+    }
+
     pub fn vertex_count(&self) -> usize {
         self.vertex_count
     }
@@ -448,4 +744,168 @@ pub struct Features {
 
 fn half_edges_face(half_edges: &[HalfEdge], h: u32) -> u32 {
     half_edges[h as usize].face
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The child faces of one uniform split, written out from the numbering convention of
+    /// `subdiv/level.rs` (independently of `Topology::split`).
+    fn child_faces(t: &Topology, split: FaceSplit) -> (usize, Vec<u32>, Vec<u32>) {
+        let (nv, nf) = (t.vertex_count() as u32, t.face_count() as u32);
+        let edge_point = |e: u32| match split {
+            FaceSplit::Quads => nv + nf + e,
+            FaceSplit::Triangles => nv + e,
+        };
+        let mut offsets = vec![0u32];
+        let mut indices = Vec::new();
+        for f in 0..t.face_count() {
+            let v = t.face(f);
+            let e: Vec<u32> = t.face_edges(f).map(edge_point).collect();
+            let n = v.len();
+            let children: Vec<Vec<u32>> = match split {
+                FaceSplit::Quads => (0..n)
+                    .map(|i| vec![v[i], e[i], nv + f as u32, e[(i + n - 1) % n]])
+                    .collect(),
+                FaceSplit::Triangles => vec![
+                    vec![v[0], e[0], e[2]],
+                    vec![e[0], v[1], e[1]],
+                    vec![e[2], e[1], v[2]],
+                    vec![e[1], e[2], e[0]],
+                ],
+            };
+            for c in children {
+                indices.extend(c);
+                offsets.push(indices.len() as u32);
+            }
+        }
+        let count = t.vertex_count()
+            + t.edge_count()
+            + if split == FaceSplit::Quads {
+                t.face_count()
+            } else {
+                0
+            };
+        (count, offsets, indices)
+    }
+
+    /// `split` equals `build` of the same child faces, field by field; returns the child.
+    fn check_split(name: &str, t: &Topology, split: FaceSplit) -> Topology {
+        let fast = t.split_on(split, false);
+        assert_eq!(
+            fast,
+            t.split_on(split, true),
+            "{name}: serial and parallel split"
+        );
+        let (count, offsets, indices) = child_faces(t, split);
+        let built = Topology::build(name, count, offsets, indices).unwrap();
+        let what = |field: &str| format!("{name}, {split:?} split: {field}");
+        assert_eq!(
+            fast.vertex_count,
+            built.vertex_count,
+            "{}",
+            what("vertex count")
+        );
+        assert_eq!(fast.offsets, built.offsets, "{}", what("face offsets"));
+        assert_eq!(fast.indices, built.indices, "{}", what("face indices"));
+        assert_eq!(fast.half_edges, built.half_edges, "{}", what("half-edges"));
+        assert_eq!(fast.edges, built.edges, "{}", what("edges"));
+        assert_eq!(
+            fast.edge_half_edges,
+            built.edge_half_edges,
+            "{}",
+            what("edge half-edges")
+        );
+        assert_eq!(
+            fast.ring_offsets,
+            built.ring_offsets,
+            "{}",
+            what("ring offsets")
+        );
+        assert_eq!(fast.ring, built.ring, "{}", what("rings"));
+        assert_eq!(
+            fast.edge_ring_offsets,
+            built.edge_ring_offsets,
+            "{}",
+            what("edge ring offsets")
+        );
+        assert_eq!(fast.edge_ring, built.edge_ring, "{}", what("edge rings"));
+        assert_eq!(
+            fast.boundary_vertex,
+            built.boundary_vertex,
+            "{}",
+            what("boundary flags")
+        );
+        assert_eq!(fast, built);
+        fast
+    }
+
+    fn cages() -> Vec<(String, Topology)> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/cages");
+        let mut paths: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+            .collect();
+        paths.sort();
+        let mut out: Vec<(String, Topology)> = paths
+            .iter()
+            .map(|p| {
+                let (cage, _) = crate::mesh::obj::read_obj(p).unwrap();
+                (p.display().to_string(), Topology::new(&cage).unwrap())
+            })
+            .collect();
+        // Two isolated vertices (0 and 5) and a quad and a triangle sharing an edge.
+        let loose = Topology::build("loose", 7, vec![0, 4, 7], vec![1, 2, 3, 4, 4, 3, 6]);
+        out.push(("loose".into(), loose.unwrap()));
+        out
+    }
+
+    #[test]
+    fn quad_split_by_index_equals_build() {
+        let cages = cages();
+        // Boundaries, holes (an open box), triangles, n-gons, high valence, isolated
+        // vertices: all must be covered.
+        assert!(cages.len() >= 20);
+        for (name, t) in &cages {
+            let child = check_split(name, t, FaceSplit::Quads);
+            check_split(name, &child, FaceSplit::Quads);
+        }
+    }
+
+    #[test]
+    fn triangle_split_by_index_equals_build() {
+        let mut tested = 0;
+        for (name, t) in &cages() {
+            if (0..t.face_count()).all(|f| t.face_size(f) == 3) {
+                let child = check_split(name, t, FaceSplit::Triangles);
+                check_split(name, &child, FaceSplit::Triangles);
+                tested += 1;
+            }
+        }
+        // Icosahedra (closed and open), tetrahedron, triangle grids, triangle torus.
+        assert!(tested >= 6, "{tested} triangle cages");
+    }
+
+    #[test]
+    fn split_half_edges_cover_the_parent_edge() {
+        for (name, t) in &cages() {
+            for split in [FaceSplit::Quads, FaceSplit::Triangles] {
+                if split == FaceSplit::Triangles
+                    && !(0..t.face_count()).all(|f| t.face_size(f) == 3)
+                {
+                    continue;
+                }
+                let child = t.split(split);
+                for h in 0..t.half_edges().len() as u32 {
+                    let [a, b] = t.split_half_edges(split, h);
+                    let mid = child.dest(a);
+                    assert_eq!(child.half_edge(a).origin, t.half_edge(h).origin, "{name}");
+                    assert_eq!(child.half_edge(b).origin, mid, "{name}");
+                    assert_eq!(child.dest(b), t.dest(h), "{name}");
+                }
+            }
+        }
+    }
 }

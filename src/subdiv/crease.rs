@@ -33,10 +33,15 @@ pub fn is_semi_sharp(s: f32) -> bool {
 
 /// The rule at a vertex with sharpness `vertex` and incident edge sharpness `edges`.
 pub fn vertex_rule(vertex: f32, edges: &[f32]) -> Rule {
+    vertex_rule_of(vertex, edges.iter().copied())
+}
+
+/// [`vertex_rule`] over the incident edge sharpness as an iterator (no buffer needed).
+pub fn vertex_rule_of(vertex: f32, edges: impl IntoIterator<Item = f32>) -> Rule {
     if is_sharp(vertex) {
         return Rule::Corner;
     }
-    match edges.iter().filter(|&&s| is_sharp(s)).count() {
+    match edges.into_iter().filter(|&s| is_sharp(s)).count() {
         0 => Rule::Smooth,
         1 => Rule::Dart,
         2 => Rule::Crease,

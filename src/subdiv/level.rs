@@ -9,13 +9,21 @@
 //! middle child (e1, e2, e0).
 
 use glam::DVec3;
+use rayon::prelude::*;
+use smallvec::SmallVec;
 
-use crate::mesh::{CreaseMethod, Topology};
+use crate::mesh::{CreaseMethod, FaceSplit, Topology};
 use crate::Result;
 
 use super::crease::{self, Rule};
 use super::rules::{Rules, Split};
 use super::stencil::{blend, Mask, Stencils};
+
+/// Sharpness of the edges around one vertex, on the stack for the usual valences.
+pub type RingSharpness = SmallVec<[f32; 16]>;
+
+/// Levels with fewer vertices are set up on the calling thread (local neighbourhoods).
+const PARALLEL_MIN: usize = 8192;
 
 /// A refinement level: validated topology with per-edge/per-vertex sharpness (boundary
 /// sharpening already applied), hole flags, and the vertex rule each vertex follows.
@@ -134,16 +142,19 @@ impl Level {
         vertex_sharpness: Vec<f32>,
         hole: Vec<bool>,
     ) -> Level {
-        let rule = (0..topo.vertex_count() as u32)
-            .map(|v| {
-                let edges: Vec<f32> = topo
-                    .vertex_edges(v)
-                    .iter()
-                    .map(|&e| edge_sharpness[e as usize])
-                    .collect();
-                crease::vertex_rule(vertex_sharpness[v as usize], &edges)
-            })
-            .collect();
+        let rule_of = |v: u32| {
+            let edges = topo.vertex_edges(v).iter();
+            crease::vertex_rule_of(
+                vertex_sharpness[v as usize],
+                edges.map(|&e| edge_sharpness[e as usize]),
+            )
+        };
+        let n = topo.vertex_count() as u32;
+        let rule = if n as usize >= PARALLEL_MIN {
+            (0..n).into_par_iter().map(rule_of).collect()
+        } else {
+            (0..n).map(rule_of).collect()
+        };
         Level {
             topo,
             edge_sharpness,
@@ -160,6 +171,25 @@ impl Level {
             .iter()
             .map(|&e| self.edge_sharpness[e as usize])
             .collect()
+    }
+
+    /// [`Level::edge_sharpness_around`] without a heap allocation.
+    pub fn ring_sharpness(&self, v: u32) -> RingSharpness {
+        self.topo
+            .vertex_edges(v)
+            .iter()
+            .map(|&e| self.edge_sharpness[e as usize])
+            .collect()
+    }
+
+    /// The sharpness the child edge of parent edge `e` at its end `v` gets (Chaikin
+    /// creasing looks at every edge around `v`).
+    fn child_sharpness_at(&self, method: CreaseMethod, e: u32, v: u32) -> f32 {
+        let s = self.edge_sharpness[e as usize];
+        if !crease::is_semi_sharp(s) {
+            return crease::decrement(s);
+        }
+        crease::child_edge_sharpness(method, s, &self.ring_sharpness(v))
     }
 
     /// Largest finite (semi-sharp) sharpness anywhere: levels needed until rules stop
@@ -223,64 +253,48 @@ impl Level {
         }
     }
 
-    /// Refine uniformly once. `source` names the mesh in (unexpected) topology errors.
+    /// Refine uniformly once. Child topology comes from [`Topology::split`] (index
+    /// arithmetic, no lookups); stencils are built block-parallel, the same for any number
+    /// of threads. `_source` would name the mesh in topology errors, which the split of a
+    /// valid level cannot produce.
     pub fn refine(
         &self,
         rules: &dyn Rules,
         method: CreaseMethod,
-        source: &str,
+        _source: &str,
     ) -> Result<(Level, Stencils)> {
         let split = rules.split();
+        let face_split = match split {
+            Split::Quads => FaceSplit::Quads,
+            Split::Triangles => FaceSplit::Triangles,
+        };
         let topo = &self.topo;
         let (nv, nf, ne) = (topo.vertex_count(), topo.face_count(), topo.edge_count());
-        let child_vertex_count = nv + ne + if split == Split::Quads { nf } else { 0 };
+        let child_topo = topo.split(face_split);
+        let child_vertex_count = child_topo.vertex_count();
 
-        // Child faces and holes.
-        let mut offsets = vec![0u32];
-        let mut indices = Vec::with_capacity(topo.face_indices().len() * 4);
-        let mut hole = Vec::new();
-        let mut children = Vec::with_capacity(8);
-        for f in 0..nf {
-            children.clear();
-            self.child_faces(split, f, &mut children);
-            for c in &children {
-                let k = if c[3] == u32::MAX { 3 } else { 4 };
-                indices.extend_from_slice(&c[..k]);
-                offsets.push(indices.len() as u32);
-                hole.push(self.hole[f]);
-            }
-        }
-        let child_topo = Topology::build(source, child_vertex_count, offsets, indices)?;
-
-        // Child sharpness of each parent edge at each of its ends, in the end's ring order.
-        let child_at_vertex: Vec<Vec<f32>> = (0..nv as u32)
-            .map(|v| {
-                let around = self.edge_sharpness_around(v);
-                around
-                    .iter()
-                    .map(|&s| crease::child_edge_sharpness(method, s, &around))
-                    .collect()
-            })
-            .collect();
-        let child_sharpness_at = |e: u32, v: u32| -> f32 {
-            let ring = topo.vertex_edges(v);
-            let i = ring
+        // Child faces follow their parent face (quad split: one per parent half-edge).
+        let hole: Vec<bool> = match split {
+            Split::Quads => topo
+                .half_edges()
                 .iter()
-                .position(|&x| x == e)
-                .expect("edge in its vertex ring");
-            child_at_vertex[v as usize][i]
+                .map(|h| self.hole[h.face as usize])
+                .collect(),
+            Split::Triangles => (0..4 * nf).map(|c| self.hole[c / 4]).collect(),
         };
+
+        // Both halves of a sharp parent edge inherit its (decayed) sharpness.
         let mut edge_sharpness = vec![0.0f32; child_topo.edge_count()];
         for e in 0..ne as u32 {
             if !crease::is_sharp(self.edge_sharpness[e as usize]) {
                 continue;
             }
-            let mid = self.edge_child(split, e);
-            for end in topo.edge_vertices(e) {
-                let ce = child_topo
-                    .find_edge(end, mid)
-                    .expect("child edge of a parent edge");
-                edge_sharpness[ce as usize] = child_sharpness_at(e, end);
+            let h = topo.edge_half_edges(e)[0];
+            let halves = topo.split_half_edges(face_split, h);
+            // `edge_vertices` is oriented as the edge's first half-edge.
+            for (half, end) in halves.into_iter().zip(topo.edge_vertices(e)) {
+                let ce = child_topo.half_edge(half).edge;
+                edge_sharpness[ce as usize] = self.child_sharpness_at(method, e, end);
             }
         }
         let mut vertex_sharpness = vec![0.0f32; child_vertex_count];
@@ -289,92 +303,79 @@ impl Level {
         }
 
         // Stencils, in child vertex order.
-        let mut stencils = Stencils::with_capacity(child_vertex_count);
-        let mut mask: Mask = Vec::with_capacity(32);
-        for v in 0..nv as u32 {
-            mask.clear();
-            self.vertex_point(
-                rules,
-                method,
-                v,
-                &child_at_vertex[v as usize],
-                vertex_sharpness[v as usize],
-                &mut mask,
-            );
-            stencils.push(&mask);
-        }
-        if split == Split::Quads {
-            for f in 0..nf {
-                mask.clear();
-                rules.face_point(self, f, &mut mask);
-                stencils.push(&mask);
-            }
-        }
-        for e in 0..ne as u32 {
-            mask.clear();
-            let s = self.edge_sharpness[e as usize];
-            if !crease::is_sharp(s) {
-                rules.smooth_edge_point(self, e, &mut mask);
+        let edge_base = child_vertex_count - ne;
+        let mask_of = |i: usize, mask: &mut Mask| {
+            if i < nv {
+                self.vertex_point(rules, method, i as u32, mask);
+            } else if i < edge_base {
+                rules.face_point(self, i - nv, mask);
             } else {
-                let [a, b] = topo.edge_vertices(e);
-                let crease_mask: Mask = vec![(a, 0.5), (b, 0.5)];
-                let child_is_crease = crease::is_sharp(child_sharpness_at(e, a))
-                    && crease::is_sharp(child_sharpness_at(e, b));
-                if child_is_crease {
-                    mask.extend_from_slice(&crease_mask);
-                } else {
-                    // The crease decays to smooth this level: blend by the parent sharpness.
-                    let mut smooth = Mask::new();
-                    rules.smooth_edge_point(self, e, &mut smooth);
-                    mask.extend(blend(&crease_mask, &smooth, s as f64));
-                }
+                self.edge_point(rules, method, (i - edge_base) as u32, mask);
             }
-            stencils.push(&mask);
-        }
-        debug_assert_eq!(stencils.len(), child_vertex_count);
+        };
+        let stencils = Stencils::build(child_vertex_count, mask_of);
         Ok((
             Level::new(child_topo, edge_sharpness, vertex_sharpness, hole),
             stencils,
         ))
     }
 
+    /// The mask of edge `e`'s edge point: smooth, crease midpoint, or (a semi-sharp crease
+    /// decaying to smooth this level) their blend by the parent sharpness.
+    fn edge_point(&self, rules: &dyn Rules, method: CreaseMethod, e: u32, mask: &mut Mask) {
+        let s = self.edge_sharpness[e as usize];
+        if !crease::is_sharp(s) {
+            rules.smooth_edge_point(self, e, mask);
+            return;
+        }
+        let [a, b] = self.topo.edge_vertices(e);
+        let crease_mask = [(a, 0.5), (b, 0.5)];
+        let child_is_crease = crease::is_sharp(self.child_sharpness_at(method, e, a))
+            && crease::is_sharp(self.child_sharpness_at(method, e, b));
+        if child_is_crease {
+            mask.extend_from_slice(&crease_mask);
+        } else {
+            let mut smooth = Mask::new();
+            rules.smooth_edge_point(self, e, &mut smooth);
+            mask.extend(blend(&crease_mask, &smooth, s as f64));
+        }
+    }
+
     /// The mask of the child of vertex `v` (OpenSubdiv `ComputeVertexVertexMask`).
-    fn vertex_point(
-        &self,
-        rules: &dyn Rules,
-        method: CreaseMethod,
-        v: u32,
-        child_edges: &[f32],
-        child_vertex: f32,
-        mask: &mut Mask,
-    ) {
+    fn vertex_point(&self, rules: &dyn Rules, method: CreaseMethod, v: u32, mask: &mut Mask) {
         if self.topo.vertex_ring(v).is_empty() {
             mask.push((v, 1.0));
             return;
         }
         let parent_rule = self.rule[v as usize];
+        if matches!(parent_rule, Rule::Smooth | Rule::Dart) {
+            rules.smooth_vertex_point(self, v, mask);
+            return;
+        }
         let rule_mask = |rule: Rule, edges: &[f32], out: &mut Mask| match rule {
             Rule::Smooth | Rule::Dart => rules.smooth_vertex_point(self, v, out),
             Rule::Crease => rules.crease_vertex_point(self, v, crease::crease_pair(edges), out),
             Rule::Corner => out.push((v, 1.0)),
         };
-        let parent_edges = self.edge_sharpness_around(v);
+        let parent_edges = self.ring_sharpness(v);
         rule_mask(parent_rule, &parent_edges, mask);
-        if matches!(parent_rule, Rule::Smooth | Rule::Dart) {
-            return;
-        }
-        let child_rule = crease::vertex_rule(child_vertex, child_edges);
+        let child_edges: RingSharpness = parent_edges
+            .iter()
+            .map(|&s| crease::child_edge_sharpness(method, s, &parent_edges))
+            .collect();
+        let child_vertex = crease::decrement(self.vertex_sharpness[v as usize]);
+        let child_rule = crease::vertex_rule(child_vertex, &child_edges);
         if child_rule == parent_rule {
             return;
         }
         let mut child_mask = Mask::new();
-        rule_mask(child_rule, child_edges, &mut child_mask);
+        rule_mask(child_rule, &child_edges, &mut child_mask);
         let w = crease::fractional_weight(
             method,
             self.vertex_sharpness[v as usize],
             child_vertex,
             &parent_edges,
-            child_edges,
+            &child_edges,
         );
         let blended = blend(mask, &child_mask, w);
         *mask = blended;
