@@ -310,101 +310,104 @@ impl Topology {
         let edge_point_base = (nv + if quads { nf } else { 0 }) as u32;
         let edge_point = |e: u32| edge_point_base + e;
         let child_vertex_count = edge_point_base as usize + ne;
-        let unset = HalfEdge {
-            origin: INVALID,
-            face: INVALID,
-            twin: INVALID,
-            edge: INVALID,
-        };
-        // Every parent half-edge yields 4 child half-edges in either split.
-        let mut half_edges = vec![unset; 4 * nh];
-        if quads {
+        // Child half-edge h, from its parent half-edge (quads) or triangle (triangles).
+        let quad_child = |h: usize| {
             // Child face p (parent half-edge p at corner i of face f) is (v_i, e_i, f,
             // e_{i−1}); its half-edge 4p + k starts at its vertex k.
-            let quad_children = |(p, child): (usize, &mut [HalfEdge])| {
-                let p = p as u32;
-                let he = self.half_edges[p as usize];
-                let (prev, next) = (self.prev(p), self.next(p));
-                let before = self.half_edges[prev as usize];
-                let origins = [
-                    he.origin,
-                    edge_point(he.edge),
-                    face_point(he.face),
-                    edge_point(before.edge),
-                ];
-                let twins = [
+            let (p, k) = ((h / 4) as u32, h % 4);
+            let he = self.half_edges[p as usize];
+            let (origin, twin) = match k {
+                0 => {
                     // Across a parent edge: the neighbour's child at the other end.
-                    if he.twin == INVALID {
+                    let twin = if he.twin == INVALID {
                         INVALID
                     } else {
                         4 * self.next(he.twin) + 3
-                    },
-                    4 * next + 2,
-                    4 * prev + 1,
-                    if before.twin == INVALID {
+                    };
+                    (he.origin, twin)
+                }
+                1 => (edge_point(he.edge), 4 * self.next(p) + 2),
+                2 => (face_point(he.face), 4 * self.prev(p) + 1),
+                _ => {
+                    let before = self.half_edges[self.prev(p) as usize];
+                    let twin = if before.twin == INVALID {
                         INVALID
                     } else {
                         4 * before.twin
-                    },
-                ];
-                for (k, c) in child.iter_mut().enumerate() {
-                    *c = HalfEdge {
-                        origin: origins[k],
-                        face: p,
-                        twin: twins[k],
-                        edge: INVALID,
                     };
+                    (edge_point(before.edge), twin)
                 }
             };
-            if parallel {
-                half_edges
-                    .par_chunks_mut(4)
-                    .enumerate()
-                    .for_each(quad_children);
-            } else {
-                half_edges.chunks_mut(4).enumerate().for_each(quad_children);
+            HalfEdge {
+                origin,
+                face: p,
+                twin,
+                edge: INVALID,
             }
-        } else {
-            let triangle_children = |(f, child): (usize, &mut [HalfEdge])| {
-                let f = f as u32;
-                let he = [0, 1, 2].map(|i| self.half_edges[(3 * f + i) as usize]);
-                let [v0, v1, v2] = he.map(|h| h.origin);
-                let [e0, e1, e2] = he.map(|h| edge_point(h.edge));
-                let origins = [v0, e0, e2, e0, v1, e1, e2, e1, v2, e1, e2, e0];
-                let mut twins = [INVALID; 12];
-                // Inside the parent triangle: the middle child against the corners.
-                for (a, b) in [(1, 10), (5, 11), (6, 9)] {
-                    twins[a] = 12 * f + b as u32;
-                    twins[b] = 12 * f + a as u32;
-                }
-                for (i, h) in he.iter().enumerate() {
-                    if h.twin != INVALID {
-                        let (g, j) = (h.twin / 3, (h.twin % 3) as usize);
-                        twins[TRI_FIRST_HALF[i] as usize] = 12 * g + TRI_SECOND_HALF[j];
-                        twins[TRI_SECOND_HALF[i] as usize] = 12 * g + TRI_FIRST_HALF[j];
+        };
+        let triangle_child = |h: usize| {
+            let (f, k) = ((h / 12) as u32, (h % 12) as u32);
+            // Corner children (v0, e0, e2), (e0, v1, e1), (e2, e1, v2); middle (e1, e2, e0):
+            // which parent corner (0–2) or edge point (3–5) each child half-edge starts at.
+            const ORIGIN: [usize; 12] = [0, 3, 5, 3, 1, 4, 5, 4, 2, 4, 5, 3];
+            let o = ORIGIN[k as usize];
+            let origin = if o < 3 {
+                self.half_edges[(3 * f) as usize + o].origin
+            } else {
+                edge_point(self.half_edges[(3 * f) as usize + o - 3].edge)
+            };
+            // Inside the parent triangle: the middle child against the corners.
+            let inner = match k {
+                1 => Some(10),
+                10 => Some(1),
+                5 => Some(11),
+                11 => Some(5),
+                6 => Some(9),
+                9 => Some(6),
+                _ => None,
+            };
+            let twin = match inner {
+                Some(t) => 12 * f + t,
+                None => {
+                    // Half of parent edge i: the neighbour's child on the other half.
+                    let (i, first) = match TRI_FIRST_HALF.iter().position(|&x| x == k) {
+                        Some(i) => (i, true),
+                        None => (TRI_SECOND_HALF.iter().position(|&x| x == k).unwrap(), false),
+                    };
+                    let q = self.half_edges[(3 * f) as usize + i].twin;
+                    if q == INVALID {
+                        INVALID
+                    } else {
+                        let (g, j) = (q / 3, (q % 3) as usize);
+                        12 * g
+                            + if first {
+                                TRI_SECOND_HALF[j]
+                            } else {
+                                TRI_FIRST_HALF[j]
+                            }
                     }
                 }
-                for (k, c) in child.iter_mut().enumerate() {
-                    *c = HalfEdge {
-                        origin: origins[k],
-                        face: 4 * f + k as u32 / 3,
-                        twin: twins[k],
-                        edge: INVALID,
-                    };
-                }
             };
-            if parallel {
-                half_edges
-                    .par_chunks_mut(12)
-                    .enumerate()
-                    .for_each(triangle_children);
-            } else {
-                half_edges
-                    .chunks_mut(12)
-                    .enumerate()
-                    .for_each(triangle_children);
+            HalfEdge {
+                origin,
+                face: 4 * f + k / 3,
+                twin,
+                edge: INVALID,
             }
-        }
+        };
+        // Every parent half-edge yields 4 child half-edges in either split.
+        let child_of = |h: usize| {
+            if quads {
+                quad_child(h)
+            } else {
+                triangle_child(h)
+            }
+        };
+        let mut half_edges: Vec<HalfEdge> = if parallel {
+            (0..4 * nh).into_par_iter().map(child_of).collect()
+        } else {
+            (0..4 * nh).map(child_of).collect()
+        };
         let face_size = if quads { 4 } else { 3 };
         let next_in_face = |h: usize| h - h % face_size + (h % face_size + 1) % face_size;
         let prev_in_face =
@@ -498,28 +501,33 @@ impl Topology {
             total += ring_offsets[v + 1] - ring_offsets[v] + u32::from(boundary_vertex[v]);
             edge_ring_offsets.push(total);
         }
-        let mut edge_ring = Vec::with_capacity(total as usize);
-        let vertex_edges = |v: usize| {
-            let fan = &ring[ring_offsets[v] as usize..ring_offsets[v + 1] as usize];
-            // A boundary fan ends with the incoming boundary edge.
-            let closing = fan
-                .last()
-                .filter(|_| boundary_vertex[v])
-                .map(|&h| half_edges[prev_in_face(h as usize)].edge);
-            fan.iter()
-                .map(|&h| half_edges[h as usize].edge)
-                .chain(closing)
-        };
-        let indices = if parallel {
-            edge_ring.par_extend(
-                (0..child_vertex_count)
-                    .into_par_iter()
-                    .flat_map_iter(vertex_edges),
-            );
-            half_edges.par_iter().map(|h| h.origin).collect()
+        // The edge ring is the edges of the ring's half-edges, plus at a boundary vertex
+        // the edge of the incoming boundary half-edge: gather through one index list.
+        let ring_half_edges: std::borrow::Cow<[u32]> = if total as usize == ring.len() {
+            ring.as_slice().into()
         } else {
-            edge_ring.extend((0..child_vertex_count).flat_map(vertex_edges));
-            half_edges.iter().map(|h| h.origin).collect()
+            let mut list = Vec::with_capacity(total as usize);
+            let mut copied = 0;
+            for v in (0..child_vertex_count).filter(|&v| boundary_vertex[v]) {
+                let end = ring_offsets[v + 1] as usize;
+                list.extend_from_slice(&ring[copied..end]);
+                list.push(prev_in_face(ring[end - 1] as usize) as u32);
+                copied = end;
+            }
+            list.extend_from_slice(&ring[copied..]);
+            list.into()
+        };
+        let edge_of = |&h: &u32| half_edges[h as usize].edge;
+        let (edge_ring, indices) = if parallel {
+            (
+                ring_half_edges.par_iter().map(edge_of).collect(),
+                half_edges.par_iter().map(|h| h.origin).collect(),
+            )
+        } else {
+            (
+                ring_half_edges.iter().map(edge_of).collect(),
+                half_edges.iter().map(|h| h.origin).collect(),
+            )
         };
         let child_face_count = half_edges.len() / face_size;
         Topology {

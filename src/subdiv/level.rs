@@ -17,7 +17,7 @@ use crate::Result;
 
 use super::crease::{self, Rule};
 use super::rules::{Rules, Split};
-use super::stencil::{blend, Mask, Stencils};
+use super::stencil::{apply_mask, blend, Mask, Primvar, Stencils};
 
 /// Sharpness of the edges around one vertex, on the stack for the usual valences.
 pub type RingSharpness = SmallVec<[f32; 16]>;
@@ -263,13 +263,52 @@ impl Level {
         method: CreaseMethod,
         _source: &str,
     ) -> Result<(Level, Stencils)> {
-        let split = rules.split();
+        let child = self.child_level(rules.split(), method);
+        let stencils = Stencils::build(child.topo.vertex_count(), |i, mask| {
+            self.child_mask(rules, method, i, mask)
+        });
+        Ok((child, stencils))
+    }
+
+    /// Refine uniformly once and carry `values` (a primvar of this level) along: the same
+    /// level and values as [`Level::refine`] + [`Stencils::apply`], bit for bit, but each
+    /// mask is applied as soon as it is built instead of being stored (as OpenSubdiv's
+    /// `PrimvarRefiner::Interpolate` does), which saves the table's memory traffic.
+    pub fn refine_values<T: Primvar>(
+        &self,
+        rules: &dyn Rules,
+        method: CreaseMethod,
+        values: &[T],
+    ) -> (Level, Vec<T>) {
+        let child = self.child_level(rules.split(), method);
+        let count = child.topo.vertex_count();
+        let value = |mask: &mut Mask, i: usize| {
+            mask.clear();
+            self.child_mask(rules, method, i, mask);
+            apply_mask(mask, values)
+        };
+        let new_mask = || Mask::with_capacity(64);
+        let out = if count >= PARALLEL_MIN {
+            (0..count)
+                .into_par_iter()
+                .map_init(new_mask, value)
+                .collect()
+        } else {
+            let mut mask = new_mask();
+            (0..count).map(|i| value(&mut mask, i)).collect()
+        };
+        (child, out)
+    }
+
+    /// The child level of a uniform refinement: split topology, decayed sharpness, holes
+    /// and the child rules.
+    fn child_level(&self, split: Split, method: CreaseMethod) -> Level {
         let face_split = match split {
             Split::Quads => FaceSplit::Quads,
             Split::Triangles => FaceSplit::Triangles,
         };
         let topo = &self.topo;
-        let (nv, nf, ne) = (topo.vertex_count(), topo.face_count(), topo.edge_count());
+        let (nf, ne) = (topo.face_count(), topo.edge_count());
         let child_topo = topo.split(face_split);
         let child_vertex_count = child_topo.vertex_count();
 
@@ -301,23 +340,24 @@ impl Level {
         for (child, &parent) in vertex_sharpness.iter_mut().zip(&self.vertex_sharpness) {
             *child = crease::decrement(parent);
         }
+        Level::new(child_topo, edge_sharpness, vertex_sharpness, hole)
+    }
 
-        // Stencils, in child vertex order.
-        let edge_base = child_vertex_count - ne;
-        let mask_of = |i: usize, mask: &mut Mask| {
-            if i < nv {
-                self.vertex_point(rules, method, i as u32, mask);
-            } else if i < edge_base {
-                rules.face_point(self, i - nv, mask);
-            } else {
-                self.edge_point(rules, method, (i - edge_base) as u32, mask);
-            }
+    /// The mask of child vertex `i` over this level's vertices (child order: vertex
+    /// points, face points, edge points).
+    fn child_mask(&self, rules: &dyn Rules, method: CreaseMethod, i: usize, mask: &mut Mask) {
+        let nv = self.topo.vertex_count();
+        let face_points = match rules.split() {
+            Split::Quads => self.topo.face_count(),
+            Split::Triangles => 0,
         };
-        let stencils = Stencils::build(child_vertex_count, mask_of);
-        Ok((
-            Level::new(child_topo, edge_sharpness, vertex_sharpness, hole),
-            stencils,
-        ))
+        if i < nv {
+            self.vertex_point(rules, method, i as u32, mask);
+        } else if i < nv + face_points {
+            rules.face_point(self, i - nv, mask);
+        } else {
+            self.edge_point(rules, method, (i - nv - face_points) as u32, mask);
+        }
     }
 
     /// The mask of edge `e`'s edge point: smooth, crease midpoint, or (a semi-sharp crease

@@ -8,6 +8,8 @@
 //! over the sectors between sharp edges, each sector's plane spanned by its two bounding
 //! crease tangents. All oriented by the face winding.
 
+use std::cell::RefCell;
+
 use glam::DVec3;
 
 use super::crease::{self, Rule};
@@ -24,6 +26,16 @@ pub struct LimitPoint {
     pub rule: Rule,
 }
 
+thread_local! {
+    /// Limit and tangent masks reused across calls: limit points are computed for every
+    /// vertex of a level, and allocating them dominated the pass.
+    static MASKS: RefCell<[Mask; 3]> = RefCell::new([
+        Mask::with_capacity(64),
+        Mask::with_capacity(64),
+        Mask::with_capacity(64),
+    ]);
+}
+
 /// Limit position and normal of vertex `v` of `level`, or `None` where there is no limit
 /// surface (isolated vertices, vertices only touching holes).
 pub fn limit_point(
@@ -36,42 +48,50 @@ pub fn limit_point(
         return None;
     }
     let rule = level.rule[v as usize];
-    let sharp = level.edge_sharpness_around(v);
-    let mut mask = Mask::with_capacity(32);
-    match rule {
-        Rule::Smooth | Rule::Dart => rules.smooth_limit(level, v, &mut mask),
-        Rule::Crease => rules.crease_limit(level, v, crease::crease_pair(&sharp), &mut mask),
-        Rule::Corner => mask.push((v, 1.0)),
-    }
-    let position = apply_mask(&mask, positions);
-    let fan = fan_normal(level, positions, v, 0, usize::MAX);
-    let normal = if rules.is_interpolating() {
-        fan
-    } else {
+    // Rules never evaluate limit points themselves, so the masks are never borrowed twice.
+    MASKS.with(|masks| {
+        let [mask, t1, t2] = &mut *masks.borrow_mut();
+        mask.clear();
+        t1.clear();
+        t2.clear();
+        let tangents = !rules.is_interpolating() && matches!(rule, Rule::Smooth | Rule::Dart);
         match rule {
-            Rule::Smooth | Rule::Dart => {
-                let (mut t1, mut t2) = (Mask::new(), Mask::new());
-                rules.smooth_tangents(level, v, &mut t1, &mut t2);
-                apply_mask(&t1, positions).cross(apply_mask(&t2, positions))
+            Rule::Smooth | Rule::Dart if tangents => {
+                rules.smooth_limit_frame(level, v, mask, t1, t2)
             }
-            Rule::Crease | Rule::Corner => {
-                let sectors = sharp_sectors(level, rules, positions, v);
-                if sectors.is_empty() {
-                    fan
-                } else {
-                    sectors.iter().map(|s| s.normal).sum()
+            Rule::Smooth | Rule::Dart => rules.smooth_limit(level, v, mask),
+            Rule::Crease => {
+                let pair = crease::crease_pair(&level.ring_sharpness(v));
+                rules.crease_limit(level, v, pair, mask)
+            }
+            Rule::Corner => mask.push((v, 1.0)),
+        }
+        let position = apply_mask(mask, positions);
+        // The fan of face normals: the normal of interpolating schemes, and the fallback
+        // where tangents degenerate (computed only then).
+        let fan = || fan_normal(level, positions, v, 0, usize::MAX);
+        let normal = if rules.is_interpolating() {
+            None
+        } else {
+            match rule {
+                Rule::Smooth | Rule::Dart => {
+                    Some(apply_mask(t1, positions).cross(apply_mask(t2, positions)))
+                }
+                Rule::Crease | Rule::Corner => {
+                    let sectors = sharp_sectors(level, rules, positions, v);
+                    (!sectors.is_empty()).then(|| sectors.iter().map(|s| s.normal).sum())
                 }
             }
-        }
-    };
-    let normal = normal
-        .try_normalize()
-        .or(fan.try_normalize())
-        .unwrap_or(DVec3::NAN);
-    Some(LimitPoint {
-        position,
-        normal,
-        rule,
+        };
+        let normal = normal
+            .and_then(DVec3::try_normalize)
+            .or_else(|| fan().try_normalize())
+            .unwrap_or(DVec3::NAN);
+        Some(LimitPoint {
+            position,
+            normal,
+            rule,
+        })
     })
 }
 
@@ -111,7 +131,7 @@ pub fn sharp_sectors(level: &Level, rules: &dyn Rules, positions: &[DVec3], v: u
     if !matches!(rule, Rule::Crease | Rule::Corner) || rules.is_interpolating() {
         return Vec::new();
     }
-    let sharp = level.edge_sharpness_around(v);
+    let sharp = level.ring_sharpness(v);
     let ring = ring_vertices(level, v);
     let n_edges = ring.len();
     let n_faces = level.topo.vertex_ring(v).len();

@@ -3,8 +3,14 @@
 //! (OpenSubdiv's `Sdc::Scheme`). Refinement (`level.rs`) and limit evaluation
 //! (`limit.rs`) call these; they never look at positions.
 
+use smallvec::SmallVec;
+
 use super::level::Level;
 use super::stencil::Mask;
+
+/// Vertices around one vertex, on the stack for the usual valences (masks are built per
+/// vertex of every level: a heap allocation each dominated refinement).
+pub type RingVertices = SmallVec<[u32; 16]>;
 
 /// How a scheme splits faces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,6 +57,20 @@ pub trait Rules: Sync {
     /// Two limit tangents of a smooth vertex; `t1 × t2` points to the winding side.
     fn smooth_tangents(&self, level: &Level, v: u32, t1: &mut Mask, t2: &mut Mask);
 
+    /// [`Rules::smooth_limit`] and [`Rules::smooth_tangents`] at once (schemes may share
+    /// the neighbourhood walk; the masks are the same).
+    fn smooth_limit_frame(
+        &self,
+        level: &Level,
+        v: u32,
+        mask: &mut Mask,
+        t1: &mut Mask,
+        t2: &mut Mask,
+    ) {
+        self.smooth_limit(level, v, mask);
+        self.smooth_tangents(level, v, t1, t2);
+    }
+
     /// The limit tangent across the surface spanned counter-clockwise from ring edge
     /// `lead` to ring edge `trail` (both sharp), pointing away from the crease into that
     /// span. With `t_along = e_lead − e_trail`, `t_along × t_across` points to the winding side.
@@ -75,7 +95,7 @@ pub fn ring_ends(level: &Level, v: u32, pair: [usize; 2]) -> [u32; 2] {
 }
 
 /// The far end of every ring edge of `v`, counter-clockwise.
-pub fn ring_vertices(level: &Level, v: u32) -> Vec<u32> {
+pub fn ring_vertices(level: &Level, v: u32) -> RingVertices {
     level
         .topo
         .vertex_edges(v)
@@ -86,7 +106,7 @@ pub fn ring_vertices(level: &Level, v: u32) -> Vec<u32> {
 
 /// For each face around `v` (counter-clockwise), the vertex diagonally across from `v`
 /// (the face must be a quad).
-pub fn ring_opposite_vertices(level: &Level, v: u32) -> Vec<u32> {
+pub fn ring_opposite_vertices(level: &Level, v: u32) -> RingVertices {
     let t = &level.topo;
     t.vertex_ring(v)
         .iter()

@@ -182,9 +182,15 @@ impl SubdivSurface {
         let mut level = self.base.clone();
         let mut positions = self.base_positions.clone();
         for _ in 0..levels {
-            let (child, stencils) = self.refine_step(&level);
-            positions = stencils.apply(&positions);
-            level = child;
+            (level, positions) = match self.options.scheme {
+                Scheme::DooSabin | Scheme::Butterfly => {
+                    let (child, stencils) = self.refine_step(&level);
+                    let refined = stencils.apply(&positions);
+                    (child, refined)
+                }
+                // Primal schemes apply their masks on the fly (no stencil table).
+                _ => level.refine_values(self.rules.as_ref(), self.crease_method, &positions),
+            };
         }
         (level, positions)
     }
