@@ -115,6 +115,8 @@ impl Block {
 pub struct Stencils {
     blocks: Vec<Block>,
     len: usize,
+    /// Destination vertices expected by [`Stencils::with_capacity`] (sizes new blocks).
+    expected: usize,
 }
 
 impl Stencils {
@@ -122,6 +124,7 @@ impl Stencils {
         Stencils {
             blocks: Vec::with_capacity(vertices.div_ceil(BLOCK)),
             len: 0,
+            expected: vertices,
         }
     }
 
@@ -148,12 +151,17 @@ impl Stencils {
         } else {
             (0..n).map(block).collect()
         };
-        Stencils { blocks, len: count }
+        Stencils {
+            blocks,
+            len: count,
+            expected: count,
+        }
     }
 
     pub fn push(&mut self, mask: &[(u32, f64)]) {
         if self.len % BLOCK == 0 {
-            self.blocks.push(Block::with_capacity(BLOCK));
+            let masks = self.expected.saturating_sub(self.len).clamp(1, BLOCK);
+            self.blocks.push(Block::with_capacity(masks));
         }
         self.blocks.last_mut().expect("a block").push(mask);
         self.len += 1;

@@ -232,9 +232,20 @@ impl SubdivSurface {
             return self.limits_of_level_by_refinement(level);
         }
         let (refined, positions) = self.refine(level);
+        // Where no rule changes any more anywhere (nothing semi-sharp; quads where the
+        // scheme needs them), every vertex but a dart takes its limit mask directly:
+        // what `exact_limit_point` does per vertex, without asking per vertex.
+        let stationary = refined.max_semi_sharpness() == 0.0
+            && (!self.rules.limit_needs_quads() || refined.all_quads());
         let limits = (0..refined.topo.vertex_count() as u32)
             .into_par_iter()
-            .map(|v| self.exact_limit_point(&refined, &positions, v))
+            .map(|v| {
+                if stationary && refined.rule[v as usize] != super::crease::Rule::Dart {
+                    limit_point(&refined, self.rules.as_ref(), &positions, v)
+                } else {
+                    self.exact_limit_point(&refined, &positions, v)
+                }
+            })
             .collect();
         (refined, limits)
     }
