@@ -159,7 +159,7 @@ impl Stencils {
     }
 
     pub fn push(&mut self, mask: &[(u32, f64)]) {
-        if self.len % BLOCK == 0 {
+        if self.len.is_multiple_of(BLOCK) {
             let masks = self.expected.saturating_sub(self.len).clamp(1, BLOCK);
             self.blocks.push(Block::with_capacity(masks));
         }
