@@ -47,6 +47,16 @@ pub fn limit_point(
     if !level.has_limit(v) {
         return None;
     }
+    Some(limit_point_on_surface(level, rules, positions, v))
+}
+
+/// [`limit_point`] of a vertex known to have a limit surface ([`Level::has_limit`]).
+pub fn limit_point_on_surface(
+    level: &Level,
+    rules: &dyn Rules,
+    positions: &[DVec3],
+    v: u32,
+) -> LimitPoint {
     let rule = level.rule[v as usize];
     // Rules never evaluate limit points themselves, so the masks are never borrowed twice.
     MASKS.with(|masks| {
@@ -87,11 +97,11 @@ pub fn limit_point(
             .and_then(DVec3::try_normalize)
             .or_else(|| fan().try_normalize())
             .unwrap_or(DVec3::NAN);
-        Some(LimitPoint {
+        LimitPoint {
             position,
             normal,
             rule,
-        })
+        }
     })
 }
 

@@ -15,7 +15,7 @@ use super::butterfly::{self, Butterfly};
 use super::catmull_clark::CatmullClark;
 use super::doo_sabin::{self, DooSabin};
 use super::level::Level;
-use super::limit::{limit_point, sharp_sectors, LimitPoint, Sector};
+use super::limit::{limit_point, limit_point_on_surface, sharp_sectors, LimitPoint, Sector};
 use super::loop_scheme::Loop;
 use super::rules::{Rules, Split};
 use super::stencil::Stencils;
@@ -237,11 +237,19 @@ impl SubdivSurface {
         // what `exact_limit_point` does per vertex, without asking per vertex.
         let stationary = refined.max_semi_sharpness() == 0.0
             && (!self.rules.limit_needs_quads() || refined.all_quads());
+        // Without holes a vertex has a limit surface exactly when it has a face.
+        let no_holes = !refined.hole.iter().any(|&h| h);
         let limits = (0..refined.topo.vertex_count() as u32)
             .into_par_iter()
             .map(|v| {
+                let topo = &refined.topo;
                 if stationary && refined.rule[v as usize] != super::crease::Rule::Dart {
-                    limit_point(&refined, self.rules.as_ref(), &positions, v)
+                    if no_holes && !topo.vertex_ring(v).is_empty() {
+                        let rules = self.rules.as_ref();
+                        Some(limit_point_on_surface(&refined, rules, &positions, v))
+                    } else {
+                        limit_point(&refined, self.rules.as_ref(), &positions, v)
+                    }
                 } else {
                     self.exact_limit_point(&refined, &positions, v)
                 }
