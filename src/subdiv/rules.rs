@@ -108,8 +108,15 @@ pub fn ring_vertices(level: &Level, v: u32) -> RingVertices {
 /// (the face must be a quad).
 pub fn ring_opposite_vertices(level: &Level, v: u32) -> RingVertices {
     let t = &level.topo;
+    let (offsets, indices) = (t.face_offsets(), t.face_indices());
+    // Corner i + 2 of the face, straight from the face arrays (half-edges are parallel
+    // to them): one face lookup instead of two `next` steps.
     t.vertex_ring(v)
         .iter()
-        .map(|&h| t.half_edge(t.next(t.next(h))).origin)
+        .map(|&h| {
+            let f = t.half_edge(h).face as usize;
+            let (start, n) = (offsets[f], offsets[f + 1] - offsets[f]);
+            indices[(start + (h - start + 2) % n) as usize]
+        })
         .collect()
 }
