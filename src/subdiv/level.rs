@@ -6,7 +6,9 @@
 //! then edge points. Child faces follow their parent face; for a quad split, child i of a
 //! face sits at its corner i as (vertex i, edge point i, face point, edge point i−1); for a
 //! triangle split the corner children are (v0, e0, e2), (e0, v1, e1), (e2, e1, v2) and the
-//! middle child (e1, e2, e0).
+//! middle child (e1, e2, e0). [`Topology::split`] derives the child topology from the
+//! parent by index arithmetic in exactly this numbering (tests compare it with
+//! `Topology::build` and the results with OpenSubdiv data), so it must not change.
 
 use glam::DVec3;
 use rayon::prelude::*;
