@@ -15,7 +15,7 @@ use super::butterfly::{self, Butterfly};
 use super::catmull_clark::CatmullClark;
 use super::doo_sabin::{self, DooSabin};
 use super::level::Level;
-use super::limit::{limit_point, sharp_sectors, LimitPoint, Sector};
+use super::limit::{limit_point, limit_point_on_surface, sharp_sectors, LimitPoint, Sector};
 use super::loop_scheme::Loop;
 use super::rules::{Rules, Split};
 use super::stencil::Stencils;
@@ -182,9 +182,15 @@ impl SubdivSurface {
         let mut level = self.base.clone();
         let mut positions = self.base_positions.clone();
         for _ in 0..levels {
-            let (child, stencils) = self.refine_step(&level);
-            positions = stencils.apply(&positions);
-            level = child;
+            (level, positions) = match self.options.scheme {
+                Scheme::DooSabin | Scheme::Butterfly => {
+                    let (child, stencils) = self.refine_step(&level);
+                    let refined = stencils.apply(&positions);
+                    (child, refined)
+                }
+                // Primal schemes apply their masks on the fly (no stencil table).
+                _ => level.refine_values(self.rules.as_ref(), self.crease_method, &positions),
+            };
         }
         (level, positions)
     }
@@ -226,9 +232,28 @@ impl SubdivSurface {
             return self.limits_of_level_by_refinement(level);
         }
         let (refined, positions) = self.refine(level);
+        // Where no rule changes any more anywhere (nothing semi-sharp; quads where the
+        // scheme needs them), every vertex but a dart takes its limit mask directly:
+        // what `exact_limit_point` does per vertex, without asking per vertex.
+        let stationary = refined.max_semi_sharpness() == 0.0
+            && (!self.rules.limit_needs_quads() || refined.all_quads());
+        // Without holes a vertex has a limit surface exactly when it has a face.
+        let no_holes = !refined.hole.iter().any(|&h| h);
         let limits = (0..refined.topo.vertex_count() as u32)
             .into_par_iter()
-            .map(|v| self.exact_limit_point(&refined, &positions, v))
+            .map(|v| {
+                let topo = &refined.topo;
+                if stationary && refined.rule[v as usize] != super::crease::Rule::Dart {
+                    if no_holes && !topo.vertex_ring(v).is_empty() {
+                        let rules = self.rules.as_ref();
+                        Some(limit_point_on_surface(&refined, rules, &positions, v))
+                    } else {
+                        limit_point(&refined, self.rules.as_ref(), &positions, v)
+                    }
+                } else {
+                    self.exact_limit_point(&refined, &positions, v)
+                }
+            })
             .collect();
         (refined, limits)
     }
