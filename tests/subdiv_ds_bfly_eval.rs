@@ -269,8 +269,8 @@ fn grid_points_of(f: &SingleFace, step: f32) -> Vec<Vec3> {
 }
 
 /// Level-1 limit points and their exact normals (V-face tangent masks) at the
-/// parameters `doo_sabin::vertex_params` gives them (faces with four or more sides; its
-/// triangle parameters follow another convention).
+/// parameters `doo_sabin::vertex_params` gives them (triangles, like every non-quad,
+/// as split faces with one sub-face per corner).
 #[test]
 fn doo_sabin_level_one_limit_points_and_normals() {
     for name in DOO_SABIN_CAGES {
@@ -285,9 +285,6 @@ fn doo_sabin_level_one_limit_points_and_normals() {
         let diag = diagonal(&points);
         let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
         for (limit, param) in limits.iter().zip(&params) {
-            if s.cage().face(param.face as usize).len() == 3 {
-                continue;
-            }
             let limit = limit.unwrap();
             let e = s.evaluate(param.face as usize, param.subface, param.uv);
             worst = worst.max(e.position.as_dvec3().distance(limit.position) / diag);
@@ -296,6 +293,45 @@ fn doo_sabin_level_one_limit_points_and_normals() {
         eprintln!("{name}: {worst:e} of diagonal, normal {worst_angle:e} rad");
         assert!(worst < 1e-6, "{name}: {worst:e}");
         assert!(worst_angle < 1e-6, "{name}: normal {worst_angle:e} rad");
+    }
+}
+
+/// Every vertex of the uniform limit mesh (level-L vertices at their limit points, fan
+/// centres at face centroids) is `evaluate` at the parameter the mesh gives it, in
+/// position and normal, at levels 1 to 3: on closed cages with quads, triangles, n-gons,
+/// high valence, and a hole (holes refine like any face).
+#[test]
+fn doo_sabin_uniform_limit_mesh_vertices_are_evaluate_at_their_parameters() {
+    for name in [
+        "cube",
+        "mixed_polygons",
+        "high_valence",
+        "torus_quads",
+        "tetrahedron",
+        "icosahedron",
+        "torus_tris",
+        "cube_hole",
+    ] {
+        let s = surface(name, Scheme::DooSabin);
+        assert!(s.has_exact_evaluation(), "{name}");
+        for level in 1..=3 {
+            let mesh = s.uniform_limit_mesh(level);
+            let diag = diagonal(&mesh.positions);
+            let normals = mesh.normals.as_ref().unwrap();
+            let params = mesh.params.as_ref().unwrap();
+            let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
+            for ((p, n), param) in mesh.positions.iter().zip(normals).zip(params) {
+                let e = s.evaluate(param.face as usize, param.subface, param.uv);
+                worst = worst.max(e.position.as_dvec3().distance(p.as_dvec3()) / diag);
+                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n.as_dvec3()));
+            }
+            eprintln!("{name} level {level}: {worst:e} of diagonal, normal {worst_angle:e} rad");
+            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
+            assert!(
+                worst_angle < 1e-5,
+                "{name} level {level}: normal {worst_angle:e} rad"
+            );
+        }
     }
 }
 

@@ -291,10 +291,36 @@ fn assert_crack_free(
 
 /// Tessellate every cage with each of `schemes` (those that build); returns how many
 /// cages each scheme built on.
-/// Known defect, kept visible: Doo-Sabin's uniform limit mesh of the cube with creases
-/// of sharpness 6.5 has open edges at level 2 (the crease sectors of a still-sharp
-/// feature do not close up). Each entry must still fail, so the list cannot go stale.
-const DOO_SABIN_UNIFORM_OPEN: &[&str] = &["cube_crease_high"];
+///
+/// The uniform limit mesh of a Doo-Sabin surface without exact evaluation (what the
+/// renderer tessellates instead) must close up everywhere except along the open edges of
+/// the refined level it is built from: edges with one non-hole face (cage boundaries and
+/// hole boundaries).
+fn doo_sabin_uniform_closure(surface: &SubdivSurface, level: usize) -> check::WatertightReport {
+    let mesh = surface.uniform_limit_mesh(level);
+    let (refined, positions) = surface.refine(level);
+    let limits = limn::subdiv::doo_sabin::limit_points(&refined, &positions);
+    let t = &refined.topo;
+    // Limit points of the vertices of open edges, by position bits.
+    let mut open_ends = std::collections::HashSet::new();
+    for e in 0..t.edge_count() as u32 {
+        let live = t
+            .edge_faces(e)
+            .filter(|&f| !refined.hole[f as usize])
+            .count();
+        if live == 1 {
+            for v in t.edge_vertices(e) {
+                if let Some(l) = limits[v as usize] {
+                    open_ends.insert(l.position.as_vec3().to_array().map(f32::to_bits));
+                }
+            }
+        }
+    }
+    let bits = |p: Vec3| p.to_array().map(f32::to_bits);
+    check::watertight(&mesh, &|a, b| {
+        open_ends.contains(&bits(a)) && open_ends.contains(&bits(b))
+    })
+}
 
 fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
     let mut built: HashMap<Scheme, usize> = HashMap::new();
@@ -347,16 +373,14 @@ fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
             let scale = (hi - lo).length();
             if !surface.has_exact_evaluation() {
                 // The renderer tessellates these from the uniform limit mesh (Doo-Sabin
-                // next to sharp features, see scene/subdiv.rs): check that mesh instead.
-                // Only closed cages: `boundary_curves` samples `evaluate`, which is not
-                // exact for Doo-Sabin at boundaries, so it cannot judge open ones.
-                if curves.is_empty() {
-                    let report = check::watertight(&surface.uniform_limit_mesh(2), &|_, _| false);
-                    let known = DOO_SABIN_UNIFORM_OPEN.contains(&cage_name.as_str());
-                    assert_eq!(
-                        report.is_watertight(),
-                        !known,
-                        "{cage_name} / {scheme} / uniform limit mesh: {report:?}"
+                // next to sharp features, see scene/subdiv.rs): check that mesh instead,
+                // at two levels (open cages included: its open edges must be those of the
+                // refined level's boundary).
+                for level in [2, 3] {
+                    let report = doo_sabin_uniform_closure(&surface, level);
+                    assert!(
+                        report.is_watertight() && report.degenerate_triangles == 0,
+                        "{cage_name} / {scheme} / uniform limit mesh level {level}: {report:?}"
                     );
                     tessellations += 1;
                 }

@@ -309,21 +309,45 @@ fn dedup_cyclic(face: &mut Vec<u32>) {
     }
 }
 
+/// The element of the parent level a child face comes from (Doo–Sabin's F-, E- and
+/// V-faces).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaceOrigin {
+    /// The F-face of parent face `f`.
+    Face(u32),
+    /// The E-face of a smooth interior parent edge.
+    Edge(u32),
+    /// The V-face of a parent vertex, or of one sector of it: ring faces
+    /// `first..first + count` (cyclically) of the vertex.
+    Vertex { vertex: u32, first: u32, count: u32 },
+}
+
 /// One uniform Doo–Sabin step: the child level and the stencils of its vertices.
 /// `source` names the mesh in (unexpected) topology errors.
 pub fn refine(level: &Level, method: CreaseMethod, source: &str) -> Result<(Level, Stencils)> {
+    refine_traced(level, method, source).map(|(l, s, _)| (l, s))
+}
+
+/// [`refine`], also returning the origin of every child face.
+pub fn refine_traced(
+    level: &Level,
+    method: CreaseMethod,
+    source: &str,
+) -> Result<(Level, Stencils, Vec<FaceOrigin>)> {
     let t = &level.topo;
     let slots = Slots::new(level);
     let mut offsets = vec![0u32];
     let mut indices = Vec::new();
     let mut hole = Vec::new();
+    let mut origins = Vec::new();
     let mut face = Vec::new();
-    let mut emit = |face: &mut Vec<u32>, is_hole: bool| {
+    let mut emit = |face: &mut Vec<u32>, is_hole: bool, origin: FaceOrigin| {
         dedup_cyclic(face);
         if face.len() >= 3 {
             indices.extend_from_slice(face);
             offsets.push(indices.len() as u32);
             hole.push(is_hole);
+            origins.push(origin);
         }
         face.clear();
     };
@@ -332,7 +356,7 @@ pub fn refine(level: &Level, method: CreaseMethod, source: &str) -> Result<(Leve
         for h in t.face_half_edges(f) {
             slots.of_corner(level, h, &mut face);
         }
-        emit(&mut face, level.hole[f]);
+        emit(&mut face, level.hole[f], FaceOrigin::Face(f as u32));
     }
     // E-faces of smooth interior edges.
     let mut corner = Vec::new();
@@ -352,7 +376,7 @@ pub fn refine(level: &Level, method: CreaseMethod, source: &str) -> Result<(Leve
             face.push(*corner.last().expect("a corner has a child"));
         }
         let is_hole = t.edge_faces(e).any(|f| level.hole[f as usize]);
-        emit(&mut face, is_hole);
+        emit(&mut face, is_hole, FaceOrigin::Edge(e));
     }
     // V-faces, one per sector between sharp edges.
     for v in 0..t.vertex_count() as u32 {
@@ -366,6 +390,7 @@ pub fn refine(level: &Level, method: CreaseMethod, source: &str) -> Result<(Leve
             .find(|&i| is_sharp_edge(level, edges[i]))
             .unwrap_or(0);
         let mut is_hole = false;
+        let mut first = start;
         for step in 0..k {
             let i = (start + step) % k;
             corner.clear();
@@ -374,8 +399,14 @@ pub fn refine(level: &Level, method: CreaseMethod, source: &str) -> Result<(Leve
             is_hole |= level.hole[t.half_edge(ring[i]).face as usize];
             let trailing = t.half_edge(t.prev(ring[i])).edge;
             if is_sharp_edge(level, trailing) || step + 1 == k {
-                emit(&mut face, is_hole);
+                let origin = FaceOrigin::Vertex {
+                    vertex: v,
+                    first: first as u32,
+                    count: ((i + k - first) % k + 1) as u32,
+                };
+                emit(&mut face, is_hole, origin);
                 is_hole = false;
+                first = (i + 1) % k;
             }
         }
     }
@@ -431,6 +462,7 @@ pub fn refine(level: &Level, method: CreaseMethod, source: &str) -> Result<(Leve
     Ok((
         Level::new(child_topo, edge_sharpness, vertex_sharpness, hole),
         stencils,
+        origins,
     ))
 }
 
@@ -508,115 +540,207 @@ pub fn limit_points(level: &Level, positions: &[DVec3]) -> Vec<Option<LimitPoint
         .collect()
 }
 
-/// Per-vertex surface parameters of a refined level, carried from the cage: a child
-/// vertex takes its corner's face domain (level 1) or, deeper, the corner mask applied
-/// to its face's parameters when they all lie in one cage (sub-)face, else the
-/// parameter of the corner's vertex (dual faces straddle cage faces).
+/// A point of the parameter domain in every cage chart (face, sub-face) that holds it:
+/// a cage vertex lies in all its faces, an edge midpoint in both faces of the edge, a
+/// split n-gon's centre in all its sub-faces.
+type ChartPoint = Vec<(u32, Option<u32>, DVec2)>;
+
+/// The mean of parameter points, in every chart that holds all of them. Dual faces next
+/// to sharp features can straddle cage faces (no common chart): the first point stands
+/// in for the mean there.
+fn chart_mean(points: &[&ChartPoint]) -> ChartPoint {
+    let first = points[0];
+    let mut out = Vec::new();
+    'chart: for &(f, sub, uv) in first {
+        let mut sum = uv;
+        for p in &points[1..] {
+            match p.iter().find(|c| c.0 == f && c.1 == sub) {
+                Some(c) => sum += c.2,
+                None => continue 'chart,
+            }
+        }
+        out.push((f, sub, sum / points.len() as f64));
+    }
+    if out.is_empty() {
+        first.clone()
+    } else {
+        out
+    }
+}
+
+const QUAD_UV: [DVec2; 4] = [
+    DVec2::new(0.0, 0.0),
+    DVec2::new(1.0, 0.0),
+    DVec2::new(1.0, 1.0),
+    DVec2::new(0.0, 1.0),
+];
+
+/// The parameter points of cage vertices, edge midpoints and face centres (quads whole,
+/// other faces one sub-face per corner: (0,0) the corner, (1,0) the midpoint of its
+/// leading edge, (1,1) the centre, (0,1) the midpoint of its trailing edge).
+struct CageCharts<'a> {
+    topo: &'a Topology,
+}
+
+impl CageCharts<'_> {
+    fn sorted(mut p: ChartPoint) -> ChartPoint {
+        p.sort_by_key(|c| (c.0, c.1));
+        p
+    }
+    fn vertex(&self, v: u32) -> ChartPoint {
+        let t = self.topo;
+        Self::sorted(
+            t.vertex_ring(v)
+                .iter()
+                .map(|&h| {
+                    let f = t.half_edge(h).face;
+                    let i = t.corner(h);
+                    if t.face_size(f as usize) == 4 {
+                        (f, None, QUAD_UV[i])
+                    } else {
+                        (f, Some(i as u32), DVec2::ZERO)
+                    }
+                })
+                .collect(),
+        )
+    }
+    fn edge_midpoint(&self, e: u32) -> ChartPoint {
+        let t = self.topo;
+        let mut p = Vec::new();
+        for h in t.edge_half_edges(e) {
+            if h == crate::mesh::INVALID {
+                continue;
+            }
+            let f = t.half_edge(h).face;
+            let (i, n) = (t.corner(h), t.face_size(f as usize));
+            if n == 4 {
+                p.push((f, None, (QUAD_UV[i] + QUAD_UV[(i + 1) % 4]) * 0.5));
+            } else {
+                p.push((f, Some(i as u32), DVec2::new(1.0, 0.0)));
+                p.push((f, Some(((i + 1) % n) as u32), DVec2::new(0.0, 1.0)));
+            }
+        }
+        Self::sorted(p)
+    }
+    fn face_centre(&self, f: u32) -> ChartPoint {
+        let n = self.topo.face_size(f as usize);
+        if n == 4 {
+            vec![(f, None, DVec2::splat(0.5))]
+        } else {
+            (0..n as u32).map(|i| (f, Some(i), DVec2::ONE)).collect()
+        }
+    }
+}
+
+fn to_param(p: &ChartPoint) -> SurfaceParam {
+    let (face, subface, uv) = p[0];
+    SurfaceParam {
+        face,
+        subface,
+        uv: [uv.x as f32, uv.y as f32],
+    }
+}
+
+/// Surface parameters of the vertices and faces of a refined level, in the
+/// parameterization `evaluate` uses (docs/tessellation.md, "Doo-Sabin
+/// parameterization"): quads whole, every other face (triangles included) split into
+/// one sub-face per corner. The centroid of a level-L face (L ≥ 1) is the limit point at
+/// a primal level-L vertex: an F-face keeps its parent's parameter, an E-face takes the
+/// mean of its edge's two faces, a V-face the mean of its vertex's faces; a vertex's
+/// limit point is the centroid of the V-face it spawns, so it takes the mean of its own
+/// faces (the centre of its patch). Exact where the neighbourhood is smooth; next to
+/// sharp features (merged corners, dropped E-faces) a stand-in from one neighbour.
+pub fn level_params(
+    base: &Level,
+    levels: usize,
+    method: CreaseMethod,
+    source: &str,
+) -> (Vec<SurfaceParam>, Vec<SurfaceParam>) {
+    let charts = CageCharts { topo: &base.topo };
+    let t0 = &base.topo;
+    let mut faces: Vec<ChartPoint> = (0..t0.face_count() as u32)
+        .map(|f| charts.face_centre(f))
+        .collect();
+    let mut vertices: Vec<ChartPoint> = (0..t0.vertex_count() as u32)
+        .map(|v| charts.vertex(v))
+        .collect();
+    let mut level = base.clone();
+    for l in 0..levels {
+        let (child, _, origins) = refine_traced(&level, method, source)
+            .expect("the refinement of a valid level is valid");
+        let t = &level.topo;
+        let child_faces: Vec<ChartPoint> = origins
+            .iter()
+            .map(|origin| match (*origin, l) {
+                (FaceOrigin::Face(f), _) => faces[f as usize].clone(),
+                (FaceOrigin::Edge(e), 0) => charts.edge_midpoint(e),
+                (FaceOrigin::Vertex { vertex, .. }, 0) => charts.vertex(vertex),
+                (FaceOrigin::Edge(e), _) => {
+                    let sides: Vec<&ChartPoint> =
+                        t.edge_faces(e).map(|f| &faces[f as usize]).collect();
+                    chart_mean(&sides)
+                }
+                (
+                    FaceOrigin::Vertex {
+                        vertex,
+                        first,
+                        count,
+                    },
+                    _,
+                ) => {
+                    let ring = t.vertex_ring(vertex);
+                    let sector: Vec<&ChartPoint> = (0..count as usize)
+                        .map(|k| {
+                            let h = ring[(first as usize + k) % ring.len()];
+                            &faces[t.half_edge(h).face as usize]
+                        })
+                        .collect();
+                    chart_mean(&sector)
+                }
+            })
+            .collect();
+        let ct = &child.topo;
+        vertices = (0..ct.vertex_count() as u32)
+            .map(|v| {
+                let around: Vec<&ChartPoint> = ct
+                    .vertex_faces(v)
+                    .map(|f| &child_faces[f as usize])
+                    .collect();
+                if around.is_empty() {
+                    Vec::new()
+                } else {
+                    chart_mean(&around)
+                }
+            })
+            .collect();
+        faces = child_faces;
+        level = child;
+    }
+    let param = |p: &ChartPoint| {
+        if p.is_empty() {
+            SurfaceParam {
+                face: 0,
+                subface: None,
+                uv: [0.0, 0.0],
+            }
+        } else {
+            to_param(p)
+        }
+    };
+    (
+        vertices.iter().map(param).collect(),
+        faces.iter().map(param).collect(),
+    )
+}
+
+/// Per-vertex surface parameters of a refined level ([`level_params`]).
 pub fn vertex_params(
     base: &Level,
     levels: usize,
     method: CreaseMethod,
     source: &str,
 ) -> Vec<SurfaceParam> {
-    let topo = &base.topo;
-    let corner_uv = |n: usize, i: usize| -> DVec2 {
-        match n {
-            3 => [
-                DVec2::new(0.0, 0.0),
-                DVec2::new(1.0, 0.0),
-                DVec2::new(0.0, 1.0),
-            ][i],
-            _ => [
-                DVec2::new(0.0, 0.0),
-                DVec2::new(1.0, 0.0),
-                DVec2::new(1.0, 1.0),
-                DVec2::new(0.0, 1.0),
-            ][i % 4],
-        }
-    };
-    let mut params: Vec<(u32, Option<u32>, DVec2)> =
-        vec![(0, None, DVec2::ZERO); topo.vertex_count()];
-    let mut seen = vec![false; topo.vertex_count()];
-    for f in 0..topo.face_count() {
-        let face = topo.face(f);
-        let n = face.len();
-        for (i, &v) in face.iter().enumerate() {
-            if !seen[v as usize] {
-                seen[v as usize] = true;
-                params[v as usize] = if n <= 4 {
-                    (f as u32, None, corner_uv(n, i))
-                } else {
-                    (f as u32, Some(i as u32), DVec2::ZERO)
-                };
-            }
-        }
-    }
-    let mut level = base.clone();
-    for l in 0..levels {
-        let slots = Slots::new(&level);
-        let t = &level.topo;
-        let mut child = Vec::with_capacity(slots.slots.len());
-        for slot in &slots.slots {
-            let h = match *slot {
-                Slot::Corner(h) => h,
-                Slot::Crease { edge, end } => {
-                    let h = t.edge_half_edges(edge)[0];
-                    if t.half_edge(h).origin == end {
-                        h
-                    } else {
-                        t.next(h)
-                    }
-                }
-                Slot::Pinned(v) => t.vertex_ring(v)[0],
-            };
-            let f = t.half_edge(h).face as usize;
-            let face = t.face(f);
-            let (n, i) = (face.len(), t.corner(h));
-            let mut mask = Mask::new();
-            corner_mask(t, h, &mut mask);
-            let p = if l == 0 {
-                if n <= 4 {
-                    let uvs: Vec<DVec2> = (0..n).map(|k| corner_uv(n, k)).collect();
-                    let uv = mask.iter().fold(DVec2::ZERO, |acc, &(u, w)| {
-                        let k = face
-                            .iter()
-                            .position(|&x| x == u)
-                            .expect("mask over the face");
-                        acc + w * uvs[k]
-                    });
-                    (f as u32, None, uv)
-                } else {
-                    (f as u32, Some(i as u32), DVec2::splat(0.5))
-                }
-            } else {
-                let (bf, bs, _) = params[face[0] as usize];
-                if face
-                    .iter()
-                    .all(|&u| params[u as usize].0 == bf && params[u as usize].1 == bs)
-                {
-                    let uv = mask
-                        .iter()
-                        .fold(DVec2::ZERO, |acc, &(u, w)| acc + w * params[u as usize].2);
-                    (bf, bs, uv)
-                } else {
-                    params[face[i] as usize]
-                }
-            };
-            child.push(p);
-        }
-        params = child;
-        level = refine(&level, method, source)
-            .expect("the refinement of a valid level is valid")
-            .0;
-    }
-    params
-        .into_iter()
-        .map(|(face, subface, uv)| SurfaceParam {
-            face,
-            subface,
-            uv: [uv.x as f32, uv.y as f32],
-        })
-        .collect()
+    level_params(base, levels, method, source).0
 }
 
 /// The uniform limit mesh of a refined level: every vertex at its limit point with its
@@ -624,14 +748,19 @@ pub fn vertex_params(
 /// vertex at their centroid (a limit point, normal from the face's cos/sin masks). A
 /// vertex on a sharp feature gets one copy per sector between its sharp edges, each with
 /// that side's normal (a crease is a normal discontinuity; the copies share a position).
-pub fn uniform_limit_mesh(level: &Level, positions: &[DVec3], params: &[SurfaceParam]) -> TriMesh {
+pub fn uniform_limit_mesh(
+    level: &Level,
+    positions: &[DVec3],
+    params: &[SurfaceParam],
+    face_params: &[SurfaceParam],
+) -> TriMesh {
     let limits = limit_points(level, positions);
     let topo = &level.topo;
     let mut remap: std::collections::HashMap<(u32, usize), u32> = Default::default();
     let mut mesh = TriMesh::default();
     let mut normals = Vec::new();
     let mut vertex_params = Vec::new();
-    for f in 0..topo.face_count() {
+    for (f, &centre_param) in face_params.iter().enumerate() {
         if level.hole[f] {
             continue;
         }
@@ -666,7 +795,7 @@ pub fn uniform_limit_mesh(level: &Level, positions: &[DVec3], params: &[SurfaceP
                 let c = mesh.positions.len() as u32;
                 mesh.positions.push(centre.as_vec3());
                 normals.push(normal.as_vec3());
-                vertex_params.push(params[face[0] as usize]);
+                vertex_params.push(centre_param);
                 for i in 0..n {
                     mesh.triangles.push([c, ids[i], ids[(i + 1) % n]]);
                 }

@@ -19,7 +19,10 @@
 //! needs no topology: a node is four polygons of positions.
 //!
 //! Sharp features (creases, boundaries, corners) are not handled here: [`evaluate`]
-//! returns `None` for corners whose star touches one, and the caller falls back.
+//! returns `None` for corners whose star touches one, and the caller falls back
+//! ([`exact_everywhere`] tells whether a surface has no such corner). Hole faces are no
+//! feature: they refine like any face and are only left out of the output, so a face
+//! next to a hole is exact when its star is smooth.
 
 use glam::{DMat2, DVec2, DVec3};
 
@@ -246,6 +249,17 @@ fn smooth_cage_star(surface: &SubdivSurface, face: usize, corner: usize) -> Opti
         }
     }
     Some(star)
+}
+
+/// True when every corner of every non-hole face has a smooth cage star, so that
+/// [`evaluate`] is exact on the whole surface (docs/tessellation.md, "Doo-Sabin
+/// parameterization").
+pub fn exact_everywhere(surface: &SubdivSurface) -> bool {
+    let level = surface.base_level();
+    (0..level.topo.face_count()).all(|f| {
+        level.hole[f]
+            || (0..level.topo.face_size(f)).all(|i| smooth_cage_star(surface, f, i).is_some())
+    })
 }
 
 /// The Doo–Sabin limit surface at (face, subface, uv), or `None` where the corner's

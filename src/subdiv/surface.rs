@@ -156,19 +156,14 @@ impl SubdivSurface {
         self.base.hole[face]
     }
 
-    /// Whether `evaluate` (the `LimitSurface` impl) is exact on every face. Doo–Sabin's
-    /// evaluator handles smooth closed regions only: next to creases, corners, boundaries
-    /// and holes it has no exact patch yet (docs/tessellation.md), so callers tessellate
+    /// Whether `evaluate` (the `LimitSurface` impl) is exact on every non-hole face.
+    /// Doo–Sabin's evaluator is exact where the cage star of a face corner is smooth (no
+    /// sharp or semi-sharp edge, corner or boundary in it; holes do not count): true when
+    /// that holds for every corner of every non-hole face (`doo_sabin_eval::exact_everywhere`).
+    /// Elsewhere it has no exact patch yet (docs/tessellation.md), and callers tessellate
     /// such surfaces from the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
-        if self.options.scheme != Scheme::DooSabin {
-            return true;
-        }
-        let b = &self.base;
-        let sharp_edge = b.edge_sharpness.iter().any(|&s| s > 0.0);
-        let sharp_vertex = b.vertex_sharpness.iter().any(|&s| s > 0.0);
-        let boundary = (0..b.topo.edge_count() as u32).any(|e| b.topo.is_boundary_edge(e));
-        !(sharp_edge || sharp_vertex || boundary || b.hole.iter().any(|&h| h))
+        self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
 
     /// Limit position and unit normal of every cage vertex, in cage order (`None` where
@@ -287,8 +282,9 @@ impl SubdivSurface {
         if self.options.scheme == Scheme::DooSabin {
             let (refined, positions) = self.refine(level);
             let source = &self.cage.source;
-            let params = doo_sabin::vertex_params(&self.base, level, self.crease_method, source);
-            return doo_sabin::uniform_limit_mesh(&refined, &positions, &params);
+            let (params, face_params) =
+                doo_sabin::level_params(&self.base, level, self.crease_method, source);
+            return doo_sabin::uniform_limit_mesh(&refined, &positions, &params, &face_params);
         }
         let (refined, positions) = self.refine(level);
         let limits: Vec<Option<LimitPoint>> = if self.options.scheme == Scheme::Butterfly {
