@@ -1,0 +1,92 @@
+//! Doo–Sabin evaluation cost, one thread: `evaluate` per sample over a grid of every
+//! patch of a cage (best of four passes), and the uniform limit mesh that the renderer
+//! tessellates instead where the evaluator is not exact (next to sharp features). Run:
+//!
+//!   cargo bench --bench doo_sabin_eval
+
+use std::time::{Duration, Instant};
+
+use limn::mesh::Cage;
+use limn::subdiv::{Options, Scheme, SubdivSurface};
+use limn::tess::{Domain, LimitSurface};
+
+const CAGES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
+
+fn surface(name: &str) -> SubdivSurface {
+    let (cage, tags) = Cage::from_obj(format!("{CAGES}/{name}.obj")).expect("cage");
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).expect("valid cage")
+}
+
+/// Nanoseconds per `evaluate` over a `grid`² lattice of every patch of the faces that
+/// `keep` selects.
+fn per_sample(s: &SubdivSurface, grid: usize, keep: &dyn Fn(usize) -> bool) -> (f64, usize) {
+    let mut samples = Vec::new();
+    for face in (0..s.face_count()).filter(|&f| !s.is_hole(f) && keep(f)) {
+        let subs: Vec<Option<u32>> = match s.domain(face) {
+            Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+            _ => vec![None],
+        };
+        for sub in subs {
+            for k in 0..grid * grid {
+                let uv = [
+                    (k % grid) as f32 / (grid - 1) as f32,
+                    (k / grid) as f32 / (grid - 1) as f32,
+                ];
+                samples.push((face, sub, uv));
+            }
+        }
+    }
+    let mut best = Duration::MAX;
+    let mut sink = 0.0f32;
+    for _ in 0..4 {
+        let start = Instant::now();
+        for &(face, sub, uv) in &samples {
+            sink += s.evaluate(face, sub, uv).position.x;
+        }
+        best = best.min(start.elapsed());
+    }
+    std::hint::black_box(sink);
+    (
+        best.as_secs_f64() * 1e9 / samples.len() as f64,
+        samples.len(),
+    )
+}
+
+fn main() {
+    println!("limn Doo-Sabin evaluation bench (1 thread)");
+    for name in ["cube", "torus_quads", "mixed_polygons", "high_valence"] {
+        let s = surface(name);
+        let (ns, n) = per_sample(&s, 17, &|_| true);
+        println!("  evaluate, {name:<22} {ns:7.0} ns/sample ({n} samples)");
+    }
+    // Faces next to the hole: their stars contain the hole face, which refines as usual.
+    let s = surface("cube_hole");
+    let t = &s.base_level().topo;
+    let next_to_hole = |f: usize| {
+        t.face(f)
+            .iter()
+            .any(|&v| t.vertex_faces(v).any(|g| s.is_hole(g as usize)))
+    };
+    let (ns, n) = per_sample(&s, 17, &next_to_hole);
+    println!("  evaluate, cube_hole next to the hole {ns:5.0} ns/sample ({n} samples)");
+    // Sharp features: no exact evaluation yet; the uniform limit mesh instead.
+    for name in ["cube_crease_sharp", "cube_corner", "grid_quads"] {
+        let s = surface(name);
+        assert!(!s.has_exact_evaluation());
+        for level in [3, 5] {
+            let mut best = Duration::MAX;
+            let mut vertices = 0;
+            for _ in 0..3 {
+                let start = Instant::now();
+                let mesh = s.uniform_limit_mesh(level);
+                best = best.min(start.elapsed());
+                vertices = mesh.positions.len();
+            }
+            println!(
+                "  uniform limit mesh, {name:<18} level {level}: {:8.2} ms, {vertices} vertices, {:6.0} ns/vertex",
+                best.as_secs_f64() * 1e3,
+                best.as_secs_f64() * 1e9 / vertices as f64
+            );
+        }
+    }
+}
