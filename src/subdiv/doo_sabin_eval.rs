@@ -24,6 +24,9 @@
 //! feature: they refine like any face and are only left out of the output, so a face
 //! next to a hole is exact when its star is smooth.
 
+use std::cell::RefCell;
+use std::rc::Rc;
+
 use glam::{DMat2, DVec2, DVec3};
 
 use super::doo_sabin::{corner_weight, face_limit};
@@ -154,11 +157,15 @@ fn centroid(face: &[DVec3]) -> DVec3 {
 }
 
 /// Position, local ∂u, ∂v, and the exact normal where one is known, on a node.
-fn eval_node(mut star: Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec3, Option<DVec3>) {
+fn eval_node(root: &Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec3, Option<DVec3>) {
     // d(node uv)/d(start uv).
     let mut jac = DMat2::IDENTITY;
+    // The current node once below `root` (the root itself is borrowed, often from the
+    // per-thread memo).
+    let mut owned: Option<Star> = None;
     for d in depth..=MAX_DEPTH {
-        if let Some(grid) = regular_grid(&star) {
+        let star = owned.as_ref().unwrap_or(root);
+        if let Some(grid) = regular_grid(star) {
             let (p, pu, pv) = eval_biquadratic(&grid, uv);
             let (du, dv) = to_start(pu, pv, jac);
             return (p, du, dv, None);
@@ -171,8 +178,8 @@ fn eval_node(mut star: Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec
                 let h = 1.0 / 64.0;
                 let inward = DVec2::splat(0.5) - CORNERS[k];
                 let (sx, sy) = (inward.x.signum(), inward.y.signum());
-                let pu = eval_node(star.clone(), uv + DVec2::new(sx * h, 0.0), d).0;
-                let pv = eval_node(star.clone(), uv + DVec2::new(0.0, sy * h), d).0;
+                let pu = eval_node(star, uv + DVec2::new(sx * h, 0.0), d).0;
+                let pv = eval_node(star, uv + DVec2::new(0.0, sy * h), d).0;
                 let (du, dv) =
                     to_start((pu - position) * (sx / h), (pv - position) * (sy / h), jac);
                 return (position, du, dv, normal.is_finite().then_some(normal));
@@ -182,11 +189,13 @@ fn eval_node(mut star: Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec
             break;
         }
         let (k, child_uv, step) = pick_quadrant(uv);
-        star = child_star(&star, k);
+        let child = child_star(star, k);
+        owned = Some(child);
         uv = child_uv;
         jac = step * jac;
     }
     // Bilinear between the corner limit points (centroids) of a tiny node.
+    let star = owned.as_ref().unwrap_or(root);
     let c: Vec<DVec3> = star.iter().map(|f| centroid(f)).collect();
     let (u, v) = (uv.x, uv.y);
     let p =
@@ -251,6 +260,27 @@ fn smooth_cage_star(surface: &SubdivSurface, face: usize, corner: usize) -> Opti
     Some(star)
 }
 
+/// The level-1 node of corner `corner` of `face` (`None` where its cage star is not
+/// smooth), memoized per thread: a tessellation evaluates a patch's samples in a row.
+fn level_one_node(surface: &SubdivSurface, face: usize, corner: usize) -> Option<Rc<Star>> {
+    type Memo = Option<((u64, usize, usize), Option<Rc<Star>>)>;
+    thread_local! {
+        static LAST: RefCell<Memo> = const { RefCell::new(None) };
+    }
+    let key = (surface.id(), face, corner);
+    if let Some(node) = LAST.with(|l| {
+        l.borrow()
+            .as_ref()
+            .filter(|(k, _)| *k == key)
+            .map(|(_, n)| n.clone())
+    }) {
+        return node;
+    }
+    let node = smooth_cage_star(surface, face, corner).map(|star| Rc::new(child_star(&star, 0)));
+    LAST.with(|l| *l.borrow_mut() = Some((key, node.clone())));
+    node
+}
+
 /// True when every corner of every non-hole face has a smooth cage star, so that
 /// [`evaluate`] is exact on the whole surface (docs/tessellation.md, "Doo-Sabin
 /// parameterization").
@@ -284,9 +314,8 @@ pub fn evaluate(
             DMat2::IDENTITY,
         )
     };
-    let cage_star = smooth_cage_star(surface, face, corner)?;
-    let node = child_star(&cage_star, 0);
-    let (p, pu, pv, normal) = eval_node(node, sub_uv, 1);
+    let node = level_one_node(surface, face, corner)?;
+    let (p, pu, pv, normal) = eval_node(&node, sub_uv, 1);
     let (du, dv) = to_start(pu, pv, jac);
     let normal = normal
         .or_else(|| du.cross(dv).try_normalize())
