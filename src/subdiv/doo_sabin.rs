@@ -656,6 +656,20 @@ pub fn level_params(
     method: CreaseMethod,
     source: &str,
 ) -> (Vec<SurfaceParam>, Vec<SurfaceParam>) {
+    let (_, _, vertex, face) = refine_with_params(base, None, levels, method, source);
+    (vertex, face)
+}
+
+/// Refine `levels` times from `base` (carrying `positions` when given) and compute the
+/// [`level_params`] of the result in the same pass.
+pub fn refine_with_params(
+    base: &Level,
+    positions: Option<&[DVec3]>,
+    levels: usize,
+    method: CreaseMethod,
+    source: &str,
+) -> (Level, Vec<DVec3>, Vec<SurfaceParam>, Vec<SurfaceParam>) {
+    let mut points = positions.map(<[DVec3]>::to_vec).unwrap_or_default();
     let charts = CageCharts { topo: &base.topo };
     let t0 = &base.topo;
     let mut faces: Vec<ChartPoint> = (0..t0.face_count() as u32)
@@ -666,8 +680,11 @@ pub fn level_params(
         .collect();
     let mut level = base.clone();
     for l in 0..levels {
-        let (child, _, origins) = refine_traced(&level, method, source)
+        let (child, stencils, origins) = refine_traced(&level, method, source)
             .expect("the refinement of a valid level is valid");
+        if positions.is_some() {
+            points = stencils.apply(&points);
+        }
         let t = &level.topo;
         let child_faces: Vec<ChartPoint> = origins
             .iter()
@@ -728,6 +745,8 @@ pub fn level_params(
         }
     };
     (
+        level,
+        points,
         vertices.iter().map(param).collect(),
         faces.iter().map(param).collect(),
     )

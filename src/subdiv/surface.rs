@@ -280,10 +280,13 @@ impl SubdivSurface {
     /// that sector's normal, so shading stays sharp there.
     pub fn uniform_limit_mesh(&self, level: usize) -> TriMesh {
         if self.options.scheme == Scheme::DooSabin {
-            let (refined, positions) = self.refine(level);
-            let source = &self.cage.source;
-            let (params, face_params) =
-                doo_sabin::level_params(&self.base, level, self.crease_method, source);
+            let (refined, positions, params, face_params) = doo_sabin::refine_with_params(
+                &self.base,
+                Some(&self.base_positions),
+                level,
+                self.crease_method,
+                &self.cage.source,
+            );
             return doo_sabin::uniform_limit_mesh(&refined, &positions, &params, &face_params);
         }
         let (refined, positions) = self.refine(level);
