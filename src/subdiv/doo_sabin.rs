@@ -37,8 +37,25 @@ use super::limit::{limit_point, LimitPoint};
 use super::rules::{Rules, Split};
 use super::stencil::{blend, Mask, Stencils};
 
+/// Faces up to this size take their corner weights from a table (the cosines dominated
+/// evaluation and refinement profiles).
+const TABLED_SIZES: usize = 32;
+
 /// The Doo–Sabin corner weight of the vertex `k` steps after the corner in an n-gon.
 pub fn corner_weight(n: usize, k: usize) -> f64 {
+    static TABLE: std::sync::OnceLock<Vec<Vec<f64>>> = std::sync::OnceLock::new();
+    if n <= TABLED_SIZES && k < n {
+        let table = TABLE.get_or_init(|| {
+            (0..=TABLED_SIZES)
+                .map(|m| (0..m).map(|j| corner_weight_formula(m, j)).collect())
+                .collect()
+        });
+        return table[n][k];
+    }
+    corner_weight_formula(n, k)
+}
+
+fn corner_weight_formula(n: usize, k: usize) -> f64 {
     let nf = n as f64;
     let generic = (3.0 + 2.0 * (2.0 * PI * k as f64 / nf).cos()) / (4.0 * nf);
     if k == 0 {
