@@ -48,6 +48,11 @@ type Star = Vec<Vec<DVec3>>;
 /// The smooth Doo–Sabin point of corner `t` of a polygon.
 fn corner_point(face: &[DVec3], t: usize) -> DVec3 {
     let n = face.len();
+    if n == 4 {
+        // 9/16, 3/16, 1/16, 3/16 (the general weights at n = 4, as exact binary fractions).
+        let at = |k: usize| face[(t + k) & 3];
+        return (at(0) * 9.0 + (at(1) + at(3)) * 3.0 + at(2)) * (1.0 / 16.0);
+    }
     (0..n)
         .map(|k| face[(t + k) % n] * corner_weight(n, k))
         .sum()
