@@ -335,6 +335,89 @@ fn doo_sabin_uniform_limit_mesh_vertices_are_evaluate_at_their_parameters() {
     }
 }
 
+/// (sub-face, uv) on the side of cage edge `edge` (vertex i → i+1) of a face at t ∈ [0, 1].
+fn edge_param(domain: Domain, edge: usize, t: f32) -> (Option<u32>, [f32; 2]) {
+    match domain {
+        Domain::Quad => (
+            None,
+            match edge {
+                0 => [t, 0.0],
+                1 => [1.0, t],
+                2 => [1.0 - t, 1.0],
+                _ => [0.0, 1.0 - t],
+            },
+        ),
+        Domain::Triangle => unreachable!("Doo-Sabin splits triangles"),
+        Domain::SplitNgon(n) => {
+            if t <= 0.5 {
+                (Some(edge as u32), [2.0 * t, 0.0])
+            } else {
+                (Some((edge as u32 + 1) % n), [0.0, 2.0 - 2.0 * t])
+            }
+        }
+    }
+}
+
+/// The two faces of every cage edge evaluate the same points along it (each in its own
+/// parameterization, running the opposite way), with one tangent plane: the curve is
+/// shared. Not always to the bit (the two sides sum the same control points in another
+/// order; the tessellator evaluates a shared point once, so its output is crack-free by
+/// construction): measured 8.4e-9 of the diagonal at most, 85 % of the points bit-identical.
+#[test]
+fn doo_sabin_neighbouring_faces_agree_along_shared_edges() {
+    for name in [
+        "cube",
+        "mixed_polygons",
+        "high_valence",
+        "torus_quads",
+        "tetrahedron",
+        "torus_tris",
+        "cube_hole",
+    ] {
+        let s = surface(name, Scheme::DooSabin);
+        let t = &s.base_level().topo;
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let (mut checked, mut bit_identical, mut worst, mut worst_angle) = (0, 0, 0.0f64, 0.0f64);
+        for e in 0..t.edge_count() as u32 {
+            let [h, h2] = t.edge_half_edges(e);
+            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+            if s.is_hole(f) || s.is_hole(g) {
+                continue;
+            }
+            let (i, j) = (t.corner(h), t.corner(h2));
+            for k in 0..=16 {
+                let tf = k as f32 / 16.0;
+                let (sf, uf) = edge_param(s.domain(f), i, tf);
+                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+                let a = s.evaluate(f, sf, uf);
+                let b = s.evaluate(g, sg, ug);
+                let d = a.position.as_dvec3().distance(b.position.as_dvec3()) / diag;
+                worst = worst.max(d);
+                bit_identical += usize::from(a.position == b.position);
+                assert!(
+                    d < 1e-6,
+                    "{name}: edge {e} at t = {tf}: face {f} gives {}, face {g} gives {}",
+                    a.position,
+                    b.position
+                );
+                // Smooth surfaces: one tangent plane from both sides.
+                let turn = angle(a.normal.as_dvec3(), b.normal.as_dvec3());
+                worst_angle = worst_angle.max(turn);
+                assert!(
+                    turn < 1e-6,
+                    "{name}: edge {e} at t = {tf}: normals {turn:e} rad apart"
+                );
+                checked += 1;
+            }
+        }
+        eprintln!(
+            "{name}: {checked} edge points, {bit_identical} bit-identical, worst {worst:e} of the \
+             diagonal, normals {worst_angle:e} rad"
+        );
+        assert!(checked > 0, "{name}");
+    }
+}
+
 /// Normals against those of a level-4 refined mesh: each level-4 face's centroid is a
 /// limit point (a dyadic point of a sub-face) with the normal of the face's cos/sin
 /// masks, matched by position.
