@@ -362,7 +362,7 @@ fn edge_param(domain: Domain, edge: usize, t: f32) -> (Option<u32>, [f32; 2]) {
 /// parameterization, running the opposite way), with one tangent plane: the curve is
 /// shared. Not always to the bit (the two sides sum the same control points in another
 /// order; the tessellator evaluates a shared point once, so its output is crack-free by
-/// construction): measured 8.4e-9 of the diagonal at most, 85 % of the points bit-identical.
+/// construction): measured 8.4e-9 of the diagonal at most, 86 % of the points bit-identical.
 #[test]
 fn doo_sabin_neighbouring_faces_agree_along_shared_edges() {
     for name in [
