@@ -231,6 +231,30 @@ enum Slot {
     Pinned(u32),
 }
 
+/// What a child vertex of one Doo–Sabin step is (child vertex order of [`refine`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ChildVertex {
+    /// The smooth corner point of a half-edge's origin in its face.
+    Corner { half_edge: u32 },
+    /// The crease point of a sharp edge at its end `end`.
+    Crease { edge: u32, end: u32 },
+    /// The single child of a corner vertex.
+    Pinned { vertex: u32 },
+}
+
+/// The kind of every child vertex that [`refine`] makes from `level`.
+pub fn child_vertices(level: &Level) -> Vec<ChildVertex> {
+    Slots::new(level)
+        .slots
+        .iter()
+        .map(|s| match *s {
+            Slot::Corner(h) => ChildVertex::Corner { half_edge: h },
+            Slot::Crease { edge, end } => ChildVertex::Crease { edge, end },
+            Slot::Pinned(v) => ChildVertex::Pinned { vertex: v },
+        })
+        .collect()
+}
+
 /// Child vertex ids of one level's corners, crease ends and corner vertices.
 struct Slots {
     slots: Vec<Slot>,

@@ -29,7 +29,7 @@ use std::rc::Rc;
 
 use glam::{DMat2, DVec2, DVec3};
 
-use super::doo_sabin::{corner_weight, face_limit};
+use super::doo_sabin::{child_vertices, corner_weight, face_limit, ChildVertex, FaceOrigin};
 use super::surface::SubdivSurface;
 use crate::mesh::INVALID;
 use crate::subdiv::crease::Rule;
@@ -294,6 +294,7 @@ pub fn exact_everywhere(surface: &SubdivSurface) -> bool {
     (0..level.topo.face_count()).all(|f| {
         level.hole[f]
             || (0..level.topo.face_size(f)).all(|i| smooth_cage_star(surface, f, i).is_some())
+            || feature_nodes(surface, f).is_some()
     })
 }
 
@@ -319,9 +320,455 @@ pub fn evaluate(
             DMat2::IDENTITY,
         )
     };
-    let node = level_one_node(surface, face, corner)?;
+    let Some(node) = level_one_node(surface, face, corner) else {
+        return evaluate_feature(surface, face, uv);
+    };
     let (p, pu, pv, normal) = eval_node(&node, sub_uv, 1);
     let (du, dv) = to_start(pu, pv, jac);
+    let normal = normal
+        .or_else(|| du.cross(dv).try_normalize())
+        .unwrap_or(DVec3::NAN);
+    Some(LimitSample {
+        position: p.as_vec3(),
+        du: du.as_vec3(),
+        dv: dv.as_vec3(),
+        normal: normal.as_vec3(),
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Next to infinitely sharp creases, boundaries and corner vertices (docs/tessellation.md,
+// "Doo-Sabin next to sharp features").
+
+/// A face of a node's star next to sharp features: positions in face order from the node
+/// vertex, which of them are corner vertices (pinned: a single child at the vertex), and
+/// which edges (i → i + 1) are infinitely sharp.
+#[derive(Clone, Debug)]
+struct FeatureFace {
+    p: Vec<DVec3>,
+    pinned: Vec<bool>,
+    sharp: Vec<bool>,
+}
+
+/// The four faces of a node (layout as [`Star`]).
+type FeatureStar = Vec<FeatureFace>;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum CornerKind {
+    Smooth,
+    Crease,
+    Pinned,
+}
+
+/// The child of corner `t` of `g` (`doo_sabin::refine`'s rules): the corner vertex itself,
+/// the crease point of its one sharp edge (Chaikin's ¾–¼, or the midpoint when the far
+/// end is a corner vertex), or the smooth corner point. `None` where both of the corner's
+/// edges are sharp (a one-face sector: two children).
+fn feature_corner(g: &FeatureFace, t: usize) -> Option<(DVec3, CornerKind)> {
+    let n = g.p.len();
+    if g.pinned[t] {
+        return Some((g.p[t], CornerKind::Pinned));
+    }
+    let (lead, trail) = (g.sharp[t], g.sharp[(t + n - 1) % n]);
+    let along = |w: usize| {
+        if g.pinned[w] {
+            (g.p[t] + g.p[w]) * 0.5
+        } else {
+            g.p[t] * 0.75 + g.p[w] * 0.25
+        }
+    };
+    match (lead, trail) {
+        (false, false) => Some((corner_point(&g.p, t), CornerKind::Smooth)),
+        (true, false) => Some((along((t + 1) % n), CornerKind::Crease)),
+        (false, true) => Some((along((t + n - 1) % n), CornerKind::Crease)),
+        (true, true) => None,
+    }
+}
+
+/// A child face from its corners (cyclic) and the sharpness of the edge after each;
+/// repeated corner vertices (a corner vertex's faces collapse onto it) are merged.
+fn feature_face(points: &[(DVec3, CornerKind)], sharp: &[bool]) -> FeatureFace {
+    let mut face = FeatureFace {
+        p: Vec::with_capacity(points.len()),
+        pinned: Vec::with_capacity(points.len()),
+        sharp: Vec::with_capacity(points.len()),
+    };
+    for (&(p, kind), &s) in points.iter().zip(sharp) {
+        if face.p.last() == Some(&p) {
+            *face.sharp.last_mut().expect("a previous edge") = s;
+            continue;
+        }
+        face.p.push(p);
+        face.pinned.push(kind == CornerKind::Pinned);
+        face.sharp.push(s);
+    }
+    while face.p.len() > 1 && face.p.first() == face.p.last() {
+        face.p.pop();
+        face.pinned.pop();
+        let s = face.sharp.pop().expect("an edge per corner");
+        *face.sharp.last_mut().expect("a previous edge") = s;
+    }
+    face
+}
+
+/// The V-edge at a far vertex between two of its corner children is a chord (sharp)
+/// exactly when both are crease points (of its two sharp edges).
+fn is_chord(a: (DVec3, CornerKind), b: (DVec3, CornerKind)) -> bool {
+    a.1 == CornerKind::Crease && b.1 == CornerKind::Crease && a.0 != b.0
+}
+
+/// [`child_star`] next to sharp features: the star of the child of the node vertex in
+/// face `k` (its corners there are smooth: a node vertex has no sharp edge).
+fn feature_child(star: &FeatureStar, k: usize) -> Option<FeatureStar> {
+    let x = &star[k];
+    let before = &star[(k + 3) % 4];
+    let after = &star[(k + 1) % 4];
+    let smooth = |f: &FeatureFace| (corner_point(&f.p, 0), CornerKind::Smooth);
+    let c = smooth(x);
+    let v_face = feature_face(
+        &(0..4)
+            .map(|j| smooth(&star[(k + j) % 4]))
+            .collect::<Vec<_>>(),
+        &[false; 4],
+    );
+    let (b_far, x_far) = (
+        feature_corner(before, before.p.len() - 1)?,
+        feature_corner(x, 1)?,
+    );
+    let e_lead = feature_face(
+        &[c, smooth(before), b_far, x_far],
+        &[false, false, is_chord(b_far, x_far), false],
+    );
+    let corners: Vec<(DVec3, CornerKind)> = (0..x.p.len())
+        .map(|t| feature_corner(x, t))
+        .collect::<Option<_>>()?;
+    let f_face = feature_face(&corners, &x.sharp);
+    let (x_last, a_far) = (corners[x.p.len() - 1], feature_corner(after, 1)?);
+    let e_trail = feature_face(
+        &[c, x_last, a_far, smooth(after)],
+        &[false, is_chord(x_last, a_far), false, false],
+    );
+    Some(vec![v_face, e_lead, f_face, e_trail])
+}
+
+/// The limit point a face of a node stands for (a patch corner), where its F-faces
+/// converge to one: the centroid of a face without sharp edges or corner vertices (it is
+/// invariant); the midpoint of the one sharp edge of a face (the edge's children keep
+/// it, the other corners approach the crease); the corner vertex of a face whose sharp
+/// edges all end there (its row is absorbing). Other faces never shrink to a point.
+fn feature_anchor(g: &FeatureFace) -> Option<DVec3> {
+    let n = g.p.len();
+    let sharp: Vec<usize> = (0..n).filter(|&i| g.sharp[i]).collect();
+    let pinned: Vec<usize> = (0..n).filter(|&i| g.pinned[i]).collect();
+    match (sharp.len(), pinned.as_slice()) {
+        (0, []) => Some(centroid(&g.p)),
+        (1, []) => Some((g.p[sharp[0]] + g.p[(sharp[0] + 1) % n]) * 0.5),
+        (_, &[c]) => sharp
+            .iter()
+            .all(|&i| i == c || (i + 1) % n == c)
+            .then_some(g.p[c]),
+        _ => None,
+    }
+}
+
+fn is_smooth_star(star: &FeatureStar) -> bool {
+    star.iter()
+        .all(|f| !f.sharp.iter().any(|&s| s) && !f.pinned.iter().any(|&p| p))
+}
+
+/// Whether every face of the node has an anchor and none has a corner with two sharp
+/// edges (then every descendant node has the same properties).
+fn feature_star_supported(star: &FeatureStar) -> bool {
+    star.iter().all(|f| {
+        feature_anchor(f).is_some() && (0..f.p.len()).all(|t| feature_corner(f, t).is_some())
+    })
+}
+
+/// Position, ∂u, ∂v (node parameter) and exact normal on a node next to features: refine
+/// into the quadrant holding `uv` until the star has no feature left (then the smooth
+/// evaluation takes over), or to [`MAX_DEPTH`], where the point is interpolated between
+/// the node's four anchors (exact at them; along a crease the node is then 2⁻²⁴ long).
+fn eval_feature(root: &FeatureStar, mut uv: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    let mut jac = DMat2::IDENTITY;
+    let mut owned: Option<FeatureStar> = None;
+    for d in 1..=MAX_DEPTH {
+        let star = owned.as_ref().unwrap_or(root);
+        if is_smooth_star(star) {
+            let plain: Star = star.iter().map(|f| f.p.clone()).collect();
+            let (p, pu, pv, normal) = eval_node(&plain, uv, d);
+            let (du, dv) = to_start(pu, pv, jac);
+            return Some((p, du, dv, normal));
+        }
+        if d == MAX_DEPTH {
+            break;
+        }
+        let (k, child_uv, step) = pick_quadrant(uv);
+        let child = feature_child(star, k)?;
+        owned = Some(child);
+        uv = child_uv;
+        jac = step * jac;
+    }
+    let star = owned.as_ref().unwrap_or(root);
+    let c: Vec<DVec3> = star.iter().map(feature_anchor).collect::<Option<_>>()?;
+    let (u, v) = (uv.x, uv.y);
+    let p =
+        c[0] * (1.0 - u) * (1.0 - v) + c[1] * u * (1.0 - v) + c[2] * u * v + c[3] * (1.0 - u) * v;
+    let pu = (c[1] - c[0]) * (1.0 - v) + (c[2] - c[3]) * v;
+    let pv = (c[3] - c[0]) * (1.0 - u) + (c[2] - c[1]) * u;
+    let (du, dv) = to_start(pu, pv, jac);
+    Some((p, du, dv, None))
+}
+
+/// The level-1 refinement of a cage, with what each child vertex and face comes from.
+struct LevelOne {
+    level: super::level::Level,
+    positions: Vec<DVec3>,
+    origins: Vec<FaceOrigin>,
+    kinds: Vec<ChildVertex>,
+    /// Child vertex of each smooth corner (cage half-edge), else `u32::MAX`.
+    corner_child: Vec<u32>,
+}
+
+fn level_one(surface: &SubdivSurface) -> Rc<LevelOne> {
+    thread_local! {
+        static LAST: RefCell<Option<(u64, Rc<LevelOne>)>> = const { RefCell::new(None) };
+    }
+    if let Some(one) = LAST.with(|l| {
+        l.borrow()
+            .as_ref()
+            .filter(|(id, _)| *id == surface.id())
+            .map(|(_, o)| o.clone())
+    }) {
+        return one;
+    }
+    let base = surface.base_level();
+    let (level, stencils, origins) =
+        super::doo_sabin::refine_traced(base, surface.crease_method(), &surface.cage().source)
+            .expect("the refinement of a valid level is valid");
+    let positions = stencils.apply(surface.base_positions());
+    let kinds = child_vertices(base);
+    let mut corner_child = vec![u32::MAX; base.topo.half_edges().len()];
+    for (i, k) in kinds.iter().enumerate() {
+        if let ChildVertex::Corner { half_edge } = *k {
+            corner_child[half_edge as usize] = i as u32;
+        }
+    }
+    let one = Rc::new(LevelOne {
+        level,
+        positions,
+        origins,
+        kinds,
+        corner_child,
+    });
+    LAST.with(|l| *l.borrow_mut() = Some((surface.id(), one.clone())));
+    one
+}
+
+/// A level-1 node of a cage quad next to features, and the rectangle of the face's
+/// (u, v) it covers: face uv = origin + s·axis_s + t·axis_t for node (s, t).
+#[derive(Clone, Debug)]
+struct FeatureNode {
+    star: FeatureStar,
+    origin: DVec2,
+    axis_s: DVec2,
+    axis_t: DVec2,
+}
+
+/// The level-1 nodes of quad `face` next to sharp features, if their anchors' parameters
+/// tile the face with rectangles (see docs/tessellation.md); `None` where they do not
+/// (non-quads, semi-sharp features, darts, one-face sectors).
+fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode>> {
+    let base = surface.base_level();
+    let t0 = &base.topo;
+    if t0.face_size(face) != 4 || !features_supported(surface) {
+        return None;
+    }
+    let one = level_one(surface);
+    let (l1, t1) = (&one.level, &one.level.topo);
+    let cage_face = t0.face(face);
+    let edges: Vec<u32> = t0.face_edges(face).collect();
+    let vertex_uv = |v: u32| cage_face.iter().position(|&x| x == v).map(|i| CORNERS[i]);
+    let edge_uv = |e: u32| {
+        edges
+            .iter()
+            .position(|&x| x == e)
+            .map(|i| (CORNERS[i] + CORNERS[(i + 1) % 4]) * 0.5)
+    };
+    let mut nodes = Vec::new();
+    let mut area = 0.0;
+    for h0 in t0.face_half_edges(face) {
+        let y = one.corner_child[h0 as usize];
+        if y == u32::MAX {
+            continue;
+        }
+        // The ring of y from its F-face of `face`, across the edge entering y each time:
+        // F, E_trail, V, E_lead; the node layout starts at V.
+        let f_face = (0..t1.face_count()).find(|&g| {
+            one.origins[g] == FaceOrigin::Face(face as u32) && t1.face(g).contains(&y)
+        })?;
+        let mut h = t1
+            .face_half_edges(f_face)
+            .find(|&h| t1.half_edge(h).origin == y)?;
+        let mut walked = Vec::new();
+        for _ in 0..4 {
+            walked.push(t1.half_edge(h).face as usize);
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+        }
+        if t1.half_edge(h).face as usize != f_face {
+            return None;
+        }
+        let ring = [walked[2], walked[3], walked[0], walked[1]];
+        let mut star = Vec::with_capacity(4);
+        let mut params = Vec::with_capacity(4);
+        for g in ring {
+            let verts = t1.face(g);
+            let n = verts.len();
+            let start = verts.iter().position(|&v| v == y)?;
+            let order: Vec<u32> = (0..n).map(|k| verts[(start + k) % n]).collect();
+            let face_edges: Vec<u32> = t1.face_edges(g).collect();
+            let ff = FeatureFace {
+                p: order.iter().map(|&v| one.positions[v as usize]).collect(),
+                pinned: order
+                    .iter()
+                    .map(|&v| l1.rule[v as usize] == Rule::Corner)
+                    .collect(),
+                sharp: (0..n)
+                    .map(|k| l1.edge_sharpness[face_edges[(start + k) % n] as usize] > 0.0)
+                    .collect(),
+            };
+            // The parameter of the face's anchor in this face's chart.
+            let sharp_k: Vec<usize> = (0..n).filter(|&k| ff.sharp[k]).collect();
+            let pinned_k: Vec<usize> = (0..n).filter(|&k| ff.pinned[k]).collect();
+            let param = match (sharp_k.as_slice(), pinned_k.as_slice()) {
+                ([], []) => match one.origins[g] {
+                    FaceOrigin::Face(_) => Some(DVec2::splat(0.5)),
+                    FaceOrigin::Edge(e) => edge_uv(e),
+                    FaceOrigin::Vertex { vertex, .. } => vertex_uv(vertex),
+                },
+                (&[k], []) => {
+                    let (a, b) = (order[k], order[(k + 1) % n]);
+                    match (one.kinds[a as usize], one.kinds[b as usize]) {
+                        (
+                            ChildVertex::Crease { edge: ea, end: va },
+                            ChildVertex::Crease { edge: eb, end: vb },
+                        ) => {
+                            if ea == eb {
+                                edge_uv(ea)
+                            } else if va == vb {
+                                vertex_uv(va)
+                            } else {
+                                None
+                            }
+                        }
+                        _ => None,
+                    }
+                }
+                (_, &[k]) => match one.kinds[order[k] as usize] {
+                    ChildVertex::Pinned { vertex } => vertex_uv(vertex),
+                    _ => None,
+                },
+                _ => None,
+            }?;
+            star.push(ff);
+            params.push(param);
+        }
+        if !feature_star_supported(&star) {
+            return None;
+        }
+        // An axis-aligned rectangle, corners in node order.
+        let (q0, q1, q2, q3) = (params[0], params[1], params[2], params[3]);
+        let (axis_s, axis_t) = (q1 - q0, q3 - q0);
+        let rectangle = (q0 + q2 - q1 - q3).length() < 1e-12
+            && axis_s.x * axis_s.y == 0.0
+            && axis_t.x * axis_t.y == 0.0
+            && axis_s.perp_dot(axis_t).abs() > 1e-12;
+        if !rectangle {
+            return None;
+        }
+        area += axis_s.perp_dot(axis_t).abs();
+        nodes.push(FeatureNode {
+            star,
+            origin: q0,
+            axis_s,
+            axis_t,
+        });
+    }
+    // The rectangles tile the face: inside it, disjoint interiors, total area 1.
+    let bounds = |n: &FeatureNode| {
+        let corners = [
+            n.origin,
+            n.origin + n.axis_s,
+            n.origin + n.axis_t,
+            n.origin + n.axis_s + n.axis_t,
+        ];
+        let lo = corners.iter().fold(DVec2::INFINITY, |a, c| a.min(*c));
+        let hi = corners.iter().fold(DVec2::NEG_INFINITY, |a, c| a.max(*c));
+        (lo, hi)
+    };
+    for (i, a) in nodes.iter().enumerate() {
+        let (lo, hi) = bounds(a);
+        if lo.min_element() < -1e-12 || hi.max_element() > 1.0 + 1e-12 {
+            return None;
+        }
+        for b in &nodes[i + 1..] {
+            let (lo2, hi2) = bounds(b);
+            let overlap = (hi.min(hi2) - lo.max(lo2)).max(DVec2::ZERO);
+            if overlap.x * overlap.y > 1e-12 {
+                return None;
+            }
+        }
+    }
+    ((area - 1.0).abs() < 1e-9).then_some(nodes)
+}
+
+/// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
+/// semi-sharp edge or vertex), and no dart (a crease point at a dart end is the mean of
+/// two smooth corner points, whose faces a star does not hold).
+fn features_supported(surface: &SubdivSurface) -> bool {
+    let base = surface.base_level();
+    let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
+    base.edge_sharpness.iter().all(infinite)
+        && base.vertex_sharpness.iter().all(infinite)
+        && base.rule.iter().all(|&r| r != Rule::Dart)
+}
+
+/// The feature nodes of the last face asked for, memoized per thread.
+fn feature_nodes_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<Vec<FeatureNode>>> {
+    type Memo = Option<((u64, usize), Rc<Option<Vec<FeatureNode>>>)>;
+    thread_local! {
+        static LAST: RefCell<Memo> = const { RefCell::new(None) };
+    }
+    let key = (surface.id(), face);
+    if let Some(n) = LAST.with(|l| {
+        l.borrow()
+            .as_ref()
+            .filter(|(k, _)| *k == key)
+            .map(|(_, n)| n.clone())
+    }) {
+        return n;
+    }
+    let nodes = Rc::new(feature_nodes(surface, face));
+    LAST.with(|l| *l.borrow_mut() = Some((key, nodes.clone())));
+    nodes
+}
+
+/// Evaluation on a quad next to sharp features: the node whose rectangle holds `uv`.
+fn evaluate_feature(surface: &SubdivSurface, face: usize, uv: DVec2) -> Option<LimitSample> {
+    let nodes = feature_nodes_memo(surface, face);
+    let nodes = nodes.as_ref().as_ref()?;
+    let (node, local, inv) = nodes.iter().find_map(|n| {
+        let m = DMat2::from_cols(n.axis_s, n.axis_t);
+        let inv = m.inverse();
+        let local = inv * (uv - n.origin);
+        let inside =
+            (-1e-9..=1.0 + 1e-9).contains(&local.x) && (-1e-9..=1.0 + 1e-9).contains(&local.y);
+        inside.then_some((n, local.clamp(DVec2::ZERO, DVec2::ONE), inv))
+    })?;
+    let (p, pu, pv, normal) = eval_feature(&node.star, local)?;
+    let (du, dv) = to_start(pu, pv, inv);
     let normal = normal
         .or_else(|| du.cross(dv).try_normalize())
         .unwrap_or(DVec3::NAN);
