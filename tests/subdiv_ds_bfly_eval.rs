@@ -6,7 +6,8 @@
 use glam::{DVec3, Vec3};
 use limn::geometry::{Camera, TriMesh};
 use limn::mesh::{Cage, Tags};
-use limn::subdiv::{butterfly_eval, Options, Scheme, SubdivSurface};
+use limn::subdiv::crease::Rule;
+use limn::subdiv::{butterfly_eval, doo_sabin_eval, Options, Scheme, SubdivSurface};
 use limn::tess::{check, tessellate, Domain, LimitSurface, TessOptions};
 
 const CAGES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
@@ -415,6 +416,222 @@ fn doo_sabin_neighbouring_faces_agree_along_shared_edges() {
              diagonal, normals {worst_angle:e} rad"
         );
         assert!(checked > 0, "{name}");
+    }
+}
+
+/// Cages with infinitely sharp creases, boundaries and corner vertices on quads whose
+/// evaluation is exact (docs/tessellation.md, "Doo-Sabin next to sharp features").
+const DOO_SABIN_FEATURE_CAGES: [&str; 3] = ["grid_quads", "grid_wavy", "grid_wavy_none"];
+
+/// The limit points a level-L refinement knows exactly next to features — centroids of
+/// faces whose corners are all smooth (invariant), midpoints of sharp edges whose ends
+/// are not corner vertices (Chaikin keeps them), corner vertices — all lie on the
+/// evaluated surface: each is within 1e-6 of the diagonal of an evaluated point of the
+/// 2^-(L+1) grid of its face (node corners at depth L sit on it).
+#[test]
+fn doo_sabin_next_to_features_known_limit_points_are_evaluated_points() {
+    for name in DOO_SABIN_FEATURE_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        assert!(s.has_exact_evaluation(), "{name}");
+        for level in [2usize, 3] {
+            let steps = 1usize << (level + 1);
+            let mut evaluated = Vec::new();
+            for face in (0..s.face_count()).filter(|&f| !s.is_hole(f)) {
+                for a in 0..=steps {
+                    for b in 0..=steps {
+                        let uv = [a as f32 / steps as f32, b as f32 / steps as f32];
+                        let e = s.evaluate(face, None, uv);
+                        assert!(e.position.is_finite() && e.normal.is_finite(), "{name}");
+                        assert!((e.normal.length() - 1.0).abs() < 1e-5, "{name}");
+                        evaluated.push(e.position);
+                    }
+                }
+            }
+            let diag = diagonal(&evaluated);
+            let (refined, positions) = s.refine(level);
+            let t = &refined.topo;
+            let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+            let mut known = Vec::new();
+            for f in (0..t.face_count()).filter(|&f| !refined.hole[f]) {
+                let face = t.face(f);
+                let sharp = t
+                    .face_edges(f)
+                    .any(|e| refined.edge_sharpness[e as usize] > 0.0);
+                if !sharp && !face.iter().any(|&v| corner(v)) {
+                    let sum: DVec3 = face.iter().map(|&v| positions[v as usize]).sum();
+                    known.push((sum / face.len() as f64).as_vec3());
+                }
+            }
+            for e in 0..t.edge_count() as u32 {
+                let live = t.edge_faces(e).any(|f| !refined.hole[f as usize]);
+                let [a, b] = t.edge_vertices(e);
+                if refined.edge_sharpness[e as usize] > 0.0 && live && !corner(a) && !corner(b) {
+                    known.push(((positions[a as usize] + positions[b as usize]) * 0.5).as_vec3());
+                }
+            }
+            for v in 0..t.vertex_count() as u32 {
+                if corner(v) && refined.has_limit(v) {
+                    known.push(positions[v as usize].as_vec3());
+                }
+            }
+            let worst = known
+                .iter()
+                .map(|p| nearest(*p, &evaluated) / diag)
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{name} level {level}: {} known limit points, worst {worst:e} of the diagonal",
+                known.len()
+            );
+            assert!(known.len() > 20, "{name}");
+            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
+        }
+    }
+}
+
+/// One step of Doo–Sabin's boundary rule on an open boundary chain between two corner
+/// vertices: the corners stay, an edge next to a corner gets its midpoint at the other
+/// end, every other edge Chaikin's ¾–¼ points.
+fn clamped_chaikin(chain: &[DVec3]) -> Vec<DVec3> {
+    let m = chain.len() - 1;
+    let mut out = vec![chain[0]];
+    for i in 0..m {
+        let (a, b) = (chain[i], chain[i + 1]);
+        if i > 0 {
+            out.push(if i + 1 == m {
+                0.5 * (a + b)
+            } else {
+                0.75 * a + 0.25 * b
+            });
+        }
+        if i + 1 < m {
+            out.push(if i == 0 {
+                0.5 * (a + b)
+            } else {
+                0.25 * a + 0.75 * b
+            });
+        }
+    }
+    out.push(chain[m]);
+    out
+}
+
+/// The limit boundary of an edge-and-corner cage is the clamped quadratic B-spline of
+/// each boundary chain between corners (Chaikin's corner cutting with the corners kept):
+/// points evaluated along every boundary edge lie on it (the chain refined 12 times).
+#[test]
+fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon() {
+    for name in ["grid_quads", "grid_wavy"] {
+        let s = surface(name, Scheme::DooSabin);
+        let base = s.base_level();
+        let t = &base.topo;
+        let p0 = s.base_positions();
+        // Walk the boundary from a corner vertex, cutting it into chains at corners.
+        let next_on_boundary = |v: u32, from: u32| -> u32 {
+            t.vertex_edges(v)
+                .iter()
+                .filter(|&&e| t.is_boundary_edge(e))
+                .map(|&e| t.other_vertex(e, v))
+                .find(|&w| w != from)
+                .unwrap()
+        };
+        let start = (0..t.vertex_count() as u32)
+            .find(|&v| base.rule[v as usize] == Rule::Corner)
+            .unwrap();
+        let mut chains: Vec<Vec<DVec3>> = vec![vec![p0[start as usize]]];
+        let (mut prev, mut v) = (u32::MAX, start);
+        loop {
+            let w = next_on_boundary(v, prev);
+            chains.last_mut().unwrap().push(p0[w as usize]);
+            if w == start {
+                break;
+            }
+            if base.rule[w as usize] == Rule::Corner {
+                chains.push(vec![p0[w as usize]]);
+            }
+            (prev, v) = (v, w);
+        }
+        let curves: Vec<Vec<DVec3>> = chains
+            .into_iter()
+            .map(|mut c| {
+                for _ in 0..12 {
+                    c = clamped_chaikin(&c);
+                }
+                c
+            })
+            .collect();
+        let diag = diagonal(&s.cage().positions);
+        let mut worst = 0.0f64;
+        let mut samples = 0;
+        for face in 0..s.face_count() {
+            for e in 0..4 {
+                let [a, b] = [s.face_vertices(face)[e], s.face_vertices(face)[(e + 1) % 4]];
+                let edge = t.find_edge(a, b).unwrap();
+                if !t.is_boundary_edge(edge) {
+                    continue;
+                }
+                for k in 0..=16 {
+                    let (_, uv) = edge_param(Domain::Quad, e, k as f32 / 16.0);
+                    let p = s.evaluate(face, None, uv).position.as_dvec3();
+                    let d = curves
+                        .iter()
+                        .flat_map(|c| c.windows(2))
+                        .map(|w| segment_distance(p, w[0], w[1]))
+                        .fold(f64::INFINITY, f64::min);
+                    worst = worst.max(d / diag);
+                    samples += 1;
+                }
+            }
+        }
+        eprintln!(
+            "{name}: {samples} boundary points, worst {worst:e} of the diagonal off the B-spline"
+        );
+        assert!(samples > 0 && worst < 1e-6, "{name}: {worst:e}");
+    }
+}
+
+fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+    p.distance(a + t * ab)
+}
+
+/// Where both evaluations apply (every quad of a smooth cage; on an open grid the
+/// quadrants at corners whose cage star has no boundary edge, `evaluate` taking the
+/// feature path elsewhere) the one for features gives the smooth one's surface.
+#[test]
+fn doo_sabin_feature_evaluation_agrees_with_the_smooth_one() {
+    for name in ["cube", "torus_quads", "grid_quads", "grid_wavy"] {
+        let s = surface(name, Scheme::DooSabin);
+        let diag = diagonal(&s.cage().positions);
+        let (mut worst, mut worst_angle, mut compared) = (0.0f64, 0.0f64, 0);
+        for face in 0..s.face_count() {
+            for a in 0..=8 {
+                for b in 0..=8 {
+                    let uv = [
+                        (a as f32 / 8.0 + 0.013 * (b % 2) as f32).min(1.0),
+                        b as f32 / 8.0,
+                    ];
+                    let smooth = s.evaluate(face, None, uv);
+                    let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, uv)
+                        .unwrap_or_else(|| panic!("{name}: face {face} has no feature nodes"));
+                    worst = worst.max(
+                        smooth
+                            .position
+                            .as_dvec3()
+                            .distance(feature.position.as_dvec3())
+                            / diag,
+                    );
+                    worst_angle =
+                        worst_angle.max(angle(smooth.normal.as_dvec3(), feature.normal.as_dvec3()));
+                    compared += 1;
+                }
+            }
+        }
+        eprintln!(
+            "{name}: {compared} samples, {worst:e} of the diagonal, normals {worst_angle:e} rad"
+        );
+        assert!(worst < 1e-7, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
     }
 }
 

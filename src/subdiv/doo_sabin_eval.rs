@@ -755,6 +755,17 @@ fn feature_nodes_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<Vec<Fea
     nodes
 }
 
+/// The evaluation next to sharp features on quad `face`, also where the smooth one
+/// applies (`None` where the face's level-1 nodes do not tile it): for comparisons.
+pub fn evaluate_next_to_features(
+    surface: &SubdivSurface,
+    face: usize,
+    uv: [f32; 2],
+) -> Option<LimitSample> {
+    let uv = DVec2::new(uv[0] as f64, uv[1] as f64).clamp(DVec2::ZERO, DVec2::ONE);
+    evaluate_feature(surface, face, uv)
+}
+
 /// Evaluation on a quad next to sharp features: the node whose rectangle holds `uv`.
 fn evaluate_feature(surface: &SubdivSurface, face: usize, uv: DVec2) -> Option<LimitSample> {
     let nodes = feature_nodes_memo(surface, face);
