@@ -69,8 +69,33 @@ fn main() {
     };
     let (ns, n) = per_sample(&s, 17, &next_to_hole);
     println!("  evaluate, cube_hole next to the hole {ns:5.0} ns/sample ({n} samples)");
-    // Sharp features: no exact evaluation yet; the uniform limit mesh instead.
-    for name in ["cube_crease_sharp", "cube_corner", "grid_quads"] {
+    // Next to boundaries and corner vertices (exact): the faces touching the boundary,
+    // and samples exactly on it (each refines to the depth limit along the curve).
+    let s = surface("grid_quads");
+    let t = &s.base_level().topo;
+    let on_boundary = |f: usize| t.face(f).iter().any(|&v| t.is_boundary_vertex(v));
+    let (ns, n) = per_sample(&s, 17, &on_boundary);
+    println!("  evaluate, grid_quads boundary faces  {ns:5.0} ns/sample ({n} samples)");
+    let mut best = Duration::MAX;
+    let mut sink = 0.0f32;
+    let boundary_face = (0..s.face_count()).find(|&f| on_boundary(f)).unwrap();
+    for _ in 0..4 {
+        let start = Instant::now();
+        for k in 0..=64 {
+            sink += s
+                .evaluate(boundary_face, None, [k as f32 / 64.0, 0.0])
+                .position
+                .x;
+        }
+        best = best.min(start.elapsed());
+    }
+    std::hint::black_box(sink);
+    println!(
+        "  evaluate, on the grid_quads boundary  {:5.0} ns/sample (65 samples along v = 0)",
+        best.as_secs_f64() * 1e9 / 65.0
+    );
+    // Sharp features without exact evaluation: the uniform limit mesh instead.
+    for name in ["cube_crease_sharp", "cube_corner", "cube_dart"] {
         let s = surface(name);
         assert!(!s.has_exact_evaluation());
         for level in [3, 5] {
