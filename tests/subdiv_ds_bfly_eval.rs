@@ -612,7 +612,7 @@ fn doo_sabin_feature_evaluation_agrees_with_the_smooth_one() {
                         b as f32 / 8.0,
                     ];
                     let smooth = s.evaluate(face, None, uv);
-                    let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, uv)
+                    let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, None, uv)
                         .unwrap_or_else(|| panic!("{name}: face {face} has no feature nodes"));
                     worst = worst.max(
                         smooth

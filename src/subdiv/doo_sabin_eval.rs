@@ -321,7 +321,7 @@ pub fn evaluate(
         )
     };
     let Some(node) = level_one_node(surface, face, corner) else {
-        return evaluate_feature(surface, face, uv);
+        return evaluate_feature(surface, face, subface, uv);
     };
     let (p, pu, pv, normal) = eval_node(&node, sub_uv, 1);
     let (du, dv) = to_start(pu, pv, jac);
@@ -564,14 +564,76 @@ fn level_one(surface: &SubdivSurface) -> Rc<LevelOne> {
     one
 }
 
-/// A level-1 node of a cage quad next to features, and the rectangle of the face's
-/// (u, v) it covers: face uv = origin + s·axis_s + t·axis_t for node (s, t).
+/// A level-1 node of a cage face next to features, and the quadrilateral of the face's
+/// chart it covers, corners in node order (bilinear in the node's (s, t)). The chart of
+/// a quad is its (u, v); that of another face the regular polygon with vertex i at
+/// angle 2πi/n, each sub-face mapped bilinearly onto its kite (vertex i, midpoint of
+/// edge i, centre, midpoint of edge i − 1).
 #[derive(Clone, Debug)]
 struct FeatureNode {
     star: FeatureStar,
-    origin: DVec2,
-    axis_s: DVec2,
-    axis_t: DVec2,
+    q: [DVec2; 4],
+}
+
+impl FeatureNode {
+    fn at(&self, st: DVec2) -> DVec2 {
+        let q = &self.q;
+        q[0] * ((1.0 - st.x) * (1.0 - st.y))
+            + q[1] * (st.x * (1.0 - st.y))
+            + q[2] * (st.x * st.y)
+            + q[3] * ((1.0 - st.x) * st.y)
+    }
+    /// d(chart)/d(s, t).
+    fn jacobian(&self, st: DVec2) -> DMat2 {
+        let q = &self.q;
+        DMat2::from_cols(
+            (q[1] - q[0]) * (1.0 - st.y) + (q[2] - q[3]) * st.y,
+            (q[3] - q[0]) * (1.0 - st.x) + (q[2] - q[1]) * st.x,
+        )
+    }
+    /// The node parameter of chart point `x`, if the node holds it (Newton's method on
+    /// the bilinear map: one step where the quadrilateral is a parallelogram).
+    fn locate(&self, x: DVec2) -> Option<DVec2> {
+        let mut st = DVec2::splat(0.5);
+        for _ in 0..32 {
+            let j = self.jacobian(st);
+            if j.determinant().abs() < 1e-300 {
+                return None;
+            }
+            let step = j.inverse() * (self.at(st) - x);
+            st -= step;
+            if step.length() < 1e-15 {
+                break;
+            }
+        }
+        let inside = (-1e-9..=1.0 + 1e-9).contains(&st.x) && (-1e-9..=1.0 + 1e-9).contains(&st.y);
+        inside.then(|| st.clamp(DVec2::ZERO, DVec2::ONE))
+    }
+}
+
+/// Vertex `i` of an n-gon's chart ([`FeatureNode`]).
+fn chart_vertex(n: usize, i: usize) -> DVec2 {
+    if n == 4 {
+        CORNERS[i]
+    } else {
+        let a = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+        DVec2::new(a.cos(), a.sin())
+    }
+}
+
+/// Sub-face `sub` of an n-gon in its chart: the point at `uv` and d(chart)/d(uv).
+fn sub_face_chart(n: usize, sub: usize, uv: DVec2) -> (DVec2, DMat2) {
+    let p = chart_vertex(n, sub);
+    let m = (p + chart_vertex(n, (sub + 1) % n)) * 0.5;
+    let o = DVec2::ZERO;
+    let w = (p + chart_vertex(n, (sub + n - 1) % n)) * 0.5;
+    let (u, v) = (uv.x, uv.y);
+    let x = p * ((1.0 - u) * (1.0 - v)) + m * (u * (1.0 - v)) + o * (u * v) + w * ((1.0 - u) * v);
+    let j = DMat2::from_cols(
+        (m - p) * (1.0 - v) + (o - w) * v,
+        (w - p) * (1.0 - u) + (o - m) * u,
+    );
+    (x, j)
 }
 
 /// The level-1 nodes of quad `face` next to sharp features, if their anchors' parameters
@@ -580,19 +642,30 @@ struct FeatureNode {
 fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode>> {
     let base = surface.base_level();
     let t0 = &base.topo;
-    if t0.face_size(face) != 4 || !features_supported(surface) {
+    if !features_supported(surface) {
         return None;
     }
     let one = level_one(surface);
     let (l1, t1) = (&one.level, &one.level.topo);
     let cage_face = t0.face(face);
+    let n_face = cage_face.len();
     let edges: Vec<u32> = t0.face_edges(face).collect();
-    let vertex_uv = |v: u32| cage_face.iter().position(|&x| x == v).map(|i| CORNERS[i]);
+    let vertex_uv = |v: u32| {
+        cage_face
+            .iter()
+            .position(|&x| x == v)
+            .map(|i| chart_vertex(n_face, i))
+    };
     let edge_uv = |e: u32| {
         edges
             .iter()
             .position(|&x| x == e)
-            .map(|i| (CORNERS[i] + CORNERS[(i + 1) % 4]) * 0.5)
+            .map(|i| (chart_vertex(n_face, i) + chart_vertex(n_face, (i + 1) % n_face)) * 0.5)
+    };
+    let centre = if n_face == 4 {
+        DVec2::splat(0.5)
+    } else {
+        DVec2::ZERO
     };
     let mut nodes = Vec::new();
     let mut area = 0.0;
@@ -644,7 +717,7 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode
             let pinned_k: Vec<usize> = (0..n).filter(|&k| ff.pinned[k]).collect();
             let param = match (sharp_k.as_slice(), pinned_k.as_slice()) {
                 ([], []) => match one.origins[g] {
-                    FaceOrigin::Face(_) => Some(DVec2::splat(0.5)),
+                    FaceOrigin::Face(_) => Some(centre),
                     FaceOrigin::Edge(e) => edge_uv(e),
                     FaceOrigin::Vertex { vertex, .. } => vertex_uv(vertex),
                 },
@@ -678,50 +751,61 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode
         if !feature_star_supported(&star) {
             return None;
         }
-        // An axis-aligned rectangle, corners in node order.
-        let (q0, q1, q2, q3) = (params[0], params[1], params[2], params[3]);
-        let (axis_s, axis_t) = (q1 - q0, q3 - q0);
-        let rectangle = (q0 + q2 - q1 - q3).length() < 1e-12
-            && axis_s.x * axis_s.y == 0.0
-            && axis_t.x * axis_t.y == 0.0
-            && axis_s.perp_dot(axis_t).abs() > 1e-12;
-        if !rectangle {
+        let q = [params[0], params[1], params[2], params[3]];
+        // Quads: an axis-aligned rectangle; other faces: a convex quadrilateral.
+        let (axis_s, axis_t) = (q[1] - q[0], q[3] - q[0]);
+        let turns: Vec<f64> = (0..4)
+            .map(|k| (q[(k + 1) % 4] - q[k]).perp_dot(q[(k + 2) % 4] - q[(k + 1) % 4]))
+            .collect();
+        // Convex; a corner may sit on a straight side (a triangle's node whose F-face
+        // anchor is the midpoint of its sharp edge).
+        let bent = turns.iter().filter(|c| c.abs() > 1e-12).count();
+        let convex =
+            bent >= 3 && (turns.iter().all(|&c| c > -1e-12) || turns.iter().all(|&c| c < 1e-12));
+        let valid = if n_face == 4 {
+            (q[0] + q[2] - q[1] - q[3]).length() < 1e-12
+                && axis_s.x * axis_s.y == 0.0
+                && axis_t.x * axis_t.y == 0.0
+                && axis_s.perp_dot(axis_t).abs() > 1e-12
+        } else {
+            convex
+        };
+        if !valid {
             return None;
         }
-        area += axis_s.perp_dot(axis_t).abs();
-        nodes.push(FeatureNode {
-            star,
-            origin: q0,
-            axis_s,
-            axis_t,
-        });
+        let shoelace: f64 = (0..4).map(|k| q[k].perp_dot(q[(k + 1) % 4])).sum::<f64>() * 0.5;
+        area += shoelace.abs();
+        nodes.push(FeatureNode { star, q });
     }
-    // The rectangles tile the face: inside it, disjoint interiors, total area 1.
+    // The nodes tile the face: inside it, disjoint interiors (rectangles of a quad are
+    // checked pairwise; a polygon's convex quadrilaterals by their total area), total
+    // area that of the chart.
     let bounds = |n: &FeatureNode| {
-        let corners = [
-            n.origin,
-            n.origin + n.axis_s,
-            n.origin + n.axis_t,
-            n.origin + n.axis_s + n.axis_t,
-        ];
-        let lo = corners.iter().fold(DVec2::INFINITY, |a, c| a.min(*c));
-        let hi = corners.iter().fold(DVec2::NEG_INFINITY, |a, c| a.max(*c));
+        let lo = n.q.iter().fold(DVec2::INFINITY, |a, c| a.min(*c));
+        let hi = n.q.iter().fold(DVec2::NEG_INFINITY, |a, c| a.max(*c));
         (lo, hi)
     };
-    for (i, a) in nodes.iter().enumerate() {
-        let (lo, hi) = bounds(a);
-        if lo.min_element() < -1e-12 || hi.max_element() > 1.0 + 1e-12 {
-            return None;
-        }
-        for b in &nodes[i + 1..] {
-            let (lo2, hi2) = bounds(b);
-            let overlap = (hi.min(hi2) - lo.max(lo2)).max(DVec2::ZERO);
-            if overlap.x * overlap.y > 1e-12 {
+    if n_face == 4 {
+        for (i, a) in nodes.iter().enumerate() {
+            let (lo, hi) = bounds(a);
+            if lo.min_element() < -1e-12 || hi.max_element() > 1.0 + 1e-12 {
                 return None;
+            }
+            for b in &nodes[i + 1..] {
+                let (lo2, hi2) = bounds(b);
+                let overlap = (hi.min(hi2) - lo.max(lo2)).max(DVec2::ZERO);
+                if overlap.x * overlap.y > 1e-12 {
+                    return None;
+                }
             }
         }
     }
-    ((area - 1.0).abs() < 1e-9).then_some(nodes)
+    let chart_area = if n_face == 4 {
+        1.0
+    } else {
+        0.5 * n_face as f64 * (2.0 * std::f64::consts::PI / n_face as f64).sin()
+    };
+    ((area - chart_area).abs() < 1e-9).then_some(nodes)
 }
 
 /// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
@@ -755,31 +839,47 @@ fn feature_nodes_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<Vec<Fea
     nodes
 }
 
-/// The evaluation next to sharp features on quad `face`, also where the smooth one
-/// applies (`None` where the face's level-1 nodes do not tile it): for comparisons.
+/// The evaluation next to sharp features on `face` (sub-face `subface` of a split
+/// n-gon), also where the smooth one applies (`None` where the face's level-1 nodes do
+/// not tile it): for comparisons.
 pub fn evaluate_next_to_features(
     surface: &SubdivSurface,
     face: usize,
+    subface: Option<u32>,
     uv: [f32; 2],
 ) -> Option<LimitSample> {
     let uv = DVec2::new(uv[0] as f64, uv[1] as f64).clamp(DVec2::ZERO, DVec2::ONE);
-    evaluate_feature(surface, face, uv)
+    evaluate_feature(surface, face, subface, uv)
 }
 
-/// Evaluation on a quad next to sharp features: the node whose rectangle holds `uv`.
-fn evaluate_feature(surface: &SubdivSurface, face: usize, uv: DVec2) -> Option<LimitSample> {
+/// Evaluation next to sharp features: the node whose quadrilateral holds the point.
+fn evaluate_feature(
+    surface: &SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    uv: DVec2,
+) -> Option<LimitSample> {
     let nodes = feature_nodes_memo(surface, face);
     let nodes = nodes.as_ref().as_ref()?;
-    let (node, local, inv) = nodes.iter().find_map(|n| {
-        let m = DMat2::from_cols(n.axis_s, n.axis_t);
-        let inv = m.inverse();
-        let local = inv * (uv - n.origin);
-        let inside =
-            (-1e-9..=1.0 + 1e-9).contains(&local.x) && (-1e-9..=1.0 + 1e-9).contains(&local.y);
-        inside.then_some((n, local.clamp(DVec2::ZERO, DVec2::ONE), inv))
-    })?;
+    let n = surface.base_level().topo.face_size(face);
+    let (x, chart_jac) = if n == 4 {
+        (uv, DMat2::IDENTITY)
+    } else {
+        let sub = subface.unwrap_or(0).min(n as u32 - 1) as usize;
+        sub_face_chart(n, sub, uv)
+    };
+    let (node, local) = nodes
+        .iter()
+        .find_map(|node| node.locate(x).map(|st| (node, st)))?;
+    // d(node st)/d(face uv); at a node corner on a straight side the bilinear map is
+    // singular, and the derivatives are taken a hair inside (the position stays exact).
+    let mut node_jac = node.jacobian(local);
+    if node_jac.determinant().abs() < 1e-12 {
+        node_jac = node.jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
+    }
+    let jac = node_jac.inverse() * chart_jac;
     let (p, pu, pv, normal) = eval_feature(&node.star, local)?;
-    let (du, dv) = to_start(pu, pv, inv);
+    let (du, dv) = to_start(pu, pv, jac);
     let normal = normal
         .or_else(|| du.cross(dv).try_normalize())
         .unwrap_or(DVec3::NAN);
