@@ -422,6 +422,8 @@ fn doo_sabin_neighbouring_faces_agree_along_shared_edges() {
 /// Cages with infinitely sharp creases, boundaries and corner vertices on quads whose
 /// evaluation is exact (docs/tessellation.md, "Doo-Sabin next to sharp features").
 const DOO_SABIN_FEATURE_CAGES: [&str; 3] = ["grid_quads", "grid_wavy", "grid_wavy_none"];
+// (fan_disk, whose triangles map to their nodes through the polygon chart, is checked by
+// projection instead: node corners are not on the sub-faces' dyadic grid there.)
 
 /// The limit points a level-L refinement knows exactly next to features — centroids of
 /// faces whose corners are all smooth (invariant), midpoints of sharp edges whose ends
@@ -488,6 +490,91 @@ fn doo_sabin_next_to_features_known_limit_points_are_evaluated_points() {
     }
 }
 
+/// The distance from `p` to the evaluated surface of `face`: from the nearest point of a
+/// 16² grid of each patch, Gauss-Newton steps on the parameter (clamped to the patch).
+fn distance_to_face(s: &SubdivSurface, face: usize, p: DVec3) -> f64 {
+    let patches: Vec<Option<u32>> = match s.domain(face) {
+        Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+        _ => vec![None],
+    };
+    let mut best = f64::INFINITY;
+    for sub in patches {
+        let mut start = ([0.0f32; 2], f64::INFINITY);
+        for a in 0..=16 {
+            for b in 0..=16 {
+                let uv = [a as f32 / 16.0, b as f32 / 16.0];
+                let d = s.evaluate(face, sub, uv).position.as_dvec3().distance(p);
+                if d < start.1 {
+                    start = (uv, d);
+                }
+            }
+        }
+        let mut uv = glam::DVec2::new(start.0[0] as f64, start.0[1] as f64);
+        let mut d = start.1;
+        for _ in 0..12 {
+            let e = s.evaluate(face, sub, [uv.x as f32, uv.y as f32]);
+            let r = e.position.as_dvec3() - p;
+            d = d.min(r.length());
+            let (du, dv) = (e.du.as_dvec3(), e.dv.as_dvec3());
+            let jtj = glam::DMat2::from_cols(
+                glam::DVec2::new(du.dot(du), du.dot(dv)),
+                glam::DVec2::new(du.dot(dv), dv.dot(dv)),
+            );
+            if jtj.determinant().abs() < 1e-30 {
+                break;
+            }
+            let step = jtj.inverse() * glam::DVec2::new(du.dot(r), dv.dot(r));
+            uv = (uv - step).clamp(glam::DVec2::ZERO, glam::DVec2::ONE);
+        }
+        let e = s.evaluate(face, sub, [uv.x as f32, uv.y as f32]);
+        best = best.min(d.min(e.position.as_dvec3().distance(p)));
+    }
+    best
+}
+
+/// On triangles next to a boundary (fan_disk: one node covers each triangle, through the
+/// polygon chart) the limit points the level-2 refinement knows exactly (as in
+/// `doo_sabin_next_to_features_known_limit_points_are_evaluated_points`) lie on the
+/// evaluated surface: each within 1e-6 of the diagonal of its projection onto it.
+#[test]
+fn doo_sabin_next_to_features_on_triangles_known_limit_points_lie_on_the_surface() {
+    let s = surface("fan_disk", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+    let (refined, positions) = s.refine(2);
+    let t = &refined.topo;
+    let mut known = Vec::new();
+    for f in 0..t.face_count() {
+        let face = t.face(f);
+        if !t
+            .face_edges(f)
+            .any(|e| refined.edge_sharpness[e as usize] > 0.0)
+        {
+            let sum: DVec3 = face.iter().map(|&v| positions[v as usize]).sum();
+            known.push(sum / face.len() as f64);
+        }
+    }
+    for e in 0..t.edge_count() as u32 {
+        if refined.edge_sharpness[e as usize] > 0.0 {
+            let [a, b] = t.edge_vertices(e);
+            known.push((positions[a as usize] + positions[b as usize]) * 0.5);
+        }
+    }
+    let mut worst = 0.0f64;
+    for p in &known {
+        let d = (0..s.face_count())
+            .map(|f| distance_to_face(&s, f, *p))
+            .fold(f64::INFINITY, f64::min);
+        worst = worst.max(d / diag);
+    }
+    eprintln!(
+        "fan_disk: {} known limit points, worst {worst:e} of the diagonal off the surface",
+        known.len()
+    );
+    assert!(known.len() > 40);
+    assert!(worst < 1e-6, "{worst:e}");
+}
+
 /// One step of Doo–Sabin's boundary rule on an open boundary chain between two corner
 /// vertices: the corners stay, an edge next to a corner gets its midpoint at the other
 /// end, every other edge Chaikin's ¾–¼ points.
@@ -516,11 +603,12 @@ fn clamped_chaikin(chain: &[DVec3]) -> Vec<DVec3> {
 }
 
 /// The limit boundary of an edge-and-corner cage is the clamped quadratic B-spline of
-/// each boundary chain between corners (Chaikin's corner cutting with the corners kept):
-/// points evaluated along every boundary edge lie on it (the chain refined 12 times).
+/// each boundary chain between corners (Chaikin's corner cutting with the corners kept),
+/// of a boundary loop without corners its closed quadratic B-spline: points evaluated
+/// along every boundary edge lie on it (the chain refined 12 times).
 #[test]
 fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon() {
-    for name in ["grid_quads", "grid_wavy"] {
+    for name in ["grid_quads", "grid_wavy", "fan_disk"] {
         let s = surface(name, Scheme::DooSabin);
         let base = s.base_level();
         let t = &base.topo;
@@ -534,9 +622,12 @@ fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon()
                 .find(|&w| w != from)
                 .unwrap()
         };
-        let start = (0..t.vertex_count() as u32)
-            .find(|&v| base.rule[v as usize] == Rule::Corner)
-            .unwrap();
+        let corner = (0..t.vertex_count() as u32).find(|&v| base.rule[v as usize] == Rule::Corner);
+        let start = corner.unwrap_or_else(|| {
+            (0..t.vertex_count() as u32)
+                .find(|&v| t.is_boundary_vertex(v))
+                .unwrap()
+        });
         let mut chains: Vec<Vec<DVec3>> = vec![vec![p0[start as usize]]];
         let (mut prev, mut v) = (u32::MAX, start);
         loop {
@@ -554,7 +645,11 @@ fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon()
             .into_iter()
             .map(|mut c| {
                 for _ in 0..12 {
-                    c = clamped_chaikin(&c);
+                    c = if corner.is_some() {
+                        clamped_chaikin(&c)
+                    } else {
+                        closed_chaikin(&c)
+                    };
                 }
                 c
             })
@@ -563,15 +658,16 @@ fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon()
         let mut worst = 0.0f64;
         let mut samples = 0;
         for face in 0..s.face_count() {
-            for e in 0..4 {
-                let [a, b] = [s.face_vertices(face)[e], s.face_vertices(face)[(e + 1) % 4]];
+            let n = s.face_vertices(face).len();
+            for e in 0..n {
+                let [a, b] = [s.face_vertices(face)[e], s.face_vertices(face)[(e + 1) % n]];
                 let edge = t.find_edge(a, b).unwrap();
                 if !t.is_boundary_edge(edge) {
                     continue;
                 }
                 for k in 0..=16 {
-                    let (_, uv) = edge_param(Domain::Quad, e, k as f32 / 16.0);
-                    let p = s.evaluate(face, None, uv).position.as_dvec3();
+                    let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 16.0);
+                    let p = s.evaluate(face, sub, uv).position.as_dvec3();
                     let d = curves
                         .iter()
                         .flat_map(|c| c.windows(2))
@@ -587,6 +683,20 @@ fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon()
         );
         assert!(samples > 0 && worst < 1e-6, "{name}: {worst:e}");
     }
+}
+
+/// One step of Chaikin's corner cutting on a closed polygon.
+fn closed_chaikin(closed: &[DVec3]) -> Vec<DVec3> {
+    // The walk repeats the start at the end.
+    let m = closed.len() - 1;
+    let mut out = Vec::with_capacity(2 * m + 1);
+    for i in 0..m {
+        let (a, b) = (closed[i], closed[(i + 1) % m]);
+        out.push(0.75 * a + 0.25 * b);
+        out.push(0.25 * a + 0.75 * b);
+    }
+    out.push(out[0]);
+    out
 }
 
 fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
