@@ -18,11 +18,15 @@
 //! The star of a valence-4 vertex determines its children's stars, so the refinement
 //! needs no topology: a node is four polygons of positions.
 //!
-//! Sharp features (creases, boundaries, corners) are not handled here: [`evaluate`]
-//! returns `None` for corners whose star touches one, and the caller falls back
-//! ([`exact_everywhere`] tells whether a surface has no such corner). Hole faces are no
-//! feature: they refine like any face and are only left out of the output, so a face
-//! next to a hole is exact when its star is smooth.
+//! Next to infinitely sharp creases, boundaries and corner vertices (the second half of
+//! this file; docs/tessellation.md, "Doo-Sabin next to sharp features") a face is
+//! covered by the level-1 nodes of its smooth corners, whose patch corners are the limit
+//! points their faces converge to (centroid, sharp-edge midpoint or corner vertex); they
+//! are refined with the crease rules on a topology-free star until no feature is left.
+//! Where that does not cover a face (semi-sharp features, darts, one-face sectors, crease
+//! sectors of three or more faces) [`evaluate`] returns `None` and the caller falls back;
+//! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
+//! feature: they refine like any face and are only left out of the output.
 
 use std::cell::RefCell;
 use std::rc::Rc;
