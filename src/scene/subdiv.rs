@@ -118,8 +118,10 @@ pub fn tessellate_object(
     let mut mesh = match t.mode {
         TessModeDesc::Uniform => surface.uniform_limit_mesh(t.level as usize),
         TessModeDesc::Adaptive if !surface.has_exact_evaluation() => {
-            // No exact evaluation here yet (Doo–Sabin next to sharp features): the uniform
-            // limit mesh (exact limit points) at the level the dicing rate asks for.
+            // No exact evaluation here yet (Doo–Sabin next to semi-sharp features, darts,
+            // one-face sectors or crease sectors of three or more faces; see
+            // `SubdivSurface::has_exact_evaluation`): the uniform limit mesh (exact limit
+            // points) at the level the dicing rate asks for.
             let level = uniform_level_for(&surface, dicing, &t);
             surface.uniform_limit_mesh(level as usize)
         }
