@@ -857,6 +857,17 @@ fn doo_sabin_tessellation_is_watertight() {
 
 /// Eyelight image of a butterfly icosahedron: `level` uniform, or adaptive when `None`.
 fn render_icosahedron(level: Option<u32>) -> limn::image::RgbImage {
+    render_cage("icosahedron", "butterfly", [0.6, -5.5, 1.4], level)
+}
+
+/// Eyelight image (48², 4 spp) of a cage of scenes/cages with `scheme`, from `eye`
+/// towards the origin: `level` uniform, or adaptive when `None`.
+fn render_cage(
+    cage: &str,
+    scheme: &str,
+    eye: [f32; 3],
+    level: Option<u32>,
+) -> limn::image::RgbImage {
     use limn::render::sampler::SamplerKind;
     use limn::render::{render, IntegratorSettings, RenderSettings, World};
     use limn::scene::format::{EyelightNormal, IntegratorKind};
@@ -867,7 +878,7 @@ fn render_icosahedron(level: Option<u32>) -> limn::image::RgbImage {
     let scene = format!(
         r#"
 [camera]
-position = [0.6, -5.5, 1.4]
+position = [{}, {}, {}]
 look_at = [0, 0, 0]
 fov = 40
 [film]
@@ -875,13 +886,14 @@ width = 48
 height = 48
 [[objects]]
 type = "subdiv"
-file = "cages/icosahedron.obj"
-scheme = "butterfly"
+file = "cages/{cage}.obj"
+scheme = "{scheme}"
 tessellation = {tess}
-"#
+"#,
+        eye[0], eye[1], eye[2]
     );
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
-    let file = SceneFile::parse(&scene, "icosahedron.toml", dir.into()).unwrap();
+    let file = SceneFile::parse(&scene, &format!("{cage}.toml"), dir.into()).unwrap();
     let s = build_scene(&file, &BuildOptions::default()).unwrap();
     let world = World::new(s.camera, s.meshes, s.materials, s.lights);
     let settings = RenderSettings {
@@ -899,6 +911,31 @@ tessellation = {tess}
         progress: false,
     };
     render(&world, &settings).beauty
+}
+
+/// A Doo-Sabin grid with a pinned-corner boundary now renders from the adaptive
+/// tessellation (exact evaluation next to the boundary), like its uniform level-6 limit
+/// mesh; a level-1 mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_grid_renders_like_the_uniform_limit_mesh() {
+    let s = surface("grid_wavy", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    let eye = [2.5, -6.0, 5.0];
+    let reference = render_cage("grid_wavy", "doo-sabin", eye, Some(6));
+    let adaptive = render_cage("grid_wavy", "doo-sabin", eye, None);
+    let adaptive = limn::diff::metrics::compute(&reference, &adaptive, 0.05);
+    let coarse = render_cage("grid_wavy", "doo-sabin", eye, Some(1));
+    let coarse = limn::diff::metrics::compute(&reference, &coarse, 0.05);
+    eprintln!(
+        "rmse adaptive {:e}, level 1 {:e}",
+        adaptive.rmse, coarse.rmse
+    );
+    assert!(adaptive.rmse < 5e-3, "adaptive rmse {:e}", adaptive.rmse);
+    assert!(
+        coarse.rmse > 4.0 * adaptive.rmse,
+        "level 1 rmse {:e}",
+        coarse.rmse
+    );
 }
 
 /// The adaptive butterfly surface renders like the uniform level-6 limit mesh; a level-1
