@@ -156,19 +156,15 @@ impl SubdivSurface {
         self.base.hole[face]
     }
 
-    /// Whether `evaluate` (the `LimitSurface` impl) is exact on every face. Doo–Sabin's
-    /// evaluator handles smooth closed regions only: next to creases, corners, boundaries
-    /// and holes it has no exact patch yet (docs/tessellation.md), so callers tessellate
-    /// such surfaces from the uniform limit mesh instead.
+    /// Whether `evaluate` (the `LimitSurface` impl) is exact on every non-hole face.
+    /// Doo–Sabin's evaluator is exact on a face whose corners have smooth cage stars
+    /// (holes do not count), and on a face next to infinitely sharp creases, boundaries
+    /// and corner vertices whose level-1 nodes tile it; true when every non-hole face is
+    /// one of these (`doo_sabin_eval::exact_everywhere`). Elsewhere (semi-sharp features,
+    /// darts, one-face sectors, crease sectors of three or more faces: docs/tessellation.md)
+    /// callers tessellate the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
-        if self.options.scheme != Scheme::DooSabin {
-            return true;
-        }
-        let b = &self.base;
-        let sharp_edge = b.edge_sharpness.iter().any(|&s| s > 0.0);
-        let sharp_vertex = b.vertex_sharpness.iter().any(|&s| s > 0.0);
-        let boundary = (0..b.topo.edge_count() as u32).any(|e| b.topo.is_boundary_edge(e));
-        !(sharp_edge || sharp_vertex || boundary || b.hole.iter().any(|&h| h))
+        self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
 
     /// Limit position and unit normal of every cage vertex, in cage order (`None` where
@@ -310,10 +306,14 @@ impl SubdivSurface {
     /// that sector's normal, so shading stays sharp there.
     pub fn uniform_limit_mesh(&self, level: usize) -> TriMesh {
         if self.options.scheme == Scheme::DooSabin {
-            let (refined, positions) = self.refine(level);
-            let source = &self.cage.source;
-            let params = doo_sabin::vertex_params(&self.base, level, self.crease_method, source);
-            return doo_sabin::uniform_limit_mesh(&refined, &positions, &params);
+            let (refined, positions, params, face_params) = doo_sabin::refine_with_params(
+                &self.base,
+                Some(&self.base_positions),
+                level,
+                self.crease_method,
+                &self.cage.source,
+            );
+            return doo_sabin::uniform_limit_mesh(&refined, &positions, &params, &face_params);
         }
         let (refined, positions) = self.refine(level);
         let limits: Vec<Option<LimitPoint>> = if self.options.scheme == Scheme::Butterfly {
