@@ -152,44 +152,11 @@ fn canonical(level: &Level) -> (Level, Vec<u32>) {
         }
     }
     debug_assert_eq!(order.len(), nf, "a local mesh is edge-connected");
-    let mut new_index = vec![u32::MAX; topo.vertex_count()];
-    let mut old = Vec::with_capacity(topo.vertex_count());
-    let mut offsets = vec![0u32];
-    let mut indices = Vec::with_capacity(topo.face_indices().len());
-    for &f in &order {
-        let range = topo.face_half_edges(f);
-        let n = range.len() as u32;
-        for i in 0..n {
-            let h = range.start + (start[f] - range.start + i) % n;
-            let v = topo.half_edge(h).origin;
-            if new_index[v as usize] == u32::MAX {
-                new_index[v as usize] = old.len() as u32;
-                old.push(v);
-            }
-            indices.push(new_index[v as usize]);
-        }
-        offsets.push(indices.len() as u32);
-    }
-    let renumbered = crate::mesh::Topology::build("local patch", old.len(), offsets, indices)
-        .expect("renumbering a valid mesh keeps it valid");
-    let edge_sharpness = (0..renumbered.edge_count() as u32)
-        .map(|e| {
-            let [a, b] = renumbered.edge_vertices(e);
-            let old_edge = topo
-                .find_edge(old[a as usize], old[b as usize])
-                .expect("a renumbered edge is an edge");
-            level.edge_sharpness[old_edge as usize]
-        })
-        .collect();
-    let vertex_sharpness = old
+    let faces: Vec<(u32, usize)> = order
         .iter()
-        .map(|&v| level.vertex_sharpness[v as usize])
+        .map(|&f| (f as u32, topo.corner(start[f])))
         .collect();
-    let hole = order.iter().map(|&f| level.hole[f]).collect();
-    (
-        Level::new(renumbered, edge_sharpness, vertex_sharpness, hole),
-        old,
-    )
+    level.sub_level(&faces)
 }
 
 impl Arena {

@@ -100,16 +100,30 @@ impl Level {
             }
             k += 1;
         }
+        let starts: Vec<(u32, usize)> = faces.iter().map(|&f| (f, 0)).collect();
+        let (level, global) = self.sub_level(&starts);
+        let local_positions = global.iter().map(|&v| positions[v as usize]).collect();
+        (level, local_positions)
+    }
+
+    /// The faces `faces`, each given with the corner its vertex list starts at, as a level
+    /// of their own (local faces in this order, local vertices numbered by first
+    /// appearance) with their sharpness, vertex sharpness and holes; and, per local
+    /// vertex, its index in this level. The faces must form a valid mesh on their own
+    /// (no pinched vertex).
+    pub fn sub_level(&self, faces: &[(u32, usize)]) -> (Level, Vec<u32>) {
+        let topo = &self.topo;
         let mut remap = vec![u32::MAX; topo.vertex_count()];
-        let mut local_positions = Vec::new();
         let mut global = Vec::new();
         let mut offsets = vec![0u32];
         let mut indices = Vec::new();
-        for &f in &faces {
-            for &v in topo.face(f as usize) {
+        for &(f, start) in faces {
+            let face = topo.face(f as usize);
+            let n = face.len();
+            for i in 0..n {
+                let v = face[(start + i) % n];
                 if remap[v as usize] == u32::MAX {
                     remap[v as usize] = global.len() as u32;
-                    local_positions.push(positions[v as usize]);
                     global.push(v);
                 }
                 indices.push(remap[v as usize]);
@@ -131,10 +145,10 @@ impl Level {
             .iter()
             .map(|&v| self.vertex_sharpness[v as usize])
             .collect();
-        let hole = faces.iter().map(|&f| self.hole[f as usize]).collect();
+        let hole = faces.iter().map(|&(f, _)| self.hole[f as usize]).collect();
         (
             Level::new(local, edge_sharpness, vertex_sharpness, hole),
-            local_positions,
+            global,
         )
     }
 
