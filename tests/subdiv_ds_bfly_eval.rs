@@ -6,7 +6,8 @@
 use glam::{DVec3, Vec3};
 use limn::geometry::{Camera, TriMesh};
 use limn::mesh::{Cage, Tags};
-use limn::subdiv::{butterfly_eval, Options, Scheme, SubdivSurface};
+use limn::subdiv::crease::Rule;
+use limn::subdiv::{butterfly_eval, doo_sabin_eval, Options, Scheme, SubdivSurface};
 use limn::tess::{check, tessellate, Domain, LimitSurface, TessOptions};
 
 const CAGES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
@@ -269,8 +270,8 @@ fn grid_points_of(f: &SingleFace, step: f32) -> Vec<Vec3> {
 }
 
 /// Level-1 limit points and their exact normals (V-face tangent masks) at the
-/// parameters `doo_sabin::vertex_params` gives them (faces with four or more sides; its
-/// triangle parameters follow another convention).
+/// parameters `doo_sabin::vertex_params` gives them (triangles, like every non-quad,
+/// as split faces with one sub-face per corner).
 #[test]
 fn doo_sabin_level_one_limit_points_and_normals() {
     for name in DOO_SABIN_CAGES {
@@ -285,9 +286,6 @@ fn doo_sabin_level_one_limit_points_and_normals() {
         let diag = diagonal(&points);
         let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
         for (limit, param) in limits.iter().zip(&params) {
-            if s.cage().face(param.face as usize).len() == 3 {
-                continue;
-            }
             let limit = limit.unwrap();
             let e = s.evaluate(param.face as usize, param.subface, param.uv);
             worst = worst.max(e.position.as_dvec3().distance(limit.position) / diag);
@@ -296,6 +294,454 @@ fn doo_sabin_level_one_limit_points_and_normals() {
         eprintln!("{name}: {worst:e} of diagonal, normal {worst_angle:e} rad");
         assert!(worst < 1e-6, "{name}: {worst:e}");
         assert!(worst_angle < 1e-6, "{name}: normal {worst_angle:e} rad");
+    }
+}
+
+/// Every vertex of the uniform limit mesh (level-L vertices at their limit points, fan
+/// centres at face centroids) is `evaluate` at the parameter the mesh gives it, in
+/// position and normal, at levels 1 to 3: on closed cages with quads, triangles, n-gons,
+/// high valence, and a hole (holes refine like any face).
+#[test]
+fn doo_sabin_uniform_limit_mesh_vertices_are_evaluate_at_their_parameters() {
+    for name in [
+        "cube",
+        "mixed_polygons",
+        "high_valence",
+        "torus_quads",
+        "tetrahedron",
+        "icosahedron",
+        "torus_tris",
+        "cube_hole",
+    ] {
+        let s = surface(name, Scheme::DooSabin);
+        assert!(s.has_exact_evaluation(), "{name}");
+        for level in 1..=3 {
+            let mesh = s.uniform_limit_mesh(level);
+            let diag = diagonal(&mesh.positions);
+            let normals = mesh.normals.as_ref().unwrap();
+            let params = mesh.params.as_ref().unwrap();
+            let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
+            for ((p, n), param) in mesh.positions.iter().zip(normals).zip(params) {
+                let e = s.evaluate(param.face as usize, param.subface, param.uv);
+                worst = worst.max(e.position.as_dvec3().distance(p.as_dvec3()) / diag);
+                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n.as_dvec3()));
+            }
+            eprintln!("{name} level {level}: {worst:e} of diagonal, normal {worst_angle:e} rad");
+            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
+            assert!(
+                worst_angle < 1e-5,
+                "{name} level {level}: normal {worst_angle:e} rad"
+            );
+        }
+    }
+}
+
+/// (sub-face, uv) on the side of cage edge `edge` (vertex i → i+1) of a face at t ∈ [0, 1].
+fn edge_param(domain: Domain, edge: usize, t: f32) -> (Option<u32>, [f32; 2]) {
+    match domain {
+        Domain::Quad => (
+            None,
+            match edge {
+                0 => [t, 0.0],
+                1 => [1.0, t],
+                2 => [1.0 - t, 1.0],
+                _ => [0.0, 1.0 - t],
+            },
+        ),
+        Domain::Triangle => unreachable!("Doo-Sabin splits triangles"),
+        Domain::SplitNgon(n) => {
+            if t <= 0.5 {
+                (Some(edge as u32), [2.0 * t, 0.0])
+            } else {
+                (Some((edge as u32 + 1) % n), [0.0, 2.0 - 2.0 * t])
+            }
+        }
+    }
+}
+
+/// The two faces of every cage edge evaluate the same points along it (each in its own
+/// parameterization, running the opposite way), with one tangent plane: the curve is
+/// shared. Not always to the bit (the two sides sum the same control points in another
+/// order; the tessellator evaluates a shared point once, so its output is crack-free by
+/// construction): measured 8.4e-9 of the diagonal at most, 86 % of the points bit-identical.
+#[test]
+fn doo_sabin_neighbouring_faces_agree_along_shared_edges() {
+    for name in [
+        "cube",
+        "mixed_polygons",
+        "high_valence",
+        "torus_quads",
+        "tetrahedron",
+        "torus_tris",
+        "cube_hole",
+    ] {
+        let s = surface(name, Scheme::DooSabin);
+        let t = &s.base_level().topo;
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let (mut checked, mut bit_identical, mut worst, mut worst_angle) = (0, 0, 0.0f64, 0.0f64);
+        for e in 0..t.edge_count() as u32 {
+            let [h, h2] = t.edge_half_edges(e);
+            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+            if s.is_hole(f) || s.is_hole(g) {
+                continue;
+            }
+            let (i, j) = (t.corner(h), t.corner(h2));
+            for k in 0..=16 {
+                let tf = k as f32 / 16.0;
+                let (sf, uf) = edge_param(s.domain(f), i, tf);
+                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+                let a = s.evaluate(f, sf, uf);
+                let b = s.evaluate(g, sg, ug);
+                let d = a.position.as_dvec3().distance(b.position.as_dvec3()) / diag;
+                worst = worst.max(d);
+                bit_identical += usize::from(a.position == b.position);
+                assert!(
+                    d < 1e-6,
+                    "{name}: edge {e} at t = {tf}: face {f} gives {}, face {g} gives {}",
+                    a.position,
+                    b.position
+                );
+                // Smooth surfaces: one tangent plane from both sides.
+                let turn = angle(a.normal.as_dvec3(), b.normal.as_dvec3());
+                worst_angle = worst_angle.max(turn);
+                assert!(
+                    turn < 1e-6,
+                    "{name}: edge {e} at t = {tf}: normals {turn:e} rad apart"
+                );
+                checked += 1;
+            }
+        }
+        eprintln!(
+            "{name}: {checked} edge points, {bit_identical} bit-identical, worst {worst:e} of the \
+             diagonal, normals {worst_angle:e} rad"
+        );
+        assert!(checked > 0, "{name}");
+    }
+}
+
+/// Cages with infinitely sharp creases, boundaries and corner vertices on quads whose
+/// evaluation is exact (docs/tessellation.md, "Doo-Sabin next to sharp features").
+const DOO_SABIN_FEATURE_CAGES: [&str; 3] = ["grid_quads", "grid_wavy", "grid_wavy_none"];
+// (fan_disk, whose triangles map to their nodes through the polygon chart, is checked by
+// projection instead: node corners are not on the sub-faces' dyadic grid there.)
+
+/// The limit points a level-L refinement knows exactly next to features — centroids of
+/// faces whose corners are all smooth (invariant), midpoints of sharp edges whose ends
+/// are not corner vertices (Chaikin keeps them), corner vertices — all lie on the
+/// evaluated surface: each is within 1e-6 of the diagonal of an evaluated point of the
+/// 2^-(L+1) grid of its face (node corners at depth L sit on it).
+#[test]
+fn doo_sabin_next_to_features_known_limit_points_are_evaluated_points() {
+    for name in DOO_SABIN_FEATURE_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        assert!(s.has_exact_evaluation(), "{name}");
+        for level in [2usize, 3] {
+            let steps = 1usize << (level + 1);
+            let mut evaluated = Vec::new();
+            for face in (0..s.face_count()).filter(|&f| !s.is_hole(f)) {
+                for a in 0..=steps {
+                    for b in 0..=steps {
+                        let uv = [a as f32 / steps as f32, b as f32 / steps as f32];
+                        let e = s.evaluate(face, None, uv);
+                        assert!(e.position.is_finite() && e.normal.is_finite(), "{name}");
+                        assert!((e.normal.length() - 1.0).abs() < 1e-5, "{name}");
+                        evaluated.push(e.position);
+                    }
+                }
+            }
+            let diag = diagonal(&evaluated);
+            let (refined, positions) = s.refine(level);
+            let t = &refined.topo;
+            let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+            let mut known = Vec::new();
+            for f in (0..t.face_count()).filter(|&f| !refined.hole[f]) {
+                let face = t.face(f);
+                let sharp = t
+                    .face_edges(f)
+                    .any(|e| refined.edge_sharpness[e as usize] > 0.0);
+                if !sharp && !face.iter().any(|&v| corner(v)) {
+                    let sum: DVec3 = face.iter().map(|&v| positions[v as usize]).sum();
+                    known.push((sum / face.len() as f64).as_vec3());
+                }
+            }
+            for e in 0..t.edge_count() as u32 {
+                let live = t.edge_faces(e).any(|f| !refined.hole[f as usize]);
+                let [a, b] = t.edge_vertices(e);
+                if refined.edge_sharpness[e as usize] > 0.0 && live && !corner(a) && !corner(b) {
+                    known.push(((positions[a as usize] + positions[b as usize]) * 0.5).as_vec3());
+                }
+            }
+            for v in 0..t.vertex_count() as u32 {
+                if corner(v) && refined.has_limit(v) {
+                    known.push(positions[v as usize].as_vec3());
+                }
+            }
+            let worst = known
+                .iter()
+                .map(|p| nearest(*p, &evaluated) / diag)
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{name} level {level}: {} known limit points, worst {worst:e} of the diagonal",
+                known.len()
+            );
+            assert!(known.len() > 20, "{name}");
+            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
+        }
+    }
+}
+
+/// The distance from `p` to the evaluated surface of `face`: from the nearest point of a
+/// 16² grid of each patch, Gauss-Newton steps on the parameter (clamped to the patch).
+fn distance_to_face(s: &SubdivSurface, face: usize, p: DVec3) -> f64 {
+    let patches: Vec<Option<u32>> = match s.domain(face) {
+        Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+        _ => vec![None],
+    };
+    let mut best = f64::INFINITY;
+    for sub in patches {
+        let mut start = ([0.0f32; 2], f64::INFINITY);
+        for a in 0..=16 {
+            for b in 0..=16 {
+                let uv = [a as f32 / 16.0, b as f32 / 16.0];
+                let d = s.evaluate(face, sub, uv).position.as_dvec3().distance(p);
+                if d < start.1 {
+                    start = (uv, d);
+                }
+            }
+        }
+        let mut uv = glam::DVec2::new(start.0[0] as f64, start.0[1] as f64);
+        let mut d = start.1;
+        for _ in 0..12 {
+            let e = s.evaluate(face, sub, [uv.x as f32, uv.y as f32]);
+            let r = e.position.as_dvec3() - p;
+            d = d.min(r.length());
+            let (du, dv) = (e.du.as_dvec3(), e.dv.as_dvec3());
+            let jtj = glam::DMat2::from_cols(
+                glam::DVec2::new(du.dot(du), du.dot(dv)),
+                glam::DVec2::new(du.dot(dv), dv.dot(dv)),
+            );
+            if jtj.determinant().abs() < 1e-30 {
+                break;
+            }
+            let step = jtj.inverse() * glam::DVec2::new(du.dot(r), dv.dot(r));
+            uv = (uv - step).clamp(glam::DVec2::ZERO, glam::DVec2::ONE);
+        }
+        let e = s.evaluate(face, sub, [uv.x as f32, uv.y as f32]);
+        best = best.min(d.min(e.position.as_dvec3().distance(p)));
+    }
+    best
+}
+
+/// On triangles next to a boundary (fan_disk: one node covers each triangle, through the
+/// polygon chart) the limit points the level-2 refinement knows exactly (as in
+/// `doo_sabin_next_to_features_known_limit_points_are_evaluated_points`) lie on the
+/// evaluated surface: each within 1e-6 of the diagonal of its projection onto it.
+#[test]
+fn doo_sabin_next_to_features_on_triangles_known_limit_points_lie_on_the_surface() {
+    let s = surface("fan_disk", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+    let (refined, positions) = s.refine(2);
+    let t = &refined.topo;
+    let mut known = Vec::new();
+    for f in 0..t.face_count() {
+        let face = t.face(f);
+        if !t
+            .face_edges(f)
+            .any(|e| refined.edge_sharpness[e as usize] > 0.0)
+        {
+            let sum: DVec3 = face.iter().map(|&v| positions[v as usize]).sum();
+            known.push(sum / face.len() as f64);
+        }
+    }
+    for e in 0..t.edge_count() as u32 {
+        if refined.edge_sharpness[e as usize] > 0.0 {
+            let [a, b] = t.edge_vertices(e);
+            known.push((positions[a as usize] + positions[b as usize]) * 0.5);
+        }
+    }
+    let mut worst = 0.0f64;
+    for p in &known {
+        let d = (0..s.face_count())
+            .map(|f| distance_to_face(&s, f, *p))
+            .fold(f64::INFINITY, f64::min);
+        worst = worst.max(d / diag);
+    }
+    eprintln!(
+        "fan_disk: {} known limit points, worst {worst:e} of the diagonal off the surface",
+        known.len()
+    );
+    assert!(known.len() > 40);
+    assert!(worst < 1e-6, "{worst:e}");
+}
+
+/// One step of Doo–Sabin's boundary rule on an open boundary chain between two corner
+/// vertices: the corners stay, an edge next to a corner gets its midpoint at the other
+/// end, every other edge Chaikin's ¾–¼ points.
+fn clamped_chaikin(chain: &[DVec3]) -> Vec<DVec3> {
+    let m = chain.len() - 1;
+    let mut out = vec![chain[0]];
+    for i in 0..m {
+        let (a, b) = (chain[i], chain[i + 1]);
+        if i > 0 {
+            out.push(if i + 1 == m {
+                0.5 * (a + b)
+            } else {
+                0.75 * a + 0.25 * b
+            });
+        }
+        if i + 1 < m {
+            out.push(if i == 0 {
+                0.5 * (a + b)
+            } else {
+                0.25 * a + 0.75 * b
+            });
+        }
+    }
+    out.push(chain[m]);
+    out
+}
+
+/// The limit boundary of an edge-and-corner cage is the clamped quadratic B-spline of
+/// each boundary chain between corners (Chaikin's corner cutting with the corners kept),
+/// of a boundary loop without corners its closed quadratic B-spline: points evaluated
+/// along every boundary edge lie on it (the chain refined 12 times).
+#[test]
+fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon() {
+    for name in ["grid_quads", "grid_wavy", "fan_disk"] {
+        let s = surface(name, Scheme::DooSabin);
+        let base = s.base_level();
+        let t = &base.topo;
+        let p0 = s.base_positions();
+        // Walk the boundary from a corner vertex, cutting it into chains at corners.
+        let next_on_boundary = |v: u32, from: u32| -> u32 {
+            t.vertex_edges(v)
+                .iter()
+                .filter(|&&e| t.is_boundary_edge(e))
+                .map(|&e| t.other_vertex(e, v))
+                .find(|&w| w != from)
+                .unwrap()
+        };
+        let corner = (0..t.vertex_count() as u32).find(|&v| base.rule[v as usize] == Rule::Corner);
+        let start = corner.unwrap_or_else(|| {
+            (0..t.vertex_count() as u32)
+                .find(|&v| t.is_boundary_vertex(v))
+                .unwrap()
+        });
+        let mut chains: Vec<Vec<DVec3>> = vec![vec![p0[start as usize]]];
+        let (mut prev, mut v) = (u32::MAX, start);
+        loop {
+            let w = next_on_boundary(v, prev);
+            chains.last_mut().unwrap().push(p0[w as usize]);
+            if w == start {
+                break;
+            }
+            if base.rule[w as usize] == Rule::Corner {
+                chains.push(vec![p0[w as usize]]);
+            }
+            (prev, v) = (v, w);
+        }
+        let curves: Vec<Vec<DVec3>> = chains
+            .into_iter()
+            .map(|mut c| {
+                for _ in 0..12 {
+                    c = if corner.is_some() {
+                        clamped_chaikin(&c)
+                    } else {
+                        closed_chaikin(&c)
+                    };
+                }
+                c
+            })
+            .collect();
+        let diag = diagonal(&s.cage().positions);
+        let mut worst = 0.0f64;
+        let mut samples = 0;
+        for face in 0..s.face_count() {
+            let n = s.face_vertices(face).len();
+            for e in 0..n {
+                let [a, b] = [s.face_vertices(face)[e], s.face_vertices(face)[(e + 1) % n]];
+                let edge = t.find_edge(a, b).unwrap();
+                if !t.is_boundary_edge(edge) {
+                    continue;
+                }
+                for k in 0..=16 {
+                    let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 16.0);
+                    let p = s.evaluate(face, sub, uv).position.as_dvec3();
+                    let d = curves
+                        .iter()
+                        .flat_map(|c| c.windows(2))
+                        .map(|w| segment_distance(p, w[0], w[1]))
+                        .fold(f64::INFINITY, f64::min);
+                    worst = worst.max(d / diag);
+                    samples += 1;
+                }
+            }
+        }
+        eprintln!(
+            "{name}: {samples} boundary points, worst {worst:e} of the diagonal off the B-spline"
+        );
+        assert!(samples > 0 && worst < 1e-6, "{name}: {worst:e}");
+    }
+}
+
+/// One step of Chaikin's corner cutting on a closed polygon.
+fn closed_chaikin(closed: &[DVec3]) -> Vec<DVec3> {
+    // The walk repeats the start at the end.
+    let m = closed.len() - 1;
+    let mut out = Vec::with_capacity(2 * m + 1);
+    for i in 0..m {
+        let (a, b) = (closed[i], closed[(i + 1) % m]);
+        out.push(0.75 * a + 0.25 * b);
+        out.push(0.25 * a + 0.75 * b);
+    }
+    out.push(out[0]);
+    out
+}
+
+fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+    p.distance(a + t * ab)
+}
+
+/// Where both evaluations apply (every quad of a smooth cage; on an open grid the
+/// quadrants at corners whose cage star has no boundary edge, `evaluate` taking the
+/// feature path elsewhere) the one for features gives the smooth one's surface.
+#[test]
+fn doo_sabin_feature_evaluation_agrees_with_the_smooth_one() {
+    for name in ["cube", "torus_quads", "grid_quads", "grid_wavy"] {
+        let s = surface(name, Scheme::DooSabin);
+        let diag = diagonal(&s.cage().positions);
+        let (mut worst, mut worst_angle, mut compared) = (0.0f64, 0.0f64, 0);
+        for face in 0..s.face_count() {
+            for a in 0..=8 {
+                for b in 0..=8 {
+                    let uv = [
+                        (a as f32 / 8.0 + 0.013 * (b % 2) as f32).min(1.0),
+                        b as f32 / 8.0,
+                    ];
+                    let smooth = s.evaluate(face, None, uv);
+                    let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, None, uv)
+                        .unwrap_or_else(|| panic!("{name}: face {face} has no feature nodes"));
+                    worst = worst.max(
+                        smooth
+                            .position
+                            .as_dvec3()
+                            .distance(feature.position.as_dvec3())
+                            / diag,
+                    );
+                    worst_angle =
+                        worst_angle.max(angle(smooth.normal.as_dvec3(), feature.normal.as_dvec3()));
+                    compared += 1;
+                }
+            }
+        }
+        eprintln!(
+            "{name}: {compared} samples, {worst:e} of the diagonal, normals {worst_angle:e} rad"
+        );
+        assert!(worst < 1e-7, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
     }
 }
 
@@ -411,6 +857,17 @@ fn doo_sabin_tessellation_is_watertight() {
 
 /// Eyelight image of a butterfly icosahedron: `level` uniform, or adaptive when `None`.
 fn render_icosahedron(level: Option<u32>) -> limn::image::RgbImage {
+    render_cage("icosahedron", "butterfly", [0.6, -5.5, 1.4], level)
+}
+
+/// Eyelight image (48², 4 spp) of a cage of scenes/cages with `scheme`, from `eye`
+/// towards the origin: `level` uniform, or adaptive when `None`.
+fn render_cage(
+    cage: &str,
+    scheme: &str,
+    eye: [f32; 3],
+    level: Option<u32>,
+) -> limn::image::RgbImage {
     use limn::render::sampler::SamplerKind;
     use limn::render::{render, IntegratorSettings, RenderSettings, World};
     use limn::scene::format::{EyelightNormal, IntegratorKind};
@@ -421,7 +878,7 @@ fn render_icosahedron(level: Option<u32>) -> limn::image::RgbImage {
     let scene = format!(
         r#"
 [camera]
-position = [0.6, -5.5, 1.4]
+position = [{}, {}, {}]
 look_at = [0, 0, 0]
 fov = 40
 [film]
@@ -429,13 +886,14 @@ width = 48
 height = 48
 [[objects]]
 type = "subdiv"
-file = "cages/icosahedron.obj"
-scheme = "butterfly"
+file = "cages/{cage}.obj"
+scheme = "{scheme}"
 tessellation = {tess}
-"#
+"#,
+        eye[0], eye[1], eye[2]
     );
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
-    let file = SceneFile::parse(&scene, "icosahedron.toml", dir.into()).unwrap();
+    let file = SceneFile::parse(&scene, &format!("{cage}.toml"), dir.into()).unwrap();
     let s = build_scene(&file, &BuildOptions::default()).unwrap();
     let world = World::new(s.camera, s.meshes, s.materials, s.lights);
     let settings = RenderSettings {
@@ -453,6 +911,31 @@ tessellation = {tess}
         progress: false,
     };
     render(&world, &settings).beauty
+}
+
+/// A Doo-Sabin grid with a pinned-corner boundary now renders from the adaptive
+/// tessellation (exact evaluation next to the boundary), like its uniform level-6 limit
+/// mesh; a level-1 mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_grid_renders_like_the_uniform_limit_mesh() {
+    let s = surface("grid_wavy", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    let eye = [2.5, -6.0, 5.0];
+    let reference = render_cage("grid_wavy", "doo-sabin", eye, Some(6));
+    let adaptive = render_cage("grid_wavy", "doo-sabin", eye, None);
+    let adaptive = limn::diff::metrics::compute(&reference, &adaptive, 0.05);
+    let coarse = render_cage("grid_wavy", "doo-sabin", eye, Some(1));
+    let coarse = limn::diff::metrics::compute(&reference, &coarse, 0.05);
+    eprintln!(
+        "rmse adaptive {:e}, level 1 {:e}",
+        adaptive.rmse, coarse.rmse
+    );
+    assert!(adaptive.rmse < 5e-3, "adaptive rmse {:e}", adaptive.rmse);
+    assert!(
+        coarse.rmse > 4.0 * adaptive.rmse,
+        "level 1 rmse {:e}",
+        coarse.rmse
+    );
 }
 
 /// The adaptive butterfly surface renders like the uniform level-6 limit mesh; a level-1

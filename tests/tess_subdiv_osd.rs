@@ -30,18 +30,13 @@ type Deviation = (
 const KNOWN_DEVIATIONS: &[Deviation] = &[
     (
         "cube_corner__catmull-clark.txt",
-        "UNRESOLVED: the one-sided normal of each face at the infinitely sharp 3-face corner (vertex 6): limn (second-order differences inside the face) and Bfr (its end patch) differ by 0.11 degrees; differences of limn's interior points do not converge fast enough in f32 to tell which is right",
+        "UNRESOLVED: the one-sided normal of each face at the infinitely sharp 3-face corner (vertex 6, smooth edges): limn and Bfr differ by 0.11 degrees, and no one-sided normal exists to decide by: with the vertex pinned, the ring's rotation-invariant mode (eigenvalue 0.65, e' = e/2 + d/8, d' = e/2 + d/4 relative to the vertex) dominates its first Fourier mode (0.41 at valence 3), so the surface is a cusp tangent to one axis there and a face's normal turns about that axis with the direction of approach",
         &[(1, -1, 1.0, 1.0), (3, -1, 1.0, 1.0), (4, -1, 0.0, 1.0)],
     ),
     (
         "fan_disk_crease__catmull-clark.txt",
         "BFR: vertex 0 is a dart (crease 0-1 inf, crease 0-4 0.8 decays); Bfr applies the smooth masks at the dart after 10 levels (position 2.0e-5 of the diagonal, normal 0.32 degrees); limn refines 32 levels, and differences of its interior points converge towards limn",
         &[(0, 0, 0.0, 0.0), (1, 0, 0.0, 0.0), (2, 0, 0.0, 0.0), (3, 0, 0.0, 0.0), (4, 0, 0.0, 0.0), (5, 0, 0.0, 0.0), (6, 0, 0.0, 0.0)],
-    ),
-    (
-        "grid_tris__catmull-clark.txt",
-        "LIMN: boundary vertices with 3 or 4 faces after the first Catmull-Clark step: the crease cross-tangent mask (subdiv/catmull_clark.rs crease_cross_tangent, OpenSubdiv Sdc's mask) is not the eigenvector of the unmodified boundary rules; limn's normal is 0.07 to 0.47 degrees off, Bfr agrees with differences of the surface points to 0.02 degrees",
-        &[(0, 1, 0.0, 0.0), (2, 0, 0.0, 0.0), (2, 1, 0.0, 0.0), (3, 0, 0.0, 0.0), (4, 0, 0.0, 0.0), (4, 1, 0.0, 0.0), (5, 0, 0.0, 0.0), (6, 0, 0.0, 0.0), (6, 2, 0.0, 0.0), (7, 0, 0.0, 0.0), (7, 1, 0.0, 0.0), (14, 1, 0.0, 0.0), (14, 2, 0.0, 0.0), (15, 1, 0.0, 0.0), (22, 1, 0.0, 0.0), (22, 2, 0.0, 0.0), (23, 1, 0.0, 0.0), (24, 2, 0.0, 0.0), (25, 1, 0.0, 0.0), (26, 2, 0.0, 0.0), (27, 1, 0.0, 0.0), (27, 2, 0.0, 0.0), (29, 2, 0.0, 0.0), (30, 1, 0.0, 0.0)],
     ),
     (
         "icosahedron_creases__catmull-clark.txt",

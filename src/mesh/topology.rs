@@ -7,6 +7,8 @@
 //! from the side the faces' winding points to), face i lying between edges i and i+1;
 //! at a boundary vertex e₀ and the last edge are the two boundary edges.
 
+use rayon::prelude::*;
+
 use super::cage::Cage;
 use super::tags::{check_sharpness, Tags, SHARPNESS_INFINITE};
 use crate::{Error, Result};
@@ -29,8 +31,31 @@ pub struct HalfEdge {
 
 const _: () = assert!(std::mem::size_of::<HalfEdge>() == 16);
 
+/// How uniform refinement splits faces; the child numbering (OpenSubdiv's) is described
+/// at the top of `subdiv/level.rs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaceSplit {
+    /// Every n-gon becomes n quads around a face point.
+    Quads,
+    /// Every triangle becomes 4 triangles (all faces must be triangles).
+    Triangles,
+}
+
+/// Below this many parent half-edges a split stays on the calling thread: local
+/// neighbourhoods are split once per evaluation step, where a hand-off to the thread pool
+/// would cost more than the work.
+const PARALLEL_MIN: usize = 1 << 13;
+
+/// Triangle split: offsets (within the 12 child half-edges of a parent triangle) of the
+/// child half-edges covering the first and second half of parent face edge i.
+const TRI_FIRST_HALF: [u32; 3] = [0, 4, 8];
+const TRI_SECOND_HALF: [u32; 3] = [3, 7, 2];
+/// Triangle split: the child half-edges leaving edge point i inside one parent triangle,
+/// counter-clockwise, starting with the one along the parent edge.
+const TRI_EDGE_POINT_FAN: [[u32; 3]; 3] = [[3, 11, 1], [7, 9, 5], [2, 10, 6]];
+
 /// Validated adjacency of a polygon mesh.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Topology {
     vertex_count: usize,
     offsets: Vec<u32>,
@@ -255,6 +280,285 @@ impl Topology {
         Ok(())
     }
 
+    /// This mesh split once uniformly, derived from it by index arithmetic (as OpenSubdiv's
+    /// Vtr refines): child vertices, faces, half-edges, twins, edges and counter-clockwise
+    /// rings are all numbered from parent components, so nothing is looked up or walked.
+    /// Equal, field by field, to [`Topology::build`] of the same child faces (tested);
+    /// `build` stays the constructor for cages and local neighbourhoods. Child vertices are
+    /// the parent vertices, then face points (quads), then edge points; child face `p` of a
+    /// quad split is the corner of parent half-edge `p`, children `4f..4f + 4` of a triangle
+    /// split are those of parent triangle `f`.
+    pub fn split(&self, split: FaceSplit) -> Topology {
+        self.split_on(split, self.half_edges.len() >= PARALLEL_MIN)
+    }
+
+    /// [`Topology::split`] on the thread pool or on the calling thread (same result).
+    fn split_on(&self, split: FaceSplit, parallel: bool) -> Topology {
+        let (nv, nf, ne) = (self.vertex_count, self.face_count(), self.edge_count());
+        let nh = self.half_edges.len();
+        let quads = split == FaceSplit::Quads;
+        assert!(
+            quads
+                || self
+                    .offsets
+                    .iter()
+                    .enumerate()
+                    .all(|(f, &o)| o as usize == 3 * f),
+            "triangle split of a mesh with non-triangles"
+        );
+        let face_point = |f: u32| nv as u32 + f;
+        let edge_point_base = (nv + if quads { nf } else { 0 }) as u32;
+        let edge_point = |e: u32| edge_point_base + e;
+        let child_vertex_count = edge_point_base as usize + ne;
+        // Child half-edge h, from its parent half-edge (quads) or triangle (triangles).
+        let quad_child = |h: usize| {
+            // Child face p (parent half-edge p at corner i of face f) is (v_i, e_i, f,
+            // e_{i−1}); its half-edge 4p + k starts at its vertex k.
+            let (p, k) = ((h / 4) as u32, h % 4);
+            let he = self.half_edges[p as usize];
+            let (origin, twin) = match k {
+                0 => {
+                    // Across a parent edge: the neighbour's child at the other end.
+                    let twin = if he.twin == INVALID {
+                        INVALID
+                    } else {
+                        4 * self.next(he.twin) + 3
+                    };
+                    (he.origin, twin)
+                }
+                1 => (edge_point(he.edge), 4 * self.next(p) + 2),
+                2 => (face_point(he.face), 4 * self.prev(p) + 1),
+                _ => {
+                    let before = self.half_edges[self.prev(p) as usize];
+                    let twin = if before.twin == INVALID {
+                        INVALID
+                    } else {
+                        4 * before.twin
+                    };
+                    (edge_point(before.edge), twin)
+                }
+            };
+            HalfEdge {
+                origin,
+                face: p,
+                twin,
+                edge: INVALID,
+            }
+        };
+        let triangle_child = |h: usize| {
+            let (f, k) = ((h / 12) as u32, (h % 12) as u32);
+            // Corner children (v0, e0, e2), (e0, v1, e1), (e2, e1, v2); middle (e1, e2, e0):
+            // which parent corner (0–2) or edge point (3–5) each child half-edge starts at.
+            const ORIGIN: [usize; 12] = [0, 3, 5, 3, 1, 4, 5, 4, 2, 4, 5, 3];
+            let o = ORIGIN[k as usize];
+            let origin = if o < 3 {
+                self.half_edges[(3 * f) as usize + o].origin
+            } else {
+                edge_point(self.half_edges[(3 * f) as usize + o - 3].edge)
+            };
+            // Inside the parent triangle: the middle child against the corners.
+            let inner = match k {
+                1 => Some(10),
+                10 => Some(1),
+                5 => Some(11),
+                11 => Some(5),
+                6 => Some(9),
+                9 => Some(6),
+                _ => None,
+            };
+            let twin = match inner {
+                Some(t) => 12 * f + t,
+                None => {
+                    // Half of parent edge i: the neighbour's child on the other half.
+                    let (i, first) = match TRI_FIRST_HALF.iter().position(|&x| x == k) {
+                        Some(i) => (i, true),
+                        None => (TRI_SECOND_HALF.iter().position(|&x| x == k).unwrap(), false),
+                    };
+                    let q = self.half_edges[(3 * f) as usize + i].twin;
+                    if q == INVALID {
+                        INVALID
+                    } else {
+                        let (g, j) = (q / 3, (q % 3) as usize);
+                        12 * g
+                            + if first {
+                                TRI_SECOND_HALF[j]
+                            } else {
+                                TRI_FIRST_HALF[j]
+                            }
+                    }
+                }
+            };
+            HalfEdge {
+                origin,
+                face: 4 * f + k / 3,
+                twin,
+                edge: INVALID,
+            }
+        };
+        // Every parent half-edge yields 4 child half-edges in either split.
+        let child_of = |h: usize| {
+            if quads {
+                quad_child(h)
+            } else {
+                triangle_child(h)
+            }
+        };
+        let mut half_edges: Vec<HalfEdge> = if parallel {
+            (0..4 * nh).into_par_iter().map(child_of).collect()
+        } else {
+            (0..4 * nh).map(child_of).collect()
+        };
+        let face_size = if quads { 4 } else { 3 };
+        let next_in_face = |h: usize| h - h % face_size + (h % face_size + 1) % face_size;
+        let prev_in_face =
+            |h: usize| h - h % face_size + (h % face_size + face_size - 1) % face_size;
+
+        // Edges in order of their first half-edge, as `build` numbers them.
+        let mut edges = Vec::with_capacity(2 * ne + nh);
+        let mut edge_half_edges = Vec::with_capacity(2 * ne + nh);
+        for h in 0..half_edges.len() {
+            let twin = half_edges[h].twin;
+            if twin == INVALID || (h as u32) < twin {
+                half_edges[h].edge = edges.len() as u32;
+                edges.push([half_edges[h].origin, half_edges[next_in_face(h)].origin]);
+                edge_half_edges.push([h as u32, twin]);
+            } else {
+                half_edges[h].edge = half_edges[twin as usize].edge;
+            }
+        }
+
+        // Rings, counter-clockwise; a boundary ring starts at its boundary half-edge, an
+        // interior one ends at its largest half-edge (where `build_rings` puts them).
+        // Vertex points keep the parent ring (child half-edge 4p leaves v along parent
+        // half-edge p in both splits); a face point's ring is its face's children in
+        // corner order; an edge point's is derived from the edge's one or two faces.
+        let edge_point_ring = |e: usize| -> ([u32; 6], usize) {
+            let mut out = [0u32; 6];
+            let mut n = 0;
+            for h in self.edge_half_edges[e] {
+                if h == INVALID {
+                    continue;
+                }
+                if quads {
+                    out[n] = 4 * self.next(h) + 3;
+                    out[n + 1] = 4 * h + 1;
+                    n += 2;
+                } else {
+                    let (f, i) = (h / 3, (h % 3) as usize);
+                    for k in TRI_EDGE_POINT_FAN[i] {
+                        out[n] = 12 * f + k;
+                        n += 1;
+                    }
+                }
+            }
+            if self.edge_half_edges[e][1] != INVALID {
+                let last = (0..n).max_by_key(|&k| out[k]).expect("an edge has a face");
+                out[..n].rotate_left(last + 1);
+            }
+            (out, n)
+        };
+        let per_face = if quads { 2 } else { 3 };
+        let mut ring_offsets = Vec::with_capacity(child_vertex_count + 1);
+        ring_offsets.extend_from_slice(&self.ring_offsets);
+        let mut total = self.ring.len() as u32;
+        if quads {
+            ring_offsets.extend(self.offsets[1..].iter().map(|&o| total + o));
+            total += nh as u32;
+        }
+        for pair in &self.edge_half_edges {
+            total += per_face * if pair[1] == INVALID { 1 } else { 2 };
+            ring_offsets.push(total);
+        }
+        let mut ring = Vec::with_capacity(total as usize);
+        let vertex_point_ring = |&p: &u32| 4 * p;
+        let face_point_ring = |p: u32| 4 * p + 2;
+        let edge_point_fan = |e: usize| {
+            let (fan, n) = edge_point_ring(e);
+            fan.into_iter().take(n)
+        };
+        if parallel {
+            ring.par_extend(self.ring.par_iter().map(vertex_point_ring));
+            if quads {
+                ring.par_extend((0..nh as u32).into_par_iter().map(face_point_ring));
+            }
+            ring.par_extend((0..ne).into_par_iter().flat_map_iter(edge_point_fan));
+        } else {
+            ring.extend(self.ring.iter().map(vertex_point_ring));
+            if quads {
+                ring.extend((0..nh as u32).map(face_point_ring));
+            }
+            ring.extend((0..ne).flat_map(edge_point_fan));
+        }
+        debug_assert_eq!(ring.len(), total as usize);
+
+        let mut boundary_vertex = self.boundary_vertex.clone();
+        boundary_vertex.resize(edge_point_base as usize, false);
+        boundary_vertex.extend(self.edge_half_edges.iter().map(|p| p[1] == INVALID));
+        let mut edge_ring_offsets = Vec::with_capacity(child_vertex_count + 1);
+        edge_ring_offsets.push(0u32);
+        let mut total = 0;
+        for v in 0..child_vertex_count {
+            total += ring_offsets[v + 1] - ring_offsets[v] + u32::from(boundary_vertex[v]);
+            edge_ring_offsets.push(total);
+        }
+        // The edge ring is the edges of the ring's half-edges, plus at a boundary vertex
+        // the edge of the incoming boundary half-edge: gather through one index list.
+        let ring_half_edges: std::borrow::Cow<[u32]> = if total as usize == ring.len() {
+            ring.as_slice().into()
+        } else {
+            let mut list = Vec::with_capacity(total as usize);
+            let mut copied = 0;
+            for v in (0..child_vertex_count).filter(|&v| boundary_vertex[v]) {
+                let end = ring_offsets[v + 1] as usize;
+                list.extend_from_slice(&ring[copied..end]);
+                list.push(prev_in_face(ring[end - 1] as usize) as u32);
+                copied = end;
+            }
+            list.extend_from_slice(&ring[copied..]);
+            list.into()
+        };
+        let edge_of = |&h: &u32| half_edges[h as usize].edge;
+        let (edge_ring, indices) = if parallel {
+            (
+                ring_half_edges.par_iter().map(edge_of).collect(),
+                half_edges.par_iter().map(|h| h.origin).collect(),
+            )
+        } else {
+            (
+                ring_half_edges.iter().map(edge_of).collect(),
+                half_edges.iter().map(|h| h.origin).collect(),
+            )
+        };
+        let child_face_count = half_edges.len() / face_size;
+        Topology {
+            vertex_count: child_vertex_count,
+            offsets: (0..=child_face_count as u32)
+                .map(|c| face_size as u32 * c)
+                .collect(),
+            indices,
+            half_edges,
+            edges,
+            edge_half_edges,
+            ring_offsets,
+            ring,
+            edge_ring_offsets,
+            edge_ring,
+            boundary_vertex,
+        }
+    }
+
+    /// The child half-edges covering the first and the second half of half-edge `h` in
+    /// [`Topology::split`]`(split)`.
+    pub fn split_half_edges(&self, split: FaceSplit, h: u32) -> [u32; 2] {
+        match split {
+            FaceSplit::Quads => [4 * h, 4 * self.next(h) + 3],
+            FaceSplit::Triangles => {
+                let (f, i) = (h / 3, (h % 3) as usize);
+                [12 * f + TRI_FIRST_HALF[i], 12 * f + TRI_SECOND_HALF[i]]
+            }
+        }
+    }
+
     pub fn vertex_count(&self) -> usize {
         self.vertex_count
     }
@@ -448,4 +752,168 @@ pub struct Features {
 
 fn half_edges_face(half_edges: &[HalfEdge], h: u32) -> u32 {
     half_edges[h as usize].face
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The child faces of one uniform split, written out from the numbering convention of
+    /// `subdiv/level.rs` (independently of `Topology::split`).
+    fn child_faces(t: &Topology, split: FaceSplit) -> (usize, Vec<u32>, Vec<u32>) {
+        let (nv, nf) = (t.vertex_count() as u32, t.face_count() as u32);
+        let edge_point = |e: u32| match split {
+            FaceSplit::Quads => nv + nf + e,
+            FaceSplit::Triangles => nv + e,
+        };
+        let mut offsets = vec![0u32];
+        let mut indices = Vec::new();
+        for f in 0..t.face_count() {
+            let v = t.face(f);
+            let e: Vec<u32> = t.face_edges(f).map(edge_point).collect();
+            let n = v.len();
+            let children: Vec<Vec<u32>> = match split {
+                FaceSplit::Quads => (0..n)
+                    .map(|i| vec![v[i], e[i], nv + f as u32, e[(i + n - 1) % n]])
+                    .collect(),
+                FaceSplit::Triangles => vec![
+                    vec![v[0], e[0], e[2]],
+                    vec![e[0], v[1], e[1]],
+                    vec![e[2], e[1], v[2]],
+                    vec![e[1], e[2], e[0]],
+                ],
+            };
+            for c in children {
+                indices.extend(c);
+                offsets.push(indices.len() as u32);
+            }
+        }
+        let count = t.vertex_count()
+            + t.edge_count()
+            + if split == FaceSplit::Quads {
+                t.face_count()
+            } else {
+                0
+            };
+        (count, offsets, indices)
+    }
+
+    /// `split` equals `build` of the same child faces, field by field; returns the child.
+    fn check_split(name: &str, t: &Topology, split: FaceSplit) -> Topology {
+        let fast = t.split_on(split, false);
+        assert_eq!(
+            fast,
+            t.split_on(split, true),
+            "{name}: serial and parallel split"
+        );
+        let (count, offsets, indices) = child_faces(t, split);
+        let built = Topology::build(name, count, offsets, indices).unwrap();
+        let what = |field: &str| format!("{name}, {split:?} split: {field}");
+        assert_eq!(
+            fast.vertex_count,
+            built.vertex_count,
+            "{}",
+            what("vertex count")
+        );
+        assert_eq!(fast.offsets, built.offsets, "{}", what("face offsets"));
+        assert_eq!(fast.indices, built.indices, "{}", what("face indices"));
+        assert_eq!(fast.half_edges, built.half_edges, "{}", what("half-edges"));
+        assert_eq!(fast.edges, built.edges, "{}", what("edges"));
+        assert_eq!(
+            fast.edge_half_edges,
+            built.edge_half_edges,
+            "{}",
+            what("edge half-edges")
+        );
+        assert_eq!(
+            fast.ring_offsets,
+            built.ring_offsets,
+            "{}",
+            what("ring offsets")
+        );
+        assert_eq!(fast.ring, built.ring, "{}", what("rings"));
+        assert_eq!(
+            fast.edge_ring_offsets,
+            built.edge_ring_offsets,
+            "{}",
+            what("edge ring offsets")
+        );
+        assert_eq!(fast.edge_ring, built.edge_ring, "{}", what("edge rings"));
+        assert_eq!(
+            fast.boundary_vertex,
+            built.boundary_vertex,
+            "{}",
+            what("boundary flags")
+        );
+        assert_eq!(fast, built);
+        fast
+    }
+
+    fn cages() -> Vec<(String, Topology)> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/cages");
+        let mut paths: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+            .collect();
+        paths.sort();
+        let mut out: Vec<(String, Topology)> = paths
+            .iter()
+            .map(|p| {
+                let (cage, _) = crate::mesh::obj::read_obj(p).unwrap();
+                (p.display().to_string(), Topology::new(&cage).unwrap())
+            })
+            .collect();
+        // Two isolated vertices (0 and 5) and a quad and a triangle sharing an edge.
+        let loose = Topology::build("loose", 7, vec![0, 4, 7], vec![1, 2, 3, 4, 4, 3, 6]);
+        out.push(("loose".into(), loose.unwrap()));
+        out
+    }
+
+    #[test]
+    fn quad_split_by_index_equals_build() {
+        let cages = cages();
+        // Boundaries, holes (an open box), triangles, n-gons, high valence, isolated
+        // vertices: all must be covered.
+        assert!(cages.len() >= 20);
+        for (name, t) in &cages {
+            let child = check_split(name, t, FaceSplit::Quads);
+            check_split(name, &child, FaceSplit::Quads);
+        }
+    }
+
+    #[test]
+    fn triangle_split_by_index_equals_build() {
+        let mut tested = 0;
+        for (name, t) in &cages() {
+            if (0..t.face_count()).all(|f| t.face_size(f) == 3) {
+                let child = check_split(name, t, FaceSplit::Triangles);
+                check_split(name, &child, FaceSplit::Triangles);
+                tested += 1;
+            }
+        }
+        // Icosahedra (closed and open), tetrahedron, triangle grids, triangle torus.
+        assert!(tested >= 6, "{tested} triangle cages");
+    }
+
+    #[test]
+    fn split_half_edges_cover_the_parent_edge() {
+        for (name, t) in &cages() {
+            for split in [FaceSplit::Quads, FaceSplit::Triangles] {
+                if split == FaceSplit::Triangles
+                    && !(0..t.face_count()).all(|f| t.face_size(f) == 3)
+                {
+                    continue;
+                }
+                let child = t.split(split);
+                for h in 0..t.half_edges().len() as u32 {
+                    let [a, b] = t.split_half_edges(split, h);
+                    let mid = child.dest(a);
+                    assert_eq!(child.half_edge(a).origin, t.half_edge(h).origin, "{name}");
+                    assert_eq!(child.half_edge(b).origin, mid, "{name}");
+                    assert_eq!(child.dest(b), t.dest(h), "{name}");
+                }
+            }
+        }
+    }
 }

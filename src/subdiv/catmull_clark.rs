@@ -2,13 +2,50 @@
 //! (1998), limit masks from the eigenstructure (Halstead, Kass, DeRose 1993) and crease
 //! cross-tangents of Biermann, Levin and Zorin (2000).
 
+use std::borrow::Cow;
 use std::f64::consts::PI;
 
 use super::level::Level;
 use super::rules::{ring_opposite_vertices, ring_vertices, Rules, Split};
+use super::sector;
 use super::stencil::Mask;
 
 pub struct CatmullClark;
+
+/// Smooth limit tangent weights of valence n: of ring edge end i and of the vertex
+/// diagonally across face i, in tangent k. They depend on the valence only, so they are
+/// tabulated for the usual valences (their cosines dominated the limit-point pass).
+struct TangentWeights {
+    edge: [Vec<f64>; 2],
+    diagonal: [Vec<f64>; 2],
+}
+
+impl TangentWeights {
+    fn new(n: usize) -> Self {
+        let mut weights = TangentWeights {
+            edge: [Vec::new(), Vec::new()],
+            diagonal: [Vec::new(), Vec::new()],
+        };
+        let theta = 2.0 * PI / n as f64;
+        // λ: the subdominant eigenvalue of the Catmull-Clark subdivision matrix.
+        let lambda = 5.0 / 16.0
+            + (theta.cos() + (theta / 2.0).cos() * (2.0 * (9.0 + theta.cos())).sqrt()) / 16.0;
+        let face_scale = 1.0 / (4.0 * lambda - 1.0);
+        for k in 0..2 {
+            // The second tangent is the first rotated one ring step counter-clockwise.
+            for i in 0..n {
+                let a = (i as f64 - k as f64) * theta;
+                weights.edge[k].push(4.0 * a.cos());
+                weights.diagonal[k].push(face_scale * (a.cos() + (a + theta).cos()));
+            }
+        }
+        weights
+    }
+}
+
+/// [`TangentWeights`] of valences 0..=32 (valence 2 has its own rule).
+static TANGENT_WEIGHTS: std::sync::LazyLock<Vec<TangentWeights>> =
+    std::sync::LazyLock::new(|| (0..=32).map(TangentWeights::new).collect());
 
 impl Rules for CatmullClark {
     fn split(&self) -> Split {
@@ -18,7 +55,7 @@ impl Rules for CatmullClark {
     fn smooth_edge_point(&self, level: &Level, e: u32, mask: &mut Mask) {
         let t = &level.topo;
         let [a, b] = t.edge_vertices(e);
-        let faces: Vec<u32> = t.edge_faces(e).collect();
+        let faces: smallvec::SmallVec<[u32; 2]> = t.edge_faces(e).collect();
         if faces.len() < 2 {
             // Only on the artificial rim of a local sub-mesh, where results are discarded.
             mask.extend([(a, 0.5), (b, 0.5)]);
@@ -53,41 +90,26 @@ impl Rules for CatmullClark {
     }
 
     fn smooth_limit(&self, level: &Level, v: u32, mask: &mut Mask) {
-        let n = level.topo.vertex_ring(v).len();
-        if n == 2 || level.topo.is_boundary_vertex(v) {
-            mask.push((v, 1.0));
-            return;
-        }
-        // (n² V + 4 Σe + Σd) / (n (n + 5)), d the vertices diagonally across each quad.
-        let nf = n as f64;
-        let d = 1.0 / (nf * (nf + 5.0));
-        mask.push((v, nf / (nf + 5.0)));
-        mask.extend(ring_vertices(level, v).into_iter().map(|e| (e, 4.0 * d)));
-        mask.extend(ring_opposite_vertices(level, v).into_iter().map(|o| (o, d)));
+        let (edges, diagonals) = (ring_vertices(level, v), ring_opposite_vertices(level, v));
+        limit_mask(level, v, &edges, &diagonals, mask);
     }
 
     fn smooth_tangents(&self, level: &Level, v: u32, t1: &mut Mask, t2: &mut Mask) {
-        let n = level.topo.vertex_ring(v).len();
-        let edges = ring_vertices(level, v);
-        let diagonals = ring_opposite_vertices(level, v);
-        if n == 2 {
-            t1.extend([(edges[0], 1.0), (v, -1.0)]);
-            t2.extend([(edges[1], 1.0), (v, -1.0)]);
-            return;
-        }
-        let theta = 2.0 * PI / n as f64;
-        // λ: the subdominant eigenvalue of the Catmull-Clark subdivision matrix.
-        let lambda = 5.0 / 16.0
-            + (theta.cos() + (theta / 2.0).cos() * (2.0 * (9.0 + theta.cos())).sqrt()) / 16.0;
-        let face_scale = 1.0 / (4.0 * lambda - 1.0);
-        for (k, mask) in [(0usize, &mut *t1), (1usize, &mut *t2)] {
-            // The second tangent is the first rotated one ring step counter-clockwise.
-            for i in 0..n {
-                let a = (i as f64 - k as f64) * theta;
-                mask.push((edges[i], 4.0 * a.cos()));
-                mask.push((diagonals[i], face_scale * (a.cos() + (a + theta).cos())));
-            }
-        }
+        let (edges, diagonals) = (ring_vertices(level, v), ring_opposite_vertices(level, v));
+        tangent_masks(level, v, &edges, &diagonals, t1, t2);
+    }
+
+    fn smooth_limit_frame(
+        &self,
+        level: &Level,
+        v: u32,
+        mask: &mut Mask,
+        t1: &mut Mask,
+        t2: &mut Mask,
+    ) {
+        let (edges, diagonals) = (ring_vertices(level, v), ring_opposite_vertices(level, v));
+        limit_mask(level, v, &edges, &diagonals, mask);
+        tangent_masks(level, v, &edges, &diagonals, t1, t2);
     }
 
     fn crease_cross_tangent(&self, level: &Level, v: u32, lead: usize, trail: usize, t: &mut Mask) {
@@ -99,29 +121,174 @@ impl Rules for CatmullClark {
         let span = (trail + n_edges - lead) % n_edges;
         let edge = |i: usize| edges[(lead + i) % n_edges];
         let face = |i: usize| diagonals[(lead + i) % n_edges.max(n_faces)];
-        if span == 1 {
-            // A single face: the mean of the two crease edges.
-            t.extend([(v, -2.0), (edge(0), 1.0), (edge(1), 1.0)]);
-            return;
-        }
-        let k = span as f64;
-        let theta = PI / k;
-        let (c, s) = (theta.cos(), theta.sin());
-        let r = (c + 1.0) / s;
-        let denom = 1.0 / (k * (3.0 + c));
-        t.push((v, 4.0 * r * (c - 1.0) * denom));
-        t.push((edge(0), -r * (1.0 + 2.0 * c) * denom));
-        t.push((edge(span), -r * (1.0 + 2.0 * c) * denom));
-        for i in 1..span {
-            t.push((edge(i), 4.0 * (i as f64 * theta).sin() * denom));
-        }
-        for i in 0..span {
-            let w = (i as f64 * theta).sin() + ((i + 1) as f64 * theta).sin();
-            t.push((face(i), w * denom));
-        }
+        let w = sector_cross_tangent(span);
+        t.push((v, w[0]));
+        t.extend((0..=span).map(|i| (edge(i), w[1 + i])));
+        t.extend((0..span).map(|i| (face(i), w[span + 2 + i])));
     }
 
     fn limit_needs_quads(&self) -> bool {
         true
+    }
+}
+
+/// The limit mask of a smooth vertex from its ring (edge ends and quad diagonals).
+fn limit_mask(level: &Level, v: u32, edges: &[u32], diagonals: &[u32], mask: &mut Mask) {
+    let n = level.topo.vertex_ring(v).len();
+    if n == 2 || level.topo.is_boundary_vertex(v) {
+        mask.push((v, 1.0));
+        return;
+    }
+    // (n² V + 4 Σe + Σd) / (n (n + 5)), d the vertices diagonally across each quad.
+    let nf = n as f64;
+    let d = 1.0 / (nf * (nf + 5.0));
+    mask.push((v, nf / (nf + 5.0)));
+    mask.extend(edges.iter().map(|&e| (e, 4.0 * d)));
+    mask.extend(diagonals.iter().map(|&o| (o, d)));
+}
+
+/// The two limit tangent masks of a smooth vertex from its ring.
+fn tangent_masks(
+    level: &Level,
+    v: u32,
+    edges: &[u32],
+    diagonals: &[u32],
+    t1: &mut Mask,
+    t2: &mut Mask,
+) {
+    let n = level.topo.vertex_ring(v).len();
+    if n == 2 {
+        t1.extend([(edges[0], 1.0), (v, -1.0)]);
+        t2.extend([(edges[1], 1.0), (v, -1.0)]);
+        return;
+    }
+    let computed;
+    let weights = match TANGENT_WEIGHTS.get(n) {
+        Some(w) => w,
+        None => {
+            computed = TangentWeights::new(n);
+            &computed
+        }
+    };
+    for (k, mask) in [(0usize, &mut *t1), (1usize, &mut *t2)] {
+        for i in 0..n {
+            mask.push((edges[i], weights.edge[k][i]));
+            mask.push((diagonals[i], weights.diagonal[k][i]));
+        }
+    }
+}
+
+/// The cross-tangent mask of a Catmull-Clark crease sector of `k` quads, over the
+/// sector's one ring ordered (vertex, edge ends e₀…e_k, face diagonals d₀…d_{k−1}), e₀
+/// and e_k on the crease: the eigenvector of the sector's own subdivision matrix (see
+/// [`sector`]). Biermann, Levin and Zorin's closed-form mask (OpenSubdiv's `Sdc` crease
+/// tangent), the starting vector, is the eigenvector only of their modified rules: under
+/// the standard rules it is exact for k = 2 but off by up to half a degree for k = 3, 4
+/// (measured against OpenSubdiv Bfr, tests/tess_subdiv_osd.rs).
+fn sector_cross_tangent(k: usize) -> Cow<'static, [f64]> {
+    static MASKS: sector::Cache = sector::Cache::new();
+    MASKS.get(k, || {
+        sector::cross_tangent(&sector_subdivision_matrix(k), &biermann_cross_tangent(k))
+    })
+}
+
+/// The subdivision matrix of a crease sector of `k` quads, in [`sector_cross_tangent`]'s
+/// order: crease vertex ¾–⅛–⅛, crease edges halved, smooth edge and face points.
+fn sector_subdivision_matrix(k: usize) -> sector::Matrix {
+    let edge = |i: usize| 1 + i;
+    let diagonal = |i: usize| k + 2 + i;
+    let mirror = (0..2 * k + 2)
+        .map(|j| match j {
+            0 => 0,
+            j if j <= k + 1 => k + 2 - j,
+            j => 3 * k + 3 - j,
+        })
+        .collect();
+    let mut s = sector::Matrix::new(2 * k + 2, edge(k), mirror);
+    // Face points F_i = (v + e_i + d_i + e_{i+1}) / 4.
+    let face_point = |i: usize| {
+        [
+            (0, 0.25),
+            (edge(i), 0.25),
+            (diagonal(i), 0.25),
+            (edge(i + 1), 0.25),
+        ]
+    };
+    for i in 0..k {
+        for (col, w) in face_point(i) {
+            s.add(diagonal(i), col, w);
+        }
+    }
+    // Smooth edge points (v + e_i + F_{i−1} + F_i) / 4.
+    for i in 1..k {
+        s.add(edge(i), 0, 0.25);
+        s.add(edge(i), edge(i), 0.25);
+        for (col, w) in face_point(i - 1).into_iter().chain(face_point(i)) {
+            s.add(edge(i), col, 0.25 * w);
+        }
+    }
+    s
+}
+
+/// Biermann, Levin and Zorin's cross-tangent mask for a crease sector of `k` quads.
+fn biermann_cross_tangent(k: usize) -> Vec<f64> {
+    let mut w = vec![0.0; 2 * k + 2];
+    if k == 1 {
+        // A single face: the mean of the two crease edges.
+        w[0] = -2.0;
+        w[1] = 1.0;
+        w[2] = 1.0;
+        return w;
+    }
+    let kf = k as f64;
+    let theta = PI / kf;
+    let (c, s) = (theta.cos(), theta.sin());
+    let r = (c + 1.0) / s;
+    let denom = 1.0 / (kf * (3.0 + c));
+    w[0] = 4.0 * r * (c - 1.0) * denom;
+    w[1] = -r * (1.0 + 2.0 * c) * denom;
+    w[1 + k] = -r * (1.0 + 2.0 * c) * denom;
+    for i in 1..k {
+        w[1 + i] = 4.0 * (i as f64 * theta).sin() * denom;
+    }
+    for i in 0..k {
+        w[k + 2 + i] = ((i as f64 * theta).sin() + ((i + 1) as f64 * theta).sin()) * denom;
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sector_masks_are_left_eigenvectors() {
+        for k in 1..=12 {
+            let s = sector_subdivision_matrix(k);
+            let l = sector_cross_tangent(k);
+            let (lambda, residual) = s.rayleigh(&l);
+            assert!(residual < 1e-12, "k = {k}: residual {residual}");
+            assert!(lambda > 0.0 && lambda < 1.0, "k = {k}: λ = {lambda}");
+        }
+    }
+
+    #[test]
+    fn regular_sector_mask_is_the_b_spline_cross_tangent() {
+        // Two quads: the regular boundary, where Biermann's mask is exact and λ = ½.
+        let l = sector_cross_tangent(2);
+        let b = biermann_cross_tangent(2);
+        for (a, e) in l.iter().zip(&b) {
+            assert!((a - e).abs() < 1e-12, "{l:?} vs {b:?}");
+        }
+        let (lambda, _) = sector_subdivision_matrix(2).rayleigh(&l);
+        assert!((lambda - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn irregular_sector_masks_differ_from_biermann() {
+        // Why the eigenvector is computed: under the standard rules Biermann's mask is not
+        // an eigenvector for k = 3.
+        let (_, residual) = sector_subdivision_matrix(3).rayleigh(&biermann_cross_tangent(3));
+        assert!(residual > 1e-4, "residual {residual}");
     }
 }

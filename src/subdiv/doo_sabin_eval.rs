@@ -18,12 +18,22 @@
 //! The star of a valence-4 vertex determines its children's stars, so the refinement
 //! needs no topology: a node is four polygons of positions.
 //!
-//! Sharp features (creases, boundaries, corners) are not handled here: [`evaluate`]
-//! returns `None` for corners whose star touches one, and the caller falls back.
+//! Next to infinitely sharp creases, boundaries and corner vertices (the second half of
+//! this file; docs/tessellation.md, "Doo-Sabin next to sharp features") a face is
+//! covered by the level-1 nodes of its smooth corners, whose patch corners are the limit
+//! points their faces converge to (centroid, sharp-edge midpoint or corner vertex); they
+//! are refined with the crease rules on a topology-free star until no feature is left.
+//! Where that does not cover a face (semi-sharp features, darts, one-face sectors, crease
+//! sectors of three or more faces) [`evaluate`] returns `None` and the caller falls back;
+//! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
+//! feature: they refine like any face and are only left out of the output.
+
+use std::cell::RefCell;
+use std::rc::Rc;
 
 use glam::{DMat2, DVec2, DVec3};
 
-use super::doo_sabin::{corner_weight, face_limit};
+use super::doo_sabin::{child_vertices, corner_weight, face_limit, ChildVertex, FaceOrigin};
 use super::surface::SubdivSurface;
 use crate::mesh::INVALID;
 use crate::subdiv::crease::Rule;
@@ -42,6 +52,11 @@ type Star = Vec<Vec<DVec3>>;
 /// The smooth Doo–Sabin point of corner `t` of a polygon.
 fn corner_point(face: &[DVec3], t: usize) -> DVec3 {
     let n = face.len();
+    if n == 4 {
+        // 9/16, 3/16, 1/16, 3/16 (the general weights at n = 4, as exact binary fractions).
+        let at = |k: usize| face[(t + k) & 3];
+        return (at(0) * 9.0 + (at(1) + at(3)) * 3.0 + at(2)) * (1.0 / 16.0);
+    }
     (0..n)
         .map(|k| face[(t + k) % n] * corner_weight(n, k))
         .sum()
@@ -151,11 +166,15 @@ fn centroid(face: &[DVec3]) -> DVec3 {
 }
 
 /// Position, local ∂u, ∂v, and the exact normal where one is known, on a node.
-fn eval_node(mut star: Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec3, Option<DVec3>) {
+fn eval_node(root: &Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec3, Option<DVec3>) {
     // d(node uv)/d(start uv).
     let mut jac = DMat2::IDENTITY;
+    // The current node once below `root` (the root itself is borrowed, often from the
+    // per-thread memo).
+    let mut owned: Option<Star> = None;
     for d in depth..=MAX_DEPTH {
-        if let Some(grid) = regular_grid(&star) {
+        let star = owned.as_ref().unwrap_or(root);
+        if let Some(grid) = regular_grid(star) {
             let (p, pu, pv) = eval_biquadratic(&grid, uv);
             let (du, dv) = to_start(pu, pv, jac);
             return (p, du, dv, None);
@@ -168,8 +187,8 @@ fn eval_node(mut star: Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec
                 let h = 1.0 / 64.0;
                 let inward = DVec2::splat(0.5) - CORNERS[k];
                 let (sx, sy) = (inward.x.signum(), inward.y.signum());
-                let pu = eval_node(star.clone(), uv + DVec2::new(sx * h, 0.0), d).0;
-                let pv = eval_node(star.clone(), uv + DVec2::new(0.0, sy * h), d).0;
+                let pu = eval_node(star, uv + DVec2::new(sx * h, 0.0), d).0;
+                let pv = eval_node(star, uv + DVec2::new(0.0, sy * h), d).0;
                 let (du, dv) =
                     to_start((pu - position) * (sx / h), (pv - position) * (sy / h), jac);
                 return (position, du, dv, normal.is_finite().then_some(normal));
@@ -179,11 +198,13 @@ fn eval_node(mut star: Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec
             break;
         }
         let (k, child_uv, step) = pick_quadrant(uv);
-        star = child_star(&star, k);
+        let child = child_star(star, k);
+        owned = Some(child);
         uv = child_uv;
         jac = step * jac;
     }
     // Bilinear between the corner limit points (centroids) of a tiny node.
+    let star = owned.as_ref().unwrap_or(root);
     let c: Vec<DVec3> = star.iter().map(|f| centroid(f)).collect();
     let (u, v) = (uv.x, uv.y);
     let p =
@@ -248,6 +269,39 @@ fn smooth_cage_star(surface: &SubdivSurface, face: usize, corner: usize) -> Opti
     Some(star)
 }
 
+/// The level-1 node of corner `corner` of `face` (`None` where its cage star is not
+/// smooth), memoized per thread: a tessellation evaluates a patch's samples in a row.
+fn level_one_node(surface: &SubdivSurface, face: usize, corner: usize) -> Option<Rc<Star>> {
+    type Memo = Option<((u64, usize, usize), Option<Rc<Star>>)>;
+    thread_local! {
+        static LAST: RefCell<Memo> = const { RefCell::new(None) };
+    }
+    let key = (surface.id(), face, corner);
+    if let Some(node) = LAST.with(|l| {
+        l.borrow()
+            .as_ref()
+            .filter(|(k, _)| *k == key)
+            .map(|(_, n)| n.clone())
+    }) {
+        return node;
+    }
+    let node = smooth_cage_star(surface, face, corner).map(|star| Rc::new(child_star(&star, 0)));
+    LAST.with(|l| *l.borrow_mut() = Some((key, node.clone())));
+    node
+}
+
+/// True when every corner of every non-hole face has a smooth cage star, so that
+/// [`evaluate`] is exact on the whole surface (docs/tessellation.md, "Doo-Sabin
+/// parameterization").
+pub fn exact_everywhere(surface: &SubdivSurface) -> bool {
+    let level = surface.base_level();
+    (0..level.topo.face_count()).all(|f| {
+        level.hole[f]
+            || (0..level.topo.face_size(f)).all(|i| smooth_cage_star(surface, f, i).is_some())
+            || feature_nodes(surface, f).is_some()
+    })
+}
+
 /// The Doo–Sabin limit surface at (face, subface, uv), or `None` where the corner's
 /// neighbourhood has sharp features (see the module docs).
 pub fn evaluate(
@@ -270,9 +324,565 @@ pub fn evaluate(
             DMat2::IDENTITY,
         )
     };
-    let cage_star = smooth_cage_star(surface, face, corner)?;
-    let node = child_star(&cage_star, 0);
-    let (p, pu, pv, normal) = eval_node(node, sub_uv, 1);
+    let Some(node) = level_one_node(surface, face, corner) else {
+        return evaluate_feature(surface, face, subface, uv);
+    };
+    let (p, pu, pv, normal) = eval_node(&node, sub_uv, 1);
+    let (du, dv) = to_start(pu, pv, jac);
+    let normal = normal
+        .or_else(|| du.cross(dv).try_normalize())
+        .unwrap_or(DVec3::NAN);
+    Some(LimitSample {
+        position: p.as_vec3(),
+        du: du.as_vec3(),
+        dv: dv.as_vec3(),
+        normal: normal.as_vec3(),
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Next to infinitely sharp creases, boundaries and corner vertices (docs/tessellation.md,
+// "Doo-Sabin next to sharp features").
+
+/// A face of a node's star next to sharp features: positions in face order from the node
+/// vertex, which of them are corner vertices (pinned: a single child at the vertex), and
+/// which edges (i → i + 1) are infinitely sharp.
+#[derive(Clone, Debug)]
+struct FeatureFace {
+    p: Vec<DVec3>,
+    pinned: Vec<bool>,
+    sharp: Vec<bool>,
+}
+
+/// The four faces of a node (layout as [`Star`]).
+type FeatureStar = Vec<FeatureFace>;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum CornerKind {
+    Smooth,
+    Crease,
+    Pinned,
+}
+
+/// The child of corner `t` of `g` (`doo_sabin::refine`'s rules): the corner vertex itself,
+/// the crease point of its one sharp edge (Chaikin's ¾–¼, or the midpoint when the far
+/// end is a corner vertex), or the smooth corner point. `None` where both of the corner's
+/// edges are sharp (a one-face sector: two children).
+fn feature_corner(g: &FeatureFace, t: usize) -> Option<(DVec3, CornerKind)> {
+    let n = g.p.len();
+    if g.pinned[t] {
+        return Some((g.p[t], CornerKind::Pinned));
+    }
+    let (lead, trail) = (g.sharp[t], g.sharp[(t + n - 1) % n]);
+    let along = |w: usize| {
+        if g.pinned[w] {
+            (g.p[t] + g.p[w]) * 0.5
+        } else {
+            g.p[t] * 0.75 + g.p[w] * 0.25
+        }
+    };
+    match (lead, trail) {
+        (false, false) => Some((corner_point(&g.p, t), CornerKind::Smooth)),
+        (true, false) => Some((along((t + 1) % n), CornerKind::Crease)),
+        (false, true) => Some((along((t + n - 1) % n), CornerKind::Crease)),
+        (true, true) => None,
+    }
+}
+
+/// A child face from its corners (cyclic) and the sharpness of the edge after each;
+/// repeated corner vertices (a corner vertex's faces collapse onto it) are merged.
+fn feature_face(points: &[(DVec3, CornerKind)], sharp: &[bool]) -> FeatureFace {
+    let mut face = FeatureFace {
+        p: Vec::with_capacity(points.len()),
+        pinned: Vec::with_capacity(points.len()),
+        sharp: Vec::with_capacity(points.len()),
+    };
+    for (&(p, kind), &s) in points.iter().zip(sharp) {
+        if face.p.last() == Some(&p) {
+            *face.sharp.last_mut().expect("a previous edge") = s;
+            continue;
+        }
+        face.p.push(p);
+        face.pinned.push(kind == CornerKind::Pinned);
+        face.sharp.push(s);
+    }
+    while face.p.len() > 1 && face.p.first() == face.p.last() {
+        face.p.pop();
+        face.pinned.pop();
+        let s = face.sharp.pop().expect("an edge per corner");
+        *face.sharp.last_mut().expect("a previous edge") = s;
+    }
+    face
+}
+
+/// The V-edge at a far vertex between two of its corner children is a chord (sharp)
+/// exactly when both are crease points (of its two sharp edges).
+fn is_chord(a: (DVec3, CornerKind), b: (DVec3, CornerKind)) -> bool {
+    a.1 == CornerKind::Crease && b.1 == CornerKind::Crease && a.0 != b.0
+}
+
+/// [`child_star`] next to sharp features: the star of the child of the node vertex in
+/// face `k` (its corners there are smooth: a node vertex has no sharp edge).
+fn feature_child(star: &FeatureStar, k: usize) -> Option<FeatureStar> {
+    let x = &star[k];
+    let before = &star[(k + 3) % 4];
+    let after = &star[(k + 1) % 4];
+    let smooth = |f: &FeatureFace| (corner_point(&f.p, 0), CornerKind::Smooth);
+    let c = smooth(x);
+    let v_face = feature_face(
+        &(0..4)
+            .map(|j| smooth(&star[(k + j) % 4]))
+            .collect::<Vec<_>>(),
+        &[false; 4],
+    );
+    let (b_far, x_far) = (
+        feature_corner(before, before.p.len() - 1)?,
+        feature_corner(x, 1)?,
+    );
+    let e_lead = feature_face(
+        &[c, smooth(before), b_far, x_far],
+        &[false, false, is_chord(b_far, x_far), false],
+    );
+    let corners: Vec<(DVec3, CornerKind)> = (0..x.p.len())
+        .map(|t| feature_corner(x, t))
+        .collect::<Option<_>>()?;
+    let f_face = feature_face(&corners, &x.sharp);
+    let (x_last, a_far) = (corners[x.p.len() - 1], feature_corner(after, 1)?);
+    let e_trail = feature_face(
+        &[c, x_last, a_far, smooth(after)],
+        &[false, is_chord(x_last, a_far), false, false],
+    );
+    Some(vec![v_face, e_lead, f_face, e_trail])
+}
+
+/// The limit point a face of a node stands for (a patch corner), where its F-faces
+/// converge to one: the centroid of a face without sharp edges or corner vertices (it is
+/// invariant); the midpoint of the one sharp edge of a face (the edge's children keep
+/// it, the other corners approach the crease); the corner vertex of a face whose sharp
+/// edges all end there (its row is absorbing). Other faces never shrink to a point.
+fn feature_anchor(g: &FeatureFace) -> Option<DVec3> {
+    let n = g.p.len();
+    let sharp: Vec<usize> = (0..n).filter(|&i| g.sharp[i]).collect();
+    let pinned: Vec<usize> = (0..n).filter(|&i| g.pinned[i]).collect();
+    match (sharp.len(), pinned.as_slice()) {
+        (0, []) => Some(centroid(&g.p)),
+        (1, []) => Some((g.p[sharp[0]] + g.p[(sharp[0] + 1) % n]) * 0.5),
+        (_, &[c]) => sharp
+            .iter()
+            .all(|&i| i == c || (i + 1) % n == c)
+            .then_some(g.p[c]),
+        _ => None,
+    }
+}
+
+fn is_smooth_star(star: &FeatureStar) -> bool {
+    star.iter()
+        .all(|f| !f.sharp.iter().any(|&s| s) && !f.pinned.iter().any(|&p| p))
+}
+
+/// Whether every face of the node has an anchor and none has a corner with two sharp
+/// edges (then every descendant node has the same properties).
+fn feature_star_supported(star: &FeatureStar) -> bool {
+    star.iter().all(|f| {
+        feature_anchor(f).is_some() && (0..f.p.len()).all(|t| feature_corner(f, t).is_some())
+    })
+}
+
+/// Position, ∂u, ∂v (node parameter) and exact normal on a node next to features: refine
+/// into the quadrant holding `uv` until the star has no feature left (then the smooth
+/// evaluation takes over), or to [`MAX_DEPTH`], where the point is interpolated between
+/// the node's four anchors (exact at them; along a crease the node is then 2⁻²⁴ long).
+fn eval_feature(root: &FeatureStar, mut uv: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    let mut jac = DMat2::IDENTITY;
+    let mut owned: Option<FeatureStar> = None;
+    for d in 1..=MAX_DEPTH {
+        let star = owned.as_ref().unwrap_or(root);
+        if is_smooth_star(star) {
+            let plain: Star = star.iter().map(|f| f.p.clone()).collect();
+            let (p, pu, pv, normal) = eval_node(&plain, uv, d);
+            let (du, dv) = to_start(pu, pv, jac);
+            return Some((p, du, dv, normal));
+        }
+        if d == MAX_DEPTH {
+            break;
+        }
+        let (k, child_uv, step) = pick_quadrant(uv);
+        let child = feature_child(star, k)?;
+        owned = Some(child);
+        uv = child_uv;
+        jac = step * jac;
+    }
+    let star = owned.as_ref().unwrap_or(root);
+    let c: Vec<DVec3> = star.iter().map(feature_anchor).collect::<Option<_>>()?;
+    let (u, v) = (uv.x, uv.y);
+    let p =
+        c[0] * (1.0 - u) * (1.0 - v) + c[1] * u * (1.0 - v) + c[2] * u * v + c[3] * (1.0 - u) * v;
+    let pu = (c[1] - c[0]) * (1.0 - v) + (c[2] - c[3]) * v;
+    let pv = (c[3] - c[0]) * (1.0 - u) + (c[2] - c[1]) * u;
+    let (du, dv) = to_start(pu, pv, jac);
+    Some((p, du, dv, None))
+}
+
+/// The level-1 refinement of a cage, with what each child vertex and face comes from.
+struct LevelOne {
+    level: super::level::Level,
+    positions: Vec<DVec3>,
+    origins: Vec<FaceOrigin>,
+    kinds: Vec<ChildVertex>,
+    /// Child vertex of each smooth corner (cage half-edge), else `u32::MAX`.
+    corner_child: Vec<u32>,
+}
+
+fn level_one(surface: &SubdivSurface) -> Rc<LevelOne> {
+    thread_local! {
+        static LAST: RefCell<Option<(u64, Rc<LevelOne>)>> = const { RefCell::new(None) };
+    }
+    if let Some(one) = LAST.with(|l| {
+        l.borrow()
+            .as_ref()
+            .filter(|(id, _)| *id == surface.id())
+            .map(|(_, o)| o.clone())
+    }) {
+        return one;
+    }
+    let base = surface.base_level();
+    let (level, stencils, origins) =
+        super::doo_sabin::refine_traced(base, surface.crease_method(), &surface.cage().source)
+            .expect("the refinement of a valid level is valid");
+    let positions = stencils.apply(surface.base_positions());
+    let kinds = child_vertices(base);
+    let mut corner_child = vec![u32::MAX; base.topo.half_edges().len()];
+    for (i, k) in kinds.iter().enumerate() {
+        if let ChildVertex::Corner { half_edge } = *k {
+            corner_child[half_edge as usize] = i as u32;
+        }
+    }
+    let one = Rc::new(LevelOne {
+        level,
+        positions,
+        origins,
+        kinds,
+        corner_child,
+    });
+    LAST.with(|l| *l.borrow_mut() = Some((surface.id(), one.clone())));
+    one
+}
+
+/// A level-1 node of a cage face next to features, and the quadrilateral of the face's
+/// chart it covers, corners in node order (bilinear in the node's (s, t)). The chart of
+/// a quad is its (u, v); that of another face the regular polygon with vertex i at
+/// angle 2πi/n, each sub-face mapped bilinearly onto its kite (vertex i, midpoint of
+/// edge i, centre, midpoint of edge i − 1).
+#[derive(Clone, Debug)]
+struct FeatureNode {
+    star: FeatureStar,
+    q: [DVec2; 4],
+}
+
+impl FeatureNode {
+    fn at(&self, st: DVec2) -> DVec2 {
+        let q = &self.q;
+        q[0] * ((1.0 - st.x) * (1.0 - st.y))
+            + q[1] * (st.x * (1.0 - st.y))
+            + q[2] * (st.x * st.y)
+            + q[3] * ((1.0 - st.x) * st.y)
+    }
+    /// d(chart)/d(s, t).
+    fn jacobian(&self, st: DVec2) -> DMat2 {
+        let q = &self.q;
+        DMat2::from_cols(
+            (q[1] - q[0]) * (1.0 - st.y) + (q[2] - q[3]) * st.y,
+            (q[3] - q[0]) * (1.0 - st.x) + (q[2] - q[1]) * st.x,
+        )
+    }
+    /// The node parameter of chart point `x`, if the node holds it (Newton's method on
+    /// the bilinear map: one step where the quadrilateral is a parallelogram).
+    fn locate(&self, x: DVec2) -> Option<DVec2> {
+        let mut st = DVec2::splat(0.5);
+        for _ in 0..32 {
+            let j = self.jacobian(st);
+            if j.determinant().abs() < 1e-300 {
+                return None;
+            }
+            let step = j.inverse() * (self.at(st) - x);
+            st -= step;
+            if step.length() < 1e-15 {
+                break;
+            }
+        }
+        let inside = (-1e-9..=1.0 + 1e-9).contains(&st.x) && (-1e-9..=1.0 + 1e-9).contains(&st.y);
+        inside.then(|| st.clamp(DVec2::ZERO, DVec2::ONE))
+    }
+}
+
+/// Vertex `i` of an n-gon's chart ([`FeatureNode`]).
+fn chart_vertex(n: usize, i: usize) -> DVec2 {
+    if n == 4 {
+        CORNERS[i]
+    } else {
+        let a = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+        DVec2::new(a.cos(), a.sin())
+    }
+}
+
+/// Sub-face `sub` of an n-gon in its chart: the point at `uv` and d(chart)/d(uv).
+fn sub_face_chart(n: usize, sub: usize, uv: DVec2) -> (DVec2, DMat2) {
+    let p = chart_vertex(n, sub);
+    let m = (p + chart_vertex(n, (sub + 1) % n)) * 0.5;
+    let o = DVec2::ZERO;
+    let w = (p + chart_vertex(n, (sub + n - 1) % n)) * 0.5;
+    let (u, v) = (uv.x, uv.y);
+    let x = p * ((1.0 - u) * (1.0 - v)) + m * (u * (1.0 - v)) + o * (u * v) + w * ((1.0 - u) * v);
+    let j = DMat2::from_cols(
+        (m - p) * (1.0 - v) + (o - w) * v,
+        (w - p) * (1.0 - u) + (o - m) * u,
+    );
+    (x, j)
+}
+
+/// The level-1 nodes of quad `face` next to sharp features, if their anchors' parameters
+/// tile the face with rectangles (see docs/tessellation.md); `None` where they do not
+/// (non-quads, semi-sharp features, darts, one-face sectors).
+fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode>> {
+    let base = surface.base_level();
+    let t0 = &base.topo;
+    if !features_supported(surface) {
+        return None;
+    }
+    let one = level_one(surface);
+    let (l1, t1) = (&one.level, &one.level.topo);
+    let cage_face = t0.face(face);
+    let n_face = cage_face.len();
+    let edges: Vec<u32> = t0.face_edges(face).collect();
+    let vertex_uv = |v: u32| {
+        cage_face
+            .iter()
+            .position(|&x| x == v)
+            .map(|i| chart_vertex(n_face, i))
+    };
+    let edge_uv = |e: u32| {
+        edges
+            .iter()
+            .position(|&x| x == e)
+            .map(|i| (chart_vertex(n_face, i) + chart_vertex(n_face, (i + 1) % n_face)) * 0.5)
+    };
+    let centre = if n_face == 4 {
+        DVec2::splat(0.5)
+    } else {
+        DVec2::ZERO
+    };
+    let mut nodes = Vec::new();
+    let mut area = 0.0;
+    for h0 in t0.face_half_edges(face) {
+        let y = one.corner_child[h0 as usize];
+        if y == u32::MAX {
+            continue;
+        }
+        // The ring of y from its F-face of `face`, across the edge entering y each time:
+        // F, E_trail, V, E_lead; the node layout starts at V.
+        let f_face = (0..t1.face_count()).find(|&g| {
+            one.origins[g] == FaceOrigin::Face(face as u32) && t1.face(g).contains(&y)
+        })?;
+        let mut h = t1
+            .face_half_edges(f_face)
+            .find(|&h| t1.half_edge(h).origin == y)?;
+        let mut walked = Vec::new();
+        for _ in 0..4 {
+            walked.push(t1.half_edge(h).face as usize);
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+        }
+        if t1.half_edge(h).face as usize != f_face {
+            return None;
+        }
+        let ring = [walked[2], walked[3], walked[0], walked[1]];
+        let mut star = Vec::with_capacity(4);
+        let mut params = Vec::with_capacity(4);
+        for g in ring {
+            let verts = t1.face(g);
+            let n = verts.len();
+            let start = verts.iter().position(|&v| v == y)?;
+            let order: Vec<u32> = (0..n).map(|k| verts[(start + k) % n]).collect();
+            let face_edges: Vec<u32> = t1.face_edges(g).collect();
+            let ff = FeatureFace {
+                p: order.iter().map(|&v| one.positions[v as usize]).collect(),
+                pinned: order
+                    .iter()
+                    .map(|&v| l1.rule[v as usize] == Rule::Corner)
+                    .collect(),
+                sharp: (0..n)
+                    .map(|k| l1.edge_sharpness[face_edges[(start + k) % n] as usize] > 0.0)
+                    .collect(),
+            };
+            // The parameter of the face's anchor in this face's chart.
+            let sharp_k: Vec<usize> = (0..n).filter(|&k| ff.sharp[k]).collect();
+            let pinned_k: Vec<usize> = (0..n).filter(|&k| ff.pinned[k]).collect();
+            let param = match (sharp_k.as_slice(), pinned_k.as_slice()) {
+                ([], []) => match one.origins[g] {
+                    FaceOrigin::Face(_) => Some(centre),
+                    FaceOrigin::Edge(e) => edge_uv(e),
+                    FaceOrigin::Vertex { vertex, .. } => vertex_uv(vertex),
+                },
+                (&[k], []) => {
+                    let (a, b) = (order[k], order[(k + 1) % n]);
+                    match (one.kinds[a as usize], one.kinds[b as usize]) {
+                        (
+                            ChildVertex::Crease { edge: ea, end: va },
+                            ChildVertex::Crease { edge: eb, end: vb },
+                        ) => {
+                            if ea == eb {
+                                edge_uv(ea)
+                            } else if va == vb {
+                                vertex_uv(va)
+                            } else {
+                                None
+                            }
+                        }
+                        _ => None,
+                    }
+                }
+                (_, &[k]) => match one.kinds[order[k] as usize] {
+                    ChildVertex::Pinned { vertex } => vertex_uv(vertex),
+                    _ => None,
+                },
+                _ => None,
+            }?;
+            star.push(ff);
+            params.push(param);
+        }
+        if !feature_star_supported(&star) {
+            return None;
+        }
+        let q = [params[0], params[1], params[2], params[3]];
+        // Quads: an axis-aligned rectangle; other faces: a convex quadrilateral.
+        let (axis_s, axis_t) = (q[1] - q[0], q[3] - q[0]);
+        let turns: Vec<f64> = (0..4)
+            .map(|k| (q[(k + 1) % 4] - q[k]).perp_dot(q[(k + 2) % 4] - q[(k + 1) % 4]))
+            .collect();
+        // Convex; a corner may sit on a straight side (a triangle's node whose F-face
+        // anchor is the midpoint of its sharp edge).
+        let bent = turns.iter().filter(|c| c.abs() > 1e-12).count();
+        let convex =
+            bent >= 3 && (turns.iter().all(|&c| c > -1e-12) || turns.iter().all(|&c| c < 1e-12));
+        let valid = if n_face == 4 {
+            (q[0] + q[2] - q[1] - q[3]).length() < 1e-12
+                && axis_s.x * axis_s.y == 0.0
+                && axis_t.x * axis_t.y == 0.0
+                && axis_s.perp_dot(axis_t).abs() > 1e-12
+        } else {
+            convex
+        };
+        if !valid {
+            return None;
+        }
+        let shoelace: f64 = (0..4).map(|k| q[k].perp_dot(q[(k + 1) % 4])).sum::<f64>() * 0.5;
+        area += shoelace.abs();
+        nodes.push(FeatureNode { star, q });
+    }
+    // The nodes tile the face: inside it, disjoint interiors (rectangles of a quad are
+    // checked pairwise; a polygon's convex quadrilaterals by their total area), total
+    // area that of the chart.
+    let bounds = |n: &FeatureNode| {
+        let lo = n.q.iter().fold(DVec2::INFINITY, |a, c| a.min(*c));
+        let hi = n.q.iter().fold(DVec2::NEG_INFINITY, |a, c| a.max(*c));
+        (lo, hi)
+    };
+    if n_face == 4 {
+        for (i, a) in nodes.iter().enumerate() {
+            let (lo, hi) = bounds(a);
+            if lo.min_element() < -1e-12 || hi.max_element() > 1.0 + 1e-12 {
+                return None;
+            }
+            for b in &nodes[i + 1..] {
+                let (lo2, hi2) = bounds(b);
+                let overlap = (hi.min(hi2) - lo.max(lo2)).max(DVec2::ZERO);
+                if overlap.x * overlap.y > 1e-12 {
+                    return None;
+                }
+            }
+        }
+    }
+    let chart_area = if n_face == 4 {
+        1.0
+    } else {
+        0.5 * n_face as f64 * (2.0 * std::f64::consts::PI / n_face as f64).sin()
+    };
+    ((area - chart_area).abs() < 1e-9).then_some(nodes)
+}
+
+/// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
+/// semi-sharp edge or vertex), and no dart (a crease point at a dart end is the mean of
+/// two smooth corner points, whose faces a star does not hold).
+fn features_supported(surface: &SubdivSurface) -> bool {
+    let base = surface.base_level();
+    let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
+    base.edge_sharpness.iter().all(infinite)
+        && base.vertex_sharpness.iter().all(infinite)
+        && base.rule.iter().all(|&r| r != Rule::Dart)
+}
+
+/// The feature nodes of the last face asked for, memoized per thread.
+fn feature_nodes_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<Vec<FeatureNode>>> {
+    type Memo = Option<((u64, usize), Rc<Option<Vec<FeatureNode>>>)>;
+    thread_local! {
+        static LAST: RefCell<Memo> = const { RefCell::new(None) };
+    }
+    let key = (surface.id(), face);
+    if let Some(n) = LAST.with(|l| {
+        l.borrow()
+            .as_ref()
+            .filter(|(k, _)| *k == key)
+            .map(|(_, n)| n.clone())
+    }) {
+        return n;
+    }
+    let nodes = Rc::new(feature_nodes(surface, face));
+    LAST.with(|l| *l.borrow_mut() = Some((key, nodes.clone())));
+    nodes
+}
+
+/// The evaluation next to sharp features on `face` (sub-face `subface` of a split
+/// n-gon), also where the smooth one applies (`None` where the face's level-1 nodes do
+/// not tile it): for comparisons.
+pub fn evaluate_next_to_features(
+    surface: &SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    uv: [f32; 2],
+) -> Option<LimitSample> {
+    let uv = DVec2::new(uv[0] as f64, uv[1] as f64).clamp(DVec2::ZERO, DVec2::ONE);
+    evaluate_feature(surface, face, subface, uv)
+}
+
+/// Evaluation next to sharp features: the node whose quadrilateral holds the point.
+fn evaluate_feature(
+    surface: &SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    uv: DVec2,
+) -> Option<LimitSample> {
+    let nodes = feature_nodes_memo(surface, face);
+    let nodes = nodes.as_ref().as_ref()?;
+    let n = surface.base_level().topo.face_size(face);
+    let (x, chart_jac) = if n == 4 {
+        (uv, DMat2::IDENTITY)
+    } else {
+        let sub = subface.unwrap_or(0).min(n as u32 - 1) as usize;
+        sub_face_chart(n, sub, uv)
+    };
+    let (node, local) = nodes
+        .iter()
+        .find_map(|node| node.locate(x).map(|st| (node, st)))?;
+    // d(node st)/d(face uv); at a node corner on a straight side the bilinear map is
+    // singular, and the derivatives are taken a hair inside (the position stays exact).
+    let mut node_jac = node.jacobian(local);
+    if node_jac.determinant().abs() < 1e-12 {
+        node_jac = node.jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
+    }
+    let jac = node_jac.inverse() * chart_jac;
+    let (p, pu, pv, normal) = eval_feature(&node.star, local)?;
     let (du, dv) = to_start(pu, pv, jac);
     let normal = normal
         .or_else(|| du.cross(dv).try_normalize())

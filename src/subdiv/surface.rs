@@ -15,7 +15,7 @@ use super::butterfly::{self, Butterfly};
 use super::catmull_clark::CatmullClark;
 use super::doo_sabin::{self, DooSabin};
 use super::level::Level;
-use super::limit::{limit_point, sharp_sectors, LimitPoint, Sector};
+use super::limit::{limit_point, limit_point_on_surface, sharp_sectors, LimitPoint, Sector};
 use super::loop_scheme::Loop;
 use super::rules::{Rules, Split};
 use super::stencil::Stencils;
@@ -156,19 +156,15 @@ impl SubdivSurface {
         self.base.hole[face]
     }
 
-    /// Whether `evaluate` (the `LimitSurface` impl) is exact on every face. Doo–Sabin's
-    /// evaluator handles smooth closed regions only: next to creases, corners, boundaries
-    /// and holes it has no exact patch yet (docs/tessellation.md), so callers tessellate
-    /// such surfaces from the uniform limit mesh instead.
+    /// Whether `evaluate` (the `LimitSurface` impl) is exact on every non-hole face.
+    /// Doo–Sabin's evaluator is exact on a face whose corners have smooth cage stars
+    /// (holes do not count), and on a face next to infinitely sharp creases, boundaries
+    /// and corner vertices whose level-1 nodes tile it; true when every non-hole face is
+    /// one of these (`doo_sabin_eval::exact_everywhere`). Elsewhere (semi-sharp features,
+    /// darts, one-face sectors, crease sectors of three or more faces: docs/tessellation.md)
+    /// callers tessellate the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
-        if self.options.scheme != Scheme::DooSabin {
-            return true;
-        }
-        let b = &self.base;
-        let sharp_edge = b.edge_sharpness.iter().any(|&s| s > 0.0);
-        let sharp_vertex = b.vertex_sharpness.iter().any(|&s| s > 0.0);
-        let boundary = (0..b.topo.edge_count() as u32).any(|e| b.topo.is_boundary_edge(e));
-        !(sharp_edge || sharp_vertex || boundary || b.hole.iter().any(|&h| h))
+        self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
 
     /// Limit position and unit normal of every cage vertex, in cage order (`None` where
@@ -182,9 +178,15 @@ impl SubdivSurface {
         let mut level = self.base.clone();
         let mut positions = self.base_positions.clone();
         for _ in 0..levels {
-            let (child, stencils) = self.refine_step(&level);
-            positions = stencils.apply(&positions);
-            level = child;
+            (level, positions) = match self.options.scheme {
+                Scheme::DooSabin | Scheme::Butterfly => {
+                    let (child, stencils) = self.refine_step(&level);
+                    let refined = stencils.apply(&positions);
+                    (child, refined)
+                }
+                // Primal schemes apply their masks on the fly (no stencil table).
+                _ => level.refine_values(self.rules.as_ref(), self.crease_method, &positions),
+            };
         }
         (level, positions)
     }
@@ -226,9 +228,28 @@ impl SubdivSurface {
             return self.limits_of_level_by_refinement(level);
         }
         let (refined, positions) = self.refine(level);
+        // Where no rule changes any more anywhere (nothing semi-sharp; quads where the
+        // scheme needs them), every vertex but a dart takes its limit mask directly:
+        // what `exact_limit_point` does per vertex, without asking per vertex.
+        let stationary = refined.max_semi_sharpness() == 0.0
+            && (!self.rules.limit_needs_quads() || refined.all_quads());
+        // Without holes a vertex has a limit surface exactly when it has a face.
+        let no_holes = !refined.hole.iter().any(|&h| h);
         let limits = (0..refined.topo.vertex_count() as u32)
             .into_par_iter()
-            .map(|v| self.exact_limit_point(&refined, &positions, v))
+            .map(|v| {
+                let topo = &refined.topo;
+                if stationary && refined.rule[v as usize] != super::crease::Rule::Dart {
+                    if no_holes && !topo.vertex_ring(v).is_empty() {
+                        let rules = self.rules.as_ref();
+                        Some(limit_point_on_surface(&refined, rules, &positions, v))
+                    } else {
+                        limit_point(&refined, self.rules.as_ref(), &positions, v)
+                    }
+                } else {
+                    self.exact_limit_point(&refined, &positions, v)
+                }
+            })
             .collect();
         (refined, limits)
     }
@@ -285,10 +306,14 @@ impl SubdivSurface {
     /// that sector's normal, so shading stays sharp there.
     pub fn uniform_limit_mesh(&self, level: usize) -> TriMesh {
         if self.options.scheme == Scheme::DooSabin {
-            let (refined, positions) = self.refine(level);
-            let source = &self.cage.source;
-            let params = doo_sabin::vertex_params(&self.base, level, self.crease_method, source);
-            return doo_sabin::uniform_limit_mesh(&refined, &positions, &params);
+            let (refined, positions, params, face_params) = doo_sabin::refine_with_params(
+                &self.base,
+                Some(&self.base_positions),
+                level,
+                self.crease_method,
+                &self.cage.source,
+            );
+            return doo_sabin::uniform_limit_mesh(&refined, &positions, &params, &face_params);
         }
         let (refined, positions) = self.refine(level);
         let limits: Vec<Option<LimitPoint>> = if self.options.scheme == Scheme::Butterfly {
