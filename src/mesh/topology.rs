@@ -72,6 +72,10 @@ pub struct Topology {
     edge_ring_offsets: Vec<u32>,
     edge_ring: Vec<u32>,
     boundary_vertex: Vec<bool>,
+    /// Every face is a quad: face f is `indices[4f..4f + 4]` and half-edge h lies in face
+    /// h / 4, so the hot accessors skip the offsets and half-edge records (as every level
+    /// of a Catmull-Clark refinement after the first).
+    quads: bool,
 }
 
 impl Topology {
@@ -193,8 +197,13 @@ impl Topology {
             }
         }
 
+        let quads = offsets
+            .iter()
+            .enumerate()
+            .all(|(f, &o)| o as usize == 4 * f);
         let mut topo = Topology {
             vertex_count,
+            quads,
             offsets,
             indices,
             half_edges,
@@ -544,6 +553,7 @@ impl Topology {
             edge_ring_offsets,
             edge_ring,
             boundary_vertex,
+            quads,
         }
     }
 
@@ -575,13 +585,26 @@ impl Topology {
         &self.indices
     }
     pub fn face(&self, f: usize) -> &[u32] {
+        if self.quads {
+            return &self.indices[4 * f..4 * f + 4];
+        }
         &self.indices[self.offsets[f] as usize..self.offsets[f + 1] as usize]
     }
     pub fn face_size(&self, f: usize) -> usize {
+        if self.quads {
+            return 4;
+        }
         (self.offsets[f + 1] - self.offsets[f]) as usize
+    }
+    /// True when every face is a quad.
+    pub fn is_all_quads(&self) -> bool {
+        self.quads
     }
     /// The half-edges of face `f` (half-edge i runs from face vertex i to i+1).
     pub fn face_half_edges(&self, f: usize) -> std::ops::Range<u32> {
+        if self.quads {
+            return 4 * f as u32..4 * f as u32 + 4;
+        }
         self.offsets[f]..self.offsets[f + 1]
     }
     /// The edges of face `f` in order (edge i from face vertex i to i+1).
@@ -595,8 +618,18 @@ impl Topology {
     pub fn half_edge(&self, h: u32) -> HalfEdge {
         self.half_edges[h as usize]
     }
+    /// The face half-edge `h` lies in.
+    pub fn half_edge_face(&self, h: u32) -> u32 {
+        if self.quads {
+            return h / 4;
+        }
+        self.half_edges[h as usize].face
+    }
     /// The next half-edge around the same face.
     pub fn next(&self, h: u32) -> u32 {
+        if self.quads {
+            return (h & !3) | ((h + 1) & 3);
+        }
         let f = self.half_edges[h as usize].face as usize;
         if h + 1 == self.offsets[f + 1] {
             self.offsets[f]
@@ -606,6 +639,9 @@ impl Topology {
     }
     /// The previous half-edge around the same face.
     pub fn prev(&self, h: u32) -> u32 {
+        if self.quads {
+            return (h & !3) | (h.wrapping_add(3) & 3);
+        }
         let f = self.half_edges[h as usize].face as usize;
         if h == self.offsets[f] {
             self.offsets[f + 1] - 1
@@ -615,10 +651,14 @@ impl Topology {
     }
     /// The vertex a half-edge ends at.
     pub fn dest(&self, h: u32) -> u32 {
-        self.half_edges[self.next(h) as usize].origin
+        // Half-edges are parallel to the face index array.
+        self.indices[self.next(h) as usize]
     }
     /// The corner index of half-edge `h` within its face.
     pub fn corner(&self, h: u32) -> usize {
+        if self.quads {
+            return (h & 3) as usize;
+        }
         (h - self.offsets[self.half_edges[h as usize].face as usize]) as usize
     }
     pub fn edge_vertices(&self, e: u32) -> [u32; 2] {
@@ -633,7 +673,7 @@ impl Topology {
         self.edge_half_edges[e as usize]
             .into_iter()
             .filter(|&h| h != INVALID)
-            .map(move |h| self.half_edges[h as usize].face)
+            .map(move |h| self.half_edge_face(h))
     }
     pub fn is_boundary_edge(&self, e: u32) -> bool {
         self.edge_half_edges[e as usize][1] == INVALID
@@ -655,7 +695,7 @@ impl Topology {
     pub fn vertex_faces(&self, v: u32) -> impl Iterator<Item = u32> + '_ {
         self.vertex_ring(v)
             .iter()
-            .map(move |&h| self.half_edges[h as usize].face)
+            .map(move |&h| self.half_edge_face(h))
     }
     /// Number of incident edges.
     pub fn valence(&self, v: u32) -> usize {

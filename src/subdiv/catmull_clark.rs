@@ -5,6 +5,8 @@
 use std::borrow::Cow;
 use std::f64::consts::PI;
 
+use glam::DVec3;
+
 use super::level::Level;
 use super::rules::{ring_opposite_vertices, ring_vertices, Rules, Split};
 use super::sector;
@@ -42,6 +44,9 @@ impl TangentWeights {
         weights
     }
 }
+
+/// Valences below this take [`CatmullClark::smooth_limit_frame_at`]'s direct sums.
+const MAX_DIRECT_VALENCE: usize = 32;
 
 /// [`TangentWeights`] of valences 0..=32 (valence 2 has its own rule).
 static TANGENT_WEIGHTS: std::sync::LazyLock<Vec<TangentWeights>> =
@@ -110,6 +115,51 @@ impl Rules for CatmullClark {
         let (edges, diagonals) = (ring_vertices(level, v), ring_opposite_vertices(level, v));
         limit_mask(level, v, &edges, &diagonals, mask);
         tangent_masks(level, v, &edges, &diagonals, t1, t2);
+    }
+
+    fn smooth_limit_frame_at(
+        &self,
+        level: &Level,
+        v: u32,
+        positions: &[DVec3],
+    ) -> Option<[DVec3; 3]> {
+        let t = &level.topo;
+        let ring = t.vertex_ring(v);
+        let n = ring.len();
+        if !t.is_all_quads() || t.is_boundary_vertex(v) || n < 3 || n >= MAX_DIRECT_VALENCE {
+            return None;
+        }
+        // The ring's edge ends and diagonals straight from the quads' corners (as
+        // `ring_vertices` and `ring_opposite_vertices` find them), then the sums of
+        // `limit_mask` and `tangent_masks` in their order, so the results are the same bits.
+        let indices = t.face_indices();
+        let mut edge = [DVec3::ZERO; MAX_DIRECT_VALENCE];
+        let mut diagonal = [DVec3::ZERO; MAX_DIRECT_VALENCE];
+        for (i, &h) in ring.iter().enumerate() {
+            let (face, corner) = (h & !3, h & 3);
+            edge[i] = positions[indices[(face | ((corner + 1) & 3)) as usize] as usize];
+            diagonal[i] = positions[indices[(face | ((corner + 2) & 3)) as usize] as usize];
+        }
+        let (edge, diagonal) = (&edge[..n], &diagonal[..n]);
+        let nf = n as f64;
+        let d = 1.0 / (nf * (nf + 5.0));
+        let mut position = DVec3::ZERO + nf / (nf + 5.0) * positions[v as usize];
+        for &e in edge {
+            position += 4.0 * d * e;
+        }
+        for &o in diagonal {
+            position += d * o;
+        }
+        let weights = &TANGENT_WEIGHTS[n];
+        let tangent = |k: usize| {
+            let mut sum = DVec3::ZERO;
+            for i in 0..n {
+                sum += weights.edge[k][i] * edge[i];
+                sum += weights.diagonal[k][i] * diagonal[i];
+            }
+            sum
+        };
+        Some([position, tangent(0), tangent(1)])
     }
 
     fn crease_cross_tangent(&self, level: &Level, v: u32, lead: usize, trail: usize, t: &mut Mask) {

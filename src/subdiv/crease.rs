@@ -38,10 +38,15 @@ pub fn vertex_rule(vertex: f32, edges: &[f32]) -> Rule {
 
 /// [`vertex_rule`] over the incident edge sharpness as an iterator (no buffer needed).
 pub fn vertex_rule_of(vertex: f32, edges: impl IntoIterator<Item = f32>) -> Rule {
+    vertex_rule_by_count(vertex, edges.into_iter().filter(|&s| is_sharp(s)).count())
+}
+
+/// [`vertex_rule`] from the number of sharp incident edges.
+pub fn vertex_rule_by_count(vertex: f32, sharp_edges: usize) -> Rule {
     if is_sharp(vertex) {
         return Rule::Corner;
     }
-    match edges.into_iter().filter(|&s| is_sharp(s)).count() {
+    match sharp_edges {
         0 => Rule::Smooth,
         1 => Rule::Dart,
         2 => Rule::Crease,

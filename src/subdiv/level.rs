@@ -158,18 +158,32 @@ impl Level {
         vertex_sharpness: Vec<f32>,
         hole: Vec<bool>,
     ) -> Level {
-        let rule_of = |v: u32| {
-            let edges = topo.vertex_edges(v).iter();
-            crease::vertex_rule_of(
-                vertex_sharpness[v as usize],
-                edges.map(|&e| edge_sharpness[e as usize]),
-            )
-        };
-        let n = topo.vertex_count() as u32;
-        let rule = if n as usize >= PARALLEL_MIN {
-            (0..n).into_par_iter().map(rule_of).collect()
+        // A vertex's rule counts its sharp edges: scatter the (few) sharp edges to their
+        // ends instead of gathering every vertex's edge ring (the same count: a vertex
+        // meets each incident edge once).
+        let n = topo.vertex_count();
+        let mut sharp_edges = vec![0u8; n];
+        for (e, &s) in edge_sharpness.iter().enumerate() {
+            if crease::is_sharp(s) {
+                for v in topo.edge_vertices(e as u32) {
+                    sharp_edges[v as usize] = sharp_edges[v as usize].saturating_add(1);
+                }
+            }
+        }
+        let rule_of =
+            |(&vertex, &edges): (&f32, &u8)| crease::vertex_rule_by_count(vertex, edges as usize);
+        let rule = if n >= PARALLEL_MIN {
+            vertex_sharpness
+                .par_iter()
+                .zip(&sharp_edges)
+                .map(rule_of)
+                .collect()
         } else {
-            (0..n).map(rule_of).collect()
+            vertex_sharpness
+                .iter()
+                .zip(&sharp_edges)
+                .map(rule_of)
+                .collect()
         };
         Level {
             topo,
@@ -329,13 +343,19 @@ impl Level {
         let child_vertex_count = child_topo.vertex_count();
 
         // Child faces follow their parent face (quad split: one per parent half-edge).
-        let hole: Vec<bool> = match split {
-            Split::Quads => topo
-                .half_edges()
-                .iter()
-                .map(|h| self.hole[h.face as usize])
-                .collect(),
-            Split::Triangles => (0..4 * nf).map(|c| self.hole[c / 4]).collect(),
+        let hole: Vec<bool> = if !self.hole.iter().any(|&h| h) {
+            let child_faces = match split {
+                Split::Quads => topo.half_edges().len(),
+                Split::Triangles => 4 * nf,
+            };
+            vec![false; child_faces]
+        } else {
+            match split {
+                Split::Quads => (0..nf)
+                    .flat_map(|f| std::iter::repeat_n(self.hole[f], topo.face_size(f)))
+                    .collect(),
+                Split::Triangles => (0..4 * nf).map(|c| self.hole[c / 4]).collect(),
+            }
         };
 
         // Both halves of a sharp parent edge inherit its (decayed) sharpness.

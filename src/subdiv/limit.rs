@@ -58,6 +58,20 @@ pub fn limit_point_on_surface(
     v: u32,
 ) -> LimitPoint {
     let rule = level.rule[v as usize];
+    if matches!(rule, Rule::Smooth | Rule::Dart) && !rules.is_interpolating() {
+        if let Some([position, t1, t2]) = rules.smooth_limit_frame_at(level, v, positions) {
+            let normal = t1
+                .cross(t2)
+                .try_normalize()
+                .or_else(|| fan_normal(level, positions, v, 0, usize::MAX).try_normalize())
+                .unwrap_or(DVec3::NAN);
+            return LimitPoint {
+                position,
+                normal,
+                rule,
+            };
+        }
+    }
     // Rules never evaluate limit points themselves, so the masks are never borrowed twice.
     MASKS.with(|masks| {
         let [mask, t1, t2] = &mut *masks.borrow_mut();

@@ -3,6 +3,7 @@
 //! (OpenSubdiv's `Sdc::Scheme`). Refinement (`level.rs`) and limit evaluation
 //! (`limit.rs`) call these; they never look at positions.
 
+use glam::DVec3;
 use smallvec::SmallVec;
 
 use super::level::Level;
@@ -71,6 +72,18 @@ pub trait Rules: Sync {
         self.smooth_tangents(level, v, t1, t2);
     }
 
+    /// The masks of [`Rules::smooth_limit_frame`] applied to `positions` (limit position,
+    /// tangents), bit for bit, where the scheme evaluates them without building the masks
+    /// (the limit pass of a uniform level visits every vertex); `None` to use the masks.
+    fn smooth_limit_frame_at(
+        &self,
+        _level: &Level,
+        _v: u32,
+        _positions: &[DVec3],
+    ) -> Option<[DVec3; 3]> {
+        None
+    }
+
     /// The limit tangent across the surface spanned counter-clockwise from ring edge
     /// `lead` to ring edge `trail` (both sharp), pointing away from the crease into that
     /// span. With `t_along = e_lead − e_trail`, `t_along × t_across` points to the winding side.
@@ -96,11 +109,15 @@ pub fn ring_ends(level: &Level, v: u32, pair: [usize; 2]) -> [u32; 2] {
 
 /// The far end of every ring edge of `v`, counter-clockwise.
 pub fn ring_vertices(level: &Level, v: u32) -> RingVertices {
-    level
-        .topo
-        .vertex_edges(v)
+    let t = &level.topo;
+    if !t.is_boundary_vertex(v) {
+        // Inside, ring edge i is the edge of outgoing half-edge i: its far end is where
+        // that half-edge ends (read from the face arrays, not the edge records).
+        return t.vertex_ring(v).iter().map(|&h| t.dest(h)).collect();
+    }
+    t.vertex_edges(v)
         .iter()
-        .map(|&e| level.topo.other_vertex(e, v))
+        .map(|&e| t.other_vertex(e, v))
         .collect()
 }
 
@@ -108,15 +125,11 @@ pub fn ring_vertices(level: &Level, v: u32) -> RingVertices {
 /// (the face must be a quad).
 pub fn ring_opposite_vertices(level: &Level, v: u32) -> RingVertices {
     let t = &level.topo;
-    let (offsets, indices) = (t.face_offsets(), t.face_indices());
+    let indices = t.face_indices();
     // Corner i + 2 of the face, straight from the face arrays (half-edges are parallel
-    // to them): one face lookup instead of two `next` steps.
+    // to them).
     t.vertex_ring(v)
         .iter()
-        .map(|&h| {
-            let f = t.half_edge(h).face as usize;
-            let (start, n) = (offsets[f], offsets[f + 1] - offsets[f]);
-            indices[(start + (h - start + 2) % n) as usize]
-        })
+        .map(|&h| indices[t.next(t.next(h)) as usize])
         .collect()
 }
