@@ -60,7 +60,12 @@ pub struct Topology {
     vertex_count: usize,
     offsets: Vec<u32>,
     indices: Vec<u32>,
-    half_edges: Vec<HalfEdge>,
+    // Half-edges as parallel arrays (their origins are `indices`): the twin and the edge of
+    // each, and its face unless every face is a quad (then face h / 4). A level-4
+    // refinement holds ~10M half-edges: every byte per half-edge is ~10 MB of fresh pages.
+    twins: Vec<u32>,
+    half_edge_edges: Vec<u32>,
+    half_edge_faces: Vec<u32>,
     /// Edge end vertices, oriented as in the first face that uses the edge.
     edges: Vec<[u32; 2]>,
     /// The (one or two) half-edges of each edge; the second is INVALID on a boundary.
@@ -97,7 +102,9 @@ impl Topology {
         indices: Vec<u32>,
     ) -> Result<Topology> {
         let face_count = offsets.len() - 1;
-        let mut half_edges = Vec::with_capacity(indices.len());
+        let mut twins = vec![INVALID; indices.len()];
+        let mut half_edge_edges = Vec::with_capacity(indices.len());
+        let mut half_edge_faces = Vec::with_capacity(indices.len());
         let mut edges: Vec<[u32; 2]> = Vec::with_capacity(indices.len() / 2 + 4);
         let mut edge_half_edges: Vec<[u32; 2]> = Vec::with_capacity(indices.len() / 2 + 4);
         // Edges are found through buckets keyed by their smaller vertex id (counted, then
@@ -162,8 +169,8 @@ impl Topology {
                                 format!("edge ({}, {})", key.0, key.1),
                                 format!(
                                     "non-manifold edge: used by faces {}, {} and {}",
-                                    half_edges_face(&half_edges, slot[0]),
-                                    half_edges_face(&half_edges, slot[1]),
+                                    half_edge_faces[slot[0] as usize],
+                                    half_edge_faces[slot[1] as usize],
                                     f
                                 ),
                             ));
@@ -174,7 +181,7 @@ impl Topology {
                                 format!("edge ({a}, {b})"),
                                 format!(
                                     "inconsistent winding: faces {} and {f} both traverse it from {a} to {b}",
-                                    half_edges_face(&half_edges, slot[0])
+                                    half_edge_faces[slot[0] as usize]
                                 ),
                             ));
                         }
@@ -182,18 +189,14 @@ impl Topology {
                         e
                     }
                 };
-                half_edges.push(HalfEdge {
-                    origin: a,
-                    face: f as u32,
-                    twin: INVALID,
-                    edge,
-                });
+                half_edge_edges.push(edge);
+                half_edge_faces.push(f as u32);
             }
         }
         for pair in &edge_half_edges {
             if pair[1] != INVALID {
-                half_edges[pair[0] as usize].twin = pair[1];
-                half_edges[pair[1] as usize].twin = pair[0];
+                twins[pair[0] as usize] = pair[1];
+                twins[pair[1] as usize] = pair[0];
             }
         }
 
@@ -201,12 +204,17 @@ impl Topology {
             .iter()
             .enumerate()
             .all(|(f, &o)| o as usize == 4 * f);
+        if quads {
+            half_edge_faces = Vec::new();
+        }
         let mut topo = Topology {
             vertex_count,
             quads,
             offsets,
             indices,
-            half_edges,
+            twins,
+            half_edge_edges,
+            half_edge_faces,
             edges,
             edge_half_edges,
             ring_offsets: Vec::new(),
@@ -224,9 +232,9 @@ impl Topology {
         let nv = self.vertex_count;
         let mut outgoing_count = vec![0u32; nv];
         let mut any_outgoing = vec![INVALID; nv];
-        for (h, he) in self.half_edges.iter().enumerate() {
-            outgoing_count[he.origin as usize] += 1;
-            any_outgoing[he.origin as usize] = h as u32;
+        for (h, &origin) in self.indices.iter().enumerate() {
+            outgoing_count[origin as usize] += 1;
+            any_outgoing[origin as usize] = h as u32;
         }
         self.ring_offsets = Vec::with_capacity(nv + 1);
         self.edge_ring_offsets = Vec::with_capacity(nv + 1);
@@ -239,7 +247,7 @@ impl Topology {
                 let mut start = h0;
                 let mut boundary = false;
                 loop {
-                    let twin = self.half_edges[start as usize].twin;
+                    let twin = self.twins[start as usize];
                     if twin == INVALID {
                         boundary = true;
                         break;
@@ -255,12 +263,12 @@ impl Topology {
                 let mut h = start;
                 loop {
                     self.ring.push(h);
-                    self.edge_ring.push(self.half_edges[h as usize].edge);
+                    self.edge_ring.push(self.half_edge_edges[h as usize]);
                     let incoming = self.prev(h);
-                    let twin = self.half_edges[incoming as usize].twin;
+                    let twin = self.twins[incoming as usize];
                     if twin == INVALID {
                         debug_assert!(boundary);
-                        self.edge_ring.push(self.half_edges[incoming as usize].edge);
+                        self.edge_ring.push(self.half_edge_edges[incoming as usize]);
                         break;
                     }
                     if twin == start {
@@ -298,13 +306,13 @@ impl Topology {
     /// quad split is the corner of parent half-edge `p`, children `4f..4f + 4` of a triangle
     /// split are those of parent triangle `f`.
     pub fn split(&self, split: FaceSplit) -> Topology {
-        self.split_on(split, self.half_edges.len() >= PARALLEL_MIN)
+        self.split_on(split, self.indices.len() >= PARALLEL_MIN)
     }
 
     /// [`Topology::split`] on the thread pool or on the calling thread (same result).
     fn split_on(&self, split: FaceSplit, parallel: bool) -> Topology {
         let (nv, nf, ne) = (self.vertex_count, self.face_count(), self.edge_count());
-        let nh = self.half_edges.len();
+        let nh = self.indices.len();
         let quads = split == FaceSplit::Quads;
         assert!(
             quads
@@ -319,103 +327,102 @@ impl Topology {
         let edge_point_base = (nv + if quads { nf } else { 0 }) as u32;
         let edge_point = |e: u32| edge_point_base + e;
         let child_vertex_count = edge_point_base as usize + ne;
-        // Child half-edge h, from its parent half-edge (quads) or triangle (triangles).
-        let quad_child = |h: usize| {
-            // Child face p (parent half-edge p at corner i of face f) is (v_i, e_i, f,
-            // e_{i−1}); its half-edge 4p + k starts at its vertex k.
-            let (p, k) = ((h / 4) as u32, h % 4);
-            let he = self.half_edges[p as usize];
-            let (origin, twin) = match k {
-                0 => {
-                    // Across a parent edge: the neighbour's child at the other end.
-                    let twin = if he.twin == INVALID {
-                        INVALID
-                    } else {
-                        4 * self.next(he.twin) + 3
-                    };
-                    (he.origin, twin)
-                }
-                1 => (edge_point(he.edge), 4 * self.next(p) + 2),
-                2 => (face_point(he.face), 4 * self.prev(p) + 1),
-                _ => {
-                    let before = self.half_edges[self.prev(p) as usize];
-                    let twin = if before.twin == INVALID {
-                        INVALID
-                    } else {
-                        4 * before.twin
-                    };
-                    (edge_point(before.edge), twin)
-                }
-            };
-            HalfEdge {
-                origin,
-                face: p,
-                twin,
-                edge: INVALID,
-            }
+        // The 4 child half-edges (origins, twins) of parent half-edge p: child face p (the
+        // corner of p at vertex i of face f) is (v_i, e_i, f, e_{i−1}), and its half-edge
+        // 4p + k starts at its vertex k.
+        let quad_children = |p: usize| -> ([u32; 4], [u32; 4]) {
+            let p = p as u32;
+            let (prev, next) = (self.prev(p), self.next(p));
+            let (twin, before_twin) = (self.twins[p as usize], self.twins[prev as usize]);
+            let origins = [
+                self.indices[p as usize],
+                edge_point(self.half_edge_edges[p as usize]),
+                face_point(self.half_edge_face(p)),
+                edge_point(self.half_edge_edges[prev as usize]),
+            ];
+            let twins = [
+                // Across a parent edge: the neighbour's child at the other end.
+                if twin == INVALID {
+                    INVALID
+                } else {
+                    4 * self.next(twin) + 3
+                },
+                4 * next + 2,
+                4 * prev + 1,
+                if before_twin == INVALID {
+                    INVALID
+                } else {
+                    4 * before_twin
+                },
+            ];
+            (origins, twins)
         };
-        let triangle_child = |h: usize| {
-            let (f, k) = ((h / 12) as u32, (h % 12) as u32);
-            // Corner children (v0, e0, e2), (e0, v1, e1), (e2, e1, v2); middle (e1, e2, e0):
-            // which parent corner (0–2) or edge point (3–5) each child half-edge starts at.
-            const ORIGIN: [usize; 12] = [0, 3, 5, 3, 1, 4, 5, 4, 2, 4, 5, 3];
-            let o = ORIGIN[k as usize];
-            let origin = if o < 3 {
-                self.half_edges[(3 * f) as usize + o].origin
-            } else {
-                edge_point(self.half_edges[(3 * f) as usize + o - 3].edge)
-            };
-            // Inside the parent triangle: the middle child against the corners.
-            let inner = match k {
-                1 => Some(10),
-                10 => Some(1),
-                5 => Some(11),
-                11 => Some(5),
-                6 => Some(9),
-                9 => Some(6),
-                _ => None,
-            };
-            let twin = match inner {
-                Some(t) => 12 * f + t,
-                None => {
-                    // Half of parent edge i: the neighbour's child on the other half.
-                    let (i, first) = match TRI_FIRST_HALF.iter().position(|&x| x == k) {
-                        Some(i) => (i, true),
-                        None => (TRI_SECOND_HALF.iter().position(|&x| x == k).unwrap(), false),
-                    };
-                    let q = self.half_edges[(3 * f) as usize + i].twin;
-                    if q == INVALID {
-                        INVALID
-                    } else {
-                        let (g, j) = (q / 3, (q % 3) as usize);
-                        12 * g
-                            + if first {
-                                TRI_SECOND_HALF[j]
-                            } else {
-                                TRI_FIRST_HALF[j]
-                            }
+        // The 12 child half-edges of parent triangle f.
+        let triangle_children = |f: usize| -> ([u32; 12], [u32; 12]) {
+            let f = f as u32;
+            let mut origins = [0u32; 12];
+            let mut twins = [0u32; 12];
+            for k in 0..12u32 {
+                // Corner children (v0, e0, e2), (e0, v1, e1), (e2, e1, v2); middle (e1, e2,
+                // e0): which parent corner (0–2) or edge point (3–5) each child half-edge
+                // starts at.
+                const ORIGIN: [usize; 12] = [0, 3, 5, 3, 1, 4, 5, 4, 2, 4, 5, 3];
+                let o = ORIGIN[k as usize];
+                origins[k as usize] = if o < 3 {
+                    self.indices[(3 * f) as usize + o]
+                } else {
+                    edge_point(self.half_edge_edges[(3 * f) as usize + o - 3])
+                };
+                // Inside the parent triangle: the middle child against the corners.
+                let inner = match k {
+                    1 => Some(10),
+                    10 => Some(1),
+                    5 => Some(11),
+                    11 => Some(5),
+                    6 => Some(9),
+                    9 => Some(6),
+                    _ => None,
+                };
+                twins[k as usize] = match inner {
+                    Some(t) => 12 * f + t,
+                    None => {
+                        // Half of parent edge i: the neighbour's child on the other half.
+                        let (i, first) = match TRI_FIRST_HALF.iter().position(|&x| x == k) {
+                            Some(i) => (i, true),
+                            None => (TRI_SECOND_HALF.iter().position(|&x| x == k).unwrap(), false),
+                        };
+                        let q = self.twins[(3 * f) as usize + i];
+                        if q == INVALID {
+                            INVALID
+                        } else {
+                            let (g, j) = (q / 3, (q % 3) as usize);
+                            12 * g
+                                + if first {
+                                    TRI_SECOND_HALF[j]
+                                } else {
+                                    TRI_FIRST_HALF[j]
+                                }
+                        }
                     }
-                }
-            };
-            HalfEdge {
-                origin,
-                face: 4 * f + k / 3,
-                twin,
-                edge: INVALID,
+                };
             }
+            (origins, twins)
         };
         // Every parent half-edge yields 4 child half-edges in either split.
-        let child_of = |h: usize| {
-            if quads {
-                quad_child(h)
+        let (indices, twins): (Vec<u32>, Vec<u32>) = if quads {
+            let (o, t): (Vec<[u32; 4]>, Vec<[u32; 4]>) = if parallel {
+                (0..nh).into_par_iter().map(quad_children).unzip()
             } else {
-                triangle_child(h)
-            }
-        };
-        let mut half_edges: Vec<HalfEdge> = if parallel {
-            (0..4 * nh).into_par_iter().map(child_of).collect()
+                (0..nh).map(quad_children).unzip()
+            };
+            (o.into_flattened(), t.into_flattened())
         } else {
-            (0..4 * nh).map(child_of).collect()
+            let (o, t): (Vec<[u32; 12]>, Vec<[u32; 12]>) = if parallel {
+                (0..nf).into_par_iter().map(triangle_children).unzip()
+            } else {
+                (0..nf).map(triangle_children).unzip()
+            };
+            (o.into_flattened(), t.into_flattened())
         };
         let face_size = if quads { 4 } else { 3 };
         let next_in_face = |h: usize| h - h % face_size + (h % face_size + 1) % face_size;
@@ -425,15 +432,16 @@ impl Topology {
         // Edges in order of their first half-edge, as `build` numbers them.
         let mut edges = Vec::with_capacity(2 * ne + nh);
         let mut edge_half_edges = Vec::with_capacity(2 * ne + nh);
-        for h in 0..half_edges.len() {
-            let twin = half_edges[h].twin;
-            if twin == INVALID || (h as u32) < twin {
-                half_edges[h].edge = edges.len() as u32;
-                edges.push([half_edges[h].origin, half_edges[next_in_face(h)].origin]);
+        let mut half_edge_edges: Vec<u32> = Vec::with_capacity(4 * nh);
+        for (h, &twin) in twins.iter().enumerate() {
+            let edge = if twin == INVALID || (h as u32) < twin {
+                edges.push([indices[h], indices[next_in_face(h)]]);
                 edge_half_edges.push([h as u32, twin]);
+                edges.len() as u32 - 1
             } else {
-                half_edges[h].edge = half_edges[twin as usize].edge;
-            }
+                half_edge_edges[twin as usize]
+            };
+            half_edge_edges.push(edge);
         }
 
         // Rings, counter-clockwise; a boundary ring starts at its boundary half-edge, an
@@ -526,26 +534,28 @@ impl Topology {
             list.extend_from_slice(&ring[copied..]);
             list.into()
         };
-        let edge_of = |&h: &u32| half_edges[h as usize].edge;
-        let (edge_ring, indices) = if parallel {
-            (
-                ring_half_edges.par_iter().map(edge_of).collect(),
-                half_edges.par_iter().map(|h| h.origin).collect(),
-            )
+        let edge_of = |&h: &u32| half_edge_edges[h as usize];
+        let edge_ring = if parallel {
+            ring_half_edges.par_iter().map(edge_of).collect()
         } else {
-            (
-                ring_half_edges.iter().map(edge_of).collect(),
-                half_edges.iter().map(|h| h.origin).collect(),
-            )
+            ring_half_edges.iter().map(edge_of).collect()
         };
-        let child_face_count = half_edges.len() / face_size;
+        let child_face_count = indices.len() / face_size;
+        // Triangle children are triangles: face h / 3 (quads need no face array).
+        let half_edge_faces = if quads {
+            Vec::new()
+        } else {
+            (0..indices.len() as u32).map(|h| h / 3).collect()
+        };
         Topology {
             vertex_count: child_vertex_count,
             offsets: (0..=child_face_count as u32)
                 .map(|c| face_size as u32 * c)
                 .collect(),
             indices,
-            half_edges,
+            twins,
+            half_edge_edges,
+            half_edge_faces,
             edges,
             edge_half_edges,
             ring_offsets,
@@ -610,27 +620,41 @@ impl Topology {
     /// The edges of face `f` in order (edge i from face vertex i to i+1).
     pub fn face_edges(&self, f: usize) -> impl Iterator<Item = u32> + '_ {
         self.face_half_edges(f)
-            .map(move |h| self.half_edges[h as usize].edge)
+            .map(move |h| self.half_edge_edges[h as usize])
     }
-    pub fn half_edges(&self) -> &[HalfEdge] {
-        &self.half_edges
+    /// Number of half-edges (one per face corner).
+    pub fn half_edge_count(&self) -> usize {
+        self.indices.len()
     }
     pub fn half_edge(&self, h: u32) -> HalfEdge {
-        self.half_edges[h as usize]
+        HalfEdge {
+            origin: self.indices[h as usize],
+            face: self.half_edge_face(h),
+            twin: self.twins[h as usize],
+            edge: self.half_edge_edges[h as usize],
+        }
+    }
+    /// The opposite half-edge of `h`, or [`INVALID`] on a boundary.
+    pub fn twin(&self, h: u32) -> u32 {
+        self.twins[h as usize]
+    }
+    /// The unoriented edge half-edge `h` belongs to.
+    pub fn half_edge_edge(&self, h: u32) -> u32 {
+        self.half_edge_edges[h as usize]
     }
     /// The face half-edge `h` lies in.
     pub fn half_edge_face(&self, h: u32) -> u32 {
         if self.quads {
             return h / 4;
         }
-        self.half_edges[h as usize].face
+        self.half_edge_faces[h as usize]
     }
     /// The next half-edge around the same face.
     pub fn next(&self, h: u32) -> u32 {
         if self.quads {
             return (h & !3) | ((h + 1) & 3);
         }
-        let f = self.half_edges[h as usize].face as usize;
+        let f = self.half_edge_faces[h as usize] as usize;
         if h + 1 == self.offsets[f + 1] {
             self.offsets[f]
         } else {
@@ -642,7 +666,7 @@ impl Topology {
         if self.quads {
             return (h & !3) | (h.wrapping_add(3) & 3);
         }
-        let f = self.half_edges[h as usize].face as usize;
+        let f = self.half_edge_faces[h as usize] as usize;
         if h == self.offsets[f] {
             self.offsets[f + 1] - 1
         } else {
@@ -659,7 +683,7 @@ impl Topology {
         if self.quads {
             return (h & 3) as usize;
         }
-        (h - self.offsets[self.half_edges[h as usize].face as usize]) as usize
+        (h - self.offsets[self.half_edge_faces[h as usize] as usize]) as usize
     }
     pub fn edge_vertices(&self, e: u32) -> [u32; 2] {
         self.edges[e as usize]
@@ -790,10 +814,6 @@ pub struct Features {
     pub hole: Vec<bool>,
 }
 
-fn half_edges_face(half_edges: &[HalfEdge], h: u32) -> u32 {
-    half_edges[h as usize].face
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -857,7 +877,19 @@ mod tests {
         );
         assert_eq!(fast.offsets, built.offsets, "{}", what("face offsets"));
         assert_eq!(fast.indices, built.indices, "{}", what("face indices"));
-        assert_eq!(fast.half_edges, built.half_edges, "{}", what("half-edges"));
+        assert_eq!(fast.twins, built.twins, "{}", what("twins"));
+        assert_eq!(
+            fast.half_edge_edges,
+            built.half_edge_edges,
+            "{}",
+            what("half-edge edges")
+        );
+        assert_eq!(
+            fast.half_edge_faces,
+            built.half_edge_faces,
+            "{}",
+            what("half-edge faces")
+        );
         assert_eq!(fast.edges, built.edges, "{}", what("edges"));
         assert_eq!(
             fast.edge_half_edges,
@@ -946,7 +978,7 @@ mod tests {
                     continue;
                 }
                 let child = t.split(split);
-                for h in 0..t.half_edges().len() as u32 {
+                for h in 0..t.half_edge_count() as u32 {
                     let [a, b] = t.split_half_edges(split, h);
                     let mid = child.dest(a);
                     assert_eq!(child.half_edge(a).origin, t.half_edge(h).origin, "{name}");

@@ -271,7 +271,7 @@ impl Slots {
         let t = &level.topo;
         let mut s = Slots {
             slots: Vec::new(),
-            corner: vec![NONE; t.half_edges().len()],
+            corner: vec![NONE; t.half_edge_count()],
             crease: vec![[NONE; 2]; t.edge_count()],
             pinned: vec![NONE; t.vertex_count()],
         };

@@ -262,7 +262,7 @@ fn smooth_cage_star(surface: &SubdivSurface, face: usize, corner: usize) -> Opti
         if h == h0 {
             break;
         }
-        if star.len() > t.half_edges().len() {
+        if star.len() > t.half_edge_count() {
             return None;
         }
     }
@@ -551,7 +551,7 @@ fn level_one(surface: &SubdivSurface) -> Rc<LevelOne> {
             .expect("the refinement of a valid level is valid");
     let positions = stencils.apply(surface.base_positions());
     let kinds = child_vertices(base);
-    let mut corner_child = vec![u32::MAX; base.topo.half_edges().len()];
+    let mut corner_child = vec![u32::MAX; base.topo.half_edge_count()];
     for (i, k) in kinds.iter().enumerate() {
         if let ChildVertex::Corner { half_edge } = *k {
             corner_child[half_edge as usize] = i as u32;

@@ -345,7 +345,7 @@ impl Level {
         // Child faces follow their parent face (quad split: one per parent half-edge).
         let hole: Vec<bool> = if !self.hole.iter().any(|&h| h) {
             let child_faces = match split {
-                Split::Quads => topo.half_edges().len(),
+                Split::Quads => topo.half_edge_count(),
                 Split::Triangles => 4 * nf,
             };
             vec![false; child_faces]
