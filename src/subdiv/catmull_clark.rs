@@ -7,10 +7,12 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
-use super::level::Level;
+use crate::mesh::INVALID;
+
+use super::level::{Level, SmoothChild};
 use super::rules::{ring_opposite_vertices, ring_vertices, Rules, Split};
 use super::sector;
-use super::stencil::Mask;
+use super::stencil::{Mask, MaskSink, Primvar, WeightedSum};
 
 pub struct CatmullClark;
 
@@ -58,40 +60,11 @@ impl Rules for CatmullClark {
     }
 
     fn smooth_edge_point(&self, level: &Level, e: u32, mask: &mut Mask) {
-        let t = &level.topo;
-        let [a, b] = t.edge_vertices(e);
-        let faces: smallvec::SmallVec<[u32; 2]> = t.edge_faces(e).collect();
-        if faces.len() < 2 {
-            // Only on the artificial rim of a local sub-mesh, where results are discarded.
-            mask.extend([(a, 0.5), (b, 0.5)]);
-            return;
-        }
-        // (a + b + F0 + F1) / 4 with F the face points.
-        mask.extend([(a, 0.25), (b, 0.25)]);
-        for f in faces {
-            let face = t.face(f as usize);
-            let w = 0.25 / face.len() as f64;
-            mask.extend(face.iter().map(|&v| (v, w)));
-        }
+        edge_point_terms(level, e, mask);
     }
 
     fn smooth_vertex_point(&self, level: &Level, v: u32, mask: &mut Mask) {
-        let t = &level.topo;
-        let n = t.vertex_ring(v).len();
-        if n < 2 || t.is_boundary_vertex(v) {
-            mask.push((v, 1.0));
-            return;
-        }
-        // ((n−2) V + Σe/n + ΣF/n) / n with e the edge ends and F the face points.
-        let nf = n as f64;
-        mask.push((v, (nf - 2.0) / nf));
-        let w = 1.0 / (nf * nf);
-        mask.extend(ring_vertices(level, v).into_iter().map(|e| (e, w)));
-        for f in t.vertex_faces(v) {
-            let face = t.face(f as usize);
-            let wf = w / face.len() as f64;
-            mask.extend(face.iter().map(|&u| (u, wf)));
-        }
+        vertex_point_terms(level, v, mask);
     }
 
     fn smooth_limit(&self, level: &Level, v: u32, mask: &mut Mask) {
@@ -133,29 +106,24 @@ impl Rules for CatmullClark {
         // `ring_vertices` and `ring_opposite_vertices` find them), then the sums of
         // `limit_mask` and `tangent_masks` in their order, so the results are the same bits.
         let indices = t.face_indices();
-        let mut edge = [DVec3::ZERO; MAX_DIRECT_VALENCE];
-        let mut diagonal = [DVec3::ZERO; MAX_DIRECT_VALENCE];
-        for (i, &h) in ring.iter().enumerate() {
-            let (face, corner) = (h & !3, h & 3);
-            edge[i] = positions[indices[(face | ((corner + 1) & 3)) as usize] as usize];
-            diagonal[i] = positions[indices[(face | ((corner + 2) & 3)) as usize] as usize];
-        }
-        let (edge, diagonal) = (&edge[..n], &diagonal[..n]);
+        let corner =
+            |h: u32, k: u32| positions[indices[((h & !3) | ((h + k) & 3)) as usize] as usize];
+        let (edge, diagonal) = (|h| corner(h, 1), |h| corner(h, 2));
         let nf = n as f64;
         let d = 1.0 / (nf * (nf + 5.0));
         let mut position = DVec3::ZERO + nf / (nf + 5.0) * positions[v as usize];
-        for &e in edge {
-            position += 4.0 * d * e;
+        for &h in ring {
+            position += 4.0 * d * edge(h);
         }
-        for &o in diagonal {
-            position += d * o;
+        for &h in ring {
+            position += d * diagonal(h);
         }
         let weights = &TANGENT_WEIGHTS[n];
         let tangent = |k: usize| {
             let mut sum = DVec3::ZERO;
-            for i in 0..n {
-                sum += weights.edge[k][i] * edge[i];
-                sum += weights.diagonal[k][i] * diagonal[i];
+            for (i, &h) in ring.iter().enumerate() {
+                sum += weights.edge[k][i] * edge(h);
+                sum += weights.diagonal[k][i] * diagonal(h);
             }
             sum
         };
@@ -179,6 +147,83 @@ impl Rules for CatmullClark {
 
     fn limit_needs_quads(&self) -> bool {
         true
+    }
+}
+
+impl CatmullClark {
+    /// The value of a child vertex that follows the smooth rules, summed as its mask's
+    /// terms arrive ([`WeightedSum`]: the same bits as applying the mask).
+    pub fn smooth_child_value<T: Primvar>(
+        &self,
+        level: &Level,
+        child: SmoothChild,
+        values: &[T],
+    ) -> T {
+        let mut sum = WeightedSum::new(values);
+        match child {
+            SmoothChild::Vertex(v) => vertex_point_terms(level, v, &mut sum),
+            SmoothChild::Face(f) => face_point_terms(level, f, &mut sum),
+            SmoothChild::Edge(e) => edge_point_terms(level, e, &mut sum),
+        }
+        sum.sum
+    }
+}
+
+/// The face point: the centroid (as [`Rules::face_point`]).
+fn face_point_terms(level: &Level, f: usize, out: &mut impl MaskSink) {
+    let face = level.topo.face(f);
+    let w = 1.0 / face.len() as f64;
+    for &v in face {
+        out.add(v, w);
+    }
+}
+
+/// The smooth edge point.
+fn edge_point_terms(level: &Level, e: u32, out: &mut impl MaskSink) {
+    let t = &level.topo;
+    let [a, b] = t.edge_vertices(e);
+    let [h0, h1] = t.edge_half_edges(e);
+    if h1 == INVALID {
+        // Only on the artificial rim of a local sub-mesh, where results are discarded.
+        out.add(a, 0.5);
+        out.add(b, 0.5);
+        return;
+    }
+    // (a + b + F0 + F1) / 4 with F the face points.
+    out.add(a, 0.25);
+    out.add(b, 0.25);
+    for h in [h0, h1] {
+        let face = t.face(t.half_edge_face(h) as usize);
+        let w = 0.25 / face.len() as f64;
+        for &v in face {
+            out.add(v, w);
+        }
+    }
+}
+
+/// The child of a smooth (or dart) vertex.
+fn vertex_point_terms(level: &Level, v: u32, out: &mut impl MaskSink) {
+    let t = &level.topo;
+    let ring = t.vertex_ring(v);
+    let n = ring.len();
+    if n < 2 || t.is_boundary_vertex(v) {
+        out.add(v, 1.0);
+        return;
+    }
+    // ((n−2) V + Σe/n + ΣF/n) / n with e the edge ends and F the face points.
+    let nf = n as f64;
+    out.add(v, (nf - 2.0) / nf);
+    let w = 1.0 / (nf * nf);
+    // Inside, ring edge i ends where outgoing half-edge i ends (`ring_vertices`).
+    for &h in ring {
+        out.add(t.dest(h), w);
+    }
+    for &h in ring {
+        let face = t.face(t.half_edge_face(h) as usize);
+        let wf = w / face.len() as f64;
+        for &u in face {
+            out.add(u, wf);
+        }
     }
 }
 

@@ -21,6 +21,18 @@ use super::crease::{self, Rule};
 use super::rules::{Rules, Split};
 use super::stencil::{apply_mask, blend, Mask, Primvar, Stencils};
 
+/// A child vertex whose mask is one of the scheme's smooth rules (see
+/// [`Level::refine_values_with`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SmoothChild {
+    /// The child of a smooth or dart vertex (with at least one face).
+    Vertex(u32),
+    /// The face point of a face (quad splits).
+    Face(usize),
+    /// The edge point of a smooth edge.
+    Edge(u32),
+}
+
 /// Sharpness of the edges around one vertex, on the stack for the usual valences.
 pub type RingSharpness = SmallVec<[f32; 16]>;
 
@@ -310,9 +322,48 @@ impl Level {
         method: CreaseMethod,
         values: &[T],
     ) -> (Level, Vec<T>) {
+        self.refine_values_with(rules, method, values, |_| None)
+    }
+
+    /// [`Level::refine_values`] where `smooth(child)` may give the value of a child that
+    /// follows the smooth rules without building its mask (a scheme's own sums, which must
+    /// be the same bits as applying the mask); `None` builds the mask.
+    pub fn refine_values_with<T, S>(
+        &self,
+        rules: &dyn Rules,
+        method: CreaseMethod,
+        values: &[T],
+        smooth: S,
+    ) -> (Level, Vec<T>)
+    where
+        T: Primvar,
+        S: Fn(SmoothChild) -> Option<T> + Sync,
+    {
         let child = self.child_level(rules.split(), method);
         let count = child.topo.vertex_count();
+        let nv = self.topo.vertex_count();
+        let face_points = match rules.split() {
+            Split::Quads => self.topo.face_count(),
+            Split::Triangles => 0,
+        };
+        // Which children follow the smooth rules: as `child_mask` dispatches.
+        let smooth_child = |i: usize| {
+            if i < nv {
+                let v = i as u32;
+                (!self.topo.vertex_ring(v).is_empty()
+                    && matches!(self.rule[i], Rule::Smooth | Rule::Dart))
+                .then_some(SmoothChild::Vertex(v))
+            } else if i < nv + face_points {
+                Some(SmoothChild::Face(i - nv))
+            } else {
+                let e = (i - nv - face_points) as u32;
+                (!crease::is_sharp(self.edge_sharpness[e as usize])).then_some(SmoothChild::Edge(e))
+            }
+        };
         let value = |mask: &mut Mask, i: usize| {
+            if let Some(v) = smooth_child(i).and_then(&smooth) {
+                return v;
+            }
             mask.clear();
             self.child_mask(rules, method, i, mask);
             apply_mask(mask, values)

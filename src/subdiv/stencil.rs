@@ -8,6 +8,40 @@ use rayon::prelude::*;
 /// A weighted sum of vertices of one level: (vertex, weight) pairs.
 pub type Mask = Vec<(u32, f64)>;
 
+/// Where a rule's (vertex, weight) terms go: into a [`Mask`], or straight into the
+/// weighted sum of values the mask would give ([`WeightedSum`]).
+pub trait MaskSink {
+    fn add(&mut self, v: u32, w: f64);
+}
+
+impl MaskSink for Mask {
+    fn add(&mut self, v: u32, w: f64) {
+        self.push((v, w));
+    }
+}
+
+/// A mask applied as its terms arrive: the same sum as [`apply_mask`] of the mask, bit
+/// for bit (same terms, same order), without storing it.
+pub struct WeightedSum<'a, T> {
+    values: &'a [T],
+    pub sum: T,
+}
+
+impl<'a, T: Primvar> WeightedSum<'a, T> {
+    pub fn new(values: &'a [T]) -> Self {
+        WeightedSum {
+            values,
+            sum: T::ZERO,
+        }
+    }
+}
+
+impl<T: Primvar> MaskSink for WeightedSum<'_, T> {
+    fn add(&mut self, v: u32, w: f64) {
+        self.sum = self.sum.add_scaled(w, self.values[v as usize]);
+    }
+}
+
 /// Scale every weight of `mask` by `s`.
 pub fn scale(mask: &mut Mask, s: f64) {
     for (_, w) in mask.iter_mut() {

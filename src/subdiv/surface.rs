@@ -184,6 +184,12 @@ impl SubdivSurface {
                     let refined = stencils.apply(&positions);
                     (child, refined)
                 }
+                // Catmull-Clark sums its smooth children without building their masks.
+                Scheme::CatmullClark => {
+                    level.refine_values_with(self.rules(), self.crease_method, &positions, |c| {
+                        Some(CatmullClark.smooth_child_value(&level, c, &positions))
+                    })
+                }
                 // Primal schemes apply their masks on the fly (no stencil table).
                 _ => level.refine_values(self.rules.as_ref(), self.crease_method, &positions),
             };
