@@ -355,6 +355,69 @@ fn biermann_cross_tangent(k: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::subdiv::stencil::apply_mask;
+
+    /// The maskless sums are the masks applied, bit for bit, at every vertex and every
+    /// child of a few levels (boundaries, holes, n-gons, creases, high valence).
+    #[test]
+    fn direct_sums_equal_the_masks() {
+        use crate::subdiv::{Options, Scheme, SubdivSurface};
+        let bits = |p: DVec3| p.to_array().map(f64::to_bits);
+        let mut frames = 0;
+        for name in [
+            "cube.obj",
+            "cube_crease_semi.obj",
+            "cube_hole.obj",
+            "high_valence.obj",
+            "mixed_polygons.obj",
+            "torus_quads.obj",
+        ] {
+            let path = format!("{}/scenes/cages/{name}", env!("CARGO_MANIFEST_DIR"));
+            let (cage, tags) = crate::mesh::Cage::from_obj(path).unwrap();
+            let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::CatmullClark)).unwrap();
+            for l in 0..3 {
+                let (level, positions) = s.refine(l);
+                let t = &level.topo;
+                let mut masks = [Mask::new(), Mask::new(), Mask::new()];
+                for v in 0..t.vertex_count() as u32 {
+                    let Some(direct) = CatmullClark.smooth_limit_frame_at(&level, v, &positions)
+                    else {
+                        continue;
+                    };
+                    masks.iter_mut().for_each(Vec::clear);
+                    let [m, t1, t2] = &mut masks;
+                    CatmullClark.smooth_limit_frame(&level, v, m, t1, t2);
+                    for (k, mask) in masks.iter().enumerate() {
+                        let applied = apply_mask(mask, &positions);
+                        assert_eq!(bits(direct[k]), bits(applied), "{name} {l}: {v}, {k}");
+                    }
+                    frames += 1;
+                }
+                let mut mask = Mask::new();
+                let children = (0..t.vertex_count() as u32)
+                    .filter(|&v| !t.vertex_ring(v).is_empty())
+                    .map(SmoothChild::Vertex)
+                    .chain((0..t.face_count()).map(SmoothChild::Face))
+                    .chain((0..t.edge_count() as u32).map(SmoothChild::Edge));
+                for child in children {
+                    mask.clear();
+                    match child {
+                        SmoothChild::Vertex(v) => {
+                            CatmullClark.smooth_vertex_point(&level, v, &mut mask)
+                        }
+                        SmoothChild::Face(f) => CatmullClark.face_point(&level, f, &mut mask),
+                        SmoothChild::Edge(e) => {
+                            CatmullClark.smooth_edge_point(&level, e, &mut mask)
+                        }
+                    }
+                    let direct = CatmullClark.smooth_child_value(&level, child, &positions);
+                    let applied = apply_mask(&mask, &positions);
+                    assert_eq!(bits(direct), bits(applied), "{name} {l}: {child:?}");
+                }
+            }
+        }
+        assert!(frames > 1000, "{frames} direct limit frames");
+    }
 
     #[test]
     fn sector_masks_are_left_eigenvectors() {
