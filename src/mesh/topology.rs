@@ -66,8 +66,6 @@ pub struct Topology {
     twins: Vec<u32>,
     half_edge_edges: Vec<u32>,
     half_edge_faces: Vec<u32>,
-    /// Edge end vertices, oriented as in the first face that uses the edge.
-    edges: Vec<[u32; 2]>,
     /// The (one or two) half-edges of each edge; the second is INVALID on a boundary.
     edge_half_edges: Vec<[u32; 2]>,
     /// Per vertex, its outgoing half-edges in counter-clockwise order (one per face).
@@ -215,7 +213,6 @@ impl Topology {
             twins,
             half_edge_edges,
             half_edge_faces,
-            edges,
             edge_half_edges,
             ring_offsets: Vec::new(),
             ring: Vec::new(),
@@ -425,19 +422,18 @@ impl Topology {
             (o.into_flattened(), t.into_flattened())
         };
         let face_size = if quads { 4 } else { 3 };
-        let next_in_face = |h: usize| h - h % face_size + (h % face_size + 1) % face_size;
         let prev_in_face =
             |h: usize| h - h % face_size + (h % face_size + face_size - 1) % face_size;
 
-        // Edges in order of their first half-edge, as `build` numbers them.
-        let mut edges = Vec::with_capacity(2 * ne + nh);
+        // Edges in order of their first half-edge, as `build` numbers them (a serial pass:
+        // its random reads of earlier half-edges' edges cost less than parallel prefix
+        // sums over groups, measured).
         let mut edge_half_edges = Vec::with_capacity(2 * ne + nh);
         let mut half_edge_edges: Vec<u32> = Vec::with_capacity(4 * nh);
         for (h, &twin) in twins.iter().enumerate() {
             let edge = if twin == INVALID || (h as u32) < twin {
-                edges.push([indices[h], indices[next_in_face(h)]]);
                 edge_half_edges.push([h as u32, twin]);
-                edges.len() as u32 - 1
+                edge_half_edges.len() as u32 - 1
             } else {
                 half_edge_edges[twin as usize]
             };
@@ -556,7 +552,6 @@ impl Topology {
             twins,
             half_edge_edges,
             half_edge_faces,
-            edges,
             edge_half_edges,
             ring_offsets,
             ring,
@@ -586,7 +581,7 @@ impl Topology {
         self.offsets.len() - 1
     }
     pub fn edge_count(&self) -> usize {
-        self.edges.len()
+        self.edge_half_edges.len()
     }
     pub fn face_offsets(&self) -> &[u32] {
         &self.offsets
@@ -685,8 +680,14 @@ impl Topology {
         }
         (h - self.offsets[self.half_edge_faces[h as usize] as usize]) as usize
     }
+    /// The ends of edge `e`, oriented as its first half-edge (in the first face that uses
+    /// it).
     pub fn edge_vertices(&self, e: u32) -> [u32; 2] {
-        self.edges[e as usize]
+        let h = self.edge_half_edges[e as usize][0];
+        [
+            self.indices[h as usize],
+            self.indices[self.next(h) as usize],
+        ]
     }
     /// The one or two half-edges of an edge (second INVALID on a boundary).
     pub fn edge_half_edges(&self, e: u32) -> [u32; 2] {
@@ -727,7 +728,7 @@ impl Topology {
     }
     /// The other end of edge `e` seen from `v`.
     pub fn other_vertex(&self, e: u32, v: u32) -> u32 {
-        let [a, b] = self.edges[e as usize];
+        let [a, b] = self.edge_vertices(e);
         if a == v {
             b
         } else {
@@ -890,7 +891,6 @@ mod tests {
             "{}",
             what("half-edge faces")
         );
-        assert_eq!(fast.edges, built.edges, "{}", what("edges"));
         assert_eq!(
             fast.edge_half_edges,
             built.edge_half_edges,
