@@ -99,7 +99,7 @@ impl Rules for CatmullClark {
         let t = &level.topo;
         let ring = t.vertex_ring(v);
         let n = ring.len();
-        if !t.is_all_quads() || t.is_boundary_vertex(v) || n < 3 || n >= MAX_DIRECT_VALENCE {
+        if !t.is_all_quads() || t.is_boundary_vertex(v) || !(3..MAX_DIRECT_VALENCE).contains(&n) {
             return None;
         }
         // The ring's edge ends and diagonals straight from the quads' corners (as
