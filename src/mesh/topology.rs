@@ -574,27 +574,34 @@ impl Topology {
         }
     }
 
+    #[inline]
     pub fn vertex_count(&self) -> usize {
         self.vertex_count
     }
+    #[inline]
     pub fn face_count(&self) -> usize {
         self.offsets.len() - 1
     }
+    #[inline]
     pub fn edge_count(&self) -> usize {
         self.edge_half_edges.len()
     }
+    #[inline]
     pub fn face_offsets(&self) -> &[u32] {
         &self.offsets
     }
+    #[inline]
     pub fn face_indices(&self) -> &[u32] {
         &self.indices
     }
+    #[inline]
     pub fn face(&self, f: usize) -> &[u32] {
         if self.quads {
             return &self.indices[4 * f..4 * f + 4];
         }
         &self.indices[self.offsets[f] as usize..self.offsets[f + 1] as usize]
     }
+    #[inline]
     pub fn face_size(&self, f: usize) -> usize {
         if self.quads {
             return 4;
@@ -602,10 +609,12 @@ impl Topology {
         (self.offsets[f + 1] - self.offsets[f]) as usize
     }
     /// True when every face is a quad.
+    #[inline]
     pub fn is_all_quads(&self) -> bool {
         self.quads
     }
     /// The half-edges of face `f` (half-edge i runs from face vertex i to i+1).
+    #[inline]
     pub fn face_half_edges(&self, f: usize) -> std::ops::Range<u32> {
         if self.quads {
             return 4 * f as u32..4 * f as u32 + 4;
@@ -613,14 +622,17 @@ impl Topology {
         self.offsets[f]..self.offsets[f + 1]
     }
     /// The edges of face `f` in order (edge i from face vertex i to i+1).
+    #[inline]
     pub fn face_edges(&self, f: usize) -> impl Iterator<Item = u32> + '_ {
         self.face_half_edges(f)
             .map(move |h| self.half_edge_edges[h as usize])
     }
     /// Number of half-edges (one per face corner).
+    #[inline]
     pub fn half_edge_count(&self) -> usize {
         self.indices.len()
     }
+    #[inline]
     pub fn half_edge(&self, h: u32) -> HalfEdge {
         HalfEdge {
             origin: self.indices[h as usize],
@@ -630,14 +642,17 @@ impl Topology {
         }
     }
     /// The opposite half-edge of `h`, or [`INVALID`] on a boundary.
+    #[inline]
     pub fn twin(&self, h: u32) -> u32 {
         self.twins[h as usize]
     }
     /// The unoriented edge half-edge `h` belongs to.
+    #[inline]
     pub fn half_edge_edge(&self, h: u32) -> u32 {
         self.half_edge_edges[h as usize]
     }
     /// The face half-edge `h` lies in.
+    #[inline]
     pub fn half_edge_face(&self, h: u32) -> u32 {
         if self.quads {
             return h / 4;
@@ -645,6 +660,7 @@ impl Topology {
         self.half_edge_faces[h as usize]
     }
     /// The next half-edge around the same face.
+    #[inline]
     pub fn next(&self, h: u32) -> u32 {
         if self.quads {
             return (h & !3) | ((h + 1) & 3);
@@ -657,6 +673,7 @@ impl Topology {
         }
     }
     /// The previous half-edge around the same face.
+    #[inline]
     pub fn prev(&self, h: u32) -> u32 {
         if self.quads {
             return (h & !3) | (h.wrapping_add(3) & 3);
@@ -669,11 +686,13 @@ impl Topology {
         }
     }
     /// The vertex a half-edge ends at.
+    #[inline]
     pub fn dest(&self, h: u32) -> u32 {
         // Half-edges are parallel to the face index array.
         self.indices[self.next(h) as usize]
     }
     /// The corner index of half-edge `h` within its face.
+    #[inline]
     pub fn corner(&self, h: u32) -> usize {
         if self.quads {
             return (h & 3) as usize;
@@ -682,6 +701,7 @@ impl Topology {
     }
     /// The ends of edge `e`, oriented as its first half-edge (in the first face that uses
     /// it).
+    #[inline]
     pub fn edge_vertices(&self, e: u32) -> [u32; 2] {
         let h = self.edge_half_edges[e as usize][0];
         [
@@ -690,43 +710,52 @@ impl Topology {
         ]
     }
     /// The one or two half-edges of an edge (second INVALID on a boundary).
+    #[inline]
     pub fn edge_half_edges(&self, e: u32) -> [u32; 2] {
         self.edge_half_edges[e as usize]
     }
     /// Faces incident to edge `e` (1 on a boundary, 2 inside).
+    #[inline]
     pub fn edge_faces(&self, e: u32) -> impl Iterator<Item = u32> + '_ {
         self.edge_half_edges[e as usize]
             .into_iter()
             .filter(|&h| h != INVALID)
             .map(move |h| self.half_edge_face(h))
     }
+    #[inline]
     pub fn is_boundary_edge(&self, e: u32) -> bool {
         self.edge_half_edges[e as usize][1] == INVALID
     }
+    #[inline]
     pub fn is_boundary_vertex(&self, v: u32) -> bool {
         self.boundary_vertex[v as usize]
     }
     /// Outgoing half-edges of `v`, counter-clockwise; face i = `half_edge(h_i).face`.
+    #[inline]
     pub fn vertex_ring(&self, v: u32) -> &[u32] {
         &self.ring
             [self.ring_offsets[v as usize] as usize..self.ring_offsets[v as usize + 1] as usize]
     }
     /// Incident edges of `v`, counter-clockwise (face i lies between edges i and i+1).
+    #[inline]
     pub fn vertex_edges(&self, v: u32) -> &[u32] {
         &self.edge_ring[self.edge_ring_offsets[v as usize] as usize
             ..self.edge_ring_offsets[v as usize + 1] as usize]
     }
     /// Incident faces of `v`, counter-clockwise.
+    #[inline]
     pub fn vertex_faces(&self, v: u32) -> impl Iterator<Item = u32> + '_ {
         self.vertex_ring(v)
             .iter()
             .map(move |&h| self.half_edge_face(h))
     }
     /// Number of incident edges.
+    #[inline]
     pub fn valence(&self, v: u32) -> usize {
         self.vertex_edges(v).len()
     }
     /// The other end of edge `e` seen from `v`.
+    #[inline]
     pub fn other_vertex(&self, e: u32, v: u32) -> u32 {
         let [a, b] = self.edge_vertices(e);
         if a == v {
