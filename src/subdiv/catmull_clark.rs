@@ -111,23 +111,24 @@ impl Rules for CatmullClark {
         let (edge, diagonal) = (|h| corner(h, 1), |h| corner(h, 2));
         let nf = n as f64;
         let d = 1.0 / (nf * (nf + 5.0));
+        let weights = &TANGENT_WEIGHTS[n];
+        let (edge_weights, diagonal_weights) = (&weights.edge, &weights.diagonal);
+        // One walk for the position's edge terms and both tangents (each sum keeps its own
+        // order), a second for the position's diagonal terms.
         let mut position = DVec3::ZERO + nf / (nf + 5.0) * positions[v as usize];
-        for &h in ring {
-            position += 4.0 * d * edge(h);
+        let mut tangents = [DVec3::ZERO; 2];
+        for (i, &h) in ring.iter().enumerate() {
+            let (e, o) = (edge(h), diagonal(h));
+            position += 4.0 * d * e;
+            for (k, sum) in tangents.iter_mut().enumerate() {
+                *sum += edge_weights[k][i] * e;
+                *sum += diagonal_weights[k][i] * o;
+            }
         }
         for &h in ring {
             position += d * diagonal(h);
         }
-        let weights = &TANGENT_WEIGHTS[n];
-        let tangent = |k: usize| {
-            let mut sum = DVec3::ZERO;
-            for (i, &h) in ring.iter().enumerate() {
-                sum += weights.edge[k][i] * edge(h);
-                sum += weights.diagonal[k][i] * diagonal(h);
-            }
-            sum
-        };
-        Some([position, tangent(0), tangent(1)])
+        Some([position, tangents[0], tangents[1]])
     }
 
     fn crease_cross_tangent(&self, level: &Level, v: u32, lead: usize, trail: usize, t: &mut Mask) {
