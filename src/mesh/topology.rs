@@ -494,7 +494,18 @@ impl Topology {
             if quads {
                 ring.par_extend((0..nh as u32).into_par_iter().map(face_point_ring));
             }
-            ring.par_extend((0..ne).into_par_iter().flat_map_iter(edge_point_fan));
+            let edge_points_start = ring.len();
+            if quads && self.edge_half_edges.iter().all(|p| p[1] != INVALID) {
+                // Every edge point has 4 ring entries: fill them in place (no per-job
+                // buffers to concatenate, as an unindexed `flat_map_iter` makes).
+                ring.resize(total as usize, 0);
+                ring[edge_points_start..]
+                    .par_chunks_mut(4)
+                    .enumerate()
+                    .for_each(|(e, out)| out.copy_from_slice(&edge_point_ring(e).0[..4]));
+            } else {
+                ring.par_extend((0..ne).into_par_iter().flat_map_iter(edge_point_fan));
+            }
         } else {
             ring.extend(self.ring.iter().map(vertex_point_ring));
             if quads {
