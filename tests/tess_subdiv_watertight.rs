@@ -457,3 +457,66 @@ fn the_other_schemes_build_or_are_refused_with_an_error() {
     assert_eq!(built[&Scheme::DooSabin], cage_paths().len());
     assert!(built[&Scheme::Butterfly] >= 8, "{built:?}");
 }
+
+/// The surface with [`LimitSurface::normal_continuous_across`] left at its default
+/// (false), so the tessellator evaluates every edge from both sides.
+struct BothSides<'a>(&'a SubdivSurface);
+
+impl LimitSurface for BothSides<'_> {
+    fn face_count(&self) -> usize {
+        self.0.face_count()
+    }
+    fn face_vertices(&self, face: usize) -> &[u32] {
+        LimitSurface::face_vertices(self.0, face)
+    }
+    fn domain(&self, face: usize) -> Domain {
+        LimitSurface::domain(self.0, face)
+    }
+    fn is_hole(&self, face: usize) -> bool {
+        LimitSurface::is_hole(self.0, face)
+    }
+    fn vertex_limit_position(&self, vertex: u32) -> Vec3 {
+        LimitSurface::vertex_limit_position(self.0, vertex)
+    }
+    fn evaluate(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> limn::tess::LimitSample {
+        LimitSurface::evaluate(self.0, face, subface, uv)
+    }
+    fn evaluate_many(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<limn::tess::LimitSample>,
+    ) {
+        LimitSurface::evaluate_many(self.0, face, subface, uvs, out)
+    }
+}
+
+/// Evaluating smooth edges from one side only (the surface promises one normal there)
+/// is exact: on every cage, Catmull-Clark and Loop give the same bits as evaluating
+/// both sides and comparing normals.
+#[test]
+fn one_sided_smooth_edges_change_no_bit() {
+    let mut compared = 0;
+    for path in cage_paths() {
+        for scheme in [Scheme::CatmullClark, Scheme::Loop] {
+            let (cage, tags) = Cage::from_obj(&path).unwrap();
+            let Ok(surface) = SubdivSurface::new(cage, &tags, Options::new(scheme)) else {
+                continue;
+            };
+            let (lo, hi) = surface.cage().bounds();
+            let opts = TessOptions {
+                max_level: 4,
+                ..TessOptions::object_space(Some((hi - lo).length() / 40.0), None)
+            };
+            let one = tessellate(&surface, &opts).unwrap().mesh;
+            let both = tessellate(&BothSides(&surface), &opts).unwrap().mesh;
+            let name = format!("{} / {scheme}", path.display());
+            assert_eq!(one.positions, both.positions, "{name}");
+            assert_eq!(one.normals, both.normals, "{name}");
+            assert_eq!(one.triangles, both.triangles, "{name}");
+            compared += 1;
+        }
+    }
+    assert!(compared >= cage_paths().len());
+}

@@ -483,6 +483,20 @@ impl crate::tess::LimitSurface for SubdivSurface {
     fn vertex_limit_position(&self, vertex: u32) -> Vec3 {
         self.limit_positions[vertex as usize]
     }
+    /// Catmull-Clark and Loop limit surfaces are tangent-plane continuous everywhere but
+    /// at extraordinary vertices and infinitely sharp features (semi-sharp ones decay to
+    /// smooth rules after finitely many levels), so an interior edge without sharpness
+    /// has one normal along it away from its ends (which are never edge-curve points).
+    fn normal_continuous_across(&self, face: usize, edge: usize) -> bool {
+        if !matches!(self.scheme(), Scheme::CatmullClark | Scheme::Loop) {
+            return false;
+        }
+        let level = self.base_level();
+        let Some(e) = level.topo.face_edges(face).nth(edge) else {
+            return false;
+        };
+        !level.topo.is_boundary_edge(e) && level.edge_sharpness[e as usize] == 0.0
+    }
     fn evaluate(
         &self,
         face: usize,

@@ -67,6 +67,9 @@ pub struct SharedPoint {
 #[derive(Clone, Debug, Default)]
 pub struct EdgeCurve {
     pub incidences: Vec<CurveIncidence>,
+    /// The surface's limit normal is continuous across the curve
+    /// ([`LimitSurface::normal_continuous_across`]): its points need one normal.
+    pub smooth: bool,
 }
 
 /// One edge curve as a piece of a patch edge.
@@ -232,10 +235,14 @@ impl Builder {
         uv_from: [f32; 2],
         uv_to: [f32; 2],
         reversed: bool,
+        smooth: impl FnOnce() -> bool,
     ) -> Piece {
         let id = self.curve_id(key);
         if id as usize == self.curves.len() {
-            self.curves.push(EdgeCurve::default());
+            self.curves.push(EdgeCurve {
+                incidences: Vec::new(),
+                smooth: smooth(),
+            });
         }
         let c = &mut self.curves[id as usize];
         c.incidences.push(CurveIncidence {
@@ -347,17 +354,18 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                         let (va, vb) = (verts[i], verts[(i + 1) % n]);
                         let (ua, ub) = (uvs[i], uvs[(i + 1) % n]);
                         let key = edge_key(va, vb);
+                        let smooth = || surface.normal_continuous_across(f, i);
                         if split_edges.contains(&key) {
                             let um = mid(ua, ub);
-                            let first = b.curve(CurveKey::Half(va, vb), at, ua, um, false);
-                            let second = b.curve(CurveKey::Half(vb, va), at, ub, um, true);
+                            let first = b.curve(CurveKey::Half(va, vb), at, ua, um, false, smooth);
+                            let second = b.curve(CurveKey::Half(vb, va), at, ub, um, true, smooth);
                             let m = b.point(PointKey::Midpoint(key.0, key.1), at, um);
                             PatchEdge::split(first, second, m)
                         } else {
                             PatchEdge::single(if va <= vb {
-                                b.curve(CurveKey::Full(key.0, key.1), at, ua, ub, false)
+                                b.curve(CurveKey::Full(key.0, key.1), at, ua, ub, false, smooth)
                             } else {
-                                b.curve(CurveKey::Full(key.0, key.1), at, ub, ua, true)
+                                b.curve(CurveKey::Full(key.0, key.1), at, ub, ua, true, smooth)
                             })
                         }
                     };
@@ -387,15 +395,39 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                         b.point(PointKey::Midpoint(key_prev.0, key_prev.1), at, c01),
                     ];
                     let single = PatchEdge::single;
+                    let smooth = |i: usize| move || surface.normal_continuous_across(f, i);
+                    // Spokes lie inside the face: all their incidences are this face's.
+                    let inside = || false;
                     let edges = [
                         // vertex j → midpoint of edge j: the half at vj.
-                        single(b.curve(CurveKey::Half(vj, vnext), at, c00, c10, false)),
+                        single(b.curve(CurveKey::Half(vj, vnext), at, c00, c10, false, smooth(j))),
                         // midpoint of edge j → centre: spoke j.
-                        single(b.curve(CurveKey::Spoke(fid, j as u32), at, c10, c11, false)),
+                        single(b.curve(
+                            CurveKey::Spoke(fid, j as u32),
+                            at,
+                            c10,
+                            c11,
+                            false,
+                            inside,
+                        )),
                         // centre → midpoint of edge j−1: spoke j−1 backwards.
-                        single(b.curve(CurveKey::Spoke(fid, prev as u32), at, c01, c11, true)),
+                        single(b.curve(
+                            CurveKey::Spoke(fid, prev as u32),
+                            at,
+                            c01,
+                            c11,
+                            true,
+                            inside,
+                        )),
                         // midpoint of edge j−1 → vertex j: the half at vj backwards.
-                        single(b.curve(CurveKey::Half(vj, vprev), at, c00, c01, true)),
+                        single(b.curve(
+                            CurveKey::Half(vj, vprev),
+                            at,
+                            c00,
+                            c01,
+                            true,
+                            smooth(prev),
+                        )),
                     ];
                     patches.push(Patch {
                         at,

@@ -77,6 +77,15 @@ pub trait LimitSurface: Sync {
     fn is_hole(&self, face: usize) -> bool;
     /// Position of a base-face vertex on the limit surface (for edge-length estimates).
     fn vertex_limit_position(&self, vertex: u32) -> Vec3;
+    /// True when the limit normal is known to be continuous across base edge `edge` of
+    /// `face` (vertex `edge` to `edge + 1`) everywhere between its two ends: then the
+    /// faces on either side agree on the normal there, and the tessellator evaluates the
+    /// edge's points from one side only. False (the default) makes it evaluate each side
+    /// and compare normals, which finds creases.
+    fn normal_continuous_across(&self, face: usize, edge: usize) -> bool {
+        let _ = (face, edge);
+        false
+    }
     /// Exact limit evaluation. `subface` is `Some(i)` only for `Domain::SplitNgon`.
     fn evaluate(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> LimitSample;
     /// [`Self::evaluate`] at every parameter of `uvs` of one patch, appended to `out`, with

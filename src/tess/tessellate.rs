@@ -110,10 +110,29 @@ struct EvalScratch {
     uvs: Vec<[f32; 2]>,
     samples: Vec<LimitSample>,
     index: Vec<u32>,
+    /// Curve points: where each comes from (see [`owned_curve_points`]), the ones not
+    /// among the rate samples, and the other faces' samples of a curve.
+    sources: Vec<u32>,
+    extra_uvs: Vec<[f32; 2]>,
+    extra: Vec<LimitSample>,
+    curve_samples: Vec<LimitSample>,
 }
 
-/// Shared points, or curves, per parallel job when clustering.
+/// The points of the curves a chunk of patches owns, clustered: vertex copies, and
+/// per curve (in curve order) their chunk-local copy index in the layout of
+/// [`SharedVertices::curve_index`].
+struct CurvePoints {
+    first_curve: u32,
+    curves: u32,
+    copies: Vec<Vertex>,
+    index: Vec<u32>,
+}
+
+/// Shared points per parallel job when clustering.
 const SHARED_CHUNK: usize = 1024;
+
+/// Patches per parallel job when measuring.
+const MEASURE_CHUNK: usize = 64;
 
 /// Concatenates per-chunk (copies, chunk-local index) in order, making indices global.
 fn concatenate(
@@ -130,15 +149,14 @@ fn concatenate(
 
 impl SharedVertices {
     /// Clusters every shared point from the samples the patches took of it
-    /// (`point_samples[point_slots[p] + slot]`, position and normal), and evaluates every
-    /// curve point once per incidence face (one batch per incidence): the canonical
-    /// incidence's position, each face's normal to find creases.
-    fn evaluate(
-        surface: &dyn LimitSurface,
+    /// (`point_samples[point_slots[p] + slot]`, position and normal), and appends the
+    /// curve points the patches clustered while measuring (`curves`, in curve order).
+    fn assemble(
         skeleton: &Skeleton,
         rates: &[u32],
         point_slots: Vec<u32>,
         point_samples: &[(Vec3, Vec3)],
+        curves: Vec<CurvePoints>,
     ) -> SharedVertices {
         let point_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = skeleton
             .points
@@ -183,67 +201,19 @@ impl SharedVertices {
             next += c.incidences.len() as u32 * (rate - 1);
         }
         curve_slots.push(next);
-        let curve_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = skeleton
-            .curves
-            .par_chunks(SHARED_CHUNK)
-            .zip(rates.par_chunks(SHARED_CHUNK))
-            .enumerate()
-            .map_init(EvalScratch::default, |scratch, (chunk, (curves, rates))| {
-                let first = curve_slots[chunk * SHARED_CHUNK] as usize;
-                let end = curve_slots[chunk * SHARED_CHUNK + curves.len()] as usize;
-                let mut index = vec![0u32; end - first];
-                let mut copies = Vec::with_capacity(end - first);
-                for (i, (c, &rate)) in curves.iter().zip(rates).enumerate() {
-                    let inner = rate as usize - 1;
-                    if inner == 0 {
-                        continue;
-                    }
-                    let at = curve_slots[chunk * SHARED_CHUNK + i] as usize - first;
-                    let inc = &c.incidences;
-                    // samples[slot * inner + k − 1], evaluated for the first slot of each
-                    // face only (patches of one face share a vertex).
-                    scratch.samples.clear();
-                    for (slot, incidence) in inc.iter().enumerate() {
-                        let face = incidence.patch.face;
-                        if inc[..slot].iter().any(|e| e.patch.face == face) {
-                            let any = scratch.samples[0];
-                            scratch.samples.extend(std::iter::repeat_n(any, inner));
-                            continue;
-                        }
-                        scratch.uvs.clear();
-                        let t = |k: u32| k as f32 / rate as f32;
-                        scratch.uvs.extend((1..rate).map(|k| incidence.uv_at(t(k))));
-                        let p = incidence.patch;
-                        surface.evaluate_many(
-                            p.face as usize,
-                            p.subface,
-                            &scratch.uvs,
-                            &mut scratch.samples,
-                        );
-                    }
-                    let samples = &scratch.samples;
-                    for k in 0..inner {
-                        let t = (k + 1) as f32 / rate as f32;
-                        cluster(
-                            inc.len(),
-                            |slot| inc[slot].patch.face,
-                            |slot| samples[slot * inner + k].normal,
-                            |slot, normal| Vertex {
-                                position: samples[k].position,
-                                normal,
-                                param: param(inc[slot].patch, inc[slot].uv_at(t)),
-                            },
-                            &mut copies,
-                            &mut index[at + k..],
-                            inner,
-                        );
-                    }
-                }
-                (copies, index)
-            })
-            .collect();
         let mut curve_index = Vec::with_capacity(next as usize);
-        concatenate(curve_chunks, &mut vertices, &mut curve_index);
+        let mut owned = 0;
+        for chunk in curves {
+            assert!(
+                chunk.curves == 0 || chunk.first_curve == owned,
+                "curves are owned in patch order"
+            );
+            owned += chunk.curves;
+            let b = vertices.len() as u32;
+            curve_index.extend(chunk.index.iter().map(|&i| b + i));
+            vertices.extend(chunk.copies);
+        }
+        assert_eq!(curve_index.len(), next as usize);
         SharedVertices {
             vertices,
             point_index,
@@ -287,6 +257,7 @@ struct PatchRates {
 
 /// Measures a patch in one batch of evaluations: the limit curves it owns (canonical
 /// incidence, [`CURVE_SAMPLES`] points each), its mid-lines, and its shared points.
+/// Then clusters the points of the curves it owns ([`owned_curve_points`]).
 fn measure_patch(
     surface: &dyn LimitSurface,
     skeleton: &Skeleton,
@@ -294,10 +265,13 @@ fn measure_patch(
     patch: &Patch,
     opts: &TessOptions,
     scratch: &mut EvalScratch,
+    curve_points: &mut CurvePoints,
 ) -> PatchRates {
     let max_rate = opts.max_rate();
     let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
-    let (uvs, index) = (&mut scratch.uvs, &mut scratch.index);
+    // Taken for the call, so that the curve points can use the rest of the scratch.
+    let mut index = std::mem::take(&mut scratch.index);
+    let uvs = &mut scratch.uvs;
     uvs.clear();
     index.clear();
     // Parameters at halves of the domain (corners, edge midpoints, the centre) are asked
@@ -383,6 +357,16 @@ fn measure_patch(
     for (o, &s) in owned[..owned_count].iter_mut().zip(&segments) {
         o.1 = to_rate(s, max_rate);
     }
+    owned_curve_points(
+        surface,
+        skeleton,
+        patch,
+        &owned[..owned_count],
+        &curve_index[..owned_count * CURVE_SAMPLES],
+        scratch,
+        curve_points,
+    );
+    let samples = &scratch.samples;
     for (p, &i) in points.iter_mut().zip(point_index) {
         let sample = &samples[i as usize];
         (p.1, p.2) = (sample.position, sample.normal);
@@ -395,12 +379,137 @@ fn measure_patch(
         let n = 2.0 * mid[0].max(mid[1]).max(mid[2]);
         (n, n)
     };
+    scratch.index = index;
     PatchRates {
         inner: (to_rate(su, max_rate), to_rate(sv, max_rate)),
         owned,
         owned_count,
         points,
         point_count,
+    }
+}
+
+/// Marks a curve point's sample as one of [`owned_curve_points`]'s extra batch.
+const EXTRA: u32 = 1 << 31;
+
+/// Evaluates and clusters the inner points of the curves `patch` owns (`owned`: curve,
+/// rate), appending to `out`. The patch is each curve's canonical incidence: points
+/// that coincide with its rate samples (`rate_index[o * CURVE_SAMPLES + i]` indexes
+/// `scratch.samples` for sample i of owned curve o) reuse them, the rest are evaluated
+/// in one more batch. Other faces evaluate a curve only where the surface does not
+/// promise one normal across it (to find creases).
+fn owned_curve_points(
+    surface: &dyn LimitSurface,
+    skeleton: &Skeleton,
+    patch: &Patch,
+    owned: &[(u32, u32)],
+    rate_index: &[u32],
+    scratch: &mut EvalScratch,
+    out: &mut CurvePoints,
+) {
+    let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
+    scratch.sources.clear();
+    scratch.extra_uvs.clear();
+    for (o, &(curve, rate)) in owned.iter().enumerate() {
+        if out.curves == 0 {
+            out.first_curve = curve;
+        }
+        out.curves += 1;
+        let canonical = &skeleton.curves[curve as usize].incidences[0];
+        for k in 1..rate {
+            let t = k as f32 / rate as f32;
+            let i = (t * (CURVE_SAMPLES - 1) as f32) as usize;
+            let source = if i < CURVE_SAMPLES && t_of(i).to_bits() == t.to_bits() {
+                rate_index[o * CURVE_SAMPLES + i]
+            } else {
+                scratch.extra_uvs.push(canonical.uv_at(t));
+                EXTRA | (scratch.extra_uvs.len() - 1) as u32
+            };
+            scratch.sources.push(source);
+        }
+    }
+    scratch.extra.clear();
+    if !scratch.extra_uvs.is_empty() {
+        let at = patch.at;
+        surface.evaluate_many(
+            at.face as usize,
+            at.subface,
+            &scratch.extra_uvs,
+            &mut scratch.extra,
+        );
+    }
+    let mut sources = &scratch.sources[..];
+    for &(curve, rate) in owned {
+        let inner = rate as usize - 1;
+        let (mine, rest) = sources.split_at(inner);
+        sources = rest;
+        if inner == 0 {
+            continue;
+        }
+        let sample = |k: usize| {
+            let s = mine[k];
+            if s & EXTRA != 0 {
+                scratch.extra[(s & !EXTRA) as usize]
+            } else {
+                scratch.samples[s as usize]
+            }
+        };
+        let c = &skeleton.curves[curve as usize];
+        let inc = &c.incidences;
+        let at = out.index.len();
+        out.index.resize(at + inc.len() * inner, 0);
+        let t = |k: usize| (k + 1) as f32 / rate as f32;
+        let one_face = inc.iter().all(|i| i.patch.face == inc[0].patch.face);
+        if c.smooth || one_face {
+            // Every incidence shares the canonical vertex.
+            for k in 0..inner {
+                let s = sample(k);
+                let copy = out.copies.len() as u32;
+                out.copies.push(Vertex {
+                    position: s.position,
+                    normal: s.normal,
+                    param: param(inc[0].patch, inc[0].uv_at(t(k))),
+                });
+                for slot in 0..inc.len() {
+                    out.index[at + slot * inner + k] = copy;
+                }
+            }
+            continue;
+        }
+        // samples[slot * inner + k], evaluated for the first slot of each face only
+        // (patches of one face share a vertex).
+        let samples = &mut scratch.curve_samples;
+        samples.clear();
+        samples.extend((0..inner).map(sample));
+        for (slot, incidence) in inc.iter().enumerate().skip(1) {
+            let face = incidence.patch.face;
+            if inc[..slot].iter().any(|e| e.patch.face == face) {
+                let any = samples[0];
+                samples.extend(std::iter::repeat_n(any, inner));
+                continue;
+            }
+            scratch.uvs.clear();
+            scratch
+                .uvs
+                .extend((0..inner).map(|k| incidence.uv_at(t(k))));
+            let p = incidence.patch;
+            surface.evaluate_many(p.face as usize, p.subface, &scratch.uvs, samples);
+        }
+        for k in 0..inner {
+            cluster(
+                inc.len(),
+                |slot| inc[slot].patch.face,
+                |slot| samples[slot * inner + k].normal,
+                |slot, normal| Vertex {
+                    position: samples[k].position,
+                    normal,
+                    param: param(inc[slot].patch, inc[slot].uv_at(t(k))),
+                },
+                &mut out.copies,
+                &mut out.index[at + k..],
+                inner,
+            );
+        }
     }
 }
 
@@ -664,13 +773,38 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         slots += p.incidences.len() as u32;
     }
     point_slots.push(slots);
-    let measured: Vec<PatchRates> = skeleton
+    //    The patch that owns a curve also evaluates and clusters its points.
+    let measured: Vec<(Vec<PatchRates>, CurvePoints)> = skeleton
         .patches
-        .par_iter()
-        .map_init(EvalScratch::default, |scratch, patch| {
-            measure_patch(surface, &skeleton, &point_slots, patch, opts, scratch)
+        .par_chunks(MEASURE_CHUNK)
+        .map_init(EvalScratch::default, |scratch, patches| {
+            let mut curve_points = CurvePoints {
+                first_curve: 0,
+                curves: 0,
+                copies: Vec::new(),
+                index: Vec::new(),
+            };
+            let rates = patches
+                .iter()
+                .map(|patch| {
+                    let (points, skeleton) = (&point_slots, &skeleton);
+                    measure_patch(
+                        surface,
+                        skeleton,
+                        points,
+                        patch,
+                        opts,
+                        scratch,
+                        &mut curve_points,
+                    )
+                })
+                .collect();
+            (rates, curve_points)
         })
         .collect();
+    let (measured, curve_points): (Vec<Vec<PatchRates>>, Vec<CurvePoints>) =
+        measured.into_iter().unzip();
+    let measured: Vec<PatchRates> = measured.into_iter().flatten().collect();
     let mut rates = vec![1u32; skeleton.curves.len()];
     let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
     for m in &measured {
@@ -696,7 +830,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     // 2. Shared vertices: evaluated once; other faces index them (or, on a crease,
     //    copy their position bits).
     let mut shared =
-        SharedVertices::evaluate(surface, &skeleton, &rates, point_slots, &point_samples);
+        SharedVertices::assemble(&skeleton, &rates, point_slots, &point_samples, curve_points);
     drop(point_samples);
 
     // 3. Exact output sizes per patch, so every patch writes its own range of
