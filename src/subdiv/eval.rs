@@ -227,8 +227,7 @@ impl SubdivSurface {
         uvs: &[[f32; 2]],
         out: &mut Vec<LimitSample>,
     ) {
-        let mut e = FaceEvaluator::new(self, face, subface);
-        out.extend(uvs.iter().map(|&uv| e.eval(uv)));
+        FaceEvaluator::new(self, face, subface).eval_many(uvs, out);
     }
 
     /// The cached root node of a face (sub-face `sub` of a split n-gon).
@@ -995,6 +994,49 @@ impl<'a> FaceEvaluator<'a> {
         }
     }
 
+    /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
+    /// without the per-sample dispatch.
+    fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
+        use super::Scheme;
+        let s = self.surface;
+        let adaptive = !matches!(
+            s.scheme(),
+            Scheme::Butterfly | Scheme::DooSabin | Scheme::Bilinear
+        );
+        if adaptive && !uvs.is_empty() {
+            let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
+            let node = self
+                .root
+                .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub))
+                .clone();
+            if let Node::Bspline(grid) = &*node {
+                out.reserve(uvs.len());
+                for &uv in uvs {
+                    let r = self.row(grid, uv[1]);
+                    let sample = self.rows[r].eval(uv[0] as f64);
+                    out.push(to_limit_sample((sample, None)));
+                }
+                return;
+            }
+        }
+        out.extend(uvs.iter().map(|&uv| self.eval(uv)));
+    }
+
+    /// The index of the kept row at `v`, set up if it is new.
+    fn row(&mut self, grid: &[[DVec3; 4]; 4], v: f32) -> usize {
+        let v_bits = Some(v.to_bits());
+        match self.row_v.iter().position(|&b| b == v_bits) {
+            Some(r) => r,
+            None => {
+                let r = self.next_row;
+                self.next_row = (r + 1) % ROWS;
+                self.row_v[r] = v_bits;
+                self.rows[r].set(grid, v as f64);
+                r
+            }
+        }
+    }
+
     fn eval(&mut self, uv_f: [f32; 2]) -> LimitSample {
         let s = self.surface;
         // Schemes with their own refinement evaluate by it (butterfly_eval, doo_sabin_eval).
@@ -1014,23 +1056,13 @@ impl<'a> FaceEvaluator<'a> {
         let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
         let node = self
             .root
-            .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
-        let sample = match &**node {
+            .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub))
+            .clone();
+        let sample = match &*node {
             Node::Bspline(grid) => {
-                let v_bits = Some(uv_f[1].to_bits());
-                let r = match self.row_v.iter().position(|&b| b == v_bits) {
-                    Some(r) => r,
-                    None => {
-                        let r = self.next_row;
-                        self.next_row = (r + 1) % ROWS;
-                        self.row_v[r] = v_bits;
-                        self.rows[r].set(grid, uv.y);
-                        r
-                    }
-                };
-                let row = &self.rows[r];
+                let r = self.row(grid, uv_f[1]);
                 // A root patch is in the face's own (u, v): no Jacobian to apply.
-                (row.eval(uv.x), None)
+                (self.rows[r].eval(uv.x), None)
             }
             _ => s.eval_adaptive(key, node.clone(), uv),
         };
