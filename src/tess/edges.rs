@@ -32,14 +32,14 @@ pub struct PatchRef {
 }
 
 /// A shared point as seen from one patch: its (u, v) there.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct PointIncidence {
     pub patch: PatchRef,
     pub uv: [f32; 2],
 }
 
 /// A curve seen from one patch: canonical parameter t ∈ [0,1] maps to lerp(uv0, uv1, t).
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct CurveIncidence {
     pub patch: PatchRef,
     pub uv0: [f32; 2],
@@ -57,19 +57,6 @@ impl CurveIncidence {
 
 pub fn lerp(a: f32, b: f32, t: f32) -> f32 {
     a + (b - a) * t
-}
-
-#[derive(Clone, Debug, Default)]
-pub struct SharedPoint {
-    pub incidences: Vec<PointIncidence>,
-}
-
-#[derive(Clone, Debug, Default)]
-pub struct EdgeCurve {
-    pub incidences: Vec<CurveIncidence>,
-    /// The surface's limit normal is continuous across the curve
-    /// ([`LimitSurface::normal_continuous_across`]): its points need one normal.
-    pub smooth: bool,
 }
 
 /// One edge curve as a piece of a patch edge.
@@ -158,10 +145,105 @@ impl PatchKind {
     }
 }
 
+/// Points and curves with their incidences in flat arrays (point p's are
+/// `point_incidences[point_start[p]..point_start[p + 1]]`, in slot order), so a skeleton
+/// costs a handful of allocations, not one per point and curve.
 pub struct Skeleton {
-    pub points: Vec<SharedPoint>,
-    pub curves: Vec<EdgeCurve>,
+    point_start: Vec<u32>,
+    point_incidences: Vec<PointIncidence>,
+    curve_start: Vec<u32>,
+    curve_incidences: Vec<CurveIncidence>,
+    /// Per curve: the surface's limit normal is continuous across it
+    /// ([`LimitSurface::normal_continuous_across`]), so its points need one normal.
+    pub curve_smooth: Vec<bool>,
     pub patches: Vec<Patch>,
+}
+
+impl Skeleton {
+    pub fn point_count(&self) -> usize {
+        self.point_start.len() - 1
+    }
+
+    pub fn curve_count(&self) -> usize {
+        self.curve_start.len() - 1
+    }
+
+    /// Point p's incidences, canonical first.
+    pub fn point(&self, p: u32) -> &[PointIncidence] {
+        let p = p as usize;
+        &self.point_incidences[self.point_start[p] as usize..self.point_start[p + 1] as usize]
+    }
+
+    /// Curve c's incidences, canonical first.
+    pub fn curve(&self, c: u32) -> &[CurveIncidence] {
+        let c = c as usize;
+        &self.curve_incidences[self.curve_start[c] as usize..self.curve_start[c + 1] as usize]
+    }
+
+    /// Where each point's incidences start in one flat array of all of them (and their
+    /// total at the end): the numbering of per-incidence data.
+    pub fn point_starts(&self) -> &[u32] {
+        &self.point_start
+    }
+}
+
+/// Incidences in creation order with their owner and slot, and the count per owner:
+/// sorted into flat arrays once the skeleton is complete.
+struct Incidences<T> {
+    counts: Vec<u32>,
+    made: Vec<(u32, u32, T)>,
+}
+
+impl<T> Default for Incidences<T> {
+    fn default() -> Self {
+        Incidences {
+            counts: Vec::new(),
+            made: Vec::new(),
+        }
+    }
+}
+
+impl<T: Copy> Incidences<T> {
+    fn with_capacity(owners: usize, incidences: usize) -> Self {
+        Incidences {
+            counts: Vec::with_capacity(owners),
+            made: Vec::with_capacity(incidences),
+        }
+    }
+
+    /// Records an incidence of `owner` (a new one when it equals the owner count); its slot.
+    fn push(&mut self, owner: u32, incidence: T) -> u32 {
+        if owner as usize == self.counts.len() {
+            self.counts.push(0);
+        }
+        let slot = self.counts[owner as usize];
+        self.counts[owner as usize] += 1;
+        self.made.push((owner, slot, incidence));
+        slot
+    }
+
+    fn owners(&self) -> u32 {
+        self.counts.len() as u32
+    }
+
+    /// (start per owner and total, incidences by owner and slot).
+    fn into_flat(self) -> (Vec<u32>, Vec<T>) {
+        let mut start = Vec::with_capacity(self.counts.len() + 1);
+        let mut next = 0u32;
+        for &c in &self.counts {
+            start.push(next);
+            next += c;
+        }
+        start.push(next);
+        let Some(&(_, _, any)) = self.made.first() else {
+            return (start, Vec::new());
+        };
+        let mut flat = vec![any; next as usize];
+        for (owner, slot, incidence) in self.made {
+            flat[(start[owner as usize] + slot) as usize] = incidence;
+        }
+        (start, flat)
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -196,13 +278,14 @@ struct Builder {
     vertex_curves: Vec<u32>,
     edge_curves: Vec<(u32, bool, u32, u32)>,
     curve_ids: DetHashMap<CurveKey, u32>,
-    points: Vec<SharedPoint>,
-    curves: Vec<EdgeCurve>,
+    points: Incidences<PointIncidence>,
+    curves: Incidences<CurveIncidence>,
+    curve_smooth: Vec<bool>,
 }
 
 impl Builder {
     fn point(&mut self, key: PointKey, patch: PatchRef, uv: [f32; 2]) -> PointRef {
-        let next = self.points.len() as u32;
+        let next = self.points.owners();
         let id = match key {
             PointKey::Vertex(v) => {
                 let v = v as usize;
@@ -216,14 +299,9 @@ impl Builder {
             }
             _ => *self.point_ids.entry(key).or_insert(next),
         };
-        if id == next {
-            self.points.push(SharedPoint::default());
-        }
-        let p = &mut self.points[id as usize];
-        p.incidences.push(PointIncidence { patch, uv });
         PointRef {
             point: id,
-            slot: p.incidences.len() as u32 - 1,
+            slot: self.points.push(id, PointIncidence { patch, uv }),
         }
     }
 
@@ -238,21 +316,17 @@ impl Builder {
         smooth: impl FnOnce() -> bool,
     ) -> Piece {
         let id = self.curve_id(key);
-        if id as usize == self.curves.len() {
-            self.curves.push(EdgeCurve {
-                incidences: Vec::new(),
-                smooth: smooth(),
-            });
+        if id as usize == self.curve_smooth.len() {
+            self.curve_smooth.push(smooth());
         }
-        let c = &mut self.curves[id as usize];
-        c.incidences.push(CurveIncidence {
+        let incidence = CurveIncidence {
             patch,
             uv0: uv_from,
             uv1: uv_to,
-        });
+        };
         Piece {
             curve: id,
-            slot: c.incidences.len() as u32 - 1,
+            slot: self.curves.push(id, incidence),
             reversed,
         }
     }
@@ -261,7 +335,7 @@ impl Builder {
 impl Builder {
     /// The id of the curve with this key; the next free id if it is new.
     fn curve_id(&mut self, key: CurveKey) -> u32 {
-        let next = self.curves.len() as u32;
+        let next = self.curves.owners();
         let (at, other, half) = match key {
             CurveKey::Full(a, b) => (a as usize, b, false),
             CurveKey::Half(end, other) => (end as usize, other, true),
@@ -322,8 +396,9 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     let mut b = Builder::default();
     b.point_ids.reserve(faces / 4);
     b.edge_curves.reserve(2 * faces + faces / 4);
-    b.points.reserve(faces + faces / 4);
-    b.curves.reserve(2 * faces + faces / 4);
+    b.points = Incidences::with_capacity(faces + faces / 4, 4 * faces + faces / 4);
+    b.curves = Incidences::with_capacity(2 * faces + faces / 4, 4 * faces + faces / 4);
+    b.curve_smooth.reserve(2 * faces + faces / 4);
     let mut patches = Vec::with_capacity(faces);
     for f in 0..faces {
         if surface.is_hole(f) {
@@ -439,9 +514,14 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
             }
         }
     }
+    let (point_start, point_incidences) = b.points.into_flat();
+    let (curve_start, curve_incidences) = b.curves.into_flat();
     Ok(Skeleton {
-        points: b.points,
-        curves: b.curves,
+        point_start,
+        point_incidences,
+        curve_start,
+        curve_incidences,
+        curve_smooth: b.curve_smooth,
         patches,
     })
 }

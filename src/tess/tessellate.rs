@@ -158,19 +158,19 @@ impl SharedVertices {
         point_samples: &[(Vec3, Vec3)],
         curves: Vec<CurvePoints>,
     ) -> SharedVertices {
-        let point_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = skeleton
-            .points
-            .par_chunks(SHARED_CHUNK)
-            .enumerate()
-            .map(|(chunk, points)| {
+        let point_count = skeleton.point_count();
+        let point_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = (0..point_count.div_ceil(SHARED_CHUNK))
+            .into_par_iter()
+            .map(|chunk| {
+                let points = chunk * SHARED_CHUNK..((chunk + 1) * SHARED_CHUNK).min(point_count);
                 let mut copies = Vec::with_capacity(points.len());
-                let first = point_slots[chunk * SHARED_CHUNK] as usize;
-                let end = point_slots[chunk * SHARED_CHUNK + points.len()] as usize;
+                let first = point_slots[points.start] as usize;
+                let end = point_slots[points.end] as usize;
                 let mut index = vec![0u32; end - first];
-                for (i, p) in points.iter().enumerate() {
-                    let at = point_slots[chunk * SHARED_CHUNK + i] as usize;
+                for p in points {
+                    let at = point_slots[p] as usize;
                     let samples = &point_samples[at..];
-                    let inc = &p.incidences;
+                    let inc = skeleton.point(p as u32);
                     cluster(
                         inc.len(),
                         |slot| inc[slot].patch.face,
@@ -188,17 +188,17 @@ impl SharedVertices {
                 (copies, index)
             })
             .collect();
-        let distinct = skeleton.points.len() + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
+        let distinct = point_count + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
         // Room for the distinct vertices and a few crease copies, so it rarely grows.
         let mut vertices = Vec::with_capacity(distinct + distinct / 8);
         let mut point_index = Vec::with_capacity(point_samples.len());
         concatenate(point_chunks, &mut vertices, &mut point_index);
 
-        let mut curve_slots = Vec::with_capacity(skeleton.curves.len() + 1);
+        let mut curve_slots = Vec::with_capacity(skeleton.curve_count() + 1);
         let mut next = 0u32;
-        for (c, &rate) in skeleton.curves.iter().zip(rates) {
+        for (c, &rate) in rates.iter().enumerate() {
             curve_slots.push(next);
-            next += c.incidences.len() as u32 * (rate - 1);
+            next += skeleton.curve(c as u32).len() as u32 * (rate - 1);
         }
         curve_slots.push(next);
         let mut curve_index = Vec::with_capacity(next as usize);
@@ -303,7 +303,7 @@ fn measure_patch(
     let mut owned_count = 0;
     for piece in patch.edges().iter().flat_map(|e| e.pieces()) {
         if piece.slot == 0 {
-            let canonical = &skeleton.curves[piece.curve as usize].incidences[0];
+            let canonical = &skeleton.curve(piece.curve)[0];
             (0..CURVE_SAMPLES).for_each(|i| sample(canonical.uv_at(t_of(i))));
             owned[owned_count].0 = piece.curve;
             owned_count += 1;
@@ -336,7 +336,7 @@ fn measure_patch(
     let mut points = [(0u32, Vec3::ZERO, Vec3::ZERO); 8];
     let mut point_count = 0;
     for r in point_refs {
-        sample(skeleton.points[r.point as usize].incidences[r.slot as usize].uv);
+        sample(skeleton.point(r.point)[r.slot as usize].uv);
         points[point_count].0 = point_slots[r.point as usize] + r.slot;
         point_count += 1;
     }
@@ -415,7 +415,7 @@ fn owned_curve_points(
             out.first_curve = curve;
         }
         out.curves += 1;
-        let canonical = &skeleton.curves[curve as usize].incidences[0];
+        let canonical = &skeleton.curve(curve)[0];
         for k in 1..rate {
             let t = k as f32 / rate as f32;
             let i = (t * (CURVE_SAMPLES - 1) as f32) as usize;
@@ -454,13 +454,12 @@ fn owned_curve_points(
                 scratch.samples[s as usize]
             }
         };
-        let c = &skeleton.curves[curve as usize];
-        let inc = &c.incidences;
+        let inc = skeleton.curve(curve);
         let at = out.index.len();
         out.index.resize(at + inc.len() * inner, 0);
         let t = |k: usize| (k + 1) as f32 / rate as f32;
         let one_face = inc.iter().all(|i| i.patch.face == inc[0].patch.face);
-        if c.smooth || one_face {
+        if skeleton.curve_smooth[curve as usize] || one_face {
             // Every incidence shares the canonical vertex.
             for k in 0..inner {
                 let s = sample(k);
@@ -568,7 +567,7 @@ fn patch_boundary(
                 push(s, shared.point_vertex(m), uv);
             }
             let rate = rates[piece.curve as usize];
-            let incidence = &skeleton.curves[piece.curve as usize].incidences[piece.slot as usize];
+            let incidence = &skeleton.curve(piece.curve)[piece.slot as usize];
             let mut point = |k: u32| {
                 let vertex = shared.curve_vertex(piece.curve, rate, piece.slot, k);
                 push(s, vertex, incidence.uv_at(k as f32 / rate as f32));
@@ -766,13 +765,8 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     // 1. Rates: each curve from its canonical incidence (so both sides agree), each
     //    patch interior from its mid-lines; one batch of evaluations per patch, which
     //    also samples the patch's corners (and split-edge midpoints).
-    let mut point_slots = Vec::with_capacity(skeleton.points.len() + 1);
-    let mut slots = 0u32;
-    for p in &skeleton.points {
-        point_slots.push(slots);
-        slots += p.incidences.len() as u32;
-    }
-    point_slots.push(slots);
+    let point_slots = skeleton.point_starts().to_vec();
+    let slots = *point_slots.last().expect("starts end with the total");
     //    The patch that owns a curve also evaluates and clusters its points.
     let measured: Vec<(Vec<PatchRates>, CurvePoints)> = skeleton
         .patches
@@ -805,7 +799,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let (measured, curve_points): (Vec<Vec<PatchRates>>, Vec<CurvePoints>) =
         measured.into_iter().unzip();
     let measured: Vec<PatchRates> = measured.into_iter().flatten().collect();
-    let mut rates = vec![1u32; skeleton.curves.len()];
+    let mut rates = vec![1u32; skeleton.curve_count()];
     let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
     for m in &measured {
         for &(curve, rate) in &m.owned[..m.owned_count] {
@@ -920,7 +914,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         vertices: positions.len(),
         crease_duplicates,
         patches: skeleton.patches.len(),
-        edge_curves: skeleton.curves.len(),
+        edge_curves: skeleton.curve_count(),
         max_edge_rate: rates.iter().copied().max().unwrap_or(0),
         elapsed: start.elapsed(),
     };
