@@ -197,3 +197,48 @@ fn normals_at_sharp_crease_corners_are_one_sided() {
         }
     }
 }
+
+/// A batch (`evaluate_many`, which reuses B-spline rows and replays the last adaptive
+/// walk) gives the same bits as one evaluation at a time, in grid order and in a
+/// scattered order, on every face (sub-face) of every case.
+#[test]
+fn batches_match_single_evaluations_bit_for_bit() {
+    for &(name, scheme) in CASES {
+        let s = surface(name, scheme);
+        for face in 0..s.face_count() {
+            if LimitSurface::is_hole(&s, face) {
+                continue;
+            }
+            let (subfaces, triangle) = match LimitSurface::domain(&s, face) {
+                Domain::Quad => (vec![None], false),
+                Domain::Triangle => (vec![None], true),
+                Domain::SplitNgon(n) => ((0..n).map(Some).collect(), false),
+            };
+            let n = 8;
+            let mut uvs: Vec<[f32; 2]> = (0..=n)
+                .flat_map(|j| (0..=n).map(move |i| [i as f32 / n as f32, j as f32 / n as f32]))
+                .filter(|uv| !triangle || uv[0] + uv[1] <= 1.0)
+                .collect();
+            // The same parameters again, scattered (a different leaf each time).
+            let scattered: Vec<[f32; 2]> =
+                (0..uvs.len()).map(|k| uvs[(k * 7) % uvs.len()]).collect();
+            uvs.extend(scattered);
+            for sub in subfaces {
+                let mut batch = Vec::new();
+                LimitSurface::evaluate_many(&s, face, sub, &uvs, &mut batch);
+                for (uv, b) in uvs.iter().zip(&batch) {
+                    let one = LimitSurface::evaluate(&s, face, sub, *uv);
+                    let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+                    for (x, y) in [
+                        (one.position, b.position),
+                        (one.du, b.du),
+                        (one.dv, b.dv),
+                        (one.normal, b.normal),
+                    ] {
+                        assert_eq!(bits(x), bits(y), "{name} face {face} {sub:?} at {uv:?}");
+                    }
+                }
+            }
+        }
+    }
+}

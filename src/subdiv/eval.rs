@@ -365,11 +365,14 @@ impl SubdivSurface {
         (level, positions)
     }
 
+    /// Walks the refinement tree from `node` to the node holding `uv` and evaluates it;
+    /// a regular patch it ends at is left in `leaf` (see [`replay_leaf`]).
     fn eval_adaptive(
         &self,
         mut key: NodeKey,
         mut node: Arc<Node>,
         mut uv: DVec2,
+        leaf: &mut Option<(NodeKey, Arc<Node>)>,
     ) -> (PatchSample, Option<DVec3>) {
         let split = self.rules().split();
         // d(base uv)/d(local uv) composed so far: [du dv]_base = [du dv]_local · jac.
@@ -377,12 +380,12 @@ impl SubdivSurface {
         loop {
             let depth = key.depth as usize;
             let local = match &*node {
-                Node::Bspline(grid) => return (transform(eval_bspline(grid, uv), jac), None),
-                Node::BoxSpline(patch) => {
-                    return (
-                        transform(eval_loop_rotated(&patch.0, patch.1, uv), jac),
-                        None,
-                    )
+                Node::Bspline(_) | Node::BoxSpline(_) => {
+                    let sample = eval_regular(&node, uv).expect("a regular node");
+                    if leaf.as_ref().map(|l| l.0) != Some(key) {
+                        *leaf = Some((key, node.clone()));
+                    }
+                    return (transform(sample, jac), None);
                 }
                 Node::Irregular(local) => local,
             };
@@ -477,7 +480,11 @@ impl SubdivSurface {
         // parametric derivatives are 0 or unbounded, so any finite value is a convention.
         let h = 1.0 / 64.0;
         let (d1, d2) = corner_axes(local.level.topo.face_size(0), corner);
-        let sample_at = |p: DVec2| self.eval_adaptive(key, node.clone(), p).0.position;
+        let sample_at = |p: DVec2| {
+            self.eval_adaptive(key, node.clone(), p, &mut None)
+                .0
+                .position
+        };
         // One-sided differences along two inward directions, [q1 q2] = [∂u ∂v]·[d1 d2],
         // Richardson-extrapolated (2·q(h/2) − q(h)) to second order.
         let q = |d: DVec2| {
@@ -561,6 +568,38 @@ fn to_limit_sample((s, normal): (PatchSample, Option<DVec3>)) -> LimitSample {
         dv: s.dv.as_vec3(),
         normal: n.as_vec3(),
     }
+}
+
+/// A regular node (B-spline or box-spline patch) evaluated in its own (u, v).
+fn eval_regular(node: &Node, uv: DVec2) -> Option<PatchSample> {
+    match node {
+        Node::Bspline(grid) => Some(eval_bspline(grid, uv)),
+        Node::BoxSpline(patch) => Some(eval_loop_rotated(&patch.0, patch.1, uv)),
+        Node::Irregular(_) => None,
+    }
+}
+
+/// [`SubdivSurface::eval_adaptive`] from the root at `uv` without the walk, when it
+/// would end at `leaf` (the last regular patch it ended at): the same child choices,
+/// parameters and Jacobian, replayed arithmetically. None where the walk could choose
+/// otherwise (`uv` in another child, or on a corner of a node on the way, where the
+/// walk may stop at an extraordinary vertex).
+fn replay_leaf(split: Split, leaf: &(NodeKey, Arc<Node>), mut uv: DVec2) -> Option<PatchSample> {
+    let (key, node) = leaf;
+    let corners = if split == Split::Quads { 4 } else { 3 };
+    let mut jac = DMat2::IDENTITY;
+    for level in 0..key.depth {
+        if corner_at(uv, corners).is_some() {
+            return None;
+        }
+        let (child, child_uv, step) = pick_child(split, uv);
+        if child as u64 != (key.path >> (2 * level)) & 3 {
+            return None;
+        }
+        uv = child_uv;
+        jac = step * jac;
+    }
+    Some(transform(eval_regular(node, uv)?, jac))
 }
 
 /// Local-to-base derivatives: [du dv]_base = [du dv]_local · jac.
@@ -957,6 +996,8 @@ struct FaceEvaluator<'a> {
     ngon: bool,
     key: NodeKey,
     root: Option<Arc<Node>>,
+    /// The regular patch the last adaptive walk ended at (see [`replay_leaf`]).
+    leaf: Option<(NodeKey, Arc<Node>)>,
     /// Recent rows, keyed by their v bits (replaced round-robin): a batch revisits a
     /// few v values (edge samples, mid-lines and corners at quarters of the patch).
     row_v: [Option<u32>; ROWS],
@@ -988,6 +1029,7 @@ impl<'a> FaceEvaluator<'a> {
                 path: 0,
             },
             root: None,
+            leaf: None,
             row_v: [None; ROWS],
             rows: [BsplineRow::default(); ROWS],
             next_row: 0,
@@ -1064,7 +1106,10 @@ impl<'a> FaceEvaluator<'a> {
                 // A root patch is in the face's own (u, v): no Jacobian to apply.
                 (self.rows[r].eval(uv.x), None)
             }
-            _ => s.eval_adaptive(key, node.clone(), uv),
+            _ => match self.leaf.as_ref().and_then(|l| replay_leaf(split, l, uv)) {
+                Some(sample) => (sample, None),
+                None => s.eval_adaptive(key, node.clone(), uv, &mut self.leaf),
+            },
         };
         to_limit_sample(sample)
     }
