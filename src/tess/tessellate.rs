@@ -798,10 +798,11 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         .collect();
     let (measured, curve_points): (Vec<Vec<PatchRates>>, Vec<CurvePoints>) =
         measured.into_iter().unzip();
-    let measured: Vec<PatchRates> = measured.into_iter().flatten().collect();
     let mut rates = vec![1u32; skeleton.curve_count()];
     let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
-    for m in &measured {
+    let mut inner_rates: Vec<(u32, u32)> = Vec::with_capacity(skeleton.patches.len());
+    for m in measured.iter().flatten() {
+        inner_rates.push(m.inner);
         for &(curve, rate) in &m.owned[..m.owned_count] {
             rates[curve as usize] = rate;
         }
@@ -809,7 +810,6 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
             point_samples[at as usize] = (position, normal);
         }
     }
-    let inner_rates: Vec<(u32, u32)> = measured.iter().map(|m| m.inner).collect();
     drop(measured);
     // Bound the output before anything large is allocated: vertex indices (and the
     // interior flag bit) must fit in 31 bits.
