@@ -312,6 +312,8 @@ pub struct FlipScratch {
     /// Per triangle edge (3t + k): the other triangle on it, or NONE.
     neighbour: Vec<u32>,
     touched: Vec<bool>,
+    /// `touched` of the previous pass.
+    touched_before: Vec<bool>,
 }
 
 impl FlipScratch {
@@ -439,7 +441,13 @@ fn flip_with_adjacency(
 ) {
     let nb = &mut scratch.neighbour;
     let touched = &mut scratch.touched;
-    for _pass in 0..2 {
+    let before = &mut scratch.touched_before;
+    for pass in 0..2 {
+        std::mem::swap(touched, before);
+        if pass == 0 {
+            before.clear();
+            before.resize(triangles.len(), true);
+        }
         touched.clear();
         touched.resize(triangles.len(), false);
         let mut flipped = false;
@@ -453,7 +461,13 @@ fn flip_with_adjacency(
                 let other = nb[3 * t + k];
                 // An edge is looked at from its lower triangle only: seen from the higher
                 // one, both are untouched and the test (symmetric up to rounding) failed.
-                if other == NONE || (other as usize) < t || touched[other as usize] {
+                // Nor again when the last pass left both its triangles alone: it saw them
+                // as they are, and the test failed.
+                if other == NONE
+                    || (other as usize) < t
+                    || touched[other as usize]
+                    || !(before[t] || before[other as usize])
+                {
                     continue;
                 }
                 let other = other as usize;
