@@ -92,7 +92,10 @@ fn cluster(
 /// All shared vertices, numbered globally: points first, then curve points, each in
 /// skeleton order with its crease copies together.
 struct SharedVertices {
-    vertices: Vec<Vertex>,
+    /// The vertices, in order, in the pieces they were clustered in (copied straight
+    /// into the output by [`SharedVertices::write`]).
+    pieces: Vec<Vec<Vertex>>,
+    count: usize,
     /// Global vertex of point p as seen from incidence `slot`: `point_index[point_slots[p] + slot]`.
     point_index: Vec<u32>,
     point_slots: Vec<u32>,
@@ -134,16 +137,19 @@ const SHARED_CHUNK: usize = 1024;
 /// Patches per parallel job when measuring.
 const MEASURE_CHUNK: usize = 64;
 
-/// Concatenates per-chunk (copies, chunk-local index) in order, making indices global.
+/// Concatenates per-chunk (copies, chunk-local index) in order, making indices global
+/// (`count` vertices before them).
 fn concatenate(
     chunks: Vec<(Vec<Vertex>, Vec<u32>)>,
-    vertices: &mut Vec<Vertex>,
+    pieces: &mut Vec<Vec<Vertex>>,
+    count: &mut usize,
     index: &mut Vec<u32>,
 ) {
     for (copies, local) in chunks {
-        let b = vertices.len() as u32;
+        let b = *count as u32;
         index.extend(local.iter().map(|&i| b + i));
-        vertices.extend(copies);
+        *count += copies.len();
+        pieces.push(copies);
     }
 }
 
@@ -189,10 +195,10 @@ impl SharedVertices {
             })
             .collect();
         let distinct = point_count + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
-        // Room for the distinct vertices and a few crease copies, so it rarely grows.
-        let mut vertices = Vec::with_capacity(distinct + distinct / 8);
+        let mut pieces = Vec::with_capacity(point_chunks.len() + curves.len());
+        let mut count = 0;
         let mut point_index = Vec::with_capacity(point_samples.len());
-        concatenate(point_chunks, &mut vertices, &mut point_index);
+        concatenate(point_chunks, &mut pieces, &mut count, &mut point_index);
 
         let mut curve_slots = Vec::with_capacity(skeleton.curve_count() + 1);
         let mut next = 0u32;
@@ -209,13 +215,15 @@ impl SharedVertices {
                 "curves are owned in patch order"
             );
             owned += chunk.curves;
-            let b = vertices.len() as u32;
+            let b = count as u32;
             curve_index.extend(chunk.index.iter().map(|&i| b + i));
-            vertices.extend(chunk.copies);
+            count += chunk.copies.len();
+            pieces.push(chunk.copies);
         }
         assert_eq!(curve_index.len(), next as usize);
         SharedVertices {
-            vertices,
+            pieces,
+            count,
             point_index,
             point_slots,
             curve_index,
@@ -225,7 +233,26 @@ impl SharedVertices {
     }
 
     fn count(&self) -> u32 {
-        self.vertices.len() as u32
+        self.count as u32
+    }
+
+    /// Writes the vertices to the start of the output arrays (in parallel by pieces).
+    fn write(&self, positions: &mut [Vec3], normals: &mut [Vec3], params: &mut [SurfaceParam]) {
+        let mut jobs = Vec::with_capacity(self.pieces.len());
+        let (mut p, mut n, mut q) = (positions, normals, params);
+        for piece in &self.pieces {
+            let len = piece.len();
+            let (p0, p1) = p.split_at_mut(len);
+            let (n0, n1) = n.split_at_mut(len);
+            let (q0, q1) = q.split_at_mut(len);
+            jobs.push((piece, p0, n0, q0));
+            (p, n, q) = (p1, n1, q1);
+        }
+        jobs.into_par_iter().for_each(|(piece, p, n, q)| {
+            for (i, v) in piece.iter().enumerate() {
+                (p[i], n[i], q[i]) = (v.position, v.normal, v.param);
+            }
+        });
     }
 
     fn point_vertex(&self, r: PointRef) -> u32 {
@@ -239,20 +266,19 @@ impl SharedVertices {
     }
 
     fn crease_duplicates(&self) -> usize {
-        self.vertices.len() - self.distinct
+        self.count - self.distinct
     }
 }
 
-/// What one patch measures: its inner rates, the rate of every curve it is the
-/// canonical incidence of (at most two halves per edge), and its samples (position,
-/// normal) of the shared points it touches (corners and split-edge midpoints), with
-/// their index in the flat per-(point, slot) array.
-struct PatchRates {
-    inner: (u32, u32),
-    owned: [(u32, u32); 8],
-    owned_count: usize,
-    points: [(u32, Vec3, Vec3); 8],
-    point_count: usize,
+/// What a chunk of patches measures: per patch its inner rates; the rate of every
+/// curve they are the canonical incidence of; their samples (position, normal) of the
+/// shared points they touch (corners and split-edge midpoints), with their index in
+/// the flat per-(point, slot) array; and the points of the curves they own.
+struct ChunkRates {
+    inner: Vec<(u32, u32)>,
+    owned: Vec<(u32, u32)>,
+    points: Vec<(u32, Vec3, Vec3)>,
+    curve_points: CurvePoints,
 }
 
 /// Measures a patch in one batch of evaluations: the limit curves it owns (canonical
@@ -265,8 +291,8 @@ fn measure_patch(
     patch: &Patch,
     opts: &TessOptions,
     scratch: &mut EvalScratch,
-    curve_points: &mut CurvePoints,
-) -> PatchRates {
+    out: &mut ChunkRates,
+) {
     let max_rate = opts.max_rate();
     let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
     // Taken for the call, so that the curve points can use the rest of the scratch.
@@ -364,8 +390,9 @@ fn measure_patch(
         &owned[..owned_count],
         &curve_index[..owned_count * CURVE_SAMPLES],
         scratch,
-        curve_points,
+        &mut out.curve_points,
     );
+    out.owned.extend_from_slice(&owned[..owned_count]);
     let samples = &scratch.samples;
     for (p, &i) in points.iter_mut().zip(point_index) {
         let sample = &samples[i as usize];
@@ -380,13 +407,8 @@ fn measure_patch(
         (n, n)
     };
     scratch.index = index;
-    PatchRates {
-        inner: (to_rate(su, max_rate), to_rate(sv, max_rate)),
-        owned,
-        owned_count,
-        points,
-        point_count,
-    }
+    out.inner.push((to_rate(su, max_rate), to_rate(sv, max_rate)));
+    out.points.extend_from_slice(&points[..point_count]);
 }
 
 /// Marks a curve point's sample as one of [`owned_curve_points`]'s extra batch.
@@ -768,49 +790,43 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let point_slots = skeleton.point_starts().to_vec();
     let slots = *point_slots.last().expect("starts end with the total");
     //    The patch that owns a curve also evaluates and clusters its points.
-    let measured: Vec<(Vec<PatchRates>, CurvePoints)> = skeleton
+    let measured: Vec<ChunkRates> = skeleton
         .patches
         .par_chunks(MEASURE_CHUNK)
         .map_init(EvalScratch::default, |scratch, patches| {
-            let mut curve_points = CurvePoints {
-                first_curve: 0,
-                curves: 0,
-                copies: Vec::new(),
-                index: Vec::new(),
+            let n = patches.len();
+            let mut out = ChunkRates {
+                inner: Vec::with_capacity(n),
+                owned: Vec::with_capacity(2 * n + n / 4),
+                points: Vec::with_capacity(4 * n),
+                curve_points: CurvePoints {
+                    first_curve: 0,
+                    curves: 0,
+                    copies: Vec::new(),
+                    index: Vec::new(),
+                },
             };
-            let rates = patches
-                .iter()
-                .map(|patch| {
-                    let (points, skeleton) = (&point_slots, &skeleton);
-                    measure_patch(
-                        surface,
-                        skeleton,
-                        points,
-                        patch,
-                        opts,
-                        scratch,
-                        &mut curve_points,
-                    )
-                })
-                .collect();
-            (rates, curve_points)
+            for patch in patches {
+                let (points, skeleton) = (&point_slots, &skeleton);
+                measure_patch(surface, skeleton, points, patch, opts, scratch, &mut out);
+            }
+            out
         })
         .collect();
-    let (measured, curve_points): (Vec<Vec<PatchRates>>, Vec<CurvePoints>) =
-        measured.into_iter().unzip();
     let mut rates = vec![1u32; skeleton.curve_count()];
     let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
     let mut inner_rates: Vec<(u32, u32)> = Vec::with_capacity(skeleton.patches.len());
-    for m in measured.iter().flatten() {
-        inner_rates.push(m.inner);
-        for &(curve, rate) in &m.owned[..m.owned_count] {
+    let mut curve_points = Vec::with_capacity(measured.len());
+    for m in measured {
+        inner_rates.extend_from_slice(&m.inner);
+        for &(curve, rate) in &m.owned {
             rates[curve as usize] = rate;
         }
-        for &(at, position, normal) in &m.points[..m.point_count] {
+        for &(at, position, normal) in &m.points {
             point_samples[at as usize] = (position, normal);
         }
+        curve_points.push(m.curve_points);
     }
-    drop(measured);
     // Bound the output before anything large is allocated: vertex indices (and the
     // interior flag bit) must fit in 31 bits.
     let bound = vertex_bound(&skeleton.patches, &inner_rates, &rates);
@@ -858,15 +874,11 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let mut params: Vec<SurfaceParam> = rayon::iter::repeat_n(unset, vertex_total).collect();
     // Zeroed by the allocator (fresh pages, first touched by the patches that write them).
     let mut triangles: Vec<[u32; 3]> = vec![[0u32; 3]; triangle_total];
-    for (i, v) in shared.vertices.iter().enumerate() {
-        positions[i] = v.position;
-        normals[i] = v.normal;
-        params[i] = v.param;
-    }
+    shared.write(&mut positions, &mut normals, &mut params);
     // The mesh holds them now; patches only need their indices.
     let crease_duplicates = shared.crease_duplicates();
     let first_patch_vertex = shared.count();
-    shared.vertices = Vec::new();
+    shared.pieces = Vec::new();
 
     // 4. Patches, in parallel chunks, each writing its own output range.
     {
