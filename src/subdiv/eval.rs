@@ -983,8 +983,52 @@ fn lattice_index(a: i32, b: i32) -> Option<usize> {
     LOOP_LATTICE.iter().position(|&p| p == (a, b))
 }
 
-/// B-spline rows a [`FaceEvaluator`] keeps.
+/// B-spline rows kept per thread.
 const ROWS: usize = 8;
+
+/// Recent rows of one root patch (`owner`), keyed by their v bits and replaced
+/// round-robin: a batch revisits a few v values (edge samples, mid-lines and corners
+/// at quarters of the patch). Per thread rather than per batch, so a batch sets up
+/// nothing; a row is a pure function of its patch and v, so any batch may reuse it.
+struct RowCache {
+    owner: Option<NodeKey>,
+    v: [Option<u32>; ROWS],
+    rows: [BsplineRow; ROWS],
+    next: usize,
+}
+
+impl RowCache {
+    /// The row of `grid` (the root patch of `owner`) at `v`, set up if it is new.
+    fn row(&mut self, owner: NodeKey, grid: &[[DVec3; 4]; 4], v: f32) -> &BsplineRow {
+        if self.owner != Some(owner) {
+            self.owner = Some(owner);
+            self.v = [None; ROWS];
+        }
+        let v_bits = Some(v.to_bits());
+        let r = match self.v.iter().position(|&b| b == v_bits) {
+            Some(r) => r,
+            None => {
+                let r = self.next;
+                self.next = (r + 1) % ROWS;
+                self.v[r] = v_bits;
+                self.rows[r].set(grid, v as f64);
+                r
+            }
+        };
+        &self.rows[r]
+    }
+}
+
+thread_local! {
+    static ROW_CACHE: RefCell<RowCache> = const {
+        RefCell::new(RowCache {
+            owner: None,
+            v: [None; ROWS],
+            rows: [BsplineRow::EMPTY; ROWS],
+            next: 0,
+        })
+    };
+}
 
 /// Evaluation of one face at many parameters: the scheme dispatch and the root patch
 /// lookup happen once, and the v-contraction of a B-spline patch is reused while v stays.
@@ -998,11 +1042,6 @@ struct FaceEvaluator<'a> {
     root: Option<Arc<Node>>,
     /// The regular patch the last adaptive walk ended at (see [`replay_leaf`]).
     leaf: Option<(NodeKey, Arc<Node>)>,
-    /// Recent rows, keyed by their v bits (replaced round-robin): a batch revisits a
-    /// few v values (edge samples, mid-lines and corners at quarters of the patch).
-    row_v: [Option<u32>; ROWS],
-    rows: [BsplineRow; ROWS],
-    next_row: usize,
 }
 
 impl<'a> FaceEvaluator<'a> {
@@ -1030,9 +1069,6 @@ impl<'a> FaceEvaluator<'a> {
             },
             root: None,
             leaf: None,
-            row_v: [None; ROWS],
-            rows: [BsplineRow::default(); ROWS],
-            next_row: 0,
         }
     }
 
@@ -1053,30 +1089,17 @@ impl<'a> FaceEvaluator<'a> {
                 .clone();
             if let Node::Bspline(grid) = &*node {
                 out.reserve(uvs.len());
-                for &uv in uvs {
-                    let r = self.row(grid, uv[1]);
-                    let sample = self.rows[r].eval(uv[0] as f64);
-                    out.push(to_limit_sample((sample, None)));
-                }
+                ROW_CACHE.with(|c| {
+                    let mut c = c.borrow_mut();
+                    for &uv in uvs {
+                        let sample = c.row(key, grid, uv[1]).eval(uv[0] as f64);
+                        out.push(to_limit_sample((sample, None)));
+                    }
+                });
                 return;
             }
         }
         out.extend(uvs.iter().map(|&uv| self.eval(uv)));
-    }
-
-    /// The index of the kept row at `v`, set up if it is new.
-    fn row(&mut self, grid: &[[DVec3; 4]; 4], v: f32) -> usize {
-        let v_bits = Some(v.to_bits());
-        match self.row_v.iter().position(|&b| b == v_bits) {
-            Some(r) => r,
-            None => {
-                let r = self.next_row;
-                self.next_row = (r + 1) % ROWS;
-                self.row_v[r] = v_bits;
-                self.rows[r].set(grid, v as f64);
-                r
-            }
-        }
     }
 
     fn eval(&mut self, uv_f: [f32; 2]) -> LimitSample {
@@ -1102,9 +1125,9 @@ impl<'a> FaceEvaluator<'a> {
             .clone();
         let sample = match &*node {
             Node::Bspline(grid) => {
-                let r = self.row(grid, uv_f[1]);
                 // A root patch is in the face's own (u, v): no Jacobian to apply.
-                (self.rows[r].eval(uv.x), None)
+                let row = |c: &RefCell<RowCache>| c.borrow_mut().row(key, grid, uv_f[1]).eval(uv.x);
+                (ROW_CACHE.with(row), None)
             }
             _ => match self.leaf.as_ref().and_then(|l| replay_leaf(split, l, uv)) {
                 Some(sample) => (sample, None),

@@ -57,6 +57,12 @@ pub struct BsplineRow {
 }
 
 impl BsplineRow {
+    /// All zero (a placeholder until [`BsplineRow::set`]).
+    pub const EMPTY: BsplineRow = BsplineRow {
+        curve: [DVec3::ZERO; 4],
+        curve_dv: [DVec3::ZERO; 4],
+    };
+
     pub fn new(grid: &[[DVec3; 4]; 4], v: f64) -> BsplineRow {
         let mut row = BsplineRow::default();
         row.set(grid, v);

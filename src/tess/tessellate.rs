@@ -407,7 +407,8 @@ fn measure_patch(
         (n, n)
     };
     scratch.index = index;
-    out.inner.push((to_rate(su, max_rate), to_rate(sv, max_rate)));
+    out.inner
+        .push((to_rate(su, max_rate), to_rate(sv, max_rate)));
     out.points.extend_from_slice(&points[..point_count]);
 }
 
