@@ -199,8 +199,8 @@ fn normals_at_sharp_crease_corners_are_one_sided() {
 }
 
 /// A batch (`evaluate_many`, which reuses B-spline rows and replays the last adaptive
-/// walk) gives the same bits as one evaluation at a time, in grid order and in a
-/// scattered order, on every face (sub-face) of every case.
+/// walk; `evaluate_positions`) gives the same bits as one evaluation at a time, in grid
+/// order and in a scattered order, on every face (sub-face) of every case.
 #[test]
 fn batches_match_single_evaluations_bit_for_bit() {
     for &(name, scheme) in CASES {
@@ -226,7 +226,14 @@ fn batches_match_single_evaluations_bit_for_bit() {
             for sub in subfaces {
                 let mut batch = Vec::new();
                 LimitSurface::evaluate_many(&s, face, sub, &uvs, &mut batch);
-                for (uv, b) in uvs.iter().zip(&batch) {
+                let mut positions = Vec::new();
+                LimitSurface::evaluate_positions(&s, face, sub, &uvs, &mut positions);
+                for ((uv, b), p) in uvs.iter().zip(&batch).zip(&positions) {
+                    assert_eq!(
+                        p.to_array(),
+                        b.position.to_array(),
+                        "{name} face {face} {sub:?} at {uv:?}"
+                    );
                     let one = LimitSurface::evaluate(&s, face, sub, *uv);
                     let bits = |v: Vec3| v.to_array().map(f32::to_bits);
                     for (x, y) in [

@@ -230,6 +230,18 @@ impl SubdivSurface {
         FaceEvaluator::new(self, face, subface).eval_many(uvs, out);
     }
 
+    /// The positions of [`Self::evaluate_limit_many`] (the same bits); on a regular
+    /// B-spline patch without derivatives or normals.
+    pub fn evaluate_limit_positions(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<glam::Vec3>,
+    ) {
+        FaceEvaluator::new(self, face, subface).positions_many(uvs, out);
+    }
+
     /// The cached root node of a face (sub-face `sub` of a split n-gon).
     fn root_node(
         &self,
@@ -1072,22 +1084,54 @@ impl<'a> FaceEvaluator<'a> {
         }
     }
 
-    /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
-    /// without the per-sample dispatch.
-    fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
+    /// The root node, when it is a regular B-spline patch of an adaptively evaluated
+    /// scheme (most faces).
+    fn bspline_root(&mut self) -> Option<Arc<Node>> {
         use super::Scheme;
         let s = self.surface;
         let adaptive = !matches!(
             s.scheme(),
             Scheme::Butterfly | Scheme::DooSabin | Scheme::Bilinear
         );
-        if adaptive && !uvs.is_empty() {
-            let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
-            let node = self
-                .root
-                .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub))
-                .clone();
-            if let Node::Bspline(grid) = &*node {
+        if !adaptive {
+            return None;
+        }
+        let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
+        let node = self
+            .root
+            .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
+        matches!(**node, Node::Bspline(_)).then(|| node.clone())
+    }
+
+    /// The positions of [`Self::eval_many`].
+    fn positions_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
+        if let Some(node) = self.bspline_root().filter(|_| !uvs.is_empty()) {
+            let Node::Bspline(grid) = &*node else {
+                unreachable!("a B-spline root")
+            };
+            let key = self.key;
+            out.reserve(uvs.len());
+            ROW_CACHE.with(|c| {
+                let mut c = c.borrow_mut();
+                for &uv in uvs {
+                    let p = c.row(key, grid, uv[1]).eval_position(uv[0] as f64);
+                    out.push(p.as_vec3());
+                }
+            });
+            return;
+        }
+        out.extend(uvs.iter().map(|&uv| self.eval(uv).position));
+    }
+
+    /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
+    /// without the per-sample dispatch.
+    fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
+        if !uvs.is_empty() {
+            let key = self.key;
+            if let Some(node) = self.bspline_root() {
+                let Node::Bspline(grid) = &*node else {
+                    unreachable!("a B-spline root")
+                };
                 out.reserve(uvs.len());
                 ROW_CACHE.with(|c| {
                     let mut c = c.borrow_mut();

@@ -78,6 +78,13 @@ impl BsplineRow {
         }
     }
 
+    /// The position of [`BsplineRow::eval`] alone (the same bits).
+    pub fn eval_position(&self, u: f64) -> DVec3 {
+        let (bu, _) = bspline(u);
+        let c = &self.curve;
+        c[0] * bu[0] + c[1] * bu[1] + c[2] * bu[2] + c[3] * bu[3]
+    }
+
     pub fn eval(&self, u: f64) -> PatchSample {
         let (bu, du) = bspline(u);
         let (c, d) = (&self.curve, &self.curve_dv);

@@ -514,4 +514,13 @@ impl crate::tess::LimitSurface for SubdivSurface {
     ) {
         self.evaluate_limit_many(face, subface, uvs, out)
     }
+    fn evaluate_positions(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<Vec3>,
+    ) {
+        self.evaluate_limit_positions(face, subface, uvs, out)
+    }
 }

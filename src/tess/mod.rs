@@ -100,4 +100,18 @@ pub trait LimitSurface: Sync {
     ) {
         out.extend(uvs.iter().map(|&uv| self.evaluate(face, subface, uv)));
     }
+    /// The positions of [`Self::evaluate_many`] (the same bits), appended to `out`: for
+    /// samples that only measure, which a surface may evaluate for less.
+    fn evaluate_positions(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<Vec3>,
+    ) {
+        out.extend(
+            uvs.iter()
+                .map(|&uv| self.evaluate(face, subface, uv).position),
+        );
+    }
 }

@@ -111,6 +111,9 @@ struct SharedVertices {
 #[derive(Default)]
 struct EvalScratch {
     uvs: Vec<[f32; 2]>,
+    /// Samples that only measure: positions alone.
+    position_uvs: Vec<[f32; 2]>,
+    positions: Vec<Vec3>,
     samples: Vec<LimitSample>,
     index: Vec<u32>,
     /// Curve points: where each comes from (see [`owned_curve_points`]), the ones not
@@ -297,27 +300,36 @@ fn measure_patch(
     let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
     // Taken for the call, so that the curve points can use the rest of the scratch.
     let mut index = std::mem::take(&mut scratch.index);
-    let uvs = &mut scratch.uvs;
+    let (uvs, position_uvs) = (&mut scratch.uvs, &mut scratch.position_uvs);
     uvs.clear();
+    position_uvs.clear();
     index.clear();
     // Parameters at halves of the domain (corners, edge midpoints, the centre) are asked
     // for by several curves, mid-lines and points: evaluate each once (same bits).
+    // Owned curves and points are evaluated in full (curve samples may become curve
+    // points, which need normals), mid-line samples only for positions
+    // (`POSITION | k` indexes those).
     let mut lattice = [[u32::MAX; 3]; 3];
     let half = |x: f32| {
         [0.0f32, 0.5, 1.0]
             .iter()
             .position(|h| h.to_bits() == x.to_bits())
     };
-    let mut sample = |uv: [f32; 2]| {
+    let mut sample = |uv: [f32; 2], full: bool| {
         let known = match (half(uv[0]), half(uv[1])) {
             (Some(i), Some(j)) => Some(&mut lattice[i][j]),
             _ => None,
         };
         match known {
-            Some(&mut k) if k != u32::MAX => index.push(k),
+            Some(&mut k) if k != u32::MAX && (k & POSITION == 0 || !full) => index.push(k),
             known => {
-                let k = uvs.len() as u32;
-                uvs.push(uv);
+                let k = if full {
+                    uvs.push(uv);
+                    (uvs.len() - 1) as u32
+                } else {
+                    position_uvs.push(uv);
+                    POSITION | (position_uvs.len() - 1) as u32
+                };
                 index.push(k);
                 if let Some(slot) = known {
                     *slot = k;
@@ -330,7 +342,7 @@ fn measure_patch(
     for piece in patch.edges().iter().flat_map(|e| e.pieces()) {
         if piece.slot == 0 {
             let canonical = &skeleton.curve(piece.curve)[0];
-            (0..CURVE_SAMPLES).for_each(|i| sample(canonical.uv_at(t_of(i))));
+            (0..CURVE_SAMPLES).for_each(|i| sample(canonical.uv_at(t_of(i)), true));
             owned[owned_count].0 = piece.curve;
             owned_count += 1;
         }
@@ -338,7 +350,7 @@ fn measure_patch(
     let mut line = |a: [f32; 2], b: [f32; 2]| {
         for i in 0..CURVE_SAMPLES {
             let t = t_of(i);
-            sample([lerp(a[0], b[0], t), lerp(a[1], b[1], t)]);
+            sample([lerp(a[0], b[0], t), lerp(a[1], b[1], t)], false);
         }
     };
     let lines = match patch.kind {
@@ -362,22 +374,33 @@ fn measure_patch(
     let mut points = [(0u32, Vec3::ZERO, Vec3::ZERO); 8];
     let mut point_count = 0;
     for r in point_refs {
-        sample(skeleton.point(r.point)[r.slot as usize].uv);
+        sample(skeleton.point(r.point)[r.slot as usize].uv, true);
         points[point_count].0 = point_slots[r.point as usize] + r.slot;
         point_count += 1;
     }
     scratch.samples.clear();
+    scratch.positions.clear();
     let at = patch.at;
     surface.evaluate_many(at.face as usize, at.subface, uvs, &mut scratch.samples);
-    let samples = &scratch.samples;
+    if !position_uvs.is_empty() {
+        let positions = &mut scratch.positions;
+        surface.evaluate_positions(at.face as usize, at.subface, position_uvs, positions);
+    }
+    let (samples, positions) = (&scratch.samples, &scratch.positions);
+    let position = |k: u32| {
+        if k & POSITION != 0 {
+            positions[(k & !POSITION) as usize]
+        } else {
+            samples[k as usize].position
+        }
+    };
     let (curve_index, point_index) = index.split_at(curve_samples);
     let mut segments = [0.0f32; 11];
     for (s, chunk) in segments
         .iter_mut()
         .zip(curve_index.chunks_exact(CURVE_SAMPLES))
     {
-        let points: [Vec3; CURVE_SAMPLES] =
-            std::array::from_fn(|i| samples[chunk[i] as usize].position);
+        let points: [Vec3; CURVE_SAMPLES] = std::array::from_fn(|i| position(chunk[i]));
         *s = curve_segments(&points, opts);
     }
     for (o, &s) in owned[..owned_count].iter_mut().zip(&segments) {
@@ -414,6 +437,9 @@ fn measure_patch(
 
 /// Marks a curve point's sample as one of [`owned_curve_points`]'s extra batch.
 const EXTRA: u32 = 1 << 31;
+
+/// Marks a measuring sample as one evaluated for its position alone.
+const POSITION: u32 = 1 << 31;
 
 /// Evaluates and clusters the inner points of the curves `patch` owns (`owned`: curve,
 /// rate), appending to `out`. The patch is each curve's canonical incidence: points
