@@ -432,6 +432,9 @@ pub fn flip_ring_edges(
     }
 }
 
+/// The next corner of a triangle.
+const NEXT: [usize; 3] = [1, 2, 0];
+
 /// The flips, given `scratch.neighbour`, which each flip keeps up to date.
 fn flip_with_adjacency(
     triangles: &mut [[VRef; 3]],
@@ -457,7 +460,7 @@ fn flip_with_adjacency(
                     break;
                 }
                 let tri = triangles[t];
-                let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+                let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
                 let other = nb[3 * t + k];
                 // An edge is looked at from its lower triangle only: seen from the higher
                 // one, both are untouched and the test (symmetric up to rounding) failed.
@@ -472,14 +475,12 @@ fn flip_with_adjacency(
                 }
                 let other = other as usize;
                 let o = triangles[other];
-                let Some(d) = o.iter().copied().find(|&v| v != a && v != b) else {
+                // The neighbour must run b → a (consistent winding); d is its third vertex.
+                let Some(j) = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a) else {
                     continue;
                 };
-                // The neighbour must run b → a (consistent winding).
-                let Some(j) = (0..3).find(|&j| o[j] == b && o[(j + 1) % 3] == a) else {
-                    continue;
-                };
-                if c == d {
+                let d = o[NEXT[NEXT[j]]];
+                if d == a || d == b || c == d {
                     continue;
                 }
                 let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
