@@ -187,38 +187,22 @@ impl Skeleton {
     }
 }
 
-/// Incidences in creation order with their owner and slot, and the count per owner:
-/// sorted into flat arrays once the skeleton is complete.
-struct Incidences<T> {
+/// Incidences per owner (point or curve) while the skeleton is built: an incidence's
+/// slot is its owner's count so far. The incidences themselves are filled in from the
+/// finished patches ([`incidences`]), so building stores nothing per incidence twice.
+#[derive(Default)]
+struct Counts {
     counts: Vec<u32>,
-    made: Vec<(u32, u32, T)>,
 }
 
-impl<T> Default for Incidences<T> {
-    fn default() -> Self {
-        Incidences {
-            counts: Vec::new(),
-            made: Vec::new(),
-        }
-    }
-}
-
-impl<T: Copy> Incidences<T> {
-    fn with_capacity(owners: usize, incidences: usize) -> Self {
-        Incidences {
-            counts: Vec::with_capacity(owners),
-            made: Vec::with_capacity(incidences),
-        }
-    }
-
-    /// Records an incidence of `owner` (a new one when it equals the owner count); its slot.
-    fn push(&mut self, owner: u32, incidence: T) -> u32 {
+impl Counts {
+    /// Counts an incidence of `owner` (a new one when it equals the owner count); its slot.
+    fn push(&mut self, owner: u32) -> u32 {
         if owner as usize == self.counts.len() {
             self.counts.push(0);
         }
         let slot = self.counts[owner as usize];
         self.counts[owner as usize] += 1;
-        self.made.push((owner, slot, incidence));
         slot
     }
 
@@ -226,8 +210,8 @@ impl<T: Copy> Incidences<T> {
         self.counts.len() as u32
     }
 
-    /// (start per owner and total, incidences by owner and slot).
-    fn into_flat(self) -> (Vec<u32>, Vec<T>) {
+    /// Where each owner's incidences start, and their total at the end.
+    fn starts(&self) -> Vec<u32> {
         let mut start = Vec::with_capacity(self.counts.len() + 1);
         let mut next = 0u32;
         for &c in &self.counts {
@@ -235,15 +219,76 @@ impl<T: Copy> Incidences<T> {
             next += c;
         }
         start.push(next);
-        let Some(&(_, _, any)) = self.made.first() else {
-            return (start, Vec::new());
-        };
-        let mut flat = vec![any; next as usize];
-        for (owner, slot, incidence) in self.made {
-            flat[(start[owner as usize] + slot) as usize] = incidence;
-        }
-        (start, flat)
+        start
     }
+}
+
+/// Every patch's incidences at their (owner, slot) in flat arrays: corner k at
+/// `corner_uvs[k]`, a split midpoint halfway along its edge, and each piece of edge k
+/// (corner k to k+1, halves meeting at the midpoint) from its canonical start to end.
+fn incidences(
+    patches: &[Patch],
+    point_start: &[u32],
+    curve_start: &[u32],
+) -> (Vec<PointIncidence>, Vec<CurveIncidence>) {
+    let nowhere = PatchRef {
+        face: 0,
+        subface: None,
+    };
+    let total = |start: &[u32]| *start.last().expect("starts end with the total") as usize;
+    let mut points = vec![
+        PointIncidence {
+            patch: nowhere,
+            uv: [0.0; 2],
+        };
+        total(point_start)
+    ];
+    let mut curves = vec![
+        CurveIncidence {
+            patch: nowhere,
+            uv0: [0.0; 2],
+            uv1: [0.0; 2],
+        };
+        total(curve_start)
+    ];
+    for patch in patches {
+        let at = patch.at;
+        let mut point = |r: PointRef, uv: [f32; 2]| {
+            points[(point_start[r.point as usize] + r.slot) as usize] =
+                PointIncidence { patch: at, uv };
+        };
+        let uvs = patch.kind.corner_uvs();
+        let n = uvs.len();
+        for (k, &r) in patch.corners().iter().enumerate() {
+            point(r, uvs[k]);
+        }
+        let mut curve = |p: &Piece, start: [f32; 2], end: [f32; 2]| {
+            let (uv0, uv1) = if p.reversed {
+                (end, start)
+            } else {
+                (start, end)
+            };
+            curves[(curve_start[p.curve as usize] + p.slot) as usize] = CurveIncidence {
+                patch: at,
+                uv0,
+                uv1,
+            };
+        };
+        for (k, edge) in patch.edges().iter().enumerate() {
+            let (ua, ub) = (uvs[k], uvs[(k + 1) % n]);
+            match (edge.pieces(), edge.midpoint) {
+                ([first, second], Some(m)) => {
+                    let um = mid(ua, ub);
+                    point(m, um);
+                    curve(first, ua, um);
+                    curve(second, um, ub);
+                }
+                ([single], _) => curve(single, ua, ub),
+                _ => unreachable!("an edge is one curve or two halves around a midpoint"),
+            }
+        }
+    }
+    (points, curves)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -278,13 +323,13 @@ struct Builder {
     vertex_curves: Vec<u32>,
     edge_curves: Vec<(u32, bool, u32, u32)>,
     curve_ids: DetHashMap<CurveKey, u32>,
-    points: Incidences<PointIncidence>,
-    curves: Incidences<CurveIncidence>,
+    points: Counts,
+    curves: Counts,
     curve_smooth: Vec<bool>,
 }
 
 impl Builder {
-    fn point(&mut self, key: PointKey, patch: PatchRef, uv: [f32; 2]) -> PointRef {
+    fn point(&mut self, key: PointKey) -> PointRef {
         let next = self.points.owners();
         let id = match key {
             PointKey::Vertex(v) => {
@@ -301,32 +346,19 @@ impl Builder {
         };
         PointRef {
             point: id,
-            slot: self.points.push(id, PointIncidence { patch, uv }),
+            slot: self.points.push(id),
         }
     }
 
-    /// `uv_from`/`uv_to`: the patch's parameters at the curve's canonical start / end.
-    fn curve(
-        &mut self,
-        key: CurveKey,
-        patch: PatchRef,
-        uv_from: [f32; 2],
-        uv_to: [f32; 2],
-        reversed: bool,
-        smooth: impl FnOnce() -> bool,
-    ) -> Piece {
+    /// `reversed`: the patch edge runs against the curve's canonical direction.
+    fn curve(&mut self, key: CurveKey, reversed: bool, smooth: impl FnOnce() -> bool) -> Piece {
         let id = self.curve_id(key);
         if id as usize == self.curve_smooth.len() {
             self.curve_smooth.push(smooth());
         }
-        let incidence = CurveIncidence {
-            patch,
-            uv0: uv_from,
-            uv1: uv_to,
-        };
         Piece {
             curve: id,
-            slot: self.curves.push(id, incidence),
+            slot: self.curves.push(id),
             reversed,
         }
     }
@@ -396,8 +428,8 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     let mut b = Builder::default();
     b.point_ids.reserve(faces / 4);
     b.edge_curves.reserve(2 * faces + faces / 4);
-    b.points = Incidences::with_capacity(faces + faces / 4, 4 * faces + faces / 4);
-    b.curves = Incidences::with_capacity(2 * faces + faces / 4, 4 * faces + faces / 4);
+    b.points.counts.reserve(faces + faces / 4);
+    b.curves.counts.reserve(2 * faces + faces / 4);
     b.curve_smooth.reserve(2 * faces + faces / 4);
     let mut patches = Vec::with_capacity(faces);
     for f in 0..faces {
@@ -418,29 +450,26 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                     face: fid,
                     subface: None,
                 };
-                let uvs = kind.corner_uvs();
                 let mut corners = [PointRef::default(); 4];
                 for i in 0..n {
-                    corners[i] = b.point(PointKey::Vertex(verts[i]), at, uvs[i]);
+                    corners[i] = b.point(PointKey::Vertex(verts[i]));
                 }
                 let mut edges = [PatchEdge::default(); 4];
                 for (i, edge) in edges.iter_mut().enumerate().take(n) {
                     *edge = {
                         let (va, vb) = (verts[i], verts[(i + 1) % n]);
-                        let (ua, ub) = (uvs[i], uvs[(i + 1) % n]);
                         let key = edge_key(va, vb);
                         let smooth = || surface.normal_continuous_across(f, i);
                         if split_edges.contains(&key) {
-                            let um = mid(ua, ub);
-                            let first = b.curve(CurveKey::Half(va, vb), at, ua, um, false, smooth);
-                            let second = b.curve(CurveKey::Half(vb, va), at, ub, um, true, smooth);
-                            let m = b.point(PointKey::Midpoint(key.0, key.1), at, um);
+                            let first = b.curve(CurveKey::Half(va, vb), false, smooth);
+                            let second = b.curve(CurveKey::Half(vb, va), true, smooth);
+                            let m = b.point(PointKey::Midpoint(key.0, key.1));
                             PatchEdge::split(first, second, m)
                         } else {
                             PatchEdge::single(if va <= vb {
-                                b.curve(CurveKey::Full(key.0, key.1), at, ua, ub, false, smooth)
+                                b.curve(CurveKey::Full(key.0, key.1), false, smooth)
                             } else {
-                                b.curve(CurveKey::Full(key.0, key.1), at, ub, ua, true, smooth)
+                                b.curve(CurveKey::Full(key.0, key.1), true, smooth)
                             })
                         }
                     };
@@ -462,12 +491,11 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                     let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
                     let key_next = edge_key(vj, vnext);
                     let key_prev = edge_key(vprev, vj);
-                    let [c00, c10, c11, c01] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
                     let corners = [
-                        b.point(PointKey::Vertex(vj), at, c00),
-                        b.point(PointKey::Midpoint(key_next.0, key_next.1), at, c10),
-                        b.point(PointKey::Centre(fid), at, c11),
-                        b.point(PointKey::Midpoint(key_prev.0, key_prev.1), at, c01),
+                        b.point(PointKey::Vertex(vj)),
+                        b.point(PointKey::Midpoint(key_next.0, key_next.1)),
+                        b.point(PointKey::Centre(fid)),
+                        b.point(PointKey::Midpoint(key_prev.0, key_prev.1)),
                     ];
                     let single = PatchEdge::single;
                     let smooth = |i: usize| move || surface.normal_continuous_across(f, i);
@@ -475,34 +503,13 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                     let inside = || false;
                     let edges = [
                         // vertex j → midpoint of edge j: the half at vj.
-                        single(b.curve(CurveKey::Half(vj, vnext), at, c00, c10, false, smooth(j))),
+                        single(b.curve(CurveKey::Half(vj, vnext), false, smooth(j))),
                         // midpoint of edge j → centre: spoke j.
-                        single(b.curve(
-                            CurveKey::Spoke(fid, j as u32),
-                            at,
-                            c10,
-                            c11,
-                            false,
-                            inside,
-                        )),
+                        single(b.curve(CurveKey::Spoke(fid, j as u32), false, inside)),
                         // centre → midpoint of edge j−1: spoke j−1 backwards.
-                        single(b.curve(
-                            CurveKey::Spoke(fid, prev as u32),
-                            at,
-                            c01,
-                            c11,
-                            true,
-                            inside,
-                        )),
+                        single(b.curve(CurveKey::Spoke(fid, prev as u32), true, inside)),
                         // midpoint of edge j−1 → vertex j: the half at vj backwards.
-                        single(b.curve(
-                            CurveKey::Half(vj, vprev),
-                            at,
-                            c00,
-                            c01,
-                            true,
-                            smooth(prev),
-                        )),
+                        single(b.curve(CurveKey::Half(vj, vprev), true, smooth(prev))),
                     ];
                     patches.push(Patch {
                         at,
@@ -514,8 +521,8 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
             }
         }
     }
-    let (point_start, point_incidences) = b.points.into_flat();
-    let (curve_start, curve_incidences) = b.curves.into_flat();
+    let (point_start, curve_start) = (b.points.starts(), b.curves.starts());
+    let (point_incidences, curve_incidences) = incidences(&patches, &point_start, &curve_start);
     Ok(Skeleton {
         point_start,
         point_incidences,
