@@ -899,8 +899,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         uv: [0.0; 2],
     };
     let mut params: Vec<SurfaceParam> = rayon::iter::repeat_n(unset, vertex_total).collect();
-    // Zeroed by the allocator (fresh pages, first touched by the patches that write them).
-    let mut triangles: Vec<[u32; 3]> = vec![[0u32; 3]; triangle_total];
+    let mut triangles: Vec<[u32; 3]> = rayon::iter::repeat_n([0u32; 3], triangle_total).collect();
     shared.write(&mut positions, &mut normals, &mut params);
     // The mesh holds them now; patches only need their indices.
     let crease_duplicates = shared.crease_duplicates();
