@@ -1010,12 +1010,18 @@ struct RowCache {
 }
 
 impl RowCache {
-    /// The row of `grid` (the root patch of `owner`) at `v`, set up if it is new.
-    fn row(&mut self, owner: NodeKey, grid: &[[DVec3; 4]; 4], v: f32) -> &BsplineRow {
+    /// The cache for rows of the root patch of `owner` (emptied if it held another's).
+    fn of(&mut self, owner: NodeKey) -> &mut RowCache {
         if self.owner != Some(owner) {
             self.owner = Some(owner);
             self.v = [None; ROWS];
         }
+        self
+    }
+
+    /// The row of `grid` (the patch [`RowCache::of`] was last asked for) at `v`, set up
+    /// if it is new.
+    fn row(&mut self, grid: &[[DVec3; 4]; 4], v: f32) -> &BsplineRow {
         let v_bits = Some(v.to_bits());
         let r = match self.v.iter().position(|&b| b == v_bits) {
             Some(r) => r,
@@ -1084,37 +1090,34 @@ impl<'a> FaceEvaluator<'a> {
         }
     }
 
-    /// The root node, when it is a regular B-spline patch of an adaptively evaluated
-    /// scheme (most faces).
-    fn bspline_root(&mut self) -> Option<Arc<Node>> {
+    /// The root node, looked up on first use. None for schemes that evaluate by their
+    /// own refinement.
+    fn root(&mut self) -> Option<&Arc<Node>> {
         use super::Scheme;
         let s = self.surface;
-        let adaptive = !matches!(
+        if matches!(
             s.scheme(),
             Scheme::Butterfly | Scheme::DooSabin | Scheme::Bilinear
-        );
-        if !adaptive {
+        ) {
             return None;
         }
         let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
-        let node = self
-            .root
-            .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
-        matches!(**node, Node::Bspline(_)).then(|| node.clone())
+        Some(
+            self.root
+                .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub)),
+        )
     }
 
     /// The positions of [`Self::eval_many`].
     fn positions_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
-        if let Some(node) = self.bspline_root().filter(|_| !uvs.is_empty()) {
-            let Node::Bspline(grid) = &*node else {
-                unreachable!("a B-spline root")
-            };
-            let key = self.key;
+        let key = self.key;
+        if let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) {
             out.reserve(uvs.len());
             ROW_CACHE.with(|c| {
                 let mut c = c.borrow_mut();
+                let rows = c.of(key);
                 for &uv in uvs {
-                    let p = c.row(key, grid, uv[1]).eval_position(uv[0] as f64);
+                    let p = rows.row(grid, uv[1]).eval_position(uv[0] as f64);
                     out.push(p.as_vec3());
                 }
             });
@@ -1126,22 +1129,18 @@ impl<'a> FaceEvaluator<'a> {
     /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
     /// without the per-sample dispatch.
     fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
-        if !uvs.is_empty() {
-            let key = self.key;
-            if let Some(node) = self.bspline_root() {
-                let Node::Bspline(grid) = &*node else {
-                    unreachable!("a B-spline root")
-                };
-                out.reserve(uvs.len());
-                ROW_CACHE.with(|c| {
-                    let mut c = c.borrow_mut();
-                    for &uv in uvs {
-                        let sample = c.row(key, grid, uv[1]).eval(uv[0] as f64);
-                        out.push(to_limit_sample((sample, None)));
-                    }
-                });
-                return;
-            }
+        let key = self.key;
+        if let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) {
+            out.reserve(uvs.len());
+            ROW_CACHE.with(|c| {
+                let mut c = c.borrow_mut();
+                let rows = c.of(key);
+                for &uv in uvs {
+                    let sample = rows.row(grid, uv[1]).eval(uv[0] as f64);
+                    out.push(to_limit_sample((sample, None)));
+                }
+            });
+            return;
         }
         out.extend(uvs.iter().map(|&uv| self.eval(uv)));
     }
@@ -1165,12 +1164,12 @@ impl<'a> FaceEvaluator<'a> {
         let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
         let node = self
             .root
-            .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub))
-            .clone();
-        let sample = match &*node {
+            .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
+        let sample = match &**node {
             Node::Bspline(grid) => {
                 // A root patch is in the face's own (u, v): no Jacobian to apply.
-                let row = |c: &RefCell<RowCache>| c.borrow_mut().row(key, grid, uv_f[1]).eval(uv.x);
+                let row =
+                    |c: &RefCell<RowCache>| c.borrow_mut().of(key).row(grid, uv_f[1]).eval(uv.x);
                 (ROW_CACHE.with(row), None)
             }
             _ => match self.leaf.as_ref().and_then(|l| replay_leaf(split, l, uv)) {
