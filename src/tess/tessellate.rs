@@ -802,6 +802,43 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
         .sum()
 }
 
+/// `n` copies of `x` in a new vector, written in parallel (so the first touches of its
+/// pages are shared among the threads), in huge pages where the system offers them.
+fn filled<T: Copy + Send + Sync>(x: T, n: usize) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    advise_huge_pages(v.spare_capacity_mut());
+    v.par_extend(rayon::iter::repeat_n(x, n));
+    v
+}
+
+/// Asks Linux to back the whole 2 MB pages inside `buffer` with transparent huge pages
+/// (where it is configured to do so on request, `madvise`): a fresh output buffer is
+/// otherwise faulted in 4 KB at a time, ≈2 µs a page on a virtual machine, which was a
+/// fifth of a tessellation at rate 8 (BENCHMARKS.md). A hint only: contents and results
+/// do not depend on it.
+fn advise_huge_pages<T>(buffer: &mut [std::mem::MaybeUninit<T>]) {
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let start = buffer.as_mut_ptr() as usize;
+        let end = start + std::mem::size_of_val(buffer);
+        let (first, last) = (start.next_multiple_of(HUGE), end / HUGE * HUGE);
+        if first < last {
+            // SAFETY: madvise only changes how the kernel backs this range of our own
+            // allocation (whole pages inside it); it reads and writes no memory.
+            unsafe {
+                libc::madvise(
+                    first as *mut libc::c_void,
+                    last - first,
+                    libc::MADV_HUGEPAGE,
+                );
+            }
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = buffer;
+}
+
 /// Patches per parallel job when dicing (each job writes one contiguous output range).
 const DICE_CHUNK: usize = 64;
 
@@ -890,7 +927,6 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
     // Filled in parallel, so the first touches (page faults) of the output are shared
     // among the threads too.
-    let filled = |x, n| -> Vec<_> { rayon::iter::repeat_n(x, n).collect() };
     let mut positions: Vec<Vec3> = filled(Vec3::ZERO, vertex_total);
     let mut normals: Vec<Vec3> = filled(Vec3::ZERO, vertex_total);
     let unset = SurfaceParam {
@@ -898,8 +934,8 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         subface: None,
         uv: [0.0; 2],
     };
-    let mut params: Vec<SurfaceParam> = rayon::iter::repeat_n(unset, vertex_total).collect();
-    let mut triangles: Vec<[u32; 3]> = rayon::iter::repeat_n([0u32; 3], triangle_total).collect();
+    let mut params: Vec<SurfaceParam> = filled(unset, vertex_total);
+    let mut triangles: Vec<[u32; 3]> = filled([0u32; 3], triangle_total);
     shared.write(&mut positions, &mut normals, &mut params);
     // The mesh holds them now; patches only need their indices.
     let crease_duplicates = shared.crease_duplicates();
