@@ -901,8 +901,9 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         )));
     }
 
-    // 2. Shared vertices: evaluated once; other faces index them (or, on a crease,
-    //    copy their position bits).
+    // 2. Shared vertices: each point clustered from its patches' samples, curve points
+    //    already clustered in step 1; other faces index them (or, on a crease, copy
+    //    their position bits).
     let mut shared =
         SharedVertices::assemble(&skeleton, &rates, point_slots, &point_samples, curve_points);
     drop(point_samples);
