@@ -227,8 +227,19 @@ impl SubdivSurface {
         uvs: &[[f32; 2]],
         out: &mut Vec<LimitSample>,
     ) {
-        let mut e = FaceEvaluator::new(self, face, subface);
-        out.extend(uvs.iter().map(|&uv| e.eval(uv)));
+        FaceEvaluator::new(self, face, subface).eval_many(uvs, out);
+    }
+
+    /// The positions of [`Self::evaluate_limit_many`] (the same bits); on a regular
+    /// B-spline patch without derivatives or normals.
+    pub fn evaluate_limit_positions(
+        &self,
+        face: usize,
+        subface: Option<u32>,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<glam::Vec3>,
+    ) {
+        FaceEvaluator::new(self, face, subface).positions_many(uvs, out);
     }
 
     /// The cached root node of a face (sub-face `sub` of a split n-gon).
@@ -366,11 +377,14 @@ impl SubdivSurface {
         (level, positions)
     }
 
+    /// Walks the refinement tree from `node` to the node holding `uv` and evaluates it;
+    /// a regular patch it ends at is left in `leaf` (see [`replay_leaf`]).
     fn eval_adaptive(
         &self,
         mut key: NodeKey,
         mut node: Arc<Node>,
         mut uv: DVec2,
+        leaf: &mut Option<(NodeKey, Arc<Node>)>,
     ) -> (PatchSample, Option<DVec3>) {
         let split = self.rules().split();
         // d(base uv)/d(local uv) composed so far: [du dv]_base = [du dv]_local · jac.
@@ -378,12 +392,12 @@ impl SubdivSurface {
         loop {
             let depth = key.depth as usize;
             let local = match &*node {
-                Node::Bspline(grid) => return (transform(eval_bspline(grid, uv), jac), None),
-                Node::BoxSpline(patch) => {
-                    return (
-                        transform(eval_loop_rotated(&patch.0, patch.1, uv), jac),
-                        None,
-                    )
+                Node::Bspline(_) | Node::BoxSpline(_) => {
+                    let sample = eval_regular(&node, uv).expect("a regular node");
+                    if leaf.as_ref().map(|l| l.0) != Some(key) {
+                        *leaf = Some((key, node.clone()));
+                    }
+                    return (transform(sample, jac), None);
                 }
                 Node::Irregular(local) => local,
             };
@@ -478,7 +492,11 @@ impl SubdivSurface {
         // parametric derivatives are 0 or unbounded, so any finite value is a convention.
         let h = 1.0 / 64.0;
         let (d1, d2) = corner_axes(local.level.topo.face_size(0), corner);
-        let sample_at = |p: DVec2| self.eval_adaptive(key, node.clone(), p).0.position;
+        let sample_at = |p: DVec2| {
+            self.eval_adaptive(key, node.clone(), p, &mut None)
+                .0
+                .position
+        };
         // One-sided differences along two inward directions, [q1 q2] = [∂u ∂v]·[d1 d2],
         // Richardson-extrapolated (2·q(h/2) − q(h)) to second order.
         let q = |d: DVec2| {
@@ -562,6 +580,38 @@ fn to_limit_sample((s, normal): (PatchSample, Option<DVec3>)) -> LimitSample {
         dv: s.dv.as_vec3(),
         normal: n.as_vec3(),
     }
+}
+
+/// A regular node (B-spline or box-spline patch) evaluated in its own (u, v).
+fn eval_regular(node: &Node, uv: DVec2) -> Option<PatchSample> {
+    match node {
+        Node::Bspline(grid) => Some(eval_bspline(grid, uv)),
+        Node::BoxSpline(patch) => Some(eval_loop_rotated(&patch.0, patch.1, uv)),
+        Node::Irregular(_) => None,
+    }
+}
+
+/// [`SubdivSurface::eval_adaptive`] from the root at `uv` without the walk, when it
+/// would end at `leaf` (the last regular patch it ended at): the same child choices,
+/// parameters and Jacobian, replayed arithmetically. None where the walk could choose
+/// otherwise (`uv` in another child, or on a corner of a node on the way, where the
+/// walk may stop at an extraordinary vertex).
+fn replay_leaf(split: Split, leaf: &(NodeKey, Arc<Node>), mut uv: DVec2) -> Option<PatchSample> {
+    let (key, node) = leaf;
+    let corners = if split == Split::Quads { 4 } else { 3 };
+    let mut jac = DMat2::IDENTITY;
+    for level in 0..key.depth {
+        if corner_at(uv, corners).is_some() {
+            return None;
+        }
+        let (child, child_uv, step) = pick_child(split, uv);
+        if child as u64 != (key.path >> (2 * level)) & 3 {
+            return None;
+        }
+        uv = child_uv;
+        jac = step * jac;
+    }
+    Some(transform(eval_regular(node, uv)?, jac))
 }
 
 /// Local-to-base derivatives: [du dv]_base = [du dv]_local · jac.
@@ -945,8 +995,58 @@ fn lattice_index(a: i32, b: i32) -> Option<usize> {
     LOOP_LATTICE.iter().position(|&p| p == (a, b))
 }
 
-/// B-spline rows a [`FaceEvaluator`] keeps.
+/// B-spline rows kept per thread.
 const ROWS: usize = 8;
+
+/// Recent rows of one root patch (`owner`), keyed by their v bits and replaced
+/// round-robin: a batch revisits a few v values (edge samples, mid-lines and corners
+/// at quarters of the patch). Per thread rather than per batch, so a batch sets up
+/// nothing; a row is a pure function of its patch and v, so any batch may reuse it.
+struct RowCache {
+    owner: Option<NodeKey>,
+    v: [Option<u32>; ROWS],
+    rows: [BsplineRow; ROWS],
+    next: usize,
+}
+
+impl RowCache {
+    /// The cache for rows of the root patch of `owner` (emptied if it held another's).
+    fn of(&mut self, owner: NodeKey) -> &mut RowCache {
+        if self.owner != Some(owner) {
+            self.owner = Some(owner);
+            self.v = [None; ROWS];
+        }
+        self
+    }
+
+    /// The row of `grid` (the patch [`RowCache::of`] was last asked for) at `v`, set up
+    /// if it is new.
+    fn row(&mut self, grid: &[[DVec3; 4]; 4], v: f32) -> &BsplineRow {
+        let v_bits = Some(v.to_bits());
+        let r = match self.v.iter().position(|&b| b == v_bits) {
+            Some(r) => r,
+            None => {
+                let r = self.next;
+                self.next = (r + 1) % ROWS;
+                self.v[r] = v_bits;
+                self.rows[r].set(grid, v as f64);
+                r
+            }
+        };
+        &self.rows[r]
+    }
+}
+
+thread_local! {
+    static ROW_CACHE: RefCell<RowCache> = const {
+        RefCell::new(RowCache {
+            owner: None,
+            v: [None; ROWS],
+            rows: [BsplineRow::EMPTY; ROWS],
+            next: 0,
+        })
+    };
+}
 
 /// Evaluation of one face at many parameters: the scheme dispatch and the root patch
 /// lookup happen once, and the v-contraction of a B-spline patch is reused while v stays.
@@ -958,11 +1058,8 @@ struct FaceEvaluator<'a> {
     ngon: bool,
     key: NodeKey,
     root: Option<Arc<Node>>,
-    /// Recent rows, keyed by their v bits (replaced round-robin): a batch revisits a
-    /// few v values (edge samples, mid-lines and corners at quarters of the patch).
-    row_v: [Option<u32>; ROWS],
-    rows: [BsplineRow; ROWS],
-    next_row: usize,
+    /// The regular patch the last adaptive walk ended at (see [`replay_leaf`]).
+    leaf: Option<(NodeKey, Arc<Node>)>,
 }
 
 impl<'a> FaceEvaluator<'a> {
@@ -989,10 +1086,63 @@ impl<'a> FaceEvaluator<'a> {
                 path: 0,
             },
             root: None,
-            row_v: [None; ROWS],
-            rows: [BsplineRow::default(); ROWS],
-            next_row: 0,
+            leaf: None,
         }
+    }
+
+    /// The root node, looked up on first use. None for schemes that evaluate by their
+    /// own refinement.
+    fn root(&mut self) -> Option<&Arc<Node>> {
+        use super::Scheme;
+        let s = self.surface;
+        if matches!(
+            s.scheme(),
+            Scheme::Butterfly | Scheme::DooSabin | Scheme::Bilinear
+        ) {
+            return None;
+        }
+        let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
+        Some(
+            self.root
+                .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub)),
+        )
+    }
+
+    /// The positions of [`Self::eval_many`].
+    fn positions_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
+        let key = self.key;
+        if let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) {
+            out.reserve(uvs.len());
+            ROW_CACHE.with(|c| {
+                let mut c = c.borrow_mut();
+                let rows = c.of(key);
+                for &uv in uvs {
+                    let p = rows.row(grid, uv[1]).eval_position(uv[0] as f64);
+                    out.push(p.as_vec3());
+                }
+            });
+            return;
+        }
+        out.extend(uvs.iter().map(|&uv| self.eval(uv).position));
+    }
+
+    /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
+    /// without the per-sample dispatch.
+    fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
+        let key = self.key;
+        if let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) {
+            out.reserve(uvs.len());
+            ROW_CACHE.with(|c| {
+                let mut c = c.borrow_mut();
+                let rows = c.of(key);
+                for &uv in uvs {
+                    let sample = rows.row(grid, uv[1]).eval(uv[0] as f64);
+                    out.push(to_limit_sample((sample, None)));
+                }
+            });
+            return;
+        }
+        out.extend(uvs.iter().map(|&uv| self.eval(uv)));
     }
 
     fn eval(&mut self, uv_f: [f32; 2]) -> LimitSample {
@@ -1017,22 +1167,15 @@ impl<'a> FaceEvaluator<'a> {
             .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
         let sample = match &**node {
             Node::Bspline(grid) => {
-                let v_bits = Some(uv_f[1].to_bits());
-                let r = match self.row_v.iter().position(|&b| b == v_bits) {
-                    Some(r) => r,
-                    None => {
-                        let r = self.next_row;
-                        self.next_row = (r + 1) % ROWS;
-                        self.row_v[r] = v_bits;
-                        self.rows[r].set(grid, uv.y);
-                        r
-                    }
-                };
-                let row = &self.rows[r];
                 // A root patch is in the face's own (u, v): no Jacobian to apply.
-                (row.eval(uv.x), None)
+                let row =
+                    |c: &RefCell<RowCache>| c.borrow_mut().of(key).row(grid, uv_f[1]).eval(uv.x);
+                (ROW_CACHE.with(row), None)
             }
-            _ => s.eval_adaptive(key, node.clone(), uv),
+            _ => match self.leaf.as_ref().and_then(|l| replay_leaf(split, l, uv)) {
+                Some(sample) => (sample, None),
+                None => s.eval_adaptive(key, node.clone(), uv, &mut self.leaf),
+            },
         };
         to_limit_sample(sample)
     }

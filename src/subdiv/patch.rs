@@ -57,6 +57,12 @@ pub struct BsplineRow {
 }
 
 impl BsplineRow {
+    /// All zero (a placeholder until [`BsplineRow::set`]).
+    pub const EMPTY: BsplineRow = BsplineRow {
+        curve: [DVec3::ZERO; 4],
+        curve_dv: [DVec3::ZERO; 4],
+    };
+
     pub fn new(grid: &[[DVec3; 4]; 4], v: f64) -> BsplineRow {
         let mut row = BsplineRow::default();
         row.set(grid, v);
@@ -70,6 +76,13 @@ impl BsplineRow {
             self.curve[i] = g[0] * bv[0] + g[1] * bv[1] + g[2] * bv[2] + g[3] * bv[3];
             self.curve_dv[i] = g[0] * dv[0] + g[1] * dv[1] + g[2] * dv[2] + g[3] * dv[3];
         }
+    }
+
+    /// The position of [`BsplineRow::eval`] alone (the same bits).
+    pub fn eval_position(&self, u: f64) -> DVec3 {
+        let (bu, _) = bspline(u);
+        let c = &self.curve;
+        c[0] * bu[0] + c[1] * bu[1] + c[2] * bu[2] + c[3] * bu[3]
     }
 
     pub fn eval(&self, u: f64) -> PatchSample {

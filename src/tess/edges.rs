@@ -32,14 +32,14 @@ pub struct PatchRef {
 }
 
 /// A shared point as seen from one patch: its (u, v) there.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct PointIncidence {
     pub patch: PatchRef,
     pub uv: [f32; 2],
 }
 
 /// A curve seen from one patch: canonical parameter t ∈ [0,1] maps to lerp(uv0, uv1, t).
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct CurveIncidence {
     pub patch: PatchRef,
     pub uv0: [f32; 2],
@@ -57,16 +57,6 @@ impl CurveIncidence {
 
 pub fn lerp(a: f32, b: f32, t: f32) -> f32 {
     a + (b - a) * t
-}
-
-#[derive(Clone, Debug, Default)]
-pub struct SharedPoint {
-    pub incidences: Vec<PointIncidence>,
-}
-
-#[derive(Clone, Debug, Default)]
-pub struct EdgeCurve {
-    pub incidences: Vec<CurveIncidence>,
 }
 
 /// One edge curve as a piece of a patch edge.
@@ -155,10 +145,150 @@ impl PatchKind {
     }
 }
 
+/// Points and curves with their incidences in flat arrays (point p's are
+/// `point_incidences[point_start[p]..point_start[p + 1]]`, in slot order), so a skeleton
+/// costs a handful of allocations, not one per point and curve.
 pub struct Skeleton {
-    pub points: Vec<SharedPoint>,
-    pub curves: Vec<EdgeCurve>,
+    point_start: Vec<u32>,
+    point_incidences: Vec<PointIncidence>,
+    curve_start: Vec<u32>,
+    curve_incidences: Vec<CurveIncidence>,
+    /// Per curve: the surface's limit normal is continuous across it
+    /// ([`LimitSurface::normal_continuous_across`]), so its points need one normal.
+    pub curve_smooth: Vec<bool>,
     pub patches: Vec<Patch>,
+}
+
+impl Skeleton {
+    pub fn point_count(&self) -> usize {
+        self.point_start.len() - 1
+    }
+
+    pub fn curve_count(&self) -> usize {
+        self.curve_start.len() - 1
+    }
+
+    /// Point p's incidences, canonical first.
+    pub fn point(&self, p: u32) -> &[PointIncidence] {
+        let p = p as usize;
+        &self.point_incidences[self.point_start[p] as usize..self.point_start[p + 1] as usize]
+    }
+
+    /// Curve c's incidences, canonical first.
+    pub fn curve(&self, c: u32) -> &[CurveIncidence] {
+        let c = c as usize;
+        &self.curve_incidences[self.curve_start[c] as usize..self.curve_start[c + 1] as usize]
+    }
+
+    /// Where each point's incidences start in one flat array of all of them (and their
+    /// total at the end): the numbering of per-incidence data.
+    pub fn point_starts(&self) -> &[u32] {
+        &self.point_start
+    }
+}
+
+/// Incidences per owner (point or curve) while the skeleton is built: an incidence's
+/// slot is its owner's count so far. The incidences themselves are filled in from the
+/// finished patches ([`incidences`]), so building stores nothing per incidence twice.
+#[derive(Default)]
+struct Counts {
+    counts: Vec<u32>,
+}
+
+impl Counts {
+    /// Counts an incidence of `owner` (a new one when it equals the owner count); its slot.
+    fn push(&mut self, owner: u32) -> u32 {
+        if owner as usize == self.counts.len() {
+            self.counts.push(0);
+        }
+        let slot = self.counts[owner as usize];
+        self.counts[owner as usize] += 1;
+        slot
+    }
+
+    fn owners(&self) -> u32 {
+        self.counts.len() as u32
+    }
+
+    /// Where each owner's incidences start, and their total at the end.
+    fn starts(&self) -> Vec<u32> {
+        let mut start = Vec::with_capacity(self.counts.len() + 1);
+        let mut next = 0u32;
+        for &c in &self.counts {
+            start.push(next);
+            next += c;
+        }
+        start.push(next);
+        start
+    }
+}
+
+/// Every patch's incidences at their (owner, slot) in flat arrays: corner k at
+/// `corner_uvs[k]`, a split midpoint halfway along its edge, and each piece of edge k
+/// (corner k to k+1, halves meeting at the midpoint) from its canonical start to end.
+fn incidences(
+    patches: &[Patch],
+    point_start: &[u32],
+    curve_start: &[u32],
+) -> (Vec<PointIncidence>, Vec<CurveIncidence>) {
+    let nowhere = PatchRef {
+        face: 0,
+        subface: None,
+    };
+    let total = |start: &[u32]| *start.last().expect("starts end with the total") as usize;
+    let mut points = vec![
+        PointIncidence {
+            patch: nowhere,
+            uv: [0.0; 2],
+        };
+        total(point_start)
+    ];
+    let mut curves = vec![
+        CurveIncidence {
+            patch: nowhere,
+            uv0: [0.0; 2],
+            uv1: [0.0; 2],
+        };
+        total(curve_start)
+    ];
+    for patch in patches {
+        let at = patch.at;
+        let mut point = |r: PointRef, uv: [f32; 2]| {
+            points[(point_start[r.point as usize] + r.slot) as usize] =
+                PointIncidence { patch: at, uv };
+        };
+        let uvs = patch.kind.corner_uvs();
+        let n = uvs.len();
+        for (k, &r) in patch.corners().iter().enumerate() {
+            point(r, uvs[k]);
+        }
+        let mut curve = |p: &Piece, start: [f32; 2], end: [f32; 2]| {
+            let (uv0, uv1) = if p.reversed {
+                (end, start)
+            } else {
+                (start, end)
+            };
+            curves[(curve_start[p.curve as usize] + p.slot) as usize] = CurveIncidence {
+                patch: at,
+                uv0,
+                uv1,
+            };
+        };
+        for (k, edge) in patch.edges().iter().enumerate() {
+            let (ua, ub) = (uvs[k], uvs[(k + 1) % n]);
+            match (edge.pieces(), edge.midpoint) {
+                ([first, second], Some(m)) => {
+                    let um = mid(ua, ub);
+                    point(m, um);
+                    curve(first, ua, um);
+                    curve(second, um, ub);
+                }
+                ([single], _) => curve(single, ua, ub),
+                _ => unreachable!("an edge is one curve or two halves around a midpoint"),
+            }
+        }
+    }
+    (points, curves)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -193,13 +323,14 @@ struct Builder {
     vertex_curves: Vec<u32>,
     edge_curves: Vec<(u32, bool, u32, u32)>,
     curve_ids: DetHashMap<CurveKey, u32>,
-    points: Vec<SharedPoint>,
-    curves: Vec<EdgeCurve>,
+    points: Counts,
+    curves: Counts,
+    curve_smooth: Vec<bool>,
 }
 
 impl Builder {
-    fn point(&mut self, key: PointKey, patch: PatchRef, uv: [f32; 2]) -> PointRef {
-        let next = self.points.len() as u32;
+    fn point(&mut self, key: PointKey) -> PointRef {
+        let next = self.points.owners();
         let id = match key {
             PointKey::Vertex(v) => {
                 let v = v as usize;
@@ -213,39 +344,21 @@ impl Builder {
             }
             _ => *self.point_ids.entry(key).or_insert(next),
         };
-        if id == next {
-            self.points.push(SharedPoint::default());
-        }
-        let p = &mut self.points[id as usize];
-        p.incidences.push(PointIncidence { patch, uv });
         PointRef {
             point: id,
-            slot: p.incidences.len() as u32 - 1,
+            slot: self.points.push(id),
         }
     }
 
-    /// `uv_from`/`uv_to`: the patch's parameters at the curve's canonical start / end.
-    fn curve(
-        &mut self,
-        key: CurveKey,
-        patch: PatchRef,
-        uv_from: [f32; 2],
-        uv_to: [f32; 2],
-        reversed: bool,
-    ) -> Piece {
+    /// `reversed`: the patch edge runs against the curve's canonical direction.
+    fn curve(&mut self, key: CurveKey, reversed: bool, smooth: impl FnOnce() -> bool) -> Piece {
         let id = self.curve_id(key);
-        if id as usize == self.curves.len() {
-            self.curves.push(EdgeCurve::default());
+        if id as usize == self.curve_smooth.len() {
+            self.curve_smooth.push(smooth());
         }
-        let c = &mut self.curves[id as usize];
-        c.incidences.push(CurveIncidence {
-            patch,
-            uv0: uv_from,
-            uv1: uv_to,
-        });
         Piece {
             curve: id,
-            slot: c.incidences.len() as u32 - 1,
+            slot: self.curves.push(id),
             reversed,
         }
     }
@@ -254,7 +367,7 @@ impl Builder {
 impl Builder {
     /// The id of the curve with this key; the next free id if it is new.
     fn curve_id(&mut self, key: CurveKey) -> u32 {
-        let next = self.curves.len() as u32;
+        let next = self.curves.owners();
         let (at, other, half) = match key {
             CurveKey::Full(a, b) => (a as usize, b, false),
             CurveKey::Half(end, other) => (end as usize, other, true),
@@ -315,8 +428,9 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     let mut b = Builder::default();
     b.point_ids.reserve(faces / 4);
     b.edge_curves.reserve(2 * faces + faces / 4);
-    b.points.reserve(faces + faces / 4);
-    b.curves.reserve(2 * faces + faces / 4);
+    b.points.counts.reserve(faces + faces / 4);
+    b.curves.counts.reserve(2 * faces + faces / 4);
+    b.curve_smooth.reserve(2 * faces + faces / 4);
     let mut patches = Vec::with_capacity(faces);
     for f in 0..faces {
         if surface.is_hole(f) {
@@ -336,28 +450,26 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                     face: fid,
                     subface: None,
                 };
-                let uvs = kind.corner_uvs();
                 let mut corners = [PointRef::default(); 4];
                 for i in 0..n {
-                    corners[i] = b.point(PointKey::Vertex(verts[i]), at, uvs[i]);
+                    corners[i] = b.point(PointKey::Vertex(verts[i]));
                 }
                 let mut edges = [PatchEdge::default(); 4];
                 for (i, edge) in edges.iter_mut().enumerate().take(n) {
                     *edge = {
                         let (va, vb) = (verts[i], verts[(i + 1) % n]);
-                        let (ua, ub) = (uvs[i], uvs[(i + 1) % n]);
                         let key = edge_key(va, vb);
+                        let smooth = || surface.normal_continuous_across(f, i);
                         if split_edges.contains(&key) {
-                            let um = mid(ua, ub);
-                            let first = b.curve(CurveKey::Half(va, vb), at, ua, um, false);
-                            let second = b.curve(CurveKey::Half(vb, va), at, ub, um, true);
-                            let m = b.point(PointKey::Midpoint(key.0, key.1), at, um);
+                            let first = b.curve(CurveKey::Half(va, vb), false, smooth);
+                            let second = b.curve(CurveKey::Half(vb, va), true, smooth);
+                            let m = b.point(PointKey::Midpoint(key.0, key.1));
                             PatchEdge::split(first, second, m)
                         } else {
                             PatchEdge::single(if va <= vb {
-                                b.curve(CurveKey::Full(key.0, key.1), at, ua, ub, false)
+                                b.curve(CurveKey::Full(key.0, key.1), false, smooth)
                             } else {
-                                b.curve(CurveKey::Full(key.0, key.1), at, ub, ua, true)
+                                b.curve(CurveKey::Full(key.0, key.1), true, smooth)
                             })
                         }
                     };
@@ -379,23 +491,25 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
                     let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
                     let key_next = edge_key(vj, vnext);
                     let key_prev = edge_key(vprev, vj);
-                    let [c00, c10, c11, c01] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
                     let corners = [
-                        b.point(PointKey::Vertex(vj), at, c00),
-                        b.point(PointKey::Midpoint(key_next.0, key_next.1), at, c10),
-                        b.point(PointKey::Centre(fid), at, c11),
-                        b.point(PointKey::Midpoint(key_prev.0, key_prev.1), at, c01),
+                        b.point(PointKey::Vertex(vj)),
+                        b.point(PointKey::Midpoint(key_next.0, key_next.1)),
+                        b.point(PointKey::Centre(fid)),
+                        b.point(PointKey::Midpoint(key_prev.0, key_prev.1)),
                     ];
                     let single = PatchEdge::single;
+                    let smooth = |i: usize| move || surface.normal_continuous_across(f, i);
+                    // Spokes lie inside the face: all their incidences are this face's.
+                    let inside = || false;
                     let edges = [
                         // vertex j → midpoint of edge j: the half at vj.
-                        single(b.curve(CurveKey::Half(vj, vnext), at, c00, c10, false)),
+                        single(b.curve(CurveKey::Half(vj, vnext), false, smooth(j))),
                         // midpoint of edge j → centre: spoke j.
-                        single(b.curve(CurveKey::Spoke(fid, j as u32), at, c10, c11, false)),
+                        single(b.curve(CurveKey::Spoke(fid, j as u32), false, inside)),
                         // centre → midpoint of edge j−1: spoke j−1 backwards.
-                        single(b.curve(CurveKey::Spoke(fid, prev as u32), at, c01, c11, true)),
+                        single(b.curve(CurveKey::Spoke(fid, prev as u32), true, inside)),
                         // midpoint of edge j−1 → vertex j: the half at vj backwards.
-                        single(b.curve(CurveKey::Half(vj, vprev), at, c00, c01, true)),
+                        single(b.curve(CurveKey::Half(vj, vprev), true, smooth(prev))),
                     ];
                     patches.push(Patch {
                         at,
@@ -407,9 +521,14 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
             }
         }
     }
+    let (point_start, curve_start) = (b.points.starts(), b.curves.starts());
+    let (point_incidences, curve_incidences) = incidences(&patches, &point_start, &curve_start);
     Ok(Skeleton {
-        points: b.points,
-        curves: b.curves,
+        point_start,
+        point_incidences,
+        curve_start,
+        curve_incidences,
+        curve_smooth: b.curve_smooth,
         patches,
     })
 }

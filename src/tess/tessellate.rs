@@ -92,7 +92,10 @@ fn cluster(
 /// All shared vertices, numbered globally: points first, then curve points, each in
 /// skeleton order with its crease copies together.
 struct SharedVertices {
-    vertices: Vec<Vertex>,
+    /// The vertices, in order, in the pieces they were clustered in (copied straight
+    /// into the output by [`SharedVertices::write`]).
+    pieces: Vec<Vec<Vertex>>,
+    count: usize,
     /// Global vertex of point p as seen from incidence `slot`: `point_index[point_slots[p] + slot]`.
     point_index: Vec<u32>,
     point_slots: Vec<u32>,
@@ -108,51 +111,75 @@ struct SharedVertices {
 #[derive(Default)]
 struct EvalScratch {
     uvs: Vec<[f32; 2]>,
+    /// Samples that only measure: positions alone.
+    position_uvs: Vec<[f32; 2]>,
+    positions: Vec<Vec3>,
     samples: Vec<LimitSample>,
+    index: Vec<u32>,
+    /// Curve points: where each comes from (see [`owned_curve_points`]), the ones not
+    /// among the rate samples, and the other faces' samples of a curve.
+    sources: Vec<u32>,
+    extra_uvs: Vec<[f32; 2]>,
+    extra: Vec<LimitSample>,
+    curve_samples: Vec<LimitSample>,
+}
+
+/// The points of the curves a chunk of patches owns, clustered: vertex copies, and
+/// per curve (in curve order) their chunk-local copy index in the layout of
+/// [`SharedVertices::curve_index`].
+struct CurvePoints {
+    first_curve: u32,
+    curves: u32,
+    copies: Vec<Vertex>,
     index: Vec<u32>,
 }
 
-/// Shared points, or curves, per parallel job when clustering.
+/// Shared points per parallel job when clustering.
 const SHARED_CHUNK: usize = 1024;
 
-/// Concatenates per-chunk (copies, chunk-local index) in order, making indices global.
+/// Patches per parallel job when measuring.
+const MEASURE_CHUNK: usize = 64;
+
+/// Concatenates per-chunk (copies, chunk-local index) in order, making indices global
+/// (`count` vertices before them).
 fn concatenate(
     chunks: Vec<(Vec<Vertex>, Vec<u32>)>,
-    vertices: &mut Vec<Vertex>,
+    pieces: &mut Vec<Vec<Vertex>>,
+    count: &mut usize,
     index: &mut Vec<u32>,
 ) {
     for (copies, local) in chunks {
-        let b = vertices.len() as u32;
+        let b = *count as u32;
         index.extend(local.iter().map(|&i| b + i));
-        vertices.extend(copies);
+        *count += copies.len();
+        pieces.push(copies);
     }
 }
 
 impl SharedVertices {
     /// Clusters every shared point from the samples the patches took of it
-    /// (`point_samples[point_slots[p] + slot]`, position and normal), and evaluates every
-    /// curve point once per incidence face (one batch per incidence): the canonical
-    /// incidence's position, each face's normal to find creases.
-    fn evaluate(
-        surface: &dyn LimitSurface,
+    /// (`point_samples[point_slots[p] + slot]`, position and normal), and appends the
+    /// curve points the patches clustered while measuring (`curves`, in curve order).
+    fn assemble(
         skeleton: &Skeleton,
         rates: &[u32],
         point_slots: Vec<u32>,
         point_samples: &[(Vec3, Vec3)],
+        curves: Vec<CurvePoints>,
     ) -> SharedVertices {
-        let point_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = skeleton
-            .points
-            .par_chunks(SHARED_CHUNK)
-            .enumerate()
-            .map(|(chunk, points)| {
+        let point_count = skeleton.point_count();
+        let point_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = (0..point_count.div_ceil(SHARED_CHUNK))
+            .into_par_iter()
+            .map(|chunk| {
+                let points = chunk * SHARED_CHUNK..((chunk + 1) * SHARED_CHUNK).min(point_count);
                 let mut copies = Vec::with_capacity(points.len());
-                let first = point_slots[chunk * SHARED_CHUNK] as usize;
-                let end = point_slots[chunk * SHARED_CHUNK + points.len()] as usize;
+                let first = point_slots[points.start] as usize;
+                let end = point_slots[points.end] as usize;
                 let mut index = vec![0u32; end - first];
-                for (i, p) in points.iter().enumerate() {
-                    let at = point_slots[chunk * SHARED_CHUNK + i] as usize;
+                for p in points {
+                    let at = point_slots[p] as usize;
                     let samples = &point_samples[at..];
-                    let inc = &p.incidences;
+                    let inc = skeleton.point(p as u32);
                     cluster(
                         inc.len(),
                         |slot| inc[slot].patch.face,
@@ -170,82 +197,36 @@ impl SharedVertices {
                 (copies, index)
             })
             .collect();
-        let distinct = skeleton.points.len() + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
-        // Room for the distinct vertices and a few crease copies, so it rarely grows.
-        let mut vertices = Vec::with_capacity(distinct + distinct / 8);
+        let distinct = point_count + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
+        let mut pieces = Vec::with_capacity(point_chunks.len() + curves.len());
+        let mut count = 0;
         let mut point_index = Vec::with_capacity(point_samples.len());
-        concatenate(point_chunks, &mut vertices, &mut point_index);
+        concatenate(point_chunks, &mut pieces, &mut count, &mut point_index);
 
-        let mut curve_slots = Vec::with_capacity(skeleton.curves.len() + 1);
+        let mut curve_slots = Vec::with_capacity(skeleton.curve_count() + 1);
         let mut next = 0u32;
-        for (c, &rate) in skeleton.curves.iter().zip(rates) {
+        for (c, &rate) in rates.iter().enumerate() {
             curve_slots.push(next);
-            next += c.incidences.len() as u32 * (rate - 1);
+            next += skeleton.curve(c as u32).len() as u32 * (rate - 1);
         }
         curve_slots.push(next);
-        let curve_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = skeleton
-            .curves
-            .par_chunks(SHARED_CHUNK)
-            .zip(rates.par_chunks(SHARED_CHUNK))
-            .enumerate()
-            .map_init(EvalScratch::default, |scratch, (chunk, (curves, rates))| {
-                let first = curve_slots[chunk * SHARED_CHUNK] as usize;
-                let end = curve_slots[chunk * SHARED_CHUNK + curves.len()] as usize;
-                let mut index = vec![0u32; end - first];
-                let mut copies = Vec::with_capacity(end - first);
-                for (i, (c, &rate)) in curves.iter().zip(rates).enumerate() {
-                    let inner = rate as usize - 1;
-                    if inner == 0 {
-                        continue;
-                    }
-                    let at = curve_slots[chunk * SHARED_CHUNK + i] as usize - first;
-                    let inc = &c.incidences;
-                    // samples[slot * inner + k − 1], evaluated for the first slot of each
-                    // face only (patches of one face share a vertex).
-                    scratch.samples.clear();
-                    for (slot, incidence) in inc.iter().enumerate() {
-                        let face = incidence.patch.face;
-                        if inc[..slot].iter().any(|e| e.patch.face == face) {
-                            let any = scratch.samples[0];
-                            scratch.samples.extend(std::iter::repeat_n(any, inner));
-                            continue;
-                        }
-                        scratch.uvs.clear();
-                        let t = |k: u32| k as f32 / rate as f32;
-                        scratch.uvs.extend((1..rate).map(|k| incidence.uv_at(t(k))));
-                        let p = incidence.patch;
-                        surface.evaluate_many(
-                            p.face as usize,
-                            p.subface,
-                            &scratch.uvs,
-                            &mut scratch.samples,
-                        );
-                    }
-                    let samples = &scratch.samples;
-                    for k in 0..inner {
-                        let t = (k + 1) as f32 / rate as f32;
-                        cluster(
-                            inc.len(),
-                            |slot| inc[slot].patch.face,
-                            |slot| samples[slot * inner + k].normal,
-                            |slot, normal| Vertex {
-                                position: samples[k].position,
-                                normal,
-                                param: param(inc[slot].patch, inc[slot].uv_at(t)),
-                            },
-                            &mut copies,
-                            &mut index[at + k..],
-                            inner,
-                        );
-                    }
-                }
-                (copies, index)
-            })
-            .collect();
         let mut curve_index = Vec::with_capacity(next as usize);
-        concatenate(curve_chunks, &mut vertices, &mut curve_index);
+        let mut owned = 0;
+        for chunk in curves {
+            assert!(
+                chunk.curves == 0 || chunk.first_curve == owned,
+                "curves are owned in patch order"
+            );
+            owned += chunk.curves;
+            let b = count as u32;
+            curve_index.extend(chunk.index.iter().map(|&i| b + i));
+            count += chunk.copies.len();
+            pieces.push(chunk.copies);
+        }
+        assert_eq!(curve_index.len(), next as usize);
         SharedVertices {
-            vertices,
+            pieces,
+            count,
             point_index,
             point_slots,
             curve_index,
@@ -255,7 +236,26 @@ impl SharedVertices {
     }
 
     fn count(&self) -> u32 {
-        self.vertices.len() as u32
+        self.count as u32
+    }
+
+    /// Writes the vertices to the start of the output arrays (in parallel by pieces).
+    fn write(&self, positions: &mut [Vec3], normals: &mut [Vec3], params: &mut [SurfaceParam]) {
+        let mut jobs = Vec::with_capacity(self.pieces.len());
+        let (mut p, mut n, mut q) = (positions, normals, params);
+        for piece in &self.pieces {
+            let len = piece.len();
+            let (p0, p1) = p.split_at_mut(len);
+            let (n0, n1) = n.split_at_mut(len);
+            let (q0, q1) = q.split_at_mut(len);
+            jobs.push((piece, p0, n0, q0));
+            (p, n, q) = (p1, n1, q1);
+        }
+        jobs.into_par_iter().for_each(|(piece, p, n, q)| {
+            for (i, v) in piece.iter().enumerate() {
+                (p[i], n[i], q[i]) = (v.position, v.normal, v.param);
+            }
+        });
     }
 
     fn point_vertex(&self, r: PointRef) -> u32 {
@@ -269,24 +269,24 @@ impl SharedVertices {
     }
 
     fn crease_duplicates(&self) -> usize {
-        self.vertices.len() - self.distinct
+        self.count - self.distinct
     }
 }
 
-/// What one patch measures: its inner rates, the rate of every curve it is the
-/// canonical incidence of (at most two halves per edge), and its samples (position,
-/// normal) of the shared points it touches (corners and split-edge midpoints), with
-/// their index in the flat per-(point, slot) array.
-struct PatchRates {
-    inner: (u32, u32),
-    owned: [(u32, u32); 8],
-    owned_count: usize,
-    points: [(u32, Vec3, Vec3); 8],
-    point_count: usize,
+/// What a chunk of patches measures: per patch its inner rates; the rate of every
+/// curve they are the canonical incidence of; their samples (position, normal) of the
+/// shared points they touch (corners and split-edge midpoints), with their index in
+/// the flat per-(point, slot) array; and the points of the curves they own.
+struct ChunkRates {
+    inner: Vec<(u32, u32)>,
+    owned: Vec<(u32, u32)>,
+    points: Vec<(u32, Vec3, Vec3)>,
+    curve_points: CurvePoints,
 }
 
 /// Measures a patch in one batch of evaluations: the limit curves it owns (canonical
 /// incidence, [`CURVE_SAMPLES`] points each), its mid-lines, and its shared points.
+/// Then clusters the points of the curves it owns ([`owned_curve_points`]).
 fn measure_patch(
     surface: &dyn LimitSurface,
     skeleton: &Skeleton,
@@ -294,30 +294,42 @@ fn measure_patch(
     patch: &Patch,
     opts: &TessOptions,
     scratch: &mut EvalScratch,
-) -> PatchRates {
+    out: &mut ChunkRates,
+) {
     let max_rate = opts.max_rate();
     let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
-    let (uvs, index) = (&mut scratch.uvs, &mut scratch.index);
+    // Taken for the call, so that the curve points can use the rest of the scratch.
+    let mut index = std::mem::take(&mut scratch.index);
+    let (uvs, position_uvs) = (&mut scratch.uvs, &mut scratch.position_uvs);
     uvs.clear();
+    position_uvs.clear();
     index.clear();
     // Parameters at halves of the domain (corners, edge midpoints, the centre) are asked
     // for by several curves, mid-lines and points: evaluate each once (same bits).
+    // Owned curves and points are evaluated in full (curve samples may become curve
+    // points, which need normals), mid-line samples only for positions
+    // (`POSITION | k` indexes those).
     let mut lattice = [[u32::MAX; 3]; 3];
     let half = |x: f32| {
         [0.0f32, 0.5, 1.0]
             .iter()
             .position(|h| h.to_bits() == x.to_bits())
     };
-    let mut sample = |uv: [f32; 2]| {
+    let mut sample = |uv: [f32; 2], full: bool| {
         let known = match (half(uv[0]), half(uv[1])) {
             (Some(i), Some(j)) => Some(&mut lattice[i][j]),
             _ => None,
         };
         match known {
-            Some(&mut k) if k != u32::MAX => index.push(k),
+            Some(&mut k) if k != u32::MAX && (k & POSITION == 0 || !full) => index.push(k),
             known => {
-                let k = uvs.len() as u32;
-                uvs.push(uv);
+                let k = if full {
+                    uvs.push(uv);
+                    (uvs.len() - 1) as u32
+                } else {
+                    position_uvs.push(uv);
+                    POSITION | (position_uvs.len() - 1) as u32
+                };
                 index.push(k);
                 if let Some(slot) = known {
                     *slot = k;
@@ -329,8 +341,8 @@ fn measure_patch(
     let mut owned_count = 0;
     for piece in patch.edges().iter().flat_map(|e| e.pieces()) {
         if piece.slot == 0 {
-            let canonical = &skeleton.curves[piece.curve as usize].incidences[0];
-            (0..CURVE_SAMPLES).for_each(|i| sample(canonical.uv_at(t_of(i))));
+            let canonical = &skeleton.curve(piece.curve)[0];
+            (0..CURVE_SAMPLES).for_each(|i| sample(canonical.uv_at(t_of(i)), true));
             owned[owned_count].0 = piece.curve;
             owned_count += 1;
         }
@@ -338,7 +350,7 @@ fn measure_patch(
     let mut line = |a: [f32; 2], b: [f32; 2]| {
         for i in 0..CURVE_SAMPLES {
             let t = t_of(i);
-            sample([lerp(a[0], b[0], t), lerp(a[1], b[1], t)]);
+            sample([lerp(a[0], b[0], t), lerp(a[1], b[1], t)], false);
         }
     };
     let lines = match patch.kind {
@@ -362,27 +374,49 @@ fn measure_patch(
     let mut points = [(0u32, Vec3::ZERO, Vec3::ZERO); 8];
     let mut point_count = 0;
     for r in point_refs {
-        sample(skeleton.points[r.point as usize].incidences[r.slot as usize].uv);
+        sample(skeleton.point(r.point)[r.slot as usize].uv, true);
         points[point_count].0 = point_slots[r.point as usize] + r.slot;
         point_count += 1;
     }
     scratch.samples.clear();
+    scratch.positions.clear();
     let at = patch.at;
     surface.evaluate_many(at.face as usize, at.subface, uvs, &mut scratch.samples);
-    let samples = &scratch.samples;
+    if !position_uvs.is_empty() {
+        let positions = &mut scratch.positions;
+        surface.evaluate_positions(at.face as usize, at.subface, position_uvs, positions);
+    }
+    let (samples, positions) = (&scratch.samples, &scratch.positions);
+    let position = |k: u32| {
+        if k & POSITION != 0 {
+            positions[(k & !POSITION) as usize]
+        } else {
+            samples[k as usize].position
+        }
+    };
     let (curve_index, point_index) = index.split_at(curve_samples);
     let mut segments = [0.0f32; 11];
     for (s, chunk) in segments
         .iter_mut()
         .zip(curve_index.chunks_exact(CURVE_SAMPLES))
     {
-        let points: [Vec3; CURVE_SAMPLES] =
-            std::array::from_fn(|i| samples[chunk[i] as usize].position);
+        let points: [Vec3; CURVE_SAMPLES] = std::array::from_fn(|i| position(chunk[i]));
         *s = curve_segments(&points, opts);
     }
     for (o, &s) in owned[..owned_count].iter_mut().zip(&segments) {
         o.1 = to_rate(s, max_rate);
     }
+    owned_curve_points(
+        surface,
+        skeleton,
+        patch,
+        &owned[..owned_count],
+        &curve_index[..owned_count * CURVE_SAMPLES],
+        scratch,
+        &mut out.curve_points,
+    );
+    out.owned.extend_from_slice(&owned[..owned_count]);
+    let samples = &scratch.samples;
     for (p, &i) in points.iter_mut().zip(point_index) {
         let sample = &samples[i as usize];
         (p.1, p.2) = (sample.position, sample.normal);
@@ -395,12 +429,135 @@ fn measure_patch(
         let n = 2.0 * mid[0].max(mid[1]).max(mid[2]);
         (n, n)
     };
-    PatchRates {
-        inner: (to_rate(su, max_rate), to_rate(sv, max_rate)),
-        owned,
-        owned_count,
-        points,
-        point_count,
+    scratch.index = index;
+    out.inner
+        .push((to_rate(su, max_rate), to_rate(sv, max_rate)));
+    out.points.extend_from_slice(&points[..point_count]);
+}
+
+/// Marks a curve point's sample as one of [`owned_curve_points`]'s extra batch.
+const EXTRA: u32 = 1 << 31;
+
+/// Marks a measuring sample as one evaluated for its position alone.
+const POSITION: u32 = 1 << 31;
+
+/// Evaluates and clusters the inner points of the curves `patch` owns (`owned`: curve,
+/// rate), appending to `out`. The patch is each curve's canonical incidence: points
+/// that coincide with its rate samples (`rate_index[o * CURVE_SAMPLES + i]` indexes
+/// `scratch.samples` for sample i of owned curve o) reuse them, the rest are evaluated
+/// in one more batch. Other faces evaluate a curve only where the surface does not
+/// promise one normal across it (to find creases).
+fn owned_curve_points(
+    surface: &dyn LimitSurface,
+    skeleton: &Skeleton,
+    patch: &Patch,
+    owned: &[(u32, u32)],
+    rate_index: &[u32],
+    scratch: &mut EvalScratch,
+    out: &mut CurvePoints,
+) {
+    let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
+    scratch.sources.clear();
+    scratch.extra_uvs.clear();
+    for (o, &(curve, rate)) in owned.iter().enumerate() {
+        if out.curves == 0 {
+            out.first_curve = curve;
+        }
+        out.curves += 1;
+        let canonical = &skeleton.curve(curve)[0];
+        for k in 1..rate {
+            let t = k as f32 / rate as f32;
+            let i = (t * (CURVE_SAMPLES - 1) as f32) as usize;
+            let source = if i < CURVE_SAMPLES && t_of(i).to_bits() == t.to_bits() {
+                rate_index[o * CURVE_SAMPLES + i]
+            } else {
+                scratch.extra_uvs.push(canonical.uv_at(t));
+                EXTRA | (scratch.extra_uvs.len() - 1) as u32
+            };
+            scratch.sources.push(source);
+        }
+    }
+    scratch.extra.clear();
+    if !scratch.extra_uvs.is_empty() {
+        let at = patch.at;
+        surface.evaluate_many(
+            at.face as usize,
+            at.subface,
+            &scratch.extra_uvs,
+            &mut scratch.extra,
+        );
+    }
+    let mut sources = &scratch.sources[..];
+    for &(curve, rate) in owned {
+        let inner = rate as usize - 1;
+        let (mine, rest) = sources.split_at(inner);
+        sources = rest;
+        if inner == 0 {
+            continue;
+        }
+        let sample = |k: usize| {
+            let s = mine[k];
+            if s & EXTRA != 0 {
+                scratch.extra[(s & !EXTRA) as usize]
+            } else {
+                scratch.samples[s as usize]
+            }
+        };
+        let inc = skeleton.curve(curve);
+        let at = out.index.len();
+        out.index.resize(at + inc.len() * inner, 0);
+        let t = |k: usize| (k + 1) as f32 / rate as f32;
+        let one_face = inc.iter().all(|i| i.patch.face == inc[0].patch.face);
+        if skeleton.curve_smooth[curve as usize] || one_face {
+            // Every incidence shares the canonical vertex.
+            for k in 0..inner {
+                let s = sample(k);
+                let copy = out.copies.len() as u32;
+                out.copies.push(Vertex {
+                    position: s.position,
+                    normal: s.normal,
+                    param: param(inc[0].patch, inc[0].uv_at(t(k))),
+                });
+                for slot in 0..inc.len() {
+                    out.index[at + slot * inner + k] = copy;
+                }
+            }
+            continue;
+        }
+        // samples[slot * inner + k], evaluated for the first slot of each face only
+        // (patches of one face share a vertex).
+        let samples = &mut scratch.curve_samples;
+        samples.clear();
+        samples.extend((0..inner).map(sample));
+        for (slot, incidence) in inc.iter().enumerate().skip(1) {
+            let face = incidence.patch.face;
+            if inc[..slot].iter().any(|e| e.patch.face == face) {
+                let any = samples[0];
+                samples.extend(std::iter::repeat_n(any, inner));
+                continue;
+            }
+            scratch.uvs.clear();
+            scratch
+                .uvs
+                .extend((0..inner).map(|k| incidence.uv_at(t(k))));
+            let p = incidence.patch;
+            surface.evaluate_many(p.face as usize, p.subface, &scratch.uvs, samples);
+        }
+        for k in 0..inner {
+            cluster(
+                inc.len(),
+                |slot| inc[slot].patch.face,
+                |slot| samples[slot * inner + k].normal,
+                |slot, normal| Vertex {
+                    position: samples[k].position,
+                    normal,
+                    param: param(inc[slot].patch, inc[slot].uv_at(t(k))),
+                },
+                &mut out.copies,
+                &mut out.index[at + k..],
+                inner,
+            );
+        }
     }
 }
 
@@ -459,7 +616,7 @@ fn patch_boundary(
                 push(s, shared.point_vertex(m), uv);
             }
             let rate = rates[piece.curve as usize];
-            let incidence = &skeleton.curves[piece.curve as usize].incidences[piece.slot as usize];
+            let incidence = &skeleton.curve(piece.curve)[piece.slot as usize];
             let mut point = |k: u32| {
                 let vertex = shared.curve_vertex(piece.curve, rate, piece.slot, k);
                 push(s, vertex, incidence.uv_at(k as f32 / rate as f32));
@@ -645,6 +802,43 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
         .sum()
 }
 
+/// `n` copies of `x` in a new vector, written in parallel (so the first touches of its
+/// pages are shared among the threads), in huge pages where the system offers them.
+fn filled<T: Copy + Send + Sync>(x: T, n: usize) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    advise_huge_pages(v.spare_capacity_mut());
+    v.par_extend(rayon::iter::repeat_n(x, n));
+    v
+}
+
+/// Asks Linux to back the whole 2 MB pages inside `buffer` with transparent huge pages
+/// (where it is configured to do so on request, `madvise`): a fresh output buffer is
+/// otherwise faulted in 4 KB at a time, ≈2 µs a page on a virtual machine, which was a
+/// fifth of a tessellation at rate 8 (BENCHMARKS.md). A hint only: contents and results
+/// do not depend on it.
+fn advise_huge_pages<T>(buffer: &mut [std::mem::MaybeUninit<T>]) {
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let start = buffer.as_mut_ptr() as usize;
+        let end = start + std::mem::size_of_val(buffer);
+        let (first, last) = (start.next_multiple_of(HUGE), end / HUGE * HUGE);
+        if first < last {
+            // SAFETY: madvise only changes how the kernel backs this range of our own
+            // allocation (whole pages inside it); it reads and writes no memory.
+            unsafe {
+                libc::madvise(
+                    first as *mut libc::c_void,
+                    last - first,
+                    libc::MADV_HUGEPAGE,
+                );
+            }
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = buffer;
+}
+
 /// Patches per parallel job when dicing (each job writes one contiguous output range).
 const DICE_CHUNK: usize = 64;
 
@@ -657,32 +851,46 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     // 1. Rates: each curve from its canonical incidence (so both sides agree), each
     //    patch interior from its mid-lines; one batch of evaluations per patch, which
     //    also samples the patch's corners (and split-edge midpoints).
-    let mut point_slots = Vec::with_capacity(skeleton.points.len() + 1);
-    let mut slots = 0u32;
-    for p in &skeleton.points {
-        point_slots.push(slots);
-        slots += p.incidences.len() as u32;
-    }
-    point_slots.push(slots);
-    let measured: Vec<PatchRates> = skeleton
+    let point_slots = skeleton.point_starts().to_vec();
+    let slots = *point_slots.last().expect("starts end with the total");
+    //    The patch that owns a curve also evaluates and clusters its points.
+    let measured: Vec<ChunkRates> = skeleton
         .patches
-        .par_iter()
-        .map_init(EvalScratch::default, |scratch, patch| {
-            measure_patch(surface, &skeleton, &point_slots, patch, opts, scratch)
+        .par_chunks(MEASURE_CHUNK)
+        .map_init(EvalScratch::default, |scratch, patches| {
+            let n = patches.len();
+            let mut out = ChunkRates {
+                inner: Vec::with_capacity(n),
+                owned: Vec::with_capacity(2 * n + n / 4),
+                points: Vec::with_capacity(4 * n),
+                curve_points: CurvePoints {
+                    first_curve: 0,
+                    curves: 0,
+                    copies: Vec::new(),
+                    index: Vec::new(),
+                },
+            };
+            for patch in patches {
+                let (points, skeleton) = (&point_slots, &skeleton);
+                measure_patch(surface, skeleton, points, patch, opts, scratch, &mut out);
+            }
+            out
         })
         .collect();
-    let mut rates = vec![1u32; skeleton.curves.len()];
+    let mut rates = vec![1u32; skeleton.curve_count()];
     let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
-    for m in &measured {
-        for &(curve, rate) in &m.owned[..m.owned_count] {
+    let mut inner_rates: Vec<(u32, u32)> = Vec::with_capacity(skeleton.patches.len());
+    let mut curve_points = Vec::with_capacity(measured.len());
+    for m in measured {
+        inner_rates.extend_from_slice(&m.inner);
+        for &(curve, rate) in &m.owned {
             rates[curve as usize] = rate;
         }
-        for &(at, position, normal) in &m.points[..m.point_count] {
+        for &(at, position, normal) in &m.points {
             point_samples[at as usize] = (position, normal);
         }
+        curve_points.push(m.curve_points);
     }
-    let inner_rates: Vec<(u32, u32)> = measured.iter().map(|m| m.inner).collect();
-    drop(measured);
     // Bound the output before anything large is allocated: vertex indices (and the
     // interior flag bit) must fit in 31 bits.
     let bound = vertex_bound(&skeleton.patches, &inner_rates, &rates);
@@ -693,10 +901,11 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         )));
     }
 
-    // 2. Shared vertices: evaluated once; other faces index them (or, on a crease,
-    //    copy their position bits).
+    // 2. Shared vertices: each point clustered from its patches' samples, curve points
+    //    already clustered in step 1; other faces index them (or, on a crease, copy
+    //    their position bits).
     let mut shared =
-        SharedVertices::evaluate(surface, &skeleton, &rates, point_slots, &point_samples);
+        SharedVertices::assemble(&skeleton, &rates, point_slots, &point_samples, curve_points);
     drop(point_samples);
 
     // 3. Exact output sizes per patch, so every patch writes its own range of
@@ -719,7 +928,6 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
     // Filled in parallel, so the first touches (page faults) of the output are shared
     // among the threads too.
-    let filled = |x, n| -> Vec<_> { rayon::iter::repeat_n(x, n).collect() };
     let mut positions: Vec<Vec3> = filled(Vec3::ZERO, vertex_total);
     let mut normals: Vec<Vec3> = filled(Vec3::ZERO, vertex_total);
     let unset = SurfaceParam {
@@ -727,17 +935,13 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         subface: None,
         uv: [0.0; 2],
     };
-    let mut params: Vec<SurfaceParam> = rayon::iter::repeat_n(unset, vertex_total).collect();
-    let mut triangles: Vec<[u32; 3]> = rayon::iter::repeat_n([0u32; 3], triangle_total).collect();
-    for (i, v) in shared.vertices.iter().enumerate() {
-        positions[i] = v.position;
-        normals[i] = v.normal;
-        params[i] = v.param;
-    }
+    let mut params: Vec<SurfaceParam> = filled(unset, vertex_total);
+    let mut triangles: Vec<[u32; 3]> = filled([0u32; 3], triangle_total);
+    shared.write(&mut positions, &mut normals, &mut params);
     // The mesh holds them now; patches only need their indices.
     let crease_duplicates = shared.crease_duplicates();
     let first_patch_vertex = shared.count();
-    shared.vertices = Vec::new();
+    shared.pieces = Vec::new();
 
     // 4. Patches, in parallel chunks, each writing its own output range.
     {
@@ -786,7 +990,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         vertices: positions.len(),
         crease_duplicates,
         patches: skeleton.patches.len(),
-        edge_curves: skeleton.curves.len(),
+        edge_curves: skeleton.curve_count(),
         max_edge_rate: rates.iter().copied().max().unwrap_or(0),
         elapsed: start.elapsed(),
     };
