@@ -1108,41 +1108,43 @@ impl<'a> FaceEvaluator<'a> {
         )
     }
 
+    /// `each(row, u)` at every parameter, appended to `out`, where the root patch is a
+    /// regular B-spline patch (most faces): without the per-sample dispatch, rows from
+    /// the per-thread cache. False (nothing appended) elsewhere.
+    fn bspline_many<T>(
+        &mut self,
+        uvs: &[[f32; 2]],
+        out: &mut Vec<T>,
+        each: impl Fn(&BsplineRow, f64) -> T,
+    ) -> bool {
+        let key = self.key;
+        let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) else {
+            return false;
+        };
+        out.reserve(uvs.len());
+        ROW_CACHE.with(|c| {
+            let mut c = c.borrow_mut();
+            let rows = c.of(key);
+            for &uv in uvs {
+                out.push(each(rows.row(grid, uv[1]), uv[0] as f64));
+            }
+        });
+        true
+    }
+
     /// The positions of [`Self::eval_many`].
     fn positions_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
-        let key = self.key;
-        if let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) {
-            out.reserve(uvs.len());
-            ROW_CACHE.with(|c| {
-                let mut c = c.borrow_mut();
-                let rows = c.of(key);
-                for &uv in uvs {
-                    let p = rows.row(grid, uv[1]).eval_position(uv[0] as f64);
-                    out.push(p.as_vec3());
-                }
-            });
-            return;
+        if !self.bspline_many(uvs, out, |row, u| row.eval_position(u).as_vec3()) {
+            out.extend(uvs.iter().map(|&uv| self.eval(uv).position));
         }
-        out.extend(uvs.iter().map(|&uv| self.eval(uv).position));
     }
 
     /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
     /// without the per-sample dispatch.
     fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
-        let key = self.key;
-        if let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) {
-            out.reserve(uvs.len());
-            ROW_CACHE.with(|c| {
-                let mut c = c.borrow_mut();
-                let rows = c.of(key);
-                for &uv in uvs {
-                    let sample = rows.row(grid, uv[1]).eval(uv[0] as f64);
-                    out.push(to_limit_sample((sample, None)));
-                }
-            });
-            return;
+        if !self.bspline_many(uvs, out, |row, u| to_limit_sample((row.eval(u), None))) {
+            out.extend(uvs.iter().map(|&uv| self.eval(uv)));
         }
-        out.extend(uvs.iter().map(|&uv| self.eval(uv)));
     }
 
     fn eval(&mut self, uv_f: [f32; 2]) -> LimitSample {

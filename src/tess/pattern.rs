@@ -612,46 +612,23 @@ mod tests {
             triangles.push([q[0], q[2], q[3]]);
         }
         if flip {
+            // A curved embedding of (u, v), so that flips happen.
+            let position = |v: VRef| {
+                let uv = uv_of[&v];
+                glam::Vec3::new(
+                    4.0 * uv[0],
+                    uv[1],
+                    (3.0 * uv[0]).sin() * (2.0 * uv[1]).cos(),
+                )
+            };
+            let uv = |v: VRef| uv_of[&v];
+            let mut scratch = FlipScratch::default();
             // The ring's own adjacency gives the same flips as the searched one.
-            let embed = |uv: [f32; 2]| {
-                glam::Vec3::new(
-                    4.0 * uv[0],
-                    uv[1],
-                    (3.0 * uv[0]).sin() * (2.0 * uv[1]).cos(),
-                )
-            };
-            let mut scratch = FlipScratch::default();
             let (mut searched, mut zipped) = (pattern.triangles.clone(), pattern.triangles.clone());
-            flip_long_edges(
-                &mut searched,
-                |v| embed(uv_of[&v]),
-                |v| uv_of[&v],
-                &mut scratch,
-            );
-            flip_ring_edges(
-                &pattern,
-                &mut zipped,
-                |v| embed(uv_of[&v]),
-                |v| uv_of[&v],
-                &mut scratch,
-            );
+            flip_long_edges(&mut searched, position, uv, &mut scratch);
+            flip_ring_edges(&pattern, &mut zipped, position, uv, &mut scratch);
             assert_eq!(searched, zipped, "{kind:?} {rates:?} {inner:?}");
-        }
-        if flip {
-            let embed = |uv: [f32; 2]| {
-                glam::Vec3::new(
-                    4.0 * uv[0],
-                    uv[1],
-                    (3.0 * uv[0]).sin() * (2.0 * uv[1]).cos(),
-                )
-            };
-            let mut scratch = FlipScratch::default();
-            flip_long_edges(
-                &mut triangles,
-                |v| embed(uv_of[&v]),
-                |v| uv_of[&v],
-                &mut scratch,
-            );
+            flip_long_edges(&mut triangles, position, uv, &mut scratch);
         }
         for t in &triangles {
             let [a, b, c] = t.map(|v| uv_of[&v]);
