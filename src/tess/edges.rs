@@ -223,34 +223,87 @@ impl Counts {
     }
 }
 
-/// Every patch's incidences at their (owner, slot) in flat arrays: corner k at
-/// `corner_uvs[k]`, a split midpoint halfway along its edge, and each piece of edge k
-/// (corner k to k+1, halves meeting at the midpoint) from its canonical start to end.
+/// Every patch's incidences at their (owner, slot) in flat arrays (`points` and
+/// `curves`, of [`incidence_totals`]' sizes): corner k at `corner_uvs[k]`, a split
+/// midpoint halfway along its edge, and each piece of edge k (corner k to k+1, halves
+/// meeting at the midpoint) from its canonical start to end. Points and curves are
+/// filled at once (on two threads where there are; each slot is written by its one
+/// patch, the same for any thread count).
 fn incidences(
     patches: &[Patch],
     point_start: &[u32],
     curve_start: &[u32],
+    (mut points, mut curves): (Vec<PointIncidence>, Vec<CurveIncidence>),
 ) -> (Vec<PointIncidence>, Vec<CurveIncidence>) {
-    let nowhere = PatchRef {
-        face: 0,
-        subface: None,
+    assert_eq!(
+        points.len(),
+        total(point_start),
+        "incidence_totals disagrees"
+    );
+    assert_eq!(
+        curves.len(),
+        total(curve_start),
+        "incidence_totals disagrees"
+    );
+    rayon::join(
+        || point_incidences(patches, point_start, &mut points),
+        || curve_incidences(patches, curve_start, &mut curves),
+    );
+    (points, curves)
+}
+
+const NOWHERE: PatchRef = PatchRef {
+    face: 0,
+    subface: None,
+};
+
+fn total(start: &[u32]) -> usize {
+    *start.last().expect("starts end with the total") as usize
+}
+
+/// The arrays of [`incidences`], allocated and written once (so their pages are faulted
+/// in), sized from the faces alone: another thread makes them while the skeleton is
+/// built. Per non-hole face: a quad or triangle has a point incidence per corner and
+/// split midpoint and a curve incidence per edge and extra half; a split n-gon has 4 of
+/// each per sub-face.
+fn incidence_totals(
+    surface: &dyn LimitSurface,
+    split_edges: &DetHashSet<(u32, u32)>,
+) -> (Vec<PointIncidence>, Vec<CurveIncidence>) {
+    let (mut points, mut curves) = (0usize, 0usize);
+    for f in 0..surface.face_count() {
+        if surface.is_hole(f) {
+            continue;
+        }
+        let verts = surface.face_vertices(f);
+        let n = verts.len();
+        let each = match surface.domain(f) {
+            Domain::SplitNgon(_) => 4 * n,
+            Domain::Quad | Domain::Triangle if split_edges.is_empty() => n,
+            Domain::Quad | Domain::Triangle => {
+                let split = (0..n)
+                    .filter(|&i| split_edges.contains(&edge_key(verts[i], verts[(i + 1) % n])))
+                    .count();
+                n + split
+            }
+        };
+        points += each;
+        curves += each;
+    }
+    let point = PointIncidence {
+        patch: NOWHERE,
+        uv: [0.0; 2],
     };
-    let total = |start: &[u32]| *start.last().expect("starts end with the total") as usize;
-    let mut points = vec![
-        PointIncidence {
-            patch: nowhere,
-            uv: [0.0; 2],
-        };
-        total(point_start)
-    ];
-    let mut curves = vec![
-        CurveIncidence {
-            patch: nowhere,
-            uv0: [0.0; 2],
-            uv1: [0.0; 2],
-        };
-        total(curve_start)
-    ];
+    let curve = CurveIncidence {
+        patch: NOWHERE,
+        uv0: [0.0; 2],
+        uv1: [0.0; 2],
+    };
+    (vec![point; points], vec![curve; curves])
+}
+
+/// The point incidences of [`incidences`].
+fn point_incidences(patches: &[Patch], point_start: &[u32], points: &mut [PointIncidence]) {
     for patch in patches {
         let at = patch.at;
         let mut point = |r: PointRef, uv: [f32; 2]| {
@@ -262,6 +315,20 @@ fn incidences(
         for (k, &r) in patch.corners().iter().enumerate() {
             point(r, uvs[k]);
         }
+        for (k, edge) in patch.edges().iter().enumerate() {
+            if let Some(m) = edge.midpoint {
+                point(m, mid(uvs[k], uvs[(k + 1) % n]));
+            }
+        }
+    }
+}
+
+/// The curve incidences of [`incidences`].
+fn curve_incidences(patches: &[Patch], curve_start: &[u32], curves: &mut [CurveIncidence]) {
+    for patch in patches {
+        let at = patch.at;
+        let uvs = patch.kind.corner_uvs();
+        let n = uvs.len();
         let mut curve = |p: &Piece, start: [f32; 2], end: [f32; 2]| {
             let (uv0, uv1) = if p.reversed {
                 (end, start)
@@ -276,19 +343,17 @@ fn incidences(
         };
         for (k, edge) in patch.edges().iter().enumerate() {
             let (ua, ub) = (uvs[k], uvs[(k + 1) % n]);
-            match (edge.pieces(), edge.midpoint) {
-                ([first, second], Some(m)) => {
+            match edge.pieces() {
+                [first, second] => {
                     let um = mid(ua, ub);
-                    point(m, um);
                     curve(first, ua, um);
                     curve(second, um, ub);
                 }
-                ([single], _) => curve(single, ua, ub),
+                [single] => curve(single, ua, ub),
                 _ => unreachable!("an edge is one curve or two halves around a midpoint"),
             }
         }
     }
-    (points, curves)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -424,105 +489,115 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
         }
     }
 
-    // Sized for a closed quad mesh (V ≈ F, E ≈ 2F): no rehashing while building.
-    let mut b = Builder::default();
-    b.point_ids.reserve(faces / 4);
-    b.edge_curves.reserve(2 * faces + faces / 4);
-    b.points.counts.reserve(faces + faces / 4);
-    b.curves.counts.reserve(2 * faces + faces / 4);
-    b.curve_smooth.reserve(2 * faces + faces / 4);
-    let mut patches = Vec::with_capacity(faces);
-    for f in 0..faces {
-        if surface.is_hole(f) {
-            continue;
-        }
-        let verts = surface.face_vertices(f);
-        let n = verts.len();
-        let fid = f as u32;
-        match surface.domain(f) {
-            Domain::Quad | Domain::Triangle => {
-                let kind = if n == 4 {
-                    PatchKind::Quad
-                } else {
-                    PatchKind::Triangle
-                };
-                let at = PatchRef {
-                    face: fid,
-                    subface: None,
-                };
-                let mut corners = [PointRef::default(); 4];
-                for i in 0..n {
-                    corners[i] = b.point(PointKey::Vertex(verts[i]));
+    // The incidence arrays are made (their pages faulted in) on another thread while
+    // this one builds.
+    let split_edges = &split_edges;
+    let ((b, patches), arrays) = rayon::join(
+        || {
+            // Sized for a closed quad mesh (V ≈ F, E ≈ 2F): no rehashing while building.
+            let mut b = Builder::default();
+            b.point_ids.reserve(faces / 4);
+            b.edge_curves.reserve(2 * faces + faces / 4);
+            b.points.counts.reserve(faces + faces / 4);
+            b.curves.counts.reserve(2 * faces + faces / 4);
+            b.curve_smooth.reserve(2 * faces + faces / 4);
+            let mut patches = Vec::with_capacity(faces);
+            for f in 0..faces {
+                if surface.is_hole(f) {
+                    continue;
                 }
-                let mut edges = [PatchEdge::default(); 4];
-                for (i, edge) in edges.iter_mut().enumerate().take(n) {
-                    *edge = {
-                        let (va, vb) = (verts[i], verts[(i + 1) % n]);
-                        let key = edge_key(va, vb);
-                        let smooth = || surface.normal_continuous_across(f, i);
-                        if split_edges.contains(&key) {
-                            let first = b.curve(CurveKey::Half(va, vb), false, smooth);
-                            let second = b.curve(CurveKey::Half(vb, va), true, smooth);
-                            let m = b.point(PointKey::Midpoint(key.0, key.1));
-                            PatchEdge::split(first, second, m)
+                let verts = surface.face_vertices(f);
+                let n = verts.len();
+                let fid = f as u32;
+                match surface.domain(f) {
+                    Domain::Quad | Domain::Triangle => {
+                        let kind = if n == 4 {
+                            PatchKind::Quad
                         } else {
-                            PatchEdge::single(if va <= vb {
-                                b.curve(CurveKey::Full(key.0, key.1), false, smooth)
-                            } else {
-                                b.curve(CurveKey::Full(key.0, key.1), true, smooth)
-                            })
+                            PatchKind::Triangle
+                        };
+                        let at = PatchRef {
+                            face: fid,
+                            subface: None,
+                        };
+                        let mut corners = [PointRef::default(); 4];
+                        for i in 0..n {
+                            corners[i] = b.point(PointKey::Vertex(verts[i]));
                         }
-                    };
+                        let mut edges = [PatchEdge::default(); 4];
+                        for (i, edge) in edges.iter_mut().enumerate().take(n) {
+                            *edge = {
+                                let (va, vb) = (verts[i], verts[(i + 1) % n]);
+                                let key = edge_key(va, vb);
+                                let smooth = || surface.normal_continuous_across(f, i);
+                                if split_edges.contains(&key) {
+                                    let first = b.curve(CurveKey::Half(va, vb), false, smooth);
+                                    let second = b.curve(CurveKey::Half(vb, va), true, smooth);
+                                    let m = b.point(PointKey::Midpoint(key.0, key.1));
+                                    PatchEdge::split(first, second, m)
+                                } else {
+                                    PatchEdge::single(if va <= vb {
+                                        b.curve(CurveKey::Full(key.0, key.1), false, smooth)
+                                    } else {
+                                        b.curve(CurveKey::Full(key.0, key.1), true, smooth)
+                                    })
+                                }
+                            };
+                        }
+                        patches.push(Patch {
+                            at,
+                            kind,
+                            corners,
+                            edges,
+                        });
+                    }
+                    Domain::SplitNgon(_) => {
+                        for j in 0..n {
+                            let at = PatchRef {
+                                face: fid,
+                                subface: Some(j as u32),
+                            };
+                            let prev = (j + n - 1) % n;
+                            let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
+                            let key_next = edge_key(vj, vnext);
+                            let key_prev = edge_key(vprev, vj);
+                            let corners = [
+                                b.point(PointKey::Vertex(vj)),
+                                b.point(PointKey::Midpoint(key_next.0, key_next.1)),
+                                b.point(PointKey::Centre(fid)),
+                                b.point(PointKey::Midpoint(key_prev.0, key_prev.1)),
+                            ];
+                            let single = PatchEdge::single;
+                            let smooth = |i: usize| move || surface.normal_continuous_across(f, i);
+                            // Spokes lie inside the face: all their incidences are this face's.
+                            let inside = || false;
+                            let edges = [
+                                // vertex j → midpoint of edge j: the half at vj.
+                                single(b.curve(CurveKey::Half(vj, vnext), false, smooth(j))),
+                                // midpoint of edge j → centre: spoke j.
+                                single(b.curve(CurveKey::Spoke(fid, j as u32), false, inside)),
+                                // centre → midpoint of edge j−1: spoke j−1 backwards.
+                                single(b.curve(CurveKey::Spoke(fid, prev as u32), true, inside)),
+                                // midpoint of edge j−1 → vertex j: the half at vj backwards.
+                                single(b.curve(CurveKey::Half(vj, vprev), true, smooth(prev))),
+                            ];
+                            patches.push(Patch {
+                                at,
+                                kind: PatchKind::Quad,
+                                corners,
+                                edges,
+                            });
+                        }
+                    }
                 }
-                patches.push(Patch {
-                    at,
-                    kind,
-                    corners,
-                    edges,
-                });
             }
-            Domain::SplitNgon(_) => {
-                for j in 0..n {
-                    let at = PatchRef {
-                        face: fid,
-                        subface: Some(j as u32),
-                    };
-                    let prev = (j + n - 1) % n;
-                    let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
-                    let key_next = edge_key(vj, vnext);
-                    let key_prev = edge_key(vprev, vj);
-                    let corners = [
-                        b.point(PointKey::Vertex(vj)),
-                        b.point(PointKey::Midpoint(key_next.0, key_next.1)),
-                        b.point(PointKey::Centre(fid)),
-                        b.point(PointKey::Midpoint(key_prev.0, key_prev.1)),
-                    ];
-                    let single = PatchEdge::single;
-                    let smooth = |i: usize| move || surface.normal_continuous_across(f, i);
-                    // Spokes lie inside the face: all their incidences are this face's.
-                    let inside = || false;
-                    let edges = [
-                        // vertex j → midpoint of edge j: the half at vj.
-                        single(b.curve(CurveKey::Half(vj, vnext), false, smooth(j))),
-                        // midpoint of edge j → centre: spoke j.
-                        single(b.curve(CurveKey::Spoke(fid, j as u32), false, inside)),
-                        // centre → midpoint of edge j−1: spoke j−1 backwards.
-                        single(b.curve(CurveKey::Spoke(fid, prev as u32), true, inside)),
-                        // midpoint of edge j−1 → vertex j: the half at vj backwards.
-                        single(b.curve(CurveKey::Half(vj, vprev), true, smooth(prev))),
-                    ];
-                    patches.push(Patch {
-                        at,
-                        kind: PatchKind::Quad,
-                        corners,
-                        edges,
-                    });
-                }
-            }
-        }
-    }
+            (b, patches)
+        },
+        || incidence_totals(surface, split_edges),
+    );
     let (point_start, curve_start) = (b.points.starts(), b.curves.starts());
-    let (point_incidences, curve_incidences) = incidences(&patches, &point_start, &curve_start);
+    let (point_incidences, curve_incidences) =
+        incidences(&patches, &point_start, &curve_start, arrays);
     Ok(Skeleton {
         point_start,
         point_incidences,

@@ -777,7 +777,7 @@ fn dice_patch(
 /// the patterns will use.
 fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) -> u64 {
     patches
-        .iter()
+        .par_iter()
         .zip(inner_rates)
         .map(|(patch, &(iu, iv))| {
             let edge_rate = |k: usize| -> u64 {
@@ -877,20 +877,31 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
             out
         })
         .collect();
-    let mut rates = vec![1u32; skeleton.curve_count()];
-    let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
-    let mut inner_rates: Vec<(u32, u32)> = Vec::with_capacity(skeleton.patches.len());
-    let mut curve_points = Vec::with_capacity(measured.len());
-    for m in measured {
-        inner_rates.extend_from_slice(&m.inner);
-        for &(curve, rate) in &m.owned {
-            rates[curve as usize] = rate;
-        }
-        for &(at, position, normal) in &m.points {
-            point_samples[at as usize] = (position, normal);
-        }
-        curve_points.push(m.curve_points);
-    }
+    // Gathered in order (the same for any thread count); the rates and the point
+    // samples at once.
+    let (point_samples, (rates, inner_rates)) = rayon::join(
+        || {
+            let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
+            for m in &measured {
+                for &(at, position, normal) in &m.points {
+                    point_samples[at as usize] = (position, normal);
+                }
+            }
+            point_samples
+        },
+        || {
+            let mut rates = vec![1u32; skeleton.curve_count()];
+            let mut inner_rates = Vec::with_capacity(skeleton.patches.len());
+            for m in &measured {
+                inner_rates.extend_from_slice(&m.inner);
+                for &(curve, rate) in &m.owned {
+                    rates[curve as usize] = rate;
+                }
+            }
+            (rates, inner_rates)
+        },
+    );
+    let curve_points: Vec<CurvePoints> = measured.into_iter().map(|m| m.curve_points).collect();
     // Bound the output before anything large is allocated: vertex indices (and the
     // interior flag bit) must fit in 31 bits.
     let bound = vertex_bound(&skeleton.patches, &inner_rates, &rates);
@@ -913,7 +924,7 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     //    order (the same layout for any thread count).
     let sizes: Vec<(usize, usize)> = skeleton
         .patches
-        .iter()
+        .par_iter()
         .zip(&inner_rates)
         .map(|(patch, &inner)| {
             let mut edge_rates = [0u32; 4];
