@@ -10,6 +10,9 @@ use limn::subdiv::crease::Rule;
 use limn::subdiv::{butterfly_eval, doo_sabin_eval, Options, Scheme, SubdivSurface};
 use limn::tess::{check, tessellate, Domain, LimitSurface, TessOptions};
 
+mod tess_support;
+use tess_support::edge_param;
+
 const CAGES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
 
 fn surface(name: &str, scheme: Scheme) -> SubdivSurface {
@@ -332,29 +335,6 @@ fn doo_sabin_uniform_limit_mesh_vertices_are_evaluate_at_their_parameters() {
                 worst_angle < 1e-5,
                 "{name} level {level}: normal {worst_angle:e} rad"
             );
-        }
-    }
-}
-
-/// (sub-face, uv) on the side of cage edge `edge` (vertex i → i+1) of a face at t ∈ [0, 1].
-fn edge_param(domain: Domain, edge: usize, t: f32) -> (Option<u32>, [f32; 2]) {
-    match domain {
-        Domain::Quad => (
-            None,
-            match edge {
-                0 => [t, 0.0],
-                1 => [1.0, t],
-                2 => [1.0 - t, 1.0],
-                _ => [0.0, 1.0 - t],
-            },
-        ),
-        Domain::Triangle => unreachable!("Doo-Sabin splits triangles"),
-        Domain::SplitNgon(n) => {
-            if t <= 0.5 {
-                (Some(edge as u32), [2.0 * t, 0.0])
-            } else {
-                (Some((edge as u32 + 1) % n), [0.0, 2.0 - 2.0 * t])
-            }
         }
     }
 }
@@ -923,19 +903,8 @@ fn adaptive_doo_sabin_grid_renders_like_the_uniform_limit_mesh() {
     let eye = [2.5, -6.0, 5.0];
     let reference = render_cage("grid_wavy", "doo-sabin", eye, Some(6));
     let adaptive = render_cage("grid_wavy", "doo-sabin", eye, None);
-    let adaptive = limn::diff::metrics::compute(&reference, &adaptive, 0.05);
     let coarse = render_cage("grid_wavy", "doo-sabin", eye, Some(1));
-    let coarse = limn::diff::metrics::compute(&reference, &coarse, 0.05);
-    eprintln!(
-        "rmse adaptive {:e}, level 1 {:e}",
-        adaptive.rmse, coarse.rmse
-    );
-    assert!(adaptive.rmse < 5e-3, "adaptive rmse {:e}", adaptive.rmse);
-    assert!(
-        coarse.rmse > 4.0 * adaptive.rmse,
-        "level 1 rmse {:e}",
-        coarse.rmse
-    );
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
 
 /// The adaptive butterfly surface renders like the uniform level-6 limit mesh; a level-1
@@ -943,13 +912,27 @@ fn adaptive_doo_sabin_grid_renders_like_the_uniform_limit_mesh() {
 #[test]
 fn adaptive_butterfly_renders_like_the_uniform_limit_mesh() {
     let reference = render_icosahedron(Some(6));
-    let adaptive = limn::diff::metrics::compute(&reference, &render_icosahedron(None), 0.05);
-    let coarse = limn::diff::metrics::compute(&reference, &render_icosahedron(Some(1)), 0.05);
+    // Measured 6.7e-4 (the primal path this replaced: 4.8e-2).
+    assert_adaptive_matches_reference(
+        &reference,
+        &render_icosahedron(None),
+        &render_icosahedron(Some(1)),
+    );
+}
+
+/// The adaptive render is within RMSE 5e-3 of the uniform limit mesh's `reference`, and
+/// the level-1 mesh's (`coarse`) is more than 4 times farther off, for scale.
+fn assert_adaptive_matches_reference(
+    reference: &limn::image::RgbImage,
+    adaptive: &limn::image::RgbImage,
+    coarse: &limn::image::RgbImage,
+) {
+    let adaptive = limn::diff::metrics::compute(reference, adaptive, 0.05);
+    let coarse = limn::diff::metrics::compute(reference, coarse, 0.05);
     eprintln!(
         "rmse adaptive {:e}, level 1 {:e}",
         adaptive.rmse, coarse.rmse
     );
-    // Measured 6.7e-4 (the primal path this replaced: 4.8e-2).
     assert!(adaptive.rmse < 5e-3, "adaptive rmse {:e}", adaptive.rmse);
     assert!(
         coarse.rmse > 4.0 * adaptive.rmse,

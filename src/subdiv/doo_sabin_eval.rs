@@ -34,6 +34,7 @@ use std::rc::Rc;
 use glam::{DMat2, DVec2, DVec3};
 
 use super::doo_sabin::{child_vertices, corner_weight, face_limit, ChildVertex, FaceOrigin};
+use super::patch::{bilinear, PatchSample};
 use super::surface::SubdivSurface;
 use crate::mesh::INVALID;
 use crate::subdiv::crease::Rule;
@@ -206,13 +207,9 @@ fn eval_node(root: &Star, mut uv: DVec2, depth: usize) -> (DVec3, DVec3, DVec3, 
     // Bilinear between the corner limit points (centroids) of a tiny node.
     let star = owned.as_ref().unwrap_or(root);
     let c: Vec<DVec3> = star.iter().map(|f| centroid(f)).collect();
-    let (u, v) = (uv.x, uv.y);
-    let p =
-        c[0] * (1.0 - u) * (1.0 - v) + c[1] * u * (1.0 - v) + c[2] * u * v + c[3] * (1.0 - u) * v;
-    let pu = (c[1] - c[0]) * (1.0 - v) + (c[2] - c[3]) * v;
-    let pv = (c[3] - c[0]) * (1.0 - u) + (c[2] - c[1]) * u;
-    let (du, dv) = to_start(pu, pv, jac);
-    (p, du, dv, None)
+    let s = bilinear([c[0], c[1], c[2], c[3]], uv);
+    let (du, dv) = to_start(s.du, s.dv, jac);
+    (s.position, du, dv, None)
 }
 
 /// [∂u ∂v]_start = [∂u ∂v]_node · jac.
@@ -329,15 +326,12 @@ pub fn evaluate(
     };
     let (p, pu, pv, normal) = eval_node(&node, sub_uv, 1);
     let (du, dv) = to_start(pu, pv, jac);
-    let normal = normal
-        .or_else(|| du.cross(dv).try_normalize())
-        .unwrap_or(DVec3::NAN);
-    Some(LimitSample {
-        position: p.as_vec3(),
-        du: du.as_vec3(),
-        dv: dv.as_vec3(),
-        normal: normal.as_vec3(),
-    })
+    let sample = PatchSample {
+        position: p,
+        du,
+        dv,
+    };
+    Some(sample.to_limit_sample(normal))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -514,13 +508,9 @@ fn eval_feature(root: &FeatureStar, mut uv: DVec2) -> Option<(DVec3, DVec3, DVec
     }
     let star = owned.as_ref().unwrap_or(root);
     let c: Vec<DVec3> = star.iter().map(feature_anchor).collect::<Option<_>>()?;
-    let (u, v) = (uv.x, uv.y);
-    let p =
-        c[0] * (1.0 - u) * (1.0 - v) + c[1] * u * (1.0 - v) + c[2] * u * v + c[3] * (1.0 - u) * v;
-    let pu = (c[1] - c[0]) * (1.0 - v) + (c[2] - c[3]) * v;
-    let pv = (c[3] - c[0]) * (1.0 - u) + (c[2] - c[1]) * u;
-    let (du, dv) = to_start(pu, pv, jac);
-    Some((p, du, dv, None))
+    let s = bilinear([c[0], c[1], c[2], c[3]], uv);
+    let (du, dv) = to_start(s.du, s.dv, jac);
+    Some((s.position, du, dv, None))
 }
 
 /// The level-1 refinement of a cage, with what each child vertex and face comes from.
@@ -884,13 +874,10 @@ fn evaluate_feature(
     let jac = node_jac.inverse() * chart_jac;
     let (p, pu, pv, normal) = eval_feature(&node.star, local)?;
     let (du, dv) = to_start(pu, pv, jac);
-    let normal = normal
-        .or_else(|| du.cross(dv).try_normalize())
-        .unwrap_or(DVec3::NAN);
-    Some(LimitSample {
-        position: p.as_vec3(),
-        du: du.as_vec3(),
-        dv: dv.as_vec3(),
-        normal: normal.as_vec3(),
-    })
+    let sample = PatchSample {
+        position: p,
+        du,
+        dv,
+    };
+    Some(sample.to_limit_sample(normal))
 }

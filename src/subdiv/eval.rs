@@ -15,7 +15,7 @@ use super::crease::{self, Rule};
 use super::level::Level;
 use super::limit::{limit_point, sharp_sectors};
 use super::patch::{
-    eval_bspline, eval_loop, BsplineRow, PatchSample, LOOP_DIRECTIONS, LOOP_LATTICE,
+    bilinear, eval_bspline, eval_loop, BsplineRow, PatchSample, LOOP_DIRECTIONS, LOOP_LATTICE,
 };
 use super::rules::Split;
 use super::surface::SubdivSurface;
@@ -555,30 +555,6 @@ impl SubdivSurface {
             ]
         };
         (bilinear(corners, uv), None)
-    }
-}
-
-fn bilinear(c: [DVec3; 4], uv: DVec2) -> PatchSample {
-    let (u, v) = (uv.x, uv.y);
-    PatchSample {
-        position: c[0] * (1.0 - u) * (1.0 - v)
-            + c[1] * u * (1.0 - v)
-            + c[2] * u * v
-            + c[3] * (1.0 - u) * v,
-        du: (c[1] - c[0]) * (1.0 - v) + (c[2] - c[3]) * v,
-        dv: (c[3] - c[0]) * (1.0 - u) + (c[2] - c[1]) * u,
-    }
-}
-
-fn to_limit_sample((s, normal): (PatchSample, Option<DVec3>)) -> LimitSample {
-    let n = normal
-        .or_else(|| s.du.cross(s.dv).try_normalize())
-        .unwrap_or(DVec3::NAN);
-    LimitSample {
-        position: s.position.as_vec3(),
-        du: s.du.as_vec3(),
-        dv: s.dv.as_vec3(),
-        normal: n.as_vec3(),
     }
 }
 
@@ -1142,7 +1118,7 @@ impl<'a> FaceEvaluator<'a> {
     /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
     /// without the per-sample dispatch.
     fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
-        if !self.bspline_many(uvs, out, |row, u| to_limit_sample((row.eval(u), None))) {
+        if !self.bspline_many(uvs, out, |row, u| row.eval(u).to_limit_sample(None)) {
             out.extend(uvs.iter().map(|&uv| self.eval(uv)));
         }
     }
@@ -1161,13 +1137,14 @@ impl<'a> FaceEvaluator<'a> {
         }
         let uv = DVec2::new(uv_f[0] as f64, uv_f[1] as f64);
         if s.scheme() == super::Scheme::Bilinear {
-            return to_limit_sample(s.eval_bilinear(self.face, self.subface, uv));
+            let (sample, normal) = s.eval_bilinear(self.face, self.subface, uv);
+            return sample.to_limit_sample(normal);
         }
         let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
         let node = self
             .root
             .get_or_insert_with(|| s.root_node(key, split, ngon, face, key.sub));
-        let sample = match &**node {
+        let (sample, normal) = match &**node {
             Node::Bspline(grid) => {
                 // A root patch is in the face's own (u, v): no Jacobian to apply.
                 let row =
@@ -1179,6 +1156,6 @@ impl<'a> FaceEvaluator<'a> {
                 None => s.eval_adaptive(key, node.clone(), uv, &mut self.leaf),
             },
         };
-        to_limit_sample(sample)
+        sample.to_limit_sample(normal)
     }
 }

@@ -12,6 +12,7 @@ use super::level::Level;
 use super::loop_scheme::{Loop, LoopWeights};
 use super::rules::Rules;
 use super::stencil::Mask;
+use crate::tess::LimitSample;
 
 /// Position and first derivatives of a patch at a parameter.
 #[derive(Clone, Copy, Debug)]
@@ -19,6 +20,36 @@ pub struct PatchSample {
     pub position: DVec3,
     pub du: DVec3,
     pub dv: DVec3,
+}
+
+/// The bilinear patch through corners `c` (at (0,0), (1,0), (1,1), (0,1)) at `uv`.
+pub fn bilinear(c: [DVec3; 4], uv: DVec2) -> PatchSample {
+    let (u, v) = (uv.x, uv.y);
+    PatchSample {
+        position: c[0] * (1.0 - u) * (1.0 - v)
+            + c[1] * u * (1.0 - v)
+            + c[2] * u * v
+            + c[3] * (1.0 - u) * v,
+        du: (c[1] - c[0]) * (1.0 - v) + (c[2] - c[3]) * v,
+        dv: (c[3] - c[0]) * (1.0 - u) + (c[2] - c[1]) * u,
+    }
+}
+
+impl PatchSample {
+    /// The tessellator's single-precision sample: `normal` where the scheme knows it
+    /// (extraordinary points, one-sided limits), else du × dv normalised; NaN where
+    /// neither exists.
+    pub fn to_limit_sample(self, normal: Option<DVec3>) -> LimitSample {
+        let n = normal
+            .or_else(|| self.du.cross(self.dv).try_normalize())
+            .unwrap_or(DVec3::NAN);
+        LimitSample {
+            position: self.position.as_vec3(),
+            du: self.du.as_vec3(),
+            dv: self.dv.as_vec3(),
+            normal: n.as_vec3(),
+        }
+    }
 }
 
 /// Uniform cubic B-spline basis and derivative at t ∈ [0, 1].
