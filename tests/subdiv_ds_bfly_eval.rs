@@ -555,6 +555,279 @@ fn doo_sabin_next_to_features_on_triangles_known_limit_points_lie_on_the_surface
     assert!(worst < 1e-6, "{worst:e}");
 }
 
+/// Cages whose crease vertices have sectors of three or more faces: their crease points
+/// are covered by crease-sector triangles, tiled by nodes of every level
+/// (docs/tessellation.md, "Doo-Sabin next to sharp features").
+const DOO_SABIN_SECTOR_CAGES: [&str; 2] = ["grid_tris", "icosahedron_open"];
+
+/// The limit points a level-`level` refinement knows exactly next to features: centroids
+/// of non-hole faces without sharp edges or corner vertices (invariant; with the normal
+/// of the face's cos/sin masks), midpoints of sharp edges whose ends are not corner
+/// vertices (Chaikin keeps them), corner vertices.
+fn known_limit_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
+    let (refined, positions) = s.refine(level);
+    let t = &refined.topo;
+    let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+    let mut points = Vec::new();
+    let mut centroids = Vec::new();
+    for f in (0..t.face_count()).filter(|&f| !refined.hole[f]) {
+        let face = t.face(f);
+        let sharp = t
+            .face_edges(f)
+            .any(|e| refined.edge_sharpness[e as usize] > 0.0);
+        if !sharp && !face.iter().any(|&v| corner(v)) {
+            let pts: Vec<DVec3> = face.iter().map(|&v| positions[v as usize]).collect();
+            centroids.push(limn::subdiv::doo_sabin::face_limit(&pts));
+        }
+    }
+    for e in 0..t.edge_count() as u32 {
+        let live = t.edge_faces(e).any(|f| !refined.hole[f as usize]);
+        let [a, b] = t.edge_vertices(e);
+        if refined.edge_sharpness[e as usize] > 0.0 && live && !corner(a) && !corner(b) {
+            points.push((positions[a as usize] + positions[b as usize]) * 0.5);
+        }
+    }
+    for v in 0..t.vertex_count() as u32 {
+        if corner(v) && refined.has_limit(v) {
+            points.push(positions[v as usize]);
+        }
+    }
+    points.extend(centroids.iter().map(|c| c.0));
+    (points, centroids)
+}
+
+/// Projection onto the evaluated surface: from the nearest samples of a 16² grid of each
+/// patch, Gauss-Newton steps on the parameter (clamped to the patch).
+struct Projector<'a> {
+    s: &'a SubdivSurface,
+    samples: Vec<(usize, Option<u32>, glam::DVec2, DVec3)>,
+}
+
+impl<'a> Projector<'a> {
+    fn new(s: &'a SubdivSurface) -> Self {
+        let mut samples = Vec::new();
+        for face in (0..s.face_count()).filter(|&f| !s.is_hole(f)) {
+            let patches: Vec<Option<u32>> = match s.domain(face) {
+                Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+                _ => vec![None],
+            };
+            for sub in patches {
+                for a in 0..=16 {
+                    for b in 0..=16 {
+                        let uv = glam::DVec2::new(a as f64 / 16.0, b as f64 / 16.0);
+                        let e = s.evaluate(face, sub, [uv.x as f32, uv.y as f32]);
+                        samples.push((face, sub, uv, e.position.as_dvec3()));
+                    }
+                }
+            }
+        }
+        Projector { s, samples }
+    }
+
+    /// The nearest evaluated point to `p`: (distance, face, sub-face, uv).
+    fn project(&self, p: DVec3) -> (f64, usize, Option<u32>, [f32; 2]) {
+        let mut starts: Vec<(f64, usize)> = self
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(i, q)| (q.3.distance_squared(p), i))
+            .collect();
+        let nearest = 6.min(starts.len() - 1);
+        starts.select_nth_unstable_by(nearest, |a, b| a.0.total_cmp(&b.0));
+        let mut best = (f64::INFINITY, 0, None, [0.0f32; 2]);
+        for &(_, i) in &starts[..nearest] {
+            let (face, sub, start, _) = self.samples[i];
+            let mut uv = start;
+            for _ in 0..12 {
+                let uvf = [uv.x as f32, uv.y as f32];
+                let e = self.s.evaluate(face, sub, uvf);
+                let r = e.position.as_dvec3() - p;
+                if r.length() < best.0 {
+                    best = (r.length(), face, sub, uvf);
+                }
+                let (du, dv) = (e.du.as_dvec3(), e.dv.as_dvec3());
+                let jtj = glam::DMat2::from_cols(
+                    glam::DVec2::new(du.dot(du), du.dot(dv)),
+                    glam::DVec2::new(du.dot(dv), dv.dot(dv)),
+                );
+                if jtj.determinant().abs() < 1e-30 {
+                    break;
+                }
+                let step = jtj.inverse() * glam::DVec2::new(du.dot(r), dv.dot(r));
+                uv = (uv - step).clamp(glam::DVec2::ZERO, glam::DVec2::ONE);
+            }
+        }
+        best
+    }
+}
+
+/// Next to crease vertices of three or more faces, the limit points the level-2 and
+/// level-3 refinements know exactly lie on the evaluated surface (each within 1e-6 of
+/// the diagonal of its projection onto it), and at face centroids the evaluated normal
+/// is that of the face's cos/sin masks (1e-6 rad).
+#[test]
+fn doo_sabin_crease_sectors_known_limit_points_lie_on_the_surface() {
+    for name in DOO_SABIN_SECTOR_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        assert!(s.has_exact_evaluation(), "{name}");
+        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+        let projector = Projector::new(&s);
+        for level in [2, 3] {
+            let (known, centroids) = known_limit_points(&s, level);
+            let mut worst = 0.0f64;
+            for p in &known {
+                worst = worst.max(projector.project(*p).0 / diag);
+            }
+            let mut worst_angle = 0.0f64;
+            for (c, n) in &centroids {
+                let (_, face, sub, uv) = projector.project(*c);
+                let e = s.evaluate(face, sub, uv);
+                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), *n));
+            }
+            eprintln!(
+                "{name} level {level}: {} known limit points, worst {worst:e} of the diagonal \
+                 off the surface; normals at {} centroids {worst_angle:e} rad",
+                known.len(),
+                centroids.len()
+            );
+            assert!(known.len() > 40, "{name}");
+            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
+            assert!(
+                worst_angle < 1e-6,
+                "{name} level {level}: {worst_angle:e} rad"
+            );
+        }
+    }
+}
+
+/// The parameterization next to crease vertices of three or more faces: the points at
+/// quarters of every cage edge whose ends are no corner vertices (as seen from each of
+/// its faces) are limit points the level-2 refinement knows exactly — on a crease the
+/// midpoints of the level-2 crease edges (the limit B-spline's knots), inside the
+/// centroids of the E-faces between the sector faces.
+#[test]
+fn doo_sabin_crease_sectors_edge_quarters_are_known_limit_points() {
+    for name in DOO_SABIN_SECTOR_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        let base = s.base_level();
+        let t = &base.topo;
+        let (known2, _) = known_limit_points(&s, 2);
+        let (known3, _) = known_limit_points(&s, 3);
+        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+        // A boundary vertex of two faces puts its chord in the E-face of the edge between
+        // them, whose anchor is the vertex: one level-1 node spans that edge, so its
+        // quarters are level-3 points.
+        let two_face_sector = |v: u32| t.is_boundary_vertex(v) && t.vertex_ring(v).len() == 2;
+        let (mut worst, mut checked) = (0.0f64, 0);
+        for face in (0..s.face_count()).filter(|&f| !s.is_hole(f)) {
+            let verts = s.face_vertices(face);
+            let n = verts.len();
+            for e in 0..n {
+                let (a, b) = (verts[e], verts[(e + 1) % n]);
+                if base.rule[a as usize] == Rule::Corner || base.rule[b as usize] == Rule::Corner {
+                    continue;
+                }
+                let edge = t.find_edge(a, b).unwrap();
+                let spanned =
+                    !t.is_boundary_edge(edge) && (two_face_sector(a) || two_face_sector(b));
+                let known = if spanned { &known3 } else { &known2 };
+                for k in 0..=4 {
+                    let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 4.0);
+                    let p = s.evaluate(face, sub, uv).position.as_dvec3();
+                    let d = known
+                        .iter()
+                        .map(|q| q.distance(p))
+                        .fold(f64::INFINITY, f64::min);
+                    worst = worst.max(d / diag);
+                    checked += 1;
+                }
+            }
+        }
+        eprintln!("{name}: {checked} edge quarter points, worst {worst:e} of the diagonal");
+        assert!(checked > 100, "{name}");
+        assert!(worst < 1e-6, "{name}: {worst:e}");
+    }
+}
+
+/// Next to crease vertices of three or more faces: the two faces of every interior cage
+/// edge evaluate the same points along it with one tangent plane; where the smooth
+/// evaluation applies (sub-faces at corners whose cage star has no feature) the one for
+/// features gives its surface (derivatives: `doo_sabin_eval`'s unit tests).
+#[test]
+fn doo_sabin_crease_sectors_are_consistent() {
+    for name in DOO_SABIN_SECTOR_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        let t = &s.base_level().topo;
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let (mut worst, mut worst_angle, mut edge_points) = (0.0f64, 0.0f64, 0);
+        for e in 0..t.edge_count() as u32 {
+            let [h, h2] = t.edge_half_edges(e);
+            if h2 == limn::mesh::INVALID {
+                continue;
+            }
+            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+            let (i, j) = (t.corner(h), t.corner(h2));
+            for k in 0..=16 {
+                let tf = k as f32 / 16.0;
+                let (sf, uf) = edge_param(s.domain(f), i, tf);
+                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+                let a = s.evaluate(f, sf, uf);
+                let b = s.evaluate(g, sg, ug);
+                worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
+                worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
+                edge_points += 1;
+            }
+        }
+        eprintln!(
+            "{name}: {edge_points} interior edge points, faces {worst:e} of the diagonal and \
+             {worst_angle:e} rad apart"
+        );
+        assert!(edge_points > 100, "{name}");
+        assert!(worst < 1e-6, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+
+        let (mut worst_smooth, mut worst_smooth_angle, mut compared) = (0.0f64, 0.0f64, 0);
+        for face in 0..s.face_count() {
+            let patches: Vec<Option<u32>> = match s.domain(face) {
+                Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+                _ => vec![None],
+            };
+            for sub in patches {
+                for a in 0..=8 {
+                    for b in 0..=8 {
+                        let uv = [
+                            (a as f32 / 8.0 + 0.013 * (b % 2) as f32).min(1.0),
+                            b as f32 / 8.0,
+                        ];
+                        let smooth = s.evaluate(face, sub, uv);
+                        let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, sub, uv)
+                            .unwrap_or_else(|| panic!("{name}: face {face} has no feature cover"));
+                        worst_smooth = worst_smooth.max(
+                            smooth
+                                .position
+                                .as_dvec3()
+                                .distance(feature.position.as_dvec3())
+                                / diag,
+                        );
+                        worst_smooth_angle = worst_smooth_angle
+                            .max(angle(smooth.normal.as_dvec3(), feature.normal.as_dvec3()));
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "{name}: {compared} samples against the smooth evaluation, {worst_smooth:e} of the \
+             diagonal, normals {worst_smooth_angle:e} rad"
+        );
+        assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
+        assert!(
+            worst_smooth_angle < 1e-6,
+            "{name}: {worst_smooth_angle:e} rad"
+        );
+    }
+}
+
 /// One step of Doo–Sabin's boundary rule on an open boundary chain between two corner
 /// vertices: the corners stay, an edge next to a corner gets its midpoint at the other
 /// end, every other edge Chaikin's ¾–¼ points.
@@ -588,7 +861,13 @@ fn clamped_chaikin(chain: &[DVec3]) -> Vec<DVec3> {
 /// along every boundary edge lie on it (the chain refined 12 times).
 #[test]
 fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon() {
-    for name in ["grid_quads", "grid_wavy", "fan_disk"] {
+    for name in [
+        "grid_quads",
+        "grid_wavy",
+        "fan_disk",
+        "grid_tris",
+        "icosahedron_open",
+    ] {
         let s = surface(name, Scheme::DooSabin);
         let base = s.base_level();
         let t = &base.topo;
@@ -904,6 +1183,20 @@ fn adaptive_doo_sabin_grid_renders_like_the_uniform_limit_mesh() {
     let reference = render_cage("grid_wavy", "doo-sabin", eye, Some(6));
     let adaptive = render_cage("grid_wavy", "doo-sabin", eye, None);
     let coarse = render_cage("grid_wavy", "doo-sabin", eye, Some(1));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// A Doo-Sabin triangle grid, whose boundary vertices have three faces (crease sectors),
+/// renders from the adaptive tessellation like its uniform level-6 limit mesh; a level-1
+/// mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_triangle_grid_renders_like_the_uniform_limit_mesh() {
+    let s = surface("grid_tris", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    let eye = [2.5, -6.0, 5.0];
+    let reference = render_cage("grid_tris", "doo-sabin", eye, Some(6));
+    let adaptive = render_cage("grid_tris", "doo-sabin", eye, None);
+    let coarse = render_cage("grid_tris", "doo-sabin", eye, Some(1));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
 

@@ -586,7 +586,9 @@ impl FeatureNode {
         )
     }
     /// The node parameter of chart point `x`, if the node holds it (Newton's method on
-    /// the bilinear map: one step where the quadrilateral is a parallelogram).
+    /// the bilinear map: one step where the quadrilateral is a parallelogram). Outside
+    /// the quadrilateral Newton's method may stop anywhere, so the result must map back
+    /// to `x`.
     fn locate(&self, x: DVec2) -> Option<DVec2> {
         let mut st = DVec2::splat(0.5);
         for _ in 0..32 {
@@ -601,7 +603,8 @@ impl FeatureNode {
             }
         }
         let inside = (-1e-9..=1.0 + 1e-9).contains(&st.x) && (-1e-9..=1.0 + 1e-9).contains(&st.y);
-        inside.then(|| st.clamp(DVec2::ZERO, DVec2::ONE))
+        let solved = (self.at(st) - x).length() < 1e-12;
+        (inside && solved).then(|| st.clamp(DVec2::ZERO, DVec2::ONE))
     }
 }
 
@@ -630,10 +633,19 @@ fn sub_face_chart(n: usize, sub: usize, uv: DVec2) -> (DVec2, DMat2) {
     (x, j)
 }
 
-/// The level-1 nodes of quad `face` next to sharp features, if their anchors' parameters
-/// tile the face with rectangles (see docs/tessellation.md); `None` where they do not
-/// (non-quads, semi-sharp features, darts, one-face sectors).
-fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode>> {
+/// What covers a cage face next to sharp features: level-1 nodes and, at corners whose
+/// crease point has a sector of three faces, crease-sector triangles (docs/tessellation.md,
+/// "Doo-Sabin next to sharp features").
+#[derive(Clone, Debug, Default)]
+struct FeatureCover {
+    nodes: Vec<FeatureNode>,
+    sectors: Vec<CreaseSector>,
+}
+
+/// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
+/// the face (see docs/tessellation.md); `None` where they do not (semi-sharp features,
+/// darts, one-face sectors).
+fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     let base = surface.base_level();
     let t0 = &base.topo;
     if !features_supported(surface) {
@@ -661,21 +673,101 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode
     } else {
         DVec2::ZERO
     };
-    let mut nodes = Vec::new();
+    // Level-1 face `g` from its vertex `y`, and the parameter of its anchor in this face's
+    // chart.
+    let face_at = |g: usize, y: u32| -> Option<(FeatureFace, DVec2)> {
+        let verts = t1.face(g);
+        let n = verts.len();
+        let start = verts.iter().position(|&v| v == y)?;
+        let order: Vec<u32> = (0..n).map(|k| verts[(start + k) % n]).collect();
+        let face_edges: Vec<u32> = t1.face_edges(g).collect();
+        let ff = FeatureFace {
+            p: order.iter().map(|&v| one.positions[v as usize]).collect(),
+            pinned: order
+                .iter()
+                .map(|&v| l1.rule[v as usize] == Rule::Corner)
+                .collect(),
+            sharp: (0..n)
+                .map(|k| l1.edge_sharpness[face_edges[(start + k) % n] as usize] > 0.0)
+                .collect(),
+        };
+        let sharp_k: Vec<usize> = (0..n).filter(|&k| ff.sharp[k]).collect();
+        let pinned_k: Vec<usize> = (0..n).filter(|&k| ff.pinned[k]).collect();
+        let param = match (sharp_k.as_slice(), pinned_k.as_slice()) {
+            ([], []) => match one.origins[g] {
+                FaceOrigin::Face(_) => Some(centre),
+                FaceOrigin::Edge(e) => edge_uv(e),
+                FaceOrigin::Vertex { vertex, .. } => vertex_uv(vertex),
+            },
+            (&[k], []) => {
+                let (a, b) = (order[k], order[(k + 1) % n]);
+                match (one.kinds[a as usize], one.kinds[b as usize]) {
+                    (
+                        ChildVertex::Crease { edge: ea, end: va },
+                        ChildVertex::Crease { edge: eb, end: vb },
+                    ) => {
+                        if ea == eb {
+                            edge_uv(ea)
+                        } else if va == vb {
+                            vertex_uv(va)
+                        } else {
+                            None
+                        }
+                    }
+                    _ => None,
+                }
+            }
+            (_, &[k]) => match one.kinds[order[k] as usize] {
+                ChildVertex::Pinned { vertex } => vertex_uv(vertex),
+                _ => None,
+            },
+            _ => None,
+        }?;
+        Some((ff, param))
+    };
+    // The level-1 F-face of `face` holding child vertex `y`, and y's half-edge in it.
+    let f_face_at = |y: u32| -> Option<(usize, u32)> {
+        let g = (0..t1.face_count()).find(|&g| {
+            one.origins[g] == FaceOrigin::Face(face as u32) && t1.face(g).contains(&y)
+        })?;
+        let h = t1
+            .face_half_edges(g)
+            .find(|&h| t1.half_edge(h).origin == y)?;
+        Some((g, h))
+    };
+    let mut cover = FeatureCover::default();
     let mut area = 0.0;
     for h0 in t0.face_half_edges(face) {
         let y = one.corner_child[h0 as usize];
         if y == u32::MAX {
+            // A crease corner: its crease point's sector of three faces, if it has one.
+            if let Some(c) = crease_child(&one, base, h0) {
+                let (f_face, h) = f_face_at(c)?;
+                let Some(ring) = crease_sector_ring(t1, l1, f_face, h) else {
+                    continue;
+                };
+                let mut faces = Vec::with_capacity(3);
+                let mut tri = [DVec2::ZERO; 3];
+                for (k, g) in ring.into_iter().enumerate() {
+                    let (ff, param) = face_at(g, c)?;
+                    faces.push(ff);
+                    tri[k] = param;
+                }
+                let sector = CreaseSector {
+                    faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
+                    tri,
+                };
+                if !sector.supported(4) {
+                    return None;
+                }
+                area += sector.area();
+                cover.sectors.push(sector);
+            }
             continue;
         }
         // The ring of y from its F-face of `face`, across the edge entering y each time:
         // F, E_trail, V, E_lead; the node layout starts at V.
-        let f_face = (0..t1.face_count()).find(|&g| {
-            one.origins[g] == FaceOrigin::Face(face as u32) && t1.face(g).contains(&y)
-        })?;
-        let mut h = t1
-            .face_half_edges(f_face)
-            .find(|&h| t1.half_edge(h).origin == y)?;
+        let (f_face, mut h) = f_face_at(y)?;
         let mut walked = Vec::new();
         for _ in 0..4 {
             walked.push(t1.half_edge(h).face as usize);
@@ -691,54 +783,7 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode
         let mut star = Vec::with_capacity(4);
         let mut params = Vec::with_capacity(4);
         for g in ring {
-            let verts = t1.face(g);
-            let n = verts.len();
-            let start = verts.iter().position(|&v| v == y)?;
-            let order: Vec<u32> = (0..n).map(|k| verts[(start + k) % n]).collect();
-            let face_edges: Vec<u32> = t1.face_edges(g).collect();
-            let ff = FeatureFace {
-                p: order.iter().map(|&v| one.positions[v as usize]).collect(),
-                pinned: order
-                    .iter()
-                    .map(|&v| l1.rule[v as usize] == Rule::Corner)
-                    .collect(),
-                sharp: (0..n)
-                    .map(|k| l1.edge_sharpness[face_edges[(start + k) % n] as usize] > 0.0)
-                    .collect(),
-            };
-            // The parameter of the face's anchor in this face's chart.
-            let sharp_k: Vec<usize> = (0..n).filter(|&k| ff.sharp[k]).collect();
-            let pinned_k: Vec<usize> = (0..n).filter(|&k| ff.pinned[k]).collect();
-            let param = match (sharp_k.as_slice(), pinned_k.as_slice()) {
-                ([], []) => match one.origins[g] {
-                    FaceOrigin::Face(_) => Some(centre),
-                    FaceOrigin::Edge(e) => edge_uv(e),
-                    FaceOrigin::Vertex { vertex, .. } => vertex_uv(vertex),
-                },
-                (&[k], []) => {
-                    let (a, b) = (order[k], order[(k + 1) % n]);
-                    match (one.kinds[a as usize], one.kinds[b as usize]) {
-                        (
-                            ChildVertex::Crease { edge: ea, end: va },
-                            ChildVertex::Crease { edge: eb, end: vb },
-                        ) => {
-                            if ea == eb {
-                                edge_uv(ea)
-                            } else if va == vb {
-                                vertex_uv(va)
-                            } else {
-                                None
-                            }
-                        }
-                        _ => None,
-                    }
-                }
-                (_, &[k]) => match one.kinds[order[k] as usize] {
-                    ChildVertex::Pinned { vertex } => vertex_uv(vertex),
-                    _ => None,
-                },
-                _ => None,
-            }?;
+            let (ff, param) = face_at(g, y)?;
             star.push(ff);
             params.push(param);
         }
@@ -748,44 +793,36 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode
         let q = [params[0], params[1], params[2], params[3]];
         // Quads: an axis-aligned rectangle; other faces: a convex quadrilateral.
         let (axis_s, axis_t) = (q[1] - q[0], q[3] - q[0]);
-        let turns: Vec<f64> = (0..4)
-            .map(|k| (q[(k + 1) % 4] - q[k]).perp_dot(q[(k + 2) % 4] - q[(k + 1) % 4]))
-            .collect();
-        // Convex; a corner may sit on a straight side (a triangle's node whose F-face
-        // anchor is the midpoint of its sharp edge).
-        let bent = turns.iter().filter(|c| c.abs() > 1e-12).count();
-        let convex =
-            bent >= 3 && (turns.iter().all(|&c| c > -1e-12) || turns.iter().all(|&c| c < 1e-12));
         let valid = if n_face == 4 {
             (q[0] + q[2] - q[1] - q[3]).length() < 1e-12
                 && axis_s.x * axis_s.y == 0.0
                 && axis_t.x * axis_t.y == 0.0
                 && axis_s.perp_dot(axis_t).abs() > 1e-12
         } else {
-            convex
+            is_convex_quad(&q)
         };
         if !valid {
             return None;
         }
         let shoelace: f64 = (0..4).map(|k| q[k].perp_dot(q[(k + 1) % 4])).sum::<f64>() * 0.5;
         area += shoelace.abs();
-        nodes.push(FeatureNode { star, q });
+        cover.nodes.push(FeatureNode { star, q });
     }
-    // The nodes tile the face: inside it, disjoint interiors (rectangles of a quad are
-    // checked pairwise; a polygon's convex quadrilaterals by their total area), total
-    // area that of the chart.
+    // The regions tile the face: inside it, total area that of the chart, and disjoint
+    // interiors (rectangles of a quad are checked pairwise; every region by sampling: a
+    // grid of chart points, each inside exactly one region).
     let bounds = |n: &FeatureNode| {
         let lo = n.q.iter().fold(DVec2::INFINITY, |a, c| a.min(*c));
         let hi = n.q.iter().fold(DVec2::NEG_INFINITY, |a, c| a.max(*c));
         (lo, hi)
     };
     if n_face == 4 {
-        for (i, a) in nodes.iter().enumerate() {
+        for (i, a) in cover.nodes.iter().enumerate() {
             let (lo, hi) = bounds(a);
             if lo.min_element() < -1e-12 || hi.max_element() > 1.0 + 1e-12 {
                 return None;
             }
-            for b in &nodes[i + 1..] {
+            for b in &cover.nodes[i + 1..] {
                 let (lo2, hi2) = bounds(b);
                 let overlap = (hi.min(hi2) - lo.max(lo2)).max(DVec2::ZERO);
                 if overlap.x * overlap.y > 1e-12 {
@@ -799,7 +836,294 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<Vec<FeatureNode
     } else {
         0.5 * n_face as f64 * (2.0 * std::f64::consts::PI / n_face as f64).sin()
     };
-    ((area - chart_area).abs() < 1e-9).then_some(nodes)
+    if (area - chart_area).abs() > 1e-9 || !cover.tiles_chart(n_face) {
+        return None;
+    }
+    Some(cover)
+}
+
+/// Convex, counter-clockwise or clockwise; a corner may sit on a straight side (a
+/// triangle's node whose F-face anchor is the midpoint of its sharp edge).
+fn is_convex_quad(q: &[DVec2; 4]) -> bool {
+    let turns: Vec<f64> = (0..4)
+        .map(|k| (q[(k + 1) % 4] - q[k]).perp_dot(q[(k + 2) % 4] - q[(k + 1) % 4]))
+        .collect();
+    let bent = turns.iter().filter(|c| c.abs() > 1e-12).count();
+    bent >= 3 && (turns.iter().all(|&c| c > -1e-12) || turns.iter().all(|&c| c < 1e-12))
+}
+
+/// Whether `x` lies in the chart of an n-gon (quads: the unit square; others: the regular
+/// polygon with vertex i at angle 2πi/n), `margin` inside.
+fn in_chart(n: usize, x: DVec2, margin: f64) -> bool {
+    (0..n).all(|i| {
+        let (a, b) = (chart_vertex(n, i), chart_vertex(n, (i + 1) % n));
+        let side = if n == 4 { 1.0 } else { (b - a).length() };
+        (b - a).perp_dot(x - a) / side > margin
+    })
+}
+
+/// The level-1 crease point that cage corner `h0` spawns when exactly one of its edges is
+/// sharp and its vertex is no corner vertex.
+fn crease_child(one: &LevelOne, base: &super::level::Level, h0: u32) -> Option<u32> {
+    let t0 = &base.topo;
+    let v = t0.half_edge(h0).origin;
+    let (lead, trail) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    if sharp(lead) == sharp(trail) || base.rule[v as usize] == Rule::Corner {
+        return None;
+    }
+    let edge = if sharp(lead) { lead } else { trail };
+    one.kinds
+        .iter()
+        .position(|k| *k == ChildVertex::Crease { edge, end: v })
+        .map(|i| i as u32)
+}
+
+/// The three level-1 faces around crease point `c` (half-edge `h` from it in face
+/// `f_face`) between its two sharp edges, ordered [a, m, b] as [`CreaseSector`] wants, if
+/// that sector has exactly three faces.
+fn crease_sector_ring(
+    t1: &crate::mesh::Topology,
+    l1: &super::level::Level,
+    f_face: usize,
+    h: u32,
+) -> Option<[usize; 3]> {
+    let sharp = |h: u32| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0;
+    let face_of = |h: u32| t1.half_edge(h).face as usize;
+    if sharp(h) && !sharp(t1.prev(h)) {
+        // f_face leads with the sharp edge: it is face a; walk across entering edges.
+        let hm = t1.half_edge(t1.prev(h)).twin;
+        if hm == INVALID || sharp(t1.prev(hm)) {
+            return None;
+        }
+        let hb = t1.half_edge(t1.prev(hm)).twin;
+        if hb == INVALID || !sharp(t1.prev(hb)) || sharp(hb) {
+            return None;
+        }
+        Some([f_face, face_of(hm), face_of(hb)])
+    } else if !sharp(h) && sharp(t1.prev(h)) {
+        // f_face ends with the sharp edge: it is face b; walk across leading edges.
+        let tm = t1.half_edge(h).twin;
+        if tm == INVALID {
+            return None;
+        }
+        let hm = t1.next(tm);
+        if sharp(hm) {
+            return None;
+        }
+        let ta = t1.half_edge(hm).twin;
+        if ta == INVALID {
+            return None;
+        }
+        let ha = t1.next(ta);
+        if !sharp(ha) || sharp(t1.prev(ha)) {
+            return None;
+        }
+        Some([face_of(ha), face_of(hm), f_face])
+    } else {
+        None
+    }
+}
+
+/// A crease-sector triangle: the three faces around a crease point whose sector between
+/// its two sharp edges has three faces (a crease vertex of three or more faces spawns such
+/// points, and so do they), each from the crease point — `a` leading with a sharp edge,
+/// `m` across a's entering edge, `b` across m's, ending with a sharp edge (the chord) —
+/// and the chart triangle of their anchors. One Doo–Sabin step turns it into the node of
+/// m's corner (a parallelogram: the triangle's midpoint subdivision without its two
+/// corners on the crease) and the sectors of the two crease-point children, the corner
+/// triangles at a's and b's anchors; nodes of every level tile it.
+#[derive(Clone, Debug)]
+struct CreaseSector {
+    faces: [FeatureFace; 3],
+    tri: [DVec2; 3],
+}
+
+/// `f` rotated to start at its vertex at `p`.
+fn starting_at(f: &FeatureFace, p: DVec3) -> Option<FeatureFace> {
+    let n = f.p.len();
+    let k = f.p.iter().position(|&q| q == p)?;
+    let rot = |v: &Vec<bool>| (0..n).map(|i| v[(k + i) % n]).collect();
+    Some(FeatureFace {
+        p: (0..n).map(|i| f.p[(k + i) % n]).collect(),
+        pinned: rot(&f.pinned),
+        sharp: rot(&f.sharp),
+    })
+}
+
+impl CreaseSector {
+    fn area(&self) -> f64 {
+        let t = &self.tri;
+        0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs()
+    }
+
+    /// Barycentric coordinates of chart point `x` (weights of a, m, b).
+    fn barycentric(&self, x: DVec2) -> DVec3 {
+        let t = &self.tri;
+        let l = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0]);
+        DVec3::new(1.0 - l.x - l.y, l.x, l.y)
+    }
+
+    /// One Doo–Sabin step: the node of m's corner and the sectors at a's and b's corners
+    /// (`doo_sabin::refine`'s rules, as [`feature_child`]).
+    fn children(&self) -> Option<(FeatureNode, CreaseSector, CreaseSector)> {
+        let [fa, fm, fb] = &self.faces;
+        let corners = |f: &FeatureFace| -> Option<Vec<(DVec3, CornerKind)>> {
+            (0..f.p.len()).map(|t| feature_corner(f, t)).collect()
+        };
+        let (ka, km, kb) = (corners(fa)?, corners(fm)?, corners(fb)?);
+        let (ca, cm, cb) = (ka[0], km[0], kb[0]);
+        if ca.1 != CornerKind::Crease || cm.1 != CornerKind::Smooth || cb.1 != CornerKind::Crease {
+            return None;
+        }
+        let f_a = feature_face(&ka, &fa.sharp);
+        let f_m = feature_face(&km, &fm.sharp);
+        let f_b = feature_face(&kb, &fb.sharp);
+        let (a_last, m_first, m_last, b_first) = (ka[ka.len() - 1], km[1], km[km.len() - 1], kb[1]);
+        // E-faces of a's trailing edge (= m's leading one) and of m's trailing edge; the
+        // V-face of the crease point, whose edge b → a is the chord.
+        let e_am = feature_face(
+            &[ca, a_last, m_first, cm],
+            &[false, is_chord(a_last, m_first), false, false],
+        );
+        let e_mb = feature_face(
+            &[cm, m_last, b_first, cb],
+            &[false, is_chord(m_last, b_first), false, false],
+        );
+        let v = feature_face(&[ca, cm, cb], &[false, false, true]);
+        let [pa, pm, pb] = self.tri;
+        let node = FeatureNode {
+            star: vec![
+                starting_at(&v, cm.0)?,
+                starting_at(&e_am, cm.0)?,
+                f_m,
+                e_mb.clone(),
+            ],
+            q: [(pa + pb) * 0.5, (pa + pm) * 0.5, pm, (pm + pb) * 0.5],
+        };
+        let at_a = CreaseSector {
+            faces: [f_a, e_am, v.clone()],
+            tri: [pa, (pa + pm) * 0.5, (pa + pb) * 0.5],
+        };
+        let at_b = CreaseSector {
+            faces: [starting_at(&v, cb.0)?, starting_at(&e_mb, cb.0)?, f_b],
+            tri: [(pa + pb) * 0.5, (pm + pb) * 0.5, pb],
+        };
+        Some((node, at_a, at_b))
+    }
+
+    /// Whether every face has an anchor and the refinement keeps the structure for
+    /// `depth` levels (every node supported, every child a crease sector).
+    fn supported(&self, depth: usize) -> bool {
+        if self.area() < 1e-300 || self.faces.iter().any(|f| feature_anchor(f).is_none()) {
+            return false;
+        }
+        if depth == 0 {
+            return true;
+        }
+        match self.children() {
+            Some((node, a, b)) => {
+                feature_star_supported(&node.star)
+                    && a.supported(depth - 1)
+                    && b.supported(depth - 1)
+            }
+            None => false,
+        }
+    }
+}
+
+/// Position, ∂x, ∂y (chart) and exact normal in a crease sector: the node of the level
+/// holding `x`, or at [`MAX_DEPTH`] linear between the sector's three anchors (along the
+/// crease the triangle is then 2⁻²⁴ of the face long).
+fn eval_sector(root: &CreaseSector, x: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    let mut owned: Option<CreaseSector> = None;
+    for _ in 1..MAX_DEPTH {
+        let sector = owned.as_ref().unwrap_or(root);
+        let (node, a, b) = sector.children()?;
+        if let Some(st) = node.locate(x) {
+            // A parallelogram: d(st)/d(chart) is constant.
+            let jac = node.jacobian(st).inverse();
+            let (p, ps, pt, normal) = eval_feature(&node.star, st)?;
+            let (dx, dy) = to_start(ps, pt, jac);
+            return Some((p, dx, dy, normal));
+        }
+        let inside = |s: &CreaseSector| s.barycentric(x).min_element();
+        owned = Some(if inside(&a) >= inside(&b) { a } else { b });
+    }
+    let sector = owned.as_ref().unwrap_or(root);
+    let c: Vec<DVec3> = sector
+        .faces
+        .iter()
+        .map(feature_anchor)
+        .collect::<Option<_>>()?;
+    let t = &sector.tri;
+    let inv = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse();
+    let l = inv * (x - t[0]);
+    let (ea, eb) = (c[1] - c[0], c[2] - c[0]);
+    let (dx, dy) = to_start(ea, eb, inv);
+    Some((c[0] + ea * l.x + eb * l.y, dx, dy, None))
+}
+
+impl FeatureCover {
+    /// The region holding chart point `x`: a node and its (s, t), or a sector.
+    fn locate(&self, x: DVec2) -> Option<Region<'_>> {
+        if let Some(r) = self
+            .nodes
+            .iter()
+            .find_map(|n| n.locate(x).map(|st| Region::Node(n, st)))
+        {
+            return Some(r);
+        }
+        self.sectors
+            .iter()
+            .map(|s| (s, s.barycentric(x).min_element()))
+            .filter(|(_, m)| *m > -1e-9)
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(s, _)| Region::Sector(s))
+    }
+
+    /// Every point of a 23² grid over the chart (off-set so that no point sits on a
+    /// region's side) lies in exactly one region.
+    fn tiles_chart(&self, n: usize) -> bool {
+        let (lo, size) = if n == 4 { (0.0, 1.0) } else { (-1.0, 2.0) };
+        let steps = 23;
+        for i in 0..steps {
+            for j in 0..steps {
+                let x = DVec2::new(
+                    lo + size * (i as f64 + 0.4137) / steps as f64,
+                    lo + size * (j as f64 + 0.5291) / steps as f64,
+                );
+                if !in_chart(n, x, 1e-6) {
+                    continue;
+                }
+                let strictly = |m: f64| m > 1e-9;
+                let in_nodes = self
+                    .nodes
+                    .iter()
+                    .filter(|node| {
+                        node.locate(x).is_some_and(|st| {
+                            strictly(st.min_element()) && strictly(1.0 - st.max_element())
+                        })
+                    })
+                    .count();
+                let in_sectors = self
+                    .sectors
+                    .iter()
+                    .filter(|s| strictly(s.barycentric(x).min_element()))
+                    .count();
+                if in_nodes + in_sectors != 1 {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+/// A region of a [`FeatureCover`] holding a point.
+enum Region<'a> {
+    Node(&'a FeatureNode, DVec2),
+    Sector(&'a CreaseSector),
 }
 
 /// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
@@ -814,8 +1138,8 @@ fn features_supported(surface: &SubdivSurface) -> bool {
 }
 
 /// The feature nodes of the last face asked for, memoized per thread.
-fn feature_nodes_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<Vec<FeatureNode>>> {
-    type Memo = Option<((u64, usize), Rc<Option<Vec<FeatureNode>>>)>;
+fn feature_nodes_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<FeatureCover>> {
+    type Memo = Option<((u64, usize), Rc<Option<FeatureCover>>)>;
     thread_local! {
         static LAST: RefCell<Memo> = const { RefCell::new(None) };
     }
@@ -853,6 +1177,23 @@ fn evaluate_feature(
     subface: Option<u32>,
     uv: DVec2,
 ) -> Option<LimitSample> {
+    let (p, du, dv, normal) = feature_sample(surface, face, subface, uv)?;
+    let sample = PatchSample {
+        position: p,
+        du,
+        dv,
+    };
+    Some(sample.to_limit_sample(normal))
+}
+
+/// [`evaluate_feature`] in double precision: position, ∂u, ∂v and the exact normal where
+/// one is known.
+fn feature_sample(
+    surface: &SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    uv: DVec2,
+) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
     let nodes = feature_nodes_memo(surface, face);
     let nodes = nodes.as_ref().as_ref()?;
     let n = surface.base_level().topo.face_size(face);
@@ -862,22 +1203,84 @@ fn evaluate_feature(
         let sub = subface.unwrap_or(0).min(n as u32 - 1) as usize;
         sub_face_chart(n, sub, uv)
     };
-    let (node, local) = nodes
-        .iter()
-        .find_map(|node| node.locate(x).map(|st| (node, st)))?;
-    // d(node st)/d(face uv); at a node corner on a straight side the bilinear map is
-    // singular, and the derivatives are taken a hair inside (the position stays exact).
-    let mut node_jac = node.jacobian(local);
-    if node_jac.determinant().abs() < 1e-12 {
-        node_jac = node.jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
+    match nodes.locate(x)? {
+        Region::Node(node, local) => {
+            // d(node st)/d(face uv); at a node corner on a straight side the bilinear map
+            // is singular, and the derivatives are taken a hair inside (the position
+            // stays exact).
+            let mut node_jac = node.jacobian(local);
+            if node_jac.determinant().abs() < 1e-12 {
+                node_jac = node.jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
+            }
+            let jac = node_jac.inverse() * chart_jac;
+            let (p, pu, pv, normal) = eval_feature(&node.star, local)?;
+            let (du, dv) = to_start(pu, pv, jac);
+            Some((p, du, dv, normal))
+        }
+        Region::Sector(sector) => {
+            let (p, px, py, normal) = eval_sector(sector, x)?;
+            let (du, dv) = to_start(px, py, chart_jac);
+            Some((p, du, dv, normal))
+        }
     }
-    let jac = node_jac.inverse() * chart_jac;
-    let (p, pu, pv, normal) = eval_feature(&node.star, local)?;
-    let (du, dv) = to_start(pu, pv, jac);
-    let sample = PatchSample {
-        position: p,
-        du,
-        dv,
-    };
-    Some(sample.to_limit_sample(normal))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subdiv::{Options, Scheme};
+
+    fn surface(name: &str) -> SubdivSurface {
+        let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+        let (cage, tags) = crate::mesh::Cage::from_obj(path).unwrap();
+        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+    }
+
+    /// Next to features (nodes and crease sectors) ∂u and ∂v are the central differences
+    /// of the positions, in double precision (f32 parameters cannot resolve them: next to
+    /// a crease the parameterization bends strongly, the rows approaching it by ¾ per
+    /// level while the parameter halves).
+    #[test]
+    fn feature_derivatives_are_the_finite_differences() {
+        for name in ["grid_wavy", "fan_disk", "grid_tris", "icosahedron_open"] {
+            let s = surface(name);
+            let t = &s.base_level().topo;
+            let h = 1e-6;
+            let (mut worst, mut count) = (0.0f64, 0);
+            for face in 0..t.face_count() {
+                let n = t.face_size(face);
+                let subs: Vec<Option<u32>> = if n == 4 {
+                    vec![None]
+                } else {
+                    (0..n as u32).map(Some).collect()
+                };
+                for sub in subs {
+                    if feature_nodes(&s, face).is_none() {
+                        continue;
+                    }
+                    for a in 0..9 {
+                        for b in 0..9 {
+                            let c = DVec2::new(
+                                0.02 + 0.96 * (a as f64 + 0.37) / 9.0,
+                                0.02 + 0.96 * (b as f64 + 0.61) / 9.0,
+                            );
+                            let at = |d: DVec2| feature_sample(&s, face, sub, c + d).unwrap();
+                            let (_, du, dv, _) = at(DVec2::ZERO);
+                            let fd_u =
+                                (at(DVec2::new(h, 0.0)).0 - at(DVec2::new(-h, 0.0)).0) / (2.0 * h);
+                            let fd_v =
+                                (at(DVec2::new(0.0, h)).0 - at(DVec2::new(0.0, -h)).0) / (2.0 * h);
+                            let off = (du - fd_u).length().max((dv - fd_v).length())
+                                / du.length().max(dv.length());
+                            worst = worst.max(off);
+                            count += 1;
+                        }
+                    }
+                }
+            }
+            eprintln!("{name}: {count} derivatives, worst {worst:e} of |∂| off");
+            assert!(count > 100, "{name}");
+            assert!(worst < 1e-6, "{name}: {worst:e}");
+        }
+    }
 }
