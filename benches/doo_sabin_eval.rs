@@ -94,6 +94,13 @@ fn main() {
         "  evaluate, on the grid_quads boundary  {:5.0} ns/sample (65 samples along v = 0)",
         best.as_secs_f64() * 1e9 / 65.0
     );
+    // Next to boundary vertices of three faces (crease sectors, refined towards the point
+    // through nodes of every level): the faces touching grid_tris's boundary.
+    let s = surface("grid_tris");
+    let t = &s.base_level().topo;
+    let on_boundary = |f: usize| t.face(f).iter().any(|&v| t.is_boundary_vertex(v));
+    let (ns, n) = per_sample(&s, 17, &on_boundary);
+    println!("  evaluate, grid_tris boundary faces   {ns:5.0} ns/sample ({n} samples)");
     // Sharp features without exact evaluation: the uniform limit mesh instead.
     for name in ["cube_crease_sharp", "cube_corner", "cube_dart"] {
         let s = surface(name);
