@@ -23,8 +23,9 @@
 //! covered by the level-1 nodes of its smooth corners, whose patch corners are the limit
 //! points their faces converge to (centroid, sharp-edge midpoint or corner vertex); they
 //! are refined with the crease rules on a topology-free star until no feature is left.
-//! Where that does not cover a face (semi-sharp features, darts, one-face sectors, crease
-//! sectors of three or more faces) [`evaluate`] returns `None` and the caller falls back;
+//! At crease vertices with sectors of three or more faces, crease-sector triangles cover
+//! the rest, tiled by nodes of every level. Where that does not cover a face (semi-sharp
+//! features, darts, one-face sectors) [`evaluate`] returns `None` and the caller falls back;
 //! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
 //! feature: they refine like any face and are only left out of the output.
 
@@ -287,9 +288,10 @@ fn level_one_node(surface: &SubdivSurface, face: usize, corner: usize) -> Option
     node
 }
 
-/// True when every corner of every non-hole face has a smooth cage star, so that
-/// [`evaluate`] is exact on the whole surface (docs/tessellation.md, "Doo-Sabin
-/// parameterization").
+/// True when every non-hole face has smooth cage stars at all its corners or a feature
+/// cover (level-1 nodes and crease-sector triangles that tile it), so that [`evaluate`]
+/// is exact on the whole surface (docs/tessellation.md, "Doo-Sabin parameterization",
+/// "Doo-Sabin next to sharp features").
 pub fn exact_everywhere(surface: &SubdivSurface) -> bool {
     let level = surface.base_level();
     (0..level.topo.face_count()).all(|f| {

@@ -159,10 +159,11 @@ impl SubdivSurface {
     /// Whether `evaluate` (the `LimitSurface` impl) is exact on every non-hole face.
     /// Doo–Sabin's evaluator is exact on a face whose corners have smooth cage stars
     /// (holes do not count), and on a face next to infinitely sharp creases, boundaries
-    /// and corner vertices whose level-1 nodes tile it; true when every non-hole face is
-    /// one of these (`doo_sabin_eval::exact_everywhere`). Elsewhere (semi-sharp features,
-    /// darts, one-face sectors, crease sectors of three or more faces: docs/tessellation.md)
-    /// callers tessellate the uniform limit mesh instead.
+    /// and corner vertices whose level-1 nodes (and crease-sector triangles, at crease
+    /// vertices with sectors of three or more faces) tile it; true when every non-hole
+    /// face is one of these (`doo_sabin_eval::exact_everywhere`). Elsewhere (semi-sharp
+    /// features, darts, one-face sectors: docs/tessellation.md) callers tessellate the
+    /// uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
         self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
