@@ -555,10 +555,49 @@ fn doo_sabin_next_to_features_on_triangles_known_limit_points_lie_on_the_surface
     assert!(worst < 1e-6, "{worst:e}");
 }
 
+/// The icosahedron with an infinitely sharp loop of creases around vertex 0: every loop
+/// vertex has a sector of two faces inside the loop and one of three outside (an
+/// interior crease, both kinds of sector on one vertex).
+const SHARP_LOOP: &str = "t crease 6/1/0 11 5 1 7 10 11 inf\n";
+
+fn icosahedron_sharp_loop() -> SubdivSurface {
+    let text = std::fs::read_to_string(format!("{CAGES}/icosahedron.obj")).unwrap() + SHARP_LOOP;
+    let (cage, tags) = limn::mesh::obj::parse_obj("icosahedron_sharp_loop", &text).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+}
+
 /// Cages whose crease vertices have sectors of three or more faces: their crease points
 /// are covered by crease-sector triangles, tiled by nodes of every level
 /// (docs/tessellation.md, "Doo-Sabin next to sharp features").
-const DOO_SABIN_SECTOR_CAGES: [&str; 2] = ["grid_tris", "icosahedron_open"];
+fn sector_cages() -> Vec<(&'static str, SubdivSurface)> {
+    vec![
+        ("grid_tris", surface("grid_tris", Scheme::DooSabin)),
+        (
+            "icosahedron_open",
+            surface("icosahedron_open", Scheme::DooSabin),
+        ),
+        ("icosahedron_sharp_loop", icosahedron_sharp_loop()),
+    ]
+}
+
+/// The number of faces of the sector of `v` (between its sharp edges) that holds its
+/// smooth edge `e`, if `v` has sharp edges.
+fn sector_size(base: &limn::subdiv::level::Level, v: u32, e: u32) -> Option<usize> {
+    let t = &base.topo;
+    let edges = t.vertex_edges(v);
+    let k = edges.len();
+    let sharp = |i: usize| base.edge_sharpness[edges[i] as usize] > 0.0;
+    let j = edges.iter().position(|&x| x == e)?;
+    if t.is_boundary_vertex(v) {
+        // Edges 0 and k − 1 are the boundary; face i lies between edges i and i + 1.
+        let after = (j + 1..k).find(|&i| sharp(i))?;
+        let before = (0..j).rev().find(|&i| sharp(i))?;
+        return Some(after - before);
+    }
+    let after = (1..k).find(|&d| sharp((j + d) % k))?;
+    let before = (1..k).find(|&d| sharp((j + k - d) % k))?;
+    Some(after + before)
+}
 
 /// The limit points a level-`level` refinement knows exactly next to features: centroids
 /// of non-hole faces without sharp edges or corner vertices (invariant; with the normal
@@ -667,8 +706,7 @@ impl<'a> Projector<'a> {
 /// is that of the face's cos/sin masks (1e-6 rad).
 #[test]
 fn doo_sabin_crease_sectors_known_limit_points_lie_on_the_surface() {
-    for name in DOO_SABIN_SECTOR_CAGES {
-        let s = surface(name, Scheme::DooSabin);
+    for (name, s) in sector_cages() {
         assert!(s.has_exact_evaluation(), "{name}");
         let diag = diagonal(&s.uniform_limit_mesh(2).positions);
         let projector = Projector::new(&s);
@@ -707,17 +745,16 @@ fn doo_sabin_crease_sectors_known_limit_points_lie_on_the_surface() {
 /// centroids of the E-faces between the sector faces.
 #[test]
 fn doo_sabin_crease_sectors_edge_quarters_are_known_limit_points() {
-    for name in DOO_SABIN_SECTOR_CAGES {
-        let s = surface(name, Scheme::DooSabin);
+    for (name, s) in sector_cages() {
         let base = s.base_level();
         let t = &base.topo;
         let (known2, _) = known_limit_points(&s, 2);
         let (known3, _) = known_limit_points(&s, 3);
         let diag = diagonal(&s.uniform_limit_mesh(2).positions);
-        // A boundary vertex of two faces puts its chord in the E-face of the edge between
-        // them, whose anchor is the vertex: one level-1 node spans that edge, so its
-        // quarters are level-3 points.
-        let two_face_sector = |v: u32| t.is_boundary_vertex(v) && t.vertex_ring(v).len() == 2;
+        // A crease vertex's sector of two faces puts its chord in the E-face of the edge
+        // between them, whose anchor is the vertex: one level-1 node spans that edge, so
+        // its quarters are level-3 points.
+        let spans = |v: u32, e: u32| sector_size(base, v, e) == Some(2);
         let (mut worst, mut checked) = (0.0f64, 0);
         for face in (0..s.face_count()).filter(|&f| !s.is_hole(f)) {
             let verts = s.face_vertices(face);
@@ -728,8 +765,8 @@ fn doo_sabin_crease_sectors_edge_quarters_are_known_limit_points() {
                     continue;
                 }
                 let edge = t.find_edge(a, b).unwrap();
-                let spanned =
-                    !t.is_boundary_edge(edge) && (two_face_sector(a) || two_face_sector(b));
+                let sharp = base.edge_sharpness[edge as usize] > 0.0;
+                let spanned = !sharp && (spans(a, edge) || spans(b, edge));
                 let known = if spanned { &known3 } else { &known2 };
                 for k in 0..=4 {
                     let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 4.0);
@@ -750,14 +787,15 @@ fn doo_sabin_crease_sectors_edge_quarters_are_known_limit_points() {
 }
 
 /// Next to crease vertices of three or more faces: the two faces of every interior cage
-/// edge evaluate the same points along it with one tangent plane; where the smooth
+/// edge evaluate the same points along it, with one tangent plane unless the edge is a
+/// crease; where the smooth
 /// evaluation applies (sub-faces at corners whose cage star has no feature) the one for
 /// features gives its surface (derivatives: `doo_sabin_eval`'s unit tests).
 #[test]
 fn doo_sabin_crease_sectors_are_consistent() {
-    for name in DOO_SABIN_SECTOR_CAGES {
-        let s = surface(name, Scheme::DooSabin);
-        let t = &s.base_level().topo;
+    for (name, s) in sector_cages() {
+        let base = s.base_level();
+        let t = &base.topo;
         let diag = diagonal(&s.uniform_limit_mesh(1).positions);
         let (mut worst, mut worst_angle, mut edge_points) = (0.0f64, 0.0f64, 0);
         for e in 0..t.edge_count() as u32 {
@@ -774,7 +812,10 @@ fn doo_sabin_crease_sectors_are_consistent() {
                 let a = s.evaluate(f, sf, uf);
                 let b = s.evaluate(g, sg, ug);
                 worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
-                worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
+                // One tangent plane across smooth edges (a crease has two).
+                if base.edge_sharpness[e as usize] == 0.0 {
+                    worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
+                }
                 edge_points += 1;
             }
         }
@@ -826,6 +867,49 @@ fn doo_sabin_crease_sectors_are_consistent() {
             "{name}: {worst_smooth_angle:e} rad"
         );
     }
+}
+
+/// On the icosahedron's sharp loop (an interior crease) the evaluated crease, seen from
+/// both faces of every loop edge, lies on the closed quadratic B-spline of the loop
+/// polygon; the adaptive tessellation is watertight.
+#[test]
+fn doo_sabin_interior_crease_loop_is_the_closed_quadratic_bspline() {
+    let s = icosahedron_sharp_loop();
+    assert!(s.has_exact_evaluation());
+    let p0 = s.base_positions();
+    let mut curve: Vec<DVec3> = [11, 5, 1, 7, 10, 11].iter().map(|&v| p0[v]).collect();
+    for _ in 0..12 {
+        curve = closed_chaikin(&curve);
+    }
+    let t = &s.base_level().topo;
+    let diag = diagonal(&s.cage().positions);
+    let (mut worst, mut samples) = (0.0f64, 0);
+    for face in 0..s.face_count() {
+        let verts = s.face_vertices(face);
+        for e in 0..3 {
+            let edge = t.find_edge(verts[e], verts[(e + 1) % 3]).unwrap();
+            if s.base_level().edge_sharpness[edge as usize] == 0.0 {
+                continue;
+            }
+            for k in 0..=16 {
+                let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 16.0);
+                let p = s.evaluate(face, sub, uv).position.as_dvec3();
+                let d = curve
+                    .windows(2)
+                    .map(|w| segment_distance(p, w[0], w[1]))
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(d / diag);
+                samples += 1;
+            }
+        }
+    }
+    eprintln!(
+        "icosahedron_sharp_loop: {samples} crease points, worst {worst:e} of the diagonal off \
+         the B-spline"
+    );
+    assert_eq!(samples, 10 * 17);
+    assert!(worst < 1e-6, "{worst:e}");
+    assert_watertight("icosahedron_sharp_loop", &s);
 }
 
 /// One step of Doo–Sabin's boundary rule on an open boundary chain between two corner
@@ -1127,6 +1211,17 @@ fn render_cage(
     eye: [f32; 3],
     level: Option<u32>,
 ) -> limn::image::RgbImage {
+    render_cage_with(cage, scheme, eye, level, "")
+}
+
+/// [`render_cage`] with `extra` lines (such as scene creases) in the object's table.
+fn render_cage_with(
+    cage: &str,
+    scheme: &str,
+    eye: [f32; 3],
+    level: Option<u32>,
+    extra: &str,
+) -> limn::image::RgbImage {
     use limn::render::sampler::SamplerKind;
     use limn::render::{render, IntegratorSettings, RenderSettings, World};
     use limn::scene::format::{EyelightNormal, IntegratorKind};
@@ -1148,6 +1243,7 @@ type = "subdiv"
 file = "cages/{cage}.obj"
 scheme = "{scheme}"
 tessellation = {tess}
+{extra}
 "#,
         eye[0], eye[1], eye[2]
     );
@@ -1197,6 +1293,20 @@ fn adaptive_doo_sabin_triangle_grid_renders_like_the_uniform_limit_mesh() {
     let reference = render_cage("grid_tris", "doo-sabin", eye, Some(6));
     let adaptive = render_cage("grid_tris", "doo-sabin", eye, None);
     let coarse = render_cage("grid_tris", "doo-sabin", eye, Some(1));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// The Doo-Sabin icosahedron with an infinitely sharp loop (an interior crease with
+/// sectors of two and three faces) renders from the adaptive tessellation like its uniform
+/// level-6 limit mesh; a level-1 mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_sharp_loop_renders_like_the_uniform_limit_mesh() {
+    // The scene's crease is `SHARP_LOOP`'s: the surface is exact, so rendered adaptively.
+    assert!(icosahedron_sharp_loop().has_exact_evaluation());
+    let creases = "creases = [{ vertices = [11, 5, 1, 7, 10, 11], sharpness = inf }]";
+    let eye = [0.6, -5.5, 1.4];
+    let render = |level| render_cage_with("icosahedron", "doo-sabin", eye, level, creases);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
 

@@ -1244,8 +1244,20 @@ mod tests {
     /// level while the parameter halves).
     #[test]
     fn feature_derivatives_are_the_finite_differences() {
-        for name in ["grid_wavy", "fan_disk", "grid_tris", "icosahedron_open"] {
-            let s = surface(name);
+        // The icosahedron with an infinitely sharp loop: an interior crease whose
+        // vertices have sectors of two and of three faces.
+        let path = format!(
+            "{}/scenes/cages/icosahedron.obj",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(path).unwrap() + "t crease 6/1/0 11 5 1 7 10 11 inf\n";
+        let (cage, tags) = crate::mesh::obj::parse_obj("icosahedron_sharp_loop", &text).unwrap();
+        let sharp_loop = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        let surfaces = ["grid_wavy", "fan_disk", "grid_tris", "icosahedron_open"]
+            .map(|name| (name, surface(name)))
+            .into_iter()
+            .chain([("icosahedron_sharp_loop", sharp_loop)]);
+        for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
             let (mut worst, mut count) = (0.0f64, 0);
