@@ -592,6 +592,12 @@ impl FeatureNode {
     /// the quadrilateral Newton's method may stop anywhere, so the result must map back
     /// to `x`.
     fn locate(&self, x: DVec2) -> Option<DVec2> {
+        // Outside the bounding box: no Newton iterations.
+        let lo = self.q.iter().fold(DVec2::INFINITY, |a, c| a.min(*c)) - 1e-9;
+        let hi = self.q.iter().fold(DVec2::NEG_INFINITY, |a, c| a.max(*c)) + 1e-9;
+        if x.cmplt(lo).any() || x.cmpgt(hi).any() {
+            return None;
+        }
         let mut st = DVec2::splat(0.5);
         for _ in 0..32 {
             let j = self.jacobian(st);
