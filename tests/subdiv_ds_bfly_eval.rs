@@ -144,6 +144,52 @@ fn assert_watertight(name: &str, s: &SubdivSurface) {
     }
 }
 
+/// [`assert_watertight`] for a cage that may be open: the only open edges of the
+/// tessellation have both ends on the evaluated boundary (each cage boundary edge sampled
+/// at 256 points; within 1e-4 of the diagonal of that polyline).
+fn assert_watertight_open(name: &str, s: &SubdivSurface) {
+    let t = &s.base_level().topo;
+    let mut boundary = Vec::new();
+    for face in 0..s.face_count() {
+        let verts = s.face_vertices(face);
+        let n = verts.len();
+        for e in 0..n {
+            let edge = t.find_edge(verts[e], verts[(e + 1) % n]).unwrap();
+            if !t.is_boundary_edge(edge) {
+                continue;
+            }
+            let polyline: Vec<Vec3> = (0..=256)
+                .map(|k| {
+                    let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 256.0);
+                    s.evaluate(face, sub, uv).position
+                })
+                .collect();
+            boundary.push(polyline);
+        }
+    }
+    let tol = 1e-4 * diagonal(&s.cage().positions) as f32;
+    let on_boundary = |p: Vec3| {
+        boundary.iter().flat_map(|c| c.windows(2)).any(|w| {
+            let ab = w[1] - w[0];
+            let t = ((p - w[0]).dot(ab) / ab.length_squared().max(1e-30)).clamp(0.0, 1.0);
+            p.distance(w[0] + t * ab) < tol
+        })
+    };
+    for dicing_rate in [2.0, 6.0] {
+        let mut opts = TessOptions::screen_space(camera());
+        opts.dicing_rate = dicing_rate;
+        opts.max_level = 5;
+        let tess = tessellate(s, &opts).unwrap();
+        let report = check::watertight(&tess.mesh, &|a, b| on_boundary(a) && on_boundary(b));
+        assert!(
+            report.is_watertight(),
+            "{name} dicing {dicing_rate}: {report:?}"
+        );
+        assert_eq!(report.degenerate_triangles, 0, "{name}");
+        assert!(tess.mesh.positions.iter().all(|p| p.is_finite()), "{name}");
+    }
+}
+
 #[test]
 fn butterfly_tessellation_is_watertight() {
     for name in ["icosahedron", "icosahedron_creases", "tetrahedron"] {
@@ -566,6 +612,41 @@ fn icosahedron_sharp_loop() -> SubdivSurface {
     SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
 }
 
+/// A wavy L-shaped grid of quads: its inner corner is a boundary vertex of three faces (a
+/// crease sector in quads; the nodes next to it are convex quadrilaterals, not
+/// rectangles).
+const GRID_L: &str = "\
+# L-shaped wavy quad grid: the inner corner is a boundary vertex of three faces
+v -1.500000000 -1.500000000 -0.054739833
+v -0.500000000 -1.500000000 -0.013545780
+v 0.500000000 -1.500000000 0.047492872
+v 1.500000000 -1.500000000 0.038954355
+v -1.500000000 -0.500000000 -0.225063098
+v -0.500000000 -0.500000000 -0.055693545
+v 0.500000000 -0.500000000 0.195267182
+v 1.500000000 -0.500000000 0.160161030
+v -1.500000000 0.500000000 -0.225063098
+v -0.500000000 0.500000000 -0.055693545
+v 0.500000000 0.500000000 0.195267182
+v 1.500000000 0.500000000 0.160161030
+v -1.500000000 1.500000000 -0.054739833
+v -0.500000000 1.500000000 -0.013545780
+v 0.500000000 1.500000000 0.047492872
+f 1 2 6 5
+f 2 3 7 6
+f 3 4 8 7
+f 5 6 10 9
+f 6 7 11 10
+f 7 8 12 11
+f 9 10 14 13
+f 10 11 15 14
+";
+
+fn grid_l() -> SubdivSurface {
+    let (cage, tags) = limn::mesh::obj::parse_obj("grid_l", GRID_L).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+}
+
 /// Cages whose crease vertices have sectors of three or more faces: their crease points
 /// are covered by crease-sector triangles, tiled by nodes of every level
 /// (docs/tessellation.md, "Doo-Sabin next to sharp features").
@@ -577,6 +658,7 @@ fn sector_cages() -> Vec<(&'static str, SubdivSurface)> {
             surface("icosahedron_open", Scheme::DooSabin),
         ),
         ("icosahedron_sharp_loop", icosahedron_sharp_loop()),
+        ("grid_l", grid_l()),
     ]
 }
 
@@ -790,7 +872,8 @@ fn doo_sabin_crease_sectors_edge_quarters_are_known_limit_points() {
 /// edge evaluate the same points along it, with one tangent plane unless the edge is a
 /// crease; where the smooth
 /// evaluation applies (sub-faces at corners whose cage star has no feature) the one for
-/// features gives its surface (derivatives: `doo_sabin_eval`'s unit tests).
+/// features gives its surface (derivatives: `doo_sabin_eval`'s unit tests); the adaptive
+/// tessellation is watertight.
 #[test]
 fn doo_sabin_crease_sectors_are_consistent() {
     for (name, s) in sector_cages() {
@@ -866,6 +949,7 @@ fn doo_sabin_crease_sectors_are_consistent() {
             worst_smooth_angle < 1e-6,
             "{name}: {worst_smooth_angle:e} rad"
         );
+        assert_watertight_open(name, &s);
     }
 }
 
@@ -945,14 +1029,17 @@ fn clamped_chaikin(chain: &[DVec3]) -> Vec<DVec3> {
 /// along every boundary edge lie on it (the chain refined 12 times).
 #[test]
 fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon() {
-    for name in [
+    let cages = [
         "grid_quads",
         "grid_wavy",
         "fan_disk",
         "grid_tris",
         "icosahedron_open",
-    ] {
-        let s = surface(name, Scheme::DooSabin);
+    ]
+    .map(|name| (name, surface(name, Scheme::DooSabin)))
+    .into_iter()
+    .chain([("grid_l", grid_l())]);
+    for (name, s) in cages {
         let base = s.base_level();
         let t = &base.topo;
         let p0 = s.base_positions();

@@ -799,17 +799,9 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
             return None;
         }
         let q = [params[0], params[1], params[2], params[3]];
-        // Quads: an axis-aligned rectangle; other faces: a convex quadrilateral.
-        let (axis_s, axis_t) = (q[1] - q[0], q[3] - q[0]);
-        let valid = if n_face == 4 {
-            (q[0] + q[2] - q[1] - q[3]).length() < 1e-12
-                && axis_s.x * axis_s.y == 0.0
-                && axis_t.x * axis_t.y == 0.0
-                && axis_s.perp_dot(axis_t).abs() > 1e-12
-        } else {
-            is_convex_quad(&q)
-        };
-        if !valid {
+        // An axis-aligned rectangle of a quad (next to a sharp edge or a boundary corner)
+        // or a convex quadrilateral (a node of a polygon; next to a crease sector).
+        if !(is_rectangle(&q) || is_convex_quad(&q)) {
             return None;
         }
         let shoelace: f64 = (0..4).map(|k| q[k].perp_dot(q[(k + 1) % 4])).sum::<f64>() * 0.5;
@@ -830,7 +822,10 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
             if lo.min_element() < -1e-12 || hi.max_element() > 1.0 + 1e-12 {
                 return None;
             }
-            for b in &cover.nodes[i + 1..] {
+            for b in cover.nodes[i + 1..]
+                .iter()
+                .filter(|b| is_rectangle(&a.q) && is_rectangle(&b.q))
+            {
                 let (lo2, hi2) = bounds(b);
                 let overlap = (hi.min(hi2) - lo.max(lo2)).max(DVec2::ZERO);
                 if overlap.x * overlap.y > 1e-12 {
@@ -848,6 +843,15 @@ fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         return None;
     }
     Some(cover)
+}
+
+/// An axis-aligned rectangle of positive area, corners in order.
+fn is_rectangle(q: &[DVec2; 4]) -> bool {
+    let (axis_s, axis_t) = (q[1] - q[0], q[3] - q[0]);
+    (q[0] + q[2] - q[1] - q[3]).length() < 1e-12
+        && axis_s.x * axis_s.y == 0.0
+        && axis_t.x * axis_t.y == 0.0
+        && axis_s.perp_dot(axis_t).abs() > 1e-12
 }
 
 /// Convex, counter-clockwise or clockwise; a corner may sit on a straight side (a
