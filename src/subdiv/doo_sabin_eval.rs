@@ -297,7 +297,7 @@ pub fn exact_everywhere(surface: &SubdivSurface) -> bool {
     (0..level.topo.face_count()).all(|f| {
         level.hole[f]
             || (0..level.topo.face_size(f)).all(|i| smooth_cage_star(surface, f, i).is_some())
-            || feature_nodes(surface, f).is_some()
+            || feature_cover(surface, f).is_some()
     })
 }
 
@@ -653,7 +653,7 @@ struct FeatureCover {
 /// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
 /// the face (see docs/tessellation.md); `None` where they do not (semi-sharp features,
 /// darts, one-face sectors).
-fn feature_nodes(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
+fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     let base = surface.base_level();
     let t0 = &base.topo;
     if !features_supported(surface) {
@@ -1149,8 +1149,8 @@ fn features_supported(surface: &SubdivSurface) -> bool {
         && base.rule.iter().all(|&r| r != Rule::Dart)
 }
 
-/// The feature nodes of the last face asked for, memoized per thread.
-fn feature_nodes_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<FeatureCover>> {
+/// The feature cover of the last face asked for, memoized per thread.
+fn feature_cover_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<FeatureCover>> {
     type Memo = Option<((u64, usize), Rc<Option<FeatureCover>>)>;
     thread_local! {
         static LAST: RefCell<Memo> = const { RefCell::new(None) };
@@ -1164,7 +1164,7 @@ fn feature_nodes_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<Feature
     }) {
         return n;
     }
-    let nodes = Rc::new(feature_nodes(surface, face));
+    let nodes = Rc::new(feature_cover(surface, face));
     LAST.with(|l| *l.borrow_mut() = Some((key, nodes.clone())));
     nodes
 }
@@ -1206,7 +1206,7 @@ fn feature_sample(
     subface: Option<u32>,
     uv: DVec2,
 ) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
-    let nodes = feature_nodes_memo(surface, face);
+    let nodes = feature_cover_memo(surface, face);
     let nodes = nodes.as_ref().as_ref()?;
     let n = surface.base_level().topo.face_size(face);
     let (x, chart_jac) = if n == 4 {
@@ -1279,7 +1279,7 @@ mod tests {
                     (0..n as u32).map(Some).collect()
                 };
                 for sub in subs {
-                    if feature_nodes(&s, face).is_none() {
+                    if feature_cover(&s, face).is_none() {
                         continue;
                     }
                     for a in 0..9 {
