@@ -144,6 +144,52 @@ fn assert_watertight(name: &str, s: &SubdivSurface) {
     }
 }
 
+/// [`assert_watertight`] for a cage that may be open: the only open edges of the
+/// tessellation have both ends on the evaluated boundary (each cage boundary edge sampled
+/// at 256 points; within 1e-4 of the diagonal of that polyline).
+fn assert_watertight_open(name: &str, s: &SubdivSurface) {
+    let t = &s.base_level().topo;
+    let mut boundary = Vec::new();
+    for face in 0..s.face_count() {
+        let verts = s.face_vertices(face);
+        let n = verts.len();
+        for e in 0..n {
+            let edge = t.find_edge(verts[e], verts[(e + 1) % n]).unwrap();
+            if !t.is_boundary_edge(edge) {
+                continue;
+            }
+            let polyline: Vec<Vec3> = (0..=256)
+                .map(|k| {
+                    let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 256.0);
+                    s.evaluate(face, sub, uv).position
+                })
+                .collect();
+            boundary.push(polyline);
+        }
+    }
+    let tol = 1e-4 * diagonal(&s.cage().positions) as f32;
+    let on_boundary = |p: Vec3| {
+        boundary.iter().flat_map(|c| c.windows(2)).any(|w| {
+            let ab = w[1] - w[0];
+            let t = ((p - w[0]).dot(ab) / ab.length_squared().max(1e-30)).clamp(0.0, 1.0);
+            p.distance(w[0] + t * ab) < tol
+        })
+    };
+    for dicing_rate in [2.0, 6.0] {
+        let mut opts = TessOptions::screen_space(camera());
+        opts.dicing_rate = dicing_rate;
+        opts.max_level = 5;
+        let tess = tessellate(s, &opts).unwrap();
+        let report = check::watertight(&tess.mesh, &|a, b| on_boundary(a) && on_boundary(b));
+        assert!(
+            report.is_watertight(),
+            "{name} dicing {dicing_rate}: {report:?}"
+        );
+        assert_eq!(report.degenerate_triangles, 0, "{name}");
+        assert!(tess.mesh.positions.iter().all(|p| p.is_finite()), "{name}");
+    }
+}
+
 #[test]
 fn butterfly_tessellation_is_watertight() {
     for name in ["icosahedron", "icosahedron_creases", "tetrahedron"] {
@@ -555,6 +601,401 @@ fn doo_sabin_next_to_features_on_triangles_known_limit_points_lie_on_the_surface
     assert!(worst < 1e-6, "{worst:e}");
 }
 
+/// The icosahedron with an infinitely sharp loop of creases around vertex 0: every loop
+/// vertex has a sector of two faces inside the loop and one of three outside (an
+/// interior crease, both kinds of sector on one vertex).
+const SHARP_LOOP: &str = "t crease 6/1/0 11 5 1 7 10 11 inf\n";
+
+fn icosahedron_sharp_loop() -> SubdivSurface {
+    let text = std::fs::read_to_string(format!("{CAGES}/icosahedron.obj")).unwrap() + SHARP_LOOP;
+    let (cage, tags) = limn::mesh::obj::parse_obj("icosahedron_sharp_loop", &text).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+}
+
+/// A wavy L-shaped grid of quads: its inner corner is a boundary vertex of three faces (a
+/// crease sector in quads; the nodes next to it are convex quadrilaterals, not
+/// rectangles).
+const GRID_L: &str = "\
+# L-shaped wavy quad grid: the inner corner is a boundary vertex of three faces
+v -1.500000000 -1.500000000 -0.054739833
+v -0.500000000 -1.500000000 -0.013545780
+v 0.500000000 -1.500000000 0.047492872
+v 1.500000000 -1.500000000 0.038954355
+v -1.500000000 -0.500000000 -0.225063098
+v -0.500000000 -0.500000000 -0.055693545
+v 0.500000000 -0.500000000 0.195267182
+v 1.500000000 -0.500000000 0.160161030
+v -1.500000000 0.500000000 -0.225063098
+v -0.500000000 0.500000000 -0.055693545
+v 0.500000000 0.500000000 0.195267182
+v 1.500000000 0.500000000 0.160161030
+v -1.500000000 1.500000000 -0.054739833
+v -0.500000000 1.500000000 -0.013545780
+v 0.500000000 1.500000000 0.047492872
+f 1 2 6 5
+f 2 3 7 6
+f 3 4 8 7
+f 5 6 10 9
+f 6 7 11 10
+f 7 8 12 11
+f 9 10 14 13
+f 10 11 15 14
+";
+
+fn grid_l() -> SubdivSurface {
+    let (cage, tags) = limn::mesh::obj::parse_obj("grid_l", GRID_L).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+}
+
+/// Cages whose crease vertices have sectors of three or more faces: their crease points
+/// are covered by crease-sector triangles, tiled by nodes of every level
+/// (docs/tessellation.md, "Doo-Sabin next to sharp features").
+fn sector_cages() -> Vec<(&'static str, SubdivSurface)> {
+    vec![
+        ("grid_tris", surface("grid_tris", Scheme::DooSabin)),
+        (
+            "icosahedron_open",
+            surface("icosahedron_open", Scheme::DooSabin),
+        ),
+        ("icosahedron_sharp_loop", icosahedron_sharp_loop()),
+        ("grid_l", grid_l()),
+    ]
+}
+
+/// The number of faces of the sector of `v` (between its sharp edges) that holds its
+/// smooth edge `e`, if `v` has sharp edges.
+fn sector_size(base: &limn::subdiv::level::Level, v: u32, e: u32) -> Option<usize> {
+    let t = &base.topo;
+    let edges = t.vertex_edges(v);
+    let k = edges.len();
+    let sharp = |i: usize| base.edge_sharpness[edges[i] as usize] > 0.0;
+    let j = edges.iter().position(|&x| x == e)?;
+    if t.is_boundary_vertex(v) {
+        // Edges 0 and k − 1 are the boundary; face i lies between edges i and i + 1.
+        let after = (j + 1..k).find(|&i| sharp(i))?;
+        let before = (0..j).rev().find(|&i| sharp(i))?;
+        return Some(after - before);
+    }
+    let after = (1..k).find(|&d| sharp((j + d) % k))?;
+    let before = (1..k).find(|&d| sharp((j + k - d) % k))?;
+    Some(after + before)
+}
+
+/// The limit points a level-`level` refinement knows exactly next to features: centroids
+/// of non-hole faces without sharp edges or corner vertices (invariant; with the normal
+/// of the face's cos/sin masks), midpoints of sharp edges whose ends are not corner
+/// vertices (Chaikin keeps them), corner vertices.
+fn known_limit_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
+    let (refined, positions) = s.refine(level);
+    let t = &refined.topo;
+    let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+    let mut points = Vec::new();
+    let mut centroids = Vec::new();
+    for f in (0..t.face_count()).filter(|&f| !refined.hole[f]) {
+        let face = t.face(f);
+        let sharp = t
+            .face_edges(f)
+            .any(|e| refined.edge_sharpness[e as usize] > 0.0);
+        if !sharp && !face.iter().any(|&v| corner(v)) {
+            let pts: Vec<DVec3> = face.iter().map(|&v| positions[v as usize]).collect();
+            centroids.push(limn::subdiv::doo_sabin::face_limit(&pts));
+        }
+    }
+    for e in 0..t.edge_count() as u32 {
+        let live = t.edge_faces(e).any(|f| !refined.hole[f as usize]);
+        let [a, b] = t.edge_vertices(e);
+        if refined.edge_sharpness[e as usize] > 0.0 && live && !corner(a) && !corner(b) {
+            points.push((positions[a as usize] + positions[b as usize]) * 0.5);
+        }
+    }
+    for v in 0..t.vertex_count() as u32 {
+        if corner(v) && refined.has_limit(v) {
+            points.push(positions[v as usize]);
+        }
+    }
+    points.extend(centroids.iter().map(|c| c.0));
+    (points, centroids)
+}
+
+/// Projection onto the evaluated surface: from the nearest samples of a 16² grid of each
+/// patch, Gauss-Newton steps on the parameter (clamped to the patch).
+struct Projector<'a> {
+    s: &'a SubdivSurface,
+    samples: Vec<(usize, Option<u32>, glam::DVec2, DVec3)>,
+}
+
+impl<'a> Projector<'a> {
+    fn new(s: &'a SubdivSurface) -> Self {
+        let mut samples = Vec::new();
+        for face in (0..s.face_count()).filter(|&f| !s.is_hole(f)) {
+            let patches: Vec<Option<u32>> = match s.domain(face) {
+                Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+                _ => vec![None],
+            };
+            for sub in patches {
+                for a in 0..=16 {
+                    for b in 0..=16 {
+                        let uv = glam::DVec2::new(a as f64 / 16.0, b as f64 / 16.0);
+                        let e = s.evaluate(face, sub, [uv.x as f32, uv.y as f32]);
+                        samples.push((face, sub, uv, e.position.as_dvec3()));
+                    }
+                }
+            }
+        }
+        Projector { s, samples }
+    }
+
+    /// The nearest evaluated point to `p`: (distance, face, sub-face, uv).
+    fn project(&self, p: DVec3) -> (f64, usize, Option<u32>, [f32; 2]) {
+        let mut starts: Vec<(f64, usize)> = self
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(i, q)| (q.3.distance_squared(p), i))
+            .collect();
+        let nearest = 6.min(starts.len() - 1);
+        starts.select_nth_unstable_by(nearest, |a, b| a.0.total_cmp(&b.0));
+        let mut best = (f64::INFINITY, 0, None, [0.0f32; 2]);
+        for &(_, i) in &starts[..nearest] {
+            let (face, sub, start, _) = self.samples[i];
+            let mut uv = start;
+            for _ in 0..12 {
+                let uvf = [uv.x as f32, uv.y as f32];
+                let e = self.s.evaluate(face, sub, uvf);
+                let r = e.position.as_dvec3() - p;
+                if r.length() < best.0 {
+                    best = (r.length(), face, sub, uvf);
+                }
+                let (du, dv) = (e.du.as_dvec3(), e.dv.as_dvec3());
+                let jtj = glam::DMat2::from_cols(
+                    glam::DVec2::new(du.dot(du), du.dot(dv)),
+                    glam::DVec2::new(du.dot(dv), dv.dot(dv)),
+                );
+                if jtj.determinant().abs() < 1e-30 {
+                    break;
+                }
+                let step = jtj.inverse() * glam::DVec2::new(du.dot(r), dv.dot(r));
+                uv = (uv - step).clamp(glam::DVec2::ZERO, glam::DVec2::ONE);
+            }
+        }
+        best
+    }
+}
+
+/// Next to crease vertices of three or more faces, the limit points the level-2 and
+/// level-3 refinements know exactly lie on the evaluated surface (each within 1e-6 of
+/// the diagonal of its projection onto it), and at face centroids the evaluated normal
+/// is that of the face's cos/sin masks (1e-6 rad).
+#[test]
+fn doo_sabin_crease_sectors_known_limit_points_lie_on_the_surface() {
+    for (name, s) in sector_cages() {
+        assert!(s.has_exact_evaluation(), "{name}");
+        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+        let projector = Projector::new(&s);
+        for level in [2, 3] {
+            let (known, centroids) = known_limit_points(&s, level);
+            let mut worst = 0.0f64;
+            for p in &known {
+                worst = worst.max(projector.project(*p).0 / diag);
+            }
+            let mut worst_angle = 0.0f64;
+            for (c, n) in &centroids {
+                let (_, face, sub, uv) = projector.project(*c);
+                let e = s.evaluate(face, sub, uv);
+                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), *n));
+            }
+            eprintln!(
+                "{name} level {level}: {} known limit points, worst {worst:e} of the diagonal \
+                 off the surface; normals at {} centroids {worst_angle:e} rad",
+                known.len(),
+                centroids.len()
+            );
+            assert!(known.len() > 40, "{name}");
+            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
+            assert!(
+                worst_angle < 1e-6,
+                "{name} level {level}: {worst_angle:e} rad"
+            );
+        }
+    }
+}
+
+/// The parameterization next to crease vertices of three or more faces: the points at
+/// quarters of every cage edge whose ends are no corner vertices (as seen from each of
+/// its faces) are limit points the level-2 refinement knows exactly — on a crease the
+/// midpoints of the level-2 crease edges (the limit B-spline's knots), inside the
+/// centroids of the E-faces between the sector faces.
+#[test]
+fn doo_sabin_crease_sectors_edge_quarters_are_known_limit_points() {
+    for (name, s) in sector_cages() {
+        let base = s.base_level();
+        let t = &base.topo;
+        let (known2, _) = known_limit_points(&s, 2);
+        let (known3, _) = known_limit_points(&s, 3);
+        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+        // A crease vertex's sector of two faces puts its chord in the E-face of the edge
+        // between them, whose anchor is the vertex: one level-1 node spans that edge, so
+        // its quarters are level-3 points.
+        let spans = |v: u32, e: u32| sector_size(base, v, e) == Some(2);
+        let (mut worst, mut checked) = (0.0f64, 0);
+        for face in (0..s.face_count()).filter(|&f| !s.is_hole(f)) {
+            let verts = s.face_vertices(face);
+            let n = verts.len();
+            for e in 0..n {
+                let (a, b) = (verts[e], verts[(e + 1) % n]);
+                if base.rule[a as usize] == Rule::Corner || base.rule[b as usize] == Rule::Corner {
+                    continue;
+                }
+                let edge = t.find_edge(a, b).unwrap();
+                let sharp = base.edge_sharpness[edge as usize] > 0.0;
+                let spanned = !sharp && (spans(a, edge) || spans(b, edge));
+                let known = if spanned { &known3 } else { &known2 };
+                for k in 0..=4 {
+                    let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 4.0);
+                    let p = s.evaluate(face, sub, uv).position.as_dvec3();
+                    let d = known
+                        .iter()
+                        .map(|q| q.distance(p))
+                        .fold(f64::INFINITY, f64::min);
+                    worst = worst.max(d / diag);
+                    checked += 1;
+                }
+            }
+        }
+        eprintln!("{name}: {checked} edge quarter points, worst {worst:e} of the diagonal");
+        assert!(checked > 100, "{name}");
+        assert!(worst < 1e-6, "{name}: {worst:e}");
+    }
+}
+
+/// Next to crease vertices of three or more faces: the two faces of every interior cage
+/// edge evaluate the same points along it, with one tangent plane unless the edge is a
+/// crease; where the smooth
+/// evaluation applies (sub-faces at corners whose cage star has no feature) the one for
+/// features gives its surface (derivatives: `doo_sabin_eval`'s unit tests); the adaptive
+/// tessellation is watertight.
+#[test]
+fn doo_sabin_crease_sectors_are_consistent() {
+    for (name, s) in sector_cages() {
+        let base = s.base_level();
+        let t = &base.topo;
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let (mut worst, mut worst_angle, mut edge_points) = (0.0f64, 0.0f64, 0);
+        for e in 0..t.edge_count() as u32 {
+            let [h, h2] = t.edge_half_edges(e);
+            if h2 == limn::mesh::INVALID {
+                continue;
+            }
+            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+            let (i, j) = (t.corner(h), t.corner(h2));
+            for k in 0..=16 {
+                let tf = k as f32 / 16.0;
+                let (sf, uf) = edge_param(s.domain(f), i, tf);
+                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+                let a = s.evaluate(f, sf, uf);
+                let b = s.evaluate(g, sg, ug);
+                worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
+                // One tangent plane across smooth edges (a crease has two).
+                if base.edge_sharpness[e as usize] == 0.0 {
+                    worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
+                }
+                edge_points += 1;
+            }
+        }
+        eprintln!(
+            "{name}: {edge_points} interior edge points, faces {worst:e} of the diagonal and \
+             {worst_angle:e} rad apart"
+        );
+        assert!(edge_points > 100, "{name}");
+        assert!(worst < 1e-6, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+
+        let (mut worst_smooth, mut worst_smooth_angle, mut compared) = (0.0f64, 0.0f64, 0);
+        for face in 0..s.face_count() {
+            let patches: Vec<Option<u32>> = match s.domain(face) {
+                Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+                _ => vec![None],
+            };
+            for sub in patches {
+                for a in 0..=8 {
+                    for b in 0..=8 {
+                        let uv = [
+                            (a as f32 / 8.0 + 0.013 * (b % 2) as f32).min(1.0),
+                            b as f32 / 8.0,
+                        ];
+                        let smooth = s.evaluate(face, sub, uv);
+                        let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, sub, uv)
+                            .unwrap_or_else(|| panic!("{name}: face {face} has no feature cover"));
+                        worst_smooth = worst_smooth.max(
+                            smooth
+                                .position
+                                .as_dvec3()
+                                .distance(feature.position.as_dvec3())
+                                / diag,
+                        );
+                        worst_smooth_angle = worst_smooth_angle
+                            .max(angle(smooth.normal.as_dvec3(), feature.normal.as_dvec3()));
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "{name}: {compared} samples against the smooth evaluation, {worst_smooth:e} of the \
+             diagonal, normals {worst_smooth_angle:e} rad"
+        );
+        assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
+        assert!(
+            worst_smooth_angle < 1e-6,
+            "{name}: {worst_smooth_angle:e} rad"
+        );
+        assert_watertight_open(name, &s);
+    }
+}
+
+/// On the icosahedron's sharp loop (an interior crease) the evaluated crease, seen from
+/// both faces of every loop edge, lies on the closed quadratic B-spline of the loop
+/// polygon; the adaptive tessellation is watertight.
+#[test]
+fn doo_sabin_interior_crease_loop_is_the_closed_quadratic_bspline() {
+    let s = icosahedron_sharp_loop();
+    assert!(s.has_exact_evaluation());
+    let p0 = s.base_positions();
+    let mut curve: Vec<DVec3> = [11, 5, 1, 7, 10, 11].iter().map(|&v| p0[v]).collect();
+    for _ in 0..12 {
+        curve = closed_chaikin(&curve);
+    }
+    let t = &s.base_level().topo;
+    let diag = diagonal(&s.cage().positions);
+    let (mut worst, mut samples) = (0.0f64, 0);
+    for face in 0..s.face_count() {
+        let verts = s.face_vertices(face);
+        for e in 0..3 {
+            let edge = t.find_edge(verts[e], verts[(e + 1) % 3]).unwrap();
+            if s.base_level().edge_sharpness[edge as usize] == 0.0 {
+                continue;
+            }
+            for k in 0..=16 {
+                let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 16.0);
+                let p = s.evaluate(face, sub, uv).position.as_dvec3();
+                let d = curve
+                    .windows(2)
+                    .map(|w| segment_distance(p, w[0], w[1]))
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(d / diag);
+                samples += 1;
+            }
+        }
+    }
+    eprintln!(
+        "icosahedron_sharp_loop: {samples} crease points, worst {worst:e} of the diagonal off \
+         the B-spline"
+    );
+    assert_eq!(samples, 10 * 17);
+    assert!(worst < 1e-6, "{worst:e}");
+    assert_watertight("icosahedron_sharp_loop", &s);
+}
+
 /// One step of Doo–Sabin's boundary rule on an open boundary chain between two corner
 /// vertices: the corners stay, an edge next to a corner gets its midpoint at the other
 /// end, every other edge Chaikin's ¾–¼ points.
@@ -588,8 +1029,17 @@ fn clamped_chaikin(chain: &[DVec3]) -> Vec<DVec3> {
 /// along every boundary edge lie on it (the chain refined 12 times).
 #[test]
 fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon() {
-    for name in ["grid_quads", "grid_wavy", "fan_disk"] {
-        let s = surface(name, Scheme::DooSabin);
+    let cages = [
+        "grid_quads",
+        "grid_wavy",
+        "fan_disk",
+        "grid_tris",
+        "icosahedron_open",
+    ]
+    .map(|name| (name, surface(name, Scheme::DooSabin)))
+    .into_iter()
+    .chain([("grid_l", grid_l())]);
+    for (name, s) in cages {
         let base = s.base_level();
         let t = &base.topo;
         let p0 = s.base_positions();
@@ -848,6 +1298,17 @@ fn render_cage(
     eye: [f32; 3],
     level: Option<u32>,
 ) -> limn::image::RgbImage {
+    render_cage_with(cage, scheme, eye, level, "")
+}
+
+/// [`render_cage`] with `extra` lines (such as scene creases) in the object's table.
+fn render_cage_with(
+    cage: &str,
+    scheme: &str,
+    eye: [f32; 3],
+    level: Option<u32>,
+    extra: &str,
+) -> limn::image::RgbImage {
     use limn::render::sampler::SamplerKind;
     use limn::render::{render, IntegratorSettings, RenderSettings, World};
     use limn::scene::format::{EyelightNormal, IntegratorKind};
@@ -869,6 +1330,7 @@ type = "subdiv"
 file = "cages/{cage}.obj"
 scheme = "{scheme}"
 tessellation = {tess}
+{extra}
 "#,
         eye[0], eye[1], eye[2]
     );
@@ -904,6 +1366,34 @@ fn adaptive_doo_sabin_grid_renders_like_the_uniform_limit_mesh() {
     let reference = render_cage("grid_wavy", "doo-sabin", eye, Some(6));
     let adaptive = render_cage("grid_wavy", "doo-sabin", eye, None);
     let coarse = render_cage("grid_wavy", "doo-sabin", eye, Some(1));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// A Doo-Sabin triangle grid, whose boundary vertices have three faces (crease sectors),
+/// renders from the adaptive tessellation like its uniform level-6 limit mesh; a level-1
+/// mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_triangle_grid_renders_like_the_uniform_limit_mesh() {
+    let s = surface("grid_tris", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    let eye = [2.5, -6.0, 5.0];
+    let reference = render_cage("grid_tris", "doo-sabin", eye, Some(6));
+    let adaptive = render_cage("grid_tris", "doo-sabin", eye, None);
+    let coarse = render_cage("grid_tris", "doo-sabin", eye, Some(1));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// The Doo-Sabin icosahedron with an infinitely sharp loop (an interior crease with
+/// sectors of two and three faces) renders from the adaptive tessellation like its uniform
+/// level-6 limit mesh; a level-1 mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_sharp_loop_renders_like_the_uniform_limit_mesh() {
+    // The scene's crease is `SHARP_LOOP`'s: the surface is exact, so rendered adaptively.
+    assert!(icosahedron_sharp_loop().has_exact_evaluation());
+    let creases = "creases = [{ vertices = [11, 5, 1, 7, 10, 11], sharpness = inf }]";
+    let eye = [0.6, -5.5, 1.4];
+    let render = |level| render_cage_with("icosahedron", "doo-sabin", eye, level, creases);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
 
