@@ -284,9 +284,10 @@ struct ChunkRates {
     curve_points: CurvePoints,
 }
 
-/// Measures a patch in one batch of evaluations: the limit curves it owns (canonical
-/// incidence, [`CURVE_SAMPLES`] points each), its mid-lines, and its shared points.
-/// Then clusters the points of the curves it owns ([`owned_curve_points`]).
+/// Measures a patch: the limit curves it owns (canonical incidence, [`CURVE_SAMPLES`]
+/// points each) and its shared points in one batch of evaluations, then the mid-lines
+/// whose rate can still matter in another (positions only). Then clusters the points
+/// of the curves it owns ([`owned_curve_points`]).
 fn measure_patch(
     surface: &dyn LimitSurface,
     skeleton: &Skeleton,
@@ -300,73 +301,30 @@ fn measure_patch(
     let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
     // Taken for the call, so that the curve points can use the rest of the scratch.
     let mut index = std::mem::take(&mut scratch.index);
-    let (uvs, position_uvs) = (&mut scratch.uvs, &mut scratch.position_uvs);
-    uvs.clear();
-    position_uvs.clear();
-    index.clear();
-    // Parameters at halves of the domain (corners, edge midpoints, the centre) are asked
-    // for by several curves, mid-lines and points: evaluate each once (same bits).
+    let mut batch = MeasureBatch {
+        lattice: [[u32::MAX; 3]; 3],
+        uvs: &mut scratch.uvs,
+        position_uvs: &mut scratch.position_uvs,
+        index: &mut index,
+    };
+    batch.uvs.clear();
+    batch.position_uvs.clear();
+    batch.index.clear();
     // Owned curves and points are evaluated in full (curve samples may become curve
-    // points, which need normals), mid-line samples only for positions
-    // (`POSITION | k` indexes those).
-    let mut lattice = [[u32::MAX; 3]; 3];
-    let half = |x: f32| {
-        [0.0f32, 0.5, 1.0]
-            .iter()
-            .position(|h| h.to_bits() == x.to_bits())
-    };
-    let mut sample = |uv: [f32; 2], full: bool| {
-        let known = match (half(uv[0]), half(uv[1])) {
-            (Some(i), Some(j)) => Some(&mut lattice[i][j]),
-            _ => None,
-        };
-        match known {
-            Some(&mut k) if k != u32::MAX && (k & POSITION == 0 || !full) => index.push(k),
-            known => {
-                let k = if full {
-                    uvs.push(uv);
-                    (uvs.len() - 1) as u32
-                } else {
-                    position_uvs.push(uv);
-                    POSITION | (position_uvs.len() - 1) as u32
-                };
-                index.push(k);
-                if let Some(slot) = known {
-                    *slot = k;
-                }
-            }
-        }
-    };
+    // points, which need normals). `edge_of[o]`: the patch edge of owned curve o.
     let mut owned = [(0u32, 0u32); 8];
+    let mut edge_of = [0usize; 8];
     let mut owned_count = 0;
-    for piece in patch.edges().iter().flat_map(|e| e.pieces()) {
-        if piece.slot == 0 {
+    for (k, e) in patch.edges().iter().enumerate() {
+        for piece in e.pieces().iter().filter(|p| p.slot == 0) {
             let canonical = &skeleton.curve(piece.curve)[0];
-            (0..CURVE_SAMPLES).for_each(|i| sample(canonical.uv_at(t_of(i)), true));
+            (0..CURVE_SAMPLES).for_each(|i| batch.sample(canonical.uv_at(t_of(i)), true));
             owned[owned_count].0 = piece.curve;
+            edge_of[owned_count] = k;
             owned_count += 1;
         }
     }
-    let mut line = |a: [f32; 2], b: [f32; 2]| {
-        for i in 0..CURVE_SAMPLES {
-            let t = t_of(i);
-            sample([lerp(a[0], b[0], t), lerp(a[1], b[1], t)], false);
-        }
-    };
-    let lines = match patch.kind {
-        PatchKind::Quad => {
-            line([0.0, 0.5], [1.0, 0.5]);
-            line([0.5, 0.0], [0.5, 1.0]);
-            2
-        }
-        PatchKind::Triangle => {
-            line([0.5, 0.0], [0.0, 0.5]);
-            line([0.5, 0.0], [0.5, 0.5]);
-            line([0.0, 0.5], [0.5, 0.5]);
-            3
-        }
-    };
-    let curve_samples = (owned_count + lines) * CURVE_SAMPLES;
+    let curve_samples = owned_count * CURVE_SAMPLES;
     let point_refs = patch
         .corners()
         .iter()
@@ -374,19 +332,72 @@ fn measure_patch(
     let mut points = [(0u32, Vec3::ZERO, Vec3::ZERO); 8];
     let mut point_count = 0;
     for r in point_refs {
-        sample(skeleton.point(r.point)[r.slot as usize].uv, true);
+        batch.sample(skeleton.point(r.point)[r.slot as usize].uv, true);
         points[point_count].0 = point_slots[r.point as usize] + r.slot;
         point_count += 1;
     }
-    scratch.samples.clear();
-    scratch.positions.clear();
     let at = patch.at;
-    surface.evaluate_many(at.face as usize, at.subface, uvs, &mut scratch.samples);
-    if !position_uvs.is_empty() {
-        let positions = &mut scratch.positions;
-        surface.evaluate_positions(at.face as usize, at.subface, position_uvs, positions);
+    scratch.samples.clear();
+    let (uvs, samples) = (&batch.uvs, &mut scratch.samples);
+    surface.evaluate_many(at.face as usize, at.subface, uvs, samples);
+    let samples = &scratch.samples;
+    for (o, chunk) in owned[..owned_count]
+        .iter_mut()
+        .zip(batch.index.chunks_exact(CURVE_SAMPLES))
+    {
+        let points: [Vec3; CURVE_SAMPLES] =
+            std::array::from_fn(|i| samples[chunk[i] as usize].position);
+        o.1 = to_rate(curve_segments(&points, opts), max_rate);
     }
-    let (samples, positions) = (&scratch.samples, &scratch.positions);
+    // Lower bounds of the edge rates (curves owned elsewhere are at least 1): a patch
+    // dices each direction at the larger of its inner rate and the rates of the edges
+    // along it (`pattern::sizes`), and no rate exceeds `max_rate`, so a mid-line is
+    // measured only where no edge along it has reached `max_rate` already.
+    let mut edge_rates = [0u32; 4];
+    for (r, e) in edge_rates.iter_mut().zip(patch.edges()) {
+        *r = e.pieces().len() as u32;
+    }
+    for (&(_, rate), &k) in owned[..owned_count].iter().zip(&edge_of) {
+        edge_rates[k] += rate - 1;
+    }
+    let decided = |edges: &[usize]| edges.iter().any(|&k| edge_rates[k] >= max_rate);
+    // Mid-line samples only measure: positions alone (`POSITION | k` indexes those);
+    // parameters at halves of the domain reuse the full samples.
+    let line_start = batch.index.len();
+    let mut line = |a: [f32; 2], b: [f32; 2]| {
+        for i in 0..CURVE_SAMPLES {
+            let t = t_of(i);
+            batch.sample([lerp(a[0], b[0], t), lerp(a[1], b[1], t)], false);
+        }
+    };
+    // (measured u, measured v): which inner rates come from mid-lines.
+    let measured = match patch.kind {
+        PatchKind::Quad => {
+            let (u, v) = (!decided(&[0, 2]), !decided(&[1, 3]));
+            if u {
+                line([0.0, 0.5], [1.0, 0.5]);
+            }
+            if v {
+                line([0.5, 0.0], [0.5, 1.0]);
+            }
+            (u, v)
+        }
+        PatchKind::Triangle => {
+            let n = !decided(&[0, 1, 2]);
+            if n {
+                line([0.5, 0.0], [0.0, 0.5]);
+                line([0.5, 0.0], [0.5, 0.5]);
+                line([0.0, 0.5], [0.5, 0.5]);
+            }
+            (n, n)
+        }
+    };
+    scratch.positions.clear();
+    if !batch.position_uvs.is_empty() {
+        let (uvs, positions) = (&batch.position_uvs, &mut scratch.positions);
+        surface.evaluate_positions(at.face as usize, at.subface, uvs, positions);
+    }
+    let positions = &scratch.positions;
     let position = |k: u32| {
         if k & POSITION != 0 {
             positions[(k & !POSITION) as usize]
@@ -394,45 +405,91 @@ fn measure_patch(
             samples[k as usize].position
         }
     };
-    let (curve_index, point_index) = index.split_at(curve_samples);
-    let mut segments = [0.0f32; 11];
-    for (s, chunk) in segments
-        .iter_mut()
-        .zip(curve_index.chunks_exact(CURVE_SAMPLES))
-    {
-        let points: [Vec3; CURVE_SAMPLES] = std::array::from_fn(|i| position(chunk[i]));
-        *s = curve_segments(&points, opts);
-    }
-    for (o, &s) in owned[..owned_count].iter_mut().zip(&segments) {
-        o.1 = to_rate(s, max_rate);
-    }
+    // The measured mid-lines, in order.
+    let mut mid = index[line_start..]
+        .chunks_exact(CURVE_SAMPLES)
+        .map(|chunk| {
+            curve_segments(
+                &std::array::from_fn::<_, CURVE_SAMPLES, _>(|i| position(chunk[i])),
+                opts,
+            )
+        });
+    // A direction decided by its edges gets `max_rate` (the pattern uses the same).
+    let inner = match patch.kind {
+        PatchKind::Quad => {
+            let mut rate = |measured: bool| match measured {
+                true => to_rate(mid.next().expect("a measured mid-line"), max_rate),
+                false => max_rate,
+            };
+            (rate(measured.0), rate(measured.1))
+        }
+        // Each mid-line is half as long as the edge it parallels.
+        PatchKind::Triangle if measured.0 => {
+            let n = to_rate(2.0 * mid.fold(0.0, f32::max), max_rate);
+            (n, n)
+        }
+        PatchKind::Triangle => (max_rate, max_rate),
+    };
     owned_curve_points(
         surface,
         skeleton,
         patch,
         &owned[..owned_count],
-        &curve_index[..owned_count * CURVE_SAMPLES],
+        &index[..curve_samples],
         scratch,
         &mut out.curve_points,
     );
     out.owned.extend_from_slice(&owned[..owned_count]);
     let samples = &scratch.samples;
+    let point_index = &index[curve_samples..line_start];
     for (p, &i) in points.iter_mut().zip(point_index) {
         let sample = &samples[i as usize];
         (p.1, p.2) = (sample.position, sample.normal);
     }
-    let mid = &segments[owned_count..owned_count + lines];
-    let (su, sv) = if lines == 2 {
-        (mid[0], mid[1])
-    } else {
-        // Each mid-line is half as long as the edge it parallels.
-        let n = 2.0 * mid[0].max(mid[1]).max(mid[2]);
-        (n, n)
-    };
     scratch.index = index;
-    out.inner
-        .push((to_rate(su, max_rate), to_rate(sv, max_rate)));
+    out.inner.push(inner);
     out.points.extend_from_slice(&points[..point_count]);
+}
+
+/// The sample indices of one patch's measuring batches, each distinct parameter at a
+/// half of the domain (corners, edge midpoints, the centre: asked for by several
+/// curves, mid-lines and points) evaluated once (same bits).
+struct MeasureBatch<'a> {
+    lattice: [[u32; 3]; 3],
+    uvs: &'a mut Vec<[f32; 2]>,
+    position_uvs: &'a mut Vec<[f32; 2]>,
+    index: &'a mut Vec<u32>,
+}
+
+impl MeasureBatch<'_> {
+    /// Asks for `uv`: in full, or (`!full`) its position alone.
+    fn sample(&mut self, uv: [f32; 2], full: bool) {
+        let half = |x: f32| {
+            [0.0f32, 0.5, 1.0]
+                .iter()
+                .position(|h| h.to_bits() == x.to_bits())
+        };
+        let known = match (half(uv[0]), half(uv[1])) {
+            (Some(i), Some(j)) => Some(&mut self.lattice[i][j]),
+            _ => None,
+        };
+        match known {
+            Some(&mut k) if k != u32::MAX && (k & POSITION == 0 || !full) => self.index.push(k),
+            known => {
+                let k = if full {
+                    self.uvs.push(uv);
+                    (self.uvs.len() - 1) as u32
+                } else {
+                    self.position_uvs.push(uv);
+                    POSITION | (self.position_uvs.len() - 1) as u32
+                };
+                self.index.push(k);
+                if let Some(slot) = known {
+                    *slot = k;
+                }
+            }
+        }
+    }
 }
 
 /// Marks a curve point's sample as one of [`owned_curve_points`]'s extra batch.
