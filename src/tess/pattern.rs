@@ -312,8 +312,12 @@ pub struct FlipScratch {
     /// Per triangle edge (3t + k): the other triangle on it, or NONE.
     neighbour: Vec<u32>,
     touched: Vec<bool>,
-    /// `touched` of the previous pass.
+    /// `touched` of the first pass.
     touched_before: Vec<bool>,
+    /// The edges (3t + k) the first pass looks at, in order.
+    candidates: Vec<u32>,
+    /// Per triangle, its edge that a flip of the first pass made (or `NO_EDGE`).
+    diagonal: Vec<u8>,
 }
 
 impl FlipScratch {
@@ -410,6 +414,8 @@ pub fn flip_long_edges(
     if !scratch.adjacency(triangles) {
         return; // not a manifold patch (degenerate input): leave it alone
     }
+    scratch.candidates.clear();
+    scratch.candidates.extend(0..3 * triangles.len() as u32);
     flip_with_adjacency(triangles, position, uv, scratch);
 }
 
@@ -426,8 +432,41 @@ pub fn flip_ring_edges(
     match pattern.ring {
         Ring::General => flip_long_edges(triangles, position, uv, scratch),
         ring => {
-            scratch.chain_adjacency(&pattern.ring_next, ring == Ring::Closed);
+            let closed = ring == Ring::Closed;
+            scratch.chain_adjacency(&pattern.ring_next, closed);
+            scratch.chain_candidates(triangles, &pattern.ring_next, closed, &position);
             flip_with_adjacency(triangles, position, uv, scratch);
+        }
+    }
+}
+
+impl FlipScratch {
+    /// The chain's links (see [`FlipScratch::chain_adjacency`]) that pass the length
+    /// test of [`try_flip`] on the triangles as zipped, in the order the first pass
+    /// looks at edges: triangle by triangle, each edge from its lower triangle. The
+    /// first pass skips the rest without changing its result: a link whose triangles
+    /// are both still untouched when it comes up is between the zipped triangles, which
+    /// fail the test.
+    fn chain_candidates(
+        &mut self,
+        triangles: &[[VRef; 3]],
+        next: &[u8],
+        closed: bool,
+        position: impl Fn(VRef) -> glam::Vec3,
+    ) {
+        self.candidates.clear();
+        let n = next.len();
+        // Edge k of triangle t, to its neighbour `other`.
+        let mut link = |t: usize, k: usize, other: usize| {
+            if may_shorten(triangles[t], k, triangles[other], &position) {
+                self.candidates.push((3 * t + k) as u32);
+            }
+        };
+        for t in 0..n.saturating_sub(1) {
+            link(t, next[t] as usize, t + 1);
+            if t == 0 && closed {
+                link(0, 2, n - 1);
+            }
         }
     }
 }
@@ -435,7 +474,30 @@ pub fn flip_ring_edges(
 /// The next corner of a triangle.
 const NEXT: [usize; 3] = [1, 2, 0];
 
-/// The flips, given `scratch.neighbour`, which each flip keeps up to date.
+/// The first tests of [`try_flip`] for edge k (a → b) of `tri` against its neighbour
+/// `o`: consistent winding, a quad of four distinct corners, and a shorter other
+/// diagonal.
+fn may_shorten(
+    tri: [VRef; 3],
+    k: usize,
+    o: [VRef; 3],
+    position: impl Fn(VRef) -> glam::Vec3,
+) -> bool {
+    let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
+    // The neighbour must run b → a (consistent winding); d is its third vertex.
+    let Some(j) = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a) else {
+        return false;
+    };
+    let d = o[NEXT[NEXT[j]]];
+    if d == a || d == b || c == d {
+        return false;
+    }
+    let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
+    pc.distance_squared(pd) < pa.distance_squared(pb) * (1.0 - 1e-4)
+}
+
+/// The flips, given `scratch.neighbour` (which each flip keeps up to date) and the
+/// edges the first pass looks at (`scratch.candidates`, in triangle order).
 fn flip_with_adjacency(
     triangles: &mut [[VRef; 3]],
     position: impl Fn(VRef) -> glam::Vec3,
@@ -444,99 +506,124 @@ fn flip_with_adjacency(
 ) {
     let nb = &mut scratch.neighbour;
     let touched = &mut scratch.touched;
-    let before = &mut scratch.touched_before;
-    for pass in 0..2 {
-        std::mem::swap(touched, before);
-        if pass == 0 {
-            before.clear();
-            before.resize(triangles.len(), true);
+    touched.clear();
+    touched.resize(triangles.len(), false);
+    // Per triangle, the edge that is the new diagonal of its flip in the first pass.
+    let diagonal = &mut scratch.diagonal;
+    diagonal.clear();
+    diagonal.resize(triangles.len(), NO_EDGE);
+    let mut flipped = false;
+    for &e in &scratch.candidates {
+        let (t, k) = (e as usize / 3, e as usize % 3);
+        if touched[t] {
+            continue;
         }
-        touched.clear();
-        touched.resize(triangles.len(), false);
-        let mut flipped = false;
-        for t in 0..triangles.len() {
-            for k in 0..3 {
-                if touched[t] {
-                    break;
-                }
-                let tri = triangles[t];
-                let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
-                let other = nb[3 * t + k];
-                // An edge is looked at from its lower triangle only: seen from the higher
-                // one, both are untouched and the test (symmetric up to rounding) failed.
-                // Nor again when the last pass left both its triangles alone: it saw them
-                // as they are, and the test failed.
-                if other == NONE
-                    || (other as usize) < t
-                    || touched[other as usize]
-                    || !(before[t] || before[other as usize])
-                {
-                    continue;
-                }
-                let other = other as usize;
-                let o = triangles[other];
-                // The neighbour must run b → a (consistent winding); d is its third vertex.
-                let Some(j) = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a) else {
-                    continue;
-                };
-                let d = o[NEXT[NEXT[j]]];
-                if d == a || d == b || c == d {
-                    continue;
-                }
-                let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
-                if pc.distance_squared(pd) >= pa.distance_squared(pb) * (1.0 - 1e-4) {
-                    continue;
-                }
-                let orient = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
-                    (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
-                };
-                let (ua, ub, uc, ud) = (uv(a), uv(b), uv(c), uv(d));
-                // Strictly convex with margin: no new triangle may be a near-sliver.
-                let len = |p: [f32; 2], q: [f32; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
-                let margin = 1e-2 * len(ua, ub) * len(uc, ud);
-                let crosses = orient(uc, ud, ua) < -margin
-                    && orient(uc, ud, ub) > margin
-                    && orient(ua, ub, uc) > margin
-                    && orient(ua, ub, ud) < -margin;
-                if !crosses {
-                    continue;
-                }
-                // Neighbours across the quad's four sides, before the flip.
-                let n_bc = nb[3 * t + (k + 1) % 3];
-                let n_ca = nb[3 * t + (k + 2) % 3];
-                let n_ad = nb[3 * other + (j + 1) % 3];
-                let n_db = nb[3 * other + (j + 2) % 3];
-                triangles[t] = [a, d, c];
-                triangles[other] = [d, b, c];
-                nb[3 * t..3 * t + 3].copy_from_slice(&[n_ad, other as u32, n_ca]);
-                nb[3 * other..3 * other + 3].copy_from_slice(&[n_db, n_bc, t as u32]);
-                // n_ad used to neighbour `other`, n_bc used to neighbour t (both found
-                // before either changes: they may be one triangle).
-                let slot = |nb: &[u32], tri: u32, of: usize| {
-                    (tri != NONE)
-                        .then(|| {
-                            (0..3)
-                                .map(|m| 3 * tri as usize + m)
-                                .find(|&e| nb[e] == of as u32)
-                        })
-                        .flatten()
-                };
-                let (e_ad, e_bc) = (slot(nb, n_ad, other), slot(nb, n_bc, t));
-                if let Some(e) = e_ad {
-                    nb[e] = t as u32;
-                }
-                if let Some(e) = e_bc {
-                    nb[e] = other as u32;
-                }
-                touched[t] = true;
-                touched[other] = true;
-                flipped = true;
-            }
-        }
-        if !flipped {
-            return;
+        if let Some(other) = try_flip(t, k, triangles, nb, touched, &position, &uv) {
+            (diagonal[t], diagonal[other]) = (FLIPPED_T, FLIPPED_OTHER);
+            flipped = true;
         }
     }
+    if !flipped {
+        return;
+    }
+    // The second pass looks only at edges next to a flip of the first: where the first
+    // left both triangles alone, it saw them as they are, and the test failed. Nor at
+    // the diagonal a flip made while its triangles stay: its other diagonal is the one
+    // it replaced, longer by the margin.
+    let before = &mut scratch.touched_before;
+    std::mem::swap(touched, before);
+    touched.clear();
+    touched.resize(triangles.len(), false);
+    for t in 0..triangles.len() {
+        for k in 0..3 {
+            if touched[t] {
+                break;
+            }
+            let other = nb[3 * t + k];
+            if other != NONE && (before[t] || before[other as usize]) && diagonal[t] != k as u8 {
+                try_flip(t, k, triangles, nb, touched, &position, &uv);
+            }
+        }
+    }
+}
+
+/// No edge (see `FlipScratch::diagonal`).
+const NO_EDGE: u8 = 3;
+/// The edges of the new diagonal in the two triangles of a flip ([`try_flip`]).
+const FLIPPED_T: u8 = 1;
+const FLIPPED_OTHER: u8 = 2;
+
+/// Flips edge k of triangle t if that shortens it (see [`flip_long_edges`]); the other
+/// triangle of the flip if it did.
+fn try_flip(
+    t: usize,
+    k: usize,
+    triangles: &mut [[VRef; 3]],
+    nb: &mut [u32],
+    touched: &mut [bool],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+) -> Option<usize> {
+    let other = nb[3 * t + k];
+    // An edge is looked at from its lower triangle only: seen from the higher one, both
+    // are untouched and the test (symmetric up to rounding) failed.
+    if other == NONE || (other as usize) < t || touched[other as usize] {
+        return None;
+    }
+    let other = other as usize;
+    let (tri, o) = (triangles[t], triangles[other]);
+    if !may_shorten(tri, k, o, &position) {
+        return None;
+    }
+    let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
+    let j = (0..3)
+        .find(|&j| o[j] == b && o[NEXT[j]] == a)
+        .expect("may_shorten found the shared edge");
+    let d = o[NEXT[NEXT[j]]];
+    let orient = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
+        (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+    };
+    let (ua, ub, uc, ud) = (uv(a), uv(b), uv(c), uv(d));
+    // Strictly convex with margin: no new triangle may be a near-sliver.
+    let len = |p: [f32; 2], q: [f32; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
+    let margin = 1e-2 * len(ua, ub) * len(uc, ud);
+    let crosses = orient(uc, ud, ua) < -margin
+        && orient(uc, ud, ub) > margin
+        && orient(ua, ub, uc) > margin
+        && orient(ua, ub, ud) < -margin;
+    if !crosses {
+        return None;
+    }
+    // Neighbours across the quad's four sides, before the flip.
+    let n_bc = nb[3 * t + (k + 1) % 3];
+    let n_ca = nb[3 * t + (k + 2) % 3];
+    let n_ad = nb[3 * other + (j + 1) % 3];
+    let n_db = nb[3 * other + (j + 2) % 3];
+    triangles[t] = [a, d, c];
+    triangles[other] = [d, b, c];
+    nb[3 * t..3 * t + 3].copy_from_slice(&[n_ad, other as u32, n_ca]);
+    nb[3 * other..3 * other + 3].copy_from_slice(&[n_db, n_bc, t as u32]);
+    // n_ad used to neighbour `other`, n_bc used to neighbour t (both found before
+    // either changes: they may be one triangle).
+    let slot = |nb: &[u32], tri: u32, of: usize| {
+        (tri != NONE)
+            .then(|| {
+                (0..3)
+                    .map(|m| 3 * tri as usize + m)
+                    .find(|&e| nb[e] == of as u32)
+            })
+            .flatten()
+    };
+    let (e_ad, e_bc) = (slot(nb, n_ad, other), slot(nb, n_bc, t));
+    if let Some(e) = e_ad {
+        nb[e] = t as u32;
+    }
+    if let Some(e) = e_bc {
+        nb[e] = other as u32;
+    }
+    touched[t] = true;
+    touched[other] = true;
+    Some(other)
 }
 
 #[cfg(test)]

@@ -624,7 +624,8 @@ struct DiceScratch {
     /// The patch boundary edge by edge, each including both corners; vertices are
     /// patch-local loop indices into `loop_vertices`.
     boundary: Vec<BoundaryPoint>,
-    /// Global vertex and position of each boundary loop point.
+    /// Global vertex and position of each boundary loop point (positions followed by
+    /// those of the interior vertices once they are evaluated).
     loop_vertices: Vec<u32>,
     loop_positions: Vec<Vec3>,
     loop_uvs: Vec<[f32; 2]>,
@@ -776,14 +777,12 @@ fn dice_patch(
         out.normals[i] = sample.normal;
         out.params[i] = param(at, uv);
     }
-    let loop_positions = &s.loop_positions;
-    let position = |v: VRef| {
-        if v & INTERIOR != 0 {
-            samples[(v & !INTERIOR) as usize].position
-        } else {
-            loop_positions[v as usize]
-        }
-    };
+    // Loop and interior positions in one array, indexed without a branch (flips and
+    // cell splits look up a few per triangle).
+    let loop_len = s.loop_positions.len();
+    s.loop_positions.extend(samples.iter().map(|s| s.position));
+    let positions = &s.loop_positions;
+    let position = |v: VRef| positions[(v & !INTERIOR) as usize + (v >> 31) as usize * loop_len];
     let loop_uvs = &s.loop_uvs;
     let uv = |v: VRef| {
         if v & INTERIOR != 0 {
