@@ -4,7 +4,8 @@
 //! benches/osd/bfr_bench.cpp. The uniform rate comes from object-space dicing with a
 //! vanishing edge length and `max_level = log2 N`, so every rate clamps to N (the rate
 //! estimation, which evaluates a few samples per edge, is part of the measured time).
-//! Also reports peak heap bytes per output triangle (a counting global allocator).
+//! Also reports peak heap bytes per output triangle (a counting global allocator), and
+//! the best of as many calls of `tess::tessellate_into` reusing one mesh's buffers.
 //! Run:
 //!
 //!   cargo bench --bench tess [-- --level L] [-- --reps N] [-- --cage-out FILE]
@@ -17,9 +18,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+use limn::geometry::TriMesh;
 use limn::mesh::obj::parse_obj;
 use limn::subdiv::{Options, Scheme, SubdivSurface};
-use limn::tess::{tessellate, TessOptions};
+use limn::tess::{tessellate, tessellate_into, TessOptions};
 
 #[path = "common/cage.rs"]
 mod cage;
@@ -99,6 +101,21 @@ fn main() {
     }
     // What stays allocated between calls: the evaluator's per-thread patch caches.
     let cached = LIVE.load(Ordering::Relaxed).saturating_sub(live_before);
+    // The same into one mesh whose buffers are reused from call to call (as Bfr's are;
+    // a renderer tessellating again for a new camera or frame could do the same).
+    let mut mesh = TriMesh::default();
+    tessellate_into(&surface, &opts, &mut mesh).expect("tessellation");
+    let mut best_reused = Duration::MAX;
+    for _ in 0..repetitions {
+        let start = Instant::now();
+        tessellate_into(&surface, &opts, &mut mesh).expect("tessellation");
+        best_reused = best_reused.min(start.elapsed());
+    }
+    assert_eq!(
+        fingerprint(&mesh),
+        checksum,
+        "a reused mesh gets the same bits"
+    );
     let rate = 1u32 << level;
     let per_s = triangles as f64 / best.as_secs_f64();
     println!(
@@ -111,6 +128,12 @@ fn main() {
         first.as_secs_f64() * 1e3
     );
     println!("  triangles/s       {:9.3e}", per_s);
+    let per_s_reused = triangles as f64 / best_reused.as_secs_f64();
+    println!(
+        "  into a reused mesh {:8.1} ms ({:.3e} triangles/s; no fresh output pages)",
+        best_reused.as_secs_f64() * 1e3,
+        per_s_reused
+    );
     println!(
         "  peak heap         {:9.1} MB ({:.0} bytes/triangle)",
         peak_extra as f64 / 1e6,
@@ -122,6 +145,7 @@ fn main() {
     );
     println!("  output fingerprint {checksum:016x} (bits of positions, normals, triangles)");
     println!("RESULT limn_tess_tris_per_s {per_s:.1}");
+    println!("RESULT limn_tess_reused_tris_per_s {per_s_reused:.1}");
     println!(
         "RESULT limn_tess_first_tris_per_s {:.1}",
         triangles as f64 / first.as_secs_f64()
@@ -134,7 +158,7 @@ fn main() {
 
 /// FNV-1a over the output's bits, so a change that should not move the geometry can be
 /// checked to leave it bit for bit alone.
-fn fingerprint(mesh: &limn::geometry::TriMesh) -> u64 {
+fn fingerprint(mesh: &TriMesh) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     let mut eat = |x: u32| {
         for b in x.to_le_bytes() {

@@ -8,7 +8,7 @@ use limn::geometry::{Camera, TriMesh};
 use limn::tess::check::{self, merge_positions};
 use limn::tess::rates::point_segment_distance;
 use limn::tess::test_surfaces::{BilinearSurface, PolygonCage, SphereSurface};
-use limn::tess::{tessellate, LimitSurface, TessOptions};
+use limn::tess::{tessellate, tessellate_into, LimitSurface, TessOptions};
 
 struct Case {
     name: &'static str,
@@ -284,6 +284,34 @@ fn smooth_surfaces_share_vertices_and_creases_duplicate_them() {
     assert!(duplicates > 0);
 }
 
+/// Every output bit of a mesh: positions, normals, surface parameters, triangles.
+fn mesh_bits(m: &TriMesh) -> Vec<u32> {
+    let mut v: Vec<u32> = m
+        .positions
+        .iter()
+        .flat_map(|p| p.to_array())
+        .map(f32::to_bits)
+        .collect();
+    v.extend(
+        m.normals
+            .as_ref()
+            .unwrap()
+            .iter()
+            .flat_map(|p| p.to_array())
+            .map(f32::to_bits),
+    );
+    for s in m.params.as_ref().unwrap() {
+        v.extend([
+            s.face,
+            s.subface.unwrap_or(u32::MAX),
+            s.uv[0].to_bits(),
+            s.uv[1].to_bits(),
+        ]);
+    }
+    v.extend(m.triangles.iter().flatten());
+    v
+}
+
 #[test]
 fn output_is_independent_of_thread_count() {
     let case = &cases()[1];
@@ -299,33 +327,28 @@ fn output_is_independent_of_thread_count() {
             .install(|| tessellate(&*case.surface, &opts).unwrap().mesh)
     };
     let (a, b) = (run(1), run(3));
-    let bits = |m: &TriMesh| -> Vec<u32> {
-        let mut v: Vec<u32> = m
-            .positions
-            .iter()
-            .flat_map(|p| p.to_array())
-            .map(f32::to_bits)
-            .collect();
-        v.extend(
-            m.normals
-                .as_ref()
-                .unwrap()
-                .iter()
-                .flat_map(|p| p.to_array())
-                .map(f32::to_bits),
-        );
-        for s in m.params.as_ref().unwrap() {
-            v.extend([
-                s.face,
-                s.subface.unwrap_or(u32::MAX),
-                s.uv[0].to_bits(),
-                s.uv[1].to_bits(),
-            ]);
-        }
-        v
+    assert_eq!(mesh_bits(&a), mesh_bits(&b));
+}
+
+#[test]
+fn tessellating_into_a_used_mesh_gives_the_fresh_result() {
+    // Finer, then coarser (buffers larger than needed), then finer again (too small).
+    let mut mesh = TriMesh {
+        material: 7,
+        ..TriMesh::default()
     };
-    assert_eq!(a.triangles, b.triangles);
-    assert_eq!(bits(&a), bits(&b));
+    for (case, dicing_rate) in [(1, 1.0), (0, 8.0), (2, 0.5)] {
+        let case = &cases()[case];
+        let opts = TessOptions {
+            dicing_rate,
+            ..TessOptions::screen_space(cameras()[1].1.clone())
+        };
+        let fresh = tessellate(&*case.surface, &opts).unwrap();
+        let stats = tessellate_into(&*case.surface, &opts, &mut mesh).unwrap();
+        assert_eq!(mesh_bits(&mesh), mesh_bits(&fresh.mesh), "{}", case.name);
+        assert_eq!(stats.triangles, fresh.stats.triangles);
+        assert_eq!(mesh.material, 7, "the material stays");
+    }
 }
 
 #[test]

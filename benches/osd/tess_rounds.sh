@@ -7,6 +7,8 @@
 #   benches/osd/tess_rounds.sh [TESS_LEVEL]              (default 2, i.e. rate 4)
 #   BEFORE=/path/to/older/tess-bench-binary benches/osd/tess_rounds.sh 3
 # BEFORE adds an older build of the limn bench to each round (a before/after in one run).
+# limn's line is a new mesh per call; "into a reused mesh" is tess::tessellate_into into
+# one mesh whose buffers are reused from call to call, as Bfr reuses its own.
 set -eu
 cd "$(dirname "$0")/../.."
 LEVEL=${1:-2}
@@ -31,8 +33,9 @@ for _ in $(seq "$ROUNDS"); do
             echo "before $n $(RAYON_NUM_THREADS=$n "$BEFORE" --level "$LEVEL" --reps 3 |
                 sed -n 's/^RESULT limn_tess_tris_per_s //p')" >>"$OUT/rounds.txt"
         fi
-        echo "limn $n $(RAYON_NUM_THREADS=$n "$LIMN" --level "$LEVEL" --reps 3 |
-            sed -n 's/^RESULT limn_tess_tris_per_s //p')" >>"$OUT/rounds.txt"
+        r=$(RAYON_NUM_THREADS=$n "$LIMN" --level "$LEVEL" --reps 3)
+        echo "limn $n $(echo "$r" | sed -n 's/^RESULT limn_tess_tris_per_s //p')" >>"$OUT/rounds.txt"
+        echo "reused $n $(echo "$r" | sed -n 's/^RESULT limn_tess_reused_tris_per_s //p')" >>"$OUT/rounds.txt"
         echo "bfr $n $("$OUT/bfr_bench" "$OUT/cage.obj" "$RATE" "$n" |
             sed -n 's/^RESULT osd_tess_tris_per_s //p')" >>"$OUT/rounds.txt"
     done
@@ -44,6 +47,9 @@ for n in 1 "$THREADS"; do
     o=$(best bfr "$n")
     awk -v l="$l" -v o="$o" -v n="$n" -v r="$RATE" 'BEGIN {
         printf "tessellation rate %d (%d threads): limn %.3g tri/s, OpenSubdiv Bfr %.3g tri/s, ratio %.2f\n", r, n, l, o, l / o }'
+    u=$(best reused "$n")
+    awk -v u="$u" -v o="$o" 'BEGIN {
+        printf "  into a reused mesh: %.3g tri/s, ratio %.2f\n", u, u / o }'
     if [ -n "${BEFORE:-}" ]; then
         b=$(best before "$n")
         awk -v b="$b" -v l="$l" -v o="$o" 'BEGIN {

@@ -462,8 +462,8 @@ impl FlipScratch {
                 self.candidates.push((3 * t + k) as u32);
             }
         };
-        for t in 0..n.saturating_sub(1) {
-            link(t, next[t] as usize, t + 1);
+        for (t, &k) in next.iter().enumerate().take(n.saturating_sub(1)) {
+            link(t, k as usize, t + 1);
             if t == 0 && closed {
                 link(0, 2, n - 1);
             }

@@ -858,13 +858,17 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
         .sum()
 }
 
-/// `n` copies of `x` in a new vector, written in parallel (so the first touches of its
-/// pages are shared among the threads), in huge pages where the system offers them.
-fn filled<T: Copy + Send + Sync>(x: T, n: usize) -> Vec<T> {
-    let mut v = Vec::with_capacity(n);
-    advise_huge_pages(v.spare_capacity_mut());
+/// `v` made `n` copies of `x`, written in parallel (so the first touches of fresh pages
+/// are shared among the threads); a new buffer, in huge pages where the system offers
+/// them, only if `v`'s is too small.
+fn refill<T: Copy + Send + Sync>(v: &mut Vec<T>, x: T, n: usize) {
+    v.clear();
+    if v.capacity() < n {
+        *v = Vec::new();
+        v.reserve_exact(n);
+        advise_huge_pages(v.spare_capacity_mut());
+    }
     v.par_extend(rayon::iter::repeat_n(x, n));
-    v
 }
 
 /// Asks Linux to back the whole 2 MB pages inside `buffer` with transparent huge pages
@@ -900,6 +904,21 @@ const DICE_CHUNK: usize = 64;
 
 /// Tessellates every non-hole face of `surface`.
 pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tessellation> {
+    let mut mesh = TriMesh::default();
+    let stats = tessellate_into(surface, opts, &mut mesh)?;
+    Ok(Tessellation { mesh, stats })
+}
+
+/// [`tessellate`] into `mesh`, replacing its geometry (the material stays) and reusing
+/// its buffers where they are large enough: tessellating again (a new camera, another
+/// frame) then writes into pages that are already there instead of faulting in fresh
+/// ones (≈2 µs per 4 KB page on a virtual machine, BENCHMARKS.md). On an error `mesh`
+/// is left alone.
+pub fn tessellate_into(
+    surface: &dyn LimitSurface,
+    opts: &TessOptions,
+    mesh: &mut TriMesh,
+) -> Result<TessStats> {
     let start = Instant::now();
     opts.validate()?;
     let skeleton = edges::build(surface)?;
@@ -993,17 +1012,21 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
     let shared_count = shared.count() as usize;
     let vertex_total = shared_count + sizes.iter().map(|s| s.0).sum::<usize>();
     let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
-    // Filled in parallel, so the first touches (page faults) of the output are shared
-    // among the threads too.
-    let mut positions: Vec<Vec3> = filled(Vec3::ZERO, vertex_total);
-    let mut normals: Vec<Vec3> = filled(Vec3::ZERO, vertex_total);
+    // Filled in parallel, so the first touches (page faults) of a fresh output are
+    // shared among the threads too.
+    let mut positions = std::mem::take(&mut mesh.positions);
+    let mut normals = mesh.normals.take().unwrap_or_default();
+    let mut params = mesh.params.take().unwrap_or_default();
+    let mut triangles = std::mem::take(&mut mesh.triangles);
+    refill(&mut positions, Vec3::ZERO, vertex_total);
+    refill(&mut normals, Vec3::ZERO, vertex_total);
     let unset = SurfaceParam {
         face: 0,
         subface: None,
         uv: [0.0; 2],
     };
-    let mut params: Vec<SurfaceParam> = filled(unset, vertex_total);
-    let mut triangles: Vec<[u32; 3]> = filled([0u32; 3], triangle_total);
+    refill(&mut params, unset, vertex_total);
+    refill(&mut triangles, [0u32; 3], triangle_total);
     shared.write(&mut positions, &mut normals, &mut params);
     // The mesh holds them now; patches only need their indices.
     let crease_duplicates = shared.crease_duplicates();
@@ -1061,14 +1084,9 @@ pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tess
         max_edge_rate: rates.iter().copied().max().unwrap_or(0),
         elapsed: start.elapsed(),
     };
-    Ok(Tessellation {
-        mesh: TriMesh {
-            positions,
-            normals: Some(normals),
-            params: Some(params),
-            triangles,
-            material: 0,
-        },
-        stats,
-    })
+    mesh.positions = positions;
+    mesh.normals = Some(normals);
+    mesh.params = Some(params);
+    mesh.triangles = triangles;
+    Ok(stats)
 }
