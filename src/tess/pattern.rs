@@ -314,8 +314,10 @@ pub struct FlipScratch {
     touched: Vec<bool>,
     /// `touched` of the first pass.
     touched_before: Vec<bool>,
-    /// The edges (3t + k) the first pass looks at, in order.
+    /// The edges (3t + k) the first pass looks at, in order, and whether they are known
+    /// to pass [`may_shorten`] as long as their triangles are untouched.
     candidates: Vec<u32>,
+    candidates_shorter: bool,
     /// Per triangle, its edge that a flip of the first pass made (or `NO_EDGE`).
     diagonal: Vec<u8>,
 }
@@ -416,6 +418,7 @@ pub fn flip_long_edges(
     }
     scratch.candidates.clear();
     scratch.candidates.extend(0..3 * triangles.len() as u32);
+    scratch.candidates_shorter = false;
     flip_with_adjacency(triangles, position, uv, scratch);
 }
 
@@ -455,6 +458,7 @@ impl FlipScratch {
         position: impl Fn(VRef) -> glam::Vec3,
     ) {
         self.candidates.clear();
+        self.candidates_shorter = true;
         let n = next.len();
         // Edge k of triangle t, to its neighbour `other`.
         let mut link = |t: usize, k: usize, other: usize| {
@@ -513,12 +517,13 @@ fn flip_with_adjacency(
     diagonal.clear();
     diagonal.resize(triangles.len(), NO_EDGE);
     let mut flipped = false;
+    let shorter = scratch.candidates_shorter;
     for &e in &scratch.candidates {
         let (t, k) = (e as usize / 3, e as usize % 3);
         if touched[t] {
             continue;
         }
-        if let Some(other) = try_flip(t, k, triangles, nb, touched, &position, &uv) {
+        if let Some(other) = try_flip(t, k, shorter, triangles, nb, touched, &position, &uv) {
             (diagonal[t], diagonal[other]) = (FLIPPED_T, FLIPPED_OTHER);
             flipped = true;
         }
@@ -540,8 +545,12 @@ fn flip_with_adjacency(
                 break;
             }
             let other = nb[3 * t + k];
-            if other != NONE && (before[t] || before[other as usize]) && diagonal[t] != k as u8 {
-                try_flip(t, k, triangles, nb, touched, &position, &uv);
+            if other != NONE
+                && (other as usize) > t
+                && (before[t] || before[other as usize])
+                && diagonal[t] != k as u8
+            {
+                try_flip(t, k, false, triangles, nb, touched, &position, &uv);
             }
         }
     }
@@ -554,10 +563,13 @@ const FLIPPED_T: u8 = 1;
 const FLIPPED_OTHER: u8 = 2;
 
 /// Flips edge k of triangle t if that shortens it (see [`flip_long_edges`]); the other
-/// triangle of the flip if it did.
+/// triangle of the flip if it did. `shorter`: [`may_shorten`] is known to hold for the
+/// edge if both its triangles are untouched.
+#[allow(clippy::too_many_arguments)]
 fn try_flip(
     t: usize,
     k: usize,
+    shorter: bool,
     triangles: &mut [[VRef; 3]],
     nb: &mut [u32],
     touched: &mut [bool],
@@ -572,13 +584,13 @@ fn try_flip(
     }
     let other = other as usize;
     let (tri, o) = (triangles[t], triangles[other]);
-    if !may_shorten(tri, k, o, &position) {
+    if !shorter && !may_shorten(tri, k, o, &position) {
         return None;
     }
     let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
     let j = (0..3)
         .find(|&j| o[j] == b && o[NEXT[j]] == a)
-        .expect("may_shorten found the shared edge");
+        .expect("may_shorten finds the shared edge");
     let d = o[NEXT[NEXT[j]]];
     let orient = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
         (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
