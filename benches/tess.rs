@@ -5,7 +5,8 @@
 //! vanishing edge length and `max_level = log2 N`, so every rate clamps to N (the rate
 //! estimation, which evaluates a few samples per edge, is part of the measured time).
 //! Also reports peak heap bytes per output triangle (a counting global allocator), and
-//! the best of as many calls of `tess::tessellate_into` reusing one mesh's buffers.
+//! the best of as many calls of `Tessellator::tessellate_into` (skeleton built once)
+//! into one mesh whose buffers are reused.
 //! Run:
 //!
 //!   cargo bench --bench tess [-- --level L] [-- --reps N] [-- --cage-out FILE]
@@ -21,7 +22,7 @@ use std::time::{Duration, Instant};
 use limn::geometry::TriMesh;
 use limn::mesh::obj::parse_obj;
 use limn::subdiv::{Options, Scheme, SubdivSurface};
-use limn::tess::{tessellate, tessellate_into, TessOptions};
+use limn::tess::{tessellate, TessOptions, Tessellator};
 
 #[path = "common/cage.rs"]
 mod cage;
@@ -101,14 +102,20 @@ fn main() {
     }
     // What stays allocated between calls: the evaluator's per-thread patch caches.
     let cached = LIVE.load(Ordering::Relaxed).saturating_sub(live_before);
-    // The same into one mesh whose buffers are reused from call to call (as Bfr's are;
-    // a renderer tessellating again for a new camera or frame could do the same).
+    // The same with one `Tessellator` (skeleton built once, outside the timing, as Bfr's
+    // topology refiner is) into one mesh whose buffers are reused from call to call (as
+    // Bfr's are): what a renderer tessellating again for a new camera or frame can do.
+    let tessellator = Tessellator::new(&surface).expect("skeleton");
     let mut mesh = TriMesh::default();
-    tessellate_into(&surface, &opts, &mut mesh).expect("tessellation");
+    tessellator
+        .tessellate_into(&opts, &mut mesh)
+        .expect("tessellation");
     let mut best_reused = Duration::MAX;
     for _ in 0..repetitions {
         let start = Instant::now();
-        tessellate_into(&surface, &opts, &mut mesh).expect("tessellation");
+        tessellator
+            .tessellate_into(&opts, &mut mesh)
+            .expect("tessellation");
         best_reused = best_reused.min(start.elapsed());
     }
     assert_eq!(
@@ -130,7 +137,7 @@ fn main() {
     println!("  triangles/s       {:9.3e}", per_s);
     let per_s_reused = triangles as f64 / best_reused.as_secs_f64();
     println!(
-        "  into a reused mesh {:8.1} ms ({:.3e} triangles/s; no fresh output pages)",
+        "  reused skeleton and mesh {:.1} ms ({:.3e} triangles/s)",
         best_reused.as_secs_f64() * 1e3,
         per_s_reused
     );

@@ -8,7 +8,7 @@ use limn::geometry::{Camera, TriMesh};
 use limn::tess::check::{self, merge_positions};
 use limn::tess::rates::point_segment_distance;
 use limn::tess::test_surfaces::{BilinearSurface, PolygonCage, SphereSurface};
-use limn::tess::{tessellate, tessellate_into, LimitSurface, TessOptions};
+use limn::tess::{tessellate, LimitSurface, TessOptions, Tessellator};
 
 struct Case {
     name: &'static str,
@@ -344,7 +344,11 @@ fn tessellating_into_a_used_mesh_gives_the_fresh_result() {
             ..TessOptions::screen_space(cameras()[1].1.clone())
         };
         let fresh = tessellate(&*case.surface, &opts).unwrap();
-        let stats = tessellate_into(&*case.surface, &opts, &mut mesh).unwrap();
+        let tessellator = Tessellator::new(&*case.surface).unwrap();
+        let stats = tessellator.tessellate_into(&opts, &mut mesh).unwrap();
+        assert_eq!(mesh_bits(&mesh), mesh_bits(&fresh.mesh), "{}", case.name);
+        // Again with the same skeleton and buffers.
+        tessellator.tessellate_into(&opts, &mut mesh).unwrap();
         assert_eq!(mesh_bits(&mesh), mesh_bits(&fresh.mesh), "{}", case.name);
         assert_eq!(stats.triangles, fresh.stats.triangles);
         assert_eq!(mesh.material, 7, "the material stays");

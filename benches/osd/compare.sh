@@ -46,6 +46,6 @@ for n in 1 n; do
     awk -v l="$(result limn_tess_$n.txt limn_tess_tris_per_s)" -v o="$(result osd_bfr_$n.txt osd_tess_tris_per_s)" -v t="$n" \
         'BEGIN { printf "tessellation rate '"$RATE"' (%s threads): limn %.3g tri/s, OpenSubdiv Bfr %.3g tri/s, ratio %.2f\n", t, l, o, l / o }'
     awk -v u="$(result limn_tess_$n.txt limn_tess_reused_tris_per_s)" -v o="$(result osd_bfr_$n.txt osd_tess_tris_per_s)" \
-        'BEGIN { printf "  limn into a reused mesh (tess::tessellate_into): %.3g tri/s, ratio %.2f\n", u, u / o }'
+        'BEGIN { printf "  limn, one Tessellator into a reused mesh: %.3g tri/s, ratio %.2f\n", u, u / o }'
 done
 echo "limn peak heap per triangle: $(result limn_tess_n.txt limn_tess_bytes_per_tri) bytes"

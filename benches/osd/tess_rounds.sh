@@ -7,8 +7,9 @@
 #   benches/osd/tess_rounds.sh [TESS_LEVEL]              (default 2, i.e. rate 4)
 #   BEFORE=/path/to/older/tess-bench-binary benches/osd/tess_rounds.sh 3
 # BEFORE adds an older build of the limn bench to each round (a before/after in one run).
-# limn's line is a new mesh per call; "into a reused mesh" is tess::tessellate_into into
-# one mesh whose buffers are reused from call to call, as Bfr reuses its own.
+# limn's line is tess::tessellate (skeleton and mesh new per call); "one Tessellator into
+# a reused mesh" is Tessellator::tessellate_into with the skeleton built once and one
+# mesh whose buffers are reused from call to call (as Bfr's refiner and buffers are).
 set -eu
 cd "$(dirname "$0")/../.."
 LEVEL=${1:-2}
@@ -49,7 +50,7 @@ for n in 1 "$THREADS"; do
         printf "tessellation rate %d (%d threads): limn %.3g tri/s, OpenSubdiv Bfr %.3g tri/s, ratio %.2f\n", r, n, l, o, l / o }'
     u=$(best reused "$n")
     awk -v u="$u" -v o="$o" 'BEGIN {
-        printf "  into a reused mesh: %.3g tri/s, ratio %.2f\n", u, u / o }'
+        printf "  one Tessellator into a reused mesh: %.3g tri/s, ratio %.2f\n", u, u / o }'
     if [ -n "${BEFORE:-}" ]; then
         b=$(best before "$n")
         awk -v b="$b" -v l="$l" -v o="$o" 'BEGIN {

@@ -39,7 +39,7 @@ pub mod tessellate;
 pub mod test_surfaces;
 
 pub use options::{DicingMode, TessOptions};
-pub use tessellate::{tessellate, tessellate_into, TessStats, Tessellation};
+pub use tessellate::{tessellate, TessStats, Tessellation, Tessellator};
 
 /// The parametric domain of one base (cage) face, in the OpenSubdiv Bfr / Ptex convention.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

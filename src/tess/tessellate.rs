@@ -904,25 +904,49 @@ const DICE_CHUNK: usize = 64;
 
 /// Tessellates every non-hole face of `surface`.
 pub fn tessellate(surface: &dyn LimitSurface, opts: &TessOptions) -> Result<Tessellation> {
+    let start = Instant::now();
+    opts.validate()?;
+    let tessellator = Tessellator::new(surface)?;
     let mut mesh = TriMesh::default();
-    let stats = tessellate_into(surface, opts, &mut mesh)?;
+    let stats = tessellate_skeleton(surface, &tessellator.skeleton, opts, &mut mesh, start)?;
     Ok(Tessellation { mesh, stats })
 }
 
-/// [`tessellate`] into `mesh`, replacing its geometry (the material stays) and reusing
-/// its buffers where they are large enough: tessellating again (a new camera, another
-/// frame) then writes into pages that are already there instead of faulting in fresh
-/// ones (≈2 µs per 4 KB page on a virtual machine, BENCHMARKS.md). On an error `mesh`
-/// is left alone.
-pub fn tessellate_into(
+/// A surface with its tessellation skeleton (shared points, edge curves and patches:
+/// topology only), for tessellating it again and again (a new camera, another frame)
+/// without building the skeleton each time.
+pub struct Tessellator<'a> {
+    surface: &'a dyn LimitSurface,
+    skeleton: Skeleton,
+}
+
+impl<'a> Tessellator<'a> {
+    pub fn new(surface: &'a dyn LimitSurface) -> Result<Tessellator<'a>> {
+        let skeleton = edges::build(surface)?;
+        Ok(Tessellator { surface, skeleton })
+    }
+
+    /// [`tessellate`] into `mesh`, replacing its geometry (the material stays) and
+    /// reusing its buffers where they are large enough: the output is then written into
+    /// pages that are already there instead of fresh ones (≈2 µs to fault in per 4 KB
+    /// page on a virtual machine, BENCHMARKS.md). The same bits as [`tessellate`]. On
+    /// an error `mesh` is left alone.
+    pub fn tessellate_into(&self, opts: &TessOptions, mesh: &mut TriMesh) -> Result<TessStats> {
+        let start = Instant::now();
+        opts.validate()?;
+        tessellate_skeleton(self.surface, &self.skeleton, opts, mesh, start)
+    }
+}
+
+/// The tessellation of `surface` over its `skeleton` into `mesh` (see
+/// [`Tessellator::tessellate_into`]); `elapsed` counts from `start`.
+fn tessellate_skeleton(
     surface: &dyn LimitSurface,
+    skeleton: &Skeleton,
     opts: &TessOptions,
     mesh: &mut TriMesh,
+    start: Instant,
 ) -> Result<TessStats> {
-    let start = Instant::now();
-    opts.validate()?;
-    let skeleton = edges::build(surface)?;
-
     // 1. Rates: each curve from its canonical incidence (so both sides agree), each
     //    patch interior from its mid-lines; one batch of evaluations per patch, which
     //    also samples the patch's corners (and split-edge midpoints).
@@ -946,7 +970,7 @@ pub fn tessellate_into(
                 },
             };
             for patch in patches {
-                let (points, skeleton) = (&point_slots, &skeleton);
+                let points = &point_slots;
                 measure_patch(surface, skeleton, points, patch, opts, scratch, &mut out);
             }
             out
@@ -991,7 +1015,7 @@ pub fn tessellate_into(
     //    already clustered in step 1; other faces index them (or, on a crease, copy
     //    their position bits).
     let mut shared =
-        SharedVertices::assemble(&skeleton, &rates, point_slots, &point_samples, curve_points);
+        SharedVertices::assemble(skeleton, &rates, point_slots, &point_samples, curve_points);
     drop(point_samples);
 
     // 3. Exact output sizes per patch, so every patch writes its own range of
@@ -1064,7 +1088,7 @@ pub fn tessellate_into(
                         surface,
                         &skeleton.patches[p],
                         inner_rates[p],
-                        &skeleton,
+                        skeleton,
                         &rates,
                         &shared,
                         shared_positions,
