@@ -447,9 +447,9 @@ impl FlipScratch {
     /// The chain's links (see [`FlipScratch::chain_adjacency`]) that pass the length
     /// test of [`try_flip`] on the triangles as zipped, in the order the first pass
     /// looks at edges: triangle by triangle, each edge from its lower triangle. The
-    /// first pass skips the rest without changing its result: a link whose triangles
-    /// are both still untouched when it comes up is between the zipped triangles, which
-    /// fail the test.
+    /// first pass may skip the other links without changing its result: when it reaches
+    /// a link whose triangles are both still untouched, they are the triangles as
+    /// zipped, on which the test failed.
     fn chain_candidates(
         &mut self,
         triangles: &[[VRef; 3]],
