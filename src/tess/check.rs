@@ -200,6 +200,30 @@ mod tests {
         };
         assert!(watertight(&mesh, &|_, _| false).is_watertight());
         mesh.triangles[3] = [0, 2, 3];
-        assert_eq!(watertight(&mesh, &|_, _| false).flipped_edges, 3);
+        let r = watertight(&mesh, &|_, _| false);
+        assert_eq!(r.flipped_edges, 3);
+        assert!(!r.is_watertight());
+    }
+
+    #[test]
+    fn a_duplicated_triangle_makes_overfull_edges() {
+        // Every edge of the repeated face has four uses (two each way): not a crack,
+        // not flipped, but not a surface either.
+        let mesh = TriMesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z],
+            triangles: vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2], [0, 3, 2]],
+            ..Default::default()
+        };
+        let r = watertight(&mesh, &|_, _| false);
+        assert!(r.open_edges.is_empty());
+        assert_eq!(r.overfull_edges, 3);
+        assert!(!r.is_watertight());
+        // An edge of three triangles (a fin) is overfull too.
+        let mut fin = mesh.clone();
+        fin.positions.push(Vec3::new(1.0, 1.0, 1.0));
+        fin.triangles[4] = [0, 3, 4];
+        let r = watertight(&fin, &|_, _| true);
+        assert_eq!(r.overfull_edges, 1);
+        assert!(!r.is_watertight());
     }
 }
