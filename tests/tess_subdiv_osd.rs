@@ -5,12 +5,15 @@
 //! corpus, for Catmull-Clark, Loop and bilinear. Faces where Bfr has no limit surface
 //! (holes, boundary `none`) must be holes for limn too.
 //!
+//! The tessellation's own vertices are checked against the same references too: at
+//! `max_level` 2 every rate is 4, so every vertex sits on Bfr's (u, v) grid.
+//!
 //! Run with `--nocapture` to see the largest errors per cage.
 
 use glam::{DVec3, Vec3};
 use limn::mesh::Cage;
 use limn::subdiv::{Options, SubdivSurface};
-use limn::tess::{Domain, LimitSurface};
+use limn::tess::{tessellate, Domain, LimitSurface, TessOptions};
 use rayon::prelude::*;
 
 /// Position tolerance, relative to the cage's bounding-box diagonal.
@@ -250,6 +253,115 @@ fn check(file: &str) {
         reference.samples.len(),
         failures.join("\n")
     );
+}
+
+/// Every vertex of the uniform rate-4 tessellation (position, limit normal, at its own
+/// face, sub-face and (u, v)) against Bfr's sample there: the same tolerances, the same
+/// known deviations. Vertices off the grid (at most half; 31 % on high_valence) are skipped. Returns
+/// (vertices compared, normals compared).
+fn check_tessellation(file: &str) -> (usize, usize) {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/refs/osd/data/bfr/{file}")).unwrap();
+    let reference = parse(&text);
+    let cage_name = file.split("__").next().unwrap();
+    let (cage, tags) = Cage::from_obj(format!("{root}/scenes/cages/{cage_name}.obj")).unwrap();
+    let (lo, hi) = cage.bounds();
+    let diagonal = (hi - lo).length() as f64;
+    let options = Options {
+        scheme: reference.scheme.parse().unwrap(),
+        boundary: Some(reference.boundary.parse().unwrap()),
+        crease_method: Some(reference.method.parse().unwrap()),
+        ..Options::default()
+    };
+    let surface = SubdivSurface::new(cage, &tags, options).unwrap();
+    let opts = TessOptions {
+        max_level: 2,
+        ..TessOptions::object_space(Some(1e-3 * diagonal as f32), None)
+    };
+    let t = tessellate(&surface, &opts).unwrap();
+    assert_eq!(t.stats.max_edge_rate, 4, "{file}");
+    let mesh = t.mesh;
+    assert!(!mesh.triangles.is_empty(), "{file}: empty tessellation");
+    let key = |face: usize, subface: Option<u32>, uv: [f32; 2]| {
+        (
+            face,
+            subface.map_or(-1, |i| i as i32),
+            uv[0].to_bits(),
+            uv[1].to_bits(),
+        )
+    };
+    let samples: std::collections::HashMap<_, &Sample> = reference
+        .samples
+        .iter()
+        .map(|s| (key(s.face, s.subface, s.uv), s))
+        .collect();
+    let known: Vec<_> = KNOWN_DEVIATIONS
+        .iter()
+        .filter(|k| k.0 == file)
+        .flat_map(|k| k.2.iter())
+        .map(|&(f, sub, u, v)| (f, sub, u.to_bits(), v.to_bits()))
+        .collect();
+    let normals = mesh.normals.as_ref().unwrap();
+    let params = mesh.params.as_ref().unwrap();
+    let (mut compared, mut normal_compared, mut off_grid) = (0, 0, 0);
+    let mut failures = Vec::new();
+    for (i, p) in params.iter().enumerate() {
+        let k = key(p.face as usize, p.subface, p.uv);
+        // Off the grid: the points between quarters on a quad's side shared with a
+        // split n-gon (two sub-face sides of rate 4 each).
+        let Some(s) = samples.get(&k) else {
+            off_grid += 1;
+            continue;
+        };
+        if known.contains(&k) {
+            continue;
+        }
+        compared += 1;
+        let d = (mesh.positions[i].as_dvec3() - s.position).length() / diagonal;
+        let a = s.normal.map(|n| angle_deg(normals[i].as_dvec3(), n));
+        normal_compared += usize::from(a.is_some());
+        if d.is_nan()
+            || d > POSITION_TOLERANCE
+            || a.is_some_and(|a| a.is_nan() || a > NORMAL_TOLERANCE_DEG)
+        {
+            failures.push(format!(
+                "vertex {i} at {p:?}: {:?} n {:?} vs Bfr {:?} n {:?} (position {d:.2e} of the diagonal, normal {a:?}°)",
+                mesh.positions[i], normals[i], s.position, s.normal
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{file}: {} of {} tessellation vertices off:\n{}",
+        failures.len(),
+        mesh.positions.len(),
+        failures.join("\n")
+    );
+    assert!(
+        off_grid * 2 <= mesh.positions.len(),
+        "{file}: {off_grid} of {} vertices off Bfr's grid",
+        mesh.positions.len()
+    );
+    (compared, normal_compared)
+}
+
+#[test]
+fn tessellation_vertices_match_bfr_on_every_reference() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/refs/osd/data/bfr");
+    let mut files: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 40, "reference data missing");
+    let results: Vec<(String, (usize, usize))> = files
+        .par_iter()
+        .map(|f| (f.clone(), check_tessellation(f)))
+        .collect();
+    for (f, (vertices, normals)) in &results {
+        eprintln!("{f}: {vertices} tessellation vertices ({normals} normals) within tolerance");
+        assert!(*vertices > 0 && *normals > 0, "{f}: nothing compared");
+    }
 }
 
 macro_rules! bfr_tests {
