@@ -255,6 +255,39 @@ fn assert_crack_free(
             "{name}: closed surface with a boundary"
         );
     }
+    // And every place the surface ends is open: each boundary curve (cage boundary
+    // edge or hole boundary) has mesh edges of one triangle along it (a filled hole
+    // would pass the checks above).
+    let bits = |p: Vec3| p.to_array().map(f32::to_bits);
+    let mut uses: HashMap<([u32; 3], [u32; 3]), (Vec3, Vec3, u32)> = HashMap::new();
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (
+                mesh.positions[t[k] as usize],
+                mesh.positions[t[(k + 1) % 3] as usize],
+            );
+            let key = if bits(a) < bits(b) {
+                (bits(a), bits(b))
+            } else {
+                (bits(b), bits(a))
+            };
+            uses.entry(key).or_insert((a, b, 0)).2 += 1;
+        }
+    }
+    let open: Vec<(Vec3, Vec3)> = uses
+        .values()
+        .filter(|u| u.2 == 1)
+        .map(|u| (u.0, u.1))
+        .collect();
+    for (i, c) in curves.iter().enumerate() {
+        assert!(
+            open.iter()
+                .any(|&(a, b)| near_curve(c, a, tol) && near_curve(c, b, tol)),
+            "{name}: boundary curve {i} (from {:?} to {:?}) has no open edge along it",
+            c[0],
+            c[c.len() - 1]
+        );
+    }
     assert_eq!(t_junctions(mesh, 1e-5), 0, "{name}: T-junctions");
     check_vertices(name, surface, mesh, scale)
 }
