@@ -31,6 +31,19 @@ fn cage_paths() -> Vec<std::path::PathBuf> {
     paths
 }
 
+/// Cages of triangles only (where Loop and butterfly must build).
+fn triangle_cage_count() -> usize {
+    let n = cage_paths()
+        .iter()
+        .filter(|p| {
+            let (cage, _) = Cage::from_obj(p).unwrap();
+            (0..cage.face_count()).all(|f| cage.face(f).len() == 3)
+        })
+        .count();
+    assert!(n >= 8, "{n} triangle cages");
+    n
+}
+
 /// Polylines (dense samples of the limit curve) of every edge where the surface ends:
 /// a cage boundary edge, or an edge between a face with surface and a hole.
 fn boundary_curves(surface: &dyn LimitSurface) -> Vec<Vec<Vec3>> {
@@ -439,7 +452,7 @@ fn catmull_clark_on_every_cage_is_watertight() {
 #[test]
 fn loop_on_every_triangle_cage_is_watertight() {
     // The others are refused with an error naming the face (checked in `run`).
-    assert!(run(&[Scheme::Loop])[&Scheme::Loop] >= 8);
+    assert_eq!(run(&[Scheme::Loop])[&Scheme::Loop], triangle_cage_count());
 }
 
 #[test]
@@ -458,7 +471,11 @@ fn the_other_schemes_build_or_are_refused_with_an_error() {
     eprintln!("Doo-Sabin / butterfly surfaces built: {built:?}");
     // Doo-Sabin takes any cage; butterfly every triangle cage.
     assert_eq!(built[&Scheme::DooSabin], cage_paths().len());
-    assert!(built[&Scheme::Butterfly] >= 8, "{built:?}");
+    assert_eq!(
+        built[&Scheme::Butterfly],
+        triangle_cage_count(),
+        "{built:?}"
+    );
 }
 
 /// The surface with [`LimitSurface::normal_continuous_across`] left at its default
