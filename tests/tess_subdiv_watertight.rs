@@ -272,7 +272,8 @@ fn assert_crack_free(
     // edge or hole boundary) has mesh edges of one triangle along it (a filled hole
     // would pass the checks above).
     let bits = |p: Vec3| p.to_array().map(f32::to_bits);
-    let mut uses: HashMap<([u32; 3], [u32; 3]), (Vec3, Vec3, u32)> = HashMap::new();
+    type Bits = [u32; 3];
+    let mut uses: HashMap<(Bits, Bits), (Vec3, Vec3, u32)> = HashMap::new();
     for t in &mesh.triangles {
         for k in 0..3 {
             let (a, b) = (
