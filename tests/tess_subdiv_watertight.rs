@@ -31,6 +31,19 @@ fn cage_paths() -> Vec<std::path::PathBuf> {
     paths
 }
 
+/// Cages of triangles only (where Loop and butterfly must build).
+fn triangle_cage_count() -> usize {
+    let n = cage_paths()
+        .iter()
+        .filter(|p| {
+            let (cage, _) = Cage::from_obj(p).unwrap();
+            (0..cage.face_count()).all(|f| cage.face(f).len() == 3)
+        })
+        .count();
+    assert!(n >= 8, "{n} triangle cages");
+    n
+}
+
 /// Polylines (dense samples of the limit curve) of every edge where the surface ends:
 /// a cage boundary edge, or an edge between a face with surface and a hole.
 fn boundary_curves(surface: &dyn LimitSurface) -> Vec<Vec<Vec3>> {
@@ -255,6 +268,40 @@ fn assert_crack_free(
             "{name}: closed surface with a boundary"
         );
     }
+    // And every place the surface ends is open: each boundary curve (cage boundary
+    // edge or hole boundary) has mesh edges of one triangle along it (a filled hole
+    // would pass the checks above).
+    let bits = |p: Vec3| p.to_array().map(f32::to_bits);
+    type Bits = [u32; 3];
+    let mut uses: HashMap<(Bits, Bits), (Vec3, Vec3, u32)> = HashMap::new();
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (
+                mesh.positions[t[k] as usize],
+                mesh.positions[t[(k + 1) % 3] as usize],
+            );
+            let key = if bits(a) < bits(b) {
+                (bits(a), bits(b))
+            } else {
+                (bits(b), bits(a))
+            };
+            uses.entry(key).or_insert((a, b, 0)).2 += 1;
+        }
+    }
+    let open: Vec<(Vec3, Vec3)> = uses
+        .values()
+        .filter(|u| u.2 == 1)
+        .map(|u| (u.0, u.1))
+        .collect();
+    for (i, c) in curves.iter().enumerate() {
+        assert!(
+            open.iter()
+                .any(|&(a, b)| near_curve(c, a, tol) && near_curve(c, b, tol)),
+            "{name}: boundary curve {i} (from {:?} to {:?}) has no open edge along it",
+            c[0],
+            c[c.len() - 1]
+        );
+    }
     assert_eq!(t_junctions(mesh, 1e-5), 0, "{name}: T-junctions");
     check_vertices(name, surface, mesh, scale)
 }
@@ -406,7 +453,7 @@ fn catmull_clark_on_every_cage_is_watertight() {
 #[test]
 fn loop_on_every_triangle_cage_is_watertight() {
     // The others are refused with an error naming the face (checked in `run`).
-    assert!(run(&[Scheme::Loop])[&Scheme::Loop] >= 8);
+    assert_eq!(run(&[Scheme::Loop])[&Scheme::Loop], triangle_cage_count());
 }
 
 #[test]
@@ -425,7 +472,11 @@ fn the_other_schemes_build_or_are_refused_with_an_error() {
     eprintln!("Doo-Sabin / butterfly surfaces built: {built:?}");
     // Doo-Sabin takes any cage; butterfly every triangle cage.
     assert_eq!(built[&Scheme::DooSabin], cage_paths().len());
-    assert!(built[&Scheme::Butterfly] >= 8, "{built:?}");
+    assert_eq!(
+        built[&Scheme::Butterfly],
+        triangle_cage_count(),
+        "{built:?}"
+    );
 }
 
 /// The surface with [`LimitSurface::normal_continuous_across`] left at its default
