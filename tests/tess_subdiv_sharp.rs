@@ -18,8 +18,8 @@ use limn::subdiv::{Options, Scheme, SubdivSurface};
 use limn::tess::{tessellate, LimitSurface, TessOptions};
 
 /// Two copies of one position must differ in normal by more than the tessellator's
-/// smooth-normal threshold (cosine 1 − 1e-6, about 0.08°).
-const SAME_NORMAL_COS: f32 = 1.0 - 1e-6;
+/// smooth-normal threshold (0.05°, compared in f64).
+const SAME_NORMAL_COS: f64 = 0.999_999_619_228;
 
 /// Largest angle allowed between a vertex normal and the geometric normal of a triangle
 /// it is a corner of, at the fine rate below. Measured: at most 10.6° on the corpus but
@@ -103,7 +103,7 @@ fn duplicate_copies(mesh: &TriMesh) -> (usize, Vec<String>) {
         copies += members.len() - 1;
         for (k, &i) in members.iter().enumerate() {
             for &j in &members[k + 1..] {
-                if normals[i].dot(normals[j]) >= SAME_NORMAL_COS {
+                if normals[i].as_dvec3().dot(normals[j].as_dvec3()) >= SAME_NORMAL_COS {
                     bad.push(format!(
                         "vertices {i} and {j} at {:?}: normals {:?} and {:?}",
                         mesh.positions[i], normals[i], normals[j]

@@ -14,10 +14,12 @@ use super::{LimitSample, LimitSurface};
 use crate::geometry::{SurfaceParam, TriMesh};
 use crate::Result;
 
-/// Two faces' normals at a shared point closer than this (cosine; ≈0.08°) are one
-/// smooth normal and share one vertex; farther apart the point is on a crease and each
-/// side gets its own vertex (same position bits, own normal).
-const SMOOTH_NORMAL_COS: f32 = 1.0 - 1e-6;
+/// Two faces' normals at a shared point closer than this (cosine of 0.05°, the normal
+/// accuracy the tessellation promises: a face that joins another's vertex is then never
+/// further off) are one smooth normal and share one vertex; farther apart the point is
+/// on a crease and each side gets its own vertex (same position bits, own normal).
+/// Compared in f64, well above the f32 rounding of unit normals (≈1e-7 rad).
+const SMOOTH_NORMAL_COS: f64 = 0.999_999_619_228;
 
 /// What a tessellation produced.
 #[derive(Clone, Debug, Default)]
@@ -78,7 +80,7 @@ fn cluster(
         let n = normal(slot);
         let found = copies[first_copy..]
             .iter()
-            .position(|c| c.normal.dot(n) >= SMOOTH_NORMAL_COS);
+            .position(|c| c.normal.as_dvec3().dot(n.as_dvec3()) >= SMOOTH_NORMAL_COS);
         index[slot * stride] = match found {
             Some(k) => (first_copy + k) as u32,
             None => {
