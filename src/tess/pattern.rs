@@ -597,7 +597,10 @@ fn try_flip(
     };
     let (ua, ub, uc, ud) = (uv(a), uv(b), uv(c), uv(d));
     // Strictly convex with margin: no new triangle may be a near-sliver.
-    let len = |p: [f32; 2], q: [f32; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
+    let len = |p: [f32; 2], q: [f32; 2]| {
+        let (x, y) = (q[0] - p[0], q[1] - p[1]);
+        (x * x + y * y).sqrt()
+    };
     let margin = 1e-2 * len(ua, ub) * len(uc, ud);
     let crosses = orient(uc, ud, ua) < -margin
         && orient(uc, ud, ub) > margin
