@@ -17,6 +17,9 @@ use limn::mesh::Cage;
 use limn::subdiv::{Options, Scheme, SubdivSurface};
 use limn::tess::{tessellate, LimitSurface, TessOptions};
 
+mod tess_support;
+use tess_support::cage_paths;
+
 /// Two copies of one position must differ in normal by more than the tessellator's
 /// smooth-normal threshold (0.05°, compared in f64).
 const SAME_NORMAL_COS: f64 = 0.999_999_619_228;
@@ -32,18 +35,6 @@ const MAX_CORNER_ANGLE_DEG: f32 = 65.0;
 /// Radius (relative to the cage's bounding-box diagonal) around cage vertices' limit
 /// points where triangles are not checked.
 const SKIP_RADIUS: f32 = 0.05;
-
-fn cage_paths() -> Vec<std::path::PathBuf> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
-        .collect();
-    paths.sort();
-    assert!(paths.len() >= 20, "cage corpus missing");
-    paths
-}
 
 /// Largest angle (degrees) between a corner's vertex normal and its triangle's
 /// geometric normal; returns it and where.

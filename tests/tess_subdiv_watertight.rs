@@ -17,19 +17,7 @@ use limn::tess::rates::point_segment_distance;
 use limn::tess::{tessellate, Domain, LimitSurface, TessOptions};
 
 mod tess_support;
-use tess_support::edge_param;
-
-fn cage_paths() -> Vec<std::path::PathBuf> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
-        .collect();
-    paths.sort();
-    assert!(paths.len() >= 20, "cage corpus missing");
-    paths
-}
+use tess_support::{cage_paths, edge_param};
 
 /// Cages of triangles only (where Loop and butterfly must build).
 fn triangle_cage_count() -> usize {

@@ -1,5 +1,6 @@
-//! Helpers shared by the evaluation and tessellation tests: points on the sides of a
-//! face's parameter domain.
+//! Helpers shared by the evaluation and tessellation tests: the cage corpus and points
+//! on the sides of a face's parameter domain.
+#![allow(dead_code)]
 
 use limn::tess::Domain;
 
@@ -34,4 +35,17 @@ pub fn edge_param(domain: Domain, edge: usize, t: f32) -> (Option<u32>, [f32; 2]
             }
         }
     }
+}
+
+/// Every cage of scenes/cages/, sorted.
+pub fn cage_paths() -> Vec<std::path::PathBuf> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 20, "cage corpus missing");
+    paths
 }
