@@ -141,9 +141,11 @@ fn face_seen_edge_on() {
         let mesh = dice(&s, camera.clone(), rate);
         assert!(mesh.triangle_count() > 0);
         assert_sound(&format!("edge-on grid, rate {rate}"), &mesh, false);
+        // The cage is flat with straight sides, so its limit boundary is the square's
+        // outline: open edges may only run along it.
         let r = check::watertight(&mesh, &|a, b| {
-            let on = |p: Vec3| p.x.abs().max(p.y.abs()) > 2.0 - 0.7;
-            on(a) && on(b)
+            let on = |p: Vec3| (p.x.abs().max(p.y.abs()) - 2.0).abs() < 1e-5;
+            on(a) && on(b) && ((a.x - b.x).abs() < 1e-5 || (a.y - b.y).abs() < 1e-5)
         });
         assert!(r.open_edges.is_empty() && r.overfull_edges == 0, "{r:?}");
     }
