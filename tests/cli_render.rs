@@ -3,18 +3,9 @@
 //! file left behind).
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn limn() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_limn"))
-}
-
-fn tmpdir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod cli_support;
+use cli_support::{limn, tmpdir};
 
 const GOOD: &str = r#"
 [camera]

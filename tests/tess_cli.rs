@@ -3,22 +3,14 @@
 //! by `--object`, in screen space or with `--no-camera`; and `limn render` reports each
 //! object's triangles and tessellation time in its summary.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 use limn::geometry::TriMesh;
 use limn::scene::{build_scene, BuildOptions, SceneFile};
 
-fn limn() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_limn"))
-}
-
-fn tmpdir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod cli_support;
+mod tess_support;
+use cli_support::{limn, tmpdir};
 
 /// Two subdiv objects (a quad cube, and a prism over a pentagon, whose pentagons are
 /// split into sub-faces) and a plain mesh.
@@ -75,22 +67,7 @@ fn read_ply(bytes: &[u8]) -> Ply {
         .lines()
         .filter_map(|l| l.strip_prefix("property "))
         .collect();
-    assert_eq!(
-        props,
-        [
-            "float x",
-            "float y",
-            "float z",
-            "float nx",
-            "float ny",
-            "float nz",
-            "int face",
-            "int subface",
-            "float u",
-            "float v",
-            "list uchar int vertex_indices"
-        ]
-    );
+    assert_eq!(props, tess_support::PLY_PROPERTIES);
     let (nv, nf) = (count("vertex"), count("face"));
     let ascii = header.contains("format ascii 1.0");
     let mut ply = Ply {

@@ -6,6 +6,8 @@ use limn::tess::ply::write_ply;
 use limn::tess::test_surfaces::{PolygonCage, SphereSurface};
 use limn::tess::{tessellate, TessOptions};
 
+mod tess_support;
+
 /// Header lines and the byte offset where the body starts.
 fn header(bytes: &[u8]) -> (Vec<String>, usize) {
     let end = bytes
@@ -154,22 +156,7 @@ fn binary_and_ascii_ply_round_trip() {
             .iter()
             .filter_map(|l| l.strip_prefix("property "))
             .collect();
-        assert_eq!(
-            props,
-            [
-                "float x",
-                "float y",
-                "float z",
-                "float nx",
-                "float ny",
-                "float nz",
-                "int face",
-                "int subface",
-                "float u",
-                "float v",
-                "list uchar int vertex_indices"
-            ]
-        );
+        assert_eq!(props, tess_support::PLY_PROPERTIES);
         let read = if ascii {
             read_ascii(&bytes)
         } else {

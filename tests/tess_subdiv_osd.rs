@@ -145,7 +145,10 @@ struct Worst {
     normal_at: String,
 }
 
-fn check(file: &str) {
+/// A reference file of refs/osd/data/bfr/, the surface it was made from (its cage with
+/// the file's scheme, boundary mode and crease method) and the cage's bounding-box
+/// diagonal.
+fn load(file: &str) -> (Reference, SubdivSurface, f64) {
     let root = env!("CARGO_MANIFEST_DIR");
     let text = std::fs::read_to_string(format!("{root}/refs/osd/data/bfr/{file}")).unwrap();
     let reference = parse(&text);
@@ -160,6 +163,11 @@ fn check(file: &str) {
         ..Options::default()
     };
     let surface = SubdivSurface::new(cage, &tags, options).unwrap();
+    (reference, surface, diagonal)
+}
+
+fn check(file: &str) {
+    let (reference, surface, diagonal) = load(file);
     assert_eq!(surface.face_count(), reference.faces, "{file}: face count");
     for f in 0..reference.faces {
         assert_eq!(
@@ -260,20 +268,7 @@ fn check(file: &str) {
 /// known deviations. Vertices off the grid (at most half; 31 % on high_valence) are skipped. Returns
 /// (vertices compared, normals compared).
 fn check_tessellation(file: &str) -> (usize, usize) {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let text = std::fs::read_to_string(format!("{root}/refs/osd/data/bfr/{file}")).unwrap();
-    let reference = parse(&text);
-    let cage_name = file.split("__").next().unwrap();
-    let (cage, tags) = Cage::from_obj(format!("{root}/scenes/cages/{cage_name}.obj")).unwrap();
-    let (lo, hi) = cage.bounds();
-    let diagonal = (hi - lo).length() as f64;
-    let options = Options {
-        scheme: reference.scheme.parse().unwrap(),
-        boundary: Some(reference.boundary.parse().unwrap()),
-        crease_method: Some(reference.method.parse().unwrap()),
-        ..Options::default()
-    };
-    let surface = SubdivSurface::new(cage, &tags, options).unwrap();
+    let (reference, surface, diagonal) = load(file);
     let opts = TessOptions {
         max_level: 2,
         ..TessOptions::object_space(Some(1e-3 * diagonal as f32), None)

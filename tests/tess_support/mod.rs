@@ -1,5 +1,5 @@
-//! Helpers shared by the evaluation and tessellation tests: the cage corpus and points
-//! on the sides of a face's parameter domain.
+//! Helpers shared by the evaluation and tessellation tests: the cage corpus, points on
+//! the sides of a face's parameter domain, and the PLY layout `limn tessellate` writes.
 #![allow(dead_code)]
 
 use limn::tess::Domain;
@@ -49,3 +49,19 @@ pub fn cage_paths() -> Vec<std::path::PathBuf> {
     assert!(paths.len() >= 20, "cage corpus missing");
     paths
 }
+
+/// The PLY properties `tess::ply::write_ply` (and so `limn tessellate`) writes, in order:
+/// vertex position, limit normal, base face, sub-face, (u, v); then the triangles.
+pub const PLY_PROPERTIES: [&str; 11] = [
+    "float x",
+    "float y",
+    "float z",
+    "float nx",
+    "float ny",
+    "float nz",
+    "int face",
+    "int subface",
+    "float u",
+    "float v",
+    "list uchar int vertex_indices",
+];
