@@ -249,3 +249,53 @@ fn batches_match_single_evaluations_bit_for_bit() {
         }
     }
 }
+
+/// Feature-adaptive evaluation's closed form: on a regular region (every vertex of the
+/// face's one ring interior and of valence 4) Catmull-Clark evaluation at (u, v) is the
+/// bicubic uniform B-spline of the face's 4 × 4 control points, in position and both
+/// partials (`patch::eval_bspline`, an independent tensor-product formula). A wavy
+/// 6 × 6-vertex grid: its 3 × 3 inner faces are regular.
+#[test]
+fn regular_faces_are_the_bicubic_bspline_of_their_control_points() {
+    use glam::{DVec2, DVec3};
+    use limn::subdiv::patch::eval_bspline;
+    const N: u32 = 6;
+    let height = |i: u32, j: u32| ((i * 7 + j * 13) % 11) as f32 / 11.0 - 0.5;
+    let positions: Vec<[f32; 3]> = (0..N)
+        .flat_map(|j| (0..N).map(move |i| [i as f32, j as f32, height(i, j)]))
+        .collect();
+    let id = |i: u32, j: u32| j * N + i;
+    let faces: Vec<Vec<u32>> = (0..N - 1)
+        .flat_map(|j| {
+            (0..N - 1).map(move |i| vec![id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)])
+        })
+        .collect();
+    let cage = Cage::from_inline("wavy grid", &positions, &faces).unwrap();
+    let s = SubdivSurface::new(
+        cage,
+        &Default::default(),
+        Options::new(Scheme::CatmullClark),
+    )
+    .unwrap();
+    let p = |i: u32, j: u32| Vec3::from_array(positions[id(i, j) as usize]).as_dvec3();
+    let mut compared = 0;
+    for j in 1..N - 2 {
+        for i in 1..N - 2 {
+            let face = (j * (N - 1) + i) as usize;
+            let grid: [[DVec3; 4]; 4] = std::array::from_fn(|a| {
+                std::array::from_fn(|b| p(i - 1 + a as u32, j - 1 + b as u32))
+            });
+            for (u, v) in [(0.0, 0.0), (0.5, 0.5), (0.25, 0.75), (1.0, 0.3), (0.9, 1.0)] {
+                let e = s.evaluate_limit(face, None, [u, v]);
+                let b = eval_bspline(&grid, DVec2::new(u as f64, v as f64));
+                let close = |x: Vec3, y: DVec3| (x.as_dvec3() - y).length() < 1e-5;
+                assert!(
+                    close(e.position, b.position) && close(e.du, b.du) && close(e.dv, b.dv),
+                    "face {face} at ({u}, {v}): {e:?} vs the B-spline {b:?}"
+                );
+                compared += 1;
+            }
+        }
+    }
+    assert_eq!(compared, 9 * 5);
+}
