@@ -662,6 +662,36 @@ fn sector_cages() -> Vec<(&'static str, SubdivSurface)> {
     ]
 }
 
+/// A cage of scenes/cages with `tags` (OBJ `t` lines) appended.
+fn with_tags(name: &str, tags: &str) -> SubdivSurface {
+    let text = std::fs::read_to_string(format!("{CAGES}/{name}.obj")).unwrap() + tags;
+    let (cage, tags) = limn::mesh::obj::parse_obj(name, &text).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+}
+
+/// Cages with infinitely sharp corner vertices off creases (cone points): quads at a
+/// vertex of valence 3, triangles at valence 5, a pentagon and two quads at valence 3
+/// (docs/tessellation.md, "Doo-Sabin next to sharp features").
+fn cone_cages() -> Vec<(&'static str, SubdivSurface, Vec<u32>)> {
+    vec![
+        (
+            "cube_cone",
+            with_tags("cube", "t corner 1/1/0 6 inf\n"),
+            vec![6],
+        ),
+        (
+            "icosahedron_cone",
+            with_tags("icosahedron", "t corner 1/1/0 3 inf\n"),
+            vec![3],
+        ),
+        (
+            "mixed_polygons_cones",
+            with_tags("mixed_polygons", "t corner 2/1/0 0 10 inf\n"),
+            vec![0, 10],
+        ),
+    ]
+}
+
 /// The number of faces of the sector of `v` (between its sharp edges) that holds its
 /// smooth edge `e`, if `v` has sharp edges.
 fn sector_size(base: &limn::subdiv::level::Level, v: u32, e: u32) -> Option<usize> {
@@ -950,6 +980,137 @@ fn doo_sabin_crease_sectors_are_consistent() {
             "{name}: {worst_smooth_angle:e} rad"
         );
         assert_watertight_open(name, &s);
+    }
+}
+
+/// At corner vertices off creases: the limit points the level-2 and level-3 refinements
+/// know exactly (the corner vertices among them) lie on the evaluated surface, with the
+/// faces' cos/sin-mask normals at centroids; every face evaluates its corner at a cone
+/// point to the cage vertex.
+#[test]
+fn doo_sabin_cone_points_known_limit_points_lie_on_the_surface() {
+    for (name, s, cones) in cone_cages() {
+        assert!(s.has_exact_evaluation(), "{name}");
+        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+        let projector = Projector::new(&s);
+        for level in [2, 3] {
+            let (known, centroids) = known_limit_points(&s, level);
+            let mut worst = 0.0f64;
+            for p in &known {
+                worst = worst.max(projector.project(*p).0 / diag);
+            }
+            let mut worst_angle = 0.0f64;
+            for (c, n) in &centroids {
+                let (_, face, sub, uv) = projector.project(*c);
+                let e = s.evaluate(face, sub, uv);
+                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), *n));
+            }
+            eprintln!(
+                "{name} level {level}: {} known limit points, worst {worst:e} of the diagonal \
+                 off the surface; normals at {} centroids {worst_angle:e} rad",
+                known.len(),
+                centroids.len()
+            );
+            assert!(known.len() > 40, "{name}");
+            assert!(worst < 1e-7, "{name} level {level}: {worst:e}");
+            assert!(
+                worst_angle < 1e-6,
+                "{name} level {level}: {worst_angle:e} rad"
+            );
+        }
+        let mut at_cones = 0;
+        for face in 0..s.face_count() {
+            let verts = s.face_vertices(face);
+            for (i, v) in verts.iter().enumerate() {
+                if !cones.contains(v) {
+                    continue;
+                }
+                let (sub, uv) = edge_param(s.domain(face), i, 0.0);
+                let e = s.evaluate(face, sub, uv);
+                let cage = s.cage().positions[*v as usize];
+                assert!(
+                    e.position.distance(cage) < 1e-6 && e.normal.is_finite(),
+                    "{name}: face {face} at cone {v}: {:?} against {cage:?}",
+                    e.position
+                );
+                at_cones += 1;
+            }
+        }
+        assert!(at_cones >= 3, "{name}");
+    }
+}
+
+/// At corner vertices off creases: the two faces of every cage edge evaluate the same
+/// points along it, with one tangent plane except at the cone point; where the smooth
+/// evaluation applies the one for features gives its surface; every point of a fine grid
+/// over each face's chart lies in exactly one region of its cover; the adaptive
+/// tessellation is watertight.
+#[test]
+fn doo_sabin_cone_points_are_consistent() {
+    for (name, s, cones) in cone_cages() {
+        let base = s.base_level();
+        let t = &base.topo;
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let (mut worst, mut worst_angle, mut edge_points) = (0.0f64, 0.0f64, 0);
+        for e in 0..t.edge_count() as u32 {
+            let [h, h2] = t.edge_half_edges(e);
+            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+            let (i, j) = (t.corner(h), t.corner(h2));
+            let [a0, b0] = [t.half_edge(h).origin, t.half_edge(h2).origin];
+            for k in 0..=32 {
+                let tf = k as f32 / 32.0;
+                let (sf, uf) = edge_param(s.domain(f), i, tf);
+                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+                let a = s.evaluate(f, sf, uf);
+                let b = s.evaluate(g, sg, ug);
+                worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
+                let at_cone = (k == 0 && cones.contains(&a0)) || (k == 32 && cones.contains(&b0));
+                if !at_cone {
+                    worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
+                }
+                edge_points += 1;
+            }
+        }
+        eprintln!(
+            "{name}: {edge_points} edge points, faces {worst:e} of the diagonal and \
+             {worst_angle:e} rad apart"
+        );
+        assert!(edge_points > 100, "{name}");
+        assert!(worst < 1e-7, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+
+        let (mut worst_smooth, mut compared) = (0.0f64, 0);
+        for face in 0..s.face_count() {
+            let patches: Vec<Option<u32>> = match s.domain(face) {
+                Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+                _ => vec![None],
+            };
+            assert!(
+                doo_sabin_eval::cover_tiles_face(&s, face, 101),
+                "{name}: face {face} not tiled"
+            );
+            for sub in patches {
+                for a in 0..=8 {
+                    for b in 0..=8 {
+                        let uv = [a as f32 / 8.0, b as f32 / 8.0];
+                        let smooth = s.evaluate(face, sub, uv);
+                        let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, sub, uv)
+                            .unwrap_or_else(|| panic!("{name}: face {face} has no feature cover"));
+                        worst_smooth = worst_smooth.max(
+                            smooth
+                                .position
+                                .as_dvec3()
+                                .distance(feature.position.as_dvec3())
+                                / diag,
+                        );
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        eprintln!("{name}: {compared} samples against the smooth evaluation, {worst_smooth:e}");
+        assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
+        assert_watertight(name, &s);
     }
 }
 
@@ -1395,6 +1556,38 @@ fn adaptive_doo_sabin_sharp_loop_renders_like_the_uniform_limit_mesh() {
     let render = |level| render_cage_with("icosahedron", "doo-sabin", eye, level, creases);
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// The Doo-Sabin cube with an infinitely sharp corner off creases (a cone point) renders
+/// from the adaptive tessellation like its uniform level-6 limit mesh away from the cone
+/// point; a level-1 mesh, for scale, does not. Within a few pixels of the cone point the
+/// uniform meshes are no reference: their faces there shrink by only 0.86 per level and
+/// share one averaged normal at the point (docs/tessellation.md).
+#[test]
+fn adaptive_doo_sabin_cone_point_renders_like_the_uniform_limit_mesh() {
+    assert!(with_tags("cube", "t corner 1/1/0 6 inf\n").has_exact_evaluation());
+    let corners = "corners = [{ vertex = 6, sharpness = inf }]";
+    let eye = [3.0, 4.0, 5.0];
+    let render = |level| render_cage_with("cube", "doo-sabin", eye, level, corners);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    let full = limn::diff::metrics::compute(&reference, &adaptive, 0.05).rmse;
+    let view = Camera::look_at(Vec3::from(eye), Vec3::ZERO, Vec3::Y, 40.0, 48, 48);
+    let apex = view.project(Vec3::ONE).unwrap();
+    // The uniform meshes' streaks reach about 6 pixels from the cone point at this size.
+    let masked = |img: &limn::image::RgbImage| {
+        let mut out = img.clone();
+        for y in 0..img.height {
+            for x in 0..img.width {
+                let centre = glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                if centre.distance(apex) < 6.0 {
+                    out.set(x, y, [0.0; 3]);
+                }
+            }
+        }
+        out
+    };
+    eprintln!("whole image: rmse adaptive {full:e}; outside 6 pixels of the cone point:");
+    assert_adaptive_matches_reference(&masked(&reference), &masked(&adaptive), &masked(&coarse));
 }
 
 /// The adaptive butterfly surface renders like the uniform level-6 limit mesh; a level-1

@@ -41,6 +41,12 @@ use crate::mesh::INVALID;
 use crate::subdiv::crease::Rule;
 use crate::tess::LimitSample;
 
+/// The largest exponent of a cone point's radial reparameterization ([`Cone`]): node
+/// parameters are then at least ≈ 20·R·(ρ/R)⁴ from the apex at chart distance ρ, so f64
+/// still resolves them 2⁻¹⁰ of a side away (faces larger than quads at the vertex would
+/// want 5.5 and more).
+const MAX_CONE_POWER: f64 = 4.0;
+
 /// Refinement depth after which a sample is interpolated bilinearly from the node's four
 /// corner limit points (its size is then 2⁻²⁴ of the sub-face: below f32 precision).
 const MAX_DEPTH: usize = 24;
@@ -488,18 +494,26 @@ fn feature_star_supported(star: &FeatureStar) -> bool {
 /// into the quadrant holding `uv` until the star has no feature left (then the smooth
 /// evaluation takes over), or to [`MAX_DEPTH`], where the point is interpolated between
 /// the node's four anchors (exact at them; along a crease the node is then 2⁻²⁴ long).
-fn eval_feature(root: &FeatureStar, mut uv: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+/// `depth` is the cover's: [`MAX_DEPTH`], or more next to a cone point, whose faces
+/// shrink by far less than ½ per level (then a smooth node found on the way is refined up
+/// to [`MAX_DEPTH`] more levels of its own).
+fn eval_feature(
+    root: &FeatureStar,
+    mut uv: DVec2,
+    depth: usize,
+) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
     let mut jac = DMat2::IDENTITY;
     let mut owned: Option<FeatureStar> = None;
-    for d in 1..=MAX_DEPTH {
+    for d in 1..=depth {
         let star = owned.as_ref().unwrap_or(root);
         if is_smooth_star(star) {
             let plain: Star = star.iter().map(|f| f.p.clone()).collect();
-            let (p, pu, pv, normal) = eval_node(&plain, uv, d);
+            let from = if depth > MAX_DEPTH { 1 } else { d };
+            let (p, pu, pv, normal) = eval_node(&plain, uv, from);
             let (du, dv) = to_start(pu, pv, jac);
             return Some((p, du, dv, normal));
         }
-        if d == MAX_DEPTH {
+        if d == depth {
             break;
         }
         let (k, child_uv, step) = pick_quadrant(uv);
@@ -592,6 +606,9 @@ impl FeatureNode {
     /// the quadrilateral Newton's method may stop anywhere, so the result must map back
     /// to `x`.
     fn locate(&self, x: DVec2) -> Option<DVec2> {
+        if let Some(k) = self.collapsed_side() {
+            return self.locate_in_triangle(k, x);
+        }
         // Outside the bounding box: no Newton iterations.
         let lo = self.q.iter().fold(DVec2::INFINITY, |a, c| a.min(*c)) - 1e-9;
         let hi = self.q.iter().fold(DVec2::NEG_INFINITY, |a, c| a.max(*c)) + 1e-9;
@@ -613,6 +630,52 @@ impl FeatureNode {
         let inside = (-1e-9..=1.0 + 1e-9).contains(&st.x) && (-1e-9..=1.0 + 1e-9).contains(&st.y);
         let solved = (self.at(st) - x).length() < 1e-12;
         (inside && solved).then(|| st.clamp(DVec2::ZERO, DVec2::ONE))
+    }
+}
+
+impl FeatureNode {
+    /// The side k → k + 1 whose two corners coincide (both faces there are anchored at
+    /// one corner vertex off creases: the node is a triangle in the chart), if any.
+    fn collapsed_side(&self) -> Option<usize> {
+        let q = &self.q;
+        (0..4).find(|&k| q[k] == q[(k + 1) % 4])
+    }
+
+    /// [`FeatureNode::locate`] on a node whose side k → k + 1 collapses to the apex a of
+    /// the chart triangle (a, c, d), c = q[k + 2], d = q[k + 3]: the bilinear map is
+    /// (1 − r)·((1 − w)·c + w·d) + r·a along its other two sides, so r is the
+    /// barycentric weight of a and w that of d among the rest (½ at the apex itself).
+    fn locate_in_triangle(&self, k: usize, x: DVec2) -> Option<DVec2> {
+        let q = &self.q;
+        let (a, c, d) = (q[k], q[(k + 2) % 4], q[(k + 3) % 4]);
+        let m = DMat2::from_cols(c - a, d - a);
+        if m.determinant().abs() < 1e-300 {
+            return None;
+        }
+        let l = m.inverse() * (x - a);
+        let (lc, ld) = (l.x, l.y);
+        let r = 1.0 - lc - ld;
+        if r < -1e-9 || lc < -1e-9 || ld < -1e-9 {
+            return None;
+        }
+        let r = r.clamp(0.0, 1.0);
+        let w = if lc + ld > 1e-300 {
+            (ld / (lc + ld)).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        // The bilinear map with corners k and k + 1 merged, read off per k.
+        let st = match k {
+            // q2 = q3 = a: (1 − t)·((1 − s)·q0 + s·q1) + t·a.
+            2 => DVec2::new(w, r),
+            // q3 = q0 = a: (1 − s)·a + s·((1 − t)·q1 + t·q2).
+            3 => DVec2::new(1.0 - r, w),
+            // q0 = q1 = a: (1 − t)·a + t·(s·q2 + (1 − s)·q3).
+            0 => DVec2::new(1.0 - w, 1.0 - r),
+            // q1 = q2 = a: s·a + (1 − s)·((1 − t)·q0 + t·q3).
+            _ => DVec2::new(r, 1.0 - w),
+        };
+        Some(st)
     }
 }
 
@@ -648,6 +711,77 @@ fn sub_face_chart(n: usize, sub: usize, uv: DVec2) -> (DVec2, DMat2) {
 struct FeatureCover {
     nodes: Vec<FeatureNode>,
     sectors: Vec<CreaseSector>,
+    /// The radial reparameterizations around the face's corner vertices off creases.
+    cones: Vec<Cone>,
+    /// The refinement depth of its nodes ([`eval_feature`]).
+    depth: usize,
+}
+
+/// A corner vertex off creases (a cone point) at chart point `apex`: its faces collapse
+/// onto it by λ per level (`collapse_rate`) while the node parameter halves, so the
+/// surface is ≈ λ^k = ρⁿ^(log₂ 1/λ) away at node-chart distance ρⁿ, far slower than the
+/// chart. Within `radius` of the apex the chart is reparameterized radially,
+/// ρⁿ = R·g(ρ/R) with g(x) = x^a·e^((a − 1)(1 − x)), a = 1 / log₂(1/λ): the surface is then
+/// about proportional to the chart distance, and g(1) = 1, g'(1) = 1 (C¹ at the circle).
+/// The radius is the same fraction of the chart side in every face at the vertex, so the
+/// two faces of an edge through it reparameterize it alike.
+#[derive(Clone, Copy, Debug)]
+struct Cone {
+    apex: DVec2,
+    radius: f64,
+    power: f64,
+}
+
+impl Cone {
+    /// The node-chart point of chart point `x` and d(node chart)/d(chart).
+    fn map(&self, x: DVec2) -> (DVec2, DMat2) {
+        let d = x - self.apex;
+        let rho = d.length();
+        if rho >= self.radius {
+            return (x, DMat2::IDENTITY);
+        }
+        let (a, r) = (self.power, self.radius);
+        let xr = rho / r;
+        if xr == 0.0 {
+            return (self.apex, DMat2::ZERO);
+        }
+        // Φ = apex + h(ρ)·d, h = R·g(ρ/R)/ρ; DΦ = h·I + h'(ρ)·d dᵀ/ρ.
+        let g = xr.powf(a) * ((a - 1.0) * (1.0 - xr)).exp();
+        let h = g / xr;
+        // h(ρ) = g(x)/x with x = ρ/R: dh/dρ = (g'(x)/x − g(x)/x²)/R, g' = g·(a/x − (a − 1)).
+        let dg = g * (a / xr - (a - 1.0));
+        let dh = (dg / xr - g / (xr * xr)) / r;
+        let outer = DMat2::from_cols(d * d.x, d * d.y) * (dh / rho);
+        (
+            self.apex + d * h,
+            DMat2::from_diagonal(DVec2::splat(h)) + outer,
+        )
+    }
+}
+
+/// The rate at which the faces at a corner vertex off creases collapse onto it: the
+/// largest spectral radius of the corner masks of an n-gon with that corner fixed, over
+/// the cage faces at the vertex and the E-triangles (n = 3) born at it each level.
+fn cone_collapse_rate(sizes: impl Iterator<Item = usize>) -> f64 {
+    let rate = |n: usize| {
+        // Power iteration on the positive (n − 1)² matrix of the free corners' weights.
+        let m = n - 1;
+        let mut x = vec![1.0f64; m];
+        let mut lambda = 0.0;
+        for _ in 0..200 {
+            let y: Vec<f64> = (0..m)
+                .map(|t| {
+                    (0..m)
+                        .map(|j| corner_weight(n, (j + n - t) % n) * x[j])
+                        .sum()
+                })
+                .collect();
+            lambda = y.iter().copied().fold(0.0, f64::max);
+            x = y.iter().map(|v| v / lambda).collect();
+        }
+        lambda
+    };
+    sizes.chain([3]).map(rate).fold(0.0, f64::max)
 }
 
 /// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
@@ -743,7 +877,44 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
             .find(|&h| t1.half_edge(h).origin == y)?;
         Some((g, h))
     };
-    let mut cover = FeatureCover::default();
+    let mut cover = FeatureCover {
+        depth: MAX_DEPTH,
+        ..FeatureCover::default()
+    };
+    for (i, &v) in cage_face.iter().enumerate() {
+        let sharp_edge = t0
+            .vertex_edges(v)
+            .iter()
+            .any(|&e| base.edge_sharpness[e as usize] > 0.0);
+        if base.rule[v as usize] != Rule::Corner || sharp_edge || t0.is_boundary_vertex(v) {
+            continue;
+        }
+        let sizes: Vec<usize> = t0
+            .vertex_ring(v)
+            .iter()
+            .map(|&h| t0.face_size(t0.half_edge(h).face as usize))
+            .collect();
+        let lambda = cone_collapse_rate(sizes.iter().copied());
+        // Half of the fraction of a side that keeps the disc off the face's far sides.
+        let fraction = 0.5
+            * sizes
+                .iter()
+                .map(|&n| (2.0 * std::f64::consts::PI / n as f64).sin().min(1.0))
+                .fold(1.0, f64::min);
+        let side = if n_face == 4 {
+            1.0
+        } else {
+            2.0 * (std::f64::consts::PI / n_face as f64).sin()
+        };
+        cover.cones.push(Cone {
+            apex: chart_vertex(n_face, i),
+            radius: fraction * side,
+            power: (std::f64::consts::LN_2 / (1.0 / lambda).ln()).min(MAX_CONE_POWER),
+        });
+        // Deep enough for the faces at the vertex to shrink to 1e-10 of their size.
+        let depth = (1e-10f64.ln() / lambda.ln()).ceil() as usize;
+        cover.depth = cover.depth.max(depth);
+    }
     let mut area = 0.0;
     for h0 in t0.face_half_edges(face) {
         let y = one.corner_child[h0 as usize];
@@ -801,7 +972,9 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         let q = [params[0], params[1], params[2], params[3]];
         // An axis-aligned rectangle of a quad (next to a sharp edge or a boundary corner)
         // or a convex quadrilateral (a node of a polygon; next to a crease sector).
-        if !(is_rectangle(&q) || is_convex_quad(&q)) {
+        // Or a triangle: at a corner vertex off creases two of the node's faces (the
+        // F-face and an E-face, both with that vertex as a corner) collapse onto it.
+        if !(is_rectangle(&q) || is_convex_quad(&q) || is_cone_triangle(&star, &q)) {
             return None;
         }
         let shoelace: f64 = (0..4).map(|k| q[k].perp_dot(q[(k + 1) % 4])).sum::<f64>() * 0.5;
@@ -862,6 +1035,25 @@ fn is_convex_quad(q: &[DVec2; 4]) -> bool {
         .collect();
     let bent = turns.iter().filter(|c| c.abs() > 1e-12).count();
     bent >= 3 && (turns.iter().all(|&c| c > -1e-12) || turns.iter().all(|&c| c < 1e-12))
+}
+
+/// A node whose side k → k + 1 collapses in the chart and on the surface: faces k and
+/// k + 1 share their edge from the node vertex to a corner vertex (face k enters the
+/// node vertex from it, face k + 1 leaves towards it), both are anchored there, and the
+/// other three chart corners span a triangle. Refinement keeps the side collapsed (the
+/// E-face of that edge is a triangle on the corner vertex again).
+fn is_cone_triangle(star: &FeatureStar, q: &[DVec2; 4]) -> bool {
+    let sides: Vec<usize> = (0..4).filter(|&k| q[k] == q[(k + 1) % 4]).collect();
+    let &[k] = sides.as_slice() else {
+        return false;
+    };
+    let (f, g) = (&star[k], &star[(k + 1) % 4]);
+    let (last, lead) = (f.p.len() - 1, 1 % g.p.len());
+    let on_corner = f.pinned[last] && g.pinned[lead] && f.p[last] == g.p[lead];
+    let anchored = feature_anchor(f).is_some_and(|a| a == f.p[last])
+        && feature_anchor(g).is_some_and(|a| a == g.p[lead]);
+    let (a, c, d) = (q[k], q[(k + 2) % 4], q[(k + 3) % 4]);
+    on_corner && anchored && (c - a).perp_dot(d - a).abs() > 1e-12
 }
 
 /// Whether `x` lies in the chart of an n-gon (quads: the unit square; others: the regular
@@ -1055,7 +1247,7 @@ fn eval_sector(root: &CreaseSector, x: DVec2) -> Option<(DVec3, DVec3, DVec3, Op
         if let Some(st) = node.locate(x) {
             // A parallelogram: d(st)/d(chart) is constant.
             let jac = node.jacobian(st).inverse();
-            let (p, ps, pt, normal) = eval_feature(&node.star, st)?;
+            let (p, ps, pt, normal) = eval_feature(&node.star, st, MAX_DEPTH)?;
             let (dx, dy) = to_start(ps, pt, jac);
             return Some((p, dx, dy, normal));
         }
@@ -1097,8 +1289,12 @@ impl FeatureCover {
     /// Every point of a 23² grid over the chart (off-set so that no point sits on a
     /// region's side) lies in exactly one region.
     fn tiles_chart(&self, n: usize) -> bool {
+        self.tiles_chart_grid(n, 23)
+    }
+
+    /// [`FeatureCover::tiles_chart`] on a `steps`² grid.
+    fn tiles_chart_grid(&self, n: usize, steps: usize) -> bool {
         let (lo, size) = if n == 4 { (0.0, 1.0) } else { (-1.0, 2.0) };
-        let steps = 23;
         for i in 0..steps {
             for j in 0..steps {
                 let x = DVec2::new(
@@ -1182,6 +1378,25 @@ pub fn evaluate_next_to_features(
     evaluate_feature(surface, face, subface, uv)
 }
 
+/// [`evaluate_next_to_features`] at a double-precision parameter: position, ∂u, ∂v (for
+/// tests that resolve parameters finer than f32, such as next to a cone point).
+pub fn feature_position(
+    surface: &SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    uv: DVec2,
+) -> Option<(DVec3, DVec3, DVec3)> {
+    let uv = uv.clamp(DVec2::ZERO, DVec2::ONE);
+    feature_sample(surface, face, subface, uv).map(|(p, du, dv, _)| (p, du, dv))
+}
+
+/// Whether `face` has a feature cover and every point of a `steps`² grid over its chart
+/// lies in exactly one of its regions: for tests (the cover's own check uses 23²).
+pub fn cover_tiles_face(surface: &SubdivSurface, face: usize, steps: usize) -> bool {
+    let n = surface.base_level().topo.face_size(face);
+    feature_cover(surface, face).is_some_and(|c| c.tiles_chart_grid(n, steps))
+}
+
 /// Evaluation next to sharp features: the node whose quadrilateral holds the point.
 fn evaluate_feature(
     surface: &SubdivSurface,
@@ -1215,6 +1430,46 @@ fn feature_sample(
         let sub = subface.unwrap_or(0).min(n as u32 - 1) as usize;
         sub_face_chart(n, sub, uv)
     };
+    if nodes.cones.is_empty() {
+        return cover_sample(nodes, x, chart_jac);
+    }
+    let (p, du, dv, normal) = cone_sample(nodes, x, chart_jac)?;
+    if du.cross(dv).length_squared() > 0.0 || normal.is_some() {
+        return Some((p, du, dv, normal));
+    }
+    // At the apex the surface has no tangent plane and the reparameterization no
+    // derivative: derivatives and normal 10⁻⁴ of the way towards the face's centre (the
+    // position stays exact; node parameters nearer the apex are below f64 resolution).
+    let centre = if n == 4 {
+        DVec2::splat(0.5)
+    } else {
+        DVec2::ZERO
+    };
+    let (_, du, dv, normal) = cone_sample(nodes, x + (centre - x) * 1e-4, chart_jac)?;
+    Some((p, du, dv, normal))
+}
+
+/// [`cover_sample`] through the reparameterizations around the face's cone points.
+fn cone_sample(
+    cover: &FeatureCover,
+    mut x: DVec2,
+    mut chart_jac: DMat2,
+) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    for cone in &cover.cones {
+        let (y, jac) = cone.map(x);
+        x = y;
+        chart_jac = jac * chart_jac;
+    }
+    cover_sample(cover, x, chart_jac)
+}
+
+/// The sample at chart point `x` of a feature cover (node chart), with derivatives by the
+/// face parameter through d(chart)/d(uv) = `chart_jac`.
+fn cover_sample(
+    nodes: &FeatureCover,
+    x: DVec2,
+    chart_jac: DMat2,
+) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
     match nodes.locate(x)? {
         Region::Node(node, local) => {
             // d(node st)/d(face uv); at a node corner on a straight side the bilinear map
@@ -1225,7 +1480,7 @@ fn feature_sample(
                 node_jac = node.jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
             }
             let jac = node_jac.inverse() * chart_jac;
-            let (p, pu, pv, normal) = eval_feature(&node.star, local)?;
+            let (p, pu, pv, normal) = eval_feature(&node.star, local, nodes.depth)?;
             let (du, dv) = to_start(pu, pv, jac);
             Some((p, du, dv, normal))
         }
@@ -1248,6 +1503,43 @@ mod tests {
         SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
     }
 
+    /// Next to a cone point the refinement depth of the cover is enough: 100 levels more
+    /// change no position by more than 1e-12 of the cube, at chart points from 10⁻¹ down
+    /// to 10⁻⁴ of a side from the apex (the faces there shrink by only 0.86 per level).
+    #[test]
+    fn cone_depth_is_converged() {
+        let path = format!("{}/scenes/cages/cube.obj", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(path).unwrap() + "t corner 1/1/0 6 inf\n";
+        let (cage, tags) = crate::mesh::obj::parse_obj("cube_cone", &text).unwrap();
+        let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        let mut checked = 0;
+        for face in 0..s.base_level().topo.face_count() {
+            let cover = feature_cover(&s, face).unwrap();
+            let Some(cone) = cover.cones.first().copied() else {
+                continue;
+            };
+            let deeper = FeatureCover {
+                depth: cover.depth + 100,
+                ..cover.clone()
+            };
+            let inward = (DVec2::splat(0.5) - cone.apex).signum();
+            for k in 0..=12 {
+                let r = 10f64.powf(-1.0 - 3.0 * k as f64 / 12.0);
+                for a in [0.1f64, 0.5, 0.9] {
+                    let x = cone.apex + inward * DVec2::new(a.cos(), a.sin()) * r;
+                    let p = cone_sample(&cover, x, DMat2::IDENTITY).unwrap().0;
+                    let q = cone_sample(&deeper, x, DMat2::IDENTITY).unwrap().0;
+                    assert!(
+                        p.distance(q) < 1e-12,
+                        "face {face} at {r:e}: {p:?} against {q:?}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 3 * 13 * 3);
+    }
+
     /// Next to features (nodes and crease sectors) ∂u and ∂v are the central differences
     /// of the positions, in double precision (f32 parameters cannot resolve them: next to
     /// a crease the parameterization bends strongly, the rows approaching it by ¾ per
@@ -1263,10 +1555,29 @@ mod tests {
         let text = std::fs::read_to_string(path).unwrap() + "t crease 6/1/0 11 5 1 7 10 11 inf\n";
         let (cage, tags) = crate::mesh::obj::parse_obj("icosahedron_sharp_loop", &text).unwrap();
         let sharp_loop = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        let tagged = |name: &str, tags: &str| {
+            let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read_to_string(path).unwrap() + tags;
+            let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+            SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+        };
+        // Corner vertices off creases (cone points).
+        let cones = [
+            ("cube_cone", tagged("cube", "t corner 1/1/0 6 inf\n")),
+            (
+                "icosahedron_cone",
+                tagged("icosahedron", "t corner 1/1/0 3 inf\n"),
+            ),
+            (
+                "mixed_polygons_cones",
+                tagged("mixed_polygons", "t corner 2/1/0 0 10 inf\n"),
+            ),
+        ];
         let surfaces = ["grid_wavy", "fan_disk", "grid_tris", "icosahedron_open"]
             .map(|name| (name, surface(name)))
             .into_iter()
-            .chain([("icosahedron_sharp_loop", sharp_loop)]);
+            .chain([("icosahedron_sharp_loop", sharp_loop)])
+            .chain(cones);
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
