@@ -24,7 +24,10 @@
 //! points their faces converge to (centroid, sharp-edge midpoint or corner vertex); they
 //! are refined with the crease rules on a topology-free star until no feature is left.
 //! At crease vertices with sectors of three or more faces, crease-sector triangles cover
-//! the rest, tiled by nodes of every level. Where that does not cover a face (semi-sharp
+//! the rest, tiled by nodes of every level. At corner vertices off creases (cone points)
+//! nodes with a side collapsed onto the vertex are chart triangles, and the chart is
+//! reparameterized radially around the vertex, whose faces shrink far slower than the
+//! node parameter. Where that does not cover a face (semi-sharp
 //! features, darts, one-face sectors) [`evaluate`] returns `None` and the caller falls back;
 //! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
 //! feature: they refine like any face and are only left out of the output.
