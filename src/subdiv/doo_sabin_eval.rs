@@ -609,8 +609,13 @@ impl FeatureNode {
     /// the quadrilateral Newton's method may stop anywhere, so the result must map back
     /// to `x`.
     fn locate(&self, x: DVec2) -> Option<DVec2> {
+        self.locate_within(x, 1e-9)
+    }
+
+    /// [`FeatureNode::locate`], accepting points up to `slack` outside in (s, t).
+    fn locate_within(&self, x: DVec2, slack: f64) -> Option<DVec2> {
         if let Some(k) = self.collapsed_side() {
-            return self.locate_in_triangle(k, x);
+            return self.locate_in_triangle(k, x, slack);
         }
         // Outside the bounding box: no Newton iterations.
         let lo = self.q.iter().fold(DVec2::INFINITY, |a, c| a.min(*c)) - 1e-9;
@@ -630,7 +635,8 @@ impl FeatureNode {
                 break;
             }
         }
-        let inside = (-1e-9..=1.0 + 1e-9).contains(&st.x) && (-1e-9..=1.0 + 1e-9).contains(&st.y);
+        let inside =
+            (-slack..=1.0 + slack).contains(&st.x) && (-slack..=1.0 + slack).contains(&st.y);
         let solved = (self.at(st) - x).length() < 1e-12;
         (inside && solved).then(|| st.clamp(DVec2::ZERO, DVec2::ONE))
     }
@@ -648,7 +654,7 @@ impl FeatureNode {
     /// the chart triangle (a, c, d), c = q[k + 2], d = q[k + 3]: the bilinear map is
     /// (1 − r)·((1 − w)·c + w·d) + r·a along its other two sides, so r is the
     /// barycentric weight of a and w that of d among the rest (½ at the apex itself).
-    fn locate_in_triangle(&self, k: usize, x: DVec2) -> Option<DVec2> {
+    fn locate_in_triangle(&self, k: usize, x: DVec2, slack: f64) -> Option<DVec2> {
         let q = &self.q;
         let (a, c, d) = (q[k], q[(k + 2) % 4], q[(k + 3) % 4]);
         let m = DMat2::from_cols(c - a, d - a);
@@ -658,7 +664,7 @@ impl FeatureNode {
         let l = m.inverse() * (x - a);
         let (lc, ld) = (l.x, l.y);
         let r = 1.0 - lc - ld;
-        if r < -1e-9 || lc < -1e-9 || ld < -1e-9 {
+        if r < -slack || lc < -slack || ld < -slack {
             return None;
         }
         let r = r.clamp(0.0, 1.0);
@@ -1274,6 +1280,17 @@ fn eval_sector(root: &CreaseSector, x: DVec2) -> Option<(DVec3, DVec3, DVec3, Op
 impl FeatureCover {
     /// The region holding chart point `x`: a node and its (s, t), or a sector.
     fn locate(&self, x: DVec2) -> Option<Region<'_>> {
+        // Next to a cone point node parameters are compressed far below the slack: a
+        // point strictly inside a node is taken before one within the slack of another.
+        if !self.cones.is_empty() {
+            if let Some(r) = self
+                .nodes
+                .iter()
+                .find_map(|n| n.locate_within(x, 0.0).map(|st| Region::Node(n, st)))
+            {
+                return Some(r);
+            }
+        }
         if let Some(r) = self
             .nodes
             .iter()
@@ -1379,18 +1396,6 @@ pub fn evaluate_next_to_features(
 ) -> Option<LimitSample> {
     let uv = DVec2::new(uv[0] as f64, uv[1] as f64).clamp(DVec2::ZERO, DVec2::ONE);
     evaluate_feature(surface, face, subface, uv)
-}
-
-/// [`evaluate_next_to_features`] at a double-precision parameter: position, ∂u, ∂v (for
-/// tests that resolve parameters finer than f32, such as next to a cone point).
-pub fn feature_position(
-    surface: &SubdivSurface,
-    face: usize,
-    subface: Option<u32>,
-    uv: DVec2,
-) -> Option<(DVec3, DVec3, DVec3)> {
-    let uv = uv.clamp(DVec2::ZERO, DVec2::ONE);
-    feature_sample(surface, face, subface, uv).map(|(p, du, dv, _)| (p, du, dv))
 }
 
 /// Whether `face` has a feature cover and every point of a `steps`² grid over its chart
@@ -1508,16 +1513,29 @@ mod tests {
 
     /// Next to a cone point the refinement depth of the cover is enough: 100 levels more
     /// change no position by more than 1e-12 of the cube, at chart points from 10⁻¹ down
-    /// to 10⁻⁴ of a side from the apex (the faces there shrink by only 0.86 per level).
+    /// to 10⁻⁴ of a side from the apex (the faces there shrink by only 0.86 per level),
+    /// and the points still approach the apex strictly.
     #[test]
     fn cone_depth_is_converged() {
-        let path = format!("{}/scenes/cages/cube.obj", env!("CARGO_MANIFEST_DIR"));
-        let text = std::fs::read_to_string(path).unwrap() + "t corner 1/1/0 6 inf\n";
-        let (cage, tags) = crate::mesh::obj::parse_obj("cube_cone", &text).unwrap();
-        let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        for (name, tag, faces) in [
+            ("cube", "t corner 1/1/0 6 inf\n", 3),
+            ("icosahedron", "t corner 1/1/0 3 inf\n", 5),
+            ("mixed_polygons", "t corner 2/1/0 0 10 inf\n", 8),
+        ] {
+            let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read_to_string(path).unwrap() + tag;
+            let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+            let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+            assert_eq!(cone_rays(&s), faces * 13 * 3, "{name}");
+        }
+    }
+
+    /// [`cone_depth_is_converged`] on every face of `s` at a cone point: the number of
+    /// points checked.
+    fn cone_rays(s: &SubdivSurface) -> usize {
         let mut checked = 0;
         for face in 0..s.base_level().topo.face_count() {
-            let cover = feature_cover(&s, face).unwrap();
+            let cover = feature_cover(s, face).unwrap();
             let Some(cone) = cover.cones.first().copied() else {
                 continue;
             };
@@ -1525,22 +1543,37 @@ mod tests {
                 depth: cover.depth + 100,
                 ..cover.clone()
             };
-            let inward = (DVec2::splat(0.5) - cone.apex).signum();
-            for k in 0..=12 {
-                let r = 10f64.powf(-1.0 - 3.0 * k as f64 / 12.0);
-                for a in [0.1f64, 0.5, 0.9] {
-                    let x = cone.apex + inward * DVec2::new(a.cos(), a.sin()) * r;
+            // Rays into the chart's corner at the apex, spread over its angle.
+            let n = s.base_level().topo.face_size(face);
+            let (centre, corner) = if n == 4 {
+                (DVec2::splat(0.5), std::f64::consts::FRAC_PI_2)
+            } else {
+                (DVec2::ZERO, std::f64::consts::PI * (1.0 - 2.0 / n as f64))
+            };
+            let bisector = (centre - cone.apex).normalize();
+            let apex = cone_sample(&cover, cone.apex, DMat2::IDENTITY).unwrap().0;
+            for a in [0.1f64, 0.5, 0.9] {
+                let inward = DVec2::from_angle((a - 0.5) * corner).rotate(bisector);
+                // Along each ray the points approach the apex strictly: the node
+                // parameters are still resolved 10⁻⁴ of a side away.
+                let mut previous = f64::INFINITY;
+                for k in 0..=12 {
+                    let r = 10f64.powf(-1.0 - 3.0 * k as f64 / 12.0);
+                    let x = cone.apex + inward * r;
                     let p = cone_sample(&cover, x, DMat2::IDENTITY).unwrap().0;
                     let q = cone_sample(&deeper, x, DMat2::IDENTITY).unwrap().0;
                     assert!(
                         p.distance(q) < 1e-12,
                         "face {face} at {r:e}: {p:?} against {q:?}"
                     );
+                    let d = p.distance(apex);
+                    assert!(d > 0.0 && d < previous, "face {face} at {r:e}: {d:e}");
+                    previous = d;
                     checked += 1;
                 }
             }
         }
-        assert_eq!(checked, 3 * 13 * 3);
+        checked
     }
 
     /// Next to features (nodes and crease sectors) ∂u and ∂v are the central differences
