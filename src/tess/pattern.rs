@@ -39,6 +39,49 @@ pub struct PatchPattern {
     pub ring: Ring,
     /// Scratch: the inner side being stitched.
     side: Vec<BoundaryPoint>,
+    /// What the pattern was made from (see [`PatternInput`]).
+    input: PatternInput,
+}
+
+/// The arguments of [`triangulate_into`] a pattern was made from, its edges' points in
+/// one array: a pattern is a pure function of them, and at uniform rates neighbouring
+/// patches ask for the same one, so it is made again only when they change.
+#[derive(Default, Debug)]
+struct PatternInput {
+    /// None: not made (or cleared).
+    kind: Option<PatchKind>,
+    inner: (u32, u32),
+    edge_ends: [usize; 4],
+    points: Vec<BoundaryPoint>,
+}
+
+impl PatternInput {
+    /// The same arguments, compared bit for bit.
+    fn is(&self, kind: PatchKind, edges: &[&[BoundaryPoint]], inner: (u32, u32)) -> bool {
+        let bits = |p: &BoundaryPoint| (p.vertex, p.uv[0].to_bits(), p.uv[1].to_bits());
+        let mut at = 0;
+        self.kind == Some(kind)
+            && self.inner == inner
+            && edges.len() <= 4
+            && edges.iter().zip(&self.edge_ends).all(|(e, &end)| {
+                let start = at;
+                at = end;
+                end - start == e.len()
+                    && e.iter()
+                        .zip(&self.points[start..end])
+                        .all(|(p, q)| bits(p) == bits(q))
+            })
+            && at == self.points.len()
+    }
+
+    fn set(&mut self, kind: PatchKind, edges: &[&[BoundaryPoint]], inner: (u32, u32)) {
+        self.points.clear();
+        for (end, e) in self.edge_ends.iter_mut().zip(edges) {
+            self.points.extend_from_slice(e);
+            *end = self.points.len();
+        }
+        (self.kind, self.inner) = ((edges.len() <= 4).then_some(kind), inner);
+    }
 }
 
 /// How the ring triangles of a pattern neighbour each other.
@@ -57,6 +100,7 @@ pub enum Ring {
 
 impl PatchPattern {
     fn clear(&mut self) {
+        self.input.kind = None;
         self.interior_uvs.clear();
         self.triangles.clear();
         self.grid_triangles.clear();
@@ -77,14 +121,19 @@ pub fn triangulate(kind: PatchKind, edges: &[&[BoundaryPoint]], inner: (u32, u32
     out
 }
 
-/// [`triangulate`] into a pattern whose buffers are reused.
+/// [`triangulate`] into a pattern whose buffers are reused; nothing to do when it was
+/// made from the same arguments last time.
 pub fn triangulate_into(
     kind: PatchKind,
     edges: &[&[BoundaryPoint]],
     inner: (u32, u32),
     out: &mut PatchPattern,
 ) {
+    if out.input.is(kind, edges, inner) {
+        return;
+    }
     out.clear();
+    out.input.set(kind, edges, inner);
     let rate = |k: usize| (edges[k].len() - 1) as u32;
     match kind {
         PatchKind::Quad => {
@@ -843,6 +892,37 @@ mod tests {
             edges.contains(&(1, 3)) && !edges.contains(&(0, 2)),
             "{tris:?}"
         );
+    }
+
+    #[test]
+    fn a_reused_pattern_is_made_again_only_from_other_arguments() {
+        fn shape(p: &PatchPattern) -> String {
+            format!(
+                "{:?} {:?} {:?} {:?} {:?} {:?}",
+                p.interior_uvs, p.triangles, p.grid_triangles, p.quads, p.ring_next, p.ring
+            )
+        }
+        let fresh = |kind, rates: &[u32], inner| {
+            let edges = boundary(kind, rates);
+            let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
+            shape(&triangulate(kind, &slices, inner))
+        };
+
+        let mut reused = PatchPattern::default();
+        for (kind, rates, inner) in [
+            (PatchKind::Quad, &[4, 4, 4, 4][..], (4, 4)),
+            (PatchKind::Quad, &[4, 4, 4, 4][..], (4, 4)),
+            (PatchKind::Quad, &[4, 4, 4, 4][..], (5, 4)),
+            (PatchKind::Quad, &[4, 3, 4, 4][..], (5, 4)),
+            (PatchKind::Triangle, &[4, 3, 4][..], (5, 5)),
+            (PatchKind::Triangle, &[4, 3, 4][..], (5, 5)),
+            (PatchKind::Quad, &[4, 4, 4, 4][..], (4, 4)),
+        ] {
+            let edges = boundary(kind, rates);
+            let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
+            triangulate_into(kind, &slices, inner, &mut reused);
+            assert_eq!(shape(&reused), fresh(kind, rates, inner));
+        }
     }
 
     #[test]
