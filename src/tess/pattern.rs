@@ -509,16 +509,25 @@ impl FlipScratch {
         self.candidates.clear();
         self.candidates_shorter = true;
         let n = next.len();
-        // Edge k of triangle t, to its neighbour `other`.
-        let mut link = |t: usize, k: usize, other: usize| {
-            if may_shorten(triangles[t], k, triangles[other], &position) {
-                self.candidates.push((3 * t + k) as u32);
-            }
-        };
         for (t, &k) in next.iter().enumerate().take(n.saturating_sub(1)) {
-            link(t, k as usize, t + 1);
-            if t == 0 && closed {
-                link(0, 2, n - 1);
+            let (tri, o) = (triangles[t], triangles[t + 1]);
+            // The zipper's link a → b (edge k = 0 or 1 of t) is b → a, edge 2, of its
+            // successor (see [`stitch`]): no search for the shared edge.
+            let (a, b, c) = if k == 0 {
+                (tri[0], tri[1], tri[2])
+            } else {
+                (tri[1], tri[2], tri[0])
+            };
+            let shorter = if k < 2 && o[2] == b && o[0] == a {
+                shortens(a, b, c, o[1], &position)
+            } else {
+                may_shorten(tri, k as usize, o, &position)
+            };
+            if shorter {
+                self.candidates.push((3 * t + k as usize) as u32);
+            }
+            if t == 0 && closed && may_shorten(tri, 2, triangles[n - 1], &position) {
+                self.candidates.push(2);
             }
         }
     }
@@ -541,7 +550,13 @@ fn may_shorten(
     let Some(j) = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a) else {
         return false;
     };
-    let d = o[NEXT[NEXT[j]]];
+    shortens(a, b, c, o[NEXT[NEXT[j]]], position)
+}
+
+/// The quad a, d, b, c (edge a → b between triangles a b c and b a d) has four distinct
+/// corners, and its diagonal c d is shorter than a b by the margin.
+#[inline(always)]
+fn shortens(a: VRef, b: VRef, c: VRef, d: VRef, position: impl Fn(VRef) -> glam::Vec3) -> bool {
     if d == a || d == b || c == d {
         return false;
     }

@@ -626,8 +626,8 @@ struct DiceScratch {
     /// The patch boundary edge by edge, each including both corners; vertices are
     /// patch-local loop indices into `loop_vertices`.
     boundary: Vec<BoundaryPoint>,
-    /// Global vertex and position of each boundary loop point (positions followed by
-    /// those of the interior vertices once they are evaluated).
+    /// Global vertex, position and (u, v) of each boundary loop point (positions and
+    /// parameters followed by those of the interior vertices once they are evaluated).
     loop_vertices: Vec<u32>,
     loop_positions: Vec<Vec3>,
     loop_uvs: Vec<[f32; 2]>,
@@ -783,16 +783,12 @@ fn dice_patch(
     // cell splits look up a few per triangle).
     let loop_len = s.loop_positions.len();
     s.loop_positions.extend(samples.iter().map(|s| s.position));
+    s.loop_uvs.extend_from_slice(&pat.interior_uvs);
     let positions = &s.loop_positions;
-    let position = |v: VRef| positions[(v & !INTERIOR) as usize + (v >> 31) as usize * loop_len];
-    let loop_uvs = &s.loop_uvs;
-    let uv = |v: VRef| {
-        if v & INTERIOR != 0 {
-            pat.interior_uvs[(v & !INTERIOR) as usize]
-        } else {
-            loop_uvs[v as usize]
-        }
-    };
+    let at = |v: VRef| (v & !INTERIOR) as usize + (v >> 31) as usize * loop_len;
+    let position = |v: VRef| positions[at(v)];
+    let uvs = &s.loop_uvs;
+    let uv = |v: VRef| uvs[at(v)];
     // Flips only among the ring (stitched) triangles, where long diagonals arise (e.g.
     // the acute centre corner of an n-gon sub-face); grid cells are split along their
     // shorter diagonal below.
