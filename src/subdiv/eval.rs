@@ -25,7 +25,9 @@ use crate::tess::LimitSample;
 /// One node of the per-face local refinement tree: a regular patch, ready to evaluate,
 /// or an irregular neighbourhood to refine further.
 enum Node {
-    Bspline(Box<[[DVec3; 4]; 4]>),
+    /// Inline (not boxed): a tessellator reads a root's grid once per batch, and one
+    /// allocation is one fewer cache miss.
+    Bspline([[DVec3; 4]; 4]),
     BoxSpline(Box<([DVec3; 12], usize)>),
     Irregular(Box<Local>),
 }
@@ -716,7 +718,7 @@ pub(crate) fn stationary_at(level: &Level, v: u32) -> bool {
 /// Face `f` of `level` as a ready regular patch of the scheme's split, if it is one.
 fn regular_node(split: Split, level: &Level, positions: &[DVec3], f: usize) -> Option<Node> {
     match split {
-        Split::Quads => regular_bspline(level, positions, f).map(|g| Node::Bspline(Box::new(g))),
+        Split::Quads => regular_bspline(level, positions, f).map(Node::Bspline),
         Split::Triangles => regular_loop(level, positions, f).map(|p| Node::BoxSpline(Box::new(p))),
     }
 }
@@ -1066,15 +1068,20 @@ impl<'a> FaceEvaluator<'a> {
         }
     }
 
+    /// The scheme evaluates by a tree of patches (not by its own refinement).
+    fn has_patch_tree(&self) -> bool {
+        use super::Scheme;
+        !matches!(
+            self.surface.scheme(),
+            Scheme::Butterfly | Scheme::DooSabin | Scheme::Bilinear
+        )
+    }
+
     /// The root node, looked up on first use. None for schemes that evaluate by their
     /// own refinement.
     fn root(&mut self) -> Option<&Arc<Node>> {
-        use super::Scheme;
         let s = self.surface;
-        if matches!(
-            s.scheme(),
-            Scheme::Butterfly | Scheme::DooSabin | Scheme::Bilinear
-        ) {
+        if !self.has_patch_tree() {
             return None;
         }
         let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
@@ -1094,17 +1101,43 @@ impl<'a> FaceEvaluator<'a> {
         each: impl Fn(&BsplineRow, f64) -> T,
     ) -> bool {
         let key = self.key;
-        let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) else {
+        let batch = |grid: &[[DVec3; 4]; 4], out: &mut Vec<T>| {
+            out.reserve(uvs.len());
+            ROW_CACHE.with(|c| {
+                let mut c = c.borrow_mut();
+                let rows = c.of(key);
+                for &uv in uvs {
+                    out.push(each(rows.row(grid, uv[1]), uv[0] as f64));
+                }
+            });
+        };
+        if uvs.is_empty() {
+            return false;
+        }
+        // A root already in this thread's table is evaluated where it lies, without
+        // taking a reference (an atomic count on a cache line of its own) per batch.
+        if self.root.is_none() && !self.ngon && self.has_patch_tree() {
+            let known = ROOTS.with(|r| {
+                let r = r.borrow();
+                let node = (r.surface == key.surface)
+                    .then(|| r.nodes.get(self.face)?.as_deref())
+                    .flatten()?;
+                Some(match node {
+                    Node::Bspline(grid) => {
+                        batch(grid, out);
+                        true
+                    }
+                    _ => false,
+                })
+            });
+            if known == Some(true) {
+                return true;
+            }
+        }
+        let Some(Node::Bspline(grid)) = self.root().map(|n| &**n) else {
             return false;
         };
-        out.reserve(uvs.len());
-        ROW_CACHE.with(|c| {
-            let mut c = c.borrow_mut();
-            let rows = c.of(key);
-            for &uv in uvs {
-                out.push(each(rows.row(grid, uv[1]), uv[0] as f64));
-            }
-        });
+        batch(grid, out);
         true
     }
 
