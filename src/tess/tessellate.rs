@@ -1,6 +1,7 @@
 //! The tessellator: edge rates on the shared skeleton, shared points evaluated once,
 //! per-patch patterns in parallel, assembly in face order.
 
+use std::mem::MaybeUninit;
 use std::time::{Duration, Instant};
 
 use glam::Vec3;
@@ -241,8 +242,19 @@ impl SharedVertices {
         self.count as u32
     }
 
-    /// Writes the vertices to the start of the output arrays (in parallel by pieces).
-    fn write(&self, positions: &mut [Vec3], normals: &mut [Vec3], params: &mut [SurfaceParam]) {
+    /// Writes the vertices to the start of the output arrays (in parallel by pieces):
+    /// every one of the first [`Self::count`] elements of each.
+    fn write(
+        &self,
+        positions: &mut [MaybeUninit<Vec3>],
+        normals: &mut [MaybeUninit<Vec3>],
+        params: &mut [MaybeUninit<SurfaceParam>],
+    ) {
+        assert_eq!(
+            self.pieces.iter().map(Vec::len).sum::<usize>(),
+            self.count,
+            "the pieces hold every shared vertex"
+        );
         let mut jobs = Vec::with_capacity(self.pieces.len());
         let (mut p, mut n, mut q) = (positions, normals, params);
         for piece in &self.pieces {
@@ -255,7 +267,9 @@ impl SharedVertices {
         }
         jobs.into_par_iter().for_each(|(piece, p, n, q)| {
             for (i, v) in piece.iter().enumerate() {
-                (p[i], n[i], q[i]) = (v.position, v.normal, v.param);
+                p[i].write(v.position);
+                n[i].write(v.normal);
+                q[i].write(v.param);
             }
         });
     }
@@ -702,12 +716,13 @@ fn patch_boundary(
     starts
 }
 
-/// Where one patch writes: its interior vertices and its triangles in the output.
+/// Where one patch writes: its interior vertices and its triangles in the output (not
+/// yet initialised: [`dice_patch`] writes every element).
 struct PatchOut<'a> {
-    positions: &'a mut [Vec3],
-    normals: &'a mut [Vec3],
-    params: &'a mut [SurfaceParam],
-    triangles: &'a mut [[u32; 3]],
+    positions: &'a mut [MaybeUninit<Vec3>],
+    normals: &'a mut [MaybeUninit<Vec3>],
+    params: &'a mut [MaybeUninit<SurfaceParam>],
+    triangles: &'a mut [MaybeUninit<[u32; 3]>],
     /// Global index of the first interior vertex.
     first_vertex: u32,
 }
@@ -775,9 +790,9 @@ fn dice_patch(
     );
     let samples = &s.eval.samples;
     for (i, (sample, &uv)) in samples.iter().zip(&pat.interior_uvs).enumerate() {
-        out.positions[i] = sample.position;
-        out.normals[i] = sample.normal;
-        out.params[i] = param(at, uv);
+        out.positions[i].write(sample.position);
+        out.normals[i].write(sample.normal);
+        out.params[i].write(param(at, uv));
     }
     // Loop and interior positions in one array, indexed without a branch (flips and
     // cell splits look up a few per triangle).
@@ -813,17 +828,16 @@ fn dice_patch(
         }
     };
     for (o, t) in out.triangles.iter_mut().zip(triangles.iter()) {
-        *o = t.map(resolve);
+        o.write(t.map(resolve));
     }
     assert_eq!(
         out.triangles.len(),
         triangles.len(),
         "pattern::sizes disagrees"
     );
-    assert_eq!(
-        out.positions.len(),
-        samples.len(),
-        "pattern::sizes disagrees"
+    assert!(
+        out.positions.len() == samples.len() && samples.len() == pat.interior_uvs.len(),
+        "pattern::sizes disagrees (or the surface's batch does)"
     );
 }
 
@@ -856,17 +870,18 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
         .sum()
 }
 
-/// `v` made `n` copies of `x`, written in parallel (so the first touches of fresh pages
-/// are shared among the threads); a new buffer, in huge pages where the system offers
-/// them, only if `v`'s is too small.
-fn refill<T: Copy + Send + Sync>(v: &mut Vec<T>, x: T, n: usize) {
+/// `v` emptied with room for `n` elements, returned uninitialised: the output is written
+/// once, by the parallel jobs that fill it (so the first touches of fresh pages are
+/// shared among the threads), not zeroed first. A new buffer, in huge pages where the
+/// system offers them, only if `v`'s is too small.
+fn spare<T>(v: &mut Vec<T>, n: usize) -> &mut [MaybeUninit<T>] {
     v.clear();
     if v.capacity() < n {
         *v = Vec::new();
         v.reserve_exact(n);
         advise_huge_pages(v.spare_capacity_mut());
     }
-    v.par_extend(rayon::iter::repeat_n(x, n));
+    &mut v.spare_capacity_mut()[..n]
 }
 
 /// Asks Linux to back the whole 2 MB pages inside `buffer` with transparent huge pages
@@ -1034,36 +1049,33 @@ fn tessellate_skeleton(
     let shared_count = shared.count() as usize;
     let vertex_total = shared_count + sizes.iter().map(|s| s.0).sum::<usize>();
     let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
-    // Filled in parallel, so the first touches (page faults) of a fresh output are
+    // Written in parallel, so the first touches (page faults) of a fresh output are
     // shared among the threads too.
     let mut positions = std::mem::take(&mut mesh.positions);
     let mut normals = mesh.normals.take().unwrap_or_default();
     let mut params = mesh.params.take().unwrap_or_default();
     let mut triangles = std::mem::take(&mut mesh.triangles);
-    refill(&mut positions, Vec3::ZERO, vertex_total);
-    refill(&mut normals, Vec3::ZERO, vertex_total);
-    let unset = SurfaceParam {
-        face: 0,
-        subface: None,
-        uv: [0.0; 2],
-    };
-    refill(&mut params, unset, vertex_total);
-    refill(&mut triangles, [0u32; 3], triangle_total);
-    shared.write(&mut positions, &mut normals, &mut params);
-    // The mesh holds them now; patches only need their indices.
     let crease_duplicates = shared.crease_duplicates();
     let first_patch_vertex = shared.count();
-    shared.pieces = Vec::new();
-
-    // 4. Patches, in parallel chunks, each writing its own output range.
     {
+        let positions = spare(&mut positions, vertex_total);
+        let normals = spare(&mut normals, vertex_total);
+        let params = spare(&mut params, vertex_total);
+        let triangles = spare(&mut triangles, triangle_total);
+        shared.write(positions, normals, params);
+        // The output holds them now; patches only need their indices.
+        shared.pieces = Vec::new();
         let (shared_positions, patch_positions) = positions.split_at_mut(shared_count);
-        let shared_positions: &[Vec3] = shared_positions;
+        // SAFETY: `shared.write` wrote each of the first `shared_count` elements (it
+        // asserts that its pieces hold exactly that many).
+        let shared_positions: &[Vec3] = unsafe { shared_positions.assume_init_ref() };
+
+        // 4. Patches, in parallel chunks, each writing its own output range.
         let mut rest = PatchOut {
             positions: patch_positions,
             normals: &mut normals[shared_count..],
             params: &mut params[shared_count..],
-            triangles: &mut triangles[..],
+            triangles,
             first_vertex: first_patch_vertex,
         };
         let mut jobs = Vec::with_capacity(skeleton.patches.len().div_ceil(DICE_CHUNK));
@@ -1076,6 +1088,10 @@ fn tessellate_skeleton(
             (out, rest) = rest.split(nv, nt);
             jobs.push((range, out));
         }
+        assert!(
+            rest.positions.is_empty() && rest.triangles.is_empty(),
+            "the jobs cover the output"
+        );
         jobs.into_par_iter()
             .for_each_init(DiceScratch::default, |scratch, (range, mut rest)| {
                 for p in range {
@@ -1094,7 +1110,19 @@ fn tessellate_skeleton(
                         out,
                     );
                 }
+                assert!(rest.positions.is_empty() && rest.triangles.is_empty());
             });
+    }
+    // SAFETY: every element below these lengths was written: the shared vertices by
+    // `shared.write`, the rest by the dicing jobs, which cover the output exactly
+    // (asserted above and in each job), each patch writing all of its range
+    // (`dice_patch` asserts that). A panic in any of them
+    // unwinds before this point, leaving the vectors empty.
+    unsafe {
+        positions.set_len(vertex_total);
+        normals.set_len(vertex_total);
+        params.set_len(vertex_total);
+        triangles.set_len(triangle_total);
     }
 
     let stats = TessStats {
