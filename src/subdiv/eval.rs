@@ -1016,6 +1016,8 @@ impl RowCache {
 }
 
 thread_local! {
+    /// A batch's B-spline samples before they are normalised ([`FaceEvaluator::eval_many`]).
+    static PATCH_SAMPLES: RefCell<Vec<PatchSample>> = const { RefCell::new(Vec::new()) };
     static ROW_CACHE: RefCell<RowCache> = const {
         RefCell::new(RowCache {
             owner: None,
@@ -1149,9 +1151,20 @@ impl<'a> FaceEvaluator<'a> {
     }
 
     /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
-    /// without the per-sample dispatch.
+    /// without the per-sample dispatch, all samples evaluated first and normalised after:
+    /// the square roots and divisions of consecutive normals then overlap, instead of
+    /// each waiting for its own sample's evaluation (the same operations, the same bits).
     fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
-        if !self.bspline_many(uvs, out, |row, u| row.eval(u).to_limit_sample(None)) {
+        let done = PATCH_SAMPLES.with(|samples| {
+            let mut samples = samples.borrow_mut();
+            samples.clear();
+            if !self.bspline_many(uvs, &mut samples, |row, u| row.eval(u)) {
+                return false;
+            }
+            out.extend(samples.iter().map(|s| s.to_limit_sample(None)));
+            true
+        });
+        if !done {
             out.extend(uvs.iter().map(|&uv| self.eval(uv)));
         }
     }
