@@ -52,8 +52,32 @@ impl PatchSample {
     }
 }
 
-/// Uniform cubic B-spline basis and derivative at t ∈ [0, 1].
+/// [`bspline_basis`] at t = i / [`DYADIC`], i = 0..=DYADIC, computed at compile time
+/// (IEEE arithmetic: the same bits as at run time). Tessellations at power-of-two rates
+/// sample such t, and the basis' four divisions were a visible part of a sample's cost.
+const DYADIC: usize = 64;
+static BSPLINE_DYADIC: [([f64; 4], [f64; 4]); DYADIC + 1] = {
+    let mut table = [([0.0; 4], [0.0; 4]); DYADIC + 1];
+    let mut i = 0;
+    while i <= DYADIC {
+        table[i] = bspline_basis(i as f64 * (1.0 / DYADIC as f64));
+        i += 1;
+    }
+    table
+};
+
+/// Uniform cubic B-spline basis and derivative at t ∈ [0, 1] (from the table where t is
+/// one of its parameters, bit for bit).
 fn bspline(t: f64) -> ([f64; 4], [f64; 4]) {
+    let i = (t * DYADIC as f64) as usize;
+    if i <= DYADIC && (i as f64 * (1.0 / DYADIC as f64)).to_bits() == t.to_bits() {
+        return BSPLINE_DYADIC[i];
+    }
+    bspline_basis(t)
+}
+
+/// Uniform cubic B-spline basis and derivative at t ∈ [0, 1].
+const fn bspline_basis(t: f64) -> ([f64; 4], [f64; 4]) {
     let s = 1.0 - t;
     let b = [
         s * s * s / 6.0,
@@ -326,6 +350,20 @@ pub fn eval_loop(points: &[DVec3; 12], uv: DVec2) -> PatchSample {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_dyadic_basis_table_has_the_run_time_bits() {
+        let bits = |(b, d): ([f64; 4], [f64; 4])| (b.map(f64::to_bits), d.map(f64::to_bits));
+        for i in 0..=DYADIC {
+            let t = std::hint::black_box(i as f64 / DYADIC as f64);
+            assert_eq!(bits(bspline(t)), bits(bspline_basis(t)), "t = {t}");
+            assert_eq!(bits(BSPLINE_DYADIC[i]), bits(bspline_basis(t)), "t = {t}");
+        }
+        for t in [0.1, 1.0 / 3.0, 0.3, 0.7, 1.0 / 128.0, -0.0, 1.5] {
+            let t = std::hint::black_box(t);
+            assert_eq!(bits(bspline(t)), bits(bspline_basis(t)), "t = {t}");
+        }
+    }
 
     #[test]
     fn loop_basis_is_a_partition_of_unity() {
