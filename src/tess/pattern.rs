@@ -630,6 +630,7 @@ const FLIPPED_OTHER: u8 = 2;
 /// triangle of the flip if it did. `shorter`: [`may_shorten`] is known to hold for the
 /// edge if both its triangles are untouched.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn try_flip(
     t: usize,
     k: usize,
@@ -648,14 +649,13 @@ fn try_flip(
     }
     let other = other as usize;
     let (tri, o) = (triangles[t], triangles[other]);
-    if !shorter && !may_shorten(tri, k, o, &position) {
+    let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
+    // The tests of [`may_shorten`], the shared edge found once.
+    let j = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a)?;
+    let d = o[NEXT[NEXT[j]]];
+    if !shorter && !shortens(a, b, c, d, &position) {
         return None;
     }
-    let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
-    let j = (0..3)
-        .find(|&j| o[j] == b && o[NEXT[j]] == a)
-        .expect("may_shorten finds the shared edge");
-    let d = o[NEXT[NEXT[j]]];
     let orient = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
         (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
     };
@@ -674,10 +674,10 @@ fn try_flip(
         return None;
     }
     // Neighbours across the quad's four sides, before the flip.
-    let n_bc = nb[3 * t + (k + 1) % 3];
-    let n_ca = nb[3 * t + (k + 2) % 3];
-    let n_ad = nb[3 * other + (j + 1) % 3];
-    let n_db = nb[3 * other + (j + 2) % 3];
+    let n_bc = nb[3 * t + NEXT[k]];
+    let n_ca = nb[3 * t + NEXT[NEXT[k]]];
+    let n_ad = nb[3 * other + NEXT[j]];
+    let n_db = nb[3 * other + NEXT[NEXT[j]]];
     triangles[t] = [a, d, c];
     triangles[other] = [d, b, c];
     nb[3 * t..3 * t + 3].copy_from_slice(&[n_ad, other as u32, n_ca]);
