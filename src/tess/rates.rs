@@ -112,7 +112,9 @@ fn overlaps_image(camera: &Camera, ra: Vec2, rb: Vec2) -> bool {
 /// where it varies (a radially projected face is fastest at its centre); exact when the
 /// speed is constant.
 fn peak_sub_length(samples: &[Vec3]) -> f32 {
-    let lengths: Vec<f32> = samples.windows(2).map(|w| w[0].distance(w[1])).collect();
+    // On the stack for the few samples of a rate estimate (no allocation per curve).
+    let lengths: smallvec::SmallVec<[f32; 8]> =
+        samples.windows(2).map(|w| w[0].distance(w[1])).collect();
     (0..lengths.len())
         .map(|i| {
             let before = if i > 0 {
