@@ -112,20 +112,22 @@ fn overlaps_image(camera: &Camera, ra: Vec2, rb: Vec2) -> bool {
 /// where it varies (a radially projected face is fastest at its centre); exact when the
 /// speed is constant.
 fn peak_sub_length(samples: &[Vec3]) -> f32 {
-    // On the stack for the few samples of a rate estimate (no allocation per curve).
-    let lengths: smallvec::SmallVec<[f32; 8]> =
-        samples.windows(2).map(|w| w[0].distance(w[1])).collect();
-    (0..lengths.len())
-        .map(|i| {
-            let before = if i > 0 {
-                (lengths[i] - lengths[i - 1]).abs()
-            } else {
-                0.0
-            };
-            let after = lengths.get(i + 1).map_or(0.0, |l| (l - lengths[i]).abs());
-            lengths[i] + 0.5 * before.max(after)
-        })
-        .fold(0.0, f32::max)
+    // Each sub-length with its neighbours, in one pass (no array of them).
+    let n = samples.len().saturating_sub(1);
+    let length = |i: usize| samples[i].distance(samples[i + 1]);
+    let (mut peak, mut previous) = (0.0f32, None);
+    let Some(mut current) = (n > 0).then(|| length(0)) else {
+        return 0.0;
+    };
+    for i in 0..n {
+        let next = (i + 1 < n).then(|| length(i + 1));
+        let before = previous.map_or(0.0, |p: f32| (current - p).abs());
+        let after = next.map_or(0.0, |l: f32| (l - current).abs());
+        peak = peak.max(current + 0.5 * before.max(after));
+        previous = Some(current);
+        current = next.unwrap_or(current);
+    }
+    peak
 }
 
 /// Largest distance from an interior sample to the chord between the end samples.
