@@ -314,20 +314,23 @@ fn mesh_bits(m: &TriMesh) -> Vec<u32> {
 
 #[test]
 fn output_is_independent_of_thread_count() {
-    let case = &cases()[1];
-    let opts = TessOptions {
-        dicing_rate: 2.0,
-        ..TessOptions::screen_space(cameras()[1].1.clone())
-    };
-    let run = |threads| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| tessellate(&*case.surface, &opts).unwrap().mesh)
-    };
-    let (a, b) = (run(1), run(3));
-    assert_eq!(mesh_bits(&a), mesh_bits(&b));
+    // Every case: split n-gons and holes too (the skeleton is numbered in one pass on
+    // one thread, points and curves apart on more).
+    for case in &cases() {
+        let opts = TessOptions {
+            dicing_rate: 2.0,
+            ..TessOptions::screen_space(cameras()[1].1.clone())
+        };
+        let run = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| tessellate(&*case.surface, &opts).unwrap().mesh)
+        };
+        let (a, b) = (run(1), run(3));
+        assert_eq!(mesh_bits(&a), mesh_bits(&b), "{}", case.name);
+    }
 }
 
 #[test]
