@@ -24,6 +24,8 @@ use crate::tess::LimitSample;
 
 /// One node of the per-face local refinement tree: a regular patch, ready to evaluate,
 /// or an irregular neighbourhood to refine further.
+// Nodes live behind an `Arc` each, so the inline grid costs no copies.
+#[allow(clippy::large_enum_variant)]
 enum Node {
     /// Inline (not boxed): a tessellator reads a root's grid once per batch, and one
     /// allocation is one fewer cache miss.

@@ -354,10 +354,10 @@ mod tests {
     #[test]
     fn the_dyadic_basis_table_has_the_run_time_bits() {
         let bits = |(b, d): ([f64; 4], [f64; 4])| (b.map(f64::to_bits), d.map(f64::to_bits));
-        for i in 0..=DYADIC {
+        for (i, &table) in BSPLINE_DYADIC.iter().enumerate() {
             let t = std::hint::black_box(i as f64 / DYADIC as f64);
             assert_eq!(bits(bspline(t)), bits(bspline_basis(t)), "t = {t}");
-            assert_eq!(bits(BSPLINE_DYADIC[i]), bits(bspline_basis(t)), "t = {t}");
+            assert_eq!(bits(table), bits(bspline_basis(t)), "t = {t}");
         }
         for t in [0.1, 1.0 / 3.0, 0.3, 0.7, 1.0 / 128.0, -0.0, 1.5] {
             let t = std::hint::black_box(t);
