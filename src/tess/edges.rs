@@ -629,7 +629,7 @@ fn curve_of<const CURVES: bool>(
 /// A patch's corners and edge midpoints, numbered apart from its curves ([`number`]).
 type PatchPoints = ([PointRef; 4], [Option<PointRef>; 4]);
 
-fn mid(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
+pub fn mid(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
     [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
 }
 

@@ -7,7 +7,9 @@ use std::time::{Duration, Instant};
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::edges::{self, lerp, Patch, PatchKind, PatchRef, PointRef, Skeleton};
+use super::edges::{
+    self, lerp, mid, CurveIncidence, Patch, PatchKind, PatchRef, PointRef, Skeleton,
+};
 use super::options::TessOptions;
 use super::pattern::{self, BoundaryPoint, FlipScratch, PatchPattern, VRef, INTERIOR};
 use super::rates::{curve_segments, to_rate, CURVE_SAMPLES};
@@ -278,10 +280,10 @@ impl SharedVertices {
         self.point_index[(self.point_slots[r.point as usize] + r.slot) as usize]
     }
 
-    /// Vertex of point k (1 ≤ k < rate) of a curve, as seen from incidence `slot`.
-    fn curve_vertex(&self, curve: u32, rate: u32, slot: u32, k: u32) -> u32 {
-        let at = self.curve_slots[curve as usize] + slot * (rate - 1) + k - 1;
-        self.curve_index[at as usize]
+    /// Vertices of points 1..rate of a curve (in order), as seen from incidence `slot`.
+    fn curve_vertices(&self, curve: u32, rate: u32, slot: u32) -> &[u32] {
+        let at = (self.curve_slots[curve as usize] + slot * (rate - 1)) as usize;
+        &self.curve_index[at..at + rate as usize - 1]
     }
 
     fn crease_duplicates(&self) -> usize {
@@ -654,7 +656,6 @@ struct DiceScratch {
 /// Fills `s.boundary` (edge k is `s.boundary[starts[k]..starts[k + 1]]`) and the loop.
 fn patch_boundary(
     patch: &Patch,
-    skeleton: &Skeleton,
     rates: &[u32],
     shared: &SharedVertices,
     shared_positions: &[Vec3],
@@ -681,18 +682,33 @@ fn patch_boundary(
         let (uv_start, uv_end) = (corner_uvs[k], corner_uvs[(k + 1) % n]);
         push(s, shared.point_vertex(patch.corners()[k]), uv_start);
         let edge = &patch.edges()[k];
+        let uv_mid = mid(uv_start, uv_end);
         for (p, piece) in edge.pieces().iter().enumerate() {
             if let (true, Some(m)) = (p > 0, edge.midpoint) {
-                let uv = [
-                    0.5 * (uv_start[0] + uv_end[0]),
-                    0.5 * (uv_start[1] + uv_end[1]),
-                ];
-                push(s, shared.point_vertex(m), uv);
+                push(s, shared.point_vertex(m), uv_mid);
             }
             let rate = rates[piece.curve as usize];
-            let incidence = &skeleton.curve(piece.curve)[piece.slot as usize];
+            // This patch's incidence of the curve, as the skeleton has it (the same
+            // values, without looking it up): the piece's span of the edge, reversed
+            // where it runs against the curve.
+            let (from, to) = match (edge.pieces().len(), p) {
+                (1, _) => (uv_start, uv_end),
+                (_, 0) => (uv_start, uv_mid),
+                _ => (uv_mid, uv_end),
+            };
+            let (uv0, uv1) = if piece.reversed {
+                (to, from)
+            } else {
+                (from, to)
+            };
+            let incidence = CurveIncidence {
+                patch: patch.at,
+                uv0,
+                uv1,
+            };
+            let vertices = shared.curve_vertices(piece.curve, rate, piece.slot);
             let mut point = |k: u32| {
-                let vertex = shared.curve_vertex(piece.curve, rate, piece.slot, k);
+                let vertex = vertices[k as usize - 1];
                 push(s, vertex, incidence.uv_at(k as f32 / rate as f32));
             };
             if piece.reversed {
@@ -762,14 +778,13 @@ fn dice_patch(
     surface: &dyn LimitSurface,
     patch: &Patch,
     inner: (u32, u32),
-    skeleton: &Skeleton,
     rates: &[u32],
     shared: &SharedVertices,
     shared_positions: &[Vec3],
     s: &mut DiceScratch,
     out: PatchOut,
 ) {
-    let starts = patch_boundary(patch, skeleton, rates, shared, shared_positions, s);
+    let starts = patch_boundary(patch, rates, shared, shared_positions, s);
     let n = patch.corners().len();
     let edges: [&[BoundaryPoint]; 4] = std::array::from_fn(|k| {
         if k < n {
@@ -1102,7 +1117,6 @@ fn tessellate_skeleton(
                         surface,
                         &skeleton.patches[p],
                         inner_rates[p],
-                        skeleton,
                         &rates,
                         &shared,
                         shared_positions,
