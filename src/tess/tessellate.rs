@@ -986,15 +986,20 @@ fn tessellate_skeleton(
         .par_chunks(MEASURE_CHUNK)
         .map_init(EvalScratch::default, |scratch, patches| {
             let n = patches.len();
+            // Curve points: about two owned curves per patch, two incidences each, at
+            // most `max_rate` − 1 points (reserved up to 8: no regrowth and copying at
+            // the usual rates, no large reserve for a high cap).
+            let owned = 2 * n + n / 4;
+            let curve_points = owned * (opts.max_rate() as usize - 1).min(8);
             let mut out = ChunkRates {
                 inner: Vec::with_capacity(n),
-                owned: Vec::with_capacity(2 * n + n / 4),
+                owned: Vec::with_capacity(owned),
                 points: Vec::with_capacity(4 * n),
                 curve_points: CurvePoints {
                     first_curve: 0,
                     curves: 0,
-                    copies: Vec::new(),
-                    index: Vec::new(),
+                    copies: Vec::with_capacity(curve_points),
+                    index: Vec::with_capacity(2 * curve_points),
                 },
             };
             for patch in patches {
