@@ -16,8 +16,6 @@
 
 use std::collections::HashMap;
 
-use rayon::prelude::*;
-
 use super::{Domain, LimitSurface};
 use crate::{Error, Result};
 
@@ -458,177 +456,6 @@ impl Builder {
     }
 }
 
-/// The patches of all non-hole faces in face order, their points (`POINTS`) and curves
-/// (`CURVES`) numbered by first occurrence; returns the builder that numbered them and,
-/// with `CURVES`, the patches (without `POINTS` their corners and edge midpoints are
-/// left empty), or with `POINTS` alone the corners and midpoints of each patch. Either
-/// numbering is the same whether the other is made in the same pass or not.
-fn number<const POINTS: bool, const CURVES: bool>(
-    surface: &dyn LimitSurface,
-    split_edges: &DetHashSet<(u32, u32)>,
-) -> (Builder, Vec<Patch>, Vec<PatchPoints>) {
-    let (points, curves) = (POINTS, CURVES);
-    let faces = surface.face_count();
-    // Sized for a closed quad mesh (V ≈ F, E ≈ 2F): no rehashing while building.
-    let mut b = Builder::default();
-    if points {
-        b.point_ids.reserve(faces / 4);
-        b.points.counts.reserve(faces + faces / 4);
-    }
-    if curves {
-        b.edge_curves.reserve(2 * faces + faces / 4);
-        b.curves.counts.reserve(2 * faces + faces / 4);
-        b.curve_smooth.reserve(2 * faces + faces / 4);
-    }
-    let mut patches = Vec::with_capacity(if curves { faces } else { 0 });
-    let mut apart = Vec::with_capacity(if curves { 0 } else { faces });
-    let point = |b: &mut Builder, key: PointKey| {
-        if POINTS {
-            b.point(key)
-        } else {
-            PointRef::default()
-        }
-    };
-    let mut push = |patch: Patch| {
-        if curves {
-            patches.push(patch);
-        } else {
-            let mut midpoints = [None; 4];
-            for (m, e) in midpoints.iter_mut().zip(&patch.edges) {
-                *m = e.midpoint;
-            }
-            apart.push((patch.corners, midpoints));
-        }
-    };
-    for f in 0..faces {
-        if surface.is_hole(f) {
-            continue;
-        }
-        let verts = surface.face_vertices(f);
-        let n = verts.len();
-        let fid = f as u32;
-        match surface.domain(f) {
-            Domain::Quad | Domain::Triangle => {
-                let kind = if n == 4 {
-                    PatchKind::Quad
-                } else {
-                    PatchKind::Triangle
-                };
-                let at = PatchRef {
-                    face: fid,
-                    subface: None,
-                };
-                let mut corners = [PointRef::default(); 4];
-                for i in 0..n {
-                    corners[i] = point(&mut b, PointKey::Vertex(verts[i]));
-                }
-                let mut edges = [PatchEdge::default(); 4];
-                for (i, edge) in edges.iter_mut().enumerate().take(n) {
-                    *edge = {
-                        let (va, vb) = (verts[i], verts[(i + 1) % n]);
-                        let key = edge_key(va, vb);
-                        let smooth = || surface.normal_continuous_across(f, i);
-                        if split_edges.contains(&key) {
-                            let first =
-                                curve_of::<CURVES>(&mut b, CurveKey::Half(va, vb), false, smooth);
-                            let second =
-                                curve_of::<CURVES>(&mut b, CurveKey::Half(vb, va), true, smooth);
-                            let m = point(&mut b, PointKey::Midpoint(key.0, key.1));
-                            PatchEdge::split(first, second, m)
-                        } else {
-                            let full = CurveKey::Full(key.0, key.1);
-                            PatchEdge::single(curve_of::<CURVES>(&mut b, full, va > vb, smooth))
-                        }
-                    };
-                }
-                push(Patch {
-                    at,
-                    kind,
-                    corners,
-                    edges,
-                });
-            }
-            Domain::SplitNgon(_) => {
-                for j in 0..n {
-                    let at = PatchRef {
-                        face: fid,
-                        subface: Some(j as u32),
-                    };
-                    let prev = (j + n - 1) % n;
-                    let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
-                    let key_next = edge_key(vj, vnext);
-                    let key_prev = edge_key(vprev, vj);
-                    let corners = [
-                        point(&mut b, PointKey::Vertex(vj)),
-                        point(&mut b, PointKey::Midpoint(key_next.0, key_next.1)),
-                        point(&mut b, PointKey::Centre(fid)),
-                        point(&mut b, PointKey::Midpoint(key_prev.0, key_prev.1)),
-                    ];
-                    let single = PatchEdge::single;
-                    let smooth_j = || surface.normal_continuous_across(f, j);
-                    let smooth_prev = || surface.normal_continuous_across(f, prev);
-                    // Spokes lie inside the face: all their incidences are this face's.
-                    let inside = || false;
-                    let edges = [
-                        // vertex j → midpoint of edge j: the half at vj.
-                        single(curve_of::<CURVES>(
-                            &mut b,
-                            CurveKey::Half(vj, vnext),
-                            false,
-                            smooth_j,
-                        )),
-                        // midpoint of edge j → centre: spoke j.
-                        single(curve_of::<CURVES>(
-                            &mut b,
-                            CurveKey::Spoke(fid, j as u32),
-                            false,
-                            inside,
-                        )),
-                        // centre → midpoint of edge j−1: spoke j−1 backwards.
-                        single(curve_of::<CURVES>(
-                            &mut b,
-                            CurveKey::Spoke(fid, prev as u32),
-                            true,
-                            inside,
-                        )),
-                        // midpoint of edge j−1 → vertex j: the half at vj backwards.
-                        single(curve_of::<CURVES>(
-                            &mut b,
-                            CurveKey::Half(vj, vprev),
-                            true,
-                            smooth_prev,
-                        )),
-                    ];
-                    push(Patch {
-                        at,
-                        kind: PatchKind::Quad,
-                        corners,
-                        edges,
-                    });
-                }
-            }
-        }
-    }
-    (b, patches, apart)
-}
-
-/// [`Builder::curve`] where curves are numbered (`CURVES`), else a placeholder.
-fn curve_of<const CURVES: bool>(
-    b: &mut Builder,
-    key: CurveKey,
-    reversed: bool,
-    smooth: impl FnOnce() -> bool,
-) -> Piece {
-    if CURVES {
-        b.curve(key, reversed, smooth)
-    } else {
-        Piece::default()
-    }
-}
-
-/// A patch's corners and edge midpoints, numbered apart from its curves ([`number`]).
-type PatchPoints = ([PointRef; 4], [Option<PointRef>; 4]);
-
 pub fn mid(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
     [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
 }
@@ -662,39 +489,112 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
         }
     }
 
-    // Points and curves are numbered independently (each in face order), on two
-    // threads where there are; the incidence arrays are made (their pages faulted in)
-    // meanwhile. With one thread, one pass does both.
+    // The incidence arrays are made (their pages faulted in) on another thread while
+    // this one builds.
     let split_edges = &split_edges;
-    let ((b, mut patches, corners), arrays) = rayon::join(
+    let ((b, patches), arrays) = rayon::join(
         || {
-            if rayon::current_num_threads() == 1 {
-                let (b, patches, _) = number::<true, true>(surface, split_edges);
-                return (b, patches, Vec::new());
+            // Sized for a closed quad mesh (V ≈ F, E ≈ 2F): no rehashing while building.
+            let mut b = Builder::default();
+            b.point_ids.reserve(faces / 4);
+            b.edge_curves.reserve(2 * faces + faces / 4);
+            b.points.counts.reserve(faces + faces / 4);
+            b.curves.counts.reserve(2 * faces + faces / 4);
+            b.curve_smooth.reserve(2 * faces + faces / 4);
+            let mut patches = Vec::with_capacity(faces);
+            for f in 0..faces {
+                if surface.is_hole(f) {
+                    continue;
+                }
+                let verts = surface.face_vertices(f);
+                let n = verts.len();
+                let fid = f as u32;
+                match surface.domain(f) {
+                    Domain::Quad | Domain::Triangle => {
+                        let kind = if n == 4 {
+                            PatchKind::Quad
+                        } else {
+                            PatchKind::Triangle
+                        };
+                        let at = PatchRef {
+                            face: fid,
+                            subface: None,
+                        };
+                        let mut corners = [PointRef::default(); 4];
+                        for i in 0..n {
+                            corners[i] = b.point(PointKey::Vertex(verts[i]));
+                        }
+                        let mut edges = [PatchEdge::default(); 4];
+                        for (i, edge) in edges.iter_mut().enumerate().take(n) {
+                            *edge = {
+                                let (va, vb) = (verts[i], verts[(i + 1) % n]);
+                                let key = edge_key(va, vb);
+                                let smooth = || surface.normal_continuous_across(f, i);
+                                if split_edges.contains(&key) {
+                                    let first = b.curve(CurveKey::Half(va, vb), false, smooth);
+                                    let second = b.curve(CurveKey::Half(vb, va), true, smooth);
+                                    let m = b.point(PointKey::Midpoint(key.0, key.1));
+                                    PatchEdge::split(first, second, m)
+                                } else {
+                                    PatchEdge::single(if va <= vb {
+                                        b.curve(CurveKey::Full(key.0, key.1), false, smooth)
+                                    } else {
+                                        b.curve(CurveKey::Full(key.0, key.1), true, smooth)
+                                    })
+                                }
+                            };
+                        }
+                        patches.push(Patch {
+                            at,
+                            kind,
+                            corners,
+                            edges,
+                        });
+                    }
+                    Domain::SplitNgon(_) => {
+                        for j in 0..n {
+                            let at = PatchRef {
+                                face: fid,
+                                subface: Some(j as u32),
+                            };
+                            let prev = (j + n - 1) % n;
+                            let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
+                            let key_next = edge_key(vj, vnext);
+                            let key_prev = edge_key(vprev, vj);
+                            let corners = [
+                                b.point(PointKey::Vertex(vj)),
+                                b.point(PointKey::Midpoint(key_next.0, key_next.1)),
+                                b.point(PointKey::Centre(fid)),
+                                b.point(PointKey::Midpoint(key_prev.0, key_prev.1)),
+                            ];
+                            let single = PatchEdge::single;
+                            let smooth = |i: usize| move || surface.normal_continuous_across(f, i);
+                            // Spokes lie inside the face: all their incidences are this face's.
+                            let inside = || false;
+                            let edges = [
+                                // vertex j → midpoint of edge j: the half at vj.
+                                single(b.curve(CurveKey::Half(vj, vnext), false, smooth(j))),
+                                // midpoint of edge j → centre: spoke j.
+                                single(b.curve(CurveKey::Spoke(fid, j as u32), false, inside)),
+                                // centre → midpoint of edge j−1: spoke j−1 backwards.
+                                single(b.curve(CurveKey::Spoke(fid, prev as u32), true, inside)),
+                                // midpoint of edge j−1 → vertex j: the half at vj backwards.
+                                single(b.curve(CurveKey::Half(vj, vprev), true, smooth(prev))),
+                            ];
+                            patches.push(Patch {
+                                at,
+                                kind: PatchKind::Quad,
+                                corners,
+                                edges,
+                            });
+                        }
+                    }
+                }
             }
-            let ((points, _, corners), (curves, patches, _)) = rayon::join(
-                || number::<true, false>(surface, split_edges),
-                || number::<false, true>(surface, split_edges),
-            );
-            let b = Builder {
-                points: points.points,
-                ..curves
-            };
-            (b, patches, corners)
+            (b, patches)
         },
         || incidence_totals(surface, split_edges),
     );
-    if !corners.is_empty() {
-        patches
-            .par_iter_mut()
-            .zip(&corners)
-            .for_each(|(patch, (points, midpoints))| {
-                patch.corners = *points;
-                for (edge, &m) in patch.edges.iter_mut().zip(midpoints) {
-                    edge.midpoint = m;
-                }
-            });
-    }
     let (point_start, curve_start) = (b.points.starts(), b.curves.starts());
     let (point_incidences, curve_incidences) =
         incidences(&patches, &point_start, &curve_start, arrays);
