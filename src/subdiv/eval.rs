@@ -1002,8 +1002,14 @@ impl RowCache {
     /// The row of `grid` (the patch [`RowCache::of`] was last asked for) at `v`, set up
     /// if it is new.
     fn row(&mut self, grid: &[[DVec3; 4]; 4], v: f32) -> &BsplineRow {
+        let r = self.slot(grid, v);
+        &self.rows[r]
+    }
+
+    /// Where [`RowCache::row`] keeps the row at `v`.
+    fn slot(&mut self, grid: &[[DVec3; 4]; 4], v: f32) -> usize {
         let v_bits = Some(v.to_bits());
-        let r = match self.v.iter().position(|&b| b == v_bits) {
+        match self.v.iter().position(|&b| b == v_bits) {
             Some(r) => r,
             None => {
                 let r = self.next;
@@ -1012,8 +1018,7 @@ impl RowCache {
                 self.rows[r].set(grid, v as f64);
                 r
             }
-        };
-        &self.rows[r]
+        }
     }
 }
 
@@ -1110,8 +1115,14 @@ impl<'a> FaceEvaluator<'a> {
             ROW_CACHE.with(|c| {
                 let mut c = c.borrow_mut();
                 let rows = c.of(key);
+                // Consecutive parameters of one v (grid rows, edges along u) find their
+                // row without the search.
+                let mut last = (uvs[0][1].to_bits(), rows.slot(grid, uvs[0][1]));
                 for &uv in uvs {
-                    out.push(each(rows.row(grid, uv[1]), uv[0] as f64));
+                    if uv[1].to_bits() != last.0 {
+                        last = (uv[1].to_bits(), rows.slot(grid, uv[1]));
+                    }
+                    out.push(each(&rows.rows[last.1], uv[0] as f64));
                 }
             });
         };
