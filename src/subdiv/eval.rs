@@ -24,8 +24,12 @@ use crate::tess::LimitSample;
 
 /// One node of the per-face local refinement tree: a regular patch, ready to evaluate,
 /// or an irregular neighbourhood to refine further.
+// Nodes live behind an `Arc` each, so the inline grid costs no copies.
+#[allow(clippy::large_enum_variant)]
 enum Node {
-    Bspline(Box<[[DVec3; 4]; 4]>),
+    /// Inline (not boxed): a tessellator reads a root's grid once per batch, and one
+    /// allocation is one fewer cache miss.
+    Bspline([[DVec3; 4]; 4]),
     BoxSpline(Box<([DVec3; 12], usize)>),
     Irregular(Box<Local>),
 }
@@ -716,7 +720,7 @@ pub(crate) fn stationary_at(level: &Level, v: u32) -> bool {
 /// Face `f` of `level` as a ready regular patch of the scheme's split, if it is one.
 fn regular_node(split: Split, level: &Level, positions: &[DVec3], f: usize) -> Option<Node> {
     match split {
-        Split::Quads => regular_bspline(level, positions, f).map(|g| Node::Bspline(Box::new(g))),
+        Split::Quads => regular_bspline(level, positions, f).map(Node::Bspline),
         Split::Triangles => regular_loop(level, positions, f).map(|p| Node::BoxSpline(Box::new(p))),
     }
 }
@@ -998,8 +1002,14 @@ impl RowCache {
     /// The row of `grid` (the patch [`RowCache::of`] was last asked for) at `v`, set up
     /// if it is new.
     fn row(&mut self, grid: &[[DVec3; 4]; 4], v: f32) -> &BsplineRow {
+        let r = self.slot(grid, v);
+        &self.rows[r]
+    }
+
+    /// Where [`RowCache::row`] keeps the row at `v`.
+    fn slot(&mut self, grid: &[[DVec3; 4]; 4], v: f32) -> usize {
         let v_bits = Some(v.to_bits());
-        let r = match self.v.iter().position(|&b| b == v_bits) {
+        match self.v.iter().position(|&b| b == v_bits) {
             Some(r) => r,
             None => {
                 let r = self.next;
@@ -1008,12 +1018,13 @@ impl RowCache {
                 self.rows[r].set(grid, v as f64);
                 r
             }
-        };
-        &self.rows[r]
+        }
     }
 }
 
 thread_local! {
+    /// A batch's B-spline samples before they are normalised ([`FaceEvaluator::eval_many`]).
+    static PATCH_SAMPLES: RefCell<Vec<PatchSample>> = const { RefCell::new(Vec::new()) };
     static ROW_CACHE: RefCell<RowCache> = const {
         RefCell::new(RowCache {
             owner: None,
@@ -1066,15 +1077,20 @@ impl<'a> FaceEvaluator<'a> {
         }
     }
 
+    /// The scheme evaluates by a tree of patches (not by its own refinement).
+    fn has_patch_tree(&self) -> bool {
+        use super::Scheme;
+        !matches!(
+            self.surface.scheme(),
+            Scheme::Butterfly | Scheme::DooSabin | Scheme::Bilinear
+        )
+    }
+
     /// The root node, looked up on first use. None for schemes that evaluate by their
     /// own refinement.
     fn root(&mut self) -> Option<&Arc<Node>> {
-        use super::Scheme;
         let s = self.surface;
-        if matches!(
-            s.scheme(),
-            Scheme::Butterfly | Scheme::DooSabin | Scheme::Bilinear
-        ) {
+        if !self.has_patch_tree() {
             return None;
         }
         let (key, split, ngon, face) = (self.key, self.split, self.ngon, self.face);
@@ -1094,17 +1110,49 @@ impl<'a> FaceEvaluator<'a> {
         each: impl Fn(&BsplineRow, f64) -> T,
     ) -> bool {
         let key = self.key;
-        let (false, Some(Node::Bspline(grid))) = (uvs.is_empty(), self.root().map(|n| &**n)) else {
+        let batch = |grid: &[[DVec3; 4]; 4], out: &mut Vec<T>| {
+            out.reserve(uvs.len());
+            ROW_CACHE.with(|c| {
+                let mut c = c.borrow_mut();
+                let rows = c.of(key);
+                // Consecutive parameters of one v (grid rows, edges along u) find their
+                // row without the search.
+                let mut last = (uvs[0][1].to_bits(), rows.slot(grid, uvs[0][1]));
+                for &uv in uvs {
+                    if uv[1].to_bits() != last.0 {
+                        last = (uv[1].to_bits(), rows.slot(grid, uv[1]));
+                    }
+                    out.push(each(&rows.rows[last.1], uv[0] as f64));
+                }
+            });
+        };
+        if uvs.is_empty() {
+            return false;
+        }
+        // A root already in this thread's table is evaluated where it lies, without
+        // taking a reference (an atomic count on a cache line of its own) per batch.
+        if self.root.is_none() && !self.ngon && self.has_patch_tree() {
+            let known = ROOTS.with(|r| {
+                let r = r.borrow();
+                let node = (r.surface == key.surface)
+                    .then(|| r.nodes.get(self.face)?.as_deref())
+                    .flatten()?;
+                Some(match node {
+                    Node::Bspline(grid) => {
+                        batch(grid, out);
+                        true
+                    }
+                    _ => false,
+                })
+            });
+            if known == Some(true) {
+                return true;
+            }
+        }
+        let Some(Node::Bspline(grid)) = self.root().map(|n| &**n) else {
             return false;
         };
-        out.reserve(uvs.len());
-        ROW_CACHE.with(|c| {
-            let mut c = c.borrow_mut();
-            let rows = c.of(key);
-            for &uv in uvs {
-                out.push(each(rows.row(grid, uv[1]), uv[0] as f64));
-            }
-        });
+        batch(grid, out);
         true
     }
 
@@ -1116,9 +1164,20 @@ impl<'a> FaceEvaluator<'a> {
     }
 
     /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
-    /// without the per-sample dispatch.
+    /// without the per-sample dispatch, all samples evaluated first and normalised after:
+    /// the square roots and divisions of consecutive normals then overlap, instead of
+    /// each waiting for its own sample's evaluation (the same operations, the same bits).
     fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
-        if !self.bspline_many(uvs, out, |row, u| row.eval(u).to_limit_sample(None)) {
+        let done = PATCH_SAMPLES.with(|samples| {
+            let mut samples = samples.borrow_mut();
+            samples.clear();
+            if !self.bspline_many(uvs, &mut samples, |row, u| row.eval(u)) {
+                return false;
+            }
+            out.extend(samples.iter().map(|s| s.to_limit_sample(None)));
+            true
+        });
+        if !done {
             out.extend(uvs.iter().map(|&uv| self.eval(uv)));
         }
     }

@@ -39,6 +39,49 @@ pub struct PatchPattern {
     pub ring: Ring,
     /// Scratch: the inner side being stitched.
     side: Vec<BoundaryPoint>,
+    /// What the pattern was made from (see [`PatternInput`]).
+    input: PatternInput,
+}
+
+/// The arguments of [`triangulate_into`] a pattern was made from, its edges' points in
+/// one array: a pattern is a pure function of them, and at uniform rates neighbouring
+/// patches ask for the same one, so it is made again only when they change.
+#[derive(Default, Debug)]
+struct PatternInput {
+    /// None: not made (or cleared).
+    kind: Option<PatchKind>,
+    inner: (u32, u32),
+    edge_ends: [usize; 4],
+    points: Vec<BoundaryPoint>,
+}
+
+impl PatternInput {
+    /// The same arguments, compared bit for bit.
+    fn is(&self, kind: PatchKind, edges: &[&[BoundaryPoint]], inner: (u32, u32)) -> bool {
+        let bits = |p: &BoundaryPoint| (p.vertex, p.uv[0].to_bits(), p.uv[1].to_bits());
+        let mut at = 0;
+        self.kind == Some(kind)
+            && self.inner == inner
+            && edges.len() <= 4
+            && edges.iter().zip(&self.edge_ends).all(|(e, &end)| {
+                let start = at;
+                at = end;
+                end - start == e.len()
+                    && e.iter()
+                        .zip(&self.points[start..end])
+                        .all(|(p, q)| bits(p) == bits(q))
+            })
+            && at == self.points.len()
+    }
+
+    fn set(&mut self, kind: PatchKind, edges: &[&[BoundaryPoint]], inner: (u32, u32)) {
+        self.points.clear();
+        for (end, e) in self.edge_ends.iter_mut().zip(edges) {
+            self.points.extend_from_slice(e);
+            *end = self.points.len();
+        }
+        (self.kind, self.inner) = ((edges.len() <= 4).then_some(kind), inner);
+    }
 }
 
 /// How the ring triangles of a pattern neighbour each other.
@@ -57,6 +100,7 @@ pub enum Ring {
 
 impl PatchPattern {
     fn clear(&mut self) {
+        self.input.kind = None;
         self.interior_uvs.clear();
         self.triangles.clear();
         self.grid_triangles.clear();
@@ -77,14 +121,19 @@ pub fn triangulate(kind: PatchKind, edges: &[&[BoundaryPoint]], inner: (u32, u32
     out
 }
 
-/// [`triangulate`] into a pattern whose buffers are reused.
+/// [`triangulate`] into a pattern whose buffers are reused; nothing to do when it was
+/// made from the same arguments last time.
 pub fn triangulate_into(
     kind: PatchKind,
     edges: &[&[BoundaryPoint]],
     inner: (u32, u32),
     out: &mut PatchPattern,
 ) {
+    if out.input.is(kind, edges, inner) {
+        return;
+    }
     out.clear();
+    out.input.set(kind, edges, inner);
     let rate = |k: usize| (edges[k].len() - 1) as u32;
     match kind {
         PatchKind::Quad => {
@@ -460,16 +509,25 @@ impl FlipScratch {
         self.candidates.clear();
         self.candidates_shorter = true;
         let n = next.len();
-        // Edge k of triangle t, to its neighbour `other`.
-        let mut link = |t: usize, k: usize, other: usize| {
-            if may_shorten(triangles[t], k, triangles[other], &position) {
-                self.candidates.push((3 * t + k) as u32);
-            }
-        };
         for (t, &k) in next.iter().enumerate().take(n.saturating_sub(1)) {
-            link(t, k as usize, t + 1);
-            if t == 0 && closed {
-                link(0, 2, n - 1);
+            let (tri, o) = (triangles[t], triangles[t + 1]);
+            // The zipper's link a → b (edge k = 0 or 1 of t) is b → a, edge 2, of its
+            // successor (see [`stitch`]): no search for the shared edge.
+            let (a, b, c) = if k == 0 {
+                (tri[0], tri[1], tri[2])
+            } else {
+                (tri[1], tri[2], tri[0])
+            };
+            let shorter = if k < 2 && o[2] == b && o[0] == a {
+                shortens(a, b, c, o[1], &position)
+            } else {
+                may_shorten(tri, k as usize, o, &position)
+            };
+            if shorter {
+                self.candidates.push((3 * t + k as usize) as u32);
+            }
+            if t == 0 && closed && may_shorten(tri, 2, triangles[n - 1], &position) {
+                self.candidates.push(2);
             }
         }
     }
@@ -492,7 +550,13 @@ fn may_shorten(
     let Some(j) = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a) else {
         return false;
     };
-    let d = o[NEXT[NEXT[j]]];
+    shortens(a, b, c, o[NEXT[NEXT[j]]], position)
+}
+
+/// The quad a, d, b, c (edge a → b between triangles a b c and b a d) has four distinct
+/// corners, and its diagonal c d is shorter than a b by the margin.
+#[inline(always)]
+fn shortens(a: VRef, b: VRef, c: VRef, d: VRef, position: impl Fn(VRef) -> glam::Vec3) -> bool {
     if d == a || d == b || c == d {
         return false;
     }
@@ -566,6 +630,7 @@ const FLIPPED_OTHER: u8 = 2;
 /// triangle of the flip if it did. `shorter`: [`may_shorten`] is known to hold for the
 /// edge if both its triangles are untouched.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn try_flip(
     t: usize,
     k: usize,
@@ -584,14 +649,13 @@ fn try_flip(
     }
     let other = other as usize;
     let (tri, o) = (triangles[t], triangles[other]);
-    if !shorter && !may_shorten(tri, k, o, &position) {
+    let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
+    // The tests of [`may_shorten`], the shared edge found once.
+    let j = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a)?;
+    let d = o[NEXT[NEXT[j]]];
+    if !shorter && !shortens(a, b, c, d, &position) {
         return None;
     }
-    let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
-    let j = (0..3)
-        .find(|&j| o[j] == b && o[NEXT[j]] == a)
-        .expect("may_shorten finds the shared edge");
-    let d = o[NEXT[NEXT[j]]];
     let orient = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
         (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
     };
@@ -610,10 +674,10 @@ fn try_flip(
         return None;
     }
     // Neighbours across the quad's four sides, before the flip.
-    let n_bc = nb[3 * t + (k + 1) % 3];
-    let n_ca = nb[3 * t + (k + 2) % 3];
-    let n_ad = nb[3 * other + (j + 1) % 3];
-    let n_db = nb[3 * other + (j + 2) % 3];
+    let n_bc = nb[3 * t + NEXT[k]];
+    let n_ca = nb[3 * t + NEXT[NEXT[k]]];
+    let n_ad = nb[3 * other + NEXT[j]];
+    let n_db = nb[3 * other + NEXT[NEXT[j]]];
     triangles[t] = [a, d, c];
     triangles[other] = [d, b, c];
     nb[3 * t..3 * t + 3].copy_from_slice(&[n_ad, other as u32, n_ca]);
@@ -843,6 +907,37 @@ mod tests {
             edges.contains(&(1, 3)) && !edges.contains(&(0, 2)),
             "{tris:?}"
         );
+    }
+
+    #[test]
+    fn a_reused_pattern_is_made_again_only_from_other_arguments() {
+        fn shape(p: &PatchPattern) -> String {
+            format!(
+                "{:?} {:?} {:?} {:?} {:?} {:?}",
+                p.interior_uvs, p.triangles, p.grid_triangles, p.quads, p.ring_next, p.ring
+            )
+        }
+        let fresh = |kind, rates: &[u32], inner| {
+            let edges = boundary(kind, rates);
+            let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
+            shape(&triangulate(kind, &slices, inner))
+        };
+
+        let mut reused = PatchPattern::default();
+        for (kind, rates, inner) in [
+            (PatchKind::Quad, &[4, 4, 4, 4][..], (4, 4)),
+            (PatchKind::Quad, &[4, 4, 4, 4][..], (4, 4)),
+            (PatchKind::Quad, &[4, 4, 4, 4][..], (5, 4)),
+            (PatchKind::Quad, &[4, 3, 4, 4][..], (5, 4)),
+            (PatchKind::Triangle, &[4, 3, 4][..], (5, 5)),
+            (PatchKind::Triangle, &[4, 3, 4][..], (5, 5)),
+            (PatchKind::Quad, &[4, 4, 4, 4][..], (4, 4)),
+        ] {
+            let edges = boundary(kind, rates);
+            let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
+            triangulate_into(kind, &slices, inner, &mut reused);
+            assert_eq!(shape(&reused), fresh(kind, rates, inner));
+        }
     }
 
     #[test]

@@ -1,12 +1,15 @@
 //! The tessellator: edge rates on the shared skeleton, shared points evaluated once,
 //! per-patch patterns in parallel, assembly in face order.
 
+use std::mem::MaybeUninit;
 use std::time::{Duration, Instant};
 
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::edges::{self, lerp, Patch, PatchKind, PatchRef, PointRef, Skeleton};
+use super::edges::{
+    self, lerp, mid, CurveIncidence, Patch, PatchKind, PatchRef, PointRef, Skeleton,
+};
 use super::options::TessOptions;
 use super::pattern::{self, BoundaryPoint, FlipScratch, PatchPattern, VRef, INTERIOR};
 use super::rates::{curve_segments, to_rate, CURVE_SAMPLES};
@@ -241,8 +244,19 @@ impl SharedVertices {
         self.count as u32
     }
 
-    /// Writes the vertices to the start of the output arrays (in parallel by pieces).
-    fn write(&self, positions: &mut [Vec3], normals: &mut [Vec3], params: &mut [SurfaceParam]) {
+    /// Writes the vertices to the start of the output arrays (in parallel by pieces):
+    /// every one of the first [`Self::count`] elements of each.
+    fn write(
+        &self,
+        positions: &mut [MaybeUninit<Vec3>],
+        normals: &mut [MaybeUninit<Vec3>],
+        params: &mut [MaybeUninit<SurfaceParam>],
+    ) {
+        assert_eq!(
+            self.pieces.iter().map(Vec::len).sum::<usize>(),
+            self.count,
+            "the pieces hold every shared vertex"
+        );
         let mut jobs = Vec::with_capacity(self.pieces.len());
         let (mut p, mut n, mut q) = (positions, normals, params);
         for piece in &self.pieces {
@@ -255,7 +269,9 @@ impl SharedVertices {
         }
         jobs.into_par_iter().for_each(|(piece, p, n, q)| {
             for (i, v) in piece.iter().enumerate() {
-                (p[i], n[i], q[i]) = (v.position, v.normal, v.param);
+                p[i].write(v.position);
+                n[i].write(v.normal);
+                q[i].write(v.param);
             }
         });
     }
@@ -264,10 +280,10 @@ impl SharedVertices {
         self.point_index[(self.point_slots[r.point as usize] + r.slot) as usize]
     }
 
-    /// Vertex of point k (1 ≤ k < rate) of a curve, as seen from incidence `slot`.
-    fn curve_vertex(&self, curve: u32, rate: u32, slot: u32, k: u32) -> u32 {
-        let at = self.curve_slots[curve as usize] + slot * (rate - 1) + k - 1;
-        self.curve_index[at as usize]
+    /// Vertices of points 1..rate of a curve (in order), as seen from incidence `slot`.
+    fn curve_vertices(&self, curve: u32, rate: u32, slot: u32) -> &[u32] {
+        let at = (self.curve_slots[curve as usize] + slot * (rate - 1)) as usize;
+        &self.curve_index[at..at + rate as usize - 1]
     }
 
     fn crease_duplicates(&self) -> usize {
@@ -626,8 +642,8 @@ struct DiceScratch {
     /// The patch boundary edge by edge, each including both corners; vertices are
     /// patch-local loop indices into `loop_vertices`.
     boundary: Vec<BoundaryPoint>,
-    /// Global vertex and position of each boundary loop point (positions followed by
-    /// those of the interior vertices once they are evaluated).
+    /// Global vertex, position and (u, v) of each boundary loop point (positions and
+    /// parameters followed by those of the interior vertices once they are evaluated).
     loop_vertices: Vec<u32>,
     loop_positions: Vec<Vec3>,
     loop_uvs: Vec<[f32; 2]>,
@@ -640,7 +656,6 @@ struct DiceScratch {
 /// Fills `s.boundary` (edge k is `s.boundary[starts[k]..starts[k + 1]]`) and the loop.
 fn patch_boundary(
     patch: &Patch,
-    skeleton: &Skeleton,
     rates: &[u32],
     shared: &SharedVertices,
     shared_positions: &[Vec3],
@@ -667,18 +682,33 @@ fn patch_boundary(
         let (uv_start, uv_end) = (corner_uvs[k], corner_uvs[(k + 1) % n]);
         push(s, shared.point_vertex(patch.corners()[k]), uv_start);
         let edge = &patch.edges()[k];
+        let uv_mid = mid(uv_start, uv_end);
         for (p, piece) in edge.pieces().iter().enumerate() {
             if let (true, Some(m)) = (p > 0, edge.midpoint) {
-                let uv = [
-                    0.5 * (uv_start[0] + uv_end[0]),
-                    0.5 * (uv_start[1] + uv_end[1]),
-                ];
-                push(s, shared.point_vertex(m), uv);
+                push(s, shared.point_vertex(m), uv_mid);
             }
             let rate = rates[piece.curve as usize];
-            let incidence = &skeleton.curve(piece.curve)[piece.slot as usize];
+            // This patch's incidence of the curve, as the skeleton has it (the same
+            // values, without looking it up): the piece's span of the edge, reversed
+            // where it runs against the curve.
+            let (from, to) = match (edge.pieces().len(), p) {
+                (1, _) => (uv_start, uv_end),
+                (_, 0) => (uv_start, uv_mid),
+                _ => (uv_mid, uv_end),
+            };
+            let (uv0, uv1) = if piece.reversed {
+                (to, from)
+            } else {
+                (from, to)
+            };
+            let incidence = CurveIncidence {
+                patch: patch.at,
+                uv0,
+                uv1,
+            };
+            let vertices = shared.curve_vertices(piece.curve, rate, piece.slot);
             let mut point = |k: u32| {
-                let vertex = shared.curve_vertex(piece.curve, rate, piece.slot, k);
+                let vertex = vertices[k as usize - 1];
                 push(s, vertex, incidence.uv_at(k as f32 / rate as f32));
             };
             if piece.reversed {
@@ -702,12 +732,13 @@ fn patch_boundary(
     starts
 }
 
-/// Where one patch writes: its interior vertices and its triangles in the output.
+/// Where one patch writes: its interior vertices and its triangles in the output (not
+/// yet initialised: [`dice_patch`] writes every element).
 struct PatchOut<'a> {
-    positions: &'a mut [Vec3],
-    normals: &'a mut [Vec3],
-    params: &'a mut [SurfaceParam],
-    triangles: &'a mut [[u32; 3]],
+    positions: &'a mut [MaybeUninit<Vec3>],
+    normals: &'a mut [MaybeUninit<Vec3>],
+    params: &'a mut [MaybeUninit<SurfaceParam>],
+    triangles: &'a mut [MaybeUninit<[u32; 3]>],
     /// Global index of the first interior vertex.
     first_vertex: u32,
 }
@@ -747,14 +778,13 @@ fn dice_patch(
     surface: &dyn LimitSurface,
     patch: &Patch,
     inner: (u32, u32),
-    skeleton: &Skeleton,
     rates: &[u32],
     shared: &SharedVertices,
     shared_positions: &[Vec3],
     s: &mut DiceScratch,
     out: PatchOut,
 ) {
-    let starts = patch_boundary(patch, skeleton, rates, shared, shared_positions, s);
+    let starts = patch_boundary(patch, rates, shared, shared_positions, s);
     let n = patch.corners().len();
     let edges: [&[BoundaryPoint]; 4] = std::array::from_fn(|k| {
         if k < n {
@@ -775,24 +805,20 @@ fn dice_patch(
     );
     let samples = &s.eval.samples;
     for (i, (sample, &uv)) in samples.iter().zip(&pat.interior_uvs).enumerate() {
-        out.positions[i] = sample.position;
-        out.normals[i] = sample.normal;
-        out.params[i] = param(at, uv);
+        out.positions[i].write(sample.position);
+        out.normals[i].write(sample.normal);
+        out.params[i].write(param(at, uv));
     }
     // Loop and interior positions in one array, indexed without a branch (flips and
     // cell splits look up a few per triangle).
     let loop_len = s.loop_positions.len();
     s.loop_positions.extend(samples.iter().map(|s| s.position));
+    s.loop_uvs.extend_from_slice(&pat.interior_uvs);
     let positions = &s.loop_positions;
-    let position = |v: VRef| positions[(v & !INTERIOR) as usize + (v >> 31) as usize * loop_len];
-    let loop_uvs = &s.loop_uvs;
-    let uv = |v: VRef| {
-        if v & INTERIOR != 0 {
-            pat.interior_uvs[(v & !INTERIOR) as usize]
-        } else {
-            loop_uvs[v as usize]
-        }
-    };
+    let at = |v: VRef| (v & !INTERIOR) as usize + (v >> 31) as usize * loop_len;
+    let position = |v: VRef| positions[at(v)];
+    let uvs = &s.loop_uvs;
+    let uv = |v: VRef| uvs[at(v)];
     // Flips only among the ring (stitched) triangles, where long diagonals arise (e.g.
     // the acute centre corner of an n-gon sub-face); grid cells are split along their
     // shorter diagonal below.
@@ -817,17 +843,16 @@ fn dice_patch(
         }
     };
     for (o, t) in out.triangles.iter_mut().zip(triangles.iter()) {
-        *o = t.map(resolve);
+        o.write(t.map(resolve));
     }
     assert_eq!(
         out.triangles.len(),
         triangles.len(),
         "pattern::sizes disagrees"
     );
-    assert_eq!(
-        out.positions.len(),
-        samples.len(),
-        "pattern::sizes disagrees"
+    assert!(
+        out.positions.len() == samples.len() && samples.len() == pat.interior_uvs.len(),
+        "pattern::sizes disagrees (or the surface's batch does)"
     );
 }
 
@@ -860,17 +885,18 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
         .sum()
 }
 
-/// `v` made `n` copies of `x`, written in parallel (so the first touches of fresh pages
-/// are shared among the threads); a new buffer, in huge pages where the system offers
-/// them, only if `v`'s is too small.
-fn refill<T: Copy + Send + Sync>(v: &mut Vec<T>, x: T, n: usize) {
+/// `v` emptied with room for `n` elements, returned uninitialised: the output is written
+/// once, by the parallel jobs that fill it (so the first touches of fresh pages are
+/// shared among the threads), not zeroed first. A new buffer, in huge pages where the
+/// system offers them, only if `v`'s is too small.
+fn spare<T>(v: &mut Vec<T>, n: usize) -> &mut [MaybeUninit<T>] {
     v.clear();
     if v.capacity() < n {
         *v = Vec::new();
         v.reserve_exact(n);
         advise_huge_pages(v.spare_capacity_mut());
     }
-    v.par_extend(rayon::iter::repeat_n(x, n));
+    &mut v.spare_capacity_mut()[..n]
 }
 
 /// Asks Linux to back the whole 2 MB pages inside `buffer` with transparent huge pages
@@ -960,15 +986,20 @@ fn tessellate_skeleton(
         .par_chunks(MEASURE_CHUNK)
         .map_init(EvalScratch::default, |scratch, patches| {
             let n = patches.len();
+            // Curve points: about two owned curves per patch, two incidences each, at
+            // most `max_rate` − 1 points (reserved up to 8: no regrowth and copying at
+            // the usual rates, no large reserve for a high cap).
+            let owned = 2 * n + n / 4;
+            let curve_points = owned * (opts.max_rate() as usize - 1).min(8);
             let mut out = ChunkRates {
                 inner: Vec::with_capacity(n),
-                owned: Vec::with_capacity(2 * n + n / 4),
+                owned: Vec::with_capacity(owned),
                 points: Vec::with_capacity(4 * n),
                 curve_points: CurvePoints {
                     first_curve: 0,
                     curves: 0,
-                    copies: Vec::new(),
-                    index: Vec::new(),
+                    copies: Vec::with_capacity(curve_points),
+                    index: Vec::with_capacity(2 * curve_points),
                 },
             };
             for patch in patches {
@@ -1038,36 +1069,33 @@ fn tessellate_skeleton(
     let shared_count = shared.count() as usize;
     let vertex_total = shared_count + sizes.iter().map(|s| s.0).sum::<usize>();
     let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
-    // Filled in parallel, so the first touches (page faults) of a fresh output are
+    // Written in parallel, so the first touches (page faults) of a fresh output are
     // shared among the threads too.
     let mut positions = std::mem::take(&mut mesh.positions);
     let mut normals = mesh.normals.take().unwrap_or_default();
     let mut params = mesh.params.take().unwrap_or_default();
     let mut triangles = std::mem::take(&mut mesh.triangles);
-    refill(&mut positions, Vec3::ZERO, vertex_total);
-    refill(&mut normals, Vec3::ZERO, vertex_total);
-    let unset = SurfaceParam {
-        face: 0,
-        subface: None,
-        uv: [0.0; 2],
-    };
-    refill(&mut params, unset, vertex_total);
-    refill(&mut triangles, [0u32; 3], triangle_total);
-    shared.write(&mut positions, &mut normals, &mut params);
-    // The mesh holds them now; patches only need their indices.
     let crease_duplicates = shared.crease_duplicates();
     let first_patch_vertex = shared.count();
-    shared.pieces = Vec::new();
-
-    // 4. Patches, in parallel chunks, each writing its own output range.
     {
+        let positions = spare(&mut positions, vertex_total);
+        let normals = spare(&mut normals, vertex_total);
+        let params = spare(&mut params, vertex_total);
+        let triangles = spare(&mut triangles, triangle_total);
+        shared.write(positions, normals, params);
+        // The output holds them now; patches only need their indices.
+        shared.pieces = Vec::new();
         let (shared_positions, patch_positions) = positions.split_at_mut(shared_count);
-        let shared_positions: &[Vec3] = shared_positions;
+        // SAFETY: `shared.write` wrote each of the first `shared_count` elements (it
+        // asserts that its pieces hold exactly that many).
+        let shared_positions: &[Vec3] = unsafe { shared_positions.assume_init_ref() };
+
+        // 4. Patches, in parallel chunks, each writing its own output range.
         let mut rest = PatchOut {
             positions: patch_positions,
             normals: &mut normals[shared_count..],
             params: &mut params[shared_count..],
-            triangles: &mut triangles[..],
+            triangles,
             first_vertex: first_patch_vertex,
         };
         let mut jobs = Vec::with_capacity(skeleton.patches.len().div_ceil(DICE_CHUNK));
@@ -1080,6 +1108,10 @@ fn tessellate_skeleton(
             (out, rest) = rest.split(nv, nt);
             jobs.push((range, out));
         }
+        assert!(
+            rest.positions.is_empty() && rest.triangles.is_empty(),
+            "the jobs cover the output"
+        );
         jobs.into_par_iter()
             .for_each_init(DiceScratch::default, |scratch, (range, mut rest)| {
                 for p in range {
@@ -1090,7 +1122,6 @@ fn tessellate_skeleton(
                         surface,
                         &skeleton.patches[p],
                         inner_rates[p],
-                        skeleton,
                         &rates,
                         &shared,
                         shared_positions,
@@ -1098,7 +1129,19 @@ fn tessellate_skeleton(
                         out,
                     );
                 }
+                assert!(rest.positions.is_empty() && rest.triangles.is_empty());
             });
+    }
+    // SAFETY: every element below these lengths was written: the shared vertices by
+    // `shared.write`, the rest by the dicing jobs, which cover the output exactly
+    // (asserted above and in each job), each patch writing all of its range
+    // (`dice_patch` asserts that). A panic in any of them
+    // unwinds before this point, leaving the vectors empty.
+    unsafe {
+        positions.set_len(vertex_total);
+        normals.set_len(vertex_total);
+        params.set_len(vertex_total);
+        triangles.set_len(triangle_total);
     }
 
     let stats = TessStats {
