@@ -747,6 +747,40 @@ fn known_limit_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec
     (points, centroids)
 }
 
+/// Asserts that the limit points the level-2 and level-3 refinements of `s` know exactly
+/// lie on its evaluated surface (within `tolerance` of the diagonal of their projection
+/// onto it) and that at face centroids the evaluated normal is the face's cos/sin-mask
+/// normal (1e-6 rad).
+fn known_points_lie_on_the_surface(name: &str, s: &SubdivSurface, tolerance: f64) {
+    let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+    let projector = Projector::new(s);
+    for level in [2, 3] {
+        let (known, centroids) = known_limit_points(s, level);
+        let mut worst = 0.0f64;
+        for p in &known {
+            worst = worst.max(projector.project(*p).0 / diag);
+        }
+        let mut worst_angle = 0.0f64;
+        for (c, n) in &centroids {
+            let (_, face, sub, uv) = projector.project(*c);
+            let e = s.evaluate(face, sub, uv);
+            worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), *n));
+        }
+        eprintln!(
+            "{name} level {level}: {} known limit points, worst {worst:e} of the diagonal \
+             off the surface; normals at {} centroids {worst_angle:e} rad",
+            known.len(),
+            centroids.len()
+        );
+        assert!(known.len() > 40, "{name}");
+        assert!(worst < tolerance, "{name} level {level}: {worst:e}");
+        assert!(
+            worst_angle < 1e-6,
+            "{name} level {level}: {worst_angle:e} rad"
+        );
+    }
+}
+
 /// Projection onto the evaluated surface: from the nearest samples of a 16² grid of each
 /// patch, Gauss-Newton steps on the parameter (clamped to the patch).
 struct Projector<'a> {
@@ -820,33 +854,7 @@ impl<'a> Projector<'a> {
 fn doo_sabin_crease_sectors_known_limit_points_lie_on_the_surface() {
     for (name, s) in sector_cages() {
         assert!(s.has_exact_evaluation(), "{name}");
-        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
-        let projector = Projector::new(&s);
-        for level in [2, 3] {
-            let (known, centroids) = known_limit_points(&s, level);
-            let mut worst = 0.0f64;
-            for p in &known {
-                worst = worst.max(projector.project(*p).0 / diag);
-            }
-            let mut worst_angle = 0.0f64;
-            for (c, n) in &centroids {
-                let (_, face, sub, uv) = projector.project(*c);
-                let e = s.evaluate(face, sub, uv);
-                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), *n));
-            }
-            eprintln!(
-                "{name} level {level}: {} known limit points, worst {worst:e} of the diagonal \
-                 off the surface; normals at {} centroids {worst_angle:e} rad",
-                known.len(),
-                centroids.len()
-            );
-            assert!(known.len() > 40, "{name}");
-            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
-            assert!(
-                worst_angle < 1e-6,
-                "{name} level {level}: {worst_angle:e} rad"
-            );
-        }
+        known_points_lie_on_the_surface(name, &s, 1e-6);
     }
 }
 
@@ -991,33 +999,7 @@ fn doo_sabin_crease_sectors_are_consistent() {
 fn doo_sabin_cone_points_known_limit_points_lie_on_the_surface() {
     for (name, s, cones) in cone_cages() {
         assert!(s.has_exact_evaluation(), "{name}");
-        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
-        let projector = Projector::new(&s);
-        for level in [2, 3] {
-            let (known, centroids) = known_limit_points(&s, level);
-            let mut worst = 0.0f64;
-            for p in &known {
-                worst = worst.max(projector.project(*p).0 / diag);
-            }
-            let mut worst_angle = 0.0f64;
-            for (c, n) in &centroids {
-                let (_, face, sub, uv) = projector.project(*c);
-                let e = s.evaluate(face, sub, uv);
-                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), *n));
-            }
-            eprintln!(
-                "{name} level {level}: {} known limit points, worst {worst:e} of the diagonal \
-                 off the surface; normals at {} centroids {worst_angle:e} rad",
-                known.len(),
-                centroids.len()
-            );
-            assert!(known.len() > 40, "{name}");
-            assert!(worst < 1e-7, "{name} level {level}: {worst:e}");
-            assert!(
-                worst_angle < 1e-6,
-                "{name} level {level}: {worst_angle:e} rad"
-            );
-        }
+        known_points_lie_on_the_surface(name, &s, 1e-7);
         let mut at_cones = 0;
         for face in 0..s.face_count() {
             let verts = s.face_vertices(face);
