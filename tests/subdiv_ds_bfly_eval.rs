@@ -1498,18 +1498,25 @@ tessellation = {tess}
     render(&world, &settings).beauty
 }
 
+/// The Doo-Sabin surface of grid cage `cage` has exact evaluation, and its adaptive render
+/// (eye over the grid) matches the uniform level-6 limit mesh, which level 1 does not.
+fn doo_sabin_grid_renders_like_the_uniform_limit_mesh(cage: &str) {
+    assert!(
+        surface(cage, Scheme::DooSabin).has_exact_evaluation(),
+        "{cage}"
+    );
+    let eye = [2.5, -6.0, 5.0];
+    let render = |level| render_cage(cage, "doo-sabin", eye, level);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
 /// A Doo-Sabin grid with a pinned-corner boundary now renders from the adaptive
 /// tessellation (exact evaluation next to the boundary), like its uniform level-6 limit
 /// mesh; a level-1 mesh, for scale, does not.
 #[test]
 fn adaptive_doo_sabin_grid_renders_like_the_uniform_limit_mesh() {
-    let s = surface("grid_wavy", Scheme::DooSabin);
-    assert!(s.has_exact_evaluation());
-    let eye = [2.5, -6.0, 5.0];
-    let reference = render_cage("grid_wavy", "doo-sabin", eye, Some(6));
-    let adaptive = render_cage("grid_wavy", "doo-sabin", eye, None);
-    let coarse = render_cage("grid_wavy", "doo-sabin", eye, Some(1));
-    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+    doo_sabin_grid_renders_like_the_uniform_limit_mesh("grid_wavy");
 }
 
 /// A Doo-Sabin triangle grid, whose boundary vertices have three faces (crease sectors),
@@ -1517,13 +1524,7 @@ fn adaptive_doo_sabin_grid_renders_like_the_uniform_limit_mesh() {
 /// mesh, for scale, does not.
 #[test]
 fn adaptive_doo_sabin_triangle_grid_renders_like_the_uniform_limit_mesh() {
-    let s = surface("grid_tris", Scheme::DooSabin);
-    assert!(s.has_exact_evaluation());
-    let eye = [2.5, -6.0, 5.0];
-    let reference = render_cage("grid_tris", "doo-sabin", eye, Some(6));
-    let adaptive = render_cage("grid_tris", "doo-sabin", eye, None);
-    let coarse = render_cage("grid_tris", "doo-sabin", eye, Some(1));
-    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+    doo_sabin_grid_renders_like_the_uniform_limit_mesh("grid_tris");
 }
 
 /// The Doo-Sabin icosahedron with an infinitely sharp loop (an interior crease with
