@@ -669,6 +669,25 @@ fn with_tags(name: &str, tags: &str) -> SubdivSurface {
     SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
 }
 
+/// Cages with a one-face sector face (every corner a crease vertex whose two sharp edges
+/// are that face's): cube_crease_sharp's top (a quad), and mixed_polygons with an
+/// infinitely sharp loop around its base (a pentagon, through the polygon chart); with the
+/// flat face's index (docs/tessellation.md, "One-face sectors").
+fn one_face_sector_cages() -> Vec<(&'static str, SubdivSurface, usize)> {
+    vec![
+        (
+            "cube_crease_sharp",
+            surface("cube_crease_sharp", Scheme::DooSabin),
+            1,
+        ),
+        (
+            "mixed_polygons_sharp_base",
+            with_tags("mixed_polygons", "t crease 6/1/0 4 3 2 1 0 4 inf\n"),
+            0,
+        ),
+    ]
+}
+
 /// Cages with infinitely sharp corner vertices off creases (cone points): quads at a
 /// vertex of valence 3, triangles at valence 5, a pentagon and two quads at valence 3
 /// (docs/tessellation.md, "Doo-Sabin next to sharp features").
@@ -1605,4 +1624,181 @@ fn assert_adaptive_matches_reference(
         "level 1 rmse {:e}",
         coarse.rmse
     );
+}
+
+/// One-face sectors: the limit points the level-2 and level-3 refinements know exactly
+/// (on the flat face: midpoints of its sharp F-face edges, on its crease curve) lie on the
+/// evaluated surface, with the cos/sin-mask normals at centroids.
+#[test]
+fn doo_sabin_one_face_sectors_known_limit_points_lie_on_the_surface() {
+    for (name, s, _) in one_face_sector_cages() {
+        assert!(s.has_exact_evaluation(), "{name}");
+        known_points_lie_on_the_surface(name, &s, 1e-6);
+    }
+}
+
+/// The points of a `steps`² grid over each patch of `face`: (sub-face, grid of samples).
+fn face_grids(
+    s: &SubdivSurface,
+    face: usize,
+    steps: usize,
+) -> Vec<Vec<Vec<limn::tess::LimitSample>>> {
+    let patches: Vec<Option<u32>> = match s.domain(face) {
+        Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+        _ => vec![None],
+    };
+    patches
+        .into_iter()
+        .map(|sub| {
+            (0..=steps)
+                .map(|i| {
+                    (0..=steps)
+                        .map(|j| {
+                            let uv = [i as f32 / steps as f32, j as f32 / steps as f32];
+                            s.evaluate(face, sub, uv)
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A one-face sector face is the flat region inside the closed quadratic B-spline of its
+/// polygon: its sides lie on that curve (the polygon refined 12 times by Chaikin), every
+/// point lies in the polygon's plane with the plane's normal (oriented by the winding),
+/// the map is one to one (every cell of a 64² grid over each patch is positively
+/// oriented in the plane, including the cells at the chart's corners, where a [0,1]² fill
+/// would degenerate), and the evaluated region's area is the curve's.
+#[test]
+fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
+    for (name, s, face) in one_face_sector_cages() {
+        let p0 = s.base_positions();
+        let polygon: Vec<DVec3> = s
+            .face_vertices(face)
+            .iter()
+            .map(|&v| p0[v as usize])
+            .collect();
+        let n = polygon.len();
+        let centre = polygon.iter().sum::<DVec3>() / n as f64;
+        let normal = (0..n)
+            .map(|k| (polygon[k] - centre).cross(polygon[(k + 1) % n] - centre))
+            .sum::<DVec3>()
+            .normalize();
+        let mut curve: Vec<DVec3> = polygon.iter().copied().chain([polygon[0]]).collect();
+        for _ in 0..12 {
+            curve = closed_chaikin(&curve);
+        }
+        let curve_area = 0.5
+            * curve
+                .windows(2)
+                .map(|w| (w[0] - centre).cross(w[1] - centre).dot(normal))
+                .sum::<f64>();
+        let diag = diagonal(&s.cage().positions);
+        // Sides on the crease curve.
+        let mut worst_side = 0.0f64;
+        for e in 0..n {
+            for k in 0..=32 {
+                let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 32.0);
+                let p = s.evaluate(face, sub, uv).position.as_dvec3();
+                let d = curve
+                    .windows(2)
+                    .map(|w| segment_distance(p, w[0], w[1]))
+                    .fold(f64::INFINITY, f64::min);
+                worst_side = worst_side.max(d / diag);
+            }
+        }
+        // Plane, normal, orientation and area over the grid's cells.
+        let (mut off_plane, mut worst_normal, mut area, mut cells, mut smallest) =
+            (0.0f64, 0.0f64, 0.0f64, 0, f64::INFINITY);
+        for grid in face_grids(&s, face, 64) {
+            for (i, row) in grid.iter().enumerate() {
+                for (j, e) in row.iter().enumerate() {
+                    let p = e.position.as_dvec3();
+                    off_plane = off_plane.max((p - centre).dot(normal).abs() / diag);
+                    worst_normal = worst_normal.max(angle(e.normal.as_dvec3(), normal));
+                    if i == 64 || j == 64 {
+                        continue;
+                    }
+                    let q = [
+                        p,
+                        grid[i + 1][j].position.as_dvec3(),
+                        grid[i + 1][j + 1].position.as_dvec3(),
+                        row[j + 1].position.as_dvec3(),
+                    ];
+                    for (a, b, c) in [(q[0], q[1], q[2]), (q[0], q[2], q[3])] {
+                        let twice = (b - a).cross(c - a).dot(normal);
+                        smallest = smallest.min(twice);
+                        area += 0.5 * twice;
+                    }
+                    cells += 1;
+                }
+            }
+        }
+        eprintln!(
+            "{name}: face {face}: sides {worst_side:e} of the diagonal off the B-spline; \
+             {cells} cells, points {off_plane:e} off the plane, normals {worst_normal:e} rad \
+             off; smallest doubled triangle area {smallest:e}; area {area} against the \
+             curve's {curve_area} (chords: {:e} relative)",
+            (curve_area - area) / curve_area
+        );
+        assert!(worst_side < 1e-7, "{name}: {worst_side:e}");
+        assert!(off_plane < 1e-7, "{name}: {off_plane:e}");
+        assert!(worst_normal < 1e-6, "{name}: {worst_normal:e}");
+        assert!(smallest > 0.0, "{name}: a folded or degenerate cell");
+        // The grid's chords cut the curve's arcs: the area falls short by O(1/64²).
+        assert!(
+            area < curve_area && (curve_area - area) / curve_area < 1e-3,
+            "{name}: {area} against {curve_area}"
+        );
+    }
+}
+
+/// One-face sectors: the two faces of every cage edge evaluate the same points along it,
+/// with one tangent plane unless the edge is a crease; the adaptive tessellation is
+/// watertight.
+#[test]
+fn doo_sabin_one_face_sectors_are_consistent() {
+    for (name, s, _) in one_face_sector_cages() {
+        let base = s.base_level();
+        let t = &base.topo;
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let (mut worst, mut worst_angle, mut edge_points) = (0.0f64, 0.0f64, 0);
+        for e in 0..t.edge_count() as u32 {
+            let [h, h2] = t.edge_half_edges(e);
+            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+            let (i, j) = (t.corner(h), t.corner(h2));
+            for k in 0..=16 {
+                let tf = k as f32 / 16.0;
+                let (sf, uf) = edge_param(s.domain(f), i, tf);
+                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+                let a = s.evaluate(f, sf, uf);
+                let b = s.evaluate(g, sg, ug);
+                worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
+                if base.edge_sharpness[e as usize] == 0.0 {
+                    worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
+                }
+                edge_points += 1;
+            }
+        }
+        eprintln!(
+            "{name}: {edge_points} edge points, faces {worst:e} of the diagonal and \
+             {worst_angle:e} rad apart"
+        );
+        assert!(edge_points > 100, "{name}");
+        assert!(worst < 1e-7, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+        assert_watertight(name, &s);
+    }
+}
+
+/// The Doo-Sabin cube with a sharp top loop (a one-face sector on top) renders from the
+/// adaptive tessellation like its uniform level-6 limit mesh; a level-1 mesh, for scale,
+/// does not.
+#[test]
+fn adaptive_doo_sabin_one_face_sector_renders_like_the_uniform_limit_mesh() {
+    assert!(surface("cube_crease_sharp", Scheme::DooSabin).has_exact_evaluation());
+    let render = |level| render_cage("cube_crease_sharp", "doo-sabin", [3.0, 4.0, 5.0], level);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }

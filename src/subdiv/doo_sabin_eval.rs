@@ -718,6 +718,9 @@ fn sub_face_chart(n: usize, sub: usize, uv: DVec2) -> (DVec2, DMat2) {
 /// "Doo-Sabin next to sharp features").
 #[derive(Clone, Debug, Default)]
 struct FeatureCover {
+    /// A face whose every corner is a one-face sector: its limit is the flat region
+    /// inside its crease curve, which covers the whole chart.
+    flat: Option<FlatFace>,
     nodes: Vec<FeatureNode>,
     sectors: Vec<CreaseSector>,
     /// The radial reparameterizations around the face's corner vertices off creases.
@@ -801,6 +804,12 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     let t0 = &base.topo;
     if !features_supported(surface) {
         return None;
+    }
+    if let Some(flat) = flat_face(surface, face) {
+        return Some(FeatureCover {
+            flat: Some(flat),
+            ..FeatureCover::default()
+        });
     }
     let one = level_one(surface);
     let (l1, t1) = (&one.level, &one.level.topo);
@@ -1277,9 +1286,128 @@ fn eval_sector(root: &CreaseSector, x: DVec2) -> Option<(DVec3, DVec3, DVec3, Op
     Some((c[0] + ea * l.x + eb * l.y, dx, dy, None))
 }
 
+/// A cage face whose every corner is a one-face sector (a crease vertex whose two sharp
+/// edges are this face's edges there), planar and convex, such as the top of
+/// `cube_crease_sharp`. Its F-faces never shrink: each is the Chaikin polygon of the
+/// last (the corner's two crease points sit ¾–¼ along its two sharp edges), so the limit
+/// is the flat region inside the closed quadratic B-spline of the face polygon, which
+/// passes through the edge midpoints at the cage vertices' knots ± ½ (docs/tessellation.md,
+/// "One-face sectors"). The chart is mapped radially: chart point x = c + ρ·(boundary
+/// point at edge i, parameter t) goes to C + ρ·(B_i(t) − C), C the vertex centroid, B_i
+/// the crease curve over edge i with the parameter of the neighbouring faces (vertex i's
+/// knot at t = 0, the edge midpoint at t = ½). A chart corner's 90° then opens onto the
+/// 180° of the smooth crease there, split by the segment to C, so the tessellator's corner
+/// triangles are proper triangles (a per-face [0,1]² fill has du ∥ dv at its corners).
+#[derive(Clone, Debug)]
+struct FlatFace {
+    polygon: Vec<DVec3>,
+    centre: DVec3,
+    normal: DVec3,
+}
+
+/// The [`FlatFace`] of `face`, if it is one.
+fn flat_face(surface: &SubdivSurface, face: usize) -> Option<FlatFace> {
+    let base = surface.base_level();
+    let t0 = &base.topo;
+    let verts = t0.face(face);
+    let sharp = t0
+        .face_edges(face)
+        .all(|e| base.edge_sharpness[e as usize] > 0.0);
+    // Two sharp edges at each vertex (Rule::Crease), both of them this face's.
+    if !sharp || verts.iter().any(|&v| base.rule[v as usize] != Rule::Crease) {
+        return None;
+    }
+    let polygon: Vec<DVec3> = verts
+        .iter()
+        .map(|&v| surface.base_positions()[v as usize])
+        .collect();
+    let n = polygon.len();
+    let centre = centroid(&polygon);
+    // Newell's normal: counter-clockwise faces face it.
+    let newell: DVec3 = (0..n)
+        .map(|k| (polygon[k] - centre).cross(polygon[(k + 1) % n] - centre))
+        .sum();
+    let normal = newell.try_normalize()?;
+    let size = polygon
+        .iter()
+        .map(|p| p.distance(centre))
+        .fold(0.0, f64::max);
+    // Planar (a non-planar one-face sector converges to a ruled region, no convention
+    // yet) and strictly convex (then C lies inside the curve, which is convex, and every
+    // ray from C crosses it once).
+    let planar = polygon
+        .iter()
+        .all(|p| (*p - centre).dot(normal).abs() <= 1e-12 * size);
+    let convex = (0..n).all(|k| {
+        let (a, b, c) = (polygon[k], polygon[(k + 1) % n], polygon[(k + 2) % n]);
+        (b - a).cross(c - b).dot(normal) > 1e-9 * size * size
+    });
+    (planar && convex).then_some(FlatFace {
+        polygon,
+        centre,
+        normal,
+    })
+}
+
+impl FlatFace {
+    /// The crease curve over edge i at parameter t and its derivative d/dt: the closed
+    /// quadratic B-spline of the polygon, the Bézier span (m_{i−1}, q_i, m_i) at
+    /// s = t + ½ for t ≤ ½, the span (m_i, q_{i+1}, m_{i+1}) at s = t − ½ after.
+    fn crease(&self, i: usize, t: f64) -> (DVec3, DVec3) {
+        let n = self.polygon.len();
+        let q = |k: usize| self.polygon[k % n];
+        let (k, s) = if t <= 0.5 {
+            (i, t + 0.5)
+        } else {
+            (i + 1, t - 0.5)
+        };
+        let (a, b, c) = ((q(k + n - 1) + q(k)) * 0.5, q(k), (q(k) + q(k + 1)) * 0.5);
+        let p = a * ((1.0 - s) * (1.0 - s)) + b * (2.0 * s * (1.0 - s)) + c * (s * s);
+        let d = (b - a) * (2.0 * (1.0 - s)) + (c - b) * (2.0 * s);
+        (p, d)
+    }
+
+    /// Position and derivatives by the chart coordinates at chart point `x`.
+    fn at(&self, x: DVec2) -> (DVec3, DVec3, DVec3) {
+        let n = self.polygon.len();
+        let c = if n == 4 {
+            DVec2::splat(0.5)
+        } else {
+            DVec2::ZERO
+        };
+        // The sector (c, vertex i, vertex i + 1) holding x: x − c = a·e_i + b·e_{i+1}.
+        let (i, m, ab) = (0..n)
+            .map(|i| {
+                let m = DMat2::from_cols(chart_vertex(n, i) - c, chart_vertex(n, (i + 1) % n) - c);
+                (i, m, m.inverse() * (x - c))
+            })
+            .max_by(|a, b| a.2.min_element().total_cmp(&b.2.min_element()))
+            .expect("a polygon has sectors");
+        let ab = ab.max(DVec2::ZERO);
+        let rho = ab.x + ab.y;
+        if rho < 1e-9 {
+            // The centre: the map is a cone there (no derivative); derivatives 10⁻⁶ of
+            // the way into sector i, the position exactly C.
+            let (_, du, dv) = self.at(c + (m.x_axis + m.y_axis) * 0.5e-6);
+            return (self.centre, du, dv);
+        }
+        let t = ab.y / rho;
+        let (b, db) = self.crease(i, t);
+        let p = self.centre + (b - self.centre) * rho;
+        // ∂/∂a, ∂/∂b of C + ρ·(B(t) − C), ρ = a + b, t = b/ρ; then by x through M⁻¹.
+        let pa = (b - self.centre) - db * (ab.y / rho);
+        let pb = (b - self.centre) + db * (ab.x / rho);
+        let (px, py) = to_start(pa, pb, m.inverse());
+        (p, px, py)
+    }
+}
+
 impl FeatureCover {
     /// The region holding chart point `x`: a node and its (s, t), or a sector.
     fn locate(&self, x: DVec2) -> Option<Region<'_>> {
+        if let Some(flat) = &self.flat {
+            return Some(Region::Flat(flat));
+        }
         // Next to a cone point node parameters are compressed far below the slack: a
         // point strictly inside a node is taken before one within the slack of another.
         if !self.cones.is_empty() {
@@ -1339,7 +1467,7 @@ impl FeatureCover {
                     .iter()
                     .filter(|s| strictly(s.barycentric(x).min_element()))
                     .count();
-                if in_nodes + in_sectors != 1 {
+                if in_nodes + in_sectors + usize::from(self.flat.is_some()) != 1 {
                     return false;
                 }
             }
@@ -1352,6 +1480,7 @@ impl FeatureCover {
 enum Region<'a> {
     Node(&'a FeatureNode, DVec2),
     Sector(&'a CreaseSector),
+    Flat(&'a FlatFace),
 }
 
 /// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
@@ -1497,6 +1626,11 @@ fn cover_sample(
             let (du, dv) = to_start(px, py, chart_jac);
             Some((p, du, dv, normal))
         }
+        Region::Flat(flat) => {
+            let (p, px, py) = flat.at(x);
+            let (du, dv) = to_start(px, py, chart_jac);
+            Some((p, du, dv, Some(flat.normal)))
+        }
     }
 }
 
@@ -1609,11 +1743,20 @@ mod tests {
                 tagged("mixed_polygons", "t corner 2/1/0 0 10 inf\n"),
             ),
         ];
+        // One-face sectors (flat faces): quads, and a pentagon through its polygon chart.
+        let flat = [
+            ("cube_crease_sharp", surface("cube_crease_sharp")),
+            (
+                "mixed_polygons_sharp_base",
+                tagged("mixed_polygons", "t crease 6/1/0 4 3 2 1 0 4 inf\n"),
+            ),
+        ];
         let surfaces = ["grid_wavy", "fan_disk", "grid_tris", "icosahedron_open"]
             .map(|name| (name, surface(name)))
             .into_iter()
             .chain([("icosahedron_sharp_loop", sharp_loop)])
-            .chain(cones);
+            .chain(cones)
+            .chain(flat);
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
