@@ -1669,7 +1669,8 @@ fn face_grids(
 /// point lies in the polygon's plane with the plane's normal (oriented by the winding),
 /// the map is one to one (every cell of a 64² grid over each patch is positively
 /// oriented in the plane, including the cells at the chart's corners, where a [0,1]² fill
-/// would degenerate), and the evaluated region's area is the curve's.
+/// would degenerate; no angle of their triangles below 10°), and the evaluated region's
+/// area is the curve's.
 #[test]
 fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
     for (name, s, face) in one_face_sector_cages() {
@@ -1695,8 +1696,15 @@ fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
                 .map(|w| (w[0] - centre).cross(w[1] - centre).dot(normal))
                 .sum::<f64>();
         let diag = diagonal(&s.cage().positions);
-        // Sides on the crease curve.
-        let mut worst_side = 0.0f64;
+        // The knots of the level-5 Chaikin polygon: its edge midpoints.
+        let mut level5: Vec<DVec3> = polygon.iter().copied().chain([polygon[0]]).collect();
+        for _ in 0..5 {
+            level5 = closed_chaikin(&level5);
+        }
+        let knots: Vec<DVec3> = level5.windows(2).map(|w| (w[0] + w[1]) * 0.5).collect();
+        // Sides on the crease curve, with the neighbours' parameter: t = k/32 along a cage
+        // edge is a level-5 knot.
+        let (mut worst_side, mut worst_knot) = (0.0f64, 0.0f64);
         for e in 0..n {
             for k in 0..=32 {
                 let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 32.0);
@@ -1706,11 +1714,18 @@ fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
                     .map(|w| segment_distance(p, w[0], w[1]))
                     .fold(f64::INFINITY, f64::min);
                 worst_side = worst_side.max(d / diag);
+                let knot = knots
+                    .iter()
+                    .map(|q| q.distance(p))
+                    .fold(f64::INFINITY, f64::min);
+                worst_knot = worst_knot.max(knot / diag);
             }
         }
         // Plane, normal, orientation and area over the grid's cells.
         let (mut off_plane, mut worst_normal, mut area, mut cells, mut smallest) =
             (0.0f64, 0.0f64, 0.0f64, 0, f64::INFINITY);
+        // The smallest angle of the triangles of the cells at a patch's corners.
+        let mut sharpest = f64::INFINITY;
         for grid in face_grids(&s, face, 64) {
             for (i, row) in grid.iter().enumerate() {
                 for (j, e) in row.iter().enumerate() {
@@ -1726,26 +1741,46 @@ fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
                         grid[i + 1][j + 1].position.as_dvec3(),
                         row[j + 1].position.as_dvec3(),
                     ];
-                    for (a, b, c) in [(q[0], q[1], q[2]), (q[0], q[2], q[3])] {
+                    // Split along the diagonal through the patch corner of the quadrant, as
+                    // the tessellator's ring does at a patch corner.
+                    let halves = if (i < 32) == (j < 32) {
+                        [(q[0], q[1], q[2]), (q[0], q[2], q[3])]
+                    } else {
+                        [(q[0], q[1], q[3]), (q[1], q[2], q[3])]
+                    };
+                    for (a, b, c) in halves {
                         let twice = (b - a).cross(c - a).dot(normal);
                         smallest = smallest.min(twice);
                         area += 0.5 * twice;
+                        if (i == 0 || i == 63) && (j == 0 || j == 63) {
+                            let corner = |a: DVec3, b: DVec3, c: DVec3| angle(b - a, c - a);
+                            sharpest = sharpest
+                                .min(corner(a, b, c))
+                                .min(corner(b, c, a))
+                                .min(corner(c, a, b));
+                        }
                     }
                     cells += 1;
                 }
             }
         }
         eprintln!(
-            "{name}: face {face}: sides {worst_side:e} of the diagonal off the B-spline; \
+            "{name}: face {face}: sides {worst_side:e} of the diagonal off the B-spline, \
+             {worst_knot:e} off its level-5 knots; \
              {cells} cells, points {off_plane:e} off the plane, normals {worst_normal:e} rad \
-             off; smallest doubled triangle area {smallest:e}; area {area} against the \
+             off; smallest doubled triangle area {smallest:e}, smallest angle at a patch \
+             corner's cell {:.1}°; area {area} against the \
              curve's {curve_area} (chords: {:e} relative)",
+            sharpest.to_degrees(),
             (curve_area - area) / curve_area
         );
         assert!(worst_side < 1e-7, "{name}: {worst_side:e}");
+        assert!(worst_knot < 1e-7, "{name}: {worst_knot:e}");
         assert!(off_plane < 1e-7, "{name}: {off_plane:e}");
         assert!(worst_normal < 1e-6, "{name}: {worst_normal:e}");
         assert!(smallest > 0.0, "{name}: a folded or degenerate cell");
+        // No slivers at the corners (a [0,1]² fill puts a 180° corner on the curve).
+        assert!(sharpest > 10f64.to_radians(), "{name}: {sharpest:e} rad");
         // The grid's chords cut the curve's arcs: the area falls short by O(1/64²).
         assert!(
             area < curve_area && (curve_area - area) / curve_area < 1e-3,
@@ -1801,4 +1836,17 @@ fn adaptive_doo_sabin_one_face_sector_renders_like_the_uniform_limit_mesh() {
     let render = |level| render_cage("cube_crease_sharp", "doo-sabin", [3.0, 4.0, 5.0], level);
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// A one-face sector whose polygon is not planar converges to a ruled region, for which
+/// no filling convention is chosen: such a cage stays on the uniform limit mesh.
+#[test]
+fn doo_sabin_non_planar_one_face_sector_is_not_exact() {
+    let text = std::fs::read_to_string(format!("{CAGES}/cube_crease_sharp.obj"))
+        .unwrap()
+        .replace("v 1 1 1", "v 1 1 1.3");
+    let (cage, tags) = limn::mesh::obj::parse_obj("cube_crease_sharp_bent", &text).unwrap();
+    let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+    assert!(!s.has_exact_evaluation());
+    assert!(surface("cube_crease_sharp", Scheme::DooSabin).has_exact_evaluation());
 }
