@@ -101,8 +101,15 @@ fn main() {
     let on_boundary = |f: usize| t.face(f).iter().any(|&v| t.is_boundary_vertex(v));
     let (ns, n) = per_sample(&s, 17, &on_boundary);
     println!("  evaluate, grid_tris boundary faces   {ns:5.0} ns/sample ({n} samples)");
+    // A one-face sector (the flat top of cube_crease_sharp, a closed form) and the faces
+    // next to its crease.
+    let s = surface("cube_crease_sharp");
+    let (ns, n) = per_sample(&s, 17, &|f| f == 1);
+    println!("  evaluate, cube_crease_sharp top      {ns:5.0} ns/sample ({n} samples)");
+    let (ns, n) = per_sample(&s, 17, &|f| (2..6).contains(&f));
+    println!("  evaluate, cube_crease_sharp sides    {ns:5.0} ns/sample ({n} samples)");
     // Sharp features without exact evaluation: the uniform limit mesh instead.
-    for name in ["cube_crease_sharp", "cube_corner", "cube_dart"] {
+    for name in ["grid_wavy_edge_only", "cube_corner", "cube_dart"] {
         let s = surface(name);
         assert!(!s.has_exact_evaluation());
         for level in [3, 5] {

@@ -119,7 +119,7 @@ pub fn tessellate_object(
         TessModeDesc::Uniform => surface.uniform_limit_mesh(t.level as usize),
         TessModeDesc::Adaptive if !surface.has_exact_evaluation() => {
             // No exact evaluation here yet (Doo–Sabin next to semi-sharp features, darts,
-            // one-face sectors or crease sectors of three or more faces; see
+            // one-face sectors next to other features; see
             // `SubdivSurface::has_exact_evaluation`): the uniform limit mesh (exact limit
             // points) at the level the dicing rate asks for.
             let level = uniform_level_for(&surface, dicing, &t);

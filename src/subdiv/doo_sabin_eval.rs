@@ -27,8 +27,10 @@
 //! the rest, tiled by nodes of every level. At corner vertices off creases (cone points)
 //! nodes with a side collapsed onto the vertex are chart triangles, and the chart is
 //! reparameterized radially around the vertex, whose faces shrink far slower than the
-//! node parameter. Where that does not cover a face (semi-sharp
-//! features, darts, one-face sectors) [`evaluate`] returns `None` and the caller falls back;
+//! node parameter. A face whose every corner is a one-face sector is the flat region
+//! inside its crease curve, charted radially ([`FlatFace`]). Where that does not cover a
+//! face (semi-sharp features, darts, a one-face sector next to other features)
+//! [`evaluate`] returns `None` and the caller falls back;
 //! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
 //! feature: they refine like any face and are only left out of the output.
 
@@ -797,8 +799,8 @@ fn cone_collapse_rate(sizes: impl Iterator<Item = usize>) -> f64 {
 }
 
 /// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
-/// the face (see docs/tessellation.md); `None` where they do not (semi-sharp features,
-/// darts, one-face sectors).
+/// the face (see docs/tessellation.md), or its [`FlatFace`]; `None` where they do not
+/// (semi-sharp features, darts, a one-face sector next to other features).
 fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     let base = surface.base_level();
     let t0 = &base.topo;

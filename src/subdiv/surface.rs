@@ -160,10 +160,11 @@ impl SubdivSurface {
     /// Doo–Sabin's evaluator is exact on a face whose corners have smooth cage stars
     /// (holes do not count), and on a face next to infinitely sharp creases, boundaries
     /// and corner vertices whose level-1 nodes (and crease-sector triangles, at crease
-    /// vertices with sectors of three or more faces) tile it; true when every non-hole
-    /// face is one of these (`doo_sabin_eval::exact_everywhere`). Elsewhere (semi-sharp
-    /// features, darts, one-face sectors: docs/tessellation.md) callers tessellate the
-    /// uniform limit mesh instead.
+    /// vertices with sectors of three or more faces) tile it, or whose corners are all
+    /// one-face sectors (a flat face); true when every non-hole face is one of these
+    /// (`doo_sabin_eval::exact_everywhere`). Elsewhere (semi-sharp features, darts,
+    /// one-face sectors next to other features: docs/tessellation.md) callers tessellate
+    /// the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
         self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
