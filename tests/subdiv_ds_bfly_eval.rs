@@ -688,6 +688,23 @@ fn one_face_sector_cages() -> Vec<(&'static str, SubdivSurface, usize)> {
     ]
 }
 
+/// A single convex pentagon in a tilted plane with an edge-only boundary: every corner is
+/// a boundary vertex of one face, a one-face sector (an open cage).
+const FLAT_PENTAGON: &str = "\
+v 0 0 0
+v 2 0 1
+v 2.5 1.2 1.55
+v 1 2 1
+v -0.3 1 0.1
+f 1 2 3 4 5
+t interpolateboundary 1/0/0 2
+";
+
+fn flat_pentagon() -> SubdivSurface {
+    let (cage, tags) = limn::mesh::obj::parse_obj("flat_pentagon", FLAT_PENTAGON).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+}
+
 /// Cages with infinitely sharp corner vertices off creases (cone points): quads at a
 /// vertex of valence 3, triangles at valence 5, a pentagon and two quads at valence 3
 /// (docs/tessellation.md, "Doo-Sabin next to sharp features").
@@ -1670,10 +1687,13 @@ fn face_grids(
 /// the map is one to one (every cell of a 64² grid over each patch is positively
 /// oriented in the plane, including the cells at the chart's corners, where a [0,1]² fill
 /// would degenerate; no angle of their triangles below 10°), and the evaluated region's
-/// area is the curve's.
+/// area is the curve's. Also on a lone tilted pentagon with an edge-only boundary, whose
+/// tessellation must be watertight up to its boundary.
 #[test]
 fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
-    for (name, s, face) in one_face_sector_cages() {
+    let open = ("flat_pentagon", flat_pentagon(), 0);
+    for (name, s, face) in one_face_sector_cages().into_iter().chain([open]) {
+        assert!(s.has_exact_evaluation(), "{name}");
         let p0 = s.base_positions();
         let polygon: Vec<DVec3> = s
             .face_vertices(face)
@@ -1787,6 +1807,7 @@ fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
             "{name}: {area} against {curve_area}"
         );
     }
+    assert_watertight_open("flat_pentagon", &flat_pentagon());
 }
 
 /// One-face sectors: the two faces of every cage edge evaluate the same points along it,

@@ -1300,11 +1300,14 @@ fn eval_sector(root: &CreaseSector, x: DVec2) -> Option<(DVec3, DVec3, DVec3, Op
 /// knot at t = 0, the edge midpoint at t = ½). A chart corner's 90° then opens onto the
 /// 180° of the smooth crease there, split by the segment to C, so the tessellator's corner
 /// triangles are proper triangles (a per-face [0,1]² fill has du ∥ dv at its corners).
+/// The image is the cone from C over the curve: flat for a planar polygon, and what the
+/// uniform limit meshes converge to in any case (they fan each level's F-face from its
+/// centroid, which Chaikin keeps at C), so a polygon planar only to the cage's rounding
+/// stays within that rounding of its plane. Normals are du × dv.
 #[derive(Clone, Debug)]
 struct FlatFace {
     polygon: Vec<DVec3>,
     centre: DVec3,
-    normal: DVec3,
 }
 
 /// The [`FlatFace`] of `face`, if it is one.
@@ -1334,21 +1337,18 @@ fn flat_face(surface: &SubdivSurface, face: usize) -> Option<FlatFace> {
         .iter()
         .map(|p| p.distance(centre))
         .fold(0.0, f64::max);
-    // Planar (a non-planar one-face sector converges to a ruled region, no convention
-    // yet) and strictly convex (then C lies inside the curve, which is convex, and every
-    // ray from C crosses it once).
+    // Planar to 1e-6 of its size (cages are single precision: decimal coordinates are
+    // planar only to their rounding; a bent one-face sector has no flat limit, and no
+    // other filling convention is chosen) and strictly convex in that plane (then C lies
+    // inside the curve, which is convex, and every ray from C crosses it once).
     let planar = polygon
         .iter()
-        .all(|p| (*p - centre).dot(normal).abs() <= 1e-12 * size);
+        .all(|p| (*p - centre).dot(normal).abs() <= 1e-6 * size);
     let convex = (0..n).all(|k| {
         let (a, b, c) = (polygon[k], polygon[(k + 1) % n], polygon[(k + 2) % n]);
         (b - a).cross(c - b).dot(normal) > 1e-9 * size * size
     });
-    (planar && convex).then_some(FlatFace {
-        polygon,
-        centre,
-        normal,
-    })
+    (planar && convex).then_some(FlatFace { polygon, centre })
 }
 
 impl FlatFace {
@@ -1631,7 +1631,7 @@ fn cover_sample(
         Region::Flat(flat) => {
             let (p, px, py) = flat.at(x);
             let (du, dv) = to_start(px, py, chart_jac);
-            Some((p, du, dv, Some(flat.normal)))
+            Some((p, du, dv, None))
         }
     }
 }
