@@ -1819,7 +1819,8 @@ fn doo_sabin_one_face_sectors_are_consistent() {
         let base = s.base_level();
         let t = &base.topo;
         let diag = diagonal(&s.uniform_limit_mesh(1).positions);
-        let (mut worst, mut worst_angle, mut edge_points) = (0.0f64, 0.0f64, 0);
+        let (mut worst, mut worst_angle, mut edge_points, mut bit_identical) =
+            (0.0f64, 0.0f64, 0, 0);
         for e in 0..t.edge_count() as u32 {
             let [h, h2] = t.edge_half_edges(e);
             let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
@@ -1831,6 +1832,7 @@ fn doo_sabin_one_face_sectors_are_consistent() {
                 let a = s.evaluate(f, sf, uf);
                 let b = s.evaluate(g, sg, ug);
                 worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
+                bit_identical += usize::from(a.position == b.position);
                 if base.edge_sharpness[e as usize] == 0.0 {
                     worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
                 }
@@ -1838,8 +1840,8 @@ fn doo_sabin_one_face_sectors_are_consistent() {
             }
         }
         eprintln!(
-            "{name}: {edge_points} edge points, faces {worst:e} of the diagonal and \
-             {worst_angle:e} rad apart"
+            "{name}: {edge_points} edge points ({bit_identical} bit-identical), faces {worst:e} \
+             of the diagonal and {worst_angle:e} rad apart"
         );
         assert!(edge_points > 100, "{name}");
         assert!(worst < 1e-7, "{name}: {worst:e}");
