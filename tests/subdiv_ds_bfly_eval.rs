@@ -1873,3 +1873,16 @@ fn doo_sabin_non_planar_one_face_sector_is_not_exact() {
     assert!(!s.has_exact_evaluation());
     assert!(surface("cube_crease_sharp", Scheme::DooSabin).has_exact_evaluation());
 }
+
+/// mixed_polygons with an infinitely sharp loop around its base (a flat pentagon through
+/// the polygon chart) renders from the adaptive tessellation like its uniform level-6
+/// limit mesh; a level-1 mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_flat_pentagon_renders_like_the_uniform_limit_mesh() {
+    assert!(with_tags("mixed_polygons", "t crease 6/1/0 4 3 2 1 0 4 inf\n").has_exact_evaluation());
+    let creases = "creases = [{ vertices = [4, 3, 2, 1, 0, 4], sharpness = inf }]";
+    let eye = [2.5, -3.0, -4.0];
+    let render = |level| render_cage_with("mixed_polygons", "doo-sabin", eye, level, creases);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
