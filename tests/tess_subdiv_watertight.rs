@@ -529,3 +529,92 @@ fn one_sided_smooth_edges_change_no_bit() {
     }
     assert!(compared >= cage_paths().len());
 }
+
+/// Triangles that face away from the surface: the geometric normal (from the winding)
+/// has a negative dot product with the sum of the limit normals of its corners. Where
+/// the limit normal turns by less than 180° across a triangle the two agree in sign (a
+/// triangle across a tight bend, such as a high-sharpness crease seen from afar, can be
+/// nearly edge-on to each of its corners' normals, but not to their mean); a ring folded
+/// over itself (its inner row beyond a coarse edge chord) is turned over: dot product
+/// −1 on a flat face. Returns (count, first such).
+fn folded_triangles(mesh: &TriMesh) -> (usize, Option<usize>) {
+    let normals = mesh.normals.as_ref().expect("normals");
+    let mut first = None;
+    let mut count = 0;
+    for (i, t) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = t.map(|k| mesh.positions[k as usize]);
+        let g = (b - a).cross(c - a);
+        let mean: Vec3 = t.iter().map(|&k| normals[k as usize]).sum();
+        if g.dot(mean) < 0.0 {
+            count += 1;
+            first.get_or_insert(i);
+        }
+    }
+    (count, first)
+}
+
+/// A dicing sweep wider than `run`'s (rates 1.5 to 16, max level 8, `run`'s off-screen
+/// factor 8, every view), checked for cracks, T-junctions and folded triangles, on the
+/// cages where it found folds: an edge off screen (diced 8× coarser) beside a face close
+/// to the camera (diced finely inside) got chords far from its bulging limit curve, so
+/// the inner grid's row next to it, on the limit surface, lay beyond the chords and the
+/// ring between them folded over itself (on cube_crease_sharp at rate 4.5 a vertex of
+/// the fold also sat exactly on a chord: a T-junction). Catmull-Clark and Doo-Sabin on
+/// the creased cubes, Loop on the triangle cages that folded.
+#[test]
+fn off_screen_crease_edges_next_to_a_close_face_do_not_fold() {
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    let cc_ds = [Scheme::CatmullClark, Scheme::DooSabin];
+    let cases: [(&str, &[Scheme]); 8] = [
+        ("cube_crease_sharp", &cc_ds),
+        ("cube_crease_semi", &cc_ds),
+        ("cube_crease_high", &cc_ds),
+        ("cube_crease_chaikin", &cc_ds),
+        ("cube_dart", &cc_ds),
+        ("fan_disk", &[Scheme::Loop]),
+        ("fan_disk_crease", &[Scheme::Loop]),
+        ("torus_tris", &[Scheme::Loop]),
+    ];
+    for (cage_name, schemes) in cases {
+        let path = format!(
+            "{}/scenes/cages/{cage_name}.obj",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        for &scheme in schemes {
+            let (cage, tags) = Cage::from_obj(&path).unwrap();
+            let surface = SubdivSurface::new(cage, &tags, Options::new(scheme)).unwrap();
+            if !surface.has_exact_evaluation() {
+                continue;
+            }
+            let curves = boundary_curves(&surface);
+            let (lo, hi) = surface.cage().bounds();
+            let scale = (hi - lo).length();
+            for cam in cameras(lo, hi) {
+                for dicing_rate in [1.5, 3.0, 4.5, 7.0, 16.0] {
+                    let mut opts = TessOptions::screen_space(cam.camera.clone());
+                    opts.dicing_rate = dicing_rate;
+                    opts.max_level = 8;
+                    opts.offscreen = 8.0;
+                    let name =
+                        format!("{cage_name} / {scheme} / {} / rate {dicing_rate}", cam.name);
+                    let t = tessellate(&surface, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
+                    let (folded, first) = folded_triangles(&t.mesh);
+                    eprintln!("{name}: {} triangles, {folded} folded", t.stats.triangles);
+                    if folded > 0 {
+                        let params = t.mesh.params.as_ref().unwrap();
+                        let first = t.mesh.triangles[first.unwrap()].map(|k| params[k as usize]);
+                        failures.push(format!("{name}: {folded} folded, the first {first:?}"));
+                    } else if t_junctions(&t.mesh, 1e-5) > 0 {
+                        failures.push(format!("{name}: T-junctions"));
+                    } else {
+                        assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
+                    }
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(checked >= 60, "{checked} tessellations");
+}

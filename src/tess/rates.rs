@@ -1,6 +1,8 @@
-//! Edge rates: how many segments a curve on the limit surface needs. Every rate is a
-//! function of the curve's limit points alone, so both faces of an edge (which ask
-//! about the same canonical curve) get the same answer.
+//! Edge rates: how many segments a curve on the limit surface needs. Every measured
+//! rate is a function of the curve's limit points alone, so both faces of an edge
+//! (which ask about the same canonical curve) get the same answer; the tessellator then
+//! raises a curve's one rate where a patch beside it would fold ([`fold_free_rate`]),
+//! still one rate per curve.
 
 use glam::{Vec2, Vec3};
 
@@ -66,6 +68,36 @@ pub fn curve_segments(samples: &[Vec3], opts: &TessOptions) -> f32 {
     } else {
         wanted
     }
+}
+
+/// A chord may stray from its limit curve by at most this fraction of the spacing of
+/// the inner grid beside it. That grid's row next to the edge lies on the limit
+/// surface one spacing inside the curve; a chord farther from the curve than that
+/// puts the row beyond the chord, and the ring stitching them folds over itself.
+/// Half a spacing, with the curve's bend already an upper estimate
+/// ([`FLATNESS_SAFETY`]), keeps the ring's triangles facing outward.
+const FOLD_FRACTION: f32 = 0.5;
+
+/// How far the curve through `samples` (uniform in the parameter) bends away from
+/// its chords: split into r uniform segments, each chord deviates from it by about
+/// bend / r². The larger of the whole curve's chord deviation and its most curved
+/// three consecutive samples' (scaled to the whole parameter), times
+/// [`FLATNESS_SAFETY`].
+pub fn curve_bend(samples: &[Vec3]) -> f32 {
+    let span = 2.0 / (samples.len() - 1) as f32; // parameter fraction of three samples
+    let local = samples.windows(3).map(chord_deviation).fold(0.0, f32::max) / (span * span);
+    FLATNESS_SAFETY * chord_deviation(samples).max(local)
+}
+
+/// The least rate at which a curve of this [`curve_bend`] keeps its chords within
+/// [`FOLD_FRACTION`] of `spacing` (world units) of itself, but at most `cap` (the
+/// patch's own count of grid columns along the curve, where the ring between the edge
+/// and the inner grid is a plain strip of the grid's own cells, which follow the limit
+/// surface). A spacing that is not a positive number (the grid rows meet the edge at a
+/// vanishing angle) asks for `cap`; a straight curve (bend 0) for 1.
+pub fn fold_free_rate(bend: f32, spacing: f32, cap: u32) -> u32 {
+    let spacing = if spacing > 0.0 { spacing } else { 0.0 };
+    to_rate((bend / (FOLD_FRACTION * spacing)).sqrt(), cap.max(1))
 }
 
 /// Integer rate in [1, max_rate] from a fractional segment count.
@@ -165,6 +197,22 @@ mod tests {
         assert_eq!(to_rate(1e30, 64), 64);
         assert_eq!(to_rate(f32::INFINITY, 64), 64);
         assert_eq!(to_rate(f32::NAN, 64), 1);
+    }
+
+    #[test]
+    fn fold_free_rate_bounds_the_chord_deviation_by_half_the_spacing() {
+        // A bend b split into r segments deviates about b/r²: b = 2, spacing 0.02
+        // needs √(2 / 0.01) ≈ 14.1 segments.
+        assert_eq!(fold_free_rate(2.0, 0.02, 64), 15);
+        assert_eq!(fold_free_rate(2.0, 0.02, 8), 8, "capped");
+        assert_eq!(fold_free_rate(0.0, 0.02, 64), 1, "straight");
+        assert_eq!(fold_free_rate(0.0, 0.0, 64), 1, "straight, no spacing");
+        assert_eq!(
+            fold_free_rate(1e-3, 0.0, 64),
+            64,
+            "rows at a vanishing angle"
+        );
+        assert_eq!(fold_free_rate(1e-3, f32::NAN, 64), 64);
     }
 
     #[test]

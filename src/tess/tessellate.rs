@@ -12,7 +12,9 @@ use super::edges::{
 };
 use super::options::TessOptions;
 use super::pattern::{self, BoundaryPoint, FlipScratch, PatchPattern, VRef, INTERIOR};
-use super::rates::{curve_segments, to_rate, CURVE_SAMPLES};
+use super::rates::{
+    curve_bend, curve_segments, fold_free_rate, point_segment_distance, to_rate, CURVE_SAMPLES,
+};
 use super::{LimitSample, LimitSurface};
 use crate::geometry::{SurfaceParam, TriMesh};
 use crate::Result;
@@ -298,6 +300,11 @@ impl SharedVertices {
 struct ChunkRates {
     inner: Vec<(u32, u32)>,
     owned: Vec<(u32, u32)>,
+    /// The [`curve_bend`] of each owned curve (same order).
+    bends: Vec<f32>,
+    /// Per patch, the sine of the angle its surface makes at each corner (between the
+    /// images of the two domain edges there; see [`keep_rings_unfolded`]).
+    corner_sines: Vec<[f32; 4]>,
     points: Vec<(u32, Vec3, Vec3)>,
     curve_points: CurvePoints,
 }
@@ -366,6 +373,7 @@ fn measure_patch(
         let points: [Vec3; CURVE_SAMPLES] =
             std::array::from_fn(|i| samples[chunk[i] as usize].position);
         o.1 = to_rate(curve_segments(&points, opts), max_rate);
+        out.bends.push(curve_bend(&points));
     }
     // Lower bounds of the edge rates (curves owned elsewhere are at least 1): a patch
     // dices each direction at the larger of its inner rate and the rates of the edges
@@ -464,6 +472,23 @@ fn measure_patch(
         let sample = &samples[i as usize];
         (p.1, p.2) = (sample.position, sample.normal);
     }
+    let uvs = patch.kind.corner_uvs();
+    let mut sines = [1.0f32; 4];
+    for (k, (sine, &i)) in sines
+        .iter_mut()
+        .zip(point_index)
+        .take(uvs.len())
+        .enumerate()
+    {
+        let s = &samples[i as usize];
+        let image = |a: [f32; 2], b: [f32; 2]| s.du * (b[0] - a[0]) + s.dv * (b[1] - a[1]);
+        let n = uvs.len();
+        let incoming = image(uvs[(k + n - 1) % n], uvs[k]);
+        let outgoing = image(uvs[k], uvs[(k + 1) % n]);
+        let sin = incoming.cross(outgoing).length() / (incoming.length() * outgoing.length());
+        *sine = if sin.is_finite() { sin } else { 0.0 };
+    }
+    out.corner_sines.push(sines);
     scratch.index = index;
     out.inner.push(inner);
     out.points.extend_from_slice(&points[..point_count]);
@@ -634,6 +659,55 @@ fn owned_curve_points(
             );
         }
     }
+}
+
+/// [`owned_curve_points`] of a chunk of patches again, at `rates` (raised by
+/// [`keep_rings_unfolded`] after the chunk measured): the same evaluations (per patch,
+/// its owned curves' rate samples, then the other points) at the new rates.
+fn recluster_curve_points(
+    surface: &dyn LimitSurface,
+    skeleton: &Skeleton,
+    patches: &[Patch],
+    rates: &[u32],
+    scratch: &mut EvalScratch,
+) -> CurvePoints {
+    let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
+    let mut out = CurvePoints {
+        first_curve: 0,
+        curves: 0,
+        copies: Vec::new(),
+        index: Vec::new(),
+    };
+    let mut owned = Vec::new();
+    let mut index = Vec::new();
+    for patch in patches {
+        owned.clear();
+        scratch.uvs.clear();
+        for e in patch.edges() {
+            for piece in e.pieces().iter().filter(|p| p.slot == 0) {
+                let canonical = &skeleton.curve(piece.curve)[0];
+                scratch
+                    .uvs
+                    .extend((0..CURVE_SAMPLES).map(|i| canonical.uv_at(t_of(i))));
+                owned.push((piece.curve, rates[piece.curve as usize]));
+            }
+        }
+        if owned.is_empty() {
+            continue;
+        }
+        scratch.samples.clear();
+        let at = patch.at;
+        surface.evaluate_many(
+            at.face as usize,
+            at.subface,
+            &scratch.uvs,
+            &mut scratch.samples,
+        );
+        index.clear();
+        index.extend(0..scratch.samples.len() as u32);
+        owned_curve_points(surface, skeleton, patch, &owned, &index, scratch, &mut out);
+    }
+    out
 }
 
 /// Per-thread buffers for dicing patches.
@@ -856,6 +930,81 @@ fn dice_patch(
     );
 }
 
+/// Raises edge rates until no curve's chords stray farther from it than the inner
+/// spacing beside it allows ([`fold_free_rate`]), in every patch it bounds: a patch's
+/// inner rates can be far above its edges' (a face close to the camera whose edges are
+/// off screen, diced coarser), and the grid row next to a coarse curved edge, on the
+/// limit surface, would lie beyond the edge's chords. The spacing across edge k is the
+/// patch's extent across it (the mean of the two side chords of a quad, the height of a
+/// triangle over the edge) over the pattern's row count across it; raising one rate
+/// refines others' spacing, so it repeats until nothing changes (rates only grow and
+/// are capped by `max_rate`, so it ends, at the least such rates whatever the order).
+/// A rate is raised at most to the patch's column count along the edge (its share of
+/// it for a piece of a split edge), where the ring is a strip of the grid's own cells.
+/// Each curve keeps one rate, so both faces of an edge still dice it alike.
+fn keep_rings_unfolded(
+    skeleton: &Skeleton,
+    position: impl Fn(&PointRef) -> Vec3,
+    inner_rates: &[(u32, u32)],
+    corner_sines: &[[f32; 4]],
+    bends: &[f32],
+    max_rate: u32,
+    rates: &mut [u32],
+) {
+    loop {
+        let mut changed = false;
+        let patches = skeleton.patches.iter().zip(inner_rates).zip(corner_sines);
+        for ((patch, &inner), sines) in patches {
+            let edges = patch.edges();
+            let mut edge_rates = [0u32; 4];
+            for (r, e) in edge_rates.iter_mut().zip(edges) {
+                *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
+            }
+            let corner = |k: usize| position(&patch.corners()[k % edges.len()]);
+            for (k, e) in edges.iter().enumerate() {
+                // (rows across the edge, columns along it, extent across it)
+                let (rows, along, extent) = match patch.kind {
+                    PatchKind::Quad => {
+                        let count = |d: usize| {
+                            [inner.0, inner.1][d]
+                                .max(edge_rates[d])
+                                .max(edge_rates[d + 2])
+                        };
+                        let sides = corner(k + 1).distance(corner(k + 2))
+                            + corner(k + 3).distance(corner(k));
+                        (count(1 - k % 2), count(k % 2), 0.5 * sides)
+                    }
+                    PatchKind::Triangle => {
+                        let n = edge_rates[..3].iter().fold(inner.0, |n, &r| n.max(r));
+                        let height =
+                            point_segment_distance(corner(k + 2), corner(k), corner(k + 1));
+                        (n, n, height)
+                    }
+                };
+                // Where the surface's corner angle closes (or opens to a straight
+                // angle) the rows come in at a slant: their distance from the edge
+                // shrinks by the sine of that angle.
+                let slant = sines[k].min(sines[(k + 1) % edges.len()]);
+                let spacing = slant * extent / rows as f32;
+                // A piece of a split edge spans about its share of the columns.
+                let share = along.div_ceil(e.pieces().len() as u32).min(max_rate);
+                for piece in e.pieces() {
+                    let c = piece.curve as usize;
+                    let needed = fold_free_rate(bends[c], spacing, share);
+                    if needed > rates[c] {
+                        edge_rates[k] += needed - rates[c];
+                        rates[c] = needed;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
+}
+
 /// Upper bound on the vertices of all patches (boundaries included), from the rates
 /// the patterns will use.
 fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) -> u64 {
@@ -994,6 +1143,8 @@ fn tessellate_skeleton(
             let mut out = ChunkRates {
                 inner: Vec::with_capacity(n),
                 owned: Vec::with_capacity(owned),
+                bends: Vec::with_capacity(owned),
+                corner_sines: Vec::with_capacity(n),
                 points: Vec::with_capacity(4 * n),
                 curve_points: CurvePoints {
                     first_curve: 0,
@@ -1011,7 +1162,7 @@ fn tessellate_skeleton(
         .collect();
     // Gathered in order (the same for any thread count); the rates and the point
     // samples at once.
-    let (point_samples, (rates, inner_rates)) = rayon::join(
+    let (point_samples, rates) = rayon::join(
         || {
             let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
             for m in &measured {
@@ -1023,17 +1174,42 @@ fn tessellate_skeleton(
         },
         || {
             let mut rates = vec![1u32; skeleton.curve_count()];
+            let mut bends = vec![0.0f32; skeleton.curve_count()];
             let mut inner_rates = Vec::with_capacity(skeleton.patches.len());
+            let mut corner_sines = Vec::with_capacity(skeleton.patches.len());
             for m in &measured {
                 inner_rates.extend_from_slice(&m.inner);
-                for &(curve, rate) in &m.owned {
+                corner_sines.extend_from_slice(&m.corner_sines);
+                for (&(curve, rate), &bend) in m.owned.iter().zip(&m.bends) {
                     rates[curve as usize] = rate;
+                    bends[curve as usize] = bend;
                 }
             }
-            (rates, inner_rates)
+            (rates, bends, inner_rates, corner_sines)
         },
     );
-    let curve_points: Vec<CurvePoints> = measured.into_iter().map(|m| m.curve_points).collect();
+    let (mut rates, bends, inner_rates, corner_sines) = rates;
+    keep_rings_unfolded(
+        skeleton,
+        |r| point_samples[(point_slots[r.point as usize] + r.slot) as usize].0,
+        &inner_rates,
+        &corner_sines,
+        &bends,
+        opts.max_rate(),
+        &mut rates,
+    );
+    // Curves raised since they were clustered are clustered again, chunk by chunk.
+    let curve_points: Vec<CurvePoints> = measured
+        .into_par_iter()
+        .zip(skeleton.patches.par_chunks(MEASURE_CHUNK))
+        .map_init(EvalScratch::default, |scratch, (m, patches)| {
+            let raised = m.owned.iter().any(|&(c, r)| rates[c as usize] != r);
+            match raised {
+                false => m.curve_points,
+                true => recluster_curve_points(surface, skeleton, patches, &rates, scratch),
+            }
+        })
+        .collect();
     // Bound the output before anything large is allocated: vertex indices (and the
     // interior flag bit) must fit in 31 bits.
     let bound = vertex_bound(&skeleton.patches, &inner_rates, &rates);
