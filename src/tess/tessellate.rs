@@ -887,44 +887,100 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
 
 /// `v` emptied with room for `n` elements, returned uninitialised: the output is written
 /// once, by the parallel jobs that fill it (so the first touches of fresh pages are
-/// shared among the threads), not zeroed first. A new buffer, in huge pages where the
-/// system offers them, only if `v`'s is too small.
-fn spare<T>(v: &mut Vec<T>, n: usize) -> &mut [MaybeUninit<T>] {
+/// shared among the threads), not zeroed first. A new buffer only if `v`'s is too small;
+/// its byte range goes to `fresh` (to be backed by huge pages, [`FreshBuffers`]).
+fn spare<'v, T>(v: &'v mut Vec<T>, n: usize, fresh: &mut FreshBuffers) -> &'v mut [MaybeUninit<T>] {
     v.clear();
     if v.capacity() < n {
         *v = Vec::new();
         v.reserve_exact(n);
-        advise_huge_pages(v.spare_capacity_mut());
+        let buffer = v.spare_capacity_mut();
+        let start = buffer.as_ptr() as usize;
+        fresh
+            .ranges
+            .push((start, start + std::mem::size_of_val(buffer)));
     }
     &mut v.spare_capacity_mut()[..n]
 }
 
-/// Asks Linux to back the whole 2 MB pages inside `buffer` with transparent huge pages
-/// (where it is configured to do so on request, `madvise`): a fresh output buffer is
-/// otherwise faulted in 4 KB at a time, ≈2 µs a page on a virtual machine, which was a
-/// fifth of a tessellation at rate 8 (BENCHMARKS.md). A hint only: contents and results
-/// do not depend on it.
-fn advise_huge_pages<T>(buffer: &mut [std::mem::MaybeUninit<T>]) {
-    #[cfg(target_os = "linux")]
-    {
-        const HUGE: usize = 2 << 20;
-        let start = buffer.as_mut_ptr() as usize;
-        let end = start + std::mem::size_of_val(buffer);
-        let (first, last) = (start.next_multiple_of(HUGE), end / HUGE * HUGE);
-        if first < last {
-            // SAFETY: madvise only changes how the kernel backs this range of our own
-            // allocation (whole pages inside it); it reads and writes no memory.
-            unsafe {
-                libc::madvise(
-                    first as *mut libc::c_void,
-                    last - first,
-                    libc::MADV_HUGEPAGE,
-                );
+/// The byte ranges of the output buffers one call allocated afresh.
+#[derive(Default)]
+struct FreshBuffers {
+    ranges: Vec<(usize, usize)>,
+}
+
+/// The size of a transparent huge page (x86-64, aarch64 with 4 KB pages).
+const HUGE_PAGE: usize = 2 << 20;
+
+impl FreshBuffers {
+    /// Asks Linux to back the whole 2 MB pages inside the fresh buffers with transparent
+    /// huge pages (where it is configured to do so on request, `madvise`): fresh memory is
+    /// otherwise faulted in 4 KB at a time, ≈2 µs a page on a virtual machine, a third of
+    /// the CPU time of a one-shot tessellation at rate 4 (BENCHMARKS.md), against ≈0.3 ms
+    /// per 2 MB page. Buffers that abut, with no more than an allocator's padding and
+    /// bookkeeping between them (glibc places consecutive large allocations so), are advised as one
+    /// range: the output's arrays are each only a few 2 MB pages long, and most of their
+    /// whole 2 MB pages straddle two of them. The allocator has already written its
+    /// bookkeeping at the buffers' ends, so the 2 MB pages there are mapped in 4 KB pages
+    /// and no longer fault in whole: those are collapsed into huge pages right away
+    /// (`MADV_COLLAPSE`, Linux 6.1), in parallel. A hint only: contents and results do
+    /// not depend on it.
+    fn advise_huge_pages(mut self) {
+        /// At most this many bytes between two buffers that count as abutting: a page
+        /// of padding (glibc maps large blocks in whole pages) and a block header.
+        const GAP: usize = 4096 + 64;
+        self.ranges.sort_unstable();
+        let mut merged: Vec<(usize, usize)> = Vec::with_capacity(self.ranges.len());
+        for &(start, end) in &self.ranges {
+            match merged.last_mut() {
+                Some(last) if start >= last.1 && start - last.1 <= GAP => last.1 = end,
+                _ => merged.push((start, end)),
             }
         }
+        let mut touched = Vec::with_capacity(2 * self.ranges.len());
+        for (start, end) in merged {
+            let whole = start.next_multiple_of(HUGE_PAGE)..end / HUGE_PAGE * HUGE_PAGE;
+            if whole.is_empty() {
+                continue;
+            }
+            madvise(whole.start, whole.end, MADV_HUGEPAGE);
+            for &(a, b) in &self.ranges {
+                for page in [a / HUGE_PAGE * HUGE_PAGE, b / HUGE_PAGE * HUGE_PAGE] {
+                    if whole.contains(&page) && !touched.contains(&page) {
+                        touched.push(page);
+                    }
+                }
+            }
+        }
+        touched
+            .into_par_iter()
+            .for_each(|page| madvise(page, page + HUGE_PAGE, MADV_COLLAPSE));
+    }
+}
+
+#[cfg(target_os = "linux")]
+const MADV_HUGEPAGE: i32 = libc::MADV_HUGEPAGE;
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+const MADV_COLLAPSE: i32 = libc::MADV_COLLAPSE;
+#[cfg(all(target_os = "linux", not(target_env = "gnu")))]
+const MADV_COLLAPSE: i32 = 25;
+#[cfg(not(target_os = "linux"))]
+const MADV_HUGEPAGE: i32 = 0;
+#[cfg(not(target_os = "linux"))]
+const MADV_COLLAPSE: i32 = 0;
+
+/// `madvise(start, end - start, advice)` on whole pages of the output's fresh buffers
+/// (and the allocator's bookkeeping between them); errors ignored, it is a hint.
+fn madvise(start: usize, end: usize, advice: i32) {
+    #[cfg(target_os = "linux")]
+    // SAFETY: the advice only changes how the kernel backs whole pages of this range,
+    // our own allocations and the allocator's bookkeeping between them, which keep
+    // their contents; it reads and writes no memory of ours.
+    unsafe {
+        libc::madvise(start as *mut libc::c_void, end - start, advice);
     }
     #[cfg(not(target_os = "linux"))]
-    let _ = buffer;
+    let _ = (start, end, advice);
 }
 
 /// Patches per parallel job when dicing (each job writes one contiguous output range).
@@ -1078,10 +1134,12 @@ fn tessellate_skeleton(
     let crease_duplicates = shared.crease_duplicates();
     let first_patch_vertex = shared.count();
     {
-        let positions = spare(&mut positions, vertex_total);
-        let normals = spare(&mut normals, vertex_total);
-        let params = spare(&mut params, vertex_total);
-        let triangles = spare(&mut triangles, triangle_total);
+        let mut fresh = FreshBuffers::default();
+        let positions = spare(&mut positions, vertex_total, &mut fresh);
+        let normals = spare(&mut normals, vertex_total, &mut fresh);
+        let params = spare(&mut params, vertex_total, &mut fresh);
+        let triangles = spare(&mut triangles, triangle_total, &mut fresh);
+        fresh.advise_huge_pages();
         shared.write(positions, normals, params);
         // The output holds them now; patches only need their indices.
         shared.pieces = Vec::new();
