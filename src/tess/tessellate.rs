@@ -914,17 +914,25 @@ const HUGE_PAGE: usize = 2 << 20;
 
 impl FreshBuffers {
     /// Asks Linux to back the whole 2 MB pages inside the fresh buffers with transparent
-    /// huge pages (where it is configured to do so on request, `madvise`): fresh memory is
-    /// otherwise faulted in 4 KB at a time, ≈2 µs a page on a virtual machine, a third of
-    /// the CPU time of a one-shot tessellation at rate 4 (BENCHMARKS.md), against ≈0.3 ms
-    /// per 2 MB page. Buffers that abut, with no more than an allocator's padding and
-    /// bookkeeping between them (glibc places consecutive large allocations so), are advised as one
+    /// huge pages (where it is configured to do so on request, `madvise`), and makes
+    /// them present at once: fresh memory is otherwise faulted in 4 KB at a time, ≈2 µs
+    /// a page on a virtual machine, a third of the CPU time of a one-shot tessellation
+    /// at rate 4 (BENCHMARKS.md), against ≈0.3 ms per 2 MB page.
+    ///
+    /// Buffers that abut, with no more than an allocator's padding and bookkeeping
+    /// between them (glibc places consecutive large allocations so), are advised as one
     /// range: the output's arrays are each only a few 2 MB pages long, and most of their
     /// whole 2 MB pages straddle two of them. The allocator has already written its
     /// bookkeeping at the buffers' ends, so the 2 MB pages there are mapped in 4 KB pages
-    /// and no longer fault in whole: those are collapsed into huge pages right away
-    /// (`MADV_COLLAPSE`, Linux 6.1), in parallel. A hint only: contents and results do
-    /// not depend on it.
+    /// and would no longer fault in whole: those are collapsed into huge pages
+    /// (`MADV_COLLAPSE`, Linux 6.1), one after the other on one thread (each drains
+    /// every CPU's page lists), while the others are faulted in whole
+    /// (`MADV_POPULATE_WRITE`, Linux 5.14) in parallel, each by one thread: left to the
+    /// dicing jobs, whose output ranges interleave, two threads would fault on the same
+    /// 2 MB page and one would wait while the other clears it. Every whole page of the
+    /// buffers is written by the tessellation, so none is made present for nothing. A
+    /// hint only: contents and results do not depend on it, and older kernels refuse the
+    /// advice they do not know.
     fn advise_huge_pages(mut self) {
         /// At most this many bytes between two buffers that count as abutting: a page
         /// of padding (glibc maps large blocks in whole pages) and a block header.
@@ -937,24 +945,37 @@ impl FreshBuffers {
                 _ => merged.push((start, end)),
             }
         }
-        let mut touched = Vec::with_capacity(2 * self.ranges.len());
+        // The whole 2 MB pages: those at a buffer's start or end (touched already) apart.
+        let (mut touched, mut untouched) = (Vec::new(), Vec::new());
         for (start, end) in merged {
             let whole = start.next_multiple_of(HUGE_PAGE)..end / HUGE_PAGE * HUGE_PAGE;
             if whole.is_empty() {
                 continue;
             }
             madvise(whole.start, whole.end, MADV_HUGEPAGE);
-            for &(a, b) in &self.ranges {
-                for page in [a / HUGE_PAGE * HUGE_PAGE, b / HUGE_PAGE * HUGE_PAGE] {
-                    if whole.contains(&page) && !touched.contains(&page) {
-                        touched.push(page);
-                    }
+            for page in whole.step_by(HUGE_PAGE) {
+                // A block header lies just before a buffer, or just after it.
+                let near = page.saturating_sub(64)..page + HUGE_PAGE + 64;
+                let holds_end = |&(a, b): &(usize, usize)| near.contains(&a) || near.contains(&b);
+                if self.ranges.iter().any(holds_end) {
+                    touched.push(page);
+                } else {
+                    untouched.push(page);
                 }
             }
         }
-        touched
-            .into_par_iter()
-            .for_each(|page| madvise(page, page + HUGE_PAGE, MADV_COLLAPSE));
+        rayon::join(
+            || {
+                for &page in &touched {
+                    madvise(page, page + HUGE_PAGE, MADV_COLLAPSE);
+                }
+            },
+            || {
+                untouched
+                    .par_iter()
+                    .for_each(|&page| madvise(page, page + HUGE_PAGE, MADV_POPULATE_WRITE));
+            },
+        );
     }
 }
 
@@ -964,10 +985,15 @@ const MADV_HUGEPAGE: i32 = libc::MADV_HUGEPAGE;
 const MADV_COLLAPSE: i32 = libc::MADV_COLLAPSE;
 #[cfg(all(target_os = "linux", not(target_env = "gnu")))]
 const MADV_COLLAPSE: i32 = 25;
+/// Linux's value (include/uapi/asm-generic/mman-common.h); not in the `libc` crate yet.
+#[cfg(target_os = "linux")]
+const MADV_POPULATE_WRITE: i32 = 23;
 #[cfg(not(target_os = "linux"))]
 const MADV_HUGEPAGE: i32 = 0;
 #[cfg(not(target_os = "linux"))]
 const MADV_COLLAPSE: i32 = 0;
+#[cfg(not(target_os = "linux"))]
+const MADV_POPULATE_WRITE: i32 = 0;
 
 /// `madvise(start, end - start, advice)` on whole pages of the output's fresh buffers
 /// (and the allocator's bookkeeping between them); errors ignored, it is a hint.
