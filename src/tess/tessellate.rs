@@ -916,8 +916,8 @@ impl FreshBuffers {
     /// Asks Linux to back the whole 2 MB pages inside the fresh buffers with transparent
     /// huge pages (where it is configured to do so on request, `madvise`), and makes
     /// them present at once: fresh memory is otherwise faulted in 4 KB at a time, ≈2 µs
-    /// a page on a virtual machine, a third of the CPU time of a one-shot tessellation
-    /// at rate 4 (BENCHMARKS.md), against ≈0.3 ms per 2 MB page.
+    /// a page on a virtual machine, ≈ a sixth of a one-shot tessellation's time at rate 4
+    /// on one thread (BENCHMARKS.md), against ≈0.3 ms per 2 MB page.
     ///
     /// Buffers that abut, with no more than an allocator's padding and bookkeeping
     /// between them (glibc places consecutive large allocations so), are advised as one
