@@ -373,7 +373,11 @@ fn measure_patch(
         let points: [Vec3; CURVE_SAMPLES] =
             std::array::from_fn(|i| samples[chunk[i] as usize].position);
         o.1 = to_rate(curve_segments(&points, opts), max_rate);
-        out.bends.push(curve_bend(&points));
+        // A curve at `max_rate` is never raised (`keep_rings_unfolded`): no bend needed.
+        out.bends.push(match o.1 < max_rate {
+            true => curve_bend(&points),
+            false => 0.0,
+        });
     }
     // Lower bounds of the edge rates (curves owned elsewhere are at least 1): a patch
     // dices each direction at the larger of its inner rate and the rates of the edges
@@ -951,6 +955,10 @@ fn keep_rings_unfolded(
     max_rate: u32,
     rates: &mut [u32],
 ) {
+    // No rate exceeds `max_rate`: with every curve there (uniform rates), none can rise.
+    if rates.iter().all(|&r| r >= max_rate) {
+        return;
+    }
     loop {
         let mut changed = false;
         let patches = skeleton.patches.iter().zip(inner_rates).zip(corner_sines);
