@@ -128,6 +128,57 @@ fn camera() -> Camera {
     Camera::look_at(Vec3::new(3.0, 4.0, 5.0), Vec3::ZERO, Vec3::Z, 40.0, 48, 36)
 }
 
+/// How well the two faces of every interior edge agree, at `samples + 1` points along it
+/// (edge parameter k / samples from each side): positions (relative to the level-1
+/// limit mesh's diagonal, and how many bit for bit) and, where `compare_normals(edge,
+/// [origin of each side's half-edge], k)` says so, normals.
+struct EdgeAgreement {
+    points: usize,
+    bit_identical: usize,
+    worst: f64,
+    worst_angle: f64,
+}
+
+fn edge_agreement(
+    s: &SubdivSurface,
+    samples: u32,
+    compare_normals: impl Fn(u32, [u32; 2], u32) -> bool,
+) -> EdgeAgreement {
+    let t = &s.base_level().topo;
+    let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+    let mut out = EdgeAgreement {
+        points: 0,
+        bit_identical: 0,
+        worst: 0.0,
+        worst_angle: 0.0,
+    };
+    for e in 0..t.edge_count() as u32 {
+        let [h, h2] = t.edge_half_edges(e);
+        if h2 == limn::mesh::INVALID {
+            continue;
+        }
+        let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+        let (i, j) = (t.corner(h), t.corner(h2));
+        let origins = [t.half_edge(h).origin, t.half_edge(h2).origin];
+        for k in 0..=samples {
+            let tf = k as f32 / samples as f32;
+            let (sf, uf) = edge_param(s.domain(f), i, tf);
+            let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+            let a = s.evaluate(f, sf, uf);
+            let b = s.evaluate(g, sg, ug);
+            let d = a.position.as_dvec3().distance(b.position.as_dvec3()) / diag;
+            out.worst = out.worst.max(d);
+            out.bit_identical += usize::from(a.position == b.position);
+            if compare_normals(e, origins, k) {
+                let turn = angle(a.normal.as_dvec3(), b.normal.as_dvec3());
+                out.worst_angle = out.worst_angle.max(turn);
+            }
+            out.points += 1;
+        }
+    }
+    out
+}
+
 fn assert_watertight(name: &str, s: &SubdivSurface) {
     for dicing_rate in [2.0, 6.0] {
         let mut opts = TessOptions::screen_space(camera());
@@ -952,30 +1003,15 @@ fn doo_sabin_crease_sectors_edge_quarters_are_known_limit_points() {
 fn doo_sabin_crease_sectors_are_consistent() {
     for (name, s) in sector_cages() {
         let base = s.base_level();
-        let t = &base.topo;
         let diag = diagonal(&s.uniform_limit_mesh(1).positions);
-        let (mut worst, mut worst_angle, mut edge_points) = (0.0f64, 0.0f64, 0);
-        for e in 0..t.edge_count() as u32 {
-            let [h, h2] = t.edge_half_edges(e);
-            if h2 == limn::mesh::INVALID {
-                continue;
-            }
-            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
-            let (i, j) = (t.corner(h), t.corner(h2));
-            for k in 0..=16 {
-                let tf = k as f32 / 16.0;
-                let (sf, uf) = edge_param(s.domain(f), i, tf);
-                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
-                let a = s.evaluate(f, sf, uf);
-                let b = s.evaluate(g, sg, ug);
-                worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
-                // One tangent plane across smooth edges (a crease has two).
-                if base.edge_sharpness[e as usize] == 0.0 {
-                    worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
-                }
-                edge_points += 1;
-            }
-        }
+        // One tangent plane across smooth edges (a crease has two).
+        let smooth = |e: u32, _: [u32; 2], _: u32| base.edge_sharpness[e as usize] == 0.0;
+        let EdgeAgreement {
+            points: edge_points,
+            worst,
+            worst_angle,
+            ..
+        } = edge_agreement(&s, 16, smooth);
         eprintln!(
             "{name}: {edge_points} interior edge points, faces {worst:e} of the diagonal and \
              {worst_angle:e} rad apart"
@@ -1066,29 +1102,17 @@ fn doo_sabin_cone_points_known_limit_points_lie_on_the_surface() {
 #[test]
 fn doo_sabin_cone_points_are_consistent() {
     for (name, s, cones) in cone_cages() {
-        let base = s.base_level();
-        let t = &base.topo;
         let diag = diagonal(&s.uniform_limit_mesh(1).positions);
-        let (mut worst, mut worst_angle, mut edge_points) = (0.0f64, 0.0f64, 0);
-        for e in 0..t.edge_count() as u32 {
-            let [h, h2] = t.edge_half_edges(e);
-            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
-            let (i, j) = (t.corner(h), t.corner(h2));
-            let [a0, b0] = [t.half_edge(h).origin, t.half_edge(h2).origin];
-            for k in 0..=32 {
-                let tf = k as f32 / 32.0;
-                let (sf, uf) = edge_param(s.domain(f), i, tf);
-                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
-                let a = s.evaluate(f, sf, uf);
-                let b = s.evaluate(g, sg, ug);
-                worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
-                let at_cone = (k == 0 && cones.contains(&a0)) || (k == 32 && cones.contains(&b0));
-                if !at_cone {
-                    worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
-                }
-                edge_points += 1;
-            }
-        }
+        // The apex has no tangent plane: normals are compared everywhere else.
+        let off_cone = |_: u32, [a0, b0]: [u32; 2], k: u32| {
+            !((k == 0 && cones.contains(&a0)) || (k == 32 && cones.contains(&b0)))
+        };
+        let EdgeAgreement {
+            points: edge_points,
+            worst,
+            worst_angle,
+            ..
+        } = edge_agreement(&s, 32, off_cone);
         eprintln!(
             "{name}: {edge_points} edge points, faces {worst:e} of the diagonal and \
              {worst_angle:e} rad apart"
@@ -1157,10 +1181,7 @@ fn doo_sabin_interior_crease_loop_is_the_closed_quadratic_bspline() {
             for k in 0..=16 {
                 let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 16.0);
                 let p = s.evaluate(face, sub, uv).position.as_dvec3();
-                let d = curve
-                    .windows(2)
-                    .map(|w| segment_distance(p, w[0], w[1]))
-                    .fold(f64::INFINITY, f64::min);
+                let d = polyline_distance(p, &curve);
                 worst = worst.max(d / diag);
                 samples += 1;
             }
@@ -1279,8 +1300,7 @@ fn doo_sabin_boundary_is_the_clamped_quadratic_bspline_of_the_boundary_polygon()
                     let p = s.evaluate(face, sub, uv).position.as_dvec3();
                     let d = curves
                         .iter()
-                        .flat_map(|c| c.windows(2))
-                        .map(|w| segment_distance(p, w[0], w[1]))
+                        .map(|c| polyline_distance(p, c))
                         .fold(f64::INFINITY, f64::min);
                     worst = worst.max(d / diag);
                     samples += 1;
@@ -1306,6 +1326,14 @@ fn closed_chaikin(closed: &[DVec3]) -> Vec<DVec3> {
     }
     out.push(out[0]);
     out
+}
+
+/// Distance from `p` to the polyline through `curve`.
+fn polyline_distance(p: DVec3, curve: &[DVec3]) -> f64 {
+    curve
+        .windows(2)
+        .map(|w| segment_distance(p, w[0], w[1]))
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
@@ -1729,10 +1757,7 @@ fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
             for k in 0..=32 {
                 let (sub, uv) = edge_param(s.domain(face), e, k as f32 / 32.0);
                 let p = s.evaluate(face, sub, uv).position.as_dvec3();
-                let d = curve
-                    .windows(2)
-                    .map(|w| segment_distance(p, w[0], w[1]))
-                    .fold(f64::INFINITY, f64::min);
+                let d = polyline_distance(p, &curve);
                 worst_side = worst_side.max(d / diag);
                 let knot = knots
                     .iter()
@@ -1817,28 +1842,13 @@ fn doo_sabin_one_face_sector_is_the_flat_region_inside_its_crease_curve() {
 fn doo_sabin_one_face_sectors_are_consistent() {
     for (name, s, _) in one_face_sector_cages() {
         let base = s.base_level();
-        let t = &base.topo;
-        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
-        let (mut worst, mut worst_angle, mut edge_points, mut bit_identical) =
-            (0.0f64, 0.0f64, 0, 0);
-        for e in 0..t.edge_count() as u32 {
-            let [h, h2] = t.edge_half_edges(e);
-            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
-            let (i, j) = (t.corner(h), t.corner(h2));
-            for k in 0..=16 {
-                let tf = k as f32 / 16.0;
-                let (sf, uf) = edge_param(s.domain(f), i, tf);
-                let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
-                let a = s.evaluate(f, sf, uf);
-                let b = s.evaluate(g, sg, ug);
-                worst = worst.max(a.position.as_dvec3().distance(b.position.as_dvec3()) / diag);
-                bit_identical += usize::from(a.position == b.position);
-                if base.edge_sharpness[e as usize] == 0.0 {
-                    worst_angle = worst_angle.max(angle(a.normal.as_dvec3(), b.normal.as_dvec3()));
-                }
-                edge_points += 1;
-            }
-        }
+        let smooth = |e: u32, _: [u32; 2], _: u32| base.edge_sharpness[e as usize] == 0.0;
+        let EdgeAgreement {
+            points: edge_points,
+            bit_identical,
+            worst,
+            worst_angle,
+        } = edge_agreement(&s, 16, smooth);
         eprintln!(
             "{name}: {edge_points} edge points ({bit_identical} bit-identical), faces {worst:e} \
              of the diagonal and {worst_angle:e} rad apart"
