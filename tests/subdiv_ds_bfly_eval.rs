@@ -179,6 +179,49 @@ fn edge_agreement(
     out
 }
 
+/// The patches of a face: its sub-faces where it is split, else the face itself.
+fn sub_faces(s: &SubdivSurface, face: usize) -> Vec<Option<u32>> {
+    match s.domain(face) {
+        Domain::SplitNgon(n) => (0..n).map(Some).collect(),
+        _ => vec![None],
+    }
+}
+
+/// The feature evaluation of `face` against the smooth one on a 9² grid per patch (u
+/// shifted by `jitter` on odd rows, off the node boundaries): the largest position
+/// difference (of `diag`), the largest normal angle, and the sample count.
+fn smooth_against_feature(
+    name: &str,
+    s: &SubdivSurface,
+    face: usize,
+    jitter: f32,
+    diag: f64,
+) -> (f64, f64, usize) {
+    let (mut worst, mut worst_angle, mut compared) = (0.0f64, 0.0f64, 0);
+    for sub in sub_faces(s, face) {
+        for a in 0..=8 {
+            for b in 0..=8 {
+                let uv = [
+                    (a as f32 / 8.0 + jitter * (b % 2) as f32).min(1.0),
+                    b as f32 / 8.0,
+                ];
+                let smooth = s.evaluate(face, sub, uv);
+                let feature = doo_sabin_eval::evaluate_next_to_features(s, face, sub, uv)
+                    .unwrap_or_else(|| panic!("{name}: face {face} has no feature cover"));
+                let d = smooth
+                    .position
+                    .as_dvec3()
+                    .distance(feature.position.as_dvec3());
+                worst = worst.max(d / diag);
+                worst_angle =
+                    worst_angle.max(angle(smooth.normal.as_dvec3(), feature.normal.as_dvec3()));
+                compared += 1;
+            }
+        }
+    }
+    (worst, worst_angle, compared)
+}
+
 fn assert_watertight(name: &str, s: &SubdivSurface) {
     for dicing_rate in [2.0, 6.0] {
         let mut opts = TessOptions::screen_space(camera());
@@ -275,10 +318,7 @@ fn grid_points(s: &SubdivSurface, quad_step: f32) -> Vec<(Vec3, Vec3)> {
             2.0 * quad_step
         };
         let steps = (1.0 / step).round() as usize;
-        let patches: Vec<Option<u32>> = match s.domain(face) {
-            Domain::SplitNgon(n) => (0..n).map(Some).collect(),
-            _ => vec![None],
-        };
+        let patches = sub_faces(s, face);
         for sub in patches {
             for a in 0..=steps {
                 for b in 0..=steps {
@@ -351,10 +391,7 @@ struct SingleFace<'a> {
 
 fn grid_points_of(f: &SingleFace, step: f32) -> Vec<Vec3> {
     let steps = (1.0 / step).round() as usize;
-    let patches: Vec<Option<u32>> = match f.s.domain(f.face) {
-        Domain::SplitNgon(n) => (0..n).map(Some).collect(),
-        _ => vec![None],
-    };
+    let patches = sub_faces(f.s, f.face);
     let mut out = Vec::new();
     for sub in patches {
         for a in 0..=steps {
@@ -570,10 +607,7 @@ fn doo_sabin_next_to_features_known_limit_points_are_evaluated_points() {
 /// The distance from `p` to the evaluated surface of `face`: from the nearest point of a
 /// 16² grid of each patch, Gauss-Newton steps on the parameter (clamped to the patch).
 fn distance_to_face(s: &SubdivSurface, face: usize, p: DVec3) -> f64 {
-    let patches: Vec<Option<u32>> = match s.domain(face) {
-        Domain::SplitNgon(n) => (0..n).map(Some).collect(),
-        _ => vec![None],
-    };
+    let patches = sub_faces(s, face);
     let mut best = f64::INFINITY;
     for sub in patches {
         let mut start = ([0.0f32; 2], f64::INFINITY);
@@ -879,10 +913,7 @@ impl<'a> Projector<'a> {
     fn new(s: &'a SubdivSurface) -> Self {
         let mut samples = Vec::new();
         for face in (0..s.face_count()).filter(|&f| !s.is_hole(f)) {
-            let patches: Vec<Option<u32>> = match s.domain(face) {
-                Domain::SplitNgon(n) => (0..n).map(Some).collect(),
-                _ => vec![None],
-            };
+            let patches = sub_faces(s, face);
             for sub in patches {
                 for a in 0..=16 {
                     for b in 0..=16 {
@@ -1022,33 +1053,10 @@ fn doo_sabin_crease_sectors_are_consistent() {
 
         let (mut worst_smooth, mut worst_smooth_angle, mut compared) = (0.0f64, 0.0f64, 0);
         for face in 0..s.face_count() {
-            let patches: Vec<Option<u32>> = match s.domain(face) {
-                Domain::SplitNgon(n) => (0..n).map(Some).collect(),
-                _ => vec![None],
-            };
-            for sub in patches {
-                for a in 0..=8 {
-                    for b in 0..=8 {
-                        let uv = [
-                            (a as f32 / 8.0 + 0.013 * (b % 2) as f32).min(1.0),
-                            b as f32 / 8.0,
-                        ];
-                        let smooth = s.evaluate(face, sub, uv);
-                        let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, sub, uv)
-                            .unwrap_or_else(|| panic!("{name}: face {face} has no feature cover"));
-                        worst_smooth = worst_smooth.max(
-                            smooth
-                                .position
-                                .as_dvec3()
-                                .distance(feature.position.as_dvec3())
-                                / diag,
-                        );
-                        worst_smooth_angle = worst_smooth_angle
-                            .max(angle(smooth.normal.as_dvec3(), feature.normal.as_dvec3()));
-                        compared += 1;
-                    }
-                }
-            }
+            let (worst, worst_angle, n) = smooth_against_feature(name, &s, face, 0.013, diag);
+            worst_smooth = worst_smooth.max(worst);
+            worst_smooth_angle = worst_smooth_angle.max(worst_angle);
+            compared += n;
         }
         eprintln!(
             "{name}: {compared} samples against the smooth evaluation, {worst_smooth:e} of the \
@@ -1123,32 +1131,13 @@ fn doo_sabin_cone_points_are_consistent() {
 
         let (mut worst_smooth, mut compared) = (0.0f64, 0);
         for face in 0..s.face_count() {
-            let patches: Vec<Option<u32>> = match s.domain(face) {
-                Domain::SplitNgon(n) => (0..n).map(Some).collect(),
-                _ => vec![None],
-            };
             assert!(
                 doo_sabin_eval::cover_tiles_face(&s, face, 101),
                 "{name}: face {face} not tiled"
             );
-            for sub in patches {
-                for a in 0..=8 {
-                    for b in 0..=8 {
-                        let uv = [a as f32 / 8.0, b as f32 / 8.0];
-                        let smooth = s.evaluate(face, sub, uv);
-                        let feature = doo_sabin_eval::evaluate_next_to_features(&s, face, sub, uv)
-                            .unwrap_or_else(|| panic!("{name}: face {face} has no feature cover"));
-                        worst_smooth = worst_smooth.max(
-                            smooth
-                                .position
-                                .as_dvec3()
-                                .distance(feature.position.as_dvec3())
-                                / diag,
-                        );
-                        compared += 1;
-                    }
-                }
-            }
+            let (worst, _, n) = smooth_against_feature(name, &s, face, 0.0, diag);
+            worst_smooth = worst_smooth.max(worst);
+            compared += n;
         }
         eprintln!("{name}: {compared} samples against the smooth evaluation, {worst_smooth:e}");
         assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
@@ -1688,10 +1677,7 @@ fn face_grids(
     face: usize,
     steps: usize,
 ) -> Vec<Vec<Vec<limn::tess::LimitSample>>> {
-    let patches: Vec<Option<u32>> = match s.domain(face) {
-        Domain::SplitNgon(n) => (0..n).map(Some).collect(),
-        _ => vec![None],
-    };
+    let patches = sub_faces(s, face);
     patches
         .into_iter()
         .map(|sub| {
