@@ -1378,12 +1378,13 @@ impl FlatFace {
             DVec2::ZERO
         };
         // The sector (c, vertex i, vertex i + 1) holding x: x − c = a·e_i + b·e_{i+1}.
-        let (i, m, ab) = (0..n)
+        let (i, m, inverse, ab) = (0..n)
             .map(|i| {
                 let m = DMat2::from_cols(chart_vertex(n, i) - c, chart_vertex(n, (i + 1) % n) - c);
-                (i, m, m.inverse() * (x - c))
+                let inverse = m.inverse();
+                (i, m, inverse, inverse * (x - c))
             })
-            .max_by(|a, b| a.2.min_element().total_cmp(&b.2.min_element()))
+            .max_by(|a, b| a.3.min_element().total_cmp(&b.3.min_element()))
             .expect("a polygon has sectors");
         let ab = ab.max(DVec2::ZERO);
         let rho = ab.x + ab.y;
@@ -1399,7 +1400,7 @@ impl FlatFace {
         // ∂/∂a, ∂/∂b of C + ρ·(B(t) − C), ρ = a + b, t = b/ρ; then by x through M⁻¹.
         let pa = (b - self.centre) - db * (ab.y / rho);
         let pb = (b - self.centre) + db * (ab.x / rho);
-        let (px, py) = to_start(pa, pb, m.inverse());
+        let (px, py) = to_start(pa, pb, inverse);
         (p, px, py)
     }
 }
