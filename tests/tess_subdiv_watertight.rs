@@ -554,36 +554,40 @@ fn folded_triangles(mesh: &TriMesh) -> (usize, Option<usize>) {
 }
 
 /// A dicing sweep wider than `run`'s (rates 1.5 to 16, max level 8, `run`'s off-screen
-/// factor 8, every view), checked for cracks, T-junctions and folded triangles, on the
-/// cages where it found folds: an edge off screen (diced 8× coarser) beside a face close
-/// to the camera (diced finely inside) got chords far from its bulging limit curve, so
-/// the inner grid's row next to it, on the limit surface, lay beyond the chords and the
-/// ring between them folded over itself (on cube_crease_sharp at rate 4.5 a vertex of
-/// the fold also sat exactly on a chord: a T-junction). Catmull-Clark and Doo-Sabin on
-/// the creased cubes, Loop on the triangle cages that folded.
+/// factor 8, every view) over every cage and every scheme with exact evaluation there,
+/// checked for cracks, T-junctions and folded triangles. It found two kinds of fold:
+/// - an edge off screen (diced 8× coarser) beside a face close to the camera (diced
+///   finely inside) got chords far from its bulging limit curve, so the inner grid's row
+///   next to it, on the limit surface, lay beyond the chords and the ring between them
+///   folded over itself (Catmull-Clark and Doo-Sabin on the creased cubes, Loop on
+///   fan_disk, fan_disk_crease and torus_tris; on cube_crease_sharp at rate 4.5 a vertex
+///   of the fold also sat exactly on a chord: a T-junction), fixed by fold-free edge
+///   rates (`rates::fold_free_rate`);
+/// - flips convex in (u, v) but not on the surface, where a quad sub-face's map is far
+///   from affine (Catmull-Clark and bilinear on grid_tris and grid_tris_edge_only close
+///   up, bilinear on torus_tris), and Doo-Sabin's rate-1 sub-faces of grid_tris split
+///   along the diagonal beside which the face centre's limit point nearly lies (seven
+///   per tessellation off screen), fixed in `pattern` (`crosses_on_surface`,
+///   `split_facing_surface`).
 #[test]
-fn off_screen_crease_edges_next_to_a_close_face_do_not_fold() {
+fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     let mut checked = 0;
     let mut failures = Vec::new();
-    let cc_ds = [Scheme::CatmullClark, Scheme::DooSabin];
-    let cases: [(&str, &[Scheme]); 8] = [
-        ("cube_crease_sharp", &cc_ds),
-        ("cube_crease_semi", &cc_ds),
-        ("cube_crease_high", &cc_ds),
-        ("cube_crease_chaikin", &cc_ds),
-        ("cube_dart", &cc_ds),
-        ("fan_disk", &[Scheme::Loop]),
-        ("fan_disk_crease", &[Scheme::Loop]),
-        ("torus_tris", &[Scheme::Loop]),
+    let schemes = [
+        Scheme::CatmullClark,
+        Scheme::Loop,
+        Scheme::Bilinear,
+        Scheme::DooSabin,
+        Scheme::Butterfly,
     ];
-    for (cage_name, schemes) in cases {
-        let path = format!(
-            "{}/scenes/cages/{cage_name}.obj",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        for &scheme in schemes {
+    for path in cage_paths() {
+        let cage_name = path.file_stem().unwrap().to_string_lossy().to_string();
+        for scheme in schemes {
             let (cage, tags) = Cage::from_obj(&path).unwrap();
-            let surface = SubdivSurface::new(cage, &tags, Options::new(scheme)).unwrap();
+            // Triangle schemes refuse other cages (`run` checks the error).
+            let Ok(surface) = SubdivSurface::new(cage, &tags, Options::new(scheme)) else {
+                continue;
+            };
             if !surface.has_exact_evaluation() {
                 continue;
             }
@@ -616,5 +620,5 @@ fn off_screen_crease_edges_next_to_a_close_face_do_not_fold() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(checked >= 60, "{checked} tessellations");
+    assert!(checked >= 1700, "{checked} tessellations");
 }

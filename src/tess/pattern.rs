@@ -487,7 +487,10 @@ pub fn flip_ring_edges(
             let closed = ring == Ring::Closed;
             scratch.chain_adjacency(&pattern.ring_next, closed);
             scratch.chain_candidates(triangles, &pattern.ring_next, closed, &position);
-            flip_with_adjacency(triangles, position, uv, scratch);
+            flip_with_adjacency(triangles, &position, &uv, scratch);
+            if triangles.len() == 2 {
+                split_facing_surface(triangles, position, uv);
+            }
         }
     }
 }
@@ -620,6 +623,117 @@ fn flip_with_adjacency(
     }
 }
 
+/// The quad a, d, b, c of a flip (edge a → b between triangles a b c and b a d, see
+/// [`try_flip`]) is strictly convex in 3D too, seen along the normal of its two
+/// triangles as they are, with the same relative margin as in (u, v): so the new
+/// triangles a d c and d b c face the way the old ones did. A quad convex in (u, v) need
+/// not be on the surface: a patch's map is not affine, and on the quad sub-face of a
+/// split triangle (a kite with a 60° corner) a ring point, its corner's far edge
+/// midpoint and a point on its near edge can be nearly collinear in 3D, so the flipped
+/// triangle's winding was noise and turned it over (`grid_tris`, `torus_tris` close up;
+/// `wide_sweep_of_every_cage_and_scheme_has_no_folds`).
+#[inline(always)]
+fn crosses_on_surface(pa: glam::Vec3, pb: glam::Vec3, pc: glam::Vec3, pd: glam::Vec3) -> bool {
+    let quad = SurfaceQuad::new(pa, pb, pc, pd);
+    quad.ab_splits() && quad.cd_splits()
+}
+
+/// The 3D quad a, d, b, c of a flip (a → b the shared edge, c and d the far corners)
+/// seen along the normal of its two triangles as they are, N = (b − a) × (c − d) (their
+/// normals' sum): the orientations of each diagonal's far corners about it, in 2D
+/// terms (u × v · N), with a margin of 1e-2 |a b| |c d| |N| (the relative margin of
+/// [`convex_in_uv`]). By Lagrange's identity (x × y) · (z × w) = (x·z)(y·w) − (x·w)(y·z)
+/// all four come from five dot products: this runs on every flip the length test
+/// proposes.
+struct SurfaceQuad {
+    /// Orientation of c about a → b (> 0: c to its left), of d about a → b, of a about
+    /// c → d and of b about c → d.
+    abc: f32,
+    abd: f32,
+    cda: f32,
+    cdb: f32,
+    margin: f32,
+}
+
+impl SurfaceQuad {
+    #[inline(always)]
+    fn new(pa: glam::Vec3, pb: glam::Vec3, pc: glam::Vec3, pd: glam::Vec3) -> Self {
+        let (e, f, u) = (pb - pa, pc - pd, pc - pa);
+        let (ee, ff, ef, ue, uf) = (e.dot(e), f.dot(f), e.dot(f), u.dot(e), u.dot(f));
+        SurfaceQuad {
+            abc: ee * uf - ef * ue,
+            abd: ee * (uf - ff) - ef * (ue - ef),
+            cda: ef * uf - ff * ue,
+            cdb: ff * (ee - ue) - ef * (ef - uf),
+            margin: 1e-2 * (ee * ff * (ee * ff - ef * ef)).max(0.0).sqrt(),
+        }
+    }
+
+    /// Split along a → b, the triangles a b c and b a d face the way of N.
+    fn ab_splits(&self) -> bool {
+        self.abc > self.margin && self.abd < -self.margin
+    }
+
+    /// Split along c → d, the triangles a d c and d b c face the way of N.
+    fn cd_splits(&self) -> bool {
+        self.cdb > self.margin && self.cda < -self.margin
+    }
+}
+
+/// A patch diced as one quad (two ring triangles: every rate 1) is split along the
+/// diagonal that keeps both triangles facing the surface where only one does, whatever
+/// their lengths ([`try_flip`] takes the shorter only where both do). On Doo-Sabin's
+/// quad sub-faces of triangles the shorter diagonal runs between the two edge
+/// midpoints, and the face centre's limit point can lie within 1e-4 of it: the
+/// triangle with the centre was a sliver whose winding was noise (`grid_tris` at the
+/// off-screen rate; `wide_sweep_of_every_cage_and_scheme_has_no_folds`).
+fn split_facing_surface(
+    triangles: &mut [[VRef; 3]],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+) {
+    let [tri, o] = *triangles else {
+        return;
+    };
+    // The shared edge a → b of `tri` (b → a in `o`); d is `o`'s third corner.
+    let Some((k, j)) = (0..3).find_map(|k| {
+        let (a, b) = (tri[k], tri[NEXT[k]]);
+        (0..3)
+            .find(|&j| o[j] == b && o[NEXT[j]] == a)
+            .map(|j| (k, j))
+    }) else {
+        return;
+    };
+    let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
+    let d = o[NEXT[NEXT[j]]];
+    if d == a || d == b || c == d || !convex_in_uv(uv(a), uv(b), uv(c), uv(d)) {
+        return;
+    }
+    let quad = SurfaceQuad::new(position(a), position(b), position(c), position(d));
+    if !quad.ab_splits() && quad.cd_splits() {
+        triangles[0] = [a, d, c];
+        triangles[1] = [d, b, c];
+    }
+}
+
+/// The quad a, d, b, c (edge a → b between triangles a b c and b a d) is strictly
+/// convex in (u, v), with a margin: no new triangle of its flip may be a near-sliver.
+#[inline(always)]
+fn convex_in_uv(ua: [f32; 2], ub: [f32; 2], uc: [f32; 2], ud: [f32; 2]) -> bool {
+    let orient = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
+        (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+    };
+    let len = |p: [f32; 2], q: [f32; 2]| {
+        let (x, y) = (q[0] - p[0], q[1] - p[1]);
+        (x * x + y * y).sqrt()
+    };
+    let margin = 1e-2 * len(ua, ub) * len(uc, ud);
+    orient(uc, ud, ua) < -margin
+        && orient(uc, ud, ub) > margin
+        && orient(ua, ub, uc) > margin
+        && orient(ua, ub, ud) < -margin
+}
+
 /// No edge (see `FlipScratch::diagonal`).
 const NO_EDGE: u8 = 3;
 /// The edges of the new diagonal in the two triangles of a flip ([`try_flip`]).
@@ -656,21 +770,9 @@ fn try_flip(
     if !shorter && !shortens(a, b, c, d, &position) {
         return None;
     }
-    let orient = |p: [f32; 2], q: [f32; 2], r: [f32; 2]| {
-        (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
-    };
-    let (ua, ub, uc, ud) = (uv(a), uv(b), uv(c), uv(d));
-    // Strictly convex with margin: no new triangle may be a near-sliver.
-    let len = |p: [f32; 2], q: [f32; 2]| {
-        let (x, y) = (q[0] - p[0], q[1] - p[1]);
-        (x * x + y * y).sqrt()
-    };
-    let margin = 1e-2 * len(ua, ub) * len(uc, ud);
-    let crosses = orient(uc, ud, ua) < -margin
-        && orient(uc, ud, ub) > margin
-        && orient(ua, ub, uc) > margin
-        && orient(ua, ub, ud) < -margin;
-    if !crosses {
+    if !convex_in_uv(uv(a), uv(b), uv(c), uv(d))
+        || !crosses_on_surface(position(a), position(b), position(c), position(d))
+    {
         return None;
     }
     // Neighbours across the quad's four sides, before the flip.
