@@ -381,19 +381,43 @@ fn feature_corner(g: &FeatureFace, t: usize) -> Option<(DVec3, CornerKind)> {
         return Some((g.p[t], CornerKind::Pinned));
     }
     let (lead, trail) = (g.sharp[t], g.sharp[(t + n - 1) % n]);
-    let along = |w: usize| {
-        if g.pinned[w] {
-            (g.p[t] + g.p[w]) * 0.5
-        } else {
-            g.p[t] * 0.75 + g.p[w] * 0.25
-        }
-    };
     match (lead, trail) {
         (false, false) => Some((corner_point(&g.p, t), CornerKind::Smooth)),
-        (true, false) => Some((along((t + 1) % n), CornerKind::Crease)),
-        (false, true) => Some((along((t + n - 1) % n), CornerKind::Crease)),
+        (true, false) => Some((crease_point(g, t, (t + 1) % n), CornerKind::Crease)),
+        (false, true) => Some((crease_point(g, t, (t + n - 1) % n), CornerKind::Crease)),
         (true, true) => None,
     }
+}
+
+/// The crease point of corner `t` of `g` along its sharp edge to corner `w`: Chaikin's
+/// ¾–¼, the midpoint when `w` is a corner vertex.
+fn crease_point(g: &FeatureFace, t: usize, w: usize) -> DVec3 {
+    if g.pinned[w] {
+        (g.p[t] + g.p[w]) * 0.5
+    } else {
+        g.p[t] * 0.75 + g.p[w] * 0.25
+    }
+}
+
+/// The corners of the F-face of `g` and the sharpness of the edge after each: one child
+/// per corner ([`feature_corner`]), two at a corner whose edges are both sharp (a
+/// one-face sector: the crease points ¾–¼ along its trailing and its leading edge, the
+/// chord between them sharp), as `doo_sabin::refine` does.
+fn f_face_corners(g: &FeatureFace) -> (Vec<(DVec3, CornerKind)>, Vec<bool>) {
+    let n = g.p.len();
+    let mut corners = Vec::with_capacity(n + 2);
+    let mut sharp = Vec::with_capacity(n + 2);
+    for t in 0..n {
+        if let Some(c) = feature_corner(g, t) {
+            corners.push(c);
+        } else {
+            corners.push((crease_point(g, t, (t + n - 1) % n), CornerKind::Crease));
+            sharp.push(true);
+            corners.push((crease_point(g, t, (t + 1) % n), CornerKind::Crease));
+        }
+        sharp.push(g.sharp[t]);
+    }
+    (corners, sharp)
 }
 
 /// A child face from its corners (cyclic) and the sharpness of the edge after each;
@@ -429,7 +453,10 @@ fn is_chord(a: (DVec3, CornerKind), b: (DVec3, CornerKind)) -> bool {
 }
 
 /// [`child_star`] next to sharp features: the star of the child of the node vertex in
-/// face `k` (its corners there are smooth: a node vertex has no sharp edge).
+/// face `k` (its corners there are smooth: a node vertex has no sharp edge). Face `k` may
+/// have one-face-sector corners ([`f_face_corners`]): the F-face of a grid corner next to
+/// smooth faces, which the node of the opposite corner refines towards (no cover uses
+/// that yet; docs/tessellation.md, "Not done").
 fn feature_child(star: &FeatureStar, k: usize) -> Option<FeatureStar> {
     let x = &star[k];
     let before = &star[(k + 3) % 4];
@@ -450,11 +477,9 @@ fn feature_child(star: &FeatureStar, k: usize) -> Option<FeatureStar> {
         &[c, smooth(before), b_far, x_far],
         &[false, false, is_chord(b_far, x_far), false],
     );
-    let corners: Vec<(DVec3, CornerKind)> = (0..x.p.len())
-        .map(|t| feature_corner(x, t))
-        .collect::<Option<_>>()?;
-    let f_face = feature_face(&corners, &x.sharp);
-    let (x_last, a_far) = (corners[x.p.len() - 1], feature_corner(after, 1)?);
+    let (corners, sharp) = f_face_corners(x);
+    let f_face = feature_face(&corners, &sharp);
+    let (x_last, a_far) = (corners[corners.len() - 1], feature_corner(after, 1)?);
     let e_trail = feature_face(
         &[c, x_last, a_far, smooth(after)],
         &[false, is_chord(x_last, a_far), false, false],
@@ -798,6 +823,146 @@ fn cone_collapse_rate(sizes: impl Iterator<Item = usize>) -> f64 {
     sizes.chain([3]).map(rate).fold(0.0, f64::max)
 }
 
+/// The level-1 refinement seen from one cage face: its faces as [`FeatureFace`]s and the
+/// parameters of their anchors in the face's chart ([`FeatureNode`]).
+struct FaceLevelOne {
+    one: Rc<LevelOne>,
+    face: usize,
+    cage_face: Vec<u32>,
+    edges: Vec<u32>,
+}
+
+impl FaceLevelOne {
+    fn new(surface: &SubdivSurface, face: usize) -> FaceLevelOne {
+        let t0 = &surface.base_level().topo;
+        FaceLevelOne {
+            one: level_one(surface),
+            face,
+            cage_face: t0.face(face).to_vec(),
+            edges: t0.face_edges(face).collect(),
+        }
+    }
+
+    fn vertex_uv(&self, v: u32) -> Option<DVec2> {
+        let n = self.cage_face.len();
+        self.cage_face
+            .iter()
+            .position(|&x| x == v)
+            .map(|i| chart_vertex(n, i))
+    }
+
+    fn edge_uv(&self, e: u32) -> Option<DVec2> {
+        let n = self.cage_face.len();
+        self.edges
+            .iter()
+            .position(|&x| x == e)
+            .map(|i| (chart_vertex(n, i) + chart_vertex(n, (i + 1) % n)) * 0.5)
+    }
+
+    /// Level-1 face `g` from its vertex `y`, and the parameter of its anchor in this
+    /// face's chart (`None` where it has none).
+    fn face_at(&self, g: usize, y: u32) -> (FeatureFace, Option<DVec2>) {
+        let (one, l1, t1) = (&self.one, &self.one.level, &self.one.level.topo);
+        let verts = t1.face(g);
+        let n = verts.len();
+        let start = verts.iter().position(|&v| v == y).unwrap_or(0);
+        let order: Vec<u32> = (0..n).map(|k| verts[(start + k) % n]).collect();
+        let face_edges: Vec<u32> = t1.face_edges(g).collect();
+        let ff = FeatureFace {
+            p: order.iter().map(|&v| one.positions[v as usize]).collect(),
+            pinned: order
+                .iter()
+                .map(|&v| l1.rule[v as usize] == Rule::Corner)
+                .collect(),
+            sharp: (0..n)
+                .map(|k| l1.edge_sharpness[face_edges[(start + k) % n] as usize] > 0.0)
+                .collect(),
+        };
+        if verts[start] != y {
+            return (ff, None);
+        }
+        let centre = if self.cage_face.len() == 4 {
+            DVec2::splat(0.5)
+        } else {
+            DVec2::ZERO
+        };
+        let sharp_k: Vec<usize> = (0..n).filter(|&k| ff.sharp[k]).collect();
+        let pinned_k: Vec<usize> = (0..n).filter(|&k| ff.pinned[k]).collect();
+        let param = match (sharp_k.as_slice(), pinned_k.as_slice()) {
+            ([], []) => match one.origins[g] {
+                FaceOrigin::Face(_) => Some(centre),
+                FaceOrigin::Edge(e) => self.edge_uv(e),
+                FaceOrigin::Vertex { vertex, .. } => self.vertex_uv(vertex),
+            },
+            (&[k], []) => {
+                let (a, b) = (order[k], order[(k + 1) % n]);
+                match (one.kinds[a as usize], one.kinds[b as usize]) {
+                    (
+                        ChildVertex::Crease { edge: ea, end: va },
+                        ChildVertex::Crease { edge: eb, end: vb },
+                    ) => {
+                        if ea == eb {
+                            self.edge_uv(ea)
+                        } else if va == vb {
+                            self.vertex_uv(va)
+                        } else {
+                            None
+                        }
+                    }
+                    _ => None,
+                }
+            }
+            (_, &[k]) => match one.kinds[order[k] as usize] {
+                ChildVertex::Pinned { vertex } => self.vertex_uv(vertex),
+                _ => None,
+            },
+            _ => None,
+        };
+        (ff, param)
+    }
+
+    /// The level-1 F-face of the face holding child vertex `y`, and y's half-edge in it.
+    fn f_face_at(&self, y: u32) -> Option<(usize, u32)> {
+        let t1 = &self.one.level.topo;
+        let g = (0..t1.face_count()).find(|&g| {
+            self.one.origins[g] == FaceOrigin::Face(self.face as u32) && t1.face(g).contains(&y)
+        })?;
+        let h = t1
+            .face_half_edges(g)
+            .find(|&h| t1.half_edge(h).origin == y)?;
+        Some((g, h))
+    }
+
+    /// The node of level-1 vertex `y` (a smooth corner's child in this face): its star in
+    /// node order (V, E_lead, F, E_trail) and its faces' anchor parameters.
+    fn node(&self, y: u32) -> Option<(FeatureStar, [Option<DVec2>; 4])> {
+        let t1 = &self.one.level.topo;
+        // The ring of y from its F-face, across the edge entering y each time: F,
+        // E_trail, V, E_lead; the node layout starts at V.
+        let (f_face, mut h) = self.f_face_at(y)?;
+        let mut walked = Vec::new();
+        for _ in 0..4 {
+            walked.push(t1.half_edge(h).face as usize);
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+        }
+        if t1.half_edge(h).face as usize != f_face {
+            return None;
+        }
+        let ring = [walked[2], walked[3], walked[0], walked[1]];
+        let mut star = Vec::with_capacity(4);
+        let mut params = [None; 4];
+        for (k, g) in ring.into_iter().enumerate() {
+            let (ff, param) = self.face_at(g, y);
+            star.push(ff);
+            params[k] = param;
+        }
+        Some((star, params))
+    }
+}
+
 /// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
 /// the face (see docs/tessellation.md), or its [`FlatFace`]; `None` where they do not
 /// (semi-sharp features, darts, a one-face sector next to other features).
@@ -813,90 +978,15 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
             ..FeatureCover::default()
         });
     }
-    let one = level_one(surface);
-    let (l1, t1) = (&one.level, &one.level.topo);
+    let charts = FaceLevelOne::new(surface, face);
+    let (one, l1, t1) = (&charts.one, &charts.one.level, &charts.one.level.topo);
     let cage_face = t0.face(face);
     let n_face = cage_face.len();
-    let edges: Vec<u32> = t0.face_edges(face).collect();
-    let vertex_uv = |v: u32| {
-        cage_face
-            .iter()
-            .position(|&x| x == v)
-            .map(|i| chart_vertex(n_face, i))
-    };
-    let edge_uv = |e: u32| {
-        edges
-            .iter()
-            .position(|&x| x == e)
-            .map(|i| (chart_vertex(n_face, i) + chart_vertex(n_face, (i + 1) % n_face)) * 0.5)
-    };
-    let centre = if n_face == 4 {
-        DVec2::splat(0.5)
-    } else {
-        DVec2::ZERO
-    };
-    // Level-1 face `g` from its vertex `y`, and the parameter of its anchor in this face's
-    // chart.
     let face_at = |g: usize, y: u32| -> Option<(FeatureFace, DVec2)> {
-        let verts = t1.face(g);
-        let n = verts.len();
-        let start = verts.iter().position(|&v| v == y)?;
-        let order: Vec<u32> = (0..n).map(|k| verts[(start + k) % n]).collect();
-        let face_edges: Vec<u32> = t1.face_edges(g).collect();
-        let ff = FeatureFace {
-            p: order.iter().map(|&v| one.positions[v as usize]).collect(),
-            pinned: order
-                .iter()
-                .map(|&v| l1.rule[v as usize] == Rule::Corner)
-                .collect(),
-            sharp: (0..n)
-                .map(|k| l1.edge_sharpness[face_edges[(start + k) % n] as usize] > 0.0)
-                .collect(),
-        };
-        let sharp_k: Vec<usize> = (0..n).filter(|&k| ff.sharp[k]).collect();
-        let pinned_k: Vec<usize> = (0..n).filter(|&k| ff.pinned[k]).collect();
-        let param = match (sharp_k.as_slice(), pinned_k.as_slice()) {
-            ([], []) => match one.origins[g] {
-                FaceOrigin::Face(_) => Some(centre),
-                FaceOrigin::Edge(e) => edge_uv(e),
-                FaceOrigin::Vertex { vertex, .. } => vertex_uv(vertex),
-            },
-            (&[k], []) => {
-                let (a, b) = (order[k], order[(k + 1) % n]);
-                match (one.kinds[a as usize], one.kinds[b as usize]) {
-                    (
-                        ChildVertex::Crease { edge: ea, end: va },
-                        ChildVertex::Crease { edge: eb, end: vb },
-                    ) => {
-                        if ea == eb {
-                            edge_uv(ea)
-                        } else if va == vb {
-                            vertex_uv(va)
-                        } else {
-                            None
-                        }
-                    }
-                    _ => None,
-                }
-            }
-            (_, &[k]) => match one.kinds[order[k] as usize] {
-                ChildVertex::Pinned { vertex } => vertex_uv(vertex),
-                _ => None,
-            },
-            _ => None,
-        }?;
-        Some((ff, param))
+        let (ff, param) = charts.face_at(g, y);
+        Some((ff, param?))
     };
-    // The level-1 F-face of `face` holding child vertex `y`, and y's half-edge in it.
-    let f_face_at = |y: u32| -> Option<(usize, u32)> {
-        let g = (0..t1.face_count()).find(|&g| {
-            one.origins[g] == FaceOrigin::Face(face as u32) && t1.face(g).contains(&y)
-        })?;
-        let h = t1
-            .face_half_edges(g)
-            .find(|&h| t1.half_edge(h).origin == y)?;
-        Some((g, h))
-    };
+    let f_face_at = |y: u32| charts.f_face_at(y);
     let mut cover = FeatureCover {
         depth: MAX_DEPTH,
         ..FeatureCover::default()
@@ -940,7 +1030,7 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         let y = one.corner_child[h0 as usize];
         if y == u32::MAX {
             // A crease corner: its crease point's sector of three faces, if it has one.
-            if let Some(c) = crease_child(&one, base, h0) {
+            if let Some(c) = crease_child(one, base, h0) {
                 let (f_face, h) = f_face_at(c)?;
                 let Some(ring) = crease_sector_ring(t1, l1, f_face, h) else {
                     continue;
@@ -964,28 +1054,8 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
             }
             continue;
         }
-        // The ring of y from its F-face of `face`, across the edge entering y each time:
-        // F, E_trail, V, E_lead; the node layout starts at V.
-        let (f_face, mut h) = f_face_at(y)?;
-        let mut walked = Vec::new();
-        for _ in 0..4 {
-            walked.push(t1.half_edge(h).face as usize);
-            h = t1.half_edge(t1.prev(h)).twin;
-            if h == INVALID {
-                return None;
-            }
-        }
-        if t1.half_edge(h).face as usize != f_face {
-            return None;
-        }
-        let ring = [walked[2], walked[3], walked[0], walked[1]];
-        let mut star = Vec::with_capacity(4);
-        let mut params = Vec::with_capacity(4);
-        for g in ring {
-            let (ff, param) = face_at(g, y)?;
-            star.push(ff);
-            params.push(param);
-        }
+        let (star, params) = charts.node(y)?;
+        let params: Vec<DVec2> = params.into_iter().collect::<Option<_>>()?;
         if !feature_star_supported(&star) {
             return None;
         }
@@ -1798,6 +1868,358 @@ mod tests {
             eprintln!("{name}: {count} derivatives, worst {worst:e} of |∂| off");
             assert!(count > 100, "{name}");
             assert!(worst < 1e-6, "{name}: {worst:e}");
+        }
+    }
+}
+
+/// The node of the corner opposite a one-face sector next to smooth faces
+/// (`grid_wavy_edge_only`'s grid corners; docs/tessellation.md, "Not done"): its F-face
+/// has a sharp chain and one smooth corner, and the node is refined towards it.
+#[cfg(test)]
+mod chain_tests {
+    use super::*;
+    use crate::subdiv::level::Level;
+    use crate::subdiv::{Options, Scheme};
+
+    fn surface(name: &str) -> SubdivSurface {
+        let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+        let (cage, tags) = crate::mesh::Cage::from_obj(path).unwrap();
+        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+    }
+
+    /// The level-1 node of corner `corner` of `face` and its anchors' chart parameters.
+    fn node_of(s: &SubdivSurface, face: usize, corner: usize) -> (FeatureStar, [Option<DVec2>; 4]) {
+        let charts = FaceLevelOne::new(s, face);
+        let h0 = s.base_level().topo.face_half_edges(face).start + corner as u32;
+        let y = charts.one.corner_child[h0 as usize];
+        charts.node(y).unwrap()
+    }
+
+    /// Levels 1..=levels of `s` with positions, and per level the F-face descended from
+    /// cage face `face`.
+    fn f_face_chain(
+        s: &SubdivSurface,
+        face: usize,
+        levels: usize,
+    ) -> Vec<(Level, Vec<DVec3>, usize)> {
+        let mut level = s.base_level().clone();
+        let mut positions = s.base_positions().to_vec();
+        let mut f = face;
+        let mut out = Vec::new();
+        for _ in 0..levels {
+            let (child, stencils, origins) =
+                crate::subdiv::doo_sabin::refine_traced(&level, s.crease_method(), "chain")
+                    .unwrap();
+            positions = stencils.apply(&positions);
+            f = origins
+                .iter()
+                .position(|o| *o == FaceOrigin::Face(f as u32))
+                .unwrap();
+            level = child;
+            out.push((level.clone(), positions.clone(), f));
+        }
+        out
+    }
+
+    /// Whether `face` is a face of `level` (as a cyclic sequence of positions, either
+    /// start) to `tol`.
+    fn is_face_of(level: &Level, positions: &[DVec3], face: &[DVec3], tol: f64) -> bool {
+        let t = &level.topo;
+        (0..t.face_count()).any(|g| {
+            let verts = t.face(g);
+            verts.len() == face.len()
+                && (0..verts.len()).any(|k| {
+                    (0..verts.len()).all(|i| {
+                        positions[verts[(k + i) % verts.len()] as usize].distance(face[i]) < tol
+                    })
+                })
+        })
+    }
+
+    /// Position on a chain node (node parameter `st`, F-corner at (1, 1)): refined
+    /// towards the F-face while `st` lies in its quadrant, then the ordinary feature node
+    /// holding it. `None` at the F-corner itself (no anchor).
+    fn eval_chain(root: &FeatureStar, mut st: DVec2, max_chain: usize) -> Option<DVec3> {
+        let mut star = root.clone();
+        for level in 0..max_chain {
+            let (k, child_st, _) = pick_quadrant(st);
+            let child = feature_child(&star, k)?;
+            if k != 2 {
+                assert!(
+                    feature_star_supported(&child),
+                    "child {k} at chain level {level}"
+                );
+                return eval_feature(&child, child_st, MAX_DEPTH - level - 1).map(|r| r.0);
+            }
+            star = child;
+            st = child_st;
+        }
+        None
+    }
+
+    /// The F-ward refinement of the chain node is `doo_sabin::refine`'s: at levels 1..9
+    /// the node's four faces are faces of the refined cage (to 1e-12 of its size), the
+    /// F-face the one descended from the cage face, with 2^L + 3 corners; its other
+    /// three children are ordinary feature nodes (every face anchored).
+    #[test]
+    fn chain_node_refines_as_the_cage() {
+        for (name, face, corner) in [("grid_wavy_edge_only", 0, 2)] {
+            let s = surface(name);
+            let (mut star, params) = node_of(&s, face, corner);
+            assert!(params[0].is_some() && params[1].is_some() && params[3].is_some());
+            assert!(params[2].is_none(), "{name}: the F-face has no anchor");
+            let chain = f_face_chain(&s, face, 9);
+            for (l, (level, positions, f)) in chain.iter().enumerate() {
+                let f_face: Vec<DVec3> = level
+                    .topo
+                    .face(*f)
+                    .iter()
+                    .map(|&v| positions[v as usize])
+                    .collect();
+                assert_eq!(
+                    star[2].p.len(),
+                    (1 << (l + 1)) + 3,
+                    "{name} level {}",
+                    l + 1
+                );
+                assert_eq!(f_face.len(), star[2].p.len());
+                for (k, g) in star.iter().enumerate() {
+                    assert!(
+                        is_face_of(level, positions, &g.p, 1e-12),
+                        "{name} level {} face {k}",
+                        l + 1
+                    );
+                }
+                for k in [0, 1, 3] {
+                    assert!(feature_star_supported(&feature_child(&star, k).unwrap()));
+                }
+                star = feature_child(&star, 2).unwrap();
+            }
+        }
+    }
+
+    /// The F-faces of one-face-sector faces next to smooth faces refine as
+    /// `doo_sabin::refine`'s ([`f_face_corners`]): from level 1, the grid corners of
+    /// grid_wavy_edge_only (a sharp chain and one smooth corner) and the corner triangles
+    /// of grid_tris_edge_only (a sharp chain closed by one smooth edge) are the F-faces
+    /// of the refined cage at levels 1..8, to 1e-12.
+    #[test]
+    fn sharp_chain_f_faces_refine_as_the_cage() {
+        for (name, faces) in [
+            ("grid_wavy_edge_only", vec![0, 3, 12, 15]),
+            ("grid_tris_edge_only", vec![6, 25]),
+        ] {
+            let s = surface(name);
+            let charts = FaceLevelOne::new(&s, 0);
+            for face in faces {
+                let chain = f_face_chain(&s, face, 8);
+                let (level, _, g) = &chain[0];
+                let first = level.topo.face(*g)[0];
+                let (mut f, _) = charts.face_at(*g, first);
+                assert!(
+                    f.sharp.iter().filter(|&&x| x).count() >= 3,
+                    "{name} face {face}"
+                );
+                for (l, (level, positions, g)) in chain.iter().enumerate() {
+                    let refined: Vec<DVec3> = level
+                        .topo
+                        .face(*g)
+                        .iter()
+                        .map(|&v| positions[v as usize])
+                        .collect();
+                    let n = refined.len();
+                    let same = f.p.len() == n
+                        && (0..n)
+                            .any(|k| (0..n).all(|i| f.p[i].distance(refined[(k + i) % n]) < 1e-12));
+                    assert!(same, "{name} face {face} level {}", l + 1);
+                    let (corners, sharp) = f_face_corners(&f);
+                    f = feature_face(&corners, &sharp);
+                }
+            }
+        }
+    }
+
+    /// Off its F-corner the chain node is exact: at levels 2..5 of grid_wavy_edge_only
+    /// every point of its dyadic grid (node parameters i/2^(L−1), j/2^(L−1)) but the
+    /// F-corner is a limit point the refinement knows exactly (centroid of a face with
+    /// smooth corners, midpoint of a sharp edge).
+    #[test]
+    fn chain_node_dyadic_points_are_known_limit_points() {
+        let s = surface("grid_wavy_edge_only");
+        let (root, _) = node_of(&s, 0, 2);
+        let diag = 4.0 * 2f64.sqrt();
+        let mut worst = 0.0f64;
+        for (l, (level, positions, _)) in f_face_chain(&s, 0, 5).iter().enumerate().skip(1) {
+            let t = &level.topo;
+            let mut known = Vec::new();
+            for f in 0..t.face_count() {
+                if !t
+                    .face_edges(f)
+                    .any(|e| level.edge_sharpness[e as usize] > 0.0)
+                {
+                    let p: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                    known.push(centroid(&p));
+                }
+            }
+            for e in 0..t.edge_count() as u32 {
+                if level.edge_sharpness[e as usize] > 0.0 {
+                    let [a, b] = t.edge_vertices(e);
+                    known.push((positions[a as usize] + positions[b as usize]) * 0.5);
+                }
+            }
+            let steps = 1 << l;
+            for i in 0..=steps {
+                for j in 0..=steps {
+                    if i == steps && j == steps {
+                        continue;
+                    }
+                    let st = DVec2::new(i as f64, j as f64) / steps as f64;
+                    let p = eval_chain(&root, st, 12).unwrap();
+                    let d = known
+                        .iter()
+                        .map(|k| k.distance(p))
+                        .fold(f64::INFINITY, f64::min);
+                    worst = worst.max(d / diag);
+                    assert!(d < 1e-10 * diag, "level {} at {st:?}: {d:e}", l + 1);
+                }
+            }
+        }
+        eprintln!("chain node dyadic points: worst {worst:e} of the diagonal");
+    }
+
+    /// Measurements for docs/tessellation.md ("Not done"): the chain's smooth corner X_L,
+    /// the E-anchors, the F-face's flatness, and the surface along rays into the
+    /// F-corner of the node parameter.
+    #[test]
+    #[ignore = "a measurement: run with --ignored --nocapture"]
+    fn chain_node_measurements() {
+        let s = surface("grid_wavy_edge_only");
+        let (root, _) = node_of(&s, 0, 2);
+        let mut star = root.clone();
+        for l in 1..=20 {
+            let f = &star[2];
+            let c = centroid(&f.p);
+            let newell: DVec3 = (0..f.p.len())
+                .map(|k| (f.p[k] - c).cross(f.p[(k + 1) % f.p.len()] - c))
+                .sum();
+            let nrm = newell.normalize();
+            let flat =
+                f.p.iter()
+                    .map(|p| (*p - c).dot(nrm).abs())
+                    .fold(0.0, f64::max);
+            eprintln!(
+                "L {l:2}: X {:?} E_lead {:?} E_trail {:?} flat {flat:.2e} V-anchor {:?}",
+                f.p[0],
+                feature_anchor(&star[1]).unwrap(),
+                feature_anchor(&star[3]).unwrap(),
+                feature_anchor(&star[0]).unwrap()
+            );
+            star = feature_child(&star, 2).unwrap();
+        }
+        // The V-face of X_L: its size (largest distance of a corner from its centroid).
+        let mut star = root.clone();
+        for l in 1..=16 {
+            let v = &star[0];
+            let c = centroid(&v.p);
+            let size = v.p.iter().map(|p| p.distance(c)).fold(0.0, f64::max);
+            let e = &star[1];
+            let ce = centroid(&e.p);
+            let e_size = e.p.iter().map(|p| p.distance(ce)).fold(0.0, f64::max);
+            eprintln!("L {l:2}: V-face size {size:.4e}, E_lead size {e_size:.4e}");
+            star = feature_child(&star, 2).unwrap();
+        }
+        // At level 17: the plane of the F-face; every face of the node against it, and
+        // the node's patch over its outer annulus (children 0, 1, 3) against it and
+        // against the polyline m0–X–m3.
+        let f = &star[2];
+        let c = centroid(&f.p);
+        let nrm: DVec3 = (0..f.p.len())
+            .map(|k| (f.p[k] - c).cross(f.p[(k + 1) % f.p.len()] - c))
+            .sum::<DVec3>()
+            .normalize();
+        for (k, g) in star.iter().enumerate() {
+            let off =
+                g.p.iter()
+                    .map(|p| (*p - c).dot(nrm).abs())
+                    .fold(0.0, f64::max);
+            eprintln!(
+                "L 17 face {k}: {} corners, off the F-plane {off:.3e}: {:?}",
+                g.p.len(),
+                if g.p.len() < 6 { g.p.clone() } else { vec![] }
+            );
+        }
+        let x = f.p[0];
+        let (m0, m3) = (f.p[f.p.len() - 1], f.p[1]);
+        eprintln!("X {x:?} m0 {m0:?} m3 {m3:?}");
+        let seg = |p: DVec3, a: DVec3, b: DVec3| {
+            let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+            p.distance(a + (b - a) * t)
+        };
+        let (mut lo, mut hi, mut plane) = (f64::INFINITY, 0.0f64, 0.0f64);
+        for i in 0..=20 {
+            for j in 0..=20 {
+                let st = DVec2::new(i as f64, j as f64) / 20.0;
+                if st.min_element() >= 0.5 {
+                    continue;
+                }
+                let (p, ..) = {
+                    let (k, child_st, _) = pick_quadrant(st);
+                    let child = feature_child(&star, k).unwrap();
+                    eval_feature(&child, child_st, 8).unwrap()
+                };
+                let d = seg(p, m0, x).min(seg(p, x, m3));
+                lo = lo.min(d);
+                hi = hi.max(d);
+                plane = plane.max((p - c).dot(nrm).abs());
+            }
+        }
+        eprintln!(
+            "annulus at L 17: distance to m0-X-m3 {lo:.3e}..{hi:.3e}, off the F-plane {plane:.3e}"
+        );
+        // Along the diagonal at two fractions of each level: do the limits agree?
+        for rho in [0.55f64, 0.7, 0.85, 1.0] {
+            let mut p = DVec3::ZERO;
+            for m in 1..=18 {
+                p = eval_chain(&root, DVec2::ONE - DVec2::ONE * (rho * 0.5f64.powi(m)), 22)
+                    .unwrap();
+            }
+            eprintln!("diagonal at rho {rho}: {p:?}");
+        }
+        // Along rays into the F-corner over one level's phase (chart distance
+        // r·2⁻¹² for r in [½, 1)), at two depths: the spread of the points (the
+        // oscillation), and how far one level deeper moves them.
+        for theta in [0.1f64, 0.25, 0.5, 0.75, 0.9] {
+            let dir = DVec2::from_angle(theta * std::f64::consts::FRAC_PI_2);
+            let at = |r: f64| eval_chain(&root, DVec2::ONE - dir * r, 22).unwrap();
+            let pts: Vec<DVec3> = (0..32)
+                .map(|k| at((0.5 + k as f64 / 64.0) * 2f64.powi(-12)))
+                .collect();
+            let deeper: Vec<DVec3> = (0..32)
+                .map(|k| at((0.5 + k as f64 / 64.0) * 2f64.powi(-13)))
+                .collect();
+            let spread = pts
+                .iter()
+                .flat_map(|a| pts.iter().map(move |b| a.distance(*b)))
+                .fold(0.0, f64::max);
+            let moved = pts
+                .iter()
+                .zip(&deeper)
+                .map(|(a, b)| a.distance(*b))
+                .fold(0.0, f64::max);
+            eprintln!("ray theta {theta}: spread over a level {spread:.3e}, one level deeper moves {moved:.3e}");
+        }
+        for theta in [0.0f64, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0] {
+            let dir = DVec2::from_angle(theta * std::f64::consts::FRAC_PI_2);
+            let mut prev = DVec3::ZERO;
+            for m in 1..=16 {
+                let r = 0.7 * 0.5f64.powi(m);
+                let p = eval_chain(&root, DVec2::ONE - dir * r, 20).unwrap();
+                eprintln!(
+                    "theta {theta} r {r:.3e}: {p:?} moved {:.3e}",
+                    p.distance(prev)
+                );
+                prev = p;
+            }
         }
     }
 }
