@@ -2222,4 +2222,47 @@ mod chain_tests {
             }
         }
     }
+
+    /// Measurement for docs/tessellation.md ("Not done"): grid_tris_edge_only's corner
+    /// triangle 6. Its F-face is a sharp chain closed by one smooth edge; the face across
+    /// that edge, per level: its corners along the edge (0 and 1 at the edge's ends) and
+    /// across it, and its centroid.
+    #[test]
+    #[ignore = "a measurement: run with --ignored --nocapture"]
+    fn chain_triangle_measurements() {
+        let s = surface("grid_tris_edge_only");
+        for (l, (level, positions, f)) in f_face_chain(&s, 6, 9).iter().enumerate() {
+            let t = &level.topo;
+            let h = t
+                .face_half_edges(*f)
+                .find(|&h| level.edge_sharpness[t.half_edge(h).edge as usize] == 0.0)
+                .unwrap();
+            let (a, b) = (
+                positions[t.half_edge(h).origin as usize],
+                positions[t.half_edge(t.next(h)).origin as usize],
+            );
+            let across = t.half_edge(h).face;
+            let twin = t.half_edge(h).twin;
+            let g = t.half_edge(twin).face as usize;
+            assert_ne!(g as u32, across);
+            let corners: Vec<DVec3> = t.face(g).iter().map(|&v| positions[v as usize]).collect();
+            let along: Vec<String> = corners
+                .iter()
+                .map(|p| {
+                    let u = (*p - a).dot(b - a) / (b - a).length_squared();
+                    let off = (*p - a - (b - a) * u).length();
+                    format!("({u:.5}, {off:.2e})")
+                })
+                .collect();
+            let c = centroid(&corners);
+            let u = (c - a).dot(b - a) / (b - a).length_squared();
+            eprintln!(
+                "L {}: F-face {} corners, smooth edge {a:?}-{b:?}; across: {} corners {} centroid at {u:.5}",
+                l + 1,
+                t.face_size(*f),
+                corners.len(),
+                along.join(" ")
+            );
+        }
+    }
 }
