@@ -2039,6 +2039,65 @@ mod chain_tests {
         }
     }
 
+    /// The limit points a refined level knows exactly (the cage has no corner vertex):
+    /// centroids of faces without sharp edges, midpoints of sharp edges.
+    fn known_limit_points(level: &Level, positions: &[DVec3]) -> Vec<DVec3> {
+        let t = &level.topo;
+        let mut known = Vec::new();
+        for f in 0..t.face_count() {
+            if !t
+                .face_edges(f)
+                .any(|e| level.edge_sharpness[e as usize] > 0.0)
+            {
+                let p: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                known.push(centroid(&p));
+            }
+        }
+        for e in 0..t.edge_count() as u32 {
+            if level.edge_sharpness[e as usize] > 0.0 {
+                let [a, b] = t.edge_vertices(e);
+                known.push((positions[a as usize] + positions[b as usize]) * 0.5);
+            }
+        }
+        known
+    }
+
+    /// Why no cover uses the chain node: towards its F-corner the surface does not
+    /// converge. On the node's diagonal, the points at node distance 0.5625·2⁻ᵐ and
+    /// 0.875·2⁻ᵐ (dyadic points, which are limit points the refinement knows exactly, as
+    /// [`chain_node_dyadic_points_are_known_limit_points`] checks at levels 2..5) converge each by about ½ per
+    /// level for m = 10..14, but to two points about 1.5e-3 apart.
+    #[test]
+    fn chain_node_does_not_converge_at_its_f_corner() {
+        let s = surface("grid_wavy_edge_only");
+        let (root, _) = node_of(&s, 0, 2);
+        let diagonal = |phase: f64| -> Vec<DVec3> {
+            (10..=14)
+                .map(|m| {
+                    let st = DVec2::ONE - DVec2::ONE * (phase * 0.5f64.powi(m));
+                    eval_chain(&root, st, 16).unwrap()
+                })
+                .collect()
+        };
+        let (near, far) = (diagonal(0.5625), diagonal(0.875));
+        let step = |v: &[DVec3], k: usize| v[k].distance(v[k - 1]);
+        for k in 2..near.len() {
+            assert!(step(&near, k) < 0.6 * step(&near, k - 1));
+            assert!(step(&far, k) < 0.6 * step(&far, k - 1));
+        }
+        let last = near.len() - 1;
+        let apart = near[last].distance(far[last]);
+        let moving = step(&near, last).max(step(&far, last));
+        eprintln!(
+            "diagonal at m = 14: at 0.5625 {:?}, at 0.875 {:?}, apart {apart:.3e}; last steps {:.3e}, {:.3e}",
+            near[last],
+            far[last],
+            step(&near, last),
+            step(&far, last)
+        );
+        assert!(apart > 20.0 * moving, "{apart:e} against {moving:e}");
+    }
+
     /// Off its F-corner the chain node is exact: at levels 2..5 of grid_wavy_edge_only
     /// every point of its dyadic grid (node parameters i/2^(L−1), j/2^(L−1)) but the
     /// F-corner is a limit point the refinement knows exactly (centroid of a face with
@@ -2050,23 +2109,7 @@ mod chain_tests {
         let diag = 4.0 * 2f64.sqrt();
         let mut worst = 0.0f64;
         for (l, (level, positions, _)) in f_face_chain(&s, 0, 5).iter().enumerate().skip(1) {
-            let t = &level.topo;
-            let mut known = Vec::new();
-            for f in 0..t.face_count() {
-                if !t
-                    .face_edges(f)
-                    .any(|e| level.edge_sharpness[e as usize] > 0.0)
-                {
-                    let p: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
-                    known.push(centroid(&p));
-                }
-            }
-            for e in 0..t.edge_count() as u32 {
-                if level.edge_sharpness[e as usize] > 0.0 {
-                    let [a, b] = t.edge_vertices(e);
-                    known.push((positions[a as usize] + positions[b as usize]) * 0.5);
-                }
-            }
+            let known = known_limit_points(level, positions);
             let steps = 1 << l;
             for i in 0..=steps {
                 for j in 0..=steps {
