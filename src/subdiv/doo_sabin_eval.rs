@@ -986,7 +986,6 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         let (ff, param) = charts.face_at(g, y);
         Some((ff, param?))
     };
-    let f_face_at = |y: u32| charts.f_face_at(y);
     let mut cover = FeatureCover {
         depth: MAX_DEPTH,
         ..FeatureCover::default()
@@ -1031,7 +1030,7 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         if y == u32::MAX {
             // A crease corner: its crease point's sector of three faces, if it has one.
             if let Some(c) = crease_child(one, base, h0) {
-                let (f_face, h) = f_face_at(c)?;
+                let (f_face, h) = charts.f_face_at(c)?;
                 let Some(ring) = crease_sector_ring(t1, l1, f_face, h) else {
                     continue;
                 };
@@ -2312,114 +2311,116 @@ mod chain_tests {
     /// Measurement for docs/tessellation.md ("Not done"): do the node's deeper rings stay
     /// inside the region bounded by the boundary span and the outer sides of the node's
     /// F-ward descendant at depth `l0` (the square of node distance 2^(1−l0) from the
-    /// F-corner)? In the F-face's plane: the points of deeper rings outside that region,
-    /// and how far.
+    /// F-corner)? In the F-face's plane, for l0 = 6..14: the points of deeper rings
+    /// outside that region, and how far.
     #[test]
     #[ignore = "a measurement: run with --ignored --nocapture"]
     fn chain_node_deeper_rings_against_a_descendant() {
         let s = surface("grid_wavy_edge_only");
         let (root, _) = node_of(&s, 0, 2);
-        let l0 = 10;
-        let delta = 2f64.powi(1 - l0);
-        // The F-face plane at depth 16 and a basis in it.
-        let mut star = root.clone();
-        for _ in 0..16 {
-            star = feature_child(&star, 2).unwrap();
-        }
-        let f = &star[2];
-        let c = centroid(&f.p);
-        let nrm: DVec3 = (0..f.p.len())
-            .map(|k| (f.p[k] - c).cross(f.p[(k + 1) % f.p.len()] - c))
-            .sum::<DVec3>()
-            .normalize();
-        let e1 = (f.p[1] - c).reject_from(nrm).normalize();
-        let e2 = nrm.cross(e1);
-        let flat = |p: DVec3| DVec2::new((p - c).dot(e1), (p - c).dot(e2));
-        // The region's boundary: node side t = 1 − δ from s = 1 to 1 − δ, then s = 1 − δ
-        // from t = 1 − δ to 1 (the two outer sides, through the descendant's V-corner),
-        // then the boundary span back (the cage's boundary polygon at c0, as a Bézier).
-        let mut poly = Vec::new();
-        let k = 400;
-        for i in 0..=k {
-            let tau = delta * i as f64 / k as f64;
-            poly.push(flat(
-                eval_chain(&root, DVec2::new(1.0 - tau, 1.0 - delta), 24).unwrap(),
-            ));
-        }
-        for i in 1..=k {
-            let tau = delta * i as f64 / k as f64;
-            poly.push(flat(
-                eval_chain(&root, DVec2::new(1.0 - delta, 1.0 - delta + tau), 24).unwrap(),
-            ));
-        }
-        let q = s.base_positions();
-        let (m0, c0, m3) = ((q[0] + q[1]) * 0.5, q[0], (q[0] + q[5]) * 0.5);
-        // The span from the end near the second side's last point back to the first.
-        let (first, last) = (poly[0], poly[poly.len() - 1]);
-        let ends = [flat(m0), flat(m3)];
-        let span: Vec<DVec2> = (0..=k)
-            .map(|i| {
-                let t = i as f64 / k as f64;
-                flat(m0 * ((1.0 - t) * (1.0 - t)) + c0 * (2.0 * t * (1.0 - t)) + m3 * (t * t))
-            })
-            .collect();
-        let span: Vec<DVec2> = if (span[0] - last).length() < (span[k] - last).length() {
-            span
-        } else {
-            span.into_iter().rev().collect()
-        };
-        eprintln!(
-            "ends {ends:?}, sides from {first:?} to {last:?}, span from {:?}",
-            span[0]
-        );
-        poly.extend(span);
-        let inside = |x: DVec2| {
-            let mut wind = false;
-            for i in 0..poly.len() {
-                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-                if (a.y > x.y) != (b.y > x.y) && x.x < a.x + (x.y - a.y) * (b.x - a.x) / (b.y - a.y)
-                {
-                    wind = !wind;
-                }
+        for l0 in [6, 8, 10, 12, 14] {
+            let delta = 2f64.powi(1 - l0);
+            // The F-face plane at depth 16 and a basis in it.
+            let mut star = root.clone();
+            for _ in 0..16 {
+                star = feature_child(&star, 2).unwrap();
             }
-            wind
-        };
-        let dist = |x: DVec2| {
-            (0..poly.len())
+            let f = &star[2];
+            let c = centroid(&f.p);
+            let nrm: DVec3 = (0..f.p.len())
+                .map(|k| (f.p[k] - c).cross(f.p[(k + 1) % f.p.len()] - c))
+                .sum::<DVec3>()
+                .normalize();
+            let e1 = (f.p[1] - c).reject_from(nrm).normalize();
+            let e2 = nrm.cross(e1);
+            let flat = |p: DVec3| DVec2::new((p - c).dot(e1), (p - c).dot(e2));
+            // The region's boundary: node side t = 1 − δ from s = 1 to 1 − δ, then s = 1 − δ
+            // from t = 1 − δ to 1 (the two outer sides, through the descendant's V-corner),
+            // then the boundary span back (the cage's boundary polygon at c0, as a Bézier).
+            let mut poly = Vec::new();
+            let k = 400;
+            for i in 0..=k {
+                let tau = delta * i as f64 / k as f64;
+                poly.push(flat(
+                    eval_chain(&root, DVec2::new(1.0 - tau, 1.0 - delta), 24).unwrap(),
+                ));
+            }
+            for i in 1..=k {
+                let tau = delta * i as f64 / k as f64;
+                poly.push(flat(
+                    eval_chain(&root, DVec2::new(1.0 - delta, 1.0 - delta + tau), 24).unwrap(),
+                ));
+            }
+            let q = s.base_positions();
+            let (m0, c0, m3) = ((q[0] + q[1]) * 0.5, q[0], (q[0] + q[5]) * 0.5);
+            // The span from the end near the second side's last point back to the first.
+            let (first, last) = (poly[0], poly[poly.len() - 1]);
+            let ends = [flat(m0), flat(m3)];
+            let span: Vec<DVec2> = (0..=k)
                 .map(|i| {
-                    let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-                    let t = ((x - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-                    x.distance(a + (b - a) * t)
+                    let t = i as f64 / k as f64;
+                    flat(m0 * ((1.0 - t) * (1.0 - t)) + c0 * (2.0 * t * (1.0 - t)) + m3 * (t * t))
                 })
-                .fold(f64::INFINITY, f64::min)
-        };
-        let (mut outside, mut worst, mut count) = (0, 0.0f64, 0);
-        let mut worst_at = (DVec2::ZERO, DVec2::ZERO);
-        for ring in 1..=4 {
-            for phase in 0..8 {
-                let d = delta * 0.5f64.powi(ring) * (1.0 + phase as f64 / 8.0);
-                for i in 0..=40 {
-                    let tau = d * i as f64 / 40.0;
-                    for st in [
-                        DVec2::new(1.0 - tau, 1.0 - d),
-                        DVec2::new(1.0 - d, 1.0 - tau),
-                    ] {
-                        let x = flat(eval_chain(&root, st, 24).unwrap());
-                        count += 1;
-                        if !inside(x) {
-                            outside += 1;
-                            if dist(x) > worst {
-                                worst = dist(x);
-                                worst_at = (st, x);
+                .collect();
+            let span: Vec<DVec2> = if (span[0] - last).length() < (span[k] - last).length() {
+                span
+            } else {
+                span.into_iter().rev().collect()
+            };
+            eprintln!(
+                "ends {ends:?}, sides from {first:?} to {last:?}, span from {:?}",
+                span[0]
+            );
+            poly.extend(span);
+            let inside = |x: DVec2| {
+                let mut wind = false;
+                for i in 0..poly.len() {
+                    let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                    if (a.y > x.y) != (b.y > x.y)
+                        && x.x < a.x + (x.y - a.y) * (b.x - a.x) / (b.y - a.y)
+                    {
+                        wind = !wind;
+                    }
+                }
+                wind
+            };
+            let dist = |x: DVec2| {
+                (0..poly.len())
+                    .map(|i| {
+                        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                        let t = ((x - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+                        x.distance(a + (b - a) * t)
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let (mut outside, mut worst, mut count) = (0, 0.0f64, 0);
+            let mut worst_at = (DVec2::ZERO, DVec2::ZERO);
+            for ring in 1..=4 {
+                for phase in 0..8 {
+                    let d = delta * 0.5f64.powi(ring) * (1.0 + phase as f64 / 8.0);
+                    for i in 0..=40 {
+                        let tau = d * i as f64 / 40.0;
+                        for st in [
+                            DVec2::new(1.0 - tau, 1.0 - d),
+                            DVec2::new(1.0 - d, 1.0 - tau),
+                        ] {
+                            let x = flat(eval_chain(&root, st, 24).unwrap());
+                            count += 1;
+                            if !inside(x) {
+                                outside += 1;
+                                if dist(x) > worst {
+                                    worst = dist(x);
+                                    worst_at = (st, x);
+                                }
                             }
                         }
                     }
                 }
             }
+            eprintln!(
+                "deeper rings below depth {l0}: {outside} of {count} points outside, up to {worst:.3e} (node {:?}, plane {:?})",
+                worst_at.0, worst_at.1
+            );
         }
-        eprintln!(
-            "deeper rings below depth {l0}: {outside} of {count} points outside, up to {worst:.3e} (node {:?}, plane {:?})",
-            worst_at.0, worst_at.1
-        );
     }
 }
