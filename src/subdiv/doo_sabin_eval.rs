@@ -1261,17 +1261,17 @@ impl CreaseSector {
     /// (`doo_sabin::refine`'s rules, as [`feature_child`]).
     fn children(&self) -> Option<(FeatureNode, CreaseSector, CreaseSector)> {
         let [fa, fm, fb] = &self.faces;
-        let corners = |f: &FeatureFace| -> Option<Vec<(DVec3, CornerKind)>> {
-            (0..f.p.len()).map(|t| feature_corner(f, t)).collect()
-        };
-        let (ka, km, kb) = (corners(fa)?, corners(fm)?, corners(fb)?);
+        // A face may have one-face-sector corners (the F-face of a one-face sector next to
+        // smooth faces: no cover uses such sectors yet).
+        let ((ka, sa), (km, sm), (kb, sb)) =
+            (f_face_corners(fa), f_face_corners(fm), f_face_corners(fb));
         let (ca, cm, cb) = (ka[0], km[0], kb[0]);
         if ca.1 != CornerKind::Crease || cm.1 != CornerKind::Smooth || cb.1 != CornerKind::Crease {
             return None;
         }
-        let f_a = feature_face(&ka, &fa.sharp);
-        let f_m = feature_face(&km, &fm.sharp);
-        let f_b = feature_face(&kb, &fb.sharp);
+        let f_a = feature_face(&ka, &sa);
+        let f_m = feature_face(&km, &sm);
+        let f_b = feature_face(&kb, &sb);
         let (a_last, m_first, m_last, b_first) = (ka[ka.len() - 1], km[1], km[km.len() - 1], kb[1]);
         // E-faces of a's trailing edge (= m's leading one) and of m's trailing edge; the
         // V-face of the crease point, whose edge b → a is the chord.
@@ -2421,6 +2421,60 @@ mod chain_tests {
                 "deeper rings below depth {l0}: {outside} of {count} points outside, up to {worst:.3e} (node {:?}, plane {:?})",
                 worst_at.0, worst_at.1
             );
+        }
+    }
+
+    /// Measurement for docs/tessellation.md ("Not done"): grid_tris_edge_only's corner
+    /// triangle 6, whose other two corners are crease points with sectors of three faces,
+    /// face a the F-face (a sharp chain). Refined towards that F-face, the sector's
+    /// m-nodes per level: the size of each face of the node's star, and its anchors.
+    #[test]
+    #[ignore = "a measurement: run with --ignored --nocapture"]
+    fn chain_sector_measurements() {
+        let s = surface("grid_tris_edge_only");
+        let face = 6;
+        let charts = FaceLevelOne::new(&s, face);
+        let base = s.base_level();
+        let (one, l1, t1) = (&charts.one, &charts.one.level, &charts.one.level.topo);
+        for h0 in base.topo.face_half_edges(face) {
+            let Some(c) = crease_child(one, base, h0) else {
+                continue;
+            };
+            let (f_face, h) = charts.f_face_at(c).unwrap();
+            let ring = crease_sector_ring(t1, l1, f_face, h).unwrap();
+            let faces: Vec<FeatureFace> = ring.iter().map(|&g| charts.face_at(g, c).0).collect();
+            let chain_at = faces
+                .iter()
+                .position(|f| f.sharp.iter().filter(|&&x| x).count() >= 3)
+                .unwrap();
+            eprintln!("corner {h0}: the F-face is face {chain_at} of the sector [a, m, b]");
+            let mut sector = CreaseSector {
+                faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
+                tri: [DVec2::ZERO, DVec2::X, DVec2::Y],
+            };
+            for l in 2..=16 {
+                let (node, at_a, at_b) = sector.children().unwrap();
+                let size = |f: &FeatureFace| {
+                    let c = centroid(&f.p);
+                    f.p.iter().map(|p| p.distance(c)).fold(0.0, f64::max)
+                };
+                let sizes: Vec<String> = node
+                    .star
+                    .iter()
+                    .map(|f| format!("{:.4e}", size(f)))
+                    .collect();
+                let anchors: Vec<String> = node
+                    .star
+                    .iter()
+                    .map(|f| {
+                        feature_anchor(f).map_or("-".to_string(), |a| {
+                            format!("{:.5} {:.5} {:.5}", a.x, a.y, a.z)
+                        })
+                    })
+                    .collect();
+                eprintln!("  L {l}: node face sizes {sizes:?}, anchors {anchors:?}");
+                sector = if chain_at == 0 { at_a } else { at_b };
+            }
         }
     }
 }
