@@ -15,6 +15,10 @@
 //! that positions are evaluated from, so every patch indexes the same points.
 
 use std::collections::HashMap;
+use std::mem::MaybeUninit;
+use std::ops::Range;
+
+use rayon::prelude::*;
 
 use super::{Domain, LimitSurface};
 use crate::{Error, Result};
@@ -25,21 +29,21 @@ pub type DetHashMap<K, V> = HashMap<K, V, rustc_hash::FxBuildHasher>;
 pub type DetHashSet<K> = std::collections::HashSet<K, rustc_hash::FxBuildHasher>;
 
 /// A patch: a whole face, or one sub-face of a split n-gon.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PatchRef {
     pub face: u32,
     pub subface: Option<u32>,
 }
 
 /// A shared point as seen from one patch: its (u, v) there.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointIncidence {
     pub patch: PatchRef,
     pub uv: [f32; 2],
 }
 
 /// A curve seen from one patch: canonical parameter t ∈ [0,1] maps to lerp(uv0, uv1, t).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CurveIncidence {
     pub patch: PatchRef,
     pub uv0: [f32; 2],
@@ -60,7 +64,7 @@ pub fn lerp(a: f32, b: f32, t: f32) -> f32 {
 }
 
 /// One edge curve as a piece of a patch edge.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Piece {
     pub curve: u32,
     /// Which incidence of the curve is this patch's.
@@ -70,7 +74,7 @@ pub struct Piece {
 }
 
 /// A reference to a shared point from one patch.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PointRef {
     pub point: u32,
     pub slot: u32,
@@ -78,7 +82,7 @@ pub struct PointRef {
 
 /// Patch edge k runs from corner k to corner k+1: one curve, or two halves meeting at
 /// the split midpoint.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PatchEdge {
     pieces: [Piece; 2],
     piece_count: u8,
@@ -116,7 +120,7 @@ pub enum PatchKind {
 
 /// Fixed-size arrays (3 or 4 used): a skeleton of a large cage is built without an
 /// allocation per patch.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Patch {
     pub at: PatchRef,
     pub kind: PatchKind,
@@ -148,6 +152,7 @@ impl PatchKind {
 /// Points and curves with their incidences in flat arrays (point p's are
 /// `point_incidences[point_start[p]..point_start[p + 1]]`, in slot order), so a skeleton
 /// costs a handful of allocations, not one per point and curve.
+#[derive(Debug, PartialEq)]
 pub struct Skeleton {
     point_start: Vec<u32>,
     point_incidences: Vec<PointIncidence>,
@@ -377,6 +382,12 @@ fn edge_key(a: u32, b: u32) -> (u32, u32) {
     (a.min(b), a.max(b))
 }
 
+pub fn mid(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
+    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+}
+
+/// Numbers the points and curves of a run of faces in first-occurrence order and counts
+/// their incidences (an incidence's slot is its owner's count so far).
 #[derive(Default)]
 struct Builder {
     /// Point id of each base vertex (by vertex id; u32::MAX: none yet), other points by key.
@@ -391,9 +402,33 @@ struct Builder {
     points: Counts,
     curves: Counts,
     curve_smooth: Vec<bool>,
+    /// Every point's and curve's key by id, kept (`keeps_keys`) only by the later run of
+    /// a split build, whose keys [`Builder::append`] looks up in the earlier run.
+    keeps_keys: bool,
+    point_keys: Vec<PointKey>,
+    curve_keys: Vec<CurveKey>,
 }
 
 impl Builder {
+    /// A builder with room for `faces` faces of a closed quad mesh (V ≈ F, E ≈ 2F): no
+    /// rehashing or regrowing while building.
+    fn for_faces(faces: usize, keeps_keys: bool) -> Builder {
+        let mut b = Builder {
+            keeps_keys,
+            ..Builder::default()
+        };
+        b.point_ids.reserve(faces / 4);
+        b.edge_curves.reserve(2 * faces + faces / 4);
+        b.points.counts.reserve(faces + faces / 4);
+        b.curves.counts.reserve(2 * faces + faces / 4);
+        b.curve_smooth.reserve(2 * faces + faces / 4);
+        if keeps_keys {
+            b.point_keys.reserve(faces + faces / 4);
+            b.curve_keys.reserve(2 * faces + faces / 4);
+        }
+        b
+    }
+
     fn point(&mut self, key: PointKey) -> PointRef {
         let next = self.points.owners();
         let id = match key {
@@ -409,9 +444,23 @@ impl Builder {
             }
             _ => *self.point_ids.entry(key).or_insert(next),
         };
+        if id == next && self.keeps_keys {
+            self.point_keys.push(key);
+        }
         PointRef {
             point: id,
             slot: self.points.push(id),
+        }
+    }
+
+    /// The id of the point with this key, if this builder has seen it.
+    fn find_point(&self, key: PointKey) -> Option<u32> {
+        match key {
+            PointKey::Vertex(v) => {
+                let id = *self.vertex_points.get(v as usize)?;
+                (id != u32::MAX).then_some(id)
+            }
+            _ => self.point_ids.get(&key).copied(),
         }
     }
 
@@ -420,6 +469,9 @@ impl Builder {
         let id = self.curve_id(key);
         if id as usize == self.curve_smooth.len() {
             self.curve_smooth.push(smooth());
+            if self.keeps_keys {
+                self.curve_keys.push(key);
+            }
         }
         Piece {
             curve: id,
@@ -427,45 +479,293 @@ impl Builder {
             reversed,
         }
     }
-}
 
-impl Builder {
+    /// The id of the curve with this key, if this builder has seen it.
+    fn find_curve(&self, key: CurveKey) -> Option<u32> {
+        let (at, other, half) = match key {
+            CurveKey::Full(a, b) => (a as usize, b, false),
+            CurveKey::Half(end, other) => (end as usize, other, true),
+            CurveKey::Spoke(..) => return self.curve_ids.get(&key).copied(),
+        };
+        let mut e = *self.vertex_curves.get(at)?;
+        while e != u32::MAX {
+            let (o, h, id, next_entry) = self.edge_curves[e as usize];
+            if o == other && h == half {
+                return Some(id);
+            }
+            e = next_entry;
+        }
+        None
+    }
+
     /// The id of the curve with this key; the next free id if it is new.
     fn curve_id(&mut self, key: CurveKey) -> u32 {
+        if let Some(id) = self.find_curve(key) {
+            return id;
+        }
         let next = self.curves.owners();
         let (at, other, half) = match key {
             CurveKey::Full(a, b) => (a as usize, b, false),
             CurveKey::Half(end, other) => (end as usize, other, true),
-            CurveKey::Spoke(..) => return *self.curve_ids.entry(key).or_insert(next),
+            CurveKey::Spoke(..) => {
+                self.curve_ids.insert(key, next);
+                return next;
+            }
         };
         if at >= self.vertex_curves.len() {
             self.vertex_curves.resize(at + 1, u32::MAX);
-        }
-        let mut e = self.vertex_curves[at];
-        while e != u32::MAX {
-            let (o, h, id, next_entry) = self.edge_curves[e as usize];
-            if o == other && h == half {
-                return id;
-            }
-            e = next_entry;
         }
         self.edge_curves
             .push((other, half, next, self.vertex_curves[at]));
         self.vertex_curves[at] = (self.edge_curves.len() - 1) as u32;
         next
     }
+
+    /// The patches of non-hole face `f`, appended to `patches`.
+    fn add_face(
+        &mut self,
+        surface: &dyn LimitSurface,
+        split_edges: &DetHashSet<(u32, u32)>,
+        f: usize,
+        patches: &mut PatchSlots,
+    ) {
+        let verts = surface.face_vertices(f);
+        let n = verts.len();
+        let fid = f as u32;
+        match surface.domain(f) {
+            Domain::Quad | Domain::Triangle => {
+                let kind = if n == 4 {
+                    PatchKind::Quad
+                } else {
+                    PatchKind::Triangle
+                };
+                let at = PatchRef {
+                    face: fid,
+                    subface: None,
+                };
+                let mut corners = [PointRef::default(); 4];
+                for i in 0..n {
+                    corners[i] = self.point(PointKey::Vertex(verts[i]));
+                }
+                let mut edges = [PatchEdge::default(); 4];
+                for (i, edge) in edges.iter_mut().enumerate().take(n) {
+                    *edge = {
+                        let (va, vb) = (verts[i], verts[(i + 1) % n]);
+                        let key = edge_key(va, vb);
+                        let smooth = || surface.normal_continuous_across(f, i);
+                        if split_edges.contains(&key) {
+                            let first = self.curve(CurveKey::Half(va, vb), false, smooth);
+                            let second = self.curve(CurveKey::Half(vb, va), true, smooth);
+                            let m = self.point(PointKey::Midpoint(key.0, key.1));
+                            PatchEdge::split(first, second, m)
+                        } else {
+                            PatchEdge::single(if va <= vb {
+                                self.curve(CurveKey::Full(key.0, key.1), false, smooth)
+                            } else {
+                                self.curve(CurveKey::Full(key.0, key.1), true, smooth)
+                            })
+                        }
+                    };
+                }
+                patches.push(Patch {
+                    at,
+                    kind,
+                    corners,
+                    edges,
+                });
+            }
+            Domain::SplitNgon(_) => {
+                for j in 0..n {
+                    let at = PatchRef {
+                        face: fid,
+                        subface: Some(j as u32),
+                    };
+                    let prev = (j + n - 1) % n;
+                    let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
+                    let key_next = edge_key(vj, vnext);
+                    let key_prev = edge_key(vprev, vj);
+                    let corners = [
+                        self.point(PointKey::Vertex(vj)),
+                        self.point(PointKey::Midpoint(key_next.0, key_next.1)),
+                        self.point(PointKey::Centre(fid)),
+                        self.point(PointKey::Midpoint(key_prev.0, key_prev.1)),
+                    ];
+                    let single = PatchEdge::single;
+                    let smooth = |i: usize| move || surface.normal_continuous_across(f, i);
+                    // Spokes lie inside the face: all their incidences are this face's.
+                    let inside = || false;
+                    let edges = [
+                        // vertex j → midpoint of edge j: the half at vj.
+                        single(self.curve(CurveKey::Half(vj, vnext), false, smooth(j))),
+                        // midpoint of edge j → centre: spoke j.
+                        single(self.curve(CurveKey::Spoke(fid, j as u32), false, inside)),
+                        // centre → midpoint of edge j−1: spoke j−1 backwards.
+                        single(self.curve(CurveKey::Spoke(fid, prev as u32), true, inside)),
+                        // midpoint of edge j−1 → vertex j: the half at vj backwards.
+                        single(self.curve(CurveKey::Half(vj, vprev), true, smooth(prev))),
+                    ];
+                    patches.push(Patch {
+                        at,
+                        kind: PatchKind::Quad,
+                        corners,
+                        edges,
+                    });
+                }
+            }
+        }
+    }
+
+    /// The non-hole faces of `faces`, in face order, by a new builder; their patches
+    /// written into `patches`, which they fill exactly.
+    fn run(
+        surface: &dyn LimitSurface,
+        split_edges: &DetHashSet<(u32, u32)>,
+        faces: Range<usize>,
+        keeps_keys: bool,
+        patches: &mut [MaybeUninit<Patch>],
+    ) -> Builder {
+        let mut b = Builder::for_faces(faces.len(), keeps_keys);
+        let mut out = PatchSlots {
+            slots: patches,
+            written: 0,
+        };
+        for f in faces {
+            if !surface.is_hole(f) {
+                b.add_face(surface, split_edges, f, &mut out);
+            }
+        }
+        assert_eq!(out.written, out.slots.len(), "patch count disagrees");
+        b
+    }
+
+    /// The numbering of two consecutive runs of faces as if they were one: the later
+    /// run's (built with `keeps_keys`) points and curves that the earlier run has keep
+    /// the earlier ids, their slots after the earlier run's incidences; the others are
+    /// numbered after the earlier run's in the later run's own first-occurrence order,
+    /// which is their order in one run. So the result is the one-run build's, bit for
+    /// bit, once the later run's patches are [`Patch::renumber`]ed with the returned
+    /// (id, slot offset) per later point and curve. The merged builder's lookups know
+    /// only the earlier run's keys.
+    fn append(mut self, later: Builder) -> (Builder, Renumbering) {
+        debug_assert!(later.keeps_keys, "the later run keeps its keys");
+        let (points, curves) = rayon::join(
+            || renumbering(&later.point_keys, |k| self.find_point(k), &self.points),
+            || renumbering(&later.curve_keys, |k| self.find_curve(k), &self.curves),
+        );
+        for (local, &(id, _)) in curves.iter().enumerate() {
+            if id as usize == self.curve_smooth.len() {
+                self.curve_smooth.push(later.curve_smooth[local]);
+            }
+        }
+        self.points.append(&later.points, &points);
+        self.curves.append(&later.curves, &curves);
+        (self, Renumbering { points, curves })
+    }
 }
 
-pub fn mid(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
-    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+/// Where a run writes its patches: its range of the skeleton's patch array, in order.
+struct PatchSlots<'a> {
+    slots: &'a mut [MaybeUninit<Patch>],
+    written: usize,
 }
 
-/// Builds the skeleton of all non-hole faces, in face order (deterministic).
+impl PatchSlots<'_> {
+    fn push(&mut self, patch: Patch) {
+        self.slots[self.written].write(patch);
+        self.written += 1;
+    }
+}
+
+/// Per point and per curve of a later run ([`Builder::append`]): its merged id and the
+/// offset of its slots.
+struct Renumbering {
+    points: Vec<(u32, u32)>,
+    curves: Vec<(u32, u32)>,
+}
+
+/// Per id of a later run ([`Builder::append`]): its id in the merged build (the earlier
+/// run's where `find` knows its key, else the next new one) and the earlier run's
+/// incidence count of it (0 for a new one), which the later run's slots come after.
+fn renumbering<K: Copy>(
+    keys: &[K],
+    find: impl Fn(K) -> Option<u32>,
+    earlier: &Counts,
+) -> Vec<(u32, u32)> {
+    let mut next = earlier.owners();
+    keys.iter()
+        .map(|&key| match find(key) {
+            Some(id) => (id, earlier.counts[id as usize]),
+            None => {
+                next += 1;
+                (next - 1, 0)
+            }
+        })
+        .collect()
+}
+
+impl Counts {
+    /// The counts of a later run ([`Builder::append`]) added under their merged ids.
+    fn append(&mut self, later: &Counts, ids: &[(u32, u32)]) {
+        for (&count, &(id, _)) in later.counts.iter().zip(ids) {
+            if id == self.owners() {
+                self.counts.push(count);
+            } else {
+                self.counts[id as usize] += count;
+            }
+        }
+    }
+}
+
+impl Patch {
+    /// A later run's patch with its merged ids and slots ([`Builder::append`]); the
+    /// unused corners and pieces are left as they are, as a one-run build leaves them.
+    fn renumber(&mut self, to: &Renumbering) {
+        let point = |r: &mut PointRef| {
+            let (id, offset) = to.points[r.point as usize];
+            *r = PointRef {
+                point: id,
+                slot: r.slot + offset,
+            };
+        };
+        let n = self.kind.corner_uvs().len();
+        self.corners[..n].iter_mut().for_each(point);
+        for edge in &mut self.edges[..n] {
+            for piece in &mut edge.pieces[..edge.piece_count as usize] {
+                let (id, offset) = to.curves[piece.curve as usize];
+                piece.curve = id;
+                piece.slot += offset;
+            }
+            if let Some(m) = &mut edge.midpoint {
+                point(m);
+            }
+        }
+    }
+}
+
+/// Faces from which a build is split into two runs on two threads ([`Builder::append`]);
+/// smaller cages, whose skeleton takes well under a millisecond, are built in one.
+const SPLIT_MIN_FACES: usize = 2048;
+
+/// Builds the skeleton of all non-hole faces, in face order (deterministic: the same
+/// for any thread count).
 pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     let faces = surface.face_count();
+    let split = rayon::current_num_threads() > 1 && faces >= SPLIT_MIN_FACES;
+    build_split_at(surface, split.then_some(faces / 2))
+}
+
+/// [`build`], in two runs split before face `split_at` when it is given.
+fn build_split_at(surface: &dyn LimitSurface, split_at: Option<usize>) -> Result<Skeleton> {
+    let faces = surface.face_count();
+    let split_at = split_at.unwrap_or(faces);
     // Base edges that a split n-gon cuts at its midpoint: its neighbours must cut too.
     let mut split_edges: DetHashSet<(u32, u32)> = DetHashSet::default();
+    // Patches in all and before `split_at`: where each run writes its own.
+    let (mut patch_total, mut patches_before) = (0, 0);
     for f in 0..faces {
+        if f == split_at {
+            patches_before = patch_total;
+        }
         let verts = surface.face_vertices(f);
         let n = verts.len();
         let ok = match surface.domain(f) {
@@ -483,118 +783,48 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
             continue;
         }
         if let Domain::SplitNgon(_) = surface.domain(f) {
+            patch_total += n;
             for i in 0..n {
                 split_edges.insert(edge_key(verts[i], verts[(i + 1) % n]));
             }
+        } else {
+            patch_total += 1;
         }
     }
+    if split_at == faces {
+        patches_before = patch_total;
+    }
 
-    // The incidence arrays are made (their pages faulted in) on another thread while
-    // this one builds.
+    // Each run writes its patches straight into its range of the one array (no copy);
+    // the incidence arrays are made (their pages faulted in) on another thread while
+    // the runs are built.
     let split_edges = &split_edges;
-    let ((b, patches), arrays) = rayon::join(
+    let mut patches = Vec::with_capacity(patch_total);
+    let (earlier, later) = patches.spare_capacity_mut()[..patch_total].split_at_mut(patches_before);
+    let ((b, renumbering), arrays) = rayon::join(
         || {
-            // Sized for a closed quad mesh (V ≈ F, E ≈ 2F): no rehashing while building.
-            let mut b = Builder::default();
-            b.point_ids.reserve(faces / 4);
-            b.edge_curves.reserve(2 * faces + faces / 4);
-            b.points.counts.reserve(faces + faces / 4);
-            b.curves.counts.reserve(2 * faces + faces / 4);
-            b.curve_smooth.reserve(2 * faces + faces / 4);
-            let mut patches = Vec::with_capacity(faces);
-            for f in 0..faces {
-                if surface.is_hole(f) {
-                    continue;
-                }
-                let verts = surface.face_vertices(f);
-                let n = verts.len();
-                let fid = f as u32;
-                match surface.domain(f) {
-                    Domain::Quad | Domain::Triangle => {
-                        let kind = if n == 4 {
-                            PatchKind::Quad
-                        } else {
-                            PatchKind::Triangle
-                        };
-                        let at = PatchRef {
-                            face: fid,
-                            subface: None,
-                        };
-                        let mut corners = [PointRef::default(); 4];
-                        for i in 0..n {
-                            corners[i] = b.point(PointKey::Vertex(verts[i]));
-                        }
-                        let mut edges = [PatchEdge::default(); 4];
-                        for (i, edge) in edges.iter_mut().enumerate().take(n) {
-                            *edge = {
-                                let (va, vb) = (verts[i], verts[(i + 1) % n]);
-                                let key = edge_key(va, vb);
-                                let smooth = || surface.normal_continuous_across(f, i);
-                                if split_edges.contains(&key) {
-                                    let first = b.curve(CurveKey::Half(va, vb), false, smooth);
-                                    let second = b.curve(CurveKey::Half(vb, va), true, smooth);
-                                    let m = b.point(PointKey::Midpoint(key.0, key.1));
-                                    PatchEdge::split(first, second, m)
-                                } else {
-                                    PatchEdge::single(if va <= vb {
-                                        b.curve(CurveKey::Full(key.0, key.1), false, smooth)
-                                    } else {
-                                        b.curve(CurveKey::Full(key.0, key.1), true, smooth)
-                                    })
-                                }
-                            };
-                        }
-                        patches.push(Patch {
-                            at,
-                            kind,
-                            corners,
-                            edges,
-                        });
-                    }
-                    Domain::SplitNgon(_) => {
-                        for j in 0..n {
-                            let at = PatchRef {
-                                face: fid,
-                                subface: Some(j as u32),
-                            };
-                            let prev = (j + n - 1) % n;
-                            let (vj, vnext, vprev) = (verts[j], verts[(j + 1) % n], verts[prev]);
-                            let key_next = edge_key(vj, vnext);
-                            let key_prev = edge_key(vprev, vj);
-                            let corners = [
-                                b.point(PointKey::Vertex(vj)),
-                                b.point(PointKey::Midpoint(key_next.0, key_next.1)),
-                                b.point(PointKey::Centre(fid)),
-                                b.point(PointKey::Midpoint(key_prev.0, key_prev.1)),
-                            ];
-                            let single = PatchEdge::single;
-                            let smooth = |i: usize| move || surface.normal_continuous_across(f, i);
-                            // Spokes lie inside the face: all their incidences are this face's.
-                            let inside = || false;
-                            let edges = [
-                                // vertex j → midpoint of edge j: the half at vj.
-                                single(b.curve(CurveKey::Half(vj, vnext), false, smooth(j))),
-                                // midpoint of edge j → centre: spoke j.
-                                single(b.curve(CurveKey::Spoke(fid, j as u32), false, inside)),
-                                // centre → midpoint of edge j−1: spoke j−1 backwards.
-                                single(b.curve(CurveKey::Spoke(fid, prev as u32), true, inside)),
-                                // midpoint of edge j−1 → vertex j: the half at vj backwards.
-                                single(b.curve(CurveKey::Half(vj, vprev), true, smooth(prev))),
-                            ];
-                            patches.push(Patch {
-                                at,
-                                kind: PatchKind::Quad,
-                                corners,
-                                edges,
-                            });
-                        }
-                    }
-                }
+            if split_at == faces {
+                let b = Builder::run(surface, split_edges, 0..faces, false, earlier);
+                return (b, None);
             }
-            (b, patches)
+            let (b, later) = rayon::join(
+                || Builder::run(surface, split_edges, 0..split_at, false, earlier),
+                || Builder::run(surface, split_edges, split_at..faces, true, later),
+            );
+            let (b, renumbering) = b.append(later);
+            (b, Some(renumbering))
         },
         || incidence_totals(surface, split_edges),
     );
+    // SAFETY: the first `patch_total` slots are initialised: each run filled its range
+    // (asserted in `Builder::run`), and the two ranges cover them.
+    unsafe { patches.set_len(patch_total) };
+    if let Some(to) = renumbering {
+        patches[patches_before..]
+            .par_iter_mut()
+            .with_min_len(256)
+            .for_each(|p| p.renumber(&to));
+    }
     let (point_start, curve_start) = (b.points.starts(), b.curves.starts());
     let (point_incidences, curve_incidences) =
         incidences(&patches, &point_start, &curve_start, arrays);
@@ -606,4 +836,83 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
         curve_smooth: b.curve_smooth,
         patches,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Cage;
+    use crate::subdiv::{Options, Scheme, SubdivSurface};
+    use crate::tess::test_surfaces::{BilinearSurface, PolygonCage, SphereSurface};
+
+    /// Surfaces with quads, triangles, split n-gons, holes, boundaries, creases and a
+    /// repeated vertex id: the test cages, and Catmull-Clark and Loop over every cage of
+    /// scenes/cages/ where they build.
+    fn surfaces() -> Vec<(String, Box<dyn LimitSurface>)> {
+        let mut out: Vec<(String, Box<dyn LimitSurface>)> = Vec::new();
+        let repeated = PolygonCage::new(
+            vec![glam::Vec3::ZERO; 5],
+            vec![vec![0, 1, 2, 3], vec![1, 4, 4, 2]],
+        );
+        for (name, cage) in [
+            ("cube", PolygonCage::cube()),
+            ("capped prism", PolygonCage::capped_prism()),
+            (
+                "capped prism, hole",
+                PolygonCage::capped_prism().with_hole(0),
+            ),
+            ("pentagonal prism", PolygonCage::pentagonal_prism()),
+            ("planar mixed", PolygonCage::planar_mixed(0.3)),
+            (
+                "planar mixed, hole",
+                PolygonCage::planar_mixed(0.3).with_hole(6),
+            ),
+            ("repeated vertex", repeated),
+        ] {
+            let sphere = SphereSurface {
+                cage: cage.clone(),
+                radius: 1.0,
+            };
+            out.push((format!("sphere {name}"), Box::new(sphere)));
+            out.push((
+                format!("bilinear {name}"),
+                Box::new(BilinearSurface { cage }),
+            ));
+        }
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/cages");
+        let mut paths: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+            .collect();
+        paths.sort();
+        for path in paths {
+            for scheme in [Scheme::CatmullClark, Scheme::Loop] {
+                let (cage, tags) = Cage::from_obj(&path).unwrap();
+                if let Ok(surface) = SubdivSurface::new(cage, &tags, Options::new(scheme)) {
+                    out.push((format!("{} {scheme:?}", path.display()), Box::new(surface)));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn a_build_split_anywhere_equals_one_run() {
+        let surfaces = surfaces();
+        assert!(surfaces.len() >= 40, "{} surfaces", surfaces.len());
+        let mut splits = 0;
+        for (name, surface) in &surfaces {
+            let one_run = build_split_at(surface.as_ref(), None).unwrap();
+            // Every split point of the small cages, 17 spread over the larger ones.
+            let faces = surface.face_count();
+            let step = faces.div_ceil(16).max(1);
+            for at in (0..=faces).step_by(step).chain([faces]) {
+                let split = build_split_at(surface.as_ref(), Some(at)).unwrap();
+                assert!(split == one_run, "{name}: split before face {at}");
+                splits += 1;
+            }
+        }
+        assert!(splits > 500, "{splits} splits");
+    }
 }
