@@ -948,7 +948,7 @@ fn dice_patch(
 /// Each curve keeps one rate, so both faces of an edge still dice it alike.
 fn keep_rings_unfolded(
     skeleton: &Skeleton,
-    position: impl Fn(&PointRef) -> Vec3,
+    position: impl Fn(&PointRef) -> Vec3 + Sync,
     inner_rates: &[(u32, u32)],
     corner_sines: &[[f32; 4]],
     bends: &[f32],
@@ -960,55 +960,103 @@ fn keep_rings_unfolded(
         return;
     }
     loop {
-        let mut changed = false;
-        let patches = skeleton.patches.iter().zip(inner_rates).zip(corner_sines);
-        for ((patch, &inner), sines) in patches {
-            let edges = patch.edges();
-            let mut edge_rates = [0u32; 4];
-            for (r, e) in edge_rates.iter_mut().zip(edges) {
-                *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
-            }
-            let corner = |k: usize| position(&patch.corners()[k % edges.len()]);
-            for (k, e) in edges.iter().enumerate() {
-                // (rows across the edge, columns along it, extent across it)
-                let (rows, along, extent) = match patch.kind {
-                    PatchKind::Quad => {
-                        let count = |d: usize| {
-                            [inner.0, inner.1][d]
-                                .max(edge_rates[d])
-                                .max(edge_rates[d + 2])
-                        };
-                        let sides = corner(k + 1).distance(corner(k + 2))
-                            + corner(k + 3).distance(corner(k));
-                        (count(1 - k % 2), count(k % 2), 0.5 * sides)
-                    }
-                    PatchKind::Triangle => {
-                        let n = edge_rates[..3].iter().fold(inner.0, |n, &r| n.max(r));
-                        let height =
-                            point_segment_distance(corner(k + 2), corner(k), corner(k + 1));
-                        (n, n, height)
-                    }
-                };
-                // Where the surface's corner angle closes (or opens to a straight
-                // angle) the rows come in at a slant: their distance from the edge
-                // shrinks by the sine of that angle.
-                let slant = sines[k].min(sines[(k + 1) % edges.len()]);
-                let spacing = slant * extent / rows as f32;
-                // A piece of a split edge spans about its share of the columns.
-                let share = along.div_ceil(e.pieces().len() as u32).min(max_rate);
-                for piece in e.pieces() {
-                    let c = piece.curve as usize;
-                    let needed = fold_free_rate(bends[c], spacing, share);
-                    if needed > rates[c] {
-                        edge_rates[k] += needed - rates[c];
-                        rates[c] = needed;
-                        changed = true;
-                    }
+        // A sweep over every patch against the rates as they stand, on all threads, its
+        // raises applied after it: steps that only raise, as raising one patch's edges
+        // after another's does, so the same least rates at the end.
+        let rates_now = &*rates;
+        let raises: Vec<Vec<(u32, u32)>> = skeleton
+            .patches
+            .par_chunks(RAISE_CHUNK)
+            .zip(inner_rates.par_chunks(RAISE_CHUNK))
+            .zip(corner_sines.par_chunks(RAISE_CHUNK))
+            .map(|((patches, inner_rates), corner_sines)| {
+                let mut raises = Vec::new();
+                let patches = patches.iter().zip(inner_rates).zip(corner_sines);
+                for ((patch, &inner), sines) in patches {
+                    let rate = |c: u32| rates_now[c as usize];
+                    raise_patch_edges(
+                        patch,
+                        &position,
+                        inner,
+                        sines,
+                        bends,
+                        max_rate,
+                        rate,
+                        &mut raises,
+                    );
                 }
-            }
-        }
-        if !changed {
+                raises
+            })
+            .collect();
+        if raises.iter().all(Vec::is_empty) {
             return;
+        }
+        for &(c, r) in raises.iter().flatten() {
+            rates[c as usize] = rates[c as usize].max(r);
+        }
+    }
+}
+
+/// Patches per parallel job of a sweep of [`keep_rings_unfolded`].
+const RAISE_CHUNK: usize = 256;
+
+/// The raises (curve, rate) one patch asks of its edges' rates `rate` in a sweep of
+/// [`keep_rings_unfolded`], each seen by its later edges.
+#[allow(clippy::too_many_arguments)]
+fn raise_patch_edges(
+    patch: &Patch,
+    position: impl Fn(&PointRef) -> Vec3,
+    inner: (u32, u32),
+    sines: &[f32; 4],
+    bends: &[f32],
+    max_rate: u32,
+    rate: impl Fn(u32) -> u32,
+    raises: &mut Vec<(u32, u32)>,
+) {
+    let edges = patch.edges();
+    // Per edge, its pieces' rates with this patch's raises so far.
+    let mut piece_rates = [[0u32; 2]; 4];
+    let mut edge_rates = [0u32; 4];
+    for ((r, pr), e) in edge_rates.iter_mut().zip(&mut piece_rates).zip(edges) {
+        for (p, piece) in pr.iter_mut().zip(e.pieces()) {
+            *p = rate(piece.curve);
+        }
+        *r = pr.iter().sum();
+    }
+    let corner = |k: usize| position(&patch.corners()[k % edges.len()]);
+    for (k, e) in edges.iter().enumerate() {
+        // (rows across the edge, columns along it, extent across it)
+        let (rows, along, extent) = match patch.kind {
+            PatchKind::Quad => {
+                let count = |d: usize| {
+                    [inner.0, inner.1][d]
+                        .max(edge_rates[d])
+                        .max(edge_rates[d + 2])
+                };
+                let sides =
+                    corner(k + 1).distance(corner(k + 2)) + corner(k + 3).distance(corner(k));
+                (count(1 - k % 2), count(k % 2), 0.5 * sides)
+            }
+            PatchKind::Triangle => {
+                let n = edge_rates[..3].iter().fold(inner.0, |n, &r| n.max(r));
+                let height = point_segment_distance(corner(k + 2), corner(k), corner(k + 1));
+                (n, n, height)
+            }
+        };
+        // Where the surface's corner angle closes (or opens to a straight angle) the
+        // rows come in at a slant: their distance from the edge shrinks by the sine of
+        // that angle.
+        let slant = sines[k].min(sines[(k + 1) % edges.len()]);
+        let spacing = slant * extent / rows as f32;
+        // A piece of a split edge spans about its share of the columns.
+        let share = along.div_ceil(e.pieces().len() as u32).min(max_rate);
+        for (piece, now) in e.pieces().iter().zip(&mut piece_rates[k]) {
+            let needed = fold_free_rate(bends[piece.curve as usize], spacing, share);
+            if needed > *now {
+                edge_rates[k] += needed - *now;
+                *now = needed;
+                raises.push((piece.curve, needed));
+            }
         }
     }
 }
