@@ -754,46 +754,66 @@ pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     build_split_at(surface, split.then_some(faces / 2))
 }
 
-/// [`build`], in two runs split before face `split_at` when it is given.
-fn build_split_at(surface: &dyn LimitSurface, split_at: Option<usize>) -> Result<Skeleton> {
-    let faces = surface.face_count();
-    let split_at = split_at.unwrap_or(faces);
-    // Base edges that a split n-gon cuts at its midpoint: its neighbours must cut too.
-    let mut split_edges: DetHashSet<(u32, u32)> = DetHashSet::default();
-    // Patches in all and before `split_at`: where each run writes its own.
-    let (mut patch_total, mut patches_before) = (0, 0);
-    for f in 0..faces {
-        if f == split_at {
-            patches_before = patch_total;
-        }
+/// What the runs need to know of their faces before they start.
+struct FaceCensus {
+    /// Patches of the non-hole faces (one per quad or triangle, n per split n-gon).
+    patches: usize,
+    /// Base edges that a split n-gon cuts at its midpoint: its neighbours must cut too.
+    split_edges: DetHashSet<(u32, u32)>,
+}
+
+/// The [`FaceCensus`] of `faces`, or the first face whose domain does not fit it.
+fn face_census(surface: &dyn LimitSurface, faces: Range<usize>) -> Result<FaceCensus> {
+    let mut census = FaceCensus {
+        patches: 0,
+        split_edges: DetHashSet::default(),
+    };
+    for f in faces {
         let verts = surface.face_vertices(f);
         let n = verts.len();
-        let ok = match surface.domain(f) {
+        let domain = surface.domain(f);
+        let ok = match domain {
             Domain::Quad => n == 4,
             Domain::Triangle => n == 3,
             Domain::SplitNgon(k) => k as usize == n && n >= 3,
         };
         if !ok {
             return Err(Error::Internal(format!(
-                "face {f}: domain {:?} does not fit its {n} vertices",
-                surface.domain(f)
+                "face {f}: domain {domain:?} does not fit its {n} vertices"
             )));
         }
         if surface.is_hole(f) {
             continue;
         }
-        if let Domain::SplitNgon(_) = surface.domain(f) {
-            patch_total += n;
+        if let Domain::SplitNgon(_) = domain {
+            census.patches += n;
             for i in 0..n {
-                split_edges.insert(edge_key(verts[i], verts[(i + 1) % n]));
+                census
+                    .split_edges
+                    .insert(edge_key(verts[i], verts[(i + 1) % n]));
             }
         } else {
-            patch_total += 1;
+            census.patches += 1;
         }
     }
-    if split_at == faces {
-        patches_before = patch_total;
-    }
+    Ok(census)
+}
+
+/// [`build`], in two runs split before face `split_at` when it is given.
+fn build_split_at(surface: &dyn LimitSurface, split_at: Option<usize>) -> Result<Skeleton> {
+    let faces = surface.face_count();
+    let split_at = split_at.unwrap_or(faces);
+    // The faces are checked and counted in the runs' halves, on two threads where the
+    // build is split; an error is the first face's in face order.
+    let (earlier, later) = rayon::join(
+        || face_census(surface, 0..split_at),
+        || face_census(surface, split_at..faces),
+    );
+    let (earlier, later) = (earlier?, later?);
+    let patches_before = earlier.patches;
+    let patch_total = earlier.patches + later.patches;
+    let mut split_edges = earlier.split_edges;
+    split_edges.extend(later.split_edges);
 
     // Each run writes its patches straight into its range of the one array (no copy);
     // the incidence arrays are made (their pages faulted in) on another thread while
