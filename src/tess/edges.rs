@@ -17,6 +17,7 @@
 use std::collections::HashMap;
 use std::mem::MaybeUninit;
 use std::ops::Range;
+use std::sync::Mutex;
 
 use rayon::prelude::*;
 
@@ -615,27 +616,25 @@ impl Builder {
         }
     }
 
-    /// The non-hole faces of `faces`, in face order, by a new builder; their patches
-    /// written into `patches`, which they fill exactly.
-    fn run(
+    /// The non-hole faces of `faces`, in face order, added to this builder; their
+    /// patches written into `patches`, which they fill exactly.
+    fn extend(
+        &mut self,
         surface: &dyn LimitSurface,
         split_edges: &DetHashSet<(u32, u32)>,
         faces: Range<usize>,
-        keeps_keys: bool,
         patches: &mut [MaybeUninit<Patch>],
-    ) -> Builder {
-        let mut b = Builder::for_faces(faces.len(), keeps_keys);
+    ) {
         let mut out = PatchSlots {
             slots: patches,
             written: 0,
         };
         for f in faces {
             if !surface.is_hole(f) {
-                b.add_face(surface, split_edges, f, &mut out);
+                self.add_face(surface, split_edges, f, &mut out);
             }
         }
         assert_eq!(out.written, out.slots.len(), "patch count disagrees");
-        b
     }
 
     /// The numbering of two consecutive runs of faces as if they were one: the later
@@ -751,7 +750,7 @@ const SPLIT_MIN_FACES: usize = 2048;
 pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     let faces = surface.face_count();
     let split = rayon::current_num_threads() > 1 && faces >= SPLIT_MIN_FACES;
-    build_split_at(surface, split.then_some(faces / 2))
+    build_split_at(surface, split.then_some(faces / 2), true)
 }
 
 /// What the runs need to know of their faces before they start.
@@ -799,8 +798,14 @@ fn face_census(surface: &dyn LimitSurface, faces: Range<usize>) -> Result<FaceCe
     Ok(census)
 }
 
-/// [`build`], in two runs split before face `split_at` when it is given.
-fn build_split_at(surface: &dyn LimitSurface, split_at: Option<usize>) -> Result<Skeleton> {
+/// [`build`], in two halves split before face `split_at` when it is given; the first
+/// run goes on through the second half when no other thread has started it if
+/// `may_continue` (false in tests, so the two runs are merged).
+fn build_split_at(
+    surface: &dyn LimitSurface,
+    split_at: Option<usize>,
+    may_continue: bool,
+) -> Result<Skeleton> {
     let faces = surface.face_count();
     let split_at = split_at.unwrap_or(faces);
     // The faces are checked and counted in the runs' halves, on two threads where the
@@ -821,23 +826,48 @@ fn build_split_at(surface: &dyn LimitSurface, split_at: Option<usize>) -> Result
     let split_edges = &split_edges;
     let mut patches = Vec::with_capacity(patch_total);
     let (earlier, later) = patches.spare_capacity_mut()[..patch_total].split_at_mut(patches_before);
-    let ((b, renumbering), arrays) = rayon::join(
+    // The later half goes to whichever thread comes to it first: another one (then it
+    // is built apart and merged), or this one once it has built the earlier half
+    // (then it simply goes on, as in one run, with nothing to merge).
+    let later = Mutex::new(Some(later));
+    let ((b, later), arrays) = rayon::join(
         || {
-            if split_at == faces {
-                let b = Builder::run(surface, split_edges, 0..faces, false, earlier);
-                return (b, None);
-            }
-            let (b, later) = rayon::join(
-                || Builder::run(surface, split_edges, 0..split_at, false, earlier),
-                || Builder::run(surface, split_edges, split_at..faces, true, later),
-            );
-            let (b, renumbering) = b.append(later);
-            (b, Some(renumbering))
+            rayon::join(
+                || {
+                    let mut b = Builder::for_faces(faces, false);
+                    b.extend(surface, split_edges, 0..split_at, earlier);
+                    let unclaimed = match may_continue {
+                        true => later.lock().expect("not poisoned").take(),
+                        false => None,
+                    };
+                    if let Some(slots) = unclaimed {
+                        b.extend(surface, split_edges, split_at..faces, slots);
+                    }
+                    b
+                },
+                || {
+                    if split_at == faces {
+                        return None;
+                    }
+                    let slots = later.lock().expect("not poisoned").take()?;
+                    let mut b = Builder::for_faces(faces - split_at, true);
+                    b.extend(surface, split_edges, split_at..faces, slots);
+                    Some(b)
+                },
+            )
         },
         || incidence_totals(surface, split_edges),
     );
-    // SAFETY: the first `patch_total` slots are initialised: each run filled its range
-    // (asserted in `Builder::run`), and the two ranges cover them.
+    let (b, renumbering) = match later {
+        Some(later) => {
+            let (b, renumbering) = b.append(later);
+            (b, Some(renumbering))
+        }
+        None => (b, None),
+    };
+    // SAFETY: the first `patch_total` slots are initialised: each half was built by one
+    // of the two runs, which fill their ranges (asserted in `Builder::extend`), and the
+    // two ranges cover them.
     unsafe { patches.set_len(patch_total) };
     if let Some(to) = renumbering {
         patches[patches_before..]
@@ -923,13 +953,15 @@ mod tests {
         assert!(surfaces.len() >= 40, "{} surfaces", surfaces.len());
         let mut splits = 0;
         for (name, surface) in &surfaces {
-            let one_run = build_split_at(surface.as_ref(), None).unwrap();
+            let one_run = build_split_at(surface.as_ref(), None, true).unwrap();
             // Every split point of the small cages, 17 spread over the larger ones.
             let faces = surface.face_count();
             let step = faces.div_ceil(16).max(1);
             for at in (0..=faces).step_by(step).chain([faces]) {
-                let split = build_split_at(surface.as_ref(), Some(at)).unwrap();
-                assert!(split == one_run, "{name}: split before face {at}");
+                for may_continue in [false, true] {
+                    let split = build_split_at(surface.as_ref(), Some(at), may_continue);
+                    assert!(split.unwrap() == one_run, "{name}: split before face {at}");
+                }
                 splits += 1;
             }
         }
