@@ -821,8 +821,8 @@ fn build_split_at(
     split_edges.extend(later.split_edges);
 
     // Each run writes its patches straight into its range of the one array (no copy);
-    // the incidence arrays are made (their pages faulted in) on another thread while
-    // the runs are built.
+    // the incidence arrays are made (their pages faulted in) by another thread while
+    // this one builds.
     let split_edges = &split_edges;
     let mut patches = Vec::with_capacity(patch_total);
     let (earlier, later) = patches.spare_capacity_mut()[..patch_total].split_at_mut(patches_before);
@@ -830,21 +830,25 @@ fn build_split_at(
     // is built apart and merged), or this one once it has built the earlier half
     // (then it simply goes on, as in one run, with nothing to merge).
     let later = Mutex::new(Some(later));
-    let ((b, later), arrays) = rayon::join(
+    // The later half and the incidence arrays are the job another thread can take, the
+    // later half first: taken the other way round (as a join of the halves inside a
+    // join with the arrays is), the other thread begins with the arrays and starts
+    // the later half ≈ 0.15 ms late.
+    let (b, (later, arrays)) = rayon::join(
+        || {
+            let mut b = Builder::for_faces(faces, false);
+            b.extend(surface, split_edges, 0..split_at, earlier);
+            let unclaimed = match may_continue {
+                true => later.lock().expect("not poisoned").take(),
+                false => None,
+            };
+            if let Some(slots) = unclaimed {
+                b.extend(surface, split_edges, split_at..faces, slots);
+            }
+            b
+        },
         || {
             rayon::join(
-                || {
-                    let mut b = Builder::for_faces(faces, false);
-                    b.extend(surface, split_edges, 0..split_at, earlier);
-                    let unclaimed = match may_continue {
-                        true => later.lock().expect("not poisoned").take(),
-                        false => None,
-                    };
-                    if let Some(slots) = unclaimed {
-                        b.extend(surface, split_edges, split_at..faces, slots);
-                    }
-                    b
-                },
                 || {
                     if split_at == faces {
                         return None;
@@ -854,9 +858,9 @@ fn build_split_at(
                     b.extend(surface, split_edges, split_at..faces, slots);
                     Some(b)
                 },
+                || incidence_totals(surface, split_edges),
             )
         },
-        || incidence_totals(surface, split_edges),
     );
     let (b, renumbering) = match later {
         Some(later) => {
