@@ -750,7 +750,11 @@ const SPLIT_MIN_FACES: usize = 2048;
 pub fn build(surface: &dyn LimitSurface) -> Result<Skeleton> {
     let faces = surface.face_count();
     let split = rayon::current_num_threads() > 1 && faces >= SPLIT_MIN_FACES;
-    build_split_at(surface, split.then_some(faces / 2), true)
+    // Built on the pool's threads (as everything else is): the skeleton then comes from
+    // a worker's malloc arena, not the calling thread's with the output arrays, which
+    // glibc gives back to the system after each call, and with them a skeleton beside
+    // them (≈ 470 more 4 KB faults per rate-4 call of the bench when it did).
+    rayon::scope(|_| build_split_at(surface, split.then_some(faces / 2), true))
 }
 
 /// What the runs need to know of their faces before they start.
@@ -824,6 +828,7 @@ fn build_split_at(
     // the incidence arrays are made (their pages faulted in) by another thread while
     // this one builds.
     let split_edges = &split_edges;
+    let mut b = Builder::for_faces(faces, false);
     let mut patches = Vec::with_capacity(patch_total);
     let (earlier, later) = patches.spare_capacity_mut()[..patch_total].split_at_mut(patches_before);
     // The later half goes to whichever thread comes to it first: another one (then it
@@ -836,7 +841,6 @@ fn build_split_at(
     // the later half ≈ 0.15 ms late.
     let (b, (later, arrays)) = rayon::join(
         || {
-            let mut b = Builder::for_faces(faces, false);
             b.extend(surface, split_edges, 0..split_at, earlier);
             let unclaimed = match may_continue {
                 true => later.lock().expect("not poisoned").take(),
