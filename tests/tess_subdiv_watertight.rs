@@ -567,8 +567,8 @@ fn folded_triangles(mesh: &TriMesh) -> (usize, Option<usize>) {
 ///   from affine (Catmull-Clark and bilinear on grid_tris and grid_tris_edge_only close
 ///   up, bilinear on torus_tris), and Doo-Sabin's rate-1 sub-faces of grid_tris split
 ///   along the diagonal beside which the face centre's limit point nearly lies (seven
-///   per tessellation off screen), fixed in `pattern` (`crosses_on_surface`,
-///   `split_facing_surface`).
+///   per tessellation off screen), fixed in `pattern` (`flip_faces_surface`,
+///   `flip_one_quad`).
 #[test]
 fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     let mut checked = 0;

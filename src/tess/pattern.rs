@@ -483,14 +483,12 @@ pub fn flip_ring_edges(
 ) {
     match pattern.ring {
         Ring::General => flip_long_edges(triangles, position, uv, scratch),
+        _ if triangles.len() == 2 => flip_one_quad(triangles, position, uv),
         ring => {
             let closed = ring == Ring::Closed;
             scratch.chain_adjacency(&pattern.ring_next, closed);
             scratch.chain_candidates(triangles, &pattern.ring_next, closed, &position);
-            flip_with_adjacency(triangles, &position, &uv, scratch);
-            if triangles.len() == 2 {
-                split_facing_surface(triangles, position, uv);
-            }
+            flip_with_adjacency(triangles, position, uv, scratch);
         }
     }
 }
@@ -623,71 +621,90 @@ fn flip_with_adjacency(
     }
 }
 
-/// The quad a, d, b, c of a flip (edge a → b between triangles a b c and b a d, see
-/// [`try_flip`]) is strictly convex in 3D too, seen along the normal of its two
-/// triangles as they are, with the same relative margin as in (u, v): so the new
-/// triangles a d c and d b c face the way the old ones did. A quad convex in (u, v) need
-/// not be on the surface: a patch's map is not affine, and on the quad sub-face of a
-/// split triangle (a kite with a 60° corner) a ring point, its corner's far edge
-/// midpoint and a point on its near edge can be nearly collinear in 3D, so the flipped
-/// triangle's winding was noise and turned it over (`grid_tris`, `torus_tris` close up;
+/// The new triangles a d c and d b c of a flip (edge a → b between triangles a b c and
+/// b a d, see [`try_flip`]) face the way the old ones did: seen along the normal of the
+/// old two, the new diagonal c → d has b strictly to its left and a to its right, by the
+/// relative margin of [`convex_in_uv`]. A quad convex in (u, v) need not be on the
+/// surface: a patch's map is not affine, and on the quad sub-face of a split triangle (a
+/// kite with a 60° corner) a ring point, its corner's far edge midpoint and a point on
+/// its near edge can be nearly collinear in 3D, so the flipped triangle's winding was
+/// noise and turned it over (`grid_tris`, `torus_tris` close up;
 /// `wide_sweep_of_every_cage_and_scheme_has_no_folds`).
 #[inline(always)]
-fn crosses_on_surface(pa: glam::Vec3, pb: glam::Vec3, pc: glam::Vec3, pd: glam::Vec3) -> bool {
-    let quad = SurfaceQuad::new(pa, pb, pc, pd);
-    quad.ab_splits() && quad.cd_splits()
+fn flip_faces_surface(pa: glam::Vec3, pb: glam::Vec3, pc: glam::Vec3, pd: glam::Vec3) -> bool {
+    SurfaceQuad::new(pa, pb, pc, pd).cd_splits()
 }
 
 /// The 3D quad a, d, b, c of a flip (a → b the shared edge, c and d the far corners)
 /// seen along the normal of its two triangles as they are, N = (b − a) × (c − d) (their
 /// normals' sum): the orientations of each diagonal's far corners about it, in 2D
-/// terms (u × v · N), with a margin of 1e-2 |a b| |c d| |N| (the relative margin of
+/// terms (u × v · N), against a margin of 1e-2 |a b| |c d| |N| (the relative margin of
 /// [`convex_in_uv`]). By Lagrange's identity (x × y) · (z × w) = (x·z)(y·w) − (x·w)(y·z)
-/// all four come from five dot products: this runs on every flip the length test
-/// proposes.
+/// they all come from five dot products, and the margin is compared squared: this runs
+/// on every flip the length test proposes.
 struct SurfaceQuad {
-    /// Orientation of c about a → b (> 0: c to its left), of d about a → b, of a about
-    /// c → d and of b about c → d.
-    abc: f32,
-    abd: f32,
-    cda: f32,
-    cdb: f32,
-    margin: f32,
+    /// e = b − a, f = c − d, u = c − a: e·e, f·f, e·f, u·e, u·f.
+    ee: f32,
+    ff: f32,
+    ef: f32,
+    ue: f32,
+    uf: f32,
+    /// The margin squared.
+    margin2: f32,
 }
 
 impl SurfaceQuad {
     #[inline(always)]
     fn new(pa: glam::Vec3, pb: glam::Vec3, pc: glam::Vec3, pd: glam::Vec3) -> Self {
         let (e, f, u) = (pb - pa, pc - pd, pc - pa);
-        let (ee, ff, ef, ue, uf) = (e.dot(e), f.dot(f), e.dot(f), u.dot(e), u.dot(f));
+        let (ee, ff, ef) = (e.dot(e), f.dot(f), e.dot(f));
         SurfaceQuad {
-            abc: ee * uf - ef * ue,
-            abd: ee * (uf - ff) - ef * (ue - ef),
-            cda: ef * uf - ff * ue,
-            cdb: ff * (ee - ue) - ef * (ef - uf),
-            margin: 1e-2 * (ee * ff * (ee * ff - ef * ef)).max(0.0).sqrt(),
+            ee,
+            ff,
+            ef,
+            ue: u.dot(e),
+            uf: u.dot(f),
+            margin2: 1e-4 * ee * ff * (ee * ff - ef * ef),
         }
     }
 
-    /// Split along a → b, the triangles a b c and b a d face the way of N.
-    fn ab_splits(&self) -> bool {
-        self.abc > self.margin && self.abd < -self.margin
+    /// `left` > margin and `right` < −margin.
+    #[inline(always)]
+    fn separates(&self, left: f32, right: f32) -> bool {
+        left > 0.0 && right < 0.0 && left * left > self.margin2 && right * right > self.margin2
     }
 
-    /// Split along c → d, the triangles a d c and d b c face the way of N.
+    /// Split along a → b (c to its left, d to its right), the triangles a b c and b a d
+    /// face the way of N.
+    #[inline(always)]
+    fn ab_splits(&self) -> bool {
+        let Self {
+            ee, ff, ef, ue, uf, ..
+        } = *self;
+        self.separates(ee * uf - ef * ue, ee * (uf - ff) - ef * (ue - ef))
+    }
+
+    /// Split along c → d (b to its left, a to its right), the triangles a d c and d b c
+    /// face the way of N.
+    #[inline(always)]
     fn cd_splits(&self) -> bool {
-        self.cdb > self.margin && self.cda < -self.margin
+        let Self {
+            ee, ff, ef, ue, uf, ..
+        } = *self;
+        self.separates(ff * (ee - ue) - ef * (ef - uf), ef * uf - ff * ue)
     }
 }
 
-/// A patch diced as one quad (two ring triangles: every rate 1) is split along the
-/// diagonal that keeps both triangles facing the surface where only one does, whatever
-/// their lengths ([`try_flip`] takes the shorter only where both do). On Doo-Sabin's
-/// quad sub-faces of triangles the shorter diagonal runs between the two edge
-/// midpoints, and the face centre's limit point can lie within 1e-4 of it: the
+/// The flips of a patch diced as one quad (two ring triangles: every rate 1). Its one
+/// edge is flipped as [`try_flip`] would (the other diagonal shorter, the quad convex
+/// in (u, v) and on the surface; nothing is left for a second pass), and also where only
+/// the other diagonal keeps both triangles facing the surface, whatever the lengths. On
+/// Doo-Sabin's quad sub-faces of triangles the shorter diagonal runs between the two
+/// edge midpoints, and the face centre's limit point can lie within 1e-4 of it: the
 /// triangle with the centre was a sliver whose winding was noise (`grid_tris` at the
-/// off-screen rate; `wide_sweep_of_every_cage_and_scheme_has_no_folds`).
-fn split_facing_surface(
+/// off-screen rate; `wide_sweep_of_every_cage_and_scheme_has_no_folds`). Its own path
+/// keeps that test out of the chains' flips, which run on every patch.
+fn flip_one_quad(
     triangles: &mut [[VRef; 3]],
     position: impl Fn(VRef) -> glam::Vec3,
     uv: impl Fn(VRef) -> [f32; 2],
@@ -710,7 +727,7 @@ fn split_facing_surface(
         return;
     }
     let quad = SurfaceQuad::new(position(a), position(b), position(c), position(d));
-    if !quad.ab_splits() && quad.cd_splits() {
+    if quad.cd_splits() && (!quad.ab_splits() || shortens(a, b, c, d, &position)) {
         triangles[0] = [a, d, c];
         triangles[1] = [d, b, c];
     }
@@ -767,12 +784,15 @@ fn try_flip(
     // The tests of [`may_shorten`], the shared edge found once.
     let j = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a)?;
     let d = o[NEXT[NEXT[j]]];
-    if !shorter && !shortens(a, b, c, d, &position) {
+    if d == a || d == b || c == d {
         return None;
     }
-    if !convex_in_uv(uv(a), uv(b), uv(c), uv(d))
-        || !crosses_on_surface(position(a), position(b), position(c), position(d))
-    {
+    // The corners' positions once, for the length test of [`shortens`] and the surface's.
+    let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
+    if !shorter && pc.distance_squared(pd) >= pa.distance_squared(pb) * (1.0 - 1e-4) {
+        return None;
+    }
+    if !convex_in_uv(uv(a), uv(b), uv(c), uv(d)) || !flip_faces_surface(pa, pb, pc, pd) {
         return None;
     }
     // Neighbours across the quad's four sides, before the flip.
