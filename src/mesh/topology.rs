@@ -962,13 +962,7 @@ mod tests {
     }
 
     fn cages() -> Vec<(String, Topology)> {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/cages");
-        let mut paths: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|x| x == "obj"))
-            .collect();
-        paths.sort();
+        let paths = crate::mesh::corpus_cage_paths();
         let mut out: Vec<(String, Topology)> = paths
             .iter()
             .map(|p| {

@@ -1379,6 +1379,15 @@ struct FlatFace {
     centre: DVec3,
 }
 
+/// Newell's normal of a polygon about a point `centre` (its centroid), not normalized:
+/// twice the vector area, facing the side from which the polygon runs counter-clockwise.
+fn newell_normal(polygon: &[DVec3], centre: DVec3) -> DVec3 {
+    let n = polygon.len();
+    (0..n)
+        .map(|k| (polygon[k] - centre).cross(polygon[(k + 1) % n] - centre))
+        .sum()
+}
+
 /// The [`FlatFace`] of `face`, if it is one.
 fn flat_face(surface: &SubdivSurface, face: usize) -> Option<FlatFace> {
     let base = surface.base_level();
@@ -1397,11 +1406,7 @@ fn flat_face(surface: &SubdivSurface, face: usize) -> Option<FlatFace> {
         .collect();
     let n = polygon.len();
     let centre = centroid(&polygon);
-    // Newell's normal: counter-clockwise faces face it.
-    let newell: DVec3 = (0..n)
-        .map(|k| (polygon[k] - centre).cross(polygon[(k + 1) % n] - centre))
-        .sum();
-    let normal = newell.try_normalize()?;
+    let normal = newell_normal(&polygon, centre).try_normalize()?;
     let size = polygon
         .iter()
         .map(|p| p.distance(centre))
@@ -2175,10 +2180,7 @@ mod chain_tests {
         // against the polyline m0–X–m3.
         let f = &star[2];
         let c = centroid(&f.p);
-        let nrm: DVec3 = (0..f.p.len())
-            .map(|k| (f.p[k] - c).cross(f.p[(k + 1) % f.p.len()] - c))
-            .sum::<DVec3>()
-            .normalize();
+        let nrm = newell_normal(&f.p, c).normalize();
         for (k, g) in star.iter().enumerate() {
             let off =
                 g.p.iter()
@@ -2327,10 +2329,7 @@ mod chain_tests {
             }
             let f = &star[2];
             let c = centroid(&f.p);
-            let nrm: DVec3 = (0..f.p.len())
-                .map(|k| (f.p[k] - c).cross(f.p[(k + 1) % f.p.len()] - c))
-                .sum::<DVec3>()
-                .normalize();
+            let nrm = newell_normal(&f.p, c).normalize();
             let e1 = (f.p[1] - c).reject_from(nrm).normalize();
             let e2 = nrm.cross(e1);
             let flat = |p: DVec3| DVec2::new((p - c).dot(e1), (p - c).dot(e2));

@@ -937,13 +937,7 @@ mod tests {
                 Box::new(BilinearSurface { cage }),
             ));
         }
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/cages");
-        let mut paths: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|x| x == "obj"))
-            .collect();
-        paths.sort();
+        let paths = crate::mesh::corpus_cage_paths();
         for path in paths {
             for scheme in [Scheme::CatmullClark, Scheme::Loop] {
                 let (cage, tags) = Cage::from_obj(&path).unwrap();
