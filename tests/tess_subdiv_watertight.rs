@@ -14,7 +14,7 @@ use limn::mesh::Cage;
 use limn::subdiv::{Options, Scheme, SubdivSurface};
 use limn::tess::check;
 use limn::tess::rates::point_segment_distance;
-use limn::tess::{tessellate, Domain, LimitSurface, TessOptions};
+use limn::tess::{tessellate, Domain, LimitSurface, TessOptions, Tessellation};
 
 mod tess_support;
 use tess_support::{cage_paths, edge_param};
@@ -80,6 +80,25 @@ fn near_curve(curve: &[Vec3], p: Vec3, tol: f32) -> bool {
 struct Camera4 {
     name: &'static str,
     camera: Camera,
+}
+
+/// One tessellation of a sweep through `cam` (off-screen factor 8), with the name its
+/// failures are reported under.
+fn dice(
+    surface: &SubdivSurface,
+    cage_name: &str,
+    scheme: Scheme,
+    cam: &Camera4,
+    dicing_rate: f32,
+    max_level: u32,
+) -> (String, Tessellation) {
+    let mut opts = TessOptions::screen_space(cam.camera.clone());
+    opts.dicing_rate = dicing_rate;
+    opts.max_level = max_level;
+    opts.offscreen = 8.0;
+    let name = format!("{cage_name} / {scheme} / {} / rate {dicing_rate}", cam.name);
+    let t = tessellate(surface, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
+    (name, t)
 }
 
 /// Cameras placed from the cage's limit bounding box (centre c, radius r).
@@ -406,13 +425,7 @@ fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
                     &[5.0]
                 };
                 for &dicing_rate in rates {
-                    let mut opts = TessOptions::screen_space(cam.camera.clone());
-                    opts.dicing_rate = dicing_rate;
-                    opts.max_level = 6;
-                    opts.offscreen = 8.0;
-                    let name =
-                        format!("{cage_name} / {scheme} / {} / rate {dicing_rate}", cam.name);
-                    let t = tessellate(&surface, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
+                    let (name, t) = dice(&surface, &cage_name, scheme, &cam, dicing_rate, 6);
                     assert!(t.stats.triangles > 0, "{name}: no triangles");
                     let off = assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
                     worst_copy = worst_copy.max(off / scale);
@@ -596,13 +609,7 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
             let scale = (hi - lo).length();
             for cam in cameras(lo, hi) {
                 for dicing_rate in [1.5, 3.0, 4.5, 7.0, 16.0] {
-                    let mut opts = TessOptions::screen_space(cam.camera.clone());
-                    opts.dicing_rate = dicing_rate;
-                    opts.max_level = 8;
-                    opts.offscreen = 8.0;
-                    let name =
-                        format!("{cage_name} / {scheme} / {} / rate {dicing_rate}", cam.name);
-                    let t = tessellate(&surface, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
+                    let (name, t) = dice(&surface, &cage_name, scheme, &cam, dicing_rate, 8);
                     let (folded, first) = folded_triangles(&t.mesh);
                     eprintln!("{name}: {} triangles, {folded} folded", t.stats.triangles);
                     if folded > 0 {
