@@ -3,7 +3,7 @@
 # of limn (benches/tess.rs, best of 3 calls) and OpenSubdiv Bfr (bfr_bench, best of 3)
 # alternating, on 1 thread and on all threads; each side's best round is reported. On a
 # shared machine whose load comes and goes, single runs are noise; alternating rounds
-# give both sides the same chances.
+# give both sides the same chances, and the per-round median ratio is printed as well.
 #   benches/osd/tess_rounds.sh [TESS_LEVEL]              (default 2, i.e. rate 4)
 #   BEFORE=/path/to/older/tess-bench-binary benches/osd/tess_rounds.sh 3
 # BEFORE adds an older build of the limn bench to each round (a before/after in one run).
@@ -42,12 +42,24 @@ for _ in $(seq "$ROUNDS"); do
     done
 done
 echo "end $(date -u +%H:%M:%S) UTC, load $(cut -d' ' -f1-3 /proc/loadavg)"
+# Per-round ratios (each side's i-th result at a thread count belongs to round i) and
+# their median: on a noisy host the median round says more than each side's best.
+median() {
+    awk -v w="$1" -v n="$2" '$2 == n && $1 == w { a[++i] = $3 } $2 == n && $1 == "bfr" { b[++j] = $3 }
+        END {
+            for (k = 1; k <= i && k <= j; k++) r[k] = a[k] / b[k]
+            m = (i < j) ? i : j
+            for (x = 1; x <= m; x++) for (y = x + 1; y <= m; y++) if (r[y] < r[x]) { t = r[x]; r[x] = r[y]; r[y] = t }
+            if (m == 0) print 0; else if (m % 2) print r[(m + 1) / 2]; else print (r[m / 2] + r[m / 2 + 1]) / 2
+        }' "$OUT/rounds.txt"
+}
 best() { awk -v w="$1" -v n="$2" '$1 == w && $2 == n && $3 > b { b = $3 } END { print b + 0 }' "$OUT/rounds.txt"; }
 for n in 1 "$THREADS"; do
     l=$(best limn "$n")
     o=$(best bfr "$n")
     awk -v l="$l" -v o="$o" -v n="$n" -v r="$RATE" 'BEGIN {
         printf "tessellation rate %d (%d threads): limn %.3g tri/s, OpenSubdiv Bfr %.3g tri/s, ratio %.2f\n", r, n, l, o, l / o }'
+    echo "  per-round median ratio: one-shot $(median limn "$n"), reused $(median reused "$n")${BEFORE:+, before $(median before "$n")} ($ROUNDS rounds)"
     u=$(best reused "$n")
     awk -v u="$u" -v o="$o" 'BEGIN {
         printf "  one Tessellator into a reused mesh: %.3g tri/s, ratio %.2f\n", u, u / o }'
