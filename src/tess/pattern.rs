@@ -41,6 +41,8 @@ pub struct PatchPattern {
     side: Vec<BoundaryPoint>,
     /// What the pattern was made from (see [`PatternInput`]).
     input: PatternInput,
+    /// The ring's links as zipped, for [`flip_ring_edges`]; made on its first call.
+    links: RingLinks,
 }
 
 /// The arguments of [`triangulate_into`] a pattern was made from, its edges' points in
@@ -108,6 +110,7 @@ impl PatchPattern {
         self.ring_next.clear();
         self.ring = Ring::General;
         self.side.clear();
+        self.links.made = false;
     }
 }
 
@@ -429,24 +432,23 @@ impl FlipScratch {
     }
 }
 
-impl FlipScratch {
-    /// Adjacency of a chain of triangles, each sharing edge `next[t]` with its successor
-    /// and edge 2 with its predecessor.
-    fn chain_adjacency(&mut self, next: &[u8], closed: bool) {
-        let n = next.len();
-        self.neighbour.clear();
-        self.neighbour.resize(3 * n, NONE);
-        for (t, &k) in next.iter().enumerate() {
-            let succ = if t + 1 < n {
-                t + 1
-            } else if closed && n > 1 {
-                0
-            } else {
-                continue;
-            };
-            self.neighbour[3 * t + k as usize] = succ as u32;
-            self.neighbour[3 * succ + 2] = t as u32;
-        }
+/// Adjacency of a chain of triangles, each sharing edge `next[t]` with its successor
+/// and edge 2 with its predecessor (per triangle edge 3t + k: the other triangle, or
+/// NONE).
+fn chain_adjacency(next: &[u8], closed: bool, neighbour: &mut Vec<u32>) {
+    let n = next.len();
+    neighbour.clear();
+    neighbour.resize(3 * n, NONE);
+    for (t, &k) in next.iter().enumerate() {
+        let succ = if t + 1 < n {
+            t + 1
+        } else if closed && n > 1 {
+            0
+        } else {
+            continue;
+        };
+        neighbour[3 * t + k as usize] = succ as u32;
+        neighbour[3 * succ + 2] = t as u32;
     }
 }
 
@@ -473,9 +475,12 @@ pub fn flip_long_edges(
 
 /// [`flip_long_edges`] on the ring triangles of `pattern` (`triangles` is
 /// `pattern.triangles`, copied), with their adjacency read off the zipper instead of
-/// searched for where the pattern knows it. Same result.
+/// searched for where the pattern knows it. Same result. `uv` must give the pattern's
+/// own (u, v) of its vertices (those of its edges' points and `interior_uvs`): what
+/// the first pass learns of a chain's links from them is kept with the pattern, for
+/// the next patch that uses it.
 pub fn flip_ring_edges(
-    pattern: &PatchPattern,
+    pattern: &mut PatchPattern,
     triangles: &mut [[VRef; 3]],
     position: impl Fn(VRef) -> glam::Vec3,
     uv: impl Fn(VRef) -> [f32; 2],
@@ -486,15 +491,177 @@ pub fn flip_ring_edges(
         _ if triangles.len() == 2 => flip_one_quad(triangles, position, uv),
         ring => {
             let closed = ring == Ring::Closed;
-            scratch.chain_adjacency(&pattern.ring_next, closed);
-            scratch.chain_candidates(triangles, &pattern.ring_next, closed, &position);
-            flip_with_adjacency(triangles, position, uv, scratch);
+            let links = &mut pattern.links;
+            if !links.made {
+                links.make(&pattern.triangles, &pattern.ring_next, closed);
+            }
+            if links.usable && triangles.len() == pattern.triangles.len() {
+                flip_chain(triangles, position, uv, links, scratch);
+            } else {
+                chain_adjacency(&pattern.ring_next, closed, &mut scratch.neighbour);
+                scratch.chain_candidates(triangles, &pattern.ring_next, closed, &position);
+                flip_with_adjacency(triangles, position, uv, scratch);
+            }
         }
     }
 }
 
+/// A chain ring's links as zipped, in the order the first flip pass looks at them (see
+/// [`FlipScratch::chain_candidates`]), each with the quad a, d, b, c of its two
+/// triangles; only links that can flip (four distinct corners, consistent winding).
+/// A pure function of the pattern, so made once per pattern; whether each quad is
+/// convex in (u, v) is found the first time a patch asks.
+#[derive(Default, Debug)]
+struct RingLinks {
+    made: bool,
+    /// False when the zipper's links are not what [`FlipScratch::chain_candidates`] and
+    /// [`try_flip`] both take them to be (never, for the patterns made here): the
+    /// chain is then flipped without them.
+    usable: bool,
+    /// The chain's adjacency as zipped (see [`chain_adjacency`]).
+    neighbour: Vec<u32>,
+    links: Vec<RingLink>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct RingLink {
+    /// Edge k (a → b) of triangle t, shared with `other` (b → a is its edge j).
+    t: u32,
+    other: u32,
+    k: u8,
+    j: u8,
+    /// [`convex_in_uv`]: not known yet, yes or no.
+    convex: Convex,
+    /// The quad a, d, b, c: c is t's third corner, d the other's.
+    a: VRef,
+    b: VRef,
+    c: VRef,
+    d: VRef,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Convex {
+    Unknown,
+    Yes,
+    No,
+}
+
+/// The edge j (b → a) of `o`, when it has one, and its third corner.
+fn opposite(o: [VRef; 3], a: VRef, b: VRef) -> Option<(usize, VRef)> {
+    let j = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a)?;
+    Some((j, o[NEXT[NEXT[j]]]))
+}
+
+impl RingLinks {
+    fn make(&mut self, triangles: &[[VRef; 3]], next: &[u8], closed: bool) {
+        self.made = true;
+        self.usable = false;
+        self.links.clear();
+        chain_adjacency(next, closed, &mut self.neighbour);
+        let n = next.len();
+        if triangles.len() != n || next.iter().any(|&k| k > 1) {
+            return;
+        }
+        // The link (t, k) to `o` as chain_candidates and try_flip see it: the same
+        // quad, or the links are not used.
+        let mut link = |t: usize, k: usize, o: usize| -> bool {
+            if self.neighbour[3 * t + k] != o as u32 {
+                return false;
+            }
+            let tri = triangles[t];
+            let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
+            let Some((j, d)) = opposite(triangles[o], a, b) else {
+                return true; // never a candidate, never flipped
+            };
+            if a == b || d == a || d == b || c == d || o < t {
+                return true; // shortens fails (a == b: a zero length), or try_flip does
+            }
+            self.links.push(RingLink {
+                t: t as u32,
+                other: o as u32,
+                k: k as u8,
+                j: j as u8,
+                convex: Convex::Unknown,
+                a,
+                b,
+                c,
+                d,
+            });
+            true
+        };
+        for t in 0..n.saturating_sub(1) {
+            if !link(t, next[t] as usize, t + 1) {
+                return;
+            }
+            if t == 0 && closed && !link(0, 2, n - 1) {
+                return;
+            }
+        }
+        self.usable = true;
+    }
+}
+
+/// [`flip_with_adjacency`] on a chain ring from its links as zipped: the first pass
+/// tests each link whose two triangles are still untouched (they are then the
+/// triangles as zipped) with the tests of [`try_flip`], in the same order, the length
+/// test first; the second pass is the same.
+fn flip_chain(
+    triangles: &mut [[VRef; 3]],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+    links: &mut RingLinks,
+    scratch: &mut FlipScratch,
+) {
+    let nb = &mut scratch.neighbour;
+    nb.clear();
+    nb.extend_from_slice(&links.neighbour);
+    let touched = &mut scratch.touched;
+    touched.clear();
+    touched.resize(triangles.len(), false);
+    let diagonal = &mut scratch.diagonal;
+    diagonal.clear();
+    diagonal.resize(triangles.len(), NO_EDGE);
+    let mut flipped = false;
+    for link in &mut links.links {
+        let (t, other) = (link.t as usize, link.other as usize);
+        if touched[t] || touched[other] {
+            continue;
+        }
+        let (a, b, c, d) = (link.a, link.b, link.c, link.d);
+        let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
+        if pc.distance_squared(pd) >= pa.distance_squared(pb) * (1.0 - 1e-4) {
+            continue;
+        }
+        if link.convex == Convex::Unknown {
+            link.convex = match convex_in_uv(uv(a), uv(b), uv(c), uv(d)) {
+                true => Convex::Yes,
+                false => Convex::No,
+            };
+        }
+        if link.convex == Convex::No || !flip_faces_surface(pa, pb, pc, pd) {
+            continue;
+        }
+        let quad = [a, b, c, d];
+        apply_flip(
+            t,
+            link.k as usize,
+            other,
+            link.j as usize,
+            quad,
+            triangles,
+            nb,
+            touched,
+        );
+        (diagonal[t], diagonal[other]) = (FLIPPED_T, FLIPPED_OTHER);
+        flipped = true;
+    }
+    if flipped {
+        second_pass(triangles, position, uv, scratch);
+    }
+}
+
 impl FlipScratch {
-    /// The chain's links (see [`FlipScratch::chain_adjacency`]) that pass the length
+    /// The chain's links (see [`chain_adjacency`]) that pass the length
     /// test of [`try_flip`] on the triangles as zipped, in the order the first pass
     /// looks at edges: triangle by triangle, each edge from its lower triangle. The
     /// first pass may skip the other links without changing its result: when it reaches
@@ -593,9 +760,21 @@ fn flip_with_adjacency(
             flipped = true;
         }
     }
-    if !flipped {
-        return;
+    if flipped {
+        second_pass(triangles, position, uv, scratch);
     }
+}
+
+/// The second pass of [`flip_with_adjacency`], after a first that flipped.
+fn second_pass(
+    triangles: &mut [[VRef; 3]],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+    scratch: &mut FlipScratch,
+) {
+    let nb = &mut scratch.neighbour;
+    let touched = &mut scratch.touched;
+    let diagonal = &scratch.diagonal;
     // The second pass looks only at edges next to a flip of the first: where the first
     // left both triangles alone, it saw them as they are, and the test failed. Nor at
     // the diagonal a flip made while its triangles stay: its other diagonal is the one
@@ -795,6 +974,24 @@ fn try_flip(
     if !convex_in_uv(uv(a), uv(b), uv(c), uv(d)) || !flip_faces_surface(pa, pb, pc, pd) {
         return None;
     }
+    apply_flip(t, k, other, j, [a, b, c, d], triangles, nb, touched);
+    Some(other)
+}
+
+/// Flips edge k (a → b) of triangle t, edge j (b → a) of `other`, to c → d: the
+/// triangles become a d c and d b c, and the neighbours are kept up to date.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn apply_flip(
+    t: usize,
+    k: usize,
+    other: usize,
+    j: usize,
+    [a, b, c, d]: [VRef; 4],
+    triangles: &mut [[VRef; 3]],
+    nb: &mut [u32],
+    touched: &mut [bool],
+) {
     // Neighbours across the quad's four sides, before the flip.
     let n_bc = nb[3 * t + NEXT[k]];
     let n_ca = nb[3 * t + NEXT[NEXT[k]]];
@@ -824,7 +1021,6 @@ fn try_flip(
     }
     touched[t] = true;
     touched[other] = true;
-    Some(other)
 }
 
 #[cfg(test)]
@@ -870,7 +1066,7 @@ mod tests {
     fn check(kind: PatchKind, rates: &[u32], inner: (u32, u32), flip: bool) {
         let edges = boundary(kind, rates);
         let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
-        let pattern = triangulate(kind, &slices, inner);
+        let mut pattern = triangulate(kind, &slices, inner);
         let (interior, total) = sizes(kind, rates, inner);
         assert_eq!(
             pattern.interior_uvs.len(),
@@ -914,8 +1110,18 @@ mod tests {
             // The ring's own adjacency gives the same flips as the searched one.
             let (mut searched, mut zipped) = (pattern.triangles.clone(), pattern.triangles.clone());
             flip_long_edges(&mut searched, position, uv, &mut scratch);
-            flip_ring_edges(&pattern, &mut zipped, position, uv, &mut scratch);
+            flip_ring_edges(&mut pattern, &mut zipped, position, uv, &mut scratch);
             assert_eq!(searched, zipped, "{kind:?} {rates:?} {inner:?}");
+            // Again on the same pattern (its links as learnt above) with other
+            // positions: still the same flips.
+            let bent = |v: VRef| {
+                let uv = uv_of[&v];
+                glam::Vec3::new(uv[0], 3.0 * uv[1], (2.0 * uv[1]).sin() * uv[0])
+            };
+            let (mut searched, mut zipped) = (pattern.triangles.clone(), pattern.triangles.clone());
+            flip_long_edges(&mut searched, bent, uv, &mut scratch);
+            flip_ring_edges(&mut pattern, &mut zipped, bent, uv, &mut scratch);
+            assert_eq!(searched, zipped, "{kind:?} {rates:?} {inner:?} (bent)");
             flip_long_edges(&mut triangles, position, uv, &mut scratch);
         }
         for t in &triangles {

@@ -903,7 +903,8 @@ fn dice_patch(
     let triangles = &mut s.triangles;
     triangles.clear();
     triangles.extend_from_slice(&pat.triangles);
-    pattern::flip_ring_edges(pat, triangles, position, uv, &mut s.flips);
+    pattern::flip_ring_edges(&mut s.pattern, triangles, position, uv, &mut s.flips);
+    let pat = &s.pattern;
     triangles.extend(&pat.grid_triangles);
     for q in &pat.quads {
         let p = q.map(position);
