@@ -729,19 +729,84 @@ struct DiceScratch {
     flips: FlipScratch,
     eval: EvalScratch,
     triangles: Vec<[VRef; 3]>,
+    /// What `boundary` and the loop's (u, v) were made from, with the edges' starts in
+    /// `boundary` and the loop's length.
+    shape: Option<(BoundaryShape, [usize; 5], usize)>,
+    /// The inner rates `pattern` was last made (or found made) for.
+    pattern_inner: Option<(u32, u32)>,
 }
 
-/// Fills `s.boundary` (edge k is `s.boundary[starts[k]..starts[k + 1]]`) and the loop.
+/// What a patch's boundary points and loop (u, v) are a function of: its kind and, per
+/// edge, its pieces' rates and directions and whether it is split. At uniform rates
+/// neighbouring patches have the same one, and only their loop's vertices and
+/// positions differ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct BoundaryShape {
+    kind: PatchKind,
+    /// Per edge, per piece: its rate (0: no such piece) and whether it is reversed.
+    pieces: [[(u32, bool); 2]; 4],
+    split: [bool; 4],
+}
+
+impl BoundaryShape {
+    fn of(patch: &Patch, rates: &[u32]) -> BoundaryShape {
+        let mut shape = BoundaryShape {
+            kind: patch.kind,
+            pieces: [[(0, false); 2]; 4],
+            split: [false; 4],
+        };
+        for (k, edge) in patch.edges().iter().enumerate() {
+            for (p, piece) in edge.pieces().iter().enumerate() {
+                shape.pieces[k][p] = (rates[piece.curve as usize], piece.reversed);
+            }
+            shape.split[k] = edge.midpoint.is_some();
+        }
+        shape
+    }
+}
+
+/// Fills `s.boundary` (edge k is `s.boundary[starts[k]..starts[k + 1]]`) and the loop;
+/// true where the boundary points are the last patch's (only the loop's vertices and
+/// positions were made again).
 fn patch_boundary(
     patch: &Patch,
     rates: &[u32],
     shared: &SharedVertices,
     shared_positions: &[Vec3],
     s: &mut DiceScratch,
-) -> [usize; 5] {
-    s.boundary.clear();
+) -> ([usize; 5], bool) {
     s.loop_vertices.clear();
     s.loop_positions.clear();
+    let shape = BoundaryShape::of(patch, rates);
+    if let Some((last, starts, loop_len)) = s.shape {
+        if last == shape {
+            // The same boundary points and loop (u, v) as the last patch's: only the
+            // loop's vertices, in the same order.
+            s.loop_uvs.truncate(loop_len);
+            let mut push = |vertex: u32| {
+                s.loop_vertices.push(vertex);
+                s.loop_positions.push(shared_positions[vertex as usize]);
+            };
+            for (k, edge) in patch.edges().iter().enumerate() {
+                push(shared.point_vertex(patch.corners()[k]));
+                for (p, piece) in edge.pieces().iter().enumerate() {
+                    if let (true, Some(m)) = (p > 0, edge.midpoint) {
+                        push(shared.point_vertex(m));
+                    }
+                    let rate = rates[piece.curve as usize];
+                    let vertices = shared.curve_vertices(piece.curve, rate, piece.slot);
+                    if piece.reversed {
+                        vertices.iter().rev().for_each(|&v| push(v));
+                    } else {
+                        vertices.iter().for_each(|&v| push(v));
+                    }
+                }
+            }
+            debug_assert_eq!(s.loop_vertices.len(), loop_len);
+            return (starts, true);
+        }
+    }
+    s.boundary.clear();
     s.loop_uvs.clear();
     let corner_uvs = patch.kind.corner_uvs();
     let n = patch.corners().len();
@@ -807,7 +872,8 @@ fn patch_boundary(
         });
     }
     starts[n] = s.boundary.len();
-    starts
+    s.shape = Some((shape, starts, s.loop_vertices.len()));
+    (starts, false)
 }
 
 /// Where one patch writes: its interior vertices and its triangles in the output (not
@@ -862,16 +928,20 @@ fn dice_patch(
     s: &mut DiceScratch,
     out: PatchOut,
 ) {
-    let starts = patch_boundary(patch, rates, shared, shared_positions, s);
-    let n = patch.corners().len();
-    let edges: [&[BoundaryPoint]; 4] = std::array::from_fn(|k| {
-        if k < n {
-            &s.boundary[starts[k]..starts[k + 1]]
-        } else {
-            &[]
-        }
-    });
-    pattern::triangulate_into(patch.kind, &edges[..n], inner, &mut s.pattern);
+    let (starts, same_boundary) = patch_boundary(patch, rates, shared, shared_positions, s);
+    // The pattern's arguments are the last patch's: it is already made from them.
+    if !same_boundary || s.pattern_inner != Some(inner) {
+        let n = patch.corners().len();
+        let edges: [&[BoundaryPoint]; 4] = std::array::from_fn(|k| {
+            if k < n {
+                &s.boundary[starts[k]..starts[k + 1]]
+            } else {
+                &[]
+            }
+        });
+        pattern::triangulate_into(patch.kind, &edges[..n], inner, &mut s.pattern);
+        s.pattern_inner = Some(inner);
+    }
     let pat = &s.pattern;
     s.eval.samples.clear();
     let at = patch.at;
