@@ -372,6 +372,10 @@ pub struct FlipScratch {
     candidates_shorter: bool,
     /// Per triangle, its edge that a flip of the first pass made (or `NO_EDGE`).
     diagonal: Vec<u8>,
+    /// The triangles the first pass flipped, and the edges next to them that the
+    /// second looks at (a bit set, [`second_pass`]).
+    flipped: Vec<u32>,
+    second_edges: Vec<u64>,
 }
 
 impl FlipScratch {
@@ -621,6 +625,7 @@ fn flip_chain(
     let diagonal = &mut scratch.diagonal;
     diagonal.clear();
     diagonal.resize(triangles.len(), NO_EDGE);
+    scratch.flipped.clear();
     let mut flipped = false;
     for link in &mut links.links {
         let (t, other) = (link.t as usize, link.other as usize);
@@ -653,6 +658,8 @@ fn flip_chain(
             touched,
         );
         (diagonal[t], diagonal[other]) = (FLIPPED_T, FLIPPED_OTHER);
+        scratch.flipped.push(t as u32);
+        scratch.flipped.push(other as u32);
         flipped = true;
     }
     if flipped {
@@ -748,6 +755,7 @@ fn flip_with_adjacency(
     let diagonal = &mut scratch.diagonal;
     diagonal.clear();
     diagonal.resize(triangles.len(), NO_EDGE);
+    scratch.flipped.clear();
     let mut flipped = false;
     let shorter = scratch.candidates_shorter;
     for &e in &scratch.candidates {
@@ -757,6 +765,8 @@ fn flip_with_adjacency(
         }
         if let Some(other) = try_flip(t, k, shorter, triangles, nb, touched, &position, &uv) {
             (diagonal[t], diagonal[other]) = (FLIPPED_T, FLIPPED_OTHER);
+            scratch.flipped.push(t as u32);
+            scratch.flipped.push(other as u32);
             flipped = true;
         }
     }
@@ -783,21 +793,79 @@ fn second_pass(
     std::mem::swap(touched, before);
     touched.clear();
     touched.resize(triangles.len(), false);
-    for t in 0..triangles.len() {
+    // Those edges, each from its lower triangle (the adjacency is symmetric: the other
+    // triangle of an edge has it too), as bits 3t + k of a set, visited in the order of
+    // a scan triangle by triangle, edge by edge: until this pass flips, nothing
+    // changes, and the scan would pass over every other edge.
+    let edges = &mut scratch.second_edges;
+    edges.clear();
+    edges.resize((3 * triangles.len()).div_ceil(64), 0);
+    let mut mark = |e: usize| edges[e / 64] |= 1 << (e % 64);
+    for &x in &scratch.flipped {
+        let x = x as usize;
+        for k in 0..3 {
+            let y = nb[3 * x + k];
+            if y == NONE {
+                continue;
+            }
+            let y = y as usize;
+            if x < y {
+                mark(3 * x + k);
+            } else {
+                (0..3)
+                    .filter(|&m| nb[3 * y + m] == x as u32)
+                    .for_each(|m| mark(3 * y + m));
+            }
+        }
+    }
+    // After a flip of this pass (which changes the adjacency), the scan itself, from
+    // the next triangle on (the flip touched this one).
+    let mut scan_from = triangles.len();
+    'edges: for (w, &word) in edges.iter().enumerate() {
+        let mut bits = word;
+        while bits != 0 {
+            let e = 64 * w + bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let (t, k) = (e / 3, e % 3);
+            let (tris, pos, uv) = (&mut *triangles, &position, &uv);
+            if second_test(t, k, before, diagonal, tris, nb, touched, pos, uv) {
+                scan_from = t + 1;
+                break 'edges;
+            }
+        }
+    }
+    for t in scan_from..triangles.len() {
         for k in 0..3 {
             if touched[t] {
                 break;
             }
-            let other = nb[3 * t + k];
-            if other != NONE
-                && (other as usize) > t
-                && (before[t] || before[other as usize])
-                && diagonal[t] != k as u8
-            {
-                try_flip(t, k, false, triangles, nb, touched, &position, &uv);
-            }
+            let (tris, pos, uv) = (&mut *triangles, &position, &uv);
+            second_test(t, k, before, diagonal, tris, nb, touched, pos, uv);
         }
     }
+}
+
+/// The second pass at edge k of triangle t: flipped (true) if it looks at it and the
+/// flip shortens it.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn second_test(
+    t: usize,
+    k: usize,
+    before: &[bool],
+    diagonal: &[u8],
+    triangles: &mut [[VRef; 3]],
+    nb: &mut [u32],
+    touched: &mut [bool],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+) -> bool {
+    let other = nb[3 * t + k];
+    other != NONE
+        && (other as usize) > t
+        && (before[t] || before[other as usize])
+        && diagonal[t] != k as u8
+        && try_flip(t, k, false, triangles, nb, touched, position, uv).is_some()
 }
 
 /// The new triangles a d c and d b c of a flip (edge a → b between triangles a b c and
