@@ -376,6 +376,9 @@ pub struct FlipScratch {
     /// second looks at (a bit set, [`second_pass`]).
     flipped: Vec<u32>,
     second_edges: Vec<u64>,
+    /// The second pass as the plain scan of every edge, to test the visit against.
+    #[cfg(test)]
+    scan_every_edge: bool,
 }
 
 impl FlipScratch {
@@ -821,6 +824,11 @@ fn second_pass(
     // After a flip of this pass (which changes the adjacency), the scan itself, from
     // the next triangle on (the flip touched this one).
     let mut scan_from = triangles.len();
+    #[cfg(test)]
+    if scratch.scan_every_edge {
+        edges.clear();
+        scan_from = 0;
+    }
     'edges: for (w, &word) in edges.iter().enumerate() {
         let mut bits = word;
         while bits != 0 {
@@ -1190,7 +1198,16 @@ mod tests {
             flip_long_edges(&mut searched, bent, uv, &mut scratch);
             flip_ring_edges(&mut pattern, &mut zipped, bent, uv, &mut scratch);
             assert_eq!(searched, zipped, "{kind:?} {rates:?} {inner:?} (bent)");
+            // The second pass's visit of the edges next to the first's flips flips as
+            // its scan of every edge.
+            let mut scanned = triangles.clone();
+            let mut scan = FlipScratch {
+                scan_every_edge: true,
+                ..FlipScratch::default()
+            };
+            flip_long_edges(&mut scanned, position, uv, &mut scan);
             flip_long_edges(&mut triangles, position, uv, &mut scratch);
+            assert_eq!(triangles, scanned, "{kind:?} {rates:?} {inner:?} (scan)");
         }
         for t in &triangles {
             let [a, b, c] = t.map(|v| uv_of[&v]);
