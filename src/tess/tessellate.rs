@@ -962,11 +962,13 @@ fn dice_patch(
     let loop_len = s.loop_positions.len();
     s.loop_positions.extend(samples.iter().map(|s| s.position));
     s.loop_uvs.extend_from_slice(&pat.interior_uvs);
-    let positions = &s.loop_positions;
-    let at = |v: VRef| (v & !INTERIOR) as usize + (v >> 31) as usize * loop_len;
-    let position = |v: VRef| positions[at(v)];
-    let uvs = &s.loop_uvs;
-    let uv = |v: VRef| uvs[at(v)];
+    // Closures over the slices and the length themselves (not references to them), so
+    // the many lookups need no loads through the closures' captures.
+    let positions: &[Vec3] = &s.loop_positions;
+    let at = move |v: VRef| (v & !INTERIOR) as usize + (v >> 31) as usize * loop_len;
+    let position = move |v: VRef| positions[at(v)];
+    let uvs: &[[f32; 2]] = &s.loop_uvs;
+    let uv = move |v: VRef| uvs[at(v)];
     // Flips only among the ring (stitched) triangles, where long diagonals arise (e.g.
     // the acute centre corner of an n-gon sub-face); grid cells are split along their
     // shorter diagonal below.
