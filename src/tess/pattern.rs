@@ -596,8 +596,8 @@ impl RingLinks {
             });
             true
         };
-        for t in 0..n.saturating_sub(1) {
-            if !link(t, next[t] as usize, t + 1) {
+        for (t, &k) in next.iter().enumerate().take(n.saturating_sub(1)) {
+            if !link(t, k as usize, t + 1) {
                 return;
             }
             if t == 0 && closed && !link(0, 2, n - 1) {
