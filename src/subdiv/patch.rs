@@ -39,6 +39,7 @@ impl PatchSample {
     /// The tessellator's single-precision sample: `normal` where the scheme knows it
     /// (extraordinary points, one-sided limits), else du × dv normalised; NaN where
     /// neither exists.
+    #[inline]
     pub fn to_limit_sample(self, normal: Option<DVec3>) -> LimitSample {
         let n = normal
             .or_else(|| self.du.cross(self.dv).try_normalize())
@@ -134,12 +135,14 @@ impl BsplineRow {
     }
 
     /// The position of [`BsplineRow::eval`] alone (the same bits).
+    #[inline]
     pub fn eval_position(&self, u: f64) -> DVec3 {
         let (bu, _) = bspline(u);
         let c = &self.curve;
         c[0] * bu[0] + c[1] * bu[1] + c[2] * bu[2] + c[3] * bu[3]
     }
 
+    #[inline]
     pub fn eval(&self, u: f64) -> PatchSample {
         let (bu, du) = bspline(u);
         let (c, d) = (&self.curve, &self.curve_dv);
