@@ -1882,3 +1882,133 @@ fn adaptive_doo_sabin_flat_pentagon_renders_like_the_uniform_limit_mesh() {
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
+
+// ---------------------------------------------------------------------------------------
+// Doo-Sabin over the decayed cage (docs/tessellation.md, "Doo-Sabin over the decayed
+// cage"): next to semi-sharp features the parameterization is that of the level-K
+// refinement taken as the cage, K the levels after which no semi-sharp sharpness is left.
+
+/// The corpus cages with semi-sharp tags, with their K.
+const SEMI_SHARP_CAGES: [(&str, usize); 6] = [
+    ("cube_crease_semi", 3),
+    ("cube_crease_chaikin", 3),
+    ("cube_crease_high", 7),
+    ("cube_corner", 2),
+    ("icosahedron_chaikin", 3),
+    ("icosahedron_creases", 3),
+];
+
+/// Semi-sharp cages whose decayed cage is exact. Not: icosahedron_creases, which keeps a
+/// dart (its infinitely sharp edge 3–9 ends at a smooth vertex, at every level), and
+/// cube_crease_high, whose level 7 has a 258-gon with a boundary edge (a face with one
+/// sharp edge is anchored only up to quads: docs/tessellation.md).
+const DECAYED_EXACT: [&str; 4] = [
+    "cube_crease_semi",
+    "cube_crease_chaikin",
+    "cube_corner",
+    "icosahedron_chaikin",
+];
+
+/// K is the first level without semi-sharp sharpness (uniform decay or Chaikin), and
+/// the decayed cage is the same surface: its uniform limit mesh at level m is the
+/// cage's at level K + m (vertex for vertex, the same triangles), m = 1, 2.
+#[test]
+fn doo_sabin_decayed_cage_is_the_level_k_surface() {
+    for (name, k) in SEMI_SHARP_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        assert_eq!(s.semi_sharp_levels(), k, "{name}");
+        assert!(s.refine(k - 1).0.max_semi_sharpness() > 0.0, "{name}");
+        assert_eq!(s.refine(k).0.max_semi_sharpness(), 0.0, "{name}");
+        let d = s.decayed_cage().expect(name);
+        assert_eq!(d.cage_level(), k, "{name}");
+        assert_eq!(d.semi_sharp_levels(), 0, "{name}");
+        assert_eq!(d.boundary(), s.boundary(), "{name}");
+        assert_eq!(d.crease_method(), s.crease_method(), "{name}");
+        for m in 1..=2 {
+            let a = s.uniform_limit_mesh(k + m);
+            let b = d.uniform_limit_mesh(m);
+            assert_eq!(a.triangles, b.triangles, "{name} level {k} + {m}");
+            let diag = diagonal(&a.positions);
+            let worst = a
+                .positions
+                .iter()
+                .zip(&b.positions)
+                .map(|(p, q)| p.as_dvec3().distance(q.as_dvec3()) / diag)
+                .fold(0.0, f64::max);
+            eprintln!("{name}: level {k} + {m}: {worst:e} of the diagonal");
+            assert!(worst <= 1e-12, "{name} level {k} + {m}: {worst:e}");
+        }
+    }
+}
+
+/// Exact evaluation: false on the semi-sharp cages, true on their decayed cages (but
+/// icosahedron_creases', which has a dart), not at one level less (K − 1 still has
+/// semi-sharp tags; the mutation that stops one level early); the cages whose features
+/// persist at every level have nothing to decay and keep the uniform fallback.
+#[test]
+fn doo_sabin_decayed_cages_have_exact_evaluation() {
+    for (name, k) in SEMI_SHARP_CAGES {
+        let s = surface(name, Scheme::DooSabin);
+        assert!(!s.has_exact_evaluation(), "{name}");
+        let exact = DECAYED_EXACT.contains(&name);
+        assert_eq!(
+            s.decayed_cage().unwrap().has_exact_evaluation(),
+            exact,
+            "{name}"
+        );
+        assert!(!s.refined_cage(k - 1).has_exact_evaluation(), "{name}");
+        assert_eq!(s.into_exact().is_ok(), exact, "{name}");
+    }
+    for name in ["cube_dart", "grid_wavy_edge_only", "grid_tris_edge_only"] {
+        let s = surface(name, Scheme::DooSabin);
+        assert!(!s.has_exact_evaluation(), "{name}");
+        assert_eq!(s.semi_sharp_levels(), 0, "{name}");
+        assert!(s.decayed_cage().is_none(), "{name}");
+        assert!(s.into_exact().is_err(), "{name}");
+    }
+}
+
+/// On the decayed cages without features left (everything there decays), every vertex
+/// of the uniform limit mesh at levels 1 and 2 is `evaluate` at the parameter the mesh
+/// gives it, in position and normal. cube_corner keeps its infinitely sharp corner, a
+/// cone point, whose faces `evaluate` reparameterizes radially (the uniform mesh's
+/// dyadic parameters are not its own there): the limit points its refinements know
+/// exactly lie on the evaluated surface instead, as on the cone cages above.
+#[test]
+fn doo_sabin_decayed_cages_are_evaluated_exactly() {
+    for name in DECAYED_EXACT {
+        let d = surface(name, Scheme::DooSabin).decayed_cage().unwrap();
+        if name == "cube_corner" {
+            assert!(d.base_level().rule.contains(&Rule::Corner), "{name}");
+            known_points_lie_on_the_surface(name, &d, 1e-7);
+            continue;
+        }
+        assert!(
+            d.base_level().edge_sharpness.iter().all(|&s| s == 0.0)
+                && d.base_level().vertex_sharpness.iter().all(|&s| s == 0.0),
+            "{name}: features left"
+        );
+        for level in 1..=2 {
+            let mesh = d.uniform_limit_mesh(level);
+            let diag = diagonal(&mesh.positions);
+            let normals = mesh.normals.as_ref().unwrap();
+            let params = mesh.params.as_ref().unwrap();
+            let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
+            for ((p, n), param) in mesh.positions.iter().zip(normals).zip(params) {
+                let e = d.evaluate(param.face as usize, param.subface, param.uv);
+                worst = worst.max(e.position.as_dvec3().distance(p.as_dvec3()) / diag);
+                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n.as_dvec3()));
+            }
+            eprintln!(
+                "{name} level {level}: {} vertices, {worst:e} of diagonal, normal \
+                 {worst_angle:e} rad",
+                mesh.positions.len()
+            );
+            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
+            assert!(
+                worst_angle < 1e-5,
+                "{name} level {level}: normal {worst_angle:e} rad"
+            );
+        }
+    }
+}

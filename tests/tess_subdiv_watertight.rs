@@ -382,6 +382,28 @@ fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
             };
             *built.entry(scheme).or_default() += 1;
             let started = std::time::Instant::now();
+            // What the renderer tessellates: the surface, or its decayed cage (Doo-Sabin
+            // next to semi-sharp features, `SubdivSurface::into_exact`).
+            let surface = match surface.into_exact() {
+                Ok(exact) => exact,
+                Err(surface) => {
+                    // The renderer tessellates these from the uniform limit mesh (Doo-Sabin
+                    // at darts and one-face sectors next to other features, see
+                    // scene/subdiv.rs): check that mesh instead, at two levels (open cages
+                    // included: its open edges must be those of the refined level's
+                    // boundary).
+                    for level in [2, 3] {
+                        let report = doo_sabin_uniform_closure(&surface, level);
+                        assert!(
+                            report.is_watertight() && report.degenerate_triangles == 0,
+                            "{cage_name} / {scheme} / uniform limit mesh level {level}: \
+                             {report:?}"
+                        );
+                        tessellations += 1;
+                    }
+                    continue;
+                }
+            };
             let curves = boundary_curves(&surface);
             let mut lo = Vec3::splat(f32::INFINITY);
             let mut hi = Vec3::splat(f32::NEG_INFINITY);
@@ -395,21 +417,6 @@ fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
             lo = lo.min(clo);
             hi = hi.max(chi);
             let scale = (hi - lo).length();
-            if !surface.has_exact_evaluation() {
-                // The renderer tessellates these from the uniform limit mesh (Doo-Sabin
-                // next to sharp features, see scene/subdiv.rs): check that mesh instead,
-                // at two levels (open cages included: its open edges must be those of the
-                // refined level's boundary).
-                for level in [2, 3] {
-                    let report = doo_sabin_uniform_closure(&surface, level);
-                    assert!(
-                        report.is_watertight() && report.degenerate_triangles == 0,
-                        "{cage_name} / {scheme} / uniform limit mesh level {level}: {report:?}"
-                    );
-                    tessellations += 1;
-                }
-                continue;
-            }
             // Butterfly evaluates by deep local refinement (about 1 ms a point): one view.
             let slow = scheme == Scheme::Butterfly;
             for cam in cameras(lo, hi)
@@ -567,7 +574,8 @@ fn folded_triangles(mesh: &TriMesh) -> (usize, Option<usize>) {
 }
 
 /// A dicing sweep wider than `run`'s (rates 1.5 to 16, max level 8, `run`'s off-screen
-/// factor 8, every view) over every cage and every scheme with exact evaluation there,
+/// factor 8, every view) over every cage and every scheme with exact evaluation there
+/// (on the cage or on its decayed cage, `SubdivSurface::into_exact`),
 /// checked for cracks, T-junctions and folded triangles. It found two kinds of fold:
 /// - an edge off screen (diced 8× coarser) beside a face close to the camera (diced
 ///   finely inside) got chords far from its bulging limit curve, so the inner grid's row
@@ -601,9 +609,10 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
             let Ok(surface) = SubdivSurface::new(cage, &tags, Options::new(scheme)) else {
                 continue;
             };
-            if !surface.has_exact_evaluation() {
+            // Where evaluation is exact on the surface or on its decayed cage.
+            let Ok(surface) = surface.into_exact() else {
                 continue;
-            }
+            };
             let curves = boundary_curves(&surface);
             let (lo, hi) = surface.cage().bounds();
             let scale = (hi - lo).length();
@@ -626,6 +635,9 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
             }
         }
     }
+    eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(checked >= 1700, "{checked} tessellations");
+    // 1700 on the cages themselves, 80 on four decayed Doo-Sabin cages (cube_corner,
+    // cube_crease_semi, cube_crease_chaikin, icosahedron_chaikin).
+    assert!(checked >= 1780, "{checked} tessellations");
 }

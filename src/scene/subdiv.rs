@@ -117,28 +117,32 @@ pub fn tessellate_object(
     let t = resolve_tessellation(&desc.tessellation, defaults);
     let mut mesh = match t.mode {
         TessModeDesc::Uniform => surface.uniform_limit_mesh(t.level as usize),
-        TessModeDesc::Adaptive if !surface.has_exact_evaluation() => {
-            // No exact evaluation here yet (Doo–Sabin next to semi-sharp features, darts,
-            // one-face sectors next to other features; see
-            // `SubdivSurface::has_exact_evaluation`): the uniform limit mesh (exact limit
-            // points) at the level the dicing rate asks for.
-            let level = uniform_level_for(&surface, dicing, &t);
-            surface.uniform_limit_mesh(level as usize)
-        }
-        TessModeDesc::Adaptive => {
-            let mut opts = match dicing {
-                Dicing::Camera(camera) => TessOptions::screen_space((*camera).clone()),
-                Dicing::ObjectSpace {
-                    max_edge_length,
-                    flatness,
-                } => TessOptions::object_space(*max_edge_length, *flatness),
-            };
-            opts.dicing_rate = t.dicing_rate;
-            opts.max_level = t.max_level;
-            opts.offscreen = t.offscreen;
-            opts.validate()?;
-            tessellate(&surface, &opts)?.mesh
-        }
+        // Exact evaluation on the cage, or on its decayed cage (Doo–Sabin next to
+        // semi-sharp features: the level where they have decayed, taken as the cage;
+        // then the mesh's `face` parameters name faces of that level).
+        TessModeDesc::Adaptive => match surface.into_exact() {
+            Ok(surface) => {
+                let mut opts = match dicing {
+                    Dicing::Camera(camera) => TessOptions::screen_space((*camera).clone()),
+                    Dicing::ObjectSpace {
+                        max_edge_length,
+                        flatness,
+                    } => TessOptions::object_space(*max_edge_length, *flatness),
+                };
+                opts.dicing_rate = t.dicing_rate;
+                opts.max_level = t.max_level;
+                opts.offscreen = t.offscreen;
+                opts.validate()?;
+                tessellate(&surface, &opts)?.mesh
+            }
+            Err(surface) => {
+                // No exact evaluation here yet (Doo–Sabin at darts, one-face sectors next
+                // to other features; see `SubdivSurface::into_exact`): the uniform limit
+                // mesh (exact limit points) at the level the dicing rate asks for.
+                let level = uniform_level_for(&surface, dicing, &t);
+                surface.uniform_limit_mesh(level as usize)
+            }
+        },
     };
     // A mirroring transform turned the cage inside out: restore outward winding.
     if world_from_object.matrix3.determinant() < 0.0 {

@@ -39,20 +39,76 @@ use super::stencil::{blend, Mask, Stencils};
 
 /// Faces up to this size take their corner weights from a table (the cosines dominated
 /// evaluation and refinement profiles).
-const TABLED_SIZES: usize = 32;
+pub const TABLED_SIZES: usize = 32;
+
+/// The corner weights of the tabled sizes, per size.
+fn weight_table() -> &'static [Vec<f64>] {
+    static TABLE: std::sync::OnceLock<Vec<Vec<f64>>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        (0..=TABLED_SIZES)
+            .map(|m| (0..m).map(|j| corner_weight_formula(m, j)).collect())
+            .collect()
+    })
+}
 
 /// The Doo–Sabin corner weight of the vertex `k` steps after the corner in an n-gon.
 pub fn corner_weight(n: usize, k: usize) -> f64 {
-    static TABLE: std::sync::OnceLock<Vec<Vec<f64>>> = std::sync::OnceLock::new();
     if n <= TABLED_SIZES && k < n {
-        let table = TABLE.get_or_init(|| {
-            (0..=TABLED_SIZES)
-                .map(|m| (0..m).map(|j| corner_weight_formula(m, j)).collect())
-                .collect()
-        });
-        return table[n][k];
+        return weight_table()[n][k];
     }
     corner_weight_formula(n, k)
+}
+
+/// `f` of the corner weights of an n-gon (index k: the vertex k steps after the corner),
+/// the values of [`corner_weight`]: from its table, else from a per-thread cache of the
+/// larger sizes last asked for (refined levels of semi-sharp cages have faces of
+/// hundreds of corners, whose every corner point would otherwise cost n cosines).
+pub fn with_corner_weights<R>(n: usize, f: impl FnOnce(&[f64]) -> R) -> R {
+    if n <= TABLED_SIZES {
+        return f(&weight_table()[n]);
+    }
+    thread_local! {
+        static LARGE: std::cell::RefCell<Vec<(usize, Vec<f64>)>> =
+            const { std::cell::RefCell::new(Vec::new()) };
+    }
+    LARGE.with(|cache| {
+        let mut cache = cache.borrow_mut();
+        let i = match cache.iter().position(|(m, _)| *m == n) {
+            Some(i) => i,
+            None => {
+                if cache.len() == 8 {
+                    cache.remove(0);
+                }
+                cache.push((n, (0..n).map(|k| corner_weight_formula(n, k)).collect()));
+                cache.len() - 1
+            }
+        };
+        f(&cache[i].1)
+    })
+}
+
+/// The smooth Doo–Sabin points of all corners of an n-gon in O(n) instead of O(n²), for
+/// faces beyond the weight table (refined levels of semi-sharp cages have faces of
+/// hundreds of corners): the weights are ¼ at the corner plus (3 + 2 cos θₖ)/(4n),
+/// θₖ = 2πk/n, so corner t is xₜ/4 + ¾·(centroid) + (cos θₜ·A + sin θₜ·B)/(2n) with
+/// A = Σⱼ cos θⱼ·xⱼ, B = Σⱼ sin θⱼ·xⱼ. The same values as [`corner_weight`]'s sums, up
+/// to rounding.
+pub fn corner_points_fourier(face: &[DVec3]) -> Vec<DVec3> {
+    let n = face.len();
+    let step = 2.0 * PI / n as f64;
+    let (mut sum, mut a, mut b) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+    let angles: Vec<(f64, f64)> = (0..n).map(|j| (j as f64 * step).sin_cos()).collect();
+    for (&x, &(sin, cos)) in face.iter().zip(&angles) {
+        sum += x;
+        a += x * cos;
+        b += x * sin;
+    }
+    let centre = sum * (0.75 / n as f64);
+    let scale = 0.5 / n as f64;
+    face.iter()
+        .zip(&angles)
+        .map(|(&x, &(sin, cos))| x * 0.25 + centre + (a * cos + b * sin) * scale)
+        .collect()
 }
 
 fn corner_weight_formula(n: usize, k: usize) -> f64 {
@@ -71,9 +127,11 @@ pub fn corner_mask(topo: &Topology, h: u32, mask: &mut Mask) {
     let face = topo.face(f);
     let n = face.len();
     let i = topo.corner(h);
-    for k in 0..n {
-        mask.push((face[(i + k) % n], corner_weight(n, k)));
-    }
+    with_corner_weights(n, |w| {
+        for (k, &w) in w.iter().enumerate() {
+            mask.push((face[(i + k) % n], w));
+        }
+    });
 }
 
 /// Doo–Sabin limit and tangent masks, expressed over one level's vertices (used by

@@ -39,7 +39,10 @@ use std::rc::Rc;
 
 use glam::{DMat2, DVec2, DVec3};
 
-use super::doo_sabin::{child_vertices, corner_weight, face_limit, ChildVertex, FaceOrigin};
+use super::doo_sabin::{
+    child_vertices, corner_points_fourier, face_limit, with_corner_weights, ChildVertex,
+    FaceOrigin, TABLED_SIZES,
+};
 use super::patch::{bilinear, PatchSample};
 use super::surface::SubdivSurface;
 use crate::mesh::INVALID;
@@ -56,6 +59,10 @@ const MAX_CONE_POWER: f64 = 4.0;
 /// corner limit points (its size is then 2⁻²⁴ of the sub-face: below f32 precision).
 const MAX_DEPTH: usize = 24;
 
+/// The most corners of a face with one sharp edge in a node's star ([`feature_anchor`]):
+/// quads, the largest such faces the corpus checks.
+const MAX_CREASE_FACE_SIZE: usize = 4;
+
 /// The star of a vertex: its faces counter-clockwise, each as the positions of its
 /// vertices in face order starting at the vertex; face j + 1 lies across the edge
 /// entering the vertex in face j. For a node, faces 0..3 sit at the patch corners
@@ -70,9 +77,20 @@ fn corner_point(face: &[DVec3], t: usize) -> DVec3 {
         let at = |k: usize| face[(t + k) & 3];
         return (at(0) * 9.0 + (at(1) + at(3)) * 3.0 + at(2)) * (1.0 / 16.0);
     }
-    (0..n)
-        .map(|k| face[(t + k) % n] * corner_weight(n, k))
-        .sum()
+    with_corner_weights(n, |w| {
+        w.iter()
+            .enumerate()
+            .map(|(k, &w)| face[(t + k) % n] * w)
+            .sum()
+    })
+}
+
+/// [`corner_point`] of every corner of `face` (O(n) beyond the weight table).
+fn corner_points(face: &[DVec3]) -> Vec<DVec3> {
+    if face.len() > TABLED_SIZES {
+        return corner_points_fourier(face);
+    }
+    (0..face.len()).map(|t| corner_point(face, t)).collect()
 }
 
 /// The star of the child vertex spawned by corner 0 of face `k` of `star`, in node order
@@ -93,7 +111,7 @@ fn child_star(star: &Star, k: usize) -> Star {
         corner_point(before, before.len() - 1),
         corner_point(x, 1),
     ];
-    let f_face = (0..x.len()).map(|t| corner_point(x, t)).collect();
+    let f_face = corner_points(x);
     let e_trail = vec![
         c,
         corner_point(x, x.len() - 1),
@@ -308,7 +326,7 @@ pub fn exact_everywhere(surface: &SubdivSurface) -> bool {
     (0..level.topo.face_count()).all(|f| {
         level.hole[f]
             || (0..level.topo.face_size(f)).all(|i| smooth_cage_star(surface, f, i).is_some())
-            || feature_cover(surface, f).is_some()
+            || feature_cover_memo(surface, f).is_some()
     })
 }
 
@@ -407,8 +425,16 @@ fn f_face_corners(g: &FeatureFace) -> (Vec<(DVec3, CornerKind)>, Vec<bool>) {
     let n = g.p.len();
     let mut corners = Vec::with_capacity(n + 2);
     let mut sharp = Vec::with_capacity(n + 2);
+    // Beyond the weight table, the smooth corners all at once (O(n), not O(n) each).
+    let smooth = (n > TABLED_SIZES).then(|| corner_points_fourier(&g.p));
     for t in 0..n {
-        if let Some(c) = feature_corner(g, t) {
+        let corner = match &smooth {
+            Some(points) if !g.pinned[t] && !g.sharp[t] && !g.sharp[(t + n - 1) % n] => {
+                Some((points[t], CornerKind::Smooth))
+            }
+            _ => feature_corner(g, t),
+        };
+        if let Some(c) = corner {
             corners.push(c);
         } else {
             corners.push((crease_point(g, t, (t + n - 1) % n), CornerKind::Crease));
@@ -492,12 +518,21 @@ fn feature_child(star: &FeatureStar, k: usize) -> Option<FeatureStar> {
 /// invariant); the midpoint of the one sharp edge of a face (the edge's children keep
 /// it, the other corners approach the crease); the corner vertex of a face whose sharp
 /// edges all end there (its row is absorbing). Other faces never shrink to a point.
+///
+/// A face with one sharp edge collapses onto its midpoint only at the rate λ(n) of its
+/// smooth corners' weights among themselves (0.75 for quads, 0.79 for pentagons, 0.86 at
+/// n = 8, 0.994 at n = 258), so at [`MAX_DEPTH`] its F-face is still λ^24 of its size
+/// across the crease (1e-3 for quads, 3.8e-3 for pentagons; 0.87 at n = 258, where the
+/// bilinear interpolation between anchors is far off the surface and the tessellation
+/// folds: the 258-gon of cube_crease_high's decayed cage). Such faces count as anchored
+/// up to [`MAX_CREASE_FACE_SIZE`] corners, the largest checked.
 fn feature_anchor(g: &FeatureFace) -> Option<DVec3> {
     let n = g.p.len();
     let sharp: Vec<usize> = (0..n).filter(|&i| g.sharp[i]).collect();
     let pinned: Vec<usize> = (0..n).filter(|&i| g.pinned[i]).collect();
     match (sharp.len(), pinned.as_slice()) {
         (0, []) => Some(centroid(&g.p)),
+        (1, []) if n > MAX_CREASE_FACE_SIZE => None,
         (1, []) => Some((g.p[sharp[0]] + g.p[(sharp[0] + 1) % n]) * 0.5),
         (_, &[c]) => sharp
             .iter()
@@ -810,9 +845,7 @@ fn cone_collapse_rate(sizes: impl Iterator<Item = usize>) -> f64 {
         for _ in 0..200 {
             let y: Vec<f64> = (0..m)
                 .map(|t| {
-                    (0..m)
-                        .map(|j| corner_weight(n, (j + n - t) % n) * x[j])
-                        .sum()
+                    with_corner_weights(n, |w| (0..m).map(|j| w[(j + n - t) % n] * x[j]).sum())
                 })
                 .collect();
             lambda = y.iter().copied().fold(0.0, f64::max);
@@ -1564,31 +1597,44 @@ enum Region<'a> {
 /// semi-sharp edge or vertex), and no dart (a crease point at a dart end is the mean of
 /// two smooth corner points, whose faces a star does not hold).
 fn features_supported(surface: &SubdivSurface) -> bool {
-    let base = surface.base_level();
+    *surface
+        .feature_covers()
+        .supported
+        .get_or_init(|| features_supported_on(surface.base_level()))
+}
+
+fn features_supported_on(base: &super::level::Level) -> bool {
     let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
     base.edge_sharpness.iter().all(infinite)
         && base.vertex_sharpness.iter().all(infinite)
         && base.rule.iter().all(|&r| r != Rule::Dart)
 }
 
-/// The feature cover of the last face asked for, memoized per thread.
-fn feature_cover_memo(surface: &SubdivSurface, face: usize) -> Rc<Option<FeatureCover>> {
-    type Memo = Option<((u64, usize), Rc<Option<FeatureCover>>)>;
-    thread_local! {
-        static LAST: RefCell<Memo> = const { RefCell::new(None) };
+/// The feature cover of every face and the cage-wide [`features_supported`], each
+/// built on first use and kept with the surface: a tessellation asks for a face's cover
+/// from its patch and from each of its edges' curves, and a decayed cage
+/// ([`SubdivSurface::decayed_cage`]) has thousands of faces next to features.
+#[derive(Debug, Default)]
+pub struct FeatureCovers {
+    supported: std::sync::OnceLock<bool>,
+    covers: Vec<std::sync::OnceLock<Option<FeatureCover>>>,
+}
+
+impl FeatureCovers {
+    /// Empty slots for `face_count` faces.
+    pub fn new(face_count: usize) -> Self {
+        FeatureCovers {
+            supported: std::sync::OnceLock::new(),
+            covers: (0..face_count)
+                .map(|_| std::sync::OnceLock::new())
+                .collect(),
+        }
     }
-    let key = (surface.id(), face);
-    if let Some(n) = LAST.with(|l| {
-        l.borrow()
-            .as_ref()
-            .filter(|(k, _)| *k == key)
-            .map(|(_, n)| n.clone())
-    }) {
-        return n;
-    }
-    let nodes = Rc::new(feature_cover(surface, face));
-    LAST.with(|l| *l.borrow_mut() = Some((key, nodes.clone())));
-    nodes
+}
+
+/// The feature cover of `face`, built once per surface.
+fn feature_cover_memo(surface: &SubdivSurface, face: usize) -> &Option<FeatureCover> {
+    surface.feature_covers().covers[face].get_or_init(|| feature_cover(surface, face))
 }
 
 /// The evaluation next to sharp features on `face` (sub-face `subface` of a split
@@ -1635,8 +1681,7 @@ fn feature_sample(
     subface: Option<u32>,
     uv: DVec2,
 ) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
-    let nodes = feature_cover_memo(surface, face);
-    let nodes = nodes.as_ref().as_ref()?;
+    let nodes = feature_cover_memo(surface, face).as_ref()?;
     let n = surface.base_level().topo.face_size(face);
     let (x, chart_jac) = if n == 4 {
         (uv, DMat2::IDENTITY)

@@ -48,7 +48,15 @@ pub struct SubdivSurface {
     /// Limit point per cage vertex (None where there is no limit surface).
     limits: Vec<Option<LimitPoint>>,
     limit_positions: Vec<Vec3>,
+    /// The level of the original cage that `base` is (see [`SubdivSurface::decayed_cage`]).
+    cage_level: usize,
+    /// Doo–Sabin's per-face feature covers, built on first use (empty for other schemes).
+    feature_covers: super::doo_sabin_eval::FeatureCovers,
 }
+
+/// The most faces a [`SubdivSurface::decayed_cage`] may have: 4^7 × 6, the level-7
+/// refinement of a cube (cube_crease_high's sharpness 6.5 needs 7 levels).
+pub const MAX_DECAYED_FACES: usize = 1 << 22;
 
 impl SubdivSurface {
     /// Validate the cage and tags for the scheme and compute the cage's limit points.
@@ -101,6 +109,34 @@ impl SubdivSurface {
         }
         let base = Level::new(topo, features.edge, features.vertex, features.hole);
         let base_positions: Vec<DVec3> = cage.positions.iter().map(|p| p.as_dvec3()).collect();
+        Ok(Self::from_base(
+            cage,
+            options,
+            boundary,
+            crease_method,
+            rules,
+            base,
+            base_positions,
+        ))
+    }
+
+    /// A surface over an already validated level (boundary sharpening and holes applied)
+    /// with its positions; `cage` holds the same faces (its f32 positions are for display
+    /// only: refinement and evaluation read `base_positions`).
+    fn from_base(
+        cage: Cage,
+        options: Options,
+        boundary: BoundaryMode,
+        crease_method: CreaseMethod,
+        rules: Box<dyn Rules>,
+        base: Level,
+        base_positions: Vec<DVec3>,
+    ) -> Self {
+        let cover_slots = if options.scheme == Scheme::DooSabin {
+            base.topo.face_count()
+        } else {
+            0
+        };
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         let mut surface = SubdivSurface {
             id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
@@ -113,6 +149,8 @@ impl SubdivSurface {
             base_positions,
             limits: Vec::new(),
             limit_positions: Vec::new(),
+            cage_level: 0,
+            feature_covers: super::doo_sabin_eval::FeatureCovers::new(cover_slots),
         };
         surface.limits = surface.limits_of_level(0).1;
         surface.limit_positions = surface
@@ -120,11 +158,14 @@ impl SubdivSurface {
             .iter()
             .map(|l| l.map_or(Vec3::NAN, |l| l.position.as_vec3()))
             .collect();
-        Ok(surface)
+        surface
     }
 
     pub(crate) fn id(&self) -> u64 {
         self.id
+    }
+    pub(crate) fn feature_covers(&self) -> &super::doo_sabin_eval::FeatureCovers {
+        &self.feature_covers
     }
     pub fn cage(&self) -> &Cage {
         &self.cage
@@ -167,6 +208,98 @@ impl SubdivSurface {
     /// the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
         self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
+    }
+
+    /// The number of uniform levels after which no semi-sharp sharpness is left: the first
+    /// refined level whose every edge and vertex sharpness is 0 or infinite (decay as
+    /// [`SubdivSurface::refine`] applies it, uniform or Chaikin). 0 without semi-sharp tags;
+    /// at most ⌈largest semi-sharp sharpness⌉ (each level lowers every value by at least 1).
+    pub fn semi_sharp_levels(&self) -> usize {
+        let mut level = self.base.clone();
+        let mut k = 0;
+        while level.max_semi_sharpness() > 0.0 {
+            level = self.refine_step(&level).0;
+            k += 1;
+        }
+        k
+    }
+
+    /// The *decayed cage*: this surface's level-K refinement (K =
+    /// [`SubdivSurface::semi_sharp_levels`]) taken as a cage of its own — same scheme,
+    /// options, boundary mode and crease method; the level's holes and its infinitely
+    /// sharp edges and corners carried over; no semi-sharp sharpness left. It is the same
+    /// limit surface (its level m is this surface's level K + m, to the bit), but its faces
+    /// are the level-K faces, and every rule from there on is smooth or infinitely sharp,
+    /// so Doo–Sabin's evaluator can be exact on it where it is not on the cage
+    /// (docs/tessellation.md, "Doo-Sabin over the decayed cage"). `None` when there is
+    /// nothing semi-sharp (K = 0) or when level K would have more than
+    /// [`MAX_DECAYED_FACES`] faces.
+    pub fn decayed_cage(&self) -> Option<SubdivSurface> {
+        let mut level = self.base.clone();
+        let mut positions = self.base_positions.clone();
+        let mut k = 0;
+        while level.max_semi_sharpness() > 0.0 {
+            let (child, stencils) = self.refine_step(&level);
+            if child.topo.face_count() > MAX_DECAYED_FACES {
+                return None;
+            }
+            positions = stencils.apply(&positions);
+            level = child;
+            k += 1;
+        }
+        (k > 0).then(|| self.cage_of_level(k, level, positions))
+    }
+
+    /// The level-`levels` refinement taken as a cage of its own, as
+    /// [`SubdivSurface::decayed_cage`] does at K (any level: for comparisons).
+    pub fn refined_cage(&self, levels: usize) -> SubdivSurface {
+        let (level, positions) = self.refine(levels);
+        self.cage_of_level(levels, level, positions)
+    }
+
+    fn cage_of_level(&self, k: usize, level: Level, positions: Vec<DVec3>) -> SubdivSurface {
+        let topo = &level.topo;
+        let cage = Cage::from_parts(
+            format!("{} (level {k})", self.cage.source),
+            positions.iter().map(|p| p.as_vec3()).collect(),
+            topo.face_offsets().to_vec(),
+            topo.face_indices().to_vec(),
+        )
+        .expect("a refined level is a valid cage");
+        let rules = rules_for(&self.options, &cage.source).expect("the cage's rules");
+        let mut refined = Self::from_base(
+            cage,
+            self.options,
+            self.boundary,
+            self.crease_method,
+            rules,
+            level,
+            positions,
+        );
+        refined.cage_level = self.cage_level + k;
+        refined
+    }
+
+    /// The surface to tessellate adaptively: `self` where `evaluate` is exact, else its
+    /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
+    /// parameterized over the level-K faces), else `Err(self)`: callers tessellate the
+    /// uniform limit mesh instead (Doo–Sabin with darts, one-face sectors next to other
+    /// features, or a decayed cage over [`MAX_DECAYED_FACES`]).
+    pub fn into_exact(self) -> std::result::Result<SubdivSurface, SubdivSurface> {
+        if self.has_exact_evaluation() {
+            return Ok(self);
+        }
+        match self.decayed_cage() {
+            Some(decayed) if decayed.has_exact_evaluation() => Ok(decayed),
+            _ => Err(self),
+        }
+    }
+
+    /// The level of the original cage this surface's base is (0 but for a
+    /// [`SubdivSurface::decayed_cage`]): its faces, and the `face` of its parameters, are
+    /// faces of that level.
+    pub fn cage_level(&self) -> usize {
+        self.cage_level
     }
 
     /// Limit position and unit normal of every cage vertex, in cage order (`None` where
