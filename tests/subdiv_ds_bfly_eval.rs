@@ -1959,6 +1959,10 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
         assert!(!s.refined_cage(k - 1).has_exact_evaluation(), "{name}");
         assert_eq!(s.into_exact().is_ok(), exact, "{name}");
     }
+    let d = surface("icosahedron_creases", Scheme::DooSabin)
+        .decayed_cage()
+        .unwrap();
+    assert!(d.base_level().rule.contains(&Rule::Dart));
     for name in ["cube_dart", "grid_wavy_edge_only", "grid_tris_edge_only"] {
         let s = surface(name, Scheme::DooSabin);
         assert!(!s.has_exact_evaluation(), "{name}");

@@ -84,3 +84,31 @@ fn twice_as_far_gives_a_quarter_of_the_triangles() {
         );
     }
 }
+
+/// Doo–Sabin next to semi-sharp features tessellates its decayed cage (the level-K faces
+/// as its patches, `SubdivSurface::into_exact`): adaptive all the same once the dicing
+/// is finer than those faces (each is at least one patch).
+#[test]
+fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
+    for cage in ["cube_crease_semi", "cube_corner", "icosahedron_chaikin"] {
+        let s = surface(cage, Scheme::DooSabin);
+        assert!(!s.has_exact_evaluation(), "{cage}");
+        let d = s
+            .into_exact()
+            .unwrap_or_else(|_| panic!("{cage}: no exact surface"));
+        assert!(d.cage_level() > 0, "{cage}");
+        for rate in [2.0, 1.0] {
+            let coarse = triangles(&d, camera(&d, 1.6), rate);
+            let fine = triangles(&d, camera(&d, 1.6), rate / 2.0);
+            assert_ratio(
+                &format!(
+                    "{cage} / doo-sabin (level {}): dicing {rate} → {} ({coarse} → {fine})",
+                    d.cage_level(),
+                    rate / 2.0
+                ),
+                fine as f64 / coarse as f64,
+                4.0,
+            );
+        }
+    }
+}

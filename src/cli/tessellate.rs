@@ -11,7 +11,9 @@ pub struct TessellateArgs {
     /// Scene file (TOML).
     pub scene: PathBuf,
     /// Output PLY: vertex properties x y z nx ny nz face subface u v (subface −1 where a
-    /// face is not split), triangle faces.
+    /// face is not split), triangle faces. `face` is a cage face, but for Doo-Sabin next
+    /// to semi-sharp features a face of the level where they have decayed (its decayed
+    /// cage, docs/tessellation.md).
     #[arg(short, long)]
     pub output: PathBuf,
     /// The subdivision object to write (by name). Needed when the scene has several.

@@ -282,16 +282,17 @@ impl SubdivSurface {
 
     /// The surface to tessellate adaptively: `self` where `evaluate` is exact, else its
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
-    /// parameterized over the level-K faces), else `Err(self)`: callers tessellate the
+    /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
+    /// large): callers tessellate the
     /// uniform limit mesh instead (Doo–Sabin with darts, one-face sectors next to other
     /// features, or a decayed cage over [`MAX_DECAYED_FACES`]).
-    pub fn into_exact(self) -> std::result::Result<SubdivSurface, SubdivSurface> {
+    pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);
         }
         match self.decayed_cage() {
             Some(decayed) if decayed.has_exact_evaluation() => Ok(decayed),
-            _ => Err(self),
+            _ => Err(Box::new(self)),
         }
     }
 
