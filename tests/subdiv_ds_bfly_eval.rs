@@ -2016,3 +2016,47 @@ fn doo_sabin_decayed_cages_are_evaluated_exactly() {
         }
     }
 }
+
+/// A decayed cage is not built beyond `MAX_DECAYED_FACES` faces: a cube edge of
+/// sharpness 9 needs 9 levels (a closed cube's level 9 has 24·4⁸ + 2 faces), so that cage
+/// keeps the uniform fallback.
+#[test]
+fn doo_sabin_decayed_cage_is_capped() {
+    let s = with_tags("cube", "t crease 2/1/0 0 1 9\n");
+    assert_eq!(s.semi_sharp_levels(), 9);
+    assert!(s.decayed_cage().is_none());
+    assert!(s.into_exact().is_err());
+    assert!(limn::subdiv::surface::MAX_DECAYED_FACES < 24 * 4usize.pow(8) + 2);
+}
+
+/// Through the scene (`limn render`'s path, `scene::subdiv::tessellate_object`): the
+/// adaptive Doo-Sabin tessellation of cube_crease_semi is that of its decayed cage (its
+/// vertices name level-3 faces, beyond the cage's six) and renders like the uniform
+/// level-6 limit mesh; a level-1 mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_semi_sharp_crease_renders_like_the_uniform_limit_mesh() {
+    use limn::scene::{build_scene, BuildOptions, SceneFile};
+    let scene = r#"
+[camera]
+position = [3, 4, 5]
+look_at = [0, 0, 0]
+fov = 40
+[film]
+width = 48
+height = 48
+[[objects]]
+type = "subdiv"
+file = "cages/cube_crease_semi.obj"
+scheme = "doo-sabin"
+"#;
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
+    let file = SceneFile::parse(scene, "semi.toml", dir.into()).unwrap();
+    let built = build_scene(&file, &BuildOptions::default()).unwrap();
+    let params = built.meshes[0].params.as_ref().unwrap();
+    let last = params.iter().map(|p| p.face).max().unwrap();
+    assert!((6..237).contains(&last), "face {last}");
+    let eye = [3.0, 4.0, 5.0];
+    let render = |level| render_cage("cube_crease_semi", "doo-sabin", eye, level);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}

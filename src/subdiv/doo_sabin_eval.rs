@@ -425,7 +425,7 @@ fn f_face_corners(g: &FeatureFace) -> (Vec<(DVec3, CornerKind)>, Vec<bool>) {
     let n = g.p.len();
     let mut corners = Vec::with_capacity(n + 2);
     let mut sharp = Vec::with_capacity(n + 2);
-    // Beyond the weight table, the smooth corners all at once (O(n), not O(n) each).
+    // Beyond the weight table, the smooth corners all at once (O(n) in all, not each).
     let smooth = (n > TABLED_SIZES).then(|| corner_points_fourier(&g.p));
     for t in 0..n {
         let corner = match &smooth {

@@ -54,9 +54,10 @@ pub struct SubdivSurface {
     feature_covers: super::doo_sabin_eval::FeatureCovers,
 }
 
-/// The most faces a [`SubdivSurface::decayed_cage`] may have: 4^7 × 6, the level-7
-/// refinement of a cube (cube_crease_high's sharpness 6.5 needs 7 levels).
-pub const MAX_DECAYED_FACES: usize = 1 << 22;
+/// The most faces a [`SubdivSurface::decayed_cage`] may have (2¹⁷): a little more than a
+/// closed cube's level 7 (24·4⁶ + 2 = 98 306 faces; sharpness 6.5 needs 7 levels). Each
+/// level-K face is at least one patch, so beyond this the uniform fallback is cheaper.
+pub const MAX_DECAYED_FACES: usize = 1 << 17;
 
 impl SubdivSurface {
     /// Validate the cage and tags for the scheme and compute the cage's limit points.
