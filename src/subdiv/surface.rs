@@ -204,9 +204,10 @@ impl SubdivSurface {
     /// and corner vertices whose level-1 nodes (and crease-sector triangles, at crease
     /// vertices with sectors of three or more faces) tile it, or whose corners are all
     /// one-face sectors (a flat face); true when every non-hole face is one of these
-    /// (`doo_sabin_eval::exact_everywhere`). Elsewhere (semi-sharp features, darts,
-    /// one-face sectors next to other features: docs/tessellation.md) callers tessellate
-    /// the uniform limit mesh instead.
+    /// (`doo_sabin_eval::exact_everywhere`). Next to semi-sharp features it is false, but
+    /// its [`SubdivSurface::decayed_cage`] may be exact ([`SubdivSurface::into_exact`]);
+    /// elsewhere (darts, one-face sectors next to other features: docs/tessellation.md)
+    /// callers tessellate the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
         self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
@@ -284,9 +285,9 @@ impl SubdivSurface {
     /// The surface to tessellate adaptively: `self` where `evaluate` is exact, else its
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
     /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
-    /// large): callers tessellate the
-    /// uniform limit mesh instead (Doo–Sabin with darts, one-face sectors next to other
-    /// features, or a decayed cage over [`MAX_DECAYED_FACES`]).
+    /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts,
+    /// one-face sectors next to other features, faces of more than four corners with one
+    /// sharp edge, or a decayed cage over [`MAX_DECAYED_FACES`]).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);
