@@ -453,24 +453,33 @@ fn doo_sabin_uniform_limit_mesh_vertices_are_evaluate_at_their_parameters() {
         let s = surface(name, Scheme::DooSabin);
         assert!(s.has_exact_evaluation(), "{name}");
         for level in 1..=3 {
-            let mesh = s.uniform_limit_mesh(level);
-            let diag = diagonal(&mesh.positions);
-            let normals = mesh.normals.as_ref().unwrap();
-            let params = mesh.params.as_ref().unwrap();
-            let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
-            for ((p, n), param) in mesh.positions.iter().zip(normals).zip(params) {
-                let e = s.evaluate(param.face as usize, param.subface, param.uv);
-                worst = worst.max(e.position.as_dvec3().distance(p.as_dvec3()) / diag);
-                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n.as_dvec3()));
-            }
-            eprintln!("{name} level {level}: {worst:e} of diagonal, normal {worst_angle:e} rad");
-            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
-            assert!(
-                worst_angle < 1e-5,
-                "{name} level {level}: normal {worst_angle:e} rad"
-            );
+            uniform_vertices_are_evaluate_at_their_parameters(name, &s, level);
         }
     }
+}
+
+/// Every vertex of `s`'s uniform limit mesh at `level` is `evaluate` at the parameter the
+/// mesh gives it: position to 1e-6 of the diagonal, normal to 1e-5 rad.
+fn uniform_vertices_are_evaluate_at_their_parameters(name: &str, s: &SubdivSurface, level: usize) {
+    let mesh = s.uniform_limit_mesh(level);
+    let diag = diagonal(&mesh.positions);
+    let normals = mesh.normals.as_ref().unwrap();
+    let params = mesh.params.as_ref().unwrap();
+    let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
+    for ((p, n), param) in mesh.positions.iter().zip(normals).zip(params) {
+        let e = s.evaluate(param.face as usize, param.subface, param.uv);
+        worst = worst.max(e.position.as_dvec3().distance(p.as_dvec3()) / diag);
+        worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n.as_dvec3()));
+    }
+    eprintln!(
+        "{name} level {level}: {} vertices, {worst:e} of diagonal, normal {worst_angle:e} rad",
+        mesh.positions.len()
+    );
+    assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
+    assert!(
+        worst_angle < 1e-5,
+        "{name} level {level}: normal {worst_angle:e} rad"
+    );
 }
 
 /// The two faces of every cage edge evaluate the same points along it (each in its own
@@ -1993,26 +2002,7 @@ fn doo_sabin_decayed_cages_are_evaluated_exactly() {
             "{name}: features left"
         );
         for level in 1..=2 {
-            let mesh = d.uniform_limit_mesh(level);
-            let diag = diagonal(&mesh.positions);
-            let normals = mesh.normals.as_ref().unwrap();
-            let params = mesh.params.as_ref().unwrap();
-            let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
-            for ((p, n), param) in mesh.positions.iter().zip(normals).zip(params) {
-                let e = d.evaluate(param.face as usize, param.subface, param.uv);
-                worst = worst.max(e.position.as_dvec3().distance(p.as_dvec3()) / diag);
-                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n.as_dvec3()));
-            }
-            eprintln!(
-                "{name} level {level}: {} vertices, {worst:e} of diagonal, normal \
-                 {worst_angle:e} rad",
-                mesh.positions.len()
-            );
-            assert!(worst < 1e-6, "{name} level {level}: {worst:e}");
-            assert!(
-                worst_angle < 1e-5,
-                "{name} level {level}: normal {worst_angle:e} rad"
-            );
+            uniform_vertices_are_evaluate_at_their_parameters(name, &d, level);
         }
     }
 }
