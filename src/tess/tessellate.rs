@@ -1189,6 +1189,10 @@ struct FreshBuffers {
 
 /// The size of a transparent huge page (x86-64, aarch64 with 4 KB pages).
 const HUGE_PAGE: usize = 2 << 20;
+/// The size of a base page (x86-64, aarch64 with 4 KB pages).
+const SMALL_PAGE: usize = 4096;
+/// Ranges shorter than this (in bytes) are left to fault in page by page.
+const MIN_POPULATE: usize = 8 * SMALL_PAGE;
 
 impl FreshBuffers {
     /// Asks Linux to back the whole 2 MB pages inside the fresh buffers with transparent
@@ -1207,7 +1211,10 @@ impl FreshBuffers {
     /// every CPU's page lists), while the others are faulted in whole
     /// (`MADV_POPULATE_WRITE`, Linux 5.14) in parallel, each by one thread: left to the
     /// dicing jobs, whose output ranges interleave, two threads would fault on the same
-    /// 2 MB page and one would wait while the other clears it. Every whole page of the
+    /// 2 MB page and one would wait while the other clears it. The whole 4 KB pages
+    /// before a range's first whole 2 MB page and after its last (up to 2 MB at each
+    /// end, ≈ 500 faults of a plain rate-4 call on the bench cage otherwise) are made
+    /// present the same way, one call per run of them. Every whole page of the
     /// buffers is written by the tessellation, so none is made present for nothing. A
     /// hint only: contents and results do not depend on it, and older kernels refuse the
     /// advice they do not know.
@@ -1224,12 +1231,17 @@ impl FreshBuffers {
             }
         }
         // The whole 2 MB pages: those at a buffer's start or end (touched already) apart.
+        // Before and after them, the whole 4 KB pages are made present in one call each.
         let (mut touched, mut untouched) = (Vec::new(), Vec::new());
         for (start, end) in merged {
+            let small = start.next_multiple_of(SMALL_PAGE)..end / SMALL_PAGE * SMALL_PAGE;
             let whole = start.next_multiple_of(HUGE_PAGE)..end / HUGE_PAGE * HUGE_PAGE;
             if whole.is_empty() {
+                untouched.push(small);
                 continue;
             }
+            untouched.push(small.start..whole.start);
+            untouched.push(whole.end..small.end);
             madvise(whole.start, whole.end, MADV_HUGEPAGE);
             for page in whole.step_by(HUGE_PAGE) {
                 // A block header lies just before a buffer, or just after it.
@@ -1238,7 +1250,7 @@ impl FreshBuffers {
                 if self.ranges.iter().any(holds_end) {
                     touched.push(page);
                 } else {
-                    untouched.push(page);
+                    untouched.push(page..page + HUGE_PAGE);
                 }
             }
         }
@@ -1251,7 +1263,8 @@ impl FreshBuffers {
             || {
                 untouched
                     .par_iter()
-                    .for_each(|&page| madvise(page, page + HUGE_PAGE, MADV_POPULATE_WRITE));
+                    .filter(|pages| pages.len() >= MIN_POPULATE)
+                    .for_each(|pages| madvise(pages.start, pages.end, MADV_POPULATE_WRITE));
             },
         );
     }
