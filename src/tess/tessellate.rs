@@ -2,6 +2,7 @@
 //! per-patch patterns in parallel, assembly in face order.
 
 use std::mem::MaybeUninit;
+use std::ops::Range;
 use std::time::{Duration, Instant};
 
 use glam::Vec3;
@@ -1191,8 +1192,10 @@ struct FreshBuffers {
 const HUGE_PAGE: usize = 2 << 20;
 /// The size of a base page (x86-64, aarch64 with 4 KB pages).
 const SMALL_PAGE: usize = 4096;
-/// Ranges shorter than this (in bytes) are left to fault in page by page.
+/// Runs of 4 KB pages shorter than this (in bytes) are left to fault in page by page.
 const MIN_POPULATE: usize = 8 * SMALL_PAGE;
+/// Runs of 4 KB pages are made present in parallel pieces of this many bytes.
+const POPULATE_CHUNK: usize = 64 * SMALL_PAGE;
 
 impl FreshBuffers {
     /// Asks Linux to back the whole 2 MB pages inside the fresh buffers with transparent
@@ -1214,7 +1217,9 @@ impl FreshBuffers {
     /// 2 MB page and one would wait while the other clears it. The whole 4 KB pages
     /// before a range's first whole 2 MB page and after its last (up to 2 MB at each
     /// end, ≈ 500 faults of a plain rate-4 call on the bench cage otherwise) are made
-    /// present the same way, one call per run of them. Every whole page of the
+    /// present the same way, after the collapses and in pieces over the threads: ≈ 2 µs
+    /// a page in the kernel too (a whole 2 MB page ≈ 0.25 ms), but without the fault's
+    /// trap, ≈ 0.7 µs a page here (BENCHMARKS.md, eighth round). Every whole page of the
     /// buffers is written by the tessellation, so none is made present for nothing. A
     /// hint only: contents and results do not depend on it, and older kernels refuse the
     /// advice they do not know.
@@ -1231,17 +1236,17 @@ impl FreshBuffers {
             }
         }
         // The whole 2 MB pages: those at a buffer's start or end (touched already) apart.
-        // Before and after them, the whole 4 KB pages are made present in one call each.
-        let (mut touched, mut untouched) = (Vec::new(), Vec::new());
+        // Before and after them, the whole 4 KB pages (`ends`).
+        let (mut touched, mut untouched, mut ends) = (Vec::new(), Vec::new(), Vec::new());
         for (start, end) in merged {
             let small = start.next_multiple_of(SMALL_PAGE)..end / SMALL_PAGE * SMALL_PAGE;
             let whole = start.next_multiple_of(HUGE_PAGE)..end / HUGE_PAGE * HUGE_PAGE;
             if whole.is_empty() {
-                untouched.push(small);
+                ends.push(small);
                 continue;
             }
-            untouched.push(small.start..whole.start);
-            untouched.push(whole.end..small.end);
+            ends.push(small.start..whole.start);
+            ends.push(whole.end..small.end);
             madvise(whole.start, whole.end, MADV_HUGEPAGE);
             for page in whole.step_by(HUGE_PAGE) {
                 // A block header lies just before a buffer, or just after it.
@@ -1250,7 +1255,7 @@ impl FreshBuffers {
                 if self.ranges.iter().any(holds_end) {
                     touched.push(page);
                 } else {
-                    untouched.push(page..page + HUGE_PAGE);
+                    untouched.push(page);
                 }
             }
         }
@@ -1263,10 +1268,22 @@ impl FreshBuffers {
             || {
                 untouched
                     .par_iter()
-                    .filter(|pages| pages.len() >= MIN_POPULATE)
-                    .for_each(|pages| madvise(pages.start, pages.end, MADV_POPULATE_WRITE));
+                    .for_each(|&page| madvise(page, page + HUGE_PAGE, MADV_POPULATE_WRITE));
             },
         );
+        // After the collapses: beside them (each takes the mm lock) they took ≈ 2.5× as long.
+        let ends: Vec<Range<usize>> = ends
+            .into_iter()
+            .filter(|pages| pages.len() >= MIN_POPULATE)
+            .flat_map(|pages| {
+                let end = pages.end;
+                pages
+                    .step_by(POPULATE_CHUNK)
+                    .map(move |start| start..(start + POPULATE_CHUNK).min(end))
+            })
+            .collect();
+        ends.par_iter()
+            .for_each(|pages| madvise(pages.start, pages.end, MADV_POPULATE_WRITE));
     }
 }
 
