@@ -240,6 +240,63 @@ fn tessellate_writes_what_render_uses() {
     );
 }
 
+/// The PLY says which faces its `face` column names (`comment face_level K`): the cage's
+/// own (0) for Catmull-Clark, and for a Doo-Sabin cube with a crease loop of sharpness 2.5
+/// the faces of its decayed cage, level 3 (the loop's sharpness is gone after three
+/// levels), whose count bounds the face ids: more of them than the cage has.
+#[test]
+fn tessellate_names_the_level_its_faces_are_on() {
+    use limn::subdiv::{Options, Scheme, SubdivSurface};
+    let dir = tmpdir("tess_cli_face_level");
+    let scene = dir.join("s.toml");
+    let doo_sabin = SCENE.replace(
+        "name = \"cube\"\nscheme = \"catmull-clark\"",
+        "name = \"cube\"\nscheme = \"doo-sabin\"\ncreases = [{ vertices = [4, 5, 6, 7, 4], sharpness = 2.5 }]",
+    );
+    assert_ne!(doo_sabin, SCENE);
+    let level_3_faces = {
+        let (cage, tags) = limn::mesh::obj::parse_obj(
+            "cube",
+            "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n\
+             f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 3 4 8 7\nf 2 3 7 6\nf 1 5 8 4\n\
+             t crease 2/1/0 4 5 2.5\nt crease 2/1/0 5 6 2.5\nt crease 2/1/0 6 7 2.5\nt crease 2/1/0 7 4 2.5\n",
+        )
+        .unwrap();
+        let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        assert_eq!(s.semi_sharp_levels(), 3);
+        s.refine(3).0.topo.face_count()
+    };
+    for (text, level) in [(SCENE.to_string(), 0), (doo_sabin, 3)] {
+        std::fs::write(&scene, &text).unwrap();
+        let out = dir.join(format!("l{level}.ply"));
+        let st = tessellate(&[
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--object",
+            "cube",
+        ]);
+        assert!(
+            st.status.success(),
+            "{}",
+            String::from_utf8_lossy(&st.stderr)
+        );
+        let bytes = std::fs::read(&out).unwrap();
+        let header = String::from_utf8_lossy(&bytes[..200]).to_string();
+        assert!(
+            header.contains(&format!("\ncomment face_level {level}\n")),
+            "{header}"
+        );
+        let ply = read_ply(&bytes);
+        let faces = if level == 0 { 6 } else { level_3_faces };
+        let top = ply.params.iter().map(|p| p.0).max().unwrap();
+        assert!(top >= 0 && (top as usize) < faces, "face {top} of {faces}");
+        if level > 0 {
+            assert!(top >= 6, "level-3 faces, not the cage's six: {top}");
+        }
+    }
+}
+
 #[test]
 fn tessellate_needs_an_object_when_there_are_several() {
     let dir = tmpdir("tess_cli_errors");

@@ -149,7 +149,7 @@ fn binary_and_ascii_ply_round_trip() {
     let dir = tempfile::tempdir().unwrap();
     for ascii in [false, true] {
         let path = dir.path().join(if ascii { "a.ply" } else { "b.ply" });
-        write_ply(&path, &mesh, ascii).unwrap();
+        write_ply(&path, &mesh, 0, ascii).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         let (lines, _) = header(&bytes);
         let props: Vec<&str> = lines
@@ -171,7 +171,7 @@ fn binary_and_ascii_ply_round_trip() {
 #[test]
 fn unwritable_path_is_an_error_naming_it() {
     let path = std::path::Path::new("/nonexistent-dir-limn/x.ply");
-    let err = write_ply(path, &mesh(), false).unwrap_err();
+    let err = write_ply(path, &mesh(), 0, false).unwrap_err();
     assert!(
         err.to_string().contains("/nonexistent-dir-limn/x.ply"),
         "{err}"

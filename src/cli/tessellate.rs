@@ -13,7 +13,7 @@ pub struct TessellateArgs {
     /// Output PLY: vertex properties x y z nx ny nz face subface u v (subface −1 where a
     /// face is not split), triangle faces. `face` is a cage face, but for Doo-Sabin next
     /// to semi-sharp features a face of the level where they have decayed (its decayed
-    /// cage, docs/tessellation.md).
+    /// cage, docs/tessellation.md); the header's `comment face_level K` says which.
     #[arg(short, long)]
     pub output: PathBuf,
     /// The subdivision object to write (by name). Needed when the scene has several.
@@ -78,9 +78,13 @@ pub fn run(args: &TessellateArgs) -> Result<()> {
         },
     )?;
     let (mesh, stats) = (&scene.meshes[0], &scene.objects[0]);
-    write_ply(&args.output, mesh, args.ascii)?;
+    write_ply(&args.output, mesh, stats.face_level, args.ascii)?;
+    let faces = match stats.face_level {
+        0 => String::new(),
+        k => format!(" (faces of level {k})"),
+    };
     eprintln!(
-        "limn: {} `{}`: {} triangles, {} vertices in {:.1} ms → {}",
+        "limn: {} `{}`: {} triangles, {} vertices{faces} in {:.1} ms → {}",
         file.name,
         stats.name,
         mesh.triangle_count(),

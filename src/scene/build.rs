@@ -46,6 +46,9 @@ pub struct ObjectStats {
     pub is_subdiv: bool,
     pub triangles: usize,
     pub tessellation_time: Duration,
+    /// The level whose faces the mesh's surface parameters name (0: the cage's; see
+    /// `scene::subdiv::tessellate_object`).
+    pub face_level: usize,
 }
 
 /// A scene ready to render.
@@ -150,8 +153,8 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
         }
         let material = material.as_ref().map_or(0, |m| material_index[m]);
         let world_from_object = transform_matrix(transform);
-        let mut mesh = match obj {
-            ObjectDesc::Mesh(m) => load_polygon_mesh(file, i, m)?,
+        let (mut mesh, face_level) = match obj {
+            ObjectDesc::Mesh(m) => (load_polygon_mesh(file, i, m)?, 0),
             ObjectDesc::Subdiv(s) => crate::scene::subdiv::tessellate_object(
                 file,
                 i,
@@ -170,6 +173,7 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
             is_subdiv: matches!(obj, ObjectDesc::Subdiv(_)),
             triangles: mesh.triangle_count(),
             tessellation_time: start.elapsed(),
+            face_level,
         });
         meshes.push(mesh);
     }

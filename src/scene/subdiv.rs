@@ -104,7 +104,9 @@ pub enum Dicing<'a> {
     },
 }
 
-/// Tessellate object `index` into world-space triangles on its limit surface.
+/// Tessellate object `index` into world-space triangles on its limit surface, with the
+/// level whose faces its parameters name (0: the cage's; K for a Doo-Sabin decayed cage,
+/// `SubdivSurface::cage_level`).
 pub fn tessellate_object(
     file: &SceneFile,
     index: usize,
@@ -112,11 +114,11 @@ pub fn tessellate_object(
     defaults: &TessellationDesc,
     world_from_object: &Affine3A,
     dicing: &Dicing,
-) -> Result<TriMesh> {
+) -> Result<(TriMesh, usize)> {
     let surface = build_surface(file, index, desc, world_from_object)?;
     let t = resolve_tessellation(&desc.tessellation, defaults);
-    let mut mesh = match t.mode {
-        TessModeDesc::Uniform => surface.uniform_limit_mesh(t.level as usize),
+    let (mut mesh, face_level) = match t.mode {
+        TessModeDesc::Uniform => (surface.uniform_limit_mesh(t.level as usize), 0),
         // Exact evaluation on the cage, or on its decayed cage (Doo–Sabin next to
         // semi-sharp features: the level where they have decayed, taken as the cage;
         // then the mesh's `face` parameters name faces of that level).
@@ -133,14 +135,14 @@ pub fn tessellate_object(
                 opts.max_level = t.max_level;
                 opts.offscreen = t.offscreen;
                 opts.validate()?;
-                tessellate(&surface, &opts)?.mesh
+                (tessellate(&surface, &opts)?.mesh, surface.cage_level())
             }
             Err(surface) => {
                 // No exact evaluation here yet (Doo–Sabin at darts, one-face sectors next
                 // to other features; see `SubdivSurface::into_exact`): the uniform limit
                 // mesh (exact limit points) at the level the dicing rate asks for.
                 let level = uniform_level_for(&surface, dicing, &t);
-                surface.uniform_limit_mesh(level as usize)
+                (surface.uniform_limit_mesh(level as usize), 0)
             }
         },
     };
@@ -155,7 +157,7 @@ pub fn tessellate_object(
             }
         }
     }
-    Ok(mesh)
+    Ok((mesh, face_level))
 }
 
 /// The uniform level whose edges meet the dicing rate: cage edges (on the limit surface)

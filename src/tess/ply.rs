@@ -1,6 +1,9 @@
 //! PLY output of a tessellation (`limn tessellate`): per vertex `x y z nx ny nz face
 //! subface u v` (subface −1 where the face is not split), triangles as
 //! `vertex_indices` (list uchar int). Binary little-endian by default, ASCII on request.
+//! A `comment face_level K` line says which faces `face` names: those of the cage
+//! refined K times (0: the cage's own; K > 0 for Doo-Sabin next to semi-sharp
+//! features, whose parameters live on its decayed cage, docs/tessellation.md).
 //! Written to a temporary file beside the target and renamed, so a reader never sees
 //! half a file.
 
@@ -10,7 +13,7 @@ use std::path::Path;
 use crate::geometry::TriMesh;
 use crate::{Error, Result};
 
-pub fn write_ply(path: &Path, mesh: &TriMesh, ascii: bool) -> Result<()> {
+pub fn write_ply(path: &Path, mesh: &TriMesh, face_level: usize, ascii: bool) -> Result<()> {
     let io = |e: std::io::Error| Error::io(path, e);
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
@@ -19,7 +22,7 @@ pub fn write_ply(path: &Path, mesh: &TriMesh, ascii: bool) -> Result<()> {
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
     {
         let mut w = BufWriter::new(tmp.as_file_mut());
-        write_to(&mut w, mesh, ascii).map_err(io)?;
+        write_to(&mut w, mesh, face_level, ascii).map_err(io)?;
         w.flush().map_err(io)?;
     }
     tmp.as_file().sync_all().map_err(io)?;
@@ -28,8 +31,13 @@ pub fn write_ply(path: &Path, mesh: &TriMesh, ascii: bool) -> Result<()> {
 }
 
 /// Writes the PLY to any writer. Normals and surface parameters are written when the
-/// mesh has them (tessellations always do).
-pub fn write_to(w: &mut impl Write, mesh: &TriMesh, ascii: bool) -> std::io::Result<()> {
+/// mesh has them (tessellations always do); `face_level` as in the module notes.
+pub fn write_to(
+    w: &mut impl Write,
+    mesh: &TriMesh,
+    face_level: usize,
+    ascii: bool,
+) -> std::io::Result<()> {
     let n = mesh.positions.len();
     let normals = mesh.normals.as_ref().filter(|v| v.len() == n);
     let params = mesh.params.as_ref().filter(|v| v.len() == n);
@@ -39,6 +47,7 @@ pub fn write_to(w: &mut impl Write, mesh: &TriMesh, ascii: bool) -> std::io::Res
         "binary_little_endian"
     };
     writeln!(w, "ply\nformat {format} 1.0\ncomment limn tessellation")?;
+    writeln!(w, "comment face_level {face_level}")?;
     writeln!(w, "element vertex {n}")?;
     for p in ["x", "y", "z"] {
         writeln!(w, "property float {p}")?;
