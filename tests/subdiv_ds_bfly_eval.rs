@@ -1495,29 +1495,15 @@ fn render_icosahedron(level: Option<u32>) -> limn::image::RgbImage {
     render_cage("icosahedron", "butterfly", [0.6, -5.5, 1.4], level)
 }
 
-/// Eyelight image (48², 4 spp) of a cage of scenes/cages with `scheme`, from `eye`
-/// towards the origin: `level` uniform, or adaptive when `None`.
-fn render_cage(
-    cage: &str,
-    scheme: &str,
-    eye: [f32; 3],
-    level: Option<u32>,
-) -> limn::image::RgbImage {
-    render_cage_with(cage, scheme, eye, level, "")
-}
-
-/// [`render_cage`] with `extra` lines (such as scene creases) in the object's table.
-fn render_cage_with(
+/// The scene `render_cage_with` renders: `cage` (scenes/cages/) with `scheme`, seen from
+/// `eye` by a 48² camera; uniform at `level`, else adaptive at dicing rate 1.
+fn cage_scene(
     cage: &str,
     scheme: &str,
     eye: [f32; 3],
     level: Option<u32>,
     extra: &str,
-) -> limn::image::RgbImage {
-    use limn::render::sampler::SamplerKind;
-    use limn::render::{render, IntegratorSettings, RenderSettings, World};
-    use limn::scene::format::{EyelightNormal, IntegratorKind};
-    use limn::scene::{build_scene, BuildOptions, SceneFile};
+) -> limn::scene::SceneFile {
     let tess = level.map_or("{ dicing_rate = 1.0 }".to_string(), |l| {
         format!("{{ mode = \"uniform\", level = {l} }}")
     });
@@ -1540,7 +1526,33 @@ tessellation = {tess}
         eye[0], eye[1], eye[2]
     );
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
-    let file = SceneFile::parse(&scene, &format!("{cage}.toml"), dir.into()).unwrap();
+    limn::scene::SceneFile::parse(&scene, &format!("{cage}.toml"), dir.into()).unwrap()
+}
+
+/// Eyelight image (48², 4 spp) of a cage of scenes/cages with `scheme`, from `eye`
+/// towards the origin: `level` uniform, or adaptive when `None`.
+fn render_cage(
+    cage: &str,
+    scheme: &str,
+    eye: [f32; 3],
+    level: Option<u32>,
+) -> limn::image::RgbImage {
+    render_cage_with(cage, scheme, eye, level, "")
+}
+
+/// [`render_cage`] with `extra` lines (such as scene creases) in the object's table.
+fn render_cage_with(
+    cage: &str,
+    scheme: &str,
+    eye: [f32; 3],
+    level: Option<u32>,
+    extra: &str,
+) -> limn::image::RgbImage {
+    use limn::render::sampler::SamplerKind;
+    use limn::render::{render, IntegratorSettings, RenderSettings, World};
+    use limn::scene::format::{EyelightNormal, IntegratorKind};
+    use limn::scene::{build_scene, BuildOptions};
+    let file = cage_scene(cage, scheme, eye, level, extra);
     let s = build_scene(&file, &BuildOptions::default()).unwrap();
     let world = World::new(s.camera, s.meshes, s.materials, s.lights);
     let settings = RenderSettings {
@@ -2025,27 +2037,13 @@ fn doo_sabin_decayed_cage_is_capped() {
 /// level-6 limit mesh; a level-1 mesh, for scale, does not.
 #[test]
 fn adaptive_doo_sabin_semi_sharp_crease_renders_like_the_uniform_limit_mesh() {
-    use limn::scene::{build_scene, BuildOptions, SceneFile};
-    let scene = r#"
-[camera]
-position = [3, 4, 5]
-look_at = [0, 0, 0]
-fov = 40
-[film]
-width = 48
-height = 48
-[[objects]]
-type = "subdiv"
-file = "cages/cube_crease_semi.obj"
-scheme = "doo-sabin"
-"#;
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
-    let file = SceneFile::parse(scene, "semi.toml", dir.into()).unwrap();
+    use limn::scene::{build_scene, BuildOptions};
+    let eye = [3.0, 4.0, 5.0];
+    let file = cage_scene("cube_crease_semi", "doo-sabin", eye, None, "");
     let built = build_scene(&file, &BuildOptions::default()).unwrap();
     let params = built.meshes[0].params.as_ref().unwrap();
     let last = params.iter().map(|p| p.face).max().unwrap();
     assert!((6..237).contains(&last), "face {last}");
-    let eye = [3.0, 4.0, 5.0];
     let render = |level| render_cage("cube_crease_semi", "doo-sabin", eye, level);
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
