@@ -360,19 +360,17 @@ mod tests {
     use crate::subdiv::{Options, Scheme};
 
     fn surface(name: &str) -> SubdivSurface {
-        let path = format!("{}/scenes/cages/{name}", env!("CARGO_MANIFEST_DIR"));
-        let (cage, tags) = Cage::from_obj(path).unwrap();
-        SubdivSurface::new(cage, &tags, Options::new(Scheme::Butterfly)).unwrap()
+        crate::subdiv::surface::corpus_surface(name, Scheme::Butterfly)
     }
 
     /// The lattice fast path computes the same points as refining local meshes.
     #[test]
     fn lattice_matches_local_refinement() {
         for name in [
-            "icosahedron.obj",
-            "grid_tris.obj",
-            "torus_tris.obj",
-            "icosahedron_creases.obj",
+            "icosahedron",
+            "grid_tris",
+            "torus_tris",
+            "icosahedron_creases",
         ] {
             let s = surface(name);
             let diagonal = {
@@ -404,7 +402,7 @@ mod tests {
     /// vertices and faces or where each face's vertex list starts.
     #[test]
     fn canonical_form_ignores_the_cage_numbering() {
-        let s = surface("torus_tris.obj");
+        let s = surface("torus_tris");
         let cage = s.cage();
         let (nv, nf) = (cage.vertex_count(), cage.face_offsets().len() - 1);
         // A scrambled copy: vertices reversed, faces in a strided order, each face's list

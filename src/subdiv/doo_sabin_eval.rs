@@ -1762,9 +1762,7 @@ mod tests {
     use crate::subdiv::{Options, Scheme};
 
     fn surface(name: &str) -> SubdivSurface {
-        let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
-        let (cage, tags) = crate::mesh::Cage::from_obj(path).unwrap();
-        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+        crate::subdiv::surface::corpus_surface(name, Scheme::DooSabin)
     }
 
     /// Next to a cone point the refinement depth of the cover is enough: 100 levels more
@@ -1928,12 +1926,10 @@ mod tests {
 mod chain_tests {
     use super::*;
     use crate::subdiv::level::Level;
-    use crate::subdiv::{Options, Scheme};
+    use crate::subdiv::Scheme;
 
     fn surface(name: &str) -> SubdivSurface {
-        let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
-        let (cage, tags) = crate::mesh::Cage::from_obj(path).unwrap();
-        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+        crate::subdiv::surface::corpus_surface(name, Scheme::DooSabin)
     }
 
     /// The level-1 node of corner `corner` of `face` and its anchors' chart parameters.

@@ -668,3 +668,12 @@ impl crate::tess::LimitSurface for SubdivSurface {
         self.evaluate_limit_positions(face, subface, uvs, out)
     }
 }
+
+/// The corpus cage scenes/cages/`name`.obj with `scheme`'s default options (the unit
+/// tests' surfaces).
+#[cfg(test)]
+pub(crate) fn corpus_surface(name: &str, scheme: super::Scheme) -> SubdivSurface {
+    let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+    let (cage, tags) = Cage::from_obj(path).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(scheme)).unwrap()
+}
