@@ -206,6 +206,32 @@ fn quad(edges: &[&[BoundaryPoint]], nu: u32, nv: u32, out: &mut PatchPattern) {
             out.interior_uvs.push(uv(i, j));
         }
     }
+    let rate = |k: usize| (edges[k].len() - 1) as u32;
+    if rate(0) == nu && rate(2) == nu && rate(1) == nv && rate(3) == nv {
+        // Uniform: every edge at the inner rate, so the ring is a row of cells too (as
+        // OpenSubdiv's `Bfr::Tessellation` has its uniform case): the whole patch is a
+        // grid, each cell split along its shorter diagonal like the interior's, and no
+        // ring is left to stitch or flip. Edge k's points run from corner k.
+        let vertex = |i: u32, j: u32| match (i, j) {
+            (_, 0) => edges[0][i as usize].vertex,
+            (i, _) if i == nu => edges[1][j as usize].vertex,
+            (_, j) if j == nv => edges[2][(nu - i) as usize].vertex,
+            (0, _) => edges[3][(nv - j) as usize].vertex,
+            _ => grid(i, j),
+        };
+        for j in 0..nv {
+            for i in 0..nu {
+                out.quads.push([
+                    vertex(i, j),
+                    vertex(i + 1, j),
+                    vertex(i + 1, j + 1),
+                    vertex(i, j + 1),
+                ]);
+            }
+        }
+        out.ring = Ring::Open;
+        return;
+    }
     for j in 1..nv - 1 {
         for i in 1..nu - 1 {
             out.quads.push([
@@ -494,6 +520,7 @@ pub fn flip_ring_edges(
     scratch: &mut FlipScratch,
 ) {
     match pattern.ring {
+        _ if triangles.is_empty() => {}
         Ring::General => flip_long_edges(triangles, position, uv, scratch),
         _ if triangles.len() == 2 => flip_one_quad(triangles, position, uv),
         ring => {
@@ -1359,6 +1386,31 @@ mod tests {
         let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
         let quad = triangulate(PatchKind::Quad, &slices, (6, 6));
         assert_eq!(quad.triangles.len() + 2 * quad.quads.len(), 72);
+        // Every edge at the inner rate: the ring is cells too, each a (u, v) square of
+        // side 1/6 (corners counter-clockwise from its lower left), none left to zip.
+        assert!(quad.triangles.is_empty(), "{:?}", quad.triangles);
+        let mut uv_of = std::collections::HashMap::new();
+        for p in edges.iter().flatten() {
+            uv_of.insert(p.vertex, p.uv);
+        }
+        for (i, uv) in quad.interior_uvs.iter().enumerate() {
+            uv_of.insert(INTERIOR | i as u32, *uv);
+        }
+        for q in &quad.quads {
+            let [a, b, c, d] = q.map(|v| uv_of[&v]);
+            let h = 1.0 / 6.0;
+            for (p, (du, dv)) in [b, c, d].iter().zip([(h, 0.0), (h, h), (0.0, h)]) {
+                assert!(
+                    (p[0] - a[0] - du).abs() < 1e-6 && (p[1] - a[1] - dv).abs() < 1e-6,
+                    "{q:?}"
+                );
+            }
+        }
+        // One edge off the inner rate: the ring is zipped as before.
+        let edges = boundary(PatchKind::Quad, &[6, 6, 5, 6]);
+        let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
+        let quad = triangulate(PatchKind::Quad, &slices, (6, 6));
+        assert_eq!(quad.quads.len(), 16);
         let edges = boundary(PatchKind::Triangle, &[6, 6, 6]);
         let slices: Vec<&[BoundaryPoint]> = edges.iter().map(|e| &e[..]).collect();
         let tri = triangulate(PatchKind::Triangle, &slices, (6, 6));
