@@ -1291,6 +1291,10 @@ mod tests {
             [5, 3, 7, 2],
             [1, 2, 1, 64],
             [8, 8, 8, 8],
+            // Some edges at the inner rate, the others not: zipped.
+            [6, 4, 5, 4],
+            [6, 4, 6, 3],
+            [2, 3, 1, 3],
         ] {
             for inner in [(1, 1), (2, 2), (9, 4)] {
                 check(PatchKind::Quad, &rates, inner, false);
@@ -1387,8 +1391,10 @@ mod tests {
         let quad = triangulate(PatchKind::Quad, &slices, (6, 6));
         assert_eq!(quad.triangles.len() + 2 * quad.quads.len(), 72);
         // Every edge at the inner rate: the ring is cells too, each a (u, v) square of
-        // side 1/6 (corners counter-clockwise from its lower left), none left to zip.
+        // side 1/6 with its corners counter-clockwise from its lower left, none left to
+        // zip.
         assert!(quad.triangles.is_empty(), "{:?}", quad.triangles);
+        assert_eq!(quad.quads.len(), 36);
         let mut uv_of = std::collections::HashMap::new();
         for p in edges.iter().flatten() {
             uv_of.insert(p.vertex, p.uv);
