@@ -783,6 +783,9 @@ struct FeatureCover {
     /// A face whose every corner is a one-face sector: its limit is the flat region
     /// inside its crease curve, which covers the whole chart.
     flat: Option<FlatFace>,
+    /// A quad with one one-face-sector corner next to other features: the chain node
+    /// and the flat part at that corner cover the whole chart.
+    chain: Option<ChainCorner>,
     nodes: Vec<FeatureNode>,
     sectors: Vec<CreaseSector>,
     /// The radial reparameterizations around the face's corner vertices off creases.
@@ -1012,6 +1015,12 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         });
     }
     let charts = FaceLevelOne::new(surface, face);
+    if let Some(chain) = chain_corner(surface, face, &charts, CHAIN_LEVELS) {
+        return Some(FeatureCover {
+            chain: Some(chain),
+            ..FeatureCover::default()
+        });
+    }
     let (one, l1, t1) = (&charts.one, &charts.one.level, &charts.one.level.topo);
     let cage_face = t0.face(face);
     let n_face = cage_face.len();
@@ -1518,6 +1527,9 @@ impl FeatureCover {
         if let Some(flat) = &self.flat {
             return Some(Region::Flat(flat));
         }
+        if let Some(chain) = &self.chain {
+            return Some(Region::Chain(chain));
+        }
         // Next to a cone point node parameters are compressed far below the slack: a
         // point strictly inside a node is taken before one within the slack of another.
         if !self.cones.is_empty() {
@@ -1577,7 +1589,8 @@ impl FeatureCover {
                     .iter()
                     .filter(|s| strictly(s.barycentric(x).min_element()))
                     .count();
-                if in_nodes + in_sectors + usize::from(self.flat.is_some()) != 1 {
+                let whole = usize::from(self.flat.is_some() || self.chain.is_some());
+                if in_nodes + in_sectors + whole != 1 {
                     return false;
                 }
             }
@@ -1591,6 +1604,7 @@ enum Region<'a> {
     Node(&'a FeatureNode, DVec2),
     Sector(&'a CreaseSector),
     Flat(&'a FlatFace),
+    Chain(&'a ChainCorner),
 }
 
 /// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
@@ -1753,6 +1767,335 @@ fn cover_sample(
             let (du, dv) = to_start(px, py, chart_jac);
             Some((p, du, dv, None))
         }
+        Region::Chain(chain) => chain.sample(x, chart_jac),
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// A one-face sector next to other features (docs/tessellation.md, "One-face sectors next
+// to other features").
+
+/// The chain levels L₀ of a [`ChainCorner`]: the chain node N_L is followed for
+/// L < L₀, and the square of node distance 2^(1−L₀) at its F-corner is replaced by the
+/// flat part, which is on the surface to N_{L₀}'s planarity (×¼ per level; measured in
+/// `chain_tests`).
+const CHAIN_LEVELS: usize = 17;
+
+/// A quad whose corner c₀ is a one-face sector (a crease vertex whose two sharp edges are
+/// this face's) while its other corners are not, such as the corners of an open grid in
+/// edge-only mode. The node of the opposite corner (the *chain node*) covers the face,
+/// its F-corner at c₀, but its F-face (a sharp chain with one smooth corner) never
+/// shrinks to a point and the node's patches repeat once per level towards it, so no
+/// chart follows it to c₀. Parameter choice (documented, as the issue lets Doo-Sabin
+/// choose): in node offsets σ = (1, 1) − (s, t) (σ = 0 at c₀), the L-shaped part
+/// r = max(σ) ≥ ½ maps to the chain node at σ·ρ(r)/r, ρ = δ + (2r − 1)(1 − δ),
+/// δ = 2^(1−L₀) (affine along each ∞-norm ring: the identity on the face's outer sides,
+/// so shared edges are the node's own), through its memoized F-ward descendants N_L;
+/// the square r < ½ is the *flat part*, mapped radially from the quadrant centre onto
+/// the cone from C over its boundary: the boundary's quadratic B-spline from N_{L₀}'s
+/// E-anchors through c₀'s knot (uniform in its parameter) and N_{L₀}'s two outer sides
+/// (the chain node at σ = 2δ·(boundary point)). C is the midpoint of c₀'s knot and
+/// N_{L₀}'s V-corner.
+#[derive(Clone, Debug)]
+struct ChainCorner {
+    /// The chain node and its chart rectangle, F-corner q[2] at c₀.
+    node: FeatureNode,
+    /// Children 0, 1, 3 of N_L for L = 1..L₀ − 1 (N_1 the chain node, N_{L+1} the child
+    /// 2 of N_L).
+    rings: Vec<[FeatureStar; 3]>,
+    /// The boundary polygon along the node side s = 1 (σx = 0, towards the E_lead
+    /// anchor) and t = 1 (σy = 0, towards E_trail): [c_far, c_next, c₀, c_other].
+    lead: [DVec3; 4],
+    trail: [DVec3; 4],
+    /// The edge parameter of N_{L₀}'s E-anchors (½ + 2^(−L₀); 0 at c₀'s knot, 1 at
+    /// the next vertex's).
+    t_anchor: f64,
+    delta: f64,
+    centre: DVec3,
+}
+
+/// The child of a node in quadrant `k` ([`pick_quadrant`]): its parameter and
+/// d(child uv)/d(node uv).
+fn quadrant(k: usize, uv: DVec2) -> (DVec2, DMat2) {
+    let centre = DVec2::splat(0.5);
+    let a = (CORNERS[k] + CORNERS[(k + 3) % 4]) * 0.5 - centre;
+    let b = (CORNERS[k] + CORNERS[(k + 1) % 4]) * 0.5 - centre;
+    let inv = DMat2::from_cols(a, b).inverse();
+    (inv * (uv - centre), inv)
+}
+
+/// The boundary's quadratic B-spline at edge parameter `t` from vertex p[2] (its knot at
+/// t = 0) towards p[1] (the edge midpoint at t = ½), for the polygon [p1's far
+/// neighbour, p1, p2, p2's other neighbour]; and d/dt.
+fn boundary_spline(p: &[DVec3; 4], t: f64) -> (DVec3, DVec3) {
+    let (a, b, c, s) = if t <= 0.5 {
+        ((p[3] + p[2]) * 0.5, p[2], (p[2] + p[1]) * 0.5, t + 0.5)
+    } else {
+        ((p[2] + p[1]) * 0.5, p[1], (p[1] + p[0]) * 0.5, t - 0.5)
+    };
+    let pos = a * ((1.0 - s) * (1.0 - s)) + b * (2.0 * s * (1.0 - s)) + c * (s * s);
+    let d = (b - a) * (2.0 * (1.0 - s)) + (c - b) * (2.0 * s);
+    (pos, d)
+}
+
+/// The [`ChainCorner`] of `face` with `levels` chain levels, if it is one.
+fn chain_corner(
+    surface: &SubdivSurface,
+    face: usize,
+    charts: &FaceLevelOne,
+    levels: usize,
+) -> Option<ChainCorner> {
+    let base = surface.base_level();
+    let t0 = &base.topo;
+    if t0.face_size(face) != 4 || levels < 2 {
+        return None;
+    }
+    let positions = surface.base_positions();
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    let halves: Vec<u32> = t0.face_half_edges(face).collect();
+    let one_face = |h: u32| {
+        let v = t0.half_edge(h).origin;
+        sharp(t0.half_edge(h).edge)
+            && sharp(t0.half_edge(t0.prev(h)).edge)
+            && base.rule[v as usize] == Rule::Crease
+    };
+    let sectors: Vec<usize> = (0..4).filter(|&i| one_face(halves[i])).collect();
+    let &[i0] = sectors.as_slice() else {
+        return None;
+    };
+    let y = charts.one.corner_child[halves[(i0 + 2) % 4] as usize];
+    if y == u32::MAX {
+        return None;
+    }
+    let (star, params) = charts.node(y)?;
+    if params[2].is_some() {
+        return None;
+    }
+    let q = [params[0]?, params[1]?, chart_vertex(4, i0), params[3]?];
+    // The node covers the whole chart (its corners at the chart's).
+    let mut corners = q.to_vec();
+    corners.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    if !is_rectangle(&q) || corners != CORNERS_SORTED {
+        return None;
+    }
+    let mut rings = Vec::with_capacity(levels - 1);
+    let mut n_l = star.clone();
+    for _ in 1..levels {
+        let [a, b, c] = [0, 1, 3].map(|k| feature_child(&n_l, k));
+        let (a, b, c) = (a?, b?, c?);
+        if ![&a, &b, &c].iter().all(|s| feature_star_supported(s)) {
+            return None;
+        }
+        rings.push([a, b, c]);
+        n_l = feature_child(&n_l, 2)?;
+    }
+    // The boundary polygons: c₀, its neighbours along the two sharp edges, and theirs.
+    let c0 = t0.half_edge(halves[i0]).origin;
+    let vertex_at = |x: DVec2| (0..4).find(|&i| chart_vertex(4, i) == x);
+    let (i_lead, i_trail) = (vertex_at(q[1])?, vertex_at(q[3])?);
+    let v_of = |i: usize| t0.half_edge(halves[i]).origin;
+    let (c_lead, c_trail) = (v_of(i_lead), v_of(i_trail));
+    let far = |v: u32, from: u32| -> Option<u32> {
+        let others: Vec<u32> = t0
+            .vertex_edges(v)
+            .iter()
+            .filter(|&&e| sharp(e))
+            .map(|&e| t0.other_vertex(e, v))
+            .filter(|&w| w != from)
+            .collect();
+        (others.len() == 1).then(|| others[0])
+    };
+    let p = |v: u32| positions[v as usize];
+    let lead = [p(far(c_lead, c0)?), p(c_lead), p(c0), p(c_trail)];
+    let trail = [p(far(c_trail, c0)?), p(c_trail), p(c0), p(c_lead)];
+    let delta = 0.5f64.powi(levels as i32 - 1);
+    let mut chain = ChainCorner {
+        node: FeatureNode { star, q },
+        rings,
+        lead,
+        trail,
+        t_anchor: 0.5 + 0.5f64.powi(levels as i32),
+        delta,
+        centre: DVec3::ZERO,
+    };
+    // N_{L₀}'s E-anchors are the boundary spline's points at t_anchor.
+    let size = (lead[1] - lead[2]).length().max((trail[1] - trail[2]).length());
+    let (e_lead, e_trail) = (
+        chain.ring(DVec2::new(0.0, delta))?.0,
+        chain.ring(DVec2::new(delta, 0.0))?.0,
+    );
+    let on_spline = |polygon: &[DVec3; 4], e: DVec3| {
+        boundary_spline(polygon, chain.t_anchor).0.distance(e) < 1e-9 * size
+    };
+    if !on_spline(&lead, e_lead) || !on_spline(&trail, e_trail) {
+        return None;
+    }
+    let knot = boundary_spline(&lead, 0.0).0;
+    chain.centre = (knot + chain.ring(DVec2::splat(delta))?.0) * 0.5;
+    chain.flat_part_is_star_shaped(size).then_some(chain)
+}
+
+const CORNERS_SORTED: [DVec2; 4] = [
+    DVec2::new(0.0, 0.0),
+    DVec2::new(0.0, 1.0),
+    DVec2::new(1.0, 0.0),
+    DVec2::new(1.0, 1.0),
+];
+
+impl ChainCorner {
+    /// The chain node at node offset `sp` (F-corner at 0; max(sp) ≥ δ): the child 0, 1 or
+    /// 3 of the N_L whose ring holds it (on N_L's inner sides, child 1 or 3). Position and
+    /// derivatives by sp.
+    fn ring(&self, sp: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let rho = sp.max_element();
+        let mut l = 1;
+        while l < self.rings.len() && rho < 0.5f64.powi(l as i32) {
+            l += 1;
+        }
+        let scale = 2f64.powi(l as i32 - 1);
+        let local = DVec2::ONE - sp * scale;
+        let k = match (local.x < 0.5, local.y < 0.5) {
+            (true, true) => 0,
+            (false, true) => 1,
+            (true, false) => 3,
+            (false, false) if local.x <= local.y => 3,
+            (false, false) => 1,
+        };
+        let (child_st, step) = quadrant(k, local);
+        let star = &self.rings[l - 1][if k == 0 { 0 } else { (k + 1) / 2 }];
+        let (p, ps, pt, normal) = eval_feature(star, child_st, MAX_DEPTH - l)?;
+        let (dx, dy) = to_start(ps, pt, step * -scale);
+        Some((p, dx, dy, normal))
+    }
+
+    /// The flat part's boundary at quadrant point `sb` (σ in [0, ½]², on a side; `x_side`:
+    /// on σx = 0 or ½, else on σy = 0 or ½): position and d/d(the side's coordinate).
+    fn flat_boundary(&self, sb: DVec2, x_side: bool) -> Option<(DVec3, DVec3)> {
+        let (main, tau) = if x_side { (sb.x, sb.y) } else { (sb.y, sb.x) };
+        if main < 0.25 {
+            let polygon = if x_side { &self.lead } else { &self.trail };
+            let (p, d) = boundary_spline(polygon, 2.0 * tau * self.t_anchor);
+            return Some((p, d * (2.0 * self.t_anchor)));
+        }
+        let sp = if x_side {
+            DVec2::new(self.delta, 2.0 * self.delta * tau)
+        } else {
+            DVec2::new(2.0 * self.delta * tau, self.delta)
+        };
+        let (p, dx, dy, _) = self.ring(sp)?;
+        let d = if x_side { dy } else { dx };
+        Some((p, d * (2.0 * self.delta)))
+    }
+
+    /// The flat part at σ in [0, ½]²: C + ρ·(B − C), ρ the ∞-norm distance from the
+    /// quadrant centre (1 on its sides), B the boundary point on the ray from the centre.
+    /// Position and derivatives by σ.
+    fn flat(&self, sigma: DVec2) -> Option<(DVec3, DVec3, DVec3)> {
+        let c = DVec2::splat(0.25);
+        let d = sigma - c;
+        let m = d.abs().max_element();
+        if m < 1e-9 {
+            // The centre: a cone (no derivative); derivatives a hair inside one sector.
+            let (_, dx, dy) = self.flat(c + DVec2::new(1e-6, 0.5e-6))?;
+            return Some((self.centre, dx, dy));
+        }
+        let rho = 4.0 * m;
+        let x_side = d.x.abs() >= d.y.abs();
+        let sb = c + d / rho;
+        let (b, db) = self.flat_boundary(sb, x_side)?;
+        let p = self.centre + (b - self.centre) * rho;
+        let (d_main, d_other) = if x_side { (d.x, d.y) } else { (d.y, d.x) };
+        let s = d_main.signum();
+        let p_main = (b - self.centre) * (4.0 * s) - db * (d_other * 4.0 * s / rho);
+        let p_other = db;
+        Some(if x_side {
+            (p, p_main, p_other)
+        } else {
+            (p, p_other, p_main)
+        })
+    }
+
+    /// The sample at node offset σ (chart rectangle's (s, t) = 1 − σ): the chain node
+    /// through the ring map for max(σ) ≥ ½, else the flat part. Derivatives by σ.
+    fn at(&self, sigma: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let r = sigma.max_element();
+        if r < 0.5 {
+            let (p, dx, dy) = self.flat(sigma)?;
+            return Some((p, dx, dy, None));
+        }
+        let delta = self.delta;
+        let rho = delta + (2.0 * r - 1.0) * (1.0 - delta);
+        let g = rho / r;
+        let dg = (2.0 * (1.0 - delta) * r - rho) / (r * r);
+        let grad = if sigma.x >= sigma.y {
+            DVec2::X
+        } else {
+            DVec2::Y
+        };
+        // d(σ')/dσ = g·I + σ ⊗ (g'·∇r).
+        let jac = DMat2::from_diagonal(DVec2::splat(g))
+            + DMat2::from_cols(sigma * (dg * grad.x), sigma * (dg * grad.y));
+        let (p, dx, dy, normal) = self.ring(sigma * g)?;
+        let (dx, dy) = to_start(dx, dy, jac);
+        Some((p, dx, dy, normal))
+    }
+
+    /// The flat part is star-shaped from C: along its boundary (sampled, 64 points per
+    /// side) the angle around C, in the plane of the boundary, increases monotonically
+    /// once around; and the boundary is planar to 1e-6 of the face's size.
+    fn flat_part_is_star_shaped(&self, size: f64) -> bool {
+        let k = 64;
+        let mut boundary = Vec::with_capacity(4 * k);
+        // Counter-clockwise in σ: σy = 0 (x from 0 to ½), σx = ½, σy = ½ (back), σx = 0.
+        for i in 0..k {
+            let u = 0.5 * i as f64 / k as f64;
+            let sides = [
+                (DVec2::new(u, 0.0), false),
+                (DVec2::new(0.5, u), true),
+                (DVec2::new(0.5 - u, 0.5), false),
+                (DVec2::new(0.0, 0.5 - u), true),
+            ];
+            for (side, (sb, x_side)) in sides.into_iter().enumerate() {
+                let Some((p, _)) = self.flat_boundary(sb, x_side) else {
+                    return false;
+                };
+                boundary.push((side, i, p));
+            }
+        }
+        boundary.sort_by_key(|&(side, i, _)| (side, i));
+        let points: Vec<DVec3> = boundary.into_iter().map(|(_, _, p)| p).collect();
+        let Some(normal) = newell_normal(&points, self.centre).try_normalize() else {
+            return false;
+        };
+        let planar = points
+            .iter()
+            .all(|p| (*p - self.centre).dot(normal).abs() <= 1e-6 * size);
+        let n = points.len();
+        let turns = (0..n).all(|i| {
+            let (a, b) = (points[i] - self.centre, points[(i + 1) % n] - self.centre);
+            a.cross(b).dot(normal) > 0.0
+        });
+        let total: f64 = (0..n)
+            .map(|i| {
+                let (a, b) = (points[i] - self.centre, points[(i + 1) % n] - self.centre);
+                a.cross(b).dot(normal).atan2(a.dot(b))
+            })
+            .sum();
+        planar && turns && (total - 2.0 * std::f64::consts::PI).abs() < 1e-6
+    }
+
+    /// The sample at chart point `x` and d(chart)/d(uv) = `chart_jac`.
+    fn sample(
+        &self,
+        x: DVec2,
+        chart_jac: DMat2,
+    ) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let st = self.node.locate(x)?;
+        // A rectangle: d(st)/d(chart) is constant; dσ/d(uv) = −(d chart/d st)⁻¹ · chart_jac.
+        let jac = -(self.node.jacobian(st).inverse() * chart_jac);
+        let (p, ds, dt, normal) = self.at(DVec2::ONE - st)?;
+        let (du, dv) = to_start(ds, dt, jac);
+        Some((p, du, dv, normal))
     }
 }
 
@@ -2518,3 +2861,4 @@ mod chain_tests {
         }
     }
 }
+
