@@ -1779,7 +1779,7 @@ fn cover_sample(
 /// L < L₀, and the square of node distance 2^(1−L₀) at its F-corner is replaced by the
 /// flat part, which is on the surface to N_{L₀}'s planarity (×¼ per level; measured in
 /// `chain_tests`).
-const CHAIN_LEVELS: usize = 17;
+const CHAIN_LEVELS: usize = 15;
 
 /// A quad whose corner c₀ is a one-face sector (a crease vertex whose two sharp edges are
 /// this face's) while its other corners are not, such as the corners of an open grid in
@@ -2862,3 +2862,110 @@ mod chain_tests {
     }
 }
 
+
+#[cfg(test)]
+mod chain_corner_tests {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    fn surface(name: &str) -> SubdivSurface {
+        crate::subdiv::surface::corpus_surface(name, Scheme::DooSabin)
+    }
+
+    fn chain_of(s: &SubdivSurface, face: usize, levels: usize) -> ChainCorner {
+        let charts = FaceLevelOne::new(s, face);
+        chain_corner(s, face, &charts, levels).unwrap()
+    }
+
+    /// The plane the chain's F-faces converge to: the Newell plane of N_24's F-face
+    /// (point, unit normal), and N_L's largest distance from it for each L.
+    fn limit_plane(chain: &ChainCorner, levels: usize) -> ((DVec3, DVec3), Vec<f64>) {
+        let mut stars = vec![chain.node.star.clone()];
+        for _ in 1..levels {
+            let next = feature_child(stars.last().unwrap(), 2).unwrap();
+            stars.push(next);
+        }
+        let f = &stars.last().unwrap()[2];
+        let c = centroid(&f.p);
+        let n = newell_normal(&f.p, c).normalize();
+        let off = stars
+            .iter()
+            .map(|star| {
+                star.iter()
+                    .flat_map(|g| g.p.iter())
+                    .map(|p| (*p - c).dot(n).abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        ((c, n), off)
+    }
+
+    /// Measurements for the choice of L₀ (docs/tessellation.md, "One-face sectors next
+    /// to other features"): per L₀ the build time, N_{L₀}'s distance from the limit
+    /// plane, the flat part's (33² grid) and the rings' orientation against that plane.
+    #[test]
+    #[ignore = "a measurement: run with --ignored --nocapture"]
+    fn chain_corner_levels_measurements() {
+        let s = surface("grid_wavy_edge_only");
+        let diag = 4.0 * 2f64.sqrt();
+        let deep = chain_of(&s, 0, 17);
+        let ((c, n), off) = limit_plane(&deep, 24);
+        for (l, o) in off.iter().enumerate() {
+            eprintln!("N_{}: {o:.3e} from the limit plane ({:.3e} of the diagonal)", l + 1, o / diag);
+        }
+        for levels in 2..13 {
+            let charts = FaceLevelOne::new(&s, 0);
+            assert!(chain_corner(&s, 0, &charts, levels).is_none(), "{levels}");
+        }
+        for levels in [13, 14, 15, 17, 20] {
+            let started = std::time::Instant::now();
+            let chain = chain_of(&s, 0, levels);
+            let built = started.elapsed();
+            let mut flat_off = 0.0f64;
+            let mut flat_turned = 0;
+            for i in 0..=32 {
+                for j in 0..=32 {
+                    let sigma = DVec2::new(i as f64, j as f64) / 64.0 * 0.999;
+                    let (p, dx, dy) = chain.flat(sigma).unwrap();
+                    flat_off = flat_off.max((p - c).dot(n).abs());
+                    if dx.cross(dy).dot(n) <= 0.0 {
+                        flat_turned += 1;
+                    }
+                }
+            }
+            eprintln!(
+                "L0 {levels}: built in {built:?}; flat part {flat_off:.3e} from the limit plane \
+                 ({:.3e} of the diagonal), {flat_turned} of 1089 samples turned",
+                flat_off / diag
+            );
+        }
+        // The rings' orientation against the plane: per ring l, the smallest n·normal over
+        // samples of the ring (negative: that ring's sheet is turned over there).
+        let chain = chain_of(&s, 0, 20);
+        for l in 1..20 {
+            let mut plane = 0.0f64;
+            let mut lowest = f64::INFINITY;
+            let mut below = 0;
+            let mut count = 0;
+            for a in 0..16 {
+                for b in 0..=32 {
+                    let rho = 0.5f64.powi(l as i32) * (1.0 + a as f64 / 16.0);
+                    let tau = rho * b as f64 / 32.0;
+                    for sp in [DVec2::new(rho, tau), DVec2::new(tau, rho)] {
+                        let (p, dx, dy, _) = chain.ring(sp).unwrap();
+                        plane = plane.max((p - c).dot(n).abs());
+                        // σ' is the node offset: d/dσ' turns the orientation of (s, t) twice.
+                        let d = dx.cross(dy).normalize().dot(n);
+                        lowest = lowest.min(d);
+                        below += usize::from(d < 0.0);
+                        count += 1;
+                    }
+                }
+            }
+            eprintln!(
+                "ring {l}: n·normal ≥ {lowest:.4}, {below} of {count} samples below 0; \
+                 {plane:.3e} from the limit plane"
+            );
+        }
+    }
+}
