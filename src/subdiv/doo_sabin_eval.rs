@@ -1779,7 +1779,7 @@ fn cover_sample(
 /// L < L₀, and the square of node distance 2^(1−L₀) at its F-corner is replaced by the
 /// flat part, which is on the surface to N_{L₀}'s planarity (×¼ per level; measured in
 /// `chain_tests`).
-const CHAIN_LEVELS: usize = 15;
+const CHAIN_LEVELS: usize = 17;
 
 /// A quad whose corner c₀ is a one-face sector (a crease vertex whose two sharp edges are
 /// this face's) while its other corners are not, such as the corners of an open grid in
@@ -2900,6 +2900,213 @@ mod chain_corner_tests {
         ((c, n), off)
     }
 
+    /// The corner faces of grid_wavy_edge_only, whose corner vertex is a boundary vertex of
+    /// one face.
+    const CORNER_FACES: [usize; 4] = [0, 3, 12, 15];
+
+    /// The chart point of node offset σ' (max(σ') ≥ δ): the inverse of the ring map.
+    fn chart_of(chain: &ChainCorner, sp: DVec2) -> DVec2 {
+        let rho = sp.max_element();
+        let r = 0.5 + (rho - chain.delta) / (2.0 * (1.0 - chain.delta));
+        chain.node.at(DVec2::ONE - sp * (r / rho))
+    }
+
+    /// The limit points level `level` knows exactly (the cage has no corner vertex):
+    /// centroids of faces without sharp edges, with their cos/sin-mask normals, and
+    /// midpoints of sharp edges (normal `None`).
+    fn known_points(s: &SubdivSurface, level: usize) -> Vec<(DVec3, Option<DVec3>)> {
+        let (refined, positions) = s.refine(level);
+        let t = &refined.topo;
+        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+        let mut known = Vec::new();
+        for f in 0..t.face_count() {
+            if !t.face_edges(f).any(sharp) {
+                let p: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                let (c, n) = face_limit(&p);
+                known.push((c, Some(n)));
+            }
+        }
+        for e in (0..t.edge_count() as u32).filter(|&e| sharp(e)) {
+            let [a, b] = t.edge_vertices(e);
+            known.push(((positions[a as usize] + positions[b as usize]) * 0.5, None));
+        }
+        known
+    }
+
+    /// At the parameters the chart gives them, the limit points levels 2..5 know exactly
+    /// are evaluated points of the corner faces: the chain node's dyadic points (node
+    /// parameters i/2^(L−1), all in the L-shaped part, through the inverse ring map) and,
+    /// on the flat part's boundary, the level-L knots of the boundary spline between c₀'s
+    /// knot and the edge midpoints (t = k/2^L at τ = t/(2·t_anchor)); at centroids the
+    /// normal is the face's cos/sin-mask normal.
+    #[test]
+    fn chain_corner_known_limit_points_at_their_parameters() {
+        let s = surface("grid_wavy_edge_only");
+        let diag = 4.0 * 2f64.sqrt();
+        let (mut worst, mut worst_angle, mut checked) = (0.0f64, 0.0f64, 0);
+        for face in CORNER_FACES {
+            let chain = chain_of(&s, face, CHAIN_LEVELS);
+            for level in 2..=5 {
+                let known = known_points(&s, level);
+                let mut check = |x: DVec2| {
+                    let (p, du, dv, normal) = feature_sample(&s, face, None, x).unwrap();
+                    let (q, n) = known
+                        .iter()
+                        .min_by(|a, b| a.0.distance(p).total_cmp(&b.0.distance(p)))
+                        .unwrap();
+                    let d = q.distance(p) / diag;
+                    assert!(d < 1e-10, "face {face} level {level} at {x:?}: {d:e}");
+                    worst = worst.max(d);
+                    if let Some(n) = n {
+                        let e = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                        let a = e.angle_between(*n);
+                        assert!(a < 1e-6, "face {face} level {level} at {x:?}: {a:e} rad");
+                        worst_angle = worst_angle.max(a);
+                    }
+                    checked += 1;
+                };
+                let steps = 1 << (level - 1);
+                for i in 0..=steps {
+                    for j in 0..=steps {
+                        let sp = DVec2::new(i as f64, j as f64) / steps as f64;
+                        if sp.max_element() > 0.0 {
+                            check(chart_of(&chain, sp));
+                        }
+                    }
+                }
+                for k in 0..=(1 << (level - 1)) {
+                    let tau = k as f64 / (1 << level) as f64 / (2.0 * chain.t_anchor);
+                    for sigma in [DVec2::new(0.0, tau), DVec2::new(tau, 0.0)] {
+                        check(chain.node.at(DVec2::ONE - sigma));
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "chain corners: {checked} known limit points at their parameters, worst {worst:e} \
+             of the diagonal, normals {worst_angle:e} rad"
+        );
+        assert!(checked > 1000);
+    }
+
+    /// The flat part lies in the limit plane of the chain's F-faces (their Newell plane at
+    /// L = 24) to N_{L₀}'s distance from it (the planarity the convention states), with
+    /// its normal (du × dv) on the plane's side at every point of a 64² grid, and that
+    /// grid's cells are positively oriented in the plane (the radial map is one to one).
+    #[test]
+    fn chain_corner_flat_part_is_flat_to_the_planarity_of_its_node() {
+        let s = surface("grid_wavy_edge_only");
+        let diag = 4.0 * 2f64.sqrt();
+        for face in CORNER_FACES {
+            let chain = chain_of(&s, face, CHAIN_LEVELS);
+            let ((c, n), off) = limit_plane(&chain, 24);
+            let stated = off[CHAIN_LEVELS - 1];
+            let steps = 64;
+            let at = |i: usize, j: usize| {
+                let sigma = DVec2::new(i as f64 + 0.13, j as f64 + 0.29) / (2.0 * steps as f64 + 1.0);
+                chain.flat(sigma).unwrap()
+            };
+            let (mut worst, mut smallest) = (0.0f64, f64::INFINITY);
+            for i in 0..=steps {
+                for j in 0..=steps {
+                    let (p, dx, dy) = at(i, j);
+                    worst = worst.max((p - c).dot(n).abs());
+                    smallest = smallest.min(dx.cross(dy).normalize().dot(n));
+                }
+            }
+            let mut turned = 0;
+            for i in 0..steps {
+                for j in 0..steps {
+                    let [a, b, cc, d] = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]
+                        .map(|x| x.0);
+                    let area = |p: DVec3, q: DVec3, r: DVec3| (q - p).cross(r - p).dot(n);
+                    let split_ac = area(a, b, cc) > 0.0 && area(a, cc, d) > 0.0;
+                    let split_bd = area(a, b, d) > 0.0 && area(b, cc, d) > 0.0;
+                    turned += usize::from(!split_ac && !split_bd);
+                }
+            }
+            eprintln!(
+                "face {face}: flat part {worst:.3e} from the limit plane ({:.3e} of the \
+                 diagonal; N_L0 {stated:.3e}), normals at least {smallest:.9} along the \
+                 plane's, {turned} turned cells",
+                worst / diag
+            );
+            assert!(worst <= stated, "face {face}: {worst:e} against {stated:e}");
+            assert!(stated / diag < 1e-8, "face {face}: {stated:e}");
+            assert!(smallest > 0.999, "face {face}: {smallest}");
+            assert_eq!(turned, 0, "face {face}");
+        }
+    }
+
+    /// Across the chart split r = ½ the two maps meet: the flat part's boundary there is
+    /// the chain node at σ' = 2δ·σ (positions to 1e-12), and the one-sided tangent planes
+    /// (1e-9 of the chart inside and outside) agree, with one orientation.
+    #[test]
+    fn chain_corner_normals_are_continuous_across_the_split() {
+        let s = surface("grid_wavy_edge_only");
+        let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
+        for face in CORNER_FACES {
+            let chain = chain_of(&s, face, CHAIN_LEVELS);
+            for k in 0..=64 {
+                let tau = k as f64 / 128.0;
+                for sigma in [DVec2::new(0.5, tau), DVec2::new(tau, 0.5)] {
+                    let flat = chain.flat(sigma).unwrap().0;
+                    let ring = chain.ring(sigma * (2.0 * chain.delta)).unwrap().0;
+                    worst = worst.max(flat.distance(ring));
+                    let (_, ai, bi, _) = chain.at(sigma * (1.0 - 1e-9)).unwrap();
+                    let (_, ao, bo, _) = chain.at(sigma * (1.0 + 1e-9)).unwrap();
+                    let a = ai.cross(bi).angle_between(ao.cross(bo));
+
+                    worst_angle = worst_angle.max(a);
+                }
+            }
+        }
+        eprintln!("chart split: maps {worst:e} apart, one-sided normals {worst_angle:e} rad");
+        assert!(worst < 1e-12, "{worst:e}");
+        assert!(worst_angle < 1e-4, "{worst_angle:e} rad");
+    }
+
+    /// ∂u, ∂v of the corner faces are the central differences (h = 1e-6, double
+    /// precision) to 1e-6 of |∂|, on a grid over the chart off the split and the kinks
+    /// (the diagonal of the L-shaped part, the quadrant's diagonals) and outside the band
+    /// of the turned-over rings (max(u, v) within 2^-8 of the split).
+    #[test]
+    fn chain_corner_derivatives_are_the_finite_differences() {
+        let s = surface("grid_wavy_edge_only");
+        let h = 1e-6;
+        let (mut worst, mut checked) = (0.0f64, 0);
+        for face in CORNER_FACES {
+            let chain = chain_of(&s, face, CHAIN_LEVELS);
+            for i in 0..24 {
+                for j in 0..24 {
+                    let x = DVec2::new(i as f64 + 0.37, j as f64 + 0.61) / 24.0;
+                    let st = chain.node.locate(x).unwrap();
+                    let sigma = DVec2::ONE - st;
+                    let r = sigma.max_element();
+                    let d = sigma - DVec2::splat(0.25);
+                    let kink = if r < 0.5 {
+                        (d.x.abs() - d.y.abs()).abs() < 1e-3 || r > 0.5 - 1e-3
+                    } else {
+                        (sigma.x - sigma.y).abs() < 1e-3 || r < 0.5 + 0.5f64.powi(8)
+                    };
+                    if kink {
+                        continue;
+                    }
+                    let (_, du, dv, _) = feature_sample(&s, face, None, x).unwrap();
+                    let p = |y: DVec2| feature_sample(&s, face, None, y).unwrap().0;
+                    let fu = (p(x + DVec2::X * h) - p(x - DVec2::X * h)) / (2.0 * h);
+                    let fv = (p(x + DVec2::Y * h) - p(x - DVec2::Y * h)) / (2.0 * h);
+                    let e = (fu - du).length() / du.length() + (fv - dv).length() / dv.length();
+                    worst = worst.max(e);
+                    checked += 1;
+                }
+            }
+        }
+        eprintln!("chain corners: {checked} points, derivatives {worst:e} of |∂| from the differences");
+        assert!(checked > 1500);
+        assert!(worst < 1e-6, "{worst:e}");
+    }
+
     /// Measurements for the choice of L₀ (docs/tessellation.md, "One-face sectors next
     /// to other features"): per L₀ the build time, N_{L₀}'s distance from the limit
     /// plane, the flat part's (33² grid) and the rings' orientation against that plane.
@@ -2969,3 +3176,5 @@ mod chain_corner_tests {
         }
     }
 }
+
+
