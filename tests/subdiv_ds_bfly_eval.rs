@@ -1867,6 +1867,69 @@ fn doo_sabin_one_face_sectors_are_consistent() {
     }
 }
 
+/// One-face sectors next to other features (grid_wavy_edge_only: the four corner quads,
+/// whose corner vertex is a boundary vertex of one face in edge-only mode; chart: the chain
+/// node over the L-shaped part, a flat part at the corner, docs/tessellation.md): the
+/// surface is exact, the limit points the level-2 and level-3 refinements know exactly lie
+/// on it (cos/sin-mask normals at centroids), the two faces of every interior edge give
+/// bit-identical points with one tangent plane, and the adaptive tessellation is watertight
+/// up to the evaluated boundary.
+#[test]
+fn doo_sabin_one_face_sectors_next_to_other_features_are_consistent() {
+    let name = "grid_wavy_edge_only";
+    let s = surface(name, Scheme::DooSabin);
+    assert!(s.has_exact_evaluation(), "{name}");
+    known_points_lie_on_the_surface(name, &s, 1e-7);
+    let EdgeAgreement {
+        points,
+        bit_identical,
+        worst,
+        worst_angle,
+    } = edge_agreement(&s, 32, |_, _, _| true);
+    eprintln!(
+        "{name}: {points} interior edge points ({bit_identical} bit-identical), faces {worst:e} \
+         of the diagonal and {worst_angle:e} rad apart"
+    );
+    assert!(points > 500, "{name}");
+    assert!(worst < 1e-7, "{name}: {worst:e}");
+    assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+    // Along the corner quads' edges the faces agree to the bit (elsewhere to rounding,
+    // as between other boundary faces: the tessellator evaluates each shared point once).
+    let t = &s.base_level().topo;
+    let corner_faces = [0, 3, 12, 15];
+    let mut corner_points = 0;
+    for e in 0..t.edge_count() as u32 {
+        let [h, h2] = t.edge_half_edges(e);
+        if h2 == limn::mesh::INVALID {
+            continue;
+        }
+        let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+        if !corner_faces.contains(&f) && !corner_faces.contains(&g) {
+            continue;
+        }
+        let (i, j) = (t.corner(h), t.corner(h2));
+        for k in 0..=64 {
+            let tf = k as f32 / 64.0;
+            let (sf, uf) = edge_param(s.domain(f), i, tf);
+            let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+            let (a, b) = (s.evaluate(f, sf, uf), s.evaluate(g, sg, ug));
+            assert_eq!(a.position, b.position, "{name}: faces {f}, {g} at {tf}");
+            corner_points += 1;
+        }
+    }
+    eprintln!("{name}: {corner_points} points on the corner quads' edges, all bit-identical");
+    assert_eq!(corner_points, 8 * 65);
+    assert_watertight_open(name, &s);
+}
+
+/// Through the scene (`limn render`'s path): grid_wavy_edge_only is tessellated
+/// adaptively (exact evaluation) and renders like its uniform level-6 limit mesh; a
+/// level-1 mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_edge_only_grid_renders_like_the_uniform_limit_mesh() {
+    doo_sabin_grid_renders_like_the_uniform_limit_mesh("grid_wavy_edge_only");
+}
+
 /// The Doo-Sabin cube with a sharp top loop (a one-face sector on top) renders from the
 /// adaptive tessellation like its uniform level-6 limit mesh; a level-1 mesh, for scale,
 /// does not.
@@ -1984,7 +2047,13 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
         .decayed_cage()
         .unwrap();
     assert!(d.base_level().rule.contains(&Rule::Dart));
-    for name in ["cube_dart", "grid_wavy_edge_only", "grid_tris_edge_only"] {
+    // grid_wavy_edge_only is exact on the cage itself (one-face sectors next to other
+    // features: its corner quads).
+    let s = surface("grid_wavy_edge_only", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    assert_eq!(s.semi_sharp_levels(), 0);
+    assert!(s.into_exact().is_ok_and(|e| e.cage_level() == 0));
+    for name in ["cube_dart", "grid_tris_edge_only"] {
         let s = surface(name, Scheme::DooSabin);
         assert!(!s.has_exact_evaluation(), "{name}");
         assert_eq!(s.semi_sharp_levels(), 0, "{name}");
@@ -2048,3 +2117,5 @@ fn adaptive_doo_sabin_semi_sharp_crease_renders_like_the_uniform_limit_mesh() {
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
+
+

@@ -112,3 +112,31 @@ fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
         }
     }
 }
+
+/// Doo–Sabin on grid_wavy_edge_only, whose corner quads are one-face sectors next to other
+/// features (the chain node and the flat part at the corner): adaptive like any exact
+/// surface, by dicing rate and by distance.
+#[test]
+fn doo_sabin_grid_corners_next_to_other_features_are_adaptive() {
+    let s = surface("grid_wavy_edge_only", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    for rate in [8.0, 4.0] {
+        let coarse = triangles(&s, camera(&s, 1.6), rate);
+        let fine = triangles(&s, camera(&s, 1.6), rate / 2.0);
+        assert_ratio(
+            &format!(
+                "grid_wavy_edge_only / doo-sabin: dicing {rate} → {} ({coarse} → {fine})",
+                rate / 2.0
+            ),
+            fine as f64 / coarse as f64,
+            4.0,
+        );
+    }
+    let near = triangles(&s, camera(&s, 1.8), 2.0);
+    let far = triangles(&s, camera(&s, 3.6), 2.0);
+    assert_ratio(
+        &format!("grid_wavy_edge_only / doo-sabin: distance ×2 ({near} → {far})"),
+        far as f64 / near as f64,
+        0.25,
+    );
+}
