@@ -2117,5 +2117,3 @@ fn adaptive_doo_sabin_semi_sharp_crease_renders_like_the_uniform_limit_mesh() {
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
-
-

@@ -28,9 +28,12 @@
 //! nodes with a side collapsed onto the vertex are chart triangles, and the chart is
 //! reparameterized radially around the vertex, whose faces shrink far slower than the
 //! node parameter. A face whose every corner is a one-face sector is the flat region
-//! inside its crease curve, charted radially ([`FlatFace`]). Where that does not cover a
-//! face (semi-sharp features, darts, a one-face sector next to other features)
-//! [`evaluate`] returns `None` and the caller falls back;
+//! inside its crease curve, charted radially ([`FlatFace`]). A quad with one one-face
+//! sector corner next to other faces (an open grid's corner in edge-only mode) is its
+//! chain node over an L-shaped part of the chart and a flat part at that corner
+//! ([`ChainCorner`]). Where that does not cover a face (semi-sharp features, darts, a
+//! triangle with a one-face sector corner next to other faces) [`evaluate`] returns
+//! `None` and the caller falls back;
 //! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
 //! feature: they refine like any face and are only left out of the output.
 
@@ -481,8 +484,8 @@ fn is_chord(a: (DVec3, CornerKind), b: (DVec3, CornerKind)) -> bool {
 /// [`child_star`] next to sharp features: the star of the child of the node vertex in
 /// face `k` (its corners there are smooth: a node vertex has no sharp edge). Face `k` may
 /// have one-face-sector corners ([`f_face_corners`]): the F-face of a grid corner next to
-/// smooth faces, which the node of the opposite corner refines towards (no cover uses
-/// that yet; docs/tessellation.md, "Not done").
+/// smooth faces, which the node of the opposite corner refines towards (the chain node
+/// of a [`ChainCorner`]; docs/tessellation.md, "One-face sectors next to other features").
 fn feature_child(star: &FeatureStar, k: usize) -> Option<FeatureStar> {
     let x = &star[k];
     let before = &star[(k + 3) % 4];
@@ -1000,8 +1003,9 @@ impl FaceLevelOne {
 }
 
 /// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
-/// the face (see docs/tessellation.md), or its [`FlatFace`]; `None` where they do not
-/// (semi-sharp features, darts, a one-face sector next to other features).
+/// the face (see docs/tessellation.md), or its [`FlatFace`] or [`ChainCorner`]; `None`
+/// where they do not (semi-sharp features, darts, a triangle with a one-face sector corner
+/// next to other faces).
 fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     let base = surface.base_level();
     let t0 = &base.topo;
@@ -1304,7 +1308,7 @@ impl CreaseSector {
     fn children(&self) -> Option<(FeatureNode, CreaseSector, CreaseSector)> {
         let [fa, fm, fb] = &self.faces;
         // A face may have one-face-sector corners (the F-face of a one-face sector next to
-        // smooth faces: no cover uses such sectors yet).
+        // smooth faces: no cover uses such sectors yet; grid_tris_edge_only's corners).
         let ((ka, sa), (km, sm), (kb, sb)) =
             (f_face_corners(fa), f_face_corners(fm), f_face_corners(fb));
         let (ca, cm, cb) = (ka[0], km[0], kb[0]);
@@ -1919,7 +1923,9 @@ fn chain_corner(
         centre: DVec3::ZERO,
     };
     // N_{L₀}'s E-anchors are the boundary spline's points at t_anchor.
-    let size = (lead[1] - lead[2]).length().max((trail[1] - trail[2]).length());
+    let size = (lead[1] - lead[2])
+        .length()
+        .max((trail[1] - trail[2]).length());
     let (e_lead, e_trail) = (
         chain.ring(DVec2::new(0.0, delta))?.0,
         chain.ring(DVec2::new(delta, 0.0))?.0,
@@ -2085,11 +2091,7 @@ impl ChainCorner {
     }
 
     /// The sample at chart point `x` and d(chart)/d(uv) = `chart_jac`.
-    fn sample(
-        &self,
-        x: DVec2,
-        chart_jac: DMat2,
-    ) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    fn sample(&self, x: DVec2, chart_jac: DMat2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
         let st = self.node.locate(x)?;
         // A rectangle: d(st)/d(chart) is constant; dσ/d(uv) = −(d chart/d st)⁻¹ · chart_jac.
         let jac = -(self.node.jacobian(st).inverse() * chart_jac);
@@ -2263,7 +2265,8 @@ mod tests {
 }
 
 /// The node of the corner opposite a one-face sector next to smooth faces
-/// (`grid_wavy_edge_only`'s grid corners; docs/tessellation.md, "Not done"): its F-face
+/// (`grid_wavy_edge_only`'s grid corners; docs/tessellation.md, "One-face sectors next
+/// to other features"): its F-face
 /// has a sharp chain and one smooth corner, and the node is refined towards it.
 #[cfg(test)]
 mod chain_tests {
@@ -2450,7 +2453,8 @@ mod chain_tests {
         known
     }
 
-    /// Why no cover uses the chain node: towards its F-corner the surface does not
+    /// Why the chain node alone covers no face ([`ChainCorner`] stops following it
+    /// 2^(1−L₀) from its F-corner): towards its F-corner the surface does not
     /// converge. On the node's diagonal, the points at node distance 0.5625·2⁻ᵐ and
     /// 0.875·2⁻ᵐ (dyadic points, which are limit points the refinement knows exactly, as
     /// [`chain_node_dyadic_points_are_known_limit_points`] checks at levels 2..5) converge each by about ½ per
@@ -2862,7 +2866,6 @@ mod chain_tests {
     }
 }
 
-
 #[cfg(test)]
 mod chain_corner_tests {
     use super::*;
@@ -3003,7 +3006,8 @@ mod chain_corner_tests {
             let stated = off[CHAIN_LEVELS - 1];
             let steps = 64;
             let at = |i: usize, j: usize| {
-                let sigma = DVec2::new(i as f64 + 0.13, j as f64 + 0.29) / (2.0 * steps as f64 + 1.0);
+                let sigma =
+                    DVec2::new(i as f64 + 0.13, j as f64 + 0.29) / (2.0 * steps as f64 + 1.0);
                 chain.flat(sigma).unwrap()
             };
             let (mut worst, mut smallest) = (0.0f64, f64::INFINITY);
@@ -3017,8 +3021,8 @@ mod chain_corner_tests {
             let mut turned = 0;
             for i in 0..steps {
                 for j in 0..steps {
-                    let [a, b, cc, d] = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]
-                        .map(|x| x.0);
+                    let [a, b, cc, d] =
+                        [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)].map(|x| x.0);
                     let area = |p: DVec3, q: DVec3, r: DVec3| (q - p).cross(r - p).dot(n);
                     let split_ac = area(a, b, cc) > 0.0 && area(a, cc, d) > 0.0;
                     let split_bd = area(a, b, d) > 0.0 && area(b, cc, d) > 0.0;
@@ -3102,7 +3106,9 @@ mod chain_corner_tests {
                 }
             }
         }
-        eprintln!("chain corners: {checked} points, derivatives {worst:e} of |∂| from the differences");
+        eprintln!(
+            "chain corners: {checked} points, derivatives {worst:e} of |∂| from the differences"
+        );
         assert!(checked > 1500);
         assert!(worst < 1e-6, "{worst:e}");
     }
@@ -3118,7 +3124,11 @@ mod chain_corner_tests {
         let deep = chain_of(&s, 0, 17);
         let ((c, n), off) = limit_plane(&deep, 24);
         for (l, o) in off.iter().enumerate() {
-            eprintln!("N_{}: {o:.3e} from the limit plane ({:.3e} of the diagonal)", l + 1, o / diag);
+            eprintln!(
+                "N_{}: {o:.3e} from the limit plane ({:.3e} of the diagonal)",
+                l + 1,
+                o / diag
+            );
         }
         for levels in 2..13 {
             let charts = FaceLevelOne::new(&s, 0);
@@ -3176,5 +3186,3 @@ mod chain_corner_tests {
         }
     }
 }
-
-
