@@ -1968,7 +1968,8 @@ impl ChainCorner {
             (false, false) => 1,
         };
         let (child_st, step) = quadrant(k, local);
-        let star = &self.rings[l - 1][if k == 0 { 0 } else { (k + 1) / 2 }];
+        // Children 0, 1, 3 are kept at 0, 1, 2.
+        let star = &self.rings[l - 1][if k == 3 { 2 } else { k }];
         let (p, ps, pt, normal) = eval_feature(star, child_st, MAX_DEPTH - l)?;
         let (dx, dy) = to_start(ps, pt, step * -scale);
         Some((p, dx, dy, normal))
@@ -3166,7 +3167,7 @@ mod chain_corner_tests {
             let mut count = 0;
             for a in 0..16 {
                 for b in 0..=32 {
-                    let rho = 0.5f64.powi(l as i32) * (1.0 + a as f64 / 16.0);
+                    let rho = 0.5f64.powi(l) * (1.0 + a as f64 / 16.0);
                     let tau = rho * b as f64 / 32.0;
                     for sp in [DVec2::new(rho, tau), DVec2::new(tau, rho)] {
                         let (p, dx, dy, _) = chain.ring(sp).unwrap();
