@@ -108,8 +108,21 @@ fn main() {
     println!("  evaluate, cube_crease_sharp top      {ns:5.0} ns/sample ({n} samples)");
     let (ns, n) = per_sample(&s, 17, &|f| (2..6).contains(&f));
     println!("  evaluate, cube_crease_sharp sides    {ns:5.0} ns/sample ({n} samples)");
+    // One-face sectors next to other faces (grid_wavy_edge_only's corner quads: the
+    // chain node and the flat part); the covers (the chain's F-ward descendants) are
+    // built by the exactness check, timed on a fresh surface.
+    let s = surface("grid_wavy_edge_only");
+    let start = Instant::now();
+    assert!(s.has_exact_evaluation());
+    println!(
+        "  exactness check, grid_wavy_edge_only  {:5.1} ms (covers of 16 faces built)",
+        start.elapsed().as_secs_f64() * 1e3
+    );
+    let corners = |f: usize| [0, 3, 12, 15].contains(&f);
+    let (ns, n) = per_sample(&s, 17, &corners);
+    println!("  evaluate, grid_wavy_edge_only corners {ns:4.0} ns/sample ({n} samples)");
     // Sharp features without exact evaluation: the uniform limit mesh instead.
-    for name in ["grid_wavy_edge_only", "cube_corner", "cube_dart"] {
+    for name in ["grid_tris_edge_only", "cube_corner", "cube_dart"] {
         let s = surface(name);
         assert!(!s.has_exact_evaluation());
         for level in [3, 5] {
