@@ -3187,3 +3187,94 @@ mod chain_corner_tests {
         }
     }
 }
+
+#[cfg(test)]
+mod chain_triangle_tests {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    /// Feasibility of the quad's convention on grid_tris_edge_only's corner triangles
+    /// (docs/tessellation.md, "Not done"): with the F-face's parameter at the one-face
+    /// sector's chart vertex c₀, the two crease sectors at the triangle's other corners
+    /// tile its chart, and along the descent towards the F-face (the sector side holding
+    /// it) every level's m-node is an ordinary feature node and its other child sector is
+    /// supported, while the chart triangle of the descent shrinks onto c₀ by ½ per level.
+    #[test]
+    fn chain_triangle_sectors_tile_the_chart_and_descend_onto_the_sector_corner() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let base = s.base_level();
+        for face in [6, 25] {
+            let charts = FaceLevelOne::new(&s, face);
+            let (one, l1, t1) = (&charts.one, &charts.one.level, &charts.one.level.topo);
+            let halves: Vec<u32> = base.topo.face_half_edges(face).collect();
+            let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+            let i0 = (0..3)
+                .find(|&i| {
+                    let h = halves[i];
+                    sharp(base.topo.half_edge(h).edge)
+                        && sharp(base.topo.half_edge(base.topo.prev(h)).edge)
+                })
+                .unwrap();
+            let c0 = chart_vertex(3, i0);
+            let mut area = 0.0;
+            let mut sectors = Vec::new();
+            for &h0 in &halves {
+                let Some(c) = crease_child(one, base, h0) else {
+                    continue;
+                };
+                let (f_face, h) = charts.f_face_at(c).unwrap();
+                let ring = crease_sector_ring(t1, l1, f_face, h).unwrap();
+                let mut faces = Vec::new();
+                let mut tri = [DVec2::ZERO; 3];
+                let mut chain_at = None;
+                for (k, g) in ring.into_iter().enumerate() {
+                    let (ff, param) = charts.face_at(g, c);
+                    if param.is_none() {
+                        chain_at = Some(k);
+                    }
+                    tri[k] = param.unwrap_or(c0);
+                    faces.push(ff);
+                }
+                let sector = CreaseSector {
+                    faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
+                    tri,
+                };
+                area += sector.area();
+                sectors.push((sector, chain_at.unwrap()));
+            }
+            let chart_area = 1.5 * (2.0 * std::f64::consts::PI / 3.0).sin();
+            eprintln!(
+                "face {face}: {} sectors, area {area} of {chart_area}",
+                sectors.len()
+            );
+            assert_eq!(sectors.len(), 2);
+            assert!((area - chart_area).abs() < 1e-12);
+            let cover = FeatureCover {
+                sectors: sectors.iter().map(|(s, _)| s.clone()).collect(),
+                ..FeatureCover::default()
+            };
+            assert!(cover.tiles_chart_grid(3, 47), "face {face}");
+            for (mut sector, chain_at) in sectors {
+                for level in 1..=16 {
+                    let (node, at_a, at_b) = sector.children().unwrap();
+                    assert!(
+                        feature_star_supported(&node.star),
+                        "face {face} level {level}"
+                    );
+                    let (down, other) = if chain_at == 0 {
+                        (at_a, at_b)
+                    } else {
+                        (at_b, at_a)
+                    };
+                    assert!(other.supported(2), "face {face} level {level}");
+                    let size = down.tri.iter().map(|p| p.distance(c0)).fold(0.0, f64::max);
+                    assert!(
+                        (size - 0.5f64.powi(level) * 3f64.sqrt()).abs() < 1e-9,
+                        "face {face} level {level}: {size}"
+                    );
+                    sector = down;
+                }
+            }
+        }
+    }
+}
