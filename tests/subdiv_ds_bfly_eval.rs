@@ -1922,6 +1922,62 @@ fn doo_sabin_one_face_sectors_next_to_other_features_are_consistent() {
     assert_watertight_open(name, &s);
 }
 
+/// The same on grid_tris_edge_only, whose two corner triangles are one-face sectors next
+/// to crease sectors of three faces (the two sectors and the flat part at the corner).
+#[test]
+fn doo_sabin_one_face_sector_triangles_next_to_other_features_are_consistent() {
+    let name = "grid_tris_edge_only";
+    let s = surface(name, Scheme::DooSabin);
+    assert!(s.has_exact_evaluation(), "{name}");
+    known_points_lie_on_the_surface(name, &s, 1e-7);
+    let smooth = |e: u32, _: [u32; 2], _: u32| s.base_level().edge_sharpness[e as usize] == 0.0;
+    let EdgeAgreement {
+        points,
+        bit_identical,
+        worst,
+        worst_angle,
+    } = edge_agreement(&s, 32, smooth);
+    eprintln!(
+        "{name}: {points} interior edge points ({bit_identical} bit-identical), faces {worst:e} \
+         of the diagonal and {worst_angle:e} rad apart"
+    );
+    assert!(points > 500, "{name}");
+    assert!(worst < 1e-7, "{name}: {worst:e}");
+    assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+    let t = &s.base_level().topo;
+    let corner_faces = [6, 25];
+    let mut corner_points = 0;
+    for e in 0..t.edge_count() as u32 {
+        let [h, h2] = t.edge_half_edges(e);
+        if h2 == limn::mesh::INVALID {
+            continue;
+        }
+        let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+        if !corner_faces.contains(&f) && !corner_faces.contains(&g) {
+            continue;
+        }
+        let (i, j) = (t.corner(h), t.corner(h2));
+        for k in 0..=64 {
+            let tf = k as f32 / 64.0;
+            let (sf, uf) = edge_param(s.domain(f), i, tf);
+            let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+            let (a, b) = (s.evaluate(f, sf, uf), s.evaluate(g, sg, ug));
+            assert_eq!(a.position, b.position, "{name}: faces {f}, {g} at {tf}");
+            corner_points += 1;
+        }
+    }
+    eprintln!("{name}: {corner_points} points on the corner triangles' edges, all bit-identical");
+    assert_eq!(corner_points, 2 * 65);
+    assert_watertight_open(name, &s);
+}
+
+/// Through the scene: grid_tris_edge_only is tessellated adaptively and renders like its
+/// uniform level-6 limit mesh; a level-1 mesh, for scale, does not.
+#[test]
+fn adaptive_doo_sabin_edge_only_triangle_grid_renders_like_the_uniform_limit_mesh() {
+    doo_sabin_grid_renders_like_the_uniform_limit_mesh("grid_tris_edge_only");
+}
+
 /// Through the scene (`limn render`'s path): grid_wavy_edge_only is tessellated
 /// adaptively (exact evaluation) and renders like its uniform level-6 limit mesh; a
 /// level-1 mesh, for scale, does not.
@@ -2027,8 +2083,9 @@ fn doo_sabin_decayed_cage_is_the_level_k_surface() {
 
 /// Exact evaluation: false on the semi-sharp cages, true on their decayed cages (but
 /// icosahedron_creases', which has a dart), not at one level less (K − 1 still has
-/// semi-sharp tags; the mutation that stops one level early); the cages whose features
-/// persist at every level have nothing to decay and keep the uniform fallback.
+/// semi-sharp tags; the mutation that stops one level early); cube_dart, whose dart
+/// persists at every level, has nothing to decay and keeps the uniform fallback; the two
+/// edge-only grids are exact on the cages.
 #[test]
 fn doo_sabin_decayed_cages_have_exact_evaluation() {
     for (name, k) in SEMI_SHARP_CAGES {
@@ -2047,19 +2104,19 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
         .decayed_cage()
         .unwrap();
     assert!(d.base_level().rule.contains(&Rule::Dart));
-    // grid_wavy_edge_only is exact on the cage itself (one-face sectors next to other
-    // features: its corner quads).
-    let s = surface("grid_wavy_edge_only", Scheme::DooSabin);
-    assert!(s.has_exact_evaluation());
-    assert_eq!(s.semi_sharp_levels(), 0);
-    assert!(s.into_exact().is_ok_and(|e| e.cage_level() == 0));
-    for name in ["cube_dart", "grid_tris_edge_only"] {
+    // grid_wavy_edge_only and grid_tris_edge_only are exact on the cages themselves
+    // (one-face sectors next to other features: their corner faces).
+    for name in ["grid_wavy_edge_only", "grid_tris_edge_only"] {
         let s = surface(name, Scheme::DooSabin);
-        assert!(!s.has_exact_evaluation(), "{name}");
+        assert!(s.has_exact_evaluation(), "{name}");
         assert_eq!(s.semi_sharp_levels(), 0, "{name}");
-        assert!(s.decayed_cage().is_none(), "{name}");
-        assert!(s.into_exact().is_err(), "{name}");
+        assert!(s.into_exact().is_ok_and(|e| e.cage_level() == 0), "{name}");
     }
+    let s = surface("cube_dart", Scheme::DooSabin);
+    assert!(!s.has_exact_evaluation());
+    assert_eq!(s.semi_sharp_levels(), 0);
+    assert!(s.decayed_cage().is_none());
+    assert!(s.into_exact().is_err());
 }
 
 /// On the decayed cages without features left (everything there decays), every vertex

@@ -113,19 +113,26 @@ fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
     }
 }
 
-/// Doo–Sabin on grid_wavy_edge_only, whose corner quads are one-face sectors next to other
-/// features (the chain node and the flat part at the corner): adaptive like any exact
-/// surface, by dicing rate and by distance.
+/// Doo–Sabin on grid_wavy_edge_only and grid_tris_edge_only, whose corner faces are
+/// one-face sectors next to other features (the chain node or the two crease sectors, and
+/// the flat part at the corner): adaptive like any exact surface, by dicing rate and by
+/// distance.
 #[test]
 fn doo_sabin_grid_corners_next_to_other_features_are_adaptive() {
-    let s = surface("grid_wavy_edge_only", Scheme::DooSabin);
+    for cage in ["grid_wavy_edge_only", "grid_tris_edge_only"] {
+        grid_corners_are_adaptive(cage);
+    }
+}
+
+fn grid_corners_are_adaptive(cage: &str) {
+    let s = surface(cage, Scheme::DooSabin);
     assert!(s.has_exact_evaluation());
     for rate in [8.0, 4.0] {
         let coarse = triangles(&s, camera(&s, 1.6), rate);
         let fine = triangles(&s, camera(&s, 1.6), rate / 2.0);
         assert_ratio(
             &format!(
-                "grid_wavy_edge_only / doo-sabin: dicing {rate} → {} ({coarse} → {fine})",
+                "{cage} / doo-sabin: dicing {rate} → {} ({coarse} → {fine})",
                 rate / 2.0
             ),
             fine as f64 / coarse as f64,
@@ -135,7 +142,7 @@ fn doo_sabin_grid_corners_next_to_other_features_are_adaptive() {
     let near = triangles(&s, camera(&s, 1.8), 2.0);
     let far = triangles(&s, camera(&s, 3.6), 2.0);
     assert_ratio(
-        &format!("grid_wavy_edge_only / doo-sabin: distance ×2 ({near} → {far})"),
+        &format!("{cage} / doo-sabin: distance ×2 ({near} → {far})"),
         far as f64 / near as f64,
         0.25,
     );

@@ -638,8 +638,9 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     }
     eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    // 1720 on the cages themselves (grid_wavy_edge_only's Doo-Sabin among them since its
-    // corner quads are exact), 80 on four decayed Doo-Sabin cages (cube_corner,
-    // cube_crease_semi, cube_crease_chaikin, icosahedron_chaikin).
-    assert!(checked >= 1800, "{checked} tessellations");
+    // 1740 on the cages themselves (grid_wavy_edge_only's and grid_tris_edge_only's
+    // Doo-Sabin among them since their corner faces are exact), 80 on four decayed
+    // Doo-Sabin cages (cube_corner, cube_crease_semi, cube_crease_chaikin,
+    // icosahedron_chaikin).
+    assert!(checked >= 1820, "{checked} tessellations");
 }

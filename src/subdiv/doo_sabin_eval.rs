@@ -789,6 +789,8 @@ struct FeatureCover {
     /// A quad with one one-face-sector corner next to other features: the chain node
     /// and the flat part at that corner cover the whole chart.
     chain: Option<ChainCorner>,
+    /// The same for a triangle whose one corner is a one-face sector.
+    chain_triangle: Option<ChainTriangle>,
     nodes: Vec<FeatureNode>,
     sectors: Vec<CreaseSector>,
     /// The radial reparameterizations around the face's corner vertices off creases.
@@ -1022,6 +1024,12 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     if let Some(chain) = chain_corner(surface, face, &charts, CHAIN_LEVELS) {
         return Some(FeatureCover {
             chain: Some(chain),
+            ..FeatureCover::default()
+        });
+    }
+    if let Some(chain) = chain_triangle(surface, face, &charts, CHAIN_LEVELS) {
+        return Some(FeatureCover {
+            chain_triangle: Some(chain),
             ..FeatureCover::default()
         });
     }
@@ -1534,6 +1542,9 @@ impl FeatureCover {
         if let Some(chain) = &self.chain {
             return Some(Region::Chain(chain));
         }
+        if let Some(chain) = &self.chain_triangle {
+            return Some(Region::ChainTriangle(chain));
+        }
         // Next to a cone point node parameters are compressed far below the slack: a
         // point strictly inside a node is taken before one within the slack of another.
         if !self.cones.is_empty() {
@@ -1593,7 +1604,9 @@ impl FeatureCover {
                     .iter()
                     .filter(|s| strictly(s.barycentric(x).min_element()))
                     .count();
-                let whole = usize::from(self.flat.is_some() || self.chain.is_some());
+                let whole = usize::from(
+                    self.flat.is_some() || self.chain.is_some() || self.chain_triangle.is_some(),
+                );
                 if in_nodes + in_sectors + whole != 1 {
                     return false;
                 }
@@ -1609,6 +1622,7 @@ enum Region<'a> {
     Sector(&'a CreaseSector),
     Flat(&'a FlatFace),
     Chain(&'a ChainCorner),
+    ChainTriangle(&'a ChainTriangle),
 }
 
 /// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
@@ -1772,6 +1786,7 @@ fn cover_sample(
             Some((p, du, dv, None))
         }
         Region::Chain(chain) => chain.sample(x, chart_jac),
+        Region::ChainTriangle(chain) => chain.sample(x, chart_jac),
     }
 }
 
@@ -2100,6 +2115,300 @@ impl ChainCorner {
         let (du, dv) = to_start(ds, dt, jac);
         Some((p, du, dv, normal))
     }
+}
+
+/// A triangle whose corner c₀ is a one-face sector while its other two corners are crease
+/// corners with sectors of three faces (grid_tris_edge_only's corner triangles): the
+/// quad's convention ([`ChainCorner`]) on the chart triangle. The F-face (a sharp chain
+/// closed by one smooth edge, no anchor) gets c₀'s chart vertex, so the two crease sectors
+/// at c₁ and c₂ tile the chart (split by the median from c₀) and their descents towards
+/// the F-face shrink onto c₀ by ½ per level, as the chain node's F-ward descendants do.
+/// With r = 1 − (c₀'s barycentric weight), the part r ≥ ½ maps to the sectors at
+/// c₀ + (x − c₀)·ρ(r)/r (ρ as the quad's: the identity on the edge c₁c₂), through the
+/// memoized m-node and side sector of each level of both descents; the sub-triangle
+/// r < ½ at c₀ is the flat part, mapped radially from its centroid onto the cone from C
+/// over its boundary: the boundary spline from c₀'s knot to the depth-L₀ crease anchors
+/// (edge parameter t_anchor) and the depth-L₀ sectors' inner sides (the sectors at
+/// c₀ + (x − c₀)·2δ). C is the midpoint of c₀'s knot and the image of the inner side's
+/// midpoint.
+#[derive(Clone, Debug)]
+struct ChainTriangle {
+    c0: DVec2,
+    /// ∇r in the chart (r = grad·(x − c₀)).
+    grad: DVec2,
+    /// Per half (the sector at c₁, the one at c₂): its root chart triangle and, for levels
+    /// 1..L₀ − 1, the m-node and the side sector of the level's descent.
+    halves: Vec<(CreaseSector, Vec<(FeatureNode, CreaseSector)>)>,
+    /// The flat part's corners c₀, M₁ = (c₀ + c₁)/2, M₂ = (c₀ + c₂)/2.
+    m: [DVec2; 3],
+    /// Boundary polygons along c₀ → c₁ and c₀ → c₂ ([`boundary_spline`]).
+    towards: [[DVec3; 4]; 2],
+    t_anchor: f64,
+    delta: f64,
+    centre: DVec3,
+}
+
+/// The [`ChainTriangle`] of `face` with `levels` chain levels, if it is one.
+fn chain_triangle(
+    surface: &SubdivSurface,
+    face: usize,
+    charts: &FaceLevelOne,
+    levels: usize,
+) -> Option<ChainTriangle> {
+    let base = surface.base_level();
+    let t0 = &base.topo;
+    if t0.face_size(face) != 3 || levels < 2 {
+        return None;
+    }
+    let (one, l1, t1) = (&charts.one, &charts.one.level, &charts.one.level.topo);
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    let halves_e: Vec<u32> = t0.face_half_edges(face).collect();
+    let one_face = |h: u32| {
+        let v = t0.half_edge(h).origin;
+        sharp(t0.half_edge(h).edge)
+            && sharp(t0.half_edge(t0.prev(h)).edge)
+            && base.rule[v as usize] == Rule::Crease
+    };
+    let sectors: Vec<usize> = (0..3).filter(|&i| one_face(halves_e[i])).collect();
+    let &[i0] = sectors.as_slice() else {
+        return None;
+    };
+    let c0 = chart_vertex(3, i0);
+    let mut halves = Vec::new();
+    for (i, &h0) in halves_e.iter().enumerate() {
+        if i == i0 {
+            continue;
+        }
+        let c = crease_child(one, base, h0)?;
+        let (f_face, h) = charts.f_face_at(c)?;
+        let ring = crease_sector_ring(t1, l1, f_face, h)?;
+        let mut faces = Vec::with_capacity(3);
+        let mut tri = [DVec2::ZERO; 3];
+        let mut chain_at = None;
+        for (k, g) in ring.into_iter().enumerate() {
+            let (ff, param) = charts.face_at(g, c);
+            if param.is_none() {
+                if chain_at.is_some() {
+                    return None;
+                }
+                chain_at = Some(k);
+            }
+            tri[k] = param.unwrap_or(c0);
+            faces.push(ff);
+        }
+        let chain_at = chain_at?;
+        if chain_at == 1 {
+            return None;
+        }
+        let mut sector = CreaseSector {
+            faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
+            tri,
+        };
+        let root = sector.clone();
+        let mut rings = Vec::with_capacity(levels - 1);
+        for _ in 1..levels {
+            let (node, at_a, at_b) = sector.children()?;
+            let (down, other) = if chain_at == 0 {
+                (at_a, at_b)
+            } else {
+                (at_b, at_a)
+            };
+            if !feature_star_supported(&node.star) || !other.supported(2) {
+                return None;
+            }
+            rings.push((node, other));
+            sector = down;
+        }
+        halves.push((root, rings));
+    }
+    let area: f64 = halves.iter().map(|(s, _)| s.area()).sum();
+    let chart_area = 1.5 * (2.0 * std::f64::consts::PI / 3.0).sin();
+    if halves.len() != 2 || (area - chart_area).abs() > 1e-9 {
+        return None;
+    }
+    let (c1, c2) = (chart_vertex(3, (i0 + 1) % 3), chart_vertex(3, (i0 + 2) % 3));
+    // r = 1 − λ₀, λ₀ = (c₁ − x) × (c₂ − x) / ((c₁ − c₀) × (c₂ − c₀)): ∇λ₀ = perp(c₂ − c₁)/D.
+    let det = (c1 - c0).perp_dot(c2 - c0);
+    let grad = -DVec2::new(c1.y - c2.y, c2.x - c1.x) / det;
+    let v_of = |i: usize| t0.half_edge(halves_e[i]).origin;
+    let (v0, v1, v2) = (v_of(i0), v_of((i0 + 1) % 3), v_of((i0 + 2) % 3));
+    let far = |v: u32, from: u32| -> Option<u32> {
+        let others: Vec<u32> = t0
+            .vertex_edges(v)
+            .iter()
+            .filter(|&&e| sharp(e))
+            .map(|&e| t0.other_vertex(e, v))
+            .filter(|&w| w != from)
+            .collect();
+        (others.len() == 1).then(|| others[0])
+    };
+    let p = |v: u32| surface.base_positions()[v as usize];
+    let towards = [
+        [p(far(v1, v0)?), p(v1), p(v0), p(v2)],
+        [p(far(v2, v0)?), p(v2), p(v0), p(v1)],
+    ];
+    let delta = 0.5f64.powi(levels as i32 - 1);
+    let mut chain = ChainTriangle {
+        c0,
+        grad,
+        halves,
+        m: [c0, (c0 + c1) * 0.5, (c0 + c2) * 0.5],
+        towards,
+        t_anchor: 0.5 + 0.5f64.powi(levels as i32),
+        delta,
+        centre: DVec3::ZERO,
+    };
+    // The depth-L₀ crease anchors are the boundary spline's points at t_anchor.
+    let size = (towards[0][1] - towards[0][2])
+        .length()
+        .max((towards[1][1] - towards[1][2]).length());
+    for (k, c) in [c1, c2].into_iter().enumerate() {
+        let e = chain.ring(c0 + (c - c0) * delta)?.0;
+        if boundary_spline(&towards[k], chain.t_anchor).0.distance(e) >= 1e-9 * size {
+            return None;
+        }
+    }
+    let knot = boundary_spline(&towards[0], 0.0).0;
+    let mid = (chain.m[1] + chain.m[2]) * 0.5;
+    chain.centre = (knot + chain.ring(c0 + (mid - c0) * (2.0 * delta))?.0) * 0.5;
+    chain.flat_part_is_star_shaped(size).then_some(chain)
+}
+
+impl ChainTriangle {
+    fn r(&self, x: DVec2) -> f64 {
+        self.grad.dot(x - self.c0)
+    }
+
+    /// The sectors at chart point `y` (r(y) ≥ δ): the m-node or side sector of the level
+    /// of the half holding it. Position and derivatives by the chart.
+    fn ring(&self, y: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let rho = self.r(y);
+        let (_, rings) = self
+            .halves
+            .iter()
+            .max_by(|a, b| {
+                let m = |s: &CreaseSector| s.barycentric(y).min_element();
+                m(&a.0).total_cmp(&m(&b.0))
+            })
+            .expect("two halves");
+        let mut l = 1;
+        while l < rings.len() && rho < 0.5f64.powi(l as i32) {
+            l += 1;
+        }
+        let (node, other) = &rings[l - 1];
+        if let Some(st) = node.locate(y) {
+            let jac = node.jacobian(st).inverse();
+            let (p, ps, pt, normal) = eval_feature(&node.star, st, MAX_DEPTH)?;
+            let (dx, dy) = to_start(ps, pt, jac);
+            return Some((p, dx, dy, normal));
+        }
+        eval_sector(other, y)
+    }
+
+    /// The flat part's boundary on side `k` (c₀ → M₁, M₁ → M₂, M₂ → c₀) at t ∈ [0, 1]:
+    /// position and d/dt.
+    fn flat_boundary(&self, k: usize, t: f64) -> Option<(DVec3, DVec3)> {
+        match k {
+            0 => {
+                let (p, d) = boundary_spline(&self.towards[0], t * self.t_anchor);
+                Some((p, d * self.t_anchor))
+            }
+            1 => {
+                let x = self.m[1] + (self.m[2] - self.m[1]) * t;
+                let (p, dx, dy, _) = self.ring(self.c0 + (x - self.c0) * (2.0 * self.delta))?;
+                let dir = (self.m[2] - self.m[1]) * (2.0 * self.delta);
+                Some((p, dx * dir.x + dy * dir.y))
+            }
+            _ => {
+                let (p, d) = boundary_spline(&self.towards[1], (1.0 - t) * self.t_anchor);
+                Some((p, -d * self.t_anchor))
+            }
+        }
+    }
+
+    /// The flat part at chart point x (r(x) < ½): C + ρ·(B − C) in the sector (G, side k)
+    /// holding x, G the sub-triangle's centroid, as [`FlatFace::at`]. Derivatives by the
+    /// chart.
+    fn flat(&self, x: DVec2) -> Option<(DVec3, DVec3, DVec3)> {
+        let g = (self.m[0] + self.m[1] + self.m[2]) / 3.0;
+        let (k, m, inverse, ab) = (0..3)
+            .map(|k| {
+                let m = DMat2::from_cols(self.m[k] - g, self.m[(k + 1) % 3] - g);
+                let inverse = m.inverse();
+                (k, m, inverse, inverse * (x - g))
+            })
+            .max_by(|a, b| a.3.min_element().total_cmp(&b.3.min_element()))
+            .expect("three sides");
+        let ab = ab.max(DVec2::ZERO);
+        let rho = ab.x + ab.y;
+        if rho < 1e-9 {
+            let (_, dx, dy) = self.flat(g + (m.x_axis + m.y_axis) * 0.5e-6)?;
+            return Some((self.centre, dx, dy));
+        }
+        let t = ab.y / rho;
+        let (b, db) = self.flat_boundary(k, t)?;
+        let p = self.centre + (b - self.centre) * rho;
+        let pa = (b - self.centre) - db * (ab.y / rho);
+        let pb = (b - self.centre) + db * (ab.x / rho);
+        let (px, py) = to_start(pa, pb, inverse);
+        Some((p, px, py))
+    }
+
+    /// As [`ChainCorner::flat_part_is_star_shaped`], over the three sides.
+    fn flat_part_is_star_shaped(&self, size: f64) -> bool {
+        let k = 64;
+        let mut points = Vec::with_capacity(3 * k);
+        for side in 0..3 {
+            for i in 0..k {
+                let Some((p, _)) = self.flat_boundary(side, i as f64 / k as f64) else {
+                    return false;
+                };
+                points.push(p);
+            }
+        }
+        star_shaped(&points, self.centre, size)
+    }
+
+    /// The sample at chart point `x` (node chart) and d(chart)/d(uv) = `chart_jac`.
+    fn sample(&self, x: DVec2, chart_jac: DMat2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let r = self.r(x);
+        if r < 0.5 {
+            let (p, px, py) = self.flat(x)?;
+            let (du, dv) = to_start(px, py, chart_jac);
+            return Some((p, du, dv, None));
+        }
+        let delta = self.delta;
+        let rho = delta + (2.0 * r - 1.0) * (1.0 - delta);
+        let g = rho / r;
+        let dg = (2.0 * (1.0 - delta) * r - rho) / (r * r);
+        let d = x - self.c0;
+        // d(y)/dx = g·I + d ⊗ (g'·∇r).
+        let jac = DMat2::from_diagonal(DVec2::splat(g))
+            + DMat2::from_cols(d * (dg * self.grad.x), d * (dg * self.grad.y));
+        let (p, px, py, normal) = self.ring(self.c0 + d * g)?;
+        let (px, py) = to_start(px, py, jac);
+        let (du, dv) = to_start(px, py, chart_jac);
+        Some((p, du, dv, normal))
+    }
+}
+
+/// Whether the closed polygon `points` (sampled boundary) is planar to 1e-6 of `size` and
+/// star-shaped from `centre` (the angle around it increases monotonically, once around).
+fn star_shaped(points: &[DVec3], centre: DVec3, size: f64) -> bool {
+    let Some(normal) = newell_normal(points, centre).try_normalize() else {
+        return false;
+    };
+    let planar = points
+        .iter()
+        .all(|p| (*p - centre).dot(normal).abs() <= 1e-6 * size);
+    let n = points.len();
+    let turn = |i: usize| {
+        let (a, b) = (points[i] - centre, points[(i + 1) % n] - centre);
+        (a.cross(b).dot(normal), a.dot(b))
+    };
+    let turns = (0..n).all(|i| turn(i).0 > 0.0);
+    let total: f64 = (0..n).map(|i| turn(i).0.atan2(turn(i).1)).sum();
+    planar && turns && (total - 2.0 * std::f64::consts::PI).abs() < 1e-6
 }
 
 #[cfg(test)]
@@ -3276,5 +3585,241 @@ mod chain_triangle_tests {
                 }
             }
         }
+    }
+    fn chain_of(s: &SubdivSurface, face: usize) -> ChainTriangle {
+        let charts = FaceLevelOne::new(s, face);
+        chain_triangle(s, face, &charts, CHAIN_LEVELS).unwrap()
+    }
+
+    /// The chart point of sector point y (r(y) ≥ δ): the inverse of the ring map.
+    fn chart_of(chain: &ChainTriangle, y: DVec2) -> DVec2 {
+        let rho = chain.r(y);
+        let r = 0.5 + (rho - chain.delta) / (2.0 * (1.0 - chain.delta));
+        chain.c0 + (y - chain.c0) * (r / rho)
+    }
+
+    fn sample_at(s: &SubdivSurface, face: usize, x: DVec2) -> (DVec3, DVec3, DVec3, Option<DVec3>) {
+        let cover = feature_cover_memo(s, face).as_ref().unwrap();
+        cover_sample(cover, x, DMat2::IDENTITY).unwrap()
+    }
+
+    /// The plane the descent's F-faces converge to (the Newell plane of the depth-24
+    /// F-face) and the depth-(L₀ − 1) sector's distance from it (its faces' corners: the
+    /// flat part's inner side is that sector's m-node's side).
+    fn limit_plane(chain: &ChainTriangle) -> ((DVec3, DVec3), f64) {
+        let (root, _) = &chain.halves[0];
+        let chain_at = (0..3)
+            .find(|&k| feature_anchor(&root.faces[k]).is_none())
+            .unwrap();
+        let mut sector = root.clone();
+        let mut at_l0 = None;
+        for level in 1..24 {
+            if level == CHAIN_LEVELS - 1 {
+                at_l0 = Some(sector.clone());
+            }
+            let (_, a, b) = sector.children().unwrap();
+            sector = if chain_at == 0 { a } else { b };
+        }
+        let f = &sector.faces[chain_at];
+        let c = centroid(&f.p);
+        let n = newell_normal(&f.p, c).normalize();
+        let off = at_l0
+            .unwrap()
+            .faces
+            .iter()
+            .flat_map(|g| g.p.iter())
+            .map(|p| (*p - c).dot(n).abs())
+            .fold(0.0, f64::max);
+        ((c, n), off)
+    }
+
+    /// At the parameters the chart gives them (through the inverse ring map), the corners
+    /// of the m-nodes of the descents' first five levels are their faces' anchors, limit
+    /// points the refinement knows exactly (centroids, with their cos/sin-mask normals, or
+    /// sharp-edge midpoints); on the flat part's boundary the boundary spline's level-L
+    /// knots between c₀'s knot and the edge midpoints (L = 2..5) are evaluated points.
+    #[test]
+    fn chain_triangle_known_limit_points_at_their_parameters() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let diag = 4.0 * 2f64.sqrt();
+        let (mut worst, mut worst_angle, mut checked) = (0.0f64, 0.0f64, 0);
+        for face in [6, 25] {
+            let chain = chain_of(&s, face);
+            for (_, rings) in &chain.halves {
+                for (node, _) in &rings[..5] {
+                    for (k, q) in node.q.iter().enumerate() {
+                        let (p, du, dv, normal) = sample_at(&s, face, chart_of(&chain, *q));
+                        let f = &node.star[k];
+                        let anchor = feature_anchor(f).unwrap();
+                        let d = p.distance(anchor) / diag;
+                        assert!(d < 1e-10, "face {face} at {q:?}: {d:e}");
+                        worst = worst.max(d);
+                        if !f.sharp.iter().any(|&x| x) && f.p.len() >= 3 {
+                            let (_, n) = face_limit(&f.p);
+                            let e = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                            let a = e.angle_between(n);
+                            assert!(a < 1e-6, "face {face} at {q:?}: {a:e} rad");
+                            worst_angle = worst_angle.max(a);
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+            for level in 2..=5 {
+                let (refined, positions) = s.refine(level);
+                let t = &refined.topo;
+                let known: Vec<DVec3> = (0..t.edge_count() as u32)
+                    .filter(|&e| refined.edge_sharpness[e as usize] > 0.0)
+                    .map(|e| {
+                        let [a, b] = t.edge_vertices(e);
+                        (positions[a as usize] + positions[b as usize]) * 0.5
+                    })
+                    .collect();
+                for k in 0..=(1 << (level - 1)) {
+                    let t_edge = k as f64 / (1 << level) as f64;
+                    let side = t_edge / chain.t_anchor;
+                    for x in [
+                        chain.m[0] + (chain.m[1] - chain.m[0]) * side,
+                        chain.m[0] + (chain.m[2] - chain.m[0]) * side,
+                    ] {
+                        let p = sample_at(&s, face, x).0;
+                        let d = known
+                            .iter()
+                            .map(|q| q.distance(p))
+                            .fold(f64::INFINITY, f64::min);
+                        assert!(
+                            d < 1e-12 * diag,
+                            "face {face} level {level} at {x:?}: {d:e}"
+                        );
+                        worst = worst.max(d / diag);
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "chain triangles: {checked} known limit points at their parameters, worst {worst:e} \
+             of the diagonal, normals {worst_angle:e} rad"
+        );
+        assert!(checked > 100);
+    }
+
+    /// The flat part (a barycentric grid over its sub-triangle) lies in the limit plane of
+    /// the descent's F-faces to the depth-L₀ sector's distance from it, with its normal on
+    /// the plane's side, and the grid's cells are positively oriented (one to one). Across
+    /// the split r = ½ the flat part's boundary is the sectors at c₀ + (x − c₀)·2δ, and the
+    /// one-sided tangent planes (1e-9 of the chart either side) agree.
+    #[test]
+    fn chain_triangle_flat_part_and_split() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let diag = 4.0 * 2f64.sqrt();
+        for face in [6, 25] {
+            let chain = chain_of(&s, face);
+            let ((c, n), stated) = limit_plane(&chain);
+            let steps = 64;
+            let at = |i: usize, j: usize| {
+                let (a, b) = (
+                    (i as f64 + 0.13) / (steps as f64 + 1.0),
+                    (j as f64 + 0.29) / (steps as f64 + 1.0),
+                );
+                let x = chain.m[0]
+                    + (chain.m[1] - chain.m[0]) * a
+                    + (chain.m[2] - chain.m[0]) * (b * (1.0 - a));
+                chain.flat(x).unwrap()
+            };
+            let (mut worst, mut smallest, mut turned) = (0.0f64, f64::INFINITY, 0);
+            for i in 0..=steps {
+                for j in 0..=steps {
+                    let (p, dx, dy) = at(i, j);
+                    worst = worst.max((p - c).dot(n).abs());
+                    smallest = smallest.min(dx.cross(dy).normalize().dot(n));
+                }
+            }
+            for i in 0..steps {
+                for j in 0..steps {
+                    let [a, b, cc, d] =
+                        [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)].map(|x| x.0);
+                    let area = |p: DVec3, q: DVec3, r: DVec3| (q - p).cross(r - p).dot(n);
+                    let split_ac = area(a, b, cc) > 0.0 && area(a, cc, d) > 0.0;
+                    let split_bd = area(a, b, d) > 0.0 && area(b, cc, d) > 0.0;
+                    turned += usize::from(!split_ac && !split_bd);
+                }
+            }
+            let (mut apart, mut angle) = (0.0f64, 0.0f64);
+            for k in 0..=64 {
+                let x = chain.m[1] + (chain.m[2] - chain.m[1]) * (k as f64 / 64.0);
+                let flat = chain.flat(x).unwrap().0;
+                let ring = chain
+                    .ring(chain.c0 + (x - chain.c0) * (2.0 * chain.delta))
+                    .unwrap()
+                    .0;
+                apart = apart.max(flat.distance(ring));
+                let inside = chain.c0 + (x - chain.c0) * (1.0 - 1e-9);
+                let outside = chain.c0 + (x - chain.c0) * (1.0 + 1e-9);
+                let (_, ai, bi, _) = sample_at(&s, face, inside);
+                let (_, ao, bo, _) = sample_at(&s, face, outside);
+                angle = angle.max(ai.cross(bi).angle_between(ao.cross(bo)));
+            }
+            eprintln!(
+                "face {face}: flat part {worst:.3e} from the limit plane ({:.3e} of the diagonal; \
+                 depth-L0 sector {stated:.3e}), normals at least {smallest:.9} along the plane's, \
+                 {turned} turned cells; split: {apart:e} apart, one-sided normals {angle:e} rad",
+                worst / diag
+            );
+            assert!(worst <= stated, "face {face}: {worst:e} against {stated:e}");
+            assert!(stated / diag < 1e-8, "face {face}: {stated:e}");
+            assert!(smallest > 0.999, "face {face}: {smallest}");
+            assert_eq!(turned, 0, "face {face}");
+            assert!(apart < 1e-12, "face {face}: {apart:e}");
+            assert!(angle < 1e-4, "face {face}: {angle:e} rad");
+        }
+    }
+
+    /// ∂x, ∂y (chart) of the corner triangles are the central differences (h = 1e-6) to
+    /// 1e-5 of |∂| on a grid over the chart, off the split, the kinks (the median from c₀,
+    /// the flat part's lines to its centroid) and the band of the turned-over levels.
+    #[test]
+    fn chain_triangle_derivatives_are_the_finite_differences() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let h = 1e-6;
+        let (mut worst, mut checked) = (0.0f64, 0);
+        for face in [6, 25] {
+            let chain = chain_of(&s, face);
+            let g = (chain.m[0] + chain.m[1] + chain.m[2]) / 3.0;
+            let c1 = chain.m[1] * 2.0 - chain.c0;
+            let c2 = chain.m[2] * 2.0 - chain.c0;
+            let median = (c1 + c2) * 0.5 - chain.c0;
+            let off_line =
+                |x: DVec2, a: DVec2, d: DVec2| (x - a).perp_dot(d.normalize()).abs() > 1e-3;
+            for i in 0..30 {
+                for j in 0..30 {
+                    let (a, b) = ((i as f64 + 0.37) / 30.0, (j as f64 + 0.61) / 30.0);
+                    let x = chain.c0 + (c1 - chain.c0) * a + (c2 - chain.c0) * (b * (1.0 - a));
+                    let r = chain.r(x);
+                    let ok = if r < 0.5 {
+                        r < 0.5 - 1e-3 && (0..3).all(|k| off_line(x, g, chain.m[k] - g))
+                    } else {
+                        r > 0.5 + 0.5f64.powi(8) && off_line(x, chain.c0, median) && r < 1.0 - 1e-3
+                    };
+                    if !ok {
+                        continue;
+                    }
+                    let (_, dx, dy, _) = sample_at(&s, face, x);
+                    let p = |y: DVec2| sample_at(&s, face, y).0;
+                    let fx = (p(x + DVec2::X * h) - p(x - DVec2::X * h)) / (2.0 * h);
+                    let fy = (p(x + DVec2::Y * h) - p(x - DVec2::Y * h)) / (2.0 * h);
+                    let e = (fx - dx).length() / dx.length() + (fy - dy).length() / dy.length();
+                    worst = worst.max(e);
+                    checked += 1;
+                }
+            }
+        }
+        eprintln!(
+            "chain triangles: {checked} points, derivatives {worst:e} of |∂| from the differences"
+        );
+        assert!(checked > 300);
+        // The floor of the differences: positions are smooth to about 1e-12 here (the
+        // error grows to 7e-5 at h = 1e-7), and the bend next to the split is steep.
+        assert!(worst < 1e-5, "{worst:e}");
     }
 }
