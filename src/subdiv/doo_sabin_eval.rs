@@ -3823,3 +3823,69 @@ mod chain_triangle_tests {
         assert!(worst < 1e-5, "{worst:e}");
     }
 }
+
+#[cfg(test)]
+mod chain_triangle_measurements {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    /// Measurements for docs/tessellation.md ("One-face sectors next to other features"):
+    /// on grid_tris_edge_only's face 6, the descent's sectors' distance from the limit
+    /// plane per level, the sign of the rings' normals against it, and the build time per
+    /// L₀ (refused from 19 on).
+    #[test]
+    #[ignore = "a measurement: run with --ignored --nocapture"]
+    fn chain_triangle_levels_measurements() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let charts = FaceLevelOne::new(&s, 6);
+        let chain = chain_triangle(&s, 6, &charts, 17).unwrap();
+        let (root, _) = &chain.halves[0];
+        let chain_at = (0..3)
+            .find(|&k| feature_anchor(&root.faces[k]).is_none())
+            .unwrap();
+        let mut sector = root.clone();
+        let mut offs = Vec::new();
+        for _ in 1..24 {
+            offs.push(
+                sector
+                    .faces
+                    .iter()
+                    .flat_map(|g| g.p.clone())
+                    .collect::<Vec<_>>(),
+            );
+            let (_, a, b) = sector.children().unwrap();
+            sector = if chain_at == 0 { a } else { b };
+        }
+        let f = &sector.faces[chain_at];
+        let c = centroid(&f.p);
+        let n = newell_normal(&f.p, c).normalize();
+        for (l, pts) in offs.iter().enumerate() {
+            let off = pts
+                .iter()
+                .map(|p| (*p - c).dot(n).abs())
+                .fold(0.0, f64::max);
+            eprintln!("sector {}: {off:.3e}", l + 1);
+        }
+        let c1 = chain.m[1] * 2.0 - chain.c0;
+        let c2 = chain.m[2] * 2.0 - chain.c0;
+        for l in 1..17 {
+            let (mut below, mut count) = (0, 0);
+            for a in 0..16 {
+                for b in 0..=32 {
+                    let rho = 0.5f64.powi(l) * (1.0 + a as f64 / 16.0);
+                    let w = b as f64 / 32.0;
+                    let y = chain.c0 + ((c1 - chain.c0) * (1.0 - w) + (c2 - chain.c0) * w) * rho;
+                    let (_, dx, dy, _) = chain.ring(y).unwrap();
+                    below += usize::from(dx.cross(dy).normalize().dot(n) < 0.0);
+                    count += 1;
+                }
+            }
+            eprintln!("ring {l}: {below} of {count} below 0");
+        }
+        for levels in [13, 15, 17, 18, 19, 20] {
+            let t = std::time::Instant::now();
+            let ok = chain_triangle(&s, 6, &charts, levels).is_some();
+            eprintln!("L0 {levels}: {ok} built in {:?}", t.elapsed());
+        }
+    }
+}
