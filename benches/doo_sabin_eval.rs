@@ -121,8 +121,17 @@ fn main() {
     let corners = |f: usize| [0, 3, 12, 15].contains(&f);
     let (ns, n) = per_sample(&s, 17, &corners);
     println!("  evaluate, grid_wavy_edge_only corners {ns:4.0} ns/sample ({n} samples)");
+    let s = surface("grid_tris_edge_only");
+    let start = Instant::now();
+    assert!(s.has_exact_evaluation());
+    println!(
+        "  exactness check, grid_tris_edge_only  {:5.1} ms (covers of 32 faces built)",
+        start.elapsed().as_secs_f64() * 1e3
+    );
+    let (ns, n) = per_sample(&s, 17, &|f| f == 6 || f == 25);
+    println!("  evaluate, grid_tris_edge_only corners {ns:4.0} ns/sample ({n} samples)");
     // Sharp features without exact evaluation: the uniform limit mesh instead.
-    for name in ["grid_tris_edge_only", "cube_corner", "cube_dart"] {
+    for name in ["cube_corner", "cube_dart"] {
         let s = surface(name);
         assert!(!s.has_exact_evaluation());
         for level in [3, 5] {

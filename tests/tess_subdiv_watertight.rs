@@ -388,8 +388,7 @@ fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
                 Ok(exact) => exact,
                 Err(surface) => {
                     // The renderer tessellates these from the uniform limit mesh (Doo-Sabin
-                    // at darts and triangles with a one-face-sector corner next to other
-                    // faces, see
+                    // at darts, see
                     // scene/subdiv.rs): check that mesh instead, at two levels (open cages
                     // included: its open edges must be those of the refined level's
                     // boundary).

@@ -138,8 +138,7 @@ pub fn tessellate_object(
                 (tessellate(&surface, &opts)?.mesh, surface.cage_level())
             }
             Err(surface) => {
-                // No exact evaluation here yet (Doo–Sabin at darts, triangles with a
-                // one-face-sector corner next to other faces; see
+                // No exact evaluation here yet (Doo–Sabin at darts; see
                 // `SubdivSurface::into_exact`): the uniform limit
                 // mesh (exact limit points) at the level the dicing rate asks for.
                 let level = uniform_level_for(&surface, dicing, &t);

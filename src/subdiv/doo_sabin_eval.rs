@@ -31,9 +31,9 @@
 //! inside its crease curve, charted radially ([`FlatFace`]). A quad with one one-face
 //! sector corner next to other faces (an open grid's corner in edge-only mode) is its
 //! chain node over an L-shaped part of the chart and a flat part at that corner
-//! ([`ChainCorner`]). Where that does not cover a face (semi-sharp features, darts, a
-//! triangle with a one-face sector corner next to other faces) [`evaluate`] returns
-//! `None` and the caller falls back;
+//! ([`ChainCorner`]); a triangle with such a corner, its two crease sectors and a flat
+//! part ([`ChainTriangle`]). Where that does not cover a face (semi-sharp features,
+//! darts) [`evaluate`] returns `None` and the caller falls back;
 //! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
 //! feature: they refine like any face and are only left out of the output.
 
@@ -1005,9 +1005,8 @@ impl FaceLevelOne {
 }
 
 /// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
-/// the face (see docs/tessellation.md), or its [`FlatFace`] or [`ChainCorner`]; `None`
-/// where they do not (semi-sharp features, darts, a triangle with a one-face sector corner
-/// next to other faces).
+/// the face (see docs/tessellation.md), or its [`FlatFace`], [`ChainCorner`] or
+/// [`ChainTriangle`]; `None` where they do not (semi-sharp features, darts).
 fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     let base = surface.base_level();
     let t0 = &base.topo;
@@ -1316,7 +1315,7 @@ impl CreaseSector {
     fn children(&self) -> Option<(FeatureNode, CreaseSector, CreaseSector)> {
         let [fa, fm, fb] = &self.faces;
         // A face may have one-face-sector corners (the F-face of a one-face sector next to
-        // smooth faces: no cover uses such sectors yet; grid_tris_edge_only's corners).
+        // smooth faces: grid_tris_edge_only's corners, [`ChainTriangle`]).
         let ((ka, sa), (km, sm), (kb, sb)) =
             (f_face_corners(fa), f_face_corners(fm), f_face_corners(fb));
         let (ca, cm, cb) = (ka[0], km[0], kb[0]);

@@ -203,16 +203,15 @@ impl SubdivSurface {
     /// (holes do not count), and on a face next to infinitely sharp creases, boundaries
     /// and corner vertices whose level-1 nodes (and crease-sector triangles, at crease
     /// vertices with sectors of three or more faces) tile it, or whose corners are all
-    /// one-face sectors (a flat face), or a quad with one one-face-sector corner next to
-    /// other faces (an open grid's corner in edge-only mode: its chain node over an
-    /// L-shaped part of the chart and a flat part at the corner, a documented convention
-    /// exact to the node's planarity, docs/tessellation.md "One-face sectors next to other
-    /// features"); true when every non-hole face is one of these
-    /// (`doo_sabin_eval::exact_everywhere`). Next to semi-sharp features it is false, but
-    /// its [`SubdivSurface::decayed_cage`] may be exact ([`SubdivSurface::into_exact`]);
-    /// elsewhere (darts, triangles with a one-face-sector corner next to other faces such
-    /// as grid_tris_edge_only's: docs/tessellation.md) callers tessellate the uniform limit
-    /// mesh instead.
+    /// one-face sectors (a flat face), or a quad or triangle with one one-face-sector
+    /// corner next to other faces (an open grid's corner in edge-only mode: its chain node,
+    /// or its two crease sectors, over most of the chart and a flat part at the corner, a
+    /// documented convention exact to the chain's planarity, docs/tessellation.md
+    /// "One-face sectors next to other features"); true when every non-hole face is one of
+    /// these (`doo_sabin_eval::exact_everywhere`). Next to semi-sharp features it is false,
+    /// but its [`SubdivSurface::decayed_cage`] may be exact
+    /// ([`SubdivSurface::into_exact`]); elsewhere (darts: docs/tessellation.md) callers
+    /// tessellate the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
         self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
@@ -291,9 +290,10 @@ impl SubdivSurface {
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
     /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
     /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts,
-    /// triangles with a one-face-sector corner next to other faces, faces of more than
-    /// four corners with one
-    /// sharp edge, or a decayed cage over [`MAX_DECAYED_FACES`]).
+    /// faces of more than four corners with one sharp edge, or a decayed cage over
+    /// [`MAX_DECAYED_FACES`]). Since the one-face sectors next to other features are
+    /// covered (docs/tessellation.md), every corpus cage but cube_dart, cube_crease_high
+    /// and icosahedron_creases has an exact surface.
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);
