@@ -292,8 +292,8 @@ impl SubdivSurface {
     /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts,
     /// faces of more than four corners with one sharp edge, or a decayed cage over
     /// [`MAX_DECAYED_FACES`]). Since the one-face sectors next to other features are
-    /// covered (docs/tessellation.md), every corpus cage but cube_dart, cube_crease_high
-    /// and icosahedron_creases has an exact surface.
+    /// covered (docs/tessellation.md), 21 of the 25 corpus cages have an exact Doo–Sabin
+    /// surface (not: cube_crease_high, cube_dart, fan_disk_crease, icosahedron_creases).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);
