@@ -388,7 +388,7 @@ fn run(schemes: &[Scheme]) -> HashMap<Scheme, usize> {
                 Ok(exact) => exact,
                 Err(surface) => {
                     // The renderer tessellates these from the uniform limit mesh (Doo-Sabin
-                    // at darts and one-face sectors next to other features, see
+                    // at darts, see
                     // scene/subdiv.rs): check that mesh instead, at two levels (open cages
                     // included: its open edges must be those of the refined level's
                     // boundary).
@@ -637,7 +637,9 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     }
     eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    // 1700 on the cages themselves, 80 on four decayed Doo-Sabin cages (cube_corner,
-    // cube_crease_semi, cube_crease_chaikin, icosahedron_chaikin).
-    assert!(checked >= 1780, "{checked} tessellations");
+    // 1740 on the cages themselves (grid_wavy_edge_only's and grid_tris_edge_only's
+    // Doo-Sabin among them since their corner faces are exact), 80 on four decayed
+    // Doo-Sabin cages (cube_corner, cube_crease_semi, cube_crease_chaikin,
+    // icosahedron_chaikin).
+    assert!(checked >= 1820, "{checked} tessellations");
 }

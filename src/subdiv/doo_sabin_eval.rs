@@ -28,9 +28,12 @@
 //! nodes with a side collapsed onto the vertex are chart triangles, and the chart is
 //! reparameterized radially around the vertex, whose faces shrink far slower than the
 //! node parameter. A face whose every corner is a one-face sector is the flat region
-//! inside its crease curve, charted radially ([`FlatFace`]). Where that does not cover a
-//! face (semi-sharp features, darts, a one-face sector next to other features)
-//! [`evaluate`] returns `None` and the caller falls back;
+//! inside its crease curve, charted radially ([`FlatFace`]). A quad with one one-face
+//! sector corner next to other faces (an open grid's corner in edge-only mode) is its
+//! chain node over an L-shaped part of the chart and a flat part at that corner
+//! ([`ChainCorner`]); a triangle with such a corner, its two crease sectors and a flat
+//! part ([`ChainTriangle`]). Where that does not cover a face (semi-sharp features,
+//! darts) [`evaluate`] returns `None` and the caller falls back;
 //! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
 //! feature: they refine like any face and are only left out of the output.
 
@@ -481,8 +484,8 @@ fn is_chord(a: (DVec3, CornerKind), b: (DVec3, CornerKind)) -> bool {
 /// [`child_star`] next to sharp features: the star of the child of the node vertex in
 /// face `k` (its corners there are smooth: a node vertex has no sharp edge). Face `k` may
 /// have one-face-sector corners ([`f_face_corners`]): the F-face of a grid corner next to
-/// smooth faces, which the node of the opposite corner refines towards (no cover uses
-/// that yet; docs/tessellation.md, "Not done").
+/// smooth faces, which the node of the opposite corner refines towards (the chain node
+/// of a [`ChainCorner`]; docs/tessellation.md, "One-face sectors next to other features").
 fn feature_child(star: &FeatureStar, k: usize) -> Option<FeatureStar> {
     let x = &star[k];
     let before = &star[(k + 3) % 4];
@@ -783,6 +786,11 @@ struct FeatureCover {
     /// A face whose every corner is a one-face sector: its limit is the flat region
     /// inside its crease curve, which covers the whole chart.
     flat: Option<FlatFace>,
+    /// A quad with one one-face-sector corner next to other features: the chain node
+    /// and the flat part at that corner cover the whole chart.
+    chain: Option<ChainCorner>,
+    /// The same for a triangle whose one corner is a one-face sector.
+    chain_triangle: Option<ChainTriangle>,
     nodes: Vec<FeatureNode>,
     sectors: Vec<CreaseSector>,
     /// The radial reparameterizations around the face's corner vertices off creases.
@@ -997,8 +1005,8 @@ impl FaceLevelOne {
 }
 
 /// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
-/// the face (see docs/tessellation.md), or its [`FlatFace`]; `None` where they do not
-/// (semi-sharp features, darts, a one-face sector next to other features).
+/// the face (see docs/tessellation.md), or its [`FlatFace`], [`ChainCorner`] or
+/// [`ChainTriangle`]; `None` where they do not (semi-sharp features, darts).
 fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     let base = surface.base_level();
     let t0 = &base.topo;
@@ -1012,6 +1020,18 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         });
     }
     let charts = FaceLevelOne::new(surface, face);
+    if let Some(chain) = chain_corner(surface, face, &charts, CHAIN_LEVELS) {
+        return Some(FeatureCover {
+            chain: Some(chain),
+            ..FeatureCover::default()
+        });
+    }
+    if let Some(chain) = chain_triangle(surface, face, &charts, CHAIN_LEVELS) {
+        return Some(FeatureCover {
+            chain_triangle: Some(chain),
+            ..FeatureCover::default()
+        });
+    }
     let (one, l1, t1) = (&charts.one, &charts.one.level, &charts.one.level.topo);
     let cage_face = t0.face(face);
     let n_face = cage_face.len();
@@ -1295,7 +1315,7 @@ impl CreaseSector {
     fn children(&self) -> Option<(FeatureNode, CreaseSector, CreaseSector)> {
         let [fa, fm, fb] = &self.faces;
         // A face may have one-face-sector corners (the F-face of a one-face sector next to
-        // smooth faces: no cover uses such sectors yet).
+        // smooth faces: grid_tris_edge_only's corners, [`ChainTriangle`]).
         let ((ka, sa), (km, sm), (kb, sb)) =
             (f_face_corners(fa), f_face_corners(fm), f_face_corners(fb));
         let (ca, cm, cb) = (ka[0], km[0], kb[0]);
@@ -1518,6 +1538,12 @@ impl FeatureCover {
         if let Some(flat) = &self.flat {
             return Some(Region::Flat(flat));
         }
+        if let Some(chain) = &self.chain {
+            return Some(Region::Chain(chain));
+        }
+        if let Some(chain) = &self.chain_triangle {
+            return Some(Region::ChainTriangle(chain));
+        }
         // Next to a cone point node parameters are compressed far below the slack: a
         // point strictly inside a node is taken before one within the slack of another.
         if !self.cones.is_empty() {
@@ -1577,7 +1603,10 @@ impl FeatureCover {
                     .iter()
                     .filter(|s| strictly(s.barycentric(x).min_element()))
                     .count();
-                if in_nodes + in_sectors + usize::from(self.flat.is_some()) != 1 {
+                let whole = usize::from(
+                    self.flat.is_some() || self.chain.is_some() || self.chain_triangle.is_some(),
+                );
+                if in_nodes + in_sectors + whole != 1 {
                     return false;
                 }
             }
@@ -1591,6 +1620,8 @@ enum Region<'a> {
     Node(&'a FeatureNode, DVec2),
     Sector(&'a CreaseSector),
     Flat(&'a FlatFace),
+    Chain(&'a ChainCorner),
+    ChainTriangle(&'a ChainTriangle),
 }
 
 /// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
@@ -1753,7 +1784,630 @@ fn cover_sample(
             let (du, dv) = to_start(px, py, chart_jac);
             Some((p, du, dv, None))
         }
+        Region::Chain(chain) => chain.sample(x, chart_jac),
+        Region::ChainTriangle(chain) => chain.sample(x, chart_jac),
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// A one-face sector next to other features (docs/tessellation.md, "One-face sectors next
+// to other features").
+
+/// The chain levels L₀ of a [`ChainCorner`]: the chain node N_L is followed for
+/// L < L₀, and the square of node distance 2^(1−L₀) at its F-corner is replaced by the
+/// flat part, which is on the surface to N_{L₀}'s planarity (×¼ per level; measured in
+/// `chain_tests`).
+const CHAIN_LEVELS: usize = 17;
+
+/// A quad whose corner c₀ is a one-face sector (a crease vertex whose two sharp edges are
+/// this face's) while its other corners are not, such as the corners of an open grid in
+/// edge-only mode. The node of the opposite corner (the *chain node*) covers the face,
+/// its F-corner at c₀, but its F-face (a sharp chain with one smooth corner) never
+/// shrinks to a point and the node's patches repeat once per level towards it, so no
+/// chart follows it to c₀. Parameter choice (documented, as the issue lets Doo-Sabin
+/// choose): in node offsets σ = (1, 1) − (s, t) (σ = 0 at c₀), the L-shaped part
+/// r = max(σ) ≥ ½ maps to the chain node at σ·ρ(r)/r, ρ = δ + (2r − 1)(1 − δ),
+/// δ = 2^(1−L₀) (affine along each ∞-norm ring: the identity on the face's outer sides,
+/// so shared edges are the node's own), through its memoized F-ward descendants N_L;
+/// the square r < ½ is the *flat part*, mapped radially from the quadrant centre onto
+/// the cone from C over its boundary: the boundary's quadratic B-spline from N_{L₀}'s
+/// E-anchors through c₀'s knot (uniform in its parameter) and N_{L₀}'s two outer sides
+/// (the chain node at σ = 2δ·(boundary point)). C is the midpoint of c₀'s knot and
+/// N_{L₀}'s V-corner.
+#[derive(Clone, Debug)]
+struct ChainCorner {
+    /// The chain node and its chart rectangle, F-corner q[2] at c₀.
+    node: FeatureNode,
+    /// Children 0, 1, 3 of N_L for L = 1..L₀ − 1 (N_1 the chain node, N_{L+1} the child
+    /// 2 of N_L).
+    rings: Vec<[FeatureStar; 3]>,
+    /// The boundary polygon along the node side s = 1 (σx = 0, towards the E_lead
+    /// anchor) and t = 1 (σy = 0, towards E_trail): [c_far, c_next, c₀, c_other].
+    lead: [DVec3; 4],
+    trail: [DVec3; 4],
+    /// The edge parameter of N_{L₀}'s E-anchors (½ + 2^(−L₀); 0 at c₀'s knot, 1 at
+    /// the next vertex's).
+    t_anchor: f64,
+    delta: f64,
+    centre: DVec3,
+}
+
+/// The child of a node in quadrant `k` ([`pick_quadrant`]): its parameter and
+/// d(child uv)/d(node uv).
+fn quadrant(k: usize, uv: DVec2) -> (DVec2, DMat2) {
+    let centre = DVec2::splat(0.5);
+    let a = (CORNERS[k] + CORNERS[(k + 3) % 4]) * 0.5 - centre;
+    let b = (CORNERS[k] + CORNERS[(k + 1) % 4]) * 0.5 - centre;
+    let inv = DMat2::from_cols(a, b).inverse();
+    (inv * (uv - centre), inv)
+}
+
+/// The boundary's quadratic B-spline at edge parameter `t` from vertex p[2] (its knot at
+/// t = 0) towards p[1] (the edge midpoint at t = ½), for the polygon [p1's far
+/// neighbour, p1, p2, p2's other neighbour]; and d/dt.
+fn boundary_spline(p: &[DVec3; 4], t: f64) -> (DVec3, DVec3) {
+    let (a, b, c, s) = if t <= 0.5 {
+        ((p[3] + p[2]) * 0.5, p[2], (p[2] + p[1]) * 0.5, t + 0.5)
+    } else {
+        ((p[2] + p[1]) * 0.5, p[1], (p[1] + p[0]) * 0.5, t - 0.5)
+    };
+    let pos = a * ((1.0 - s) * (1.0 - s)) + b * (2.0 * s * (1.0 - s)) + c * (s * s);
+    let d = (b - a) * (2.0 * (1.0 - s)) + (c - b) * (2.0 * s);
+    (pos, d)
+}
+
+/// The [`ChainCorner`] of `face` with `levels` chain levels, if it is one.
+fn chain_corner(
+    surface: &SubdivSurface,
+    face: usize,
+    charts: &FaceLevelOne,
+    levels: usize,
+) -> Option<ChainCorner> {
+    let base = surface.base_level();
+    let t0 = &base.topo;
+    if t0.face_size(face) != 4 || levels < 2 {
+        return None;
+    }
+    let positions = surface.base_positions();
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    let halves: Vec<u32> = t0.face_half_edges(face).collect();
+    let one_face = |h: u32| {
+        let v = t0.half_edge(h).origin;
+        sharp(t0.half_edge(h).edge)
+            && sharp(t0.half_edge(t0.prev(h)).edge)
+            && base.rule[v as usize] == Rule::Crease
+    };
+    let sectors: Vec<usize> = (0..4).filter(|&i| one_face(halves[i])).collect();
+    let &[i0] = sectors.as_slice() else {
+        return None;
+    };
+    let y = charts.one.corner_child[halves[(i0 + 2) % 4] as usize];
+    if y == u32::MAX {
+        return None;
+    }
+    let (star, params) = charts.node(y)?;
+    if params[2].is_some() {
+        return None;
+    }
+    let q = [params[0]?, params[1]?, chart_vertex(4, i0), params[3]?];
+    // The node covers the whole chart (its corners at the chart's).
+    let mut corners = q.to_vec();
+    corners.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    if !is_rectangle(&q) || corners != CORNERS_SORTED {
+        return None;
+    }
+    let mut rings = Vec::with_capacity(levels - 1);
+    let mut n_l = star.clone();
+    for _ in 1..levels {
+        let [a, b, c] = [0, 1, 3].map(|k| feature_child(&n_l, k));
+        let (a, b, c) = (a?, b?, c?);
+        if ![&a, &b, &c].iter().all(|s| feature_star_supported(s)) {
+            return None;
+        }
+        rings.push([a, b, c]);
+        n_l = feature_child(&n_l, 2)?;
+    }
+    // The boundary polygons: c₀, its neighbours along the two sharp edges, and theirs.
+    let c0 = t0.half_edge(halves[i0]).origin;
+    let vertex_at = |x: DVec2| (0..4).find(|&i| chart_vertex(4, i) == x);
+    let (i_lead, i_trail) = (vertex_at(q[1])?, vertex_at(q[3])?);
+    let v_of = |i: usize| t0.half_edge(halves[i]).origin;
+    let (c_lead, c_trail) = (v_of(i_lead), v_of(i_trail));
+    let far = |v: u32, from: u32| -> Option<u32> {
+        let others: Vec<u32> = t0
+            .vertex_edges(v)
+            .iter()
+            .filter(|&&e| sharp(e))
+            .map(|&e| t0.other_vertex(e, v))
+            .filter(|&w| w != from)
+            .collect();
+        (others.len() == 1).then(|| others[0])
+    };
+    let p = |v: u32| positions[v as usize];
+    let lead = [p(far(c_lead, c0)?), p(c_lead), p(c0), p(c_trail)];
+    let trail = [p(far(c_trail, c0)?), p(c_trail), p(c0), p(c_lead)];
+    let delta = 0.5f64.powi(levels as i32 - 1);
+    let mut chain = ChainCorner {
+        node: FeatureNode { star, q },
+        rings,
+        lead,
+        trail,
+        t_anchor: 0.5 + 0.5f64.powi(levels as i32),
+        delta,
+        centre: DVec3::ZERO,
+    };
+    // N_{L₀}'s E-anchors are the boundary spline's points at t_anchor.
+    let size = (lead[1] - lead[2])
+        .length()
+        .max((trail[1] - trail[2]).length());
+    let (e_lead, e_trail) = (
+        chain.ring(DVec2::new(0.0, delta))?.0,
+        chain.ring(DVec2::new(delta, 0.0))?.0,
+    );
+    let on_spline = |polygon: &[DVec3; 4], e: DVec3| {
+        boundary_spline(polygon, chain.t_anchor).0.distance(e) < 1e-9 * size
+    };
+    if !on_spline(&lead, e_lead) || !on_spline(&trail, e_trail) {
+        return None;
+    }
+    let knot = boundary_spline(&lead, 0.0).0;
+    chain.centre = (knot + chain.ring(DVec2::splat(delta))?.0) * 0.5;
+    chain.flat_part_is_star_shaped(size).then_some(chain)
+}
+
+const CORNERS_SORTED: [DVec2; 4] = [
+    DVec2::new(0.0, 0.0),
+    DVec2::new(0.0, 1.0),
+    DVec2::new(1.0, 0.0),
+    DVec2::new(1.0, 1.0),
+];
+
+impl ChainCorner {
+    /// The chain node at node offset `sp` (F-corner at 0; max(sp) ≥ δ): the child 0, 1 or
+    /// 3 of the N_L whose ring holds it (on N_L's inner sides, child 1 or 3). Position and
+    /// derivatives by sp.
+    fn ring(&self, sp: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let rho = sp.max_element();
+        let mut l = 1;
+        while l < self.rings.len() && rho < 0.5f64.powi(l as i32) {
+            l += 1;
+        }
+        let scale = 2f64.powi(l as i32 - 1);
+        let local = DVec2::ONE - sp * scale;
+        let k = match (local.x < 0.5, local.y < 0.5) {
+            (true, true) => 0,
+            (false, true) => 1,
+            (true, false) => 3,
+            (false, false) if local.x <= local.y => 3,
+            (false, false) => 1,
+        };
+        let (child_st, step) = quadrant(k, local);
+        // Children 0, 1, 3 are kept at 0, 1, 2.
+        let star = &self.rings[l - 1][if k == 3 { 2 } else { k }];
+        let (p, ps, pt, normal) = eval_feature(star, child_st, MAX_DEPTH - l)?;
+        let (dx, dy) = to_start(ps, pt, step * -scale);
+        Some((p, dx, dy, normal))
+    }
+
+    /// The flat part's boundary at quadrant point `sb` (σ in [0, ½]², on a side; `x_side`:
+    /// on σx = 0 or ½, else on σy = 0 or ½): position and d/d(the side's coordinate).
+    fn flat_boundary(&self, sb: DVec2, x_side: bool) -> Option<(DVec3, DVec3)> {
+        let (main, tau) = if x_side { (sb.x, sb.y) } else { (sb.y, sb.x) };
+        if main < 0.25 {
+            let polygon = if x_side { &self.lead } else { &self.trail };
+            let (p, d) = boundary_spline(polygon, 2.0 * tau * self.t_anchor);
+            return Some((p, d * (2.0 * self.t_anchor)));
+        }
+        let sp = if x_side {
+            DVec2::new(self.delta, 2.0 * self.delta * tau)
+        } else {
+            DVec2::new(2.0 * self.delta * tau, self.delta)
+        };
+        let (p, dx, dy, _) = self.ring(sp)?;
+        let d = if x_side { dy } else { dx };
+        Some((p, d * (2.0 * self.delta)))
+    }
+
+    /// The flat part at σ in [0, ½]²: C + ρ·(B − C), ρ the ∞-norm distance from the
+    /// quadrant centre (1 on its sides), B the boundary point on the ray from the centre.
+    /// Position and derivatives by σ.
+    fn flat(&self, sigma: DVec2) -> Option<(DVec3, DVec3, DVec3)> {
+        let c = DVec2::splat(0.25);
+        let d = sigma - c;
+        let m = d.abs().max_element();
+        if m < 1e-9 {
+            // The centre: a cone (no derivative); derivatives a hair inside one sector.
+            let (_, dx, dy) = self.flat(c + DVec2::new(1e-6, 0.5e-6))?;
+            return Some((self.centre, dx, dy));
+        }
+        let rho = 4.0 * m;
+        let x_side = d.x.abs() >= d.y.abs();
+        let sb = c + d / rho;
+        let (b, db) = self.flat_boundary(sb, x_side)?;
+        let p = self.centre + (b - self.centre) * rho;
+        let (d_main, d_other) = if x_side { (d.x, d.y) } else { (d.y, d.x) };
+        let s = d_main.signum();
+        let p_main = (b - self.centre) * (4.0 * s) - db * (d_other * 4.0 * s / rho);
+        let p_other = db;
+        Some(if x_side {
+            (p, p_main, p_other)
+        } else {
+            (p, p_other, p_main)
+        })
+    }
+
+    /// The sample at node offset σ (chart rectangle's (s, t) = 1 − σ): the chain node
+    /// through the ring map for max(σ) ≥ ½, else the flat part. Derivatives by σ.
+    fn at(&self, sigma: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let r = sigma.max_element();
+        if r < 0.5 {
+            let (p, dx, dy) = self.flat(sigma)?;
+            return Some((p, dx, dy, None));
+        }
+        let delta = self.delta;
+        let rho = delta + (2.0 * r - 1.0) * (1.0 - delta);
+        let g = rho / r;
+        let dg = (2.0 * (1.0 - delta) * r - rho) / (r * r);
+        let grad = if sigma.x >= sigma.y {
+            DVec2::X
+        } else {
+            DVec2::Y
+        };
+        // d(σ')/dσ = g·I + σ ⊗ (g'·∇r).
+        let jac = DMat2::from_diagonal(DVec2::splat(g))
+            + DMat2::from_cols(sigma * (dg * grad.x), sigma * (dg * grad.y));
+        let (p, dx, dy, normal) = self.ring(sigma * g)?;
+        let (dx, dy) = to_start(dx, dy, jac);
+        Some((p, dx, dy, normal))
+    }
+
+    /// The flat part is star-shaped from C: along its boundary (sampled, 64 points per
+    /// side) the angle around C, in the plane of the boundary, increases monotonically
+    /// once around; and the boundary is planar to 1e-6 of the face's size.
+    fn flat_part_is_star_shaped(&self, size: f64) -> bool {
+        let k = 64;
+        let mut boundary = Vec::with_capacity(4 * k);
+        // Counter-clockwise in σ: σy = 0 (x from 0 to ½), σx = ½, σy = ½ (back), σx = 0.
+        for i in 0..k {
+            let u = 0.5 * i as f64 / k as f64;
+            let sides = [
+                (DVec2::new(u, 0.0), false),
+                (DVec2::new(0.5, u), true),
+                (DVec2::new(0.5 - u, 0.5), false),
+                (DVec2::new(0.0, 0.5 - u), true),
+            ];
+            for (side, (sb, x_side)) in sides.into_iter().enumerate() {
+                let Some((p, _)) = self.flat_boundary(sb, x_side) else {
+                    return false;
+                };
+                boundary.push((side, i, p));
+            }
+        }
+        boundary.sort_by_key(|&(side, i, _)| (side, i));
+        let points: Vec<DVec3> = boundary.into_iter().map(|(_, _, p)| p).collect();
+        let Some(normal) = newell_normal(&points, self.centre).try_normalize() else {
+            return false;
+        };
+        let planar = points
+            .iter()
+            .all(|p| (*p - self.centre).dot(normal).abs() <= 1e-6 * size);
+        let n = points.len();
+        let turns = (0..n).all(|i| {
+            let (a, b) = (points[i] - self.centre, points[(i + 1) % n] - self.centre);
+            a.cross(b).dot(normal) > 0.0
+        });
+        let total: f64 = (0..n)
+            .map(|i| {
+                let (a, b) = (points[i] - self.centre, points[(i + 1) % n] - self.centre);
+                a.cross(b).dot(normal).atan2(a.dot(b))
+            })
+            .sum();
+        planar && turns && (total - 2.0 * std::f64::consts::PI).abs() < 1e-6
+    }
+
+    /// The sample at chart point `x` and d(chart)/d(uv) = `chart_jac`.
+    fn sample(&self, x: DVec2, chart_jac: DMat2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let st = self.node.locate(x)?;
+        // A rectangle: d(st)/d(chart) is constant; dσ/d(uv) = −(d chart/d st)⁻¹ · chart_jac.
+        let jac = -(self.node.jacobian(st).inverse() * chart_jac);
+        let (p, ds, dt, normal) = self.at(DVec2::ONE - st)?;
+        let (du, dv) = to_start(ds, dt, jac);
+        Some((p, du, dv, normal))
+    }
+}
+
+/// A triangle whose corner c₀ is a one-face sector while its other two corners are crease
+/// corners with sectors of three faces (grid_tris_edge_only's corner triangles): the
+/// quad's convention ([`ChainCorner`]) on the chart triangle. The F-face (a sharp chain
+/// closed by one smooth edge, no anchor) gets c₀'s chart vertex, so the two crease sectors
+/// at c₁ and c₂ tile the chart (split by the median from c₀) and their descents towards
+/// the F-face shrink onto c₀ by ½ per level, as the chain node's F-ward descendants do.
+/// With r = 1 − (c₀'s barycentric weight), the part r ≥ ½ maps to the sectors at
+/// c₀ + (x − c₀)·ρ(r)/r (ρ as the quad's: the identity on the edge c₁c₂), through the
+/// memoized m-node and side sector of each level of both descents; the sub-triangle
+/// r < ½ at c₀ is the flat part, mapped radially from its centroid onto the cone from C
+/// over its boundary: the boundary spline from c₀'s knot to the depth-L₀ crease anchors
+/// (edge parameter t_anchor) and the depth-L₀ sectors' inner sides (the sectors at
+/// c₀ + (x − c₀)·2δ). C is the midpoint of c₀'s knot and the image of the inner side's
+/// midpoint.
+#[derive(Clone, Debug)]
+struct ChainTriangle {
+    c0: DVec2,
+    /// ∇r in the chart (r = grad·(x − c₀)).
+    grad: DVec2,
+    /// Per half (the sector at c₁, the one at c₂): its root chart triangle and, for levels
+    /// 1..L₀ − 1, the m-node and the side sector of the level's descent.
+    halves: Vec<(CreaseSector, Vec<(FeatureNode, CreaseSector)>)>,
+    /// The flat part's corners c₀, M₁ = (c₀ + c₁)/2, M₂ = (c₀ + c₂)/2.
+    m: [DVec2; 3],
+    /// Boundary polygons along c₀ → c₁ and c₀ → c₂ ([`boundary_spline`]).
+    towards: [[DVec3; 4]; 2],
+    t_anchor: f64,
+    delta: f64,
+    centre: DVec3,
+}
+
+/// The [`ChainTriangle`] of `face` with `levels` chain levels, if it is one.
+fn chain_triangle(
+    surface: &SubdivSurface,
+    face: usize,
+    charts: &FaceLevelOne,
+    levels: usize,
+) -> Option<ChainTriangle> {
+    let base = surface.base_level();
+    let t0 = &base.topo;
+    if t0.face_size(face) != 3 || levels < 2 {
+        return None;
+    }
+    let (one, l1, t1) = (&charts.one, &charts.one.level, &charts.one.level.topo);
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    let halves_e: Vec<u32> = t0.face_half_edges(face).collect();
+    let one_face = |h: u32| {
+        let v = t0.half_edge(h).origin;
+        sharp(t0.half_edge(h).edge)
+            && sharp(t0.half_edge(t0.prev(h)).edge)
+            && base.rule[v as usize] == Rule::Crease
+    };
+    let sectors: Vec<usize> = (0..3).filter(|&i| one_face(halves_e[i])).collect();
+    let &[i0] = sectors.as_slice() else {
+        return None;
+    };
+    let c0 = chart_vertex(3, i0);
+    let mut halves = Vec::new();
+    for (i, &h0) in halves_e.iter().enumerate() {
+        if i == i0 {
+            continue;
+        }
+        let c = crease_child(one, base, h0)?;
+        let (f_face, h) = charts.f_face_at(c)?;
+        let ring = crease_sector_ring(t1, l1, f_face, h)?;
+        let mut faces = Vec::with_capacity(3);
+        let mut tri = [DVec2::ZERO; 3];
+        let mut chain_at = None;
+        for (k, g) in ring.into_iter().enumerate() {
+            let (ff, param) = charts.face_at(g, c);
+            if param.is_none() {
+                if chain_at.is_some() {
+                    return None;
+                }
+                chain_at = Some(k);
+            }
+            tri[k] = param.unwrap_or(c0);
+            faces.push(ff);
+        }
+        let chain_at = chain_at?;
+        if chain_at == 1 {
+            return None;
+        }
+        let mut sector = CreaseSector {
+            faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
+            tri,
+        };
+        let root = sector.clone();
+        let mut rings = Vec::with_capacity(levels - 1);
+        for _ in 1..levels {
+            let (node, at_a, at_b) = sector.children()?;
+            let (down, other) = if chain_at == 0 {
+                (at_a, at_b)
+            } else {
+                (at_b, at_a)
+            };
+            if !feature_star_supported(&node.star) || !other.supported(2) {
+                return None;
+            }
+            rings.push((node, other));
+            sector = down;
+        }
+        halves.push((root, rings));
+    }
+    let area: f64 = halves.iter().map(|(s, _)| s.area()).sum();
+    let chart_area = 1.5 * (2.0 * std::f64::consts::PI / 3.0).sin();
+    if halves.len() != 2 || (area - chart_area).abs() > 1e-9 {
+        return None;
+    }
+    let (c1, c2) = (chart_vertex(3, (i0 + 1) % 3), chart_vertex(3, (i0 + 2) % 3));
+    // r = 1 − λ₀, λ₀ = (c₁ − x) × (c₂ − x) / ((c₁ − c₀) × (c₂ − c₀)): ∇λ₀ = perp(c₂ − c₁)/D.
+    let det = (c1 - c0).perp_dot(c2 - c0);
+    let grad = -DVec2::new(c1.y - c2.y, c2.x - c1.x) / det;
+    let v_of = |i: usize| t0.half_edge(halves_e[i]).origin;
+    let (v0, v1, v2) = (v_of(i0), v_of((i0 + 1) % 3), v_of((i0 + 2) % 3));
+    let far = |v: u32, from: u32| -> Option<u32> {
+        let others: Vec<u32> = t0
+            .vertex_edges(v)
+            .iter()
+            .filter(|&&e| sharp(e))
+            .map(|&e| t0.other_vertex(e, v))
+            .filter(|&w| w != from)
+            .collect();
+        (others.len() == 1).then(|| others[0])
+    };
+    let p = |v: u32| surface.base_positions()[v as usize];
+    let towards = [
+        [p(far(v1, v0)?), p(v1), p(v0), p(v2)],
+        [p(far(v2, v0)?), p(v2), p(v0), p(v1)],
+    ];
+    let delta = 0.5f64.powi(levels as i32 - 1);
+    let mut chain = ChainTriangle {
+        c0,
+        grad,
+        halves,
+        m: [c0, (c0 + c1) * 0.5, (c0 + c2) * 0.5],
+        towards,
+        t_anchor: 0.5 + 0.5f64.powi(levels as i32),
+        delta,
+        centre: DVec3::ZERO,
+    };
+    // The depth-L₀ crease anchors are the boundary spline's points at t_anchor.
+    let size = (towards[0][1] - towards[0][2])
+        .length()
+        .max((towards[1][1] - towards[1][2]).length());
+    for (k, c) in [c1, c2].into_iter().enumerate() {
+        let e = chain.ring(c0 + (c - c0) * delta)?.0;
+        if boundary_spline(&towards[k], chain.t_anchor).0.distance(e) >= 1e-9 * size {
+            return None;
+        }
+    }
+    let knot = boundary_spline(&towards[0], 0.0).0;
+    let mid = (chain.m[1] + chain.m[2]) * 0.5;
+    chain.centre = (knot + chain.ring(c0 + (mid - c0) * (2.0 * delta))?.0) * 0.5;
+    chain.flat_part_is_star_shaped(size).then_some(chain)
+}
+
+impl ChainTriangle {
+    fn r(&self, x: DVec2) -> f64 {
+        self.grad.dot(x - self.c0)
+    }
+
+    /// The sectors at chart point `y` (r(y) ≥ δ): the m-node or side sector of the level
+    /// of the half holding it. Position and derivatives by the chart.
+    fn ring(&self, y: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let rho = self.r(y);
+        let (_, rings) = self
+            .halves
+            .iter()
+            .max_by(|a, b| {
+                let m = |s: &CreaseSector| s.barycentric(y).min_element();
+                m(&a.0).total_cmp(&m(&b.0))
+            })
+            .expect("two halves");
+        let mut l = 1;
+        while l < rings.len() && rho < 0.5f64.powi(l as i32) {
+            l += 1;
+        }
+        let (node, other) = &rings[l - 1];
+        if let Some(st) = node.locate(y) {
+            let jac = node.jacobian(st).inverse();
+            let (p, ps, pt, normal) = eval_feature(&node.star, st, MAX_DEPTH)?;
+            let (dx, dy) = to_start(ps, pt, jac);
+            return Some((p, dx, dy, normal));
+        }
+        eval_sector(other, y)
+    }
+
+    /// The flat part's boundary on side `k` (c₀ → M₁, M₁ → M₂, M₂ → c₀) at t ∈ [0, 1]:
+    /// position and d/dt.
+    fn flat_boundary(&self, k: usize, t: f64) -> Option<(DVec3, DVec3)> {
+        match k {
+            0 => {
+                let (p, d) = boundary_spline(&self.towards[0], t * self.t_anchor);
+                Some((p, d * self.t_anchor))
+            }
+            1 => {
+                let x = self.m[1] + (self.m[2] - self.m[1]) * t;
+                let (p, dx, dy, _) = self.ring(self.c0 + (x - self.c0) * (2.0 * self.delta))?;
+                let dir = (self.m[2] - self.m[1]) * (2.0 * self.delta);
+                Some((p, dx * dir.x + dy * dir.y))
+            }
+            _ => {
+                let (p, d) = boundary_spline(&self.towards[1], (1.0 - t) * self.t_anchor);
+                Some((p, -d * self.t_anchor))
+            }
+        }
+    }
+
+    /// The flat part at chart point x (r(x) < ½): C + ρ·(B − C) in the sector (G, side k)
+    /// holding x, G the sub-triangle's centroid, as [`FlatFace::at`]. Derivatives by the
+    /// chart.
+    fn flat(&self, x: DVec2) -> Option<(DVec3, DVec3, DVec3)> {
+        let g = (self.m[0] + self.m[1] + self.m[2]) / 3.0;
+        let (k, m, inverse, ab) = (0..3)
+            .map(|k| {
+                let m = DMat2::from_cols(self.m[k] - g, self.m[(k + 1) % 3] - g);
+                let inverse = m.inverse();
+                (k, m, inverse, inverse * (x - g))
+            })
+            .max_by(|a, b| a.3.min_element().total_cmp(&b.3.min_element()))
+            .expect("three sides");
+        let ab = ab.max(DVec2::ZERO);
+        let rho = ab.x + ab.y;
+        if rho < 1e-9 {
+            let (_, dx, dy) = self.flat(g + (m.x_axis + m.y_axis) * 0.5e-6)?;
+            return Some((self.centre, dx, dy));
+        }
+        let t = ab.y / rho;
+        let (b, db) = self.flat_boundary(k, t)?;
+        let p = self.centre + (b - self.centre) * rho;
+        let pa = (b - self.centre) - db * (ab.y / rho);
+        let pb = (b - self.centre) + db * (ab.x / rho);
+        let (px, py) = to_start(pa, pb, inverse);
+        Some((p, px, py))
+    }
+
+    /// As [`ChainCorner::flat_part_is_star_shaped`], over the three sides.
+    fn flat_part_is_star_shaped(&self, size: f64) -> bool {
+        let k = 64;
+        let mut points = Vec::with_capacity(3 * k);
+        for side in 0..3 {
+            for i in 0..k {
+                let Some((p, _)) = self.flat_boundary(side, i as f64 / k as f64) else {
+                    return false;
+                };
+                points.push(p);
+            }
+        }
+        star_shaped(&points, self.centre, size)
+    }
+
+    /// The sample at chart point `x` (node chart) and d(chart)/d(uv) = `chart_jac`.
+    fn sample(&self, x: DVec2, chart_jac: DMat2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        let r = self.r(x);
+        if r < 0.5 {
+            let (p, px, py) = self.flat(x)?;
+            let (du, dv) = to_start(px, py, chart_jac);
+            return Some((p, du, dv, None));
+        }
+        let delta = self.delta;
+        let rho = delta + (2.0 * r - 1.0) * (1.0 - delta);
+        let g = rho / r;
+        let dg = (2.0 * (1.0 - delta) * r - rho) / (r * r);
+        let d = x - self.c0;
+        // d(y)/dx = g·I + d ⊗ (g'·∇r).
+        let jac = DMat2::from_diagonal(DVec2::splat(g))
+            + DMat2::from_cols(d * (dg * self.grad.x), d * (dg * self.grad.y));
+        let (p, px, py, normal) = self.ring(self.c0 + d * g)?;
+        let (px, py) = to_start(px, py, jac);
+        let (du, dv) = to_start(px, py, chart_jac);
+        Some((p, du, dv, normal))
+    }
+}
+
+/// Whether the closed polygon `points` (sampled boundary) is planar to 1e-6 of `size` and
+/// star-shaped from `centre` (the angle around it increases monotonically, once around).
+fn star_shaped(points: &[DVec3], centre: DVec3, size: f64) -> bool {
+    let Some(normal) = newell_normal(points, centre).try_normalize() else {
+        return false;
+    };
+    let planar = points
+        .iter()
+        .all(|p| (*p - centre).dot(normal).abs() <= 1e-6 * size);
+    let n = points.len();
+    let turn = |i: usize| {
+        let (a, b) = (points[i] - centre, points[(i + 1) % n] - centre);
+        (a.cross(b).dot(normal), a.dot(b))
+    };
+    let turns = (0..n).all(|i| turn(i).0 > 0.0);
+    let total: f64 = (0..n).map(|i| turn(i).0.atan2(turn(i).1)).sum();
+    planar && turns && (total - 2.0 * std::f64::consts::PI).abs() < 1e-6
 }
 
 #[cfg(test)]
@@ -1920,7 +2574,8 @@ mod tests {
 }
 
 /// The node of the corner opposite a one-face sector next to smooth faces
-/// (`grid_wavy_edge_only`'s grid corners; docs/tessellation.md, "Not done"): its F-face
+/// (`grid_wavy_edge_only`'s grid corners; docs/tessellation.md, "One-face sectors next
+/// to other features"): its F-face
 /// has a sharp chain and one smooth corner, and the node is refined towards it.
 #[cfg(test)]
 mod chain_tests {
@@ -2107,7 +2762,8 @@ mod chain_tests {
         known
     }
 
-    /// Why no cover uses the chain node: towards its F-corner the surface does not
+    /// Why the chain node alone covers no face ([`ChainCorner`] stops following it
+    /// 2^(1−L₀) from its F-corner): towards its F-corner the surface does not
     /// converge. On the node's diagonal, the points at node distance 0.5625·2⁻ᵐ and
     /// 0.875·2⁻ᵐ (dyadic points, which are limit points the refinement knows exactly, as
     /// [`chain_node_dyadic_points_are_known_limit_points`] checks at levels 2..5) converge each by about ½ per
@@ -2515,6 +3171,720 @@ mod chain_tests {
                 eprintln!("  L {l}: node face sizes {sizes:?}, anchors {anchors:?}");
                 sector = if chain_at == 0 { at_a } else { at_b };
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod chain_corner_tests {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    fn surface(name: &str) -> SubdivSurface {
+        crate::subdiv::surface::corpus_surface(name, Scheme::DooSabin)
+    }
+
+    fn chain_of(s: &SubdivSurface, face: usize, levels: usize) -> ChainCorner {
+        let charts = FaceLevelOne::new(s, face);
+        chain_corner(s, face, &charts, levels).unwrap()
+    }
+
+    /// The plane the chain's F-faces converge to: the Newell plane of N_24's F-face
+    /// (point, unit normal), and N_L's largest distance from it for each L.
+    fn limit_plane(chain: &ChainCorner, levels: usize) -> ((DVec3, DVec3), Vec<f64>) {
+        let mut stars = vec![chain.node.star.clone()];
+        for _ in 1..levels {
+            let next = feature_child(stars.last().unwrap(), 2).unwrap();
+            stars.push(next);
+        }
+        let f = &stars.last().unwrap()[2];
+        let c = centroid(&f.p);
+        let n = newell_normal(&f.p, c).normalize();
+        let off = stars
+            .iter()
+            .map(|star| {
+                star.iter()
+                    .flat_map(|g| g.p.iter())
+                    .map(|p| (*p - c).dot(n).abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        ((c, n), off)
+    }
+
+    /// The corner faces of grid_wavy_edge_only, whose corner vertex is a boundary vertex of
+    /// one face.
+    const CORNER_FACES: [usize; 4] = [0, 3, 12, 15];
+
+    /// The chart point of node offset σ' (max(σ') ≥ δ): the inverse of the ring map.
+    fn chart_of(chain: &ChainCorner, sp: DVec2) -> DVec2 {
+        let rho = sp.max_element();
+        let r = 0.5 + (rho - chain.delta) / (2.0 * (1.0 - chain.delta));
+        chain.node.at(DVec2::ONE - sp * (r / rho))
+    }
+
+    /// The limit points level `level` knows exactly (the cage has no corner vertex):
+    /// centroids of faces without sharp edges, with their cos/sin-mask normals, and
+    /// midpoints of sharp edges (normal `None`).
+    fn known_points(s: &SubdivSurface, level: usize) -> Vec<(DVec3, Option<DVec3>)> {
+        let (refined, positions) = s.refine(level);
+        let t = &refined.topo;
+        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+        let mut known = Vec::new();
+        for f in 0..t.face_count() {
+            if !t.face_edges(f).any(sharp) {
+                let p: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                let (c, n) = face_limit(&p);
+                known.push((c, Some(n)));
+            }
+        }
+        for e in (0..t.edge_count() as u32).filter(|&e| sharp(e)) {
+            let [a, b] = t.edge_vertices(e);
+            known.push(((positions[a as usize] + positions[b as usize]) * 0.5, None));
+        }
+        known
+    }
+
+    /// At the parameters the chart gives them, the limit points levels 2..5 know exactly
+    /// are evaluated points of the corner faces: the chain node's dyadic points (node
+    /// parameters i/2^(L−1), all in the L-shaped part, through the inverse ring map) and,
+    /// on the flat part's boundary, the level-L knots of the boundary spline between c₀'s
+    /// knot and the edge midpoints (t = k/2^L at τ = t/(2·t_anchor)); at centroids the
+    /// normal is the face's cos/sin-mask normal.
+    #[test]
+    fn chain_corner_known_limit_points_at_their_parameters() {
+        let s = surface("grid_wavy_edge_only");
+        let diag = 4.0 * 2f64.sqrt();
+        let (mut worst, mut worst_angle, mut checked) = (0.0f64, 0.0f64, 0);
+        for face in CORNER_FACES {
+            let chain = chain_of(&s, face, CHAIN_LEVELS);
+            for level in 2..=5 {
+                let known = known_points(&s, level);
+                let mut check = |x: DVec2| {
+                    let (p, du, dv, normal) = feature_sample(&s, face, None, x).unwrap();
+                    let (q, n) = known
+                        .iter()
+                        .min_by(|a, b| a.0.distance(p).total_cmp(&b.0.distance(p)))
+                        .unwrap();
+                    let d = q.distance(p) / diag;
+                    assert!(d < 1e-10, "face {face} level {level} at {x:?}: {d:e}");
+                    worst = worst.max(d);
+                    if let Some(n) = n {
+                        let e = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                        let a = e.angle_between(*n);
+                        assert!(a < 1e-6, "face {face} level {level} at {x:?}: {a:e} rad");
+                        worst_angle = worst_angle.max(a);
+                    }
+                    checked += 1;
+                };
+                let steps = 1 << (level - 1);
+                for i in 0..=steps {
+                    for j in 0..=steps {
+                        let sp = DVec2::new(i as f64, j as f64) / steps as f64;
+                        if sp.max_element() > 0.0 {
+                            check(chart_of(&chain, sp));
+                        }
+                    }
+                }
+                for k in 0..=(1 << (level - 1)) {
+                    let tau = k as f64 / (1 << level) as f64 / (2.0 * chain.t_anchor);
+                    for sigma in [DVec2::new(0.0, tau), DVec2::new(tau, 0.0)] {
+                        check(chain.node.at(DVec2::ONE - sigma));
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "chain corners: {checked} known limit points at their parameters, worst {worst:e} \
+             of the diagonal, normals {worst_angle:e} rad"
+        );
+        assert!(checked > 1000);
+    }
+
+    /// The flat part lies in the limit plane of the chain's F-faces (their Newell plane at
+    /// L = 24) to N_{L₀}'s distance from it (the planarity the convention states), with
+    /// its normal (du × dv) on the plane's side at every point of a 64² grid, and that
+    /// grid's cells are positively oriented in the plane (the radial map is one to one).
+    #[test]
+    fn chain_corner_flat_part_is_flat_to_the_planarity_of_its_node() {
+        let s = surface("grid_wavy_edge_only");
+        let diag = 4.0 * 2f64.sqrt();
+        for face in CORNER_FACES {
+            let chain = chain_of(&s, face, CHAIN_LEVELS);
+            let ((c, n), off) = limit_plane(&chain, 24);
+            let stated = off[CHAIN_LEVELS - 1];
+            let steps = 64;
+            let at = |i: usize, j: usize| {
+                let sigma =
+                    DVec2::new(i as f64 + 0.13, j as f64 + 0.29) / (2.0 * steps as f64 + 1.0);
+                chain.flat(sigma).unwrap()
+            };
+            let (mut worst, mut smallest) = (0.0f64, f64::INFINITY);
+            for i in 0..=steps {
+                for j in 0..=steps {
+                    let (p, dx, dy) = at(i, j);
+                    worst = worst.max((p - c).dot(n).abs());
+                    smallest = smallest.min(dx.cross(dy).normalize().dot(n));
+                }
+            }
+            let mut turned = 0;
+            for i in 0..steps {
+                for j in 0..steps {
+                    let [a, b, cc, d] =
+                        [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)].map(|x| x.0);
+                    let area = |p: DVec3, q: DVec3, r: DVec3| (q - p).cross(r - p).dot(n);
+                    let split_ac = area(a, b, cc) > 0.0 && area(a, cc, d) > 0.0;
+                    let split_bd = area(a, b, d) > 0.0 && area(b, cc, d) > 0.0;
+                    turned += usize::from(!split_ac && !split_bd);
+                }
+            }
+            eprintln!(
+                "face {face}: flat part {worst:.3e} from the limit plane ({:.3e} of the \
+                 diagonal; N_L0 {stated:.3e}), normals at least {smallest:.9} along the \
+                 plane's, {turned} turned cells",
+                worst / diag
+            );
+            assert!(worst <= stated, "face {face}: {worst:e} against {stated:e}");
+            assert!(stated / diag < 1e-8, "face {face}: {stated:e}");
+            assert!(smallest > 0.999, "face {face}: {smallest}");
+            assert_eq!(turned, 0, "face {face}");
+        }
+    }
+
+    /// Across the chart split r = ½ the two maps meet: the flat part's boundary there is
+    /// the chain node at σ' = 2δ·σ (positions to 1e-12), and the one-sided tangent planes
+    /// (1e-9 of the chart inside and outside) agree, with one orientation.
+    #[test]
+    fn chain_corner_normals_are_continuous_across_the_split() {
+        let s = surface("grid_wavy_edge_only");
+        let (mut worst, mut worst_angle) = (0.0f64, 0.0f64);
+        for face in CORNER_FACES {
+            let chain = chain_of(&s, face, CHAIN_LEVELS);
+            for k in 0..=64 {
+                let tau = k as f64 / 128.0;
+                for sigma in [DVec2::new(0.5, tau), DVec2::new(tau, 0.5)] {
+                    let flat = chain.flat(sigma).unwrap().0;
+                    let ring = chain.ring(sigma * (2.0 * chain.delta)).unwrap().0;
+                    worst = worst.max(flat.distance(ring));
+                    let (_, ai, bi, _) = chain.at(sigma * (1.0 - 1e-9)).unwrap();
+                    let (_, ao, bo, _) = chain.at(sigma * (1.0 + 1e-9)).unwrap();
+                    let a = ai.cross(bi).angle_between(ao.cross(bo));
+
+                    worst_angle = worst_angle.max(a);
+                }
+            }
+        }
+        eprintln!("chart split: maps {worst:e} apart, one-sided normals {worst_angle:e} rad");
+        assert!(worst < 1e-12, "{worst:e}");
+        assert!(worst_angle < 1e-4, "{worst_angle:e} rad");
+    }
+
+    /// ∂u, ∂v of the corner faces are the central differences (h = 1e-6, double
+    /// precision) to 1e-6 of |∂|, on a grid over the chart off the split and the kinks
+    /// (the diagonal of the L-shaped part, the quadrant's diagonals) and outside the band
+    /// of the turned-over rings (max(u, v) within 2^-8 of the split).
+    #[test]
+    fn chain_corner_derivatives_are_the_finite_differences() {
+        let s = surface("grid_wavy_edge_only");
+        let h = 1e-6;
+        let (mut worst, mut checked) = (0.0f64, 0);
+        for face in CORNER_FACES {
+            let chain = chain_of(&s, face, CHAIN_LEVELS);
+            for i in 0..24 {
+                for j in 0..24 {
+                    let x = DVec2::new(i as f64 + 0.37, j as f64 + 0.61) / 24.0;
+                    let st = chain.node.locate(x).unwrap();
+                    let sigma = DVec2::ONE - st;
+                    let r = sigma.max_element();
+                    let d = sigma - DVec2::splat(0.25);
+                    let kink = if r < 0.5 {
+                        (d.x.abs() - d.y.abs()).abs() < 1e-3 || r > 0.5 - 1e-3
+                    } else {
+                        (sigma.x - sigma.y).abs() < 1e-3 || r < 0.5 + 0.5f64.powi(8)
+                    };
+                    if kink {
+                        continue;
+                    }
+                    let (_, du, dv, _) = feature_sample(&s, face, None, x).unwrap();
+                    let p = |y: DVec2| feature_sample(&s, face, None, y).unwrap().0;
+                    let fu = (p(x + DVec2::X * h) - p(x - DVec2::X * h)) / (2.0 * h);
+                    let fv = (p(x + DVec2::Y * h) - p(x - DVec2::Y * h)) / (2.0 * h);
+                    let e = (fu - du).length() / du.length() + (fv - dv).length() / dv.length();
+                    worst = worst.max(e);
+                    checked += 1;
+                }
+            }
+        }
+        eprintln!(
+            "chain corners: {checked} points, derivatives {worst:e} of |∂| from the differences"
+        );
+        assert!(checked > 1500);
+        assert!(worst < 1e-6, "{worst:e}");
+    }
+
+    /// Measurements for the choice of L₀ (docs/tessellation.md, "One-face sectors next
+    /// to other features"): per L₀ the build time, N_{L₀}'s distance from the limit
+    /// plane, the flat part's (33² grid) and the rings' orientation against that plane.
+    #[test]
+    #[ignore = "a measurement: run with --ignored --nocapture"]
+    fn chain_corner_levels_measurements() {
+        let s = surface("grid_wavy_edge_only");
+        let diag = 4.0 * 2f64.sqrt();
+        let deep = chain_of(&s, 0, 17);
+        let ((c, n), off) = limit_plane(&deep, 24);
+        for (l, o) in off.iter().enumerate() {
+            eprintln!(
+                "N_{}: {o:.3e} from the limit plane ({:.3e} of the diagonal)",
+                l + 1,
+                o / diag
+            );
+        }
+        for levels in 2..13 {
+            let charts = FaceLevelOne::new(&s, 0);
+            assert!(chain_corner(&s, 0, &charts, levels).is_none(), "{levels}");
+        }
+        for levels in [13, 14, 15, 17, 20] {
+            let started = std::time::Instant::now();
+            let chain = chain_of(&s, 0, levels);
+            let built = started.elapsed();
+            let mut flat_off = 0.0f64;
+            let mut flat_turned = 0;
+            for i in 0..=32 {
+                for j in 0..=32 {
+                    let sigma = DVec2::new(i as f64, j as f64) / 64.0 * 0.999;
+                    let (p, dx, dy) = chain.flat(sigma).unwrap();
+                    flat_off = flat_off.max((p - c).dot(n).abs());
+                    if dx.cross(dy).dot(n) <= 0.0 {
+                        flat_turned += 1;
+                    }
+                }
+            }
+            eprintln!(
+                "L0 {levels}: built in {built:?}; flat part {flat_off:.3e} from the limit plane \
+                 ({:.3e} of the diagonal), {flat_turned} of 1089 samples turned",
+                flat_off / diag
+            );
+        }
+        // The rings' orientation against the plane: per ring l, the smallest n·normal over
+        // samples of the ring (negative: that ring's sheet is turned over there).
+        let chain = chain_of(&s, 0, 20);
+        for l in 1..20 {
+            let mut plane = 0.0f64;
+            let mut lowest = f64::INFINITY;
+            let mut below = 0;
+            let mut count = 0;
+            for a in 0..16 {
+                for b in 0..=32 {
+                    let rho = 0.5f64.powi(l) * (1.0 + a as f64 / 16.0);
+                    let tau = rho * b as f64 / 32.0;
+                    for sp in [DVec2::new(rho, tau), DVec2::new(tau, rho)] {
+                        let (p, dx, dy, _) = chain.ring(sp).unwrap();
+                        plane = plane.max((p - c).dot(n).abs());
+                        // σ' is the node offset: d/dσ' turns the orientation of (s, t) twice.
+                        let d = dx.cross(dy).normalize().dot(n);
+                        lowest = lowest.min(d);
+                        below += usize::from(d < 0.0);
+                        count += 1;
+                    }
+                }
+            }
+            eprintln!(
+                "ring {l}: n·normal ≥ {lowest:.4}, {below} of {count} samples below 0; \
+                 {plane:.3e} from the limit plane"
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod chain_triangle_tests {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    /// Feasibility of the quad's convention on grid_tris_edge_only's corner triangles
+    /// (docs/tessellation.md, "Not done"): with the F-face's parameter at the one-face
+    /// sector's chart vertex c₀, the two crease sectors at the triangle's other corners
+    /// tile its chart, and along the descent towards the F-face (the sector side holding
+    /// it) every level's m-node is an ordinary feature node and its other child sector is
+    /// supported, while the chart triangle of the descent shrinks onto c₀ by ½ per level.
+    #[test]
+    fn chain_triangle_sectors_tile_the_chart_and_descend_onto_the_sector_corner() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let base = s.base_level();
+        for face in [6, 25] {
+            let charts = FaceLevelOne::new(&s, face);
+            let (one, l1, t1) = (&charts.one, &charts.one.level, &charts.one.level.topo);
+            let halves: Vec<u32> = base.topo.face_half_edges(face).collect();
+            let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+            let i0 = (0..3)
+                .find(|&i| {
+                    let h = halves[i];
+                    sharp(base.topo.half_edge(h).edge)
+                        && sharp(base.topo.half_edge(base.topo.prev(h)).edge)
+                })
+                .unwrap();
+            let c0 = chart_vertex(3, i0);
+            let mut area = 0.0;
+            let mut sectors = Vec::new();
+            for &h0 in &halves {
+                let Some(c) = crease_child(one, base, h0) else {
+                    continue;
+                };
+                let (f_face, h) = charts.f_face_at(c).unwrap();
+                let ring = crease_sector_ring(t1, l1, f_face, h).unwrap();
+                let mut faces = Vec::new();
+                let mut tri = [DVec2::ZERO; 3];
+                let mut chain_at = None;
+                for (k, g) in ring.into_iter().enumerate() {
+                    let (ff, param) = charts.face_at(g, c);
+                    if param.is_none() {
+                        chain_at = Some(k);
+                    }
+                    tri[k] = param.unwrap_or(c0);
+                    faces.push(ff);
+                }
+                let sector = CreaseSector {
+                    faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
+                    tri,
+                };
+                area += sector.area();
+                sectors.push((sector, chain_at.unwrap()));
+            }
+            let chart_area = 1.5 * (2.0 * std::f64::consts::PI / 3.0).sin();
+            eprintln!(
+                "face {face}: {} sectors, area {area} of {chart_area}",
+                sectors.len()
+            );
+            assert_eq!(sectors.len(), 2);
+            assert!((area - chart_area).abs() < 1e-12);
+            let cover = FeatureCover {
+                sectors: sectors.iter().map(|(s, _)| s.clone()).collect(),
+                ..FeatureCover::default()
+            };
+            assert!(cover.tiles_chart_grid(3, 47), "face {face}");
+            for (mut sector, chain_at) in sectors {
+                for level in 1..=16 {
+                    let (node, at_a, at_b) = sector.children().unwrap();
+                    assert!(
+                        feature_star_supported(&node.star),
+                        "face {face} level {level}"
+                    );
+                    let (down, other) = if chain_at == 0 {
+                        (at_a, at_b)
+                    } else {
+                        (at_b, at_a)
+                    };
+                    assert!(other.supported(2), "face {face} level {level}");
+                    let size = down.tri.iter().map(|p| p.distance(c0)).fold(0.0, f64::max);
+                    assert!(
+                        (size - 0.5f64.powi(level) * 3f64.sqrt()).abs() < 1e-9,
+                        "face {face} level {level}: {size}"
+                    );
+                    sector = down;
+                }
+            }
+        }
+    }
+    fn chain_of(s: &SubdivSurface, face: usize) -> ChainTriangle {
+        let charts = FaceLevelOne::new(s, face);
+        chain_triangle(s, face, &charts, CHAIN_LEVELS).unwrap()
+    }
+
+    /// The chart point of sector point y (r(y) ≥ δ): the inverse of the ring map.
+    fn chart_of(chain: &ChainTriangle, y: DVec2) -> DVec2 {
+        let rho = chain.r(y);
+        let r = 0.5 + (rho - chain.delta) / (2.0 * (1.0 - chain.delta));
+        chain.c0 + (y - chain.c0) * (r / rho)
+    }
+
+    fn sample_at(s: &SubdivSurface, face: usize, x: DVec2) -> (DVec3, DVec3, DVec3, Option<DVec3>) {
+        let cover = feature_cover_memo(s, face).as_ref().unwrap();
+        cover_sample(cover, x, DMat2::IDENTITY).unwrap()
+    }
+
+    /// The plane the descent's F-faces converge to (the Newell plane of the depth-24
+    /// F-face) and the depth-(L₀ − 1) sector's distance from it (its faces' corners: the
+    /// flat part's inner side is that sector's m-node's side).
+    fn limit_plane(chain: &ChainTriangle) -> ((DVec3, DVec3), f64) {
+        let (root, _) = &chain.halves[0];
+        let chain_at = (0..3)
+            .find(|&k| feature_anchor(&root.faces[k]).is_none())
+            .unwrap();
+        let mut sector = root.clone();
+        let mut at_l0 = None;
+        for level in 1..24 {
+            if level == CHAIN_LEVELS - 1 {
+                at_l0 = Some(sector.clone());
+            }
+            let (_, a, b) = sector.children().unwrap();
+            sector = if chain_at == 0 { a } else { b };
+        }
+        let f = &sector.faces[chain_at];
+        let c = centroid(&f.p);
+        let n = newell_normal(&f.p, c).normalize();
+        let off = at_l0
+            .unwrap()
+            .faces
+            .iter()
+            .flat_map(|g| g.p.iter())
+            .map(|p| (*p - c).dot(n).abs())
+            .fold(0.0, f64::max);
+        ((c, n), off)
+    }
+
+    /// At the parameters the chart gives them (through the inverse ring map), the corners
+    /// of the m-nodes of the descents' first five levels are their faces' anchors, limit
+    /// points the refinement knows exactly (centroids, with their cos/sin-mask normals, or
+    /// sharp-edge midpoints); on the flat part's boundary the boundary spline's level-L
+    /// knots between c₀'s knot and the edge midpoints (L = 2..5) are evaluated points.
+    #[test]
+    fn chain_triangle_known_limit_points_at_their_parameters() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let diag = 4.0 * 2f64.sqrt();
+        let (mut worst, mut worst_angle, mut checked) = (0.0f64, 0.0f64, 0);
+        for face in [6, 25] {
+            let chain = chain_of(&s, face);
+            for (_, rings) in &chain.halves {
+                for (node, _) in &rings[..5] {
+                    for (k, q) in node.q.iter().enumerate() {
+                        let (p, du, dv, normal) = sample_at(&s, face, chart_of(&chain, *q));
+                        let f = &node.star[k];
+                        let anchor = feature_anchor(f).unwrap();
+                        let d = p.distance(anchor) / diag;
+                        assert!(d < 1e-10, "face {face} at {q:?}: {d:e}");
+                        worst = worst.max(d);
+                        if !f.sharp.iter().any(|&x| x) && f.p.len() >= 3 {
+                            let (_, n) = face_limit(&f.p);
+                            let e = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                            let a = e.angle_between(n);
+                            assert!(a < 1e-6, "face {face} at {q:?}: {a:e} rad");
+                            worst_angle = worst_angle.max(a);
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+            for level in 2..=5 {
+                let (refined, positions) = s.refine(level);
+                let t = &refined.topo;
+                let known: Vec<DVec3> = (0..t.edge_count() as u32)
+                    .filter(|&e| refined.edge_sharpness[e as usize] > 0.0)
+                    .map(|e| {
+                        let [a, b] = t.edge_vertices(e);
+                        (positions[a as usize] + positions[b as usize]) * 0.5
+                    })
+                    .collect();
+                for k in 0..=(1 << (level - 1)) {
+                    let t_edge = k as f64 / (1 << level) as f64;
+                    let side = t_edge / chain.t_anchor;
+                    for x in [
+                        chain.m[0] + (chain.m[1] - chain.m[0]) * side,
+                        chain.m[0] + (chain.m[2] - chain.m[0]) * side,
+                    ] {
+                        let p = sample_at(&s, face, x).0;
+                        let d = known
+                            .iter()
+                            .map(|q| q.distance(p))
+                            .fold(f64::INFINITY, f64::min);
+                        assert!(
+                            d < 1e-12 * diag,
+                            "face {face} level {level} at {x:?}: {d:e}"
+                        );
+                        worst = worst.max(d / diag);
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "chain triangles: {checked} known limit points at their parameters, worst {worst:e} \
+             of the diagonal, normals {worst_angle:e} rad"
+        );
+        assert!(checked > 100);
+    }
+
+    /// The flat part (a barycentric grid over its sub-triangle) lies in the limit plane of
+    /// the descent's F-faces to the depth-L₀ sector's distance from it, with its normal on
+    /// the plane's side, and the grid's cells are positively oriented (one to one). Across
+    /// the split r = ½ the flat part's boundary is the sectors at c₀ + (x − c₀)·2δ, and the
+    /// one-sided tangent planes (1e-9 of the chart either side) agree.
+    #[test]
+    fn chain_triangle_flat_part_and_split() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let diag = 4.0 * 2f64.sqrt();
+        for face in [6, 25] {
+            let chain = chain_of(&s, face);
+            let ((c, n), stated) = limit_plane(&chain);
+            let steps = 64;
+            let at = |i: usize, j: usize| {
+                let (a, b) = (
+                    (i as f64 + 0.13) / (steps as f64 + 1.0),
+                    (j as f64 + 0.29) / (steps as f64 + 1.0),
+                );
+                let x = chain.m[0]
+                    + (chain.m[1] - chain.m[0]) * a
+                    + (chain.m[2] - chain.m[0]) * (b * (1.0 - a));
+                chain.flat(x).unwrap()
+            };
+            let (mut worst, mut smallest, mut turned) = (0.0f64, f64::INFINITY, 0);
+            for i in 0..=steps {
+                for j in 0..=steps {
+                    let (p, dx, dy) = at(i, j);
+                    worst = worst.max((p - c).dot(n).abs());
+                    smallest = smallest.min(dx.cross(dy).normalize().dot(n));
+                }
+            }
+            for i in 0..steps {
+                for j in 0..steps {
+                    let [a, b, cc, d] =
+                        [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)].map(|x| x.0);
+                    let area = |p: DVec3, q: DVec3, r: DVec3| (q - p).cross(r - p).dot(n);
+                    let split_ac = area(a, b, cc) > 0.0 && area(a, cc, d) > 0.0;
+                    let split_bd = area(a, b, d) > 0.0 && area(b, cc, d) > 0.0;
+                    turned += usize::from(!split_ac && !split_bd);
+                }
+            }
+            let (mut apart, mut angle) = (0.0f64, 0.0f64);
+            for k in 0..=64 {
+                let x = chain.m[1] + (chain.m[2] - chain.m[1]) * (k as f64 / 64.0);
+                let flat = chain.flat(x).unwrap().0;
+                let ring = chain
+                    .ring(chain.c0 + (x - chain.c0) * (2.0 * chain.delta))
+                    .unwrap()
+                    .0;
+                apart = apart.max(flat.distance(ring));
+                let inside = chain.c0 + (x - chain.c0) * (1.0 - 1e-9);
+                let outside = chain.c0 + (x - chain.c0) * (1.0 + 1e-9);
+                let (_, ai, bi, _) = sample_at(&s, face, inside);
+                let (_, ao, bo, _) = sample_at(&s, face, outside);
+                angle = angle.max(ai.cross(bi).angle_between(ao.cross(bo)));
+            }
+            eprintln!(
+                "face {face}: flat part {worst:.3e} from the limit plane ({:.3e} of the diagonal; \
+                 depth-L0 sector {stated:.3e}), normals at least {smallest:.9} along the plane's, \
+                 {turned} turned cells; split: {apart:e} apart, one-sided normals {angle:e} rad",
+                worst / diag
+            );
+            assert!(worst <= stated, "face {face}: {worst:e} against {stated:e}");
+            assert!(stated / diag < 1e-8, "face {face}: {stated:e}");
+            assert!(smallest > 0.999, "face {face}: {smallest}");
+            assert_eq!(turned, 0, "face {face}");
+            assert!(apart < 1e-12, "face {face}: {apart:e}");
+            assert!(angle < 1e-4, "face {face}: {angle:e} rad");
+        }
+    }
+
+    /// ∂x, ∂y (chart) of the corner triangles are the central differences (h = 1e-6) to
+    /// 1e-5 of |∂| on a grid over the chart, off the split, the kinks (the median from c₀,
+    /// the flat part's lines to its centroid) and the band of the turned-over levels.
+    #[test]
+    fn chain_triangle_derivatives_are_the_finite_differences() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let h = 1e-6;
+        let (mut worst, mut checked) = (0.0f64, 0);
+        for face in [6, 25] {
+            let chain = chain_of(&s, face);
+            let g = (chain.m[0] + chain.m[1] + chain.m[2]) / 3.0;
+            let c1 = chain.m[1] * 2.0 - chain.c0;
+            let c2 = chain.m[2] * 2.0 - chain.c0;
+            let median = (c1 + c2) * 0.5 - chain.c0;
+            let off_line =
+                |x: DVec2, a: DVec2, d: DVec2| (x - a).perp_dot(d.normalize()).abs() > 1e-3;
+            for i in 0..30 {
+                for j in 0..30 {
+                    let (a, b) = ((i as f64 + 0.37) / 30.0, (j as f64 + 0.61) / 30.0);
+                    let x = chain.c0 + (c1 - chain.c0) * a + (c2 - chain.c0) * (b * (1.0 - a));
+                    let r = chain.r(x);
+                    let ok = if r < 0.5 {
+                        r < 0.5 - 1e-3 && (0..3).all(|k| off_line(x, g, chain.m[k] - g))
+                    } else {
+                        r > 0.5 + 0.5f64.powi(8) && off_line(x, chain.c0, median) && r < 1.0 - 1e-3
+                    };
+                    if !ok {
+                        continue;
+                    }
+                    let (_, dx, dy, _) = sample_at(&s, face, x);
+                    let p = |y: DVec2| sample_at(&s, face, y).0;
+                    let fx = (p(x + DVec2::X * h) - p(x - DVec2::X * h)) / (2.0 * h);
+                    let fy = (p(x + DVec2::Y * h) - p(x - DVec2::Y * h)) / (2.0 * h);
+                    let e = (fx - dx).length() / dx.length() + (fy - dy).length() / dy.length();
+                    worst = worst.max(e);
+                    checked += 1;
+                }
+            }
+        }
+        eprintln!(
+            "chain triangles: {checked} points, derivatives {worst:e} of |∂| from the differences"
+        );
+        assert!(checked > 300);
+        // The floor of the differences: positions are smooth to about 1e-12 here (the
+        // error grows to 7e-5 at h = 1e-7), and the bend next to the split is steep.
+        assert!(worst < 1e-5, "{worst:e}");
+    }
+}
+
+#[cfg(test)]
+mod chain_triangle_measurements {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    /// Measurements for docs/tessellation.md ("One-face sectors next to other features"):
+    /// on grid_tris_edge_only's face 6, the descent's sectors' distance from the limit
+    /// plane per level, the sign of the rings' normals against it, and the build time per
+    /// L₀ (refused from 19 on).
+    #[test]
+    #[ignore = "a measurement: run with --ignored --nocapture"]
+    fn chain_triangle_levels_measurements() {
+        let s = crate::subdiv::surface::corpus_surface("grid_tris_edge_only", Scheme::DooSabin);
+        let charts = FaceLevelOne::new(&s, 6);
+        let chain = chain_triangle(&s, 6, &charts, 17).unwrap();
+        let (root, _) = &chain.halves[0];
+        let chain_at = (0..3)
+            .find(|&k| feature_anchor(&root.faces[k]).is_none())
+            .unwrap();
+        let mut sector = root.clone();
+        let mut offs = Vec::new();
+        for _ in 1..24 {
+            offs.push(
+                sector
+                    .faces
+                    .iter()
+                    .flat_map(|g| g.p.clone())
+                    .collect::<Vec<_>>(),
+            );
+            let (_, a, b) = sector.children().unwrap();
+            sector = if chain_at == 0 { a } else { b };
+        }
+        let f = &sector.faces[chain_at];
+        let c = centroid(&f.p);
+        let n = newell_normal(&f.p, c).normalize();
+        for (l, pts) in offs.iter().enumerate() {
+            let off = pts
+                .iter()
+                .map(|p| (*p - c).dot(n).abs())
+                .fold(0.0, f64::max);
+            eprintln!("sector {}: {off:.3e}", l + 1);
+        }
+        let c1 = chain.m[1] * 2.0 - chain.c0;
+        let c2 = chain.m[2] * 2.0 - chain.c0;
+        for l in 1..17 {
+            let (mut below, mut count) = (0, 0);
+            for a in 0..16 {
+                for b in 0..=32 {
+                    let rho = 0.5f64.powi(l) * (1.0 + a as f64 / 16.0);
+                    let w = b as f64 / 32.0;
+                    let y = chain.c0 + ((c1 - chain.c0) * (1.0 - w) + (c2 - chain.c0) * w) * rho;
+                    let (_, dx, dy, _) = chain.ring(y).unwrap();
+                    below += usize::from(dx.cross(dy).normalize().dot(n) < 0.0);
+                    count += 1;
+                }
+            }
+            eprintln!("ring {l}: {below} of {count} below 0");
+        }
+        for levels in [13, 15, 17, 18, 19, 20] {
+            let t = std::time::Instant::now();
+            let ok = chain_triangle(&s, 6, &charts, levels).is_some();
+            eprintln!("L0 {levels}: {ok} built in {:?}", t.elapsed());
         }
     }
 }
