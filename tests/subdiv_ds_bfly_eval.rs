@@ -2048,3 +2048,111 @@ fn adaptive_doo_sabin_semi_sharp_crease_renders_like_the_uniform_limit_mesh() {
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
+
+// ---------------------------------------------------------------------------------------
+// Darts (docs/tessellation.md, "Darts").
+
+/// The dart cages as `into_exact` gives them: cube_dart over its level-1 refinement (its
+/// darts have valence 3), icosahedron_creases over its decayed cage.
+fn dart_cages() -> Vec<(&'static str, SubdivSurface)> {
+    ["cube_dart", "icosahedron_creases"]
+        .into_iter()
+        .map(|name| {
+            let s = surface(name, Scheme::DooSabin)
+                .into_exact()
+                .unwrap_or_else(|_| panic!("{name}: no exact evaluation"));
+            (name, s)
+        })
+        .collect()
+}
+
+/// The two faces of the one sharp edge of a refined level, each from the edge's end `d`
+/// (`a` leading with the edge, `b` ending with it).
+fn dart_pair(level: &limn::subdiv::level::Level, positions: &[DVec3]) -> (Vec<DVec3>, Vec<DVec3>) {
+    let t = &level.topo;
+    let sharp: Vec<u32> = (0..t.edge_count() as u32)
+        .filter(|&e| level.edge_sharpness[e as usize] > 0.0)
+        .collect();
+    assert_eq!(sharp.len(), 1, "one sharp edge");
+    let [h, h2] = t.edge_half_edges(sharp[0]);
+    let d = t.half_edge(h).origin;
+    let from = |h: u32, v: u32| -> Vec<DVec3> {
+        let f = t.half_edge(h).face as usize;
+        let verts = t.face(f);
+        let k = verts.iter().position(|&x| x == v).unwrap();
+        (0..verts.len())
+            .map(|i| positions[verts[(k + i) % verts.len()] as usize])
+            .collect()
+    };
+    (from(h, d), from(h2, d))
+}
+
+/// The smooth Doo–Sabin corner point of corner `t` of a polygon (weights (n + 5)/(4n)
+/// and (3 + 2 cos(2πk/n))/(4n)).
+fn smooth_corner(face: &[DVec3], t: usize) -> DVec3 {
+    let n = face.len();
+    (0..n)
+        .map(|k| {
+            let w = if k == 0 {
+                (n as f64 + 5.0) / (4.0 * n as f64)
+            } else {
+                (3.0 + 2.0 * (2.0 * std::f64::consts::PI * k as f64 / n as f64).cos())
+                    / (4.0 * n as f64)
+            };
+            face[(t + k) % n] * w
+        })
+        .sum()
+}
+
+/// The pair's common limit, from its own refinement rule (smooth corner points, the two
+/// ends the mean of a's and b's), iterated `levels` times; and its size then.
+fn dart_pair_limit(mut a: Vec<DVec3>, mut b: Vec<DVec3>, levels: usize) -> (DVec3, f64) {
+    for _ in 0..levels {
+        let nb = b.len();
+        let ca: Vec<DVec3> = (0..a.len()).map(|t| smooth_corner(&a, t)).collect();
+        let mut cb: Vec<DVec3> = (0..nb).map(|t| smooth_corner(&b, t)).collect();
+        let mut ca = ca;
+        let (d, e) = ((ca[0] + cb[0]) * 0.5, (ca[1] + cb[nb - 1]) * 0.5);
+        (ca[0], ca[1], cb[0], cb[nb - 1]) = (d, e, d, e);
+        (a, b) = (ca, cb);
+    }
+    let c = a.iter().chain(&b).copied().sum::<DVec3>() / (a.len() + b.len()) as f64;
+    let size = a.iter().chain(&b).map(|p| p.distance(c)).fold(0.0, f64::max);
+    (c, size)
+}
+
+#[test]
+fn doo_sabin_dart_smoke() {
+    for (name, s) in dart_cages() {
+        eprintln!("{name}: level {} faces {}", s.cage_level(), s.face_count());
+        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+        let projector = Projector::new(&s);
+        for level in [2, 3] {
+            let (refined, positions) = s.refine(level);
+            let t = &refined.topo;
+            let mut worst = 0.0f64;
+            let mut count = 0;
+            let mut worst_angle = 0.0f64;
+            for f in 0..t.face_count() {
+                let sharp = t.face_edges(f).any(|e| refined.edge_sharpness[e as usize] > 0.0);
+                if sharp {
+                    continue;
+                }
+                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                let (c, n) = limn::subdiv::doo_sabin::face_limit(&pts);
+                let (d, face, sub, uv) = projector.project(c);
+                worst = worst.max(d / diag);
+                let e = s.evaluate(face, sub, uv);
+                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n));
+                count += 1;
+            }
+            let (a, b) = dart_pair(&refined, &positions);
+            let (p, size) = dart_pair_limit(a, b, 150);
+            let (dp, face, sub, uv) = projector.project(p);
+            eprintln!(
+                "{name} level {level}: {count} centroids, worst {worst:e}, normals {worst_angle:e}; P* {p:?} size {size:e} off {:e} at {face} {sub:?} {uv:?}",
+                dp / diag
+            );
+        }
+    }
+}

@@ -90,7 +90,13 @@ fn twice_as_far_gives_a_quarter_of_the_triangles() {
 /// is finer than those faces (each is at least one patch).
 #[test]
 fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
-    for cage in ["cube_crease_semi", "cube_corner", "icosahedron_chaikin"] {
+    for cage in [
+        "cube_crease_semi",
+        "cube_corner",
+        "icosahedron_chaikin",
+        "cube_dart",
+        "icosahedron_creases",
+    ] {
         let s = surface(cage, Scheme::DooSabin);
         assert!(!s.has_exact_evaluation(), "{cage}");
         let d = s

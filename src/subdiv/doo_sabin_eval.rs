@@ -789,6 +789,10 @@ struct FeatureCover {
     cones: Vec<Cone>,
     /// The refinement depth of its nodes ([`eval_feature`]).
     depth: usize,
+    /// Nodes whose F-face is a face of a dart edge.
+    pairs: Vec<PairNode>,
+    /// The parts of dart ends' nodes in this face.
+    darts: Vec<DartHalf>,
 }
 
 /// A corner vertex off creases (a cone point) at chart point `apex`: its faces collapse
@@ -966,9 +970,9 @@ impl FaceLevelOne {
         Some((g, h))
     }
 
-    /// The node of level-1 vertex `y` (a smooth corner's child in this face): its star in
-    /// node order (V, E_lead, F, E_trail) and its faces' anchor parameters.
-    fn node(&self, y: u32) -> Option<(FeatureStar, [Option<DVec2>; 4])> {
+    /// The four level-1 faces around `y` (a smooth corner's child in this face) in node
+    /// order (V, E_lead, F, E_trail).
+    fn ring(&self, y: u32) -> Option<[usize; 4]> {
         let t1 = &self.one.level.topo;
         // The ring of y from its F-face, across the edge entering y each time: F,
         // E_trail, V, E_lead; the node layout starts at V.
@@ -984,7 +988,13 @@ impl FaceLevelOne {
         if t1.half_edge(h).face as usize != f_face {
             return None;
         }
-        let ring = [walked[2], walked[3], walked[0], walked[1]];
+        Some([walked[2], walked[3], walked[0], walked[1]])
+    }
+
+    /// The node of level-1 vertex `y` (a smooth corner's child in this face): its star in
+    /// node order (V, E_lead, F, E_trail) and its faces' anchor parameters.
+    fn node(&self, y: u32) -> Option<(FeatureStar, [Option<DVec2>; 4])> {
+        let ring = self.ring(y)?;
         let mut star = Vec::with_capacity(4);
         let mut params = [None; 4];
         for (k, g) in ring.into_iter().enumerate() {
@@ -1063,6 +1073,12 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         if y == u32::MAX {
             // A crease corner: its crease point's sector of three faces, if it has one.
             if let Some(c) = crease_child(one, base, h0) {
+                if base.rule[t0.half_edge(h0).origin as usize] == Rule::Dart {
+                    let half = charts.dart_half(base, h0, c)?;
+                    area += half.area();
+                    cover.darts.push(half);
+                    continue;
+                }
                 let (f_face, h) = charts.f_face_at(c)?;
                 let Some(ring) = crease_sector_ring(t1, l1, f_face, h) else {
                     continue;
@@ -1088,6 +1104,19 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         }
         let (star, params) = charts.node(y)?;
         let params: Vec<DVec2> = params.into_iter().collect::<Option<_>>()?;
+        if let Some(pair) = charts.pair_node(y) {
+            let q = [params[0], params[1], params[2], params[3]];
+            if !is_convex_quad(&q) {
+                return None;
+            }
+            let shoelace: f64 = (0..4).map(|k| q[k].perp_dot(q[(k + 1) % 4])).sum::<f64>() * 0.5;
+            area += shoelace.abs();
+            cover.pairs.push(PairNode {
+                node: FeatureNode { star, q },
+                star: pair,
+            });
+            continue;
+        }
         if !feature_star_supported(&star) {
             return None;
         }
@@ -1536,6 +1565,20 @@ impl FeatureCover {
         {
             return Some(r);
         }
+        if let Some(r) = self
+            .pairs
+            .iter()
+            .find_map(|n| n.node.locate(x).map(|st| Region::Pair(n, st)))
+        {
+            return Some(r);
+        }
+        if let Some(r) = self
+            .darts
+            .iter()
+            .find_map(|d| d.locate(x, 1e-9).map(|st| Region::Dart(d, st)))
+        {
+            return Some(r);
+        }
         self.sectors
             .iter()
             .map(|s| (s, s.barycentric(x).min_element()))
@@ -1577,7 +1620,19 @@ impl FeatureCover {
                     .iter()
                     .filter(|s| strictly(s.barycentric(x).min_element()))
                     .count();
-                if in_nodes + in_sectors + usize::from(self.flat.is_some()) != 1 {
+                let in_pairs = self
+                    .pairs
+                    .iter()
+                    .filter(|n| {
+                        n.node.locate(x).is_some_and(|st| {
+                            strictly(st.min_element()) && strictly(1.0 - st.max_element())
+                        })
+                    })
+                    .count();
+                let in_darts = self.darts.iter().filter(|d| strictly(d.inside(x))).count();
+                if in_nodes + in_sectors + in_pairs + in_darts + usize::from(self.flat.is_some())
+                    != 1
+                {
                     return false;
                 }
             }
@@ -1591,11 +1646,14 @@ enum Region<'a> {
     Node(&'a FeatureNode, DVec2),
     Sector(&'a CreaseSector),
     Flat(&'a FlatFace),
+    Pair(&'a PairNode, DVec2),
+    Dart(&'a DartHalf, DVec2),
 }
 
 /// The cage-wide conditions of the feature evaluation: every sharpness infinite (no
-/// semi-sharp edge or vertex), and no dart (a crease point at a dart end is the mean of
-/// two smooth corner points, whose faces a star does not hold).
+/// semi-sharp edge or vertex), and darts only where [`darts_supported_on`] holds (a
+/// crease point at a dart end is the mean of two smooth corner points, whose faces a
+/// [`FeatureStar`] does not hold: next to darts the evaluation uses [`PairStar`]s).
 fn features_supported(surface: &SubdivSurface) -> bool {
     *surface
         .feature_covers()
@@ -1607,7 +1665,7 @@ fn features_supported_on(base: &super::level::Level) -> bool {
     let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
     base.edge_sharpness.iter().all(infinite)
         && base.vertex_sharpness.iter().all(infinite)
-        && base.rule.iter().all(|&r| r != Rule::Dart)
+        && darts_supported_on(base)
 }
 
 /// The feature cover of every face and the cage-wide [`features_supported`], each
@@ -1753,6 +1811,413 @@ fn cover_sample(
             let (du, dv) = to_start(px, py, chart_jac);
             Some((p, du, dv, None))
         }
+        Region::Pair(pair, local) => {
+            let mut node_jac = pair.node.jacobian(local);
+            if node_jac.determinant().abs() < 1e-12 {
+                node_jac = pair.node.jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
+            }
+            let jac = node_jac.inverse() * chart_jac;
+            let (p, pu, pv, normal) = eval_pair_star(&pair.star, local);
+            let (du, dv) = to_start(pu, pv, jac);
+            Some((p, du, dv, normal))
+        }
+        Region::Dart(half, local) => {
+            let jac = half.jacobian() * chart_jac;
+            let (p, pu, pv, normal) = eval_pair_star(&half.star, local);
+            let (du, dv) = to_start(pu, pv, jac);
+            Some((p, du, dv, normal))
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Darts (docs/tessellation.md, "Darts"): an infinitely sharp edge whose two ends are
+// smooth vertices otherwise.
+
+/// The two faces of an infinitely sharp edge whose both ends are darts, each from the end
+/// d in view: `a` leads with the edge (`a[1]` is the other end), `b` ends with it. Its
+/// refinement is the pair of F-faces: smooth corner points but at the two ends, whose
+/// children are the dart points (the mean of a's and b's corner points there), so the
+/// edge stays one edge, half as long, and the pair contracts to one point
+/// ([`DartPair::limit`]).
+#[derive(Clone, Debug)]
+struct DartPair {
+    a: Vec<DVec3>,
+    b: Vec<DVec3>,
+}
+
+impl DartPair {
+    fn child(&self) -> DartPair {
+        let nb = self.b.len();
+        let (mut a, mut b) = (corner_points(&self.a), corner_points(&self.b));
+        let d = (a[0] + b[0]) * 0.5;
+        let e = (a[1] + b[nb - 1]) * 0.5;
+        (a[0], a[1], b[0], b[nb - 1]) = (d, e, d, e);
+        DartPair { a, b }
+    }
+
+    /// The same pair seen from its other end.
+    fn reversed(&self) -> DartPair {
+        let (na, nb) = (self.a.len(), self.b.len());
+        DartPair {
+            a: (0..nb).map(|k| self.b[(nb - 1 + k) % nb]).collect(),
+            b: (0..na).map(|k| self.a[(1 + k) % na]).collect(),
+        }
+    }
+
+    /// The common limit of both faces: the pair refined until it is 1e-15 of its size
+    /// (it contracts by ¾ per level across the edge, ½ along it), from the end with the
+    /// lexicographically smaller position, so that every region at the point gets the
+    /// same bits.
+    fn limit(&self) -> DVec3 {
+        let key = |p: DVec3| p.to_array();
+        let (d, e) = (self.a[0], self.a[1]);
+        if key(e).partial_cmp(&key(d)) == Some(std::cmp::Ordering::Less) {
+            return self.reversed().limit_from_here();
+        }
+        self.limit_from_here()
+    }
+
+    fn limit_from_here(&self) -> DVec3 {
+        let size = |p: &DartPair| {
+            let c = centroid(&p.a);
+            p.a.iter()
+                .chain(&p.b)
+                .map(|q| (*q - c).length())
+                .fold(0.0, f64::max)
+        };
+        let start = size(self);
+        let mut pair = self.clone();
+        for _ in 0..400 {
+            if size(&pair) <= start * 1e-15 {
+                break;
+            }
+            pair = pair.child();
+        }
+        (centroid(&pair.a) + centroid(&pair.b)) * 0.5
+    }
+}
+
+/// A node next to a dart edge, in node layout (V, E_lead, F, E_trail at (0,0), (1,0),
+/// (1,1), (0,1)) with the F slot a face of a [`DartPair`]: either the node vertex is a
+/// smooth corner of `pair.a` (`corner` = its index there: slot 2 is `a` from it), or it is
+/// the dart end itself (`corner` = `None`: slot 2 stands for both faces, b then a, and the
+/// node's five faces F(b), F(a), E_trail, V, E_lead have valence-4 layout). Slots 0, 1, 3
+/// are plain faces from the node vertex (no sharp edge, smooth corners). Refined towards
+/// slot 2 it stays such a node; towards the others it is a plain node ([`child_star`]).
+#[derive(Clone, Debug)]
+struct PairStar {
+    faces: [Vec<DVec3>; 4],
+    pair: DartPair,
+    corner: Option<usize>,
+}
+
+/// Which corner of a face, seen from the node vertex.
+#[derive(Clone, Copy)]
+enum Seen {
+    First,
+    Second,
+    Last,
+}
+
+impl PairStar {
+    /// The child (Doo–Sabin corner point) of corner `at` of slot `j`, with `child` the
+    /// pair's refinement.
+    fn corner_child(&self, child: &DartPair, j: usize, at: Seen) -> DVec3 {
+        if j != 2 {
+            let f = &self.faces[j];
+            let t = match at {
+                Seen::First => 0,
+                Seen::Second => 1,
+                Seen::Last => f.len() - 1,
+            };
+            return corner_point(f, t);
+        }
+        let na = child.a.len();
+        match (self.corner, at) {
+            (None, Seen::First) => child.a[0],
+            (None, Seen::Second) => child.b[1],
+            (None, Seen::Last) => child.a[na - 1],
+            (Some(o), Seen::First) => child.a[o],
+            (Some(o), Seen::Second) => child.a[(o + 1) % na],
+            (Some(o), Seen::Last) => child.a[(o + na - 1) % na],
+        }
+    }
+
+    /// The star of the child of the node vertex in slot `k` ([`child_star`]'s rule):
+    /// `Ok` a pair star (k = 2), `Err` a plain node.
+    fn child(&self, k: usize) -> std::result::Result<PairStar, Star> {
+        let child = self.pair.child();
+        let cp = |j: usize, at: Seen| self.corner_child(&child, j, at);
+        let (before, after) = ((k + 3) % 4, (k + 1) % 4);
+        let c = cp(k, Seen::First);
+        let v_face: Vec<DVec3> = (0..4).map(|j| cp((k + j) % 4, Seen::First)).collect();
+        let e_lead = vec![
+            c,
+            cp(before, Seen::First),
+            cp(before, Seen::Last),
+            cp(k, Seen::Second),
+        ];
+        let e_trail = vec![
+            c,
+            cp(k, Seen::Last),
+            cp(after, Seen::Second),
+            cp(after, Seen::First),
+        ];
+        if k == 2 {
+            Ok(PairStar {
+                faces: [v_face, e_lead, Vec::new(), e_trail],
+                pair: child,
+                corner: self.corner,
+            })
+        } else {
+            Err(vec![v_face, e_lead, corner_points(&self.faces[k]), e_trail])
+        }
+    }
+
+    /// The limit points the four slots stand for: centroids, and the pair's limit.
+    fn anchors(&self) -> [DVec3; 4] {
+        let f = &self.faces;
+        [
+            centroid(&f[0]),
+            centroid(&f[1]),
+            self.pair.limit(),
+            centroid(&f[3]),
+        ]
+    }
+}
+
+/// Position, ∂s, ∂t (node parameter) and exact normal on a [`PairStar`]: refined towards
+/// the quadrant holding `uv` until that is not the pair's (then the plain node is exact,
+/// [`eval_node`]), or to [`MAX_DEPTH`] (within 2⁻²⁴ of the pair's corner; the corner
+/// itself is the pair's limit).
+fn eval_pair_star(root: &PairStar, mut uv: DVec2) -> (DVec3, DVec3, DVec3, Option<DVec3>) {
+    if (DVec2::ONE - uv).max_element() < 1e-12 {
+        // The pair's limit has no tangent plane (normals along rays into it converge to
+        // different directions): derivatives and normal are taken 2⁻²¹ of the node
+        // towards its centre along the diagonal, as at cone points; the position is the
+        // limit itself.
+        let (_, du, dv, normal) = eval_pair_star(root, DVec2::ONE - DVec2::splat(0.5f64.powi(21)));
+        return (root.pair.limit(), du, dv, normal);
+    }
+    let mut jac = DMat2::IDENTITY;
+    let mut owned: Option<PairStar> = None;
+    for d in 1..MAX_DEPTH {
+        let star = owned.as_ref().unwrap_or(root);
+        let (k, child_uv, step) = pick_quadrant(uv);
+        jac = step * jac;
+        match star.child(k) {
+            Ok(pair_child) => {
+                owned = Some(pair_child);
+                uv = child_uv;
+            }
+            Err(plain) => {
+                let (p, pu, pv, normal) = eval_node(&plain, child_uv, d + 1);
+                let (du, dv) = to_start(pu, pv, jac);
+                return (p, du, dv, normal);
+            }
+        }
+    }
+    let star = owned.as_ref().unwrap_or(root);
+    let s = bilinear(star.anchors(), uv);
+    let (du, dv) = to_start(s.du, s.dv, jac);
+    (s.position, du, dv, None)
+}
+
+/// A node of a cage face whose F slot is a face of a dart edge (the face's F-face): the
+/// quadrilateral of its anchors in the face's chart, as [`FeatureNode`] (the pair's limit
+/// sits at the edge's midpoint, as a crease-side F-face's anchor does).
+#[derive(Clone, Debug)]
+struct PairNode {
+    node: FeatureNode,
+    star: PairStar,
+}
+
+/// The part of a dart end's node in one of the two faces of its edge: the node's
+/// parameter square is split along its diagonal from the V-face's corner (0,0) (the
+/// cage vertex) to the pair's (1,1) (the edge's midpoint), the half of `a` (corner (0,1),
+/// E_trail: the E-face of a's other cage edge at the vertex) in a's cage face and the
+/// half of `b` (corner (1,0)) in b's, each mapped affinely onto the chart triangle
+/// `tri` = (vertex, edge midpoint, midpoint of the face's other edge at the vertex).
+/// Both faces map the diagonal — the half of the sharp cage edge — linearly, so they meet.
+#[derive(Clone, Debug)]
+struct DartHalf {
+    star: PairStar,
+    tri: [DVec2; 3],
+    /// The half at corner (1,0) (b's face), else at (0,1).
+    lead: bool,
+}
+
+impl DartHalf {
+    fn area(&self) -> f64 {
+        let t = &self.tri;
+        0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs()
+    }
+
+    /// d(s, t)/d(chart).
+    fn jacobian(&self) -> DMat2 {
+        let t = &self.tri;
+        let to_ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse();
+        // (s, t) = α·(1, 1) + β·(1, 0) or β·(0, 1).
+        let side = if self.lead {
+            DVec2::new(1.0, 0.0)
+        } else {
+            DVec2::new(0.0, 1.0)
+        };
+        DMat2::from_cols(DVec2::ONE, side) * to_ab
+    }
+
+    /// The node parameter of chart point `x`, if the triangle holds it (`slack` outside).
+    fn locate(&self, x: DVec2, slack: f64) -> Option<DVec2> {
+        let t = &self.tri;
+        let ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0]);
+        let inside = ab.x >= -slack && ab.y >= -slack && ab.x + ab.y <= 1.0 + slack;
+        inside.then(|| (self.jacobian() * (x - t[0])).clamp(DVec2::ZERO, DVec2::ONE))
+    }
+
+    /// Barycentric minimum of `x` (positive strictly inside).
+    fn inside(&self, x: DVec2) -> f64 {
+        let t = &self.tri;
+        let ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0]);
+        ab.x.min(ab.y).min(1.0 - ab.x - ab.y)
+    }
+}
+
+/// Whether the darts of `base` are ones the evaluation handles: an interior vertex of
+/// valence ≥ 4 (at valence 3 its V-face collapses and its level-1 star has three faces:
+/// such a cage is evaluated over its level-1 refinement, [`SubdivSurface::into_exact`])
+/// whose sharp edge ends in a dart at its other end too, the edge's two faces having no
+/// other sharp edge and no corner vertex.
+fn darts_supported_on(base: &super::level::Level) -> bool {
+    let t = &base.topo;
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    (0..t.vertex_count() as u32)
+        .filter(|&v| base.rule[v as usize] == Rule::Dart)
+        .all(|v| {
+            if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 4 {
+                return false;
+            }
+            let Some(&e) = t.vertex_edges(v).iter().find(|&&e| sharp(e)) else {
+                return false;
+            };
+            let [a, b] = t.edge_vertices(e);
+            let other = if a == v { b } else { a };
+            base.rule[other as usize] == Rule::Dart
+                && t.edge_faces(e).all(|f| {
+                    t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
+                        && t.face(f as usize)
+                            .iter()
+                            .all(|&w| base.rule[w as usize] != Rule::Corner)
+                })
+        })
+}
+
+impl FaceLevelOne {
+    /// Level-1 face `g` from its vertex at `y`.
+    fn positions_from(&self, g: usize, y: u32) -> Option<Vec<DVec3>> {
+        let verts = self.one.level.topo.face(g);
+        let start = verts.iter().position(|&v| v == y)?;
+        let n = verts.len();
+        Some(
+            (0..n)
+                .map(|k| self.one.positions[verts[(start + k) % n] as usize])
+                .collect(),
+        )
+    }
+
+    /// The dart pair of level-1 face `g` (an F-face with one sharp edge, both of whose
+    /// ends are darts), viewed from the origin of g's sharp half-edge.
+    fn dart_pair(&self, g: usize) -> Option<(DartPair, u32)> {
+        let (l1, t1) = (&self.one.level, &self.one.level.topo);
+        let sharp: Vec<u32> = t1
+            .face_half_edges(g)
+            .filter(|&h| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0)
+            .collect();
+        let &[h] = sharp.as_slice() else {
+            return None;
+        };
+        let (d, twin) = (t1.half_edge(h).origin, t1.half_edge(h).twin);
+        let e = t1.half_edge(t1.next(h)).origin;
+        if twin == INVALID || l1.rule[d as usize] != Rule::Dart || l1.rule[e as usize] != Rule::Dart
+        {
+            return None;
+        }
+        let pair = DartPair {
+            a: self.positions_from(g, d)?,
+            b: self.positions_from(t1.half_edge(twin).face as usize, d)?,
+        };
+        Some((pair, d))
+    }
+
+    /// The node of smooth corner child `y` as a [`PairStar`], if its F-face is a face of
+    /// a dart edge.
+    fn pair_node(&self, y: u32) -> Option<PairStar> {
+        let ring = self.ring(y)?;
+        let (pair, _) = self.dart_pair(ring[2])?;
+        let corner = pair.a.iter().position(|&p| p == self.one.positions[y as usize])?;
+        let face = |k: usize| self.positions_from(ring[k], y);
+        Some(PairStar {
+            faces: [face(0)?, face(1)?, Vec::new(), face(3)?],
+            pair,
+            corner: Some(corner),
+        })
+    }
+
+    /// The part in this face of the node of dart point `c` (level 1, at cage corner `h0`
+    /// of this face), if c has the five faces F(a), E_trail, V, E_lead, F(b).
+    fn dart_half(&self, base: &super::level::Level, h0: u32, c: u32) -> Option<DartHalf> {
+        let (one, t1) = (&self.one, &self.one.level.topo);
+        let t0 = &base.topo;
+        let sharp = |h: u32| one.level.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0;
+        let h_a = *t1.vertex_ring(c).iter().find(|&&h| sharp(h))?;
+        // Around c across entering edges: F(a), E_trail, V, E_lead, F(b), back to F(a).
+        let mut ring = vec![t1.half_edge(h_a).face as usize];
+        let mut h = h_a;
+        for _ in 0..4 {
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+            ring.push(t1.half_edge(h).face as usize);
+        }
+        if t1.half_edge(t1.prev(h)).twin != h_a || !sharp(t1.prev(h)) {
+            return None;
+        }
+        let (g_a, g_b) = (ring[0], ring[4]);
+        let (pair, d) = self.dart_pair(g_a)?;
+        if d != c {
+            return None;
+        }
+        let face = |g: usize| self.positions_from(g, c);
+        let star = PairStar {
+            faces: [face(ring[2])?, face(ring[3])?, Vec::new(), face(ring[1])?],
+            pair,
+            corner: None,
+        };
+        let v = t0.half_edge(h0).origin;
+        let (lead_edge, trail_edge) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
+        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+        let (edge, other) = if sharp0(lead_edge) {
+            (lead_edge, trail_edge)
+        } else {
+            (trail_edge, lead_edge)
+        };
+        let lead = match (one.origins[g_a], one.origins[g_b]) {
+            (FaceOrigin::Face(f), _) if f as usize == self.face => false,
+            (_, FaceOrigin::Face(f)) if f as usize == self.face => true,
+            _ => return None,
+        };
+        // The side slot's E-face is that of this face's other edge at the vertex.
+        let side = if lead { ring[3] } else { ring[1] };
+        let v_face = matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
+        if one.origins[side] != FaceOrigin::Edge(other) || !v_face {
+            return None;
+        }
+        Some(DartHalf {
+            star,
+            tri: [self.vertex_uv(v)?, self.edge_uv(edge)?, self.edge_uv(other)?],
+            lead,
+        })
     }
 }
 
@@ -2515,6 +2980,199 @@ mod chain_tests {
                 eprintln!("  L {l}: node face sizes {sizes:?}, anchors {anchors:?}");
                 sector = if chain_at == 0 { at_a } else { at_b };
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod dart_tests {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    /// The dart cages as `into_exact` gives them.
+    fn dart_surfaces() -> Vec<(&'static str, SubdivSurface)> {
+        ["cube_dart", "icosahedron_creases"]
+            .into_iter()
+            .map(|name| {
+                let s = crate::subdiv::surface::corpus_surface(name, Scheme::DooSabin);
+                let exact = s.into_exact().unwrap_or_else(|_| panic!("{name}"));
+                (name, exact)
+            })
+            .collect()
+    }
+
+    fn diagonal(s: &SubdivSurface) -> f64 {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    }
+
+    /// The limit points level `level` of `s` knows exactly: centroids of faces without a
+    /// sharp edge (with their cos/sin-mask normals), and the common limit of the two faces
+    /// of its one sharp edge, from that pair refined 150 times more by `DartPair::child`.
+    fn known_points(s: &SubdivSurface, level: usize) -> (Vec<(DVec3, DVec3)>, DVec3) {
+        let (refined, positions) = s.refine(level);
+        let t = &refined.topo;
+        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+        let mut centroids = Vec::new();
+        for f in 0..t.face_count() {
+            if !t.face_edges(f).any(sharp) {
+                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                centroids.push(face_limit(&pts));
+            }
+        }
+        let e = (0..t.edge_count() as u32).find(|&e| sharp(e)).expect("a sharp edge");
+        let [h, h2] = t.edge_half_edges(e);
+        let from = |h: u32, v: u32| -> Vec<DVec3> {
+            let verts = t.face(t.half_edge(h).face as usize);
+            let k = verts.iter().position(|&x| x == v).unwrap();
+            (0..verts.len())
+                .map(|i| positions[verts[(k + i) % verts.len()] as usize])
+                .collect()
+        };
+        let d = t.half_edge(h).origin;
+        let mut pair = DartPair {
+            a: from(h, d),
+            b: from(h2, d),
+        };
+        for _ in 0..150 {
+            pair = pair.child();
+        }
+        (centroids, centroid(&pair.a))
+    }
+
+    /// Every region of the covers next to the darts (nodes whose F-face is a face of the
+    /// dart edge, the halves of the dart ends' nodes), sampled at the dyadic points of its
+    /// node parameter, i/2^m (m = 1..3): each is a limit point of level 1 + m (a centroid
+    /// or the pair's limit) at the chart point the cover gives it, and at centroids the
+    /// normal is the face's cos/sin-mask normal.
+    #[test]
+    fn dart_regions_dyadic_points_are_known_limit_points() {
+        for (name, s) in dart_surfaces() {
+            let diag = diagonal(&s);
+            let n_faces = s.base_level().topo.face_count();
+            let mut regions = (0, 0);
+            for m in 1..=3usize {
+                let (centroids, star_point) = known_points(&s, 1 + m);
+                let (mut worst, mut worst_angle, mut count, mut at_star) = (0.0f64, 0.0f64, 0, 0);
+                let mut first_star: Option<DVec3> = None;
+                for f in 0..n_faces {
+                    let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                        continue;
+                    };
+                    if m == 1 {
+                        regions.0 += cover.pairs.len();
+                        regions.1 += cover.darts.len();
+                    }
+                    let k = 1usize << m;
+                    let mut charts = Vec::new();
+                    for i in 0..=k {
+                        for j in 0..=k {
+                            let st = DVec2::new(i as f64, j as f64) / k as f64;
+                            for p in &cover.pairs {
+                                charts.push(p.node.at(st));
+                            }
+                            for d in &cover.darts {
+                                let (alpha, beta) = if d.lead {
+                                    (st.y, st.x - st.y)
+                                } else {
+                                    (st.x, st.y - st.x)
+                                };
+                                if beta < 0.0 {
+                                    continue;
+                                }
+                                let t = &d.tri;
+                                charts.push(t[0] + (t[1] - t[0]) * alpha + (t[2] - t[0]) * beta);
+                            }
+                        }
+                    }
+                    for x in charts {
+                        let (p, du, dv, normal) =
+                            cover_sample(cover, x, DMat2::IDENTITY).expect("a region");
+                        count += 1;
+                        let to_star = p.distance(star_point) / diag;
+                        if to_star < 1e-12 {
+                            // Every region gives the dart limit the same bits, with a
+                            // finite normal.
+                            assert_eq!(p, first_star.get_or_insert(p).to_owned(), "{name}");
+                            let n = normal.unwrap_or_else(|| du.cross(dv).normalize());
+                            assert!(n.is_finite() && du.is_finite() && dv.is_finite());
+                            at_star += 1;
+                            continue;
+                        }
+                        let (d, n) = centroids
+                            .iter()
+                            .map(|(c, n)| (c.distance(p), *n))
+                            .min_by(|a, b| a.0.total_cmp(&b.0))
+                            .unwrap();
+                        worst = worst.max(d / diag);
+                        let ours = normal.unwrap_or_else(|| du.cross(dv).normalize());
+                        worst_angle = worst_angle.max(ours.cross(n).length().atan2(ours.dot(n)));
+                    }
+                }
+                eprintln!(
+                    "{name} level {}: {count} dyadic points ({at_star} at the dart limit), \
+                     worst {worst:e} of the diagonal, normals {worst_angle:e} rad",
+                    1 + m
+                );
+                assert!(at_star > 0 && count > 30, "{name}");
+                assert!(worst < 1e-12, "{name} level {}: {worst:e}", 1 + m);
+                assert!(worst_angle < 1e-9, "{name} level {}: {worst_angle:e}", 1 + m);
+            }
+            eprintln!("{name}: {} pair nodes, {} dart halves", regions.0, regions.1);
+            assert!(regions.0 > 0 && regions.1 == 4, "{name}: {regions:?}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod dart_measurements {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    /// Normals at and towards the dart limit (run by hand: `--ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn dart_limit_normals() {
+        for name in ["cube_dart", "icosahedron_creases"] {
+            let s = crate::subdiv::surface::corpus_surface(name, Scheme::DooSabin)
+                .into_exact()
+                .unwrap_or_else(|_| panic!("{name}"));
+            let mut normals = Vec::new();
+            for f in 0..s.base_level().topo.face_count() {
+                let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                    continue;
+                };
+                for p in &cover.pairs {
+                    for k in [0, 4, 8, 12, 16, 20] {
+                        let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
+                        let (pos, du, dv, n) = eval_pair_star(&p.star, if k == 0 { DVec2::ONE } else { st });
+                        let n = n.unwrap_or_else(|| du.cross(dv).normalize());
+                        eprintln!("{name} face {f} pair node k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}", du.length(), dv.length());
+                        if k == 0 {
+                            normals.push(n);
+                        }
+                    }
+                }
+                for d in &cover.darts {
+                    for k in [0, 4, 8, 12, 16, 20] {
+                        let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
+                        let st = if d.lead { st } else { DVec2::new(st.y, st.x) };
+                        let (pos, du, dv, n) = eval_pair_star(&d.star, if k == 0 { DVec2::ONE } else { st });
+                        let n = n.unwrap_or_else(|| du.cross(dv).normalize());
+                        eprintln!("{name} face {f} dart half k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}", du.length(), dv.length());
+                        if k == 0 {
+                            normals.push(n);
+                        }
+                    }
+                }
+            }
+            let spread = normals
+                .iter()
+                .flat_map(|a| normals.iter().map(move |b| a.cross(*b).length().atan2(a.dot(*b))))
+                .fold(0.0, f64::max);
+            eprintln!("{name}: {} normals at the dart limit, spread {spread:e} rad", normals.len());
         }
     }
 }

@@ -294,8 +294,29 @@ impl SubdivSurface {
         }
         match self.decayed_cage() {
             Some(decayed) if decayed.has_exact_evaluation() => Ok(decayed),
+            None if self.has_valence_three_dart() => {
+                // A dart of valence 3 loses its V-face in the first step (docs/tessellation.md,
+                // "Darts"); from level 1 on its darts have valence 4.
+                let one = self.refined_cage(1);
+                if one.has_exact_evaluation() {
+                    Ok(one)
+                } else {
+                    Err(Box::new(self))
+                }
+            }
             _ => Err(Box::new(self)),
         }
+    }
+
+    /// Whether a Doo–Sabin cage has an interior dart vertex of valence 3.
+    fn has_valence_three_dart(&self) -> bool {
+        let t = &self.base.topo;
+        self.options.scheme == Scheme::DooSabin
+            && (0..t.vertex_count() as u32).any(|v| {
+                self.base.rule[v as usize] == super::crease::Rule::Dart
+                    && !t.is_boundary_vertex(v)
+                    && t.vertex_ring(v).len() == 3
+            })
     }
 
     /// The level of the original cage this surface's base is (0 but for a
