@@ -1919,10 +1919,11 @@ const SEMI_SHARP_CAGES: [(&str, usize); 6] = [
     ("icosahedron_creases", 3),
 ];
 
-/// Semi-sharp cages whose decayed cage is exact. Not: icosahedron_creases, which keeps a
-/// dart (its infinitely sharp edge 3–9 ends at a smooth vertex, at every level), and
-/// cube_crease_high, whose level 7 has a 258-gon with a boundary edge (a face with one
-/// sharp edge is anchored only up to quads: docs/tessellation.md).
+/// Semi-sharp cages whose decayed cage is exact and has no dart (icosahedron_creases'
+/// keeps one: its infinitely sharp edge 3–9 ends at a smooth vertex at both ends from
+/// level 3 on; exact too, tested with the darts below). Not exact: cube_crease_high,
+/// whose level 7 has a 258-gon with a boundary edge (a face with one sharp edge is
+/// anchored only up to quads: docs/tessellation.md).
 const DECAYED_EXACT: [&str; 4] = [
     "cube_crease_semi",
     "cube_crease_chaikin",
@@ -1963,15 +1964,16 @@ fn doo_sabin_decayed_cage_is_the_level_k_surface() {
 }
 
 /// Exact evaluation: false on the semi-sharp cages, true on their decayed cages (but
-/// icosahedron_creases', which has a dart), not at one level less (K − 1 still has
-/// semi-sharp tags; the mutation that stops one level early); the cages whose features
-/// persist at every level have nothing to decay and keep the uniform fallback.
+/// cube_crease_high's), not at one level less (K − 1 still has semi-sharp tags; the
+/// mutation that stops one level early); the cages whose features persist at every
+/// level have nothing to decay: cube_dart, whose darts have valence 3, is exact over its
+/// level-1 refinement, the two edge-only grids keep the uniform fallback.
 #[test]
 fn doo_sabin_decayed_cages_have_exact_evaluation() {
     for (name, k) in SEMI_SHARP_CAGES {
         let s = surface(name, Scheme::DooSabin);
         assert!(!s.has_exact_evaluation(), "{name}");
-        let exact = DECAYED_EXACT.contains(&name);
+        let exact = DECAYED_EXACT.contains(&name) || name == "icosahedron_creases";
         assert_eq!(
             s.decayed_cage().unwrap().has_exact_evaluation(),
             exact,
@@ -1989,7 +1991,8 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
         assert!(!s.has_exact_evaluation(), "{name}");
         assert_eq!(s.semi_sharp_levels(), 0, "{name}");
         assert!(s.decayed_cage().is_none(), "{name}");
-        assert!(s.into_exact().is_err(), "{name}");
+        // cube_dart's darts have valence 3: its level-1 refinement is exact instead.
+        assert_eq!(s.into_exact().is_ok(), name == "cube_dart", "{name}");
     }
 }
 
@@ -2121,38 +2124,133 @@ fn dart_pair_limit(mut a: Vec<DVec3>, mut b: Vec<DVec3>, levels: usize) -> (DVec
     (c, size)
 }
 
+/// The dart cages are exact (cube_dart over its level-1 refinement, icosahedron_creases
+/// over its decayed cage). The common limit of the two faces of the sharp edge (from
+/// their own refinement rule, `dart_pair_limit`, started at levels 2, 3 and 4: the same
+/// point, so it is what `refine` converges to) is where both faces evaluate the edge's
+/// midpoint; and the limit points the level-2 refinement knows exactly (centroids of
+/// faces without a sharp edge) lie on the evaluated surface, with their cos/sin-mask
+/// normals.
 #[test]
-fn doo_sabin_dart_smoke() {
+fn doo_sabin_darts_known_limit_points_lie_on_the_surface() {
     for (name, s) in dart_cages() {
-        eprintln!("{name}: level {} faces {}", s.cage_level(), s.face_count());
+        let expected_level = if name == "cube_dart" { 1 } else { 3 };
+        assert_eq!(s.cage_level(), expected_level, "{name}");
+        assert!(s.has_exact_evaluation(), "{name}");
         let diag = diagonal(&s.uniform_limit_mesh(2).positions);
-        let projector = Projector::new(&s);
-        for level in [2, 3] {
-            let (refined, positions) = s.refine(level);
-            let t = &refined.topo;
-            let mut worst = 0.0f64;
-            let mut count = 0;
-            let mut worst_angle = 0.0f64;
-            for f in 0..t.face_count() {
-                let sharp = t.face_edges(f).any(|e| refined.edge_sharpness[e as usize] > 0.0);
-                if sharp {
-                    continue;
-                }
-                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
-                let (c, n) = limn::subdiv::doo_sabin::face_limit(&pts);
-                let (d, face, sub, uv) = projector.project(c);
-                worst = worst.max(d / diag);
-                let e = s.evaluate(face, sub, uv);
-                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n));
-                count += 1;
-            }
-            let (a, b) = dart_pair(&refined, &positions);
-            let (p, size) = dart_pair_limit(a, b, 150);
-            let (dp, face, sub, uv) = projector.project(p);
-            eprintln!(
-                "{name} level {level}: {count} centroids, worst {worst:e}, normals {worst_angle:e}; P* {p:?} size {size:e} off {:e} at {face} {sub:?} {uv:?}",
-                dp / diag
-            );
+        let limits: Vec<DVec3> = [2, 3, 4]
+            .into_iter()
+            .map(|level| {
+                let (refined, positions) = s.refine(level);
+                let (a, b) = dart_pair(&refined, &positions);
+                let (p, size) = dart_pair_limit(a, b, 150);
+                assert!(size < 1e-12 * diag, "{name}: {size:e}");
+                p
+            })
+            .collect();
+        let spread = limits.iter().map(|p| p.distance(limits[0])).fold(0.0, f64::max);
+        assert!(spread < 1e-12 * diag, "{name}: {spread:e}");
+        // The sharp edge of the exact surface's cage, seen from both its faces.
+        let base = s.base_level();
+        let t = &base.topo;
+        let e = (0..t.edge_count() as u32)
+            .find(|&e| base.edge_sharpness[e as usize] > 0.0)
+            .unwrap();
+        for h in t.edge_half_edges(e) {
+            let f = t.half_edge(h).face as usize;
+            let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.5);
+            let p = s.evaluate(f, sub, uv);
+            let d = p.position.as_dvec3().distance(limits[0]) / diag;
+            eprintln!("{name}: face {f} at the sharp edge's midpoint: {d:e} of the diagonal from the dart limit");
+            assert!(d < 1e-7, "{name} face {f}: {d:e}");
+            assert!(p.normal.is_finite(), "{name}");
         }
+        let projector = Projector::new(&s);
+        let (refined, positions) = s.refine(2);
+        let t = &refined.topo;
+        let (mut worst, mut worst_angle, mut count) = (0.0f64, 0.0f64, 0);
+        for f in 0..t.face_count() {
+            if t.face_edges(f).any(|e| refined.edge_sharpness[e as usize] > 0.0) {
+                continue;
+            }
+            let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+            let (c, n) = limn::subdiv::doo_sabin::face_limit(&pts);
+            let (d, face, sub, uv) = projector.project(c);
+            worst = worst.max(d / diag);
+            let e = s.evaluate(face, sub, uv);
+            worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n));
+            count += 1;
+        }
+        eprintln!(
+            "{name}: {count} level-2 centroids, worst {worst:e} of the diagonal off the \
+             surface, normals {worst_angle:e} rad"
+        );
+        assert!(count > 300, "{name}");
+        assert!(worst < 1e-7, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+    }
+}
+
+/// Next to darts the two faces of every edge give the same points and, but at the dart
+/// limit (the sharp edge's midpoint, which has no tangent plane), the same tangent
+/// planes; the feature evaluation agrees with the smooth one where that applies; the
+/// adaptive tessellations are watertight.
+#[test]
+fn doo_sabin_darts_are_consistent() {
+    for (name, s) in dart_cages() {
+        let base = s.base_level();
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let off_the_limit =
+            |e: u32, _: [u32; 2], k: u32| base.edge_sharpness[e as usize] == 0.0 || k != 8;
+        let EdgeAgreement {
+            points,
+            worst,
+            worst_angle,
+            ..
+        } = edge_agreement(&s, 16, off_the_limit);
+        eprintln!(
+            "{name}: {points} interior edge points, faces {worst:e} of the diagonal and \
+             {worst_angle:e} rad apart"
+        );
+        assert!(points > 100, "{name}");
+        assert!(worst < 1e-6, "{name}: {worst:e}");
+        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+        let (mut worst_smooth, mut worst_smooth_angle, mut compared) = (0.0f64, 0.0f64, 0);
+        for face in 0..s.face_count() {
+            let (worst, worst_angle, n) = smooth_against_feature(name, &s, face, 0.013, diag);
+            worst_smooth = worst_smooth.max(worst);
+            worst_smooth_angle = worst_smooth_angle.max(worst_angle);
+            compared += n;
+        }
+        eprintln!(
+            "{name}: {compared} samples against the smooth evaluation, {worst_smooth:e} of the \
+             diagonal, normals {worst_smooth_angle:e} rad"
+        );
+        assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
+        assert!(worst_smooth_angle < 1e-6, "{name}: {worst_smooth_angle:e} rad");
+        assert_watertight(name, &s);
+    }
+}
+
+/// Through the scene (`limn render`'s path): cube_dart's adaptive mesh names level-1 faces
+/// (its level-1 refinement is the exact surface) and its eyelight render matches the
+/// uniform level-6 limit mesh, which level 1 does not; the same for icosahedron_creases
+/// (level-3 faces), seen towards its dart edge.
+#[test]
+fn adaptive_doo_sabin_darts_render_like_the_uniform_limit_mesh() {
+    use limn::scene::{build_scene, BuildOptions};
+    for (cage, eye, faces) in [
+        ("cube_dart", [1.5f32, 4.0, 4.5], 6..23u32),
+        ("icosahedron_creases", [3.5, -3.5, 1.0], 20..702),
+    ] {
+        let file = cage_scene(cage, "doo-sabin", eye, None, "");
+        let built = build_scene(&file, &BuildOptions::default()).unwrap();
+        let params = built.meshes[0].params.as_ref().unwrap();
+        let last = params.iter().map(|p| p.face).max().unwrap();
+        assert!(faces.contains(&last), "{cage}: face {last}");
+        let render = |level| render_cage(cage, "doo-sabin", eye, level);
+        let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+        eprintln!("{cage}:");
+        assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
     }
 }
