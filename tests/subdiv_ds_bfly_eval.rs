@@ -2120,7 +2120,11 @@ fn dart_pair_limit(mut a: Vec<DVec3>, mut b: Vec<DVec3>, levels: usize) -> (DVec
         (a, b) = (ca, cb);
     }
     let c = a.iter().chain(&b).copied().sum::<DVec3>() / (a.len() + b.len()) as f64;
-    let size = a.iter().chain(&b).map(|p| p.distance(c)).fold(0.0, f64::max);
+    let size = a
+        .iter()
+        .chain(&b)
+        .map(|p| p.distance(c))
+        .fold(0.0, f64::max);
     (c, size)
 }
 
@@ -2148,7 +2152,10 @@ fn doo_sabin_darts_known_limit_points_lie_on_the_surface() {
                 p
             })
             .collect();
-        let spread = limits.iter().map(|p| p.distance(limits[0])).fold(0.0, f64::max);
+        let spread = limits
+            .iter()
+            .map(|p| p.distance(limits[0]))
+            .fold(0.0, f64::max);
         assert!(spread < 1e-12 * diag, "{name}: {spread:e}");
         // The sharp edge of the exact surface's cage, seen from both its faces.
         let base = s.base_level();
@@ -2170,7 +2177,9 @@ fn doo_sabin_darts_known_limit_points_lie_on_the_surface() {
         let t = &refined.topo;
         let (mut worst, mut worst_angle, mut count) = (0.0f64, 0.0f64, 0);
         for f in 0..t.face_count() {
-            if t.face_edges(f).any(|e| refined.edge_sharpness[e as usize] > 0.0) {
+            if t.face_edges(f)
+                .any(|e| refined.edge_sharpness[e as usize] > 0.0)
+            {
                 continue;
             }
             let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
@@ -2227,7 +2236,10 @@ fn doo_sabin_darts_are_consistent() {
              diagonal, normals {worst_smooth_angle:e} rad"
         );
         assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
-        assert!(worst_smooth_angle < 1e-6, "{name}: {worst_smooth_angle:e} rad");
+        assert!(
+            worst_smooth_angle < 1e-6,
+            "{name}: {worst_smooth_angle:e} rad"
+        );
         assert_watertight(name, &s);
     }
 }

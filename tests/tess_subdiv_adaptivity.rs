@@ -86,8 +86,9 @@ fn twice_as_far_gives_a_quarter_of_the_triangles() {
 }
 
 /// Doo–Sabin next to semi-sharp features tessellates its decayed cage (the level-K faces
-/// as its patches, `SubdivSurface::into_exact`): adaptive all the same once the dicing
-/// is finer than those faces (each is at least one patch).
+/// as its patches, `SubdivSurface::into_exact`; cube_dart, whose darts have valence 3,
+/// its level-1 refinement): adaptive all the same once the dicing is finer than those
+/// faces (each is at least one patch).
 #[test]
 fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
     for cage in [

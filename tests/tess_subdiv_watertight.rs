@@ -637,7 +637,8 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     }
     eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    // 1700 on the cages themselves, 80 on four decayed Doo-Sabin cages (cube_corner,
-    // cube_crease_semi, cube_crease_chaikin, icosahedron_chaikin).
-    assert!(checked >= 1780, "{checked} tessellations");
+    // 1700 on the cages themselves, 100 on five decayed Doo-Sabin cages (cube_corner,
+    // cube_crease_semi, cube_crease_chaikin, icosahedron_chaikin, icosahedron_creases),
+    // 20 on cube_dart's level-1 refinement.
+    assert!(checked >= 1820, "{checked} tessellations");
 }

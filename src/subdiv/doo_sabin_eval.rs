@@ -28,8 +28,11 @@
 //! nodes with a side collapsed onto the vertex are chart triangles, and the chart is
 //! reparameterized radially around the vertex, whose faces shrink far slower than the
 //! node parameter. A face whose every corner is a one-face sector is the flat region
-//! inside its crease curve, charted radially ([`FlatFace`]). Where that does not cover a
-//! face (semi-sharp features, darts, a one-face sector next to other features)
+//! inside its crease curve, charted radially ([`FlatFace`]). Next to an isolated sharp
+//! edge with darts at both ends the edge's two faces contract to one point, and nodes
+//! holding them refine them as a pair ([`PairStar`]); a dart end is such a node, split
+//! between the two faces along its diagonal ([`DartHalf`]). Where that does not cover a
+//! face (semi-sharp features, other darts, a one-face sector next to other features)
 //! [`evaluate`] returns `None` and the caller falls back;
 //! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
 //! feature: they refine like any face and are only left out of the output.
@@ -1007,8 +1010,9 @@ impl FaceLevelOne {
 }
 
 /// The face's level-1 nodes and crease-sector triangles, if their anchors' parameters tile
-/// the face (see docs/tessellation.md), or its [`FlatFace`]; `None` where they do not
-/// (semi-sharp features, darts, a one-face sector next to other features).
+/// the face (see docs/tessellation.md), or its [`FlatFace`]; next to darts also pair
+/// nodes and dart halves; `None` where they do not (semi-sharp features, other darts, a
+/// one-face sector next to other features).
 fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
     let base = surface.base_level();
     let t0 = &base.topo;
@@ -1814,7 +1818,9 @@ fn cover_sample(
         Region::Pair(pair, local) => {
             let mut node_jac = pair.node.jacobian(local);
             if node_jac.determinant().abs() < 1e-12 {
-                node_jac = pair.node.jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
+                node_jac = pair
+                    .node
+                    .jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
             }
             let jac = node_jac.inverse() * chart_jac;
             let (p, pu, pv, normal) = eval_pair_star(&pair.star, local);
@@ -2154,7 +2160,10 @@ impl FaceLevelOne {
     fn pair_node(&self, y: u32) -> Option<PairStar> {
         let ring = self.ring(y)?;
         let (pair, _) = self.dart_pair(ring[2])?;
-        let corner = pair.a.iter().position(|&p| p == self.one.positions[y as usize])?;
+        let corner = pair
+            .a
+            .iter()
+            .position(|&p| p == self.one.positions[y as usize])?;
         let face = |k: usize| self.positions_from(ring[k], y);
         Some(PairStar {
             faces: [face(0)?, face(1)?, Vec::new(), face(3)?],
@@ -2209,13 +2218,18 @@ impl FaceLevelOne {
         };
         // The side slot's E-face is that of this face's other edge at the vertex.
         let side = if lead { ring[3] } else { ring[1] };
-        let v_face = matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
+        let v_face =
+            matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
         if one.origins[side] != FaceOrigin::Edge(other) || !v_face {
             return None;
         }
         Some(DartHalf {
             star,
-            tri: [self.vertex_uv(v)?, self.edge_uv(edge)?, self.edge_uv(other)?],
+            tri: [
+                self.vertex_uv(v)?,
+                self.edge_uv(edge)?,
+                self.edge_uv(other)?,
+            ],
             lead,
         })
     }
@@ -3022,7 +3036,9 @@ mod dart_tests {
                 centroids.push(face_limit(&pts));
             }
         }
-        let e = (0..t.edge_count() as u32).find(|&e| sharp(e)).expect("a sharp edge");
+        let e = (0..t.edge_count() as u32)
+            .find(|&e| sharp(e))
+            .expect("a sharp edge");
         let [h, h2] = t.edge_half_edges(e);
         let from = |h: u32, v: u32| -> Vec<DVec3> {
             let verts = t.face(t.half_edge(h).face as usize);
@@ -3118,9 +3134,16 @@ mod dart_tests {
                 );
                 assert!(at_star > 0 && count > 30, "{name}");
                 assert!(worst < 1e-12, "{name} level {}: {worst:e}", 1 + m);
-                assert!(worst_angle < 1e-9, "{name} level {}: {worst_angle:e}", 1 + m);
+                assert!(
+                    worst_angle < 1e-9,
+                    "{name} level {}: {worst_angle:e}",
+                    1 + m
+                );
             }
-            eprintln!("{name}: {} pair nodes, {} dart halves", regions.0, regions.1);
+            eprintln!(
+                "{name}: {} pair nodes, {} dart halves",
+                regions.0, regions.1
+            );
             assert!(regions.0 > 0 && regions.1 == 4, "{name}: {regions:?}");
         }
     }
@@ -3147,9 +3170,14 @@ mod dart_measurements {
                 for p in &cover.pairs {
                     for k in [0, 4, 8, 12, 16, 20] {
                         let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
-                        let (pos, du, dv, n) = eval_pair_star(&p.star, if k == 0 { DVec2::ONE } else { st });
+                        let (pos, du, dv, n) =
+                            eval_pair_star(&p.star, if k == 0 { DVec2::ONE } else { st });
                         let n = n.unwrap_or_else(|| du.cross(dv).normalize());
-                        eprintln!("{name} face {f} pair node k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}", du.length(), dv.length());
+                        eprintln!(
+                            "{name} face {f} pair node k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}",
+                            du.length(),
+                            dv.length()
+                        );
                         if k == 0 {
                             normals.push(n);
                         }
@@ -3159,9 +3187,14 @@ mod dart_measurements {
                     for k in [0, 4, 8, 12, 16, 20] {
                         let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
                         let st = if d.lead { st } else { DVec2::new(st.y, st.x) };
-                        let (pos, du, dv, n) = eval_pair_star(&d.star, if k == 0 { DVec2::ONE } else { st });
+                        let (pos, du, dv, n) =
+                            eval_pair_star(&d.star, if k == 0 { DVec2::ONE } else { st });
                         let n = n.unwrap_or_else(|| du.cross(dv).normalize());
-                        eprintln!("{name} face {f} dart half k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}", du.length(), dv.length());
+                        eprintln!(
+                            "{name} face {f} dart half k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}",
+                            du.length(),
+                            dv.length()
+                        );
                         if k == 0 {
                             normals.push(n);
                         }
@@ -3170,9 +3203,16 @@ mod dart_measurements {
             }
             let spread = normals
                 .iter()
-                .flat_map(|a| normals.iter().map(move |b| a.cross(*b).length().atan2(a.dot(*b))))
+                .flat_map(|a| {
+                    normals
+                        .iter()
+                        .map(move |b| a.cross(*b).length().atan2(a.dot(*b)))
+                })
                 .fold(0.0, f64::max);
-            eprintln!("{name}: {} normals at the dart limit, spread {spread:e} rad", normals.len());
+            eprintln!(
+                "{name}: {} normals at the dart limit, spread {spread:e} rad",
+                normals.len()
+            );
         }
     }
 }

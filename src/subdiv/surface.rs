@@ -284,10 +284,13 @@ impl SubdivSurface {
 
     /// The surface to tessellate adaptively: `self` where `evaluate` is exact, else its
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
-    /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
-    /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts,
-    /// one-face sectors next to other features, faces of more than four corners with one
-    /// sharp edge, or a decayed cage over [`MAX_DECAYED_FACES`]).
+    /// parameterized over the level-K faces), else — for a Doo–Sabin cage with nothing
+    /// to decay whose darts have valence 3 (their V-faces collapse in the first step) —
+    /// its level-1 refinement where that is exact (docs/tessellation.md, "Darts"), else
+    /// `Err(self)` (boxed: a surface is large): callers tessellate the uniform limit mesh
+    /// instead (Doo–Sabin with other darts, one-face sectors next to other features,
+    /// faces of more than four corners with one sharp edge, or a decayed cage over
+    /// [`MAX_DECAYED_FACES`]).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);
@@ -295,8 +298,7 @@ impl SubdivSurface {
         match self.decayed_cage() {
             Some(decayed) if decayed.has_exact_evaluation() => Ok(decayed),
             None if self.has_valence_three_dart() => {
-                // A dart of valence 3 loses its V-face in the first step (docs/tessellation.md,
-                // "Darts"); from level 1 on its darts have valence 4.
+                // From level 1 on the darts have valence 4.
                 let one = self.refined_cage(1);
                 if one.has_exact_evaluation() {
                     Ok(one)
