@@ -1966,8 +1966,8 @@ fn doo_sabin_decayed_cage_is_the_level_k_surface() {
 /// Exact evaluation: false on the semi-sharp cages, true on their decayed cages (but
 /// cube_crease_high's), not at one level less (K − 1 still has semi-sharp tags; the
 /// mutation that stops one level early); the cages whose features persist at every
-/// level have nothing to decay: cube_dart, whose darts have valence 3, is exact over its
-/// level-1 refinement, the two edge-only grids keep the uniform fallback.
+/// level have nothing to decay: cube_dart is exact on its own faces (*Darts*), the two
+/// edge-only grids keep the uniform fallback.
 #[test]
 fn doo_sabin_decayed_cages_have_exact_evaluation() {
     for (name, k) in SEMI_SHARP_CAGES {
@@ -1988,10 +1988,9 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
     assert!(d.base_level().rule.contains(&Rule::Dart));
     for name in ["cube_dart", "grid_wavy_edge_only", "grid_tris_edge_only"] {
         let s = surface(name, Scheme::DooSabin);
-        assert!(!s.has_exact_evaluation(), "{name}");
+        assert_eq!(s.has_exact_evaluation(), name == "cube_dart", "{name}");
         assert_eq!(s.semi_sharp_levels(), 0, "{name}");
         assert!(s.decayed_cage().is_none(), "{name}");
-        // cube_dart's darts have valence 3: its level-1 refinement is exact instead.
         assert_eq!(s.into_exact().is_ok(), name == "cube_dart", "{name}");
     }
 }
@@ -2055,8 +2054,8 @@ fn adaptive_doo_sabin_semi_sharp_crease_renders_like_the_uniform_limit_mesh() {
 // ---------------------------------------------------------------------------------------
 // Darts (docs/tessellation.md, "Darts").
 
-/// The dart cages as `into_exact` gives them: cube_dart over its level-1 refinement (its
-/// darts have valence 3), icosahedron_creases over its decayed cage.
+/// The dart cages as `into_exact` gives them: cube_dart itself (its darts have valence
+/// 3), icosahedron_creases over its decayed cage (level 3, darts of valence ≥ 5).
 fn dart_cages() -> Vec<(&'static str, SubdivSurface)> {
     ["cube_dart", "icosahedron_creases"]
         .into_iter()
@@ -2128,17 +2127,17 @@ fn dart_pair_limit(mut a: Vec<DVec3>, mut b: Vec<DVec3>, levels: usize) -> (DVec
     (c, size)
 }
 
-/// The dart cages are exact (cube_dart over its level-1 refinement, icosahedron_creases
-/// over its decayed cage). The common limit of the two faces of the sharp edge (from
+/// The dart cages are exact (cube_dart on its own faces, icosahedron_creases over its
+/// decayed cage). The common limit of the two faces of the sharp edge (from
 /// their own refinement rule, `dart_pair_limit`, started at levels 2, 3 and 4: the same
 /// point, so it is what `refine` converges to) is where both faces evaluate the edge's
-/// midpoint; and the limit points the level-2 refinement knows exactly (centroids of
-/// faces without a sharp edge) lie on the evaluated surface, with their cos/sin-mask
-/// normals.
+/// midpoint; and the limit points the level-3 (icosahedron_creases' decayed cage: level-2)
+/// refinement knows exactly (centroids of faces without a sharp edge) lie on the
+/// evaluated surface, with their cos/sin-mask normals.
 #[test]
 fn doo_sabin_darts_known_limit_points_lie_on_the_surface() {
     for (name, s) in dart_cages() {
-        let expected_level = if name == "cube_dart" { 1 } else { 3 };
+        let expected_level = if name == "cube_dart" { 0 } else { 3 };
         assert_eq!(s.cage_level(), expected_level, "{name}");
         assert!(s.has_exact_evaluation(), "{name}");
         let diag = diagonal(&s.uniform_limit_mesh(2).positions);
@@ -2173,7 +2172,9 @@ fn doo_sabin_darts_known_limit_points_lie_on_the_surface() {
             assert!(p.normal.is_finite(), "{name}");
         }
         let projector = Projector::new(&s);
-        let (refined, positions) = s.refine(2);
+        // Level 3 of the cube, level 2 of the (larger) decayed icosahedron.
+        let level = if name == "cube_dart" { 3 } else { 2 };
+        let (refined, positions) = s.refine(level);
         let t = &refined.topo;
         let (mut worst, mut worst_angle, mut count) = (0.0f64, 0.0f64, 0);
         for f in 0..t.face_count() {
@@ -2191,7 +2192,7 @@ fn doo_sabin_darts_known_limit_points_lie_on_the_surface() {
             count += 1;
         }
         eprintln!(
-            "{name}: {count} level-2 centroids, worst {worst:e} of the diagonal off the \
+            "{name}: {count} level-{level} centroids, worst {worst:e} of the diagonal off the \
              surface, normals {worst_angle:e} rad"
         );
         assert!(count > 300, "{name}");
@@ -2244,15 +2245,14 @@ fn doo_sabin_darts_are_consistent() {
     }
 }
 
-/// Through the scene (`limn render`'s path): cube_dart's adaptive mesh names level-1 faces
-/// (its level-1 refinement is the exact surface) and its eyelight render matches the
-/// uniform level-6 limit mesh, which level 1 does not; the same for icosahedron_creases
-/// (level-3 faces), seen towards its dart edge.
+/// Through the scene (`limn render`'s path): cube_dart's adaptive mesh (on its six faces)
+/// and icosahedron_creases' (on its decayed cage's level-3 faces), seen towards their dart
+/// edges, render like the uniform level-6 limit mesh, which level 1 does not.
 #[test]
 fn adaptive_doo_sabin_darts_render_like_the_uniform_limit_mesh() {
     use limn::scene::{build_scene, BuildOptions};
     for (cage, eye, faces) in [
-        ("cube_dart", [1.5f32, 4.0, 4.5], 6..23u32),
+        ("cube_dart", [1.5f32, 4.0, 4.5], 5..6u32),
         ("icosahedron_creases", [3.5, -3.5, 1.0], 20..702),
     ] {
         let file = cage_scene(cage, "doo-sabin", eye, None, "");

@@ -86,16 +86,15 @@ fn twice_as_far_gives_a_quarter_of_the_triangles() {
 }
 
 /// Doo–Sabin next to semi-sharp features tessellates its decayed cage (the level-K faces
-/// as its patches, `SubdivSurface::into_exact`; cube_dart, whose darts have valence 3,
-/// its level-1 refinement): adaptive all the same once the dicing is finer than those
-/// faces (each is at least one patch).
+/// as its patches, `SubdivSurface::into_exact`; icosahedron_creases' keeps a dart edge):
+/// adaptive all the same once the dicing is finer than those faces (each is at least one
+/// patch).
 #[test]
 fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
     for cage in [
         "cube_crease_semi",
         "cube_corner",
         "icosahedron_chaikin",
-        "cube_dart",
         "icosahedron_creases",
     ] {
         let s = surface(cage, Scheme::DooSabin);
@@ -117,5 +116,25 @@ fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
                 4.0,
             );
         }
+    }
+}
+
+/// Doo–Sabin next to darts (cube_dart: exact on its own faces) is adaptive: the pair
+/// nodes and dart halves follow the dicing like any patch.
+#[test]
+fn halving_the_dicing_rate_quadruples_the_triangles_next_to_darts() {
+    let s = surface("cube_dart", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    for rate in [4.0, 2.0, 1.0] {
+        let coarse = triangles(&s, camera(&s, 1.6), rate);
+        let fine = triangles(&s, camera(&s, 1.6), rate / 2.0);
+        assert_ratio(
+            &format!(
+                "cube_dart / doo-sabin: dicing {rate} → {} ({coarse} → {fine})",
+                rate / 2.0
+            ),
+            fine as f64 / coarse as f64,
+            4.0,
+        );
     }
 }

@@ -637,8 +637,8 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     }
     eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    // 1700 on the cages themselves, 100 on five decayed Doo-Sabin cages (cube_corner,
-    // cube_crease_semi, cube_crease_chaikin, icosahedron_chaikin, icosahedron_creases),
-    // 20 on cube_dart's level-1 refinement.
+    // 1720 on the cages themselves (Doo-Sabin's cube_dart among them), 100 on five
+    // decayed Doo-Sabin cages (cube_corner, cube_crease_semi, cube_crease_chaikin,
+    // icosahedron_chaikin, icosahedron_creases).
     assert!(checked >= 1820, "{checked} tessellations");
 }

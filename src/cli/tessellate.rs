@@ -13,8 +13,7 @@ pub struct TessellateArgs {
     /// Output PLY: vertex properties x y z nx ny nz face subface u v (subface −1 where a
     /// face is not split), triangle faces. `face` is a cage face, but for Doo-Sabin next
     /// to semi-sharp features a face of the level where they have decayed (its decayed
-    /// cage), and next to darts of valence 3 a face of level 1 (docs/tessellation.md);
-    /// the header's `comment face_level K` says which.
+    /// cage, docs/tessellation.md); the header's `comment face_level K` says which.
     #[arg(short, long)]
     pub output: PathBuf,
     /// The subdivision object to write (by name). Needed when the scene has several.

@@ -106,7 +106,7 @@ pub enum Dicing<'a> {
 
 /// Tessellate object `index` into world-space triangles on its limit surface, with the
 /// level whose faces its parameters name (0: the cage's; K for a Doo-Sabin decayed cage,
-/// 1 next to Doo-Sabin darts of valence 3, `SubdivSurface::cage_level`).
+/// `SubdivSurface::cage_level`).
 pub fn tessellate_object(
     file: &SceneFile,
     index: usize,
@@ -121,8 +121,7 @@ pub fn tessellate_object(
         TessModeDesc::Uniform => (surface.uniform_limit_mesh(t.level as usize), 0),
         // Exact evaluation on the cage, or on its decayed cage (Doo–Sabin next to
         // semi-sharp features: the level where they have decayed, taken as the cage;
-        // next to darts of valence 3 level 1; then the mesh's `face` parameters name
-        // faces of that level).
+        // then the mesh's `face` parameters name faces of that level).
         TessModeDesc::Adaptive => match surface.into_exact() {
             Ok(surface) => {
                 let mut opts = match dicing {

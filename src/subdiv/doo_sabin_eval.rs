@@ -1077,7 +1077,14 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
         if y == u32::MAX {
             // A crease corner: its crease point's sector of three faces, if it has one.
             if let Some(c) = crease_child(one, base, h0) {
-                if base.rule[t0.half_edge(h0).origin as usize] == Rule::Dart {
+                let v = t0.half_edge(h0).origin;
+                if base.rule[v as usize] == Rule::Dart && t0.vertex_ring(v).len() == 3 {
+                    let (halves, _) = charts.dart_three_regions(base, h0)?;
+                    area += halves.iter().map(DartHalf::area).sum::<f64>();
+                    cover.darts.extend(halves);
+                    continue;
+                }
+                if base.rule[v as usize] == Rule::Dart {
                     let half = charts.dart_half(base, h0, c)?;
                     area += half.area();
                     cover.darts.push(half);
@@ -1104,6 +1111,24 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
                 area += sector.area();
                 cover.sectors.push(sector);
             }
+            continue;
+        }
+        let v = t0.half_edge(h0).origin;
+        if base.rule[v as usize] == Rule::Dart && t0.vertex_ring(v).len() == 3 {
+            // The third face at a dart of valence 3.
+            let (halves, kites) = charts.dart_three_regions(base, h0)?;
+            area += halves.iter().map(DartHalf::area).sum::<f64>();
+            for kite in &kites {
+                let q = &kite.q;
+                if !is_convex_quad(q) {
+                    return None;
+                }
+                let shoelace: f64 =
+                    (0..4).map(|k| q[k].perp_dot(q[(k + 1) % 4])).sum::<f64>() * 0.5;
+                area += shoelace.abs();
+            }
+            cover.darts.extend(halves);
+            cover.nodes.extend(kites);
             continue;
         }
         let (star, params) = charts.node(y)?;
@@ -1829,7 +1854,10 @@ fn cover_sample(
         }
         Region::Dart(half, local) => {
             let jac = half.jacobian() * chart_jac;
-            let (p, pu, pv, normal) = eval_pair_star(&half.star, local);
+            let (p, pu, pv, normal) = match &half.star {
+                HalfStar::Pair(star) => eval_pair_star(star, local),
+                HalfStar::Plain(star) => eval_node(star, local, 2),
+            };
             let (du, dv) = to_start(pu, pv, jac);
             Some((p, du, dv, normal))
         }
@@ -1908,12 +1936,15 @@ impl DartPair {
 /// (1,1), (0,1)) with the F slot a face of a [`DartPair`]: either the node vertex is a
 /// smooth corner of `pair.a` (`corner` = its index there: slot 2 is `a` from it), or it is
 /// the dart end itself (`corner` = `None`: slot 2 stands for both faces, b then a, and the
-/// node's five faces F(b), F(a), E_trail, V, E_lead have valence-4 layout). Slots 0, 1, 3
-/// are plain faces from the node vertex (no sharp edge, smooth corners). Refined towards
-/// slot 2 it stays such a node; towards the others it is a plain node ([`child_star`]).
+/// node's five faces F(b), F(a), E_trail, V, E_lead have valence-4 layout). The other
+/// slots are plain faces from the node vertex (no sharp edge, smooth corners). Refined
+/// towards the pair it stays such a node; towards the others it is a plain node
+/// ([`child_star`]). A dart end of valence 4 (the level-1 dart point of a cage dart of
+/// valence 3) has three slots, E_lead, the pair, E_trail: it is no node, only the parent
+/// of three (`dart_three_regions`). The pair's slot is always the second to last.
 #[derive(Clone, Debug)]
 struct PairStar {
-    faces: [Vec<DVec3>; 4],
+    faces: Vec<Vec<DVec3>>,
     pair: DartPair,
     corner: Option<usize>,
 }
@@ -1930,7 +1961,7 @@ impl PairStar {
     /// The child (Doo–Sabin corner point) of corner `at` of slot `j`, with `child` the
     /// pair's refinement.
     fn corner_child(&self, child: &DartPair, j: usize, at: Seen) -> DVec3 {
-        if j != 2 {
+        if j != self.faces.len() - 2 {
             let f = &self.faces[j];
             let t = match at {
                 Seen::First => 0,
@@ -1955,9 +1986,10 @@ impl PairStar {
     fn child(&self, k: usize) -> std::result::Result<PairStar, Star> {
         let child = self.pair.child();
         let cp = |j: usize, at: Seen| self.corner_child(&child, j, at);
-        let (before, after) = ((k + 3) % 4, (k + 1) % 4);
+        let m = self.faces.len();
+        let (before, after) = ((k + m - 1) % m, (k + 1) % m);
         let c = cp(k, Seen::First);
-        let v_face: Vec<DVec3> = (0..4).map(|j| cp((k + j) % 4, Seen::First)).collect();
+        let v_face: Vec<DVec3> = (0..m).map(|j| cp((k + j) % m, Seen::First)).collect();
         let e_lead = vec![
             c,
             cp(before, Seen::First),
@@ -1970,9 +2002,9 @@ impl PairStar {
             cp(after, Seen::Second),
             cp(after, Seen::First),
         ];
-        if k == 2 {
+        if k == m - 2 {
             Ok(PairStar {
-                faces: [v_face, e_lead, Vec::new(), e_trail],
+                faces: vec![v_face, e_lead, Vec::new(), e_trail],
                 pair: child,
                 corner: self.corner,
             })
@@ -2046,12 +2078,24 @@ struct PairNode {
 /// half of `b` (corner (1,0)) in b's, each mapped affinely onto the chart triangle
 /// `tri` = (vertex, edge midpoint, midpoint of the face's other edge at the vertex).
 /// Both faces map the diagonal — the half of the sharp cage edge — linearly, so they meet.
+/// At a cage dart of valence 3 the level-2 nodes around its dart point are split so too
+/// (`dart_three_regions`): the dart node between the two faces of the edge, the plain
+/// nodes of the dart point's children in the two E-faces between one of them and the
+/// third face, each along its diagonal from the cage vertex to its F-face's anchor.
 #[derive(Clone, Debug)]
 struct DartHalf {
-    star: PairStar,
+    star: HalfStar,
     tri: [DVec2; 3],
     /// The half at corner (1,0) (b's face), else at (0,1).
     lead: bool,
+}
+
+/// The node a [`DartHalf`] is half of.
+#[derive(Clone, Debug)]
+enum HalfStar {
+    Pair(PairStar),
+    /// A level-2 node without features.
+    Plain(Star),
 }
 
 impl DartHalf {
@@ -2089,18 +2133,17 @@ impl DartHalf {
     }
 }
 
-/// Whether the darts of `base` are ones the evaluation handles: an interior vertex of
-/// valence ≥ 4 (at valence 3 its V-face collapses and its level-1 star has three faces:
-/// such a cage is evaluated over its level-1 refinement, [`SubdivSurface::into_exact`])
+/// Whether the darts of `base` are ones the evaluation handles: an interior vertex
 /// whose sharp edge ends in a dart at its other end too, the edge's two faces having no
-/// other sharp edge and no corner vertex.
+/// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
+/// `FaceLevelOne::dart_three_regions`).
 fn darts_supported_on(base: &super::level::Level) -> bool {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
     (0..t.vertex_count() as u32)
         .filter(|&v| base.rule[v as usize] == Rule::Dart)
         .all(|v| {
-            if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 4 {
+            if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 3 {
                 return false;
             }
             let Some(&e) = t.vertex_edges(v).iter().find(|&&e| sharp(e)) else {
@@ -2166,10 +2209,153 @@ impl FaceLevelOne {
             .position(|&p| p == self.one.positions[y as usize])?;
         let face = |k: usize| self.positions_from(ring[k], y);
         Some(PairStar {
-            faces: [face(0)?, face(1)?, Vec::new(), face(3)?],
+            faces: vec![face(0)?, face(1)?, Vec::new(), face(3)?],
             pair,
             corner: Some(corner),
         })
+    }
+
+    /// The regions at cage corner `h0` of this face, whose vertex is a dart of valence 3
+    /// (faces a, b of the sharp edge and a third face c): its level-1 dart point d has
+    /// the four faces F(a), E_trail (of a's other edge), E_lead (of b's), F(b), a star of
+    /// three slots whose children are the level-2 dart node and the plain nodes of d's
+    /// children in E_trail and E_lead; c's corner spawns a valence-3 vertex, whose three
+    /// children are plain level-2 nodes. Parameters (documented choice): the cage vertex
+    /// is the common corner of those three nodes at d (their V-face), the sharp edge's
+    /// midpoint the pair's anchor, the E-faces of level 2 the means of their two faces'
+    /// anchors; each node between two cage faces is split along its diagonal
+    /// ([`DartHalf`]), the valence-3 vertex's nodes are the kites of its triangle of
+    /// anchors (centre, the midpoints of c's edges at the vertex) in c's chart.
+    fn dart_three_regions(
+        &self,
+        base: &super::level::Level,
+        h0: u32,
+    ) -> Option<(Vec<DartHalf>, Vec<FeatureNode>)> {
+        let (one, t1) = (&self.one, &self.one.level.topo);
+        let t0 = &base.topo;
+        let v = t0.half_edge(h0).origin;
+        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+        let &e = t0.vertex_edges(v).iter().find(|&&e| sharp0(e))?;
+        let d = one
+            .kinds
+            .iter()
+            .position(|k| *k == ChildVertex::Crease { edge: e, end: v })? as u32;
+        let sharp1 = |h: u32| one.level.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0;
+        let h_a = *t1.vertex_ring(d).iter().find(|&&h| sharp1(h))?;
+        // Around d across entering edges: F(a), E_trail, E_lead, F(b), back to F(a).
+        let mut ring = vec![t1.half_edge(h_a).face as usize];
+        let mut h = h_a;
+        for _ in 0..3 {
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+            ring.push(t1.half_edge(h).face as usize);
+        }
+        if t1.half_edge(t1.prev(h)).twin != h_a || !sharp1(t1.prev(h)) {
+            return None;
+        }
+        let (pair, from) = self.dart_pair(ring[0])?;
+        let (FaceOrigin::Edge(e_trail), FaceOrigin::Edge(e_lead)) =
+            (one.origins[ring[1]], one.origins[ring[2]])
+        else {
+            return None;
+        };
+        if from != d {
+            return None;
+        }
+        let star = PairStar {
+            faces: vec![
+                self.positions_from(ring[2], d)?,
+                Vec::new(),
+                self.positions_from(ring[1], d)?,
+            ],
+            pair,
+            corner: None,
+        };
+        let (Ok(dart), Err(at_lead), Err(at_trail)) = (star.child(1), star.child(0), star.child(2))
+        else {
+            return None;
+        };
+        let vertex = self.vertex_uv(v)?;
+        let mid = |a: DVec2, b: DVec2| (a + b) * 0.5;
+        let half = |star: HalfStar, far: DVec2, side: DVec2, lead: bool| DartHalf {
+            star,
+            tri: [vertex, far, side],
+            lead,
+        };
+        let is_face = |g: usize| one.origins[g] == FaceOrigin::Face(self.face as u32);
+        if is_face(ring[0]) {
+            // a's face: halves of the dart node and of d's child in E_trail.
+            let (p, m) = (self.edge_uv(e)?, self.edge_uv(e_trail)?);
+            let halves = vec![
+                half(HalfStar::Pair(dart), p, mid(p, m), false),
+                half(HalfStar::Plain(at_trail), m, mid(p, m), true),
+            ];
+            return Some((halves, Vec::new()));
+        }
+        if is_face(ring[3]) {
+            let (p, m) = (self.edge_uv(e)?, self.edge_uv(e_lead)?);
+            let halves = vec![
+                half(HalfStar::Pair(dart), p, mid(p, m), true),
+                half(HalfStar::Plain(at_lead), m, mid(p, m), false),
+            ];
+            return Some((halves, Vec::new()));
+        }
+        // The third face: halves of d's children in E_trail and E_lead, and the kites of
+        // its corner's valence-3 child.
+        let (ma, mb) = (self.edge_uv(e_trail)?, self.edge_uv(e_lead)?);
+        let halves = vec![
+            half(HalfStar::Plain(at_trail), ma, mid(ma, mb), false),
+            half(HalfStar::Plain(at_lead), mb, mid(ma, mb), true),
+        ];
+        let y = one.corner_child[h0 as usize];
+        let (f_face, mut h) = self.f_face_at(y)?;
+        let mut walked = Vec::new();
+        for _ in 0..3 {
+            walked.push(t1.half_edge(h).face as usize);
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+        }
+        if t1.half_edge(h).face as usize != f_face {
+            return None;
+        }
+        let mut plain = Vec::new();
+        let mut anchors = Vec::new();
+        for &g in &walked {
+            let (ff, param) = self.face_at(g, y);
+            if ff.sharp.iter().any(|&s| s) || ff.pinned.iter().any(|&p| p) {
+                return None;
+            }
+            plain.push(ff.p);
+            anchors.push(param?);
+        }
+        let centre = (anchors[0] + anchors[1] + anchors[2]) / 3.0;
+        let kites = (0..3)
+            .map(|k| {
+                let (before, after) = (anchors[(k + 2) % 3], anchors[(k + 1) % 3]);
+                let star = child_star(&plain, k)
+                    .into_iter()
+                    .map(|p| FeatureFace {
+                        pinned: vec![false; p.len()],
+                        sharp: vec![false; p.len()],
+                        p,
+                    })
+                    .collect();
+                FeatureNode {
+                    star,
+                    q: [
+                        centre,
+                        mid(anchors[k], before),
+                        anchors[k],
+                        mid(anchors[k], after),
+                    ],
+                }
+            })
+            .collect();
+        Some((halves, kites))
     }
 
     /// The part in this face of the node of dart point `c` (level 1, at cage corner `h0`
@@ -2199,7 +2385,7 @@ impl FaceLevelOne {
         }
         let face = |g: usize| self.positions_from(g, c);
         let star = PairStar {
-            faces: [face(ring[2])?, face(ring[3])?, Vec::new(), face(ring[1])?],
+            faces: vec![face(ring[2])?, face(ring[3])?, Vec::new(), face(ring[1])?],
             pair,
             corner: None,
         };
@@ -2224,7 +2410,7 @@ impl FaceLevelOne {
             return None;
         }
         Some(DartHalf {
-            star,
+            star: HalfStar::Pair(star),
             tri: [
                 self.vertex_uv(v)?,
                 self.edge_uv(edge)?,
@@ -3059,10 +3245,10 @@ mod dart_tests {
     }
 
     /// Every region of the covers next to the darts (nodes whose F-face is a face of the
-    /// dart edge, the halves of the dart ends' nodes), sampled at the dyadic points of its
-    /// node parameter, i/2^m (m = 1..3): each is a limit point of level 1 + m (a centroid
-    /// or the pair's limit) at the chart point the cover gives it, and at centroids the
-    /// normal is the face's cos/sin-mask normal.
+    /// dart edge, the halves of the dart ends' nodes, the other nodes of faces at darts),
+    /// sampled at the dyadic points of its node parameter, i/2^m (m = 1..3): each is a
+    /// limit point of level 2 + m (a centroid or the pair's limit) at the chart point the
+    /// cover gives it, and at centroids the normal is the face's cos/sin-mask normal.
     #[test]
     fn dart_regions_dyadic_points_are_known_limit_points() {
         for (name, s) in dart_surfaces() {
@@ -3070,7 +3256,10 @@ mod dart_tests {
             let n_faces = s.base_level().topo.face_count();
             let mut regions = (0, 0);
             for m in 1..=3usize {
-                let (centroids, star_point) = known_points(&s, 1 + m);
+                // Level-1 nodes at i/2^m stand for level-(1 + m) faces, the level-2 nodes
+                // of valence-3 darts for level-(2 + m) ones; a centroid of level L is one
+                // of level L + 1 (its F-face's).
+                let (centroids, star_point) = known_points(&s, 2 + m);
                 let (mut worst, mut worst_angle, mut count, mut at_star) = (0.0f64, 0.0f64, 0, 0);
                 let mut first_star: Option<DVec3> = None;
                 for f in 0..n_faces {
@@ -3088,6 +3277,11 @@ mod dart_tests {
                             let st = DVec2::new(i as f64, j as f64) / k as f64;
                             for p in &cover.pairs {
                                 charts.push(p.node.at(st));
+                            }
+                            if !cover.darts.is_empty() {
+                                for n in &cover.nodes {
+                                    charts.push(n.at(st));
+                                }
                             }
                             for d in &cover.darts {
                                 let (alpha, beta) = if d.lead {
@@ -3130,7 +3324,7 @@ mod dart_tests {
                 eprintln!(
                     "{name} level {}: {count} dyadic points ({at_star} at the dart limit), \
                      worst {worst:e} of the diagonal, normals {worst_angle:e} rad",
-                    1 + m
+                    2 + m
                 );
                 assert!(at_star > 0 && count > 30, "{name}");
                 assert!(worst < 1e-12, "{name} level {}: {worst:e}", 1 + m);
@@ -3144,7 +3338,7 @@ mod dart_tests {
                 "{name}: {} pair nodes, {} dart halves",
                 regions.0, regions.1
             );
-            assert!(regions.0 > 0 && regions.1 == 4, "{name}: {regions:?}");
+            assert!(regions.0 > 0 && regions.1 >= 4, "{name}: {regions:?}");
         }
     }
 }
@@ -3184,11 +3378,14 @@ mod dart_measurements {
                     }
                 }
                 for d in &cover.darts {
+                    let HalfStar::Pair(star) = &d.star else {
+                        continue;
+                    };
                     for k in [0, 4, 8, 12, 16, 20] {
                         let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
                         let st = if d.lead { st } else { DVec2::new(st.y, st.x) };
                         let (pos, du, dv, n) =
-                            eval_pair_star(&d.star, if k == 0 { DVec2::ONE } else { st });
+                            eval_pair_star(star, if k == 0 { DVec2::ONE } else { st });
                         let n = n.unwrap_or_else(|| du.cross(dv).normalize());
                         eprintln!(
                             "{name} face {f} dart half k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}",

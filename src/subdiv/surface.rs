@@ -284,11 +284,9 @@ impl SubdivSurface {
 
     /// The surface to tessellate adaptively: `self` where `evaluate` is exact, else its
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
-    /// parameterized over the level-K faces), else — for a Doo–Sabin cage with nothing
-    /// to decay whose darts have valence 3 (their V-faces collapse in the first step) —
-    /// its level-1 refinement where that is exact (docs/tessellation.md, "Darts"), else
-    /// `Err(self)` (boxed: a surface is large): callers tessellate the uniform limit mesh
-    /// instead (Doo–Sabin with other darts, one-face sectors next to other features,
+    /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
+    /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts
+    /// other than an isolated sharp edge, one-face sectors next to other features,
     /// faces of more than four corners with one sharp edge, or a decayed cage over
     /// [`MAX_DECAYED_FACES`]).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
@@ -297,28 +295,8 @@ impl SubdivSurface {
         }
         match self.decayed_cage() {
             Some(decayed) if decayed.has_exact_evaluation() => Ok(decayed),
-            None if self.has_valence_three_dart() => {
-                // From level 1 on the darts have valence 4.
-                let one = self.refined_cage(1);
-                if one.has_exact_evaluation() {
-                    Ok(one)
-                } else {
-                    Err(Box::new(self))
-                }
-            }
             _ => Err(Box::new(self)),
         }
-    }
-
-    /// Whether a Doo–Sabin cage has an interior dart vertex of valence 3.
-    fn has_valence_three_dart(&self) -> bool {
-        let t = &self.base.topo;
-        self.options.scheme == Scheme::DooSabin
-            && (0..t.vertex_count() as u32).any(|v| {
-                self.base.rule[v as usize] == super::crease::Rule::Dart
-                    && !t.is_boundary_vertex(v)
-                    && t.vertex_ring(v).len() == 3
-            })
     }
 
     /// The level of the original cage this surface's base is (0 but for a
