@@ -3341,6 +3341,70 @@ mod dart_tests {
             assert!(regions.0 > 0 && regions.1 >= 4, "{name}: {regions:?}");
         }
     }
+    /// Inside a face next to darts, every region holding a point of another region's
+    /// side (17 points per side) gives it the same position: the regions meet.
+    #[test]
+    fn dart_regions_meet_inside_their_faces() {
+        for (name, s) in dart_surfaces() {
+            let diag = diagonal(&s);
+            let (mut worst, mut shared) = (0.0f64, 0);
+            for f in 0..s.base_level().topo.face_count() {
+                let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                    continue;
+                };
+                if cover.darts.is_empty() {
+                    continue;
+                }
+                let mut sides: Vec<(DVec2, DVec2)> = Vec::new();
+                for q in cover
+                    .nodes
+                    .iter()
+                    .map(|n| n.q)
+                    .chain(cover.pairs.iter().map(|p| p.node.q))
+                {
+                    sides.extend((0..4).map(|k| (q[k], q[(k + 1) % 4])));
+                }
+                for d in &cover.darts {
+                    sides.extend((0..3).map(|k| (d.tri[k], d.tri[(k + 1) % 3])));
+                }
+                for (a, b) in sides {
+                    for i in 0..=16 {
+                        let x = a + (b - a) * (i as f64 / 16.0);
+                        let mut found: Vec<DVec3> = Vec::new();
+                        for n in &cover.nodes {
+                            if let Some(st) = n.locate(x) {
+                                found.push(eval_feature(&n.star, st, cover.depth).unwrap().0);
+                            }
+                        }
+                        for p in &cover.pairs {
+                            if let Some(st) = p.node.locate(x) {
+                                found.push(eval_pair_star(&p.star, st).0);
+                            }
+                        }
+                        for d in &cover.darts {
+                            if let Some(st) = d.locate(x, 1e-9) {
+                                found.push(match &d.star {
+                                    HalfStar::Pair(star) => eval_pair_star(star, st).0,
+                                    HalfStar::Plain(star) => eval_node(star, st, 2).0,
+                                });
+                            }
+                        }
+                        if found.len() > 1 {
+                            shared += 1;
+                        }
+                        for p in &found {
+                            worst = worst.max(p.distance(found[0]) / diag);
+                        }
+                    }
+                }
+            }
+            eprintln!(
+                "{name}: {shared} points on shared sides, regions {worst:e} of the diagonal apart"
+            );
+            assert!(shared > 100, "{name}");
+            assert!(worst < 1e-12, "{name}: {worst:e}");
+        }
+    }
 }
 
 #[cfg(test)]
