@@ -108,8 +108,12 @@ fn main() {
     println!("  evaluate, cube_crease_sharp top      {ns:5.0} ns/sample ({n} samples)");
     let (ns, n) = per_sample(&s, 17, &|f| (2..6).contains(&f));
     println!("  evaluate, cube_crease_sharp sides    {ns:5.0} ns/sample ({n} samples)");
+    // Next to darts: every face of cube_dart touches its sharp edge's ends or faces.
+    let s = surface("cube_dart");
+    let (ns, n) = per_sample(&s, 17, &|_| true);
+    println!("  evaluate, cube_dart (every face)     {ns:5.0} ns/sample ({n} samples)");
     // Sharp features without exact evaluation: the uniform limit mesh instead.
-    for name in ["grid_wavy_edge_only", "cube_corner", "cube_dart"] {
+    for name in ["grid_wavy_edge_only", "cube_corner"] {
         let s = surface(name);
         assert!(!s.has_exact_evaluation());
         for level in [3, 5] {
