@@ -138,9 +138,10 @@ pub fn tessellate_object(
                 (tessellate(&surface, &opts)?.mesh, surface.cage_level())
             }
             Err(surface) => {
-                // No exact evaluation here yet (Doo–Sabin at darts, one-face sectors next
-                // to other features; see `SubdivSurface::into_exact`): the uniform limit
-                // mesh (exact limit points) at the level the dicing rate asks for.
+                // No exact evaluation here yet (Doo–Sabin at darts other than an isolated
+                // sharp edge, one-face sectors next to other features; see
+                // `SubdivSurface::into_exact`): the uniform limit mesh (exact limit
+                // points) at the level the dicing rate asks for.
                 let level = uniform_level_for(&surface, dicing, &t);
                 (surface.uniform_limit_mesh(level as usize), 0)
             }

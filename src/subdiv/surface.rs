@@ -203,10 +203,12 @@ impl SubdivSurface {
     /// (holes do not count), and on a face next to infinitely sharp creases, boundaries
     /// and corner vertices whose level-1 nodes (and crease-sector triangles, at crease
     /// vertices with sectors of three or more faces) tile it, or whose corners are all
-    /// one-face sectors (a flat face); true when every non-hole face is one of these
+    /// one-face sectors (a flat face), or that lies next to an isolated sharp edge with
+    /// darts at both ends; true when every non-hole face is one of these
     /// (`doo_sabin_eval::exact_everywhere`). Next to semi-sharp features it is false, but
     /// its [`SubdivSurface::decayed_cage`] may be exact ([`SubdivSurface::into_exact`]);
-    /// elsewhere (darts, one-face sectors next to other features: docs/tessellation.md)
+    /// elsewhere (other darts, one-face sectors next to other features:
+    /// docs/tessellation.md)
     /// callers tessellate the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
         self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
