@@ -130,8 +130,12 @@ fn main() {
     );
     let (ns, n) = per_sample(&s, 17, &|f| f == 6 || f == 25);
     println!("  evaluate, grid_tris_edge_only corners {ns:4.0} ns/sample ({n} samples)");
+    // Next to darts: every face of cube_dart touches its sharp edge's ends or faces.
+    let s = surface("cube_dart");
+    let (ns, n) = per_sample(&s, 17, &|_| true);
+    println!("  evaluate, cube_dart (every face)     {ns:5.0} ns/sample ({n} samples)");
     // Sharp features without exact evaluation: the uniform limit mesh instead.
-    for name in ["cube_corner", "cube_dart"] {
+    for name in ["cube_corner"] {
         let s = surface(name);
         assert!(!s.has_exact_evaluation());
         for level in [3, 5] {

@@ -207,11 +207,12 @@ impl SubdivSurface {
     /// corner next to other faces (an open grid's corner in edge-only mode: its chain node,
     /// or its two crease sectors, over most of the chart and a flat part at the corner, a
     /// documented convention exact to the chain's planarity, docs/tessellation.md
-    /// "One-face sectors next to other features"); true when every non-hole face is one of
-    /// these (`doo_sabin_eval::exact_everywhere`). Next to semi-sharp features it is false,
-    /// but its [`SubdivSurface::decayed_cage`] may be exact
-    /// ([`SubdivSurface::into_exact`]); elsewhere (darts: docs/tessellation.md) callers
-    /// tessellate the uniform limit mesh instead.
+    /// "One-face sectors next to other features"), or that lies next to an isolated sharp
+    /// edge with darts at both ends (docs/tessellation.md "Darts"); true when every
+    /// non-hole face is one of these (`doo_sabin_eval::exact_everywhere`). Next to
+    /// semi-sharp features it is false, but its [`SubdivSurface::decayed_cage`] may be
+    /// exact ([`SubdivSurface::into_exact`]); elsewhere (other darts) callers tessellate
+    /// the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
         self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
@@ -289,11 +290,10 @@ impl SubdivSurface {
     /// The surface to tessellate adaptively: `self` where `evaluate` is exact, else its
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
     /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
-    /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts,
-    /// faces of more than four corners with one sharp edge, or a decayed cage over
-    /// [`MAX_DECAYED_FACES`]). Since the one-face sectors next to other features are
-    /// covered (docs/tessellation.md), 21 of the 25 corpus cages have an exact Doo–Sabin
-    /// surface (not: cube_crease_high, cube_dart, fan_disk_crease, icosahedron_creases).
+    /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts
+    /// other than an isolated sharp edge, faces of more than four corners with one sharp
+    /// edge, or a decayed cage over [`MAX_DECAYED_FACES`]). 23 of the 25 corpus cages
+    /// have an exact Doo–Sabin surface (not: cube_crease_high, fan_disk_crease).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);
