@@ -297,6 +297,63 @@ fn tessellate_names_the_level_its_faces_are_on() {
     }
 }
 
+/// Where adaptive tessellation has no exact evaluation to work from (Doo-Sabin with a
+/// sharp chain of two edges ending in darts, docs/tessellation.md "Not done") both
+/// summaries say that the uniform limit mesh stood in, and at which level; they say
+/// nothing of the kind for an exact surface (Catmull-Clark, or Doo-Sabin over a decayed
+/// cage).
+#[test]
+fn summaries_say_when_the_uniform_limit_mesh_stands_in() {
+    let dir = tmpdir("tess_cli_fallback");
+    let scene = dir.join("s.toml");
+    let with = |tags: &str| {
+        SCENE.replace(
+            "name = \"cube\"\nscheme = \"catmull-clark\"",
+            &format!("name = \"cube\"\nscheme = \"doo-sabin\"\n{tags}"),
+        )
+    };
+    let chain = with("creases = [{ vertices = [4, 5, 6], sharpness = inf }]");
+    let decayed = with("creases = [{ vertices = [4, 5, 6, 7, 4], sharpness = 2.5 }]");
+    for (text, falls_back) in [(SCENE.to_string(), false), (decayed, false), (chain, true)] {
+        std::fs::write(&scene, &text).unwrap();
+        let built =
+            build_scene(&SceneFile::load(&scene).unwrap(), &BuildOptions::default()).unwrap();
+        let cube = built.objects.iter().find(|o| o.name == "cube").unwrap();
+        assert_eq!(cube.uniform_fallback.is_some(), falls_back, "{text}");
+        let note = "uniform limit mesh, level";
+        let out = dir.join("c.ply");
+        let st = tessellate(&[
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--object",
+            "cube",
+        ]);
+        let err = String::from_utf8_lossy(&st.stderr);
+        assert!(st.status.success(), "{err}");
+        assert_eq!(err.contains(note), falls_back, "{err}");
+        if let Some(level) = cube.uniform_fallback {
+            assert!(err.contains(&format!("{note} {level}:")), "{err}");
+        }
+        let st = limn()
+            .args([
+                "render",
+                scene.to_str().unwrap(),
+                "-o",
+                dir.join("c.exr").to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&st.stderr);
+        assert!(st.status.success(), "{err}");
+        let line = err
+            .lines()
+            .find(|l| l.split_whitespace().take(2).eq(["object", "cube"]))
+            .unwrap_or_else(|| panic!("no summary line for the cube: {err}"));
+        assert_eq!(line.contains(note), falls_back, "{line}");
+    }
+}
+
 #[test]
 fn tessellate_needs_an_object_when_there_are_several() {
     let dir = tmpdir("tess_cli_errors");

@@ -98,10 +98,11 @@ fn run_in_pool(args: &RenderArgs) -> Result<()> {
         eprintln!("limn: {} → {}", file.name, args.output.display());
         for o in &objects {
             eprintln!(
-                "  object {:<20} {:>10} triangles  {:>8.1} ms tessellation",
+                "  object {:<20} {:>10} triangles  {:>8.1} ms tessellation{}",
                 o.name,
                 o.triangles,
-                o.tessellation_time.as_secs_f64() * 1e3
+                o.tessellation_time.as_secs_f64() * 1e3,
+                fallback_note(o.uniform_fallback)
             );
         }
         eprintln!(
@@ -125,6 +126,15 @@ fn run_in_pool(args: &RenderArgs) -> Result<()> {
 }
 
 /// Fail before rendering, not after, on an output format we cannot write.
+/// What a summary line adds for an object tessellated from the uniform limit mesh
+/// because its surface has no exact evaluation (`ObjectStats::uniform_fallback`).
+pub(crate) fn fallback_note(uniform_fallback: Option<u32>) -> String {
+    match uniform_fallback {
+        Some(level) => format!(" (uniform limit mesh, level {level}: no exact evaluation here)"),
+        None => String::new(),
+    }
+}
+
 fn check_output_extension(path: &std::path::Path) -> Result<()> {
     let ext = path
         .extension()

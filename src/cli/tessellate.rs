@@ -84,12 +84,13 @@ pub fn run(args: &TessellateArgs) -> Result<()> {
         k => format!(" (faces of level {k})"),
     };
     eprintln!(
-        "limn: {} `{}`: {} triangles, {} vertices{faces} in {:.1} ms → {}",
+        "limn: {} `{}`: {} triangles, {} vertices{faces} in {:.1} ms{} → {}",
         file.name,
         stats.name,
         mesh.triangle_count(),
         mesh.positions.len(),
         stats.tessellation_time.as_secs_f64() * 1e3,
+        super::render::fallback_note(stats.uniform_fallback),
         args.output.display()
     );
     Ok(())

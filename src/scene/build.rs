@@ -49,6 +49,9 @@ pub struct ObjectStats {
     /// The level whose faces the mesh's surface parameters name (0: the cage's; see
     /// `scene::subdiv::tessellate_object`).
     pub face_level: usize,
+    /// `Some(L)`: no exact evaluation here, so the uniform limit mesh of level L instead of
+    /// the adaptive tessellation (`scene::subdiv::ObjectTessellation`).
+    pub uniform_fallback: Option<u32>,
 }
 
 /// A scene ready to render.
@@ -153,16 +156,19 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
         }
         let material = material.as_ref().map_or(0, |m| material_index[m]);
         let world_from_object = transform_matrix(transform);
-        let (mut mesh, face_level) = match obj {
-            ObjectDesc::Mesh(m) => (load_polygon_mesh(file, i, m)?, 0),
-            ObjectDesc::Subdiv(s) => crate::scene::subdiv::tessellate_object(
-                file,
-                i,
-                s,
-                &desc.tessellation,
-                &world_from_object,
-                &opts.dicing(dicing_camera.as_ref().unwrap_or(&camera)),
-            )?,
+        let (mut mesh, face_level, uniform_fallback) = match obj {
+            ObjectDesc::Mesh(m) => (load_polygon_mesh(file, i, m)?, 0, None),
+            ObjectDesc::Subdiv(s) => {
+                let t = crate::scene::subdiv::tessellate_object(
+                    file,
+                    i,
+                    s,
+                    &desc.tessellation,
+                    &world_from_object,
+                    &opts.dicing(dicing_camera.as_ref().unwrap_or(&camera)),
+                )?;
+                (t.mesh, t.face_level, t.uniform_fallback)
+            }
         };
         if matches!(obj, ObjectDesc::Mesh(_)) {
             transform_mesh(&mut mesh, &world_from_object);
@@ -174,6 +180,7 @@ pub fn build_scene(file: &SceneFile, opts: &BuildOptions) -> Result<BuiltScene> 
             triangles: mesh.triangle_count(),
             tessellation_time: start.elapsed(),
             face_level,
+            uniform_fallback,
         });
         meshes.push(mesh);
     }

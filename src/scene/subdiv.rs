@@ -104,9 +104,19 @@ pub enum Dicing<'a> {
     },
 }
 
-/// Tessellate object `index` into world-space triangles on its limit surface, with the
-/// level whose faces its parameters name (0: the cage's; K for a Doo-Sabin decayed cage,
-/// `SubdivSurface::cage_level`).
+/// A subdiv object's triangles on its limit surface, in world space.
+pub struct ObjectTessellation {
+    pub mesh: TriMesh,
+    /// The level whose faces the parameters name (0: the cage's; K for a Doo-Sabin
+    /// decayed cage, `SubdivSurface::cage_level`).
+    pub face_level: usize,
+    /// `Some(L)` where adaptive tessellation was asked for but the surface has no exact
+    /// evaluation (Doo–Sabin next to features the evaluator does not cover,
+    /// `SubdivSurface::into_exact`): the uniform limit mesh of level L stands in.
+    pub uniform_fallback: Option<u32>,
+}
+
+/// Tessellate object `index` into world-space triangles on its limit surface.
 pub fn tessellate_object(
     file: &SceneFile,
     index: usize,
@@ -114,11 +124,11 @@ pub fn tessellate_object(
     defaults: &TessellationDesc,
     world_from_object: &Affine3A,
     dicing: &Dicing,
-) -> Result<(TriMesh, usize)> {
+) -> Result<ObjectTessellation> {
     let surface = build_surface(file, index, desc, world_from_object)?;
     let t = resolve_tessellation(&desc.tessellation, defaults);
-    let (mut mesh, face_level) = match t.mode {
-        TessModeDesc::Uniform => (surface.uniform_limit_mesh(t.level as usize), 0),
+    let (mut mesh, face_level, uniform_fallback) = match t.mode {
+        TessModeDesc::Uniform => (surface.uniform_limit_mesh(t.level as usize), 0, None),
         // Exact evaluation on the cage, or on its decayed cage (Doo–Sabin next to
         // semi-sharp features: the level where they have decayed, taken as the cage;
         // then the mesh's `face` parameters name faces of that level).
@@ -135,14 +145,18 @@ pub fn tessellate_object(
                 opts.max_level = t.max_level;
                 opts.offscreen = t.offscreen;
                 opts.validate()?;
-                (tessellate(&surface, &opts)?.mesh, surface.cage_level())
+                (
+                    tessellate(&surface, &opts)?.mesh,
+                    surface.cage_level(),
+                    None,
+                )
             }
             Err(surface) => {
                 // No exact evaluation here yet (Doo–Sabin at darts other than an isolated
                 // sharp edge; see `SubdivSurface::into_exact`): the uniform limit mesh
                 // (exact limit points) at the level the dicing rate asks for.
                 let level = uniform_level_for(&surface, dicing, &t);
-                (surface.uniform_limit_mesh(level as usize), 0)
+                (surface.uniform_limit_mesh(level as usize), 0, Some(level))
             }
         },
     };
@@ -157,7 +171,11 @@ pub fn tessellate_object(
             }
         }
     }
-    Ok((mesh, face_level))
+    Ok(ObjectTessellation {
+        mesh,
+        face_level,
+        uniform_fallback,
+    })
 }
 
 /// The uniform level whose edges meet the dicing rate: cage edges (on the limit surface)
