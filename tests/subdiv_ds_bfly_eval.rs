@@ -187,6 +187,54 @@ fn sub_faces(s: &SubdivSurface, face: usize) -> Vec<Option<u32>> {
     }
 }
 
+/// Both faces of every interior cage edge of one of `faces` evaluate the same positions,
+/// bit for bit, at 65 points along it: how many points were compared.
+fn bit_identical_edge_points(name: &str, s: &SubdivSurface, faces: &[usize]) -> usize {
+    let t = &s.base_level().topo;
+    let mut points = 0;
+    for e in 0..t.edge_count() as u32 {
+        let [h, h2] = t.edge_half_edges(e);
+        if h2 == limn::mesh::INVALID {
+            continue;
+        }
+        let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+        if !faces.contains(&f) && !faces.contains(&g) {
+            continue;
+        }
+        let (i, j) = (t.corner(h), t.corner(h2));
+        for k in 0..=64 {
+            let tf = k as f32 / 64.0;
+            let (sf, uf) = edge_param(s.domain(f), i, tf);
+            let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
+            let (a, b) = (s.evaluate(f, sf, uf), s.evaluate(g, sg, ug));
+            assert_eq!(a.position, b.position, "{name}: faces {f}, {g} at {tf}");
+            points += 1;
+        }
+    }
+    points
+}
+
+/// [`smooth_against_feature`] (jittered by 0.013) over every face: within 1e-7 of the
+/// diagonal and 1e-6 rad.
+fn assert_feature_nodes_match_the_smooth_evaluation(name: &str, s: &SubdivSurface, diag: f64) {
+    let (mut worst_smooth, mut worst_smooth_angle, mut compared) = (0.0f64, 0.0f64, 0);
+    for face in 0..s.face_count() {
+        let (worst, worst_angle, n) = smooth_against_feature(name, s, face, 0.013, diag);
+        worst_smooth = worst_smooth.max(worst);
+        worst_smooth_angle = worst_smooth_angle.max(worst_angle);
+        compared += n;
+    }
+    eprintln!(
+        "{name}: {compared} samples against the smooth evaluation, {worst_smooth:e} of the \
+         diagonal, normals {worst_smooth_angle:e} rad"
+    );
+    assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
+    assert!(
+        worst_smooth_angle < 1e-6,
+        "{name}: {worst_smooth_angle:e} rad"
+    );
+}
+
 /// The feature evaluation of `face` against the smooth one on a 9² grid per patch (u
 /// shifted by `jitter` on odd rows, off the node boundaries): the largest position
 /// difference (of `diag`), the largest normal angle, and the sample count.
@@ -1060,22 +1108,7 @@ fn doo_sabin_crease_sectors_are_consistent() {
         assert!(worst < 1e-6, "{name}: {worst:e}");
         assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
 
-        let (mut worst_smooth, mut worst_smooth_angle, mut compared) = (0.0f64, 0.0f64, 0);
-        for face in 0..s.face_count() {
-            let (worst, worst_angle, n) = smooth_against_feature(name, &s, face, 0.013, diag);
-            worst_smooth = worst_smooth.max(worst);
-            worst_smooth_angle = worst_smooth_angle.max(worst_angle);
-            compared += n;
-        }
-        eprintln!(
-            "{name}: {compared} samples against the smooth evaluation, {worst_smooth:e} of the \
-             diagonal, normals {worst_smooth_angle:e} rad"
-        );
-        assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
-        assert!(
-            worst_smooth_angle < 1e-6,
-            "{name}: {worst_smooth_angle:e} rad"
-        );
+        assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
         assert_watertight_open(name, &s);
     }
 }
@@ -1895,28 +1928,7 @@ fn doo_sabin_one_face_sectors_next_to_other_features_are_consistent() {
     assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
     // Along the corner quads' edges the faces agree to the bit (elsewhere to rounding,
     // as between other boundary faces: the tessellator evaluates each shared point once).
-    let t = &s.base_level().topo;
-    let corner_faces = [0, 3, 12, 15];
-    let mut corner_points = 0;
-    for e in 0..t.edge_count() as u32 {
-        let [h, h2] = t.edge_half_edges(e);
-        if h2 == limn::mesh::INVALID {
-            continue;
-        }
-        let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
-        if !corner_faces.contains(&f) && !corner_faces.contains(&g) {
-            continue;
-        }
-        let (i, j) = (t.corner(h), t.corner(h2));
-        for k in 0..=64 {
-            let tf = k as f32 / 64.0;
-            let (sf, uf) = edge_param(s.domain(f), i, tf);
-            let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
-            let (a, b) = (s.evaluate(f, sf, uf), s.evaluate(g, sg, ug));
-            assert_eq!(a.position, b.position, "{name}: faces {f}, {g} at {tf}");
-            corner_points += 1;
-        }
-    }
+    let corner_points = bit_identical_edge_points(name, &s, &[0, 3, 12, 15]);
     eprintln!("{name}: {corner_points} points on the corner quads' edges, all bit-identical");
     assert_eq!(corner_points, 8 * 65);
     assert_watertight_open(name, &s);
@@ -1944,28 +1956,7 @@ fn doo_sabin_one_face_sector_triangles_next_to_other_features_are_consistent() {
     assert!(points > 500, "{name}");
     assert!(worst < 1e-7, "{name}: {worst:e}");
     assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
-    let t = &s.base_level().topo;
-    let corner_faces = [6, 25];
-    let mut corner_points = 0;
-    for e in 0..t.edge_count() as u32 {
-        let [h, h2] = t.edge_half_edges(e);
-        if h2 == limn::mesh::INVALID {
-            continue;
-        }
-        let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
-        if !corner_faces.contains(&f) && !corner_faces.contains(&g) {
-            continue;
-        }
-        let (i, j) = (t.corner(h), t.corner(h2));
-        for k in 0..=64 {
-            let tf = k as f32 / 64.0;
-            let (sf, uf) = edge_param(s.domain(f), i, tf);
-            let (sg, ug) = edge_param(s.domain(g), j, 1.0 - tf);
-            let (a, b) = (s.evaluate(f, sf, uf), s.evaluate(g, sg, ug));
-            assert_eq!(a.position, b.position, "{name}: faces {f}, {g} at {tf}");
-            corner_points += 1;
-        }
-    }
+    let corner_points = bit_identical_edge_points(name, &s, &[6, 25]);
     eprintln!("{name}: {corner_points} points on the corner triangles' edges, all bit-identical");
     assert_eq!(corner_points, 2 * 65);
     assert_watertight_open(name, &s);
@@ -2347,22 +2338,7 @@ fn doo_sabin_darts_are_consistent() {
         assert!(points > 100, "{name}");
         assert!(worst < 1e-6, "{name}: {worst:e}");
         assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
-        let (mut worst_smooth, mut worst_smooth_angle, mut compared) = (0.0f64, 0.0f64, 0);
-        for face in 0..s.face_count() {
-            let (worst, worst_angle, n) = smooth_against_feature(name, &s, face, 0.013, diag);
-            worst_smooth = worst_smooth.max(worst);
-            worst_smooth_angle = worst_smooth_angle.max(worst_angle);
-            compared += n;
-        }
-        eprintln!(
-            "{name}: {compared} samples against the smooth evaluation, {worst_smooth:e} of the \
-             diagonal, normals {worst_smooth_angle:e} rad"
-        );
-        assert!(worst_smooth < 1e-7, "{name}: {worst_smooth:e}");
-        assert!(
-            worst_smooth_angle < 1e-6,
-            "{name}: {worst_smooth_angle:e} rad"
-        );
+        assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
         assert_watertight(name, &s);
     }
 }

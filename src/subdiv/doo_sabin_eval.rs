@@ -2205,6 +2205,25 @@ impl FaceLevelOne {
         )
     }
 
+    /// The `n` faces around level-1 vertex `c` across entering edges, from the face of its
+    /// (first) sharp edge, when they close up after `n` and the edge entering the first
+    /// again is that sharp edge: a dart point's ring.
+    fn dart_ring(&self, c: u32, n: usize) -> Option<Vec<usize>> {
+        let (one, t1) = (&self.one, &self.one.level.topo);
+        let sharp = |h: u32| one.level.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0;
+        let h_a = *t1.vertex_ring(c).iter().find(|&&h| sharp(h))?;
+        let mut ring = vec![t1.half_edge(h_a).face as usize];
+        let mut h = h_a;
+        for _ in 1..n {
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+            ring.push(t1.half_edge(h).face as usize);
+        }
+        (t1.half_edge(t1.prev(h)).twin == h_a && sharp(t1.prev(h))).then_some(ring)
+    }
+
     /// The dart pair of level-1 face `g` (an F-face with one sharp edge, both of whose
     /// ends are darts), viewed from the origin of g's sharp half-edge.
     fn dart_pair(&self, g: usize) -> Option<(DartPair, u32)> {
@@ -2271,21 +2290,8 @@ impl FaceLevelOne {
             .kinds
             .iter()
             .position(|k| *k == ChildVertex::Crease { edge: e, end: v })? as u32;
-        let sharp1 = |h: u32| one.level.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0;
-        let h_a = *t1.vertex_ring(d).iter().find(|&&h| sharp1(h))?;
         // Around d across entering edges: F(a), E_trail, E_lead, F(b), back to F(a).
-        let mut ring = vec![t1.half_edge(h_a).face as usize];
-        let mut h = h_a;
-        for _ in 0..3 {
-            h = t1.half_edge(t1.prev(h)).twin;
-            if h == INVALID {
-                return None;
-            }
-            ring.push(t1.half_edge(h).face as usize);
-        }
-        if t1.half_edge(t1.prev(h)).twin != h_a || !sharp1(t1.prev(h)) {
-            return None;
-        }
+        let ring = self.dart_ring(d, 4)?;
         let (pair, from) = self.dart_pair(ring[0])?;
         let (FaceOrigin::Edge(e_trail), FaceOrigin::Edge(e_lead)) =
             (one.origins[ring[1]], one.origins[ring[2]])
@@ -2392,23 +2398,10 @@ impl FaceLevelOne {
     /// The part in this face of the node of dart point `c` (level 1, at cage corner `h0`
     /// of this face), if c has the five faces F(a), E_trail, V, E_lead, F(b).
     fn dart_half(&self, base: &super::level::Level, h0: u32, c: u32) -> Option<DartHalf> {
-        let (one, t1) = (&self.one, &self.one.level.topo);
+        let one = &self.one;
         let t0 = &base.topo;
-        let sharp = |h: u32| one.level.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0;
-        let h_a = *t1.vertex_ring(c).iter().find(|&&h| sharp(h))?;
         // Around c across entering edges: F(a), E_trail, V, E_lead, F(b), back to F(a).
-        let mut ring = vec![t1.half_edge(h_a).face as usize];
-        let mut h = h_a;
-        for _ in 0..4 {
-            h = t1.half_edge(t1.prev(h)).twin;
-            if h == INVALID {
-                return None;
-            }
-            ring.push(t1.half_edge(h).face as usize);
-        }
-        if t1.half_edge(t1.prev(h)).twin != h_a || !sharp(t1.prev(h)) {
-            return None;
-        }
+        let ring = self.dart_ring(c, 5)?;
         let (g_a, g_b) = (ring[0], ring[4]);
         let (pair, d) = self.dart_pair(g_a)?;
         if d != c {
