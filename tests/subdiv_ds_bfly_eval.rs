@@ -214,6 +214,28 @@ fn bit_identical_edge_points(name: &str, s: &SubdivSurface, faces: &[usize]) -> 
     points
 }
 
+/// [`edge_agreement`] at 16 points per interior edge (tangent planes where `one_plane`
+/// says so): more than 100 points, within 1e-6 of the diagonal and 1e-6 rad.
+fn assert_faces_agree_along_edges(
+    name: &str,
+    s: &SubdivSurface,
+    one_plane: impl Fn(u32, [u32; 2], u32) -> bool,
+) {
+    let EdgeAgreement {
+        points,
+        worst,
+        worst_angle,
+        ..
+    } = edge_agreement(s, 16, one_plane);
+    eprintln!(
+        "{name}: {points} interior edge points, faces {worst:e} of the diagonal and \
+         {worst_angle:e} rad apart"
+    );
+    assert!(points > 100, "{name}");
+    assert!(worst < 1e-6, "{name}: {worst:e}");
+    assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+}
+
 /// [`smooth_against_feature`] (jittered by 0.013) over every face: within 1e-7 of the
 /// diagonal and 1e-6 rad.
 fn assert_feature_nodes_match_the_smooth_evaluation(name: &str, s: &SubdivSurface, diag: f64) {
@@ -1094,20 +1116,7 @@ fn doo_sabin_crease_sectors_are_consistent() {
         let diag = diagonal(&s.uniform_limit_mesh(1).positions);
         // One tangent plane across smooth edges (a crease has two).
         let smooth = |e: u32, _: [u32; 2], _: u32| base.edge_sharpness[e as usize] == 0.0;
-        let EdgeAgreement {
-            points: edge_points,
-            worst,
-            worst_angle,
-            ..
-        } = edge_agreement(&s, 16, smooth);
-        eprintln!(
-            "{name}: {edge_points} interior edge points, faces {worst:e} of the diagonal and \
-             {worst_angle:e} rad apart"
-        );
-        assert!(edge_points > 100, "{name}");
-        assert!(worst < 1e-6, "{name}: {worst:e}");
-        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
-
+        assert_faces_agree_along_edges(name, &s, smooth);
         assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
         assert_watertight_open(name, &s);
     }
@@ -2325,19 +2334,7 @@ fn doo_sabin_darts_are_consistent() {
         let diag = diagonal(&s.uniform_limit_mesh(1).positions);
         let off_the_limit =
             |e: u32, _: [u32; 2], k: u32| base.edge_sharpness[e as usize] == 0.0 || k != 8;
-        let EdgeAgreement {
-            points,
-            worst,
-            worst_angle,
-            ..
-        } = edge_agreement(&s, 16, off_the_limit);
-        eprintln!(
-            "{name}: {points} interior edge points, faces {worst:e} of the diagonal and \
-             {worst_angle:e} rad apart"
-        );
-        assert!(points > 100, "{name}");
-        assert!(worst < 1e-6, "{name}: {worst:e}");
-        assert!(worst_angle < 1e-6, "{name}: {worst_angle:e} rad");
+        assert_faces_agree_along_edges(name, &s, off_the_limit);
         assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
         assert_watertight(name, &s);
     }
