@@ -2057,12 +2057,12 @@ const DECAYED_EXACT: [&str; 4] = [
 fn doo_sabin_decayed_cage_is_the_level_k_surface() {
     for (name, k) in SEMI_SHARP_CAGES {
         let s = surface(name, Scheme::DooSabin);
-        assert_eq!(s.semi_sharp_levels(), k, "{name}");
+        assert_eq!(s.semi_sharp_levels(), Some(k), "{name}");
         assert!(s.refine(k - 1).0.max_semi_sharpness() > 0.0, "{name}");
         assert_eq!(s.refine(k).0.max_semi_sharpness(), 0.0, "{name}");
         let d = s.decayed_cage().expect(name);
         assert_eq!(d.cage_level(), k, "{name}");
-        assert_eq!(d.semi_sharp_levels(), 0, "{name}");
+        assert_eq!(d.semi_sharp_levels(), Some(0), "{name}");
         assert_eq!(d.boundary(), s.boundary(), "{name}");
         assert_eq!(d.crease_method(), s.crease_method(), "{name}");
         for m in 1..=2 {
@@ -2111,7 +2111,7 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
     for name in ["grid_wavy_edge_only", "grid_tris_edge_only", "cube_dart"] {
         let s = surface(name, Scheme::DooSabin);
         assert!(s.has_exact_evaluation(), "{name}");
-        assert_eq!(s.semi_sharp_levels(), 0, "{name}");
+        assert_eq!(s.semi_sharp_levels(), Some(0), "{name}");
         assert!(s.decayed_cage().is_none(), "{name}");
         assert!(s.into_exact().is_ok_and(|e| e.cage_level() == 0), "{name}");
     }
@@ -2145,14 +2145,30 @@ fn doo_sabin_decayed_cages_are_evaluated_exactly() {
 
 /// A decayed cage is not built beyond `MAX_DECAYED_FACES` faces: a cube edge of
 /// sharpness 9 needs 9 levels (a closed cube's level 9 has 24·4⁸ + 2 faces), so that cage
-/// keeps the uniform fallback.
+/// keeps the uniform fallback, and `semi_sharp_levels` gives up there too (None; with
+/// sharpness 3, three levels). On fan_disk_crease, where the infinitely sharp spoke meets
+/// the semi-sharp one at the centre, the chords' sharpness converges to 9 and never
+/// decays: both give up at the cap instead of refining without end.
 #[test]
 fn doo_sabin_decayed_cage_is_capped() {
     let s = with_tags("cube", "t crease 2/1/0 0 1 9\n");
-    assert_eq!(s.semi_sharp_levels(), 9);
+    assert_eq!(s.semi_sharp_levels(), None);
     assert!(s.decayed_cage().is_none());
     assert!(s.into_exact().is_err());
     assert!(limn::subdiv::surface::MAX_DECAYED_FACES < 24 * 4usize.pow(8) + 2);
+    assert_eq!(
+        with_tags("cube", "t crease 2/1/0 0 1 3\n").semi_sharp_levels(),
+        Some(3)
+    );
+    let fan = surface("fan_disk_crease", Scheme::DooSabin);
+    assert_eq!(fan.semi_sharp_levels(), None);
+    assert!(fan.decayed_cage().is_none());
+    let (level, _) = fan.refine(6);
+    assert!(
+        level.max_semi_sharpness() > 8.5,
+        "{}",
+        level.max_semi_sharpness()
+    );
 }
 
 /// Through the scene (`limn render`'s path, `scene::subdiv::tessellate_object`): the

@@ -263,7 +263,7 @@ fn tessellate_names_the_level_its_faces_are_on() {
         )
         .unwrap();
         let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
-        assert_eq!(s.semi_sharp_levels(), 3);
+        assert_eq!(s.semi_sharp_levels(), Some(3));
         s.refine(3).0.topo.face_count()
     };
     for (text, level) in [(SCENE.to_string(), 0), (doo_sabin, 3)] {
