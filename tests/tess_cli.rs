@@ -173,6 +173,14 @@ fn tessellate(args: &[&str]) -> std::process::Output {
     limn().arg("tessellate").args(args).output().unwrap()
 }
 
+/// `limn tessellate` that must succeed: its standard error (the summary).
+fn tessellate_ok(args: &[&str]) -> String {
+    let st = tessellate(args);
+    let err = String::from_utf8_lossy(&st.stderr).into_owned();
+    assert!(st.status.success(), "{args:?}: {err}");
+    err
+}
+
 #[test]
 fn tessellate_writes_what_render_uses() {
     let dir = tmpdir("tess_cli_exact");
@@ -188,12 +196,7 @@ fn tessellate_writes_what_render_uses() {
             if ascii {
                 args.push("--ascii");
             }
-            let st = tessellate(&args);
-            assert!(
-                st.status.success(),
-                "{}",
-                String::from_utf8_lossy(&st.stderr)
-            );
+            tessellate_ok(&args);
             let ply = read_ply(&std::fs::read(&out).unwrap());
             assert_eq!(ply.ascii, ascii);
             assert_same(&format!("{object} ascii {ascii}"), &ply, &mesh);
@@ -215,7 +218,7 @@ fn tessellate_writes_what_render_uses() {
     }
     // Object space: what build_scene makes without the camera.
     let out = dir.join("nc.ply");
-    let st = tessellate(&[
+    tessellate_ok(&[
         s,
         "-o",
         out.to_str().unwrap(),
@@ -225,11 +228,6 @@ fn tessellate_writes_what_render_uses() {
         "--max-edge-length",
         "0.2",
     ]);
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
     let ply = read_ply(&std::fs::read(&out).unwrap());
     let mesh = built(&scene, "cube", Some((Some(0.2), None)));
     assert_same("cube --no-camera", &ply, &mesh);
@@ -269,18 +267,13 @@ fn tessellate_names_the_level_its_faces_are_on() {
     for (text, level) in [(SCENE.to_string(), 0), (doo_sabin, 3)] {
         std::fs::write(&scene, &text).unwrap();
         let out = dir.join(format!("l{level}.ply"));
-        let st = tessellate(&[
+        tessellate_ok(&[
             scene.to_str().unwrap(),
             "-o",
             out.to_str().unwrap(),
             "--object",
             "cube",
         ]);
-        assert!(
-            st.status.success(),
-            "{}",
-            String::from_utf8_lossy(&st.stderr)
-        );
         let bytes = std::fs::read(&out).unwrap();
         let header = String::from_utf8_lossy(&bytes[..200]).to_string();
         assert!(
@@ -322,15 +315,13 @@ fn summaries_say_when_the_uniform_limit_mesh_stands_in() {
         assert_eq!(cube.uniform_fallback.is_some(), falls_back, "{text}");
         let note = "uniform limit mesh, level";
         let out = dir.join("c.ply");
-        let st = tessellate(&[
+        let err = tessellate_ok(&[
             scene.to_str().unwrap(),
             "-o",
             out.to_str().unwrap(),
             "--object",
             "cube",
         ]);
-        let err = String::from_utf8_lossy(&st.stderr);
-        assert!(st.status.success(), "{err}");
         assert_eq!(err.contains(note), falls_back, "{err}");
         if let Some(level) = cube.uniform_fallback {
             assert!(err.contains(&format!("{note} {level}:")), "{err}");
