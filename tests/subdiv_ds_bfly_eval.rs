@@ -2146,9 +2146,10 @@ fn doo_sabin_decayed_cages_are_evaluated_exactly() {
 /// A decayed cage is not built beyond `MAX_DECAYED_FACES` faces: a cube edge of
 /// sharpness 9 needs 9 levels (a closed cube's level 9 has 24·4⁸ + 2 faces), so that cage
 /// keeps the uniform fallback, and `semi_sharp_levels` gives up there too (None; with
-/// sharpness 3, three levels). On fan_disk_crease, where the infinitely sharp spoke meets
-/// the semi-sharp one at the centre, the chords' sharpness converges to 9 and never
-/// decays: both give up at the cap instead of refining without end.
+/// sharpness 3, three levels). fan_disk_crease, where the infinitely sharp spoke meets
+/// the semi-sharp one at the centre, was capped too while a chord took the mean of its
+/// sides with infinity counted as 10 (converging to 9, never decaying); with the mean
+/// over the finite sides only (`crease::chord_sharpness`) it decays in one level.
 #[test]
 fn doo_sabin_decayed_cage_is_capped() {
     let s = with_tags("cube", "t crease 2/1/0 0 1 9\n");
@@ -2160,15 +2161,33 @@ fn doo_sabin_decayed_cage_is_capped() {
         with_tags("cube", "t crease 2/1/0 0 1 3\n").semi_sharp_levels(),
         Some(3)
     );
+    // fan_disk_crease: at the centre the infinitely sharp spoke meets the semi-sharp one
+    // (0.8). The chord there takes the finite side's child sharpness (0), not the mean
+    // with infinity (5, then 7, 8, ... -> 9, never decaying: no decayed cage before), so
+    // one level decays everything and the spoke ends in a dart at the centre.
     let fan = surface("fan_disk_crease", Scheme::DooSabin);
-    assert_eq!(fan.semi_sharp_levels(), None);
-    assert!(fan.decayed_cage().is_none());
-    let (level, _) = fan.refine(6);
-    assert!(
-        level.max_semi_sharpness() > 8.5,
-        "{}",
-        level.max_semi_sharpness()
-    );
+    assert_eq!(fan.semi_sharp_levels(), Some(1));
+    let decayed = fan
+        .decayed_cage()
+        .expect("fan_disk_crease has a decayed cage");
+    assert_eq!(decayed.cage_level(), 1);
+    assert_eq!(decayed.base_level().topo.face_count(), 14);
+    // Its spoke runs from a dart at the centre to a boundary corner: not yet evaluated.
+    assert!(!decayed.has_exact_evaluation());
+    for levels in 1..=4 {
+        let (level, _) = fan.refine(levels);
+        assert_eq!(level.max_semi_sharpness(), 0.0, "level {levels}");
+        let infinite = level
+            .edge_sharpness
+            .iter()
+            .filter(|&&s| s >= limn::mesh::tags::SHARPNESS_INFINITE)
+            .count();
+        let boundary = (0..level.topo.edge_count() as u32)
+            .filter(|&e| level.topo.is_boundary_edge(e))
+            .count();
+        // The boundary and one child of the sharp spoke per level: no chord stays sharp.
+        assert_eq!(infinite, boundary + 1, "level {levels}");
+    }
 }
 
 /// Through the scene (`limn render`'s path, `scene::subdiv::tessellate_object`): the

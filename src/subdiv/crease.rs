@@ -98,6 +98,24 @@ pub fn child_edge_sharpness(method: CreaseMethod, edge: f32, around: &[f32]) -> 
     }
 }
 
+/// Sharpness of the chord a Doo-Sabin crease vertex spawns between the crease points of
+/// its two sharp edges, from those edges' child sharpness at the vertex: the mean over
+/// the finite sides only. Both infinite gives infinite; one infinite and one finite gives
+/// the finite side's value (infinity is not a number to average, as OpenSubdiv's Chaikin
+/// rule leaves infinitely sharp edges out of its neighbour mean in
+/// `Sdc::Crease::SubdivideEdgeSharpnessesAroundVertex`); two finite sides their mean.
+/// Where an infinitely sharp edge meets a semi-sharp one the chord so decays with the
+/// semi-sharp side, and the infinitely sharp edge then ends in a dart, as in
+/// Catmull-Clark and Loop.
+pub fn chord_sharpness(side_a: f32, side_b: f32) -> f32 {
+    match (is_infinite(side_a), is_infinite(side_b)) {
+        (true, true) => SHARPNESS_INFINITE,
+        (true, false) => side_b,
+        (false, true) => side_a,
+        (false, false) => 0.5 * (side_a + side_b),
+    }
+}
+
 /// Weight of the parent rule when the parent and child vertex rules differ (a semi-sharp
 /// feature decayed to smooth this level): the mean of the sharpness values that made the
 /// transition, clamped to 1 (OpenSubdiv `ComputeFractionalWeightAtVertex`).
@@ -164,6 +182,20 @@ mod tests {
             child_edge_sharpness(CreaseMethod::Chaikin, 2.5, &equal),
             child_edge_sharpness(CreaseMethod::Uniform, 2.5, &equal)
         );
+    }
+
+    #[test]
+    fn chord_sharpness_averages_the_finite_sides_only() {
+        assert_eq!(chord_sharpness(10.0, 10.0), SHARPNESS_INFINITE);
+        assert_eq!(chord_sharpness(f32::INFINITY, 10.0), SHARPNESS_INFINITE);
+        // One side infinite: the finite side alone (the old mean gave 5, then 7, 8, ... -> 9).
+        assert_eq!(chord_sharpness(10.0, 0.0), 0.0);
+        assert_eq!(chord_sharpness(1.5, 10.0), 1.5);
+        assert_eq!(chord_sharpness(10.0, 0.25), 0.25);
+        // Both finite: the mean, as before.
+        assert_eq!(chord_sharpness(2.0, 1.0), 1.5);
+        assert_eq!(chord_sharpness(0.0, 0.0), 0.0);
+        assert_eq!(chord_sharpness(3.0, 0.0), 1.5);
     }
 
     #[test]

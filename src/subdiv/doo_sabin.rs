@@ -9,7 +9,8 @@
 //! vertex at Chaikin's ¾v + ¼w, so the crease curve is Chaikin's corner cutting (the
 //! quadratic B-spline) and each side sees it as its boundary. The V-face of a crease
 //! vertex is split into one face per sector, the chord between the sector's two crease
-//! points being a child crease edge. A corner vertex (sharpness, ≥ 3 sharp edges, or a
+//! points being a child crease edge (its sharpness the mean of the two sides' child
+//! sharpness over the finite sides only, `crease::chord_sharpness`). A corner vertex (sharpness, ≥ 3 sharp edges, or a
 //! pinned boundary corner) keeps one child vertex at its own position, so the crease
 //! curves end there as clamped quadratic B-splines (the far point of an edge from a
 //! corner is its midpoint). Boundary edges are infinitely sharp, so the limit boundary
@@ -511,7 +512,8 @@ pub fn refine_traced(
     }
     let child_topo = Topology::build(source, slots.slots.len(), offsets, indices)?;
 
-    // Child sharpness: along each sharp edge, and on the chord of each crease vertex.
+    // Child sharpness: along each sharp edge, and on the chord of each crease vertex (the
+    // mean over its finite sides, `crease::chord_sharpness`).
     let child_at = |e: u32, v: u32| -> f32 {
         let around = level.edge_sharpness_around(v);
         crease::child_edge_sharpness(method, level.edge_sharpness[e as usize], &around)
@@ -536,7 +538,7 @@ pub fn refine_traced(
         let (ea, eb) = (edges[i], edges[j]);
         let (sa, sb) = (slots.crease_at(level, ea, v), slots.crease_at(level, eb, v));
         if let Some(ce) = child_topo.find_edge(sa, sb) {
-            edge_sharpness[ce as usize] = 0.5 * (child_at(ea, v) + child_at(eb, v));
+            edge_sharpness[ce as usize] = crease::chord_sharpness(child_at(ea, v), child_at(eb, v));
         }
     }
     let mut vertex_sharpness = vec![0.0f32; slots.slots.len()];

@@ -220,12 +220,10 @@ impl SubdivSurface {
     /// The number of uniform levels after which no semi-sharp sharpness is left: the first
     /// refined level whose every edge and vertex sharpness is 0 or infinite (decay as
     /// [`SubdivSurface::refine`] applies it, uniform or Chaikin); 0 without semi-sharp
-    /// tags. Each level lowers every tagged value by at least 1, but Doo–Sabin's chord of a
-    /// crease vertex takes the mean of its two crease edges' children, so where an
-    /// infinitely sharp crease meets a semi-sharp one (fan_disk_crease's centre) the
-    /// chords get 5, 7, 8, 8.5, … → 9 and semi-sharp values never run out: `None` when a
-    /// level still has them past [`MAX_DECAYED_FACES`] faces (as
-    /// [`SubdivSurface::decayed_cage`] gives up there).
+    /// tags. Each level lowers every tagged value by at least 1 (Doo–Sabin's chord of a
+    /// crease vertex takes the mean of its finite sides only, `crease::chord_sharpness`,
+    /// so it decays with them); `None` when a level still has them past
+    /// [`MAX_DECAYED_FACES`] faces (as [`SubdivSurface::decayed_cage`] gives up there).
     pub fn semi_sharp_levels(&self) -> Option<usize> {
         let mut level = self.base.clone();
         let mut k = 0;
