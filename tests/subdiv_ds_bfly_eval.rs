@@ -2029,18 +2029,20 @@ fn adaptive_doo_sabin_flat_pentagon_renders_like_the_uniform_limit_mesh() {
 // refinement taken as the cage, K the levels after which no semi-sharp sharpness is left.
 
 /// The corpus cages with semi-sharp tags, with their K.
-const SEMI_SHARP_CAGES: [(&str, usize); 6] = [
+const SEMI_SHARP_CAGES: [(&str, usize); 7] = [
     ("cube_crease_semi", 3),
     ("cube_crease_chaikin", 3),
     ("cube_crease_high", 7),
     ("cube_corner", 2),
     ("icosahedron_chaikin", 3),
     ("icosahedron_creases", 3),
+    ("fan_disk_crease", 1),
 ];
 
 /// Semi-sharp cages whose decayed cage is exact and has no dart (icosahedron_creases'
 /// keeps one: its infinitely sharp edge 3–9 ends at a smooth vertex at both ends from
-/// level 3 on; exact too, tested with the darts below). Not exact: cube_crease_high,
+/// level 3 on; fan_disk_crease's spoke runs from a dart to a boundary corner; exact too,
+/// tested with the darts below). Not exact: cube_crease_high,
 /// whose level 7 has a 258-gon with a boundary edge (a face with one sharp edge is
 /// anchored only up to quads: docs/tessellation.md).
 const DECAYED_EXACT: [&str; 4] = [
@@ -2092,7 +2094,9 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
     for (name, k) in SEMI_SHARP_CAGES {
         let s = surface(name, Scheme::DooSabin);
         assert!(!s.has_exact_evaluation(), "{name}");
-        let exact = DECAYED_EXACT.contains(&name) || name == "icosahedron_creases";
+        let exact = DECAYED_EXACT.contains(&name)
+            || name == "icosahedron_creases"
+            || name == "fan_disk_crease";
         assert_eq!(
             s.decayed_cage().unwrap().has_exact_evaluation(),
             exact,
@@ -2172,8 +2176,6 @@ fn doo_sabin_decayed_cage_is_capped() {
         .expect("fan_disk_crease has a decayed cage");
     assert_eq!(decayed.cage_level(), 1);
     assert_eq!(decayed.base_level().topo.face_count(), 14);
-    // Its spoke runs from a dart at the centre to a boundary corner: not yet evaluated.
-    assert!(!decayed.has_exact_evaluation());
     for levels in 1..=4 {
         let (level, _) = fan.refine(levels);
         assert_eq!(level.max_semi_sharpness(), 0.0, "level {levels}");
@@ -2395,4 +2397,127 @@ fn adaptive_doo_sabin_darts_render_like_the_uniform_limit_mesh() {
         eprintln!("{cage}:");
         assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// A dart whose sharp edge ends at a corner vertex (docs/tessellation.md, "Darts": a dart
+// to a corner): fan_disk_crease over its decayed cage (level 1), whose centre spoke runs
+// from a dart to a boundary corner.
+
+/// fan_disk_crease as `into_exact` gives it: its decayed cage (level 1).
+fn dart_to_corner_cage() -> SubdivSurface {
+    let s = surface("fan_disk_crease", Scheme::DooSabin)
+        .into_exact()
+        .unwrap_or_else(|_| panic!("fan_disk_crease: no exact evaluation"));
+    assert_eq!(s.cage_level(), 1);
+    s
+}
+
+/// The faces of the decayed cage at the dart or the corner vertex.
+fn dart_to_corner_faces(s: &SubdivSurface) -> Vec<usize> {
+    let base = s.base_level();
+    let t = &base.topo;
+    (0..t.face_count())
+        .filter(|&f| {
+            t.face(f).iter().any(|&v| {
+                matches!(base.rule[v as usize], Rule::Dart)
+                    || t.face_edges(f)
+                        .any(|e| base.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e))
+            })
+        })
+        .collect()
+}
+
+/// At the parameters `doo_sabin::level_params` gives them, the centroids of the level-1
+/// faces without sharp edges or corner vertices (their limit points, with the cos/sin-mask
+/// normals) are evaluated points. From level 2 on those parameters are means of the
+/// parents' (an E-face's of its two faces', a V-face's of its vertex's faces'), which next
+/// to the boundary and the dart is not the feature charts' convention (as on fan_disk);
+/// there the nodes' dyadic points are the check (`dart_corner_dyadic_points_are_known_limit_points`
+/// in doo_sabin_eval.rs, to 1e-16). The limit points the level-2 and level-3 refinements
+/// know exactly lie on the surface.
+#[test]
+fn doo_sabin_dart_to_corner_known_limit_points_lie_on_the_surface() {
+    let s = dart_to_corner_cage();
+    assert!(s.has_exact_evaluation());
+    let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+    let (refined, positions) = s.refine(1);
+    let (_, face_params) = limn::subdiv::doo_sabin::level_params(
+        s.base_level(),
+        1,
+        s.crease_method(),
+        &s.cage().source,
+    );
+    let t = &refined.topo;
+    let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+    let (mut worst, mut worst_angle, mut count) = (0.0f64, 0.0f64, 0);
+    for (f, p) in face_params.iter().enumerate() {
+        let sharp = t
+            .face_edges(f)
+            .any(|e| refined.edge_sharpness[e as usize] > 0.0);
+        if sharp || t.face(f).iter().any(|&v| corner(v)) {
+            continue;
+        }
+        let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+        let (c, n) = limn::subdiv::doo_sabin::face_limit(&pts);
+        let e = s.evaluate(p.face as usize, p.subface, p.uv);
+        worst = worst.max(e.position.as_dvec3().distance(c) / diag);
+        worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n));
+        count += 1;
+    }
+    eprintln!(
+        "fan_disk_crease level 1: {count} centroids at their parameters, {worst:e} of the \
+         diagonal, normals {worst_angle:e} rad"
+    );
+    assert!(count > 10, "{count}");
+    assert!(worst < 3e-8, "{worst:e}");
+    assert!(worst_angle < 1e-6, "{worst_angle:e} rad");
+    known_points_lie_on_the_surface("fan_disk_crease", &s, 3e-8);
+}
+
+/// Next to the dart-to-corner edge the two faces of every interior edge give the same
+/// points (bit for bit on the faces at the dart and along the sharp edge) and, but at
+/// the corner vertex, the same tangent planes (the sharp edge contracts onto the corner
+/// vertex: no crease is left across it); the feature evaluation agrees with the smooth
+/// one where that applies; the adaptive tessellations are watertight up to the boundary.
+#[test]
+fn doo_sabin_dart_to_corner_is_consistent() {
+    let s = dart_to_corner_cage();
+    let base = s.base_level();
+    let t = &base.topo;
+    let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+    let corner: Vec<u32> = (0..t.vertex_count() as u32)
+        .filter(|&v| base.rule[v as usize] == Rule::Corner)
+        .collect();
+    assert_eq!(corner.len(), 1);
+    let faces = dart_to_corner_faces(&s);
+    let points = bit_identical_edge_points("fan_disk_crease", &s, &faces);
+    eprintln!(
+        "fan_disk_crease: {points} bit-identical points on the edges of {} faces at the dart",
+        faces.len()
+    );
+    assert!(points > 300, "{points}");
+    let off_the_corner = |_: u32, ends: [u32; 2], k: u32| {
+        !(ends[0] == corner[0] && k == 0 || ends[1] == corner[0] && k == 16)
+    };
+    assert_faces_agree_along_edges("fan_disk_crease", &s, off_the_corner);
+    assert_feature_nodes_match_the_smooth_evaluation("fan_disk_crease", &s, diag);
+    assert_watertight_open("fan_disk_crease", &s);
+}
+
+/// Through the scene (`limn render`'s path): fan_disk_crease's adaptive mesh names its
+/// decayed cage's level-1 faces and renders like the uniform level-6 limit mesh, which
+/// level 1 does not.
+#[test]
+fn adaptive_doo_sabin_dart_to_corner_renders_like_the_uniform_limit_mesh() {
+    use limn::scene::{build_scene, BuildOptions};
+    let (cage, eye) = ("fan_disk_crease", [1.5f32, -2.0, 2.5]);
+    let file = cage_scene(cage, "doo-sabin", eye, None, "");
+    let built = build_scene(&file, &BuildOptions::default()).unwrap();
+    let params = built.meshes[0].params.as_ref().unwrap();
+    let last = params.iter().map(|p| p.face).max().unwrap();
+    assert!((7..14).contains(&last), "face {last}");
+    let render = |level| render_cage(cage, "doo-sabin", eye, level);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }

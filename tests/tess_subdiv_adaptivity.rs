@@ -86,7 +86,8 @@ fn twice_as_far_gives_a_quarter_of_the_triangles() {
 }
 
 /// Doo–Sabin next to semi-sharp features tessellates its decayed cage (the level-K faces
-/// as its patches, `SubdivSurface::into_exact`; icosahedron_creases' keeps a dart edge):
+/// as its patches, `SubdivSurface::into_exact`; icosahedron_creases' keeps a dart edge,
+/// fan_disk_crease's a sharp edge from a dart to a boundary corner):
 /// adaptive all the same once the dicing is finer than those faces (each is at least one
 /// patch).
 #[test]
@@ -96,6 +97,7 @@ fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
         "cube_corner",
         "icosahedron_chaikin",
         "icosahedron_creases",
+        "fan_disk_crease",
     ] {
         let s = surface(cage, Scheme::DooSabin);
         assert!(!s.has_exact_evaluation(), "{cage}");

@@ -638,8 +638,8 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // 1760 on the cages themselves (Doo-Sabin's grid_wavy_edge_only, grid_tris_edge_only
-    // and cube_dart among them since their faces are exact), 100 on five decayed
+    // and cube_dart among them since their faces are exact), 120 on six decayed
     // Doo-Sabin cages (cube_corner, cube_crease_semi, cube_crease_chaikin,
-    // icosahedron_chaikin, icosahedron_creases).
-    assert!(checked >= 1860, "{checked} tessellations");
+    // icosahedron_chaikin, icosahedron_creases, fan_disk_crease).
+    assert!(checked >= 1880, "{checked} tessellations");
 }

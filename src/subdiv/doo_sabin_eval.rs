@@ -1105,7 +1105,9 @@ fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<FeatureCover> {
                     continue;
                 }
                 if base.rule[v as usize] == Rule::Dart {
-                    let half = charts.dart_half(base, h0, c)?;
+                    let half = charts
+                        .dart_half(base, h0, c)
+                        .or_else(|| charts.dart_corner_half(base, h0, c))?;
                     area += half.area();
                     cover.darts.push(half);
                     continue;
@@ -1888,6 +1890,7 @@ fn cover_sample(
             let (p, pu, pv, normal) = match &half.star {
                 HalfStar::Pair(star) => eval_pair_star(star, local),
                 HalfStar::Plain(star) => eval_node(star, local, 2),
+                HalfStar::Corner(star) => eval_corner_pair_star(star, local)?,
             };
             let (du, dv) = to_start(pu, pv, jac);
             Some((p, du, dv, normal))
@@ -2127,6 +2130,8 @@ enum HalfStar {
     Pair(PairStar),
     /// A level-2 node without features.
     Plain(Star),
+    /// The dart end of a sharp edge whose other end is a corner vertex.
+    Corner(Box<CornerPairStar>),
 }
 
 impl DartHalf {
@@ -2182,6 +2187,9 @@ fn darts_supported_on(base: &super::level::Level) -> bool {
             };
             let [a, b] = t.edge_vertices(e);
             let other = if a == v { b } else { a };
+            if base.rule[other as usize] == Rule::Corner {
+                return dart_to_corner_supported(base, v, e, other);
+            }
             base.rule[other as usize] == Rule::Dart
                 && t.edge_faces(e).all(|f| {
                     t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
@@ -2190,6 +2198,225 @@ fn darts_supported_on(base: &super::level::Level) -> bool {
                             .all(|&w| base.rule[w as usize] != Rule::Corner)
                 })
         })
+}
+
+/// A dart `v` whose sharp edge `e` ends at the corner vertex `other` (on
+/// fan_disk_crease's decayed cage: the centre's spoke, whose boundary end is a corner of
+/// three sharp edges): taken when v is interior of valence 4 or more and both faces of e
+/// are triangles whose other sharp edge is their edge at `other` (so all their sharp
+/// edges end at that corner, onto which they collapse) and whose third vertex is no
+/// corner vertex. The cover's tiling check decides the rest ([`CornerPairStar`]).
+fn dart_to_corner_supported(base: &super::level::Level, v: u32, e: u32, other: u32) -> bool {
+    let t = &base.topo;
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 4 || t.is_boundary_edge(e) {
+        return false;
+    }
+    t.edge_faces(e).all(|f| {
+        let verts = t.face(f as usize);
+        verts.len() == 3
+            && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
+            && t.face_edges(f as usize).all(|x| {
+                let [p, q] = t.edge_vertices(x);
+                !sharp(x) || p == other || q == other
+            })
+            && verts
+                .iter()
+                .all(|&w| w == other || base.rule[w as usize] != Rule::Corner)
+    })
+}
+
+/// The two faces of an infinitely sharp edge from a dart to a corner vertex, each from
+/// the dart end `d`: `a` leads with the edge (`a.p[1]` is the corner vertex), `b` ends
+/// with it (`b.p[nb − 1]`). Its refinement is the pair of F-faces by the feature rules
+/// (the corner vertex stays, crease points along the faces' other sharp edges) but at
+/// `d`, whose child is the dart point, the mean of a's and b's smooth corner points
+/// there. All their sharp edges end at the corner vertex, so both contract onto it: for
+/// the triangles (d, corner, q) of fan_disk_crease's decayed cage the map of (d, q_a,
+/// q_b) − corner is [[2/3, 1/12, 1/12], [0, 1/2, 0], [0, 0, 1/2]] (q's crease point is
+/// the midpoint towards the corner), eigenvalues 2/3, 1/2, 1/2.
+#[derive(Clone, Debug)]
+struct CornerPair {
+    a: FeatureFace,
+    b: FeatureFace,
+}
+
+impl CornerPair {
+    /// The dart end's child: the mean of a's and b's smooth corner points there.
+    fn dart_point(&self) -> DVec3 {
+        (corner_point(&self.a.p, 0) + corner_point(&self.b.p, 0)) * 0.5
+    }
+
+    fn child(&self) -> CornerPair {
+        let dart = self.dart_point();
+        let refine = |f: &FeatureFace| {
+            let (mut corners, sharp) = f_face_corners(f);
+            corners[0] = (dart, CornerKind::Smooth);
+            feature_face(&corners, &sharp)
+        };
+        CornerPair {
+            a: refine(&self.a),
+            b: refine(&self.b),
+        }
+    }
+
+    /// The common limit of both faces: the corner vertex.
+    fn limit(&self) -> DVec3 {
+        self.a.p[1]
+    }
+
+    /// The child of corner `at` of the pair's slot, seen from the dart end: the dart
+    /// point, the child of b's second corner, or of a's last.
+    fn corner_child(&self, at: Seen) -> Option<(DVec3, CornerKind)> {
+        match at {
+            Seen::First => Some((self.dart_point(), CornerKind::Smooth)),
+            Seen::Second => feature_corner(&self.b, 1),
+            Seen::Last => feature_corner(&self.a, self.a.p.len() - 1),
+        }
+    }
+}
+
+/// The node of the dart end of a [`CornerPair`], in node layout (V, E_lead, the pair,
+/// E_trail) as a [`PairStar`] with `corner` = `None`, but the other slots are
+/// [`FeatureFace`]s (next to the corner vertex its E-faces hold sharp edges: chords of
+/// the crease vertices beside it). Refined towards the pair it stays such a node, with
+/// the corner vertex as its (1,1) anchor; towards the others it is a feature node
+/// ([`eval_feature`]).
+#[derive(Clone, Debug)]
+struct CornerPairStar {
+    faces: [FeatureFace; 3],
+    pair: CornerPair,
+}
+
+impl CornerPairStar {
+    /// Slot `j` (0, 1, 3) of the node layout.
+    fn slot(&self, j: usize) -> &FeatureFace {
+        &self.faces[if j == 3 { 2 } else { j }]
+    }
+
+    /// The child of corner `at` of slot `j` ([`feature_corner`]; the pair's by its rule).
+    fn corner_child(&self, j: usize, at: Seen) -> Option<(DVec3, CornerKind)> {
+        if j == 2 {
+            return self.pair.corner_child(at);
+        }
+        let f = self.slot(j);
+        let t = match at {
+            Seen::First => 0,
+            Seen::Second => 1,
+            Seen::Last => f.p.len() - 1,
+        };
+        feature_corner(f, t)
+    }
+
+    /// The star of the child of the node vertex in slot `k` ([`feature_child`]'s rule):
+    /// `Ok` the next dart end's node (k = 2), `Err` a feature node.
+    fn child(&self, k: usize) -> Option<std::result::Result<CornerPairStar, FeatureStar>> {
+        let cp = |j: usize, at: Seen| self.corner_child(j, at);
+        let (before, after) = ((k + 3) % 4, (k + 1) % 4);
+        let c = cp(k, Seen::First)?;
+        let v_face = feature_face(
+            &(0..4)
+                .map(|j| cp((k + j) % 4, Seen::First))
+                .collect::<Option<Vec<_>>>()?,
+            &[false; 4],
+        );
+        let (b_far, x_far) = (cp(before, Seen::Last)?, cp(k, Seen::Second)?);
+        let e_lead = feature_face(
+            &[c, cp(before, Seen::First)?, b_far, x_far],
+            &[false, false, is_chord(b_far, x_far), false],
+        );
+        let (x_last, a_far) = (cp(k, Seen::Last)?, cp(after, Seen::Second)?);
+        let e_trail = feature_face(
+            &[c, x_last, a_far, cp(after, Seen::First)?],
+            &[false, is_chord(x_last, a_far), false, false],
+        );
+        if k == 2 {
+            return Some(Ok(CornerPairStar {
+                faces: [v_face, e_lead, e_trail],
+                pair: self.pair.child(),
+            }));
+        }
+        let (corners, sharp) = f_face_corners(self.slot(k));
+        Some(Err(vec![
+            v_face,
+            e_lead,
+            feature_face(&corners, &sharp),
+            e_trail,
+        ]))
+    }
+
+    /// The limit points the four slots stand for.
+    fn anchors(&self) -> Option<[DVec3; 4]> {
+        Some([
+            feature_anchor(self.slot(0))?,
+            feature_anchor(self.slot(1))?,
+            self.pair.limit(),
+            feature_anchor(self.slot(3))?,
+        ])
+    }
+
+    /// Whether its slots are anchored and the pair's faces have no corner with two
+    /// sharp edges but the corner vertex, for `levels` levels down every branch.
+    fn supported(&self, levels: usize) -> bool {
+        let pair_ok = |f: &FeatureFace| {
+            f.pinned[1..].iter().filter(|&&p| p).count() <= 1
+                && (0..f.p.len()).all(|t| f.pinned[t] || feature_corner(f, t).is_some())
+        };
+        if self.anchors().is_none()
+            || !pair_ok(&self.pair.a)
+            || !pair_ok(&self.pair.b)
+            || self.pair.a.p[1] != self.pair.b.p[self.pair.b.p.len() - 1]
+        {
+            return false;
+        }
+        if levels == 0 {
+            return true;
+        }
+        (0..4).all(|k| match self.child(k) {
+            Some(Ok(next)) => next.supported(levels - 1),
+            Some(Err(star)) => feature_star_supported(&star),
+            None => false,
+        })
+    }
+}
+
+/// Position, ∂s, ∂t (node parameter) and exact normal on a [`CornerPairStar`]: refined
+/// towards the quadrant holding `uv` until that is not the pair's (then the feature
+/// node takes over), or to [`MAX_DEPTH`] (bilinear between the anchors; the corner
+/// (1,1) itself is the corner vertex).
+fn eval_corner_pair_star(
+    root: &CornerPairStar,
+    mut uv: DVec2,
+) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    if (DVec2::ONE - uv).max_element() < 1e-12 {
+        // Derivatives and normal 2⁻²¹ of the node towards its centre along the diagonal,
+        // as at the pair's limit of [`eval_pair_star`]; the position is the corner vertex.
+        let inside = DVec2::ONE - DVec2::splat(0.5f64.powi(21));
+        let (_, du, dv, normal) = eval_corner_pair_star(root, inside)?;
+        return Some((root.pair.limit(), du, dv, normal));
+    }
+    let mut jac = DMat2::IDENTITY;
+    let mut owned: Option<CornerPairStar> = None;
+    for d in 1..MAX_DEPTH {
+        let star = owned.as_ref().unwrap_or(root);
+        let (k, child_uv, step) = pick_quadrant(uv);
+        jac = step * jac;
+        match star.child(k)? {
+            Ok(next) => {
+                owned = Some(next);
+                uv = child_uv;
+            }
+            Err(feature) => {
+                let (p, pu, pv, normal) = eval_feature(&feature, child_uv, MAX_DEPTH - d)?;
+                let (du, dv) = to_start(pu, pv, jac);
+                return Some((p, du, dv, normal));
+            }
+        }
+    }
+    let star = owned.as_ref().unwrap_or(root);
+    let s = bilinear(star.anchors()?, uv);
+    let (du, dv) = to_start(s.du, s.dv, jac);
+    Some((s.position, du, dv, None))
 }
 
 impl FaceLevelOne {
@@ -2440,6 +2667,64 @@ impl FaceLevelOne {
                 self.edge_uv(edge)?,
                 self.edge_uv(other)?,
             ],
+            lead,
+        })
+    }
+
+    /// The part in this face of the node of dart point `c` (level 1, at cage corner `h0`
+    /// of this face) whose sharp edge ends at a corner vertex ([`CornerPair`]), if c has
+    /// the five faces F(a), E_trail, V, E_lead, F(b). The node's (1,1) anchor is the
+    /// corner vertex, and its side slot's E-face is anchored at the face's third vertex
+    /// (the chord of that crease vertex), so the half is the whole cage triangle
+    /// (vertex, corner vertex, third vertex), split from the other face's half along
+    /// the sharp edge.
+    fn dart_corner_half(&self, base: &super::level::Level, h0: u32, c: u32) -> Option<DartHalf> {
+        let one = &self.one;
+        let t0 = &base.topo;
+        let ring = self.dart_ring(c, 5)?;
+        let (g_a, g_b) = (ring[0], ring[4]);
+        let face = |g: usize| self.face_at(g, c);
+        let (a, b) = (face(g_a).0, face(g_b).0);
+        let nb = b.p.len();
+        if a.p[0] != one.positions[c as usize]
+            || !a.sharp[0]
+            || !a.pinned[1]
+            || !b.sharp[nb - 1]
+            || !b.pinned[nb - 1]
+        {
+            return None;
+        }
+        let v = t0.half_edge(h0).origin;
+        let (lead_edge, trail_edge) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
+        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+        let edge = if sharp0(lead_edge) {
+            lead_edge
+        } else {
+            trail_edge
+        };
+        let [p, q] = t0.edge_vertices(edge);
+        let corner = if p == v { q } else { p };
+        let lead = match (one.origins[g_a], one.origins[g_b]) {
+            (FaceOrigin::Face(f), _) if f as usize == self.face => false,
+            (_, FaceOrigin::Face(f)) if f as usize == self.face => true,
+            _ => return None,
+        };
+        let v_face =
+            matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
+        if !v_face {
+            return None;
+        }
+        let side = if lead { ring[3] } else { ring[1] };
+        let star = CornerPairStar {
+            faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
+            pair: CornerPair { a, b },
+        };
+        if !star.supported(3) {
+            return None;
+        }
+        Some(DartHalf {
+            star: HalfStar::Corner(Box::new(star)),
+            tri: [self.vertex_uv(v)?, self.vertex_uv(corner)?, face(side).1?],
             lead,
         })
     }
@@ -3186,7 +3471,11 @@ mod tests {
             .into_iter()
             .chain([("icosahedron_sharp_loop", sharp_loop)])
             .chain(cones)
-            .chain(flat);
+            .chain(flat)
+            .chain([(
+                "fan_disk_crease_decayed",
+                surface("fan_disk_crease").into_exact().ok().unwrap(),
+            )]);
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
@@ -4747,6 +5036,9 @@ mod dart_tests {
                                 found.push(match &d.star {
                                     HalfStar::Pair(star) => eval_pair_star(star, st).0,
                                     HalfStar::Plain(star) => eval_node(star, st, 2).0,
+                                    HalfStar::Corner(star) => {
+                                        eval_corner_pair_star(star, st).unwrap().0
+                                    }
                                 });
                             }
                         }
@@ -4836,5 +5128,233 @@ mod dart_measurements {
                 normals.len()
             );
         }
+    }
+}
+
+/// A dart whose sharp edge ends at a corner vertex ([`CornerPair`]): fan_disk_crease over
+/// its decayed cage, whose centre spoke runs from a dart to a boundary corner.
+#[cfg(test)]
+mod dart_corner_tests {
+    use super::*;
+    use crate::subdiv::Scheme;
+
+    fn fan() -> SubdivSurface {
+        crate::subdiv::surface::corpus_surface("fan_disk_crease", Scheme::DooSabin)
+            .into_exact()
+            .unwrap_or_else(|_| panic!("fan_disk_crease: no exact evaluation"))
+    }
+
+    fn diagonal(s: &SubdivSurface) -> f64 {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    }
+
+    /// The limit points level `level` knows exactly: centroids of faces without sharp
+    /// edges or corner vertices (with their cos/sin-mask normals), midpoints of sharp
+    /// edges whose ends are no corner vertices (Chaikin keeps them), corner vertices.
+    fn known_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
+        let (refined, positions) = s.refine(level);
+        let t = &refined.topo;
+        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+        let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+        let mut points = Vec::new();
+        let mut centroids = Vec::new();
+        for f in 0..t.face_count() {
+            if !t.face_edges(f).any(sharp) && !t.face(f).iter().any(|&v| corner(v)) {
+                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                centroids.push(face_limit(&pts));
+            }
+        }
+        for e in (0..t.edge_count() as u32).filter(|&e| sharp(e)) {
+            let [a, b] = t.edge_vertices(e);
+            if !corner(a) && !corner(b) {
+                points.push((positions[a as usize] + positions[b as usize]) * 0.5);
+            }
+        }
+        points.extend(
+            (0..t.vertex_count() as u32)
+                .filter(|&v| corner(v))
+                .map(|v| positions[v as usize]),
+        );
+        points.extend(centroids.iter().map(|c| c.0));
+        (points, centroids)
+    }
+
+    /// The decayed cage is exact, and the two faces of its sharp edge are covered each by
+    /// one half of the dart end's node, the whole cage triangle (vertex, corner vertex,
+    /// third vertex).
+    #[test]
+    fn dart_corner_halves_cover_the_faces_of_the_sharp_edge() {
+        let s = fan();
+        assert!(s.has_exact_evaluation());
+        let base = s.base_level();
+        let t = &base.topo;
+        let e = (0..t.edge_count() as u32)
+            .find(|&e| base.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e))
+            .unwrap();
+        let mut halves = 0;
+        for f in 0..t.face_count() {
+            let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+            let corner_halves: Vec<&DartHalf> = cover
+                .darts
+                .iter()
+                .filter(|d| matches!(d.star, HalfStar::Corner(_)))
+                .collect();
+            if !t.face_edges(f).any(|x| x == e) {
+                assert!(corner_halves.is_empty(), "face {f}");
+                continue;
+            }
+            assert_eq!(corner_halves.len(), 1, "face {f}");
+            assert_eq!(
+                cover.darts.len() + cover.nodes.len() + cover.sectors.len(),
+                1
+            );
+            let chart_area = 0.75 * 3f64.sqrt();
+            assert!((corner_halves[0].area() - chart_area).abs() < 1e-12);
+            halves += 1;
+        }
+        assert_eq!(halves, 2);
+    }
+
+    /// The dart end's node halves and the other regions of the faces at the dart, sampled
+    /// at the dyadic points i/2^m of their node parameters (m = 1..4) at the chart points
+    /// their covers give them, are limit points the refinement of level 2 + m knows
+    /// exactly (a node of level 1 at i/2^m stands for a level-(1 + m) face; known points
+    /// of level L are known points of level L + 1): centroids, to f64 rounding, with
+    /// their cos/sin-mask normals, sharp-edge midpoints, and the corner vertex.
+    #[test]
+    fn dart_corner_dyadic_points_are_known_limit_points() {
+        let s = fan();
+        let diag = diagonal(&s);
+        let t = &s.base_level().topo;
+        for m in 1..=4usize {
+            let (known, centroids) = known_points(&s, 2 + m);
+            let (mut worst, mut worst_angle, mut count, mut at_corner) = (0.0f64, 0.0f64, 0, 0);
+            let (mut worst_crease, mut on_crease) = (0.0f64, 0);
+            let corner = (0..t.vertex_count())
+                .find(|&v| s.base_level().rule[v] == Rule::Corner)
+                .map(|v| s.base_positions()[v])
+                .unwrap();
+            for f in 0..t.face_count() {
+                let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+                if !cover
+                    .darts
+                    .iter()
+                    .any(|d| matches!(d.star, HalfStar::Corner(_)))
+                    && !t
+                        .face(f)
+                        .iter()
+                        .any(|&v| s.base_level().rule[v as usize] == Rule::Dart)
+                {
+                    continue;
+                }
+                let k = 1usize << m;
+                let mut charts = Vec::new();
+                for i in 0..=k {
+                    for j in 0..=k {
+                        let st = DVec2::new(i as f64, j as f64) / k as f64;
+                        for n in &cover.nodes {
+                            charts.push(n.at(st));
+                        }
+                        for d in &cover.darts {
+                            let (alpha, beta) = if d.lead {
+                                (st.y, st.x - st.y)
+                            } else {
+                                (st.x, st.y - st.x)
+                            };
+                            if beta < 0.0 {
+                                continue;
+                            }
+                            let tr = &d.tri;
+                            charts.push(tr[0] + (tr[1] - tr[0]) * alpha + (tr[2] - tr[0]) * beta);
+                        }
+                    }
+                }
+                for x in charts {
+                    let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
+                    let nearest = known
+                        .iter()
+                        .map(|q| q.distance(p))
+                        .fold(f64::INFINITY, f64::min);
+                    count += 1;
+                    if p == corner {
+                        at_corner += 1;
+                        continue;
+                    }
+                    let centroid = centroids
+                        .iter()
+                        .map(|(c, n)| (c.distance(p), n))
+                        .min_by(|a, b| a.0.total_cmp(&b.0));
+                    match centroid {
+                        Some((d, n)) if d <= nearest => {
+                            worst = worst.max(d / diag);
+                            let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                            let turn = got.cross(*n).length().atan2(got.dot(*n));
+                            worst_angle = worst_angle.max(turn);
+                        }
+                        _ => {
+                            worst_crease = worst_crease.max(nearest / diag);
+                            on_crease += 1;
+                        }
+                    }
+                }
+            }
+            eprintln!(
+                "fan_disk_crease m = {m}: {count} dyadic points of level {}: {at_corner} at \
+                 the corner vertex, centroids to {worst:e} of the diagonal with normals to \
+                 {worst_angle:e} rad, {on_crease} sharp-edge midpoints to {worst_crease:e}",
+                2 + m
+            );
+            assert!(
+                count > 100 && at_corner > 0,
+                "m = {m}: {count}, {at_corner}"
+            );
+            assert!(worst < 1e-14, "m = {m}: {worst:e}");
+            // Along the boundary the anchors are the depth-24 nodes' sharp-edge
+            // midpoints (Chaikin keeps the midpoint, in rounding).
+            assert!(worst_crease < 1e-12, "m = {m}: {worst_crease:e}");
+            assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
+        }
+    }
+
+    /// The pair of faces contracts onto the corner vertex: eigenvalues 2/3 (the dart
+    /// point's row), then 1/2.
+    #[test]
+    fn dart_corner_pair_contracts_onto_the_corner_vertex_by_two_thirds() {
+        let s = fan();
+        let mut found = false;
+        for f in 0..s.base_level().topo.face_count() {
+            let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+            for d in &cover.darts {
+                let HalfStar::Corner(star) = &d.star else {
+                    continue;
+                };
+                found = true;
+                let corner = star.pair.limit();
+                let size = |p: &CornerPair| {
+                    p.a.p
+                        .iter()
+                        .chain(&p.b.p)
+                        .map(|q| q.distance(corner))
+                        .fold(0.0, f64::max)
+                };
+                let mut pair = star.pair.clone();
+                let mut sizes = vec![size(&pair)];
+                for _ in 0..60 {
+                    pair = pair.child();
+                    assert_eq!(pair.limit(), corner);
+                    sizes.push(size(&pair));
+                }
+                let rate = sizes[60] / sizes[59];
+                eprintln!(
+                    "face {f}: pair size {:e} -> {:e}, last ratio {rate}",
+                    sizes[0], sizes[60]
+                );
+                assert!((rate - 2.0 / 3.0).abs() < 1e-4, "{rate}");
+            }
+        }
+        assert!(found);
     }
 }
