@@ -134,6 +134,16 @@ fn main() {
     let s = surface("cube_dart");
     let (ns, n) = per_sample(&s, 17, &|_| true);
     println!("  evaluate, cube_dart (every face)     {ns:5.0} ns/sample ({n} samples)");
+    // A dart whose sharp edge ends at a corner vertex: fan_disk_crease's decayed cage
+    // (every face touches the dart or the boundary), and fan_disk for scale.
+    let s = surface("fan_disk_crease")
+        .into_exact()
+        .unwrap_or_else(|_| panic!("fan_disk_crease: no exact evaluation"));
+    let (ns, n) = per_sample(&s, 17, &|_| true);
+    println!("  evaluate, fan_disk_crease (level 1)  {ns:5.0} ns/sample ({n} samples)");
+    let s = surface("fan_disk");
+    let (ns, n) = per_sample(&s, 17, &|_| true);
+    println!("  evaluate, fan_disk (every face)      {ns:5.0} ns/sample ({n} samples)");
     // Sharp features without exact evaluation: the uniform limit mesh instead.
     for name in ["cube_corner"] {
         let s = surface(name);

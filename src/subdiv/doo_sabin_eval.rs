@@ -35,7 +35,9 @@
 //! part ([`ChainTriangle`]). Next to an isolated sharp edge with darts at both ends the
 //! edge's two faces contract to one point, and nodes holding them refine them as a pair
 //! ([`PairStar`]); a dart end is such a node, split between the two faces along its
-//! diagonal ([`DartHalf`]). Where that does not cover a face (semi-sharp features, other
+//! diagonal ([`DartHalf`]). A sharp edge from a dart to a corner vertex contracts onto
+//! that corner: the dart end's node covers both its faces, split along the edge
+//! ([`CornerPairStar`]). Where that does not cover a face (semi-sharp features, other
 //! darts) [`evaluate`] returns `None` and the caller falls back;
 //! [`exact_everywhere`] tells whether a surface has no such face. Hole faces are no
 //! feature: they refine like any face and are only left out of the output.
@@ -2172,7 +2174,8 @@ impl DartHalf {
 /// Whether the darts of `base` are ones the evaluation handles: an interior vertex
 /// whose sharp edge ends in a dart at its other end too, the edge's two faces having no
 /// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
-/// `FaceLevelOne::dart_three_regions`).
+/// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
+/// ([`dart_to_corner_supported`]).
 fn darts_supported_on(base: &super::level::Level) -> bool {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
