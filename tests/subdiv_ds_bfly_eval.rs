@@ -2497,6 +2497,16 @@ fn doo_sabin_dart_to_corner_is_consistent() {
         faces.len()
     );
     assert!(points > 300, "{points}");
+    // Every face at the corner vertex evaluates its corner there to the vertex itself
+    // (its faces contract onto it), with a finite normal.
+    let p = s.base_positions()[corner[0] as usize].as_vec3();
+    for &h in t.vertex_ring(corner[0]) {
+        let f = t.half_edge(h).face as usize;
+        let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.0);
+        let e = s.evaluate(f, sub, uv);
+        assert_eq!(e.position, p, "face {f}");
+        assert!(e.normal.is_finite(), "face {f}");
+    }
     let off_the_corner = |_: u32, ends: [u32; 2], k: u32| {
         !(ends[0] == corner[0] && k == 0 || ends[1] == corner[0] && k == 16)
     };
