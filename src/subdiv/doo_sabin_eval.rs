@@ -5322,6 +5322,55 @@ mod dart_corner_tests {
         }
     }
 
+    /// Normals towards the corner vertex along rays into it, in both halves (run by hand:
+    /// `--ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn dart_corner_normals_towards_the_corner() {
+        let s = fan();
+        for f in 0..s.base_level().topo.face_count() {
+            let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+            for d in &cover.darts {
+                let HalfStar::Corner(star) = &d.star else {
+                    continue;
+                };
+                // Rays in node parameters from (1,1): along the diagonal (the sharp edge),
+                // the half's middle and its outer side (the boundary).
+                let dirs = if d.lead {
+                    [
+                        DVec2::new(0.5, 0.5),
+                        DVec2::new(0.25, 0.5),
+                        DVec2::new(0.0, 0.5),
+                    ]
+                } else {
+                    [
+                        DVec2::new(0.5, 0.5),
+                        DVec2::new(0.5, 0.25),
+                        DVec2::new(0.5, 0.0),
+                    ]
+                };
+                for dir in dirs {
+                    let normals: Vec<DVec3> = [2, 6, 10, 14, 18, 20]
+                        .iter()
+                        .map(|&k| {
+                            let st = DVec2::ONE - dir * 0.5f64.powi(k);
+                            let (_, du, dv, n) = eval_corner_pair_star(star, st).unwrap();
+                            n.unwrap_or_else(|| du.cross(dv)).normalize()
+                        })
+                        .collect();
+                    let angles: Vec<String> = normals
+                        .windows(2)
+                        .map(|w| format!("{:.1e}", w[0].angle_between(w[1])))
+                        .collect();
+                    eprintln!(
+                        "face {f} ray {dir:?}: last normal {:?}, steps {angles:?}",
+                        normals.last().unwrap()
+                    );
+                }
+            }
+        }
+    }
+
     /// The pair of faces contracts onto the corner vertex: eigenvalues 2/3 (the dart
     /// point's row), then 1/2.
     #[test]
