@@ -2475,6 +2475,20 @@ fn doo_sabin_dart_to_corner_known_limit_points_lie_on_the_surface() {
     known_points_lie_on_the_surface("fan_disk_crease", &s, 3e-8);
 }
 
+/// A sharp edge from a dart to a boundary corner between quads (grid_quads, from the
+/// interior vertex 7 to the boundary vertex 2, a corner of three sharp edges): the
+/// quads' fourth corners are smooth, whose nodes would refine the pair from its side
+/// (not built), so the surface is not taken as exact and keeps the uniform fallback.
+#[test]
+fn doo_sabin_dart_to_corner_between_quads_is_not_exact() {
+    let s = with_tags("grid_quads", "t crease 2/1/0 7 2 inf\n");
+    let base = s.base_level();
+    assert_eq!(base.rule[7], Rule::Dart);
+    assert_eq!(base.rule[2], Rule::Corner);
+    assert!(!s.has_exact_evaluation());
+    assert!(s.into_exact().is_err());
+}
+
 /// Next to the dart-to-corner edge the two faces of every interior edge give the same
 /// points (bit for bit on the faces at the dart and along the sharp edge) and, but at
 /// the corner vertex, the same tangent planes (the sharp edge contracts onto the corner
