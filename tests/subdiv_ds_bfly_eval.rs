@@ -2029,18 +2029,20 @@ fn adaptive_doo_sabin_flat_pentagon_renders_like_the_uniform_limit_mesh() {
 // refinement taken as the cage, K the levels after which no semi-sharp sharpness is left.
 
 /// The corpus cages with semi-sharp tags, with their K.
-const SEMI_SHARP_CAGES: [(&str, usize); 6] = [
+const SEMI_SHARP_CAGES: [(&str, usize); 7] = [
     ("cube_crease_semi", 3),
     ("cube_crease_chaikin", 3),
     ("cube_crease_high", 7),
     ("cube_corner", 2),
     ("icosahedron_chaikin", 3),
     ("icosahedron_creases", 3),
+    ("fan_disk_crease", 1),
 ];
 
 /// Semi-sharp cages whose decayed cage is exact and has no dart (icosahedron_creases'
 /// keeps one: its infinitely sharp edge 3–9 ends at a smooth vertex at both ends from
-/// level 3 on; exact too, tested with the darts below). Not exact: cube_crease_high,
+/// level 3 on; fan_disk_crease's spoke runs from a dart to a boundary corner; exact too,
+/// tested with the darts below). Not exact: cube_crease_high,
 /// whose level 7 has a 258-gon with a boundary edge (a face with one sharp edge is
 /// anchored only up to quads: docs/tessellation.md).
 const DECAYED_EXACT: [&str; 4] = [
@@ -2092,7 +2094,9 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
     for (name, k) in SEMI_SHARP_CAGES {
         let s = surface(name, Scheme::DooSabin);
         assert!(!s.has_exact_evaluation(), "{name}");
-        let exact = DECAYED_EXACT.contains(&name) || name == "icosahedron_creases";
+        let exact = DECAYED_EXACT.contains(&name)
+            || name == "icosahedron_creases"
+            || name == "fan_disk_crease";
         assert_eq!(
             s.decayed_cage().unwrap().has_exact_evaluation(),
             exact,
@@ -2146,9 +2150,10 @@ fn doo_sabin_decayed_cages_are_evaluated_exactly() {
 /// A decayed cage is not built beyond `MAX_DECAYED_FACES` faces: a cube edge of
 /// sharpness 9 needs 9 levels (a closed cube's level 9 has 24·4⁸ + 2 faces), so that cage
 /// keeps the uniform fallback, and `semi_sharp_levels` gives up there too (None; with
-/// sharpness 3, three levels). On fan_disk_crease, where the infinitely sharp spoke meets
-/// the semi-sharp one at the centre, the chords' sharpness converges to 9 and never
-/// decays: both give up at the cap instead of refining without end.
+/// sharpness 3, three levels). fan_disk_crease, where the infinitely sharp spoke meets
+/// the semi-sharp one at the centre, was capped too while a chord took the mean of its
+/// sides with infinity counted as 10 (converging to 9, never decaying); with the mean
+/// over the finite sides only (`crease::chord_sharpness`) it decays in one level.
 #[test]
 fn doo_sabin_decayed_cage_is_capped() {
     let s = with_tags("cube", "t crease 2/1/0 0 1 9\n");
@@ -2160,15 +2165,31 @@ fn doo_sabin_decayed_cage_is_capped() {
         with_tags("cube", "t crease 2/1/0 0 1 3\n").semi_sharp_levels(),
         Some(3)
     );
+    // fan_disk_crease: at the centre the infinitely sharp spoke meets the semi-sharp one
+    // (0.8). The chord there takes the finite side's child sharpness (0), not the mean
+    // with infinity (5, then 7, 8, ... -> 9, never decaying: no decayed cage before), so
+    // one level decays everything and the spoke ends in a dart at the centre.
     let fan = surface("fan_disk_crease", Scheme::DooSabin);
-    assert_eq!(fan.semi_sharp_levels(), None);
-    assert!(fan.decayed_cage().is_none());
-    let (level, _) = fan.refine(6);
-    assert!(
-        level.max_semi_sharpness() > 8.5,
-        "{}",
-        level.max_semi_sharpness()
-    );
+    assert_eq!(fan.semi_sharp_levels(), Some(1));
+    let decayed = fan
+        .decayed_cage()
+        .expect("fan_disk_crease has a decayed cage");
+    assert_eq!(decayed.cage_level(), 1);
+    assert_eq!(decayed.base_level().topo.face_count(), 14);
+    for levels in 1..=4 {
+        let (level, _) = fan.refine(levels);
+        assert_eq!(level.max_semi_sharpness(), 0.0, "level {levels}");
+        let infinite = level
+            .edge_sharpness
+            .iter()
+            .filter(|&&s| s >= limn::mesh::tags::SHARPNESS_INFINITE)
+            .count();
+        let boundary = (0..level.topo.edge_count() as u32)
+            .filter(|&e| level.topo.is_boundary_edge(e))
+            .count();
+        // The boundary and one child of the sharp spoke per level: no chord stays sharp.
+        assert_eq!(infinite, boundary + 1, "level {levels}");
+    }
 }
 
 /// Through the scene (`limn render`'s path, `scene::subdiv::tessellate_object`): the
@@ -2376,4 +2397,151 @@ fn adaptive_doo_sabin_darts_render_like_the_uniform_limit_mesh() {
         eprintln!("{cage}:");
         assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// A dart whose sharp edge ends at a corner vertex (docs/tessellation.md, "Darts": a dart
+// to a corner): fan_disk_crease over its decayed cage (level 1), whose centre spoke runs
+// from a dart to a boundary corner.
+
+/// fan_disk_crease as `into_exact` gives it: its decayed cage (level 1).
+fn dart_to_corner_cage() -> SubdivSurface {
+    let s = surface("fan_disk_crease", Scheme::DooSabin)
+        .into_exact()
+        .unwrap_or_else(|_| panic!("fan_disk_crease: no exact evaluation"));
+    assert_eq!(s.cage_level(), 1);
+    s
+}
+
+/// The faces of the decayed cage at the dart or the corner vertex.
+fn dart_to_corner_faces(s: &SubdivSurface) -> Vec<usize> {
+    let base = s.base_level();
+    let t = &base.topo;
+    (0..t.face_count())
+        .filter(|&f| {
+            t.face(f).iter().any(|&v| {
+                matches!(base.rule[v as usize], Rule::Dart)
+                    || t.face_edges(f)
+                        .any(|e| base.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e))
+            })
+        })
+        .collect()
+}
+
+/// At the parameters `doo_sabin::level_params` gives them, the centroids of the level-1
+/// faces without sharp edges or corner vertices (their limit points, with the cos/sin-mask
+/// normals) are evaluated points. From level 2 on those parameters are means of the
+/// parents' (an E-face's of its two faces', a V-face's of its vertex's faces'), which next
+/// to the boundary and the dart is not the feature charts' convention (as on fan_disk);
+/// there the nodes' dyadic points are the check (`dart_corner_dyadic_points_are_known_limit_points`
+/// in doo_sabin_eval.rs, to 1e-16). The limit points the level-2 and level-3 refinements
+/// know exactly lie on the surface.
+#[test]
+fn doo_sabin_dart_to_corner_known_limit_points_lie_on_the_surface() {
+    let s = dart_to_corner_cage();
+    assert!(s.has_exact_evaluation());
+    let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+    let (refined, positions) = s.refine(1);
+    let (_, face_params) = limn::subdiv::doo_sabin::level_params(
+        s.base_level(),
+        1,
+        s.crease_method(),
+        &s.cage().source,
+    );
+    let t = &refined.topo;
+    let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+    let (mut worst, mut worst_angle, mut count) = (0.0f64, 0.0f64, 0);
+    for (f, p) in face_params.iter().enumerate() {
+        let sharp = t
+            .face_edges(f)
+            .any(|e| refined.edge_sharpness[e as usize] > 0.0);
+        if sharp || t.face(f).iter().any(|&v| corner(v)) {
+            continue;
+        }
+        let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+        let (c, n) = limn::subdiv::doo_sabin::face_limit(&pts);
+        let e = s.evaluate(p.face as usize, p.subface, p.uv);
+        worst = worst.max(e.position.as_dvec3().distance(c) / diag);
+        worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), n));
+        count += 1;
+    }
+    eprintln!(
+        "fan_disk_crease level 1: {count} centroids at their parameters, {worst:e} of the \
+         diagonal, normals {worst_angle:e} rad"
+    );
+    assert!(count > 10, "{count}");
+    assert!(worst < 3e-8, "{worst:e}");
+    assert!(worst_angle < 1e-6, "{worst_angle:e} rad");
+    known_points_lie_on_the_surface("fan_disk_crease", &s, 3e-8);
+}
+
+/// A sharp edge from a dart to a boundary corner between quads (grid_quads, from the
+/// interior vertex 7 to the boundary vertex 2, a corner of three sharp edges): the
+/// quads' fourth corners are smooth, whose nodes would refine the pair from its side
+/// (not built), so the surface is not taken as exact and keeps the uniform fallback.
+#[test]
+fn doo_sabin_dart_to_corner_between_quads_is_not_exact() {
+    let s = with_tags("grid_quads", "t crease 2/1/0 7 2 inf\n");
+    let base = s.base_level();
+    assert_eq!(base.rule[7], Rule::Dart);
+    assert_eq!(base.rule[2], Rule::Corner);
+    assert!(!s.has_exact_evaluation());
+    assert!(s.into_exact().is_err());
+}
+
+/// Next to the dart-to-corner edge the two faces of every interior edge give the same
+/// points (bit for bit on the faces at the dart and along the sharp edge) and, but at
+/// the corner vertex, the same tangent planes (the sharp edge contracts onto the corner
+/// vertex: no crease is left across it); the feature evaluation agrees with the smooth
+/// one where that applies; the adaptive tessellations are watertight up to the boundary.
+#[test]
+fn doo_sabin_dart_to_corner_is_consistent() {
+    let s = dart_to_corner_cage();
+    let base = s.base_level();
+    let t = &base.topo;
+    let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+    let corner: Vec<u32> = (0..t.vertex_count() as u32)
+        .filter(|&v| base.rule[v as usize] == Rule::Corner)
+        .collect();
+    assert_eq!(corner.len(), 1);
+    let faces = dart_to_corner_faces(&s);
+    let points = bit_identical_edge_points("fan_disk_crease", &s, &faces);
+    eprintln!(
+        "fan_disk_crease: {points} bit-identical points on the edges of {} faces at the dart",
+        faces.len()
+    );
+    assert!(points > 300, "{points}");
+    // Every face at the corner vertex evaluates its corner there to the vertex itself
+    // (its faces contract onto it), with a finite normal.
+    let p = s.base_positions()[corner[0] as usize].as_vec3();
+    for &h in t.vertex_ring(corner[0]) {
+        let f = t.half_edge(h).face as usize;
+        let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.0);
+        let e = s.evaluate(f, sub, uv);
+        assert_eq!(e.position, p, "face {f}");
+        assert!(e.normal.is_finite(), "face {f}");
+    }
+    let off_the_corner = |_: u32, ends: [u32; 2], k: u32| {
+        !(ends[0] == corner[0] && k == 0 || ends[1] == corner[0] && k == 16)
+    };
+    assert_faces_agree_along_edges("fan_disk_crease", &s, off_the_corner);
+    assert_feature_nodes_match_the_smooth_evaluation("fan_disk_crease", &s, diag);
+    assert_watertight_open("fan_disk_crease", &s);
+}
+
+/// Through the scene (`limn render`'s path): fan_disk_crease's adaptive mesh names its
+/// decayed cage's level-1 faces and renders like the uniform level-6 limit mesh, which
+/// level 1 does not.
+#[test]
+fn adaptive_doo_sabin_dart_to_corner_renders_like_the_uniform_limit_mesh() {
+    use limn::scene::{build_scene, BuildOptions};
+    let (cage, eye) = ("fan_disk_crease", [1.5f32, -2.0, 2.5]);
+    let file = cage_scene(cage, "doo-sabin", eye, None, "");
+    let built = build_scene(&file, &BuildOptions::default()).unwrap();
+    let params = built.meshes[0].params.as_ref().unwrap();
+    let last = params.iter().map(|p| p.face).max().unwrap();
+    assert!((7..14).contains(&last), "face {last}");
+    let render = |level| render_cage(cage, "doo-sabin", eye, level);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }

@@ -220,12 +220,10 @@ impl SubdivSurface {
     /// The number of uniform levels after which no semi-sharp sharpness is left: the first
     /// refined level whose every edge and vertex sharpness is 0 or infinite (decay as
     /// [`SubdivSurface::refine`] applies it, uniform or Chaikin); 0 without semi-sharp
-    /// tags. Each level lowers every tagged value by at least 1, but Doo–Sabin's chord of a
-    /// crease vertex takes the mean of its two crease edges' children, so where an
-    /// infinitely sharp crease meets a semi-sharp one (fan_disk_crease's centre) the
-    /// chords get 5, 7, 8, 8.5, … → 9 and semi-sharp values never run out: `None` when a
-    /// level still has them past [`MAX_DECAYED_FACES`] faces (as
-    /// [`SubdivSurface::decayed_cage`] gives up there).
+    /// tags. Each level lowers every tagged value by at least 1 (Doo–Sabin's chord of a
+    /// crease vertex takes the mean of its finite sides only, `crease::chord_sharpness`,
+    /// so it decays with them); `None` when a level still has them past
+    /// [`MAX_DECAYED_FACES`] faces (as [`SubdivSurface::decayed_cage`] gives up there).
     pub fn semi_sharp_levels(&self) -> Option<usize> {
         let mut level = self.base.clone();
         let mut k = 0;
@@ -299,9 +297,10 @@ impl SubdivSurface {
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
     /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
     /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts
-    /// other than an isolated sharp edge, faces of more than four corners with one sharp
-    /// edge, or a decayed cage over [`MAX_DECAYED_FACES`]). 23 of the 25 corpus cages
-    /// have an exact Doo–Sabin surface (not: cube_crease_high, fan_disk_crease).
+    /// other than an isolated sharp edge or one from a dart to a corner vertex, faces of
+    /// more than four corners with one sharp edge, or a decayed cage over
+    /// [`MAX_DECAYED_FACES`]). 24 of the 25 corpus cages have an exact Doo–Sabin surface
+    /// (not: cube_crease_high).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);
