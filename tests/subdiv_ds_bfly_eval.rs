@@ -11,7 +11,7 @@ use limn::subdiv::{butterfly_eval, doo_sabin_eval, Options, Scheme, SubdivSurfac
 use limn::tess::{check, tessellate, Domain, LimitSurface, TessOptions};
 
 mod tess_support;
-use tess_support::edge_param;
+use tess_support::{edge_param, folded_triangles};
 
 const CAGES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cages");
 
@@ -2118,6 +2118,34 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
         assert_eq!(s.semi_sharp_levels(), Some(0), "{name}");
         assert!(s.decayed_cage().is_none(), "{name}");
         assert!(s.into_exact().is_ok_and(|e| e.cage_level() == 0), "{name}");
+    }
+}
+
+/// Why cube_crease_high stays on the uniform fallback even with its 258-gon evaluated
+/// exactly (docs/tessellation.md, "A face with one sharp edge, anchored only up to
+/// quads"): its Doo-Sabin limit surface folds on its own. The uniform limit mesh, whose
+/// vertices are exact limit points with their limit normals, has no triangle facing
+/// away from its corners' normals at level 6 but more at every finer level (80 at 8,
+/// 271 at 9 when measured: at level 8, 34 in the 258-gon and one in each of 46 level-7
+/// triangles; at level 9, in 168 level-7 faces), so no tessellation of it can pass the
+/// wide sweep's fold check. The same meshes of cube_crease_semi (a closed cube with a
+/// semi-sharp loop of sharpness up to 2.5) have none. If a rule change makes this fail,
+/// the cage may be worth another look.
+#[test]
+fn doo_sabin_cube_crease_high_limit_surface_folds_on_its_own() {
+    let folds = |name: &str, level: usize| {
+        folded_triangles(&surface(name, Scheme::DooSabin).uniform_limit_mesh(level)).0
+    };
+    let (at6, at8, at9) = (
+        folds("cube_crease_high", 6),
+        folds("cube_crease_high", 8),
+        folds("cube_crease_high", 9),
+    );
+    eprintln!("cube_crease_high: folded triangles at levels 6, 8, 9: {at6}, {at8}, {at9}");
+    assert_eq!(at6, 0);
+    assert!(at8 > 0 && at9 > at8, "{at8} {at9}");
+    for level in [6, 8] {
+        assert_eq!(folds("cube_crease_semi", level), 0, "level {level}");
     }
 }
 

@@ -17,7 +17,7 @@ use limn::tess::rates::point_segment_distance;
 use limn::tess::{tessellate, Domain, LimitSurface, TessOptions, Tessellation};
 
 mod tess_support;
-use tess_support::{cage_paths, edge_param};
+use tess_support::{cage_paths, edge_param, folded_triangles};
 
 /// Cages of triangles only (where Loop and butterfly must build).
 fn triangle_cage_count() -> usize {
@@ -548,29 +548,6 @@ fn one_sided_smooth_edges_change_no_bit() {
         }
     }
     assert!(compared >= cage_paths().len());
-}
-
-/// Triangles that face away from the surface: the geometric normal (from the winding)
-/// has a negative dot product with the sum of the limit normals of its corners. Where
-/// the limit normal turns by less than 180° across a triangle the two agree in sign (a
-/// triangle across a tight bend, such as a high-sharpness crease seen from afar, can be
-/// nearly edge-on to each of its corners' normals, but not to their mean); a ring folded
-/// over itself (its inner row beyond a coarse edge chord) is turned over: dot product
-/// −1 on a flat face. Returns (count, first such).
-fn folded_triangles(mesh: &TriMesh) -> (usize, Option<usize>) {
-    let normals = mesh.normals.as_ref().expect("normals");
-    let mut first = None;
-    let mut count = 0;
-    for (i, t) in mesh.triangles.iter().enumerate() {
-        let [a, b, c] = t.map(|k| mesh.positions[k as usize]);
-        let g = (b - a).cross(c - a);
-        let mean: Vec3 = t.iter().map(|&k| normals[k as usize]).sum();
-        if g.dot(mean) < 0.0 {
-            count += 1;
-            first.get_or_insert(i);
-        }
-    }
-    (count, first)
 }
 
 /// A dicing sweep wider than `run`'s (rates 1.5 to 16, max level 8, `run`'s off-screen

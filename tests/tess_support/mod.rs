@@ -1,7 +1,10 @@
 //! Helpers shared by the evaluation and tessellation tests: the cage corpus, points on
-//! the sides of a face's parameter domain, and the PLY layout `limn tessellate` writes.
+//! the sides of a face's parameter domain, folded triangles, and the PLY layout
+//! `limn tessellate` writes.
 #![allow(dead_code)]
 
+use glam::Vec3;
+use limn::geometry::TriMesh;
 use limn::tess::Domain;
 
 /// (u, v) on the domain side of cage edge `edge` (vertex i → i+1) at t ∈ [0, 1], as
@@ -48,6 +51,29 @@ pub fn cage_paths() -> Vec<std::path::PathBuf> {
     paths.sort();
     assert!(paths.len() >= 20, "cage corpus missing");
     paths
+}
+
+/// Triangles that face away from the surface: the geometric normal (from the winding)
+/// has a negative dot product with the sum of the limit normals of its corners. Where
+/// the limit normal turns by less than 180° across a triangle the two agree in sign (a
+/// triangle across a tight bend, such as a high-sharpness crease seen from afar, can be
+/// nearly edge-on to each of its corners' normals, but not to their mean); a ring folded
+/// over itself (its inner row beyond a coarse edge chord) is turned over: dot product
+/// −1 on a flat face. Returns (count, first such).
+pub fn folded_triangles(mesh: &TriMesh) -> (usize, Option<usize>) {
+    let normals = mesh.normals.as_ref().expect("normals");
+    let mut first = None;
+    let mut count = 0;
+    for (i, t) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = t.map(|k| mesh.positions[k as usize]);
+        let g = (b - a).cross(c - a);
+        let mean: Vec3 = t.iter().map(|&k| normals[k as usize]).sum();
+        if g.dot(mean) < 0.0 {
+            count += 1;
+            first.get_or_insert(i);
+        }
+    }
+    (count, first)
 }
 
 /// The PLY properties `tess::ply::write_ply` (and so `limn tessellate`) writes, in order:
