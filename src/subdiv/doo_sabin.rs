@@ -10,10 +10,11 @@
 //! quadratic B-spline) and each side sees it as its boundary. The V-face of a crease
 //! vertex is split into one face per sector, the chord between the sector's two crease
 //! points being a child crease edge (its sharpness the mean of the two sides' child
-//! sharpness over the finite sides only, `crease::chord_sharpness`). A corner vertex (sharpness, ≥ 3 sharp edges, or a
-//! pinned boundary corner) keeps one child vertex at its own position, so the crease
-//! curves end there as clamped quadratic B-splines (the far point of an edge from a
-//! corner is its midpoint). Boundary edges are infinitely sharp, so the limit boundary
+//! sharpness over the finite sides only, `crease::chord_sharpness`). A corner vertex
+//! (sharpness, ≥ 3 sharp edges, or a pinned boundary corner) keeps one child vertex at
+//! its own position, so the crease curves end there as clamped quadratic B-splines (the
+//! far point of an edge from a corner is its midpoint). Boundary edges are infinitely
+//! sharp, so the limit boundary
 //! is the quadratic B-spline of the boundary polygon. Semi-sharp features use the sharp
 //! layout while sharp and blend the crease point with the mean of the smooth corner
 //! points by the sharpness in the level where it decays to 0.
