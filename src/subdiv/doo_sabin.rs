@@ -14,10 +14,10 @@
 //! (sharpness, ≥ 3 sharp edges, or a pinned boundary corner) keeps one child vertex at
 //! its own position, so the crease curves end there as clamped quadratic B-splines (the
 //! far point of an edge from a corner is its midpoint). Boundary edges are infinitely
-//! sharp, so the limit boundary
-//! is the quadratic B-spline of the boundary polygon. Semi-sharp features use the sharp
-//! layout while sharp and blend the crease point with the mean of the smooth corner
-//! points by the sharpness in the level where it decays to 0.
+//! sharp, so the limit boundary is the quadratic B-spline of the boundary polygon.
+//! Semi-sharp features use the sharp layout while sharp and blend the crease point with
+//! the mean of the smooth corner points by the sharpness in the level where it decays
+//! to 0.
 //!
 //! Limits: the centroid of a face is invariant under the face's circulant corner mask
 //! (every column sums to 1), so it is a limit point; the limit point of a vertex is the
