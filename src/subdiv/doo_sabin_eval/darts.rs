@@ -1,0 +1,1444 @@
+//! Darts (docs/tessellation.md, "Darts"): an infinitely sharp edge whose two ends are
+//! smooth vertices otherwise.
+
+use glam::{DMat2, DVec2, DVec3};
+
+use super::{
+    centroid, child_star, corner_point, corner_points, eval_feature, eval_node, f_face_corners,
+    feature_anchor, feature_corner, feature_face, feature_star_supported, is_chord, pick_quadrant,
+    to_start, CornerKind, FaceLevelOne, FeatureFace, FeatureNode, FeatureStar, Star, MAX_DEPTH,
+};
+use crate::mesh::INVALID;
+use crate::subdiv::crease::Rule;
+use crate::subdiv::doo_sabin::{ChildVertex, FaceOrigin};
+use crate::subdiv::patch::bilinear;
+
+/// The two faces of an infinitely sharp edge whose both ends are darts, each from the end
+/// d in view: `a` leads with the edge (`a[1]` is the other end), `b` ends with it. Its
+/// refinement is the pair of F-faces: smooth corner points but at the two ends, whose
+/// children are the dart points (the mean of a's and b's corner points there), so the
+/// edge stays one edge, half as long, and the pair contracts to one point
+/// ([`DartPair::limit`]).
+#[derive(Clone, Debug)]
+struct DartPair {
+    a: Vec<DVec3>,
+    b: Vec<DVec3>,
+}
+
+impl DartPair {
+    fn child(&self) -> DartPair {
+        let nb = self.b.len();
+        let (mut a, mut b) = (corner_points(&self.a), corner_points(&self.b));
+        let d = (a[0] + b[0]) * 0.5;
+        let e = (a[1] + b[nb - 1]) * 0.5;
+        (a[0], a[1], b[0], b[nb - 1]) = (d, e, d, e);
+        DartPair { a, b }
+    }
+
+    /// The same pair seen from its other end.
+    fn reversed(&self) -> DartPair {
+        let (na, nb) = (self.a.len(), self.b.len());
+        DartPair {
+            a: (0..nb).map(|k| self.b[(nb - 1 + k) % nb]).collect(),
+            b: (0..na).map(|k| self.a[(1 + k) % na]).collect(),
+        }
+    }
+
+    /// The common limit of both faces: the pair refined until it is 1e-15 of its size
+    /// (it contracts by ¾ per level across the edge, ½ along it), from the end with the
+    /// lexicographically smaller position, so that every region at the point gets the
+    /// same bits.
+    fn limit(&self) -> DVec3 {
+        let key = |p: DVec3| p.to_array();
+        let (d, e) = (self.a[0], self.a[1]);
+        if key(e).partial_cmp(&key(d)) == Some(std::cmp::Ordering::Less) {
+            return self.reversed().limit_from_here();
+        }
+        self.limit_from_here()
+    }
+
+    fn limit_from_here(&self) -> DVec3 {
+        let size = |p: &DartPair| {
+            let c = centroid(&p.a);
+            p.a.iter()
+                .chain(&p.b)
+                .map(|q| (*q - c).length())
+                .fold(0.0, f64::max)
+        };
+        let start = size(self);
+        let mut pair = self.clone();
+        for _ in 0..400 {
+            if size(&pair) <= start * 1e-15 {
+                break;
+            }
+            pair = pair.child();
+        }
+        (centroid(&pair.a) + centroid(&pair.b)) * 0.5
+    }
+}
+
+/// A node next to a dart edge, in node layout (V, E_lead, F, E_trail at (0,0), (1,0),
+/// (1,1), (0,1)) with the F slot a face of a [`DartPair`]: either the node vertex is a
+/// smooth corner of `pair.a` (`corner` = its index there: slot 2 is `a` from it), or it is
+/// the dart end itself (`corner` = `None`: slot 2 stands for both faces, b then a, and the
+/// node's five faces F(b), F(a), E_trail, V, E_lead have valence-4 layout). The other
+/// slots are plain faces from the node vertex (no sharp edge, smooth corners). Refined
+/// towards the pair it stays such a node; towards the others it is a plain node
+/// ([`child_star`]). A dart end of valence 4 (the level-1 dart point of a cage dart of
+/// valence 3) has three slots, E_lead, the pair, E_trail: it is no node, only the parent
+/// of three (`dart_three_regions`). The pair's slot is always the second to last.
+#[derive(Clone, Debug)]
+pub(super) struct PairStar {
+    faces: Vec<Vec<DVec3>>,
+    pair: DartPair,
+    corner: Option<usize>,
+}
+
+/// Which corner of a face, seen from the node vertex.
+#[derive(Clone, Copy)]
+enum Seen {
+    First,
+    Second,
+    Last,
+}
+
+impl PairStar {
+    /// The child (Doo–Sabin corner point) of corner `at` of slot `j`, with `child` the
+    /// pair's refinement.
+    fn corner_child(&self, child: &DartPair, j: usize, at: Seen) -> DVec3 {
+        if j != self.faces.len() - 2 {
+            let f = &self.faces[j];
+            let t = match at {
+                Seen::First => 0,
+                Seen::Second => 1,
+                Seen::Last => f.len() - 1,
+            };
+            return corner_point(f, t);
+        }
+        let na = child.a.len();
+        match (self.corner, at) {
+            (None, Seen::First) => child.a[0],
+            (None, Seen::Second) => child.b[1],
+            (None, Seen::Last) => child.a[na - 1],
+            (Some(o), Seen::First) => child.a[o],
+            (Some(o), Seen::Second) => child.a[(o + 1) % na],
+            (Some(o), Seen::Last) => child.a[(o + na - 1) % na],
+        }
+    }
+
+    /// The star of the child of the node vertex in slot `k` ([`child_star`]'s rule):
+    /// `Ok` a pair star (k = 2), `Err` a plain node.
+    fn child(&self, k: usize) -> std::result::Result<PairStar, Star> {
+        let child = self.pair.child();
+        let cp = |j: usize, at: Seen| self.corner_child(&child, j, at);
+        let m = self.faces.len();
+        let (before, after) = ((k + m - 1) % m, (k + 1) % m);
+        let c = cp(k, Seen::First);
+        let v_face: Vec<DVec3> = (0..m).map(|j| cp((k + j) % m, Seen::First)).collect();
+        let e_lead = vec![
+            c,
+            cp(before, Seen::First),
+            cp(before, Seen::Last),
+            cp(k, Seen::Second),
+        ];
+        let e_trail = vec![
+            c,
+            cp(k, Seen::Last),
+            cp(after, Seen::Second),
+            cp(after, Seen::First),
+        ];
+        if k == m - 2 {
+            Ok(PairStar {
+                faces: vec![v_face, e_lead, Vec::new(), e_trail],
+                pair: child,
+                corner: self.corner,
+            })
+        } else {
+            Err(vec![v_face, e_lead, corner_points(&self.faces[k]), e_trail])
+        }
+    }
+
+    /// The limit points the four slots stand for: centroids, and the pair's limit.
+    fn anchors(&self) -> [DVec3; 4] {
+        let f = &self.faces;
+        [
+            centroid(&f[0]),
+            centroid(&f[1]),
+            self.pair.limit(),
+            centroid(&f[3]),
+        ]
+    }
+}
+
+/// Position, ∂s, ∂t (node parameter) and exact normal on a [`PairStar`]: refined towards
+/// the quadrant holding `uv` until that is not the pair's (then the plain node is exact,
+/// [`eval_node`]), or to [`MAX_DEPTH`] (within 2⁻²⁴ of the pair's corner; the corner
+/// itself is the pair's limit).
+pub(super) fn eval_pair_star(
+    root: &PairStar,
+    mut uv: DVec2,
+) -> (DVec3, DVec3, DVec3, Option<DVec3>) {
+    if (DVec2::ONE - uv).max_element() < 1e-12 {
+        // The pair's limit has no tangent plane (normals along rays into it converge to
+        // different directions): derivatives and normal are taken 2⁻²¹ of the node
+        // towards its centre along the diagonal, as at cone points; the position is the
+        // limit itself.
+        let (_, du, dv, normal) = eval_pair_star(root, DVec2::ONE - DVec2::splat(0.5f64.powi(21)));
+        return (root.pair.limit(), du, dv, normal);
+    }
+    let mut jac = DMat2::IDENTITY;
+    let mut owned: Option<PairStar> = None;
+    for d in 1..MAX_DEPTH {
+        let star = owned.as_ref().unwrap_or(root);
+        let (k, child_uv, step) = pick_quadrant(uv);
+        jac = step * jac;
+        match star.child(k) {
+            Ok(pair_child) => {
+                owned = Some(pair_child);
+                uv = child_uv;
+            }
+            Err(plain) => {
+                let (p, pu, pv, normal) = eval_node(&plain, child_uv, d + 1);
+                let (du, dv) = to_start(pu, pv, jac);
+                return (p, du, dv, normal);
+            }
+        }
+    }
+    let star = owned.as_ref().unwrap_or(root);
+    let s = bilinear(star.anchors(), uv);
+    let (du, dv) = to_start(s.du, s.dv, jac);
+    (s.position, du, dv, None)
+}
+
+/// A node of a cage face whose F slot is a face of a dart edge (the face's F-face): the
+/// quadrilateral of its anchors in the face's chart, as [`FeatureNode`] (the pair's limit
+/// sits at the edge's midpoint, as a crease-side F-face's anchor does).
+#[derive(Clone, Debug)]
+pub(super) struct PairNode {
+    pub(super) node: FeatureNode,
+    pub(super) star: PairStar,
+}
+
+/// The part of a dart end's node in one of the two faces of its edge: the node's
+/// parameter square is split along its diagonal from the V-face's corner (0,0) (the
+/// cage vertex) to the pair's (1,1) (the edge's midpoint), the half of `a` (corner (0,1),
+/// E_trail: the E-face of a's other cage edge at the vertex) in a's cage face and the
+/// half of `b` (corner (1,0)) in b's, each mapped affinely onto the chart triangle
+/// `tri` = (vertex, edge midpoint, midpoint of the face's other edge at the vertex).
+/// Both faces map the diagonal — the half of the sharp cage edge — linearly, so they meet.
+/// At a cage dart of valence 3 the level-2 nodes around its dart point are split so too
+/// (`dart_three_regions`): the dart node between the two faces of the edge, the plain
+/// nodes of the dart point's children in the two E-faces between one of them and the
+/// third face, each along its diagonal from the cage vertex to its F-face's anchor.
+#[derive(Clone, Debug)]
+pub(super) struct DartHalf {
+    pub(super) star: HalfStar,
+    tri: [DVec2; 3],
+    /// The half at corner (1,0) (b's face), else at (0,1).
+    lead: bool,
+}
+
+/// The node a [`DartHalf`] is half of.
+#[derive(Clone, Debug)]
+pub(super) enum HalfStar {
+    Pair(PairStar),
+    /// A level-2 node without features.
+    Plain(Star),
+    /// The dart end of a sharp edge whose other end is a corner vertex.
+    Corner(Box<CornerPairStar>),
+}
+
+impl DartHalf {
+    pub(super) fn area(&self) -> f64 {
+        let t = &self.tri;
+        0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs()
+    }
+
+    /// d(s, t)/d(chart).
+    pub(super) fn jacobian(&self) -> DMat2 {
+        let t = &self.tri;
+        let to_ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse();
+        // (s, t) = α·(1, 1) + β·(1, 0) or β·(0, 1).
+        let side = if self.lead {
+            DVec2::new(1.0, 0.0)
+        } else {
+            DVec2::new(0.0, 1.0)
+        };
+        DMat2::from_cols(DVec2::ONE, side) * to_ab
+    }
+
+    /// The node parameter of chart point `x`, if the triangle holds it (`slack` outside).
+    pub(super) fn locate(&self, x: DVec2, slack: f64) -> Option<DVec2> {
+        let t = &self.tri;
+        let ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0]);
+        let inside = ab.x >= -slack && ab.y >= -slack && ab.x + ab.y <= 1.0 + slack;
+        inside.then(|| (self.jacobian() * (x - t[0])).clamp(DVec2::ZERO, DVec2::ONE))
+    }
+
+    /// Barycentric minimum of `x` (positive strictly inside).
+    pub(super) fn inside(&self, x: DVec2) -> f64 {
+        let t = &self.tri;
+        let ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0]);
+        ab.x.min(ab.y).min(1.0 - ab.x - ab.y)
+    }
+}
+
+/// Whether the darts of `base` are ones the evaluation handles: an interior vertex
+/// whose sharp edge ends in a dart at its other end too, the edge's two faces having no
+/// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
+/// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
+/// ([`dart_to_corner_supported`]).
+pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
+    let t = &base.topo;
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    (0..t.vertex_count() as u32)
+        .filter(|&v| base.rule[v as usize] == Rule::Dart)
+        .all(|v| {
+            if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 3 {
+                return false;
+            }
+            let Some(&e) = t.vertex_edges(v).iter().find(|&&e| sharp(e)) else {
+                return false;
+            };
+            let [a, b] = t.edge_vertices(e);
+            let other = if a == v { b } else { a };
+            if base.rule[other as usize] == Rule::Corner {
+                return dart_to_corner_supported(base, v, e, other);
+            }
+            base.rule[other as usize] == Rule::Dart
+                && t.edge_faces(e).all(|f| {
+                    t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
+                        && t.face(f as usize)
+                            .iter()
+                            .all(|&w| base.rule[w as usize] != Rule::Corner)
+                })
+        })
+}
+
+/// A dart `v` whose sharp edge `e` ends at the corner vertex `other` (on
+/// fan_disk_crease's decayed cage: the centre's spoke, whose boundary end is a corner of
+/// three sharp edges): taken when v is interior of valence 4 or more and both faces of e
+/// are triangles whose other sharp edge is their edge at `other` (so all their sharp
+/// edges end at that corner, onto which they collapse) and whose third vertex is no
+/// corner vertex. The cover's tiling check decides the rest ([`CornerPairStar`]).
+fn dart_to_corner_supported(
+    base: &crate::subdiv::level::Level,
+    v: u32,
+    e: u32,
+    other: u32,
+) -> bool {
+    let t = &base.topo;
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 4 || t.is_boundary_edge(e) {
+        return false;
+    }
+    t.edge_faces(e).all(|f| {
+        let verts = t.face(f as usize);
+        verts.len() == 3
+            && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
+            && t.face_edges(f as usize).all(|x| {
+                let [p, q] = t.edge_vertices(x);
+                !sharp(x) || p == other || q == other
+            })
+            && verts
+                .iter()
+                .all(|&w| w == other || base.rule[w as usize] != Rule::Corner)
+    })
+}
+
+/// The two faces of an infinitely sharp edge from a dart to a corner vertex, each from
+/// the dart end `d`: `a` leads with the edge (`a.p[1]` is the corner vertex), `b` ends
+/// with it (`b.p[nb − 1]`). Its refinement is the pair of F-faces by the feature rules
+/// (the corner vertex stays, crease points along the faces' other sharp edges) but at
+/// `d`, whose child is the dart point, the mean of a's and b's smooth corner points
+/// there. All their sharp edges end at the corner vertex, so both contract onto it: for
+/// the triangles (d, corner, q) of fan_disk_crease's decayed cage the map of (d, q_a,
+/// q_b) − corner is [[2/3, 1/12, 1/12], [0, 1/2, 0], [0, 0, 1/2]] (q's crease point is
+/// the midpoint towards the corner), eigenvalues 2/3, 1/2, 1/2.
+#[derive(Clone, Debug)]
+struct CornerPair {
+    a: FeatureFace,
+    b: FeatureFace,
+}
+
+impl CornerPair {
+    /// The dart end's child: the mean of a's and b's smooth corner points there.
+    fn dart_point(&self) -> DVec3 {
+        (corner_point(&self.a.p, 0) + corner_point(&self.b.p, 0)) * 0.5
+    }
+
+    fn child(&self) -> CornerPair {
+        let dart = self.dart_point();
+        let refine = |f: &FeatureFace| {
+            let (mut corners, sharp) = f_face_corners(f);
+            corners[0] = (dart, CornerKind::Smooth);
+            feature_face(&corners, &sharp)
+        };
+        CornerPair {
+            a: refine(&self.a),
+            b: refine(&self.b),
+        }
+    }
+
+    /// The common limit of both faces: the corner vertex.
+    fn limit(&self) -> DVec3 {
+        self.a.p[1]
+    }
+
+    /// The child of corner `at` of the pair's slot, seen from the dart end: the dart
+    /// point, the child of b's second corner, or of a's last.
+    fn corner_child(&self, at: Seen) -> Option<(DVec3, CornerKind)> {
+        match at {
+            Seen::First => Some((self.dart_point(), CornerKind::Smooth)),
+            Seen::Second => feature_corner(&self.b, 1),
+            Seen::Last => feature_corner(&self.a, self.a.p.len() - 1),
+        }
+    }
+}
+
+/// The node of the dart end of a [`CornerPair`], in node layout (V, E_lead, the pair,
+/// E_trail) as a [`PairStar`] with `corner` = `None`, but the other slots are
+/// [`FeatureFace`]s (next to the corner vertex its E-faces hold sharp edges: chords of
+/// the crease vertices beside it). Refined towards the pair it stays such a node, with
+/// the corner vertex as its (1,1) anchor; towards the others it is a feature node
+/// ([`eval_feature`]).
+#[derive(Clone, Debug)]
+pub(super) struct CornerPairStar {
+    faces: [FeatureFace; 3],
+    pair: CornerPair,
+}
+
+impl CornerPairStar {
+    /// Slot `j` (0, 1, 3) of the node layout.
+    fn slot(&self, j: usize) -> &FeatureFace {
+        &self.faces[if j == 3 { 2 } else { j }]
+    }
+
+    /// The child of corner `at` of slot `j` ([`feature_corner`]; the pair's by its rule).
+    fn corner_child(&self, j: usize, at: Seen) -> Option<(DVec3, CornerKind)> {
+        if j == 2 {
+            return self.pair.corner_child(at);
+        }
+        let f = self.slot(j);
+        let t = match at {
+            Seen::First => 0,
+            Seen::Second => 1,
+            Seen::Last => f.p.len() - 1,
+        };
+        feature_corner(f, t)
+    }
+
+    /// The star of the child of the node vertex in slot `k` ([`feature_child`]'s rule):
+    /// `Ok` the next dart end's node (k = 2), `Err` a feature node.
+    ///
+    /// [`feature_child`]: super::features::feature_child
+    fn child(&self, k: usize) -> Option<std::result::Result<CornerPairStar, FeatureStar>> {
+        let cp = |j: usize, at: Seen| self.corner_child(j, at);
+        let (before, after) = ((k + 3) % 4, (k + 1) % 4);
+        let c = cp(k, Seen::First)?;
+        let v_face = feature_face(
+            &(0..4)
+                .map(|j| cp((k + j) % 4, Seen::First))
+                .collect::<Option<Vec<_>>>()?,
+            &[false; 4],
+        );
+        let (b_far, x_far) = (cp(before, Seen::Last)?, cp(k, Seen::Second)?);
+        let e_lead = feature_face(
+            &[c, cp(before, Seen::First)?, b_far, x_far],
+            &[false, false, is_chord(b_far, x_far), false],
+        );
+        let (x_last, a_far) = (cp(k, Seen::Last)?, cp(after, Seen::Second)?);
+        let e_trail = feature_face(
+            &[c, x_last, a_far, cp(after, Seen::First)?],
+            &[false, is_chord(x_last, a_far), false, false],
+        );
+        if k == 2 {
+            return Some(Ok(CornerPairStar {
+                faces: [v_face, e_lead, e_trail],
+                pair: self.pair.child(),
+            }));
+        }
+        let (corners, sharp) = f_face_corners(self.slot(k));
+        Some(Err(vec![
+            v_face,
+            e_lead,
+            feature_face(&corners, &sharp),
+            e_trail,
+        ]))
+    }
+
+    /// The limit points the four slots stand for.
+    fn anchors(&self) -> Option<[DVec3; 4]> {
+        Some([
+            feature_anchor(self.slot(0))?,
+            feature_anchor(self.slot(1))?,
+            self.pair.limit(),
+            feature_anchor(self.slot(3))?,
+        ])
+    }
+
+    /// Whether its slots are anchored and the pair's faces have no corner with two
+    /// sharp edges but the corner vertex, for `levels` levels down every branch.
+    fn supported(&self, levels: usize) -> bool {
+        let pair_ok = |f: &FeatureFace| {
+            f.pinned[1..].iter().filter(|&&p| p).count() <= 1
+                && (0..f.p.len()).all(|t| f.pinned[t] || feature_corner(f, t).is_some())
+        };
+        if self.anchors().is_none()
+            || !pair_ok(&self.pair.a)
+            || !pair_ok(&self.pair.b)
+            || self.pair.a.p[1] != self.pair.b.p[self.pair.b.p.len() - 1]
+        {
+            return false;
+        }
+        if levels == 0 {
+            return true;
+        }
+        (0..4).all(|k| match self.child(k) {
+            Some(Ok(next)) => next.supported(levels - 1),
+            Some(Err(star)) => feature_star_supported(&star),
+            None => false,
+        })
+    }
+}
+
+/// Position, ∂s, ∂t (node parameter) and exact normal on a [`CornerPairStar`]: refined
+/// towards the quadrant holding `uv` until that is not the pair's (then the feature
+/// node takes over), or to [`MAX_DEPTH`] (bilinear between the anchors; the corner
+/// (1,1) itself is the corner vertex).
+pub(super) fn eval_corner_pair_star(
+    root: &CornerPairStar,
+    mut uv: DVec2,
+) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    if (DVec2::ONE - uv).max_element() < 1e-12 {
+        // Derivatives and normal 2⁻²¹ of the node towards its centre along the diagonal,
+        // as at the pair's limit of [`eval_pair_star`]; the position is the corner vertex.
+        let inside = DVec2::ONE - DVec2::splat(0.5f64.powi(21));
+        let (_, du, dv, normal) = eval_corner_pair_star(root, inside)?;
+        return Some((root.pair.limit(), du, dv, normal));
+    }
+    let mut jac = DMat2::IDENTITY;
+    let mut owned: Option<CornerPairStar> = None;
+    for d in 1..MAX_DEPTH {
+        let star = owned.as_ref().unwrap_or(root);
+        let (k, child_uv, step) = pick_quadrant(uv);
+        jac = step * jac;
+        match star.child(k)? {
+            Ok(next) => {
+                owned = Some(next);
+                uv = child_uv;
+            }
+            Err(feature) => {
+                let (p, pu, pv, normal) = eval_feature(&feature, child_uv, MAX_DEPTH - d)?;
+                let (du, dv) = to_start(pu, pv, jac);
+                return Some((p, du, dv, normal));
+            }
+        }
+    }
+    let star = owned.as_ref().unwrap_or(root);
+    let s = bilinear(star.anchors()?, uv);
+    let (du, dv) = to_start(s.du, s.dv, jac);
+    Some((s.position, du, dv, None))
+}
+
+impl FaceLevelOne {
+    /// Level-1 face `g` from its vertex at `y`.
+    fn positions_from(&self, g: usize, y: u32) -> Option<Vec<DVec3>> {
+        let verts = self.one.level.topo.face(g);
+        let start = verts.iter().position(|&v| v == y)?;
+        let n = verts.len();
+        Some(
+            (0..n)
+                .map(|k| self.one.positions[verts[(start + k) % n] as usize])
+                .collect(),
+        )
+    }
+
+    /// The `n` faces around level-1 vertex `c` across entering edges, from the face of its
+    /// (first) sharp edge, when they close up after `n` and the edge entering the first
+    /// again is that sharp edge: a dart point's ring.
+    fn dart_ring(&self, c: u32, n: usize) -> Option<Vec<usize>> {
+        let (one, t1) = (&self.one, &self.one.level.topo);
+        let sharp = |h: u32| one.level.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0;
+        let h_a = *t1.vertex_ring(c).iter().find(|&&h| sharp(h))?;
+        let mut ring = vec![t1.half_edge(h_a).face as usize];
+        let mut h = h_a;
+        for _ in 1..n {
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+            ring.push(t1.half_edge(h).face as usize);
+        }
+        (t1.half_edge(t1.prev(h)).twin == h_a && sharp(t1.prev(h))).then_some(ring)
+    }
+
+    /// The dart pair of level-1 face `g` (an F-face with one sharp edge, both of whose
+    /// ends are darts), viewed from the origin of g's sharp half-edge.
+    fn dart_pair(&self, g: usize) -> Option<(DartPair, u32)> {
+        let (l1, t1) = (&self.one.level, &self.one.level.topo);
+        let sharp: Vec<u32> = t1
+            .face_half_edges(g)
+            .filter(|&h| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0)
+            .collect();
+        let &[h] = sharp.as_slice() else {
+            return None;
+        };
+        let (d, twin) = (t1.half_edge(h).origin, t1.half_edge(h).twin);
+        let e = t1.half_edge(t1.next(h)).origin;
+        if twin == INVALID || l1.rule[d as usize] != Rule::Dart || l1.rule[e as usize] != Rule::Dart
+        {
+            return None;
+        }
+        let pair = DartPair {
+            a: self.positions_from(g, d)?,
+            b: self.positions_from(t1.half_edge(twin).face as usize, d)?,
+        };
+        Some((pair, d))
+    }
+
+    /// The node of smooth corner child `y` as a [`PairStar`], if its F-face is a face of
+    /// a dart edge.
+    pub(super) fn pair_node(&self, y: u32) -> Option<PairStar> {
+        let ring = self.ring(y)?;
+        let (pair, _) = self.dart_pair(ring[2])?;
+        let corner = pair
+            .a
+            .iter()
+            .position(|&p| p == self.one.positions[y as usize])?;
+        let face = |k: usize| self.positions_from(ring[k], y);
+        Some(PairStar {
+            faces: vec![face(0)?, face(1)?, Vec::new(), face(3)?],
+            pair,
+            corner: Some(corner),
+        })
+    }
+
+    /// The regions at cage corner `h0` of this face, whose vertex is a dart of valence 3
+    /// (faces a, b of the sharp edge and a third face c): its level-1 dart point d has
+    /// the four faces F(a), E_trail (of a's other edge), E_lead (of b's), F(b), a star of
+    /// three slots whose children are the level-2 dart node and the plain nodes of d's
+    /// children in E_trail and E_lead; c's corner spawns a valence-3 vertex, whose three
+    /// children are plain level-2 nodes. Parameters (documented choice): the cage vertex
+    /// is the common corner of those three nodes at d (their V-face), the sharp edge's
+    /// midpoint the pair's anchor, the E-faces of level 2 the means of their two faces'
+    /// anchors; each node between two cage faces is split along its diagonal
+    /// ([`DartHalf`]), the valence-3 vertex's nodes are the kites of its triangle of
+    /// anchors (centre, the midpoints of c's edges at the vertex) in c's chart.
+    pub(super) fn dart_three_regions(
+        &self,
+        base: &crate::subdiv::level::Level,
+        h0: u32,
+    ) -> Option<(Vec<DartHalf>, Vec<FeatureNode>)> {
+        let (one, t1) = (&self.one, &self.one.level.topo);
+        let t0 = &base.topo;
+        let v = t0.half_edge(h0).origin;
+        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+        let &e = t0.vertex_edges(v).iter().find(|&&e| sharp0(e))?;
+        let d = one
+            .kinds
+            .iter()
+            .position(|k| *k == ChildVertex::Crease { edge: e, end: v })? as u32;
+        // Around d across entering edges: F(a), E_trail, E_lead, F(b), back to F(a).
+        let ring = self.dart_ring(d, 4)?;
+        let (pair, from) = self.dart_pair(ring[0])?;
+        let (FaceOrigin::Edge(e_trail), FaceOrigin::Edge(e_lead)) =
+            (one.origins[ring[1]], one.origins[ring[2]])
+        else {
+            return None;
+        };
+        if from != d {
+            return None;
+        }
+        let star = PairStar {
+            faces: vec![
+                self.positions_from(ring[2], d)?,
+                Vec::new(),
+                self.positions_from(ring[1], d)?,
+            ],
+            pair,
+            corner: None,
+        };
+        let (Ok(dart), Err(at_lead), Err(at_trail)) = (star.child(1), star.child(0), star.child(2))
+        else {
+            return None;
+        };
+        let vertex = self.vertex_uv(v)?;
+        let mid = |a: DVec2, b: DVec2| (a + b) * 0.5;
+        let half = |star: HalfStar, far: DVec2, side: DVec2, lead: bool| DartHalf {
+            star,
+            tri: [vertex, far, side],
+            lead,
+        };
+        let is_face = |g: usize| one.origins[g] == FaceOrigin::Face(self.face as u32);
+        if is_face(ring[0]) {
+            // a's face: halves of the dart node and of d's child in E_trail.
+            let (p, m) = (self.edge_uv(e)?, self.edge_uv(e_trail)?);
+            let halves = vec![
+                half(HalfStar::Pair(dart), p, mid(p, m), false),
+                half(HalfStar::Plain(at_trail), m, mid(p, m), true),
+            ];
+            return Some((halves, Vec::new()));
+        }
+        if is_face(ring[3]) {
+            let (p, m) = (self.edge_uv(e)?, self.edge_uv(e_lead)?);
+            let halves = vec![
+                half(HalfStar::Pair(dart), p, mid(p, m), true),
+                half(HalfStar::Plain(at_lead), m, mid(p, m), false),
+            ];
+            return Some((halves, Vec::new()));
+        }
+        // The third face: halves of d's children in E_trail and E_lead, and the kites of
+        // its corner's valence-3 child.
+        let (ma, mb) = (self.edge_uv(e_trail)?, self.edge_uv(e_lead)?);
+        let halves = vec![
+            half(HalfStar::Plain(at_trail), ma, mid(ma, mb), false),
+            half(HalfStar::Plain(at_lead), mb, mid(ma, mb), true),
+        ];
+        let y = one.corner_child[h0 as usize];
+        let (f_face, mut h) = self.f_face_at(y)?;
+        let mut walked = Vec::new();
+        for _ in 0..3 {
+            walked.push(t1.half_edge(h).face as usize);
+            h = t1.half_edge(t1.prev(h)).twin;
+            if h == INVALID {
+                return None;
+            }
+        }
+        if t1.half_edge(h).face as usize != f_face {
+            return None;
+        }
+        let mut plain = Vec::new();
+        let mut anchors = Vec::new();
+        for &g in &walked {
+            let (ff, param) = self.face_at(g, y);
+            if ff.sharp.iter().any(|&s| s) || ff.pinned.iter().any(|&p| p) {
+                return None;
+            }
+            plain.push(ff.p);
+            anchors.push(param?);
+        }
+        let centre = (anchors[0] + anchors[1] + anchors[2]) / 3.0;
+        let kites = (0..3)
+            .map(|k| {
+                let (before, after) = (anchors[(k + 2) % 3], anchors[(k + 1) % 3]);
+                let star = child_star(&plain, k)
+                    .into_iter()
+                    .map(|p| FeatureFace {
+                        pinned: vec![false; p.len()],
+                        sharp: vec![false; p.len()],
+                        p,
+                    })
+                    .collect();
+                FeatureNode {
+                    star,
+                    q: [
+                        centre,
+                        mid(anchors[k], before),
+                        anchors[k],
+                        mid(anchors[k], after),
+                    ],
+                }
+            })
+            .collect();
+        Some((halves, kites))
+    }
+
+    /// The part in this face of the node of dart point `c` (level 1, at cage corner `h0`
+    /// of this face), if c has the five faces F(a), E_trail, V, E_lead, F(b).
+    pub(super) fn dart_half(
+        &self,
+        base: &crate::subdiv::level::Level,
+        h0: u32,
+        c: u32,
+    ) -> Option<DartHalf> {
+        let one = &self.one;
+        let t0 = &base.topo;
+        // Around c across entering edges: F(a), E_trail, V, E_lead, F(b), back to F(a).
+        let ring = self.dart_ring(c, 5)?;
+        let (g_a, g_b) = (ring[0], ring[4]);
+        let (pair, d) = self.dart_pair(g_a)?;
+        if d != c {
+            return None;
+        }
+        let face = |g: usize| self.positions_from(g, c);
+        let star = PairStar {
+            faces: vec![face(ring[2])?, face(ring[3])?, Vec::new(), face(ring[1])?],
+            pair,
+            corner: None,
+        };
+        let v = t0.half_edge(h0).origin;
+        let (lead_edge, trail_edge) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
+        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+        let (edge, other) = if sharp0(lead_edge) {
+            (lead_edge, trail_edge)
+        } else {
+            (trail_edge, lead_edge)
+        };
+        let lead = match (one.origins[g_a], one.origins[g_b]) {
+            (FaceOrigin::Face(f), _) if f as usize == self.face => false,
+            (_, FaceOrigin::Face(f)) if f as usize == self.face => true,
+            _ => return None,
+        };
+        // The side slot's E-face is that of this face's other edge at the vertex.
+        let side = if lead { ring[3] } else { ring[1] };
+        let v_face =
+            matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
+        if one.origins[side] != FaceOrigin::Edge(other) || !v_face {
+            return None;
+        }
+        Some(DartHalf {
+            star: HalfStar::Pair(star),
+            tri: [
+                self.vertex_uv(v)?,
+                self.edge_uv(edge)?,
+                self.edge_uv(other)?,
+            ],
+            lead,
+        })
+    }
+
+    /// The part in this face of the node of dart point `c` (level 1, at cage corner `h0`
+    /// of this face) whose sharp edge ends at a corner vertex ([`CornerPair`]), if c has
+    /// the five faces F(a), E_trail, V, E_lead, F(b). The node's (1,1) anchor is the
+    /// corner vertex, and its side slot's E-face is anchored at the face's third vertex
+    /// (the chord of that crease vertex), so the half is the whole cage triangle
+    /// (vertex, corner vertex, third vertex), split from the other face's half along
+    /// the sharp edge.
+    pub(super) fn dart_corner_half(
+        &self,
+        base: &crate::subdiv::level::Level,
+        h0: u32,
+        c: u32,
+    ) -> Option<DartHalf> {
+        let one = &self.one;
+        let t0 = &base.topo;
+        let ring = self.dart_ring(c, 5)?;
+        let (g_a, g_b) = (ring[0], ring[4]);
+        let face = |g: usize| self.face_at(g, c);
+        let (a, b) = (face(g_a).0, face(g_b).0);
+        let nb = b.p.len();
+        if a.p[0] != one.positions[c as usize]
+            || !a.sharp[0]
+            || !a.pinned[1]
+            || !b.sharp[nb - 1]
+            || !b.pinned[nb - 1]
+        {
+            return None;
+        }
+        let v = t0.half_edge(h0).origin;
+        let (lead_edge, trail_edge) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
+        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+        let edge = if sharp0(lead_edge) {
+            lead_edge
+        } else {
+            trail_edge
+        };
+        let [p, q] = t0.edge_vertices(edge);
+        let corner = if p == v { q } else { p };
+        let lead = match (one.origins[g_a], one.origins[g_b]) {
+            (FaceOrigin::Face(f), _) if f as usize == self.face => false,
+            (_, FaceOrigin::Face(f)) if f as usize == self.face => true,
+            _ => return None,
+        };
+        let v_face =
+            matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
+        if !v_face {
+            return None;
+        }
+        let side = if lead { ring[3] } else { ring[1] };
+        let star = CornerPairStar {
+            faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
+            pair: CornerPair { a, b },
+        };
+        if !star.supported(3) {
+            return None;
+        }
+        Some(DartHalf {
+            star: HalfStar::Corner(Box::new(star)),
+            tri: [self.vertex_uv(v)?, self.vertex_uv(corner)?, face(side).1?],
+            lead,
+        })
+    }
+}
+
+#[cfg(test)]
+mod dart_tests {
+    use super::*;
+    use crate::subdiv::doo_sabin::face_limit;
+    use crate::subdiv::doo_sabin_eval::{cover_sample, feature_cover_memo};
+    use crate::subdiv::surface::SubdivSurface;
+    use crate::subdiv::Scheme;
+
+    /// The dart cages as `into_exact` gives them.
+    fn dart_surfaces() -> Vec<(&'static str, SubdivSurface)> {
+        ["cube_dart", "icosahedron_creases"]
+            .into_iter()
+            .map(|name| {
+                let s = crate::subdiv::surface::corpus_surface(name, Scheme::DooSabin);
+                let exact = s.into_exact().unwrap_or_else(|_| panic!("{name}"));
+                (name, exact)
+            })
+            .collect()
+    }
+
+    fn diagonal(s: &SubdivSurface) -> f64 {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    }
+
+    /// The limit points level `level` of `s` knows exactly: centroids of faces without a
+    /// sharp edge (with their cos/sin-mask normals), and the common limit of the two faces
+    /// of its one sharp edge, from that pair refined 150 times more by `DartPair::child`.
+    fn known_points(s: &SubdivSurface, level: usize) -> (Vec<(DVec3, DVec3)>, DVec3) {
+        let (refined, positions) = s.refine(level);
+        let t = &refined.topo;
+        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+        let mut centroids = Vec::new();
+        for f in 0..t.face_count() {
+            if !t.face_edges(f).any(sharp) {
+                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                centroids.push(face_limit(&pts));
+            }
+        }
+        let e = (0..t.edge_count() as u32)
+            .find(|&e| sharp(e))
+            .expect("a sharp edge");
+        let [h, h2] = t.edge_half_edges(e);
+        let from = |h: u32, v: u32| -> Vec<DVec3> {
+            let verts = t.face(t.half_edge(h).face as usize);
+            let k = verts.iter().position(|&x| x == v).unwrap();
+            (0..verts.len())
+                .map(|i| positions[verts[(k + i) % verts.len()] as usize])
+                .collect()
+        };
+        let d = t.half_edge(h).origin;
+        let mut pair = DartPair {
+            a: from(h, d),
+            b: from(h2, d),
+        };
+        for _ in 0..150 {
+            pair = pair.child();
+        }
+        (centroids, centroid(&pair.a))
+    }
+
+    /// Every region of the covers next to the darts (nodes whose F-face is a face of the
+    /// dart edge, the halves of the dart ends' nodes, the other nodes of faces at darts),
+    /// sampled at the dyadic points of its node parameter, i/2^m (m = 1..3): each is a
+    /// limit point of level 2 + m (a centroid or the pair's limit) at the chart point the
+    /// cover gives it, and at centroids the normal is the face's cos/sin-mask normal.
+    #[test]
+    fn dart_regions_dyadic_points_are_known_limit_points() {
+        for (name, s) in dart_surfaces() {
+            let diag = diagonal(&s);
+            let n_faces = s.base_level().topo.face_count();
+            let mut regions = (0, 0);
+            for m in 1..=3usize {
+                // Level-1 nodes at i/2^m stand for level-(1 + m) faces, the level-2 nodes
+                // of valence-3 darts for level-(2 + m) ones; a centroid of level L is one
+                // of level L + 1 (its F-face's).
+                let (centroids, star_point) = known_points(&s, 2 + m);
+                let (mut worst, mut worst_angle, mut count, mut at_star) = (0.0f64, 0.0f64, 0, 0);
+                let mut first_star: Option<DVec3> = None;
+                for f in 0..n_faces {
+                    let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                        continue;
+                    };
+                    if m == 1 {
+                        regions.0 += cover.pairs.len();
+                        regions.1 += cover.darts.len();
+                    }
+                    let k = 1usize << m;
+                    let mut charts = Vec::new();
+                    for i in 0..=k {
+                        for j in 0..=k {
+                            let st = DVec2::new(i as f64, j as f64) / k as f64;
+                            for p in &cover.pairs {
+                                charts.push(p.node.at(st));
+                            }
+                            if !cover.darts.is_empty() {
+                                for n in &cover.nodes {
+                                    charts.push(n.at(st));
+                                }
+                            }
+                            for d in &cover.darts {
+                                let (alpha, beta) = if d.lead {
+                                    (st.y, st.x - st.y)
+                                } else {
+                                    (st.x, st.y - st.x)
+                                };
+                                if beta < 0.0 {
+                                    continue;
+                                }
+                                let t = &d.tri;
+                                charts.push(t[0] + (t[1] - t[0]) * alpha + (t[2] - t[0]) * beta);
+                            }
+                        }
+                    }
+                    for x in charts {
+                        let (p, du, dv, normal) =
+                            cover_sample(cover, x, DMat2::IDENTITY).expect("a region");
+                        count += 1;
+                        let to_star = p.distance(star_point) / diag;
+                        if to_star < 1e-12 {
+                            // Every region gives the dart limit the same bits, with a
+                            // finite normal.
+                            assert_eq!(p, first_star.get_or_insert(p).to_owned(), "{name}");
+                            let n = normal.unwrap_or_else(|| du.cross(dv).normalize());
+                            assert!(n.is_finite() && du.is_finite() && dv.is_finite());
+                            at_star += 1;
+                            continue;
+                        }
+                        let (d, n) = centroids
+                            .iter()
+                            .map(|(c, n)| (c.distance(p), *n))
+                            .min_by(|a, b| a.0.total_cmp(&b.0))
+                            .unwrap();
+                        worst = worst.max(d / diag);
+                        let ours = normal.unwrap_or_else(|| du.cross(dv).normalize());
+                        worst_angle = worst_angle.max(ours.cross(n).length().atan2(ours.dot(n)));
+                    }
+                }
+                eprintln!(
+                    "{name} level {}: {count} dyadic points ({at_star} at the dart limit), \
+                     worst {worst:e} of the diagonal, normals {worst_angle:e} rad",
+                    2 + m
+                );
+                assert!(at_star > 0 && count > 30, "{name}");
+                assert!(worst < 1e-12, "{name} level {}: {worst:e}", 1 + m);
+                assert!(
+                    worst_angle < 1e-9,
+                    "{name} level {}: {worst_angle:e}",
+                    1 + m
+                );
+            }
+            eprintln!(
+                "{name}: {} pair nodes, {} dart halves",
+                regions.0, regions.1
+            );
+            assert!(regions.0 > 0 && regions.1 >= 4, "{name}: {regions:?}");
+        }
+    }
+    /// Inside a face next to darts, every region holding a point of another region's
+    /// side (17 points per side) gives it the same position: the regions meet.
+    #[test]
+    fn dart_regions_meet_inside_their_faces() {
+        for (name, s) in dart_surfaces() {
+            let diag = diagonal(&s);
+            let (mut worst, mut shared) = (0.0f64, 0);
+            for f in 0..s.base_level().topo.face_count() {
+                let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                    continue;
+                };
+                if cover.darts.is_empty() {
+                    continue;
+                }
+                let mut sides: Vec<(DVec2, DVec2)> = Vec::new();
+                for q in cover
+                    .nodes
+                    .iter()
+                    .map(|n| n.q)
+                    .chain(cover.pairs.iter().map(|p| p.node.q))
+                {
+                    sides.extend((0..4).map(|k| (q[k], q[(k + 1) % 4])));
+                }
+                for d in &cover.darts {
+                    sides.extend((0..3).map(|k| (d.tri[k], d.tri[(k + 1) % 3])));
+                }
+                for (a, b) in sides {
+                    for i in 0..=16 {
+                        let x = a + (b - a) * (i as f64 / 16.0);
+                        let mut found: Vec<DVec3> = Vec::new();
+                        for n in &cover.nodes {
+                            if let Some(st) = n.locate(x) {
+                                found.push(eval_feature(&n.star, st, cover.depth).unwrap().0);
+                            }
+                        }
+                        for p in &cover.pairs {
+                            if let Some(st) = p.node.locate(x) {
+                                found.push(eval_pair_star(&p.star, st).0);
+                            }
+                        }
+                        for d in &cover.darts {
+                            if let Some(st) = d.locate(x, 1e-9) {
+                                found.push(match &d.star {
+                                    HalfStar::Pair(star) => eval_pair_star(star, st).0,
+                                    HalfStar::Plain(star) => eval_node(star, st, 2).0,
+                                    HalfStar::Corner(star) => {
+                                        eval_corner_pair_star(star, st).unwrap().0
+                                    }
+                                });
+                            }
+                        }
+                        if found.len() > 1 {
+                            shared += 1;
+                        }
+                        for p in &found {
+                            worst = worst.max(p.distance(found[0]) / diag);
+                        }
+                    }
+                }
+            }
+            eprintln!(
+                "{name}: {shared} points on shared sides, regions {worst:e} of the diagonal apart"
+            );
+            assert!(shared > 100, "{name}");
+            assert!(worst < 1e-12, "{name}: {worst:e}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod dart_measurements {
+    use super::*;
+    use crate::subdiv::doo_sabin_eval::feature_cover_memo;
+    use crate::subdiv::Scheme;
+
+    /// Normals at and towards the dart limit (run by hand: `--ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn dart_limit_normals() {
+        for name in ["cube_dart", "icosahedron_creases"] {
+            let s = crate::subdiv::surface::corpus_surface(name, Scheme::DooSabin)
+                .into_exact()
+                .unwrap_or_else(|_| panic!("{name}"));
+            let mut normals = Vec::new();
+            for f in 0..s.base_level().topo.face_count() {
+                let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                    continue;
+                };
+                for p in &cover.pairs {
+                    for k in [0, 4, 8, 12, 16, 20] {
+                        let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
+                        let (pos, du, dv, n) =
+                            eval_pair_star(&p.star, if k == 0 { DVec2::ONE } else { st });
+                        let n = n.unwrap_or_else(|| du.cross(dv).normalize());
+                        eprintln!(
+                            "{name} face {f} pair node k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}",
+                            du.length(),
+                            dv.length()
+                        );
+                        if k == 0 {
+                            normals.push(n);
+                        }
+                    }
+                }
+                for d in &cover.darts {
+                    let HalfStar::Pair(star) = &d.star else {
+                        continue;
+                    };
+                    for k in [0, 4, 8, 12, 16, 20] {
+                        let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
+                        let st = if d.lead { st } else { DVec2::new(st.y, st.x) };
+                        let (pos, du, dv, n) =
+                            eval_pair_star(star, if k == 0 { DVec2::ONE } else { st });
+                        let n = n.unwrap_or_else(|| du.cross(dv).normalize());
+                        eprintln!(
+                            "{name} face {f} dart half k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}",
+                            du.length(),
+                            dv.length()
+                        );
+                        if k == 0 {
+                            normals.push(n);
+                        }
+                    }
+                }
+            }
+            let spread = normals
+                .iter()
+                .flat_map(|a| {
+                    normals
+                        .iter()
+                        .map(move |b| a.cross(*b).length().atan2(a.dot(*b)))
+                })
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{name}: {} normals at the dart limit, spread {spread:e} rad",
+                normals.len()
+            );
+        }
+    }
+}
+
+/// A dart whose sharp edge ends at a corner vertex ([`CornerPair`]): fan_disk_crease over
+/// its decayed cage, whose centre spoke runs from a dart to a boundary corner.
+#[cfg(test)]
+mod dart_corner_tests {
+    use super::*;
+    use crate::subdiv::doo_sabin::face_limit;
+    use crate::subdiv::doo_sabin_eval::{cover_sample, feature_cover_memo};
+    use crate::subdiv::surface::SubdivSurface;
+    use crate::subdiv::Scheme;
+
+    fn fan() -> SubdivSurface {
+        crate::subdiv::surface::corpus_surface("fan_disk_crease", Scheme::DooSabin)
+            .into_exact()
+            .unwrap_or_else(|_| panic!("fan_disk_crease: no exact evaluation"))
+    }
+
+    fn diagonal(s: &SubdivSurface) -> f64 {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    }
+
+    /// The limit points level `level` knows exactly: centroids of faces without sharp
+    /// edges or corner vertices (with their cos/sin-mask normals), midpoints of sharp
+    /// edges whose ends are no corner vertices (Chaikin keeps them), corner vertices.
+    fn known_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
+        let (refined, positions) = s.refine(level);
+        let t = &refined.topo;
+        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+        let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+        let mut points = Vec::new();
+        let mut centroids = Vec::new();
+        for f in 0..t.face_count() {
+            if !t.face_edges(f).any(sharp) && !t.face(f).iter().any(|&v| corner(v)) {
+                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                centroids.push(face_limit(&pts));
+            }
+        }
+        for e in (0..t.edge_count() as u32).filter(|&e| sharp(e)) {
+            let [a, b] = t.edge_vertices(e);
+            if !corner(a) && !corner(b) {
+                points.push((positions[a as usize] + positions[b as usize]) * 0.5);
+            }
+        }
+        points.extend(
+            (0..t.vertex_count() as u32)
+                .filter(|&v| corner(v))
+                .map(|v| positions[v as usize]),
+        );
+        points.extend(centroids.iter().map(|c| c.0));
+        (points, centroids)
+    }
+
+    /// The decayed cage is exact, and the two faces of its sharp edge are covered each by
+    /// one half of the dart end's node, the whole cage triangle (vertex, corner vertex,
+    /// third vertex).
+    #[test]
+    fn dart_corner_halves_cover_the_faces_of_the_sharp_edge() {
+        let s = fan();
+        assert!(s.has_exact_evaluation());
+        let base = s.base_level();
+        let t = &base.topo;
+        let e = (0..t.edge_count() as u32)
+            .find(|&e| base.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e))
+            .unwrap();
+        let mut halves = 0;
+        for f in 0..t.face_count() {
+            let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+            let corner_halves: Vec<&DartHalf> = cover
+                .darts
+                .iter()
+                .filter(|d| matches!(d.star, HalfStar::Corner(_)))
+                .collect();
+            if !t.face_edges(f).any(|x| x == e) {
+                assert!(corner_halves.is_empty(), "face {f}");
+                continue;
+            }
+            assert_eq!(corner_halves.len(), 1, "face {f}");
+            assert_eq!(
+                cover.darts.len() + cover.nodes.len() + cover.sectors.len(),
+                1
+            );
+            let chart_area = 0.75 * 3f64.sqrt();
+            assert!((corner_halves[0].area() - chart_area).abs() < 1e-12);
+            halves += 1;
+        }
+        assert_eq!(halves, 2);
+    }
+
+    /// The dart end's node halves and the other regions of the faces at the dart, sampled
+    /// at the dyadic points i/2^m of their node parameters (m = 1..4) at the chart points
+    /// their covers give them, are limit points the refinement of level 2 + m knows
+    /// exactly (a node of level 1 at i/2^m stands for a level-(1 + m) face; known points
+    /// of level L are known points of level L + 1): centroids, to f64 rounding, with
+    /// their cos/sin-mask normals, sharp-edge midpoints, and the corner vertex.
+    #[test]
+    fn dart_corner_dyadic_points_are_known_limit_points() {
+        let s = fan();
+        let diag = diagonal(&s);
+        let t = &s.base_level().topo;
+        for m in 1..=4usize {
+            let (known, centroids) = known_points(&s, 2 + m);
+            let (mut worst, mut worst_angle, mut count, mut at_corner) = (0.0f64, 0.0f64, 0, 0);
+            let (mut worst_crease, mut on_crease) = (0.0f64, 0);
+            let corner = (0..t.vertex_count())
+                .find(|&v| s.base_level().rule[v] == Rule::Corner)
+                .map(|v| s.base_positions()[v])
+                .unwrap();
+            for f in 0..t.face_count() {
+                let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+                if !cover
+                    .darts
+                    .iter()
+                    .any(|d| matches!(d.star, HalfStar::Corner(_)))
+                    && !t
+                        .face(f)
+                        .iter()
+                        .any(|&v| s.base_level().rule[v as usize] == Rule::Dart)
+                {
+                    continue;
+                }
+                let k = 1usize << m;
+                let mut charts = Vec::new();
+                for i in 0..=k {
+                    for j in 0..=k {
+                        let st = DVec2::new(i as f64, j as f64) / k as f64;
+                        for n in &cover.nodes {
+                            charts.push(n.at(st));
+                        }
+                        for d in &cover.darts {
+                            let (alpha, beta) = if d.lead {
+                                (st.y, st.x - st.y)
+                            } else {
+                                (st.x, st.y - st.x)
+                            };
+                            if beta < 0.0 {
+                                continue;
+                            }
+                            let tr = &d.tri;
+                            charts.push(tr[0] + (tr[1] - tr[0]) * alpha + (tr[2] - tr[0]) * beta);
+                        }
+                    }
+                }
+                for x in charts {
+                    let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
+                    let nearest = known
+                        .iter()
+                        .map(|q| q.distance(p))
+                        .fold(f64::INFINITY, f64::min);
+                    count += 1;
+                    if p == corner {
+                        at_corner += 1;
+                        continue;
+                    }
+                    let centroid = centroids
+                        .iter()
+                        .map(|(c, n)| (c.distance(p), n))
+                        .min_by(|a, b| a.0.total_cmp(&b.0));
+                    match centroid {
+                        Some((d, n)) if d <= nearest => {
+                            worst = worst.max(d / diag);
+                            let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                            let turn = got.cross(*n).length().atan2(got.dot(*n));
+                            worst_angle = worst_angle.max(turn);
+                        }
+                        _ => {
+                            worst_crease = worst_crease.max(nearest / diag);
+                            on_crease += 1;
+                        }
+                    }
+                }
+            }
+            eprintln!(
+                "fan_disk_crease m = {m}: {count} dyadic points of level {}: {at_corner} at \
+                 the corner vertex, centroids to {worst:e} of the diagonal with normals to \
+                 {worst_angle:e} rad, {on_crease} sharp-edge midpoints to {worst_crease:e}",
+                2 + m
+            );
+            assert!(
+                count > 100 && at_corner > 0,
+                "m = {m}: {count}, {at_corner}"
+            );
+            assert!(worst < 1e-14, "m = {m}: {worst:e}");
+            // Along the boundary the anchors are the depth-24 nodes' sharp-edge
+            // midpoints (Chaikin keeps the midpoint, in rounding).
+            assert!(worst_crease < 1e-12, "m = {m}: {worst_crease:e}");
+            assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
+        }
+    }
+
+    /// Normals towards the corner vertex along rays into it, in both halves (run by hand:
+    /// `--ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn dart_corner_normals_towards_the_corner() {
+        let s = fan();
+        for f in 0..s.base_level().topo.face_count() {
+            let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+            for d in &cover.darts {
+                let HalfStar::Corner(star) = &d.star else {
+                    continue;
+                };
+                // Rays in node parameters from (1,1): along the diagonal (the sharp edge),
+                // the half's middle and its outer side (the boundary).
+                let dirs = if d.lead {
+                    [
+                        DVec2::new(0.5, 0.5),
+                        DVec2::new(0.25, 0.5),
+                        DVec2::new(0.0, 0.5),
+                    ]
+                } else {
+                    [
+                        DVec2::new(0.5, 0.5),
+                        DVec2::new(0.5, 0.25),
+                        DVec2::new(0.5, 0.0),
+                    ]
+                };
+                for dir in dirs {
+                    let normals: Vec<DVec3> = [2, 6, 10, 14, 18, 20]
+                        .iter()
+                        .map(|&k| {
+                            let st = DVec2::ONE - dir * 0.5f64.powi(k);
+                            let (_, du, dv, n) = eval_corner_pair_star(star, st).unwrap();
+                            n.unwrap_or_else(|| du.cross(dv)).normalize()
+                        })
+                        .collect();
+                    let angles: Vec<String> = normals
+                        .windows(2)
+                        .map(|w| format!("{:.1e}", w[0].angle_between(w[1])))
+                        .collect();
+                    eprintln!(
+                        "face {f} ray {dir:?}: last normal {:?}, steps {angles:?}",
+                        normals.last().unwrap()
+                    );
+                }
+            }
+        }
+    }
+
+    /// The pair of faces contracts onto the corner vertex: eigenvalues 2/3 (the dart
+    /// point's row), then 1/2.
+    #[test]
+    fn dart_corner_pair_contracts_onto_the_corner_vertex_by_two_thirds() {
+        let s = fan();
+        let mut found = false;
+        for f in 0..s.base_level().topo.face_count() {
+            let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+            for d in &cover.darts {
+                let HalfStar::Corner(star) = &d.star else {
+                    continue;
+                };
+                found = true;
+                let corner = star.pair.limit();
+                let size = |p: &CornerPair| {
+                    p.a.p
+                        .iter()
+                        .chain(&p.b.p)
+                        .map(|q| q.distance(corner))
+                        .fold(0.0, f64::max)
+                };
+                let mut pair = star.pair.clone();
+                let mut sizes = vec![size(&pair)];
+                for _ in 0..60 {
+                    pair = pair.child();
+                    assert_eq!(pair.limit(), corner);
+                    sizes.push(size(&pair));
+                }
+                let rate = sizes[60] / sizes[59];
+                eprintln!(
+                    "face {f}: pair size {:e} -> {:e}, last ratio {rate}",
+                    sizes[0], sizes[60]
+                );
+                assert!((rate - 2.0 / 3.0).abs() < 1e-4, "{rate}");
+            }
+        }
+        assert!(found);
+    }
+}
