@@ -5,10 +5,11 @@
 
 use glam::{DMat2, DVec2, DVec3};
 
-use super::{
-    child_ring, corner_point, eval_feature, f_face_corners, feature_corner, feature_face,
-    pick_quadrant, to_start, CornerKind, FeatureFace, FeatureStar, Near, MAX_DEPTH,
+use super::features::{
+    child_ring, eval_feature, f_face_corners, feature_corner, feature_face, CornerKind,
+    FeatureFace, FeatureStar, Near,
 };
+use super::{corner_point, pick_quadrant, to_start, MAX_DEPTH};
 use crate::subdiv::surface::SubdivSurface;
 
 /// The fan's F-faces are followed until they are this fraction of their first size.
@@ -400,7 +401,8 @@ mod large_crease_face_tests {
     //! on the boundary; docs/tessellation.md, "A face with one sharp edge, anchored only
     //! up to quads").
     use super::*;
-    use crate::subdiv::doo_sabin_eval::{centroid, feature_child, FaceLevelOne};
+    use crate::subdiv::doo_sabin_eval::centroid;
+    use crate::subdiv::doo_sabin_eval::features::{feature_child, FaceLevelOne};
     use crate::subdiv::Scheme;
 
     fn decayed() -> SubdivSurface {

@@ -3,10 +3,14 @@
 
 use glam::{DMat2, DVec2, DVec3};
 
+use super::features::{
+    eval_feature, f_face_corners, feature_anchor, feature_corner, feature_face,
+    feature_star_supported, is_chord, CornerKind, FaceLevelOne, FeatureFace, FeatureNode,
+    FeatureStar,
+};
 use super::{
-    centroid, child_star, corner_point, corner_points, eval_feature, eval_node, f_face_corners,
-    feature_anchor, feature_corner, feature_face, feature_star_supported, is_chord, pick_quadrant,
-    to_start, CornerKind, FaceLevelOne, FeatureFace, FeatureNode, FeatureStar, Star, MAX_DEPTH,
+    centroid, child_star, corner_point, corner_points, eval_node, pick_quadrant, to_start, Star,
+    MAX_DEPTH,
 };
 use crate::mesh::INVALID;
 use crate::subdiv::crease::Rule;
@@ -866,7 +870,7 @@ impl FaceLevelOne {
 mod dart_tests {
     use super::*;
     use crate::subdiv::doo_sabin::face_limit;
-    use crate::subdiv::doo_sabin_eval::{cover_sample, feature_cover_memo};
+    use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
     use crate::subdiv::surface::SubdivSurface;
     use crate::subdiv::Scheme;
 
@@ -1094,7 +1098,7 @@ mod dart_tests {
 #[cfg(test)]
 mod dart_measurements {
     use super::*;
-    use crate::subdiv::doo_sabin_eval::feature_cover_memo;
+    use crate::subdiv::doo_sabin_eval::features::feature_cover_memo;
     use crate::subdiv::Scheme;
 
     /// Normals at and towards the dart limit (run by hand: `--ignored --nocapture`).
@@ -1169,7 +1173,7 @@ mod dart_measurements {
 mod dart_corner_tests {
     use super::*;
     use crate::subdiv::doo_sabin::face_limit;
-    use crate::subdiv::doo_sabin_eval::{cover_sample, feature_cover_memo};
+    use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
     use crate::subdiv::surface::SubdivSurface;
     use crate::subdiv::Scheme;
 

@@ -3,11 +3,12 @@
 
 use glam::{DMat2, DVec2, DVec3};
 
-use super::{
+use super::features::{
     chart_vertex, crease_child, crease_sector_ring, eval_feature, eval_sector, feature_child,
-    feature_star_supported, is_rectangle, newell_normal, to_start, CreaseSector, FaceLevelOne,
-    FeatureNode, FeatureStar, CORNERS, MAX_DEPTH,
+    feature_star_supported, is_rectangle, newell_normal, CreaseSector, FaceLevelOne, FeatureNode,
+    FeatureStar,
 };
+use super::{to_start, CORNERS, MAX_DEPTH};
 use crate::subdiv::crease::Rule;
 use crate::subdiv::surface::SubdivSurface;
 
@@ -648,9 +649,10 @@ fn star_shaped(points: &[DVec3], centre: DVec3, size: f64) -> bool {
 mod chain_tests {
     use super::*;
     use crate::subdiv::doo_sabin::FaceOrigin;
-    use crate::subdiv::doo_sabin_eval::{
-        centroid, f_face_corners, feature_anchor, feature_face, pick_quadrant, FeatureFace,
+    use crate::subdiv::doo_sabin_eval::features::{
+        f_face_corners, feature_anchor, feature_face, FeatureFace,
     };
+    use crate::subdiv::doo_sabin_eval::{centroid, pick_quadrant};
     use crate::subdiv::level::Level;
     use crate::subdiv::Scheme;
 
@@ -1250,7 +1252,8 @@ mod chain_tests {
 mod chain_corner_tests {
     use super::*;
     use crate::subdiv::doo_sabin::face_limit;
-    use crate::subdiv::doo_sabin_eval::{centroid, feature_sample};
+    use crate::subdiv::doo_sabin_eval::centroid;
+    use crate::subdiv::doo_sabin_eval::features::feature_sample;
     use crate::subdiv::Scheme;
 
     fn surface(name: &str) -> SubdivSurface {
@@ -1573,8 +1576,9 @@ mod chain_corner_tests {
 mod chain_triangle_tests {
     use super::*;
     use crate::subdiv::doo_sabin::face_limit;
-    use crate::subdiv::doo_sabin_eval::{
-        centroid, cover_sample, feature_anchor, feature_cover_memo, FeatureCover,
+    use crate::subdiv::doo_sabin_eval::centroid;
+    use crate::subdiv::doo_sabin_eval::features::{
+        cover_sample, feature_anchor, feature_cover_memo, FeatureCover,
     };
     use crate::subdiv::Scheme;
 
@@ -1903,7 +1907,8 @@ mod chain_triangle_tests {
 #[cfg(test)]
 mod chain_triangle_measurements {
     use super::*;
-    use crate::subdiv::doo_sabin_eval::{centroid, feature_anchor};
+    use crate::subdiv::doo_sabin_eval::centroid;
+    use crate::subdiv::doo_sabin_eval::features::feature_anchor;
     use crate::subdiv::Scheme;
 
     /// Measurements for docs/tessellation.md ("One-face sectors next to other features"):
