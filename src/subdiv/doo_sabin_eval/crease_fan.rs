@@ -9,7 +9,8 @@ use super::features::{
     child_ring, eval_feature, f_face_corners, feature_corner, feature_face, CornerKind,
     FeatureFace, FeatureStar, Near,
 };
-use super::{corner_point, pick_quadrant, to_start, MAX_DEPTH};
+use super::smooth::{corner_point, pick_quadrant, to_start};
+use super::MAX_DEPTH;
 use crate::subdiv::surface::SubdivSurface;
 
 /// The fan's F-faces are followed until they are this fraction of their first size.
@@ -401,8 +402,8 @@ mod large_crease_face_tests {
     //! on the boundary; docs/tessellation.md, "A face with one sharp edge, anchored only
     //! up to quads").
     use super::*;
-    use crate::subdiv::doo_sabin_eval::centroid;
     use crate::subdiv::doo_sabin_eval::features::{feature_child, FaceLevelOne};
+    use crate::subdiv::doo_sabin_eval::smooth::centroid;
     use crate::subdiv::Scheme;
 
     fn decayed() -> SubdivSurface {

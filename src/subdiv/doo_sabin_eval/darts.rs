@@ -8,10 +8,10 @@ use super::features::{
     feature_star_supported, is_chord, CornerKind, FaceLevelOne, FeatureFace, FeatureNode,
     FeatureStar,
 };
-use super::{
-    centroid, child_star, corner_point, corner_points, eval_node, pick_quadrant, to_start, Star,
-    MAX_DEPTH,
+use super::smooth::{
+    centroid, child_star, corner_point, corner_points, eval_node, pick_quadrant, to_start,
 };
+use super::{Star, MAX_DEPTH};
 use crate::mesh::INVALID;
 use crate::subdiv::crease::Rule;
 use crate::subdiv::doo_sabin::{ChildVertex, FaceOrigin};

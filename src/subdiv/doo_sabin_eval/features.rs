@@ -12,7 +12,8 @@ use super::darts::{
 use super::one_face_sectors::{
     chain_corner, chain_triangle, ChainCorner, ChainTriangle, CHAIN_LEVELS,
 };
-use super::{centroid, corner_point, eval_node, pick_quadrant, to_start, Star, CORNERS, MAX_DEPTH};
+use super::smooth::{centroid, corner_point, eval_node, pick_quadrant, to_start, CORNERS};
+use super::{Star, MAX_DEPTH};
 use crate::mesh::INVALID;
 use crate::subdiv::crease::Rule;
 use crate::subdiv::doo_sabin::{

@@ -8,7 +8,8 @@ use super::features::{
     feature_star_supported, is_rectangle, newell_normal, CreaseSector, FaceLevelOne, FeatureNode,
     FeatureStar,
 };
-use super::{to_start, CORNERS, MAX_DEPTH};
+use super::smooth::{to_start, CORNERS};
+use super::MAX_DEPTH;
 use crate::subdiv::crease::Rule;
 use crate::subdiv::surface::SubdivSurface;
 
@@ -652,7 +653,7 @@ mod chain_tests {
     use crate::subdiv::doo_sabin_eval::features::{
         f_face_corners, feature_anchor, feature_face, FeatureFace,
     };
-    use crate::subdiv::doo_sabin_eval::{centroid, pick_quadrant};
+    use crate::subdiv::doo_sabin_eval::smooth::{centroid, pick_quadrant};
     use crate::subdiv::level::Level;
     use crate::subdiv::Scheme;
 
@@ -1252,8 +1253,8 @@ mod chain_tests {
 mod chain_corner_tests {
     use super::*;
     use crate::subdiv::doo_sabin::face_limit;
-    use crate::subdiv::doo_sabin_eval::centroid;
     use crate::subdiv::doo_sabin_eval::features::feature_sample;
+    use crate::subdiv::doo_sabin_eval::smooth::centroid;
     use crate::subdiv::Scheme;
 
     fn surface(name: &str) -> SubdivSurface {
@@ -1576,10 +1577,10 @@ mod chain_corner_tests {
 mod chain_triangle_tests {
     use super::*;
     use crate::subdiv::doo_sabin::face_limit;
-    use crate::subdiv::doo_sabin_eval::centroid;
     use crate::subdiv::doo_sabin_eval::features::{
         cover_sample, feature_anchor, feature_cover_memo, FeatureCover,
     };
+    use crate::subdiv::doo_sabin_eval::smooth::centroid;
     use crate::subdiv::Scheme;
 
     /// Feasibility of the quad's convention on grid_tris_edge_only's corner triangles
@@ -1907,8 +1908,8 @@ mod chain_triangle_tests {
 #[cfg(test)]
 mod chain_triangle_measurements {
     use super::*;
-    use crate::subdiv::doo_sabin_eval::centroid;
     use crate::subdiv::doo_sabin_eval::features::feature_anchor;
+    use crate::subdiv::doo_sabin_eval::smooth::centroid;
     use crate::subdiv::Scheme;
 
     /// Measurements for docs/tessellation.md ("One-face sectors next to other features"):
