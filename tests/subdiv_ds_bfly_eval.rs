@@ -2462,8 +2462,8 @@ fn dart_to_corner_faces(s: &SubdivSurface) -> Vec<usize> {
 /// parents' (an E-face's of its two faces', a V-face's of its vertex's faces'), which next
 /// to the boundary and the dart is not the feature charts' convention (as on fan_disk);
 /// there the nodes' dyadic points are the check (`dart_corner_dyadic_points_are_known_limit_points`
-/// in doo_sabin_eval.rs, to 1e-16). The limit points the level-2 and level-3 refinements
-/// know exactly lie on the surface.
+/// in doo_sabin_eval/darts.rs, to 1e-16). The limit points the level-2 and level-3
+/// refinements know exactly lie on the surface.
 #[test]
 fn doo_sabin_dart_to_corner_known_limit_points_lie_on_the_surface() {
     let s = dart_to_corner_cage();
