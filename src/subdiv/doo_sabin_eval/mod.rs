@@ -1,0 +1,169 @@
+//! Doo–Sabin limit evaluation at (face, u, v) (docs/tessellation.md, "Doo-Sabin
+//! parameterization").
+//!
+//! Parameterization: the cage faces, as for Catmull–Clark (quads whole, other faces
+//! split into one quad sub-face per corner). Sub-face i of face f is the patch of the
+//! level-1 vertex that corner (f, i) spawns: that vertex has valence 4, and its four
+//! faces — the V-face of vertex i, the E-face of edge i, the F-face of f, the E-face of
+//! edge i − 1 — have centroids that are limit points, at sub-face corners (0,0), (1,0),
+//! (1,1), (0,1). Where those four faces are quads the patch is the biquadratic uniform
+//! B-spline over their 3×3 vertices (Doo–Sabin on a regular grid is tensor Chaikin);
+//! otherwise the vertex's star is refined once more by the Doo–Sabin corner masks and
+//! the quadrant holding (u, v) — again a valence-4 vertex's patch — is evaluated, until
+//! it is regular. Only the corners at non-quad faces (the scheme's extraordinary points,
+//! face centroids) never become regular; there the centroid and the face's cos/sin
+//! masks are the exact limit point and normal. Neighbouring patches share the three
+//! control points along their common side, so shared edges agree.
+//!
+//! The star of a valence-4 vertex determines its children's stars, so the refinement
+//! needs no topology: a node is four polygons of positions ([`smooth`]).
+//!
+//! Next to infinitely sharp creases, boundaries and corner vertices ([`features`];
+//! docs/tessellation.md, "Doo-Sabin next to sharp features") a face is covered by the
+//! level-1 nodes of its smooth corners, whose patch corners are the limit points their
+//! faces converge to (centroid, sharp-edge midpoint or corner vertex); they are refined
+//! with the crease rules on a topology-free star until no feature is left. At crease
+//! vertices with sectors of three or more faces, crease-sector triangles cover the rest,
+//! tiled by nodes of every level. At corner vertices off creases (cone points) nodes
+//! with a side collapsed onto the vertex are chart triangles, and the chart is
+//! reparameterized radially around the vertex, whose faces shrink far slower than the
+//! node parameter. A face whose every corner is a one-face sector is the flat region
+//! inside its crease curve, charted radially ([`FlatFace`](features::FlatFace)). A quad
+//! with one one-face sector corner next to other faces (an open grid's corner in
+//! edge-only mode) is its chain node over an L-shaped part of the chart and a flat part
+//! at that corner ([`ChainCorner`](one_face_sectors::ChainCorner)); a triangle with such
+//! a corner, its two crease sectors and a flat part
+//! ([`ChainTriangle`](one_face_sectors::ChainTriangle)). Next to an isolated sharp edge
+//! with darts at both ends the edge's two faces contract to one point, and nodes holding
+//! them refine them as a pair ([`PairStar`](darts::PairStar)); a dart end is such a
+//! node, split between the two faces along its diagonal ([`DartHalf`](darts::DartHalf)).
+//! A sharp edge from a dart to a corner vertex contracts onto that corner: the dart
+//! end's node covers both its faces, split along the edge
+//! ([`CornerPairStar`](darts::CornerPairStar)). Where that does not cover a face
+//! (semi-sharp features, other darts) [`evaluate`] returns `None` and the caller falls
+//! back; [`exact_everywhere`] tells whether a surface has no such face. Hole faces are
+//! no feature: they refine like any face and are only left out of the output.
+//!
+//! Files: [`smooth`] (smooth nodes, the biquadratic patch); [`features`] (feature stars
+//! and their anchors, the face's feature cover: nodes, crease sectors, cones, flat
+//! faces); [`darts`] (dart pairs, dart halves, a dart's edge onto a corner vertex);
+//! [`one_face_sectors`] (chain corners and chain triangles); `crease_fan` (test code: the
+//! exact descent of a face with one sharp edge of any size). The public entry points are
+//! here.
+
+mod darts;
+mod features;
+mod one_face_sectors;
+mod smooth;
+// A face with one sharp edge of any size: measured by its tests, not part of the evaluation.
+#[cfg(test)]
+mod crease_fan;
+
+use glam::{DMat2, DVec2, DVec3};
+
+use super::patch::PatchSample;
+use super::surface::SubdivSurface;
+use crate::tess::LimitSample;
+use features::{evaluate_feature, feature_cover, feature_cover_memo, FeatureCover};
+pub use smooth::eval_biquadratic;
+use smooth::{eval_node, level_one_node, pick_quadrant, smooth_cage_star, to_start};
+
+/// Refinement depth after which a sample is interpolated bilinearly from the node's four
+/// corner limit points (its size is then 2⁻²⁴ of the sub-face: below f32 precision).
+const MAX_DEPTH: usize = 24;
+
+/// The star of a vertex: its faces counter-clockwise, each as the positions of its
+/// vertices in face order starting at the vertex; face j + 1 lies across the edge
+/// entering the vertex in face j. For a node, faces 0..3 sit at the patch corners
+/// (0,0), (1,0), (1,1), (0,1).
+type Star = Vec<Vec<DVec3>>;
+
+/// True when every non-hole face has smooth cage stars at all its corners or a feature
+/// cover (level-1 nodes and crease-sector triangles that tile it), so that [`evaluate`]
+/// is exact on the whole surface (docs/tessellation.md, "Doo-Sabin parameterization",
+/// "Doo-Sabin next to sharp features").
+pub fn exact_everywhere(surface: &SubdivSurface) -> bool {
+    let level = surface.base_level();
+    (0..level.topo.face_count()).all(|f| {
+        level.hole[f]
+            || (0..level.topo.face_size(f)).all(|i| smooth_cage_star(surface, f, i).is_some())
+            || feature_cover_memo(surface, f).is_some()
+    })
+}
+
+/// The Doo–Sabin limit surface at (face, subface, uv), or `None` where the corner's
+/// neighbourhood has sharp features (see the module docs).
+pub fn evaluate(
+    surface: &SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    uv: [f32; 2],
+) -> Option<LimitSample> {
+    let n = surface.base_level().topo.face_size(face);
+    let uv = DVec2::new(uv[0] as f64, uv[1] as f64).clamp(DVec2::ZERO, DVec2::ONE);
+    // Quads: quadrant i is sub-face i ((0,0) at corner i, (1,0) towards corner i + 1).
+    let (corner, sub_uv, jac) = if n == 4 {
+        let (k, child_uv, step) = pick_quadrant(uv);
+        // pick_quadrant puts the corner at (1,1), the sub-face at (0,0): sub = 1 − child.
+        (k, DVec2::ONE - child_uv, -step)
+    } else {
+        (
+            subface.unwrap_or(0).min(n as u32 - 1) as usize,
+            uv,
+            DMat2::IDENTITY,
+        )
+    };
+    let Some(node) = level_one_node(surface, face, corner) else {
+        return evaluate_feature(surface, face, subface, uv);
+    };
+    let (p, pu, pv, normal) = eval_node(&node, sub_uv, 1);
+    let (du, dv) = to_start(pu, pv, jac);
+    let sample = PatchSample {
+        position: p,
+        du,
+        dv,
+    };
+    Some(sample.to_limit_sample(normal))
+}
+
+/// The feature cover of every face and the cage-wide `features_supported` ([`features`]),
+/// each built on first use and kept with the surface: a tessellation asks for a face's
+/// cover from its patch and from each of its edges' curves, and a decayed cage
+/// ([`SubdivSurface::decayed_cage`]) has thousands of faces next to features.
+#[derive(Debug, Default)]
+pub struct FeatureCovers {
+    supported: std::sync::OnceLock<bool>,
+    covers: Vec<std::sync::OnceLock<Option<FeatureCover>>>,
+}
+
+impl FeatureCovers {
+    /// Empty slots for `face_count` faces.
+    pub fn new(face_count: usize) -> Self {
+        FeatureCovers {
+            supported: std::sync::OnceLock::new(),
+            covers: (0..face_count)
+                .map(|_| std::sync::OnceLock::new())
+                .collect(),
+        }
+    }
+}
+
+/// The evaluation next to sharp features on `face` (sub-face `subface` of a split
+/// n-gon), also where the smooth one applies (`None` where the face's level-1 nodes do
+/// not tile it): for comparisons.
+pub fn evaluate_next_to_features(
+    surface: &SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    uv: [f32; 2],
+) -> Option<LimitSample> {
+    let uv = DVec2::new(uv[0] as f64, uv[1] as f64).clamp(DVec2::ZERO, DVec2::ONE);
+    evaluate_feature(surface, face, subface, uv)
+}
+
+/// Whether `face` has a feature cover and every point of a `steps`² grid over its chart
+/// lies in exactly one of its regions: for tests (the cover's own check uses 23²).
+pub fn cover_tiles_face(surface: &SubdivSurface, face: usize, steps: usize) -> bool {
+    let n = surface.base_level().topo.face_size(face);
+    feature_cover(surface, face).is_some_and(|c| c.tiles_chart_grid(n, steps))
+}
