@@ -242,6 +242,16 @@ pub(super) struct DartHalf {
     lead: bool,
 }
 
+/// A cage corner next to a dart ([`FaceLevelOne::dart_corner`]).
+struct DartCorner {
+    v: u32,
+    /// The corner's sharp edge and its other edge in the face.
+    edge: u32,
+    other: u32,
+    /// The face is b's (the half at node corner (1,0)).
+    lead: bool,
+}
+
 /// The node a [`DartHalf`] is half of.
 #[derive(Clone, Debug)]
 pub(super) enum HalfStar {
@@ -634,7 +644,7 @@ impl FaceLevelOne {
         base: &crate::subdiv::level::Level,
         h0: u32,
     ) -> Option<(Vec<DartHalf>, Vec<FeatureNode>)> {
-        let (one, t1) = (&self.one, &self.one.level.topo);
+        let one = &self.one;
         let t0 = &base.topo;
         let v = t0.half_edge(h0).origin;
         let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
@@ -700,18 +710,7 @@ impl FaceLevelOne {
             half(HalfStar::Plain(at_lead), mb, mid(ma, mb), true),
         ];
         let y = one.corner_child[h0 as usize];
-        let (f_face, mut h) = self.f_face_at(y)?;
-        let mut walked = Vec::new();
-        for _ in 0..3 {
-            walked.push(t1.half_edge(h).face as usize);
-            h = t1.half_edge(t1.prev(h)).twin;
-            if h == INVALID {
-                return None;
-            }
-        }
-        if t1.half_edge(h).face as usize != f_face {
-            return None;
-        }
+        let walked = self.faces_around(y, 3)?;
         let mut plain = Vec::new();
         let mut anchors = Vec::new();
         for &g in &walked {
@@ -748,6 +747,40 @@ impl FaceLevelOne {
         Some((halves, kites))
     }
 
+    /// Cage corner `h0` of this face as a dart half sees it, from the five level-1 faces
+    /// `ring` around the dart point (F(a), E_trail, V, E_lead, F(b)): its vertex, its
+    /// sharp edge and its other edge in this face, and whether this face is b's; `None`
+    /// unless this face is a or b and ring[2] is the vertex's V-face.
+    fn dart_corner(
+        &self,
+        base: &crate::subdiv::level::Level,
+        h0: u32,
+        ring: &[usize],
+    ) -> Option<DartCorner> {
+        let (one, t0) = (&self.one, &base.topo);
+        let v = t0.half_edge(h0).origin;
+        let (lead_edge, trail_edge) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
+        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+        let (edge, other) = if sharp0(lead_edge) {
+            (lead_edge, trail_edge)
+        } else {
+            (trail_edge, lead_edge)
+        };
+        let lead = match (one.origins[ring[0]], one.origins[ring[4]]) {
+            (FaceOrigin::Face(f), _) if f as usize == self.face => false,
+            (_, FaceOrigin::Face(f)) if f as usize == self.face => true,
+            _ => return None,
+        };
+        let v_face =
+            matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
+        v_face.then_some(DartCorner {
+            v,
+            edge,
+            other,
+            lead,
+        })
+    }
+
     /// The part in this face of the node of dart point `c` (level 1, at cage corner `h0`
     /// of this face), if c has the five faces F(a), E_trail, V, E_lead, F(b).
     pub(super) fn dart_half(
@@ -757,10 +790,9 @@ impl FaceLevelOne {
         c: u32,
     ) -> Option<DartHalf> {
         let one = &self.one;
-        let t0 = &base.topo;
         // Around c across entering edges: F(a), E_trail, V, E_lead, F(b), back to F(a).
         let ring = self.dart_ring(c, 5)?;
-        let (g_a, g_b) = (ring[0], ring[4]);
+        let g_a = ring[0];
         let (pair, d) = self.dart_pair(g_a)?;
         if d != c {
             return None;
@@ -771,24 +803,15 @@ impl FaceLevelOne {
             pair,
             corner: None,
         };
-        let v = t0.half_edge(h0).origin;
-        let (lead_edge, trail_edge) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
-        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
-        let (edge, other) = if sharp0(lead_edge) {
-            (lead_edge, trail_edge)
-        } else {
-            (trail_edge, lead_edge)
-        };
-        let lead = match (one.origins[g_a], one.origins[g_b]) {
-            (FaceOrigin::Face(f), _) if f as usize == self.face => false,
-            (_, FaceOrigin::Face(f)) if f as usize == self.face => true,
-            _ => return None,
-        };
+        let DartCorner {
+            v,
+            edge,
+            other,
+            lead,
+        } = self.dart_corner(base, h0, &ring)?;
         // The side slot's E-face is that of this face's other edge at the vertex.
         let side = if lead { ring[3] } else { ring[1] };
-        let v_face =
-            matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
-        if one.origins[side] != FaceOrigin::Edge(other) || !v_face {
+        if one.origins[side] != FaceOrigin::Edge(other) {
             return None;
         }
         Some(DartHalf {
@@ -830,26 +853,9 @@ impl FaceLevelOne {
         {
             return None;
         }
-        let v = t0.half_edge(h0).origin;
-        let (lead_edge, trail_edge) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
-        let sharp0 = |e: u32| base.edge_sharpness[e as usize] > 0.0;
-        let edge = if sharp0(lead_edge) {
-            lead_edge
-        } else {
-            trail_edge
-        };
+        let DartCorner { v, edge, lead, .. } = self.dart_corner(base, h0, &ring)?;
         let [p, q] = t0.edge_vertices(edge);
         let corner = if p == v { q } else { p };
-        let lead = match (one.origins[g_a], one.origins[g_b]) {
-            (FaceOrigin::Face(f), _) if f as usize == self.face => false,
-            (_, FaceOrigin::Face(f)) if f as usize == self.face => true,
-            _ => return None,
-        };
-        let v_face =
-            matches!(one.origins[ring[2]], FaceOrigin::Vertex { vertex, .. } if vertex == v);
-        if !v_face {
-            return None;
-        }
         let side = if lead { ring[3] } else { ring[1] };
         let star = CornerPairStar {
             faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
@@ -864,6 +870,42 @@ impl FaceLevelOne {
             lead,
         })
     }
+}
+
+/// The chart points of a cover's regions at node parameters i/2^m, j/2^m (each region
+/// once): its pair nodes, its plain nodes where `with_nodes`, and its dart halves (the
+/// node parameter mapped onto the half's chart triangle, on the half's side of the
+/// diagonal). The dart tests check the limit points these stand for.
+#[cfg(test)]
+fn dyadic_charts(cover: &super::features::FeatureCover, m: usize, with_nodes: bool) -> Vec<DVec2> {
+    let k = 1usize << m;
+    let mut charts = Vec::new();
+    for i in 0..=k {
+        for j in 0..=k {
+            let st = DVec2::new(i as f64, j as f64) / k as f64;
+            for p in &cover.pairs {
+                charts.push(p.node.at(st));
+            }
+            if with_nodes {
+                for n in &cover.nodes {
+                    charts.push(n.at(st));
+                }
+            }
+            for d in &cover.darts {
+                let (alpha, beta) = if d.lead {
+                    (st.y, st.x - st.y)
+                } else {
+                    (st.x, st.y - st.x)
+                };
+                if beta < 0.0 {
+                    continue;
+                }
+                let t = &d.tri;
+                charts.push(t[0] + (t[1] - t[0]) * alpha + (t[2] - t[0]) * beta);
+            }
+        }
+    }
+    charts
 }
 
 #[cfg(test)]
@@ -955,33 +997,7 @@ mod dart_tests {
                         regions.0 += cover.pairs.len();
                         regions.1 += cover.darts.len();
                     }
-                    let k = 1usize << m;
-                    let mut charts = Vec::new();
-                    for i in 0..=k {
-                        for j in 0..=k {
-                            let st = DVec2::new(i as f64, j as f64) / k as f64;
-                            for p in &cover.pairs {
-                                charts.push(p.node.at(st));
-                            }
-                            if !cover.darts.is_empty() {
-                                for n in &cover.nodes {
-                                    charts.push(n.at(st));
-                                }
-                            }
-                            for d in &cover.darts {
-                                let (alpha, beta) = if d.lead {
-                                    (st.y, st.x - st.y)
-                                } else {
-                                    (st.x, st.y - st.x)
-                                };
-                                if beta < 0.0 {
-                                    continue;
-                                }
-                                let t = &d.tri;
-                                charts.push(t[0] + (t[1] - t[0]) * alpha + (t[2] - t[0]) * beta);
-                            }
-                        }
-                    }
+                    let charts = dyadic_charts(cover, m, !cover.darts.is_empty());
                     for x in charts {
                         let (p, du, dv, normal) =
                             cover_sample(cover, x, DMat2::IDENTITY).expect("a region");
@@ -1289,29 +1305,8 @@ mod dart_corner_tests {
                 {
                     continue;
                 }
-                let k = 1usize << m;
-                let mut charts = Vec::new();
-                for i in 0..=k {
-                    for j in 0..=k {
-                        let st = DVec2::new(i as f64, j as f64) / k as f64;
-                        for n in &cover.nodes {
-                            charts.push(n.at(st));
-                        }
-                        for d in &cover.darts {
-                            let (alpha, beta) = if d.lead {
-                                (st.y, st.x - st.y)
-                            } else {
-                                (st.x, st.y - st.x)
-                            };
-                            if beta < 0.0 {
-                                continue;
-                            }
-                            let tr = &d.tri;
-                            charts.push(tr[0] + (tr[1] - tr[0]) * alpha + (tr[2] - tr[0]) * beta);
-                        }
-                    }
-                }
-                for x in charts {
+                assert!(cover.pairs.is_empty());
+                for x in dyadic_charts(cover, m, true) {
                     let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
                     let nearest = known
                         .iter()

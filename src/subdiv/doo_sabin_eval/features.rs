@@ -675,24 +675,27 @@ impl FaceLevelOne {
         Some((g, h))
     }
 
-    /// The four level-1 faces around `y` (a smooth corner's child in this face) in node
-    /// order (V, E_lead, F, E_trail).
-    pub(super) fn ring(&self, y: u32) -> Option<[usize; 4]> {
+    /// The `n` level-1 faces around `y` (a child vertex in this face), from its F-face
+    /// across the edge entering y each time, if y has exactly `n` faces.
+    pub(super) fn faces_around(&self, y: u32, n: usize) -> Option<Vec<usize>> {
         let t1 = &self.one.level.topo;
-        // The ring of y from its F-face, across the edge entering y each time: F,
-        // E_trail, V, E_lead; the node layout starts at V.
         let (f_face, mut h) = self.f_face_at(y)?;
-        let mut walked = Vec::new();
-        for _ in 0..4 {
+        let mut walked = Vec::with_capacity(n);
+        for _ in 0..n {
             walked.push(t1.half_edge(h).face as usize);
             h = t1.half_edge(t1.prev(h)).twin;
             if h == INVALID {
                 return None;
             }
         }
-        if t1.half_edge(h).face as usize != f_face {
-            return None;
-        }
+        (t1.half_edge(h).face as usize == f_face).then_some(walked)
+    }
+
+    /// The four level-1 faces around `y` (a smooth corner's child in this face) in node
+    /// order (V, E_lead, F, E_trail).
+    pub(super) fn ring(&self, y: u32) -> Option<[usize; 4]> {
+        // Walked from the F-face: F, E_trail, V, E_lead; the node layout starts at V.
+        let walked = self.faces_around(y, 4)?;
         Some([walked[2], walked[3], walked[0], walked[1]])
     }
 
