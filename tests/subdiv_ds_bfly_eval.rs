@@ -2127,8 +2127,9 @@ fn doo_sabin_decayed_cages_have_exact_evaluation() {
 /// vertices are exact limit points with their limit normals, has no triangle facing
 /// away from its corners' normals at level 6 but more at every finer level (80 at 8,
 /// 271 at 9 when measured: at level 8, 34 in the 258-gon and one in each of 46 level-7
-/// triangles; at level 9, in 168 level-7 faces), so no tessellation of it can pass the
-/// wide sweep's fold check. The same meshes of cube_crease_semi (a closed cube with a
+/// triangles, whose three vertex normals agree while the triangle faces away: the limit
+/// map folds there; at level 9, in 168 level-7 faces), so no tessellation of it can pass
+/// the wide sweep's fold check. The same meshes of cube_crease_semi (a closed cube with a
 /// semi-sharp loop of sharpness up to 2.5) have none. If a rule change makes this fail,
 /// the cage may be worth another look.
 #[test]
