@@ -1441,3 +1441,320 @@ mod dart_corner_tests {
         assert!(found);
     }
 }
+
+/// Not evaluated yet (docs/tessellation.md, "Not done", sharp chains ending in a dart): an
+/// open chain of two or more infinitely sharp edges whose ends are darts, measured on
+/// torus_quads (every vertex of valence 4) and grid_quads. What the end edge (dart d,
+/// crease vertex c) and its two faces refine into, against `SubdivSurface::refine`.
+#[cfg(test)]
+mod dart_chain_tests {
+    use super::*;
+    use crate::subdiv::level::Level;
+    use crate::subdiv::surface::SubdivSurface;
+    use crate::subdiv::{Options, Scheme};
+
+    fn with_tags(name: &str, tags: &str) -> SubdivSurface {
+        let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(path).unwrap() + tags;
+        let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+    }
+
+    /// The two faces of a chain's end edge from the dart d to the crease vertex c, each in
+    /// face order from d: a = (d, c, …), b = (d, …, c). Their refinement is their F-faces:
+    /// smooth corner points but at d (the dart point, the mean of a's and b's smooth
+    /// corner points there, as for [`DartPair`]) and at c (the crease point ¾c + ¼d, where
+    /// `DartPair` has its second dart point), so it is again such a pair: a linear map of
+    /// its nA + nB − 2 points into itself.
+    #[derive(Clone, Debug)]
+    struct EndPair {
+        a: Vec<DVec3>,
+        b: Vec<DVec3>,
+    }
+
+    impl EndPair {
+        fn child(&self) -> EndPair {
+            let nb = self.b.len();
+            let (mut a, mut b) = (corner_points(&self.a), corner_points(&self.b));
+            let d = (a[0] + b[0]) * 0.5;
+            let c = self.a[1] * 0.75 + self.a[0] * 0.25;
+            (a[0], a[1], b[0], b[nb - 1]) = (d, c, d, c);
+            EndPair { a, b }
+        }
+
+        /// The pair's distinct points: a, then b without d and c.
+        fn points(&self) -> Vec<DVec3> {
+            let nb = self.b.len();
+            self.a.iter().chain(&self.b[1..nb - 1]).copied().collect()
+        }
+
+        fn with_points(&self, p: &[DVec3]) -> EndPair {
+            let (na, nb) = (self.a.len(), self.b.len());
+            let mut b = vec![p[0]];
+            b.extend_from_slice(&p[na..na + nb - 2]);
+            b.push(p[1]);
+            EndPair {
+                a: p[..na].to_vec(),
+                b,
+            }
+        }
+
+        fn size(&self, x: DVec3) -> f64 {
+            self.points()
+                .iter()
+                .map(|q| q.distance(x))
+                .fold(0.0, f64::max)
+        }
+
+        /// Refined until it is 1e-15 of its size: the common limit of both faces.
+        fn limit(&self) -> DVec3 {
+            let start = self.size(centroid(&self.a));
+            let mut pair = self.clone();
+            while pair.size(centroid(&pair.a)) > start * 1e-15 {
+                pair = pair.child();
+            }
+            centroid(&pair.points())
+        }
+    }
+
+    /// The end pair at dart `d` of `level`.
+    fn end_pair(level: &Level, positions: &[DVec3], d: u32) -> EndPair {
+        let t = &level.topo;
+        let sharp = |e: u32| level.edge_sharpness[e as usize] > 0.0;
+        let e = *t.vertex_edges(d).iter().find(|&&e| sharp(e)).unwrap();
+        let [p, q] = t.edge_vertices(e);
+        let c = if p == d { q } else { p };
+        let from_d = |f: u32| {
+            let vs = t.face(f as usize);
+            let k = vs.iter().position(|&v| v == d).unwrap();
+            (0..vs.len())
+                .map(|i| vs[(k + i) % vs.len()])
+                .collect::<Vec<u32>>()
+        };
+        let (mut a, mut b) = (None, None);
+        for f in t.edge_faces(e) {
+            let vs = from_d(f);
+            let pts: Vec<DVec3> = vs.iter().map(|&v| positions[v as usize]).collect();
+            if vs[1] == c {
+                a = Some(pts);
+            } else {
+                assert_eq!(*vs.last().unwrap(), c);
+                b = Some(pts);
+            }
+        }
+        EndPair {
+            a: a.unwrap(),
+            b: b.unwrap(),
+        }
+    }
+
+    /// det(m − λI) by Gaussian elimination with partial pivoting.
+    fn char_det(m: &[Vec<f64>], lambda: f64) -> f64 {
+        let n = m.len();
+        let mut a: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| m[i][j] - if i == j { lambda } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        let mut det = 1.0;
+        for i in 0..n {
+            let p = (i..n)
+                .max_by(|&r, &s| a[r][i].abs().total_cmp(&a[s][i].abs()))
+                .unwrap();
+            if p != i {
+                a.swap(p, i);
+                det = -det;
+            }
+            det *= a[i][i];
+            if a[i][i] == 0.0 {
+                return 0.0;
+            }
+            let pivot = a[i].clone();
+            for row in &mut a[i + 1..] {
+                let k = row[i] / pivot[i];
+                for (x, p) in row[i..].iter_mut().zip(&pivot[i..]) {
+                    *x -= k * p;
+                }
+            }
+        }
+        det
+    }
+
+    /// Run with `cargo test --release --lib dart_chain -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement: a chain of sharp edges ending in a dart is not evaluated yet"]
+    fn dart_chain_end_measured() {
+        let root3 = 33f64.sqrt();
+        let spectrum = [
+            1.0,
+            0.75,
+            (15.0 + root3) / 32.0,
+            0.5,
+            0.375,
+            (15.0 - root3) / 32.0,
+        ];
+        // The flat grid is symmetric about the end edge's perpendicular bisector: there
+        // the limit is the end edge's midpoint, and Chaikin's end keeps it.
+        for (name, tags, end_moves) in [
+            ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", true),
+            ("torus_quads", "t crease 3/1/0 0 1 2 inf\n", true),
+            ("torus_quads", "t crease 4/1/0 0 6 12 18 inf\n", true),
+            ("grid_quads", "t crease 3/1/0 11 12 13 inf\n", false),
+        ] {
+            let s = with_tags(name, tags);
+            eprintln!("{name} {}", tags.trim());
+            assert!(!s.has_exact_evaluation());
+            let diag = {
+                let p = &s.uniform_limit_mesh(2).positions;
+                let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+                let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+                (hi - lo).length() as f64
+            };
+            let base = s.base_level();
+            let darts: Vec<u32> = (0..base.topo.vertex_count() as u32)
+                .filter(|&v| base.rule[v as usize] == Rule::Dart)
+                .collect();
+            assert_eq!(darts.len(), 2);
+            for &d in &darts {
+                let cage_pair = end_pair(base, s.base_positions(), d);
+                let x = cage_pair.limit();
+
+                // The pair's map: its matrix on one coordinate, its spectrum.
+                let n = cage_pair.points().len();
+                let columns: Vec<Vec<f64>> = (0..n)
+                    .map(|k| {
+                        let unit: Vec<DVec3> = (0..n)
+                            .map(|i| DVec3::new(f64::from(u8::from(i == k)), 0.0, 0.0))
+                            .collect();
+                        let child = cage_pair.with_points(&unit).child().points();
+                        child.iter().map(|p| p.x).collect()
+                    })
+                    .collect();
+                let m: Vec<Vec<f64>> = (0..n)
+                    .map(|i| (0..n).map(|k| columns[k][i]).collect())
+                    .collect();
+                let dets: Vec<f64> = spectrum.iter().map(|&l| char_det(&m, l)).collect();
+                let off = char_det(&m, 0.9);
+                eprintln!(
+                    "  dart {d}: max |det(M − λ)| over the spectrum {:.1e} (at 0.9: {off:.1e})",
+                    dets.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+                );
+                assert_eq!(n, 6);
+                assert!(dets.iter().all(|v| v.abs() < 1e-14), "{dets:?}");
+                assert!(off.abs() > 1e-4);
+
+                // The limit in closed form (regular quads; the left eigenvector of 1):
+                // 5/16 d + 3/8 c + 1/16 (x₁ + y₂) + 3/32 (x₂ + y₁), x₁ (y₂) the vertex
+                // of a (b) next to c, x₂ (y₁) next to d.
+                let (a, b) = (&cage_pair.a, &cage_pair.b);
+                let closed = a[0] * (5.0 / 16.0)
+                    + a[1] * (3.0 / 8.0)
+                    + (a[2] + b[2]) * (1.0 / 16.0)
+                    + (a[3] + b[1]) * (3.0 / 32.0);
+                eprintln!(
+                    "  limit {x:.6?}: closed form to {:.1e} of the diagonal; from d {:.3}, from c {:.3}, from the edge's midpoint {:.3} of |dc|",
+                    closed.distance(x) / diag,
+                    x.distance(a[0]) / a[0].distance(a[1]),
+                    x.distance(a[1]) / a[0].distance(a[1]),
+                    x.distance((a[0] + a[1]) * 0.5) / a[0].distance(a[1]),
+                );
+                assert!(closed.distance(x) < 1e-12 * diag);
+
+                // The pair's rule is what `refine` does; the end pair and the dart point
+                // converge to x, by ¾ (across) per level.
+                let mut pair = cage_pair.clone();
+                let mut dart = s.base_positions()[d as usize];
+                let mut last = (pair.size(x), dart.distance(x));
+                for level in 1..=6 {
+                    pair = pair.child();
+                    let (refined, positions) = s.refine(level);
+                    let dl = (0..refined.topo.vertex_count() as u32)
+                        .filter(|&v| refined.rule[v as usize] == Rule::Dart)
+                        .min_by(|&p, &q| {
+                            let dp = positions[p as usize].distance(pair.a[0]);
+                            let dq = positions[q as usize].distance(pair.a[0]);
+                            dp.total_cmp(&dq)
+                        })
+                        .unwrap();
+                    dart = positions[dl as usize];
+                    let measured = end_pair(&refined, &positions, dl);
+                    let rule_gap = measured
+                        .points()
+                        .iter()
+                        .zip(pair.points())
+                        .map(|(p, q)| p.distance(q))
+                        .fold(0.0, f64::max);
+                    assert!(rule_gap < 1e-14 * diag, "{rule_gap}");
+                    let now = (pair.size(x), dart.distance(x));
+                    let mid = (measured.a[0] + measured.a[1]) * 0.5;
+                    eprintln!(
+                        "  level {level}: rule vs refine {:.1e}, pair size {:.3e} (×{:.4}), dart point to x {:.3e} (×{:.4}), end edge's midpoint to x {:.3e}",
+                        rule_gap / diag,
+                        now.0 / diag,
+                        now.0 / last.0,
+                        now.1 / diag,
+                        now.1 / last.1,
+                        mid.distance(x) / diag,
+                    );
+                    last = now;
+                }
+                let rate = {
+                    let mut p = pair.clone();
+                    for _ in 0..60 {
+                        p = p.child();
+                    }
+                    p.child().size(x) / p.size(x)
+                };
+                eprintln!("  pair size ratio after 66 levels: {rate:.6}");
+                assert!((rate - 0.75).abs() < 1e-3);
+            }
+
+            // Along the chain (its interior sharp edges), Chaikin keeps every sharp
+            // edge's midpoint but the end edges' (a dart at one end): the anchors of the
+            // faces beside the chain.
+            for level in 1..=4 {
+                let midpoints = |l: usize| {
+                    let (refined, positions) = s.refine(l);
+                    let t = &refined.topo;
+                    (0..t.edge_count() as u32)
+                        .filter(|&e| {
+                            refined.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e)
+                        })
+                        .map(|e| {
+                            let [p, q] = t.edge_vertices(e);
+                            let end = refined.rule[p as usize] == Rule::Dart
+                                || refined.rule[q as usize] == Rule::Dart;
+                            (end, (positions[p as usize] + positions[q as usize]) * 0.5)
+                        })
+                        .collect::<Vec<_>>()
+                };
+                let (here, next) = (midpoints(level), midpoints(level + 1));
+                let gap = |m: DVec3| {
+                    next.iter()
+                        .map(|(_, q)| q.distance(m))
+                        .fold(f64::INFINITY, f64::min)
+                };
+                let kept = here
+                    .iter()
+                    .filter(|(end, _)| !end)
+                    .map(|(_, m)| gap(*m))
+                    .fold(0.0, f64::max);
+                let ends = here
+                    .iter()
+                    .filter(|(end, _)| *end)
+                    .map(|(_, m)| gap(*m))
+                    .fold(f64::INFINITY, f64::min);
+                eprintln!(
+                    "  level {level}: {} sharp edges; inner midpoints kept to {:.1e}, the end edges' moved by ≥ {:.2e} of the diagonal",
+                    here.len(),
+                    kept / diag,
+                    ends / diag
+                );
+                assert!(kept < 1e-14 * diag);
+                assert!(!end_moves || ends > 1e-6 * diag);
+            }
+        }
+    }
+}
