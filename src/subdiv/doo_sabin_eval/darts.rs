@@ -1662,6 +1662,26 @@ mod dart_chain_tests {
                 );
                 assert!(closed.distance(x) < 1e-12 * diag);
 
+                // `CornerPair`'s rule (the feature rules but for the dart point) is the end
+                // pair's when no corner is pinned: only its limit differs.
+                let feature = |p: &[DVec3], sharp: usize| FeatureFace {
+                    p: p.to_vec(),
+                    pinned: vec![false; p.len()],
+                    sharp: (0..p.len()).map(|i| i == sharp).collect(),
+                };
+                let mut by_features = CornerPair {
+                    a: feature(a, 0),
+                    b: feature(b, b.len() - 1),
+                };
+                let mut by_rule = cage_pair.clone();
+                for _ in 0..6 {
+                    (by_features, by_rule) = (by_features.child(), by_rule.child());
+                    assert_eq!(
+                        (&by_features.a.p, &by_features.b.p),
+                        (&by_rule.a, &by_rule.b)
+                    );
+                }
+
                 // The pair's rule is what `refine` does; the end pair and the dart point
                 // converge to x, by ¾ (across) per level.
                 let mut pair = cage_pair.clone();
