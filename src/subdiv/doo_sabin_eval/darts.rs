@@ -220,7 +220,25 @@ pub(super) fn eval_pair_star(
 #[derive(Clone, Debug)]
 pub(super) struct PairNode {
     pub(super) node: FeatureNode,
-    pub(super) star: PairStar,
+    pub(super) star: PairNodeStar,
+}
+
+/// The star a [`PairNode`] refines: next to an isolated dart edge, or next to the end edge
+/// of a sharp chain.
+#[derive(Clone, Debug)]
+pub(super) enum PairNodeStar {
+    Dart(PairStar),
+    Chain(Box<CornerPairStar>),
+}
+
+impl PairNodeStar {
+    /// Position, ∂s, ∂t (node parameter) and exact normal.
+    pub(super) fn eval(&self, uv: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        match self {
+            PairNodeStar::Dart(star) => Some(eval_pair_star(star, uv)),
+            PairNodeStar::Chain(star) => eval_corner_pair_star(star, uv),
+        }
+    }
 }
 
 /// The part of a dart end's node in one of the two faces of its edge: the node's
@@ -319,6 +337,9 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
             if base.rule[other as usize] == Rule::Corner {
                 return dart_to_corner_supported(base, v, e, other);
             }
+            if base.rule[other as usize] == Rule::Crease {
+                return dart_chain_supported(base, v, e);
+            }
             base.rule[other as usize] == Rule::Dart
                 && t.edge_faces(e).all(|f| {
                     t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
@@ -360,6 +381,24 @@ fn dart_to_corner_supported(
     })
 }
 
+/// The end edge `e` of a sharp chain at dart `v` (its other end a crease vertex): taken
+/// when the dart is interior of valence ≥ 4 and the edge's two faces have no other sharp
+/// edge and no corner vertex (docs/tessellation.md, "A sharp chain ending in a dart");
+/// the cover's tiling check decides the rest.
+fn dart_chain_supported(base: &crate::subdiv::level::Level, v: u32, e: u32) -> bool {
+    let t = &base.topo;
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    !t.is_boundary_vertex(v)
+        && t.vertex_ring(v).len() >= 4
+        && !t.is_boundary_edge(e)
+        && t.edge_faces(e).all(|f| {
+            t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
+                && t.face(f as usize)
+                    .iter()
+                    .all(|&w| base.rule[w as usize] != Rule::Corner)
+        })
+}
+
 /// The two faces of an infinitely sharp edge from a dart to a corner vertex, each from
 /// the dart end `d`: `a` leads with the edge (`a.p[1]` is the corner vertex), `b` ends
 /// with it (`b.p[nb − 1]`). Its refinement is the pair of F-faces by the feature rules
@@ -394,19 +433,63 @@ impl CornerPair {
         }
     }
 
-    /// The common limit of both faces: the corner vertex.
+    /// The common limit of both faces: the corner vertex; at the end of a sharp chain
+    /// (the edge's far end a crease vertex, not pinned) the pair refined until it is
+    /// 1e-15 of its size (it contracts by ¾ per level, docs/tessellation.md, "A sharp
+    /// chain ending in a dart").
     fn limit(&self) -> DVec3 {
-        self.a.p[1]
+        if self.a.pinned[1] {
+            return self.a.p[1];
+        }
+        let points = |p: &CornerPair| p.a.p.iter().chain(&p.b.p).copied().collect::<Vec<_>>();
+        let size = |p: &CornerPair| {
+            let pts = points(p);
+            let c = centroid(&pts);
+            pts.iter().map(|q| q.distance(c)).fold(0.0, f64::max)
+        };
+        let start = size(self);
+        let mut pair = self.clone();
+        for _ in 0..400 {
+            if size(&pair) <= start * 1e-15 {
+                break;
+            }
+            pair = pair.child();
+        }
+        centroid(&points(&pair))
     }
 
-    /// The child of corner `at` of the pair's slot, seen from the dart end: the dart
-    /// point, the child of b's second corner, or of a's last.
-    fn corner_child(&self, at: Seen) -> Option<(DVec3, CornerKind)> {
-        match at {
-            Seen::First => Some((self.dart_point(), CornerKind::Smooth)),
-            Seen::Second => feature_corner(&self.b, 1),
-            Seen::Last => feature_corner(&self.a, self.a.p.len() - 1),
+    /// Face `a` (else `b`) of the pair.
+    fn face(&self, in_b: bool) -> &FeatureFace {
+        if in_b {
+            &self.b
+        } else {
+            &self.a
         }
+    }
+
+    /// The child of corner `at` of the pair's slot, seen from the dart end (`corner` =
+    /// `None`): the dart point, the child of b's second corner, or of a's last; or seen
+    /// from corner `o` of a (b when `in_b`): the child of that face's corner there, the
+    /// dart point at its corner 0.
+    fn corner_child(&self, corner: Option<(bool, usize)>, at: Seen) -> Option<(DVec3, CornerKind)> {
+        let Some((in_b, o)) = corner else {
+            return match at {
+                Seen::First => Some((self.dart_point(), CornerKind::Smooth)),
+                Seen::Second => feature_corner(&self.b, 1),
+                Seen::Last => feature_corner(&self.a, self.a.p.len() - 1),
+            };
+        };
+        let f = self.face(in_b);
+        let n = f.p.len();
+        let t = match at {
+            Seen::First => o,
+            Seen::Second => (o + 1) % n,
+            Seen::Last => (o + n - 1) % n,
+        };
+        if t == 0 {
+            return Some((self.dart_point(), CornerKind::Smooth));
+        }
+        feature_corner(f, t)
     }
 }
 
@@ -416,10 +499,17 @@ impl CornerPair {
 /// the crease vertices beside it). Refined towards the pair it stays such a node, with
 /// the corner vertex as its (1,1) anchor; towards the others it is a feature node
 /// ([`eval_feature`]).
+///
+/// At the end of a sharp chain (the edge's far end a crease vertex) the same node holds
+/// the dart end, and the nodes of a's and b's smooth corners are such stars too with
+/// `corner` = `Some((in_b, o))`: the node vertex is corner `o` of a (of b when `in_b`),
+/// slot 2 that face, the other slots feature faces (the E-face next to the crease
+/// vertex holds its chord).
 #[derive(Clone, Debug)]
 pub(super) struct CornerPairStar {
     faces: [FeatureFace; 3],
     pair: CornerPair,
+    corner: Option<(bool, usize)>,
 }
 
 impl CornerPairStar {
@@ -431,7 +521,7 @@ impl CornerPairStar {
     /// The child of corner `at` of slot `j` ([`feature_corner`]; the pair's by its rule).
     fn corner_child(&self, j: usize, at: Seen) -> Option<(DVec3, CornerKind)> {
         if j == 2 {
-            return self.pair.corner_child(at);
+            return self.pair.corner_child(self.corner, at);
         }
         let f = self.slot(j);
         let t = match at {
@@ -470,6 +560,7 @@ impl CornerPairStar {
             return Some(Ok(CornerPairStar {
                 faces: [v_face, e_lead, e_trail],
                 pair: self.pair.child(),
+                corner: self.corner,
             }));
         }
         let (corners, sharp) = f_face_corners(self.slot(k));
@@ -502,8 +593,24 @@ impl CornerPairStar {
             || !pair_ok(&self.pair.a)
             || !pair_ok(&self.pair.b)
             || self.pair.a.p[1] != self.pair.b.p[self.pair.b.p.len() - 1]
+            || !self.pair.a.sharp[0]
+            || !self.pair.b.sharp[self.pair.b.p.len() - 1]
         {
             return false;
+        }
+        if let Some((in_b, o)) = self.corner {
+            // A smooth corner of its face, whose corner count refinement keeps.
+            let f = self.pair.face(in_b);
+            let child = self.pair.child();
+            let n = f.p.len();
+            if o == 0
+                || f.pinned[o]
+                || f.sharp[o]
+                || f.sharp[(o + n - 1) % n]
+                || child.face(in_b).p.len() != n
+            {
+                return false;
+            }
         }
         if levels == 0 {
             return true;
@@ -626,6 +733,49 @@ impl FaceLevelOne {
             pair,
             corner: Some(corner),
         })
+    }
+
+    /// The node of smooth corner child `y` as a [`CornerPairStar`] with a corner, if its
+    /// F-face is a face of the end edge of a sharp chain (from a dart to a crease vertex).
+    pub(super) fn chain_pair_node(&self, y: u32) -> Option<CornerPairStar> {
+        let (l1, t1) = (&self.one.level, &self.one.level.topo);
+        let ring = self.ring(y)?;
+        let g = ring[2];
+        let sharp: Vec<u32> = t1
+            .face_half_edges(g)
+            .filter(|&h| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0)
+            .collect();
+        let &[h] = sharp.as_slice() else {
+            return None;
+        };
+        let twin = t1.half_edge(h).twin;
+        if twin == INVALID {
+            return None;
+        }
+        let (p, q) = (t1.half_edge(h).origin, t1.half_edge(t1.next(h)).origin);
+        let rule = |v: u32| l1.rule[v as usize];
+        let other = t1.half_edge(twin).face as usize;
+        // g leads with the edge from the dart (it is a), or ends with it (it is b).
+        let (d, g_a, g_b, in_b) = match (rule(p), rule(q)) {
+            (Rule::Dart, Rule::Crease) => (p, g, other, false),
+            (Rule::Crease, Rule::Dart) => (q, other, g, true),
+            _ => return None,
+        };
+        let (a, b) = (self.face_at(g_a, d).0, self.face_at(g_b, d).0);
+        let f = if in_b { &b } else { &a };
+        let o =
+            f.p.iter()
+                .position(|&x| x == self.one.positions[y as usize])?;
+        let star = CornerPairStar {
+            faces: [
+                self.face_at(ring[0], y).0,
+                self.face_at(ring[1], y).0,
+                self.face_at(ring[3], y).0,
+            ],
+            pair: CornerPair { a, b },
+            corner: Some((in_b, o)),
+        };
+        star.supported(3).then_some(star)
     }
 
     /// The regions at cage corner `h0` of this face, whose vertex is a dart of valence 3
@@ -845,28 +995,49 @@ impl FaceLevelOne {
         let face = |g: usize| self.face_at(g, c);
         let (a, b) = (face(g_a).0, face(g_b).0);
         let nb = b.p.len();
+        // The far end pinned (a corner vertex) or not (a crease vertex: a sharp chain).
+        let pinned = a.pinned[1];
         if a.p[0] != one.positions[c as usize]
             || !a.sharp[0]
-            || !a.pinned[1]
             || !b.sharp[nb - 1]
-            || !b.pinned[nb - 1]
+            || b.pinned[nb - 1] != pinned
         {
             return None;
         }
-        let DartCorner { v, edge, lead, .. } = self.dart_corner(base, h0, &ring)?;
+        let DartCorner {
+            v,
+            edge,
+            other,
+            lead,
+        } = self.dart_corner(base, h0, &ring)?;
         let [p, q] = t0.edge_vertices(edge);
         let corner = if p == v { q } else { p };
         let side = if lead { ring[3] } else { ring[1] };
         let star = CornerPairStar {
             faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
             pair: CornerPair { a, b },
+            corner: None,
         };
         if !star.supported(3) {
             return None;
         }
+        // At a chain's end the pair's limit sits at the sharp edge's midpoint, and the
+        // side slot is the plain E-face of the face's other edge, as for two darts.
+        let tri = if pinned {
+            [self.vertex_uv(v)?, self.vertex_uv(corner)?, face(side).1?]
+        } else {
+            if one.origins[side] != FaceOrigin::Edge(other) {
+                return None;
+            }
+            [
+                self.vertex_uv(v)?,
+                self.edge_uv(edge)?,
+                self.edge_uv(other)?,
+            ]
+        };
         Some(DartHalf {
             star: HalfStar::Corner(Box::new(star)),
-            tri: [self.vertex_uv(v)?, self.vertex_uv(corner)?, face(side).1?],
+            tri,
             lead,
         })
     }
@@ -1079,7 +1250,7 @@ mod dart_tests {
                         }
                         for p in &cover.pairs {
                             if let Some(st) = p.node.locate(x) {
-                                found.push(eval_pair_star(&p.star, st).0);
+                                found.push(p.star.eval(st).unwrap().0);
                             }
                         }
                         for d in &cover.darts {
@@ -1134,7 +1305,7 @@ mod dart_measurements {
                     for k in [0, 4, 8, 12, 16, 20] {
                         let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
                         let (pos, du, dv, n) =
-                            eval_pair_star(&p.star, if k == 0 { DVec2::ONE } else { st });
+                            p.star.eval(if k == 0 { DVec2::ONE } else { st }).unwrap();
                         let n = n.unwrap_or_else(|| du.cross(dv).normalize());
                         eprintln!(
                             "{name} face {f} pair node k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}",
@@ -1582,6 +1753,122 @@ mod dart_chain_tests {
         det
     }
 
+    /// The chain cages of the measurement below.
+    const CHAINS: [(&str, &str); 4] = [
+        ("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+        ("torus_quads", "t crease 3/1/0 0 1 2 inf\n"),
+        ("torus_quads", "t crease 4/1/0 0 6 12 18 inf\n"),
+        ("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
+    ];
+
+    fn diagonal(s: &SubdivSurface) -> f64 {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    }
+
+    /// Every region of every face with a feature cover, sampled at the dyadic points
+    /// i/2^m of its node parameter (m = 1…3) at the chart point its cover gives it, is a
+    /// limit point the level-(2 + m) refinement knows exactly: a centroid of a face
+    /// without a sharp edge (with its cos/sin-mask normal), a midpoint of a sharp edge
+    /// without a dart or corner vertex (Chaikin keeps it), a corner vertex, or a chain
+    /// end's limit (the end pair of the cage refined to 1e-15 by the rule written out
+    /// here).
+    #[test]
+    fn dart_chain_dyadic_points_are_known_limit_points() {
+        use crate::subdiv::doo_sabin::face_limit;
+        use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
+        for (name, tags) in CHAINS {
+            let s = with_tags(name, tags);
+            assert!(s.has_exact_evaluation(), "{name} {tags}");
+            let diag = diagonal(&s);
+            let base = s.base_level();
+            let ends: Vec<DVec3> = (0..base.topo.vertex_count() as u32)
+                .filter(|&v| base.rule[v as usize] == Rule::Dart)
+                .map(|d| end_pair(base, s.base_positions(), d).limit())
+                .collect();
+            assert_eq!(ends.len(), 2);
+            for m in 1..=3usize {
+                let (refined, positions) = s.refine(2 + m);
+                let t = &refined.topo;
+                let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+                let rule = |v: u32| refined.rule[v as usize];
+                let mut centroids = Vec::new();
+                for f in 0..t.face_count() {
+                    if !t.face_edges(f).any(sharp) {
+                        let pts: Vec<DVec3> =
+                            t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                        centroids.push(face_limit(&pts));
+                    }
+                }
+                let mut others: Vec<DVec3> = (0..t.edge_count() as u32)
+                    .filter(|&e| sharp(e))
+                    .filter_map(|e| {
+                        let [p, q] = t.edge_vertices(e);
+                        let plain = |v: u32| !matches!(rule(v), Rule::Dart | Rule::Corner);
+                        (plain(p) && plain(q))
+                            .then(|| (positions[p as usize] + positions[q as usize]) * 0.5)
+                    })
+                    .collect();
+                others.extend(
+                    (0..t.vertex_count() as u32)
+                        .filter(|&v| rule(v) == Rule::Corner)
+                        .map(|v| positions[v as usize]),
+                );
+                let (mut count, mut at_end) = (0, 0);
+                let (mut worst, mut worst_angle, mut worst_other, mut worst_end) =
+                    (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+                for f in 0..base.topo.face_count() {
+                    let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                        continue;
+                    };
+                    for x in dyadic_charts(cover, m, true) {
+                        let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
+                        count += 1;
+                        let end = ends
+                            .iter()
+                            .map(|q| q.distance(p))
+                            .fold(f64::INFINITY, f64::min);
+                        let other = others
+                            .iter()
+                            .map(|q| q.distance(p))
+                            .fold(f64::INFINITY, f64::min);
+                        let centroid = centroids
+                            .iter()
+                            .map(|(c, n)| (c.distance(p), n))
+                            .min_by(|a, b| a.0.total_cmp(&b.0))
+                            .unwrap();
+                        if end <= other.min(centroid.0) {
+                            at_end += 1;
+                            worst_end = worst_end.max(end / diag);
+                        } else if centroid.0 <= other {
+                            worst = worst.max(centroid.0 / diag);
+                            let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                            let n = centroid.1;
+                            worst_angle =
+                                worst_angle.max(got.cross(*n).length().atan2(got.dot(*n)));
+                        } else {
+                            worst_other = worst_other.max(other / diag);
+                        }
+                    }
+                }
+                eprintln!(
+                    "{name} {} m = {m}: {count} dyadic points of level {}: {at_end} at the ends \
+                     (to {worst_end:e}), centroids to {worst:e} of the diagonal with normals to \
+                     {worst_angle:e} rad, sharp-edge midpoints and corners to {worst_other:e}",
+                    tags.trim(),
+                    2 + m
+                );
+                assert!(count > 100 && at_end > 0, "{count} {at_end}");
+                assert!(worst < 1e-14, "m = {m}: {worst:e}");
+                assert!(worst_end < 1e-14, "m = {m}: {worst_end:e}");
+                assert!(worst_other < 1e-12, "m = {m}: {worst_other:e}");
+                assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
+            }
+        }
+    }
+
     /// Run with `cargo test --release --lib dart_chain -- --ignored --nocapture`.
     #[test]
     #[ignore = "measurement: a chain of sharp edges ending in a dart is not evaluated yet"]
@@ -1605,7 +1892,7 @@ mod dart_chain_tests {
         ] {
             let s = with_tags(name, tags);
             eprintln!("{name} {}", tags.trim());
-            assert!(!s.has_exact_evaluation());
+            eprintln!("  exact: {}", s.has_exact_evaluation());
             let diag = {
                 let p = &s.uniform_limit_mesh(2).positions;
                 let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));

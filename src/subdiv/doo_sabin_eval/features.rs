@@ -8,6 +8,7 @@ use glam::{DMat2, DVec2, DVec3};
 
 use super::darts::{
     darts_supported_on, eval_corner_pair_star, eval_pair_star, DartHalf, HalfStar, PairNode,
+    PairNodeStar,
 };
 use super::one_face_sectors::{
     chain_corner, chain_triangle, ChainCorner, ChainTriangle, CHAIN_LEVELS,
@@ -852,7 +853,13 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
         }
         let (star, params) = charts.node(y)?;
         let params: Vec<DVec2> = params.into_iter().collect::<Option<_>>()?;
-        if let Some(pair) = charts.pair_node(y) {
+        let pair = match charts.pair_node(y) {
+            Some(star) => Some(PairNodeStar::Dart(star)),
+            None => charts
+                .chain_pair_node(y)
+                .map(|star| PairNodeStar::Chain(Box::new(star))),
+        };
+        if let Some(pair) = pair {
             let q = [params[0], params[1], params[2], params[3]];
             if !is_convex_quad(&q) {
                 return None;
@@ -1545,7 +1552,7 @@ pub(super) fn cover_sample(
                     .jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
             }
             let jac = node_jac.inverse() * chart_jac;
-            let (p, pu, pv, normal) = eval_pair_star(&pair.star, local);
+            let (p, pu, pv, normal) = pair.star.eval(local)?;
             let (du, dv) = to_start(pu, pv, jac);
             Some((p, du, dv, normal))
         }
