@@ -2429,6 +2429,249 @@ fn adaptive_doo_sabin_darts_render_like_the_uniform_limit_mesh() {
 }
 
 // ---------------------------------------------------------------------------------------
+// A sharp chain ending in a dart (docs/tessellation.md, "A sharp chain ending in a dart"):
+// torus_quads with the chains 0-6-12 and 0-1-2, and grid_quads (flat, with a boundary)
+// with 11-12-13, evaluated where `Options::doo_sabin_chain_ends` asks for it (off by
+// default: the adaptive tessellation is too coarse next to a chain end's limit).
+
+/// [`with_tags`] with the chain ends evaluated.
+fn with_chain_ends(name: &str, tags: &str) -> SubdivSurface {
+    let text = std::fs::read_to_string(format!("{CAGES}/{name}.obj")).unwrap() + tags;
+    let (cage, tags) = limn::mesh::obj::parse_obj(name, &text).unwrap();
+    let options = Options {
+        doo_sabin_chain_ends: true,
+        ..Options::new(Scheme::DooSabin)
+    };
+    SubdivSurface::new(cage, &tags, options).unwrap()
+}
+
+fn dart_chain_cages() -> Vec<(&'static str, SubdivSurface)> {
+    vec![
+        (
+            "torus_quads 0-6-12",
+            with_chain_ends("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+        ),
+        (
+            "torus_quads 0-1-2",
+            with_chain_ends("torus_quads", "t crease 3/1/0 0 1 2 inf\n"),
+        ),
+        (
+            "grid_quads 11-12-13",
+            with_chain_ends("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
+        ),
+    ]
+}
+
+/// By default a sharp chain ending in darts keeps the uniform fallback; asked for, it is
+/// exact.
+#[test]
+fn doo_sabin_dart_chain_is_exact_only_when_asked_for() {
+    for tags in [
+        "t crease 3/1/0 0 6 12 inf\n",
+        "t crease 4/1/0 0 6 12 18 inf\n",
+    ] {
+        assert!(
+            !with_tags("torus_quads", tags).has_exact_evaluation(),
+            "{tags}"
+        );
+        assert!(
+            with_chain_ends("torus_quads", tags).has_exact_evaluation(),
+            "{tags}"
+        );
+    }
+}
+
+/// The chain end's limit from its own refinement rule (written out here: the two faces a,
+/// b of the end edge from the dart d, a = (d, c, …), b = (d, …, c); smooth corner points
+/// but the dart point, the mean of a's and b's at d, and Chaikin's ¾c + ¼d at c),
+/// iterated `levels` times from the dart `d` of a refined level; and the pair's size.
+fn dart_chain_end_limit(
+    level: &limn::subdiv::level::Level,
+    positions: &[DVec3],
+    d: u32,
+    levels: usize,
+) -> (DVec3, f64) {
+    let t = &level.topo;
+    let e = *t
+        .vertex_edges(d)
+        .iter()
+        .find(|&&e| level.edge_sharpness[e as usize] > 0.0)
+        .unwrap();
+    let from_d = |h: u32| -> Vec<DVec3> {
+        let verts = t.face(t.half_edge(h).face as usize);
+        let k = verts.iter().position(|&x| x == d).unwrap();
+        (0..verts.len())
+            .map(|i| positions[verts[(k + i) % verts.len()] as usize])
+            .collect()
+    };
+    let [h, h2] = t.edge_half_edges(e);
+    let (mut a, mut b) = if t.half_edge(h).origin == d {
+        (from_d(h), from_d(h2))
+    } else {
+        (from_d(h2), from_d(h))
+    };
+    for _ in 0..levels {
+        let nb = b.len();
+        let mut ca: Vec<DVec3> = (0..a.len()).map(|t| smooth_corner(&a, t)).collect();
+        let mut cb: Vec<DVec3> = (0..nb).map(|t| smooth_corner(&b, t)).collect();
+        let (dart, crease) = ((ca[0] + cb[0]) * 0.5, a[1] * 0.75 + a[0] * 0.25);
+        (ca[0], ca[1], cb[0], cb[nb - 1]) = (dart, crease, dart, crease);
+        (a, b) = (ca, cb);
+    }
+    let c = a.iter().chain(&b).copied().sum::<DVec3>() / (a.len() + b.len()) as f64;
+    let size = a
+        .iter()
+        .chain(&b)
+        .map(|p| p.distance(c))
+        .fold(0.0, f64::max);
+    (c, size)
+}
+
+/// The chain cages (asked for) are exact on their own faces. Each chain end's limit (from the rule,
+/// `dart_chain_end_limit`, started at levels 2, 3 and 4: one point, so it is what
+/// `refine` converges to) is where both faces of the cage's end edge evaluate its
+/// midpoint; the limit points the level-2 and level-3 refinements know exactly
+/// (centroids of faces without a sharp edge, midpoints of sharp edges without a dart or
+/// corner vertex, corner vertices) lie on the evaluated surface, with the cos/sin-mask
+/// normals at centroids.
+#[test]
+fn doo_sabin_dart_chain_known_limit_points_lie_on_the_surface() {
+    for (name, s) in dart_chain_cages() {
+        assert!(s.has_exact_evaluation(), "{name}");
+        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+        let base = s.base_level();
+        let t = &base.topo;
+        let darts: Vec<u32> = (0..t.vertex_count() as u32)
+            .filter(|&v| base.rule[v as usize] == Rule::Dart)
+            .collect();
+        assert_eq!(darts.len(), 2, "{name}");
+        for &d in &darts {
+            // The dart of a refined level nearest the cage's.
+            let limits: Vec<DVec3> = [2, 3, 4]
+                .into_iter()
+                .map(|level| {
+                    let (refined, positions) = s.refine(level);
+                    let near = (0..refined.topo.vertex_count() as u32)
+                        .filter(|&v| refined.rule[v as usize] == Rule::Dart)
+                        .min_by(|&p, &q| {
+                            let at = |v: u32| {
+                                positions[v as usize].distance(s.base_positions()[d as usize])
+                            };
+                            at(p).total_cmp(&at(q))
+                        })
+                        .unwrap();
+                    let (p, size) = dart_chain_end_limit(&refined, &positions, near, 200);
+                    assert!(size < 1e-12 * diag, "{name}: {size:e}");
+                    p
+                })
+                .collect();
+            let spread = limits
+                .iter()
+                .map(|p| p.distance(limits[0]))
+                .fold(0.0, f64::max);
+            assert!(spread < 1e-12 * diag, "{name}: {spread:e}");
+            let e = *t
+                .vertex_edges(d)
+                .iter()
+                .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
+                .unwrap();
+            for h in t.edge_half_edges(e) {
+                let f = t.half_edge(h).face as usize;
+                let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.5);
+                let p = s.evaluate(f, sub, uv);
+                let dist = p.position.as_dvec3().distance(limits[0]) / diag;
+                eprintln!(
+                    "{name}: dart {d}, face {f} at the end edge's midpoint: {dist:e} of the \
+                     diagonal from the chain end's limit"
+                );
+                assert!(dist < 1e-7, "{name} face {f}: {dist:e}");
+                assert!(p.normal.is_finite(), "{name}");
+            }
+        }
+        let projector = Projector::new(&s);
+        for level in [2, 3] {
+            let (refined, positions) = s.refine(level);
+            let t = &refined.topo;
+            let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+            let plain = |v: u32| !matches!(refined.rule[v as usize], Rule::Dart | Rule::Corner);
+            let mut known = Vec::new();
+            let mut centroids = Vec::new();
+            for f in 0..t.face_count() {
+                if !t.face_edges(f).any(sharp) {
+                    let pts: Vec<DVec3> =
+                        t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                    centroids.push(limn::subdiv::doo_sabin::face_limit(&pts));
+                }
+            }
+            for e in (0..t.edge_count() as u32).filter(|&e| sharp(e)) {
+                let [p, q] = t.edge_vertices(e);
+                if plain(p) && plain(q) {
+                    known.push((positions[p as usize] + positions[q as usize]) * 0.5);
+                }
+            }
+            known.extend(
+                (0..t.vertex_count() as u32)
+                    .filter(|&v| refined.rule[v as usize] == Rule::Corner)
+                    .map(|v| positions[v as usize]),
+            );
+            let crease_points = known.len();
+            known.extend(centroids.iter().map(|c| c.0));
+            let mut worst = 0.0f64;
+            for p in &known {
+                worst = worst.max(projector.project(*p).0 / diag);
+            }
+            let mut worst_angle = 0.0f64;
+            for (c, n) in &centroids {
+                let (_, face, sub, uv) = projector.project(*c);
+                let e = s.evaluate(face, sub, uv);
+                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), *n));
+            }
+            eprintln!(
+                "{name} level {level}: {} known limit points ({crease_points} on creases and \
+                 corners), worst {worst:e} of the diagonal off the surface; normals at {} \
+                 centroids {worst_angle:e} rad",
+                known.len(),
+                centroids.len()
+            );
+            assert!(worst < 3e-8, "{name} level {level}: {worst:e}");
+            assert!(
+                worst_angle < 1e-6,
+                "{name} level {level}: {worst_angle:e} rad"
+            );
+        }
+    }
+}
+
+/// Next to a sharp chain the two faces of every interior edge give the same points
+/// (within f32 rounding, not all bit for bit: a node of an end face's smooth corner is
+/// refined once before its plain quadrants are evaluated, its smooth neighbour's is not,
+/// as next to two darts) and, off the sharp edges, the same tangent planes; the feature
+/// evaluation agrees with the smooth one where that applies; the adaptive tessellations
+/// are watertight (up to the grid's boundary).
+#[test]
+fn doo_sabin_dart_chain_is_consistent() {
+    for (name, s) in dart_chain_cages() {
+        let base = s.base_level();
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        if name.starts_with("grid") {
+            assert_watertight_open(name, &s);
+        } else {
+            assert_watertight(name, &s);
+        }
+        let off_the_crease = |e: u32, _: [u32; 2], _: u32| base.edge_sharpness[e as usize] == 0.0;
+        assert_faces_agree_along_edges(name, &s, off_the_crease);
+        assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
+        let agreement = edge_agreement(&s, 64, |_, _, _| false);
+        eprintln!(
+            "{name}: {} interior edge points, {} bit for bit, worst {:e} of the diagonal",
+            agreement.points, agreement.bit_identical, agreement.worst
+        );
+        // Within f32 rounding (a last-bit flip of a coordinate).
+        assert!(agreement.worst < 1e-8, "{name}: {:e}", agreement.worst);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
 // A dart whose sharp edge ends at a corner vertex (docs/tessellation.md, "Darts": a dart
 // to a corner): fan_disk_crease over its decayed cage (level 1), whose centre spoke runs
 // from a dart to a boundary corner.
@@ -2573,4 +2816,56 @@ fn adaptive_doo_sabin_dart_to_corner_renders_like_the_uniform_limit_mesh() {
     let render = |level| render_cage(cage, "doo-sabin", eye, level);
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// Why chain ends are not on the default path (run by hand: `cargo test --release --test
+/// subdiv_ds_bfly_eval dart_chain_tessellation -- --ignored --nocapture`): the adaptive
+/// tessellation (dicing 1, 48² camera at (4.5, 3.5, 3)) next to a chain end's limit has
+/// triangles whose interpolated normal is far from the surface's at their centroid (the
+/// normals turn fast around the limit, where the crease ends, and the parameter bends:
+/// the faces approach it by ¾ per level while the node parameter halves), far more than
+/// next to an isolated dart edge on the same torus. (A scene render of torus_quads with
+/// `t crease 3/1/0 0 6 12 inf`, eyelight 48², 4 spp: RMSE 1.9e-2 from the uniform level-6
+/// limit mesh, against 2.9e-3 for `2/1/0 0 6` and 4.0e-3 for a closed sharp loop.)
+#[test]
+#[ignore = "measurement"]
+fn dart_chain_tessellation_normals_next_to_the_end() {
+    for (name, s) in [
+        (
+            "chain 0-6-12",
+            with_chain_ends("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+        ),
+        (
+            "dart edge 0-6",
+            with_tags("torus_quads", "t crease 2/1/0 0 6 inf\n"),
+        ),
+    ] {
+        assert!(s.has_exact_evaluation());
+        let cam = Camera::look_at(Vec3::new(4.5, 3.5, 3.0), Vec3::ZERO, Vec3::Z, 40.0, 48, 48);
+        let mut opts = TessOptions::screen_space(cam);
+        opts.dicing_rate = 1.0;
+        let t = tessellate(&s, &opts).unwrap();
+        let m = &t.mesh;
+        let normals = m.normals.as_ref().unwrap();
+        let projector = Projector::new(&s);
+        let mut worst = Vec::new();
+        for tri in &m.triangles {
+            let [a, b, c] = tri.map(|i| i as usize);
+            let centre = ((m.positions[a] + m.positions[b] + m.positions[c]) / 3.0).as_dvec3();
+            let n = (normals[a] + normals[b] + normals[c])
+                .normalize()
+                .as_dvec3();
+            let (d, face, sub, uv) = projector.project(centre);
+            let e = s.evaluate(face, sub, uv);
+            worst.push((angle(n, e.normal.as_dvec3()), d, face, uv, centre));
+        }
+        worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+        eprintln!("{name}: {} triangles", m.triangles.len());
+        for w in worst.iter().take(4) {
+            eprintln!(
+                "  normal {:.3} rad off, centroid {:.2e} off the surface, face {} uv {:?} at {:.3?}",
+                w.0, w.1, w.2, w.3, w.4
+            );
+        }
+    }
 }

@@ -320,7 +320,7 @@ impl DartHalf {
 /// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
 /// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
 /// ([`dart_to_corner_supported`]).
-pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
+pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
     (0..t.vertex_count() as u32)
@@ -338,7 +338,7 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
                 return dart_to_corner_supported(base, v, e, other);
             }
             if base.rule[other as usize] == Rule::Crease {
-                return dart_chain_supported(base, v, e);
+                return chain_ends && dart_chain_supported(base, v, e);
             }
             base.rule[other as usize] == Rule::Dart
                 && t.edge_faces(e).all(|f| {
@@ -1613,10 +1613,12 @@ mod dart_corner_tests {
     }
 }
 
-/// Not evaluated yet (docs/tessellation.md, "Not done", sharp chains ending in a dart): an
-/// open chain of two or more infinitely sharp edges whose ends are darts, measured on
-/// torus_quads (every vertex of valence 4) and grid_quads. What the end edge (dart d,
-/// crease vertex c) and its two faces refine into, against `SubdivSurface::refine`.
+/// A sharp chain ending in a dart (docs/tessellation.md, "A sharp chain ending in a
+/// dart"; evaluated where `Options::doo_sabin_chain_ends` asks for it): an open chain of
+/// two or more infinitely sharp edges whose ends are darts, on torus_quads (every vertex
+/// of valence 4) and grid_quads. What the end edge (dart d, crease vertex c) and its two
+/// faces refine into, against `SubdivSurface::refine`, and the evaluation's regions at
+/// the limit points they stand for.
 #[cfg(test)]
 mod dart_chain_tests {
     use super::*;
@@ -1628,7 +1630,11 @@ mod dart_chain_tests {
         let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(path).unwrap() + tags;
         let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
-        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+        let options = Options {
+            doo_sabin_chain_ends: true,
+            ..Options::new(Scheme::DooSabin)
+        };
+        SubdivSurface::new(cage, &tags, options).unwrap()
     }
 
     /// The two faces of a chain's end edge from the dart d to the crease vertex c, each in
@@ -1871,7 +1877,7 @@ mod dart_chain_tests {
 
     /// Run with `cargo test --release --lib dart_chain -- --ignored --nocapture`.
     #[test]
-    #[ignore = "measurement: a chain of sharp edges ending in a dart is not evaluated yet"]
+    #[ignore = "measurement"]
     fn dart_chain_end_measured() {
         let root3 = 33f64.sqrt();
         let spectrum = [

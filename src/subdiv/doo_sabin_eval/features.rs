@@ -1428,17 +1428,16 @@ enum Region<'a> {
 ///
 /// [`PairStar`]: super::darts::PairStar
 fn features_supported(surface: &SubdivSurface) -> bool {
-    *surface
-        .feature_covers()
-        .supported
-        .get_or_init(|| features_supported_on(surface.base_level()))
+    *surface.feature_covers().supported.get_or_init(|| {
+        features_supported_on(surface.base_level(), surface.options().doo_sabin_chain_ends)
+    })
 }
 
-fn features_supported_on(base: &crate::subdiv::level::Level) -> bool {
+fn features_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
     let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
     base.edge_sharpness.iter().all(infinite)
         && base.vertex_sharpness.iter().all(infinite)
-        && darts_supported_on(base)
+        && darts_supported_on(base, chain_ends)
 }
 
 /// The feature cover of `face`, built once per surface.
@@ -1664,6 +1663,17 @@ mod tests {
             let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
             SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
         };
+        // Sharp chains ending in darts, evaluated where asked for.
+        let chain_tagged = |name: &str, tags: &str| {
+            let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read_to_string(path).unwrap() + tags;
+            let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+            let options = Options {
+                doo_sabin_chain_ends: true,
+                ..Options::new(Scheme::DooSabin)
+            };
+            SubdivSurface::new(cage, &tags, options).unwrap()
+        };
         // Corner vertices off creases (cone points).
         let cones = [
             ("cube_cone", tagged("cube", "t corner 1/1/0 6 inf\n")),
@@ -1693,7 +1703,18 @@ mod tests {
             .chain([(
                 "fan_disk_crease_decayed",
                 surface("fan_disk_crease").into_exact().ok().unwrap(),
-            )]);
+            )])
+            // Sharp chains ending in darts.
+            .chain([
+                (
+                    "torus_quads_dart_chain",
+                    chain_tagged("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+                ),
+                (
+                    "grid_quads_dart_chain",
+                    chain_tagged("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
+                ),
+            ]);
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
