@@ -620,3 +620,56 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     // icosahedron_chaikin, icosahedron_creases, fan_disk_crease).
     assert!(checked >= 1880, "{checked} tessellations");
 }
+
+/// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over sharp chains ending in darts
+/// (no corpus cage: `Options::doo_sabin_chain_ends` is off by default, docs/tessellation.md
+/// "A sharp chain ending in a dart"): torus_quads with 0-6-12 and 0-6-12-18, grid_quads
+/// with 11-12-13, asked for.
+#[test]
+fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    for (cage_name, chain) in [
+        ("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+        ("torus_quads", "t crease 4/1/0 0 6 12 18 inf\n"),
+        ("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
+    ] {
+        let path = format!(
+            "{}/scenes/cages/{cage_name}.obj",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(path).unwrap() + chain;
+        let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
+        let chain = chain.trim();
+        let options = Options {
+            doo_sabin_chain_ends: true,
+            ..Options::new(Scheme::DooSabin)
+        };
+        let surface = SubdivSurface::new(cage, &tags, options).unwrap();
+        assert!(surface.has_exact_evaluation(), "{cage_name} {chain}");
+        let curves = boundary_curves(&surface);
+        let (lo, hi) = surface.cage().bounds();
+        let scale = (hi - lo).length();
+        for cam in cameras(lo, hi) {
+            for dicing_rate in [1.5, 3.0, 4.5, 7.0, 16.0] {
+                let (name, t) = dice(&surface, cage_name, Scheme::DooSabin, &cam, dicing_rate, 8);
+                let (folded, first) = folded_triangles(&t.mesh);
+                if folded > 0 {
+                    let params = t.mesh.params.as_ref().unwrap();
+                    let first = t.mesh.triangles[first.unwrap()].map(|k| params[k as usize]);
+                    failures.push(format!(
+                        "{name} {chain}: {folded} folded, the first {first:?}"
+                    ));
+                } else if t_junctions(&t.mesh, 1e-5) > 0 {
+                    failures.push(format!("{name} {chain}: T-junctions"));
+                } else {
+                    assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
+                }
+                checked += 1;
+            }
+        }
+    }
+    eprintln!("{checked} tessellations");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(checked >= 30, "{checked}");
+}

@@ -39,7 +39,10 @@
 //! node, split between the two faces along its diagonal ([`DartHalf`](darts::DartHalf)).
 //! A sharp edge from a dart to a corner vertex contracts onto that corner: the dart
 //! end's node covers both its faces, split along the edge
-//! ([`CornerPairStar`](darts::CornerPairStar)). Where that does not cover a face
+//! ([`CornerPairStar`](darts::CornerPairStar)). The end edge of a sharp chain (from a
+//! dart to a crease vertex) is such a pair too, contracting to the chain end's limit, with
+//! nodes at its faces' smooth corners that refine it from their side; off by default
+//! (`Options::doo_sabin_chain_ends`). Where that does not cover a face
 //! (semi-sharp features, other darts) [`evaluate`] returns `None` and the caller falls
 //! back; [`exact_everywhere`] tells whether a surface has no such face. Hole faces are
 //! no feature: they refine like any face and are only left out of the output.
