@@ -220,7 +220,25 @@ pub(super) fn eval_pair_star(
 #[derive(Clone, Debug)]
 pub(super) struct PairNode {
     pub(super) node: FeatureNode,
-    pub(super) star: PairStar,
+    pub(super) star: PairNodeStar,
+}
+
+/// The star a [`PairNode`] refines: next to an isolated dart edge, or next to the end edge
+/// of a sharp chain.
+#[derive(Clone, Debug)]
+pub(super) enum PairNodeStar {
+    Dart(PairStar),
+    Chain(Box<CornerPairStar>),
+}
+
+impl PairNodeStar {
+    /// Position, ∂s, ∂t (node parameter) and exact normal.
+    pub(super) fn eval(&self, uv: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+        match self {
+            PairNodeStar::Dart(star) => Some(eval_pair_star(star, uv)),
+            PairNodeStar::Chain(star) => eval_corner_pair_star(star, uv),
+        }
+    }
 }
 
 /// The part of a dart end's node in one of the two faces of its edge: the node's
@@ -302,7 +320,7 @@ impl DartHalf {
 /// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
 /// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
 /// ([`dart_to_corner_supported`]).
-pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
+pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
     (0..t.vertex_count() as u32)
@@ -318,6 +336,9 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
             let other = if a == v { b } else { a };
             if base.rule[other as usize] == Rule::Corner {
                 return dart_to_corner_supported(base, v, e, other);
+            }
+            if base.rule[other as usize] == Rule::Crease {
+                return chain_ends && dart_chain_supported(base, v, e);
             }
             base.rule[other as usize] == Rule::Dart
                 && t.edge_faces(e).all(|f| {
@@ -360,6 +381,24 @@ fn dart_to_corner_supported(
     })
 }
 
+/// The end edge `e` of a sharp chain at dart `v` (its other end a crease vertex): taken
+/// when the dart is interior of valence ≥ 4 and the edge's two faces have no other sharp
+/// edge and no corner vertex (docs/tessellation.md, "A sharp chain ending in a dart");
+/// the cover's tiling check decides the rest.
+fn dart_chain_supported(base: &crate::subdiv::level::Level, v: u32, e: u32) -> bool {
+    let t = &base.topo;
+    let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+    !t.is_boundary_vertex(v)
+        && t.vertex_ring(v).len() >= 4
+        && !t.is_boundary_edge(e)
+        && t.edge_faces(e).all(|f| {
+            t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
+                && t.face(f as usize)
+                    .iter()
+                    .all(|&w| base.rule[w as usize] != Rule::Corner)
+        })
+}
+
 /// The two faces of an infinitely sharp edge from a dart to a corner vertex, each from
 /// the dart end `d`: `a` leads with the edge (`a.p[1]` is the corner vertex), `b` ends
 /// with it (`b.p[nb − 1]`). Its refinement is the pair of F-faces by the feature rules
@@ -394,19 +433,63 @@ impl CornerPair {
         }
     }
 
-    /// The common limit of both faces: the corner vertex.
+    /// The common limit of both faces: the corner vertex; at the end of a sharp chain
+    /// (the edge's far end a crease vertex, not pinned) the pair refined until it is
+    /// 1e-15 of its size (it contracts by ¾ per level, docs/tessellation.md, "A sharp
+    /// chain ending in a dart").
     fn limit(&self) -> DVec3 {
-        self.a.p[1]
+        if self.a.pinned[1] {
+            return self.a.p[1];
+        }
+        let points = |p: &CornerPair| p.a.p.iter().chain(&p.b.p).copied().collect::<Vec<_>>();
+        let size = |p: &CornerPair| {
+            let pts = points(p);
+            let c = centroid(&pts);
+            pts.iter().map(|q| q.distance(c)).fold(0.0, f64::max)
+        };
+        let start = size(self);
+        let mut pair = self.clone();
+        for _ in 0..400 {
+            if size(&pair) <= start * 1e-15 {
+                break;
+            }
+            pair = pair.child();
+        }
+        centroid(&points(&pair))
     }
 
-    /// The child of corner `at` of the pair's slot, seen from the dart end: the dart
-    /// point, the child of b's second corner, or of a's last.
-    fn corner_child(&self, at: Seen) -> Option<(DVec3, CornerKind)> {
-        match at {
-            Seen::First => Some((self.dart_point(), CornerKind::Smooth)),
-            Seen::Second => feature_corner(&self.b, 1),
-            Seen::Last => feature_corner(&self.a, self.a.p.len() - 1),
+    /// Face `a` (else `b`) of the pair.
+    fn face(&self, in_b: bool) -> &FeatureFace {
+        if in_b {
+            &self.b
+        } else {
+            &self.a
         }
+    }
+
+    /// The child of corner `at` of the pair's slot, seen from the dart end (`corner` =
+    /// `None`): the dart point, the child of b's second corner, or of a's last; or seen
+    /// from corner `o` of a (b when `in_b`): the child of that face's corner there, the
+    /// dart point at its corner 0.
+    fn corner_child(&self, corner: Option<(bool, usize)>, at: Seen) -> Option<(DVec3, CornerKind)> {
+        let Some((in_b, o)) = corner else {
+            return match at {
+                Seen::First => Some((self.dart_point(), CornerKind::Smooth)),
+                Seen::Second => feature_corner(&self.b, 1),
+                Seen::Last => feature_corner(&self.a, self.a.p.len() - 1),
+            };
+        };
+        let f = self.face(in_b);
+        let n = f.p.len();
+        let t = match at {
+            Seen::First => o,
+            Seen::Second => (o + 1) % n,
+            Seen::Last => (o + n - 1) % n,
+        };
+        if t == 0 {
+            return Some((self.dart_point(), CornerKind::Smooth));
+        }
+        feature_corner(f, t)
     }
 }
 
@@ -416,10 +499,17 @@ impl CornerPair {
 /// the crease vertices beside it). Refined towards the pair it stays such a node, with
 /// the corner vertex as its (1,1) anchor; towards the others it is a feature node
 /// ([`eval_feature`]).
+///
+/// At the end of a sharp chain (the edge's far end a crease vertex) the same node holds
+/// the dart end, and the nodes of a's and b's smooth corners are such stars too with
+/// `corner` = `Some((in_b, o))`: the node vertex is corner `o` of a (of b when `in_b`),
+/// slot 2 that face, the other slots feature faces (the E-face next to the crease
+/// vertex holds its chord).
 #[derive(Clone, Debug)]
 pub(super) struct CornerPairStar {
     faces: [FeatureFace; 3],
     pair: CornerPair,
+    corner: Option<(bool, usize)>,
 }
 
 impl CornerPairStar {
@@ -431,7 +521,7 @@ impl CornerPairStar {
     /// The child of corner `at` of slot `j` ([`feature_corner`]; the pair's by its rule).
     fn corner_child(&self, j: usize, at: Seen) -> Option<(DVec3, CornerKind)> {
         if j == 2 {
-            return self.pair.corner_child(at);
+            return self.pair.corner_child(self.corner, at);
         }
         let f = self.slot(j);
         let t = match at {
@@ -470,6 +560,7 @@ impl CornerPairStar {
             return Some(Ok(CornerPairStar {
                 faces: [v_face, e_lead, e_trail],
                 pair: self.pair.child(),
+                corner: self.corner,
             }));
         }
         let (corners, sharp) = f_face_corners(self.slot(k));
@@ -502,8 +593,24 @@ impl CornerPairStar {
             || !pair_ok(&self.pair.a)
             || !pair_ok(&self.pair.b)
             || self.pair.a.p[1] != self.pair.b.p[self.pair.b.p.len() - 1]
+            || !self.pair.a.sharp[0]
+            || !self.pair.b.sharp[self.pair.b.p.len() - 1]
         {
             return false;
+        }
+        if let Some((in_b, o)) = self.corner {
+            // A smooth corner of its face, whose corner count refinement keeps.
+            let f = self.pair.face(in_b);
+            let child = self.pair.child();
+            let n = f.p.len();
+            if o == 0
+                || f.pinned[o]
+                || f.sharp[o]
+                || f.sharp[(o + n - 1) % n]
+                || child.face(in_b).p.len() != n
+            {
+                return false;
+            }
         }
         if levels == 0 {
             return true;
@@ -626,6 +733,49 @@ impl FaceLevelOne {
             pair,
             corner: Some(corner),
         })
+    }
+
+    /// The node of smooth corner child `y` as a [`CornerPairStar`] with a corner, if its
+    /// F-face is a face of the end edge of a sharp chain (from a dart to a crease vertex).
+    pub(super) fn chain_pair_node(&self, y: u32) -> Option<CornerPairStar> {
+        let (l1, t1) = (&self.one.level, &self.one.level.topo);
+        let ring = self.ring(y)?;
+        let g = ring[2];
+        let sharp: Vec<u32> = t1
+            .face_half_edges(g)
+            .filter(|&h| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0)
+            .collect();
+        let &[h] = sharp.as_slice() else {
+            return None;
+        };
+        let twin = t1.half_edge(h).twin;
+        if twin == INVALID {
+            return None;
+        }
+        let (p, q) = (t1.half_edge(h).origin, t1.half_edge(t1.next(h)).origin);
+        let rule = |v: u32| l1.rule[v as usize];
+        let other = t1.half_edge(twin).face as usize;
+        // g leads with the edge from the dart (it is a), or ends with it (it is b).
+        let (d, g_a, g_b, in_b) = match (rule(p), rule(q)) {
+            (Rule::Dart, Rule::Crease) => (p, g, other, false),
+            (Rule::Crease, Rule::Dart) => (q, other, g, true),
+            _ => return None,
+        };
+        let (a, b) = (self.face_at(g_a, d).0, self.face_at(g_b, d).0);
+        let f = if in_b { &b } else { &a };
+        let o =
+            f.p.iter()
+                .position(|&x| x == self.one.positions[y as usize])?;
+        let star = CornerPairStar {
+            faces: [
+                self.face_at(ring[0], y).0,
+                self.face_at(ring[1], y).0,
+                self.face_at(ring[3], y).0,
+            ],
+            pair: CornerPair { a, b },
+            corner: Some((in_b, o)),
+        };
+        star.supported(3).then_some(star)
     }
 
     /// The regions at cage corner `h0` of this face, whose vertex is a dart of valence 3
@@ -845,28 +995,49 @@ impl FaceLevelOne {
         let face = |g: usize| self.face_at(g, c);
         let (a, b) = (face(g_a).0, face(g_b).0);
         let nb = b.p.len();
+        // The far end pinned (a corner vertex) or not (a crease vertex: a sharp chain).
+        let pinned = a.pinned[1];
         if a.p[0] != one.positions[c as usize]
             || !a.sharp[0]
-            || !a.pinned[1]
             || !b.sharp[nb - 1]
-            || !b.pinned[nb - 1]
+            || b.pinned[nb - 1] != pinned
         {
             return None;
         }
-        let DartCorner { v, edge, lead, .. } = self.dart_corner(base, h0, &ring)?;
+        let DartCorner {
+            v,
+            edge,
+            other,
+            lead,
+        } = self.dart_corner(base, h0, &ring)?;
         let [p, q] = t0.edge_vertices(edge);
         let corner = if p == v { q } else { p };
         let side = if lead { ring[3] } else { ring[1] };
         let star = CornerPairStar {
             faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
             pair: CornerPair { a, b },
+            corner: None,
         };
         if !star.supported(3) {
             return None;
         }
+        // At a chain's end the pair's limit sits at the sharp edge's midpoint, and the
+        // side slot is the plain E-face of the face's other edge, as for two darts.
+        let tri = if pinned {
+            [self.vertex_uv(v)?, self.vertex_uv(corner)?, face(side).1?]
+        } else {
+            if one.origins[side] != FaceOrigin::Edge(other) {
+                return None;
+            }
+            [
+                self.vertex_uv(v)?,
+                self.edge_uv(edge)?,
+                self.edge_uv(other)?,
+            ]
+        };
         Some(DartHalf {
             star: HalfStar::Corner(Box::new(star)),
-            tri: [self.vertex_uv(v)?, self.vertex_uv(corner)?, face(side).1?],
+            tri,
             lead,
         })
     }
@@ -1079,7 +1250,7 @@ mod dart_tests {
                         }
                         for p in &cover.pairs {
                             if let Some(st) = p.node.locate(x) {
-                                found.push(eval_pair_star(&p.star, st).0);
+                                found.push(p.star.eval(st).unwrap().0);
                             }
                         }
                         for d in &cover.darts {
@@ -1134,7 +1305,7 @@ mod dart_measurements {
                     for k in [0, 4, 8, 12, 16, 20] {
                         let st = DVec2::ONE - DVec2::new(0.5, 0.25) * 0.5f64.powi(k);
                         let (pos, du, dv, n) =
-                            eval_pair_star(&p.star, if k == 0 { DVec2::ONE } else { st });
+                            p.star.eval(if k == 0 { DVec2::ONE } else { st }).unwrap();
                         let n = n.unwrap_or_else(|| du.cross(dv).normalize());
                         eprintln!(
                             "{name} face {f} pair node k {k}: {pos:?} n {n:?} |du| {:e} |dv| {:e}",
@@ -1439,5 +1610,464 @@ mod dart_corner_tests {
             }
         }
         assert!(found);
+    }
+}
+
+/// A sharp chain ending in a dart (docs/tessellation.md, "A sharp chain ending in a
+/// dart"; evaluated where `Options::doo_sabin_chain_ends` asks for it): an open chain of
+/// two or more infinitely sharp edges whose ends are darts, on torus_quads (every vertex
+/// of valence 4) and grid_quads. What the end edge (dart d, crease vertex c) and its two
+/// faces refine into, against `SubdivSurface::refine`, and the evaluation's regions at
+/// the limit points they stand for.
+#[cfg(test)]
+mod dart_chain_tests {
+    use super::*;
+    use crate::subdiv::level::Level;
+    use crate::subdiv::surface::SubdivSurface;
+    use crate::subdiv::{Options, Scheme};
+
+    fn with_tags(name: &str, tags: &str) -> SubdivSurface {
+        let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(path).unwrap() + tags;
+        let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+        let options = Options {
+            doo_sabin_chain_ends: true,
+            ..Options::new(Scheme::DooSabin)
+        };
+        SubdivSurface::new(cage, &tags, options).unwrap()
+    }
+
+    /// The two faces of a chain's end edge from the dart d to the crease vertex c, each in
+    /// face order from d: a = (d, c, …), b = (d, …, c). Their refinement is their F-faces:
+    /// smooth corner points but at d (the dart point, the mean of a's and b's smooth
+    /// corner points there, as for [`DartPair`]) and at c (the crease point ¾c + ¼d, where
+    /// `DartPair` has its second dart point), so it is again such a pair: a linear map of
+    /// its nA + nB − 2 points into itself.
+    #[derive(Clone, Debug)]
+    struct EndPair {
+        a: Vec<DVec3>,
+        b: Vec<DVec3>,
+    }
+
+    impl EndPair {
+        fn child(&self) -> EndPair {
+            let nb = self.b.len();
+            let (mut a, mut b) = (corner_points(&self.a), corner_points(&self.b));
+            let d = (a[0] + b[0]) * 0.5;
+            let c = self.a[1] * 0.75 + self.a[0] * 0.25;
+            (a[0], a[1], b[0], b[nb - 1]) = (d, c, d, c);
+            EndPair { a, b }
+        }
+
+        /// The pair's distinct points: a, then b without d and c.
+        fn points(&self) -> Vec<DVec3> {
+            let nb = self.b.len();
+            self.a.iter().chain(&self.b[1..nb - 1]).copied().collect()
+        }
+
+        fn with_points(&self, p: &[DVec3]) -> EndPair {
+            let (na, nb) = (self.a.len(), self.b.len());
+            let mut b = vec![p[0]];
+            b.extend_from_slice(&p[na..na + nb - 2]);
+            b.push(p[1]);
+            EndPair {
+                a: p[..na].to_vec(),
+                b,
+            }
+        }
+
+        fn size(&self, x: DVec3) -> f64 {
+            self.points()
+                .iter()
+                .map(|q| q.distance(x))
+                .fold(0.0, f64::max)
+        }
+
+        /// Refined until it is 1e-15 of its size: the common limit of both faces.
+        fn limit(&self) -> DVec3 {
+            let start = self.size(centroid(&self.a));
+            let mut pair = self.clone();
+            while pair.size(centroid(&pair.a)) > start * 1e-15 {
+                pair = pair.child();
+            }
+            centroid(&pair.points())
+        }
+    }
+
+    /// The end pair at dart `d` of `level`.
+    fn end_pair(level: &Level, positions: &[DVec3], d: u32) -> EndPair {
+        let t = &level.topo;
+        let sharp = |e: u32| level.edge_sharpness[e as usize] > 0.0;
+        let e = *t.vertex_edges(d).iter().find(|&&e| sharp(e)).unwrap();
+        let [p, q] = t.edge_vertices(e);
+        let c = if p == d { q } else { p };
+        let from_d = |f: u32| {
+            let vs = t.face(f as usize);
+            let k = vs.iter().position(|&v| v == d).unwrap();
+            (0..vs.len())
+                .map(|i| vs[(k + i) % vs.len()])
+                .collect::<Vec<u32>>()
+        };
+        let (mut a, mut b) = (None, None);
+        for f in t.edge_faces(e) {
+            let vs = from_d(f);
+            let pts: Vec<DVec3> = vs.iter().map(|&v| positions[v as usize]).collect();
+            if vs[1] == c {
+                a = Some(pts);
+            } else {
+                assert_eq!(*vs.last().unwrap(), c);
+                b = Some(pts);
+            }
+        }
+        EndPair {
+            a: a.unwrap(),
+            b: b.unwrap(),
+        }
+    }
+
+    /// det(m − λI) by Gaussian elimination with partial pivoting.
+    fn char_det(m: &[Vec<f64>], lambda: f64) -> f64 {
+        let n = m.len();
+        let mut a: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| m[i][j] - if i == j { lambda } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        let mut det = 1.0;
+        for i in 0..n {
+            let p = (i..n)
+                .max_by(|&r, &s| a[r][i].abs().total_cmp(&a[s][i].abs()))
+                .unwrap();
+            if p != i {
+                a.swap(p, i);
+                det = -det;
+            }
+            det *= a[i][i];
+            if a[i][i] == 0.0 {
+                return 0.0;
+            }
+            let pivot = a[i].clone();
+            for row in &mut a[i + 1..] {
+                let k = row[i] / pivot[i];
+                for (x, p) in row[i..].iter_mut().zip(&pivot[i..]) {
+                    *x -= k * p;
+                }
+            }
+        }
+        det
+    }
+
+    /// The chain cages of the measurement below.
+    const CHAINS: [(&str, &str); 4] = [
+        ("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+        ("torus_quads", "t crease 3/1/0 0 1 2 inf\n"),
+        ("torus_quads", "t crease 4/1/0 0 6 12 18 inf\n"),
+        ("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
+    ];
+
+    fn diagonal(s: &SubdivSurface) -> f64 {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    }
+
+    /// Every region of every face with a feature cover, sampled at the dyadic points
+    /// i/2^m of its node parameter (m = 1…3) at the chart point its cover gives it, is a
+    /// limit point the level-(2 + m) refinement knows exactly: a centroid of a face
+    /// without a sharp edge (with its cos/sin-mask normal), a midpoint of a sharp edge
+    /// without a dart or corner vertex (Chaikin keeps it), a corner vertex, or a chain
+    /// end's limit (the end pair of the cage refined to 1e-15 by the rule written out
+    /// here).
+    #[test]
+    fn dart_chain_dyadic_points_are_known_limit_points() {
+        use crate::subdiv::doo_sabin::face_limit;
+        use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
+        for (name, tags) in CHAINS {
+            let s = with_tags(name, tags);
+            assert!(s.has_exact_evaluation(), "{name} {tags}");
+            let diag = diagonal(&s);
+            let base = s.base_level();
+            let ends: Vec<DVec3> = (0..base.topo.vertex_count() as u32)
+                .filter(|&v| base.rule[v as usize] == Rule::Dart)
+                .map(|d| end_pair(base, s.base_positions(), d).limit())
+                .collect();
+            assert_eq!(ends.len(), 2);
+            for m in 1..=3usize {
+                let (refined, positions) = s.refine(2 + m);
+                let t = &refined.topo;
+                let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+                let rule = |v: u32| refined.rule[v as usize];
+                let mut centroids = Vec::new();
+                for f in 0..t.face_count() {
+                    if !t.face_edges(f).any(sharp) {
+                        let pts: Vec<DVec3> =
+                            t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                        centroids.push(face_limit(&pts));
+                    }
+                }
+                let mut others: Vec<DVec3> = (0..t.edge_count() as u32)
+                    .filter(|&e| sharp(e))
+                    .filter_map(|e| {
+                        let [p, q] = t.edge_vertices(e);
+                        let plain = |v: u32| !matches!(rule(v), Rule::Dart | Rule::Corner);
+                        (plain(p) && plain(q))
+                            .then(|| (positions[p as usize] + positions[q as usize]) * 0.5)
+                    })
+                    .collect();
+                others.extend(
+                    (0..t.vertex_count() as u32)
+                        .filter(|&v| rule(v) == Rule::Corner)
+                        .map(|v| positions[v as usize]),
+                );
+                let (mut count, mut at_end) = (0, 0);
+                let (mut worst, mut worst_angle, mut worst_other, mut worst_end) =
+                    (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+                for f in 0..base.topo.face_count() {
+                    let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                        continue;
+                    };
+                    for x in dyadic_charts(cover, m, true) {
+                        let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
+                        count += 1;
+                        let end = ends
+                            .iter()
+                            .map(|q| q.distance(p))
+                            .fold(f64::INFINITY, f64::min);
+                        let other = others
+                            .iter()
+                            .map(|q| q.distance(p))
+                            .fold(f64::INFINITY, f64::min);
+                        let centroid = centroids
+                            .iter()
+                            .map(|(c, n)| (c.distance(p), n))
+                            .min_by(|a, b| a.0.total_cmp(&b.0))
+                            .unwrap();
+                        if end <= other.min(centroid.0) {
+                            at_end += 1;
+                            worst_end = worst_end.max(end / diag);
+                        } else if centroid.0 <= other {
+                            worst = worst.max(centroid.0 / diag);
+                            let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                            let n = centroid.1;
+                            worst_angle =
+                                worst_angle.max(got.cross(*n).length().atan2(got.dot(*n)));
+                        } else {
+                            worst_other = worst_other.max(other / diag);
+                        }
+                    }
+                }
+                eprintln!(
+                    "{name} {} m = {m}: {count} dyadic points of level {}: {at_end} at the ends \
+                     (to {worst_end:e}), centroids to {worst:e} of the diagonal with normals to \
+                     {worst_angle:e} rad, sharp-edge midpoints and corners to {worst_other:e}",
+                    tags.trim(),
+                    2 + m
+                );
+                assert!(count > 100 && at_end > 0, "{count} {at_end}");
+                assert!(worst < 1e-14, "m = {m}: {worst:e}");
+                assert!(worst_end < 1e-14, "m = {m}: {worst_end:e}");
+                assert!(worst_other < 1e-12, "m = {m}: {worst_other:e}");
+                assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
+            }
+        }
+    }
+
+    /// Run with `cargo test --release --lib dart_chain -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn dart_chain_end_measured() {
+        let root3 = 33f64.sqrt();
+        let spectrum = [
+            1.0,
+            0.75,
+            (15.0 + root3) / 32.0,
+            0.5,
+            0.375,
+            (15.0 - root3) / 32.0,
+        ];
+        // The flat grid is symmetric about the end edge's perpendicular bisector: there
+        // the limit is the end edge's midpoint, and Chaikin's end keeps it.
+        for (name, tags, end_moves) in [
+            ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", true),
+            ("torus_quads", "t crease 3/1/0 0 1 2 inf\n", true),
+            ("torus_quads", "t crease 4/1/0 0 6 12 18 inf\n", true),
+            ("grid_quads", "t crease 3/1/0 11 12 13 inf\n", false),
+        ] {
+            let s = with_tags(name, tags);
+            eprintln!("{name} {}", tags.trim());
+            eprintln!("  exact: {}", s.has_exact_evaluation());
+            let diag = {
+                let p = &s.uniform_limit_mesh(2).positions;
+                let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+                let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+                (hi - lo).length() as f64
+            };
+            let base = s.base_level();
+            let darts: Vec<u32> = (0..base.topo.vertex_count() as u32)
+                .filter(|&v| base.rule[v as usize] == Rule::Dart)
+                .collect();
+            assert_eq!(darts.len(), 2);
+            for &d in &darts {
+                let cage_pair = end_pair(base, s.base_positions(), d);
+                let x = cage_pair.limit();
+
+                // The pair's map: its matrix on one coordinate, its spectrum.
+                let n = cage_pair.points().len();
+                let columns: Vec<Vec<f64>> = (0..n)
+                    .map(|k| {
+                        let unit: Vec<DVec3> = (0..n)
+                            .map(|i| DVec3::new(f64::from(u8::from(i == k)), 0.0, 0.0))
+                            .collect();
+                        let child = cage_pair.with_points(&unit).child().points();
+                        child.iter().map(|p| p.x).collect()
+                    })
+                    .collect();
+                let m: Vec<Vec<f64>> = (0..n)
+                    .map(|i| (0..n).map(|k| columns[k][i]).collect())
+                    .collect();
+                let dets: Vec<f64> = spectrum.iter().map(|&l| char_det(&m, l)).collect();
+                let off = char_det(&m, 0.9);
+                eprintln!(
+                    "  dart {d}: max |det(M − λ)| over the spectrum {:.1e} (at 0.9: {off:.1e})",
+                    dets.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+                );
+                assert_eq!(n, 6);
+                assert!(dets.iter().all(|v| v.abs() < 1e-14), "{dets:?}");
+                assert!(off.abs() > 1e-4);
+
+                // The limit in closed form (regular quads; the left eigenvector of 1):
+                // 5/16 d + 3/8 c + 1/16 (x₁ + y₂) + 3/32 (x₂ + y₁), x₁ (y₂) the vertex
+                // of a (b) next to c, x₂ (y₁) next to d.
+                let (a, b) = (&cage_pair.a, &cage_pair.b);
+                let closed = a[0] * (5.0 / 16.0)
+                    + a[1] * (3.0 / 8.0)
+                    + (a[2] + b[2]) * (1.0 / 16.0)
+                    + (a[3] + b[1]) * (3.0 / 32.0);
+                eprintln!(
+                    "  limit {x:.6?}: closed form to {:.1e} of the diagonal; from d {:.3}, from c {:.3}, from the edge's midpoint {:.3} of |dc|",
+                    closed.distance(x) / diag,
+                    x.distance(a[0]) / a[0].distance(a[1]),
+                    x.distance(a[1]) / a[0].distance(a[1]),
+                    x.distance((a[0] + a[1]) * 0.5) / a[0].distance(a[1]),
+                );
+                assert!(closed.distance(x) < 1e-12 * diag);
+
+                // `CornerPair`'s rule (the feature rules but for the dart point) is the end
+                // pair's when no corner is pinned: only its limit differs.
+                let feature = |p: &[DVec3], sharp: usize| FeatureFace {
+                    p: p.to_vec(),
+                    pinned: vec![false; p.len()],
+                    sharp: (0..p.len()).map(|i| i == sharp).collect(),
+                };
+                let mut by_features = CornerPair {
+                    a: feature(a, 0),
+                    b: feature(b, b.len() - 1),
+                };
+                let mut by_rule = cage_pair.clone();
+                for _ in 0..6 {
+                    (by_features, by_rule) = (by_features.child(), by_rule.child());
+                    assert_eq!(
+                        (&by_features.a.p, &by_features.b.p),
+                        (&by_rule.a, &by_rule.b)
+                    );
+                }
+
+                // The pair's rule is what `refine` does; the end pair and the dart point
+                // converge to x, by ¾ (across) per level.
+                let mut pair = cage_pair.clone();
+                let mut dart = s.base_positions()[d as usize];
+                let mut last = (pair.size(x), dart.distance(x));
+                for level in 1..=6 {
+                    pair = pair.child();
+                    let (refined, positions) = s.refine(level);
+                    let dl = (0..refined.topo.vertex_count() as u32)
+                        .filter(|&v| refined.rule[v as usize] == Rule::Dart)
+                        .min_by(|&p, &q| {
+                            let dp = positions[p as usize].distance(pair.a[0]);
+                            let dq = positions[q as usize].distance(pair.a[0]);
+                            dp.total_cmp(&dq)
+                        })
+                        .unwrap();
+                    dart = positions[dl as usize];
+                    let measured = end_pair(&refined, &positions, dl);
+                    let rule_gap = measured
+                        .points()
+                        .iter()
+                        .zip(pair.points())
+                        .map(|(p, q)| p.distance(q))
+                        .fold(0.0, f64::max);
+                    assert!(rule_gap < 1e-14 * diag, "{rule_gap}");
+                    let now = (pair.size(x), dart.distance(x));
+                    let mid = (measured.a[0] + measured.a[1]) * 0.5;
+                    eprintln!(
+                        "  level {level}: rule vs refine {:.1e}, pair size {:.3e} (×{:.4}), dart point to x {:.3e} (×{:.4}), end edge's midpoint to x {:.3e}",
+                        rule_gap / diag,
+                        now.0 / diag,
+                        now.0 / last.0,
+                        now.1 / diag,
+                        now.1 / last.1,
+                        mid.distance(x) / diag,
+                    );
+                    last = now;
+                }
+                let rate = {
+                    let mut p = pair.clone();
+                    for _ in 0..60 {
+                        p = p.child();
+                    }
+                    p.child().size(x) / p.size(x)
+                };
+                eprintln!("  pair size ratio after 66 levels: {rate:.6}");
+                assert!((rate - 0.75).abs() < 1e-3);
+            }
+
+            // Along the chain (its interior sharp edges), Chaikin keeps every sharp
+            // edge's midpoint but the end edges' (a dart at one end): the anchors of the
+            // faces beside the chain.
+            for level in 1..=4 {
+                let midpoints = |l: usize| {
+                    let (refined, positions) = s.refine(l);
+                    let t = &refined.topo;
+                    (0..t.edge_count() as u32)
+                        .filter(|&e| {
+                            refined.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e)
+                        })
+                        .map(|e| {
+                            let [p, q] = t.edge_vertices(e);
+                            let end = refined.rule[p as usize] == Rule::Dart
+                                || refined.rule[q as usize] == Rule::Dart;
+                            (end, (positions[p as usize] + positions[q as usize]) * 0.5)
+                        })
+                        .collect::<Vec<_>>()
+                };
+                let (here, next) = (midpoints(level), midpoints(level + 1));
+                let gap = |m: DVec3| {
+                    next.iter()
+                        .map(|(_, q)| q.distance(m))
+                        .fold(f64::INFINITY, f64::min)
+                };
+                let kept = here
+                    .iter()
+                    .filter(|(end, _)| !end)
+                    .map(|(_, m)| gap(*m))
+                    .fold(0.0, f64::max);
+                let ends = here
+                    .iter()
+                    .filter(|(end, _)| *end)
+                    .map(|(_, m)| gap(*m))
+                    .fold(f64::INFINITY, f64::min);
+                eprintln!(
+                    "  level {level}: {} sharp edges; inner midpoints kept to {:.1e}, the end edges' moved by ≥ {:.2e} of the diagonal",
+                    here.len(),
+                    kept / diag,
+                    ends / diag
+                );
+                assert!(kept < 1e-14 * diag);
+                assert!(!end_moves || ends > 1e-6 * diag);
+            }
+        }
     }
 }

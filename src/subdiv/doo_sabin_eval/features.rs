@@ -8,6 +8,7 @@ use glam::{DMat2, DVec2, DVec3};
 
 use super::darts::{
     darts_supported_on, eval_corner_pair_star, eval_pair_star, DartHalf, HalfStar, PairNode,
+    PairNodeStar,
 };
 use super::one_face_sectors::{
     chain_corner, chain_triangle, ChainCorner, ChainTriangle, CHAIN_LEVELS,
@@ -852,7 +853,13 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
         }
         let (star, params) = charts.node(y)?;
         let params: Vec<DVec2> = params.into_iter().collect::<Option<_>>()?;
-        if let Some(pair) = charts.pair_node(y) {
+        let pair = match charts.pair_node(y) {
+            Some(star) => Some(PairNodeStar::Dart(star)),
+            None => charts
+                .chain_pair_node(y)
+                .map(|star| PairNodeStar::Chain(Box::new(star))),
+        };
+        if let Some(pair) = pair {
             let q = [params[0], params[1], params[2], params[3]];
             if !is_convex_quad(&q) {
                 return None;
@@ -1421,17 +1428,16 @@ enum Region<'a> {
 ///
 /// [`PairStar`]: super::darts::PairStar
 fn features_supported(surface: &SubdivSurface) -> bool {
-    *surface
-        .feature_covers()
-        .supported
-        .get_or_init(|| features_supported_on(surface.base_level()))
+    *surface.feature_covers().supported.get_or_init(|| {
+        features_supported_on(surface.base_level(), surface.options().doo_sabin_chain_ends)
+    })
 }
 
-fn features_supported_on(base: &crate::subdiv::level::Level) -> bool {
+fn features_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
     let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
     base.edge_sharpness.iter().all(infinite)
         && base.vertex_sharpness.iter().all(infinite)
-        && darts_supported_on(base)
+        && darts_supported_on(base, chain_ends)
 }
 
 /// The feature cover of `face`, built once per surface.
@@ -1545,7 +1551,7 @@ pub(super) fn cover_sample(
                     .jacobian(local + (DVec2::splat(0.5) - local) * 1e-6);
             }
             let jac = node_jac.inverse() * chart_jac;
-            let (p, pu, pv, normal) = eval_pair_star(&pair.star, local);
+            let (p, pu, pv, normal) = pair.star.eval(local)?;
             let (du, dv) = to_start(pu, pv, jac);
             Some((p, du, dv, normal))
         }
@@ -1657,6 +1663,17 @@ mod tests {
             let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
             SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
         };
+        // Sharp chains ending in darts, evaluated where asked for.
+        let chain_tagged = |name: &str, tags: &str| {
+            let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read_to_string(path).unwrap() + tags;
+            let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+            let options = Options {
+                doo_sabin_chain_ends: true,
+                ..Options::new(Scheme::DooSabin)
+            };
+            SubdivSurface::new(cage, &tags, options).unwrap()
+        };
         // Corner vertices off creases (cone points).
         let cones = [
             ("cube_cone", tagged("cube", "t corner 1/1/0 6 inf\n")),
@@ -1686,7 +1703,18 @@ mod tests {
             .chain([(
                 "fan_disk_crease_decayed",
                 surface("fan_disk_crease").into_exact().ok().unwrap(),
-            )]);
+            )])
+            // Sharp chains ending in darts.
+            .chain([
+                (
+                    "torus_quads_dart_chain",
+                    chain_tagged("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+                ),
+                (
+                    "grid_quads_dart_chain",
+                    chain_tagged("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
+                ),
+            ]);
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
