@@ -2761,6 +2761,27 @@ fn doo_sabin_dart_to_corner_between_quads_is_not_exact() {
     assert!(s.into_exact().is_err());
 }
 
+/// Which isolated dart edges are exact (README, docs/tessellation.md "Not done", Darts):
+/// one with interior darts at both ends away from the boundary, on a flat grid and on a
+/// torus (valence 4), is; one whose faces touch the boundary, and one running from the
+/// boundary to an interior dart, are not (`darts_supported_on` refuses them) and keep
+/// the uniform fallback; so does a chain of two edges ending in darts, by default.
+#[test]
+fn doo_sabin_which_dart_edges_are_exact() {
+    for (name, tags, exact) in [
+        ("grid_quads", "t crease 2/1/0 12 13 inf\n", true),
+        ("torus_quads", "t crease 2/1/0 0 6 inf\n", true),
+        ("grid_quads", "t crease 2/1/0 6 7 inf\n", false),
+        ("grid_quads", "t crease 2/1/0 10 11 inf\n", false),
+        ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", false),
+    ] {
+        let s = with_tags(name, tags);
+        assert!(s.base_level().rule.contains(&Rule::Dart), "{name} {tags}");
+        assert_eq!(s.has_exact_evaluation(), exact, "{name} {tags}");
+        assert_eq!(s.into_exact().is_ok(), exact, "{name} {tags}");
+    }
+}
+
 /// Next to the dart-to-corner edge the two faces of every interior edge give the same
 /// points (bit for bit on the faces at the dart and along the sharp edge) and, but at
 /// the corner vertex, the same tangent planes (the sharp edge contracts onto the corner
