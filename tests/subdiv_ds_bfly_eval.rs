@@ -2296,14 +2296,32 @@ fn smooth_corner(face: &[DVec3], t: usize) -> DVec3 {
 
 /// The pair's common limit, from its own refinement rule (smooth corner points, the two
 /// ends the mean of a's and b's), iterated `levels` times; and its size then.
-fn dart_pair_limit(mut a: Vec<DVec3>, mut b: Vec<DVec3>, levels: usize) -> (DVec3, f64) {
+fn dart_pair_limit(a: Vec<DVec3>, b: Vec<DVec3>, levels: usize) -> (DVec3, f64) {
+    pair_limit(a, b, levels, false)
+}
+
+/// The common limit of the two faces a = (d, e, …), b = (d, …, e) of a sharp edge from
+/// the dart d, from their own refinement rule written out here: smooth corner points but
+/// at d, the dart point (the mean of a's and b's), and at e the mean of a's and b's too
+/// (another dart) or, at a chain's end (`chain_end`), Chaikin's ¾e + ¼d; iterated
+/// `levels` times; and the pair's size then.
+fn pair_limit(
+    mut a: Vec<DVec3>,
+    mut b: Vec<DVec3>,
+    levels: usize,
+    chain_end: bool,
+) -> (DVec3, f64) {
     for _ in 0..levels {
         let nb = b.len();
-        let ca: Vec<DVec3> = (0..a.len()).map(|t| smooth_corner(&a, t)).collect();
+        let mut ca: Vec<DVec3> = (0..a.len()).map(|t| smooth_corner(&a, t)).collect();
         let mut cb: Vec<DVec3> = (0..nb).map(|t| smooth_corner(&b, t)).collect();
-        let mut ca = ca;
-        let (d, e) = ((ca[0] + cb[0]) * 0.5, (ca[1] + cb[nb - 1]) * 0.5);
-        (ca[0], ca[1], cb[0], cb[nb - 1]) = (d, e, d, e);
+        let dart = (ca[0] + cb[0]) * 0.5;
+        let far = if chain_end {
+            a[1] * 0.75 + a[0] * 0.25
+        } else {
+            (ca[1] + cb[nb - 1]) * 0.5
+        };
+        (ca[0], ca[1], cb[0], cb[nb - 1]) = (dart, far, dart, far);
         (a, b) = (ca, cb);
     }
     let c = a.iter().chain(&b).copied().sum::<DVec3>() / (a.len() + b.len()) as f64;
@@ -2505,26 +2523,12 @@ fn dart_chain_end_limit(
             .collect()
     };
     let [h, h2] = t.edge_half_edges(e);
-    let (mut a, mut b) = if t.half_edge(h).origin == d {
+    let (a, b) = if t.half_edge(h).origin == d {
         (from_d(h), from_d(h2))
     } else {
         (from_d(h2), from_d(h))
     };
-    for _ in 0..levels {
-        let nb = b.len();
-        let mut ca: Vec<DVec3> = (0..a.len()).map(|t| smooth_corner(&a, t)).collect();
-        let mut cb: Vec<DVec3> = (0..nb).map(|t| smooth_corner(&b, t)).collect();
-        let (dart, crease) = ((ca[0] + cb[0]) * 0.5, a[1] * 0.75 + a[0] * 0.25);
-        (ca[0], ca[1], cb[0], cb[nb - 1]) = (dart, crease, dart, crease);
-        (a, b) = (ca, cb);
-    }
-    let c = a.iter().chain(&b).copied().sum::<DVec3>() / (a.len() + b.len()) as f64;
-    let size = a
-        .iter()
-        .chain(&b)
-        .map(|p| p.distance(c))
-        .fold(0.0, f64::max);
-    (c, size)
+    pair_limit(a, b, levels, true)
 }
 
 /// The chain cages (asked for) are exact on their own faces. Each chain end's limit (from the rule,

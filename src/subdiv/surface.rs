@@ -690,3 +690,13 @@ pub(crate) fn corpus_surface(name: &str, scheme: super::Scheme) -> SubdivSurface
     let (cage, tags) = Cage::from_obj(path).unwrap();
     SubdivSurface::new(cage, &tags, Options::new(scheme)).unwrap()
 }
+
+/// The corpus cage scenes/cages/`name`.obj with the OBJ tag lines `tags` appended, under
+/// `options` (the unit tests' tagged variants).
+#[cfg(test)]
+pub(crate) fn corpus_surface_tagged(name: &str, tags: &str, options: Options) -> SubdivSurface {
+    let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).unwrap() + tags;
+    let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+    SubdivSurface::new(cage, &tags, options).unwrap()
+}

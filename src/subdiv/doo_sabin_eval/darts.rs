@@ -1627,14 +1627,11 @@ mod dart_chain_tests {
     use crate::subdiv::{Options, Scheme};
 
     fn with_tags(name: &str, tags: &str) -> SubdivSurface {
-        let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
-        let text = std::fs::read_to_string(path).unwrap() + tags;
-        let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
         let options = Options {
             doo_sabin_chain_ends: true,
             ..Options::new(Scheme::DooSabin)
         };
-        SubdivSurface::new(cage, &tags, options).unwrap()
+        crate::subdiv::surface::corpus_surface_tagged(name, tags, options)
     }
 
     /// The two faces of a chain's end edge from the dart d to the crease vertex c, each in

@@ -1657,22 +1657,17 @@ mod tests {
         let text = std::fs::read_to_string(path).unwrap() + "t crease 6/1/0 11 5 1 7 10 11 inf\n";
         let (cage, tags) = crate::mesh::obj::parse_obj("icosahedron_sharp_loop", &text).unwrap();
         let sharp_loop = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        use crate::subdiv::surface::corpus_surface_tagged;
         let tagged = |name: &str, tags: &str| {
-            let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
-            let text = std::fs::read_to_string(path).unwrap() + tags;
-            let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
-            SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+            corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
         };
         // Sharp chains ending in darts, evaluated where asked for.
         let chain_tagged = |name: &str, tags: &str| {
-            let path = format!("{}/scenes/cages/{name}.obj", env!("CARGO_MANIFEST_DIR"));
-            let text = std::fs::read_to_string(path).unwrap() + tags;
-            let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
             let options = Options {
                 doo_sabin_chain_ends: true,
                 ..Options::new(Scheme::DooSabin)
             };
-            SubdivSurface::new(cage, &tags, options).unwrap()
+            corpus_surface_tagged(name, tags, options)
         };
         // Corner vertices off creases (cone points).
         let cones = [
