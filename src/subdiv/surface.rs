@@ -211,8 +211,8 @@ impl SubdivSurface {
     /// edge with darts at both ends (docs/tessellation.md "Darts"); true when every
     /// non-hole face is one of these (`doo_sabin_eval::exact_everywhere`). Next to
     /// semi-sharp features it is false, but its [`SubdivSurface::decayed_cage`] may be
-    /// exact ([`SubdivSurface::into_exact`]); elsewhere (other darts) callers tessellate
-    /// the uniform limit mesh instead.
+    /// exact ([`SubdivSurface::into_exact`]); elsewhere (other darts: see `into_exact`)
+    /// callers tessellate the uniform limit mesh instead.
     pub fn has_exact_evaluation(&self) -> bool {
         self.options.scheme != Scheme::DooSabin || super::doo_sabin_eval::exact_everywhere(self)
     }
@@ -297,10 +297,12 @@ impl SubdivSurface {
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
     /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
     /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts
-    /// other than an isolated sharp edge or one from a dart to a corner vertex, faces of
-    /// more than four corners with one sharp edge, or a decayed cage over
-    /// [`MAX_DECAYED_FACES`]). 24 of the 25 corpus cages have an exact Doo–Sabin surface
-    /// (not: cube_crease_high).
+    /// other than an isolated sharp edge or one from a dart to a corner vertex between
+    /// triangles, e.g. a sharp chain ending in a dart unless
+    /// [`Options::doo_sabin_chain_ends`](super::Options::doo_sabin_chain_ends) asks for
+    /// it, or a dart next to a boundary; faces of more than four corners with one sharp
+    /// edge; or a decayed cage over [`MAX_DECAYED_FACES`]). 24 of the 25 corpus cages have
+    /// an exact Doo–Sabin surface (not: cube_crease_high).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);
