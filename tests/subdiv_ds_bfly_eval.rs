@@ -913,12 +913,14 @@ fn sector_size(base: &limn::subdiv::level::Level, v: u32, e: u32) -> Option<usiz
 
 /// The limit points a level-`level` refinement knows exactly next to features: centroids
 /// of non-hole faces without sharp edges or corner vertices (invariant; with the normal
-/// of the face's cos/sin masks), midpoints of sharp edges whose ends are not corner
-/// vertices (Chaikin keeps them), corner vertices.
+/// of the face's cos/sin masks), midpoints of sharp edges whose ends are neither corner
+/// vertices nor darts (Chaikin keeps them; at a dart the crease point is the mean of
+/// the smooth corner points instead), corner vertices.
 fn known_limit_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
     let (refined, positions) = s.refine(level);
     let t = &refined.topo;
     let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+    let kept = |v: u32| !matches!(refined.rule[v as usize], Rule::Corner | Rule::Dart);
     let mut points = Vec::new();
     let mut centroids = Vec::new();
     for f in (0..t.face_count()).filter(|&f| !refined.hole[f]) {
@@ -934,7 +936,7 @@ fn known_limit_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec
     for e in 0..t.edge_count() as u32 {
         let live = t.edge_faces(e).any(|f| !refined.hole[f as usize]);
         let [a, b] = t.edge_vertices(e);
-        if refined.edge_sharpness[e as usize] > 0.0 && live && !corner(a) && !corner(b) {
+        if refined.edge_sharpness[e as usize] > 0.0 && live && kept(a) && kept(b) {
             points.push((positions[a as usize] + positions[b as usize]) * 0.5);
         }
     }
@@ -2592,57 +2594,7 @@ fn doo_sabin_dart_chain_known_limit_points_lie_on_the_surface() {
                 assert!(p.normal.is_finite(), "{name}");
             }
         }
-        let projector = Projector::new(&s);
-        for level in [2, 3] {
-            let (refined, positions) = s.refine(level);
-            let t = &refined.topo;
-            let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
-            let plain = |v: u32| !matches!(refined.rule[v as usize], Rule::Dart | Rule::Corner);
-            let mut known = Vec::new();
-            let mut centroids = Vec::new();
-            for f in 0..t.face_count() {
-                if !t.face_edges(f).any(sharp) {
-                    let pts: Vec<DVec3> =
-                        t.face(f).iter().map(|&v| positions[v as usize]).collect();
-                    centroids.push(limn::subdiv::doo_sabin::face_limit(&pts));
-                }
-            }
-            for e in (0..t.edge_count() as u32).filter(|&e| sharp(e)) {
-                let [p, q] = t.edge_vertices(e);
-                if plain(p) && plain(q) {
-                    known.push((positions[p as usize] + positions[q as usize]) * 0.5);
-                }
-            }
-            known.extend(
-                (0..t.vertex_count() as u32)
-                    .filter(|&v| refined.rule[v as usize] == Rule::Corner)
-                    .map(|v| positions[v as usize]),
-            );
-            let crease_points = known.len();
-            known.extend(centroids.iter().map(|c| c.0));
-            let mut worst = 0.0f64;
-            for p in &known {
-                worst = worst.max(projector.project(*p).0 / diag);
-            }
-            let mut worst_angle = 0.0f64;
-            for (c, n) in &centroids {
-                let (_, face, sub, uv) = projector.project(*c);
-                let e = s.evaluate(face, sub, uv);
-                worst_angle = worst_angle.max(angle(e.normal.as_dvec3(), *n));
-            }
-            eprintln!(
-                "{name} level {level}: {} known limit points ({crease_points} on creases and \
-                 corners), worst {worst:e} of the diagonal off the surface; normals at {} \
-                 centroids {worst_angle:e} rad",
-                known.len(),
-                centroids.len()
-            );
-            assert!(worst < 3e-8, "{name} level {level}: {worst:e}");
-            assert!(
-                worst_angle < 1e-6,
-                "{name} level {level}: {worst_angle:e} rad"
-            );
-        }
+        known_points_lie_on_the_surface(name, &s, 3e-8);
     }
 }
 

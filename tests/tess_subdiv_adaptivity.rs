@@ -44,6 +44,32 @@ fn assert_ratio(what: &str, got: f64, expected: f64) {
     );
 }
 
+/// Halving the dicing rate from each of `rates` (camera at 1.6 bounding radii, where the
+/// object fills most of the 40° view) quadruples the triangles, ±25%.
+fn assert_halving_quadruples(s: &SubdivSurface, what: &str, rates: &[f32]) {
+    for &rate in rates {
+        let coarse = triangles(s, camera(s, 1.6), rate);
+        let fine = triangles(s, camera(s, 1.6), rate / 2.0);
+        assert_ratio(
+            &format!("{what}: dicing {rate} → {} ({coarse} → {fine})", rate / 2.0),
+            fine as f64 / coarse as f64,
+            4.0,
+        );
+    }
+}
+
+/// Twice as far (1.8 → 3.6 bounding radii, dicing rate 2) gives a quarter of the
+/// triangles, ±25%.
+fn assert_distance_quarters(s: &SubdivSurface, what: &str) {
+    let near = triangles(s, camera(s, 1.8), 2.0);
+    let far = triangles(s, camera(s, 3.6), 2.0);
+    assert_ratio(
+        &format!("{what}: distance ×2 ({near} → {far})"),
+        far as f64 / near as f64,
+        0.25,
+    );
+}
+
 const CASES: [(&str, Scheme); 4] = [
     ("cube", Scheme::CatmullClark),
     ("torus_quads", Scheme::CatmullClark),
@@ -55,19 +81,7 @@ const CASES: [(&str, Scheme); 4] = [
 fn halving_the_dicing_rate_quadruples_the_triangles() {
     for (cage, scheme) in CASES {
         let s = surface(cage, scheme);
-        // At 1.6 bounding radii the object fills most of the 40° view.
-        for rate in [8.0, 4.0] {
-            let coarse = triangles(&s, camera(&s, 1.6), rate);
-            let fine = triangles(&s, camera(&s, 1.6), rate / 2.0);
-            assert_ratio(
-                &format!(
-                    "{cage} / {scheme}: dicing {rate} → {} ({coarse} → {fine})",
-                    rate / 2.0
-                ),
-                fine as f64 / coarse as f64,
-                4.0,
-            );
-        }
+        assert_halving_quadruples(&s, &format!("{cage} / {scheme}"), &[8.0, 4.0]);
     }
 }
 
@@ -75,13 +89,7 @@ fn halving_the_dicing_rate_quadruples_the_triangles() {
 fn twice_as_far_gives_a_quarter_of_the_triangles() {
     for (cage, scheme) in CASES {
         let s = surface(cage, scheme);
-        let near = triangles(&s, camera(&s, 1.8), 2.0);
-        let far = triangles(&s, camera(&s, 3.6), 2.0);
-        assert_ratio(
-            &format!("{cage} / {scheme}: distance ×2 ({near} → {far})"),
-            far as f64 / near as f64,
-            0.25,
-        );
+        assert_distance_quarters(&s, &format!("{cage} / {scheme}"));
     }
 }
 
@@ -105,19 +113,8 @@ fn halving_the_dicing_rate_quadruples_the_triangles_on_decayed_cages() {
             .into_exact()
             .unwrap_or_else(|_| panic!("{cage}: no exact surface"));
         assert!(d.cage_level() > 0, "{cage}");
-        for rate in [2.0, 1.0] {
-            let coarse = triangles(&d, camera(&d, 1.6), rate);
-            let fine = triangles(&d, camera(&d, 1.6), rate / 2.0);
-            assert_ratio(
-                &format!(
-                    "{cage} / doo-sabin (level {}): dicing {rate} → {} ({coarse} → {fine})",
-                    d.cage_level(),
-                    rate / 2.0
-                ),
-                fine as f64 / coarse as f64,
-                4.0,
-            );
-        }
+        let what = format!("{cage} / doo-sabin (level {})", d.cage_level());
+        assert_halving_quadruples(&d, &what, &[2.0, 1.0]);
     }
 }
 
@@ -135,25 +132,9 @@ fn doo_sabin_grid_corners_next_to_other_features_are_adaptive() {
 fn grid_corners_are_adaptive(cage: &str) {
     let s = surface(cage, Scheme::DooSabin);
     assert!(s.has_exact_evaluation());
-    for rate in [8.0, 4.0] {
-        let coarse = triangles(&s, camera(&s, 1.6), rate);
-        let fine = triangles(&s, camera(&s, 1.6), rate / 2.0);
-        assert_ratio(
-            &format!(
-                "{cage} / doo-sabin: dicing {rate} → {} ({coarse} → {fine})",
-                rate / 2.0
-            ),
-            fine as f64 / coarse as f64,
-            4.0,
-        );
-    }
-    let near = triangles(&s, camera(&s, 1.8), 2.0);
-    let far = triangles(&s, camera(&s, 3.6), 2.0);
-    assert_ratio(
-        &format!("{cage} / doo-sabin: distance ×2 ({near} → {far})"),
-        far as f64 / near as f64,
-        0.25,
-    );
+    let what = format!("{cage} / doo-sabin");
+    assert_halving_quadruples(&s, &what, &[8.0, 4.0]);
+    assert_distance_quarters(&s, &what);
 }
 
 /// Doo–Sabin next to darts (cube_dart: exact on its own faces) is adaptive: the pair
@@ -162,16 +143,5 @@ fn grid_corners_are_adaptive(cage: &str) {
 fn halving_the_dicing_rate_quadruples_the_triangles_next_to_darts() {
     let s = surface("cube_dart", Scheme::DooSabin);
     assert!(s.has_exact_evaluation());
-    for rate in [4.0, 2.0, 1.0] {
-        let coarse = triangles(&s, camera(&s, 1.6), rate);
-        let fine = triangles(&s, camera(&s, 1.6), rate / 2.0);
-        assert_ratio(
-            &format!(
-                "cube_dart / doo-sabin: dicing {rate} → {} ({coarse} → {fine})",
-                rate / 2.0
-            ),
-            fine as f64 / coarse as f64,
-            4.0,
-        );
-    }
+    assert_halving_quadruples(&s, "cube_dart / doo-sabin", &[4.0, 2.0, 1.0]);
 }
