@@ -2703,32 +2703,57 @@ fn doo_sabin_dart_to_corner_known_limit_points_lie_on_the_surface() {
     known_points_lie_on_the_surface("fan_disk_crease", &s, 3e-8);
 }
 
-/// A sharp edge from a dart to a boundary corner between quads (grid_quads, from the
-/// interior vertex 7 to the boundary vertex 2, a corner of three sharp edges): the
-/// quads' fourth corners are smooth, whose nodes would refine the pair from its side
-/// (not built), so the surface is not taken as exact and keeps the uniform fallback.
+/// Sharp edges from an interior dart to a boundary corner between quads: grid_quads and
+/// grid_wavy from the interior vertex 7 to the boundary vertex 2 (a corner of three sharp
+/// edges), grid_quads from 11 to 10 (docs/tessellation.md, "A dart to a corner between
+/// quads"). Each quad is covered by a half of the dart end's node and the node of its
+/// smooth corner opposite the corner vertex, which refines the pair from its side.
+fn dart_to_corner_quad_cages() -> Vec<(&'static str, SubdivSurface)> {
+    vec![
+        (
+            "grid_quads 7-2",
+            with_tags("grid_quads", "t crease 2/1/0 7 2 inf\n"),
+        ),
+        (
+            "grid_wavy 7-2",
+            with_tags("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
+        ),
+        (
+            "grid_quads 10-11",
+            with_tags("grid_quads", "t crease 2/1/0 10 11 inf\n"),
+        ),
+    ]
+}
+
+/// The dart-to-corner edges between quads are exact on their cages (no decay), and the
+/// limit points the level-2 and level-3 refinements know exactly lie on the surface.
 #[test]
-fn doo_sabin_dart_to_corner_between_quads_is_not_exact() {
+fn doo_sabin_dart_to_corner_between_quads_is_exact() {
     let s = with_tags("grid_quads", "t crease 2/1/0 7 2 inf\n");
     let base = s.base_level();
     assert_eq!(base.rule[7], Rule::Dart);
     assert_eq!(base.rule[2], Rule::Corner);
-    assert!(!s.has_exact_evaluation());
-    assert!(s.into_exact().is_err());
+    for (name, s) in dart_to_corner_quad_cages() {
+        assert!(s.has_exact_evaluation(), "{name}");
+        let s = s.into_exact().unwrap_or_else(|_| panic!("{name}"));
+        assert_eq!(s.cage_level(), 0, "{name}");
+        known_points_lie_on_the_surface(name, &s, 3e-8);
+    }
 }
 
 /// Which isolated dart edges are exact (README, docs/tessellation.md "Not done", Darts):
 /// one with interior darts at both ends away from the boundary, on a flat grid and on a
-/// torus (valence 4), is; one whose faces touch the boundary, and one running from the
-/// boundary to an interior dart, are not (`darts_supported_on` refuses them) and keep
-/// the uniform fallback; so does a chain of two edges ending in darts, by default.
+/// torus (valence 4), is, and so is one running from the boundary to an interior dart
+/// (the boundary vertex becomes a corner: a dart to a corner between quads); one whose
+/// faces touch the boundary is not (`darts_supported_on` refuses it) and keeps the
+/// uniform fallback; so does a chain of two edges ending in darts, by default.
 #[test]
 fn doo_sabin_which_dart_edges_are_exact() {
     for (name, tags, exact) in [
         ("grid_quads", "t crease 2/1/0 12 13 inf\n", true),
         ("torus_quads", "t crease 2/1/0 0 6 inf\n", true),
         ("grid_quads", "t crease 2/1/0 6 7 inf\n", false),
-        ("grid_quads", "t crease 2/1/0 10 11 inf\n", false),
+        ("grid_quads", "t crease 2/1/0 10 11 inf\n", true),
         ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", false),
     ] {
         let s = with_tags(name, tags);
@@ -2791,6 +2816,71 @@ fn adaptive_doo_sabin_dart_to_corner_renders_like_the_uniform_limit_mesh() {
     let last = params.iter().map(|p| p.face).max().unwrap();
     assert!((7..14).contains(&last), "face {last}");
     let render = |level| render_cage(cage, "doo-sabin", eye, level);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// Next to the dart-to-corner edges between quads the two faces of every interior edge
+/// give the same points (within rounding, not all bit for bit: next to the dart the
+/// half of the dart end's node is refined once before its plain quadrants are
+/// evaluated, the neighbouring face's node at the dart is not, as next to a chain end)
+/// and, but at the corner vertex, the same tangent planes (the sharp edge contracts onto
+/// the corner vertex: no crease is left across it); every face at the corner vertex
+/// evaluates its corner there to the vertex itself; the feature evaluation agrees with
+/// the smooth one where that applies; the adaptive tessellations are watertight up to
+/// the boundary.
+#[test]
+fn doo_sabin_dart_to_corner_between_quads_is_consistent() {
+    for (name, s) in dart_to_corner_quad_cages() {
+        let base = s.base_level();
+        let t = &base.topo;
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let d = (0..t.vertex_count() as u32)
+            .find(|&v| base.rule[v as usize] == Rule::Dart)
+            .unwrap();
+        let e = *t
+            .vertex_edges(d)
+            .iter()
+            .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
+            .unwrap();
+        let [p, q] = t.edge_vertices(e);
+        let corner = if p == d { q } else { p };
+        assert_eq!(base.rule[corner as usize], Rule::Corner, "{name}");
+        let agreement = edge_agreement(&s, 64, |_, _, _| false);
+        eprintln!(
+            "{name}: {} interior edge points, {} bit for bit, worst {:e} of the diagonal",
+            agreement.points, agreement.bit_identical, agreement.worst
+        );
+        assert!(agreement.worst < 1e-8, "{name}: {:e}", agreement.worst);
+        let at = s.base_positions()[corner as usize].as_vec3();
+        for &h in t.vertex_ring(corner) {
+            let f = t.half_edge(h).face as usize;
+            let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.0);
+            let e = s.evaluate(f, sub, uv);
+            assert_eq!(e.position, at, "{name} face {f}");
+            assert!(e.normal.is_finite(), "{name} face {f}");
+        }
+        let off_the_corner = |_: u32, ends: [u32; 2], k: u32| {
+            !(ends[0] == corner && k == 0 || ends[1] == corner && k == 16)
+        };
+        assert_faces_agree_along_edges(name, &s, off_the_corner);
+        assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
+        assert_watertight_open(name, &s);
+    }
+}
+
+/// Through the scene (`limn render`'s path, the crease a scene key): grid_wavy with the
+/// sharp edge from the dart 7 to the corner 2 renders adaptively like the uniform
+/// level-6 limit mesh, which level 1 does not.
+#[test]
+fn adaptive_doo_sabin_dart_to_corner_between_quads_renders_like_the_uniform_limit_mesh() {
+    let creases = "creases = [{ vertices = [7, 2], sharpness = inf }]";
+    let eye = [1.5f32, -4.5, 3.0];
+    let file = cage_scene("grid_wavy", "doo-sabin", eye, None, creases);
+    let built = limn::scene::build_scene(&file, &limn::scene::BuildOptions::default()).unwrap();
+    assert_eq!(built.objects[0].uniform_fallback, None);
+    assert_eq!(built.objects[0].face_level, 0);
+    let render = |level| render_cage_with("grid_wavy", "doo-sabin", eye, level, creases);
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }

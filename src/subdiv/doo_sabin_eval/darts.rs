@@ -223,12 +223,14 @@ pub(super) struct PairNode {
     pub(super) star: PairNodeStar,
 }
 
-/// The star a [`PairNode`] refines: next to an isolated dart edge, or next to the end edge
-/// of a sharp chain.
+/// The star a [`PairNode`] refines: next to an isolated dart edge, next to the end edge
+/// of a sharp chain, or next to a sharp edge from a dart to a corner vertex.
 #[derive(Clone, Debug)]
 pub(super) enum PairNodeStar {
     Dart(PairStar),
     Chain(Box<CornerPairStar>),
+    /// Next to a sharp edge from a dart to a corner vertex between quads.
+    Corner(Box<CornerPairStar>),
 }
 
 impl PairNodeStar {
@@ -236,7 +238,9 @@ impl PairNodeStar {
     pub(super) fn eval(&self, uv: DVec2) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
         match self {
             PairNodeStar::Dart(star) => Some(eval_pair_star(star, uv)),
-            PairNodeStar::Chain(star) => eval_corner_pair_star(star, uv),
+            PairNodeStar::Chain(star) | PairNodeStar::Corner(star) => {
+                eval_corner_pair_star(star, uv)
+            }
         }
     }
 }
@@ -353,9 +357,12 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends:
 /// A dart `v` whose sharp edge `e` ends at the corner vertex `other` (on
 /// fan_disk_crease's decayed cage: the centre's spoke, whose boundary end is a corner of
 /// three sharp edges): taken when v is interior of valence 4 or more and both faces of e
-/// are triangles whose other sharp edge is their edge at `other` (so all their sharp
-/// edges end at that corner, onto which they collapse) and whose third vertex is no
-/// corner vertex. The cover's tiling check decides the rest ([`CornerPairStar`]).
+/// are triangles, or both quads, whose other sharp edge is their edge at `other` (so all
+/// their sharp edges end at that corner, onto which they collapse) and whose other
+/// vertices are no corner vertices; a quad's fourth corner, opposite `other`, has no
+/// sharp edge (its node refines the pair from its side: docs/tessellation.md, "A dart
+/// to a corner between quads"). The cover's tiling check decides the rest
+/// ([`CornerPairStar`]).
 fn dart_to_corner_supported(
     base: &crate::subdiv::level::Level,
     v: u32,
@@ -367,10 +374,20 @@ fn dart_to_corner_supported(
     if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 4 || t.is_boundary_edge(e) {
         return false;
     }
+    let sizes: Vec<usize> = t.edge_faces(e).map(|f| t.face_size(f as usize)).collect();
+    if !(sizes == [3, 3] || sizes == [4, 4]) {
+        return false;
+    }
     t.edge_faces(e).all(|f| {
         let verts = t.face(f as usize);
-        verts.len() == 3
-            && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
+        let at = |w: u32| {
+            verts
+                .iter()
+                .position(|&x| x == w)
+                .expect("a vertex of the face")
+        };
+        let opposite = verts[(at(other) + 2) % verts.len()];
+        t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
             && t.face_edges(f as usize).all(|x| {
                 let [p, q] = t.edge_vertices(x);
                 !sharp(x) || p == other || q == other
@@ -378,6 +395,7 @@ fn dart_to_corner_supported(
             && verts
                 .iter()
                 .all(|&w| w == other || base.rule[w as usize] != Rule::Corner)
+            && (verts.len() == 3 || base.rule[opposite as usize] == Rule::Smooth)
     })
 }
 
@@ -738,27 +756,51 @@ impl FaceLevelOne {
     /// The node of smooth corner child `y` as a [`CornerPairStar`] with a corner, if its
     /// F-face is a face of the end edge of a sharp chain (from a dart to a crease vertex).
     pub(super) fn chain_pair_node(&self, y: u32) -> Option<CornerPairStar> {
+        self.end_pair_node(y, Rule::Crease)
+    }
+
+    /// The node of smooth corner child `y` as a [`CornerPairStar`] with a corner, if its
+    /// F-face is a face of a sharp edge from a dart to a corner vertex (a quad's smooth
+    /// corner opposite the corner vertex: docs/tessellation.md, "A dart to a corner
+    /// between quads").
+    pub(super) fn corner_pair_node(&self, y: u32) -> Option<CornerPairStar> {
+        self.end_pair_node(y, Rule::Corner)
+    }
+
+    /// [`FaceLevelOne::chain_pair_node`] (`far` a crease vertex: the F-face's one sharp
+    /// edge) and [`FaceLevelOne::corner_pair_node`] (`far` a corner vertex: the F-face's
+    /// sharp edge from a dart to it; its other sharp edge ends there too).
+    fn end_pair_node(&self, y: u32, far: Rule) -> Option<CornerPairStar> {
         let (l1, t1) = (&self.one.level, &self.one.level.topo);
         let ring = self.ring(y)?;
         let g = ring[2];
+        let rule = |v: u32| l1.rule[v as usize];
+        let ends = |h: u32| (t1.half_edge(h).origin, t1.half_edge(t1.next(h)).origin);
         let sharp: Vec<u32> = t1
             .face_half_edges(g)
             .filter(|&h| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0)
             .collect();
-        let &[h] = sharp.as_slice() else {
-            return None;
+        let h = if far == Rule::Crease {
+            let &[h] = sharp.as_slice() else {
+                return None;
+            };
+            h
+        } else {
+            *sharp.iter().find(|&&h| {
+                let (p, q) = ends(h);
+                (rule(p), rule(q)) == (Rule::Dart, far) || (rule(p), rule(q)) == (far, Rule::Dart)
+            })?
         };
         let twin = t1.half_edge(h).twin;
         if twin == INVALID {
             return None;
         }
-        let (p, q) = (t1.half_edge(h).origin, t1.half_edge(t1.next(h)).origin);
-        let rule = |v: u32| l1.rule[v as usize];
+        let (p, q) = ends(h);
         let other = t1.half_edge(twin).face as usize;
         // g leads with the edge from the dart (it is a), or ends with it (it is b).
         let (d, g_a, g_b, in_b) = match (rule(p), rule(q)) {
-            (Rule::Dart, Rule::Crease) => (p, g, other, false),
-            (Rule::Crease, Rule::Dart) => (q, other, g, true),
+            (Rule::Dart, r) if r == far => (p, g, other, false),
+            (r, Rule::Dart) if r == far => (q, other, g, true),
             _ => return None,
         };
         let (a, b) = (self.face_at(g_a, d).0, self.face_at(g_b, d).0);
@@ -1218,68 +1260,82 @@ mod dart_tests {
     #[test]
     fn dart_regions_meet_inside_their_faces() {
         for (name, s) in dart_surfaces() {
-            let diag = diagonal(&s);
-            let (mut worst, mut shared) = (0.0f64, 0);
-            for f in 0..s.base_level().topo.face_count() {
-                let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
-                    continue;
-                };
-                if cover.darts.is_empty() {
-                    continue;
-                }
-                let mut sides: Vec<(DVec2, DVec2)> = Vec::new();
-                for q in cover
-                    .nodes
-                    .iter()
-                    .map(|n| n.q)
-                    .chain(cover.pairs.iter().map(|p| p.node.q))
-                {
-                    sides.extend((0..4).map(|k| (q[k], q[(k + 1) % 4])));
-                }
-                for d in &cover.darts {
-                    sides.extend((0..3).map(|k| (d.tri[k], d.tri[(k + 1) % 3])));
-                }
-                for (a, b) in sides {
-                    for i in 0..=16 {
-                        let x = a + (b - a) * (i as f64 / 16.0);
-                        let mut found: Vec<DVec3> = Vec::new();
-                        for n in &cover.nodes {
-                            if let Some(st) = n.locate(x) {
-                                found.push(eval_feature(&n.star, st, cover.depth).unwrap().0);
-                            }
-                        }
-                        for p in &cover.pairs {
-                            if let Some(st) = p.node.locate(x) {
-                                found.push(p.star.eval(st).unwrap().0);
-                            }
-                        }
-                        for d in &cover.darts {
-                            if let Some(st) = d.locate(x, 1e-9) {
-                                found.push(match &d.star {
-                                    HalfStar::Pair(star) => eval_pair_star(star, st).0,
-                                    HalfStar::Plain(star) => eval_node(star, st, 2).0,
-                                    HalfStar::Corner(star) => {
-                                        eval_corner_pair_star(star, st).unwrap().0
-                                    }
-                                });
-                            }
-                        }
-                        if found.len() > 1 {
-                            shared += 1;
-                        }
-                        for p in &found {
-                            worst = worst.max(p.distance(found[0]) / diag);
-                        }
-                    }
-                }
-            }
-            eprintln!(
-                "{name}: {shared} points on shared sides, regions {worst:e} of the diagonal apart"
-            );
-            assert!(shared > 100, "{name}");
-            assert!(worst < 1e-12, "{name}: {worst:e}");
+            assert_regions_meet_inside_their_faces(name, &s, 100);
         }
     }
+}
+
+/// Inside each face with dart halves, every region holding a point of another region's
+/// side (17 points per side) gives it the same position (to 1e-12 of the bbox
+/// diagonal), at more than `min_shared` such points.
+#[cfg(test)]
+fn assert_regions_meet_inside_their_faces(
+    name: &str,
+    s: &crate::subdiv::surface::SubdivSurface,
+    min_shared: usize,
+) {
+    use super::features::feature_cover_memo;
+    let diag = {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    };
+    let (mut worst, mut shared) = (0.0f64, 0);
+    for f in 0..s.base_level().topo.face_count() {
+        let Some(cover) = feature_cover_memo(s, f).as_ref() else {
+            continue;
+        };
+        if cover.darts.is_empty() {
+            continue;
+        }
+        let mut sides: Vec<(DVec2, DVec2)> = Vec::new();
+        for q in cover
+            .nodes
+            .iter()
+            .map(|n| n.q)
+            .chain(cover.pairs.iter().map(|p| p.node.q))
+        {
+            sides.extend((0..4).map(|k| (q[k], q[(k + 1) % 4])));
+        }
+        for d in &cover.darts {
+            sides.extend((0..3).map(|k| (d.tri[k], d.tri[(k + 1) % 3])));
+        }
+        for (a, b) in sides {
+            for i in 0..=16 {
+                let x = a + (b - a) * (i as f64 / 16.0);
+                let mut found: Vec<DVec3> = Vec::new();
+                for n in &cover.nodes {
+                    if let Some(st) = n.locate(x) {
+                        found.push(eval_feature(&n.star, st, cover.depth).unwrap().0);
+                    }
+                }
+                for p in &cover.pairs {
+                    if let Some(st) = p.node.locate(x) {
+                        found.push(p.star.eval(st).unwrap().0);
+                    }
+                }
+                for d in &cover.darts {
+                    if let Some(st) = d.locate(x, 1e-9) {
+                        found.push(match &d.star {
+                            HalfStar::Pair(star) => eval_pair_star(star, st).0,
+                            HalfStar::Plain(star) => eval_node(star, st, 2).0,
+                            HalfStar::Corner(star) => eval_corner_pair_star(star, st).unwrap().0,
+                        });
+                    }
+                }
+                if found.len() > 1 {
+                    shared += 1;
+                }
+                for p in &found {
+                    worst = worst.max(p.distance(found[0]) / diag);
+                }
+            }
+        }
+    }
+    eprintln!("{name}: {shared} points on shared sides, regions {worst:e} of the diagonal apart");
+    assert!(shared > min_shared, "{name}: {shared}");
+    assert!(worst < 1e-12, "{name}: {worst:e}");
 }
 
 #[cfg(test)]
@@ -1453,18 +1509,35 @@ mod dart_corner_tests {
     #[test]
     fn dart_corner_dyadic_points_are_known_limit_points() {
         let s = fan();
+        for f in 0..s.base_level().topo.face_count() {
+            assert!(feature_cover_memo(&s, f).as_ref().unwrap().pairs.is_empty());
+        }
+        assert_dyadic_points_are_known_limit_points("fan_disk_crease", &s);
+    }
+
+    /// [`dart_corner_dyadic_points_are_known_limit_points`] on `s`: the faces with a
+    /// dart-to-corner half or a dart vertex.
+    pub(super) fn assert_dyadic_points_are_known_limit_points(name: &str, s: &SubdivSurface) {
         let diag = diagonal(&s);
         let t = &s.base_level().topo;
         for m in 1..=4usize {
             let (known, centroids) = known_points(&s, 2 + m);
             let (mut worst, mut worst_angle, mut count, mut at_corner) = (0.0f64, 0.0f64, 0, 0);
             let (mut worst_crease, mut on_crease) = (0.0f64, 0);
-            let corner = (0..t.vertex_count())
-                .find(|&v| s.base_level().rule[v] == Rule::Corner)
-                .map(|v| s.base_positions()[v])
+            // The far end of the dart's sharp edge.
+            let base = s.base_level();
+            let d = (0..t.vertex_count() as u32)
+                .find(|&v| base.rule[v as usize] == Rule::Dart)
                 .unwrap();
+            let e = *t
+                .vertex_edges(d)
+                .iter()
+                .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
+                .unwrap();
+            let [p, q] = t.edge_vertices(e);
+            let corner = s.base_positions()[if p == d { q } else { p } as usize];
             for f in 0..t.face_count() {
-                let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+                let cover = feature_cover_memo(s, f).as_ref().unwrap();
                 if !cover
                     .darts
                     .iter()
@@ -1476,7 +1549,6 @@ mod dart_corner_tests {
                 {
                     continue;
                 }
-                assert!(cover.pairs.is_empty());
                 for x in dyadic_charts(cover, m, true) {
                     let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
                     let nearest = known
@@ -1507,7 +1579,7 @@ mod dart_corner_tests {
                 }
             }
             eprintln!(
-                "fan_disk_crease m = {m}: {count} dyadic points of level {}: {at_corner} at \
+                "{name} m = {m}: {count} dyadic points of level {}: {at_corner} at \
                  the corner vertex, centroids to {worst:e} of the diagonal with normals to \
                  {worst_angle:e} rad, {on_crease} sharp-edge midpoints to {worst_crease:e}",
                 2 + m
@@ -1723,7 +1795,7 @@ mod dart_chain_tests {
     }
 
     /// det(m − λI) by Gaussian elimination with partial pivoting.
-    fn char_det(m: &[Vec<f64>], lambda: f64) -> f64 {
+    pub(super) fn char_det(m: &[Vec<f64>], lambda: f64) -> f64 {
         let n = m.len();
         let mut a: Vec<Vec<f64>> = (0..n)
             .map(|i| {
@@ -2065,6 +2137,278 @@ mod dart_chain_tests {
                 assert!(kept < 1e-14 * diag);
                 assert!(!end_moves || ends > 1e-6 * diag);
             }
+        }
+    }
+}
+
+/// A sharp edge from an interior dart to a boundary corner vertex between two quads
+/// (docs/tessellation.md, "Darts": a dart to a corner between quads): grid_quads and
+/// grid_wavy with `t crease 2/1/0 7 2 inf` (7 interior of valence 4, 2 on the boundary,
+/// a corner of three sharp edges) and grid_quads `10 11`. What the edge's two quads
+/// refine into, against `SubdivSurface::refine`.
+#[cfg(test)]
+mod dart_corner_quad_tests {
+    use super::*;
+    use crate::subdiv::level::Level;
+    use crate::subdiv::surface::SubdivSurface;
+    use crate::subdiv::{Options, Scheme};
+
+    pub(super) const CAGES: [(&str, &str); 3] = [
+        ("grid_quads", "t crease 2/1/0 7 2 inf\n"),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
+        ("grid_quads", "t crease 2/1/0 10 11 inf\n"),
+    ];
+
+    pub(super) fn with_tags(name: &str, tags: &str) -> SubdivSurface {
+        crate::subdiv::surface::corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
+    }
+
+    fn diagonal(s: &SubdivSurface) -> f64 {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    }
+
+    /// Face `f` of `level` as a [`FeatureFace`] from its vertex `v`.
+    fn feature_from(level: &Level, positions: &[DVec3], f: usize, v: u32) -> FeatureFace {
+        let t = &level.topo;
+        let verts = t.face(f);
+        let edges: Vec<u32> = t.face_edges(f).collect();
+        let n = verts.len();
+        let k = verts.iter().position(|&x| x == v).unwrap();
+        FeatureFace {
+            p: (0..n)
+                .map(|i| positions[verts[(k + i) % n] as usize])
+                .collect(),
+            pinned: (0..n)
+                .map(|i| level.rule[verts[(k + i) % n] as usize] == Rule::Corner)
+                .collect(),
+            sharp: (0..n)
+                .map(|i| level.edge_sharpness[edges[(k + i) % n] as usize] > 0.0)
+                .collect(),
+        }
+    }
+
+    /// The pair of the sharp edge at the dart of `level` nearest to `near`.
+    pub(super) fn pair_at(level: &Level, positions: &[DVec3], near: DVec3) -> CornerPair {
+        let t = &level.topo;
+        let d = (0..t.vertex_count() as u32)
+            .filter(|&v| level.rule[v as usize] == Rule::Dart)
+            .min_by(|&p, &q| {
+                let at = |v: u32| positions[v as usize].distance(near);
+                at(p).total_cmp(&at(q))
+            })
+            .unwrap();
+        let e = *t
+            .vertex_edges(d)
+            .iter()
+            .find(|&&e| level.edge_sharpness[e as usize] > 0.0)
+            .unwrap();
+        let [p, q] = t.edge_vertices(e);
+        let corner = if p == d { q } else { p };
+        let (mut a, mut b) = (None, None);
+        for f in t.edge_faces(e) {
+            let face = feature_from(level, positions, f as usize, d);
+            if face.p[1] == positions[corner as usize] {
+                a = Some(face);
+            } else {
+                b = Some(face);
+            }
+        }
+        CornerPair {
+            a: a.unwrap(),
+            b: b.unwrap(),
+        }
+    }
+
+    /// The pair's distinct points: a = (d, P, x₁, x₂), then b's y₁, y₂ (b = (d, y₁, y₂, P)).
+    fn points(p: &CornerPair) -> Vec<DVec3> {
+        let mut v = p.a.p.clone();
+        v.extend_from_slice(&p.b.p[1..3]);
+        v
+    }
+
+    fn with_points(p: &CornerPair, x: &[DVec3]) -> CornerPair {
+        let mut pair = p.clone();
+        pair.a.p = x[..4].to_vec();
+        pair.b.p = vec![x[0], x[4], x[5], x[1]];
+        pair
+    }
+
+    /// The pair's rule ([`CornerPair::child`]) is what `refine` does, level by level (to
+    /// 1e-14 of the diagonal, a pair of the same kind each time); its map of (d, P, x₁,
+    /// x₂, y₁, y₂) has the spectrum 1, ¾, 9/16, ½, ½, ⅜, and the pair contracts onto P
+    /// by ¾ per level, to a sliver along the sharp edge (`--nocapture` prints the
+    /// numbers).
+    #[test]
+    fn dart_corner_quad_pair_is_refine_and_contracts_by_three_quarters() {
+        for (name, tags) in CAGES {
+            let s = with_tags(name, tags);
+            let diag = diagonal(&s);
+            let base = s.base_level();
+            eprintln!("{name} {}: exact {}", tags.trim(), s.has_exact_evaluation());
+            let d0 = (0..base.topo.vertex_count())
+                .find(|&v| base.rule[v] == Rule::Dart)
+                .unwrap();
+            let cage_pair = pair_at(base, s.base_positions(), s.base_positions()[d0]);
+            let corner = cage_pair.a.p[1];
+            eprintln!(
+                "  a pinned {:?} sharp {:?}; b pinned {:?} sharp {:?}",
+                cage_pair.a.pinned, cage_pair.a.sharp, cage_pair.b.pinned, cage_pair.b.sharp
+            );
+
+            // The map of (d, P, x₁, x₂, y₁, y₂) on one coordinate, its characteristic
+            // polynomial against (1 − λ)(¾ − λ)(9/16 − λ)(½ − λ)²(⅜ − λ) at 9 values.
+            let m: Vec<Vec<f64>> = {
+                // Columns as differences about the cage's own points (distinct points:
+                // `feature_face` merges equal ones).
+                let at = points(&cage_pair);
+                let from = points(&cage_pair.child());
+                let columns: Vec<Vec<f64>> = (0..6)
+                    .map(|k| {
+                        let moved: Vec<DVec3> = (0..6)
+                            .map(|i| at[i] + DVec3::X * (0.125 * f64::from(u8::from(i == k))))
+                            .collect();
+                        points(&with_points(&cage_pair, &moved).child())
+                            .iter()
+                            .zip(&from)
+                            .map(|(p, q)| (p.x - q.x) * 8.0)
+                            .collect()
+                    })
+                    .collect();
+                (0..6)
+                    .map(|i| (0..6).map(|k| columns[k][i]).collect())
+                    .collect()
+            };
+            for row in &m {
+                eprintln!("  {:?}", row.iter().map(|x| x * 32.0).collect::<Vec<_>>());
+            }
+            let spectrum = [1.0, 0.75, 9.0 / 16.0, 0.5, 0.5, 0.375];
+            let worst = (0..9)
+                .map(|i| {
+                    let l = -0.3 + 0.21 * i as f64;
+                    let want: f64 = spectrum.iter().map(|&mu| mu - l).product();
+                    (super::dart_chain_tests::char_det(&m, l) - want).abs()
+                })
+                .fold(0.0, f64::max);
+            eprintln!("  characteristic polynomial vs the spectrum: {worst:.1e}");
+            assert!(worst < 1e-14);
+
+            // The rule against `refine`, level by level; sizes about P.
+            let size = |p: &CornerPair| {
+                points(p)
+                    .iter()
+                    .map(|q| q.distance(corner))
+                    .fold(0.0, f64::max)
+            };
+            let edge = |p: &CornerPair| p.a.p[0].distance(p.a.p[1]);
+            let mut pair = cage_pair.clone();
+            let mut last = (size(&pair), edge(&pair));
+            for level in 1..=6 {
+                pair = pair.child();
+                let (refined, positions) = s.refine(level);
+                let measured = pair_at(&refined, &positions, pair.a.p[0]);
+                let gap = points(&measured)
+                    .iter()
+                    .zip(points(&pair))
+                    .map(|(p, q)| p.distance(q))
+                    .fold(0.0, f64::max);
+                let same_kind = measured.a.pinned == pair.a.pinned
+                    && measured.a.sharp == pair.a.sharp
+                    && measured.b.pinned == pair.b.pinned
+                    && measured.b.sharp == pair.b.sharp;
+                let now = (size(&pair), edge(&pair));
+                eprintln!(
+                    "  level {level}: rule vs refine {:.1e} of the diagonal, same kind {same_kind}, \
+                     size about P {:.3e} (×{:.4}), sharp edge {:.3e} (×{:.4})",
+                    gap / diag,
+                    now.0 / diag,
+                    now.0 / last.0,
+                    now.1 / diag,
+                    now.1 / last.1
+                );
+                assert!(gap < 1e-14 * diag && same_kind);
+                last = now;
+            }
+            let mut p = pair.clone();
+            for _ in 0..60 {
+                p = p.child();
+            }
+            let (rate, shape) = (size(&p.child()) / size(&p), {
+                // Across the edge (x₂ − y₁) against along it (d − P).
+                let q = p.child();
+                (q.a.p[3] - q.b.p[1]).length() / (q.a.p[0] - q.a.p[1]).length()
+            });
+            eprintln!(
+                "  after 66 levels: size ×{rate:.6} per level, width/length {shape:.3e}, \
+                 x₁ and y₂ to P {:.1e}, {:.1e} of the size",
+                p.a.p[2].distance(corner) / size(&p),
+                p.b.p[2].distance(corner) / size(&p)
+            );
+            assert!((rate - 0.75).abs() < 1e-3);
+        }
+    }
+
+    /// Each quad of the sharp edge is covered by the half of the dart end's node (the
+    /// triangle of the dart, the corner vertex and the midpoint of the quad's other edge
+    /// at the dart: ¼ of the chart) and the node of its smooth corner opposite the corner
+    /// vertex (the rest), which refines the pair from its side; no other face has either.
+    #[test]
+    fn dart_corner_quads_are_covered_by_a_half_and_a_pair_node() {
+        use crate::subdiv::doo_sabin_eval::features::feature_cover_memo;
+        for (name, tags) in CAGES {
+            let s = with_tags(name, tags);
+            assert!(s.has_exact_evaluation(), "{name} {tags}");
+            let base = s.base_level();
+            let t = &base.topo;
+            let e = (0..t.edge_count() as u32)
+                .find(|&e| base.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e))
+                .unwrap();
+            let mut faces = 0;
+            for f in 0..t.face_count() {
+                let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+                let halves: Vec<&DartHalf> = cover
+                    .darts
+                    .iter()
+                    .filter(|d| matches!(d.star, HalfStar::Corner(_)))
+                    .collect();
+                let pairs = cover
+                    .pairs
+                    .iter()
+                    .filter(|p| matches!(p.star, PairNodeStar::Corner(_)))
+                    .count();
+                if !t.face_edges(f).any(|x| x == e) {
+                    assert!(halves.is_empty() && pairs == 0, "{name} face {f}");
+                    continue;
+                }
+                assert_eq!((halves.len(), cover.darts.len()), (1, 1), "{name} face {f}");
+                assert_eq!((pairs, cover.pairs.len()), (1, 1), "{name} face {f}");
+                assert!(cover.nodes.is_empty() && cover.sectors.is_empty());
+                assert!((halves[0].area() - 0.25).abs() < 1e-12);
+                faces += 1;
+            }
+            assert_eq!(faces, 2, "{name}");
+        }
+    }
+
+    /// The dyadic points of every region of the faces at the dart and of the sharp
+    /// edge's faces are limit points the refinement knows exactly
+    /// (`dart_corner_dyadic_points_are_known_limit_points`'s check).
+    #[test]
+    fn dart_corner_quads_dyadic_points_are_known_limit_points() {
+        for (name, tags) in CAGES {
+            let s = with_tags(name, tags);
+            super::dart_corner_tests::assert_dyadic_points_are_known_limit_points(name, &s);
+        }
+    }
+
+    /// Inside the faces of the sharp edge the dart half and the pair node meet (two
+    /// regions in each of the two faces: fewer shared points than at cube_dart).
+    #[test]
+    fn dart_corner_quad_regions_meet_inside_their_faces() {
+        for (name, tags) in CAGES {
+            super::assert_regions_meet_inside_their_faces(name, &with_tags(name, tags), 50);
         }
     }
 }

@@ -857,7 +857,12 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
             Some(star) => Some(PairNodeStar::Dart(star)),
             None => charts
                 .chain_pair_node(y)
-                .map(|star| PairNodeStar::Chain(Box::new(star))),
+                .map(|star| PairNodeStar::Chain(Box::new(star)))
+                .or_else(|| {
+                    charts
+                        .corner_pair_node(y)
+                        .map(|star| PairNodeStar::Corner(Box::new(star)))
+                }),
         };
         if let Some(pair) = pair {
             let q = [params[0], params[1], params[2], params[3]];
