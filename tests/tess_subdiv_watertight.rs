@@ -673,3 +673,51 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert!(checked >= 30, "{checked}");
 }
+
+/// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over sharp edges from an interior
+/// dart to a boundary corner between quads (no corpus cage; docs/tessellation.md "A dart
+/// to a corner between quads"): grid_quads and grid_wavy with 7-2, grid_quads with 10-11.
+#[test]
+fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    for (cage_name, edge) in [
+        ("grid_quads", "t crease 2/1/0 7 2 inf\n"),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
+        ("grid_quads", "t crease 2/1/0 10 11 inf\n"),
+    ] {
+        let path = format!(
+            "{}/scenes/cages/{cage_name}.obj",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(path).unwrap() + edge;
+        let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
+        let edge = edge.trim();
+        let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        assert!(surface.has_exact_evaluation(), "{cage_name} {edge}");
+        let curves = boundary_curves(&surface);
+        let (lo, hi) = surface.cage().bounds();
+        let scale = (hi - lo).length();
+        for cam in cameras(lo, hi) {
+            for dicing_rate in [1.5, 3.0, 4.5, 7.0, 16.0] {
+                let (name, t) = dice(&surface, cage_name, Scheme::DooSabin, &cam, dicing_rate, 8);
+                let (folded, first) = folded_triangles(&t.mesh);
+                if folded > 0 {
+                    let params = t.mesh.params.as_ref().unwrap();
+                    let first = t.mesh.triangles[first.unwrap()].map(|k| params[k as usize]);
+                    failures.push(format!(
+                        "{name} {edge}: {folded} folded, the first {first:?}"
+                    ));
+                } else if t_junctions(&t.mesh, 1e-5) > 0 {
+                    failures.push(format!("{name} {edge}: T-junctions"));
+                } else {
+                    assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
+                }
+                checked += 1;
+            }
+        }
+    }
+    eprintln!("{checked} tessellations");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(checked >= 30, "{checked}");
+}

@@ -1601,7 +1601,15 @@ mod dart_corner_tests {
     #[test]
     #[ignore]
     fn dart_corner_normals_towards_the_corner() {
-        let s = fan();
+        let quads = super::dart_corner_quad_tests::CAGES
+            .map(|(name, tags)| (name, super::dart_corner_quad_tests::with_tags(name, tags)));
+        for (name, s) in [("fan_disk_crease", fan())].into_iter().chain(quads) {
+            eprintln!("{name}");
+            dart_corner_normals_on(&s);
+        }
+    }
+
+    fn dart_corner_normals_on(s: &SubdivSurface) {
         for f in 0..s.base_level().topo.face_count() {
             let cover = feature_cover_memo(&s, f).as_ref().unwrap();
             for d in &cover.darts {

@@ -1714,7 +1714,12 @@ mod tests {
                     "grid_quads_dart_chain",
                     chain_tagged("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
                 ),
-            ]);
+            ])
+            // A sharp edge from a dart to a boundary corner between quads.
+            .chain([(
+                "grid_wavy_dart_to_corner",
+                tagged("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
+            )]);
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
