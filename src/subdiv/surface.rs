@@ -298,7 +298,7 @@ impl SubdivSurface {
     /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
     /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts
     /// other than an isolated sharp edge or one from a dart to a corner vertex between
-    /// triangles, e.g. a sharp chain ending in a dart unless
+    /// triangles or between quads, e.g. a sharp chain ending in a dart unless
     /// [`Options::doo_sabin_chain_ends`](super::Options::doo_sabin_chain_ends) asks for
     /// it, or a dart next to a boundary; faces of more than four corners with one sharp
     /// edge; or a decayed cage over [`MAX_DECAYED_FACES`]). 24 of the 25 corpus cages have

@@ -39,7 +39,9 @@
 //! node, split between the two faces along its diagonal ([`DartHalf`](darts::DartHalf)).
 //! A sharp edge from a dart to a corner vertex contracts onto that corner: the dart
 //! end's node covers both its faces, split along the edge
-//! ([`CornerPairStar`](darts::CornerPairStar)). The end edge of a sharp chain (from a
+//! ([`CornerPairStar`](darts::CornerPairStar)); between quads it covers a triangle of
+//! each, and the node of each quad's smooth corner opposite the corner vertex, which
+//! refines the pair from its side, the rest. The end edge of a sharp chain (from a
 //! dart to a crease vertex) is such a pair too, contracting to the chain end's limit, with
 //! nodes at its faces' smooth corners that refine it from their side; off by default
 //! (`Options::doo_sabin_chain_ends`). Where that does not cover a face
