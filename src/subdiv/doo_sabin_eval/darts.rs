@@ -1518,10 +1518,10 @@ mod dart_corner_tests {
     /// [`dart_corner_dyadic_points_are_known_limit_points`] on `s`: the faces with a
     /// dart-to-corner half or a dart vertex.
     pub(super) fn assert_dyadic_points_are_known_limit_points(name: &str, s: &SubdivSurface) {
-        let diag = diagonal(&s);
+        let diag = diagonal(s);
         let t = &s.base_level().topo;
         for m in 1..=4usize {
-            let (known, centroids) = known_points(&s, 2 + m);
+            let (known, centroids) = known_points(s, 2 + m);
             let (mut worst, mut worst_angle, mut count, mut at_corner) = (0.0f64, 0.0f64, 0, 0);
             let (mut worst_crease, mut on_crease) = (0.0f64, 0);
             // The far end of the dart's sharp edge.
@@ -1611,7 +1611,7 @@ mod dart_corner_tests {
 
     fn dart_corner_normals_on(s: &SubdivSurface) {
         for f in 0..s.base_level().topo.face_count() {
-            let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+            let cover = feature_cover_memo(s, f).as_ref().unwrap();
             for d in &cover.darts {
                 let HalfStar::Corner(star) = &d.star else {
                     continue;
