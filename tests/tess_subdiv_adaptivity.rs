@@ -145,3 +145,19 @@ fn halving_the_dicing_rate_quadruples_the_triangles_next_to_darts() {
     assert!(s.has_exact_evaluation());
     assert_halving_quadruples(&s, "cube_dart / doo-sabin", &[4.0, 2.0, 1.0]);
 }
+
+/// Doo–Sabin next to a sharp edge from an interior dart to a boundary corner between
+/// quads (grid_wavy with `t crease 2/1/0 7 2 inf`, exact on its own faces) is adaptive:
+/// the dart halves and the pair nodes of the quads' smooth corners follow the dicing like
+/// any patch.
+#[test]
+fn halving_the_dicing_rate_quadruples_the_triangles_next_to_a_dart_to_corner_edge() {
+    let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).unwrap() + "t crease 2/1/0 7 2 inf\n";
+    let (cage, tags) = limn::mesh::obj::parse_obj("grid_wavy", &text).unwrap();
+    let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+    assert!(s.has_exact_evaluation());
+    let what = "grid_wavy 7-2 / doo-sabin";
+    assert_halving_quadruples(&s, what, &[8.0, 4.0, 2.0]);
+    assert_distance_quarters(&s, what);
+}
