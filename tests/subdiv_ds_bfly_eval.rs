@@ -2705,8 +2705,8 @@ fn doo_sabin_dart_to_corner_known_limit_points_lie_on_the_surface() {
 
 /// Sharp edges from an interior dart to a boundary corner between quads: grid_quads and
 /// grid_wavy from the interior vertex 7 to the boundary vertex 2 (a corner of three sharp
-/// edges), grid_quads from 11 to 10 (docs/tessellation.md, "A dart to a corner between
-/// quads"). Each quad is covered by a half of the dart end's node and the node of its
+/// edges; on grid_wavy also with a dart of valence 5), grid_quads from 11 to 10
+/// (docs/tessellation.md, "A dart to a corner between quads"). Each quad is covered by a half of the dart end's node and the node of its
 /// smooth corner opposite the corner vertex, which refines the pair from its side.
 fn dart_to_corner_quad_cages() -> Vec<(&'static str, SubdivSurface)> {
     vec![
@@ -2722,7 +2722,23 @@ fn dart_to_corner_quad_cages() -> Vec<(&'static str, SubdivSurface)> {
             "grid_quads 10-11",
             with_tags("grid_quads", "t crease 2/1/0 10 11 inf\n"),
         ),
+        (
+            "grid_wavy valence-5 7-2",
+            grid_wavy_valence_five_dart_to_corner(),
+        ),
     ]
+}
+
+/// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
+/// (7, 12, 11), so that the dart 7 of the sharp edge 7-2 has valence 5.
+fn grid_wavy_valence_five_dart_to_corner() -> SubdivSurface {
+    let text = std::fs::read_to_string(format!("{CAGES}/grid_wavy.obj")).unwrap();
+    assert!(text.contains("f 7 8 13 12\n"));
+    let text = text.replace("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n") + "t crease 2/1/0 7 2 inf\n";
+    let (cage, tags) = limn::mesh::obj::parse_obj("grid_wavy_valence_5", &text).unwrap();
+    let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+    assert_eq!(s.base_level().topo.vertex_ring(7).len(), 5);
+    s
 }
 
 /// The dart-to-corner edges between quads are exact on their cages (no decay), and the

@@ -676,21 +676,29 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
 
 /// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over sharp edges from an interior
 /// dart to a boundary corner between quads (no corpus cage; docs/tessellation.md "A dart
-/// to a corner between quads"): grid_quads and grid_wavy with 7-2, grid_quads with 10-11.
+/// to a corner between quads"): grid_quads and grid_wavy with 7-2, grid_quads with 10-11,
+/// grid_wavy with 7-2 and the quad (6, 7, 12, 11) split at the dart (valence 5).
 #[test]
 fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
     let mut checked = 0;
     let mut failures = Vec::new();
-    for (cage_name, edge) in [
-        ("grid_quads", "t crease 2/1/0 7 2 inf\n"),
-        ("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
-        ("grid_quads", "t crease 2/1/0 10 11 inf\n"),
+    for (cage_name, edge, valence_five) in [
+        ("grid_quads", "t crease 2/1/0 7 2 inf\n", false),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", false),
+        ("grid_quads", "t crease 2/1/0 10 11 inf\n", false),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", true),
     ] {
         let path = format!(
             "{}/scenes/cages/{cage_name}.obj",
             env!("CARGO_MANIFEST_DIR")
         );
-        let text = std::fs::read_to_string(path).unwrap() + edge;
+        let mut text = std::fs::read_to_string(path).unwrap();
+        if valence_five {
+            // The quad (6, 7, 12, 11) split at the dart 7: valence 5.
+            assert!(text.contains("f 7 8 13 12\n"));
+            text = text.replace("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n");
+        }
+        let text = text + edge;
         let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
         let edge = edge.trim();
         let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();

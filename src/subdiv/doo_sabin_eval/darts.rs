@@ -2152,8 +2152,9 @@ mod dart_chain_tests {
 /// A sharp edge from an interior dart to a boundary corner vertex between two quads
 /// (docs/tessellation.md, "Darts": a dart to a corner between quads): grid_quads and
 /// grid_wavy with `t crease 2/1/0 7 2 inf` (7 interior of valence 4, 2 on the boundary,
-/// a corner of three sharp edges) and grid_quads `10 11`. What the edge's two quads
-/// refine into, against `SubdivSurface::refine`.
+/// a corner of three sharp edges) and grid_quads `10 11`; grid_wavy `7 2` with a dart of
+/// valence 5 too. What the edge's two quads refine into, against `SubdivSurface::refine`,
+/// and the regions that cover them.
 #[cfg(test)]
 mod dart_corner_quad_tests {
     use super::*;
@@ -2161,14 +2162,28 @@ mod dart_corner_quad_tests {
     use crate::subdiv::surface::SubdivSurface;
     use crate::subdiv::{Options, Scheme};
 
-    pub(super) const CAGES: [(&str, &str); 3] = [
+    pub(super) const CAGES: [(&str, &str); 4] = [
         ("grid_quads", "t crease 2/1/0 7 2 inf\n"),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n"),
+        (GRID_WAVY_VALENCE_FIVE, "t crease 2/1/0 7 2 inf\n"),
     ];
 
+    /// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
+    /// (7, 12, 11): the dart 7 has valence 5.
+    pub(super) const GRID_WAVY_VALENCE_FIVE: &str = "grid_wavy_valence_5";
+
     pub(super) fn with_tags(name: &str, tags: &str) -> SubdivSurface {
-        crate::subdiv::surface::corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
+        let options = Options::new(Scheme::DooSabin);
+        if name != GRID_WAVY_VALENCE_FIVE {
+            return crate::subdiv::surface::corpus_surface_tagged(name, tags, options);
+        }
+        let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(path).unwrap();
+        assert!(text.contains("f 7 8 13 12\n"));
+        let text = text.replace("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n") + tags;
+        let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+        SubdivSurface::new(cage, &tags, options).unwrap()
     }
 
     fn diagonal(s: &SubdivSurface) -> f64 {

@@ -1715,11 +1715,22 @@ mod tests {
                     chain_tagged("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
                 ),
             ])
-            // A sharp edge from a dart to a boundary corner between quads.
-            .chain([(
-                "grid_wavy_dart_to_corner",
-                tagged("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
-            )]);
+            // A sharp edge from a dart to a boundary corner between quads; with the quad
+            // (6, 7, 12, 11) split at the dart, of valence 5.
+            .chain([
+                (
+                    "grid_wavy_dart_to_corner",
+                    tagged("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
+                ),
+                ("grid_wavy_valence_5_dart_to_corner", {
+                    let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
+                    let text = std::fs::read_to_string(path).unwrap();
+                    let text = text.replace("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n")
+                        + "t crease 2/1/0 7 2 inf\n";
+                    let (cage, tags) = crate::mesh::obj::parse_obj("grid_wavy_5", &text).unwrap();
+                    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+                }),
+            ]);
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
