@@ -358,11 +358,12 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends:
 /// fan_disk_crease's decayed cage: the centre's spoke, whose boundary end is a corner of
 /// three sharp edges): taken when v is interior of valence 4 or more and both faces of e
 /// are triangles, or both quads, whose other sharp edge is their edge at `other` (so all
-/// their sharp edges end at that corner, onto which they collapse) and whose other
-/// vertices are no corner vertices; a quad's fourth corner, opposite `other`, has no
-/// sharp edge (its node refines the pair from its side: docs/tessellation.md, "A dart
-/// to a corner between quads"). The cover's tiling check decides the rest
-/// ([`CornerPairStar`]).
+/// their sharp edges end at that corner, onto which they collapse), whose vertex beside
+/// `other` has a sector of two faces (this one and the one across its other edge) and
+/// whose other vertices are no corner vertices; a quad's fourth corner, opposite
+/// `other`, has no sharp edge (its node refines the pair from its side:
+/// docs/tessellation.md, "A dart to a corner between quads"). The cover's tiling check
+/// decides the rest ([`CornerPairStar`]).
 fn dart_to_corner_supported(
     base: &crate::subdiv::level::Level,
     v: u32,
@@ -378,16 +379,39 @@ fn dart_to_corner_supported(
     if !(sizes == [3, 3] || sizes == [4, 4]) {
         return false;
     }
+    // The face's vertex beside `other` (not v) is a crease vertex whose sector between its
+    // two sharp edges is this face and the one across its other edge: its level-1 crease
+    // point then has no crease sector of three faces, whose refinement would take the
+    // pair's face for a plain one (its dart corner a crease point).
+    let two_face_sector = |f: usize, x: u32| {
+        let Some(g) = t
+            .face_edges(f)
+            .find(|&g| !sharp(g) && t.edge_vertices(g).contains(&x))
+        else {
+            return false;
+        };
+        t.edge_faces(g).count() == 2
+            && t.edge_faces(g).filter(|&f2| f2 as usize != f).all(|f2| {
+                t.face_edges(f2 as usize)
+                    .any(|h| h != g && sharp(h) && t.edge_vertices(h).contains(&x))
+            })
+    };
     t.edge_faces(e).all(|f| {
         let verts = t.face(f as usize);
+        let n = verts.len();
         let at = |w: u32| {
             verts
                 .iter()
                 .position(|&x| x == w)
                 .expect("a vertex of the face")
         };
-        let opposite = verts[(at(other) + 2) % verts.len()];
-        t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
+        let opposite = verts[(at(other) + 2) % n];
+        let beside = [verts[(at(other) + 1) % n], verts[(at(other) + n - 1) % n]]
+            .into_iter()
+            .find(|&x| x != v)
+            .expect("a third vertex");
+        two_face_sector(f as usize, beside)
+            && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
             && t.face_edges(f as usize).all(|x| {
                 let [p, q] = t.edge_vertices(x);
                 !sharp(x) || p == other || q == other
@@ -1265,8 +1289,8 @@ mod dart_tests {
     }
 }
 
-/// Inside each face with dart halves, every region holding a point of another region's
-/// side (17 points per side) gives it the same position (to 1e-12 of the bbox
+/// Inside each face with dart halves, every region (crease sectors too) holding a point of
+/// another region's side (17 points per side) gives it the same position (to 1e-12 of the bbox
 /// diagonal), at more than `min_shared` such points.
 #[cfg(test)]
 fn assert_regions_meet_inside_their_faces(
@@ -1301,6 +1325,9 @@ fn assert_regions_meet_inside_their_faces(
         for d in &cover.darts {
             sides.extend((0..3).map(|k| (d.tri[k], d.tri[(k + 1) % 3])));
         }
+        for c in &cover.sectors {
+            sides.extend((0..3).map(|k| (c.tri[k], c.tri[(k + 1) % 3])));
+        }
         for (a, b) in sides {
             for i in 0..=16 {
                 let x = a + (b - a) * (i as f64 / 16.0);
@@ -1313,6 +1340,11 @@ fn assert_regions_meet_inside_their_faces(
                 for p in &cover.pairs {
                     if let Some(st) = p.node.locate(x) {
                         found.push(p.star.eval(st).unwrap().0);
+                    }
+                }
+                for c in &cover.sectors {
+                    if c.barycentric(x).min_element() >= -1e-9 {
+                        found.push(super::features::eval_sector(c, x).unwrap().0);
                     }
                 }
                 for d in &cover.darts {
@@ -2169,19 +2201,31 @@ mod dart_corner_quad_tests {
         (GRID_WAVY_VALENCE_FIVE, "t crease 2/1/0 7 2 inf\n"),
     ];
 
+    /// grid_wavy with the quad (1, 2, 7, 6) split into the triangles (1, 2, 7) and
+    /// (1, 7, 6): the sharp edge 7-2 between a triangle and a quad, whose boundary vertex
+    /// 1 has three faces ([`dart_corner_edges_not_taken`]).
+    pub(super) const GRID_WAVY_MIXED: &str = "grid_wavy_mixed";
+
+    /// grid_wavy with the quad (3, 4, 9, 8) split into the triangles (3, 4, 9) and
+    /// (3, 9, 8): the boundary vertex 3 beside the corner 2 has three faces.
+    pub(super) const GRID_WAVY_SECTOR: &str = "grid_wavy_sector";
+
     /// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
     /// (7, 12, 11): the dart 7 has valence 5.
     pub(super) const GRID_WAVY_VALENCE_FIVE: &str = "grid_wavy_valence_5";
 
     pub(super) fn with_tags(name: &str, tags: &str) -> SubdivSurface {
         let options = Options::new(Scheme::DooSabin);
-        if name != GRID_WAVY_VALENCE_FIVE {
-            return crate::subdiv::surface::corpus_surface_tagged(name, tags, options);
-        }
+        let (quad, split) = match name {
+            GRID_WAVY_VALENCE_FIVE => ("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n"),
+            GRID_WAVY_MIXED => ("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n"),
+            GRID_WAVY_SECTOR => ("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n"),
+            _ => return crate::subdiv::surface::corpus_surface_tagged(name, tags, options),
+        };
         let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(path).unwrap();
-        assert!(text.contains("f 7 8 13 12\n"));
-        let text = text.replace("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n") + tags;
+        assert!(text.contains(quad));
+        let text = text.replace(quad, split) + tags;
         let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
         SubdivSurface::new(cage, &tags, options).unwrap()
     }
@@ -2248,14 +2292,15 @@ mod dart_corner_quad_tests {
     /// The pair's distinct points: a = (d, P, x₁, x₂), then b's y₁, y₂ (b = (d, y₁, y₂, P)).
     fn points(p: &CornerPair) -> Vec<DVec3> {
         let mut v = p.a.p.clone();
-        v.extend_from_slice(&p.b.p[1..3]);
+        v.extend_from_slice(&p.b.p[1..p.b.p.len() - 1]);
         v
     }
 
     fn with_points(p: &CornerPair, x: &[DVec3]) -> CornerPair {
+        let (na, nb) = (p.a.p.len(), p.b.p.len());
         let mut pair = p.clone();
-        pair.a.p = x[..4].to_vec();
-        pair.b.p = vec![x[0], x[4], x[5], x[1]];
+        pair.a.p = x[..na].to_vec();
+        pair.b.p = [&[x[0]], &x[na..na + nb - 2], &[x[1]]].concat();
         pair
     }
 
@@ -2283,14 +2328,20 @@ mod dart_corner_quad_tests {
 
             // The map of (d, P, x₁, x₂, y₁, y₂) on one coordinate, its characteristic
             // polynomial against (1 − λ)(¾ − λ)(9/16 − λ)(½ − λ)²(⅜ − λ) at 9 values.
+            // (A quad a and a triangle b = (d, y, P), measured on `GRID_WAVY_MIXED` before
+            // `dart_to_corner_supported` refused it: the same rule as `refine`'s, the
+            // spectrum 1, (113 ± √673)/192, ½, ½, contraction ≈ 0.7237.)
+            let (spectrum, contraction) = (vec![1.0, 0.75, 9.0 / 16.0, 0.5, 0.5, 0.375], 0.75);
+            let n = spectrum.len();
+            assert_eq!(points(&cage_pair).len(), n, "{name}");
             let m: Vec<Vec<f64>> = {
                 // Columns as differences about the cage's own points (distinct points:
                 // `feature_face` merges equal ones).
                 let at = points(&cage_pair);
                 let from = points(&cage_pair.child());
-                let columns: Vec<Vec<f64>> = (0..6)
+                let columns: Vec<Vec<f64>> = (0..n)
                     .map(|k| {
-                        let moved: Vec<DVec3> = (0..6)
+                        let moved: Vec<DVec3> = (0..n)
                             .map(|i| at[i] + DVec3::X * (0.125 * f64::from(u8::from(i == k))))
                             .collect();
                         points(&with_points(&cage_pair, &moved).child())
@@ -2300,14 +2351,13 @@ mod dart_corner_quad_tests {
                             .collect()
                     })
                     .collect();
-                (0..6)
-                    .map(|i| (0..6).map(|k| columns[k][i]).collect())
+                (0..n)
+                    .map(|i| (0..n).map(|k| columns[k][i]).collect())
                     .collect()
             };
             for row in &m {
                 eprintln!("  {:?}", row.iter().map(|x| x * 32.0).collect::<Vec<_>>());
             }
-            let spectrum = [1.0, 0.75, 9.0 / 16.0, 0.5, 0.5, 0.375];
             let worst = (0..9)
                 .map(|i| {
                     let l = -0.3 + 0.21 * i as f64;
@@ -2359,17 +2409,24 @@ mod dart_corner_quad_tests {
                 p = p.child();
             }
             let (rate, shape) = (size(&p.child()) / size(&p), {
-                // Across the edge (x₂ − y₁) against along it (d − P).
+                // The points' largest distance off the line of the sharp edge, against
+                // the edge's length.
                 let q = p.child();
-                (q.a.p[3] - q.b.p[1]).length() / (q.a.p[0] - q.a.p[1]).length()
+                let axis = (q.a.p[0] - q.a.p[1]).normalize();
+                let off = points(&q)
+                    .iter()
+                    .map(|x| (*x - q.a.p[1]).reject_from_normalized(axis).length())
+                    .fold(0.0, f64::max);
+                off / (q.a.p[0] - q.a.p[1]).length()
             });
+            let nb = p.b.p.len();
             eprintln!(
-                "  after 66 levels: size ×{rate:.6} per level, width/length {shape:.3e}, \
-                 x₁ and y₂ to P {:.1e}, {:.1e} of the size",
+                "  after 66 levels: size ×{rate:.6} per level (expected {contraction:.6}), \
+                 width/length {shape:.3e}, the vertices beside P to P {:.1e}, {:.1e} of the size",
                 p.a.p[2].distance(corner) / size(&p),
-                p.b.p[2].distance(corner) / size(&p)
+                p.b.p[nb - 2].distance(corner) / size(&p)
             );
-            assert!((rate - 0.75).abs() < 1e-3);
+            assert!((rate - contraction).abs() < 1e-3);
         }
     }
 
@@ -2406,8 +2463,9 @@ mod dart_corner_quad_tests {
                     continue;
                 }
                 assert_eq!((halves.len(), cover.darts.len()), (1, 1), "{name} face {f}");
+                assert!(cover.nodes.is_empty(), "{name} face {f}");
+                assert!(cover.sectors.is_empty(), "{name} face {f}");
                 assert_eq!((pairs, cover.pairs.len()), (1, 1), "{name} face {f}");
-                assert!(cover.nodes.is_empty() && cover.sectors.is_empty());
                 assert!((halves[0].area() - 0.25).abs() < 1e-12);
                 faces += 1;
             }
@@ -2427,11 +2485,28 @@ mod dart_corner_quad_tests {
     }
 
     /// Inside the faces of the sharp edge the dart half and the pair node meet (two
-    /// regions in each of the two faces: fewer shared points than at cube_dart).
+    /// regions in each face: fewer shared points than at cube_dart).
     #[test]
     fn dart_corner_quad_regions_meet_inside_their_faces() {
         for (name, tags) in CAGES {
             super::assert_regions_meet_inside_their_faces(name, &with_tags(name, tags), 50);
+        }
+    }
+
+    /// Not taken (the uniform fallback): a triangle beside a quad, and quads whose vertex
+    /// beside the corner vertex has three faces. There that vertex's level-1 crease point
+    /// has a crease sector of three faces whose first is the pair's F-face, and
+    /// `CreaseSector` refines it as a plain face, its dart corner as a crease point: with
+    /// the tiling check alone (before `dart_to_corner_supported` asked for two faces),
+    /// grid_wavy_mixed's triangle was tiled by its half and that sector, which met 1.6e-2
+    /// of the diagonal apart.
+    #[test]
+    fn dart_corner_edges_not_taken() {
+        for name in [GRID_WAVY_MIXED, GRID_WAVY_SECTOR] {
+            let s = with_tags(name, "t crease 2/1/0 7 2 inf\n");
+            assert_eq!(s.base_level().rule[7], Rule::Dart, "{name}");
+            assert_eq!(s.base_level().rule[2], Rule::Corner, "{name}");
+            assert!(!s.has_exact_evaluation(), "{name}");
         }
     }
 }
