@@ -252,12 +252,21 @@ impl PairNodeStar {
 /// (`dart_three_regions`): the dart node between the two faces of the edge, the plain
 /// nodes of the dart point's children in the two E-faces between one of them and the
 /// third face, each along its diagonal from the cage vertex to its F-face's anchor.
+///
+/// In the face of a dart edge that has the boundary edge opposite it
+/// ([`FaceLevelOne::dart_boundary_half`]) the pair's limit is that boundary edge's
+/// midpoint while the diagonal still runs to the sharp edge's midpoint: the half is then
+/// the parallelogram (vertex, sharp edge's midpoint, boundary edge's midpoint, boundary
+/// vertex) of the chart, `collapsed`: its side between the two midpoints maps onto the
+/// node's corner (1,1) (chart coordinates α along the sharp edge, β towards the side
+/// corner; node α·(1, 1) + β·(1 − α)·side).
 #[derive(Clone, Debug)]
 pub(super) struct DartHalf {
     pub(super) star: HalfStar,
     tri: [DVec2; 3],
     /// The half at corner (1,0) (b's face), else at (0,1).
     lead: bool,
+    collapsed: bool,
 }
 
 /// A cage corner next to a dart ([`FaceLevelOne::dart_corner`]).
@@ -283,35 +292,84 @@ pub(super) enum HalfStar {
 impl DartHalf {
     pub(super) fn area(&self) -> f64 {
         let t = &self.tri;
-        0.5 * (t[1] - t[0]).perp_dot(t[2] - t[0]).abs()
+        let parallelogram = (t[1] - t[0]).perp_dot(t[2] - t[0]).abs();
+        if self.collapsed {
+            parallelogram
+        } else {
+            0.5 * parallelogram
+        }
     }
 
-    /// d(s, t)/d(chart).
-    pub(super) fn jacobian(&self) -> DMat2 {
-        let t = &self.tri;
-        let to_ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse();
-        // (s, t) = α·(1, 1) + β·(1, 0) or β·(0, 1).
-        let side = if self.lead {
+    /// The node's side direction: (s, t) = α·(1, 1) + β·side.
+    fn side(&self) -> DVec2 {
+        if self.lead {
             DVec2::new(1.0, 0.0)
         } else {
             DVec2::new(0.0, 1.0)
-        };
-        DMat2::from_cols(DVec2::ONE, side) * to_ab
+        }
     }
 
-    /// The node parameter of chart point `x`, if the triangle holds it (`slack` outside).
-    pub(super) fn locate(&self, x: DVec2, slack: f64) -> Option<DVec2> {
+    /// (α, β) of chart point `x`: x = tri[0] + α·(tri[1] − tri[0]) + β·(tri[2] − tri[0]).
+    fn coordinates(&self, x: DVec2) -> DVec2 {
         let t = &self.tri;
-        let ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0]);
+        DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0])
+    }
+
+    /// d(s, t)/d(chart) at chart point `x`. On a collapsed half's side at the node
+    /// corner (α = 1) the map is singular: taken 10⁻⁶ of the half inside (the position
+    /// stays exact), as at other collapsed sides.
+    pub(super) fn jacobian(&self, x: DVec2) -> DMat2 {
+        let t = &self.tri;
+        let to_ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse();
+        if !self.collapsed {
+            return DMat2::from_cols(DVec2::ONE, self.side()) * to_ab;
+        }
+        let ab = self.coordinates(x);
+        let (alpha, beta) = (ab.x.min(1.0 - 1e-6), ab.y.clamp(0.0, 1.0));
+        DMat2::from_cols(DVec2::ONE - self.side() * beta, self.side() * (1.0 - alpha)) * to_ab
+    }
+
+    /// The node parameter of chart point `x`, if the half holds it (`slack` outside).
+    pub(super) fn locate(&self, x: DVec2, slack: f64) -> Option<DVec2> {
+        let ab = self.coordinates(x);
+        if self.collapsed {
+            let inside = ab.min_element() >= -slack && ab.max_element() <= 1.0 + slack;
+            let ab = ab.clamp(DVec2::ZERO, DVec2::ONE);
+            let st = DVec2::ONE * ab.x + self.side() * (ab.y * (1.0 - ab.x));
+            return inside.then(|| st.clamp(DVec2::ZERO, DVec2::ONE));
+        }
         let inside = ab.x >= -slack && ab.y >= -slack && ab.x + ab.y <= 1.0 + slack;
-        inside.then(|| (self.jacobian() * (x - t[0])).clamp(DVec2::ZERO, DVec2::ONE))
+        let st = DVec2::ONE * ab.x + self.side() * ab.y;
+        inside.then(|| st.clamp(DVec2::ZERO, DVec2::ONE))
     }
 
     /// Barycentric minimum of `x` (positive strictly inside).
     pub(super) fn inside(&self, x: DVec2) -> f64 {
-        let t = &self.tri;
-        let ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0]);
+        let ab = self.coordinates(x);
+        if self.collapsed {
+            return ab.min_element().min(1.0 - ab.max_element());
+        }
         ab.x.min(ab.y).min(1.0 - ab.x - ab.y)
+    }
+
+    /// The chart point of node parameter `st` on this half (`None` off it); at the
+    /// collapsed corner (1,1) the sharp edge's midpoint.
+    #[cfg(test)]
+    fn chart_of(&self, st: DVec2) -> Option<DVec2> {
+        let (alpha, rest) = if self.lead {
+            (st.y, st.x - st.y)
+        } else {
+            (st.x, st.y - st.x)
+        };
+        let beta = if !self.collapsed {
+            rest
+        } else if alpha >= 1.0 {
+            0.0
+        } else {
+            rest / (1.0 - alpha)
+        };
+        let t = &self.tri;
+        (rest >= 0.0).then(|| t[0] + (t[1] - t[0]) * alpha + (t[2] - t[0]) * beta)
     }
 }
 
@@ -341,13 +399,45 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends:
                 return chain_ends && dart_chain_supported(base, v, e);
             }
             base.rule[other as usize] == Rule::Dart
-                && t.edge_faces(e).all(|f| {
+                && (t.edge_faces(e).all(|f| {
                     t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
                         && t.face(f as usize)
                             .iter()
                             .all(|&w| base.rule[w as usize] != Rule::Corner)
-                })
+                }) || dart_edge_at_boundary_supported(base, e))
         })
+}
+
+/// An isolated dart edge `e` one ring from the boundary: both ends interior darts of
+/// valence ≥ 4, both faces quads without corner vertices, one of them with no other sharp
+/// edge and the other with exactly one, a boundary edge opposite `e` (grid_quads' `6 7`;
+/// docs/tessellation.md, "A dart edge whose face touches the boundary"). The cover's
+/// tiling check and `CornerPairStar::supported` decide the rest.
+fn dart_edge_at_boundary_supported(base: &crate::subdiv::level::Level, e: u32) -> bool {
+    let t = &base.topo;
+    let sharp = |x: u32| base.edge_sharpness[x as usize] > 0.0;
+    let [p, q] = t.edge_vertices(e);
+    let interior = |v: u32| !t.is_boundary_vertex(v) && t.vertex_ring(v).len() >= 4;
+    if t.is_boundary_edge(e) || !interior(p) || !interior(q) {
+        return false;
+    }
+    let mut others = Vec::new();
+    for f in t.edge_faces(e) {
+        let f = f as usize;
+        if t.face_size(f) != 4
+            || t.face(f)
+                .iter()
+                .any(|&w| base.rule[w as usize] == Rule::Corner)
+        {
+            return false;
+        }
+        others.extend(t.face_edges(f).filter(|&x| x != e && sharp(x)));
+    }
+    let &[x] = others.as_slice() else {
+        return false;
+    };
+    let [xp, xq] = t.edge_vertices(x);
+    t.is_boundary_edge(x) && ![p, q].contains(&xp) && ![p, q].contains(&xq)
 }
 
 /// A dart `v` whose sharp edge `e` ends at the corner vertex `other` (on
@@ -408,10 +498,16 @@ fn dart_chain_supported(base: &crate::subdiv::level::Level, v: u32, e: u32) -> b
 /// the triangles (d, corner, q) of fan_disk_crease's decayed cage the map of (d, q_a,
 /// q_b) − corner is [[2/3, 1/12, 1/12], [0, 1/2, 0], [0, 0, 1/2]] (q's crease point is
 /// the midpoint towards the corner), eigenvalues 2/3, 1/2, 1/2.
+///
+/// With `far_dart` the far end is a dart too, and one of the two faces has a boundary
+/// edge opposite the dart edge (docs/tessellation.md, "A dart edge whose face touches the
+/// boundary"): the far end's child is then the mean of a's and b's smooth corner points
+/// there as well, and the pair contracts onto that boundary edge's midpoint.
 #[derive(Clone, Debug)]
 struct CornerPair {
     a: FeatureFace,
     b: FeatureFace,
+    far_dart: bool,
 }
 
 impl CornerPair {
@@ -422,15 +518,59 @@ impl CornerPair {
 
     fn child(&self) -> CornerPair {
         let dart = self.dart_point();
-        let refine = |f: &FeatureFace| {
+        let far = self.far_dart.then(|| self.far_dart_point());
+        let refine = |f: &FeatureFace, far_at: usize| {
             let (mut corners, sharp) = f_face_corners(f);
             corners[0] = (dart, CornerKind::Smooth);
+            if let Some(far) = far {
+                corners[far_at] = (far, CornerKind::Smooth);
+            }
             feature_face(&corners, &sharp)
         };
         CornerPair {
-            a: refine(&self.a),
-            b: refine(&self.b),
+            a: refine(&self.a, 1),
+            b: refine(&self.b, self.b.p.len() - 1),
+            far_dart: self.far_dart,
         }
+    }
+
+    /// The far end's child when it is a dart: the mean of a's and b's smooth corner
+    /// points there.
+    fn far_dart_point(&self) -> DVec3 {
+        (corner_point(&self.a.p, 1) + corner_point(&self.b.p, self.b.p.len() - 1)) * 0.5
+    }
+
+    /// The pair's sharp edges other than the dart edge, as (face in b, first corner).
+    fn other_sharp_edges(&self) -> Vec<(bool, usize)> {
+        let (na, nb) = (self.a.p.len(), self.b.p.len());
+        let in_a = (1..na).filter(|&i| self.a.sharp[i]).map(|i| (false, i));
+        let in_b = (0..nb - 1).filter(|&i| self.b.sharp[i]).map(|i| (true, i));
+        in_a.chain(in_b).collect()
+    }
+
+    /// A dart-to-dart pair whose one other sharp edge (a boundary edge) shares no corner
+    /// with the dart edge, both faces quads: the configuration measured
+    /// (`dart_boundary_pair_measured`: the map's eigenvalues 1, ¾ ± √2/8, ½, ⅜ ± √2/16).
+    fn is_boundary_pair(&self) -> bool {
+        let (na, nb) = (self.a.p.len(), self.b.p.len());
+        let others = self.other_sharp_edges();
+        let apart = |&(in_b, i): &(bool, usize)| {
+            if in_b {
+                i != 0 && i + 1 != nb - 1
+            } else {
+                i != 1 && (i + 1) % na != 0
+            }
+        };
+        self.far_dart
+            && na == 4
+            && nb == 4
+            && self.a.sharp[0]
+            && self.b.sharp[nb - 1]
+            && self.a.p[0] == self.b.p[0]
+            && self.a.p[1] == self.b.p[nb - 1]
+            && others.len() == 1
+            && others.iter().all(apart)
+            && !self.a.pinned.iter().chain(&self.b.pinned).any(|&p| p)
     }
 
     /// The common limit of both faces: the corner vertex; at the end of a sharp chain
@@ -440,6 +580,14 @@ impl CornerPair {
     fn limit(&self) -> DVec3 {
         if self.a.pinned[1] {
             return self.a.p[1];
+        }
+        if self.far_dart {
+            // The boundary edge's crease points are Chaikin's, which keeps its midpoint;
+            // everything else contracts onto it (by 0.927 per level).
+            if let Some(&(in_b, i)) = self.other_sharp_edges().first() {
+                let f = self.face(in_b);
+                return (f.p[i] + f.p[(i + 1) % f.p.len()]) * 0.5;
+            }
         }
         let points = |p: &CornerPair| p.a.p.iter().chain(&p.b.p).copied().collect::<Vec<_>>();
         let size = |p: &CornerPair| {
@@ -488,6 +636,10 @@ impl CornerPair {
         };
         if t == 0 {
             return Some((self.dart_point(), CornerKind::Smooth));
+        }
+        let far_at = if in_b { n - 1 } else { 1 };
+        if self.far_dart && t == far_at {
+            return Some((self.far_dart_point(), CornerKind::Smooth));
         }
         feature_corner(f, t)
     }
@@ -694,6 +846,16 @@ impl FaceLevelOne {
         (t1.half_edge(t1.prev(h)).twin == h_a && sharp(t1.prev(h))).then_some(ring)
     }
 
+    /// The rule at the far end of level-1 dart point `c`'s sharp edge.
+    fn dart_edge_far_rule(&self, c: u32) -> Option<Rule> {
+        let (l1, t1) = (&self.one.level, &self.one.level.topo);
+        let h = *t1
+            .vertex_ring(c)
+            .iter()
+            .find(|&&h| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0)?;
+        Some(l1.rule[t1.half_edge(t1.next(h)).origin as usize])
+    }
+
     /// The dart pair of level-1 face `g` (an F-face with one sharp edge, both of whose
     /// ends are darts), viewed from the origin of g's sharp half-edge.
     fn dart_pair(&self, g: usize) -> Option<(DartPair, u32)> {
@@ -711,9 +873,19 @@ impl FaceLevelOne {
         {
             return None;
         }
+        let other = t1.half_edge(twin).face as usize;
+        let sharp_in = |f: usize| {
+            t1.face_half_edges(f)
+                .filter(|&h| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0)
+                .count()
+        };
+        if sharp_in(other) != 1 {
+            // A face of the edge touches the boundary: `dart_boundary_half`'s pair.
+            return None;
+        }
         let pair = DartPair {
             a: self.positions_from(g, d)?,
-            b: self.positions_from(t1.half_edge(twin).face as usize, d)?,
+            b: self.positions_from(other, d)?,
         };
         Some((pair, d))
     }
@@ -772,7 +944,11 @@ impl FaceLevelOne {
                 self.face_at(ring[1], y).0,
                 self.face_at(ring[3], y).0,
             ],
-            pair: CornerPair { a, b },
+            pair: CornerPair {
+                a,
+                b,
+                far_dart: false,
+            },
             corner: Some((in_b, o)),
         };
         star.supported(3).then_some(star)
@@ -833,6 +1009,7 @@ impl FaceLevelOne {
             star,
             tri: [vertex, far, side],
             lead,
+            collapsed: false,
         };
         let is_face = |g: usize| one.origins[g] == FaceOrigin::Face(self.face as u32);
         if is_face(ring[0]) {
@@ -972,6 +1149,7 @@ impl FaceLevelOne {
                 self.edge_uv(other)?,
             ],
             lead,
+            collapsed: false,
         })
     }
 
@@ -991,6 +1169,10 @@ impl FaceLevelOne {
         let one = &self.one;
         let t0 = &base.topo;
         let ring = self.dart_ring(c, 5)?;
+        if self.dart_edge_far_rule(c)? == Rule::Dart {
+            // Two darts: `dart_half`'s or `dart_boundary_half`'s pair.
+            return None;
+        }
         let (g_a, g_b) = (ring[0], ring[4]);
         let face = |g: usize| self.face_at(g, c);
         let (a, b) = (face(g_a).0, face(g_b).0);
@@ -1015,7 +1197,11 @@ impl FaceLevelOne {
         let side = if lead { ring[3] } else { ring[1] };
         let star = CornerPairStar {
             faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
-            pair: CornerPair { a, b },
+            pair: CornerPair {
+                a,
+                b,
+                far_dart: false,
+            },
             corner: None,
         };
         if !star.supported(3) {
@@ -1039,7 +1225,132 @@ impl FaceLevelOne {
             star: HalfStar::Corner(Box::new(star)),
             tri,
             lead,
+            collapsed: false,
         })
+    }
+
+    /// The part in this face of the node of dart point `c` (level 1, at cage corner `h0`
+    /// of this face) whose sharp edge ends in a dart too while one of its two faces has
+    /// a boundary edge opposite it ([`CornerPair`] with `far_dart`), if c has the five
+    /// faces F(a), E_trail, V, E_lead, F(b). The node's (1,1) anchor is that boundary
+    /// edge's midpoint. In the face without the boundary edge the half is the dart
+    /// pair's triangle (vertex, sharp edge's midpoint, midpoint of the face's other edge);
+    /// in the face with it the side slot's E-face is anchored at the boundary vertex (the
+    /// chord of that crease vertex) and the half is the collapsed parallelogram (vertex,
+    /// sharp edge's midpoint, boundary edge's midpoint, boundary vertex): the face's
+    /// limit is two curved triangles, pinched where the dart edge's limit touches the
+    /// boundary (docs/tessellation.md, "A dart edge whose face touches the boundary").
+    pub(super) fn dart_boundary_half(
+        &self,
+        base: &crate::subdiv::level::Level,
+        h0: u32,
+        c: u32,
+    ) -> Option<DartHalf> {
+        let one = &self.one;
+        let t0 = &base.topo;
+        let ring = self.dart_ring(c, 5)?;
+        let face = |g: usize| self.face_at(g, c);
+        let pair = CornerPair {
+            a: face(ring[0]).0,
+            b: face(ring[4]).0,
+            far_dart: true,
+        };
+        if pair.a.p[0] != one.positions[c as usize] || !pair.is_boundary_pair() {
+            return None;
+        }
+        let DartCorner {
+            v,
+            edge,
+            other,
+            lead,
+        } = self.dart_corner(base, h0, &ring)?;
+        let side = if lead { ring[3] } else { ring[1] };
+        // This face's F-face: b when its half leads, else a.
+        let touches = pair
+            .other_sharp_edges()
+            .iter()
+            .any(|&(in_b, _)| in_b == lead);
+        let star = CornerPairStar {
+            faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
+            pair,
+            corner: None,
+        };
+        if !star.supported(3) {
+            return None;
+        }
+        let (vertex, mid) = (self.vertex_uv(v)?, self.edge_uv(edge)?);
+        let tri = if touches {
+            // The boundary edge of this cage face (opposite the sharp edge) must be the
+            // parallelogram's fourth side.
+            let side_uv = face(side).1?;
+            let boundary = t0
+                .face_edges(self.face)
+                .find(|&x| x != edge && base.edge_sharpness[x as usize] > 0.0)?;
+            let far = self.edge_uv(boundary)?;
+            if (mid + side_uv - vertex - far).length() > 1e-12 {
+                return None;
+            }
+            [vertex, mid, side_uv]
+        } else {
+            if one.origins[side] != FaceOrigin::Edge(other) {
+                return None;
+            }
+            [vertex, mid, self.edge_uv(other)?]
+        };
+        Some(DartHalf {
+            star: HalfStar::Corner(Box::new(star)),
+            tri,
+            lead,
+            collapsed: touches,
+        })
+    }
+
+    /// The node of smooth corner child `y` as a [`CornerPairStar`] with a corner, if its
+    /// F-face is the face of a dart edge without the boundary edge of
+    /// [`Self::dart_boundary_half`]'s pair (seen from the dart at the origin of the F-face's
+    /// sharp half-edge).
+    pub(super) fn boundary_pair_node(&self, y: u32) -> Option<CornerPairStar> {
+        let (l1, t1) = (&self.one.level, &self.one.level.topo);
+        let ring = self.ring(y)?;
+        let g = ring[2];
+        let sharp: Vec<u32> = t1
+            .face_half_edges(g)
+            .filter(|&h| l1.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0)
+            .collect();
+        let &[h] = sharp.as_slice() else {
+            return None;
+        };
+        let twin = t1.half_edge(h).twin;
+        if twin == INVALID {
+            return None;
+        }
+        let (d, e) = (t1.half_edge(h).origin, t1.half_edge(t1.next(h)).origin);
+        if l1.rule[d as usize] != Rule::Dart || l1.rule[e as usize] != Rule::Dart {
+            return None;
+        }
+        let pair = CornerPair {
+            a: self.face_at(g, d).0,
+            b: self.face_at(t1.half_edge(twin).face as usize, d).0,
+            far_dart: true,
+        };
+        if !pair.is_boundary_pair() {
+            return None;
+        }
+        let o = pair
+            .a
+            .p
+            .iter()
+            .position(|&x| x == self.one.positions[y as usize])?;
+        let star = CornerPairStar {
+            faces: [
+                self.face_at(ring[0], y).0,
+                self.face_at(ring[1], y).0,
+                self.face_at(ring[3], y).0,
+            ],
+            pair,
+            corner: Some((false, o)),
+        };
+        star.supported(3).then_some(star)
     }
 }
 
@@ -1062,18 +1373,7 @@ fn dyadic_charts(cover: &super::features::FeatureCover, m: usize, with_nodes: bo
                     charts.push(n.at(st));
                 }
             }
-            for d in &cover.darts {
-                let (alpha, beta) = if d.lead {
-                    (st.y, st.x - st.y)
-                } else {
-                    (st.x, st.y - st.x)
-                };
-                if beta < 0.0 {
-                    continue;
-                }
-                let t = &d.tri;
-                charts.push(t[0] + (t[1] - t[0]) * alpha + (t[2] - t[0]) * beta);
-            }
+            charts.extend(cover.darts.iter().filter_map(|d| d.chart_of(st)));
         }
     }
     charts
@@ -1962,6 +2262,7 @@ mod dart_chain_tests {
                 let mut by_features = CornerPair {
                     a: feature(a, 0),
                     b: feature(b, b.len() - 1),
+                    far_dart: false,
                 };
                 let mut by_rule = cage_pair.clone();
                 for _ in 0..6 {
@@ -2065,6 +2366,450 @@ mod dart_chain_tests {
                 assert!(kept < 1e-14 * diag);
                 assert!(!end_moves || ends > 1e-6 * diag);
             }
+        }
+    }
+}
+
+/// A dart edge one ring from the boundary (grid_quads' and grid_wavy's `6 7`): the pair's
+/// face a (here (1, 2, 7, 6)) has the boundary edge 1-2 as a second sharp edge.
+#[cfg(test)]
+mod dart_boundary_tests {
+    use super::*;
+    use crate::subdiv::level::Level;
+    use crate::subdiv::surface::SubdivSurface;
+    use crate::subdiv::{Options, Scheme};
+
+    fn with_tags(name: &str, tags: &str) -> SubdivSurface {
+        crate::subdiv::surface::corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
+    }
+
+    /// The two faces of the dart edge at `d` as feature faces, each from d: a = (d, e, …),
+    /// b = (d, …, e).
+    fn pair_at(level: &Level, positions: &[DVec3], d: u32) -> (FeatureFace, FeatureFace) {
+        let t = &level.topo;
+        let sharp = |e: u32| level.edge_sharpness[e as usize] > 0.0;
+        let e = *t.vertex_edges(d).iter().find(|&&e| sharp(e)).unwrap();
+        let [p, q] = t.edge_vertices(e);
+        let other = if p == d { q } else { p };
+        let (mut a, mut b) = (None, None);
+        for f in t.edge_faces(e) {
+            let vs = t.face(f as usize);
+            let k = vs.iter().position(|&v| v == d).unwrap();
+            let n = vs.len();
+            let order: Vec<u32> = (0..n).map(|i| vs[(k + i) % n]).collect();
+            let face = FeatureFace {
+                p: order.iter().map(|&v| positions[v as usize]).collect(),
+                pinned: order
+                    .iter()
+                    .map(|&v| level.rule[v as usize] == Rule::Corner)
+                    .collect(),
+                sharp: (0..n)
+                    .map(|i| {
+                        let (x, y) = (order[i], order[(i + 1) % n]);
+                        sharp(t.find_edge(x, y).unwrap())
+                    })
+                    .collect(),
+            };
+            if order[1] == other {
+                a = Some(face);
+            } else {
+                b = Some(face);
+            }
+        }
+        (a.unwrap(), b.unwrap())
+    }
+
+    /// The pair's rule: feature corners (crease points along the boundary) but at the
+    /// two dart ends, the mean of a's and b's smooth corner points.
+    fn child(a: &FeatureFace, b: &FeatureFace) -> (FeatureFace, FeatureFace) {
+        let nb = b.p.len();
+        let d = (corner_point(&a.p, 0) + corner_point(&b.p, 0)) * 0.5;
+        let e = (corner_point(&a.p, 1) + corner_point(&b.p, nb - 1)) * 0.5;
+        let refine = |f: &FeatureFace, i: usize, j: usize| {
+            let (mut corners, sharp) = f_face_corners(f);
+            corners[i] = (d, CornerKind::Smooth);
+            corners[j] = (e, CornerKind::Smooth);
+            feature_face(&corners, &sharp)
+        };
+        (refine(a, 0, 1), refine(b, 0, nb - 1))
+    }
+
+    fn points(a: &FeatureFace, b: &FeatureFace) -> Vec<DVec3> {
+        let nb = b.p.len();
+        a.p.iter().chain(&b.p[1..nb - 1]).copied().collect()
+    }
+
+    fn with_points(a: &FeatureFace, b: &FeatureFace, p: &[DVec3]) -> (FeatureFace, FeatureFace) {
+        let (na, nb) = (a.p.len(), b.p.len());
+        let mut bp = vec![p[0]];
+        bp.extend_from_slice(&p[na..na + nb - 2]);
+        bp.push(p[1]);
+        let mut a2 = a.clone();
+        a2.p = p[..na].to_vec();
+        let mut b2 = b.clone();
+        b2.p = bp;
+        (a2, b2)
+    }
+
+    /// det(m − λI) by Gaussian elimination with partial pivoting.
+    fn char_det(m: &[Vec<f64>], lambda: f64) -> f64 {
+        let n = m.len();
+        let mut a: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| m[i][j] - if i == j { lambda } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        let mut det = 1.0;
+        for i in 0..n {
+            let p = (i..n)
+                .max_by(|&r, &s| a[r][i].abs().total_cmp(&a[s][i].abs()))
+                .unwrap();
+            if p != i {
+                a.swap(p, i);
+                det = -det;
+            }
+            det *= a[i][i];
+            if a[i][i] == 0.0 {
+                return 0.0;
+            }
+            let pivot = a[i].clone();
+            for row in &mut a[i + 1..] {
+                let k = row[i] / pivot[i];
+                for (x, p) in row[i..].iter_mut().zip(&pivot[i..]) {
+                    *x -= k * p;
+                }
+            }
+        }
+        det
+    }
+
+    const CAGES: [(&str, &str); 2] = [
+        ("grid_quads", "t crease 2/1/0 6 7 inf\n"),
+        ("grid_wavy", "t crease 2/1/0 6 7 inf\n"),
+    ];
+
+    fn diagonal(s: &SubdivSurface) -> f64 {
+        let p = &s.uniform_limit_mesh(2).positions;
+        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+        (hi - lo).length() as f64
+    }
+
+    /// The pair's limit by its own rule ([`child`]), refined 600 levels (it contracts by
+    /// 0.927 per level: to 1e-19 of its size, below rounding).
+    fn pair_limit(s: &SubdivSurface, d: u32) -> DVec3 {
+        let (mut a, mut b) = pair_at(s.base_level(), s.base_positions(), d);
+        for _ in 0..600 {
+            (a, b) = child(&a, &b);
+        }
+        let pts = points(&a, &b);
+        let c = centroid(&pts);
+        let size = pts.iter().map(|q| q.distance(c)).fold(0.0, f64::max);
+        assert!(size < 1e-14, "{size:e}");
+        c
+    }
+
+    /// The covers' two halves of each dart node tile the faces of the sharp edge: in the
+    /// face with the boundary edge, the two collapsed parallelograms (each half of the
+    /// chart), in the other the two triangles (⅛ each) beside the nodes of its other two
+    /// corners (3/8 each); the collapsed halves map the sharp edge's midpoint and the
+    /// boundary edge's midpoint onto node corner (1,1), which both evaluate to the pair's
+    /// limit, the boundary edge's midpoint.
+    #[test]
+    fn dart_boundary_halves_cover_the_faces_of_the_sharp_edge() {
+        use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
+        for (name, tags) in CAGES {
+            let s = with_tags(name, tags);
+            assert!(s.has_exact_evaluation(), "{name}");
+            let limit = pair_limit(&s, 7);
+            let positions = s.base_positions();
+            let boundary_mid = (positions[1] + positions[2]) * 0.5;
+            assert!(
+                limit.distance(boundary_mid) < 1e-14,
+                "{name}: {limit} {boundary_mid}"
+            );
+            // Faces (1, 2, 7, 6) and (6, 7, 12, 11).
+            let (with_boundary, without) = (1, 5);
+            let cover = feature_cover_memo(&s, with_boundary).as_ref().unwrap();
+            assert_eq!(cover.darts.len(), 2);
+            assert!(cover.darts.iter().all(|d| d.collapsed && d.area() == 0.5));
+            assert!(cover.nodes.is_empty() && cover.pairs.is_empty());
+            let cover_b = feature_cover_memo(&s, without).as_ref().unwrap();
+            assert_eq!(cover_b.darts.len(), 2);
+            assert!(cover_b
+                .darts
+                .iter()
+                .all(|d| !d.collapsed && d.area() == 0.125));
+            assert_eq!(cover_b.pairs.len(), 2);
+            // u along 1 → 2, v from the boundary to the dart edge.
+            for x in [
+                DVec2::new(0.5, 0.0),
+                DVec2::new(0.5, 1.0),
+                DVec2::new(0.5, 0.5),
+            ] {
+                let (p, du, dv, _) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
+                eprintln!(
+                    "{name}: face 1 at {x}: {:.1e} from the limit",
+                    p.distance(limit)
+                );
+                assert_eq!(p, boundary_mid, "{name} {x}");
+                assert!(du.cross(dv).length() > 0.0, "{name} {x}");
+            }
+            let (p, ..) = cover_sample(cover_b, DVec2::new(0.5, 0.0), DMat2::IDENTITY).unwrap();
+            assert_eq!(p, boundary_mid, "{name}");
+        }
+    }
+
+    /// Every region of every face with a feature cover, sampled at the dyadic points
+    /// i/2^m of its node parameter (m = 1…3) at the chart point its cover gives it, is a
+    /// limit point the level-(2 + m) refinement knows exactly: a centroid of a face
+    /// without a sharp edge (with its cos/sin-mask normal), a midpoint of a sharp edge
+    /// without a dart or corner vertex (the boundary's, which Chaikin keeps), a corner
+    /// vertex, or the pair's limit (the pair refined to 1e-15 by the rule written out
+    /// here, [`child`]).
+    #[test]
+    fn dart_boundary_dyadic_points_are_known_limit_points() {
+        use crate::subdiv::doo_sabin::face_limit;
+        use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
+        for (name, tags) in CAGES {
+            let s = with_tags(name, tags);
+            assert!(s.has_exact_evaluation(), "{name} {tags}");
+            let diag = diagonal(&s);
+            let end = pair_limit(&s, 7);
+            assert!(end.distance(pair_limit(&s, 6)) < 1e-15 * diag);
+            for m in 1..=3usize {
+                let (refined, positions) = s.refine(2 + m);
+                let t = &refined.topo;
+                let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+                let rule = |v: u32| refined.rule[v as usize];
+                let mut centroids = Vec::new();
+                for f in 0..t.face_count() {
+                    if !t.face_edges(f).any(sharp) {
+                        let pts: Vec<DVec3> =
+                            t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                        centroids.push(face_limit(&pts));
+                    }
+                }
+                let mut others: Vec<DVec3> = (0..t.edge_count() as u32)
+                    .filter(|&e| sharp(e))
+                    .filter_map(|e| {
+                        let [p, q] = t.edge_vertices(e);
+                        let plain = |v: u32| !matches!(rule(v), Rule::Dart | Rule::Corner);
+                        (plain(p) && plain(q))
+                            .then(|| (positions[p as usize] + positions[q as usize]) * 0.5)
+                    })
+                    .collect();
+                others.extend(
+                    (0..t.vertex_count() as u32)
+                        .filter(|&v| rule(v) == Rule::Corner)
+                        .map(|v| positions[v as usize]),
+                );
+                let (mut count, mut at_end, mut in_halves) = (0, 0, 0);
+                let (mut worst, mut worst_angle, mut worst_other, mut worst_end) =
+                    (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+                for f in 0..s.base_level().topo.face_count() {
+                    let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
+                        continue;
+                    };
+                    let k = 1usize << m;
+                    in_halves += (0..=k * (k + 1) * (k + 1))
+                        .filter(|i| {
+                            let st = DVec2::new((i / (k + 1)) as f64, (i % (k + 1)) as f64);
+                            i / (k + 1) <= k
+                                && cover
+                                    .darts
+                                    .iter()
+                                    .any(|d| d.chart_of(st / k as f64).is_some())
+                        })
+                        .count();
+                    for x in dyadic_charts(cover, m, true) {
+                        let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
+                        count += 1;
+                        let to_end = end.distance(p);
+                        let other = others
+                            .iter()
+                            .map(|q| q.distance(p))
+                            .fold(f64::INFINITY, f64::min);
+                        let centroid = centroids
+                            .iter()
+                            .map(|(c, n)| (c.distance(p), n))
+                            .min_by(|a, b| a.0.total_cmp(&b.0))
+                            .unwrap();
+                        // The limit is a boundary edge's midpoint too.
+                        if to_end <= other.min(centroid.0) || to_end < 1e-15 * diag {
+                            at_end += 1;
+                            worst_end = worst_end.max(to_end / diag);
+                        } else if centroid.0 <= other {
+                            worst = worst.max(centroid.0 / diag);
+                            let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                            let n = centroid.1;
+                            worst_angle =
+                                worst_angle.max(got.cross(*n).length().atan2(got.dot(*n)));
+                        } else {
+                            worst_other = worst_other.max(other / diag);
+                        }
+                    }
+                }
+                eprintln!(
+                    "{name} m = {m}: {count} dyadic points of level {} ({in_halves} of dart \
+                     halves): {at_end} at the pair's limit (to {worst_end:e}), centroids to \
+                     {worst:e} of the diagonal with normals to {worst_angle:e} rad, sharp-edge \
+                     midpoints and corners to {worst_other:e}",
+                    2 + m
+                );
+                assert!(count > 100 && at_end > 0, "{count} {at_end}");
+                assert!(worst < 1e-14, "m = {m}: {worst:e}");
+                assert!(worst_end < 1e-14, "m = {m}: {worst_end:e}");
+                assert!(worst_other < 1e-12, "m = {m}: {worst_other:e}");
+                assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
+            }
+        }
+    }
+
+    /// Run with `cargo test --release --lib dart_boundary -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn dart_boundary_pair_measured() {
+        for (name, tags) in [
+            ("grid_quads", "t crease 2/1/0 6 7 inf\n"),
+            ("grid_wavy", "t crease 2/1/0 6 7 inf\n"),
+        ] {
+            let s = with_tags(name, tags);
+            let base = s.base_level();
+            eprintln!("{name} {}: exact {}", tags.trim(), s.has_exact_evaluation());
+            let darts: Vec<u32> = (0..base.topo.vertex_count() as u32)
+                .filter(|&v| base.rule[v as usize] == Rule::Dart)
+                .collect();
+            eprintln!("  darts {darts:?}");
+            let d = darts[1];
+            let (a0, b0) = pair_at(base, s.base_positions(), d);
+            eprintln!(
+                "  a sharp {:?} pinned {:?}; b sharp {:?}",
+                a0.sharp, a0.pinned, b0.sharp
+            );
+            // The map on x.
+            let n = points(&a0, &b0).len();
+            let m: Vec<Vec<f64>> = {
+                let cols: Vec<Vec<f64>> = (0..n)
+                    .map(|k| {
+                        // The map is linear: the child of the cage pair with point k
+                        // moved by x, less the cage pair's child (no points merge).
+                        let moved: Vec<DVec3> = points(&a0, &b0)
+                            .iter()
+                            .enumerate()
+                            .map(|(i, p)| *p + DVec3::X * (f64::from(u8::from(i == k)) / 1024.0))
+                            .collect();
+                        let (ua, ub) = with_points(&a0, &b0, &moved);
+                        let (ca, cb) = child(&ua, &ub);
+                        let (za, zb) = child(&a0, &b0);
+                        points(&ca, &cb)
+                            .iter()
+                            .zip(points(&za, &zb))
+                            .map(|(p, q)| (p.x - q.x) * 1024.0)
+                            .collect()
+                    })
+                    .collect();
+                (0..n)
+                    .map(|i| (0..n).map(|k| cols[k][i]).collect())
+                    .collect()
+            };
+            for row in &m {
+                eprintln!(
+                    "    {:?}",
+                    row.iter().map(|v| format!("{v:.5}")).collect::<Vec<_>>()
+                );
+            }
+            let mut roots = Vec::new();
+            let steps = 200_000;
+            let f = |l: f64| char_det(&m, l);
+            let mut prev = (-1.2, f(-1.2));
+            for i in 1..=steps {
+                let l = -1.2 + 2.4 * i as f64 / steps as f64;
+                let v = f(l);
+                if v == 0.0 || v.signum() != prev.1.signum() {
+                    let (mut lo, mut hi) = (prev.0, l);
+                    for _ in 0..80 {
+                        let mid = 0.5 * (lo + hi);
+                        if f(mid).signum() == f(lo).signum() {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    roots.push(0.5 * (lo + hi));
+                }
+                prev = (l, v);
+            }
+            eprintln!("  real eigenvalues: {roots:.6?}");
+            // The pair's rule against `refine`, its size, the dart points' distance to
+            // the boundary.
+            let (mut a, mut b) = (a0.clone(), b0.clone());
+            let mut limit = {
+                let (mut a, mut b) = (a0.clone(), b0.clone());
+                for _ in 0..2000 {
+                    (a, b) = child(&a, &b);
+                }
+                centroid(&points(&a, &b))
+            };
+            let size = |a: &FeatureFace, b: &FeatureFace, x: DVec3| {
+                points(a, b)
+                    .iter()
+                    .map(|q| q.distance(x))
+                    .fold(0.0, f64::max)
+            };
+            let mut last = size(&a, &b, limit);
+            eprintln!("  limit {limit:.9?}");
+            for level in 1..=8 {
+                (a, b) = child(&a, &b);
+                let (refined, positions) = s.refine(level);
+                let t = &refined.topo;
+                let dl = (0..t.vertex_count() as u32)
+                    .filter(|&v| refined.rule[v as usize] == Rule::Dart)
+                    .min_by(|&p, &q| {
+                        positions[p as usize]
+                            .distance(a.p[0])
+                            .total_cmp(&positions[q as usize].distance(a.p[0]))
+                    })
+                    .unwrap();
+                let (ra, rb) = pair_at(&refined, &positions, dl);
+                let gap = points(&ra, &rb)
+                    .iter()
+                    .zip(points(&a, &b))
+                    .map(|(p, q)| p.distance(q))
+                    .fold(0.0, f64::max);
+                let now = size(&a, &b, limit);
+                let along = a.p[0].distance(a.p[1]);
+                let bnd = (a.p[2] + a.p[3]) * 0.5;
+                let across = ((a.p[0] + a.p[1]) * 0.5).distance(bnd);
+                let bfar = ((b.p[1] + b.p[2]) * 0.5).distance((a.p[0] + a.p[1]) * 0.5);
+                eprintln!(
+                    "  level {level}: rule vs refine {gap:.1e}; a sharp {:?} b sharp {:?}; size {now:.4e} (×{:.4}), dart edge {along:.4e}, a across {across:.4e}, b across {bfar:.4e}; dart point valence {}",
+                    ra.sharp,
+                    rb.sharp,
+                    now / last,
+                    t.vertex_ring(dl).len()
+                );
+                last = now;
+            }
+            let mut ratios = Vec::new();
+            for k in 0..400 {
+                (a, b) = child(&a, &b);
+                let now = size(&a, &b, limit);
+                if k % 50 == 49 {
+                    ratios.push(now / last);
+                }
+                last = now;
+            }
+            eprintln!(
+                "  size ratios every 50 levels (levels 58..): {ratios:.6?}, size now {last:.3e}"
+            );
+            limit = centroid(&points(&a, &b));
+            eprintln!(
+                "  limit after 408 {limit:.9?}; boundary edge 1-2's midpoint {:.9?}",
+                (a0.p[2] + a0.p[3]) * 0.5
+            );
         }
     }
 }

@@ -805,6 +805,7 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
                 if base.rule[v as usize] == Rule::Dart {
                     let half = charts
                         .dart_half(base, h0, c)
+                        .or_else(|| charts.dart_boundary_half(base, h0, c))
                         .or_else(|| charts.dart_corner_half(base, h0, c))?;
                     area += half.area();
                     cover.darts.push(half);
@@ -857,6 +858,7 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
             Some(star) => Some(PairNodeStar::Dart(star)),
             None => charts
                 .chain_pair_node(y)
+                .or_else(|| charts.boundary_pair_node(y))
                 .map(|star| PairNodeStar::Chain(Box::new(star))),
         };
         if let Some(pair) = pair {
@@ -1556,7 +1558,7 @@ pub(super) fn cover_sample(
             Some((p, du, dv, normal))
         }
         Region::Dart(half, local) => {
-            let jac = half.jacobian() * chart_jac;
+            let jac = half.jacobian(x) * chart_jac;
             let (p, pu, pv, normal) = match &half.star {
                 HalfStar::Pair(star) => eval_pair_star(star, local),
                 HalfStar::Plain(star) => eval_node(star, local, 2),
