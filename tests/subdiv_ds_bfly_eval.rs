@@ -2719,15 +2719,16 @@ fn doo_sabin_dart_to_corner_between_quads_is_not_exact() {
 
 /// Which isolated dart edges are exact (README, docs/tessellation.md "Not done", Darts):
 /// one with interior darts at both ends away from the boundary, on a flat grid and on a
-/// torus (valence 4), is; one whose faces touch the boundary, and one running from the
-/// boundary to an interior dart, are not (`darts_supported_on` refuses them) and keep
-/// the uniform fallback; so does a chain of two edges ending in darts, by default.
+/// torus (valence 4), is, and so is one whose one face has the boundary edge opposite it
+/// (grid_quads' 6 7: "A dart edge whose face touches the boundary"); one running from the
+/// boundary to an interior dart is not (`darts_supported_on` refuses it) and keeps the
+/// uniform fallback; so does a chain of two edges ending in darts, by default.
 #[test]
 fn doo_sabin_which_dart_edges_are_exact() {
     for (name, tags, exact) in [
         ("grid_quads", "t crease 2/1/0 12 13 inf\n", true),
         ("torus_quads", "t crease 2/1/0 0 6 inf\n", true),
-        ("grid_quads", "t crease 2/1/0 6 7 inf\n", false),
+        ("grid_quads", "t crease 2/1/0 6 7 inf\n", true),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", false),
         ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", false),
     ] {
@@ -2845,4 +2846,128 @@ fn dart_chain_tessellation_normals_next_to_the_end() {
             );
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// A dart edge whose face touches the boundary (docs/tessellation.md, "A dart edge whose
+// face touches the boundary"): grid_quads and grid_wavy with `t crease 2/1/0 6 7 inf`,
+// whose face (1, 2, 7, 6) has the boundary edge 1-2 opposite the dart edge.
+
+const DART_AT_BOUNDARY: &str = "t crease 2/1/0 6 7 inf\n";
+
+fn dart_at_boundary_cages() -> Vec<(&'static str, SubdivSurface)> {
+    ["grid_quads", "grid_wavy"]
+        .into_iter()
+        .map(|name| (name, with_tags(name, DART_AT_BOUNDARY)))
+        .collect()
+}
+
+/// The pair contracts onto the boundary edge 1-2's midpoint (the pair's own rule, written
+/// out: `dart_boundary_pair_measured` in doo_sabin_eval/darts.rs; here that what `refine`
+/// does converges there: the dart points' distance from it at levels 2, 4, 6, 8 by about
+/// 0.927 per level), and both faces of the sharp edge evaluate its midpoint to that point,
+/// as does the boundary face at the boundary edge's midpoint; the limit points the
+/// level-2 and level-3 refinements know exactly lie on the evaluated surface.
+#[test]
+fn doo_sabin_dart_at_boundary_known_limit_points_lie_on_the_surface() {
+    for (name, s) in dart_at_boundary_cages() {
+        assert!(s.has_exact_evaluation(), "{name}");
+        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
+        let p = s.base_positions();
+        let limit = (p[1] + p[2]) * 0.5;
+        let mut last = None;
+        for level in [2, 4, 6, 8] {
+            let (refined, positions) = s.refine(level);
+            let far = (0..refined.topo.vertex_count())
+                .filter(|&v| refined.rule[v] == Rule::Dart)
+                .map(|v| positions[v].distance(limit))
+                .fold(0.0, f64::max);
+            if let Some(prev) = last {
+                let rate = (far / prev as f64).sqrt();
+                eprintln!("{name} level {level}: dart points {far:.3e} from the limit (×{rate:.4} per level)");
+                assert!((0.90..0.95).contains(&rate), "{name}: {rate}");
+            }
+            last = Some(far);
+        }
+        let t = &s.base_level().topo;
+        let e = t.find_edge(6, 7).unwrap();
+        for h in t.edge_half_edges(e) {
+            let f = t.half_edge(h).face as usize;
+            let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.5);
+            let got = s.evaluate(f, sub, uv);
+            assert_eq!(got.position, limit.as_vec3(), "{name} face {f}");
+            assert!(got.normal.is_finite(), "{name}");
+        }
+        let boundary = t.find_edge(1, 2).unwrap();
+        let [h, _] = t.edge_half_edges(boundary);
+        let f = t.half_edge(h).face as usize;
+        let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.5);
+        assert_eq!(s.evaluate(f, sub, uv).position, limit.as_vec3(), "{name}");
+        known_points_lie_on_the_surface(name, &s, 3e-8);
+        let _ = diag;
+    }
+}
+
+/// Next to the dart edge the two faces of every interior edge give the same points (to
+/// rounding: the nodes of the pair's smooth corners reach a smooth star one level deeper
+/// than their neighbours', so not every point is bit-identical, as next to other pair
+/// nodes) and, but at the pair's limit (the sharp edge's midpoint), the same tangent
+/// planes; the feature evaluation agrees with the smooth one where that applies; the
+/// adaptive tessellations are watertight up to the boundary.
+#[test]
+fn doo_sabin_dart_at_boundary_is_consistent() {
+    for (name, s) in dart_at_boundary_cages() {
+        let base = s.base_level();
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let all = edge_agreement(&s, 64, |_, _, _| false);
+        eprintln!(
+            "{name}: {} interior edge points, {} bit for bit, worst {:e} of the diagonal",
+            all.points, all.bit_identical, all.worst
+        );
+        assert!(all.worst < 1e-15, "{name}: {:e}", all.worst);
+        // Along the sharp edge and the other edges of its two faces (dart halves, the
+        // collapsed ones among them, and their neighbours), bit for bit.
+        let t = &base.topo;
+        let at_pair: Vec<usize> = [1, 5].to_vec();
+        let mut identical = 0;
+        for e in [[6, 7], [1, 6], [2, 7], [7, 12], [6, 11]] {
+            let edge = t.find_edge(e[0], e[1]).unwrap();
+            let [h, h2] = t.edge_half_edges(edge);
+            let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
+            assert!(at_pair.contains(&f) || at_pair.contains(&g));
+            let (i, j) = (t.corner(h), t.corner(h2));
+            // The halves span the half of each edge at the dart (the first 32 of 64).
+            for k in 0..=32 {
+                let tf = k as f32 / 64.0;
+                let (tf, ug) = if base.rule[t.half_edge(h).origin as usize] == Rule::Dart {
+                    (tf, 1.0 - tf)
+                } else {
+                    (1.0 - tf, tf)
+                };
+                let (sf, uf) = edge_param(s.domain(f), i, tf);
+                let (sg, vg) = edge_param(s.domain(g), j, ug);
+                let (a, b) = (s.evaluate(f, sf, uf), s.evaluate(g, sg, vg));
+                assert_eq!(a.position, b.position, "{name}: edge {e:?} at {tf}");
+                identical += 1;
+            }
+        }
+        eprintln!("{name}: {identical} points of the dart halves' edges bit for bit");
+        let off_the_limit =
+            |e: u32, _: [u32; 2], k: u32| base.edge_sharpness[e as usize] == 0.0 || k != 8;
+        assert_faces_agree_along_edges(name, &s, off_the_limit);
+        assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
+        assert_watertight_open(name, &s);
+    }
+}
+
+/// Through the scene (`limn render`'s path, the crease a scene crease): grid_wavy's
+/// adaptive mesh seen towards the dart edge renders like the uniform level-6 limit mesh,
+/// which level 1 does not.
+#[test]
+fn adaptive_doo_sabin_dart_at_boundary_renders_like_the_uniform_limit_mesh() {
+    let creases = "creases = [{ vertices = [6, 7], sharpness = inf }]";
+    let eye = [-0.5, -5.0, 3.5];
+    let render = |level| render_cage_with("grid_wavy", "doo-sabin", eye, level, creases);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
