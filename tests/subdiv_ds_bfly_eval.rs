@@ -2719,16 +2719,17 @@ fn doo_sabin_dart_to_corner_between_quads_is_not_exact() {
 
 /// Which isolated dart edges are exact (README, docs/tessellation.md "Not done", Darts):
 /// one with interior darts at both ends away from the boundary, on a flat grid and on a
-/// torus (valence 4), is, and so is one whose one face has the boundary edge opposite it
-/// (grid_quads' 6 7: "A dart edge whose face touches the boundary"); one running from the
-/// boundary to an interior dart is not (`darts_supported_on` refuses it) and keeps the
-/// uniform fallback; so does a chain of two edges ending in darts, by default.
+/// torus (valence 4), is; one whose faces touch the boundary (exact only where
+/// `Options::doo_sabin_darts_at_boundary` asks for it: "A dart edge whose face touches the
+/// boundary"), and one running from the boundary to an interior dart, are not
+/// (`darts_supported_on` refuses them) and keep the uniform fallback; so does a chain of
+/// two edges ending in darts, by default.
 #[test]
 fn doo_sabin_which_dart_edges_are_exact() {
     for (name, tags, exact) in [
         ("grid_quads", "t crease 2/1/0 12 13 inf\n", true),
         ("torus_quads", "t crease 2/1/0 0 6 inf\n", true),
-        ("grid_quads", "t crease 2/1/0 6 7 inf\n", true),
+        ("grid_quads", "t crease 2/1/0 6 7 inf\n", false),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", false),
         ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", false),
     ] {
@@ -2855,11 +2856,37 @@ fn dart_chain_tessellation_normals_next_to_the_end() {
 
 const DART_AT_BOUNDARY: &str = "t crease 2/1/0 6 7 inf\n";
 
+/// [`with_tags`] with `Options::doo_sabin_darts_at_boundary` (off by default).
+fn with_darts_at_boundary(name: &str, tags: &str) -> SubdivSurface {
+    let text = std::fs::read_to_string(format!("{CAGES}/{name}.obj")).unwrap() + tags;
+    let (cage, tags) = limn::mesh::obj::parse_obj(name, &text).unwrap();
+    let options = Options {
+        doo_sabin_darts_at_boundary: true,
+        ..Options::new(Scheme::DooSabin)
+    };
+    SubdivSurface::new(cage, &tags, options).unwrap()
+}
+
 fn dart_at_boundary_cages() -> Vec<(&'static str, SubdivSurface)> {
     ["grid_quads", "grid_wavy"]
         .into_iter()
-        .map(|name| (name, with_tags(name, DART_AT_BOUNDARY)))
+        .map(|name| (name, with_darts_at_boundary(name, DART_AT_BOUNDARY)))
         .collect()
+}
+
+/// The dart edge at the boundary is exact only where asked for.
+#[test]
+fn doo_sabin_dart_at_boundary_is_exact_only_when_asked_for() {
+    for name in ["grid_quads", "grid_wavy"] {
+        assert!(
+            !with_tags(name, DART_AT_BOUNDARY).has_exact_evaluation(),
+            "{name}"
+        );
+        assert!(
+            with_darts_at_boundary(name, DART_AT_BOUNDARY).has_exact_evaluation(),
+            "{name}"
+        );
+    }
 }
 
 /// The pair contracts onto the boundary edge 1-2's midpoint (the pair's own rule, written
@@ -2960,14 +2987,46 @@ fn doo_sabin_dart_at_boundary_is_consistent() {
     }
 }
 
-/// Through the scene (`limn render`'s path, the crease a scene crease): grid_wavy's
-/// adaptive mesh seen towards the dart edge renders like the uniform level-6 limit mesh,
-/// which level 1 does not.
+/// grid_wavy's adaptive mesh (dicing 1, the option on; scenes cannot ask for it, so the
+/// meshes are put into the scene's world by hand) seen towards the dart edge renders like
+/// the uniform level-6 limit mesh, which level 1 does not.
 #[test]
 fn adaptive_doo_sabin_dart_at_boundary_renders_like_the_uniform_limit_mesh() {
-    let creases = "creases = [{ vertices = [6, 7], sharpness = inf }]";
-    let eye = [-0.5, -5.0, 3.5];
-    let render = |level| render_cage_with("grid_wavy", "doo-sabin", eye, level, creases);
-    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    use limn::render::sampler::SamplerKind;
+    use limn::render::{render, IntegratorSettings, RenderSettings, World};
+    use limn::scene::format::{EyelightNormal, IntegratorKind};
+    use limn::scene::{build_scene, BuildOptions};
+    let s = with_darts_at_boundary("grid_wavy", DART_AT_BOUNDARY);
+    let eye = [-0.5f32, -5.0, 3.5];
+    let file = cage_scene("grid_wavy", "doo-sabin", eye, Some(1), "");
+    let render_mesh = |mut mesh: TriMesh| {
+        let built = build_scene(&file, &BuildOptions::default()).unwrap();
+        mesh.material = built.meshes[0].material;
+        let world = World::new(built.camera, vec![mesh], built.materials, built.lights);
+        let settings = RenderSettings {
+            spp: 4,
+            seed: 7,
+            sampler: SamplerKind::Sobol,
+            integrator: IntegratorSettings {
+                kind: IntegratorKind::Eyelight,
+                max_depth: 1,
+                rr_depth: 1,
+                eyelight_normal: EyelightNormal::Shading,
+            },
+            pixel_corner: false,
+            aovs: vec![],
+            progress: false,
+        };
+        render(&world, &settings).beauty
+    };
+    let camera = build_scene(&file, &BuildOptions::default()).unwrap().camera;
+    let mut opts = TessOptions::screen_space(camera);
+    opts.dicing_rate = 1.0;
+    let adaptive = tessellate(&s, &opts).unwrap().mesh;
+    let (reference, adaptive, coarse) = (
+        render_mesh(s.uniform_limit_mesh(6)),
+        render_mesh(adaptive),
+        render_mesh(s.uniform_limit_mesh(1)),
+    );
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }

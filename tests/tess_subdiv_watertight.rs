@@ -673,3 +673,84 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert!(checked >= 30, "{checked}");
 }
+
+/// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over an isolated dart edge whose
+/// one face has the boundary edge opposite it (docs/tessellation.md, "A dart edge whose
+/// face touches the boundary"), with `Options::doo_sabin_darts_at_boundary`: grid_quads
+/// and grid_wavy with `t crease 2/1/0 6 7 inf`. That face's limit is pinched at the pair's
+/// limit B (the boundary edge's midpoint), onto which its chart's segment u = ½ collapses.
+/// No cracks and no T-junctions; but the tessellation does fold there: the only folded
+/// triangles have a corner at B (a coarse triangle across the pinch, or a ring triangle
+/// from the boundary edge's chord to B where that edge's rate is odd), and the only
+/// degenerate ones have two corners at B (left out before the crack check). Why the
+/// option is off by default; counted here.
+#[test]
+fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
+    let (mut checked, mut folding, mut folds, mut pinched) = (0, 0, 0, 0);
+    let mut failures = Vec::new();
+    for cage_name in ["grid_quads", "grid_wavy"] {
+        let tag = "t crease 2/1/0 6 7 inf\n";
+        let path = format!(
+            "{}/scenes/cages/{cage_name}.obj",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(path).unwrap() + tag;
+        let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
+        let options = Options {
+            doo_sabin_darts_at_boundary: true,
+            ..Options::new(Scheme::DooSabin)
+        };
+        let surface = SubdivSurface::new(cage, &tags, options).unwrap();
+        assert!(surface.has_exact_evaluation(), "{cage_name}");
+        let p = surface.cage().positions.clone();
+        let limit = ((p[1].as_dvec3() + p[2].as_dvec3()) * 0.5).as_vec3();
+        let curves = boundary_curves(&surface);
+        let (lo, hi) = surface.cage().bounds();
+        let scale = (hi - lo).length();
+        for cam in cameras(lo, hi) {
+            for dicing_rate in [1.5, 3.0, 4.5, 7.0, 16.0] {
+                let (name, t) = dice(&surface, cage_name, Scheme::DooSabin, &cam, dicing_rate, 8);
+                checked += 1;
+                if t_junctions(&t.mesh, 1e-5) > 0 {
+                    failures.push(format!("{name}: T-junctions"));
+                    continue;
+                }
+                let mut mesh = t.mesh.clone();
+                let at = |k: u32| mesh.positions[k as usize];
+                let at_pinch = |tri: &[u32; 3]| tri.iter().any(|&k| at(k) == limit);
+                let twice = |tri: &[u32; 3]| (0..3).any(|k| at(tri[k]) == at(tri[(k + 1) % 3]));
+                let keep: Vec<[u32; 3]> = mesh
+                    .triangles
+                    .iter()
+                    .copied()
+                    .filter(|tri| !(twice(tri) && at_pinch(tri)))
+                    .collect();
+                pinched += mesh.triangles.len() - keep.len();
+                mesh.triangles = keep;
+                let normals = mesh.normals.as_ref().unwrap();
+                let folded: Vec<[u32; 3]> = mesh
+                    .triangles
+                    .iter()
+                    .copied()
+                    .filter(|tri| {
+                        let [a, b, c] = tri.map(at);
+                        let mean: Vec3 = tri.iter().map(|&k| normals[k as usize]).sum();
+                        (b - a).cross(c - a).dot(mean) < 0.0
+                    })
+                    .collect();
+                if folded.iter().any(|tri| !at_pinch(tri)) {
+                    failures.push(format!("{name}: a fold away from the pinch"));
+                }
+                folding += usize::from(!folded.is_empty());
+                folds += folded.len();
+                assert_crack_free(&name, &surface, &mesh, &curves, scale);
+            }
+        }
+    }
+    eprintln!(
+        "{checked} tessellations: {folding} with folds at the pinch ({folds} triangles), \
+         {pinched} triangles with two corners there"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(checked >= 20, "{checked}");
+}

@@ -101,6 +101,13 @@ pub struct Options {
     /// (docs/tessellation.md, "A sharp chain ending in a dart"), so by default such
     /// cages keep the uniform limit mesh.
     pub doo_sabin_chain_ends: bool,
+    /// Doo–Sabin: evaluate an isolated dart edge whose one face has the boundary edge
+    /// opposite it exactly, an opt-in off by default: the evaluation is exact, but that
+    /// face's limit is pinched at the pair's limit (the boundary edge's midpoint) and its
+    /// adaptive tessellation folds there at coarse rates (docs/tessellation.md, "A dart
+    /// edge whose face touches the boundary"), so by default such cages keep the uniform
+    /// limit mesh.
+    pub doo_sabin_darts_at_boundary: bool,
 }
 
 impl Default for Options {
@@ -112,6 +119,7 @@ impl Default for Options {
             loop_weights: LoopWeights::Loop,
             butterfly_tension: 0.125,
             doo_sabin_chain_ends: false,
+            doo_sabin_darts_at_boundary: false,
         }
     }
 }

@@ -377,8 +377,14 @@ impl DartHalf {
 /// whose sharp edge ends in a dart at its other end too, the edge's two faces having no
 /// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
 /// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
-/// ([`dart_to_corner_supported`]).
-pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
+/// ([`dart_to_corner_supported`]). Where `at_boundary` (`Options::doo_sabin_darts_at_boundary`)
+/// also one whose one face has the boundary edge opposite it
+/// ([`dart_edge_at_boundary_supported`]).
+pub(super) fn darts_supported_on(
+    base: &crate::subdiv::level::Level,
+    chain_ends: bool,
+    at_boundary: bool,
+) -> bool {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
     (0..t.vertex_count() as u32)
@@ -404,7 +410,7 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends:
                         && t.face(f as usize)
                             .iter()
                             .all(|&w| base.rule[w as usize] != Rule::Corner)
-                }) || dart_edge_at_boundary_supported(base, e))
+                }) || at_boundary && dart_edge_at_boundary_supported(base, e))
         })
 }
 
@@ -2380,7 +2386,11 @@ mod dart_boundary_tests {
     use crate::subdiv::{Options, Scheme};
 
     fn with_tags(name: &str, tags: &str) -> SubdivSurface {
-        crate::subdiv::surface::corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
+        let options = Options {
+            doo_sabin_darts_at_boundary: true,
+            ..Options::new(Scheme::DooSabin)
+        };
+        crate::subdiv::surface::corpus_surface_tagged(name, tags, options)
     }
 
     /// The two faces of the dart edge at `d` as feature faces, each from d: a = (d, e, …),
@@ -2665,6 +2675,44 @@ mod dart_boundary_tests {
                 assert!(worst_other < 1e-12, "m = {m}: {worst_other:e}");
                 assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
             }
+        }
+    }
+
+    /// ∂u and ∂v are the central differences of the positions (h = 1e-6, double
+    /// precision) over every face, on a 17² grid per face off the node sides (none on the
+    /// collapsed side u = ½ of the boundary face, where ∂ along it vanishes).
+    #[test]
+    fn dart_boundary_derivatives_are_the_finite_differences() {
+        use crate::subdiv::doo_sabin_eval::features::feature_sample;
+        for (name, tags) in CAGES {
+            let s = with_tags(name, tags);
+            let h = 1e-6;
+            let (mut worst, mut count) = (0.0f64, 0);
+            for face in 0..s.base_level().topo.face_count() {
+                for a in 0..17 {
+                    for b in 0..17 {
+                        let c = DVec2::new(
+                            0.01 + 0.98 * (a as f64 + 0.37) / 17.0,
+                            0.01 + 0.98 * (b as f64 + 0.61) / 17.0,
+                        );
+                        let at = |d: DVec2| feature_sample(&s, face, None, c + d).unwrap();
+                        let (_, du, dv, _) = at(DVec2::ZERO);
+                        let fd_u =
+                            (at(DVec2::new(h, 0.0)).0 - at(DVec2::new(-h, 0.0)).0) / (2.0 * h);
+                        let fd_v =
+                            (at(DVec2::new(0.0, h)).0 - at(DVec2::new(0.0, -h)).0) / (2.0 * h);
+                        let off = (du - fd_u).length().max((dv - fd_v).length())
+                            / du.length().max(dv.length());
+                        worst = worst.max(off);
+                        count += 1;
+                    }
+                }
+            }
+            eprintln!(
+                "{name} {}: {count} derivatives, worst {worst:e} of |∂| off",
+                tags.trim()
+            );
+            assert!(worst < 1e-6, "{name}: {worst:e}");
         }
     }
 

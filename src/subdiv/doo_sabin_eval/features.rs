@@ -1431,15 +1431,24 @@ enum Region<'a> {
 /// [`PairStar`]: super::darts::PairStar
 fn features_supported(surface: &SubdivSurface) -> bool {
     *surface.feature_covers().supported.get_or_init(|| {
-        features_supported_on(surface.base_level(), surface.options().doo_sabin_chain_ends)
+        let options = surface.options();
+        features_supported_on(
+            surface.base_level(),
+            options.doo_sabin_chain_ends,
+            options.doo_sabin_darts_at_boundary,
+        )
     })
 }
 
-fn features_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
+fn features_supported_on(
+    base: &crate::subdiv::level::Level,
+    chain_ends: bool,
+    at_boundary: bool,
+) -> bool {
     let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
     base.edge_sharpness.iter().all(infinite)
         && base.vertex_sharpness.iter().all(infinite)
-        && darts_supported_on(base, chain_ends)
+        && darts_supported_on(base, chain_ends, at_boundary)
 }
 
 /// The feature cover of `face`, built once per surface.
