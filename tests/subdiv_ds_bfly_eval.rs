@@ -2899,10 +2899,9 @@ fn doo_sabin_dart_at_boundary_is_exact_only_when_asked_for() {
 fn doo_sabin_dart_at_boundary_known_limit_points_lie_on_the_surface() {
     for (name, s) in dart_at_boundary_cages() {
         assert!(s.has_exact_evaluation(), "{name}");
-        let diag = diagonal(&s.uniform_limit_mesh(2).positions);
         let p = s.base_positions();
         let limit = (p[1] + p[2]) * 0.5;
-        let mut last = None;
+        let mut last: Option<f64> = None;
         for level in [2, 4, 6, 8] {
             let (refined, positions) = s.refine(level);
             let far = (0..refined.topo.vertex_count())
@@ -2910,7 +2909,7 @@ fn doo_sabin_dart_at_boundary_known_limit_points_lie_on_the_surface() {
                 .map(|v| positions[v].distance(limit))
                 .fold(0.0, f64::max);
             if let Some(prev) = last {
-                let rate = (far / prev as f64).sqrt();
+                let rate = (far / prev).sqrt();
                 eprintln!("{name} level {level}: dart points {far:.3e} from the limit (×{rate:.4} per level)");
                 assert!((0.90..0.95).contains(&rate), "{name}: {rate}");
             }
@@ -2931,7 +2930,6 @@ fn doo_sabin_dart_at_boundary_known_limit_points_lie_on_the_surface() {
         let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.5);
         assert_eq!(s.evaluate(f, sub, uv).position, limit.as_vec3(), "{name}");
         known_points_lie_on_the_surface(name, &s, 3e-8);
-        let _ = diag;
     }
 }
 

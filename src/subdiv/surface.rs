@@ -300,7 +300,10 @@ impl SubdivSurface {
     /// other than an isolated sharp edge or one from a dart to a corner vertex between
     /// triangles, e.g. a sharp chain ending in a dart unless
     /// [`Options::doo_sabin_chain_ends`](super::Options::doo_sabin_chain_ends) asks for
-    /// it, or a dart next to a boundary; faces of more than four corners with one sharp
+    /// it, or a dart next to a boundary unless
+    /// [`Options::doo_sabin_darts_at_boundary`](super::Options::doo_sabin_darts_at_boundary)
+    /// asks for an isolated one whose face has the boundary edge opposite it; faces of
+    /// more than four corners with one sharp
     /// edge; or a decayed cage over [`MAX_DECAYED_FACES`]). 24 of the 25 corpus cages have
     /// an exact Doo–Sabin surface (not: cube_crease_high).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {

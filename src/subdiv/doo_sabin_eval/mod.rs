@@ -42,7 +42,10 @@
 //! ([`CornerPairStar`](darts::CornerPairStar)). The end edge of a sharp chain (from a
 //! dart to a crease vertex) is such a pair too, contracting to the chain end's limit, with
 //! nodes at its faces' smooth corners that refine it from their side; off by default
-//! (`Options::doo_sabin_chain_ends`). Where that does not cover a face
+//! (`Options::doo_sabin_chain_ends`). An isolated dart edge whose one face has the
+//! boundary edge opposite it contracts onto that edge's midpoint, which pinches the face
+//! (its dart halves are parallelograms collapsing onto it); off by default too
+//! (`Options::doo_sabin_darts_at_boundary`). Where that does not cover a face
 //! (semi-sharp features, other darts) [`evaluate`] returns `None` and the caller falls
 //! back; [`exact_everywhere`] tells whether a surface has no such face. Hole faces are
 //! no feature: they refine like any face and are only left out of the output.
