@@ -2716,6 +2716,111 @@ mod dart_boundary_tests {
         }
     }
 
+    /// A dart edge across a strip two faces wide (5 × 3 vertices, rows 0 and 2 the
+    /// boundary): both faces of 6-7 touch the boundary. The pair's map (on x and on y, the
+    /// across direction) and what the pair's size and the dart points do over 50 levels.
+    /// Run with `cargo test --release --lib dart_boundary_strip -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn dart_boundary_strip_measured() {
+        let mut text = String::new();
+        for j in 0..3 {
+            for i in 0..5 {
+                let z = 0.1 * ((i * 7 + j * 3) % 5) as f64;
+                text += &format!("v {i} {j} {z}\n");
+            }
+        }
+        for j in 0..2 {
+            for i in 0..4 {
+                let v = |a: usize, b: usize| b * 5 + a + 1;
+                text += &format!(
+                    "f {} {} {} {}\n",
+                    v(i, j),
+                    v(i + 1, j),
+                    v(i + 1, j + 1),
+                    v(i, j + 1)
+                );
+            }
+        }
+        text += "t crease 2/1/0 6 7 inf\n";
+        let (cage, tags) = crate::mesh::obj::parse_obj("strip", &text).unwrap();
+        let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        let base = s.base_level();
+        assert_eq!(base.rule[6], Rule::Dart);
+        assert_eq!(base.rule[7], Rule::Dart);
+        let (a0, b0) = pair_at(base, s.base_positions(), 7);
+        eprintln!(
+            "strip: a sharp {:?}, b sharp {:?}; exact {}",
+            a0.sharp,
+            b0.sharp,
+            s.has_exact_evaluation()
+        );
+        let n = points(&a0, &b0).len();
+        for axis in [0usize, 1] {
+            let cols: Vec<Vec<f64>> = (0..n)
+                .map(|k| {
+                    let mut unit = DVec3::ZERO;
+                    unit[axis] = 1.0 / 1024.0;
+                    let moved: Vec<DVec3> = points(&a0, &b0)
+                        .iter()
+                        .enumerate()
+                        .map(|(i, p)| if i == k { *p + unit } else { *p })
+                        .collect();
+                    let (ua, ub) = with_points(&a0, &b0, &moved);
+                    let (ca, cb) = child(&ua, &ub);
+                    let (za, zb) = child(&a0, &b0);
+                    points(&ca, &cb)
+                        .iter()
+                        .zip(points(&za, &zb))
+                        .map(|(p, q)| (p[axis] - q[axis]) * 1024.0)
+                        .collect()
+                })
+                .collect();
+            let m: Vec<Vec<f64>> = (0..n)
+                .map(|i| (0..n).map(|k| cols[k][i]).collect())
+                .collect();
+            let f = |l: f64| char_det(&m, l);
+            let (mut roots, steps) = (Vec::new(), 200_000);
+            let mut prev = (-1.2, f(-1.2));
+            for i in 1..=steps {
+                let l = -1.2 + 2.4 * i as f64 / steps as f64;
+                let v = f(l);
+                if v == 0.0 || v.signum() != prev.1.signum() {
+                    let (mut lo, mut hi) = (prev.0, l);
+                    for _ in 0..80 {
+                        let mid = 0.5 * (lo + hi);
+                        if f(mid).signum() == f(lo).signum() {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    roots.push(0.5 * (lo + hi));
+                }
+                prev = (l, v);
+            }
+            // An eigenvalue the sign scan misses (a double root) shows as det ≈ 0 there.
+            eprintln!("  axis {axis}: real eigenvalues {roots:.6?}, det(M − 1) = {:.1e}, det(M − 0.75) = {:.1e}", f(1.0), f(0.75));
+        }
+        let (mut a, mut b) = (a0.clone(), b0.clone());
+        // (Beyond level 50 the dart edge is below rounding and its ends merge.)
+        for level in 1..=50 {
+            (a, b) = child(&a, &b);
+            if level % 10 == 0 || level <= 3 {
+                let pts = points(&a, &b);
+                let c = centroid(&pts);
+                let size = pts.iter().map(|q| q.distance(c)).fold(0.0, f64::max);
+                let across_a = ((a.p[0] + a.p[1]) * 0.5).distance((a.p[2] + a.p[3]) * 0.5);
+                let across_b = ((b.p[0] + b.p[3]) * 0.5).distance((b.p[1] + b.p[2]) * 0.5);
+                eprintln!(
+                    "  level {level}: size {size:.4e}, dart edge {:.3e}, a across {across_a:.4e}, b across {across_b:.4e}, dart point {:.6?}",
+                    a.p[0].distance(a.p[1]),
+                    a.p[0]
+                );
+            }
+        }
+    }
+
     /// Run with `cargo test --release --lib dart_boundary -- --ignored --nocapture`.
     #[test]
     #[ignore = "measurement"]
