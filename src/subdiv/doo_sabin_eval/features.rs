@@ -805,6 +805,7 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
                 if base.rule[v as usize] == Rule::Dart {
                     let half = charts
                         .dart_half(base, h0, c)
+                        .or_else(|| charts.dart_boundary_half(base, h0, c))
                         .or_else(|| charts.dart_corner_half(base, h0, c))?;
                     area += half.area();
                     cover.darts.push(half);
@@ -857,6 +858,7 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
             Some(star) => Some(PairNodeStar::Dart(star)),
             None => charts
                 .chain_pair_node(y)
+                .or_else(|| charts.boundary_pair_node(y))
                 .map(|star| PairNodeStar::Chain(Box::new(star)))
                 .or_else(|| {
                     charts
@@ -1434,15 +1436,24 @@ enum Region<'a> {
 /// [`PairStar`]: super::darts::PairStar
 fn features_supported(surface: &SubdivSurface) -> bool {
     *surface.feature_covers().supported.get_or_init(|| {
-        features_supported_on(surface.base_level(), surface.options().doo_sabin_chain_ends)
+        let options = surface.options();
+        features_supported_on(
+            surface.base_level(),
+            options.doo_sabin_chain_ends,
+            options.doo_sabin_darts_at_boundary,
+        )
     })
 }
 
-fn features_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
+fn features_supported_on(
+    base: &crate::subdiv::level::Level,
+    chain_ends: bool,
+    at_boundary: bool,
+) -> bool {
     let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
     base.edge_sharpness.iter().all(infinite)
         && base.vertex_sharpness.iter().all(infinite)
-        && darts_supported_on(base, chain_ends)
+        && darts_supported_on(base, chain_ends, at_boundary)
 }
 
 /// The feature cover of `face`, built once per surface.
@@ -1561,7 +1572,7 @@ pub(super) fn cover_sample(
             Some((p, du, dv, normal))
         }
         Region::Dart(half, local) => {
-            let jac = half.jacobian() * chart_jac;
+            let jac = half.jacobian(x) * chart_jac;
             let (p, pu, pv, normal) = match &half.star {
                 HalfStar::Pair(star) => eval_pair_star(star, local),
                 HalfStar::Plain(star) => eval_node(star, local, 2),
