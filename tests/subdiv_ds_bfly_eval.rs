@@ -2450,54 +2450,51 @@ fn adaptive_doo_sabin_darts_render_like_the_uniform_limit_mesh() {
 
 // ---------------------------------------------------------------------------------------
 // A sharp chain ending in a dart (docs/tessellation.md, "A sharp chain ending in a dart"):
-// torus_quads with the chains 0-6-12 and 0-1-2, and grid_quads (flat, with a boundary)
-// with 11-12-13, evaluated where `Options::doo_sabin_chain_ends` asks for it (off by
-// default: the adaptive tessellation is too coarse next to a chain end's limit).
-
-/// [`with_tags`] with the chain ends evaluated.
-fn with_chain_ends(name: &str, tags: &str) -> SubdivSurface {
-    let text = std::fs::read_to_string(format!("{CAGES}/{name}.obj")).unwrap() + tags;
-    let (cage, tags) = limn::mesh::obj::parse_obj(name, &text).unwrap();
-    let options = Options {
-        doo_sabin_chain_ends: true,
-        ..Options::new(Scheme::DooSabin)
-    };
-    SubdivSurface::new(cage, &tags, options).unwrap()
-}
+// torus_dart_chain (torus_quads with the chain 0-6-12), torus_quads with 0-1-2, and
+// grid_quads (flat, with a boundary) with 11-12-13.
 
 fn dart_chain_cages() -> Vec<(&'static str, SubdivSurface)> {
     vec![
         (
-            "torus_quads 0-6-12",
-            with_chain_ends("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+            "torus_dart_chain",
+            surface("torus_dart_chain", Scheme::DooSabin),
         ),
         (
             "torus_quads 0-1-2",
-            with_chain_ends("torus_quads", "t crease 3/1/0 0 1 2 inf\n"),
+            with_tags("torus_quads", "t crease 3/1/0 0 1 2 inf\n"),
         ),
         (
             "grid_quads 11-12-13",
-            with_chain_ends("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
+            with_tags("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
         ),
     ]
 }
 
-/// By default a sharp chain ending in darts keeps the uniform fallback; asked for, it is
-/// exact.
+/// A sharp chain ending in darts is exact (two and three edges).
 #[test]
-fn doo_sabin_dart_chain_is_exact_only_when_asked_for() {
-    for tags in [
-        "t crease 3/1/0 0 6 12 inf\n",
-        "t crease 4/1/0 0 6 12 18 inf\n",
-    ] {
-        assert!(
-            !with_tags("torus_quads", tags).has_exact_evaluation(),
-            "{tags}"
-        );
-        assert!(
-            with_chain_ends("torus_quads", tags).has_exact_evaluation(),
-            "{tags}"
-        );
+fn doo_sabin_dart_chain_is_exact() {
+    assert!(surface("torus_dart_chain", Scheme::DooSabin).has_exact_evaluation());
+    assert!(with_tags("torus_quads", "t crease 4/1/0 0 6 12 18 inf\n").has_exact_evaluation());
+}
+
+/// Through the scene (`limn render`'s path): torus_dart_chain, seen from two sides where
+/// its chain ends' limits are in view, renders like the uniform level-6 limit mesh, which
+/// level 1 does not. Measured (docs/tessellation.md, "A sharp chain ending in a dart"):
+/// 2.8e-3 and 2.0e-3 RMSE (1.9e-2 and 1.0e-2 without the radial chart around the ends'
+/// limits; the uniform levels 6, 7 and 8 agree there, so no pixel is masked).
+#[test]
+fn adaptive_doo_sabin_dart_chain_renders_like_the_uniform_limit_mesh() {
+    use limn::scene::{build_scene, BuildOptions};
+    let cage = "torus_dart_chain";
+    for eye in [[4.5f32, 3.5, 3.0], [5.0, 1.0, 1.5]] {
+        let file = cage_scene(cage, "doo-sabin", eye, None, "");
+        let built = build_scene(&file, &BuildOptions::default()).unwrap();
+        // Adaptive (the mesh names its cage faces), not the uniform fallback.
+        assert!(built.meshes[0].params.is_some(), "{eye:?}");
+        let render = |level| render_cage(cage, "doo-sabin", eye, level);
+        let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+        eprintln!("{cage} from {eye:?}:");
+        assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
     }
 }
 
@@ -2721,7 +2718,7 @@ fn doo_sabin_dart_to_corner_between_quads_is_not_exact() {
 /// one with interior darts at both ends away from the boundary, on a flat grid and on a
 /// torus (valence 4), is; one whose faces touch the boundary, and one running from the
 /// boundary to an interior dart, are not (`darts_supported_on` refuses them) and keep
-/// the uniform fallback; so does a chain of two edges ending in darts, by default.
+/// the uniform fallback; the end edges of a chain of two edges ending in darts are exact.
 #[test]
 fn doo_sabin_which_dart_edges_are_exact() {
     for (name, tags, exact) in [
@@ -2729,7 +2726,7 @@ fn doo_sabin_which_dart_edges_are_exact() {
         ("torus_quads", "t crease 2/1/0 0 6 inf\n", true),
         ("grid_quads", "t crease 2/1/0 6 7 inf\n", false),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", false),
-        ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", false),
+        ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", true),
     ] {
         let s = with_tags(name, tags);
         assert!(s.base_level().rule.contains(&Rule::Dart), "{name} {tags}");
@@ -2795,22 +2792,21 @@ fn adaptive_doo_sabin_dart_to_corner_renders_like_the_uniform_limit_mesh() {
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
 
-/// Why chain ends are not on the default path (run by hand: `cargo test --release --test
+/// Next to a chain end's limit (run by hand: `cargo test --release --test
 /// subdiv_ds_bfly_eval dart_chain_tessellation -- --ignored --nocapture`): the adaptive
-/// tessellation (dicing 1, 48² camera at (4.5, 3.5, 3)) next to a chain end's limit has
-/// triangles whose interpolated normal is far from the surface's at their centroid (the
-/// normals turn fast around the limit, where the crease ends, and the parameter bends:
-/// the faces approach it by ¾ per level while the node parameter halves), far more than
-/// next to an isolated dart edge on the same torus. (A scene render of torus_quads with
-/// `t crease 3/1/0 0 6 12 inf`, eyelight 48², 4 spp: RMSE 1.9e-2 from the uniform level-6
-/// limit mesh, against 2.9e-3 for `2/1/0 0 6` and 4.0e-3 for a closed sharp loop.)
+/// tessellation (dicing 1, ¼, 1/16, 48² camera at (4.5, 3.5, 3)) has triangles whose
+/// interpolated normal is far from the surface's at their centroid, far more than next
+/// to an isolated dart edge on the same torus: the normal turns by ≈ 1 rad within a pixel
+/// of the limit at dicing 1 (the crease fades out there). With the radial chart around
+/// the limit the worst triangle improves with the dicing rate (0.49, 0.10, 0.06 rad, as
+/// the dart edge's 0.05, 0.06, 0.08 from dicing ¼ on; without it 0.35–0.40 at every rate).
 #[test]
 #[ignore = "measurement"]
 fn dart_chain_tessellation_normals_next_to_the_end() {
     for (name, s) in [
         (
             "chain 0-6-12",
-            with_chain_ends("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
+            surface("torus_dart_chain", Scheme::DooSabin),
         ),
         (
             "dart edge 0-6",
@@ -2818,31 +2814,50 @@ fn dart_chain_tessellation_normals_next_to_the_end() {
         ),
     ] {
         assert!(s.has_exact_evaluation());
-        let cam = Camera::look_at(Vec3::new(4.5, 3.5, 3.0), Vec3::ZERO, Vec3::Z, 40.0, 48, 48);
-        let mut opts = TessOptions::screen_space(cam);
-        opts.dicing_rate = 1.0;
-        let t = tessellate(&s, &opts).unwrap();
-        let m = &t.mesh;
-        let normals = m.normals.as_ref().unwrap();
-        let projector = Projector::new(&s);
-        let mut worst = Vec::new();
-        for tri in &m.triangles {
-            let [a, b, c] = tri.map(|i| i as usize);
-            let centre = ((m.positions[a] + m.positions[b] + m.positions[c]) / 3.0).as_dvec3();
-            let n = (normals[a] + normals[b] + normals[c])
-                .normalize()
-                .as_dvec3();
-            let (d, face, sub, uv) = projector.project(centre);
-            let e = s.evaluate(face, sub, uv);
-            worst.push((angle(n, e.normal.as_dvec3()), d, face, uv, centre));
-        }
-        worst.sort_by(|a, b| b.0.total_cmp(&a.0));
-        eprintln!("{name}: {} triangles", m.triangles.len());
-        for w in worst.iter().take(4) {
-            eprintln!(
+        for rate in [1.0, 0.25, 1.0 / 16.0] {
+            let cam = Camera::look_at(Vec3::new(4.5, 3.5, 3.0), Vec3::ZERO, Vec3::Z, 40.0, 48, 48);
+            let mut opts = TessOptions::screen_space(cam);
+            opts.dicing_rate = rate;
+            let t = tessellate(&s, &opts).unwrap();
+            let m = &t.mesh;
+            let normals = m.normals.as_ref().unwrap();
+            let projector = Projector::new(&s);
+            let mut worst = Vec::new();
+            for tri in &m.triangles {
+                let [a, b, c] = tri.map(|i| i as usize);
+                let centre = ((m.positions[a] + m.positions[b] + m.positions[c]) / 3.0).as_dvec3();
+                let n = (normals[a] + normals[b] + normals[c])
+                    .normalize()
+                    .as_dvec3();
+                let (d, face, sub, uv) = projector.project(centre);
+                let e = s.evaluate(face, sub, uv);
+                worst.push((
+                    angle(n, e.normal.as_dvec3()),
+                    d,
+                    face,
+                    uv,
+                    centre,
+                    [a, b, c],
+                ));
+            }
+            worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+            eprintln!("{name} dicing {rate}: {} triangles", m.triangles.len());
+            for w in worst.iter().take(4) {
+                eprintln!(
                 "  normal {:.3} rad off, centroid {:.2e} off the surface, face {} uv {:?} at {:.3?}",
                 w.0, w.1, w.2, w.3, w.4
             );
+                if let Some(params) = m.params.as_ref() {
+                    for &i in &w.5 {
+                        let p = params[i];
+                        let e = s.evaluate(p.face as usize, p.subface, p.uv);
+                        eprintln!(
+                            "     vertex face {} uv {:?} normal {:.3?} (eval {:.3?})",
+                            p.face, p.uv, normals[i], e.normal
+                        );
+                    }
+                }
+            }
         }
     }
 }

@@ -614,17 +614,16 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     }
     eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    // 1760 on the cages themselves (Doo-Sabin's grid_wavy_edge_only, grid_tris_edge_only
-    // and cube_dart among them since their faces are exact), 120 on six decayed
-    // Doo-Sabin cages (cube_corner, cube_crease_semi, cube_crease_chaikin,
+    // 1820 on the cages themselves (Doo-Sabin's grid_wavy_edge_only, grid_tris_edge_only,
+    // cube_dart and torus_dart_chain among them since their faces are exact), 120 on six
+    // decayed Doo-Sabin cages (cube_corner, cube_crease_semi, cube_crease_chaikin,
     // icosahedron_chaikin, icosahedron_creases, fan_disk_crease).
-    assert!(checked >= 1880, "{checked} tessellations");
+    assert!(checked >= 1940, "{checked} tessellations");
 }
 
-/// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over sharp chains ending in darts
-/// (no corpus cage: `Options::doo_sabin_chain_ends` is off by default, docs/tessellation.md
-/// "A sharp chain ending in a dart"): torus_quads with 0-6-12 and 0-6-12-18, grid_quads
-/// with 11-12-13, asked for.
+/// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over more sharp chains ending in
+/// darts (docs/tessellation.md, "A sharp chain ending in a dart"; the corpus has
+/// torus_dart_chain): torus_quads with 0-6-12 and 0-6-12-18, grid_quads with 11-12-13.
 #[test]
 fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
     let mut checked = 0;
@@ -641,11 +640,7 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
         let text = std::fs::read_to_string(path).unwrap() + chain;
         let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
         let chain = chain.trim();
-        let options = Options {
-            doo_sabin_chain_ends: true,
-            ..Options::new(Scheme::DooSabin)
-        };
-        let surface = SubdivSurface::new(cage, &tags, options).unwrap();
+        let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
         assert!(surface.has_exact_evaluation(), "{cage_name} {chain}");
         let curves = boundary_curves(&surface);
         let (lo, hi) = surface.cage().bounds();

@@ -95,12 +95,6 @@ pub struct Options {
     pub loop_weights: LoopWeights,
     /// Butterfly tension t (1/8 is the classic scheme); ignored by other schemes.
     pub butterfly_tension: f32,
-    /// Doo–Sabin: evaluate the ends of sharp chains (two or more infinitely sharp edges
-    /// ending in darts) exactly, an opt-in off by default: the evaluation is exact, but
-    /// the adaptive tessellation is too coarse next to a chain end's limit point
-    /// (docs/tessellation.md, "A sharp chain ending in a dart"), so by default such
-    /// cages keep the uniform limit mesh.
-    pub doo_sabin_chain_ends: bool,
 }
 
 impl Default for Options {
@@ -111,7 +105,6 @@ impl Default for Options {
             crease_method: None,
             loop_weights: LoopWeights::Loop,
             butterfly_tension: 0.125,
-            doo_sabin_chain_ends: false,
         }
     }
 }

@@ -297,12 +297,11 @@ impl SubdivSurface {
     /// [`SubdivSurface::decayed_cage`] where that is exact (the same limit surface,
     /// parameterized over the level-K faces), else `Err(self)` (boxed: a surface is
     /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts
-    /// other than an isolated sharp edge or one from a dart to a corner vertex between
-    /// triangles, e.g. a sharp chain ending in a dart unless
-    /// [`Options::doo_sabin_chain_ends`](super::Options::doo_sabin_chain_ends) asks for
-    /// it, or a dart next to a boundary; faces of more than four corners with one sharp
-    /// edge; or a decayed cage over [`MAX_DECAYED_FACES`]). 24 of the 25 corpus cages have
-    /// an exact Doo–Sabin surface (not: cube_crease_high).
+    /// other than an isolated sharp edge, one from a dart to a corner vertex between
+    /// triangles and the end edge of a sharp chain, e.g. a dart next to a boundary; faces
+    /// of more than four corners with one sharp edge; or a decayed cage over
+    /// [`MAX_DECAYED_FACES`]). 25 of the 26 corpus cages have an exact Doo–Sabin surface
+    /// (not: cube_crease_high).
     pub fn into_exact(self) -> std::result::Result<SubdivSurface, Box<SubdivSurface>> {
         if self.has_exact_evaluation() {
             return Ok(self);

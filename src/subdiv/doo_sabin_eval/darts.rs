@@ -5,8 +5,8 @@ use glam::{DMat2, DVec2, DVec3};
 
 use super::features::{
     eval_feature, f_face_corners, feature_anchor, feature_corner, feature_face,
-    feature_star_supported, is_chord, CornerKind, FaceLevelOne, FeatureFace, FeatureNode,
-    FeatureStar,
+    feature_star_supported, is_chord, newell_normal, CornerKind, FaceLevelOne, FeatureFace,
+    FeatureNode, FeatureStar,
 };
 use super::smooth::{
     centroid, child_star, corner_point, corner_points, eval_node, pick_quadrant, to_start,
@@ -319,8 +319,9 @@ impl DartHalf {
 /// whose sharp edge ends in a dart at its other end too, the edge's two faces having no
 /// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
 /// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
-/// ([`dart_to_corner_supported`]).
-pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
+/// ([`dart_to_corner_supported`]) or at a crease vertex, the end of a sharp chain
+/// ([`dart_chain_supported`]).
+pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
     (0..t.vertex_count() as u32)
@@ -338,7 +339,7 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, chain_ends:
                 return dart_to_corner_supported(base, v, e, other);
             }
             if base.rule[other as usize] == Rule::Crease {
-                return chain_ends && dart_chain_supported(base, v, e);
+                return dart_chain_supported(base, v, e);
             }
             base.rule[other as usize] == Rule::Dart
                 && t.edge_faces(e).all(|f| {
@@ -399,6 +400,13 @@ fn dart_chain_supported(base: &crate::subdiv::level::Level, v: u32, e: u32) -> b
         })
 }
 
+/// How deep a [`CornerPairStar`] at a chain's end is refined: its faces contract by only
+/// ¾ per level, and the radial chart around their limit (`chain_end_cone`: power 4,
+/// radius 0.45) puts chart distance ρ at node distance ≈ 9·(ρ/0.45)⁴, so [`MAX_DEPTH`]
+/// (2⁻²⁴) is reached 4e-3 of a side from it; 2⁻⁴⁰ at 2.5e-4, where the pair is
+/// ¾⁴⁰ = 1e-5 of its size.
+const CHAIN_END_DEPTH: usize = 40;
+
 /// The two faces of an infinitely sharp edge from a dart to a corner vertex, each from
 /// the dart end `d`: `a` leads with the edge (`a.p[1]` is the corner vertex), `b` ends
 /// with it (`b.p[nb − 1]`). Its refinement is the pair of F-faces by the feature rules
@@ -412,9 +420,57 @@ fn dart_chain_supported(base: &crate::subdiv::level::Level, v: u32, e: u32) -> b
 struct CornerPair {
     a: FeatureFace,
     b: FeatureFace,
+    /// The common limit of both faces ([`CornerPair::new`]), the same for every child.
+    limit: DVec3,
+    /// The surface's normal there, at a chain's end (at a corner vertex there is none).
+    normal: Option<DVec3>,
 }
 
 impl CornerPair {
+    /// The pair of faces `a`, `b` with their common limit: the corner vertex; at the end
+    /// of a sharp chain (the edge's far end a crease vertex, not pinned) the pair refined
+    /// until it is 1e-15 of its size (it contracts by ¾ per level, docs/tessellation.md,
+    /// "A sharp chain ending in a dart"), and the normal there: the two faces' Newell
+    /// normals once the pair is 1e-6 of its size (its shape is then its two leading
+    /// modes', ¾ across the edge and (15 + √33)/32 along it, to (½ / 0.656)^48 ≈ 2e-6;
+    /// smaller, the rounding of the positions takes over).
+    fn new(a: FeatureFace, b: FeatureFace) -> CornerPair {
+        let mut pair = CornerPair {
+            a,
+            b,
+            limit: DVec3::ZERO,
+            normal: None,
+        };
+        if pair.a.pinned[1] {
+            pair.limit = pair.a.p[1];
+            return pair;
+        }
+        let points = |p: &CornerPair| p.a.p.iter().chain(&p.b.p).copied().collect::<Vec<_>>();
+        let size = |p: &CornerPair| {
+            let pts = points(p);
+            let c = centroid(&pts);
+            pts.iter().map(|q| q.distance(c)).fold(0.0, f64::max)
+        };
+        let start = size(&pair);
+        let mut deep = pair.clone();
+        let mut normal = None;
+        for _ in 0..400 {
+            let now = size(&deep);
+            if normal.is_none() && now <= start * 1e-6 {
+                let c = centroid(&points(&deep));
+                normal =
+                    (newell_normal(&deep.a.p, c) + newell_normal(&deep.b.p, c)).try_normalize();
+            }
+            if now <= start * 1e-15 {
+                break;
+            }
+            deep = deep.child();
+        }
+        pair.limit = centroid(&points(&deep));
+        pair.normal = normal;
+        pair
+    }
+
     /// The dart end's child: the mean of a's and b's smooth corner points there.
     fn dart_point(&self) -> DVec3 {
         (corner_point(&self.a.p, 0) + corner_point(&self.b.p, 0)) * 0.5
@@ -430,32 +486,9 @@ impl CornerPair {
         CornerPair {
             a: refine(&self.a),
             b: refine(&self.b),
+            limit: self.limit,
+            normal: self.normal,
         }
-    }
-
-    /// The common limit of both faces: the corner vertex; at the end of a sharp chain
-    /// (the edge's far end a crease vertex, not pinned) the pair refined until it is
-    /// 1e-15 of its size (it contracts by ¾ per level, docs/tessellation.md, "A sharp
-    /// chain ending in a dart").
-    fn limit(&self) -> DVec3 {
-        if self.a.pinned[1] {
-            return self.a.p[1];
-        }
-        let points = |p: &CornerPair| p.a.p.iter().chain(&p.b.p).copied().collect::<Vec<_>>();
-        let size = |p: &CornerPair| {
-            let pts = points(p);
-            let c = centroid(&pts);
-            pts.iter().map(|q| q.distance(c)).fold(0.0, f64::max)
-        };
-        let start = size(self);
-        let mut pair = self.clone();
-        for _ in 0..400 {
-            if size(&pair) <= start * 1e-15 {
-                break;
-            }
-            pair = pair.child();
-        }
-        centroid(&points(&pair))
     }
 
     /// Face `a` (else `b`) of the pair.
@@ -577,7 +610,7 @@ impl CornerPairStar {
         Some([
             feature_anchor(self.slot(0))?,
             feature_anchor(self.slot(1))?,
-            self.pair.limit(),
+            self.pair.limit,
             feature_anchor(self.slot(3))?,
         ])
     }
@@ -625,22 +658,28 @@ impl CornerPairStar {
 
 /// Position, ∂s, ∂t (node parameter) and exact normal on a [`CornerPairStar`]: refined
 /// towards the quadrant holding `uv` until that is not the pair's (then the feature
-/// node takes over), or to [`MAX_DEPTH`] (bilinear between the anchors; the corner
-/// (1,1) itself is the corner vertex).
+/// node takes over), or to [`MAX_DEPTH`] ([`CHAIN_END_DEPTH`] at a chain's end;
+/// bilinear between the anchors; the corner (1,1) itself is the pair's limit).
 pub(super) fn eval_corner_pair_star(
     root: &CornerPairStar,
     mut uv: DVec2,
 ) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
     if (DVec2::ONE - uv).max_element() < 1e-12 {
-        // Derivatives and normal 2⁻²¹ of the node towards its centre along the diagonal,
-        // as at the pair's limit of [`eval_pair_star`]; the position is the corner vertex.
+        // Derivatives 2⁻²¹ of the node towards its centre along the diagonal, as at the
+        // pair's limit of [`eval_pair_star`], and the normal there at a corner vertex (a
+        // chain's end has its own); the position is the pair's limit.
         let inside = DVec2::ONE - DVec2::splat(0.5f64.powi(21));
         let (_, du, dv, normal) = eval_corner_pair_star(root, inside)?;
-        return Some((root.pair.limit(), du, dv, normal));
+        return Some((root.pair.limit, du, dv, root.pair.normal.or(normal)));
     }
+    let depth = if root.pair.a.pinned[1] {
+        MAX_DEPTH
+    } else {
+        CHAIN_END_DEPTH
+    };
     let mut jac = DMat2::IDENTITY;
     let mut owned: Option<CornerPairStar> = None;
-    for d in 1..MAX_DEPTH {
+    for d in 1..depth {
         let star = owned.as_ref().unwrap_or(root);
         let (k, child_uv, step) = pick_quadrant(uv);
         jac = step * jac;
@@ -650,7 +689,7 @@ pub(super) fn eval_corner_pair_star(
                 uv = child_uv;
             }
             Err(feature) => {
-                let (p, pu, pv, normal) = eval_feature(&feature, child_uv, MAX_DEPTH - d)?;
+                let (p, pu, pv, normal) = eval_feature(&feature, child_uv, depth - d)?;
                 let (du, dv) = to_start(pu, pv, jac);
                 return Some((p, du, dv, normal));
             }
@@ -772,7 +811,7 @@ impl FaceLevelOne {
                 self.face_at(ring[1], y).0,
                 self.face_at(ring[3], y).0,
             ],
-            pair: CornerPair { a, b },
+            pair: CornerPair::new(a, b),
             corner: Some((in_b, o)),
         };
         star.supported(3).then_some(star)
@@ -1015,7 +1054,7 @@ impl FaceLevelOne {
         let side = if lead { ring[3] } else { ring[1] };
         let star = CornerPairStar {
             faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
-            pair: CornerPair { a, b },
+            pair: CornerPair::new(a, b),
             corner: None,
         };
         if !star.supported(3) {
@@ -1586,7 +1625,7 @@ mod dart_corner_tests {
                     continue;
                 };
                 found = true;
-                let corner = star.pair.limit();
+                let corner = star.pair.limit;
                 let size = |p: &CornerPair| {
                     p.a.p
                         .iter()
@@ -1598,7 +1637,7 @@ mod dart_corner_tests {
                 let mut sizes = vec![size(&pair)];
                 for _ in 0..60 {
                     pair = pair.child();
-                    assert_eq!(pair.limit(), corner);
+                    assert_eq!(pair.limit, corner);
                     sizes.push(size(&pair));
                 }
                 let rate = sizes[60] / sizes[59];
@@ -1627,11 +1666,7 @@ mod dart_chain_tests {
     use crate::subdiv::{Options, Scheme};
 
     fn with_tags(name: &str, tags: &str) -> SubdivSurface {
-        let options = Options {
-            doo_sabin_chain_ends: true,
-            ..Options::new(Scheme::DooSabin)
-        };
-        crate::subdiv::surface::corpus_surface_tagged(name, tags, options)
+        crate::subdiv::surface::corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
     }
 
     /// The two faces of a chain's end edge from the dart d to the crease vertex c, each in
@@ -1872,6 +1907,100 @@ mod dart_chain_tests {
         }
     }
 
+    /// Near a chain end's limit X (the end edge's midpoint in both faces' charts): the
+    /// surface's distance from X against the chart distance ρ along rays into each face
+    /// of the end edge (its growth exponent between consecutive ρ), and the normal's
+    /// turn: along each ray (from ρ to ρ/10) and across rays and faces at the smallest ρ.
+    /// Run with `cargo test --release --lib dart_chain_near_the_end -- --ignored
+    /// --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn dart_chain_near_the_end_measured() {
+        use super::super::features::{feature_sample, FaceLevelOne};
+        let angle = |a: DVec3, b: DVec3| a.cross(b).length().atan2(a.dot(b));
+        for (name, tags) in CHAINS {
+            let s = with_tags(name, tags);
+            let diag = diagonal(&s);
+            let base = s.base_level();
+            let t = &base.topo;
+            eprintln!("{name} {}", tags.trim());
+            for d in (0..t.vertex_count() as u32).filter(|&v| base.rule[v as usize] == Rule::Dart) {
+                let x = end_pair(base, s.base_positions(), d).limit();
+                let e = *t
+                    .vertex_edges(d)
+                    .iter()
+                    .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
+                    .unwrap();
+                let mut last_normals = Vec::new();
+                for f in t.edge_faces(e) {
+                    let f = f as usize;
+                    let m = FaceLevelOne::new(&s, f).edge_uv(e).unwrap();
+                    let (p_at, _, _, n_at) = feature_sample(&s, f, None, m).unwrap();
+                    let inward = (DVec2::splat(0.5) - m).normalize();
+                    let along = inward.perp();
+                    eprintln!(
+                        "  dart {d} face {f}: X at chart {m:?}, evaluated {:.1e} off, normal there {:?}",
+                        p_at.distance(x) / diag,
+                        n_at.map(|n| n.normalize())
+                    );
+                    for deg in [10.0f64, 45.0, 90.0, 135.0, 170.0] {
+                        let th = deg.to_radians();
+                        let dir = along * th.cos() + inward * th.sin();
+                        let mut line = String::new();
+                        let mut previous: Option<(f64, f64, DVec3)> = None;
+                        let mut turn = String::new();
+                        for k in 1..=12 {
+                            let rho = 10f64.powf(-0.5 * k as f64);
+                            let (p, du, dv, normal) =
+                                feature_sample(&s, f, None, m + dir * rho).unwrap();
+                            let n = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                            let dist = p.distance(x) / diag;
+                            if let Some((r0, d0, n0)) = previous {
+                                let expo = (dist / d0).ln() / (rho / r0).ln();
+                                line += &format!(" {expo:.3}");
+                                turn += &format!(" {:.3}", angle(n, n0));
+                            }
+                            previous = Some((rho, dist, n));
+                            if k == 12 {
+                                last_normals.push((f, deg, n));
+                                line += &format!(" | dist at 1e-6: {dist:.2e}");
+                            }
+                        }
+                        eprintln!("    ray {deg:>3}°: exponents{line}");
+                        eprintln!("             normal turn per half-decade{turn}");
+                    }
+                }
+                let mut spread = 0.0f64;
+                for (i, a) in last_normals.iter().enumerate() {
+                    for b in &last_normals[i + 1..] {
+                        spread = spread.max(angle(a.2, b.2));
+                    }
+                }
+                // The pair's own normal at X.
+                let f0 = t.edge_faces(e).next().unwrap() as usize;
+                let cover = super::super::features::feature_cover_memo(&s, f0)
+                    .as_ref()
+                    .unwrap();
+                let pair_normal = cover
+                    .darts
+                    .iter()
+                    .find_map(|h| match &h.star {
+                        HalfStar::Corner(star) => star.pair.normal,
+                        _ => None,
+                    })
+                    .unwrap();
+                let off = last_normals
+                    .iter()
+                    .map(|(_, _, n)| angle(*n, pair_normal))
+                    .fold(0.0, f64::max);
+                eprintln!(
+                    "  dart {d}: normals at ρ = 1e-6, largest angle between rays {spread:.3} rad, \
+                     from the pair's normal {pair_normal:.4?} {off:.3} rad"
+                );
+            }
+        }
+    }
+
     /// Run with `cargo test --release --lib dart_chain -- --ignored --nocapture`.
     #[test]
     #[ignore = "measurement"]
@@ -1959,10 +2088,7 @@ mod dart_chain_tests {
                     pinned: vec![false; p.len()],
                     sharp: (0..p.len()).map(|i| i == sharp).collect(),
                 };
-                let mut by_features = CornerPair {
-                    a: feature(a, 0),
-                    b: feature(b, b.len() - 1),
-                };
+                let mut by_features = CornerPair::new(feature(a, 0), feature(b, b.len() - 1));
                 let mut by_rule = cage_pair.clone();
                 for _ in 0..6 {
                     (by_features, by_rule) = (by_features.child(), by_rule.child());

@@ -508,7 +508,8 @@ pub(super) struct FeatureCover {
 /// ρⁿ = R·g(ρ/R) with g(x) = x^a·e^((a − 1)(1 − x)), a = 1 / log₂(1/λ): the surface is then
 /// about proportional to the chart distance, and g(1) = 1, g'(1) = 1 (C¹ at the circle).
 /// The radius is the same fraction of the chart side in every face at the vertex, so the
-/// two faces of an edge through it reparameterize it alike.
+/// two faces of an edge through it reparameterize it alike. The limit of a sharp chain's
+/// end has such a reparameterization too ([`chain_end_cone`]).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Cone {
     apex: DVec2,
@@ -541,6 +542,55 @@ impl Cone {
             DMat2::from_diagonal(DVec2::splat(h)) + outer,
         )
     }
+}
+
+/// The radial reparameterization around the limit X of a sharp chain's end, if `face` is
+/// a face of the chain's end edge (from a dart to a crease vertex; docs/tessellation.md,
+/// "A sharp chain ending in a dart"). X sits at the edge's midpoint in the chart, and
+/// both faces contract onto it by ¾ per level while the node parameter halves, so the
+/// surface is ≈ ρ^(log₂ 4/3) = ρ^0.415 from X at node-chart distance ρ, as at a cone
+/// point with λ = ¾: power 1/0.415 = 2.41 would make it about proportional to the chart
+/// distance. But the normal turns by ≈ 1 rad within a few hundredths of the diagonal of X
+/// (the crease fades out there; it converges at X, unlike a cone point's), so the chart
+/// is compressed further, with the largest power f64 resolves ([`MAX_CONE_POWER`]):
+/// the tessellation's vertices then gather where the normal turns (measured: the eyelight
+/// renders of torus_quads with the chain 0-6-12 from five views are 2.0e-3–4.4e-3 RMSE
+/// from the uniform level-6 mesh, against 2.0e-3–6.5e-3 with power 2.41 and radius ¼, and
+/// up to 1.9e-2 without the reparameterization). The radius is 0.9 of the distance from
+/// the midpoint to the face's neighbouring sides (0.45 of a quad's side), the least over
+/// the edge's two faces in units of their sides, so both faces reparameterize the shared
+/// edge alike (radially, along itself).
+fn chain_end_cone(base: &crate::subdiv::level::Level, face: usize) -> Option<Cone> {
+    let t0 = &base.topo;
+    let n = t0.face_size(face);
+    let i = t0.face_edges(face).position(|e| {
+        let [p, q] = t0.edge_vertices(e);
+        let rules = (base.rule[p as usize], base.rule[q as usize]);
+        base.edge_sharpness[e as usize] > 0.0
+            && matches!(
+                rules,
+                (Rule::Dart, Rule::Crease) | (Rule::Crease, Rule::Dart)
+            )
+    })?;
+    let e = t0.face_edges(face).nth(i)?;
+    // The distance from a side's midpoint to its neighbouring sides, per side.
+    let fraction = 0.9
+        * t0.edge_faces(e)
+            .map(|f| {
+                let m = t0.face_size(f as usize);
+                0.5 * (2.0 * std::f64::consts::PI / m as f64).sin().min(1.0)
+            })
+            .fold(1.0, f64::min);
+    let side = if n == 4 {
+        1.0
+    } else {
+        2.0 * (std::f64::consts::PI / n as f64).sin()
+    };
+    Some(Cone {
+        apex: (chart_vertex(n, i) + chart_vertex(n, (i + 1) % n)) * 0.5,
+        radius: fraction * side,
+        power: MAX_CONE_POWER,
+    })
 }
 
 /// The rate at which the faces at a corner vertex off creases collapse onto it: the
@@ -788,6 +838,9 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
         // Deep enough for the faces at the vertex to shrink to 1e-10 of their size.
         let depth = (1e-10f64.ln() / lambda.ln()).ceil() as usize;
         cover.depth = cover.depth.max(depth);
+    }
+    if let Some(cone) = chain_end_cone(base, face) {
+        cover.cones.push(cone);
     }
     let mut area = 0.0;
     for h0 in t0.face_half_edges(face) {
@@ -1315,13 +1368,24 @@ impl FeatureCover {
         if let Some(chain) = &self.chain_triangle {
             return Some(Region::ChainTriangle(chain));
         }
-        // Next to a cone point node parameters are compressed far below the slack: a
-        // point strictly inside a node is taken before one within the slack of another.
+        // Next to a cone point (or a chain's end) node parameters are compressed far below
+        // the slack: a point strictly inside a region is taken before one within the
+        // slack of another.
         if !self.cones.is_empty() {
             if let Some(r) = self
                 .nodes
                 .iter()
                 .find_map(|n| n.locate_within(x, 0.0).map(|st| Region::Node(n, st)))
+                .or_else(|| {
+                    self.pairs
+                        .iter()
+                        .find_map(|n| n.node.locate_within(x, 0.0).map(|st| Region::Pair(n, st)))
+                })
+                .or_else(|| {
+                    self.darts
+                        .iter()
+                        .find_map(|d| d.locate(x, 0.0).map(|st| Region::Dart(d, st)))
+                })
             {
                 return Some(r);
             }
@@ -1428,16 +1492,17 @@ enum Region<'a> {
 ///
 /// [`PairStar`]: super::darts::PairStar
 fn features_supported(surface: &SubdivSurface) -> bool {
-    *surface.feature_covers().supported.get_or_init(|| {
-        features_supported_on(surface.base_level(), surface.options().doo_sabin_chain_ends)
-    })
+    *surface
+        .feature_covers()
+        .supported
+        .get_or_init(|| features_supported_on(surface.base_level()))
 }
 
-fn features_supported_on(base: &crate::subdiv::level::Level, chain_ends: bool) -> bool {
+fn features_supported_on(base: &crate::subdiv::level::Level) -> bool {
     let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
     base.edge_sharpness.iter().all(infinite)
         && base.vertex_sharpness.iter().all(infinite)
-        && darts_supported_on(base, chain_ends)
+        && darts_supported_on(base)
 }
 
 /// The feature cover of `face`, built once per surface.
@@ -1661,14 +1726,6 @@ mod tests {
         let tagged = |name: &str, tags: &str| {
             corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
         };
-        // Sharp chains ending in darts, evaluated where asked for.
-        let chain_tagged = |name: &str, tags: &str| {
-            let options = Options {
-                doo_sabin_chain_ends: true,
-                ..Options::new(Scheme::DooSabin)
-            };
-            corpus_surface_tagged(name, tags, options)
-        };
         // Corner vertices off creases (cone points).
         let cones = [
             ("cube_cone", tagged("cube", "t corner 1/1/0 6 inf\n")),
@@ -1701,13 +1758,10 @@ mod tests {
             )])
             // Sharp chains ending in darts.
             .chain([
-                (
-                    "torus_quads_dart_chain",
-                    chain_tagged("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
-                ),
+                ("torus_quads_dart_chain", surface("torus_dart_chain")),
                 (
                     "grid_quads_dart_chain",
-                    chain_tagged("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
+                    tagged("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
                 ),
             ]);
         for (name, s) in surfaces {

@@ -41,8 +41,9 @@
 //! end's node covers both its faces, split along the edge
 //! ([`CornerPairStar`](darts::CornerPairStar)). The end edge of a sharp chain (from a
 //! dart to a crease vertex) is such a pair too, contracting to the chain end's limit, with
-//! nodes at its faces' smooth corners that refine it from their side; off by default
-//! (`Options::doo_sabin_chain_ends`). Where that does not cover a face
+//! nodes at its faces' smooth corners that refine it from their side, and the chart is
+//! reparameterized radially around that limit, as at cone points. Where that does not
+//! cover a face
 //! (semi-sharp features, other darts) [`evaluate`] returns `None` and the caller falls
 //! back; [`exact_everywhere`] tells whether a surface has no such face. Hole faces are
 //! no feature: they refine like any face and are only left out of the output.
