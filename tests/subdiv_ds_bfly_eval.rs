@@ -2578,18 +2578,34 @@ fn doo_sabin_dart_chain_known_limit_points_lie_on_the_surface() {
                 .iter()
                 .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
                 .unwrap();
+            // The normal there: the pair's, the same in both faces, and the limit of the
+            // normals next to it (towards the midpoint of the face's next edge).
+            let mut normals = Vec::new();
             for h in t.edge_half_edges(e) {
                 let f = t.half_edge(h).face as usize;
                 let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.5);
                 let p = s.evaluate(f, sub, uv);
                 let dist = p.position.as_dvec3().distance(limits[0]) / diag;
+                let (_, inward) = edge_param(s.domain(f), t.corner(t.next(h)), 0.5);
+                let (uv2, into) = (glam::Vec2::from(uv), glam::Vec2::from(inward));
+                let turn = |step: f32| {
+                    let near = s.evaluate(f, sub, (uv2 + (into - uv2) * step).to_array());
+                    angle(p.normal.as_dvec3(), near.normal.as_dvec3())
+                };
+                let (far, near) = (turn(1e-2), turn(1e-3));
                 eprintln!(
                     "{name}: dart {d}, face {f} at the end edge's midpoint: {dist:e} of the \
-                     diagonal from the chain end's limit"
+                     diagonal from the chain end's limit; the normals 1e-2 and 1e-3 of the \
+                     way inside {far:.2e} and {near:.2e} rad from its"
                 );
                 assert!(dist < 1e-7, "{name} face {f}: {dist:e}");
-                assert!(p.normal.is_finite(), "{name}");
+                assert!(
+                    near < 4e-3 && (near <= far / 10.0 || near < 1e-6),
+                    "{name} face {f}: {far:e} {near:e} rad"
+                );
+                normals.push(p.normal);
             }
+            assert_eq!(normals[0], normals[1], "{name}");
         }
         known_points_lie_on_the_surface(name, &s, 3e-8);
     }
