@@ -95,12 +95,6 @@ pub struct Options {
     pub loop_weights: LoopWeights,
     /// Butterfly tension t (1/8 is the classic scheme); ignored by other schemes.
     pub butterfly_tension: f32,
-    /// Doo–Sabin: evaluate the ends of sharp chains (two or more infinitely sharp edges
-    /// ending in darts) exactly, an opt-in off by default: the evaluation is exact, but
-    /// the adaptive tessellation is too coarse next to a chain end's limit point
-    /// (docs/tessellation.md, "A sharp chain ending in a dart"), so by default such
-    /// cages keep the uniform limit mesh.
-    pub doo_sabin_chain_ends: bool,
     /// Doo–Sabin: evaluate an isolated dart edge whose one face has the boundary edge
     /// opposite it exactly, an opt-in off by default: the evaluation is exact, but that
     /// face's limit is pinched at the pair's limit (the boundary edge's midpoint) and its
@@ -118,7 +112,6 @@ impl Default for Options {
             crease_method: None,
             loop_weights: LoopWeights::Loop,
             butterfly_tension: 0.125,
-            doo_sabin_chain_ends: false,
             doo_sabin_darts_at_boundary: false,
         }
     }

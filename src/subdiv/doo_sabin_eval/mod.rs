@@ -43,11 +43,11 @@
 //! each, and the node of each quad's smooth corner opposite the corner vertex, which
 //! refines the pair from its side, the rest. The end edge of a sharp chain (from a
 //! dart to a crease vertex) is such a pair too, contracting to the chain end's limit, with
-//! nodes at its faces' smooth corners that refine it from their side; off by default
-//! (`Options::doo_sabin_chain_ends`). An isolated dart edge whose one face has the
-//! boundary edge opposite it contracts onto that edge's midpoint, which pinches the face
-//! (its dart halves are parallelograms collapsing onto it); off by default too
-//! (`Options::doo_sabin_darts_at_boundary`). Where that does not cover a face
+//! nodes at its faces' smooth corners that refine it from their side, and the chart is
+//! reparameterized radially around that limit, as at cone points. An isolated dart edge
+//! whose one face has the boundary edge opposite it contracts onto that edge's midpoint,
+//! which pinches the face (its dart halves are parallelograms collapsing onto it); off by
+//! default (`Options::doo_sabin_darts_at_boundary`). Where that does not cover a face
 //! (semi-sharp features, other darts) [`evaluate`] returns `None` and the caller falls
 //! back; [`exact_everywhere`] tells whether a surface has no such face. Hole faces are
 //! no feature: they refine like any face and are only left out of the output.
