@@ -626,46 +626,13 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
 /// torus_dart_chain): torus_quads with 0-6-12 and 0-6-12-18, grid_quads with 11-12-13.
 #[test]
 fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
-    let mut checked = 0;
-    let mut failures = Vec::new();
-    for (cage_name, chain) in [
+    let cages = [
         ("torus_quads", "t crease 3/1/0 0 6 12 inf\n"),
         ("torus_quads", "t crease 4/1/0 0 6 12 18 inf\n"),
         ("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
-    ] {
-        let path = format!(
-            "{}/scenes/cages/{cage_name}.obj",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let text = std::fs::read_to_string(path).unwrap() + chain;
-        let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
-        let chain = chain.trim();
-        let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
-        assert!(surface.has_exact_evaluation(), "{cage_name} {chain}");
-        let curves = boundary_curves(&surface);
-        let (lo, hi) = surface.cage().bounds();
-        let scale = (hi - lo).length();
-        for cam in cameras(lo, hi) {
-            for dicing_rate in [1.5, 3.0, 4.5, 7.0, 16.0] {
-                let (name, t) = dice(&surface, cage_name, Scheme::DooSabin, &cam, dicing_rate, 8);
-                let (folded, first) = folded_triangles(&t.mesh);
-                if folded > 0 {
-                    let params = t.mesh.params.as_ref().unwrap();
-                    let first = t.mesh.triangles[first.unwrap()].map(|k| params[k as usize]);
-                    failures.push(format!(
-                        "{name} {chain}: {folded} folded, the first {first:?}"
-                    ));
-                } else if t_junctions(&t.mesh, 1e-5) > 0 {
-                    failures.push(format!("{name} {chain}: T-junctions"));
-                } else {
-                    assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
-                }
-                checked += 1;
-            }
-        }
-    }
-    eprintln!("{checked} tessellations");
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    ];
+    let checked =
+        assert_tagged_sweeps_have_no_folds(cages.map(|(name, chain)| (name, chain, None)));
     assert!(checked >= 30, "{checked}");
 }
 
@@ -675,29 +642,40 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
 /// grid_wavy with 7-2 and the quad (6, 7, 12, 11) split at the dart (valence 5).
 #[test]
 fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
+    // The quad (6, 7, 12, 11) split at the dart 7: valence 5.
+    let split = Some(("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n"));
+    let checked = assert_tagged_sweeps_have_no_folds([
+        ("grid_quads", "t crease 2/1/0 7 2 inf\n", None),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", None),
+        ("grid_quads", "t crease 2/1/0 10 11 inf\n", None),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", split),
+    ]);
+    assert!(checked >= 30, "{checked}");
+}
+
+/// The wide sweep's cameras and dicing rates over Doo-Sabin surfaces of corpus cages with
+/// `tags` appended (and one face line replaced by others first, where given), each
+/// asserted exact: no folds, no T-junctions, no cracks. Returns the tessellations checked.
+fn assert_tagged_sweeps_have_no_folds<const N: usize>(
+    cages: [(&str, &str, Option<(&str, &str)>); N],
+) -> usize {
     let mut checked = 0;
     let mut failures = Vec::new();
-    for (cage_name, edge, valence_five) in [
-        ("grid_quads", "t crease 2/1/0 7 2 inf\n", false),
-        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", false),
-        ("grid_quads", "t crease 2/1/0 10 11 inf\n", false),
-        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", true),
-    ] {
+    for (cage_name, tags, replace) in cages {
         let path = format!(
             "{}/scenes/cages/{cage_name}.obj",
             env!("CARGO_MANIFEST_DIR")
         );
         let mut text = std::fs::read_to_string(path).unwrap();
-        if valence_five {
-            // The quad (6, 7, 12, 11) split at the dart 7: valence 5.
-            assert!(text.contains("f 7 8 13 12\n"));
-            text = text.replace("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n");
+        if let Some((face, faces)) = replace {
+            assert!(text.contains(face));
+            text = text.replace(face, faces);
         }
-        let text = text + edge;
+        let text = text + tags;
         let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
-        let edge = edge.trim();
+        let tags_line = text.lines().last().unwrap().trim().to_string();
         let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
-        assert!(surface.has_exact_evaluation(), "{cage_name} {edge}");
+        assert!(surface.has_exact_evaluation(), "{cage_name} {tags_line}");
         let curves = boundary_curves(&surface);
         let (lo, hi) = surface.cage().bounds();
         let scale = (hi - lo).length();
@@ -709,10 +687,10 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
                     let params = t.mesh.params.as_ref().unwrap();
                     let first = t.mesh.triangles[first.unwrap()].map(|k| params[k as usize]);
                     failures.push(format!(
-                        "{name} {edge}: {folded} folded, the first {first:?}"
+                        "{name} {tags_line}: {folded} folded, the first {first:?}"
                     ));
                 } else if t_junctions(&t.mesh, 1e-5) > 0 {
-                    failures.push(format!("{name} {edge}: T-junctions"));
+                    failures.push(format!("{name} {tags_line}: T-junctions"));
                 } else {
                     assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
                 }
@@ -722,7 +700,7 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
     }
     eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(checked >= 30, "{checked}");
+    checked
 }
 
 /// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over an isolated dart edge whose

@@ -704,3 +704,13 @@ pub(crate) fn corpus_surface_tagged(name: &str, tags: &str, options: Options) ->
     let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
     SubdivSurface::new(cage, &tags, options).unwrap()
 }
+
+/// The bounding-box diagonal of `s`'s uniform level-2 limit mesh: the unit tests' scale
+/// for distances.
+#[cfg(test)]
+pub(crate) fn level_two_diagonal(s: &SubdivSurface) -> f64 {
+    let p = &s.uniform_limit_mesh(2).positions;
+    let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+    let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+    (hi - lo).length() as f64
+}

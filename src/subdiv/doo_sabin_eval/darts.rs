@@ -1499,12 +1499,7 @@ mod dart_tests {
             .collect()
     }
 
-    fn diagonal(s: &SubdivSurface) -> f64 {
-        let p = &s.uniform_limit_mesh(2).positions;
-        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
-        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
-        (hi - lo).length() as f64
-    }
+    use crate::subdiv::surface::level_two_diagonal as diagonal;
 
     /// The limit points level `level` of `s` knows exactly: centroids of faces without a
     /// sharp edge (with their cos/sin-mask normals), and the common limit of the two faces
@@ -1792,12 +1787,7 @@ mod dart_corner_tests {
             .unwrap_or_else(|_| panic!("fan_disk_crease: no exact evaluation"))
     }
 
-    fn diagonal(s: &SubdivSurface) -> f64 {
-        let p = &s.uniform_limit_mesh(2).positions;
-        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
-        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
-        (hi - lo).length() as f64
-    }
+    use crate::subdiv::surface::level_two_diagonal as diagonal;
 
     /// The limit points level `level` knows exactly: centroids of faces without sharp
     /// edges or corner vertices (with their cos/sin-mask normals), midpoints of sharp
@@ -2164,6 +2154,42 @@ mod dart_chain_tests {
         }
     }
 
+    /// The limit points the level-`level` refinement of `s` knows exactly: the centroids'
+    /// limits (`face_limit`) of faces without sharp edges, with the midpoints of sharp
+    /// edges between crease vertices (Chaikin keeps them) and the corner vertices.
+    pub(super) fn known_limit_points(
+        s: &SubdivSurface,
+        level: usize,
+    ) -> (Vec<(DVec3, DVec3)>, Vec<DVec3>) {
+        use crate::subdiv::doo_sabin::face_limit;
+        let (refined, positions) = s.refine(level);
+        let t = &refined.topo;
+        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+        let rule = |v: u32| refined.rule[v as usize];
+        let mut centroids = Vec::new();
+        for f in 0..t.face_count() {
+            if !t.face_edges(f).any(sharp) {
+                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                centroids.push(face_limit(&pts));
+            }
+        }
+        let mut others: Vec<DVec3> = (0..t.edge_count() as u32)
+            .filter(|&e| sharp(e))
+            .filter_map(|e| {
+                let [p, q] = t.edge_vertices(e);
+                let plain = |v: u32| !matches!(rule(v), Rule::Dart | Rule::Corner);
+                (plain(p) && plain(q))
+                    .then(|| (positions[p as usize] + positions[q as usize]) * 0.5)
+            })
+            .collect();
+        others.extend(
+            (0..t.vertex_count() as u32)
+                .filter(|&v| rule(v) == Rule::Corner)
+                .map(|v| positions[v as usize]),
+        );
+        (centroids, others)
+    }
+
     /// det(m − λI) by Gaussian elimination with partial pivoting.
     pub(super) fn char_det(m: &[Vec<f64>], lambda: f64) -> f64 {
         let n = m.len();
@@ -2206,12 +2232,7 @@ mod dart_chain_tests {
         ("grid_quads", "t crease 3/1/0 11 12 13 inf\n"),
     ];
 
-    fn diagonal(s: &SubdivSurface) -> f64 {
-        let p = &s.uniform_limit_mesh(2).positions;
-        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
-        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
-        (hi - lo).length() as f64
-    }
+    use crate::subdiv::surface::level_two_diagonal as diagonal;
 
     /// Every region of every face with a feature cover, sampled at the dyadic points
     /// i/2^m of its node parameter (m = 1…3) at the chart point its cover gives it, is a
@@ -2222,7 +2243,6 @@ mod dart_chain_tests {
     /// here).
     #[test]
     fn dart_chain_dyadic_points_are_known_limit_points() {
-        use crate::subdiv::doo_sabin::face_limit;
         use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
         for (name, tags) in CHAINS {
             let s = with_tags(name, tags);
@@ -2235,32 +2255,7 @@ mod dart_chain_tests {
                 .collect();
             assert_eq!(ends.len(), 2);
             for m in 1..=3usize {
-                let (refined, positions) = s.refine(2 + m);
-                let t = &refined.topo;
-                let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
-                let rule = |v: u32| refined.rule[v as usize];
-                let mut centroids = Vec::new();
-                for f in 0..t.face_count() {
-                    if !t.face_edges(f).any(sharp) {
-                        let pts: Vec<DVec3> =
-                            t.face(f).iter().map(|&v| positions[v as usize]).collect();
-                        centroids.push(face_limit(&pts));
-                    }
-                }
-                let mut others: Vec<DVec3> = (0..t.edge_count() as u32)
-                    .filter(|&e| sharp(e))
-                    .filter_map(|e| {
-                        let [p, q] = t.edge_vertices(e);
-                        let plain = |v: u32| !matches!(rule(v), Rule::Dart | Rule::Corner);
-                        (plain(p) && plain(q))
-                            .then(|| (positions[p as usize] + positions[q as usize]) * 0.5)
-                    })
-                    .collect();
-                others.extend(
-                    (0..t.vertex_count() as u32)
-                        .filter(|&v| rule(v) == Rule::Corner)
-                        .map(|v| positions[v as usize]),
-                );
+                let (centroids, others) = known_limit_points(&s, 2 + m);
                 let (mut count, mut at_end) = (0, 0);
                 let (mut worst, mut worst_angle, mut worst_other, mut worst_end) =
                     (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -2652,12 +2647,7 @@ mod dart_corner_quad_tests {
         SubdivSurface::new(cage, &tags, options).unwrap()
     }
 
-    fn diagonal(s: &SubdivSurface) -> f64 {
-        let p = &s.uniform_limit_mesh(2).positions;
-        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
-        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
-        (hi - lo).length() as f64
-    }
+    use crate::subdiv::surface::level_two_diagonal as diagonal;
 
     /// Face `f` of `level` as a [`FeatureFace`] from its vertex `v`.
     fn feature_from(level: &Level, positions: &[DVec3], f: usize, v: u32) -> FeatureFace {
@@ -3015,38 +3005,32 @@ mod dart_boundary_tests {
         (a2, b2)
     }
 
-    /// det(m − λI) by Gaussian elimination with partial pivoting.
-    fn char_det(m: &[Vec<f64>], lambda: f64) -> f64 {
-        let n = m.len();
-        let mut a: Vec<Vec<f64>> = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|j| m[i][j] - if i == j { lambda } else { 0.0 })
-                    .collect()
-            })
-            .collect();
-        let mut det = 1.0;
-        for i in 0..n {
-            let p = (i..n)
-                .max_by(|&r, &s| a[r][i].abs().total_cmp(&a[s][i].abs()))
-                .unwrap();
-            if p != i {
-                a.swap(p, i);
-                det = -det;
-            }
-            det *= a[i][i];
-            if a[i][i] == 0.0 {
-                return 0.0;
-            }
-            let pivot = a[i].clone();
-            for row in &mut a[i + 1..] {
-                let k = row[i] / pivot[i];
-                for (x, p) in row[i..].iter_mut().zip(&pivot[i..]) {
-                    *x -= k * p;
+    use super::dart_chain_tests::{char_det, known_limit_points};
+
+    /// The real eigenvalues of `m` in (−1.2, 1.2): sign changes of det(m − λI) on a grid
+    /// of 200 000 steps, each bisected 80 times (a double root shows as det ≈ 0 there).
+    fn real_eigenvalues(m: &[Vec<f64>]) -> Vec<f64> {
+        let f = |l: f64| char_det(m, l);
+        let (mut roots, steps) = (Vec::new(), 200_000);
+        let mut prev = (-1.2, f(-1.2));
+        for i in 1..=steps {
+            let l = -1.2 + 2.4 * i as f64 / steps as f64;
+            let v = f(l);
+            if v == 0.0 || v.signum() != prev.1.signum() {
+                let (mut lo, mut hi) = (prev.0, l);
+                for _ in 0..80 {
+                    let mid = 0.5 * (lo + hi);
+                    if f(mid).signum() == f(lo).signum() {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
                 }
+                roots.push(0.5 * (lo + hi));
             }
+            prev = (l, v);
         }
-        det
+        roots
     }
 
     const CAGES: [(&str, &str); 2] = [
@@ -3054,12 +3038,7 @@ mod dart_boundary_tests {
         ("grid_wavy", "t crease 2/1/0 6 7 inf\n"),
     ];
 
-    fn diagonal(s: &SubdivSurface) -> f64 {
-        let p = &s.uniform_limit_mesh(2).positions;
-        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
-        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
-        (hi - lo).length() as f64
-    }
+    use crate::subdiv::surface::level_two_diagonal as diagonal;
 
     /// The pair's limit by its own rule ([`child`]), refined 600 levels (it contracts by
     /// 0.927 per level: to 1e-19 of its size, below rounding).
@@ -3135,7 +3114,6 @@ mod dart_boundary_tests {
     /// here, [`child`]).
     #[test]
     fn dart_boundary_dyadic_points_are_known_limit_points() {
-        use crate::subdiv::doo_sabin::face_limit;
         use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
         for (name, tags) in CAGES {
             let s = with_tags(name, tags);
@@ -3144,32 +3122,7 @@ mod dart_boundary_tests {
             let end = pair_limit(&s, 7);
             assert!(end.distance(pair_limit(&s, 6)) < 1e-15 * diag);
             for m in 1..=3usize {
-                let (refined, positions) = s.refine(2 + m);
-                let t = &refined.topo;
-                let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
-                let rule = |v: u32| refined.rule[v as usize];
-                let mut centroids = Vec::new();
-                for f in 0..t.face_count() {
-                    if !t.face_edges(f).any(sharp) {
-                        let pts: Vec<DVec3> =
-                            t.face(f).iter().map(|&v| positions[v as usize]).collect();
-                        centroids.push(face_limit(&pts));
-                    }
-                }
-                let mut others: Vec<DVec3> = (0..t.edge_count() as u32)
-                    .filter(|&e| sharp(e))
-                    .filter_map(|e| {
-                        let [p, q] = t.edge_vertices(e);
-                        let plain = |v: u32| !matches!(rule(v), Rule::Dart | Rule::Corner);
-                        (plain(p) && plain(q))
-                            .then(|| (positions[p as usize] + positions[q as usize]) * 0.5)
-                    })
-                    .collect();
-                others.extend(
-                    (0..t.vertex_count() as u32)
-                        .filter(|&v| rule(v) == Rule::Corner)
-                        .map(|v| positions[v as usize]),
-                );
+                let (centroids, others) = known_limit_points(&s, 2 + m);
                 let (mut count, mut at_end, mut in_halves) = (0, 0, 0);
                 let (mut worst, mut worst_angle, mut worst_other, mut worst_end) =
                     (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -3334,25 +3287,7 @@ mod dart_boundary_tests {
                 .map(|i| (0..n).map(|k| cols[k][i]).collect())
                 .collect();
             let f = |l: f64| char_det(&m, l);
-            let (mut roots, steps) = (Vec::new(), 200_000);
-            let mut prev = (-1.2, f(-1.2));
-            for i in 1..=steps {
-                let l = -1.2 + 2.4 * i as f64 / steps as f64;
-                let v = f(l);
-                if v == 0.0 || v.signum() != prev.1.signum() {
-                    let (mut lo, mut hi) = (prev.0, l);
-                    for _ in 0..80 {
-                        let mid = 0.5 * (lo + hi);
-                        if f(mid).signum() == f(lo).signum() {
-                            lo = mid;
-                        } else {
-                            hi = mid;
-                        }
-                    }
-                    roots.push(0.5 * (lo + hi));
-                }
-                prev = (l, v);
-            }
+            let roots = real_eigenvalues(&m);
             // An eigenvalue the sign scan misses (a double root) shows as det ≈ 0 there.
             eprintln!("  axis {axis}: real eigenvalues {roots:.6?}, det(M − 1) = {:.1e}, det(M − 0.75) = {:.1e}", f(1.0), f(0.75));
         }
@@ -3428,27 +3363,7 @@ mod dart_boundary_tests {
                     row.iter().map(|v| format!("{v:.5}")).collect::<Vec<_>>()
                 );
             }
-            let mut roots = Vec::new();
-            let steps = 200_000;
-            let f = |l: f64| char_det(&m, l);
-            let mut prev = (-1.2, f(-1.2));
-            for i in 1..=steps {
-                let l = -1.2 + 2.4 * i as f64 / steps as f64;
-                let v = f(l);
-                if v == 0.0 || v.signum() != prev.1.signum() {
-                    let (mut lo, mut hi) = (prev.0, l);
-                    for _ in 0..80 {
-                        let mid = 0.5 * (lo + hi);
-                        if f(mid).signum() == f(lo).signum() {
-                            lo = mid;
-                        } else {
-                            hi = mid;
-                        }
-                    }
-                    roots.push(0.5 * (lo + hi));
-                }
-                prev = (l, v);
-            }
+            let roots = real_eigenvalues(&m);
             eprintln!("  real eigenvalues: {roots:.6?}");
             // The pair's rule against `refine`, its size, the dart points' distance to
             // the boundary.
