@@ -653,12 +653,17 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
     assert!(checked >= 30, "{checked}");
 }
 
+/// A corpus cage's name, OBJ tag lines to append, and a face line to replace by others.
+type TaggedCage = (
+    &'static str,
+    &'static str,
+    Option<(&'static str, &'static str)>,
+);
+
 /// The wide sweep's cameras and dicing rates over Doo-Sabin surfaces of corpus cages with
 /// `tags` appended (and one face line replaced by others first, where given), each
 /// asserted exact: no folds, no T-junctions, no cracks. Returns the tessellations checked.
-fn assert_tagged_sweeps_have_no_folds<const N: usize>(
-    cages: [(&str, &str, Option<(&str, &str)>); N],
-) -> usize {
+fn assert_tagged_sweeps_have_no_folds<const N: usize>(cages: [TaggedCage; N]) -> usize {
     let mut checked = 0;
     let mut failures = Vec::new();
     for (cage_name, tags, replace) in cages {
