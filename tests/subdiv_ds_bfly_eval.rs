@@ -3122,6 +3122,43 @@ fn doo_sabin_dart_at_boundary_is_consistent() {
     }
 }
 
+/// Why a quad tessellation of the pinched face folds (docs/tessellation.md, "A dart edge
+/// whose face touches the boundary"): on flat grid_quads, the image of a chart column
+/// u = ½ + δ of face a = (1, 2, 7, 6) is a fan from B whose angle around B decreases
+/// again towards the dart edge (v → 1), at every δ, so a triangle from B to two points of
+/// one column there is reversed, whatever the rates (helper-39, branch `pinch`). Prints
+/// the angle and distance from B along six columns.
+#[test]
+fn doo_sabin_dart_at_boundary_chart_is_no_fan_from_the_pinch() {
+    let s = with_darts_at_boundary("grid_quads", DART_AT_BOUNDARY);
+    assert_eq!(s.face_vertices(1), &[1, 2, 7, 6]);
+    let b = s.evaluate(1, None, [0.5, 0.3]).position;
+    for du in [
+        1.0 / 256.0,
+        1.0 / 64.0,
+        1.0 / 16.0,
+        1.0 / 8.0,
+        1.0 / 6.0,
+        0.5,
+    ] {
+        let angle = |v: f32| {
+            let p = s.evaluate(1, None, [0.5 + du, v]).position - b;
+            (p.length(), p.y.atan2(p.x).to_degrees())
+        };
+        let line: Vec<String> = [0.0, 0.25, 0.5, 0.75, 0.875, 0.95, 1.0]
+            .iter()
+            .map(|&v| {
+                let (r, a) = angle(v);
+                format!("v {v}: {r:.4} at {a:.2}°")
+            })
+            .collect();
+        eprintln!("u = ½ + {du:.4}: {}", line.join(", "));
+        if du < 0.5 {
+            assert!(angle(1.0).1 < angle(0.875).1, "δ = {du}");
+        }
+    }
+}
+
 /// grid_wavy's adaptive mesh (dicing 1, the option on; scenes cannot ask for it, so the
 /// meshes are put into the scene's world by hand) seen towards the dart edge renders like
 /// the uniform level-6 limit mesh, which level 1 does not.
