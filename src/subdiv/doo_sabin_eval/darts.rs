@@ -2154,6 +2154,91 @@ mod dart_chain_tests {
         }
     }
 
+    /// The dyadic points i/2^m of every region of `s`'s feature covers
+    /// ([`dyadic_charts`]) as the limit points the level-(2 + m) refinement knows
+    /// ([`known_limit_points`]): each is counted at the nearest of one of `limits` (or
+    /// within `limit_slack` of the diagonal of one), a centroid's limit (with its normal)
+    /// or a sharp-edge midpoint or corner vertex, and the worst distances of each kind are
+    /// kept, relative to the diagonal.
+    pub(super) struct DyadicTally {
+        pub(super) count: usize,
+        pub(super) at_limit: usize,
+        pub(super) worst_limit: f64,
+        pub(super) worst_centroid: f64,
+        pub(super) worst_angle: f64,
+        pub(super) worst_other: f64,
+    }
+
+    impl DyadicTally {
+        pub(super) fn of(s: &SubdivSurface, m: usize, limits: &[DVec3], limit_slack: f64) -> Self {
+            use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
+            let diag = diagonal(s);
+            let (centroids, others) = known_limit_points(s, 2 + m);
+            let mut tally = DyadicTally {
+                count: 0,
+                at_limit: 0,
+                worst_limit: 0.0,
+                worst_centroid: 0.0,
+                worst_angle: 0.0,
+                worst_other: 0.0,
+            };
+            let nearest = |points: &mut dyn Iterator<Item = &DVec3>, p: DVec3| {
+                points.map(|q| q.distance(p)).fold(f64::INFINITY, f64::min)
+            };
+            for f in 0..s.base_level().topo.face_count() {
+                let Some(cover) = feature_cover_memo(s, f).as_ref() else {
+                    continue;
+                };
+                for x in dyadic_charts(cover, m, true) {
+                    let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
+                    tally.count += 1;
+                    let limit = nearest(&mut limits.iter(), p);
+                    let other = nearest(&mut others.iter(), p);
+                    let centroid = centroids
+                        .iter()
+                        .map(|(c, n)| (c.distance(p), n))
+                        .min_by(|a, b| a.0.total_cmp(&b.0))
+                        .unwrap();
+                    if limit <= other.min(centroid.0) || limit < limit_slack * diag {
+                        tally.at_limit += 1;
+                        tally.worst_limit = tally.worst_limit.max(limit / diag);
+                    } else if centroid.0 <= other {
+                        tally.worst_centroid = tally.worst_centroid.max(centroid.0 / diag);
+                        let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                        let n = centroid.1;
+                        let turn = got.cross(*n).length().atan2(got.dot(*n));
+                        tally.worst_angle = tally.worst_angle.max(turn);
+                    } else {
+                        tally.worst_other = tally.worst_other.max(other / diag);
+                    }
+                }
+            }
+            tally
+        }
+
+        /// More than 100 points, some at a limit, every kind exact to rounding.
+        pub(super) fn assert_known(&self, m: usize) {
+            assert!(
+                self.count > 100 && self.at_limit > 0,
+                "{} {}",
+                self.count,
+                self.at_limit
+            );
+            assert!(
+                self.worst_centroid < 1e-14,
+                "m = {m}: {:e}",
+                self.worst_centroid
+            );
+            assert!(self.worst_limit < 1e-14, "m = {m}: {:e}", self.worst_limit);
+            assert!(self.worst_other < 1e-12, "m = {m}: {:e}", self.worst_other);
+            assert!(
+                self.worst_angle < 1e-10,
+                "m = {m}: {:e} rad",
+                self.worst_angle
+            );
+        }
+    }
+
     /// The limit points the level-`level` refinement of `s` knows exactly: the centroids'
     /// limits (`face_limit`) of faces without sharp edges, with the midpoints of sharp
     /// edges between crease vertices (Chaikin keeps them) and the corner vertices.
@@ -2243,11 +2328,9 @@ mod dart_chain_tests {
     /// here).
     #[test]
     fn dart_chain_dyadic_points_are_known_limit_points() {
-        use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
         for (name, tags) in CHAINS {
             let s = with_tags(name, tags);
             assert!(s.has_exact_evaluation(), "{name} {tags}");
-            let diag = diagonal(&s);
             let base = s.base_level();
             let ends: Vec<DVec3> = (0..base.topo.vertex_count() as u32)
                 .filter(|&v| base.rule[v as usize] == Rule::Dart)
@@ -2255,56 +2338,21 @@ mod dart_chain_tests {
                 .collect();
             assert_eq!(ends.len(), 2);
             for m in 1..=3usize {
-                let (centroids, others) = known_limit_points(&s, 2 + m);
-                let (mut count, mut at_end) = (0, 0);
-                let (mut worst, mut worst_angle, mut worst_other, mut worst_end) =
-                    (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-                for f in 0..base.topo.face_count() {
-                    let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
-                        continue;
-                    };
-                    for x in dyadic_charts(cover, m, true) {
-                        let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
-                        count += 1;
-                        let end = ends
-                            .iter()
-                            .map(|q| q.distance(p))
-                            .fold(f64::INFINITY, f64::min);
-                        let other = others
-                            .iter()
-                            .map(|q| q.distance(p))
-                            .fold(f64::INFINITY, f64::min);
-                        let centroid = centroids
-                            .iter()
-                            .map(|(c, n)| (c.distance(p), n))
-                            .min_by(|a, b| a.0.total_cmp(&b.0))
-                            .unwrap();
-                        if end <= other.min(centroid.0) {
-                            at_end += 1;
-                            worst_end = worst_end.max(end / diag);
-                        } else if centroid.0 <= other {
-                            worst = worst.max(centroid.0 / diag);
-                            let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
-                            let n = centroid.1;
-                            worst_angle =
-                                worst_angle.max(got.cross(*n).length().atan2(got.dot(*n)));
-                        } else {
-                            worst_other = worst_other.max(other / diag);
-                        }
-                    }
-                }
+                let tally = DyadicTally::of(&s, m, &ends, 0.0);
                 eprintln!(
-                    "{name} {} m = {m}: {count} dyadic points of level {}: {at_end} at the ends \
-                     (to {worst_end:e}), centroids to {worst:e} of the diagonal with normals to \
-                     {worst_angle:e} rad, sharp-edge midpoints and corners to {worst_other:e}",
+                    "{name} {} m = {m}: {} dyadic points of level {}: {} at the ends (to {:e}), \
+                     centroids to {:e} of the diagonal with normals to {:e} rad, sharp-edge \
+                     midpoints and corners to {:e}",
                     tags.trim(),
-                    2 + m
+                    tally.count,
+                    2 + m,
+                    tally.at_limit,
+                    tally.worst_limit,
+                    tally.worst_centroid,
+                    tally.worst_angle,
+                    tally.worst_other
                 );
-                assert!(count > 100 && at_end > 0, "{count} {at_end}");
-                assert!(worst < 1e-14, "m = {m}: {worst:e}");
-                assert!(worst_end < 1e-14, "m = {m}: {worst_end:e}");
-                assert!(worst_other < 1e-12, "m = {m}: {worst_other:e}");
-                assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
+                tally.assert_known(m);
             }
         }
     }
@@ -3005,7 +3053,7 @@ mod dart_boundary_tests {
         (a2, b2)
     }
 
-    use super::dart_chain_tests::{char_det, known_limit_points};
+    use super::dart_chain_tests::{char_det, DyadicTally};
 
     /// The real eigenvalues of `m` in (−1.2, 1.2): sign changes of det(m − λI) on a grid
     /// of 200 000 steps, each bisected 80 times (a double root shows as det ≈ 0 there).
@@ -3114,7 +3162,7 @@ mod dart_boundary_tests {
     /// here, [`child`]).
     #[test]
     fn dart_boundary_dyadic_points_are_known_limit_points() {
-        use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
+        use crate::subdiv::doo_sabin_eval::features::feature_cover_memo;
         for (name, tags) in CAGES {
             let s = with_tags(name, tags);
             assert!(s.has_exact_evaluation(), "{name} {tags}");
@@ -3122,10 +3170,7 @@ mod dart_boundary_tests {
             let end = pair_limit(&s, 7);
             assert!(end.distance(pair_limit(&s, 6)) < 1e-15 * diag);
             for m in 1..=3usize {
-                let (centroids, others) = known_limit_points(&s, 2 + m);
-                let (mut count, mut at_end, mut in_halves) = (0, 0, 0);
-                let (mut worst, mut worst_angle, mut worst_other, mut worst_end) =
-                    (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+                let mut in_halves = 0;
                 for f in 0..s.base_level().topo.face_count() {
                     let Some(cover) = feature_cover_memo(&s, f).as_ref() else {
                         continue;
@@ -3141,46 +3186,22 @@ mod dart_boundary_tests {
                                     .any(|d| d.chart_of(st / k as f64).is_some())
                         })
                         .count();
-                    for x in dyadic_charts(cover, m, true) {
-                        let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
-                        count += 1;
-                        let to_end = end.distance(p);
-                        let other = others
-                            .iter()
-                            .map(|q| q.distance(p))
-                            .fold(f64::INFINITY, f64::min);
-                        let centroid = centroids
-                            .iter()
-                            .map(|(c, n)| (c.distance(p), n))
-                            .min_by(|a, b| a.0.total_cmp(&b.0))
-                            .unwrap();
-                        // The limit is a boundary edge's midpoint too.
-                        if to_end <= other.min(centroid.0) || to_end < 1e-15 * diag {
-                            at_end += 1;
-                            worst_end = worst_end.max(to_end / diag);
-                        } else if centroid.0 <= other {
-                            worst = worst.max(centroid.0 / diag);
-                            let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
-                            let n = centroid.1;
-                            worst_angle =
-                                worst_angle.max(got.cross(*n).length().atan2(got.dot(*n)));
-                        } else {
-                            worst_other = worst_other.max(other / diag);
-                        }
-                    }
                 }
+                // The limit is a boundary edge's midpoint too.
+                let tally = DyadicTally::of(&s, m, &[end], 1e-15);
                 eprintln!(
-                    "{name} m = {m}: {count} dyadic points of level {} ({in_halves} of dart \
-                     halves): {at_end} at the pair's limit (to {worst_end:e}), centroids to \
-                     {worst:e} of the diagonal with normals to {worst_angle:e} rad, sharp-edge \
-                     midpoints and corners to {worst_other:e}",
-                    2 + m
+                    "{name} m = {m}: {} dyadic points of level {} ({in_halves} of dart halves): \
+                     {} at the pair's limit (to {:e}), centroids to {:e} of the diagonal with \
+                     normals to {:e} rad, sharp-edge midpoints and corners to {:e}",
+                    tally.count,
+                    2 + m,
+                    tally.at_limit,
+                    tally.worst_limit,
+                    tally.worst_centroid,
+                    tally.worst_angle,
+                    tally.worst_other
                 );
-                assert!(count > 100 && at_end > 0, "{count} {at_end}");
-                assert!(worst < 1e-14, "m = {m}: {worst:e}");
-                assert!(worst_end < 1e-14, "m = {m}: {worst_end:e}");
-                assert!(worst_other < 1e-12, "m = {m}: {worst_other:e}");
-                assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
+                tally.assert_known(m);
             }
         }
     }
