@@ -713,11 +713,16 @@ fn assert_tagged_sweeps_have_no_folds<const N: usize>(cages: [TaggedCage; N]) ->
 /// face touches the boundary"), with `Options::doo_sabin_darts_at_boundary`: grid_quads
 /// and grid_wavy with `t crease 2/1/0 6 7 inf`. That face's limit is pinched at the pair's
 /// limit B (the boundary edge's midpoint), onto which its chart's segment u = ½ collapses.
-/// No cracks and no T-junctions; but the tessellation does fold there: the only folded
-/// triangles have a corner at B (a coarse triangle across the pinch, or a ring triangle
-/// from the boundary edge's chord to B where that edge's rate is odd), and the only
-/// degenerate ones have two corners at B (left out before the crack check). Why the
-/// option is off by default; counted here.
+/// The surface reports that face as pinched along u = ½
+/// (`LimitSurface::pinched_mid_lines`), so the tessellator makes u = ½ a grid line and
+/// B a vertex of both edges through it: no triangle of that face has corners on both
+/// sides of u = ½. No cracks and no T-junctions; but the tessellation still folds
+/// there: the only folded triangles have a corner at B and the other two on one grid
+/// column near the dart edge (the chart's image of a column near u = ½ is a thin fan
+/// from B whose angle around B decreases again towards the dart edge, so a triangle from
+/// B to two of its points is reversed); the zero-area triangles with two corners at B
+/// (on the collapsed segment) are left out by the tessellator. Why the option is off by
+/// default; counted here.
 #[test]
 fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
     let (mut checked, mut folding, mut folds, mut pinched) = (0, 0, 0, 0);
@@ -736,6 +741,16 @@ fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
         };
         let surface = SubdivSurface::new(cage, &tags, options).unwrap();
         assert!(surface.has_exact_evaluation(), "{cage_name}");
+        let pinches: Vec<(usize, [bool; 2])> = (0..surface.face_count())
+            .map(|f| (f, surface.pinched_mid_lines(f)))
+            .filter(|(_, lines)| lines.contains(&true))
+            .collect();
+        assert_eq!(surface.face_vertices(1), &[1, 2, 7, 6], "{cage_name}");
+        assert_eq!(
+            pinches,
+            [(1, [true, false])],
+            "{cage_name}: face a, along u = ½"
+        );
         let p = surface.cage().positions.clone();
         let limit = ((p[1].as_dvec3() + p[2].as_dvec3()) * 0.5).as_vec3();
         let curves = boundary_curves(&surface);
@@ -748,6 +763,26 @@ fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
                 if t_junctions(&t.mesh, 1e-5) > 0 {
                     failures.push(format!("{name}: T-junctions"));
                     continue;
+                }
+                // No triangle spans the pinch: none has corners of face a on both sides
+                // of u = ½ (vertices on a's edges may carry a neighbour's parameter).
+                let params = t.mesh.params.as_ref().unwrap();
+                let side = |k: u32| {
+                    let q = params[k as usize];
+                    (q.face == 1)
+                        .then(|| (q.uv[0] - 0.5).signum() as i32 * i32::from(q.uv[0] != 0.5))
+                };
+                let spanning = t
+                    .mesh
+                    .triangles
+                    .iter()
+                    .filter(|tri| {
+                        let sides: Vec<i32> = tri.iter().filter_map(|&k| side(k)).collect();
+                        sides.contains(&-1) && sides.contains(&1)
+                    })
+                    .count();
+                if spanning > 0 {
+                    failures.push(format!("{name}: {spanning} triangles span the pinch"));
                 }
                 let mut mesh = t.mesh.clone();
                 let at = |k: u32| mesh.positions[k as usize];
@@ -786,5 +821,6 @@ fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
          {pinched} triangles with two corners there"
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert_eq!(pinched, 0, "the tessellator leaves out triangles with two corners at B");
     assert!(checked >= 20, "{checked}");
 }

@@ -97,10 +97,12 @@ pub struct Options {
     pub butterfly_tension: f32,
     /// Doo–Sabin: evaluate an isolated dart edge whose one face has the boundary edge
     /// opposite it exactly, an opt-in off by default: the evaluation is exact, but that
-    /// face's limit is pinched at the pair's limit (the boundary edge's midpoint) and its
-    /// adaptive tessellation folds there at coarse rates (docs/tessellation.md, "A dart
-    /// edge whose face touches the boundary"), so by default such cages keep the uniform
-    /// limit mesh.
+    /// face's limit is pinched at the pair's limit (the boundary edge's midpoint). The
+    /// tessellator knows the pinch (`LimitSurface::pinched_mid_lines`: no triangle spans
+    /// it), but the face's chart near it is not star-shaped from that point, so its
+    /// adaptive tessellation still folds there at coarse rates (docs/tessellation.md, "A
+    /// dart edge whose face touches the boundary"), and by default such cages keep the
+    /// uniform limit mesh.
     pub doo_sabin_darts_at_boundary: bool,
 }
 

@@ -658,6 +658,14 @@ impl crate::tess::LimitSurface for SubdivSurface {
         };
         !level.topo.is_boundary_edge(e) && level.edge_sharpness[e as usize] == 0.0
     }
+    /// Doo-Sabin's face with the boundary edge opposite an isolated dart edge is pinched
+    /// along the mid-line between the two edges' midpoints; no other face is.
+    fn pinched_mid_lines(&self, face: usize) -> [bool; 2] {
+        match self.scheme() {
+            Scheme::DooSabin => super::doo_sabin_eval::pinched_mid_lines(self, face),
+            _ => [false; 2],
+        }
+    }
     fn evaluate(
         &self,
         face: usize,

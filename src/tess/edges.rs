@@ -163,6 +163,9 @@ pub struct Skeleton {
     /// ([`LimitSurface::normal_continuous_across`]), so its points need one normal.
     pub curve_smooth: Vec<bool>,
     pub patches: Vec<Patch>,
+    /// The quad patches whose limit pinches a mid-line to one point
+    /// ([`LimitSurface::pinched_mid_lines`]): (patch, [u = ½, v = ½]).
+    pub pinches: Vec<(u32, [bool; 2])>,
 }
 
 impl Skeleton {
@@ -886,6 +889,14 @@ fn build_split_at(
     let (point_start, curve_start) = (b.points.starts(), b.curves.starts());
     let (point_incidences, curve_incidences) =
         incidences(&patches, &point_start, &curve_start, arrays);
+    let pinches = patches
+        .par_iter()
+        .enumerate()
+        .with_min_len(256)
+        .filter(|(_, p)| p.kind == PatchKind::Quad && p.at.subface.is_none())
+        .map(|(i, p)| (i as u32, surface.pinched_mid_lines(p.at.face as usize)))
+        .filter(|(_, lines)| lines.contains(&true))
+        .collect();
     Ok(Skeleton {
         point_start,
         point_incidences,
@@ -893,6 +904,7 @@ fn build_split_at(
         curve_incidences,
         curve_smooth: b.curve_smooth,
         patches,
+        pinches,
     })
 }
 

@@ -86,6 +86,15 @@ pub trait LimitSurface: Sync {
         let _ = (face, edge);
         false
     }
+    /// Which mid-lines of a quad face, [u = ½, v = ½], map each onto one point of the
+    /// limit (a face pinched there, e.g. Doo-Sabin's face with a boundary edge opposite an
+    /// isolated dart edge). The tessellator then makes that mid-line a grid line of the
+    /// patch, with its two ends vertices of the edges across it (even rates), so that no
+    /// triangle spans the pinch. None (the default) for every other face.
+    fn pinched_mid_lines(&self, face: usize) -> [bool; 2] {
+        let _ = face;
+        [false; 2]
+    }
     /// Exact limit evaluation. `subface` is `Some(i)` only for `Domain::SplitNgon`.
     fn evaluate(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> LimitSample;
     /// [`Self::evaluate`] at every parameter of `uvs` of one patch, appended to `out`, with

@@ -1008,6 +1008,37 @@ fn dice_patch(
     );
 }
 
+/// `rate` raised to the next even one where `max_rate` allows.
+fn even_rate(rate: u32, max_rate: u32) -> u32 {
+    if rate % 2 == 1 && rate < max_rate {
+        rate + 1
+    } else {
+        rate
+    }
+}
+
+/// Makes the ends of every pinched mid-line ([`Skeleton::pinches`]) vertices: the
+/// edges it crosses (edges 0 and 2 for u = ½, 1 and 3 for v = ½) get even rates where
+/// they are one curve (a split edge has its midpoint already). The whole mid-line maps
+/// to one point, so a triangle with a corner on either side of it would span the pinch,
+/// and an edge chord past the point would fold the ring beside it. Rates live on the
+/// curves, so the face across gets the same rate. True when a rate changed.
+fn pinched_edges_even(skeleton: &Skeleton, max_rate: u32, rates: &mut [u32]) -> bool {
+    let mut changed = false;
+    for &(p, lines) in &skeleton.pinches {
+        let edges = skeleton.patches[p as usize].edges();
+        for (k, edge) in edges.iter().enumerate() {
+            if let (true, [piece]) = (lines[k % 2], edge.pieces()) {
+                let rate = &mut rates[piece.curve as usize];
+                let even = even_rate(*rate, max_rate);
+                changed |= even != *rate;
+                *rate = even;
+            }
+        }
+    }
+    changed
+}
+
 /// Raises edge rates until no curve's chords stray farther from it than the inner
 /// spacing beside it allows ([`fold_free_rate`]), in every patch it bounds: a patch's
 /// inner rates can be far above its edges' (a face close to the camera whose edges are
@@ -1429,16 +1460,32 @@ fn tessellate_skeleton(
             (rates, bends, inner_rates, corner_sines)
         },
     );
-    let (mut rates, bends, inner_rates, corner_sines) = rates;
-    keep_rings_unfolded(
-        skeleton,
-        |r| point_samples[(point_slots[r.point as usize] + r.slot) as usize].0,
-        &inner_rates,
-        &corner_sines,
-        &bends,
-        opts.max_rate(),
-        &mut rates,
-    );
+    let (mut rates, bends, mut inner_rates, corner_sines) = rates;
+    // A pinched mid-line is a grid line of its patch (an even inner rate across it).
+    for &(p, lines) in &skeleton.pinches {
+        let inner = &mut inner_rates[p as usize];
+        if lines[0] {
+            inner.0 = even_rate(inner.0, opts.max_rate());
+        }
+        if lines[1] {
+            inner.1 = even_rate(inner.1, opts.max_rate());
+        }
+    }
+    loop {
+        keep_rings_unfolded(
+            skeleton,
+            |r| point_samples[(point_slots[r.point as usize] + r.slot) as usize].0,
+            &inner_rates,
+            &corner_sines,
+            &bends,
+            opts.max_rate(),
+            &mut rates,
+        );
+        // Raising a rate refines the rows beside other edges: until neither changes.
+        if !pinched_edges_even(skeleton, opts.max_rate(), &mut rates) {
+            break;
+        }
+    }
     // Curves raised since they were clustered are clustered again, chunk by chunk.
     let curve_points: Vec<CurvePoints> = measured
         .into_par_iter()
@@ -1561,6 +1608,12 @@ fn tessellate_skeleton(
         normals.set_len(vertex_total);
         params.set_len(vertex_total);
         triangles.set_len(triangle_total);
+    }
+    // A pinched mid-line maps to one point: the triangles beside it with two corners
+    // there (the same position bits) have no area, and are left out.
+    if !skeleton.pinches.is_empty() {
+        let at = |k: u32| positions[k as usize].to_array().map(f32::to_bits);
+        triangles.retain(|t| at(t[0]) != at(t[1]) && at(t[1]) != at(t[2]) && at(t[2]) != at(t[0]));
     }
 
     let stats = TessStats {

@@ -304,6 +304,13 @@ impl DartHalf {
         }
     }
 
+    /// A collapsed half's chart segment that maps onto the pinch point: from the sharp
+    /// edge's midpoint to the boundary edge's midpoint.
+    pub(super) fn pinched_segment(&self) -> Option<[DVec2; 2]> {
+        let t = &self.tri;
+        self.collapsed.then(|| [t[1], t[1] + t[2] - t[0]])
+    }
+
     /// The node's side direction: (s, t) = α·(1, 1) + β·side.
     fn side(&self) -> DVec2 {
         if self.lead {

@@ -169,6 +169,29 @@ pub fn evaluate_next_to_features(
     evaluate_feature(surface, face, subface, uv)
 }
 
+/// The mid-lines [u = ½, v = ½] of quad `face` that its limit pinches to one point: the
+/// chart segment of a collapsed dart half (docs/tessellation.md, "A dart edge whose face
+/// touches the boundary"). Only faces with an interior sharp edge have such a half.
+pub fn pinched_mid_lines(surface: &SubdivSurface, face: usize) -> [bool; 2] {
+    let level = surface.base_level();
+    let topo = &level.topo;
+    let interior_sharp =
+        |e: u32| !topo.is_boundary_edge(e) && level.edge_sharpness[e as usize] > 0.0;
+    if topo.face_size(face) != 4 || !topo.face_edges(face).any(interior_sharp) {
+        return [false; 2];
+    }
+    let Some(cover) = feature_cover_memo(surface, face).as_ref() else {
+        return [false; 2];
+    };
+    let mut pinched = [false; 2];
+    for [a, b] in cover.darts.iter().filter_map(|d| d.pinched_segment()) {
+        for (axis, p) in pinched.iter_mut().enumerate() {
+            *p |= a[axis] == 0.5 && b[axis] == 0.5;
+        }
+    }
+    pinched
+}
+
 /// Whether `face` has a feature cover and every point of a `steps`² grid over its chart
 /// lies in exactly one of its regions: for tests (the cover's own check uses 23²).
 pub fn cover_tiles_face(surface: &SubdivSurface, face: usize, steps: usize) -> bool {
