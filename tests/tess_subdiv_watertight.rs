@@ -821,6 +821,9 @@ fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
          {pinched} triangles with two corners there"
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert_eq!(pinched, 0, "the tessellator leaves out triangles with two corners at B");
+    assert_eq!(
+        pinched, 0,
+        "the tessellator leaves out triangles with two corners at B"
+    );
     assert!(checked >= 20, "{checked}");
 }
