@@ -3122,41 +3122,58 @@ fn doo_sabin_dart_at_boundary_is_consistent() {
     }
 }
 
-/// Why a quad tessellation of the pinched face folds (docs/tessellation.md, "A dart edge
-/// whose face touches the boundary"): on flat grid_quads, the image of a chart column
-/// u = ½ + δ of face a = (1, 2, 7, 6) is a fan from B whose angle around B decreases
-/// again towards the dart edge (v → 1), at every δ, so a triangle from B to two points of
-/// one column there is reversed, whatever the rates (helper-39, branch `pinch`). Prints
-/// the angle and distance from B along six columns.
+/// The pinched face's chart is a fan from B (docs/tessellation.md, "A dart edge whose
+/// face touches the boundary"): on flat grid_quads the angle around B of the image of a
+/// chart column u = ½ + δ of face a = (1, 2, 7, 6) never falls from the boundary (v = 0)
+/// to the dart edge (v = 1), in 512 steps, for every column a tessellation can put next
+/// to the pinched mid-line (δ = 1/r, r even, the mid-line a grid line) but the cage edge
+/// u = 1 itself, and down to δ = 2⁻¹⁶: so a triangle from B to two points of one column
+/// faces the right way. The cage edge (δ = ½), shared with the face across, is the limit
+/// curve it is: seen from B its angle falls by 0.018° within 0.05 of the dart. With the
+/// affine chart of the collapsed halves (p = 1 − α in `pinch_depth`) every column fell
+/// near the dart edge (by 0.014° at δ = 1/256, 0.26° at δ = ⅛), which is where the
+/// sweep's tessellations folded. Prints the angle and distance from B along columns.
 #[test]
-fn doo_sabin_dart_at_boundary_chart_is_no_fan_from_the_pinch() {
+fn doo_sabin_dart_at_boundary_chart_is_a_fan_from_the_pinch() {
     let s = with_darts_at_boundary("grid_quads", DART_AT_BOUNDARY);
     assert_eq!(s.face_vertices(1), &[1, 2, 7, 6]);
     let b = s.evaluate(1, None, [0.5, 0.3]).position;
-    for du in [
-        1.0 / 256.0,
-        1.0 / 64.0,
-        1.0 / 16.0,
-        1.0 / 8.0,
-        1.0 / 6.0,
-        0.5,
-    ] {
-        let angle = |v: f32| {
-            let p = s.evaluate(1, None, [0.5 + du, v]).position - b;
-            (p.length(), p.y.atan2(p.x).to_degrees())
-        };
+    let at = |du: f32, v: f32| {
+        let p = s.evaluate(1, None, [0.5 + du, v]).position - b;
+        (p.length(), p.y.atan2(p.x).to_degrees())
+    };
+    // The largest fall of the angle along the column at δ = `du`.
+    let fall = |du: f32| {
+        let steps = 512;
+        let (mut highest, mut worst) = (f32::NEG_INFINITY, 0.0f32);
+        for j in 0..=steps {
+            let a = at(du, j as f32 / steps as f32).1;
+            worst = worst.max(highest - a);
+            highest = highest.max(a);
+        }
+        worst
+    };
+    let mut columns: Vec<f32> = (2..=32).map(|r| 1.0 / (2 * r) as f32).collect();
+    columns.extend((7..=16).map(|k| 0.5f32.powi(k)));
+    for &du in &columns {
+        assert_eq!(fall(du), 0.0, "δ = {du}");
+    }
+    for du in [1.0 / 4096.0, 1.0 / 256.0, 1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5] {
         let line: Vec<String> = [0.0, 0.25, 0.5, 0.75, 0.875, 0.95, 1.0]
             .iter()
             .map(|&v| {
-                let (r, a) = angle(v);
+                let (r, a) = at(du, v);
                 format!("v {v}: {r:.4} at {a:.2}°")
             })
             .collect();
         eprintln!("u = ½ + {du:.4}: {}", line.join(", "));
-        if du < 0.5 {
-            assert!(angle(1.0).1 < angle(0.875).1, "δ = {du}");
-        }
     }
+    let edge = fall(0.5);
+    eprintln!(
+        "{} columns turn monotonically; the cage edge u = 1 falls by {edge:.3}°",
+        columns.len()
+    );
+    assert!(edge > 0.0 && edge < 0.02, "{edge}");
 }
 
 /// grid_wavy's adaptive mesh (dicing 1, the option on; scenes cannot ask for it, so the

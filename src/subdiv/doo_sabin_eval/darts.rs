@@ -263,7 +263,8 @@ impl PairNodeStar {
 /// the parallelogram (vertex, sharp edge's midpoint, boundary edge's midpoint, boundary
 /// vertex) of the chart, `collapsed`: its side between the two midpoints maps onto the
 /// node's corner (1,1) (chart coordinates α along the sharp edge, β towards the side
-/// corner; node α·(1, 1) + β·(1 − α)·side).
+/// corner; node (1 − p)·(1, 1) + β·p·side with p = (1 − α)^E(β), [`pinch_depth`]: a
+/// chart whose columns near the pinch turn around it monotonically).
 #[derive(Clone, Debug)]
 pub(super) struct DartHalf {
     pub(super) star: HalfStar,
@@ -326,9 +327,9 @@ impl DartHalf {
         DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse() * (x - t[0])
     }
 
-    /// d(s, t)/d(chart) at chart point `x`. On a collapsed half's side at the node
-    /// corner (α = 1) the map is singular: taken 10⁻⁶ of the half inside (the position
-    /// stays exact), as at other collapsed sides.
+    /// d(s, t)/d(chart) at chart point `x` ([`pinch_depth`] on a collapsed half). On a
+    /// collapsed half's side at the node corner (α = 1) the map is singular: taken 10⁻⁶
+    /// of the half inside (the position stays exact), as at other collapsed sides.
     pub(super) fn jacobian(&self, x: DVec2) -> DMat2 {
         let t = &self.tri;
         let to_ab = DMat2::from_cols(t[1] - t[0], t[2] - t[0]).inverse();
@@ -337,7 +338,12 @@ impl DartHalf {
         }
         let ab = self.coordinates(x);
         let (alpha, beta) = (ab.x.min(1.0 - 1e-6), ab.y.clamp(0.0, 1.0));
-        DMat2::from_cols(DVec2::ONE - self.side() * beta, self.side() * (1.0 - alpha)) * to_ab
+        let (p, dp) = pinch_depth(alpha, beta);
+        let side = self.side();
+        DMat2::from_cols(
+            side * (beta * dp.x) - DVec2::ONE * dp.x,
+            side * (p + beta * dp.y) - DVec2::ONE * dp.y,
+        ) * to_ab
     }
 
     /// The node parameter of chart point `x`, if the half holds it (`slack` outside).
@@ -346,8 +352,7 @@ impl DartHalf {
         if self.collapsed {
             let inside = ab.min_element() >= -slack && ab.max_element() <= 1.0 + slack;
             let ab = ab.clamp(DVec2::ZERO, DVec2::ONE);
-            let st = DVec2::ONE * ab.x + self.side() * (ab.y * (1.0 - ab.x));
-            return inside.then(|| st.clamp(DVec2::ZERO, DVec2::ONE));
+            return inside.then(|| self.collapsed_node(ab).clamp(DVec2::ZERO, DVec2::ONE));
         }
         let inside = ab.x >= -slack && ab.y >= -slack && ab.x + ab.y <= 1.0 + slack;
         let st = DVec2::ONE * ab.x + self.side() * ab.y;
@@ -363,6 +368,20 @@ impl DartHalf {
         ab.x.min(ab.y).min(1.0 - ab.x - ab.y)
     }
 
+    /// The node parameter of a collapsed half's (α, β) ([`pinch_depth`]): on the sharp
+    /// edge (β = 0) and on the cage edge (α = 0) as the affine map, bit for bit.
+    fn collapsed_node(&self, ab: DVec2) -> DVec2 {
+        let (alpha, beta) = (ab.x, ab.y);
+        if beta == 0.0 {
+            return DVec2::ONE * alpha;
+        }
+        if alpha == 0.0 {
+            return self.side() * beta;
+        }
+        let p = pinch_depth(alpha, beta).0;
+        DVec2::ONE * (1.0 - p) + self.side() * (beta * p)
+    }
+
     /// The chart point of node parameter `st` on this half (`None` off it); at the
     /// collapsed corner (1,1) the sharp edge's midpoint.
     #[cfg(test)]
@@ -372,16 +391,54 @@ impl DartHalf {
         } else {
             (st.x, st.y - st.x)
         };
-        let beta = if !self.collapsed {
-            rest
+        let (alpha, beta) = if !self.collapsed {
+            (alpha, rest)
         } else if alpha >= 1.0 {
-            0.0
+            (1.0, 0.0)
+        } else if rest == 0.0 {
+            (alpha, 0.0)
         } else {
-            rest / (1.0 - alpha)
+            // (s, t) = (1 − p)·(1, 1) + β·p·side, p = (1 − α)^E(β) ([`pinch_depth`]).
+            let p = 1.0 - alpha;
+            let beta = rest / p;
+            (1.0 - p.powf(1.0 / pinch_exponent(beta)), beta)
         };
         let t = &self.tri;
         (rest >= 0.0).then(|| t[0] + (t[1] - t[0]) * alpha + (t[2] - t[0]) * beta)
     }
+}
+
+/// How far a collapsed half's exponent falls from the sharp edge to the boundary edge
+/// ([`pinch_depth`]): 1 − κ with κ = 0.9, the exponent on the boundary edge.
+const PINCH_FALL: f64 = 0.1;
+
+/// The power of (1 − β) in [`pinch_depth`]'s exponent: its fall is 8 × [`PINCH_FALL`]
+/// per unit of β at the sharp edge, and nearly all of it within ¼ of the sharp edge.
+const PINCH_POWER: i32 = 8;
+
+/// The distance p from the pinch corner (1,1), along the node's diagonal, of a collapsed
+/// half's node point at (α, β), and (∂p/∂α, ∂p/∂β): p = (1 − α)^E(β) with
+/// E = 1 − c·(1 − (1 − β)⁸), c = [`PINCH_FALL`]: E = 1 on the sharp edge (β = 0), so
+/// the sharp edge keeps the affine map it shares with the other face, and p = 1 on the
+/// cage edge (α = 0), which it shares with the face across. Inside, a column (α fixed)
+/// runs deeper towards the corner as it nears the sharp edge: the pair contracts by
+/// only 0.927 per level across the edge while the parameter halves, so with p = 1 − α
+/// (the affine map) the column's image ran nearly along the sharp edge's limit there and
+/// its angle around the pinch fell again; with p falling as (1 − α)^E it keeps turning
+/// (docs/tessellation.md, "A dart edge whose face touches the boundary").
+fn pinch_depth(alpha: f64, beta: f64) -> (f64, DVec2) {
+    let w = 1.0 - beta;
+    let e = 1.0 - PINCH_FALL * (1.0 - w.powi(PINCH_POWER));
+    let de = -PINCH_FALL * PINCH_POWER as f64 * w.powi(PINCH_POWER - 1);
+    let l = (1.0 - alpha).ln();
+    let p = (e * l).exp();
+    (p, DVec2::new(-e * p / (1.0 - alpha), de * p * l))
+}
+
+/// The exponent E(β) of [`pinch_depth`].
+#[cfg(test)]
+fn pinch_exponent(beta: f64) -> f64 {
+    1.0 - PINCH_FALL * (1.0 - (1.0 - beta).powi(PINCH_POWER))
 }
 
 /// Whether the darts of `base` are ones the evaluation handles: an interior vertex
