@@ -2774,16 +2774,14 @@ fn doo_sabin_dart_to_corner_between_quads_is_exact() {
 /// one with interior darts at both ends away from the boundary, on a flat grid and on a
 /// torus (valence 4), is, and so is one running from the boundary to an interior dart
 /// (the boundary vertex becomes a corner: a dart to a corner between quads), and so are
-/// the end edges of a chain of two edges ending in darts; one whose faces touch the
-/// boundary is not by default (exact only where `Options::doo_sabin_darts_at_boundary`
-/// asks for it: "A dart edge whose face touches the boundary") and keeps the uniform
-/// fallback.
+/// the end edges of a chain of two edges ending in darts, and so is one whose face has
+/// the boundary edge opposite it ("A dart edge whose face touches the boundary").
 #[test]
 fn doo_sabin_which_dart_edges_are_exact() {
     for (name, tags, exact) in [
         ("grid_quads", "t crease 2/1/0 12 13 inf\n", true),
         ("torus_quads", "t crease 2/1/0 0 6 inf\n", true),
-        ("grid_quads", "t crease 2/1/0 6 7 inf\n", false),
+        ("grid_quads", "t crease 2/1/0 6 7 inf\n", true),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", true),
         ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", true),
     ] {
@@ -2993,12 +2991,12 @@ fn dart_chain_tessellation_normals_next_to_the_end() {
 
 const DART_AT_BOUNDARY: &str = "t crease 2/1/0 6 7 inf\n";
 
-/// [`with_tags`] with `Options::doo_sabin_darts_at_boundary` (off by default).
-fn with_darts_at_boundary(name: &str, tags: &str) -> SubdivSurface {
+/// [`with_tags`] with `Options::doo_sabin_darts_at_boundary` turned off.
+fn without_darts_at_boundary(name: &str, tags: &str) -> SubdivSurface {
     let text = std::fs::read_to_string(format!("{CAGES}/{name}.obj")).unwrap() + tags;
     let (cage, tags) = limn::mesh::obj::parse_obj(name, &text).unwrap();
     let options = Options {
-        doo_sabin_darts_at_boundary: true,
+        doo_sabin_darts_at_boundary: false,
         ..Options::new(Scheme::DooSabin)
     };
     SubdivSurface::new(cage, &tags, options).unwrap()
@@ -3007,20 +3005,21 @@ fn with_darts_at_boundary(name: &str, tags: &str) -> SubdivSurface {
 fn dart_at_boundary_cages() -> Vec<(&'static str, SubdivSurface)> {
     ["grid_quads", "grid_wavy"]
         .into_iter()
-        .map(|name| (name, with_darts_at_boundary(name, DART_AT_BOUNDARY)))
+        .map(|name| (name, with_tags(name, DART_AT_BOUNDARY)))
         .collect()
 }
 
-/// The dart edge at the boundary is exact only where asked for.
+/// The dart edge at the boundary is exact by default, and keeps the uniform fallback
+/// where `Options::doo_sabin_darts_at_boundary` turns it off.
 #[test]
-fn doo_sabin_dart_at_boundary_is_exact_only_when_asked_for() {
+fn doo_sabin_dart_at_boundary_is_exact_unless_turned_off() {
     for name in ["grid_quads", "grid_wavy"] {
         assert!(
-            !with_tags(name, DART_AT_BOUNDARY).has_exact_evaluation(),
+            with_tags(name, DART_AT_BOUNDARY).has_exact_evaluation(),
             "{name}"
         );
         assert!(
-            with_darts_at_boundary(name, DART_AT_BOUNDARY).has_exact_evaluation(),
+            !without_darts_at_boundary(name, DART_AT_BOUNDARY).has_exact_evaluation(),
             "{name}"
         );
     }
@@ -3135,7 +3134,7 @@ fn doo_sabin_dart_at_boundary_is_consistent() {
 /// sweep's tessellations folded. Prints the angle and distance from B along columns.
 #[test]
 fn doo_sabin_dart_at_boundary_chart_is_a_fan_from_the_pinch() {
-    let s = with_darts_at_boundary("grid_quads", DART_AT_BOUNDARY);
+    let s = with_tags("grid_quads", DART_AT_BOUNDARY);
     assert_eq!(s.face_vertices(1), &[1, 2, 7, 6]);
     let b = s.evaluate(1, None, [0.5, 0.3]).position;
     let at = |du: f32, v: f32| {
@@ -3169,8 +3168,12 @@ fn doo_sabin_dart_at_boundary_chart_is_a_fan_from_the_pinch() {
         eprintln!("u = ½ + {du:.4}: {}", line.join(", "));
     }
     let edge = fall(0.5);
+    let near_edge = (106..128)
+        .map(|k| fall(k as f32 / 256.0))
+        .fold(0.0f32, f32::max);
     eprintln!(
-        "{} columns turn monotonically; the cage edge u = 1 falls by {edge:.3}°",
+        "{} columns turn monotonically; the cage edge u = 1 falls by {edge:.3}°, columns \
+         δ ∈ [0.414, 0.5) by at most {near_edge:.3}°",
         columns.len()
     );
     assert!(edge > 0.0 && edge < 0.02, "{edge}");
@@ -3185,7 +3188,7 @@ fn adaptive_doo_sabin_dart_at_boundary_renders_like_the_uniform_limit_mesh() {
     use limn::render::{render, IntegratorSettings, RenderSettings, World};
     use limn::scene::format::{EyelightNormal, IntegratorKind};
     use limn::scene::{build_scene, BuildOptions};
-    let s = with_darts_at_boundary("grid_wavy", DART_AT_BOUNDARY);
+    let s = with_tags("grid_wavy", DART_AT_BOUNDARY);
     let eye = [-0.5f32, -5.0, 3.5];
     let file = cage_scene("grid_wavy", "doo-sabin", eye, Some(1), "");
     let render_mesh = |mut mesh: TriMesh| {

@@ -710,21 +710,17 @@ fn assert_tagged_sweeps_have_no_folds<const N: usize>(cages: [TaggedCage; N]) ->
 
 /// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over an isolated dart edge whose
 /// one face has the boundary edge opposite it (docs/tessellation.md, "A dart edge whose
-/// face touches the boundary"), with `Options::doo_sabin_darts_at_boundary`: grid_quads
-/// and grid_wavy with `t crease 2/1/0 6 7 inf`. That face's limit is pinched at the pair's
-/// limit B (the boundary edge's midpoint), onto which its chart's segment u = ½ collapses.
-/// The surface reports that face as pinched along u = ½
-/// (`LimitSurface::pinched_mid_lines`), so the tessellator makes u = ½ a grid line and
-/// B a vertex of both edges through it: no triangle of that face has corners on both
-/// sides of u = ½. No cracks and no T-junctions; but the tessellation still folds
-/// there: the only folded triangles have a corner at B and the other two on one grid
-/// column near the dart edge (the chart's image of a column near u = ½ is a thin fan
-/// from B whose angle around B decreases again towards the dart edge, so a triangle from
-/// B to two of its points is reversed); the zero-area triangles with two corners at B
-/// (on the collapsed segment) are left out by the tessellator. Why the option is off by
-/// default; counted here.
+/// face touches the boundary"): grid_quads and grid_wavy with `t crease 2/1/0 6 7 inf`.
+/// That face's limit is pinched at the pair's limit B (the boundary edge's midpoint),
+/// onto which its chart's segment u = ½ collapses. The surface reports that face as
+/// pinched along u = ½ (`LimitSurface::pinched_mid_lines`), so the tessellator makes
+/// u = ½ a grid line and B a vertex of both edges through it: no triangle of that face
+/// has corners on both sides of u = ½, and the zero-area triangles with two corners at B
+/// (on the collapsed segment) are left out by the tessellator. The chart's columns next
+/// to u = ½ turn monotonically around B, so the triangles from B to them face the right
+/// way: no folds, no cracks, no T-junctions.
 #[test]
-fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
+fn sweep_of_dart_edges_at_the_boundary_has_no_folds() {
     let (mut checked, mut folding, mut folds, mut pinched) = (0, 0, 0, 0);
     let mut failures = Vec::new();
     for cage_name in ["grid_quads", "grid_wavy"] {
@@ -735,12 +731,9 @@ fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
         );
         let text = std::fs::read_to_string(path).unwrap() + tag;
         let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
-        let options = Options {
-            doo_sabin_darts_at_boundary: true,
-            ..Options::new(Scheme::DooSabin)
-        };
-        let surface = SubdivSurface::new(cage, &tags, options).unwrap();
+        let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
         assert!(surface.has_exact_evaluation(), "{cage_name}");
+        assert!(surface.has_pinched_faces(), "{cage_name}");
         let pinches: Vec<(usize, [bool; 2])> = (0..surface.face_count())
             .map(|f| (f, surface.pinched_mid_lines(f)))
             .filter(|(_, lines)| lines.contains(&true))
@@ -807,8 +800,12 @@ fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
                         (b - a).cross(c - a).dot(mean) < 0.0
                     })
                     .collect();
-                if folded.iter().any(|tri| !at_pinch(tri)) {
-                    failures.push(format!("{name}: a fold away from the pinch"));
+                if !folded.is_empty() {
+                    let at_b = folded.iter().filter(|tri| at_pinch(tri)).count();
+                    failures.push(format!(
+                        "{name}: {} folded ({at_b} with a corner at B)",
+                        folded.len()
+                    ));
                 }
                 folding += usize::from(!folded.is_empty());
                 folds += folded.len();
@@ -817,8 +814,8 @@ fn sweep_of_dart_edges_at_the_boundary_folds_only_at_the_pinch() {
         }
     }
     eprintln!(
-        "{checked} tessellations: {folding} with folds at the pinch ({folds} triangles), \
-         {pinched} triangles with two corners there"
+        "{checked} tessellations: {folding} with folds ({folds} triangles), \
+         {pinched} triangles with two corners at the pinch"
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert_eq!(

@@ -96,13 +96,12 @@ pub struct Options {
     /// Butterfly tension t (1/8 is the classic scheme); ignored by other schemes.
     pub butterfly_tension: f32,
     /// Doo–Sabin: evaluate an isolated dart edge whose one face has the boundary edge
-    /// opposite it exactly, an opt-in off by default: the evaluation is exact, but that
-    /// face's limit is pinched at the pair's limit (the boundary edge's midpoint). The
-    /// tessellator knows the pinch (`LimitSurface::pinched_mid_lines`: no triangle spans
-    /// it), but the face's chart near it is not star-shaped from that point, so its
-    /// adaptive tessellation still folds there at coarse rates (docs/tessellation.md, "A
-    /// dart edge whose face touches the boundary"), and by default such cages keep the
-    /// uniform limit mesh.
+    /// opposite it exactly (on by default). That face's limit is pinched at the pair's
+    /// limit (the boundary edge's midpoint): the tessellator knows the pinch
+    /// (`LimitSurface::pinched_mid_lines`: no triangle spans it) and the face's chart is a
+    /// fan from that point, so its adaptive tessellation does not fold there
+    /// (docs/tessellation.md, "A dart edge whose face touches the boundary"). Off, such
+    /// cages keep the uniform limit mesh.
     pub doo_sabin_darts_at_boundary: bool,
 }
 
@@ -114,7 +113,7 @@ impl Default for Options {
             crease_method: None,
             loop_weights: LoopWeights::Loop,
             butterfly_tension: 0.125,
-            doo_sabin_darts_at_boundary: false,
+            doo_sabin_darts_at_boundary: true,
         }
     }
 }

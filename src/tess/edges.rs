@@ -889,15 +889,20 @@ fn build_split_at(
     let (point_start, curve_start) = (b.points.starts(), b.curves.starts());
     let (point_incidences, curve_incidences) =
         incidences(&patches, &point_start, &curve_start, arrays);
-    // One patch per job: a face's answer may build its evaluation cover (which its
+    // Asked only of a surface that may have such a face: no work for any other. One
+    // patch per job: a face's answer may build its evaluation cover (which its
     // evaluation needs anyway), as expensive as evaluating it.
-    let pinches = patches
-        .par_iter()
-        .enumerate()
-        .filter(|(_, p)| p.kind == PatchKind::Quad && p.at.subface.is_none())
-        .map(|(i, p)| (i as u32, surface.pinched_mid_lines(p.at.face as usize)))
-        .filter(|(_, lines)| lines.contains(&true))
-        .collect();
+    let pinches = if surface.has_pinched_faces() {
+        patches
+            .par_iter()
+            .enumerate()
+            .filter(|(_, p)| p.kind == PatchKind::Quad && p.at.subface.is_none())
+            .map(|(i, p)| (i as u32, surface.pinched_mid_lines(p.at.face as usize)))
+            .filter(|(_, lines)| lines.contains(&true))
+            .collect()
+    } else {
+        Vec::new()
+    };
     Ok(Skeleton {
         point_start,
         point_incidences,

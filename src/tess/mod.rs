@@ -95,6 +95,11 @@ pub trait LimitSurface: Sync {
         let _ = face;
         [false; 2]
     }
+    /// Whether any face may have a pinched mid-line ([`Self::pinched_mid_lines`]): the
+    /// tessellator asks the faces only then. False (the default) where none does.
+    fn has_pinched_faces(&self) -> bool {
+        false
+    }
     /// Exact limit evaluation. `subface` is `Some(i)` only for `Domain::SplitNgon`.
     fn evaluate(&self, face: usize, subface: Option<u32>, uv: [f32; 2]) -> LimitSample;
     /// [`Self::evaluate`] at every parameter of `uvs` of one patch, appended to `out`, with

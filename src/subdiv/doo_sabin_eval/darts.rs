@@ -369,14 +369,12 @@ impl DartHalf {
     }
 
     /// The node parameter of a collapsed half's (α, β) ([`pinch_depth`]): on the sharp
-    /// edge (β = 0) and on the cage edge (α = 0) as the affine map, bit for bit.
+    /// edge (β = 0) the affine map α·(1, 1), bit for bit (b's half has it there); on the
+    /// cage edge (α = 0) p = 1 exactly, so β·side, as before.
     fn collapsed_node(&self, ab: DVec2) -> DVec2 {
         let (alpha, beta) = (ab.x, ab.y);
         if beta == 0.0 {
             return DVec2::ONE * alpha;
-        }
-        if alpha == 0.0 {
-            return self.side() * beta;
         }
         let p = pinch_depth(alpha, beta).0;
         DVec2::ONE * (1.0 - p) + self.side() * (beta * p)
