@@ -3097,9 +3097,12 @@ fn doo_sabin_dart_at_boundary_is_consistent() {
             let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
             assert!(at_pair.contains(&f) || at_pair.contains(&g));
             let (i, j) = (t.corner(h), t.corner(h2));
-            // The halves span the half of each edge at the dart (the first 32 of 64).
-            for k in 0..=32 {
-                let tf = k as f32 / 64.0;
+            // The halves span the half of each edge at the dart (the first 32 of 64); on
+            // the sharp edge, where the two faces' dart halves meet, also points off the
+            // dyadic ones (k/60: the rates a tessellation gives).
+            let off_dyadic = (e == [6, 7]).then_some((0..=30).map(|k| k as f32 / 60.0));
+            let dyadic = (0..=32).map(|k| k as f32 / 64.0);
+            for tf in dyadic.chain(off_dyadic.into_iter().flatten()) {
                 let (tf, ug) = if base.rule[t.half_edge(h).origin as usize] == Rule::Dart {
                     (tf, 1.0 - tf)
                 } else {
