@@ -2774,16 +2774,14 @@ fn doo_sabin_dart_to_corner_between_quads_is_exact() {
 /// one with interior darts at both ends away from the boundary, on a flat grid and on a
 /// torus (valence 4), is, and so is one running from the boundary to an interior dart
 /// (the boundary vertex becomes a corner: a dart to a corner between quads), and so are
-/// the end edges of a chain of two edges ending in darts; one whose faces touch the
-/// boundary is not by default (exact only where `Options::doo_sabin_darts_at_boundary`
-/// asks for it: "A dart edge whose face touches the boundary") and keeps the uniform
-/// fallback.
+/// the end edges of a chain of two edges ending in darts, and so is one whose face has
+/// the boundary edge opposite it ("A dart edge whose face touches the boundary").
 #[test]
 fn doo_sabin_which_dart_edges_are_exact() {
     for (name, tags, exact) in [
         ("grid_quads", "t crease 2/1/0 12 13 inf\n", true),
         ("torus_quads", "t crease 2/1/0 0 6 inf\n", true),
-        ("grid_quads", "t crease 2/1/0 6 7 inf\n", false),
+        ("grid_quads", "t crease 2/1/0 6 7 inf\n", true),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", true),
         ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", true),
     ] {
@@ -2993,12 +2991,12 @@ fn dart_chain_tessellation_normals_next_to_the_end() {
 
 const DART_AT_BOUNDARY: &str = "t crease 2/1/0 6 7 inf\n";
 
-/// [`with_tags`] with `Options::doo_sabin_darts_at_boundary` (off by default).
-fn with_darts_at_boundary(name: &str, tags: &str) -> SubdivSurface {
+/// [`with_tags`] with `Options::doo_sabin_darts_at_boundary` turned off.
+fn without_darts_at_boundary(name: &str, tags: &str) -> SubdivSurface {
     let text = std::fs::read_to_string(format!("{CAGES}/{name}.obj")).unwrap() + tags;
     let (cage, tags) = limn::mesh::obj::parse_obj(name, &text).unwrap();
     let options = Options {
-        doo_sabin_darts_at_boundary: true,
+        doo_sabin_darts_at_boundary: false,
         ..Options::new(Scheme::DooSabin)
     };
     SubdivSurface::new(cage, &tags, options).unwrap()
@@ -3007,20 +3005,21 @@ fn with_darts_at_boundary(name: &str, tags: &str) -> SubdivSurface {
 fn dart_at_boundary_cages() -> Vec<(&'static str, SubdivSurface)> {
     ["grid_quads", "grid_wavy"]
         .into_iter()
-        .map(|name| (name, with_darts_at_boundary(name, DART_AT_BOUNDARY)))
+        .map(|name| (name, with_tags(name, DART_AT_BOUNDARY)))
         .collect()
 }
 
-/// The dart edge at the boundary is exact only where asked for.
+/// The dart edge at the boundary is exact by default, and keeps the uniform fallback
+/// where `Options::doo_sabin_darts_at_boundary` turns it off.
 #[test]
-fn doo_sabin_dart_at_boundary_is_exact_only_when_asked_for() {
+fn doo_sabin_dart_at_boundary_is_exact_unless_turned_off() {
     for name in ["grid_quads", "grid_wavy"] {
         assert!(
-            !with_tags(name, DART_AT_BOUNDARY).has_exact_evaluation(),
+            with_tags(name, DART_AT_BOUNDARY).has_exact_evaluation(),
             "{name}"
         );
         assert!(
-            with_darts_at_boundary(name, DART_AT_BOUNDARY).has_exact_evaluation(),
+            !without_darts_at_boundary(name, DART_AT_BOUNDARY).has_exact_evaluation(),
             "{name}"
         );
     }
@@ -3098,9 +3097,12 @@ fn doo_sabin_dart_at_boundary_is_consistent() {
             let [f, g] = [h, h2].map(|x| t.half_edge(x).face as usize);
             assert!(at_pair.contains(&f) || at_pair.contains(&g));
             let (i, j) = (t.corner(h), t.corner(h2));
-            // The halves span the half of each edge at the dart (the first 32 of 64).
-            for k in 0..=32 {
-                let tf = k as f32 / 64.0;
+            // The halves span the half of each edge at the dart (the first 32 of 64); on
+            // the sharp edge, where the two faces' dart halves meet, also points off the
+            // dyadic ones (k/60: the rates a tessellation gives).
+            let off_dyadic = (e == [6, 7]).then_some((0..=30).map(|k| k as f32 / 60.0));
+            let dyadic = (0..=32).map(|k| k as f32 / 64.0);
+            for tf in dyadic.chain(off_dyadic.into_iter().flatten()) {
                 let (tf, ug) = if base.rule[t.half_edge(h).origin as usize] == Rule::Dart {
                     (tf, 1.0 - tf)
                 } else {
@@ -3122,41 +3124,62 @@ fn doo_sabin_dart_at_boundary_is_consistent() {
     }
 }
 
-/// Why a quad tessellation of the pinched face folds (docs/tessellation.md, "A dart edge
-/// whose face touches the boundary"): on flat grid_quads, the image of a chart column
-/// u = ½ + δ of face a = (1, 2, 7, 6) is a fan from B whose angle around B decreases
-/// again towards the dart edge (v → 1), at every δ, so a triangle from B to two points of
-/// one column there is reversed, whatever the rates (helper-39, branch `pinch`). Prints
-/// the angle and distance from B along six columns.
+/// The pinched face's chart is a fan from B (docs/tessellation.md, "A dart edge whose
+/// face touches the boundary"): on flat grid_quads the angle around B of the image of a
+/// chart column u = ½ + δ of face a = (1, 2, 7, 6) never falls from the boundary (v = 0)
+/// to the dart edge (v = 1), in 512 steps, for every column a tessellation can put next
+/// to the pinched mid-line (δ = 1/r, r even, the mid-line a grid line) but the cage edge
+/// u = 1 itself, and down to δ = 2⁻¹⁶: so a triangle from B to two points of one column
+/// faces the right way. The cage edge (δ = ½), shared with the face across, is the limit
+/// curve it is: seen from B its angle falls by 0.018° within 0.05 of the dart. With the
+/// affine chart of the collapsed halves (p = 1 − α in `pinch_depth`) every column fell
+/// near the dart edge (by 0.014° at δ = 1/256, 0.26° at δ = ⅛), which is where the
+/// sweep's tessellations folded. Prints the angle and distance from B along columns.
 #[test]
-fn doo_sabin_dart_at_boundary_chart_is_no_fan_from_the_pinch() {
-    let s = with_darts_at_boundary("grid_quads", DART_AT_BOUNDARY);
+fn doo_sabin_dart_at_boundary_chart_is_a_fan_from_the_pinch() {
+    let s = with_tags("grid_quads", DART_AT_BOUNDARY);
     assert_eq!(s.face_vertices(1), &[1, 2, 7, 6]);
     let b = s.evaluate(1, None, [0.5, 0.3]).position;
-    for du in [
-        1.0 / 256.0,
-        1.0 / 64.0,
-        1.0 / 16.0,
-        1.0 / 8.0,
-        1.0 / 6.0,
-        0.5,
-    ] {
-        let angle = |v: f32| {
-            let p = s.evaluate(1, None, [0.5 + du, v]).position - b;
-            (p.length(), p.y.atan2(p.x).to_degrees())
-        };
+    let at = |du: f32, v: f32| {
+        let p = s.evaluate(1, None, [0.5 + du, v]).position - b;
+        (p.length(), p.y.atan2(p.x).to_degrees())
+    };
+    // The largest fall of the angle along the column at δ = `du`.
+    let fall = |du: f32| {
+        let steps = 512;
+        let (mut highest, mut worst) = (f32::NEG_INFINITY, 0.0f32);
+        for j in 0..=steps {
+            let a = at(du, j as f32 / steps as f32).1;
+            worst = worst.max(highest - a);
+            highest = highest.max(a);
+        }
+        worst
+    };
+    let mut columns: Vec<f32> = (2..=32).map(|r| 1.0 / (2 * r) as f32).collect();
+    columns.extend((7..=16).map(|k| 0.5f32.powi(k)));
+    for &du in &columns {
+        assert_eq!(fall(du), 0.0, "δ = {du}");
+    }
+    for du in [1.0 / 4096.0, 1.0 / 256.0, 1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5] {
         let line: Vec<String> = [0.0, 0.25, 0.5, 0.75, 0.875, 0.95, 1.0]
             .iter()
             .map(|&v| {
-                let (r, a) = angle(v);
+                let (r, a) = at(du, v);
                 format!("v {v}: {r:.4} at {a:.2}°")
             })
             .collect();
         eprintln!("u = ½ + {du:.4}: {}", line.join(", "));
-        if du < 0.5 {
-            assert!(angle(1.0).1 < angle(0.875).1, "δ = {du}");
-        }
     }
+    let edge = fall(0.5);
+    let near_edge = (106..128)
+        .map(|k| fall(k as f32 / 256.0))
+        .fold(0.0f32, f32::max);
+    eprintln!(
+        "{} columns turn monotonically; the cage edge u = 1 falls by {edge:.3}°, columns \
+         δ ∈ [0.414, 0.5) by at most {near_edge:.3}°",
+        columns.len()
+    );
+    assert!(edge > 0.0 && edge < 0.02, "{edge}");
 }
 
 /// grid_wavy's adaptive mesh (dicing 1, the option on; scenes cannot ask for it, so the
@@ -3168,7 +3191,7 @@ fn adaptive_doo_sabin_dart_at_boundary_renders_like_the_uniform_limit_mesh() {
     use limn::render::{render, IntegratorSettings, RenderSettings, World};
     use limn::scene::format::{EyelightNormal, IntegratorKind};
     use limn::scene::{build_scene, BuildOptions};
-    let s = with_darts_at_boundary("grid_wavy", DART_AT_BOUNDARY);
+    let s = with_tags("grid_wavy", DART_AT_BOUNDARY);
     let eye = [-0.5f32, -5.0, 3.5];
     let file = cage_scene("grid_wavy", "doo-sabin", eye, Some(1), "");
     let render_mesh = |mut mesh: TriMesh| {

@@ -46,8 +46,9 @@
 //! nodes at its faces' smooth corners that refine it from their side, and the chart is
 //! reparameterized radially around that limit, as at cone points. An isolated dart edge
 //! whose one face has the boundary edge opposite it contracts onto that edge's midpoint,
-//! which pinches the face (its dart halves are parallelograms collapsing onto it); off by
-//! default (`Options::doo_sabin_darts_at_boundary`). Where that does not cover a face
+//! which pinches the face (its dart halves are parallelograms collapsing onto it, through
+//! a chart that fans around that point; `Options::doo_sabin_darts_at_boundary`, on by
+//! default). Where that does not cover a face
 //! (semi-sharp features, other darts) [`evaluate`] returns `None` and the caller falls
 //! back; [`exact_everywhere`] tells whether a surface has no such face. Hole faces are
 //! no feature: they refine like any face and are only left out of the output.
@@ -167,6 +168,29 @@ pub fn evaluate_next_to_features(
 ) -> Option<LimitSample> {
     let uv = DVec2::new(uv[0] as f64, uv[1] as f64).clamp(DVec2::ZERO, DVec2::ONE);
     evaluate_feature(surface, face, subface, uv)
+}
+
+/// The mid-lines [u = ½, v = ½] of quad `face` that its limit pinches to one point: the
+/// chart segment of a collapsed dart half (docs/tessellation.md, "A dart edge whose face
+/// touches the boundary"). Only faces with an interior sharp edge have such a half.
+pub fn pinched_mid_lines(surface: &SubdivSurface, face: usize) -> [bool; 2] {
+    let level = surface.base_level();
+    let topo = &level.topo;
+    let interior_sharp =
+        |e: u32| !topo.is_boundary_edge(e) && level.edge_sharpness[e as usize] > 0.0;
+    if topo.face_size(face) != 4 || !topo.face_edges(face).any(interior_sharp) {
+        return [false; 2];
+    }
+    let Some(cover) = feature_cover_memo(surface, face).as_ref() else {
+        return [false; 2];
+    };
+    let mut pinched = [false; 2];
+    for [a, b] in cover.darts.iter().filter_map(|d| d.pinched_segment()) {
+        for (axis, p) in pinched.iter_mut().enumerate() {
+            *p |= a[axis] == 0.5 && b[axis] == 0.5;
+        }
+    }
+    pinched
 }
 
 /// Whether `face` has a feature cover and every point of a `steps`² grid over its chart
