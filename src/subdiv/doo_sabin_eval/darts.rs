@@ -450,13 +450,15 @@ fn dart_edge_at_boundary_supported(base: &crate::subdiv::level::Level, e: u32) -
 /// A dart `v` whose sharp edge `e` ends at the corner vertex `other` (on
 /// fan_disk_crease's decayed cage: the centre's spoke, whose boundary end is a corner of
 /// three sharp edges): taken when v is interior of valence 4 or more and both faces of e
-/// are triangles, or both quads, whose other sharp edge is their edge at `other` (so all
-/// their sharp edges end at that corner, onto which they collapse), whose vertex beside
-/// `other` has a sector of two faces (this one and the one across its other edge) and
-/// whose other vertices are no corner vertices; a quad's fourth corner, opposite
+/// are triangles or quads (a triangle beside a quad too) whose other sharp edge is their
+/// edge at `other` (so all their sharp edges end at that corner, onto which they
+/// collapse), whose vertex beside `other` is a crease vertex (its sector between its two
+/// sharp edges of two faces, this one and the one across its other edge, or of more:
+/// then its level-1 crease point's crease sector holds the pair's face, [`SectorPair`])
+/// and whose other vertices are no corner vertices; a quad's fourth corner, opposite
 /// `other`, has no sharp edge (its node refines the pair from its side:
 /// docs/tessellation.md, "A dart to a corner between quads"). The cover's tiling check
-/// decides the rest ([`CornerPairStar`]).
+/// decides the rest ([`CornerPairStar`], `CreaseSector::supported`).
 fn dart_to_corner_supported(
     base: &crate::subdiv::level::Level,
     v: u32,
@@ -468,27 +470,11 @@ fn dart_to_corner_supported(
     if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 4 || t.is_boundary_edge(e) {
         return false;
     }
-    let sizes: Vec<usize> = t.edge_faces(e).map(|f| t.face_size(f as usize)).collect();
-    if !(sizes == [3, 3] || sizes == [4, 4]) {
+    if t.edge_faces(e)
+        .any(|f| !(3..=4).contains(&t.face_size(f as usize)))
+    {
         return false;
     }
-    // The face's vertex beside `other` (not v) is a crease vertex whose sector between its
-    // two sharp edges is this face and the one across its other edge: its level-1 crease
-    // point then has no crease sector of three faces, whose refinement would take the
-    // pair's face for a plain one (its dart corner a crease point).
-    let two_face_sector = |f: usize, x: u32| {
-        let Some(g) = t
-            .face_edges(f)
-            .find(|&g| !sharp(g) && t.edge_vertices(g).contains(&x))
-        else {
-            return false;
-        };
-        t.edge_faces(g).count() == 2
-            && t.edge_faces(g).filter(|&f2| f2 as usize != f).all(|f2| {
-                t.face_edges(f2 as usize)
-                    .any(|h| h != g && sharp(h) && t.edge_vertices(h).contains(&x))
-            })
-    };
     t.edge_faces(e).all(|f| {
         let verts = t.face(f as usize);
         let n = verts.len();
@@ -503,7 +489,7 @@ fn dart_to_corner_supported(
             .into_iter()
             .find(|&x| x != v)
             .expect("a third vertex");
-        two_face_sector(f as usize, beside)
+        base.rule[beside as usize] == Rule::Crease
             && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
             && t.face_edges(f as usize).all(|x| {
                 let [p, q] = t.edge_vertices(x);
@@ -902,6 +888,77 @@ pub(super) fn eval_corner_pair_star(
     Some((s.position, du, dv, None))
 }
 
+/// A face of a [`CornerPair`] as the first (`slot` 0) or last (`slot` 2) face of a
+/// crease sector ([`CreaseSector`]): that of the crease point of the vertex beside the
+/// corner vertex, when that vertex has three or more faces between its sharp edges
+/// (docs/tessellation.md, "A dart to a corner between quads"). The crease point is
+/// corner `o` of the pair's a (of b when `in_b`); the sector refines that face by the
+/// pair's rule (its dart corner's child is the dart point), and the sector of its child
+/// holds the pair's child.
+///
+/// [`CreaseSector`]: super::features::CreaseSector
+#[derive(Clone, Debug)]
+pub(super) struct SectorPair {
+    pair: CornerPair,
+    slot: usize,
+    corner: (bool, usize),
+}
+
+impl SectorPair {
+    /// Which face of the sector is the pair's.
+    pub(super) fn slot(&self) -> usize {
+        self.slot
+    }
+
+    /// The pair's face from the crease point.
+    fn face(&self) -> Option<FeatureFace> {
+        let (in_b, o) = self.corner;
+        starting_at(self.pair.face(in_b), o)
+    }
+
+    /// Whether `f` is the pair's face from the crease point, and refinement keeps the
+    /// face's corner count (the crease point then stays corner `o`).
+    pub(super) fn holds(&self, f: &FeatureFace) -> bool {
+        let (in_b, o) = self.corner;
+        let n = self.pair.face(in_b).p.len();
+        let same = self
+            .face()
+            .is_some_and(|g| g.p == f.p && g.pinned == f.pinned && g.sharp == f.sharp);
+        same && o != 0 && self.pair.child().face(in_b).p.len() == n
+    }
+
+    /// The F-face of the pair's face from the crease point's child, and the children of
+    /// the crease point, of the corner after it and of the one before it
+    /// ([`CornerPair::corner_child`]).
+    pub(super) fn f_face(&self) -> Option<(FeatureFace, [(DVec3, CornerKind); 3])> {
+        let corner = Some(self.corner);
+        let at = |seen: Seen| self.pair.corner_child(corner, seen);
+        let children = [at(Seen::First)?, at(Seen::Second)?, at(Seen::Last)?];
+        let child = self.child();
+        Some((child.face()?, children))
+    }
+
+    /// The pair refined once, seen from the crease point's child.
+    pub(super) fn child(&self) -> SectorPair {
+        SectorPair {
+            pair: self.pair.child(),
+            slot: self.slot,
+            corner: self.corner,
+        }
+    }
+}
+
+/// `f` rotated to start at its corner `o`.
+fn starting_at(f: &FeatureFace, o: usize) -> Option<FeatureFace> {
+    let n = f.p.len();
+    let rot = |v: &Vec<bool>| (0..n).map(|i| v[(o + i) % n]).collect();
+    (o < n).then(|| FeatureFace {
+        p: (0..n).map(|i| f.p[(o + i) % n]).collect(),
+        pinned: rot(&f.pinned),
+        sharp: rot(&f.sharp),
+    })
+}
+
 impl FaceLevelOne {
     /// Level-1 face `g` from its vertex at `y`.
     fn positions_from(&self, g: usize, y: u32) -> Option<Vec<DVec3>> {
@@ -1013,9 +1070,46 @@ impl FaceLevelOne {
     /// edge) and [`FaceLevelOne::corner_pair_node`] (`far` a corner vertex: the F-face's
     /// sharp edge from a dart to it; its other sharp edge ends there too).
     fn end_pair_node(&self, y: u32, far: Rule) -> Option<CornerPairStar> {
-        let (l1, t1) = (&self.one.level, &self.one.level.topo);
         let ring = self.ring(y)?;
-        let g = ring[2];
+        let (pair, in_b) = self.end_pair(ring[2], far)?;
+        let f = pair.face(in_b);
+        let o =
+            f.p.iter()
+                .position(|&x| x == self.one.positions[y as usize])?;
+        let star = CornerPairStar {
+            faces: [
+                self.face_at(ring[0], y).0,
+                self.face_at(ring[1], y).0,
+                self.face_at(ring[3], y).0,
+            ],
+            pair,
+            corner: Some((in_b, o)),
+        };
+        star.supported(3).then_some(star)
+    }
+
+    /// The crease sector `ring` of level-1 crease point `c` (its faces [a, m, b]) as a
+    /// [`SectorPair`], if its a or b is a face of a sharp edge from a dart to a corner
+    /// vertex.
+    pub(super) fn sector_pair(&self, ring: [usize; 3], c: u32) -> Option<Box<SectorPair>> {
+        let at = self.one.positions[c as usize];
+        [0, 2].into_iter().find_map(|slot| {
+            let (pair, in_b) = self.end_pair(ring[slot], Rule::Corner)?;
+            let o = pair.face(in_b).p.iter().position(|&x| x == at)?;
+            Some(Box::new(SectorPair {
+                pair,
+                slot,
+                corner: (in_b, o),
+            }))
+        })
+    }
+
+    /// The [`CornerPair`] of level-1 face `g` if g is a face of the end edge of a sharp
+    /// chain (`far` a crease vertex: g's one sharp edge) or of a sharp edge from a dart
+    /// to a corner vertex (`far` a corner vertex: its other sharp edges end there too),
+    /// and whether g is the pair's b.
+    fn end_pair(&self, g: usize, far: Rule) -> Option<(CornerPair, bool)> {
+        let (l1, t1) = (&self.one.level, &self.one.level.topo);
         let rule = |v: u32| l1.rule[v as usize];
         let ends = |h: u32| (t1.half_edge(h).origin, t1.half_edge(t1.next(h)).origin);
         let sharp: Vec<u32> = t1
@@ -1046,20 +1140,7 @@ impl FaceLevelOne {
             _ => return None,
         };
         let (a, b) = (self.face_at(g_a, d).0, self.face_at(g_b, d).0);
-        let f = if in_b { &b } else { &a };
-        let o =
-            f.p.iter()
-                .position(|&x| x == self.one.positions[y as usize])?;
-        let star = CornerPairStar {
-            faces: [
-                self.face_at(ring[0], y).0,
-                self.face_at(ring[1], y).0,
-                self.face_at(ring[3], y).0,
-            ],
-            pair: CornerPair::new(a, b, false),
-            corner: Some((in_b, o)),
-        };
-        star.supported(3).then_some(star)
+        Some((CornerPair::new(a, b, false), in_b))
     }
 
     /// The regions at cage corner `h0` of this face, whose vertex is a dart of valence 3
@@ -1474,6 +1555,26 @@ fn dyadic_charts(cover: &super::features::FeatureCover, m: usize, with_nodes: bo
                 }
             }
             charts.extend(cover.darts.iter().filter_map(|d| d.chart_of(st)));
+        }
+    }
+    charts
+}
+
+/// The chart points of a cover's crease sectors that hold a [`SectorPair`] at the dyadic
+/// points of their triangles, tri[0] + (i·(tri[1] − tri[0]) + j·(tri[2] − tri[0]))/2^m,
+/// i + j ≤ 2^m: the anchors of the level-(1 + m) faces the sector's nodes and sectors
+/// refine into (its own faces are level 1).
+#[cfg(test)]
+fn sector_pair_dyadic_charts(cover: &super::features::FeatureCover, m: usize) -> Vec<DVec2> {
+    let k = 1usize << m;
+    let mut charts = Vec::new();
+    for c in cover.sectors.iter().filter(|c| c.pair.is_some()) {
+        let t = &c.tri;
+        for i in 0..=k {
+            for j in 0..=k - i {
+                let (a, b) = (i as f64 / k as f64, j as f64 / k as f64);
+                charts.push(t[0] + (t[1] - t[0]) * a + (t[2] - t[0]) * b);
+            }
         }
     }
     charts
@@ -1905,7 +2006,9 @@ mod dart_corner_tests {
                 {
                     continue;
                 }
-                for x in dyadic_charts(cover, m, true) {
+                let mut charts = dyadic_charts(cover, m, true);
+                charts.extend(sector_pair_dyadic_charts(cover, m));
+                for x in charts {
                     let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
                     let nearest = known
                         .iter()
@@ -2768,7 +2871,24 @@ mod dart_corner_quad_tests {
     /// numbers).
     #[test]
     fn dart_corner_quad_pair_is_refine_and_contracts_by_three_quarters() {
-        for (name, tags) in CAGES {
+        let quads = vec![1.0, 0.75, 9.0 / 16.0, 0.5, 0.5, 0.375];
+        // A quad a and a triangle b = (d, y, P): 1, (113 ± √673)/192, ½, ½.
+        let root = 673f64.sqrt();
+        let mixed = vec![
+            1.0,
+            (113.0 + root) / 192.0,
+            (113.0 - root) / 192.0,
+            0.5,
+            0.5,
+        ];
+        let cages = CAGES
+            .iter()
+            .map(|&(name, tags)| (name, tags, quads.clone()))
+            .chain([
+                (GRID_WAVY_SECTOR, SECTOR_TAGS, quads.clone()),
+                (GRID_WAVY_MIXED, SECTOR_TAGS, mixed),
+            ]);
+        for (name, tags, spectrum) in cages {
             let s = with_tags(name, tags);
             let diag = diagonal(&s);
             let base = s.base_level();
@@ -2784,11 +2904,10 @@ mod dart_corner_quad_tests {
             );
 
             // The map of (d, P, x₁, x₂, y₁, y₂) on one coordinate, its characteristic
-            // polynomial against (1 − λ)(¾ − λ)(9/16 − λ)(½ − λ)²(⅜ − λ) at 9 values.
-            // (A quad a and a triangle b = (d, y, P), measured on `GRID_WAVY_MIXED` before
-            // `dart_to_corner_supported` refused it: the same rule as `refine`'s, the
-            // spectrum 1, (113 ± √673)/192, ½, ½, contraction ≈ 0.7237.)
-            let (spectrum, contraction) = (vec![1.0, 0.75, 9.0 / 16.0, 0.5, 0.5, 0.375], 0.75);
+            // polynomial against (1 − λ)(¾ − λ)(9/16 − λ)(½ − λ)²(⅜ − λ) at 9 values
+            // (of (d, P, x₁, x₂, y) against (1 − λ)((113 ± √673)/192 − λ)(½ − λ)² for
+            // the triangle beside a quad); the contraction is the second eigenvalue.
+            let contraction = spectrum[1];
             let n = spectrum.len();
             assert_eq!(points(&cage_pair).len(), n, "{name}");
             let m: Vec<Vec<f64>> = {
@@ -2950,20 +3069,177 @@ mod dart_corner_quad_tests {
         }
     }
 
-    /// Not taken (the uniform fallback): a triangle beside a quad, and quads whose vertex
-    /// beside the corner vertex has three faces. There that vertex's level-1 crease point
-    /// has a crease sector of three faces whose first is the pair's F-face, and
-    /// `CreaseSector` refines it as a plain face, its dart corner as a crease point: with
-    /// the tiling check alone (before `dart_to_corner_supported` asked for two faces),
-    /// grid_wavy_mixed's triangle was tiled by its half and that sector, which met 1.6e-2
-    /// of the diagonal apart.
+    /// The crease of the sector cages ([`GRID_WAVY_SECTOR`], [`GRID_WAVY_MIXED`]).
+    pub(super) const SECTOR_TAGS: &str = "t crease 2/1/0 7 2 inf\n";
+
+    /// Exact now: a triangle beside a quad, and quads whose vertex beside the corner
+    /// vertex has three faces. There that vertex's level-1 crease point has a crease
+    /// sector of three faces whose first or last is the pair's F-face, which the sector
+    /// refines by the pair's rule ([`SectorPair`]); without it (a plain face, its dart
+    /// corner a crease point) the sector is a wrong surface the tiling check lets through
+    /// (`dart_corner_sector_measured`). Each face of the sharp edge with such a vertex is
+    /// covered by the dart end's half (¼ of a quad, ½ of the triangle), that sector (the
+    /// triangle of the corner vertex, the vertex beside it and the midpoint of its other
+    /// edge in the face: ¼, ½) and, in a quad, the node of its fourth corner (½); a face
+    /// whose vertex beside the corner has two faces keeps the half and the pair node.
     #[test]
-    fn dart_corner_edges_not_taken() {
+    fn dart_corner_sector_faces_are_covered_by_a_half_a_pair_sector_and_a_pair_node() {
+        use crate::subdiv::doo_sabin_eval::features::feature_cover_memo;
         for name in [GRID_WAVY_MIXED, GRID_WAVY_SECTOR] {
-            let s = with_tags(name, "t crease 2/1/0 7 2 inf\n");
+            let s = with_tags(name, SECTOR_TAGS);
             assert_eq!(s.base_level().rule[7], Rule::Dart, "{name}");
             assert_eq!(s.base_level().rule[2], Rule::Corner, "{name}");
-            assert!(!s.has_exact_evaluation(), "{name}");
+            assert!(s.has_exact_evaluation(), "{name}");
+            let base = s.base_level();
+            let t = &base.topo;
+            let e = (0..t.edge_count() as u32)
+                .find(|&e| base.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e))
+                .unwrap();
+            let (mut faces, mut with_sector) = (0, 0);
+            for f in 0..t.face_count() {
+                let cover = feature_cover_memo(&s, f).as_ref().unwrap();
+                let paired = cover.sectors.iter().filter(|c| c.pair.is_some()).count();
+                if !t.face_edges(f).any(|x| x == e) {
+                    assert_eq!(paired, 0, "{name} face {f}");
+                    continue;
+                }
+                faces += 1;
+                let n = t.face_size(f);
+                let chart = if n == 4 { 1.0 } else { 0.75 * 3f64.sqrt() };
+                assert_eq!(cover.darts.len(), 1, "{name} face {f}");
+                assert!(matches!(cover.darts[0].star, HalfStar::Corner(_)));
+                assert!(cover.nodes.is_empty(), "{name} face {f}");
+                let half = cover.darts[0].area() / chart;
+                if paired == 0 {
+                    // The vertex beside the corner has two faces.
+                    assert_eq!((n, cover.pairs.len(), cover.sectors.len()), (4, 1, 0));
+                    assert!((half - 0.25).abs() < 1e-12, "{name} face {f}: {half}");
+                    continue;
+                }
+                with_sector += 1;
+                assert_eq!((paired, cover.sectors.len()), (1, 1), "{name} face {f}");
+                let sector = cover.sectors[0].area() / chart;
+                let (want, pairs) = if n == 4 { (0.25, 1) } else { (0.5, 0) };
+                assert_eq!(cover.pairs.len(), pairs, "{name} face {f}");
+                assert!((half - want).abs() < 1e-12, "{name} face {f}: {half}");
+                assert!((sector - want).abs() < 1e-12, "{name} face {f}: {sector}");
+            }
+            assert_eq!((faces, with_sector), (2, 1), "{name}");
+        }
+    }
+
+    /// The dyadic points of every region of the faces at the dart and of the sharp edge's
+    /// faces, the pair's crease sectors' too, are limit points the refinement knows
+    /// exactly (`dart_corner_dyadic_points_are_known_limit_points`'s check).
+    #[test]
+    fn dart_corner_sector_dyadic_points_are_known_limit_points() {
+        for name in [GRID_WAVY_MIXED, GRID_WAVY_SECTOR] {
+            let s = with_tags(name, SECTOR_TAGS);
+            super::dart_corner_tests::assert_dyadic_points_are_known_limit_points(name, &s);
+        }
+    }
+
+    /// Inside the faces of the sharp edge the dart half, the pair's crease sector and the
+    /// pair node meet.
+    #[test]
+    fn dart_corner_sector_regions_meet_inside_their_faces() {
+        for name in [GRID_WAVY_MIXED, GRID_WAVY_SECTOR] {
+            super::assert_regions_meet_inside_their_faces(name, &with_tags(name, SECTOR_TAGS), 50);
+        }
+    }
+
+    /// What the pair's crease sector changes (run by hand: `--ignored --nocapture`): on
+    /// the sector cages, the regions of the faces with dart halves meet to 0 of the
+    /// diagonal, and the sector's dyadic points are limit points the refinement knows;
+    /// with the sector refining the pair's face as a plain face (its dart corner's child a
+    /// crease point: the sector of `CreaseSector` alone), neither.
+    #[test]
+    #[ignore = "measurement"]
+    fn dart_corner_sector_measured() {
+        use crate::subdiv::doo_sabin_eval::features::{
+            cover_sample, eval_sector, feature_cover_memo,
+        };
+        for name in [GRID_WAVY_SECTOR, GRID_WAVY_MIXED] {
+            let s = with_tags(name, SECTOR_TAGS);
+            let diag = diagonal(&s);
+            let with_pairs: Vec<_> = (0..s.base_level().topo.face_count())
+                .filter_map(|f| feature_cover_memo(&s, f).clone())
+                .filter(|c| c.sectors.iter().any(|c| c.pair.is_some()))
+                .collect();
+            for plain in [true, false] {
+                let covers: Vec<_> = with_pairs
+                    .iter()
+                    .cloned()
+                    .map(|mut c| {
+                        if plain {
+                            c.sectors.iter_mut().for_each(|c| c.pair = None);
+                        }
+                        c
+                    })
+                    .collect();
+                // The sector against the other regions along its sides.
+                let (mut apart, mut shared) = (0.0f64, 0);
+                for cover in &covers {
+                    for c in &cover.sectors {
+                        for k in 0..3 {
+                            let (a, b) = (c.tri[k], c.tri[(k + 1) % 3]);
+                            for i in 0..=16 {
+                                let x = a + (b - a) * (i as f64 / 16.0);
+                                let p = eval_sector(c, x).unwrap().0;
+                                let others = cover
+                                    .darts
+                                    .iter()
+                                    .filter_map(|d| d.locate(x, 1e-9).map(|st| (d, st)))
+                                    .map(|(d, st)| match &d.star {
+                                        HalfStar::Corner(star) => {
+                                            eval_corner_pair_star(star, st).unwrap().0
+                                        }
+                                        _ => unreachable!(),
+                                    })
+                                    .chain(cover.pairs.iter().filter_map(|q| {
+                                        q.node.locate(x).map(|st| q.star.eval(st).unwrap().0)
+                                    }));
+                                for q in others {
+                                    shared += 1;
+                                    apart = apart.max(p.distance(q) / diag);
+                                }
+                            }
+                        }
+                    }
+                }
+                eprintln!(
+                    "{name} ({}): sector and the other regions {apart:.2e} of the diagonal \
+                     apart at {shared} points of its sides",
+                    if plain {
+                        "plain sector"
+                    } else {
+                        "sector with the pair"
+                    }
+                );
+                for m in 1..=4usize {
+                    let (centroids, others) =
+                        super::dart_chain_tests::known_limit_points(&s, 2 + m);
+                    let (mut worst, mut count) = (0.0f64, 0);
+                    for (cover, with_pair) in covers.iter().zip(&with_pairs) {
+                        for x in super::sector_pair_dyadic_charts(with_pair, m) {
+                            let p = cover_sample(cover, x, DMat2::IDENTITY).unwrap().0;
+                            let d = centroids
+                                .iter()
+                                .map(|c| &c.0)
+                                .chain(&others)
+                                .map(|q| q.distance(p))
+                                .fold(f64::INFINITY, f64::min);
+                            worst = worst.max(d / diag);
+                            count += 1;
+                        }
+                    }
+                    eprintln!(
+                        "  m = {m}: {count} dyadic points of the sector, {worst:.2e} of the \
+                         diagonal from the nearest known limit point of level {}",
+                        2 + m
+                    );
+                }
+            }
         }
     }
 }

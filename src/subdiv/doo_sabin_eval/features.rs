@@ -8,7 +8,7 @@ use glam::{DMat2, DVec2, DVec3};
 
 use super::darts::{
     darts_supported_on, eval_corner_pair_star, eval_pair_star, DartHalf, HalfStar, PairNode,
-    PairNodeStar,
+    PairNodeStar, SectorPair,
 };
 use super::one_face_sectors::{
     chain_corner, chain_triangle, ChainCorner, ChainTriangle, CHAIN_LEVELS,
@@ -878,6 +878,7 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
                 let sector = CreaseSector {
                     faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
                     tri,
+                    pair: charts.sector_pair(ring, c),
                 };
                 if !sector.supported(4) {
                     return None;
@@ -1107,10 +1108,16 @@ pub(super) fn crease_sector_ring(
 /// m's corner (a parallelogram: the triangle's midpoint subdivision without its two
 /// corners on the crease) and the sectors of the two crease-point children, the corner
 /// triangles at a's and b's anchors; nodes of every level tile it.
+///
+/// Where `a` or `b` is a face of a sharp edge from a dart to a corner vertex (the crease
+/// point is that of the vertex beside the corner vertex), `pair` refines it: its dart
+/// corner's child is the dart point, the mean of both faces' corner points there
+/// ([`SectorPair`]; docs/tessellation.md, "A dart to a corner between quads").
 #[derive(Clone, Debug)]
 pub(super) struct CreaseSector {
     pub(super) faces: [FeatureFace; 3],
     pub(super) tri: [DVec2; 3],
+    pub(super) pair: Option<Box<SectorPair>>,
 }
 
 /// `f` rotated to start at its vertex at `p`.
@@ -1143,17 +1150,24 @@ impl CreaseSector {
     pub(super) fn children(&self) -> Option<(FeatureNode, CreaseSector, CreaseSector)> {
         let [fa, fm, fb] = &self.faces;
         // A face may have one-face-sector corners (the F-face of a one-face sector next to
-        // smooth faces: grid_tris_edge_only's corners, [`ChainTriangle`]).
-        let ((ka, sa), (km, sm), (kb, sb)) =
-            (f_face_corners(fa), f_face_corners(fm), f_face_corners(fb));
-        let (ca, cm, cb) = (ka[0], km[0], kb[0]);
+        // smooth faces: grid_tris_edge_only's corners, [`ChainTriangle`]). The F-face and
+        // its corners after and before the crease point's child; the pair's by its rule.
+        let refined = |f: &FeatureFace, slot: usize| match &self.pair {
+            Some(p) if p.slot() == slot => p.f_face(),
+            _ => {
+                let (k, s) = f_face_corners(f);
+                Some((feature_face(&k, &s), [k[0], k[1], k[k.len() - 1]]))
+            }
+        };
+        let (f_a, [ca, _, a_last]) = refined(fa, 0)?;
+        let (f_b, [cb, b_first, _]) = refined(fb, 2)?;
+        let (km, sm) = f_face_corners(fm);
+        let cm = km[0];
         if ca.1 != CornerKind::Crease || cm.1 != CornerKind::Smooth || cb.1 != CornerKind::Crease {
             return None;
         }
-        let f_a = feature_face(&ka, &sa);
         let f_m = feature_face(&km, &sm);
-        let f_b = feature_face(&kb, &sb);
-        let (a_last, m_first, m_last, b_first) = (ka[ka.len() - 1], km[1], km[km.len() - 1], kb[1]);
+        let (m_first, m_last) = (km[1], km[km.len() - 1]);
         // E-faces of a's trailing edge (= m's leading one) and of m's trailing edge; the
         // V-face of the crease point, whose edge b → a is the chord.
         let e_am = feature_face(
@@ -1175,13 +1189,21 @@ impl CreaseSector {
             ],
             q: [(pa + pb) * 0.5, (pa + pm) * 0.5, pm, (pm + pb) * 0.5],
         };
+        let pair_at = |slot: usize| {
+            self.pair
+                .as_ref()
+                .filter(|p| p.slot() == slot)
+                .map(|p| Box::new(p.child()))
+        };
         let at_a = CreaseSector {
             faces: [f_a, e_am, v.clone()],
             tri: [pa, (pa + pm) * 0.5, (pa + pb) * 0.5],
+            pair: pair_at(0),
         };
         let at_b = CreaseSector {
             faces: [starting_at(&v, cb.0)?, starting_at(&e_mb, cb.0)?, f_b],
             tri: [(pa + pb) * 0.5, (pm + pb) * 0.5, pb],
+            pair: pair_at(2),
         };
         Some((node, at_a, at_b))
     }
@@ -1191,6 +1213,11 @@ impl CreaseSector {
     pub(super) fn supported(&self, depth: usize) -> bool {
         if self.area() < 1e-300 || self.faces.iter().any(|f| feature_anchor(f).is_none()) {
             return false;
+        }
+        if let Some(p) = &self.pair {
+            if !p.holds(&self.faces[p.slot()]) {
+                return false;
+            }
         }
         if depth == 0 {
             return true;
@@ -1788,7 +1815,24 @@ mod tests {
                     let (cage, tags) = crate::mesh::obj::parse_obj("grid_wavy_5", &text).unwrap();
                     SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
                 }),
-            ]);
+            ])
+            // The vertex beside the corner with three faces (a quad split there), and a
+            // triangle beside a quad: the pair's crease sectors.
+            .chain(["grid_wavy_sector", "grid_wavy_mixed"].map(|name| {
+                let (quad, split) = if name == "grid_wavy_sector" {
+                    ("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n")
+                } else {
+                    ("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n")
+                };
+                let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
+                let text = std::fs::read_to_string(path).unwrap();
+                assert!(text.contains(quad));
+                let text = text.replace(quad, split) + "t crease 2/1/0 7 2 inf\n";
+                let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+                let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+                assert!(s.has_exact_evaluation(), "{name}");
+                (name, s)
+            }));
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;

@@ -428,6 +428,7 @@ pub(super) fn chain_triangle(
         let mut sector = CreaseSector {
             faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
             tri,
+            pair: None,
         };
         let root = sector.clone();
         let mut rings = Vec::with_capacity(levels - 1);
@@ -1221,6 +1222,7 @@ mod chain_tests {
             let mut sector = CreaseSector {
                 faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
                 tri: [DVec2::ZERO, DVec2::X, DVec2::Y],
+                pair: None,
             };
             for l in 2..=16 {
                 let (node, at_a, at_b) = sector.children().unwrap();
@@ -1628,6 +1630,7 @@ mod chain_triangle_tests {
                 let sector = CreaseSector {
                     faces: [faces[0].clone(), faces[1].clone(), faces[2].clone()],
                     tri,
+                    pair: None,
                 };
                 area += sector.area();
                 sectors.push((sector, chain_at.unwrap()));
