@@ -1548,6 +1548,19 @@ fn cage_scene(
     level: Option<u32>,
     extra: &str,
 ) -> limn::scene::SceneFile {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
+    cage_scene_in(std::path::Path::new(dir), cage, scheme, eye, level, extra)
+}
+
+/// [`cage_scene`] with the cage read from `dir`/cages/ instead of scenes/cages/.
+fn cage_scene_in(
+    dir: &std::path::Path,
+    cage: &str,
+    scheme: &str,
+    eye: [f32; 3],
+    level: Option<u32>,
+    extra: &str,
+) -> limn::scene::SceneFile {
     let tess = level.map_or("{ dicing_rate = 1.0 }".to_string(), |l| {
         format!("{{ mode = \"uniform\", level = {l} }}")
     });
@@ -1569,7 +1582,6 @@ tessellation = {tess}
 "#,
         eye[0], eye[1], eye[2]
     );
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
     limn::scene::SceneFile::parse(&scene, &format!("{cage}.toml"), dir.into()).unwrap()
 }
 
@@ -1592,12 +1604,16 @@ fn render_cage_with(
     level: Option<u32>,
     extra: &str,
 ) -> limn::image::RgbImage {
+    render_scene(&cage_scene(cage, scheme, eye, level, extra))
+}
+
+/// The eyelight render of `file` (4 spp, Sobol, seed 7).
+fn render_scene(file: &limn::scene::SceneFile) -> limn::image::RgbImage {
     use limn::render::sampler::SamplerKind;
     use limn::render::{render, IntegratorSettings, RenderSettings, World};
     use limn::scene::format::{EyelightNormal, IntegratorKind};
     use limn::scene::{build_scene, BuildOptions};
-    let file = cage_scene(cage, scheme, eye, level, extra);
-    let s = build_scene(&file, &BuildOptions::default()).unwrap();
+    let s = build_scene(file, &BuildOptions::default()).unwrap();
     let world = World::new(s.camera, s.meshes, s.materials, s.lights);
     let settings = RenderSettings {
         spp: 4,
@@ -2739,19 +2755,40 @@ fn dart_to_corner_quad_cages() -> Vec<(&'static str, SubdivSurface)> {
             "grid_wavy valence-5 7-2",
             grid_wavy_valence_five_dart_to_corner(),
         ),
+        // The vertex 3 beside the corner with three faces (the quad (3, 4, 9, 8) split
+        // at 3), and a triangle beside a quad (the quad (1, 2, 7, 6) split at 1, whose
+        // vertex 1 then has three faces): the pair's crease sectors (`SectorPair`).
+        ("grid_wavy sector 7-2", grid_wavy_split(GRID_WAVY_SECTOR)),
+        ("grid_wavy mixed 7-2", grid_wavy_split(GRID_WAVY_MIXED)),
     ]
 }
 
 /// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
 /// (7, 12, 11), so that the dart 7 of the sharp edge 7-2 has valence 5.
 fn grid_wavy_valence_five_dart_to_corner() -> SubdivSurface {
-    let text = std::fs::read_to_string(format!("{CAGES}/grid_wavy.obj")).unwrap();
-    assert!(text.contains("f 7 8 13 12\n"));
-    let text = text.replace("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n") + "t crease 2/1/0 7 2 inf\n";
-    let (cage, tags) = limn::mesh::obj::parse_obj("grid_wavy_valence_5", &text).unwrap();
-    let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+    let s = grid_wavy_split(("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n"));
     assert_eq!(s.base_level().topo.vertex_ring(7).len(), 5);
     s
+}
+
+/// The quad (3, 4, 9, 8) of grid_wavy split into the triangles (3, 4, 9) and (3, 9, 8).
+const GRID_WAVY_SECTOR: (&str, &str) = ("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n");
+
+/// The quad (1, 2, 7, 6) of grid_wavy split into the triangles (1, 2, 7) and (1, 7, 6).
+const GRID_WAVY_MIXED: (&str, &str) = ("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n");
+
+/// grid_wavy's OBJ text with the face line `split.0` replaced by `split.1`.
+fn grid_wavy_split_text(split: (&str, &str)) -> String {
+    let text = std::fs::read_to_string(format!("{CAGES}/grid_wavy.obj")).unwrap();
+    assert!(text.contains(split.0));
+    text.replace(split.0, split.1)
+}
+
+/// grid_wavy split by [`grid_wavy_split_text`] with the sharp edge 7-2.
+fn grid_wavy_split(split: (&str, &str)) -> SubdivSurface {
+    let text = grid_wavy_split_text(split) + "t crease 2/1/0 7 2 inf\n";
+    let (cage, tags) = limn::mesh::obj::parse_obj("grid_wavy_split", &text).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
 }
 
 /// The dart-to-corner edges between quads are exact on their cages (no decay), and the
@@ -2914,6 +2951,37 @@ fn adaptive_doo_sabin_dart_to_corner_between_quads_renders_like_the_uniform_limi
     let render = |level| render_cage_with("grid_wavy", "doo-sabin", eye, level, creases);
     let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
+/// Through the scene (`limn render`'s path, the crease a scene key): grid_wavy with the
+/// sharp edge 7-2 and the vertex 3 beside the corner of three faces, and with a triangle
+/// beside a quad (the pair's crease sectors), render adaptively like the uniform level-6
+/// limit mesh, which level 1 does not. The split cages are written to a temporary folder.
+#[test]
+fn adaptive_doo_sabin_dart_to_corner_sectors_render_like_the_uniform_limit_mesh() {
+    let creases = "creases = [{ vertices = [7, 2], sharpness = inf }]";
+    let eye = [1.5f32, -4.5, 3.0];
+    for (cage, split) in [
+        ("grid_wavy_sector", GRID_WAVY_SECTOR),
+        ("grid_wavy_mixed", GRID_WAVY_MIXED),
+    ] {
+        let dir = std::env::temp_dir().join(format!("limn-test-{cage}-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("cages")).unwrap();
+        std::fs::write(
+            dir.join(format!("cages/{cage}.obj")),
+            grid_wavy_split_text(split),
+        )
+        .unwrap();
+        let scene = |level| cage_scene_in(&dir, cage, "doo-sabin", eye, level, creases);
+        let built = limn::scene::build_scene(&scene(None), &Default::default()).unwrap();
+        assert_eq!(built.objects[0].uniform_fallback, None, "{cage}");
+        assert_eq!(built.objects[0].face_level, 0, "{cage}");
+        let render = |level| render_scene(&scene(level));
+        let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+        eprint!("{cage}: ");
+        assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
 
 /// Next to a chain end's limit (run by hand: `cargo test --release --test

@@ -639,16 +639,25 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
 /// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over sharp edges from an interior
 /// dart to a boundary corner between quads (no corpus cage; docs/tessellation.md "A dart
 /// to a corner between quads"): grid_quads and grid_wavy with 7-2, grid_quads with 10-11,
-/// grid_wavy with 7-2 and the quad (6, 7, 12, 11) split at the dart (valence 5).
+/// grid_wavy with 7-2 and the quad (6, 7, 12, 11) split at the dart (valence 5); with 7-2
+/// and the quad (3, 4, 9, 8) split at 3 (the vertex beside the corner of three faces:
+/// grid_quads; grid_wavy so split folds one triangle at its boundary vertex 9, away from
+/// the dart, with or without the crease) or the quad (1, 2, 7, 6) split at 1 (a triangle
+/// beside a quad: grid_quads and grid_wavy), the pair's crease sectors.
 #[test]
 fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
     // The quad (6, 7, 12, 11) split at the dart 7: valence 5.
     let split = Some(("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n"));
+    let sector = Some(("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n"));
+    let mixed = Some(("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n"));
     let checked = assert_tagged_sweeps_have_no_folds([
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", None),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", None),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", None),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", split),
+        ("grid_quads", "t crease 2/1/0 7 2 inf\n", sector),
+        ("grid_quads", "t crease 2/1/0 7 2 inf\n", mixed),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", mixed),
     ]);
     assert!(checked >= 30, "{checked}");
 }
