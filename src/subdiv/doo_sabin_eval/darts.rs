@@ -1560,15 +1560,15 @@ fn dyadic_charts(cover: &super::features::FeatureCover, m: usize, with_nodes: bo
     charts
 }
 
-/// The chart points of a cover's crease sectors that hold a [`SectorPair`] at the dyadic
-/// points of their triangles, tri[0] + (i·(tri[1] − tri[0]) + j·(tri[2] − tri[0]))/2^m,
-/// i + j ≤ 2^m: the anchors of the level-(1 + m) faces the sector's nodes and sectors
-/// refine into (its own faces are level 1).
+/// The chart points of a cover's crease sectors at the dyadic points of their triangles,
+/// tri[0] + (i·(tri[1] − tri[0]) + j·(tri[2] − tri[0]))/2^m, i + j ≤ 2^m: the anchors of
+/// the level-(1 + m) faces the sector's nodes and sectors refine into (its own faces are
+/// level 1).
 #[cfg(test)]
-fn sector_pair_dyadic_charts(cover: &super::features::FeatureCover, m: usize) -> Vec<DVec2> {
+fn sector_dyadic_charts(cover: &super::features::FeatureCover, m: usize) -> Vec<DVec2> {
     let k = 1usize << m;
     let mut charts = Vec::new();
-    for c in cover.sectors.iter().filter(|c| c.pair.is_some()) {
+    for c in &cover.sectors {
         let t = &c.tri;
         for i in 0..=k {
             for j in 0..=k - i {
@@ -2007,7 +2007,7 @@ mod dart_corner_tests {
                     continue;
                 }
                 let mut charts = dyadic_charts(cover, m, true);
-                charts.extend(sector_pair_dyadic_charts(cover, m));
+                charts.extend(sector_dyadic_charts(cover, m));
                 for x in charts {
                     let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
                     let nearest = known
@@ -3221,7 +3221,7 @@ mod dart_corner_quad_tests {
                         super::dart_chain_tests::known_limit_points(&s, 2 + m);
                     let (mut worst, mut count) = (0.0f64, 0);
                     for (cover, with_pair) in covers.iter().zip(&with_pairs) {
-                        for x in super::sector_pair_dyadic_charts(with_pair, m) {
+                        for x in super::sector_dyadic_charts(with_pair, m) {
                             let p = cover_sample(cover, x, DMat2::IDENTITY).unwrap().0;
                             let d = centroids
                                 .iter()
