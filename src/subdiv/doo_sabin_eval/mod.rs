@@ -41,7 +41,9 @@
 //! end's node covers both its faces, split along the edge
 //! ([`CornerPairStar`](darts::CornerPairStar)); between quads it covers a triangle of
 //! each, and the node of each quad's smooth corner opposite the corner vertex, which
-//! refines the pair from its side, the rest. The end edge of a sharp chain (from a
+//! refines the pair from its side, the rest; where the vertex beside the corner vertex
+//! has three or more faces, its crease sector refines the pair's face by the pair's rule
+//! ([`SectorPair`](darts::SectorPair)). The end edge of a sharp chain (from a
 //! dart to a crease vertex) is such a pair too, contracting to the chain end's limit, with
 //! nodes at its faces' smooth corners that refine it from their side, and the chart is
 //! reparameterized radially around that limit, as at cone points. An isolated dart edge
