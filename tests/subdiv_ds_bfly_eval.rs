@@ -2757,9 +2757,14 @@ fn dart_to_corner_quad_cages() -> Vec<(&'static str, SubdivSurface)> {
         ),
         // The vertex 3 beside the corner with three faces (the quad (3, 4, 9, 8) split
         // at 3), and a triangle beside a quad (the quad (1, 2, 7, 6) split at 1, whose
-        // vertex 1 then has three faces): the pair's crease sectors (`SectorPair`).
+        // vertex 1 then has three faces), and both split so (two triangles, the dart of
+        // valence 6): the pair's crease sectors (`SectorPair`).
         ("grid_wavy sector 7-2", grid_wavy_split(GRID_WAVY_SECTOR)),
         ("grid_wavy mixed 7-2", grid_wavy_split(GRID_WAVY_MIXED)),
+        (
+            "grid_wavy triangles 7-2",
+            grid_wavy_split(GRID_WAVY_TRIANGLES),
+        ),
     ]
 }
 
@@ -2777,7 +2782,14 @@ const GRID_WAVY_SECTOR: (&str, &str) = ("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n");
 /// The quad (1, 2, 7, 6) of grid_wavy split into the triangles (1, 2, 7) and (1, 7, 6).
 const GRID_WAVY_MIXED: (&str, &str) = ("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n");
 
-/// grid_wavy's OBJ text with the face line `split.0` replaced by `split.1`.
+/// The quads (1, 2, 7, 6) and (2, 3, 8, 7) of grid_wavy, the faces of the sharp edge 7-2,
+/// split into the triangles (1, 2, 7), (1, 7, 6) and (2, 3, 7), (3, 8, 7).
+const GRID_WAVY_TRIANGLES: (&str, &str) = (
+    "f 2 3 8 7\nf 3 4 9 8\n",
+    "f 2 3 8\nf 2 8 7\nf 3 4 8\nf 4 9 8\n",
+);
+
+/// grid_wavy's OBJ text with the face lines `split.0` replaced by `split.1`.
 fn grid_wavy_split_text(split: (&str, &str)) -> String {
     let text = std::fs::read_to_string(format!("{CAGES}/grid_wavy.obj")).unwrap();
     assert!(text.contains(split.0));
@@ -2954,8 +2966,8 @@ fn adaptive_doo_sabin_dart_to_corner_between_quads_renders_like_the_uniform_limi
 }
 
 /// Through the scene (`limn render`'s path, the crease a scene key): grid_wavy with the
-/// sharp edge 7-2 and the vertex 3 beside the corner of three faces, and with a triangle
-/// beside a quad (the pair's crease sectors), render adaptively like the uniform level-6
+/// sharp edge 7-2 and the vertex 3 beside the corner of three faces, with a triangle
+/// beside a quad and with two triangles (the pair's crease sectors), render adaptively like the uniform level-6
 /// limit mesh, which level 1 does not. The split cages are written to a temporary folder.
 #[test]
 fn adaptive_doo_sabin_dart_to_corner_sectors_render_like_the_uniform_limit_mesh() {
@@ -2964,6 +2976,7 @@ fn adaptive_doo_sabin_dart_to_corner_sectors_render_like_the_uniform_limit_mesh(
     for (cage, split) in [
         ("grid_wavy_sector", GRID_WAVY_SECTOR),
         ("grid_wavy_mixed", GRID_WAVY_MIXED),
+        ("grid_wavy_triangles", GRID_WAVY_TRIANGLES),
     ] {
         let dir = std::env::temp_dir().join(format!("limn-test-{cage}-{}", std::process::id()));
         std::fs::create_dir_all(dir.join("cages")).unwrap();

@@ -643,13 +643,18 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
 /// and the quad (3, 4, 9, 8) split at 3 (the vertex beside the corner of three faces:
 /// grid_quads; grid_wavy so split folds one triangle at its boundary vertex 9, away from
 /// the dart, with or without the crease) or the quad (1, 2, 7, 6) split at 1 (a triangle
-/// beside a quad: grid_quads and grid_wavy), the pair's crease sectors.
+/// beside a quad: grid_quads and grid_wavy) or both faces of 7-2 split into triangles
+/// (grid_quads and grid_wavy), the pair's crease sectors.
 #[test]
 fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
     // The quad (6, 7, 12, 11) split at the dart 7: valence 5.
     let split = Some(("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n"));
     let sector = Some(("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n"));
     let mixed = Some(("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n"));
+    let triangles = Some((
+        "f 2 3 8 7\nf 3 4 9 8\n",
+        "f 2 3 8\nf 2 8 7\nf 3 4 8\nf 4 9 8\n",
+    ));
     let checked = assert_tagged_sweeps_have_no_folds([
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", None),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", None),
@@ -658,6 +663,8 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", sector),
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", mixed),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", mixed),
+        ("grid_quads", "t crease 2/1/0 7 2 inf\n", triangles),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", triangles),
     ]);
     assert!(checked >= 30, "{checked}");
 }

@@ -2778,6 +2778,15 @@ mod dart_corner_quad_tests {
     /// (3, 9, 8): the boundary vertex 3 beside the corner 2 has three faces.
     pub(super) const GRID_WAVY_SECTOR: &str = "grid_wavy_sector";
 
+    /// grid_wavy with both faces of the sharp edge 7-2 split into triangles, (1, 2, 7),
+    /// (1, 7, 6) and (2, 3, 7), (3, 8, 7): two triangles whose vertices 1 and 3 beside the
+    /// corner have three faces each; the dart 7 has valence 6.
+    pub(super) const GRID_WAVY_TRIANGLES: &str = "grid_wavy_triangles";
+
+    /// The cages whose vertex beside the corner has three faces ([`SectorPair`]).
+    pub(super) const SECTOR_CAGES: [&str; 3] =
+        [GRID_WAVY_MIXED, GRID_WAVY_SECTOR, GRID_WAVY_TRIANGLES];
+
     /// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
     /// (7, 12, 11): the dart 7 has valence 5.
     pub(super) const GRID_WAVY_VALENCE_FIVE: &str = "grid_wavy_valence_5";
@@ -2788,6 +2797,10 @@ mod dart_corner_quad_tests {
             GRID_WAVY_VALENCE_FIVE => ("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n"),
             GRID_WAVY_MIXED => ("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n"),
             GRID_WAVY_SECTOR => ("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n"),
+            GRID_WAVY_TRIANGLES => (
+                "f 2 3 8 7\nf 3 4 9 8\n",
+                "f 2 3 8\nf 2 8 7\nf 3 4 8\nf 4 9 8\n",
+            ),
             _ => return crate::subdiv::surface::corpus_surface_tagged(name, tags, options),
         };
         let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
@@ -2887,6 +2900,12 @@ mod dart_corner_quad_tests {
             .chain([
                 (GRID_WAVY_SECTOR, SECTOR_TAGS, quads.clone()),
                 (GRID_WAVY_MIXED, SECTOR_TAGS, mixed),
+                // Two triangles: fan_disk_crease's map, 2/3, ½, ½ (and P's 1).
+                (
+                    GRID_WAVY_TRIANGLES,
+                    SECTOR_TAGS,
+                    vec![1.0, 2.0 / 3.0, 0.5, 0.5],
+                ),
             ]);
         for (name, tags, spectrum) in cages {
             let s = with_tags(name, tags);
@@ -3085,7 +3104,7 @@ mod dart_corner_quad_tests {
     #[test]
     fn dart_corner_sector_faces_are_covered_by_a_half_a_pair_sector_and_a_pair_node() {
         use crate::subdiv::doo_sabin_eval::features::feature_cover_memo;
-        for name in [GRID_WAVY_MIXED, GRID_WAVY_SECTOR] {
+        for name in SECTOR_CAGES {
             let s = with_tags(name, SECTOR_TAGS);
             assert_eq!(s.base_level().rule[7], Rule::Dart, "{name}");
             assert_eq!(s.base_level().rule[2], Rule::Corner, "{name}");
@@ -3124,7 +3143,8 @@ mod dart_corner_quad_tests {
                 assert!((half - want).abs() < 1e-12, "{name} face {f}: {half}");
                 assert!((sector - want).abs() < 1e-12, "{name} face {f}: {sector}");
             }
-            assert_eq!((faces, with_sector), (2, 1), "{name}");
+            let both = if name == GRID_WAVY_TRIANGLES { 2 } else { 1 };
+            assert_eq!((faces, with_sector), (2, both), "{name}");
         }
     }
 
@@ -3133,7 +3153,7 @@ mod dart_corner_quad_tests {
     /// exactly (`dart_corner_dyadic_points_are_known_limit_points`'s check).
     #[test]
     fn dart_corner_sector_dyadic_points_are_known_limit_points() {
-        for name in [GRID_WAVY_MIXED, GRID_WAVY_SECTOR] {
+        for name in SECTOR_CAGES {
             let s = with_tags(name, SECTOR_TAGS);
             super::dart_corner_tests::assert_dyadic_points_are_known_limit_points(name, &s);
         }
@@ -3143,7 +3163,7 @@ mod dart_corner_quad_tests {
     /// pair node meet.
     #[test]
     fn dart_corner_sector_regions_meet_inside_their_faces() {
-        for name in [GRID_WAVY_MIXED, GRID_WAVY_SECTOR] {
+        for name in SECTOR_CAGES {
             super::assert_regions_meet_inside_their_faces(name, &with_tags(name, SECTOR_TAGS), 50);
         }
     }
@@ -3159,7 +3179,7 @@ mod dart_corner_quad_tests {
         use crate::subdiv::doo_sabin_eval::features::{
             cover_sample, eval_sector, feature_cover_memo,
         };
-        for name in [GRID_WAVY_SECTOR, GRID_WAVY_MIXED] {
+        for name in SECTOR_CAGES {
             let s = with_tags(name, SECTOR_TAGS);
             let diag = diagonal(&s);
             let with_pairs: Vec<_> = (0..s.base_level().topo.face_count())

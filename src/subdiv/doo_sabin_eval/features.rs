@@ -1816,23 +1816,30 @@ mod tests {
                     SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
                 }),
             ])
-            // The vertex beside the corner with three faces (a quad split there), and a
-            // triangle beside a quad: the pair's crease sectors.
-            .chain(["grid_wavy_sector", "grid_wavy_mixed"].map(|name| {
-                let (quad, split) = if name == "grid_wavy_sector" {
-                    ("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n")
-                } else {
-                    ("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n")
-                };
-                let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
-                let text = std::fs::read_to_string(path).unwrap();
-                assert!(text.contains(quad));
-                let text = text.replace(quad, split) + "t crease 2/1/0 7 2 inf\n";
-                let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
-                let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
-                assert!(s.has_exact_evaluation(), "{name}");
-                (name, s)
-            }));
+            // The vertex beside the corner with three faces (a quad split there), a
+            // triangle beside a quad, two triangles: the pair's crease sectors.
+            .chain(
+                [
+                    ("grid_wavy_sector", "f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n"),
+                    ("grid_wavy_mixed", "f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n"),
+                    (
+                        "grid_wavy_triangles",
+                        "f 2 3 8 7\nf 3 4 9 8\n",
+                        "f 2 3 8\nf 2 8 7\nf 3 4 8\nf 4 9 8\n",
+                    ),
+                ]
+                .map(|(name, quad, split)| {
+                    let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
+                    let text = std::fs::read_to_string(path).unwrap();
+                    assert!(text.contains(quad));
+                    let text = text.replace(quad, split) + "t crease 2/1/0 7 2 inf\n";
+                    let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+                    let s =
+                        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+                    assert!(s.has_exact_evaluation(), "{name}");
+                    (name, s)
+                }),
+            );
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
