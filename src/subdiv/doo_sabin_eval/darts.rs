@@ -5,8 +5,8 @@ use glam::{DMat2, DVec2, DVec3};
 
 use super::features::{
     eval_feature, f_face_corners, feature_anchor, feature_corner, feature_face,
-    feature_star_supported, is_chord, newell_normal, CornerKind, FaceLevelOne, FeatureFace,
-    FeatureNode, FeatureStar,
+    feature_star_supported, is_chord, newell_normal, starting_at, CornerKind, FaceLevelOne,
+    FeatureFace, FeatureNode, FeatureStar,
 };
 use super::smooth::{
     centroid, child_star, corner_point, corner_points, eval_node, pick_quadrant, to_start,
@@ -913,7 +913,8 @@ impl SectorPair {
     /// The pair's face from the crease point.
     fn face(&self) -> Option<FeatureFace> {
         let (in_b, o) = self.corner;
-        starting_at(self.pair.face(in_b), o)
+        let f = self.pair.face(in_b);
+        starting_at(f, *f.p.get(o)?)
     }
 
     /// Whether `f` is the pair's face from the crease point, and refinement keeps the
@@ -946,17 +947,6 @@ impl SectorPair {
             corner: self.corner,
         }
     }
-}
-
-/// `f` rotated to start at its corner `o`.
-fn starting_at(f: &FeatureFace, o: usize) -> Option<FeatureFace> {
-    let n = f.p.len();
-    let rot = |v: &Vec<bool>| (0..n).map(|i| v[(o + i) % n]).collect();
-    (o < n).then(|| FeatureFace {
-        p: (0..n).map(|i| f.p[(o + i) % n]).collect(),
-        pinned: rot(&f.pinned),
-        sharp: rot(&f.sharp),
-    })
 }
 
 impl FaceLevelOne {

@@ -1121,7 +1121,7 @@ pub(super) struct CreaseSector {
 }
 
 /// `f` rotated to start at its vertex at `p`.
-fn starting_at(f: &FeatureFace, p: DVec3) -> Option<FeatureFace> {
+pub(super) fn starting_at(f: &FeatureFace, p: DVec3) -> Option<FeatureFace> {
     let n = f.p.len();
     let k = f.p.iter().position(|&q| q == p)?;
     let rot = |v: &Vec<bool>| (0..n).map(|i| v[(k + i) % n]).collect();
