@@ -453,8 +453,9 @@ fn dart_edge_at_boundary_supported(base: &crate::subdiv::level::Level, e: u32) -
 /// are triangles or quads (a triangle beside a quad too) whose other sharp edge is their
 /// edge at `other` (so all their sharp edges end at that corner, onto which they
 /// collapse), whose vertex beside `other` is a crease vertex (its sector between its two
-/// sharp edges of two faces, this one and the one across its other edge, or of more:
-/// then its level-1 crease point's crease sector holds the pair's face, [`SectorPair`])
+/// sharp edges of two faces, this one and the one across its other edge, or, where its
+/// sharp edge to `other` is the boundary, of more: then its level-1 crease point's crease
+/// sector holds the pair's face, [`SectorPair`])
 /// and whose other vertices are no corner vertices; a quad's fourth corner, opposite
 /// `other`, has no sharp edge (its node refines the pair from its side:
 /// docs/tessellation.md, "A dart to a corner between quads"). The cover's tiling check
@@ -475,6 +476,21 @@ fn dart_to_corner_supported(
     {
         return false;
     }
+    // A sector of two faces at `x` between its two sharp edges: face `f` and the one across
+    // f's smooth edge at x.
+    let two_face_sector = |f: usize, x: u32| {
+        let Some(g) = t
+            .face_edges(f)
+            .find(|&g| !sharp(g) && t.edge_vertices(g).contains(&x))
+        else {
+            return false;
+        };
+        t.edge_faces(g).count() == 2
+            && t.edge_faces(g).filter(|&f2| f2 as usize != f).all(|f2| {
+                t.face_edges(f2 as usize)
+                    .any(|h| h != g && sharp(h) && t.edge_vertices(h).contains(&x))
+            })
+    };
     t.edge_faces(e).all(|f| {
         let verts = t.face(f as usize);
         let n = verts.len();
@@ -489,7 +505,14 @@ fn dart_to_corner_supported(
             .into_iter()
             .find(|&x| x != v)
             .expect("a third vertex");
+        // Three or more faces only where the sharp edge from `other` to it is the
+        // boundary (measured: the pair's crease sector, [`SectorPair`]).
+        let on_boundary = t.face_edges(f as usize).any(|x| {
+            let ends = t.edge_vertices(x);
+            ends.contains(&other) && ends.contains(&beside) && t.is_boundary_edge(x)
+        });
         base.rule[beside as usize] == Rule::Crease
+            && (on_boundary || two_face_sector(f as usize, beside))
             && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
             && t.face_edges(f as usize).all(|x| {
                 let [p, q] = t.edge_vertices(x);
