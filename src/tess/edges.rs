@@ -203,6 +203,7 @@ struct Counts {
 
 impl Counts {
     /// Counts an incidence of `owner` (a new one when it equals the owner count); its slot.
+    #[inline(always)]
     fn push(&mut self, owner: u32) -> u32 {
         if owner as usize == self.counts.len() {
             self.counts.push(0);
@@ -430,6 +431,11 @@ impl Builder {
         b
     }
 
+    /// Inlined into [`Builder::add_face`], as `curve`, `curve_id`, `find_curve` and
+    /// `Counts::push` are: each call site knows its key's variant, so the matches fold
+    /// away, and the keys and pieces stay in registers. As calls (the compiler's choice)
+    /// they took 43% of a build's time (1.52 → 0.86 ms on one thread, BENCHMARKS.md).
+    #[inline(always)]
     fn point(&mut self, key: PointKey) -> PointRef {
         let next = self.points.owners();
         let id = match key {
@@ -466,6 +472,7 @@ impl Builder {
     }
 
     /// `reversed`: the patch edge runs against the curve's canonical direction.
+    #[inline(always)]
     fn curve(&mut self, key: CurveKey, reversed: bool, smooth: impl FnOnce() -> bool) -> Piece {
         let id = self.curve_id(key);
         if id as usize == self.curve_smooth.len() {
@@ -482,6 +489,7 @@ impl Builder {
     }
 
     /// The id of the curve with this key, if this builder has seen it.
+    #[inline(always)]
     fn find_curve(&self, key: CurveKey) -> Option<u32> {
         let (at, other, half) = match key {
             CurveKey::Full(a, b) => (a as usize, b, false),
@@ -500,6 +508,7 @@ impl Builder {
     }
 
     /// The id of the curve with this key; the next free id if it is new.
+    #[inline(always)]
     fn curve_id(&mut self, key: CurveKey) -> u32 {
         if let Some(id) = self.find_curve(key) {
             return id;
