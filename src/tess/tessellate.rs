@@ -980,7 +980,8 @@ fn dice_patch(
     let pat = &s.pattern;
     triangles.extend(&pat.grid_triangles);
     for q in &pat.quads {
-        let p = q.map(position);
+        // Element by element, not `q.map`: `array::map` was a call per quad.
+        let p = [position(q[0]), position(q[1]), position(q[2]), position(q[3])];
         if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
             triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
         } else {
@@ -995,7 +996,7 @@ fn dice_patch(
         }
     };
     for (o, t) in out.triangles.iter_mut().zip(triangles.iter()) {
-        o.write(t.map(resolve));
+        o.write([resolve(t[0]), resolve(t[1]), resolve(t[2])]);
     }
     assert_eq!(
         out.triangles.len(),
