@@ -1165,6 +1165,21 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
         .sum()
 }
 
+/// Each patch's (interior vertex, triangle) counts at these rates ([`pattern::sizes`]).
+fn patch_sizes(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) -> Vec<(usize, usize)> {
+    patches
+        .par_iter()
+        .zip(inner_rates)
+        .map(|(patch, &inner)| {
+            let mut edge_rates = [0u32; 4];
+            for (r, e) in edge_rates.iter_mut().zip(patch.edges()) {
+                *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
+            }
+            pattern::sizes(patch.kind, &edge_rates[..patch.edges().len()], inner)
+        })
+        .collect()
+}
+
 /// `v` emptied with room for `n` elements, returned uninitialised: the output is written
 /// once, by the parallel jobs that fill it (so the first touches of fresh pages are
 /// shared among the threads), not zeroed first. A new buffer only if `v`'s is too small;
@@ -1465,25 +1480,15 @@ fn tessellate_skeleton(
     // 2. Shared vertices: each point clustered from its patches' samples, curve points
     //    already clustered in step 1; other faces index them (or, on a crease, copy
     //    their position bits).
-    let mut shared =
-        SharedVertices::assemble(skeleton, &rates, point_slots, &point_samples, curve_points);
-    drop(point_samples);
-
     // 3. Exact output sizes per patch, so every patch writes its own range of
     //    pre-sized buffers: shared vertices first, then each patch's interior, in face
-    //    order (the same layout for any thread count).
-    let sizes: Vec<(usize, usize)> = skeleton
-        .patches
-        .par_iter()
-        .zip(&inner_rates)
-        .map(|(patch, &inner)| {
-            let mut edge_rates = [0u32; 4];
-            for (r, e) in edge_rates.iter_mut().zip(patch.edges()) {
-                *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
-            }
-            pattern::sizes(patch.kind, &edge_rates[..patch.edges().len()], inner)
-        })
-        .collect();
+    //    order (the same layout for any thread count). Independent of step 2, so beside
+    //    it: its sequential concatenations then overlap the sizes.
+    let (mut shared, sizes) = rayon::join(
+        || SharedVertices::assemble(skeleton, &rates, point_slots, &point_samples, curve_points),
+        || patch_sizes(&skeleton.patches, &inner_rates, &rates),
+    );
+    drop(point_samples);
     let shared_count = shared.count() as usize;
     let vertex_total = shared_count + sizes.iter().map(|s| s.0).sum::<usize>();
     let triangle_total: usize = sizes.iter().map(|s| s.1).sum();
