@@ -981,7 +981,12 @@ fn dice_patch(
     triangles.extend(&pat.grid_triangles);
     for q in &pat.quads {
         // Element by element, not `q.map`: `array::map` was a call per quad.
-        let p = [position(q[0]), position(q[1]), position(q[2]), position(q[3])];
+        let p = [
+            position(q[0]),
+            position(q[1]),
+            position(q[2]),
+            position(q[3]),
+        ];
         if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
             triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
         } else {
@@ -1166,7 +1171,11 @@ fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) ->
 }
 
 /// Each patch's (interior vertex, triangle) counts at these rates ([`pattern::sizes`]).
-fn patch_sizes(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) -> Vec<(usize, usize)> {
+fn patch_sizes(
+    patches: &[Patch],
+    inner_rates: &[(u32, u32)],
+    rates: &[u32],
+) -> Vec<(usize, usize)> {
     patches
         .par_iter()
         .zip(inner_rates)
