@@ -3072,17 +3072,6 @@ fn dart_chain_tessellation_normals_next_to_the_end() {
 
 const DART_AT_BOUNDARY: &str = "t crease 2/1/0 6 7 inf\n";
 
-/// [`with_tags`] with `Options::doo_sabin_darts_at_boundary` turned off.
-fn without_darts_at_boundary(name: &str, tags: &str) -> SubdivSurface {
-    let text = std::fs::read_to_string(format!("{CAGES}/{name}.obj")).unwrap() + tags;
-    let (cage, tags) = limn::mesh::obj::parse_obj(name, &text).unwrap();
-    let options = Options {
-        doo_sabin_darts_at_boundary: false,
-        ..Options::new(Scheme::DooSabin)
-    };
-    SubdivSurface::new(cage, &tags, options).unwrap()
-}
-
 fn dart_at_boundary_cages() -> Vec<(&'static str, SubdivSurface)> {
     ["grid_quads", "grid_wavy"]
         .into_iter()
@@ -3090,17 +3079,13 @@ fn dart_at_boundary_cages() -> Vec<(&'static str, SubdivSurface)> {
         .collect()
 }
 
-/// The dart edge at the boundary is exact by default, and keeps the uniform fallback
-/// where `Options::doo_sabin_darts_at_boundary` turns it off.
+/// The dart edge at the boundary is exact (it kept the uniform fallback until its
+/// pinched face's chart fanned around the pinch).
 #[test]
-fn doo_sabin_dart_at_boundary_is_exact_unless_turned_off() {
+fn doo_sabin_dart_at_boundary_is_exact() {
     for name in ["grid_quads", "grid_wavy"] {
         assert!(
             with_tags(name, DART_AT_BOUNDARY).has_exact_evaluation(),
-            "{name}"
-        );
-        assert!(
-            !without_darts_at_boundary(name, DART_AT_BOUNDARY).has_exact_evaluation(),
             "{name}"
         );
     }

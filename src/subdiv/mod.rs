@@ -95,14 +95,6 @@ pub struct Options {
     pub loop_weights: LoopWeights,
     /// Butterfly tension t (1/8 is the classic scheme); ignored by other schemes.
     pub butterfly_tension: f32,
-    /// Doo–Sabin: evaluate an isolated dart edge whose one face has the boundary edge
-    /// opposite it exactly (on by default). That face's limit is pinched at the pair's
-    /// limit (the boundary edge's midpoint): the tessellator knows the pinch
-    /// (`LimitSurface::pinched_mid_lines`: no triangle spans it) and the face's chart is a
-    /// fan from that point, so its adaptive tessellation does not fold there
-    /// (docs/tessellation.md, "A dart edge whose face touches the boundary"). Off, such
-    /// cages keep the uniform limit mesh.
-    pub doo_sabin_darts_at_boundary: bool,
 }
 
 impl Default for Options {
@@ -113,7 +105,6 @@ impl Default for Options {
             crease_method: None,
             loop_weights: LoopWeights::Loop,
             butterfly_tension: 0.125,
-            doo_sabin_darts_at_boundary: true,
         }
     }
 }

@@ -299,9 +299,7 @@ impl SubdivSurface {
     /// large): callers tessellate the uniform limit mesh instead (Doo–Sabin with darts
     /// other than an isolated sharp edge, one from a dart to a corner vertex between
     /// triangles or between quads and the end edge of a sharp chain, e.g. a dart next to a
-    /// boundary but an isolated one whose face has the boundary edge opposite it (unless
-    /// [`Options::doo_sabin_darts_at_boundary`](super::Options::doo_sabin_darts_at_boundary)
-    /// turns that off); faces of
+    /// boundary but an isolated one whose face has the boundary edge opposite it; faces of
     /// more than four corners with one sharp edge; or a decayed cage over
     /// [`MAX_DECAYED_FACES`]). 25 of the 26 corpus cages have an exact Doo–Sabin surface
     /// (not: cube_crease_high).
@@ -658,10 +656,9 @@ impl crate::tess::LimitSurface for SubdivSurface {
         };
         !level.topo.is_boundary_edge(e) && level.edge_sharpness[e as usize] == 0.0
     }
-    /// Only Doo-Sabin with the dart edges at the boundary taken and a dart in the cage.
+    /// Only Doo-Sabin with a dart in the cage.
     fn has_pinched_faces(&self) -> bool {
         self.scheme() == Scheme::DooSabin
-            && self.options().doo_sabin_darts_at_boundary
             && self.base_level().rule.contains(&super::crease::Rule::Dart)
     }
     /// Doo-Sabin's face with the boundary edge opposite an isolated dart edge is pinched

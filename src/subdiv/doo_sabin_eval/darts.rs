@@ -444,10 +444,9 @@ fn pinch_exponent(beta: f64) -> f64 {
 /// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
 /// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
 /// ([`dart_to_corner_supported`]) or at a crease vertex, the end of a sharp chain
-/// ([`dart_chain_supported`]). Where `at_boundary` (`Options::doo_sabin_darts_at_boundary`)
-/// also one whose one face has the boundary edge opposite it
+/// ([`dart_chain_supported`]); or one whose one face has the boundary edge opposite it
 /// ([`dart_edge_at_boundary_supported`]).
-pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, at_boundary: bool) -> bool {
+pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
     (0..t.vertex_count() as u32)
@@ -473,7 +472,7 @@ pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level, at_boundary
                         && t.face(f as usize)
                             .iter()
                             .all(|&w| base.rule[w as usize] != Rule::Corner)
-                }) || at_boundary && dart_edge_at_boundary_supported(base, e))
+                }) || dart_edge_at_boundary_supported(base, e))
         })
 }
 
@@ -3349,11 +3348,7 @@ mod dart_boundary_tests {
     use crate::subdiv::{Options, Scheme};
 
     fn with_tags(name: &str, tags: &str) -> SubdivSurface {
-        let options = Options {
-            doo_sabin_darts_at_boundary: true,
-            ..Options::new(Scheme::DooSabin)
-        };
-        crate::subdiv::surface::corpus_surface_tagged(name, tags, options)
+        crate::subdiv::surface::corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
     }
 
     /// The two faces of the dart edge at `d` as feature faces, each from d: a = (d, e, …),

@@ -1526,19 +1526,17 @@ enum Region<'a> {
 ///
 /// [`PairStar`]: super::darts::PairStar
 fn features_supported(surface: &SubdivSurface) -> bool {
-    *surface.feature_covers().supported.get_or_init(|| {
-        features_supported_on(
-            surface.base_level(),
-            surface.options().doo_sabin_darts_at_boundary,
-        )
-    })
+    *surface
+        .feature_covers()
+        .supported
+        .get_or_init(|| features_supported_on(surface.base_level()))
 }
 
-fn features_supported_on(base: &crate::subdiv::level::Level, at_boundary: bool) -> bool {
+fn features_supported_on(base: &crate::subdiv::level::Level) -> bool {
     let infinite = |s: &f32| *s == 0.0 || *s >= crate::mesh::tags::SHARPNESS_INFINITE;
     base.edge_sharpness.iter().all(infinite)
         && base.vertex_sharpness.iter().all(infinite)
-        && darts_supported_on(base, at_boundary)
+        && darts_supported_on(base)
 }
 
 /// The feature cover of `face`, built once per surface.

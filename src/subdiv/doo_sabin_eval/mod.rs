@@ -49,8 +49,7 @@
 //! reparameterized radially around that limit, as at cone points. An isolated dart edge
 //! whose one face has the boundary edge opposite it contracts onto that edge's midpoint,
 //! which pinches the face (its dart halves are parallelograms collapsing onto it, through
-//! a chart that fans around that point; `Options::doo_sabin_darts_at_boundary`, on by
-//! default). Where that does not cover a face
+//! a chart that fans around that point). Where that does not cover a face
 //! (semi-sharp features, other darts) [`evaluate`] returns `None` and the caller falls
 //! back; [`exact_everywhere`] tells whether a surface has no such face. Hole faces are
 //! no feature: they refine like any face and are only left out of the output.
