@@ -1146,10 +1146,24 @@ impl FaceLevelOne {
     fn end_pair_node(&self, y: u32, far: Rule) -> Option<CornerPairStar> {
         let ring = self.ring(y)?;
         let (pair, in_b) = self.end_pair(ring[2], far)?;
-        let f = pair.face(in_b);
-        let o =
-            f.p.iter()
-                .position(|&x| x == self.one.positions[y as usize])?;
+        self.corner_pair_star(ring, y, pair, in_b)
+    }
+
+    /// The node of smooth corner child `y` (its faces `ring`, the F-face `ring[2]` the
+    /// pair's face a, or b where `in_b`) as a [`CornerPairStar`] with a corner at `y`,
+    /// if supported.
+    fn corner_pair_star(
+        &self,
+        ring: [usize; 4],
+        y: u32,
+        pair: CornerPair,
+        in_b: bool,
+    ) -> Option<CornerPairStar> {
+        let o = pair
+            .face(in_b)
+            .p
+            .iter()
+            .position(|&x| x == self.one.positions[y as usize])?;
         let star = CornerPairStar {
             faces: [
                 self.face_at(ring[0], y).0,
@@ -1591,21 +1605,7 @@ impl FaceLevelOne {
         if !pair.is_boundary_pair() {
             return None;
         }
-        let o = pair
-            .a
-            .p
-            .iter()
-            .position(|&x| x == self.one.positions[y as usize])?;
-        let star = CornerPairStar {
-            faces: [
-                self.face_at(ring[0], y).0,
-                self.face_at(ring[1], y).0,
-                self.face_at(ring[3], y).0,
-            ],
-            pair,
-            corner: Some((false, o)),
-        };
-        star.supported(3).then_some(star)
+        self.corner_pair_star(ring, y, pair, false)
     }
 }
 
