@@ -2168,6 +2168,33 @@ fn doo_sabin_cube_crease_high_limit_surface_folds_on_its_own() {
     }
 }
 
+/// grid_wavy with the quad (3, 4, 9, 8) split at 3 into (3, 4, 9) and (3, 9, 8), with
+/// and without the sharp edge 7-2 (docs/tessellation.md, "boundary vertex 9"): unlike
+/// cube_crease_high its limit surface does not fold. The uniform limit mesh has no
+/// triangle facing away from its corners' normals at levels 6 and 8 (0 of 82 562 and
+/// 1 313 282 without the crease, 0 of 80 451 and 1 280 259 with it), and the limit
+/// points the level-2 and level-3 refinements know exactly lie on the evaluated surface,
+/// so the one folded triangle of its sweep
+/// (`grid_wavy_split_at_3_folds_one_ring_triangle_at_a_straight_edge`) is the
+/// tessellation's.
+#[test]
+fn doo_sabin_grid_wavy_split_at_3_limit_surface_does_not_fold() {
+    for tags in ["", "t crease 2/1/0 7 2 inf\n"] {
+        let text = std::fs::read_to_string(format!("{CAGES}/grid_wavy.obj"))
+            .unwrap()
+            .replace("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n")
+            + tags;
+        let (cage, t) = limn::mesh::obj::parse_obj("grid_wavy", &text).unwrap();
+        let s = SubdivSurface::new(cage, &t, Options::new(Scheme::DooSabin)).unwrap();
+        assert!(s.has_exact_evaluation(), "{tags:?}");
+        for level in [6, 8] {
+            let folded = folded_triangles(&s.uniform_limit_mesh(level)).0;
+            assert_eq!(folded, 0, "{tags:?} level {level}");
+        }
+        known_points_lie_on_the_surface(&format!("grid_wavy split at 3 {tags:?}"), &s, 1e-7);
+    }
+}
+
 /// On the decayed cages without features left (everything there decays), every vertex
 /// of the uniform limit mesh at levels 1 and 2 is `evaluate` at the parameter the mesh
 /// gives it, in position and normal. cube_corner keeps its infinitely sharp corner, a
