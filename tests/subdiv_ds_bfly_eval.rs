@@ -2174,9 +2174,8 @@ fn doo_sabin_cube_crease_high_limit_surface_folds_on_its_own() {
 /// triangle facing away from its corners' normals at levels 6 and 8 (0 of 82 562 and
 /// 1 313 282 without the crease, 0 of 80 451 and 1 280 259 with it), and the limit
 /// points the level-2 and level-3 refinements know exactly lie on the evaluated surface,
-/// so the one folded triangle of its sweep
-/// (`grid_wavy_split_at_3_folds_one_ring_triangle_at_a_straight_edge`) is the
-/// tessellation's.
+/// so the one folded triangle its sweep had (a ring triangle, now flipped:
+/// `sweep_of_dart_to_corner_edges_between_quads_has_no_folds`) was the tessellation's.
 #[test]
 fn doo_sabin_grid_wavy_split_at_3_limit_surface_does_not_fold() {
     for tags in ["", "t crease 2/1/0 7 2 inf\n"] {

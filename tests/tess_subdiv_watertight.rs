@@ -641,9 +641,9 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
 /// to a corner between quads"): grid_quads and grid_wavy with 7-2, grid_quads with 10-11,
 /// grid_wavy with 7-2 and the quad (6, 7, 12, 11) split at the dart (valence 5); with 7-2
 /// and the quad (3, 4, 9, 8) split at 3 (the vertex beside the corner of three faces:
-/// grid_quads; grid_wavy so split folds one triangle at its boundary vertex 9, away from
-/// the dart, with or without the crease: a ring triangle of the tessellation,
-/// [`grid_wavy_split_at_3_folds_one_ring_triangle_at_a_straight_edge`]) or the quad (1, 2, 7, 6) split at 1 (a triangle
+/// grid_quads and grid_wavy, grid_wavy without the crease too: its ring beside the
+/// boundary vertex 9 folded before the fold-rescue flip of the ring's chains,
+/// docs/tessellation.md "boundary vertex 9") or the quad (1, 2, 7, 6) split at 1 (a triangle
 /// beside a quad: grid_quads and grid_wavy) or both faces of 7-2 split into triangles
 /// (grid_quads and grid_wavy), the pair's crease sectors.
 #[test]
@@ -662,6 +662,8 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", None),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", split),
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", sector),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", sector),
+        ("grid_wavy", "", sector),
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", mixed),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", mixed),
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", triangles),
@@ -840,68 +842,4 @@ fn sweep_of_dart_edges_at_the_boundary_has_no_folds() {
         "the tessellator leaves out triangles with two corners at B"
     );
     assert!(checked >= 20, "{checked}");
-}
-
-/// grid_wavy with the quad (3, 4, 9, 8) split at 3, with and without the sharp edge 7-2,
-/// left out of [`sweep_of_dart_to_corner_edges_between_quads_has_no_folds`]: its sweep
-/// folds one triangle, in one of its 20 tessellations (half outside the frustum, rate
-/// 1.5), though its limit surface does not fold
-/// (`doo_sabin_grid_wavy_split_at_3_limit_surface_does_not_fold` in
-/// subdiv_ds_bfly_eval.rs). The fold is a ring triangle of the quad (8, 9, 14, 13) (face
-/// 8): from its corner (1, 0), the limit point of the boundary vertex 9 (shared with the
-/// triangle (3, 4, 9), whose parameter it keeps), to two neighbouring points of the inner
-/// column u = 5/6 (v = 1/4 and 1/2). Its boundary edge u = 1 (9-14) is straight, so
-/// [`limn::tess::rates::fold_free_rate`] leaves it at rate 1; but next to the boundary
-/// vertex 9 (three faces, two of them triangles) the chart's column u = 5/6 bows toward
-/// the corner (0.15 from the boundary at v = 0, 0.45 at v = 1/2 in the plan view), so the
-/// line through the two inner points passes outside the corner and the ring's triangle
-/// from the corner to them faces away. If a ring fix makes this fail, add the cage to the
-/// sweep.
-#[test]
-fn grid_wavy_split_at_3_folds_one_ring_triangle_at_a_straight_edge() {
-    for tags in ["", "t crease 2/1/0 7 2 inf\n"] {
-        let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
-        let text = std::fs::read_to_string(path)
-            .unwrap()
-            .replace("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n")
-            + tags;
-        let (cage, t) = limn::mesh::obj::parse_obj("grid_wavy", &text).unwrap();
-        let surface = SubdivSurface::new(cage, &t, Options::new(Scheme::DooSabin)).unwrap();
-        assert_eq!(surface.face_vertices(3), &[3, 4, 9]);
-        assert_eq!(surface.face_vertices(8), &[8, 9, 14, 13]);
-        let (lo, hi) = surface.cage().bounds();
-        let mut folds = Vec::new();
-        for cam in cameras(lo, hi) {
-            for dicing_rate in [1.5, 3.0, 4.5, 7.0, 16.0] {
-                let (name, t) = dice(
-                    &surface,
-                    "grid_wavy",
-                    Scheme::DooSabin,
-                    &cam,
-                    dicing_rate,
-                    8,
-                );
-                let (count, first) = folded_triangles(&t.mesh);
-                if count > 0 {
-                    let params = t.mesh.params.as_ref().unwrap();
-                    let corners = t.mesh.triangles[first.unwrap()].map(|k| params[k as usize]);
-                    folds.push((name, count, corners));
-                }
-            }
-        }
-        assert_eq!(folds.len(), 1, "{tags:?}: {folds:?}");
-        let (name, count, [a, b, c]) = &folds[0];
-        assert!(
-            name.ends_with("half outside the frustum / rate 1.5"),
-            "{name}"
-        );
-        assert_eq!(*count, 1, "{name}");
-        // The corner: vertex 9's limit point, the triangle (3, 4, 9)'s parameter.
-        assert_eq!((a.face, a.subface, a.uv), (3, Some(2), [0.0, 0.0]));
-        let corner = surface.evaluate(8, None, [1.0, 0.0]).position;
-        assert_eq!(surface.evaluate(3, Some(2), [0.0, 0.0]).position, corner);
-        // Two neighbours on face 8's inner column u = 5/6.
-        assert_eq!((b.face, b.subface, b.uv), (8, None, [5.0 / 6.0, 0.5]));
-        assert_eq!((c.face, c.subface, c.uv), (8, None, [5.0 / 6.0, 0.25]));
-    }
 }

@@ -638,7 +638,7 @@ impl RingLinks {
 /// [`flip_with_adjacency`] on a chain ring from its links as zipped: the first pass
 /// tests each link whose two triangles are still untouched (they are then the
 /// triangles as zipped) with the tests of [`try_flip`], in the same order, the length
-/// test first; the second pass is the same.
+/// test first ([`shortens_or_folds`]); the second pass is the same.
 fn flip_chain(
     triangles: &mut [[VRef; 3]],
     position: impl Fn(VRef) -> glam::Vec3,
@@ -664,7 +664,7 @@ fn flip_chain(
         }
         let (a, b, c, d) = (link.a, link.b, link.c, link.d);
         let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
-        if pc.distance_squared(pd) >= pa.distance_squared(pb) * (1.0 - 1e-4) {
+        if !shortens_or_folds(pa, pb, pc, pd) {
             continue;
         }
         if link.convex == Convex::Unknown {
@@ -759,14 +759,28 @@ fn may_shorten(
 }
 
 /// The quad a, d, b, c (edge a → b between triangles a b c and b a d) has four distinct
-/// corners, and its diagonal c d is shorter than a b by the margin.
+/// corners, and its diagonal c d is shorter than a b by the margin, or its triangles
+/// fold as they are ([`shortens_or_folds`]).
 #[inline(always)]
 fn shortens(a: VRef, b: VRef, c: VRef, d: VRef, position: impl Fn(VRef) -> glam::Vec3) -> bool {
     if d == a || d == b || c == d {
         return false;
     }
-    let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
+    shortens_or_folds(position(a), position(b), position(c), position(d))
+}
+
+/// The length test of a flip: the other diagonal c d shorter than a b by the margin, or
+/// the two triangles a b c and b a d folding as they are ([`SurfaceQuad::ab_folds`]),
+/// whatever the lengths (the flip's other tests still apply). Beside a straight rate-1
+/// edge the inner row can bow toward the edge's end, so that the line through two inner
+/// points passes outside it: the zipper's triangle from that end to them faces away
+/// while the other diagonal is 1.3% longer (grid_wavy with the quad (3, 4, 9, 8) split
+/// at 3, beside its boundary vertex 9;
+/// `sweep_of_dart_to_corner_edges_between_quads_has_no_folds`).
+#[inline(always)]
+fn shortens_or_folds(pa: glam::Vec3, pb: glam::Vec3, pc: glam::Vec3, pd: glam::Vec3) -> bool {
     pc.distance_squared(pd) < pa.distance_squared(pb) * (1.0 - 1e-4)
+        || SurfaceQuad::new(pa, pb, pc, pd).ab_folds()
 }
 
 /// The flips, given `scratch.neighbour` (which each flip keeps up to date) and the
@@ -966,6 +980,17 @@ impl SurfaceQuad {
         self.separates(ee * uf - ef * ue, ee * (uf - ff) - ef * (ue - ef))
     }
 
+    /// Split along a → b, one of the triangles a b c and b a d faces away from N (not
+    /// merely within the margin): the ring folds there.
+    #[inline(always)]
+    fn ab_folds(&self) -> bool {
+        let Self {
+            ee, ff, ef, ue, uf, ..
+        } = *self;
+        let (left, right) = (ee * uf - ef * ue, ee * (uf - ff) - ef * (ue - ef));
+        left < 0.0 || right > 0.0
+    }
+
     /// Split along c → d (b to its left, a to its right), the triangles a d c and d b c
     /// face the way of N.
     #[inline(always)]
@@ -1071,7 +1096,7 @@ fn try_flip(
     }
     // The corners' positions once, for the length test of [`shortens`] and the surface's.
     let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
-    if !shorter && pc.distance_squared(pd) >= pa.distance_squared(pb) * (1.0 - 1e-4) {
+    if !shorter && !shortens_or_folds(pa, pb, pc, pd) {
         return None;
     }
     if !convex_in_uv(uv(a), uv(b), uv(c), uv(d)) || !flip_faces_surface(pa, pb, pc, pd) {
