@@ -641,8 +641,9 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
 /// to a corner between quads"): grid_quads and grid_wavy with 7-2, grid_quads with 10-11,
 /// grid_wavy with 7-2 and the quad (6, 7, 12, 11) split at the dart (valence 5); with 7-2
 /// and the quad (3, 4, 9, 8) split at 3 (the vertex beside the corner of three faces:
-/// grid_quads; grid_wavy so split folds one triangle at its boundary vertex 9, away from
-/// the dart, with or without the crease) or the quad (1, 2, 7, 6) split at 1 (a triangle
+/// grid_quads and grid_wavy, grid_wavy without the crease too: its ring beside the
+/// boundary vertex 9 folded before the fold-rescue flip of the ring's chains,
+/// docs/tessellation.md "boundary vertex 9") or the quad (1, 2, 7, 6) split at 1 (a triangle
 /// beside a quad: grid_quads and grid_wavy) or both faces of 7-2 split into triangles
 /// (grid_quads and grid_wavy), the pair's crease sectors.
 #[test]
@@ -661,6 +662,8 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", None),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", split),
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", sector),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", sector),
+        ("grid_wavy", "", sector),
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", mixed),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", mixed),
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", triangles),
