@@ -3317,3 +3317,63 @@ fn adaptive_doo_sabin_dart_at_boundary_renders_like_the_uniform_limit_mesh() {
     );
     assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
 }
+
+/// cube_corner's decayed cage (Doo-Sabin), the faces at its infinitely sharp corner 6:
+/// steps of `evaluate` along chart lines v = const and u = const, each against the step its
+/// derivatives predict. Where the step is many times the prediction the chart's
+/// derivatives change sharply within it: in face 1 at the line v = 15/16 near u = 7/8, ∂v
+/// jumps from ≈ 1 to ≈ 36 and ∂u turns nearly antiparallel to it, a sheared band ≈ 0.01
+/// wide (the derivatives match central differences on both sides; docs/tessellation.md,
+/// "Folds outside the sweeps' views"): the tessellation's grid triangles across that band
+/// fold. Every other face of the decayed cage: no step above 1.0× (50² grid). Measurement, not a check:
+/// `cargo test --release --test subdiv_ds_bfly_eval cube_corner_chart_jumps -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore]
+fn doo_sabin_cube_corner_chart_jumps_measured() {
+    use limn::tess::LimitSurface;
+    let d = surface("cube_corner", Scheme::DooSabin)
+        .decayed_cage()
+        .unwrap();
+    let (level, t) = (d.base_level(), &d.base_level().topo);
+    let n = 200;
+    let h = 1.0 / n as f32;
+    for f in 0..t.face_count() {
+        if t.face_size(f) != 4
+            || !t
+                .face_half_edges(f)
+                .any(|e| level.rule[t.half_edge(e).origin as usize] == Rule::Corner)
+        {
+            continue;
+        }
+        let (mut jumps, mut worst, mut at) = (0, 0.0f32, [0.0f32; 2]);
+        for i in 0..=n {
+            for j in 0..n {
+                for axis in 0..2 {
+                    let a = i as f32 * h;
+                    let b = j as f32 * h;
+                    let (p, q) = if axis == 0 {
+                        ([b, a], [b + h, a])
+                    } else {
+                        ([a, b], [a, b + h])
+                    };
+                    let (s, s2) = (d.evaluate(f, None, p), d.evaluate(f, None, q));
+                    let derivative = if axis == 0 {
+                        s.du + s2.du
+                    } else {
+                        s.dv + s2.dv
+                    };
+                    let predicted = 0.5 * derivative.length() * h;
+                    let ratio = s.position.distance(s2.position) / predicted.max(1e-6);
+                    if ratio > 4.0 {
+                        jumps += 1;
+                    }
+                    if ratio > worst {
+                        (worst, at) = (ratio, p);
+                    }
+                }
+            }
+        }
+        eprintln!("face {f}: {jumps} steps over 4x their prediction, worst {worst:.1}x at {at:?}");
+    }
+}
