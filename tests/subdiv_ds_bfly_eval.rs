@@ -2451,6 +2451,18 @@ fn doo_sabin_darts_known_limit_points_lie_on_the_surface() {
     }
 }
 
+/// [`assert_faces_agree_along_edges`] off the midpoints of sharp edges (a dart pair's
+/// limit, which has no tangent plane) and
+/// [`assert_feature_nodes_match_the_smooth_evaluation`]: the dart surfaces' consistency
+/// checks but watertightness.
+fn assert_dart_faces_agree(name: &str, s: &SubdivSurface, diag: f64) {
+    let base = s.base_level();
+    let off_the_limit =
+        |e: u32, _: [u32; 2], k: u32| base.edge_sharpness[e as usize] == 0.0 || k != 8;
+    assert_faces_agree_along_edges(name, s, off_the_limit);
+    assert_feature_nodes_match_the_smooth_evaluation(name, s, diag);
+}
+
 /// Next to darts the two faces of every edge give the same points and, but at the dart
 /// limit (the sharp edge's midpoint, which has no tangent plane), the same tangent
 /// planes; the feature evaluation agrees with the smooth one where that applies; the
@@ -2458,12 +2470,8 @@ fn doo_sabin_darts_known_limit_points_lie_on_the_surface() {
 #[test]
 fn doo_sabin_darts_are_consistent() {
     for (name, s) in dart_cages() {
-        let base = s.base_level();
         let diag = diagonal(&s.uniform_limit_mesh(1).positions);
-        let off_the_limit =
-            |e: u32, _: [u32; 2], k: u32| base.edge_sharpness[e as usize] == 0.0 || k != 8;
-        assert_faces_agree_along_edges(name, &s, off_the_limit);
-        assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
+        assert_dart_faces_agree(name, &s, diag);
         assert_watertight(name, &s);
     }
 }
@@ -3208,10 +3216,7 @@ fn doo_sabin_dart_at_boundary_is_consistent() {
             }
         }
         eprintln!("{name}: {identical} points of the dart halves' edges bit for bit");
-        let off_the_limit =
-            |e: u32, _: [u32; 2], k: u32| base.edge_sharpness[e as usize] == 0.0 || k != 8;
-        assert_faces_agree_along_edges(name, &s, off_the_limit);
-        assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
+        assert_dart_faces_agree(name, &s, diag);
         assert_watertight_open(name, &s);
     }
 }

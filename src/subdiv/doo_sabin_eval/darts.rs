@@ -2338,6 +2338,8 @@ mod dart_chain_tests {
     /// or a sharp-edge midpoint or corner vertex, and the worst distances of each kind are
     /// kept, relative to the diagonal.
     pub(super) struct DyadicTally {
+        /// The refinement level the points are known at (2 + m).
+        pub(super) level: usize,
         pub(super) count: usize,
         pub(super) at_limit: usize,
         pub(super) worst_limit: f64,
@@ -2352,6 +2354,7 @@ mod dart_chain_tests {
             let diag = diagonal(s);
             let (centroids, others) = known_limit_points(s, 2 + m);
             let mut tally = DyadicTally {
+                level: 2 + m,
                 count: 0,
                 at_limit: 0,
                 worst_limit: 0.0,
@@ -2413,6 +2416,23 @@ mod dart_chain_tests {
                 "m = {m}: {:e} rad",
                 self.worst_angle
             );
+        }
+    }
+
+    impl std::fmt::Display for DyadicTally {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(
+                f,
+                "{} dyadic points of level {}: {} at a limit (to {:e}), centroids to {:e} of \
+                 the diagonal with normals to {:e} rad, sharp-edge midpoints and corners to {:e}",
+                self.count,
+                self.level,
+                self.at_limit,
+                self.worst_limit,
+                self.worst_centroid,
+                self.worst_angle,
+                self.worst_other
+            )
         }
     }
 
@@ -2516,19 +2536,7 @@ mod dart_chain_tests {
             assert_eq!(ends.len(), 2);
             for m in 1..=3usize {
                 let tally = DyadicTally::of(&s, m, &ends, 0.0);
-                eprintln!(
-                    "{name} {} m = {m}: {} dyadic points of level {}: {} at the ends (to {:e}), \
-                     centroids to {:e} of the diagonal with normals to {:e} rad, sharp-edge \
-                     midpoints and corners to {:e}",
-                    tags.trim(),
-                    tally.count,
-                    2 + m,
-                    tally.at_limit,
-                    tally.worst_limit,
-                    tally.worst_centroid,
-                    tally.worst_angle,
-                    tally.worst_other
-                );
+                eprintln!("{name} {} m = {m}: {tally}", tags.trim());
                 tally.assert_known(m);
             }
         }
@@ -3555,18 +3563,7 @@ mod dart_boundary_tests {
                 }
                 // The limit is a boundary edge's midpoint too.
                 let tally = DyadicTally::of(&s, m, &[end], 1e-15);
-                eprintln!(
-                    "{name} m = {m}: {} dyadic points of level {} ({in_halves} of dart halves): \
-                     {} at the pair's limit (to {:e}), centroids to {:e} of the diagonal with \
-                     normals to {:e} rad, sharp-edge midpoints and corners to {:e}",
-                    tally.count,
-                    2 + m,
-                    tally.at_limit,
-                    tally.worst_limit,
-                    tally.worst_centroid,
-                    tally.worst_angle,
-                    tally.worst_other
-                );
+                eprintln!("{name} m = {m} ({in_halves} points of dart halves): {tally}");
                 tally.assert_known(m);
             }
         }
