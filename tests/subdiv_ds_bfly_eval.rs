@@ -2799,7 +2799,51 @@ fn dart_to_corner_quad_cages() -> Vec<(&'static str, SubdivSurface)> {
             "grid_wavy triangles 7-2",
             grid_wavy_split(GRID_WAVY_TRIANGLES),
         ),
+        // A T-junction of creases, the corner interior and the sharp edges beside the
+        // spur interior: with the vertex 0 beside the corner of two faces (on the spur's
+        // side), of three (a quad beside the spur split at 0, or the spur's face a
+        // itself: a triangle beside a quad), and both vertices beside the corner of three.
+        ("torus T 6-7", torus_t(&[])),
+        ("torus T sector 6-7", torus_t(&[TORUS_T_SECTOR])),
+        ("torus T mixed 6-7", torus_t(&[TORUS_T_MIXED])),
+        (
+            "torus T sectors 6-7",
+            torus_t(&[TORUS_T_SECTOR, TORUS_T_SECTOR_B]),
+        ),
     ]
+}
+
+/// The creases of a T-junction on torus_quads: its outer equator 0, 6, 12, …, 42 made
+/// infinitely sharp (a closed loop) and the spur 6-7 from it, so that 6 is a corner
+/// vertex of three sharp edges and 7 an interior dart of valence 4.
+const TORUS_T_TAGS: &str = "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\nt crease 2/1/0 6 7 inf\n";
+
+/// The quad (42, 0, 1, 43) of torus_quads split into the triangles (42, 0, 43) and
+/// (0, 1, 43): the crease vertex 0 beside the T-junction's corner then has three faces
+/// between its sharp edges on the spur's side.
+const TORUS_T_SECTOR: (&str, &str) = ("f 43 1 2 44\n", "f 43 1 44\nf 1 2 44\n");
+
+/// The quad (12, 18, 19, 13) split into (12, 18, 19) and (12, 19, 13): the same at 12.
+const TORUS_T_SECTOR_B: (&str, &str) = ("f 13 19 20 14\n", "f 13 19 20\nf 13 20 14\n");
+
+/// The spur's face (0, 6, 7, 1) split into the triangles (0, 6, 7) and (0, 7, 1).
+const TORUS_T_MIXED: (&str, &str) = ("f 1 7 8 2\n", "f 1 7 8\nf 1 8 2\n");
+
+/// torus_quads' OBJ text with the face lines of each split replaced, and the T-junction's
+/// creases ([`TORUS_T_TAGS`]).
+fn torus_t_text(splits: &[(&str, &str)]) -> String {
+    let mut text = std::fs::read_to_string(format!("{CAGES}/torus_quads.obj")).unwrap();
+    for (quad, split) in splits {
+        assert!(text.contains(quad));
+        text = text.replace(quad, split);
+    }
+    text + TORUS_T_TAGS
+}
+
+/// The T-junction on torus_quads, split by [`torus_t_text`].
+fn torus_t(splits: &[(&str, &str)]) -> SubdivSurface {
+    let (cage, tags) = limn::mesh::obj::parse_obj("torus_t", &torus_t_text(splits)).unwrap();
+    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
 }
 
 /// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
@@ -2858,7 +2902,10 @@ fn doo_sabin_dart_to_corner_between_quads_is_exact() {
 /// torus (valence 4), is, and so is one running from the boundary to an interior dart
 /// (the boundary vertex becomes a corner: a dart to a corner between quads), and so are
 /// the end edges of a chain of two edges ending in darts, and so is one whose face has
-/// the boundary edge opposite it ("A dart edge whose face touches the boundary").
+/// the boundary edge opposite it ("A dart edge whose face touches the boundary"), and so
+/// is a spur from an interior crease loop (a T-junction of creases: the corner vertex
+/// interior), also where the crease vertex beside the corner has three faces on the
+/// spur's side (until helper-47 refused: only boundary vertices beside the corner could).
 #[test]
 fn doo_sabin_which_dart_edges_are_exact() {
     for (name, tags, exact) in [
@@ -2867,11 +2914,23 @@ fn doo_sabin_which_dart_edges_are_exact() {
         ("grid_quads", "t crease 2/1/0 6 7 inf\n", true),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", true),
         ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", true),
+        ("torus_quads", TORUS_T_TAGS, true),
     ] {
         let s = with_tags(name, tags);
         assert!(s.base_level().rule.contains(&Rule::Dart), "{name} {tags}");
         assert_eq!(s.has_exact_evaluation(), exact, "{name} {tags}");
         assert_eq!(s.into_exact().is_ok(), exact, "{name} {tags}");
+    }
+    for (name, splits) in [
+        ("torus T sector", &[TORUS_T_SECTOR][..]),
+        ("torus T mixed", &[TORUS_T_MIXED]),
+        ("torus T sectors", &[TORUS_T_SECTOR, TORUS_T_SECTOR_B]),
+    ] {
+        let s = torus_t(splits);
+        assert_eq!(s.base_level().rule[6], Rule::Corner, "{name}");
+        assert_eq!(s.base_level().rule[7], Rule::Dart, "{name}");
+        assert!(s.has_exact_evaluation(), "{name}");
+        assert!(s.into_exact().is_ok(), "{name}");
     }
 }
 
@@ -2972,8 +3031,11 @@ fn doo_sabin_dart_to_corner_between_quads_is_consistent() {
             assert_eq!(e.position, at, "{name} face {f}");
             assert!(e.normal.is_finite(), "{name} face {f}");
         }
-        let off_the_corner = |_: u32, ends: [u32; 2], k: u32| {
-            !(ends[0] == corner && k == 0 || ends[1] == corner && k == 16)
+        // Tangent planes across every edge but the other sharp edges (the T-junction's
+        // loop, a crease), off the corner.
+        let off_the_corner = |x: u32, ends: [u32; 2], k: u32| {
+            (x == e || base.edge_sharpness[x as usize] == 0.0)
+                && !(ends[0] == corner && k == 0 || ends[1] == corner && k == 16)
         };
         assert_faces_agree_along_edges(name, &s, off_the_corner);
         assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
@@ -3018,6 +3080,68 @@ fn adaptive_doo_sabin_dart_to_corner_sectors_render_like_the_uniform_limit_mesh(
         )
         .unwrap();
         let scene = |level| cage_scene_in(&dir, cage, "doo-sabin", eye, level, creases);
+        let built = limn::scene::build_scene(&scene(None), &Default::default()).unwrap();
+        assert_eq!(built.objects[0].uniform_fallback, None, "{cage}");
+        assert_eq!(built.objects[0].face_level, 0, "{cage}");
+        let render = |level| render_scene(&scene(level));
+        let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+        eprint!("{cage}: ");
+        assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+/// A corner vertex inside a sharp loop (torus_quads' outer equator with `t corner` at 6;
+/// and the T-junction's corner, where the spur's faces meet the loop's): every face at it
+/// evaluates its corner there to the vertex, with a finite normal. The faces beside the
+/// loop collapse onto the corner (their anchors along the crease are the vertex itself),
+/// so their nodes' derivative along the crease vanishes at it: derivatives and normal
+/// are taken 2⁻²¹ of the node inside (`cover_sample`; a NaN normal until helper-47).
+#[test]
+fn doo_sabin_corner_in_a_sharp_loop_has_finite_normals() {
+    let corner = with_tags(
+        "torus_quads",
+        "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\nt corner 1/1/0 6 inf\n",
+    );
+    for (name, s) in [("torus corner 6", corner), ("torus T 6-7", torus_t(&[]))] {
+        assert!(s.has_exact_evaluation(), "{name}");
+        let t = &s.base_level().topo;
+        let at = s.base_positions()[6].as_vec3();
+        for &h in t.vertex_ring(6) {
+            let f = t.half_edge(h).face as usize;
+            let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.0);
+            let e = s.evaluate(f, sub, uv);
+            eprintln!("{name} face {f}: normal {:?}", e.normal);
+            assert_eq!(e.position, at, "{name} face {f}");
+            assert!(e.normal.is_finite(), "{name} face {f}");
+            // The normal is the one just inside the face's corner, to 0.3 rad (the corner
+            // has no tangent plane: the limit depends on the direction of approach).
+            let (sub, inside) = edge_param(s.domain(f), t.corner(h), 1e-3);
+            let towards = s.evaluate(f, sub, inside).normal;
+            let turn = e.normal.angle_between(towards);
+            eprintln!("  1e-3 along its edge: {turn:.3} rad apart");
+            assert!(turn < 0.3, "{name} face {f}: {turn}");
+        }
+    }
+}
+
+/// Through the scene (`limn render`'s path): the T-junction of creases on torus_quads
+/// (the spur 6-7 from the sharp outer equator), with the vertex 0 beside the corner of
+/// two faces and of three (a quad beside the spur split there, the pair's crease
+/// sector), renders adaptively like the uniform level-6 limit mesh, which level 1 does
+/// not. The cages (with their tags) are written to a temporary folder.
+#[test]
+fn adaptive_doo_sabin_crease_t_junction_renders_like_the_uniform_limit_mesh() {
+    let eye = [4.0f32, 4.0, 2.5];
+    for (cage, splits) in [
+        ("torus_t", &[][..]),
+        ("torus_t_sector", &[TORUS_T_SECTOR]),
+        ("torus_t_mixed", &[TORUS_T_MIXED]),
+    ] {
+        let dir = std::env::temp_dir().join(format!("limn-test-{cage}-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("cages")).unwrap();
+        std::fs::write(dir.join(format!("cages/{cage}.obj")), torus_t_text(splits)).unwrap();
+        let scene = |level| cage_scene_in(&dir, cage, "doo-sabin", eye, level, "");
         let built = limn::scene::build_scene(&scene(None), &Default::default()).unwrap();
         assert_eq!(built.objects[0].uniform_fallback, None, "{cage}");
         assert_eq!(built.objects[0].face_level, 0, "{cage}");

@@ -672,6 +672,24 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
     assert!(checked >= 30, "{checked}");
 }
 
+/// The wide sweep's cameras and rates over a T-junction of creases on torus_quads (its
+/// sharp outer equator with the spur 6-7 to the dart 7; docs/tessellation.md, "A dart
+/// to a corner between quads"): the crease vertex 0 beside the corner 6 with two faces
+/// on the spur's side, and with three (the quad (42, 0, 1, 43) split at 0, or the spur's
+/// face (0, 6, 7, 1) itself). No folds, T-junctions or cracks.
+#[test]
+fn sweep_of_crease_t_junctions_has_no_folds() {
+    let tags = "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\nt crease 2/1/0 6 7 inf\n";
+    let sector = Some(("f 43 1 2 44\n", "f 43 1 44\nf 1 2 44\n"));
+    let mixed = Some(("f 1 7 8 2\n", "f 1 7 8\nf 1 8 2\n"));
+    let checked = assert_tagged_sweeps_have_no_folds([
+        ("torus_quads", tags, None),
+        ("torus_quads", tags, sector),
+        ("torus_quads", tags, mixed),
+    ]);
+    assert!(checked >= 60, "{checked}");
+}
+
 /// A corpus cage's name, OBJ tag lines to append, and a face line to replace by others.
 type TaggedCage = (
     &'static str,

@@ -537,21 +537,6 @@ fn dart_to_corner_supported(
     {
         return false;
     }
-    // A sector of two faces at `x` between its two sharp edges: face `f` and the one across
-    // f's smooth edge at x.
-    let two_face_sector = |f: usize, x: u32| {
-        let Some(g) = t
-            .face_edges(f)
-            .find(|&g| !sharp(g) && t.edge_vertices(g).contains(&x))
-        else {
-            return false;
-        };
-        t.edge_faces(g).count() == 2
-            && t.edge_faces(g).filter(|&f2| f2 as usize != f).all(|f2| {
-                t.face_edges(f2 as usize)
-                    .any(|h| h != g && sharp(h) && t.edge_vertices(h).contains(&x))
-            })
-    };
     t.edge_faces(e).all(|f| {
         let verts = t.face(f as usize);
         let n = verts.len();
@@ -566,14 +551,7 @@ fn dart_to_corner_supported(
             .into_iter()
             .find(|&x| x != v)
             .expect("a third vertex");
-        // Three or more faces only where the sharp edge from `other` to it is the
-        // boundary (measured: the pair's crease sector, [`SectorPair`]).
-        let on_boundary = t.face_edges(f as usize).any(|x| {
-            let ends = t.edge_vertices(x);
-            ends.contains(&other) && ends.contains(&beside) && t.is_boundary_edge(x)
-        });
         base.rule[beside as usize] == Rule::Crease
-            && (on_boundary || two_face_sector(f as usize, beside))
             && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
             && t.face_edges(f as usize).all(|x| {
                 let [p, q] = t.edge_vertices(x);
@@ -2844,11 +2822,12 @@ mod dart_corner_quad_tests {
     use crate::subdiv::surface::SubdivSurface;
     use crate::subdiv::{Options, Scheme};
 
-    pub(super) const CAGES: [(&str, &str); 4] = [
+    pub(super) const CAGES: [(&str, &str); 5] = [
         ("grid_quads", "t crease 2/1/0 7 2 inf\n"),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n"),
         (GRID_WAVY_VALENCE_FIVE, "t crease 2/1/0 7 2 inf\n"),
+        (TORUS_T, TORUS_T_TAGS),
     ];
 
     /// grid_wavy with the quad (1, 2, 7, 6) split into the triangles (1, 2, 7) and
@@ -2865,31 +2844,81 @@ mod dart_corner_quad_tests {
     /// corner have three faces each; the dart 7 has valence 6.
     pub(super) const GRID_WAVY_TRIANGLES: &str = "grid_wavy_triangles";
 
-    /// The cages whose vertex beside the corner has three faces ([`SectorPair`]).
-    pub(super) const SECTOR_CAGES: [&str; 3] =
-        [GRID_WAVY_MIXED, GRID_WAVY_SECTOR, GRID_WAVY_TRIANGLES];
+    /// The cages whose vertex beside the corner has three faces ([`SectorPair`]), with
+    /// their creases: its sharp edge to the corner the boundary (grid_wavy's) or an
+    /// interior sharp edge (the T-junctions on the torus).
+    pub(super) const SECTOR_CAGES: [(&str, &str); 6] = [
+        (GRID_WAVY_MIXED, SECTOR_TAGS),
+        (GRID_WAVY_SECTOR, SECTOR_TAGS),
+        (GRID_WAVY_TRIANGLES, SECTOR_TAGS),
+        (TORUS_T_SECTOR, TORUS_T_TAGS),
+        (TORUS_T_MIXED, TORUS_T_TAGS),
+        (TORUS_T_SECTORS, TORUS_T_TAGS),
+    ];
 
     /// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
     /// (7, 12, 11): the dart 7 has valence 5.
     pub(super) const GRID_WAVY_VALENCE_FIVE: &str = "grid_wavy_valence_5";
 
+    /// torus_quads with an infinitely sharp loop along its outer equator (0, 6, 12, …,
+    /// 42) and a spur from it, the sharp edge 6-7 to the dart 7 (interior, valence 4):
+    /// 6 is a corner vertex of three sharp edges, a T-junction of creases. The spur's
+    /// quads a = (7, 6, 0, 1) and b = (7, 13, 12, 6) have the crease vertices 0 and 12
+    /// beside the corner, each with a sector of two faces between its sharp edges on the
+    /// spur's side, and their sharp edges to the corner are interior sharp edges.
+    pub(super) const TORUS_T: &str = "torus_t";
+
+    /// [`TORUS_T`] with the quad (42, 0, 1, 43) split into the triangles (42, 0, 43) and
+    /// (0, 1, 43): the crease vertex 0 beside the corner has three faces between its
+    /// sharp edges on the spur's side.
+    pub(super) const TORUS_T_SECTOR: &str = "torus_t_sector";
+
+    /// [`TORUS_T`] with the spur's quad a = (0, 6, 7, 1) split into the triangles
+    /// (0, 6, 7) and (0, 7, 1): a triangle beside a quad, whose vertex 0 then has three
+    /// faces between its sharp edges; the dart 7 has valence 5.
+    pub(super) const TORUS_T_MIXED: &str = "torus_t_mixed";
+
+    /// [`TORUS_T_SECTOR`] with the quad (12, 18, 19, 13) split into the triangles
+    /// (12, 18, 19) and (12, 19, 13) too: both vertices beside the corner have three faces.
+    pub(super) const TORUS_T_SECTORS: &str = "torus_t_sectors";
+
+    /// The T-junction's creases.
+    pub(super) const TORUS_T_TAGS: &str =
+        "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\nt crease 2/1/0 6 7 inf\n";
+
     pub(super) fn with_tags(name: &str, tags: &str) -> SubdivSurface {
         let options = Options::new(Scheme::DooSabin);
-        let (quad, split) = match name {
-            GRID_WAVY_VALENCE_FIVE => ("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n"),
-            GRID_WAVY_MIXED => ("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n"),
-            GRID_WAVY_SECTOR => ("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n"),
+        // The cage and its face lines split (OBJ text, 1-based).
+        let (cage, splits): (&str, &[(&str, &str)]) = match name {
+            GRID_WAVY_VALENCE_FIVE => ("grid_wavy", &[("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n")]),
+            GRID_WAVY_MIXED => ("grid_wavy", &[("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n")]),
+            GRID_WAVY_SECTOR => ("grid_wavy", &[("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n")]),
             GRID_WAVY_TRIANGLES => (
-                "f 2 3 8 7\nf 3 4 9 8\n",
-                "f 2 3 8\nf 2 8 7\nf 3 4 8\nf 4 9 8\n",
+                "grid_wavy",
+                &[(
+                    "f 2 3 8 7\nf 3 4 9 8\n",
+                    "f 2 3 8\nf 2 8 7\nf 3 4 8\nf 4 9 8\n",
+                )],
+            ),
+            TORUS_T => ("torus_quads", &[]),
+            TORUS_T_SECTOR => ("torus_quads", &[("f 43 1 2 44\n", "f 43 1 44\nf 1 2 44\n")]),
+            TORUS_T_MIXED => ("torus_quads", &[("f 1 7 8 2\n", "f 1 7 8\nf 1 8 2\n")]),
+            TORUS_T_SECTORS => (
+                "torus_quads",
+                &[
+                    ("f 43 1 2 44\n", "f 43 1 44\nf 1 2 44\n"),
+                    ("f 13 19 20 14\n", "f 13 19 20\nf 13 20 14\n"),
+                ],
             ),
             _ => return crate::subdiv::surface::corpus_surface_tagged(name, tags, options),
         };
-        let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
-        let text = std::fs::read_to_string(path).unwrap();
-        assert!(text.contains(quad));
-        let text = text.replace(quad, split) + tags;
-        let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+        let path = format!("{}/scenes/cages/{cage}.obj", env!("CARGO_MANIFEST_DIR"));
+        let mut text = std::fs::read_to_string(path).unwrap();
+        for (quad, split) in splits {
+            assert!(text.contains(quad), "{name}");
+            text = text.replace(quad, split);
+        }
+        let (cage, tags) = crate::mesh::obj::parse_obj(name, &(text + tags)).unwrap();
         SubdivSurface::new(cage, &tags, options).unwrap()
     }
 
@@ -2981,7 +3010,12 @@ mod dart_corner_quad_tests {
             .map(|&(name, tags)| (name, tags, quads.clone()))
             .chain([
                 (GRID_WAVY_SECTOR, SECTOR_TAGS, quads.clone()),
-                (GRID_WAVY_MIXED, SECTOR_TAGS, mixed),
+                (GRID_WAVY_MIXED, SECTOR_TAGS, mixed.clone()),
+                // The T-junction of creases on the torus: the same rule, the same maps.
+                (TORUS_T, TORUS_T_TAGS, quads.clone()),
+                (TORUS_T_SECTOR, TORUS_T_TAGS, quads.clone()),
+                (TORUS_T_MIXED, TORUS_T_TAGS, mixed),
+                (TORUS_T_SECTORS, TORUS_T_TAGS, quads.clone()),
                 // Two triangles: fan_disk_crease's map, 2/3, ½, ½ (and P's 1).
                 (
                     GRID_WAVY_TRIANGLES,
@@ -3081,10 +3115,16 @@ mod dart_corner_quad_tests {
                 assert!(gap < 1e-14 * diag && same_kind);
                 last = now;
             }
-            let mut p = pair.clone();
+            // The long run about P at the origin: far from it the vertices beside P,
+            // which approach it by ½ per level, reach it bit for bit after ~55 levels
+            // (torus_t: P at 1.9 from the origin), and the face then loses a corner.
+            let at_origin: Vec<DVec3> = points(&pair).iter().map(|x| *x - corner).collect();
+            let mut p = with_points(&pair, &at_origin);
             for _ in 0..60 {
                 p = p.child();
             }
+            let size = |p: &CornerPair| points(p).iter().map(|q| q.length()).fold(0.0, f64::max);
+            let corner = DVec3::ZERO;
             let (rate, shape) = (size(&p.child()) / size(&p), {
                 // The points' largest distance off the line of the sharp edge, against
                 // the edge's length.
@@ -3107,6 +3147,22 @@ mod dart_corner_quad_tests {
         }
     }
 
+    /// The sharp edge of `base`'s one dart, from the dart to a corner vertex.
+    fn dart_edge(base: &Level) -> u32 {
+        let t = &base.topo;
+        let d = (0..t.vertex_count() as u32)
+            .find(|&v| base.rule[v as usize] == Rule::Dart)
+            .unwrap();
+        let e = *t
+            .vertex_edges(d)
+            .iter()
+            .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
+            .unwrap();
+        let [p, q] = t.edge_vertices(e);
+        assert_eq!(base.rule[(p ^ q ^ d) as usize], Rule::Corner);
+        e
+    }
+
     /// Each quad of the sharp edge is covered by the half of the dart end's node (the
     /// triangle of the dart, the corner vertex and the midpoint of the quad's other edge
     /// at the dart: ¼ of the chart) and the node of its smooth corner opposite the corner
@@ -3119,9 +3175,7 @@ mod dart_corner_quad_tests {
             assert!(s.has_exact_evaluation(), "{name} {tags}");
             let base = s.base_level();
             let t = &base.topo;
-            let e = (0..t.edge_count() as u32)
-                .find(|&e| base.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e))
-                .unwrap();
+            let e = dart_edge(base);
             let mut faces = 0;
             for f in 0..t.face_count() {
                 let cover = feature_cover_memo(&s, f).as_ref().unwrap();
@@ -3186,16 +3240,12 @@ mod dart_corner_quad_tests {
     #[test]
     fn dart_corner_sector_faces_are_covered_by_a_half_a_pair_sector_and_a_pair_node() {
         use crate::subdiv::doo_sabin_eval::features::feature_cover_memo;
-        for name in SECTOR_CAGES {
-            let s = with_tags(name, SECTOR_TAGS);
-            assert_eq!(s.base_level().rule[7], Rule::Dart, "{name}");
-            assert_eq!(s.base_level().rule[2], Rule::Corner, "{name}");
+        for (name, tags) in SECTOR_CAGES {
+            let s = with_tags(name, tags);
             assert!(s.has_exact_evaluation(), "{name}");
             let base = s.base_level();
             let t = &base.topo;
-            let e = (0..t.edge_count() as u32)
-                .find(|&e| base.edge_sharpness[e as usize] > 0.0 && !t.is_boundary_edge(e))
-                .unwrap();
+            let e = dart_edge(base);
             let (mut faces, mut with_sector) = (0, 0);
             for f in 0..t.face_count() {
                 let cover = feature_cover_memo(&s, f).as_ref().unwrap();
@@ -3225,7 +3275,11 @@ mod dart_corner_quad_tests {
                 assert!((half - want).abs() < 1e-12, "{name} face {f}: {half}");
                 assert!((sector - want).abs() < 1e-12, "{name} face {f}: {sector}");
             }
-            let both = if name == GRID_WAVY_TRIANGLES { 2 } else { 1 };
+            let both = if [GRID_WAVY_TRIANGLES, TORUS_T_SECTORS].contains(&name) {
+                2
+            } else {
+                1
+            };
             assert_eq!((faces, with_sector), (2, both), "{name}");
         }
     }
@@ -3235,8 +3289,8 @@ mod dart_corner_quad_tests {
     /// exactly (`dart_corner_dyadic_points_are_known_limit_points`'s check).
     #[test]
     fn dart_corner_sector_dyadic_points_are_known_limit_points() {
-        for name in SECTOR_CAGES {
-            let s = with_tags(name, SECTOR_TAGS);
+        for (name, tags) in SECTOR_CAGES {
+            let s = with_tags(name, tags);
             super::dart_corner_tests::assert_dyadic_points_are_known_limit_points(name, &s);
         }
     }
@@ -3245,8 +3299,8 @@ mod dart_corner_quad_tests {
     /// pair node meet.
     #[test]
     fn dart_corner_sector_regions_meet_inside_their_faces() {
-        for name in SECTOR_CAGES {
-            super::assert_regions_meet_inside_their_faces(name, &with_tags(name, SECTOR_TAGS), 50);
+        for (name, tags) in SECTOR_CAGES {
+            super::assert_regions_meet_inside_their_faces(name, &with_tags(name, tags), 50);
         }
     }
 
@@ -3261,8 +3315,8 @@ mod dart_corner_quad_tests {
         use crate::subdiv::doo_sabin_eval::features::{
             cover_sample, eval_sector, feature_cover_memo,
         };
-        for name in SECTOR_CAGES {
-            let s = with_tags(name, SECTOR_TAGS);
+        for (name, tags) in SECTOR_CAGES {
+            let s = with_tags(name, tags);
             let diag = diagonal(&s);
             let with_pairs: Vec<_> = (0..s.base_level().topo.face_count())
                 .filter_map(|f| feature_cover_memo(&s, f).clone())

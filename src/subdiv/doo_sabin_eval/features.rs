@@ -1627,6 +1627,18 @@ pub(super) fn cover_sample(
             }
             let jac = node_jac.inverse() * chart_jac;
             let (p, pu, pv, normal) = eval_feature(&node.star, local, nodes.depth)?;
+            if normal.is_none() && pu.cross(pv) == DVec3::ZERO {
+                // A node corner on a corner vertex in a crease (a T-junction's corner, or
+                // `t corner` on a sharp loop): the anchors beside it along the crease are
+                // the vertex itself (the faces there collapse onto it), so the bilinear
+                // derivative along the crease vanishes there. As at a dart pair's limit,
+                // derivatives and normal are taken 2⁻²¹ of the node towards its centre;
+                // the position is exact.
+                let inside = local + (DVec2::splat(0.5) - local) * 0.5f64.powi(20);
+                let (_, pu, pv, normal) = eval_feature(&node.star, inside, nodes.depth)?;
+                let (du, dv) = to_start(pu, pv, jac);
+                return Some((p, du, dv, normal));
+            }
             let (du, dv) = to_start(pu, pv, jac);
             Some((p, du, dv, normal))
         }
@@ -1831,6 +1843,31 @@ mod tests {
                     let text = std::fs::read_to_string(path).unwrap();
                     assert!(text.contains(quad));
                     let text = text.replace(quad, split) + "t crease 2/1/0 7 2 inf\n";
+                    let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+                    let s =
+                        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+                    assert!(s.has_exact_evaluation(), "{name}");
+                    (name, s)
+                }),
+            )
+            // A T-junction of creases: torus_quads' sharp outer equator with a spur to
+            // the dart 7; with the vertex 0 beside the corner 6 of three faces (a quad
+            // beside it split there, or the spur's face itself).
+            .chain(
+                [
+                    ("torus_t", "", ""),
+                    ("torus_t_sector", "f 43 1 2 44\n", "f 43 1 44\nf 1 2 44\n"),
+                    ("torus_t_mixed", "f 1 7 8 2\n", "f 1 7 8\nf 1 8 2\n"),
+                ]
+                .map(|(name, quad, split)| {
+                    let path = format!(
+                        "{}/scenes/cages/torus_quads.obj",
+                        env!("CARGO_MANIFEST_DIR")
+                    );
+                    let text = std::fs::read_to_string(path).unwrap();
+                    assert!(text.contains(quad));
+                    let text = text.replace(quad, split)
+                        + "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\nt crease 2/1/0 6 7 inf\n";
                     let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
                     let s =
                         SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
