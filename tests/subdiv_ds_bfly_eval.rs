@@ -3096,7 +3096,8 @@ fn adaptive_doo_sabin_dart_to_corner_sectors_render_like_the_uniform_limit_mesh(
 /// evaluates its corner there to the vertex, with a finite normal. The faces beside the
 /// loop collapse onto the corner (their anchors along the crease are the vertex itself),
 /// so their nodes' derivative along the crease vanishes at it: derivatives and normal
-/// are taken 2⁻²¹ of the node inside (`cover_sample`; a NaN normal until helper-47).
+/// are taken 2⁻²¹ of the way towards the face's centre (`feature_sample`, as at a cone's
+/// apex; a NaN normal until helper-47).
 #[test]
 fn doo_sabin_corner_in_a_sharp_loop_has_finite_normals() {
     let corner = with_tags(
@@ -3114,13 +3115,17 @@ fn doo_sabin_corner_in_a_sharp_loop_has_finite_normals() {
             eprintln!("{name} face {f}: normal {:?}", e.normal);
             assert_eq!(e.position, at, "{name} face {f}");
             assert!(e.normal.is_finite(), "{name} face {f}");
-            // The normal is the one just inside the face's corner, to 0.3 rad (the corner
-            // has no tangent plane: the limit depends on the direction of approach).
-            let (sub, inside) = edge_param(s.domain(f), t.corner(h), 1e-3);
+            // The corner has no tangent plane (the normals along rays into it depend on
+            // the ray): the normal there is the one just inside towards the face's
+            // centre (1e-3 of the way). Not on the spur's faces, whose normals converge
+            // slowly there (the dart pair's convention: 2⁻²¹ along the node's diagonal,
+            // `dart_corner_normals`).
+            let inside = uv.map(|c| c + (0.5 - c) * 1e-3);
             let towards = s.evaluate(f, sub, inside).normal;
             let turn = e.normal.angle_between(towards);
-            eprintln!("  1e-3 along its edge: {turn:.3} rad apart");
-            assert!(turn < 0.3, "{name} face {f}: {turn}");
+            eprintln!("  1e-3 towards the centre: {turn:.1e} rad apart");
+            let spur = t.face(f).contains(&7) && s.base_level().rule[7] == Rule::Dart;
+            assert!(spur || turn < 1e-6, "{name} face {f}: {turn}");
         }
     }
 }

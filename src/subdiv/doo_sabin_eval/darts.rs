@@ -514,9 +514,10 @@ fn dart_edge_at_boundary_supported(base: &crate::subdiv::level::Level, e: u32) -
 /// are triangles or quads (a triangle beside a quad too) whose other sharp edge is their
 /// edge at `other` (so all their sharp edges end at that corner, onto which they
 /// collapse), whose vertex beside `other` is a crease vertex (its sector between its two
-/// sharp edges of two faces, this one and the one across its other edge, or, where its
-/// sharp edge to `other` is the boundary, of more: then its level-1 crease point's crease
-/// sector holds the pair's face, [`SectorPair`])
+/// sharp edges of two faces, this one and the one across its other edge, or of more:
+/// then its level-1 crease point's crease sector holds the pair's face, [`SectorPair`];
+/// its sharp edge to `other` the boundary or an interior sharp edge, as at a T-junction
+/// of creases, whose corner `other` is interior: the rules are the same, measured)
 /// and whose other vertices are no corner vertices; a quad's fourth corner, opposite
 /// `other`, has no sharp edge (its node refines the pair from its side:
 /// docs/tessellation.md, "A dart to a corner between quads"). The cover's tiling check

@@ -1576,8 +1576,26 @@ pub(super) fn feature_sample(
         let sub = subface.unwrap_or(0).min(n as u32 - 1) as usize;
         sub_face_chart(n, sub, uv)
     };
+    let centre = if n == 4 {
+        DVec2::splat(0.5)
+    } else {
+        DVec2::ZERO
+    };
     if nodes.cones.is_empty() {
-        return cover_sample(nodes, x, chart_jac);
+        let (p, du, dv, normal) = cover_sample(nodes, x, chart_jac)?;
+        if du.cross(dv).length_squared() > 0.0 || normal.is_some() {
+            return Some((p, du, dv, normal));
+        }
+        // At a corner vertex in a crease (a T-junction's corner, `t corner` on a sharp
+        // loop) a node beside the crease can have a side collapsed onto the vertex, or
+        // anchors beside it along the crease equal to it (the faces there collapse onto
+        // it): the derivative along the crease vanishes there and the surface has no
+        // tangent plane (the normals along rays into it depend on the ray). As at an
+        // apex below, derivatives and normal are taken 2⁻²¹ of the way towards the
+        // face's centre; the position stays exact.
+        let inside = x + (centre - x) * 0.5f64.powi(21);
+        let (_, du, dv, normal) = cover_sample(nodes, inside, chart_jac)?;
+        return Some((p, du, dv, normal));
     }
     let (p, du, dv, normal) = cone_sample(nodes, x, chart_jac)?;
     if du.cross(dv).length_squared() > 0.0 || normal.is_some() {
@@ -1586,11 +1604,6 @@ pub(super) fn feature_sample(
     // At the apex the surface has no tangent plane and the reparameterization no
     // derivative: derivatives and normal 10⁻⁴ of the way towards the face's centre (the
     // position stays exact; node parameters nearer the apex are below f64 resolution).
-    let centre = if n == 4 {
-        DVec2::splat(0.5)
-    } else {
-        DVec2::ZERO
-    };
     let (_, du, dv, normal) = cone_sample(nodes, x + (centre - x) * 1e-4, chart_jac)?;
     Some((p, du, dv, normal))
 }
@@ -1627,18 +1640,6 @@ pub(super) fn cover_sample(
             }
             let jac = node_jac.inverse() * chart_jac;
             let (p, pu, pv, normal) = eval_feature(&node.star, local, nodes.depth)?;
-            if normal.is_none() && pu.cross(pv) == DVec3::ZERO {
-                // A node corner on a corner vertex in a crease (a T-junction's corner, or
-                // `t corner` on a sharp loop): the anchors beside it along the crease are
-                // the vertex itself (the faces there collapse onto it), so the bilinear
-                // derivative along the crease vanishes there. As at a dart pair's limit,
-                // derivatives and normal are taken 2⁻²¹ of the node towards its centre;
-                // the position is exact.
-                let inside = local + (DVec2::splat(0.5) - local) * 0.5f64.powi(20);
-                let (_, pu, pv, normal) = eval_feature(&node.star, inside, nodes.depth)?;
-                let (du, dv) = to_start(pu, pv, jac);
-                return Some((p, du, dv, normal));
-            }
             let (du, dv) = to_start(pu, pv, jac);
             Some((p, du, dv, normal))
         }
