@@ -1576,8 +1576,26 @@ pub(super) fn feature_sample(
         let sub = subface.unwrap_or(0).min(n as u32 - 1) as usize;
         sub_face_chart(n, sub, uv)
     };
+    let centre = if n == 4 {
+        DVec2::splat(0.5)
+    } else {
+        DVec2::ZERO
+    };
     if nodes.cones.is_empty() {
-        return cover_sample(nodes, x, chart_jac);
+        let (p, du, dv, normal) = cover_sample(nodes, x, chart_jac)?;
+        if du.cross(dv).length_squared() > 0.0 || normal.is_some() {
+            return Some((p, du, dv, normal));
+        }
+        // At a corner vertex in a crease (a T-junction's corner, `t corner` on a sharp
+        // loop) a node beside the crease can have a side collapsed onto the vertex, or
+        // anchors beside it along the crease equal to it (the faces there collapse onto
+        // it): the derivative along the crease vanishes there and the surface has no
+        // tangent plane (the normals along rays into it depend on the ray). As at an
+        // apex below, derivatives and normal are taken 2⁻²¹ of the way towards the
+        // face's centre; the position stays exact.
+        let inside = x + (centre - x) * 0.5f64.powi(21);
+        let (_, du, dv, normal) = cover_sample(nodes, inside, chart_jac)?;
+        return Some((p, du, dv, normal));
     }
     let (p, du, dv, normal) = cone_sample(nodes, x, chart_jac)?;
     if du.cross(dv).length_squared() > 0.0 || normal.is_some() {
@@ -1586,11 +1604,6 @@ pub(super) fn feature_sample(
     // At the apex the surface has no tangent plane and the reparameterization no
     // derivative: derivatives and normal 10⁻⁴ of the way towards the face's centre (the
     // position stays exact; node parameters nearer the apex are below f64 resolution).
-    let centre = if n == 4 {
-        DVec2::splat(0.5)
-    } else {
-        DVec2::ZERO
-    };
     let (_, du, dv, normal) = cone_sample(nodes, x + (centre - x) * 1e-4, chart_jac)?;
     Some((p, du, dv, normal))
 }
@@ -1831,6 +1844,31 @@ mod tests {
                     let text = std::fs::read_to_string(path).unwrap();
                     assert!(text.contains(quad));
                     let text = text.replace(quad, split) + "t crease 2/1/0 7 2 inf\n";
+                    let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
+                    let s =
+                        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+                    assert!(s.has_exact_evaluation(), "{name}");
+                    (name, s)
+                }),
+            )
+            // A T-junction of creases: torus_quads' sharp outer equator with a spur to
+            // the dart 7; with the vertex 0 beside the corner 6 of three faces (a quad
+            // beside it split there, or the spur's face itself).
+            .chain(
+                [
+                    ("torus_t", "", ""),
+                    ("torus_t_sector", "f 43 1 2 44\n", "f 43 1 44\nf 1 2 44\n"),
+                    ("torus_t_mixed", "f 1 7 8 2\n", "f 1 7 8\nf 1 8 2\n"),
+                ]
+                .map(|(name, quad, split)| {
+                    let path = format!(
+                        "{}/scenes/cages/torus_quads.obj",
+                        env!("CARGO_MANIFEST_DIR")
+                    );
+                    let text = std::fs::read_to_string(path).unwrap();
+                    assert!(text.contains(quad));
+                    let text = text.replace(quad, split)
+                        + "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\nt crease 2/1/0 6 7 inf\n";
                     let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
                     let s =
                         SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
