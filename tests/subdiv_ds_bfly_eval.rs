@@ -2194,6 +2194,105 @@ fn doo_sabin_grid_wavy_split_at_3_limit_surface_does_not_fold() {
     }
 }
 
+/// Where grid_wavy_edge_only's Doo-Sabin limit folds on its own, and where it does not
+/// (docs/tessellation.md, "Folds outside the sweeps' views"). Its uniform limit meshes
+/// (every vertex an exact limit point with its limit normal) have no folded triangle at
+/// level 6 but some at 7 and more at 8 (4 and 12 when measured), all in the corner faces
+/// 0, 3, 12 and 15 within 1/32 of the face's centre in the mesh's own parameters: the
+/// F-ward chain at each corner's F-face, whose nodes do not shrink but converge to a
+/// fixed star, so that each level covers the same flat band once more and the rings
+/// fold over each other ("One-face sectors next to other features"). Nowhere else. The
+/// chart `evaluate` gives those faces replaces that part by the flat part (r < ½),
+/// mapped radially, and it is one to one where the tessellation at (3, 4, 5) folded
+/// nine triangles, the quadrant's diagonal from C to the E-anchors: the Jacobian is
+/// positive on both sides and the two sides lie on either side of the line's image,
+/// though the derivatives jump by up to 14.5× across it (a shear that folds a triangle
+/// with corners on both sides whatever its size; the tessellation now triangulates
+/// around it, `doo_sabin_edge_only_grid_seen_from_3_4_5_has_no_folds`).
+#[test]
+fn doo_sabin_grid_wavy_edge_only_folds_only_where_its_limit_does() {
+    let s = surface("grid_wavy_edge_only", Scheme::DooSabin);
+    assert!(s.has_exact_evaluation());
+    // Each corner face and the chart corner of its one-face sector c₀.
+    let corners: [(usize, [f32; 2]); 4] = [
+        (0, [0.0, 0.0]),
+        (3, [1.0, 0.0]),
+        (12, [0.0, 1.0]),
+        (15, [1.0, 1.0]),
+    ];
+    let mut counts = Vec::new();
+    for level in [6, 7, 8] {
+        let mesh = s.uniform_limit_mesh(level);
+        let (normals, params) = (
+            mesh.normals.as_ref().unwrap(),
+            mesh.params.as_ref().unwrap(),
+        );
+        let mut folded = 0;
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|k| mesh.positions[k as usize]);
+            let mean: Vec3 = t.iter().map(|&k| normals[k as usize]).sum();
+            if (b - a).cross(c - a).dot(mean) >= 0.0 {
+                continue;
+            }
+            folded += 1;
+            let at = t.map(|k| params[k as usize]);
+            assert!(
+                at.iter()
+                    .all(|p| corners.iter().any(|&(f, _)| f == p.face as usize)
+                        && (p.uv[0] - 0.5).abs().max((p.uv[1] - 0.5).abs()) <= 1.0 / 32.0),
+                "level {level}: a fold away from a corner face's F-face: {at:?}"
+            );
+        }
+        counts.push(folded);
+    }
+    eprintln!("grid_wavy_edge_only: folded triangles at levels 6, 7, 8: {counts:?}");
+    assert!(
+        counts[0] == 0 && counts[1] > 0 && counts[2] > counts[1],
+        "{counts:?}"
+    );
+    // The flat part's diagonal σx + σy = ½ (σ the chart offset from c₀), through C.
+    let h = 1e-3f32;
+    let mut shear = 0.0f32;
+    for (face, corner) in corners {
+        let sign = corner.map(|c| 1.0 - 2.0 * c);
+        let uv = |sigma: [f32; 2]| {
+            [
+                corner[0] + sign[0] * sigma[0],
+                corner[1] + sign[1] * sigma[1],
+            ]
+        };
+        for i in 1..40 {
+            let x = i as f32 / 80.0;
+            if (x - 0.25).abs() < 0.02 {
+                continue; // C, the cone's apex
+            }
+            let at = |dx: f32, dy: f32| s.evaluate(face, None, uv([x + dx, 0.5 - x + dy]));
+            let (p, along) = (at(0.0, 0.0), at(h, -h));
+            let (out, inside) = (at(h, h), at(-h, -h));
+            let orient = |q: &limn::tess::LimitSample| {
+                (along.position - p.position)
+                    .cross(q.position - p.position)
+                    .dot(p.normal)
+            };
+            let what = format!("face {face} at σ = ({x}, {})", 0.5 - x);
+            assert!(
+                orient(&out) * orient(&inside) < 0.0,
+                "{what}: both sides on one side"
+            );
+            for q in [&out, &inside] {
+                assert!(q.du.cross(q.dv).dot(q.normal) > 0.0, "{what}: {q:?}");
+            }
+            let size = |q: &limn::tess::LimitSample| q.du.length() + q.dv.length();
+            shear = shear
+                .max(size(&out) / size(&inside))
+                .max(size(&inside) / size(&out));
+        }
+    }
+    eprintln!(
+        "grid_wavy_edge_only: derivatives across the flat part's diagonal: up to {shear:.1}x"
+    );
+}
+
 /// On the decayed cages without features left (everything there decays), every vertex
 /// of the uniform limit mesh at levels 1 and 2 is `evaluate` at the parameter the mesh
 /// gives it, in position and normal. cube_corner keeps its infinitely sharp corner, a

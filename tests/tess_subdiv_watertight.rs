@@ -621,6 +621,56 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     assert!(checked >= 1940, "{checked} tessellations");
 }
 
+/// Doo-Sabin on grid_wavy_edge_only (and cube_corner's decayed cage) as `limn
+/// tessellate` dices it for a 160×120 camera at (3, 4, 5) looking at the origin (up Z,
+/// fov 40), dicing rates 1 and 4 (docs/tessellation.md, "Folds outside the sweeps'
+/// views"): no folded triangle, T-junction or crack. At rate 1 grid_wavy_edge_only
+/// folded 9 triangles (cube_corner 3) where the exact surface does not fold
+/// (`doo_sabin_grid_wavy_edge_only_folds_only_where_its_limit_does`): grid cells and
+/// ring triangles across a line where the chart shears, the flat part's quadrant
+/// diagonal from C to the E-anchors in the corner faces 0, 3, 12 and 15. The cells now
+/// split along the other diagonal where only that one keeps them from folding
+/// (`pattern::split_cell_along_02`), and a ring fan whose triangle faces away slides its
+/// apex along the outer edge (`pattern::unfold_by_sliding`).
+#[test]
+fn doo_sabin_edge_only_grid_seen_from_3_4_5_has_no_folds() {
+    let camera = Camera::look_at(
+        Vec3::new(3.0, 4.0, 5.0),
+        Vec3::ZERO,
+        Vec3::Z,
+        40.0,
+        160,
+        120,
+    );
+    for cage_name in ["grid_wavy_edge_only", "cube_corner"] {
+        let path = format!(
+            "{}/scenes/cages/{cage_name}.obj",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let (cage, tags) = Cage::from_obj(&path).unwrap();
+        let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin))
+            .unwrap()
+            .into_exact()
+            .unwrap_or_else(|_| panic!("{cage_name}: not exact"));
+        let curves = boundary_curves(&surface);
+        let (lo, hi) = surface.cage().bounds();
+        let scale = (hi - lo).length();
+        for dicing_rate in [1.0, 4.0] {
+            let mut opts = TessOptions::screen_space(camera.clone());
+            opts.dicing_rate = dicing_rate;
+            let name = format!("{cage_name} / doo-sabin / (3, 4, 5) / rate {dicing_rate}");
+            let t = tessellate(&surface, &opts).unwrap();
+            let (folded, first) = folded_triangles(&t.mesh);
+            eprintln!("{name}: {} triangles, {folded} folded", t.stats.triangles);
+            let params = t.mesh.params.as_ref().unwrap();
+            let first = first.map(|i| t.mesh.triangles[i].map(|k| params[k as usize]));
+            assert_eq!(folded, 0, "{name}: the first {first:?}");
+            assert_eq!(t_junctions(&t.mesh, 1e-5), 0, "{name}");
+            assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
+        }
+    }
+}
+
 /// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over more sharp chains ending in
 /// darts (docs/tessellation.md, "A sharp chain ending in a dart"; the corpus has
 /// torus_dart_chain): torus_quads with 0-6-12 and 0-6-12-18, grid_quads with 11-12-13.

@@ -669,6 +669,11 @@ impl crate::tess::LimitSurface for SubdivSurface {
             _ => [false; 2],
         }
     }
+    /// Doo-Sabin's faces with a radial reparameterization (cone points, flat faces,
+    /// chain corners and triangles); no other face.
+    fn chart_shears(&self, face: usize) -> bool {
+        self.scheme() == Scheme::DooSabin && super::doo_sabin_eval::chart_shears(self, face)
+    }
     fn evaluate(
         &self,
         face: usize,

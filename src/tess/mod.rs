@@ -95,6 +95,16 @@ pub trait LimitSurface: Sync {
         let _ = face;
         [false; 2]
     }
+    /// Whether the face's chart is reparameterized so far from affine that a grid cell's
+    /// shorter diagonal can fold it (e.g. radially, where a chart's wedges meet along a
+    /// line with derivatives an order of magnitude apart on its two sides): the
+    /// tessellator then splits each cell along the other diagonal where only that one
+    /// keeps it from folding (`pattern::split_cell_along_02`). False (the default):
+    /// cells split along their shorter diagonal, which costs less.
+    fn chart_shears(&self, face: usize) -> bool {
+        let _ = face;
+        false
+    }
     /// Whether any face may have a pinched mid-line ([`Self::pinched_mid_lines`]): the
     /// tessellator asks the faces only then. False (the default) where none does.
     fn has_pinched_faces(&self) -> bool {

@@ -402,6 +402,9 @@ pub struct FlipScratch {
     /// second looks at (a bit set, [`second_pass`]).
     flipped: Vec<u32>,
     second_edges: Vec<u64>,
+    /// The edges (3t + k) the passes found folding but could not flip, not convex in
+    /// (u, v): where [`unfold_by_sliding`] looks.
+    stuck: Vec<u32>,
     /// The second pass as the plain scan of every edge, to test the visit against.
     #[cfg(test)]
     scan_every_edge: bool,
@@ -656,6 +659,7 @@ fn flip_chain(
     diagonal.clear();
     diagonal.resize(triangles.len(), NO_EDGE);
     scratch.flipped.clear();
+    scratch.stuck.clear();
     let mut flipped = false;
     for link in &mut links.links {
         let (t, other) = (link.t as usize, link.other as usize);
@@ -673,7 +677,13 @@ fn flip_chain(
                 false => Convex::No,
             };
         }
-        if link.convex == Convex::No || !flip_faces_surface(pa, pb, pc, pd) {
+        if link.convex == Convex::No {
+            if SurfaceQuad::new(pa, pb, pc, pd).ab_folds() {
+                scratch.stuck.push(3 * t as u32 + link.k as u32);
+            }
+            continue;
+        }
+        if !flip_faces_surface(pa, pb, pc, pd) {
             continue;
         }
         let quad = [a, b, c, d];
@@ -693,8 +703,9 @@ fn flip_chain(
         flipped = true;
     }
     if flipped {
-        second_pass(triangles, position, uv, scratch);
+        second_pass(triangles, &position, &uv, scratch);
     }
+    unfold_by_sliding(triangles, position, uv, scratch);
 }
 
 impl FlipScratch {
@@ -800,6 +811,8 @@ fn flip_with_adjacency(
     diagonal.clear();
     diagonal.resize(triangles.len(), NO_EDGE);
     scratch.flipped.clear();
+    let stuck = &mut scratch.stuck;
+    stuck.clear();
     let mut flipped = false;
     let shorter = scratch.candidates_shorter;
     for &e in &scratch.candidates {
@@ -807,7 +820,8 @@ fn flip_with_adjacency(
         if touched[t] {
             continue;
         }
-        if let Some(other) = try_flip(t, k, shorter, triangles, nb, touched, &position, &uv) {
+        if let Some(other) = try_flip(t, k, shorter, triangles, nb, touched, stuck, &position, &uv)
+        {
             (diagonal[t], diagonal[other]) = (FLIPPED_T, FLIPPED_OTHER);
             scratch.flipped.push(t as u32);
             scratch.flipped.push(other as u32);
@@ -815,8 +829,212 @@ fn flip_with_adjacency(
         }
     }
     if flipped {
-        second_pass(triangles, position, uv, scratch);
+        second_pass(triangles, &position, &uv, scratch);
     }
+    unfold_by_sliding(triangles, position, uv, scratch);
+}
+
+/// After the flips, each link whose two triangles still fold ([`SurfaceQuad::ab_folds`])
+/// while its own flip is not convex in (u, v) (three of its corners on one inner side)
+/// gets a second chance: the fan of triangles around one end E of the link, from one of
+/// its two triangles on (at most [`MAX_SLIDE`] + 2 triangles), is flipped edge by edge from its far
+/// end, each flip convex in (u, v), so that the far triangle's corner P replaces E in
+/// all of them; that is kept where every triangle of the fan then faces the fan's
+/// normal (its vector area, the same whatever its triangulation) by the margin of
+/// [`convex_in_uv`]. In a ring strip that moves a fan's apex along the outer edge, as if
+/// the zipper had advanced there earlier or later. Next to a line where the chart
+/// shears (Doo-Sabin's corner faces of grid_wavy_edge_only, where the flat part's
+/// radial map meets the boundary at the E-anchors) an outer point fans to inner points
+/// nearly in line with it and a triangle of the fan faces away (docs/tessellation.md
+/// "Folds outside the sweeps' views"). The flip passes note such links as they test
+/// them (`FlipScratch::stuck`), so where none is found this costs nothing.
+fn unfold_by_sliding(
+    triangles: &mut [[VRef; 3]],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+    scratch: &mut FlipScratch,
+) {
+    let FlipScratch {
+        neighbour: nb,
+        touched,
+        stuck,
+        ..
+    } = scratch;
+    if stuck.is_empty() {
+        return;
+    }
+    if nb.len() != 3 * triangles.len() {
+        return;
+    }
+    touched.resize(triangles.len(), false);
+    for &e in stuck.iter() {
+        let (t, k) = (e as usize / 3, e as usize % 3);
+        let o = nb[e as usize];
+        if o == NONE {
+            continue;
+        }
+        // The edge as it is now (flips after it was found may have changed it).
+        let (tri, other) = (triangles[t], triangles[o as usize]);
+        let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
+        let Some((_, d)) = opposite(other, a, b) else {
+            continue;
+        };
+        if d == a || d == b || c == d {
+            continue;
+        }
+        let (pa, pb, pc, pd) = (position(a), position(b), position(c), position(d));
+        if !SurfaceQuad::new(pa, pb, pc, pd).ab_folds() || convex_in_uv(uv(a), uv(b), uv(c), uv(d))
+        {
+            continue;
+        }
+        let o = o as usize;
+        for (apex, from, to) in [(a, t, o), (b, t, o), (a, o, t), (b, o, t)] {
+            if slide_apex(apex, from, to, triangles, nb, touched, &position, &uv) {
+                break;
+            }
+        }
+    }
+}
+
+/// The most triangles beyond the link's two that [`unfold_by_sliding`] flips, less one.
+const MAX_SLIDE: usize = 4;
+
+/// [`unfold_by_sliding`] around `apex`, a corner of triangles `first` and `next`,
+/// from `first` over `next` on: true when it flipped (else everything is left as it
+/// was).
+#[allow(clippy::too_many_arguments)]
+fn slide_apex(
+    apex: VRef,
+    first: usize,
+    next: usize,
+    triangles: &mut [[VRef; 3]],
+    nb: &mut [u32],
+    touched: &mut [bool],
+    position: impl Fn(VRef) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+) -> bool {
+    let cross = |tri: [VRef; 3]| {
+        let [p, q, r] = tri.map(&position);
+        (q - p).cross(r - p)
+    };
+    // The corner of `tri` after `v` and the one before it.
+    let around = |tri: [VRef; 3], v: VRef| {
+        let i = tri.iter().position(|&x| x == v)?;
+        Some((tri[NEXT[i]], tri[NEXT[NEXT[i]]]))
+    };
+    let Some((f1, f2)) = around(triangles[first], apex) else {
+        return false;
+    };
+    // The fan's edges from the apex (v_1 shared by `first` and `next`, ...) and triangles.
+    let Some(n_next) = around(triangles[next], apex) else {
+        return false;
+    };
+    // Which way round the apex the fan turns: `next` shares the apex's edge to f1 or f2.
+    let forward = n_next.1 == f1;
+    if !forward && n_next.0 != f2 {
+        return false;
+    }
+    let mut window = vec![first, next];
+    let mut spokes = vec![if forward { f1 } else { f2 }];
+    while window.len() <= MAX_SLIDE + 1 {
+        let last = *window.last().unwrap();
+        let Some((p, q)) = around(triangles[last], apex) else {
+            return false;
+        };
+        let spoke = if forward { p } else { q };
+        spokes.push(spoke);
+        // The far triangle across the spoke, as the next candidate end of the fan.
+        let Some(k) = (0..3).find(|&k| {
+            let tri = triangles[last];
+            (tri[k] == apex && tri[NEXT[k]] == spoke) || (tri[k] == spoke && tri[NEXT[k]] == apex)
+        }) else {
+            return false;
+        };
+        let far = nb[3 * last + k];
+        if far == NONE || window.contains(&(far as usize)) {
+            return false;
+        }
+        window.push(far as usize);
+        if slide_window(apex, &window, &spokes, triangles, nb, touched, &cross, &uv) {
+            return true;
+        }
+    }
+    false
+}
+
+/// Flips the spokes (apex, `spokes[i]`) of the fan `window` (in order, each spoke
+/// between window[i] and window[i + 1]) from the far end, each convex in (u, v), and
+/// keeps them when every triangle then faces the fan's normal: true; else puts
+/// everything back.
+#[allow(clippy::too_many_arguments)]
+fn slide_window(
+    apex: VRef,
+    window: &[usize],
+    spokes: &[VRef],
+    triangles: &mut [[VRef; 3]],
+    nb: &mut [u32],
+    touched: &mut [bool],
+    cross: impl Fn([VRef; 3]) -> glam::Vec3,
+    uv: impl Fn(VRef) -> [f32; 2],
+) -> bool {
+    let normal: glam::Vec3 = window.iter().map(|&i| cross(triangles[i])).sum();
+    // What the flips change, to put back if they do not unfold: the window's triangles
+    // and adjacency, and that of its neighbours outside it.
+    let edges_of = |nb: &[u32], i: usize| [nb[3 * i], nb[3 * i + 1], nb[3 * i + 2]];
+    let saved: Vec<_> = window
+        .iter()
+        .map(|&i| (i, triangles[i], edges_of(nb, i)))
+        .collect();
+    let outside: Vec<(usize, [u32; 3])> = window
+        .iter()
+        .flat_map(|&i| edges_of(nb, i))
+        .filter(|&n| n != NONE && !window.contains(&(n as usize)))
+        .map(|n| (n as usize, edges_of(nb, n as usize)))
+        .collect();
+    let flipped = spokes.iter().rev().all(|&spoke| {
+        // The spoke's two triangles now, in the window.
+        let Some((i, k)) = window.iter().find_map(|&i| {
+            let tri = triangles[i];
+            (0..3)
+                .find(|&k| {
+                    (tri[k] == apex && tri[NEXT[k]] == spoke)
+                        || (tri[k] == spoke && tri[NEXT[k]] == apex)
+                })
+                .map(|k| (i, k))
+        }) else {
+            return false;
+        };
+        let tri = triangles[i];
+        let (a, b, c) = (tri[k], tri[NEXT[k]], tri[NEXT[NEXT[k]]]);
+        let o = nb[3 * i + k];
+        if o == NONE || !window.contains(&(o as usize)) {
+            return false;
+        }
+        let Some((j, d)) = opposite(triangles[o as usize], a, b) else {
+            return false;
+        };
+        if d == a || d == b || c == d || !convex_in_uv(uv(a), uv(b), uv(c), uv(d)) {
+            return false;
+        }
+        apply_flip(i, k, o as usize, j, [a, b, c, d], triangles, nb, touched);
+        true
+    });
+    let faces = flipped
+        && window.iter().all(|&i| {
+            let n = cross(triangles[i]);
+            n.dot(normal) > 1e-2 * n.length() * normal.length()
+        });
+    if faces {
+        return true;
+    }
+    for (i, tri, n) in saved {
+        triangles[i] = tri;
+        nb[3 * i..3 * i + 3].copy_from_slice(&n);
+    }
+    for (i, n) in outside {
+        nb[3 * i..3 * i + 3].copy_from_slice(&n);
+    }
+    false
 }
 
 /// The second pass of [`flip_with_adjacency`], after a first that flipped.
@@ -828,6 +1046,7 @@ fn second_pass(
 ) {
     let nb = &mut scratch.neighbour;
     let touched = &mut scratch.touched;
+    let stuck = &mut scratch.stuck;
     let diagonal = &scratch.diagonal;
     // The second pass looks only at edges next to a flip of the first: where the first
     // left both triangles alone, it saw them as they are, and the test failed. Nor at
@@ -877,7 +1096,7 @@ fn second_pass(
             bits &= bits - 1;
             let (t, k) = (e / 3, e % 3);
             let (tris, pos, uv) = (&mut *triangles, &position, &uv);
-            if second_test(t, k, before, diagonal, tris, nb, touched, pos, uv) {
+            if second_test(t, k, before, diagonal, tris, nb, touched, stuck, pos, uv) {
                 scan_from = t + 1;
                 break 'edges;
             }
@@ -889,7 +1108,7 @@ fn second_pass(
                 break;
             }
             let (tris, pos, uv) = (&mut *triangles, &position, &uv);
-            second_test(t, k, before, diagonal, tris, nb, touched, pos, uv);
+            second_test(t, k, before, diagonal, tris, nb, touched, stuck, pos, uv);
         }
     }
 }
@@ -906,6 +1125,7 @@ fn second_test(
     triangles: &mut [[VRef; 3]],
     nb: &mut [u32],
     touched: &mut [bool],
+    stuck: &mut Vec<u32>,
     position: impl Fn(VRef) -> glam::Vec3,
     uv: impl Fn(VRef) -> [f32; 2],
 ) -> bool {
@@ -914,7 +1134,7 @@ fn second_test(
         && (other as usize) > t
         && (before[t] || before[other as usize])
         && diagonal[t] != k as u8
-        && try_flip(t, k, false, triangles, nb, touched, position, uv).is_some()
+        && try_flip(t, k, false, triangles, nb, touched, stuck, position, uv).is_some()
 }
 
 /// The new triangles a d c and d b c of a flip (edge a → b between triangles a b c and
@@ -929,6 +1149,50 @@ fn second_test(
 #[inline(always)]
 fn flip_faces_surface(pa: glam::Vec3, pb: glam::Vec3, pc: glam::Vec3, pd: glam::Vec3) -> bool {
     SurfaceQuad::new(pa, pb, pc, pd).cd_splits()
+}
+
+/// Whether a grid cell (corners `p` counter-clockwise in (u, v)) is split along its
+/// diagonal 0–2 (else 1–3): the shorter one on the surface, unless its two triangles
+/// fold as they are while the other diagonal's face the surface ([`SurfaceQuad`], as
+/// [`flip_one_quad`] decides). A chart can be continuous with a positive Jacobian and
+/// still shear strongly on one side of a line, so that a cell across the line folds
+/// along the shorter diagonal and not along the other, which follows the line
+/// (Doo-Sabin's corner faces of grid_wavy_edge_only: the flat part's radial map along
+/// the diagonals of its quadrant, docs/tessellation.md "Folds outside the sweeps'
+/// views").
+#[inline(always)]
+pub fn split_cell_along_02(p: [glam::Vec3; 4]) -> bool {
+    let (e02, e13) = (p[2] - p[0], p[3] - p[1]);
+    let (d02, d13) = (e02.dot(e02), e13.dot(e13));
+    let shorter_02 = d02 <= d13;
+    // The chosen diagonal a → b (e = b − a, e·e) and the cell's other two corners x, y
+    // (to its right and left in (u, v)). Its triangles' normals x × e and e × y point
+    // apart exactly when (x·e)(y·e) < (x·y)(e·e) (Lagrange's identity): never where the
+    // cell does not fold, which the full test below needs.
+    let (a, e, ee, x, y) = if shorter_02 {
+        (p[0], e02, d02, p[1], p[3])
+    } else {
+        (p[1], e13, d13, p[2], p[0])
+    };
+    let (x, y) = (x - a, y - a);
+    if x.dot(e) * y.dot(e) >= x.dot(y) * ee {
+        return shorter_02;
+    }
+    shorter_02 != other_diagonal_unfolds(p, shorter_02)
+}
+
+/// The rest of [`split_cell_along_02`] where its triangles point apart: the chosen
+/// diagonal's fold and the other's split, as a flip's quad a, d, b, c with a → b the
+/// chosen diagonal. Out of line: the grid loop runs it about never.
+#[cold]
+#[inline(never)]
+fn other_diagonal_unfolds(p: [glam::Vec3; 4], shorter_02: bool) -> bool {
+    let quad = if shorter_02 {
+        SurfaceQuad::new(p[0], p[2], p[3], p[1])
+    } else {
+        SurfaceQuad::new(p[1], p[3], p[0], p[2])
+    };
+    quad.ab_folds() && quad.cd_splits()
 }
 
 /// The 3D quad a, d, b, c of a flip (a → b the shared edge, c and d the far corners)
@@ -1076,6 +1340,7 @@ fn try_flip(
     triangles: &mut [[VRef; 3]],
     nb: &mut [u32],
     touched: &mut [bool],
+    stuck: &mut Vec<u32>,
     position: impl Fn(VRef) -> glam::Vec3,
     uv: impl Fn(VRef) -> [f32; 2],
 ) -> Option<usize> {
@@ -1099,7 +1364,13 @@ fn try_flip(
     if !shorter && !shortens_or_folds(pa, pb, pc, pd) {
         return None;
     }
-    if !convex_in_uv(uv(a), uv(b), uv(c), uv(d)) || !flip_faces_surface(pa, pb, pc, pd) {
+    if !convex_in_uv(uv(a), uv(b), uv(c), uv(d)) {
+        if SurfaceQuad::new(pa, pb, pc, pd).ab_folds() {
+            stuck.push((3 * t + k) as u32);
+        }
+        return None;
+    }
+    if !flip_faces_surface(pa, pb, pc, pd) {
         return None;
     }
     apply_flip(t, k, other, j, [a, b, c, d], triangles, nb, touched);

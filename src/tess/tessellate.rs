@@ -917,7 +917,8 @@ impl<'a> PatchOut<'a> {
 
 /// Dices one patch straight into the output: interior vertices evaluated as one batch
 /// (grid rows share their v), ring triangles flipped, grid cells split along their
-/// shorter diagonal.
+/// shorter diagonal (or, where the surface's chart shears, the other where only that one
+/// keeps the cell from folding).
 #[allow(clippy::too_many_arguments)]
 fn dice_patch(
     surface: &dyn LimitSurface,
@@ -972,7 +973,8 @@ fn dice_patch(
     let uv = move |v: VRef| uvs[at(v)];
     // Flips only among the ring (stitched) triangles, where long diagonals arise (e.g.
     // the acute centre corner of an n-gon sub-face); grid cells are split along their
-    // shorter diagonal below.
+    // shorter diagonal below (`pattern::split_cell_along_02`).
+    let shears = !pat.quads.is_empty() && surface.chart_shears(patch.at.face as usize);
     let triangles = &mut s.triangles;
     triangles.clear();
     triangles.extend_from_slice(&pat.triangles);
@@ -987,7 +989,12 @@ fn dice_patch(
             position(q[2]),
             position(q[3]),
         ];
-        if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
+        let along_02 = if shears {
+            pattern::split_cell_along_02(p)
+        } else {
+            p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3])
+        };
+        if along_02 {
             triangles.extend([[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
         } else {
             triangles.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);

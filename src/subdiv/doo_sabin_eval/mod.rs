@@ -194,6 +194,26 @@ pub fn pinched_mid_lines(surface: &SubdivSurface, face: usize) -> [bool; 2] {
     pinched
 }
 
+/// Whether `face`'s chart is reparameterized radially somewhere (a cone point's
+/// neighbourhood, a flat face, a chain corner's or chain triangle's flat part): there the
+/// chart's wedges meet along lines across which the derivatives jump (up to 14.5× on
+/// grid_wavy_edge_only's corner faces), so a grid cell across such a line can fold
+/// along its shorter diagonal ([`crate::tess::LimitSurface::chart_shears`]). Faces
+/// evaluated by smooth nodes at every corner have none.
+pub fn chart_shears(surface: &SubdivSurface, face: usize) -> bool {
+    let level = surface.base_level();
+    let smooth = |&v: &u32| level.rule[v as usize] == crate::subdiv::crease::Rule::Smooth;
+    // Evaluated by the smooth nodes at every corner: no feature cover.
+    if level.topo.face(face).iter().all(smooth)
+        || (0..level.topo.face_size(face)).all(|i| smooth_cage_star(surface, face, i).is_some())
+    {
+        return false;
+    }
+    feature_cover_memo(surface, face).as_ref().is_some_and(|c| {
+        c.flat.is_some() || c.chain.is_some() || c.chain_triangle.is_some() || !c.cones.is_empty()
+    })
+}
+
 /// Whether `face` has a feature cover and every point of a `steps`² grid over its chart
 /// lies in exactly one of its regions: for tests (the cover's own check uses 23²).
 pub fn cover_tiles_face(surface: &SubdivSurface, face: usize, steps: usize) -> bool {
