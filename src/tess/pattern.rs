@@ -955,7 +955,7 @@ fn slide_apex(
             return false;
         }
         window.push(far as usize);
-        if slide_window(apex, &window, &spokes, triangles, nb, touched, &cross, &uv) {
+        if slide_window(apex, &window, &spokes, triangles, nb, touched, cross, &uv) {
             return true;
         }
     }
