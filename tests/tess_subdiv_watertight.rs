@@ -140,6 +140,21 @@ fn cameras(lo: Vec3, hi: Vec3) -> Vec<Camera4> {
             name: "behind the camera",
             camera: Camera::look_at(c + dir * 2.0 * r, c + dir * 5.0 * r, up, 40.0, w, h),
         },
+        Camera4 {
+            // The view the corpus outputs of `limn tessellate` are made from (the cube's
+            // eye (3, 4, 5), 160×120), scaled to the cage: it found the folds of
+            // grid_wavy_edge_only and cube_corner at dicing 1 (docs/tessellation.md,
+            // "Folds outside the sweeps' views").
+            name: "from (3, 4, 5)",
+            camera: Camera::look_at(
+                c + Vec3::new(3.0, 4.0, 5.0).normalize() * 4.08 * r,
+                c,
+                up,
+                40.0,
+                4 * w,
+                4 * h,
+            ),
+        },
     ]
 }
 
@@ -614,11 +629,11 @@ fn wide_sweep_of_every_cage_and_scheme_has_no_folds() {
     }
     eprintln!("{checked} tessellations");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    // 1820 on the cages themselves (Doo-Sabin's grid_wavy_edge_only, grid_tris_edge_only,
-    // cube_dart and torus_dart_chain among them since their faces are exact), 120 on six
+    // 2275 on the cages themselves (Doo-Sabin's grid_wavy_edge_only, grid_tris_edge_only,
+    // cube_dart and torus_dart_chain among them since their faces are exact), 150 on six
     // decayed Doo-Sabin cages (cube_corner, cube_crease_semi, cube_crease_chaikin,
-    // icosahedron_chaikin, icosahedron_creases, fan_disk_crease).
-    assert!(checked >= 1940, "{checked} tessellations");
+    // icosahedron_chaikin, icosahedron_creases, fan_disk_crease): five views each.
+    assert!(checked >= 2425, "{checked} tessellations");
 }
 
 /// Doo-Sabin on grid_wavy_edge_only (and cube_corner's decayed cage) as `limn
