@@ -1115,14 +1115,17 @@ impl<'a> FaceEvaluator<'a> {
             ROW_CACHE.with(|c| {
                 let mut c = c.borrow_mut();
                 let rows = c.of(key);
-                // Consecutive parameters of one v (grid rows, edges along u) find their
-                // row without the search.
-                let mut last = (uvs[0][1].to_bits(), rows.slot(grid, uvs[0][1]));
-                for &uv in uvs {
-                    if uv[1].to_bits() != last.0 {
-                        last = (uv[1].to_bits(), rows.slot(grid, uv[1]));
-                    }
-                    out.push(each(&rows.rows[last.1], uv[0] as f64));
+                // Each run of consecutive parameters of one v (grid rows, edges along u)
+                // finds its row once, and evaluates from a copy of it: the samples
+                // written then cannot alias it, so it is not loaded again per sample.
+                let mut rest = uvs;
+                while let Some(first) = rest.first() {
+                    let v = first[1].to_bits();
+                    let run = rest.iter().position(|uv| uv[1].to_bits() != v);
+                    let (same_v, next) = rest.split_at(run.unwrap_or(rest.len()));
+                    let row = &rows.rows[rows.slot(grid, first[1])];
+                    out.extend(same_v.iter().map(|uv| each(row, uv[0] as f64)));
+                    rest = next;
                 }
             });
         };

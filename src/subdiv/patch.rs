@@ -70,9 +70,12 @@ static BSPLINE_DYADIC: [([f64; 4], [f64; 4]); DYADIC + 1] = {
 /// Uniform cubic B-spline basis and derivative at t ∈ [0, 1] (from the table where t is
 /// one of its parameters, bit for bit).
 fn bspline(t: f64) -> ([f64; 4], [f64; 4]) {
-    let i = (t * DYADIC as f64) as usize;
-    if i <= DYADIC && (i as f64 * (1.0 / DYADIC as f64)).to_bits() == t.to_bits() {
-        return BSPLINE_DYADIC[i];
+    // To i32, not usize: the same index wherever t can be in the table (t·64 is exact),
+    // in fewer instructions (a saturating conversion to u64 takes two).
+    let i = (t * DYADIC as f64) as i32;
+    let table = 0..=DYADIC as i32;
+    if table.contains(&i) && (i as f64 * (1.0 / DYADIC as f64)).to_bits() == t.to_bits() {
+        return BSPLINE_DYADIC[i as usize];
     }
     bspline_basis(t)
 }
