@@ -953,10 +953,13 @@ fn dice_patch(
         &mut s.eval.samples,
     );
     let samples = &s.eval.samples;
-    for (i, (sample, &uv)) in samples.iter().zip(&pat.interior_uvs).enumerate() {
-        out.positions[i].write(sample.position);
-        out.normals[i].write(sample.normal);
-        out.params[i].write(param(at, uv));
+    let outputs = (out.positions.iter_mut())
+        .zip(out.normals.iter_mut())
+        .zip(out.params.iter_mut());
+    for (((p, n), q), (sample, &uv)) in outputs.zip(samples.iter().zip(&pat.interior_uvs)) {
+        p.write(sample.position);
+        n.write(sample.normal);
+        q.write(param(at, uv));
     }
     // Loop and interior positions in one array, indexed without a branch (flips and
     // cell splits look up a few per triangle).
