@@ -3171,23 +3171,26 @@ fn adaptive_doo_sabin_dart_to_corner_sectors_render_like_the_uniform_limit_mesh(
         ("grid_wavy_mixed", GRID_WAVY_MIXED),
         ("grid_wavy_triangles", GRID_WAVY_TRIANGLES),
     ] {
-        let dir = std::env::temp_dir().join(format!("limn-test-{cage}-{}", std::process::id()));
-        std::fs::create_dir_all(dir.join("cages")).unwrap();
-        std::fs::write(
-            dir.join(format!("cages/{cage}.obj")),
-            grid_wavy_split_text(split),
-        )
-        .unwrap();
-        let scene = |level| cage_scene_in(&dir, cage, "doo-sabin", eye, level, creases);
-        let built = limn::scene::build_scene(&scene(None), &Default::default()).unwrap();
-        assert_eq!(built.objects[0].uniform_fallback, None, "{cage}");
-        assert_eq!(built.objects[0].face_level, 0, "{cage}");
-        let render = |level| render_scene(&scene(level));
-        let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
-        eprint!("{cage}: ");
-        assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
-        std::fs::remove_dir_all(&dir).unwrap();
+        assert_written_cage_renders_adaptively(cage, &grid_wavy_split_text(split), eye, creases);
     }
+}
+
+/// The cage `text`, written as `cage` to a temporary folder, builds through the scene
+/// (`limn render`'s path) with exact evaluation (no uniform fallback, no decayed cage)
+/// and renders adaptively like its uniform level-6 limit mesh, which level 1 does not.
+fn assert_written_cage_renders_adaptively(cage: &str, text: &str, eye: [f32; 3], creases: &str) {
+    let dir = std::env::temp_dir().join(format!("limn-test-{cage}-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("cages")).unwrap();
+    std::fs::write(dir.join(format!("cages/{cage}.obj")), text).unwrap();
+    let scene = |level| cage_scene_in(&dir, cage, "doo-sabin", eye, level, creases);
+    let built = limn::scene::build_scene(&scene(None), &Default::default()).unwrap();
+    assert_eq!(built.objects[0].uniform_fallback, None, "{cage}");
+    assert_eq!(built.objects[0].face_level, 0, "{cage}");
+    let render = |level| render_scene(&scene(level));
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    eprint!("{cage}: ");
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// A corner vertex inside a sharp loop (torus_quads' outer equator with `t corner` at 6;
@@ -3242,18 +3245,7 @@ fn adaptive_doo_sabin_crease_t_junction_renders_like_the_uniform_limit_mesh() {
         ("torus_t_sector", &[TORUS_T_SECTOR]),
         ("torus_t_mixed", &[TORUS_T_MIXED]),
     ] {
-        let dir = std::env::temp_dir().join(format!("limn-test-{cage}-{}", std::process::id()));
-        std::fs::create_dir_all(dir.join("cages")).unwrap();
-        std::fs::write(dir.join(format!("cages/{cage}.obj")), torus_t_text(splits)).unwrap();
-        let scene = |level| cage_scene_in(&dir, cage, "doo-sabin", eye, level, "");
-        let built = limn::scene::build_scene(&scene(None), &Default::default()).unwrap();
-        assert_eq!(built.objects[0].uniform_fallback, None, "{cage}");
-        assert_eq!(built.objects[0].face_level, 0, "{cage}");
-        let render = |level| render_scene(&scene(level));
-        let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
-        eprint!("{cage}: ");
-        assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
-        std::fs::remove_dir_all(&dir).unwrap();
+        assert_written_cage_renders_adaptively(cage, &torus_t_text(splits), eye, "");
     }
 }
 

@@ -1943,6 +1943,22 @@ mod dart_corner_tests {
 
     use crate::subdiv::surface::level_two_diagonal as diagonal;
 
+    /// The sharp edge of `base`'s one dart, from the dart to a corner vertex.
+    pub(super) fn dart_edge(base: &crate::subdiv::level::Level) -> u32 {
+        let t = &base.topo;
+        let d = (0..t.vertex_count() as u32)
+            .find(|&v| base.rule[v as usize] == Rule::Dart)
+            .unwrap();
+        let e = *t
+            .vertex_edges(d)
+            .iter()
+            .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
+            .unwrap();
+        let [p, q] = t.edge_vertices(e);
+        assert_eq!(base.rule[(p ^ q ^ d) as usize], Rule::Corner);
+        e
+    }
+
     /// The limit points level `level` knows exactly: centroids of faces without sharp
     /// edges or corner vertices (with their cos/sin-mask normals), midpoints of sharp
     /// edges whose ends are no corner vertices (Chaikin keeps them), corner vertices.
@@ -2036,16 +2052,12 @@ mod dart_corner_tests {
             let (mut worst_crease, mut on_crease) = (0.0f64, 0);
             // The far end of the dart's sharp edge.
             let base = s.base_level();
-            let d = (0..t.vertex_count() as u32)
-                .find(|&v| base.rule[v as usize] == Rule::Dart)
-                .unwrap();
-            let e = *t
-                .vertex_edges(d)
-                .iter()
-                .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
-                .unwrap();
-            let [p, q] = t.edge_vertices(e);
-            let corner = s.base_positions()[if p == d { q } else { p } as usize];
+            let [p, q] = t.edge_vertices(dart_edge(base));
+            let corner = s.base_positions()[if base.rule[p as usize] == Rule::Corner {
+                p
+            } else {
+                q
+            } as usize];
             for f in 0..t.face_count() {
                 let cover = feature_cover_memo(s, f).as_ref().unwrap();
                 if !cover
@@ -2818,6 +2830,7 @@ mod dart_chain_tests {
 /// and the regions that cover them.
 #[cfg(test)]
 mod dart_corner_quad_tests {
+    use super::dart_corner_tests::dart_edge;
     use super::*;
     use crate::subdiv::level::Level;
     use crate::subdiv::surface::SubdivSurface;
@@ -3146,22 +3159,6 @@ mod dart_corner_quad_tests {
             );
             assert!((rate - contraction).abs() < 1e-3);
         }
-    }
-
-    /// The sharp edge of `base`'s one dart, from the dart to a corner vertex.
-    fn dart_edge(base: &Level) -> u32 {
-        let t = &base.topo;
-        let d = (0..t.vertex_count() as u32)
-            .find(|&v| base.rule[v as usize] == Rule::Dart)
-            .unwrap();
-        let e = *t
-            .vertex_edges(d)
-            .iter()
-            .find(|&&e| base.edge_sharpness[e as usize] > 0.0)
-            .unwrap();
-        let [p, q] = t.edge_vertices(e);
-        assert_eq!(base.rule[(p ^ q ^ d) as usize], Rule::Corner);
-        e
     }
 
     /// Each quad of the sharp edge is covered by the half of the dart end's node (the
