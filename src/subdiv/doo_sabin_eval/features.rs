@@ -1916,4 +1916,216 @@ mod tests {
             assert!(worst < 1e-6, "{name}: {worst:e}");
         }
     }
+
+    /// Why the one-face strip between a crease and the boundary has no feature cover
+    /// (docs/tessellation.md, "Not done": "A strip of faces between the boundary and a
+    /// crease"). On grid_quads and grid_wavy with a sharp crease along the second row
+    /// (`5 … 9`) or column (`1 6 … 21`), and for comparison the middle row and the boundary
+    /// row: per face whether [`evaluate`](super::super::evaluate) is exact and, per corner,
+    /// the branch [`feature_cover`] takes there (a smooth corner's node, a crease point with
+    /// its level-1 sector size, no child). The strip's faces have no smooth corner, and
+    /// their crease points have sectors of two faces, not the three a [`CreaseSector`]
+    /// needs: the cover has no region and fails its area check. Then the refinement of
+    /// grid_wavy's strip `5 … 9` over levels 1–5 (asserted): its faces (every vertex at
+    /// y ≤ −1) are quads with one sharp side on each row's Chaikin polygon, the cross edges
+    /// joining points of the same index, no corner off the two rows, no corner without a
+    /// sharp edge, the cross edges never shorter than 0.99 while the sharp sides halve: no
+    /// level has a smooth node there, and the strip's limit is the ruled surface between
+    /// the two rows' limit curves. Run with
+    /// `cargo test --release --lib crease_strip -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn crease_strip_measured() {
+        use crate::subdiv::surface::corpus_surface_tagged;
+        let cases = [
+            ("second row", "t crease 5/1/0 5 6 7 8 9 inf\n"),
+            ("second column", "t crease 5/1/0 1 6 11 16 21 inf\n"),
+            ("middle row", "t crease 5/1/0 10 11 12 13 14 inf\n"),
+            ("boundary row", "t crease 5/1/0 0 1 2 3 4 inf\n"),
+        ];
+        for name in ["grid_quads", "grid_wavy"] {
+            for (label, tags) in cases {
+                let s = corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin));
+                let base = s.base_level();
+                let t0 = &base.topo;
+                let charts0 = FaceLevelOne::new(&s, 0);
+                let one = charts0.one.clone();
+                let t1 = &one.level.topo;
+                let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+                eprintln!(
+                    "{name} {label}: exact_everywhere {}, features_supported {}",
+                    super::super::exact_everywhere(&s),
+                    features_supported(&s)
+                );
+                for f in 0..t0.face_count() {
+                    let exact = super::super::evaluate(&s, f, None, [0.3, 0.6]).is_some();
+                    let charts = FaceLevelOne::new(&s, f);
+                    let mut corners = Vec::new();
+                    let mut smooth_nodes = 0;
+                    for h0 in t0.face_half_edges(f) {
+                        let v = t0.half_edge(h0).origin;
+                        let (lead, trail) = (t0.half_edge(h0).edge, t0.half_edge(t0.prev(h0)).edge);
+                        let non_sharp = t0
+                            .vertex_ring(v)
+                            .iter()
+                            .filter(|&&h| !sharp(t0.half_edge(h).edge))
+                            .count();
+                        let y = one.corner_child[h0 as usize];
+                        let what = if y != u32::MAX {
+                            smooth_nodes += 1;
+                            let node = charts.node(y);
+                            let anchored = node
+                                .as_ref()
+                                .is_some_and(|(_, p)| p.iter().all(Option::is_some));
+                            let supported = node
+                                .as_ref()
+                                .is_some_and(|(st, _)| feature_star_supported(st));
+                            format!("node(anchored {anchored}, supported {supported})")
+                        } else if let Some(c) = crease_child(&one, base, h0) {
+                            // The faces of c's sector: across its non-sharp edges both ways.
+                            let sharp1 = |h: u32| {
+                                one.level.edge_sharpness[t1.half_edge(h).edge as usize] > 0.0
+                            };
+                            let (g, h) = charts.f_face_at(c).expect("c is in the F-face");
+                            let (mut faces, mut x) = (1, h);
+                            while !sharp1(t1.prev(x)) && faces < 9 {
+                                x = t1.half_edge(t1.prev(x)).twin;
+                                faces += 1;
+                            }
+                            x = h;
+                            while !sharp1(x) && faces < 9 {
+                                x = t1.next(t1.half_edge(x).twin);
+                                faces += 1;
+                            }
+                            let ring = crease_sector_ring(t1, &one.level, g, h);
+                            format!(
+                                "crease point, level-1 sector of {faces} faces (three-face \
+                                 sector {})",
+                                ring.is_some()
+                            )
+                        } else {
+                            "no child (one-face sector or corner vertex)".to_string()
+                        };
+                        corners.push(format!(
+                            "v{v} {:?}, edges sharp (trailing, leading) ({}, {}), {non_sharp} \
+                             non-sharp edges at v: {what}",
+                            base.rule[v as usize],
+                            sharp(trail) as u8,
+                            sharp(lead) as u8,
+                        ));
+                    }
+                    // Exact exactly where the face has a smooth corner.
+                    assert_eq!(exact, smooth_nodes > 0, "{name} {label} face {f}");
+                    if exact && smooth_nodes > 0 && !label.starts_with("second") {
+                        continue;
+                    }
+                    eprintln!(
+                        "  face {f}: exact {exact}, flat {}, chain {}, chain triangle {}, \
+                         cover {}, smooth corners {smooth_nodes}",
+                        flat_face(&s, f).is_some(),
+                        chain_corner(&s, f, &charts, CHAIN_LEVELS).is_some(),
+                        chain_triangle(&s, f, &charts, CHAIN_LEVELS).is_some(),
+                        feature_cover(&s, f).is_some()
+                    );
+                    for c in corners {
+                        eprintln!("    {c}");
+                    }
+                }
+            }
+        }
+        // The strip below the crease 5 … 9 under refinement.
+        let s = corpus_surface_tagged("grid_wavy", cases[0].1, Options::new(Scheme::DooSabin));
+        let mut level = s.base_level().clone();
+        let mut positions = s.base_positions().to_vec();
+        // The boundary row and the crease row refined alone by the crease rule (¾–¼, the
+        // midpoint next to a corner vertex, corner vertices kept): Chaikin with pinned ends.
+        let chaikin = |p: &[DVec3]| {
+            let n = p.len();
+            let mut out = vec![p[0]];
+            for i in 1..n - 1 {
+                let toward = |w: usize| {
+                    if w == 0 || w == n - 1 {
+                        (p[i] + p[w]) * 0.5
+                    } else {
+                        p[i] * 0.75 + p[w] * 0.25
+                    }
+                };
+                out.extend([toward(i - 1), toward(i + 1)]);
+            }
+            out.push(p[n - 1]);
+            out
+        };
+        let mut rows: [Vec<DVec3>; 2] = [
+            (0..5).map(|i| positions[i]).collect(),
+            (5..10).map(|i| positions[i]).collect(),
+        ];
+        for l in 1..=5 {
+            rows = [chaikin(&rows[0]), chaikin(&rows[1])];
+            let (next, stencils) =
+                crate::subdiv::doo_sabin::refine(&level, s.crease_method(), &s.cage().source)
+                    .unwrap();
+            positions = stencils.apply(&positions);
+            level = next;
+            let t = &level.topo;
+            let sharp = |e: u32| level.edge_sharpness[e as usize] > 0.0;
+            let strip: Vec<usize> = (0..t.face_count())
+                .filter(|&f| {
+                    t.face(f)
+                        .iter()
+                        .all(|&v| positions[v as usize].y < -1.0 + 1e-9)
+                })
+                .collect();
+            let (mut off_lines, mut smooth_corner, mut two_opposite) = (0, 0, 0);
+            let mut on_chaikin = 0;
+            let mut along = 0.0f64;
+            let mut across = f64::INFINITY;
+            for &f in &strip {
+                let vs = t.face(f);
+                let es: Vec<u32> = t.face_edges(f).collect();
+                let on_line = |v: u32| {
+                    let y = positions[v as usize].y;
+                    (y + 2.0).abs() < 1e-9 || (y + 1.0).abs() < 1e-9
+                };
+                off_lines += vs.iter().filter(|&&v| !on_line(v)).count();
+                let n = vs.len();
+                smooth_corner += (0..n)
+                    .filter(|&i| !sharp(es[i]) && !sharp(es[(i + n - 1) % n]))
+                    .count();
+                let sh: Vec<usize> = (0..n).filter(|&i| sharp(es[i])).collect();
+                if n == 4 && sh.len() == 2 && sh[1] - sh[0] == 2 {
+                    two_opposite += 1;
+                    let p = |i: usize| positions[vs[i] as usize];
+                    let (a, b) = (sh[0], sh[1]);
+                    // Each sharp side is a segment of one row's Chaikin polygon, and the
+                    // cross edges join points of the same index in both rows.
+                    let index = |q: DVec3| {
+                        rows.iter()
+                            .find_map(|r| r.iter().position(|x| x.distance(q) < 1e-12))
+                    };
+                    let idx: Vec<Option<usize>> = (0..4).map(|i| index(p(i))).collect();
+                    let rungs = idx[(a + 1) % 4] == idx[b] && idx[a] == idx[(b + 1) % 4];
+                    if idx.iter().all(Option::is_some) && rungs {
+                        on_chaikin += 1;
+                    }
+                    along = along
+                        .max(p(a).distance(p(a + 1)))
+                        .max(p(b).distance(p((b + 1) % 4)));
+                    across = across.min(p((a + 1) % 4).distance(p(b)));
+                }
+            }
+            eprintln!(
+                "level {l}: {} strip faces, {two_opposite} quads with two opposite sharp edges \
+                 (one on each line; {on_chaikin} of them between the same index of both rows' \
+                 Chaikin polygons), {off_lines} corners off the two lines, {smooth_corner} \
+                 corners without a sharp edge; longest sharp side {along:.4e}, shortest \
+                 cross edge {across:.4}",
+                strip.len()
+            );
+            // The two others are the end quads, with the boundary edge 0-5 or 4-9 as a
+            // third sharp side.
+            assert_eq!((off_lines, smooth_corner), (0, 0), "level {l}");
+            assert_eq!(on_chaikin, strip.len() - 2, "level {l}");
+            assert!(across > 0.99, "level {l}: {across}");
+        }
+    }
 }
