@@ -583,6 +583,15 @@ enum Convex {
     No,
 }
 
+/// The edge k (from corner k to corner k + 1) of `tri` between `a` and `b`, either way
+/// round.
+fn edge_index(tri: [VRef; 3], a: VRef, b: VRef) -> Option<usize> {
+    (0..3).find(|&k| {
+        let (p, q) = (tri[k], tri[NEXT[k]]);
+        (p == a && q == b) || (p == b && q == a)
+    })
+}
+
 /// The edge j (b → a) of `o`, when it has one, and its third corner.
 fn opposite(o: [VRef; 3], a: VRef, b: VRef) -> Option<(usize, VRef)> {
     let j = (0..3).find(|&j| o[j] == b && o[NEXT[j]] == a)?;
@@ -944,10 +953,7 @@ fn slide_apex(
         let spoke = if forward { p } else { q };
         spokes.push(spoke);
         // The far triangle across the spoke, as the next candidate end of the fan.
-        let Some(k) = (0..3).find(|&k| {
-            let tri = triangles[last];
-            (tri[k] == apex && tri[NEXT[k]] == spoke) || (tri[k] == spoke && tri[NEXT[k]] == apex)
-        }) else {
+        let Some(k) = edge_index(triangles[last], apex, spoke) else {
             return false;
         };
         let far = nb[3 * last + k];
@@ -993,15 +999,10 @@ fn slide_window(
         .collect();
     let flipped = spokes.iter().rev().all(|&spoke| {
         // The spoke's two triangles now, in the window.
-        let Some((i, k)) = window.iter().find_map(|&i| {
-            let tri = triangles[i];
-            (0..3)
-                .find(|&k| {
-                    (tri[k] == apex && tri[NEXT[k]] == spoke)
-                        || (tri[k] == spoke && tri[NEXT[k]] == apex)
-                })
-                .map(|k| (i, k))
-        }) else {
+        let Some((i, k)) = window
+            .iter()
+            .find_map(|&i| Some((i, edge_index(triangles[i], apex, spoke)?)))
+        else {
             return false;
         };
         let tri = triangles[i];
