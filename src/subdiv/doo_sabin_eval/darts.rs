@@ -2829,7 +2829,7 @@ mod dart_chain_tests {
 /// valence 5 too. What the edge's two quads refine into, against `SubdivSurface::refine`,
 /// and the regions that cover them.
 #[cfg(test)]
-mod dart_corner_quad_tests {
+pub(super) mod dart_corner_quad_tests {
     use super::dart_corner_tests::dart_edge;
     use super::*;
     use crate::subdiv::level::Level;
@@ -2847,16 +2847,16 @@ mod dart_corner_quad_tests {
     /// grid_wavy with the quad (1, 2, 7, 6) split into the triangles (1, 2, 7) and
     /// (1, 7, 6): the sharp edge 7-2 between a triangle and a quad, whose boundary vertex
     /// 1 has three faces ([`dart_corner_edges_not_taken`]).
-    pub(super) const GRID_WAVY_MIXED: &str = "grid_wavy_mixed";
+    pub(in crate::subdiv::doo_sabin_eval) const GRID_WAVY_MIXED: &str = "grid_wavy_mixed";
 
     /// grid_wavy with the quad (3, 4, 9, 8) split into the triangles (3, 4, 9) and
     /// (3, 9, 8): the boundary vertex 3 beside the corner 2 has three faces.
-    pub(super) const GRID_WAVY_SECTOR: &str = "grid_wavy_sector";
+    pub(in crate::subdiv::doo_sabin_eval) const GRID_WAVY_SECTOR: &str = "grid_wavy_sector";
 
     /// grid_wavy with both faces of the sharp edge 7-2 split into triangles, (1, 2, 7),
     /// (1, 7, 6) and (2, 3, 7), (3, 8, 7): two triangles whose vertices 1 and 3 beside the
     /// corner have three faces each; the dart 7 has valence 6.
-    pub(super) const GRID_WAVY_TRIANGLES: &str = "grid_wavy_triangles";
+    pub(in crate::subdiv::doo_sabin_eval) const GRID_WAVY_TRIANGLES: &str = "grid_wavy_triangles";
 
     /// The cages whose vertex beside the corner has three faces ([`SectorPair`]), with
     /// their creases: its sharp edge to the corner the boundary (grid_wavy's) or an
@@ -2872,7 +2872,8 @@ mod dart_corner_quad_tests {
 
     /// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
     /// (7, 12, 11): the dart 7 has valence 5.
-    pub(super) const GRID_WAVY_VALENCE_FIVE: &str = "grid_wavy_valence_5";
+    pub(in crate::subdiv::doo_sabin_eval) const GRID_WAVY_VALENCE_FIVE: &str =
+        "grid_wavy_valence_5";
 
     /// torus_quads with an infinitely sharp loop along its outer equator (0, 6, 12, …,
     /// 42) and a spur from it, the sharp edge 6-7 to the dart 7 (interior, valence 4):
@@ -2880,27 +2881,27 @@ mod dart_corner_quad_tests {
     /// quads a = (7, 6, 0, 1) and b = (7, 13, 12, 6) have the crease vertices 0 and 12
     /// beside the corner, each with a sector of two faces between its sharp edges on the
     /// spur's side, and their sharp edges to the corner are interior sharp edges.
-    pub(super) const TORUS_T: &str = "torus_t";
+    pub(in crate::subdiv::doo_sabin_eval) const TORUS_T: &str = "torus_t";
 
     /// [`TORUS_T`] with the quad (42, 0, 1, 43) split into the triangles (42, 0, 43) and
     /// (0, 1, 43): the crease vertex 0 beside the corner has three faces between its
     /// sharp edges on the spur's side.
-    pub(super) const TORUS_T_SECTOR: &str = "torus_t_sector";
+    pub(in crate::subdiv::doo_sabin_eval) const TORUS_T_SECTOR: &str = "torus_t_sector";
 
     /// [`TORUS_T`] with the spur's quad a = (0, 6, 7, 1) split into the triangles
     /// (0, 6, 7) and (0, 7, 1): a triangle beside a quad, whose vertex 0 then has three
     /// faces between its sharp edges; the dart 7 has valence 5.
-    pub(super) const TORUS_T_MIXED: &str = "torus_t_mixed";
+    pub(in crate::subdiv::doo_sabin_eval) const TORUS_T_MIXED: &str = "torus_t_mixed";
 
     /// [`TORUS_T_SECTOR`] with the quad (12, 18, 19, 13) split into the triangles
     /// (12, 18, 19) and (12, 19, 13) too: both vertices beside the corner have three faces.
     pub(super) const TORUS_T_SECTORS: &str = "torus_t_sectors";
 
     /// The T-junction's creases.
-    pub(super) const TORUS_T_TAGS: &str =
+    pub(in crate::subdiv::doo_sabin_eval) const TORUS_T_TAGS: &str =
         "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\nt crease 2/1/0 6 7 inf\n";
 
-    pub(super) fn with_tags(name: &str, tags: &str) -> SubdivSurface {
+    pub(in crate::subdiv::doo_sabin_eval) fn with_tags(name: &str, tags: &str) -> SubdivSurface {
         let options = Options::new(Scheme::DooSabin);
         // The cage and its face lines split (OBJ text, 1-based).
         let (cage, splits): (&str, &[(&str, &str)]) = match name {
@@ -3223,7 +3224,7 @@ mod dart_corner_quad_tests {
     }
 
     /// The crease of the sector cages ([`GRID_WAVY_SECTOR`], [`GRID_WAVY_MIXED`]).
-    pub(super) const SECTOR_TAGS: &str = "t crease 2/1/0 7 2 inf\n";
+    pub(in crate::subdiv::doo_sabin_eval) const SECTOR_TAGS: &str = "t crease 2/1/0 7 2 inf\n";
 
     /// Exact now: a triangle beside a quad, and quads whose vertex beside the corner
     /// vertex has three faces. There that vertex's level-1 crease point has a crease

@@ -1793,6 +1793,17 @@ mod tests {
                 tagged("mixed_polygons", "t crease 6/1/0 4 3 2 1 0 4 inf\n"),
             ),
         ];
+        // The dart-to-corner test cages (darts.rs), with exact evaluation.
+        use super::super::darts::dart_corner_quad_tests::{
+            with_tags, GRID_WAVY_MIXED, GRID_WAVY_SECTOR, GRID_WAVY_TRIANGLES,
+            GRID_WAVY_VALENCE_FIVE, SECTOR_TAGS, TORUS_T, TORUS_T_MIXED, TORUS_T_SECTOR,
+            TORUS_T_TAGS,
+        };
+        let exact = |name, tags| {
+            let s = with_tags(name, tags);
+            assert!(s.has_exact_evaluation(), "{name}");
+            (name, s)
+        };
         let surfaces = ["grid_wavy", "fan_disk", "grid_tris", "icosahedron_open"]
             .map(|name| (name, surface(name)))
             .into_iter()
@@ -1818,64 +1829,21 @@ mod tests {
                     "grid_wavy_dart_to_corner",
                     tagged("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
                 ),
-                ("grid_wavy_valence_5_dart_to_corner", {
-                    let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
-                    let text = std::fs::read_to_string(path).unwrap();
-                    let text = text.replace("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n")
-                        + "t crease 2/1/0 7 2 inf\n";
-                    let (cage, tags) = crate::mesh::obj::parse_obj("grid_wavy_5", &text).unwrap();
-                    SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
-                }),
+                (
+                    "grid_wavy_valence_5_dart_to_corner",
+                    with_tags(GRID_WAVY_VALENCE_FIVE, SECTOR_TAGS),
+                ),
             ])
             // The vertex beside the corner with three faces (a quad split there), a
             // triangle beside a quad, two triangles: the pair's crease sectors.
             .chain(
-                [
-                    ("grid_wavy_sector", "f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n"),
-                    ("grid_wavy_mixed", "f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n"),
-                    (
-                        "grid_wavy_triangles",
-                        "f 2 3 8 7\nf 3 4 9 8\n",
-                        "f 2 3 8\nf 2 8 7\nf 3 4 8\nf 4 9 8\n",
-                    ),
-                ]
-                .map(|(name, quad, split)| {
-                    let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
-                    let text = std::fs::read_to_string(path).unwrap();
-                    assert!(text.contains(quad));
-                    let text = text.replace(quad, split) + "t crease 2/1/0 7 2 inf\n";
-                    let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
-                    let s =
-                        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
-                    assert!(s.has_exact_evaluation(), "{name}");
-                    (name, s)
-                }),
+                [GRID_WAVY_SECTOR, GRID_WAVY_MIXED, GRID_WAVY_TRIANGLES]
+                    .map(|name| exact(name, SECTOR_TAGS)),
             )
             // A T-junction of creases: torus_quads' sharp outer equator with a spur to
             // the dart 7; with the vertex 0 beside the corner 6 of three faces (a quad
             // beside it split there, or the spur's face itself).
-            .chain(
-                [
-                    ("torus_t", "", ""),
-                    ("torus_t_sector", "f 43 1 2 44\n", "f 43 1 44\nf 1 2 44\n"),
-                    ("torus_t_mixed", "f 1 7 8 2\n", "f 1 7 8\nf 1 8 2\n"),
-                ]
-                .map(|(name, quad, split)| {
-                    let path = format!(
-                        "{}/scenes/cages/torus_quads.obj",
-                        env!("CARGO_MANIFEST_DIR")
-                    );
-                    let text = std::fs::read_to_string(path).unwrap();
-                    assert!(text.contains(quad));
-                    let text = text.replace(quad, split)
-                        + "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\nt crease 2/1/0 6 7 inf\n";
-                    let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
-                    let s =
-                        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
-                    assert!(s.has_exact_evaluation(), "{name}");
-                    (name, s)
-                }),
-            );
+            .chain([TORUS_T, TORUS_T_SECTOR, TORUS_T_MIXED].map(|name| exact(name, TORUS_T_TAGS)));
         for (name, s) in surfaces {
             let t = &s.base_level().topo;
             let h = 1e-6;
