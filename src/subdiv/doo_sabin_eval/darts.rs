@@ -443,37 +443,48 @@ fn pinch_exponent(beta: f64) -> f64 {
 /// whose sharp edge ends in a dart at its other end too, the edge's two faces having no
 /// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
 /// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
-/// ([`dart_to_corner_supported`]) or at a crease vertex, the end of a sharp chain
-/// ([`dart_chain_supported`]); or one whose one face has the boundary edge opposite it
+/// ([`dart_to_corner_refusal`]) or at a crease vertex, the end of a sharp chain
+/// ([`dart_chain_refusal`]); or one whose one face has the boundary edge opposite it
 /// ([`dart_edge_at_boundary_supported`]).
 pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
+    (0..base.topo.vertex_count() as u32)
+        .filter(|&v| base.rule[v as usize] == Rule::Dart)
+        .all(|v| dart_refusal(base, v).is_none())
+}
+
+/// Why [`darts_supported_on`] refuses dart `v` (`None`: taken), for the survey of the
+/// darts still refused (docs/tessellation.md, "Not done", *Darts*).
+pub(super) fn dart_refusal(base: &crate::subdiv::level::Level, v: u32) -> Option<&'static str> {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
-    (0..t.vertex_count() as u32)
-        .filter(|&v| base.rule[v as usize] == Rule::Dart)
-        .all(|v| {
-            if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 3 {
-                return false;
-            }
-            let Some(&e) = t.vertex_edges(v).iter().find(|&&e| sharp(e)) else {
-                return false;
-            };
-            let [a, b] = t.edge_vertices(e);
-            let other = if a == v { b } else { a };
-            if base.rule[other as usize] == Rule::Corner {
-                return dart_to_corner_supported(base, v, e, other);
-            }
-            if base.rule[other as usize] == Rule::Crease {
-                return dart_chain_supported(base, v, e);
-            }
-            base.rule[other as usize] == Rule::Dart
-                && (t.edge_faces(e).all(|f| {
-                    t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
-                        && t.face(f as usize)
-                            .iter()
-                            .all(|&w| base.rule[w as usize] != Rule::Corner)
-                }) || dart_edge_at_boundary_supported(base, e))
-        })
+    if t.is_boundary_vertex(v) {
+        return Some("dart on the boundary");
+    }
+    if t.vertex_ring(v).len() < 3 {
+        return Some("dart of valence < 3");
+    }
+    let Some(&e) = t.vertex_edges(v).iter().find(|&&e| sharp(e)) else {
+        return Some("dart without a sharp edge");
+    };
+    let [a, b] = t.edge_vertices(e);
+    let other = if a == v { b } else { a };
+    if base.rule[other as usize] == Rule::Corner {
+        return dart_to_corner_refusal(base, v, e, other);
+    }
+    if base.rule[other as usize] == Rule::Crease {
+        return dart_chain_refusal(base, v, e);
+    }
+    if base.rule[other as usize] != Rule::Dart {
+        return Some("sharp edge to a vertex of another rule");
+    }
+    let plain = t.edge_faces(e).all(|f| {
+        t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
+            && t.face(f as usize)
+                .iter()
+                .all(|&w| base.rule[w as usize] != Rule::Corner)
+    });
+    (!plain && !dart_edge_at_boundary_supported(base, e))
+        .then_some("dart to dart: a face with another sharp edge or a corner vertex")
 }
 
 /// An isolated dart edge `e` one ring from the boundary: both ends interior darts of
@@ -522,23 +533,26 @@ fn dart_edge_at_boundary_supported(base: &crate::subdiv::level::Level, e: u32) -
 /// `other`, has no sharp edge (its node refines the pair from its side:
 /// docs/tessellation.md, "A dart to a corner between quads"). The cover's tiling check
 /// decides the rest ([`CornerPairStar`], `CreaseSector::supported`).
-fn dart_to_corner_supported(
+fn dart_to_corner_refusal(
     base: &crate::subdiv::level::Level,
     v: u32,
     e: u32,
     other: u32,
-) -> bool {
+) -> Option<&'static str> {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
-    if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 4 || t.is_boundary_edge(e) {
-        return false;
+    if t.vertex_ring(v).len() < 4 {
+        return Some("dart to corner: dart of valence 3");
+    }
+    if t.is_boundary_edge(e) {
+        return Some("dart to corner: the sharp edge on the boundary");
     }
     if t.edge_faces(e)
         .any(|f| !(3..=4).contains(&t.face_size(f as usize)))
     {
-        return false;
+        return Some("dart to corner: a face larger than a quad");
     }
-    t.edge_faces(e).all(|f| {
+    for f in t.edge_faces(e) {
         let verts = t.face(f as usize);
         let n = verts.len();
         let at = |w: u32| {
@@ -552,35 +566,57 @@ fn dart_to_corner_supported(
             .into_iter()
             .find(|&x| x != v)
             .expect("a third vertex");
-        base.rule[beside as usize] == Rule::Crease
-            && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
-            && t.face_edges(f as usize).all(|x| {
+        if base.rule[beside as usize] != Rule::Crease {
+            return Some("dart to corner: the vertex beside the corner not a crease vertex");
+        }
+        if t.face_edges(f as usize).filter(|&x| sharp(x)).count() != 2
+            || !t.face_edges(f as usize).all(|x| {
                 let [p, q] = t.edge_vertices(x);
                 !sharp(x) || p == other || q == other
             })
-            && verts
-                .iter()
-                .all(|&w| w == other || base.rule[w as usize] != Rule::Corner)
-            && (verts.len() == 3 || base.rule[opposite as usize] == Rule::Smooth)
-    })
+        {
+            return Some("dart to corner: a face with a sharp edge not at the corner");
+        }
+        if !verts
+            .iter()
+            .all(|&w| w == other || base.rule[w as usize] != Rule::Corner)
+        {
+            return Some("dart to corner: a face with a second corner vertex");
+        }
+        if verts.len() == 4 && base.rule[opposite as usize] != Rule::Smooth {
+            return Some("dart to corner: a quad's fourth corner not smooth");
+        }
+    }
+    None
 }
 
 /// The end edge `e` of a sharp chain at dart `v` (its other end a crease vertex): taken
 /// when the dart is interior of valence ≥ 4 and the edge's two faces have no other sharp
 /// edge and no corner vertex (docs/tessellation.md, "A sharp chain ending in a dart");
 /// the cover's tiling check decides the rest.
-fn dart_chain_supported(base: &crate::subdiv::level::Level, v: u32, e: u32) -> bool {
+fn dart_chain_refusal(base: &crate::subdiv::level::Level, v: u32, e: u32) -> Option<&'static str> {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
-    !t.is_boundary_vertex(v)
-        && t.vertex_ring(v).len() >= 4
-        && !t.is_boundary_edge(e)
-        && t.edge_faces(e).all(|f| {
-            t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
-                && t.face(f as usize)
-                    .iter()
-                    .all(|&w| base.rule[w as usize] != Rule::Corner)
-        })
+    if t.vertex_ring(v).len() < 4 {
+        return Some("chain end: dart of valence 3");
+    }
+    if t.is_boundary_edge(e) {
+        return Some("chain end: the sharp edge on the boundary");
+    }
+    if !t
+        .edge_faces(e)
+        .all(|f| t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1)
+    {
+        return Some("chain end: a face with another sharp edge");
+    }
+    if !t.edge_faces(e).all(|f| {
+        t.face(f as usize)
+            .iter()
+            .all(|&w| base.rule[w as usize] != Rule::Corner)
+    }) {
+        return Some("chain end: a face with a corner vertex");
+    }
+    None
 }
 
 /// How deep a [`CornerPairStar`] at a chain's end is refined: its faces contract by only
@@ -1587,6 +1623,11 @@ impl FaceLevelOne {
         self.corner_pair_star(ring, y, pair, false)
     }
 }
+
+// Which darts users' cages hit that are still refused, and why; which are exact: test code.
+#[cfg(test)]
+#[path = "dart_survey.rs"]
+mod dart_survey;
 
 /// The chart points of a cover's regions at node parameters i/2^m, j/2^m (each region
 /// once): its pair nodes, its plain nodes where `with_nodes`, and its dart halves (the
