@@ -2888,6 +2888,15 @@ fn dart_to_corner_quad_cages() -> Vec<(&'static str, SubdivSurface)> {
             "grid_wavy valence-5 7-2",
             grid_wavy_valence_five_dart_to_corner(),
         ),
+        // The dart of valence 7 and 8: quads around it split into triangles at it.
+        (
+            "grid_wavy valence-7 7-2",
+            grid_wavy_high_valence_dart_to_corner(7),
+        ),
+        (
+            "grid_wavy valence-8 7-2",
+            grid_wavy_high_valence_dart_to_corner(8),
+        ),
         // The vertex 3 beside the corner with three faces (the quad (3, 4, 9, 8) split
         // at 3), and a triangle beside a quad (the quad (1, 2, 7, 6) split at 1, whose
         // vertex 1 then has three faces), and both split so (two triangles, the dart of
@@ -2943,6 +2952,63 @@ fn torus_t_text(splits: &[(&str, &str)]) -> String {
 fn torus_t(splits: &[(&str, &str)]) -> SubdivSurface {
     let (cage, tags) = limn::mesh::obj::parse_obj("torus_t", &torus_t_text(splits)).unwrap();
     SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+}
+
+/// grid_wavy with the sharp edge 7-2 and the quad (6, 7, 12, 11) split into three
+/// triangles at 7 through two added vertices (−0.4, −0.4), (−0.7, −0.7), and (7, 8, 13, 12)
+/// into two triangles at 7 (`valence` 7) or into three through (0.4, −0.4), (0.7, −0.7)
+/// (`valence` 8); the added vertices' heights bilinear in the quad's corners. The lib's
+/// `dart_survey::grid_dart_of_valence` builds the same cages.
+fn grid_wavy_high_valence_dart_to_corner(valence: usize) -> SubdivSurface {
+    let text = grid_wavy_high_valence_text(valence) + "t crease 2/1/0 7 2 inf\n";
+    let (cage, tags) = limn::mesh::obj::parse_obj("grid_wavy_high_valence", &text).unwrap();
+    let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+    assert_eq!(s.base_level().topo.vertex_ring(7).len(), valence);
+    s
+}
+
+/// The OBJ text of [`grid_wavy_high_valence_dart_to_corner`]'s cage, without the crease.
+fn grid_wavy_high_valence_text(valence: usize) -> String {
+    let mut text = std::fs::read_to_string(format!("{CAGES}/grid_wavy.obj")).unwrap();
+    let z: Vec<f64> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("v "))
+        .map(|l| l.split_whitespace().nth(2).unwrap().parse().unwrap())
+        .collect();
+    // Vertex (i, j) of the grid at (i − 2, j − 2), index 5j + i.
+    let z_at = |x: f64, y: f64| {
+        let (i, j) = ((x + 2.0).floor() as usize, (y + 2.0).floor() as usize);
+        let (s, t) = (x + 2.0 - i as f64, y + 2.0 - j as f64);
+        (1.0 - s) * (1.0 - t) * z[5 * j + i]
+            + s * (1.0 - t) * z[5 * j + i + 1]
+            + (1.0 - s) * t * z[5 * j + i + 5]
+            + s * t * z[5 * j + i + 6]
+    };
+    let (right, added): (&str, &[(f64, f64)]) = match valence {
+        7 => ("f 8 9 14\nf 8 14 13\n", &[(-0.4, -0.4), (-0.7, -0.7)]),
+        8 => (
+            "f 8 9 29\nf 8 29 28\nf 8 28 13\nf 9 14 29\nf 29 14 28\nf 28 14 13\n",
+            &[(-0.4, -0.4), (-0.7, -0.7), (0.4, -0.4), (0.7, -0.7)],
+        ),
+        _ => panic!("valence {valence}"),
+    };
+    for (quad, split) in [
+        (
+            "f 7 8 13 12\n",
+            "f 8 13 26\nf 8 26 27\nf 8 27 7\nf 13 12 26\nf 26 12 27\nf 27 12 7\n",
+        ),
+        ("f 8 9 14 13\n", right),
+    ] {
+        assert!(text.contains(quad));
+        text = text.replace(quad, split);
+    }
+    let vertices: String = added
+        .iter()
+        .map(|&(x, y)| format!("v {x} {y} {}\n", z_at(x, y)))
+        .collect();
+    let at = text.find("\nf ").unwrap() + 1;
+    text.insert_str(at, &vertices);
+    text
 }
 
 /// grid_wavy with the quad (6, 7, 12, 11) split into the triangles (6, 7, 11) and
@@ -3014,11 +3080,49 @@ fn doo_sabin_which_dart_edges_are_exact() {
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", true),
         ("torus_quads", "t crease 3/1/0 0 6 12 inf\n", true),
         ("torus_quads", TORUS_T_TAGS, true),
+        // From the survey (`dart_survey_measured`, lib): two creases from the border whose
+        // darts share a face, and one beside an interior dart edge, are exact;
+        (
+            "grid_quads",
+            "t crease 2/1/0 2 7 inf\nt crease 2/1/0 10 11 inf\n",
+            true,
+        ),
+        (
+            "grid_quads",
+            "t crease 2/1/0 2 7 inf\nt crease 2/1/0 12 13 inf\n",
+            true,
+        ),
+        // refused: a crease from the border next to the grid corner (the vertex beside the
+        // corner 1 is the corner vertex 0), two side by side (the vertex beside each
+        // corner is the other's corner), an L-shaped crease from the border (the chain
+        // end's face has a second sharp edge), part of a cube's loop (chain ends at darts
+        // of valence 3), a dart edge across a two-face strip, two dart edges side by side.
+        ("grid_quads", "t crease 2/1/0 1 6 inf\n", false),
+        (
+            "grid_quads",
+            "t crease 2/1/0 2 7 inf\nt crease 2/1/0 3 8 inf\n",
+            false,
+        ),
+        ("grid_quads", "t crease 3/1/0 2 7 8 inf\n", false),
+        ("cube", "t crease 3/1/0 4 5 6 inf\n", false),
+        (
+            "torus_quads",
+            "t crease 2/1/0 0 6 inf\nt crease 2/1/0 1 7 inf\n",
+            false,
+        ),
     ] {
         let s = with_tags(name, tags);
         assert!(s.base_level().rule.contains(&Rule::Dart), "{name} {tags}");
         assert_eq!(s.has_exact_evaluation(), exact, "{name} {tags}");
         assert_eq!(s.into_exact().is_ok(), exact, "{name} {tags}");
+    }
+    // A dart to a corner between quads at valence 7 and 8 (measured exact: the
+    // dyadic-points, regions-meet, derivatives and known-points tests).
+    for valence in [7, 8] {
+        let s = grid_wavy_high_valence_dart_to_corner(valence);
+        assert_eq!(s.base_level().rule[7], Rule::Dart, "valence {valence}");
+        assert!(s.has_exact_evaluation(), "valence {valence}");
+        assert!(s.into_exact().is_ok(), "valence {valence}");
     }
     for (name, splits) in [
         ("torus T sector", &[TORUS_T_SECTOR][..]),
@@ -3172,6 +3276,21 @@ fn adaptive_doo_sabin_dart_to_corner_sectors_render_like_the_uniform_limit_mesh(
         ("grid_wavy_triangles", GRID_WAVY_TRIANGLES),
     ] {
         assert_written_cage_renders_adaptively(cage, &grid_wavy_split_text(split), eye, creases);
+    }
+}
+
+/// Through the scene (`limn render`'s path, the crease a scene key): grid_wavy with the
+/// sharp edge 7-2 and the dart 7 of valence 7 and 8 (quads at it split into triangles
+/// there) renders adaptively like the uniform level-6 limit mesh, which level 1 does not.
+/// The cages are written to a temporary folder.
+#[test]
+fn adaptive_doo_sabin_dart_to_corner_of_high_valence_renders_like_the_uniform_limit_mesh() {
+    let creases = "creases = [{ vertices = [7, 2], sharpness = inf }]";
+    let eye = [1.5f32, -4.5, 3.0];
+    for valence in [7, 8] {
+        let cage = format!("grid_wavy_valence_{valence}");
+        let text = grid_wavy_high_valence_text(valence);
+        assert_written_cage_renders_adaptively(&cage, &text, eye, creases);
     }
 }
 

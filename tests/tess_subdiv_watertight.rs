@@ -710,7 +710,9 @@ fn sweep_of_sharp_chains_ending_in_darts_has_no_folds() {
 /// boundary vertex 9 folded before the fold-rescue flip of the ring's chains,
 /// docs/tessellation.md "boundary vertex 9") or the quad (1, 2, 7, 6) split at 1 (a triangle
 /// beside a quad: grid_quads and grid_wavy) or both faces of 7-2 split into triangles
-/// (grid_quads and grid_wavy), the pair's crease sectors.
+/// (grid_quads and grid_wavy), the pair's crease sectors; grid_wavy with 7-2 and the dart
+/// of valence 7 and 8, grid_quads with the dart of valence 8 (quads at the dart split
+/// into triangles there).
 #[test]
 fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
     // The quad (6, 7, 12, 11) split at the dart 7: valence 5.
@@ -721,10 +723,43 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
         "f 2 3 8 7\nf 3 4 9 8\n",
         "f 2 3 8\nf 2 8 7\nf 3 4 8\nf 4 9 8\n",
     ));
+    // The quads (6, 7, 12, 11) and (7, 8, 13, 12) split into three and two triangles at
+    // the dart 7 (valence 7), or three and three (valence 8), through added vertices at
+    // (∓0.4, −0.4), (∓0.7, −0.7) (their heights on grid_wavy bilinear in the quad's
+    // corners, as the lib's `dart_survey::grid_dart_of_valence` computes them).
+    let quads = "f 7 8 13 12\nf 8 9 14 13\n";
+    let seven_wavy = Some((
+        quads,
+        concat!(
+            "v -0.4 -0.4 -0.008883555920000022\nv -0.7 -0.7 0.06550708762\n",
+            "f 8 13 26\nf 8 26 27\nf 8 27 7\nf 13 12 26\nf 26 12 27\nf 27 12 7\n",
+            "f 8 9 14\nf 8 14 13\n"
+        ),
+    ));
+    let eight_wavy = Some((
+        quads,
+        concat!(
+            "v -0.4 -0.4 -0.008883555920000022\nv -0.7 -0.7 0.06550708762\n",
+            "v 0.4 -0.4 -0.0060624989680000095\nv 0.7 -0.7 0.028243381447999986\n",
+            "f 8 13 26\nf 8 26 27\nf 8 27 7\nf 13 12 26\nf 26 12 27\nf 27 12 7\n",
+            "f 8 9 29\nf 8 29 28\nf 8 28 13\nf 9 14 29\nf 29 14 28\nf 28 14 13\n"
+        ),
+    ));
+    let eight_flat = Some((
+        quads,
+        concat!(
+            "v -0.4 -0.4 0\nv -0.7 -0.7 0\nv 0.4 -0.4 0\nv 0.7 -0.7 0\n",
+            "f 8 13 26\nf 8 26 27\nf 8 27 7\nf 13 12 26\nf 26 12 27\nf 27 12 7\n",
+            "f 8 9 29\nf 8 29 28\nf 8 28 13\nf 9 14 29\nf 29 14 28\nf 28 14 13\n"
+        ),
+    ));
     let checked = assert_tagged_sweeps_have_no_folds([
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", None),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", None),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n", None),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", seven_wavy),
+        ("grid_wavy", "t crease 2/1/0 7 2 inf\n", eight_wavy),
+        ("grid_quads", "t crease 2/1/0 7 2 inf\n", eight_flat),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", split),
         ("grid_quads", "t crease 2/1/0 7 2 inf\n", sector),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n", sector),

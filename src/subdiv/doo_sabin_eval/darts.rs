@@ -2877,13 +2877,26 @@ pub(super) mod dart_corner_quad_tests {
     use crate::subdiv::surface::SubdivSurface;
     use crate::subdiv::{Options, Scheme};
 
-    pub(super) const CAGES: [(&str, &str); 5] = [
+    pub(super) const CAGES: [(&str, &str); 7] = [
         ("grid_quads", "t crease 2/1/0 7 2 inf\n"),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n"),
         (GRID_WAVY_VALENCE_FIVE, "t crease 2/1/0 7 2 inf\n"),
+        (GRID_WAVY_VALENCE_SEVEN, "t crease 2/1/0 7 2 inf\n"),
+        (GRID_WAVY_VALENCE_EIGHT, "t crease 2/1/0 7 2 inf\n"),
         (TORUS_T, TORUS_T_TAGS),
     ];
+
+    /// grid_wavy with the quad (6, 7, 12, 11) split into three triangles at 7 (through two
+    /// added vertices) and (7, 8, 13, 12) into two: the dart 7 of the sharp edge 7-2 has
+    /// valence 7, its faces a and b still quads (`dart_survey::grid_dart_of_valence`).
+    pub(in crate::subdiv::doo_sabin_eval) const GRID_WAVY_VALENCE_SEVEN: &str =
+        "grid_wavy_valence_7";
+
+    /// grid_wavy with both quads (6, 7, 12, 11) and (7, 8, 13, 12) split into three
+    /// triangles at 7: the dart has valence 8.
+    pub(in crate::subdiv::doo_sabin_eval) const GRID_WAVY_VALENCE_EIGHT: &str =
+        "grid_wavy_valence_8";
 
     /// grid_wavy with the quad (1, 2, 7, 6) split into the triangles (1, 2, 7) and
     /// (1, 7, 6): the sharp edge 7-2 between a triangle and a quad, whose boundary vertex
@@ -2946,6 +2959,15 @@ pub(super) mod dart_corner_quad_tests {
         let options = Options::new(Scheme::DooSabin);
         // The cage and its face lines split (OBJ text, 1-based).
         let (cage, splits): (&str, &[(&str, &str)]) = match name {
+            GRID_WAVY_VALENCE_SEVEN | GRID_WAVY_VALENCE_EIGHT => {
+                assert_eq!(tags, "t crease 2/1/0 7 2 inf\n", "{name}");
+                let valence = if name == GRID_WAVY_VALENCE_SEVEN {
+                    7
+                } else {
+                    8
+                };
+                return super::dart_survey::grid_dart_of_valence("grid_wavy", valence);
+            }
             GRID_WAVY_VALENCE_FIVE => ("grid_wavy", &[("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n")]),
             GRID_WAVY_MIXED => ("grid_wavy", &[("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n")]),
             GRID_WAVY_SECTOR => ("grid_wavy", &[("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n")]),

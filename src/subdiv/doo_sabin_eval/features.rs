@@ -1796,8 +1796,8 @@ mod tests {
         // The dart-to-corner test cages (darts.rs), with exact evaluation.
         use super::super::darts::dart_corner_quad_tests::{
             with_tags, GRID_WAVY_MIXED, GRID_WAVY_SECTOR, GRID_WAVY_TRIANGLES,
-            GRID_WAVY_VALENCE_FIVE, SECTOR_TAGS, TORUS_T, TORUS_T_MIXED, TORUS_T_SECTOR,
-            TORUS_T_TAGS,
+            GRID_WAVY_VALENCE_EIGHT, GRID_WAVY_VALENCE_FIVE, GRID_WAVY_VALENCE_SEVEN, SECTOR_TAGS,
+            TORUS_T, TORUS_T_MIXED, TORUS_T_SECTOR, TORUS_T_TAGS,
         };
         let exact = |name, tags| {
             let s = with_tags(name, tags);
@@ -1834,6 +1834,10 @@ mod tests {
                     with_tags(GRID_WAVY_VALENCE_FIVE, SECTOR_TAGS),
                 ),
             ])
+            // The dart of valence 7 and 8 (quads around it split into triangles).
+            .chain(
+                [GRID_WAVY_VALENCE_SEVEN, GRID_WAVY_VALENCE_EIGHT].map(|n| exact(n, SECTOR_TAGS)),
+            )
             // The vertex beside the corner with three faces (a quad split there), a
             // triangle beside a quad, two triangles: the pair's crease sectors.
             .chain(
