@@ -443,37 +443,48 @@ fn pinch_exponent(beta: f64) -> f64 {
 /// whose sharp edge ends in a dart at its other end too, the edge's two faces having no
 /// other sharp edge and no corner vertex (at valence 3 the dart's V-face collapses:
 /// `FaceLevelOne::dart_three_regions`); or one whose sharp edge ends at a corner vertex
-/// ([`dart_to_corner_supported`]) or at a crease vertex, the end of a sharp chain
-/// ([`dart_chain_supported`]); or one whose one face has the boundary edge opposite it
+/// ([`dart_to_corner_refusal`]) or at a crease vertex, the end of a sharp chain
+/// ([`dart_chain_refusal`]); or one whose one face has the boundary edge opposite it
 /// ([`dart_edge_at_boundary_supported`]).
 pub(super) fn darts_supported_on(base: &crate::subdiv::level::Level) -> bool {
+    (0..base.topo.vertex_count() as u32)
+        .filter(|&v| base.rule[v as usize] == Rule::Dart)
+        .all(|v| dart_refusal(base, v).is_none())
+}
+
+/// Why [`darts_supported_on`] refuses dart `v` (`None`: taken), for the survey of the
+/// darts still refused (docs/tessellation.md, "Not done", *Darts*).
+pub(super) fn dart_refusal(base: &crate::subdiv::level::Level, v: u32) -> Option<&'static str> {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
-    (0..t.vertex_count() as u32)
-        .filter(|&v| base.rule[v as usize] == Rule::Dart)
-        .all(|v| {
-            if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 3 {
-                return false;
-            }
-            let Some(&e) = t.vertex_edges(v).iter().find(|&&e| sharp(e)) else {
-                return false;
-            };
-            let [a, b] = t.edge_vertices(e);
-            let other = if a == v { b } else { a };
-            if base.rule[other as usize] == Rule::Corner {
-                return dart_to_corner_supported(base, v, e, other);
-            }
-            if base.rule[other as usize] == Rule::Crease {
-                return dart_chain_supported(base, v, e);
-            }
-            base.rule[other as usize] == Rule::Dart
-                && (t.edge_faces(e).all(|f| {
-                    t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
-                        && t.face(f as usize)
-                            .iter()
-                            .all(|&w| base.rule[w as usize] != Rule::Corner)
-                }) || dart_edge_at_boundary_supported(base, e))
-        })
+    if t.is_boundary_vertex(v) {
+        return Some("dart on the boundary");
+    }
+    if t.vertex_ring(v).len() < 3 {
+        return Some("dart of valence < 3");
+    }
+    let Some(&e) = t.vertex_edges(v).iter().find(|&&e| sharp(e)) else {
+        return Some("dart without a sharp edge");
+    };
+    let [a, b] = t.edge_vertices(e);
+    let other = if a == v { b } else { a };
+    if base.rule[other as usize] == Rule::Corner {
+        return dart_to_corner_refusal(base, v, e, other);
+    }
+    if base.rule[other as usize] == Rule::Crease {
+        return dart_chain_refusal(base, v, e);
+    }
+    if base.rule[other as usize] != Rule::Dart {
+        return Some("sharp edge to a vertex of another rule");
+    }
+    let plain = t.edge_faces(e).all(|f| {
+        t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
+            && t.face(f as usize)
+                .iter()
+                .all(|&w| base.rule[w as usize] != Rule::Corner)
+    });
+    (!plain && !dart_edge_at_boundary_supported(base, e))
+        .then_some("dart to dart: a face with another sharp edge or a corner vertex")
 }
 
 /// An isolated dart edge `e` one ring from the boundary: both ends interior darts of
@@ -522,23 +533,26 @@ fn dart_edge_at_boundary_supported(base: &crate::subdiv::level::Level, e: u32) -
 /// `other`, has no sharp edge (its node refines the pair from its side:
 /// docs/tessellation.md, "A dart to a corner between quads"). The cover's tiling check
 /// decides the rest ([`CornerPairStar`], `CreaseSector::supported`).
-fn dart_to_corner_supported(
+fn dart_to_corner_refusal(
     base: &crate::subdiv::level::Level,
     v: u32,
     e: u32,
     other: u32,
-) -> bool {
+) -> Option<&'static str> {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
-    if t.is_boundary_vertex(v) || t.vertex_ring(v).len() < 4 || t.is_boundary_edge(e) {
-        return false;
+    if t.vertex_ring(v).len() < 4 {
+        return Some("dart to corner: dart of valence 3");
+    }
+    if t.is_boundary_edge(e) {
+        return Some("dart to corner: the sharp edge on the boundary");
     }
     if t.edge_faces(e)
         .any(|f| !(3..=4).contains(&t.face_size(f as usize)))
     {
-        return false;
+        return Some("dart to corner: a face larger than a quad");
     }
-    t.edge_faces(e).all(|f| {
+    for f in t.edge_faces(e) {
         let verts = t.face(f as usize);
         let n = verts.len();
         let at = |w: u32| {
@@ -552,35 +566,57 @@ fn dart_to_corner_supported(
             .into_iter()
             .find(|&x| x != v)
             .expect("a third vertex");
-        base.rule[beside as usize] == Rule::Crease
-            && t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 2
-            && t.face_edges(f as usize).all(|x| {
+        if base.rule[beside as usize] != Rule::Crease {
+            return Some("dart to corner: the vertex beside the corner not a crease vertex");
+        }
+        if t.face_edges(f as usize).filter(|&x| sharp(x)).count() != 2
+            || !t.face_edges(f as usize).all(|x| {
                 let [p, q] = t.edge_vertices(x);
                 !sharp(x) || p == other || q == other
             })
-            && verts
-                .iter()
-                .all(|&w| w == other || base.rule[w as usize] != Rule::Corner)
-            && (verts.len() == 3 || base.rule[opposite as usize] == Rule::Smooth)
-    })
+        {
+            return Some("dart to corner: a face with a sharp edge not at the corner");
+        }
+        if !verts
+            .iter()
+            .all(|&w| w == other || base.rule[w as usize] != Rule::Corner)
+        {
+            return Some("dart to corner: a face with a second corner vertex");
+        }
+        if verts.len() == 4 && base.rule[opposite as usize] != Rule::Smooth {
+            return Some("dart to corner: a quad's fourth corner not smooth");
+        }
+    }
+    None
 }
 
 /// The end edge `e` of a sharp chain at dart `v` (its other end a crease vertex): taken
 /// when the dart is interior of valence ≥ 4 and the edge's two faces have no other sharp
 /// edge and no corner vertex (docs/tessellation.md, "A sharp chain ending in a dart");
 /// the cover's tiling check decides the rest.
-fn dart_chain_supported(base: &crate::subdiv::level::Level, v: u32, e: u32) -> bool {
+fn dart_chain_refusal(base: &crate::subdiv::level::Level, v: u32, e: u32) -> Option<&'static str> {
     let t = &base.topo;
     let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
-    !t.is_boundary_vertex(v)
-        && t.vertex_ring(v).len() >= 4
-        && !t.is_boundary_edge(e)
-        && t.edge_faces(e).all(|f| {
-            t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1
-                && t.face(f as usize)
-                    .iter()
-                    .all(|&w| base.rule[w as usize] != Rule::Corner)
-        })
+    if t.vertex_ring(v).len() < 4 {
+        return Some("chain end: dart of valence 3");
+    }
+    if t.is_boundary_edge(e) {
+        return Some("chain end: the sharp edge on the boundary");
+    }
+    if !t
+        .edge_faces(e)
+        .all(|f| t.face_edges(f as usize).filter(|&x| sharp(x)).count() == 1)
+    {
+        return Some("chain end: a face with another sharp edge");
+    }
+    if !t.edge_faces(e).all(|f| {
+        t.face(f as usize)
+            .iter()
+            .all(|&w| base.rule[w as usize] != Rule::Corner)
+    }) {
+        return Some("chain end: a face with a corner vertex");
+    }
+    None
 }
 
 /// How deep a [`CornerPairStar`] at a chain's end is refined: its faces contract by only
@@ -1587,6 +1623,11 @@ impl FaceLevelOne {
         self.corner_pair_star(ring, y, pair, false)
     }
 }
+
+// Which darts users' cages hit that are still refused, and why; which are exact: test code.
+#[cfg(test)]
+#[path = "dart_survey.rs"]
+mod dart_survey;
 
 /// The chart points of a cover's regions at node parameters i/2^m, j/2^m (each region
 /// once): its pair nodes, its plain nodes where `with_nodes`, and its dart halves (the
@@ -2836,13 +2877,26 @@ pub(super) mod dart_corner_quad_tests {
     use crate::subdiv::surface::SubdivSurface;
     use crate::subdiv::{Options, Scheme};
 
-    pub(super) const CAGES: [(&str, &str); 5] = [
+    pub(super) const CAGES: [(&str, &str); 7] = [
         ("grid_quads", "t crease 2/1/0 7 2 inf\n"),
         ("grid_wavy", "t crease 2/1/0 7 2 inf\n"),
         ("grid_quads", "t crease 2/1/0 10 11 inf\n"),
         (GRID_WAVY_VALENCE_FIVE, "t crease 2/1/0 7 2 inf\n"),
+        (GRID_WAVY_VALENCE_SEVEN, "t crease 2/1/0 7 2 inf\n"),
+        (GRID_WAVY_VALENCE_EIGHT, "t crease 2/1/0 7 2 inf\n"),
         (TORUS_T, TORUS_T_TAGS),
     ];
+
+    /// grid_wavy with the quad (6, 7, 12, 11) split into three triangles at 7 (through two
+    /// added vertices) and (7, 8, 13, 12) into two: the dart 7 of the sharp edge 7-2 has
+    /// valence 7, its faces a and b still quads (`dart_survey::grid_dart_of_valence`).
+    pub(in crate::subdiv::doo_sabin_eval) const GRID_WAVY_VALENCE_SEVEN: &str =
+        "grid_wavy_valence_7";
+
+    /// grid_wavy with both quads (6, 7, 12, 11) and (7, 8, 13, 12) split into three
+    /// triangles at 7: the dart has valence 8.
+    pub(in crate::subdiv::doo_sabin_eval) const GRID_WAVY_VALENCE_EIGHT: &str =
+        "grid_wavy_valence_8";
 
     /// grid_wavy with the quad (1, 2, 7, 6) split into the triangles (1, 2, 7) and
     /// (1, 7, 6): the sharp edge 7-2 between a triangle and a quad, whose boundary vertex
@@ -2905,6 +2959,15 @@ pub(super) mod dart_corner_quad_tests {
         let options = Options::new(Scheme::DooSabin);
         // The cage and its face lines split (OBJ text, 1-based).
         let (cage, splits): (&str, &[(&str, &str)]) = match name {
+            GRID_WAVY_VALENCE_SEVEN | GRID_WAVY_VALENCE_EIGHT => {
+                assert_eq!(tags, "t crease 2/1/0 7 2 inf\n", "{name}");
+                let valence = if name == GRID_WAVY_VALENCE_SEVEN {
+                    7
+                } else {
+                    8
+                };
+                return super::dart_survey::grid_dart_of_valence("grid_wavy", valence);
+            }
             GRID_WAVY_VALENCE_FIVE => ("grid_wavy", &[("f 7 8 13 12\n", "f 7 8 12\nf 8 13 12\n")]),
             GRID_WAVY_MIXED => ("grid_wavy", &[("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n")]),
             GRID_WAVY_SECTOR => ("grid_wavy", &[("f 4 5 10 9\n", "f 4 5 10\nf 4 10 9\n")]),
