@@ -1100,14 +1100,15 @@ impl<'a> FaceEvaluator<'a> {
         )
     }
 
-    /// `each(row, u)` at every parameter, appended to `out`, where the root patch is a
-    /// regular B-spline patch (most faces): without the per-sample dispatch, rows from
-    /// the per-thread cache. False (nothing appended) elsewhere.
+    /// `run(row, same_v, out)` for every run of consecutive parameters with one v, in
+    /// order, where the root patch is a regular B-spline patch (most faces): without the
+    /// per-sample dispatch, rows from the per-thread cache. False (nothing appended)
+    /// elsewhere.
     fn bspline_many<T>(
         &mut self,
         uvs: &[[f32; 2]],
         out: &mut Vec<T>,
-        each: impl Fn(&BsplineRow, f64) -> T,
+        run: impl Fn(&BsplineRow, &[[f32; 2]], &mut Vec<T>),
     ) -> bool {
         let key = self.key;
         let batch = |grid: &[[DVec3; 4]; 4], out: &mut Vec<T>| {
@@ -1116,15 +1117,13 @@ impl<'a> FaceEvaluator<'a> {
                 let mut c = c.borrow_mut();
                 let rows = c.of(key);
                 // Each run of consecutive parameters of one v (grid rows, edges along u)
-                // finds its row once, and evaluates from a copy of it: the samples
-                // written then cannot alias it, so it is not loaded again per sample.
+                // finds its row once, and is evaluated from it in one call.
                 let mut rest = uvs;
                 while let Some(first) = rest.first() {
                     let v = first[1].to_bits();
-                    let run = rest.iter().position(|uv| uv[1].to_bits() != v);
-                    let (same_v, next) = rest.split_at(run.unwrap_or(rest.len()));
-                    let row = &rows.rows[rows.slot(grid, first[1])];
-                    out.extend(same_v.iter().map(|uv| each(row, uv[0] as f64)));
+                    let len = rest.iter().position(|uv| uv[1].to_bits() != v);
+                    let (same_v, next) = rest.split_at(len.unwrap_or(rest.len()));
+                    run(&rows.rows[rows.slot(grid, first[1])], same_v, out);
                     rest = next;
                 }
             });
@@ -1161,7 +1160,7 @@ impl<'a> FaceEvaluator<'a> {
 
     /// The positions of [`Self::eval_many`].
     fn positions_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
-        if !self.bspline_many(uvs, out, |row, u| row.eval_position(u).as_vec3()) {
+        if !self.bspline_many(uvs, out, |row, uvs, out| row.positions_run(uvs, out)) {
             out.extend(uvs.iter().map(|&uv| self.eval(uv).position));
         }
     }
@@ -1174,7 +1173,7 @@ impl<'a> FaceEvaluator<'a> {
         let done = PATCH_SAMPLES.with(|samples| {
             let mut samples = samples.borrow_mut();
             samples.clear();
-            if !self.bspline_many(uvs, &mut samples, |row, u| row.eval(u)) {
+            if !self.bspline_many(uvs, &mut samples, |row, uvs, out| row.eval_run(uvs, out)) {
                 return false;
             }
             out.extend(samples.iter().map(|s| s.to_limit_sample(None)));

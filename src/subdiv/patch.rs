@@ -108,18 +108,56 @@ pub fn eval_bspline(grid: &[[DVec3; 4]; 4], uv: DVec2) -> PatchSample {
 /// applied once per row of samples, leaving a cubic curve (and its v-derivative) in u, so
 /// each sample of the row costs 12 point-weight products instead of 48.
 /// [`eval_bspline`] goes through it too, so a row and single samples agree bit for bit.
+///
+/// Each point is kept as (x, y, z, 0), 32-byte aligned, so that on a CPU with AVX a point
+/// is one 4-lane vector: the set-up and the evaluation then take one multiply or add per
+/// point-weight product for all three coordinates (against two, x and y paired and z on
+/// its own, in the baseline x86-64 build). Both paths do the same IEEE operations in the
+/// same order per coordinate (no fused multiply-add), so they give the same bits; which
+/// one runs is decided at run time ([`avx`]).
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(32))]
 pub struct BsplineRow {
     /// Σ_j B_j(v) P_ij and Σ_j B'_j(v) P_ij, for i along u.
-    curve: [DVec3; 4],
-    curve_dv: [DVec3; 4],
+    curve: [[f64; 4]; 4],
+    curve_dv: [[f64; 4]; 4],
+}
+
+/// Whether the running CPU has AVX (detected once, then a load and a test).
+#[inline]
+pub fn avx() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// `((p₀w₀ + p₁w₁) + p₂w₂) + p₃w₃` per coordinate: the one order of operations both
+/// paths of [`BsplineRow`] use.
+#[inline(always)]
+fn combine(p: [DVec3; 4], w: [f64; 4]) -> DVec3 {
+    p[0] * w[0] + p[1] * w[1] + p[2] * w[2] + p[3] * w[3]
+}
+
+#[inline(always)]
+fn point(p: &[f64; 4]) -> DVec3 {
+    DVec3::new(p[0], p[1], p[2])
+}
+
+#[inline(always)]
+fn padded(p: DVec3) -> [f64; 4] {
+    [p.x, p.y, p.z, 0.0]
 }
 
 impl BsplineRow {
     /// All zero (a placeholder until [`BsplineRow::set`]).
     pub const EMPTY: BsplineRow = BsplineRow {
-        curve: [DVec3::ZERO; 4],
-        curve_dv: [DVec3::ZERO; 4],
+        curve: [[0.0; 4]; 4],
+        curve_dv: [[0.0; 4]; 4],
     };
 
     pub fn new(grid: &[[DVec3; 4]; 4], v: f64) -> BsplineRow {
@@ -131,28 +169,184 @@ impl BsplineRow {
     /// [`BsplineRow::new`] in place.
     pub fn set(&mut self, grid: &[[DVec3; 4]; 4], v: f64) {
         let (bv, dv) = bspline(v);
+        #[cfg(target_arch = "x86_64")]
+        if avx() {
+            // SAFETY: the CPU reported AVX.
+            unsafe { self.set_avx(grid, bv, dv) };
+            return;
+        }
+        self.set_portable(grid, bv, dv);
+    }
+
+    /// [`BsplineRow::set`] without AVX.
+    fn set_portable(&mut self, grid: &[[DVec3; 4]; 4], bv: [f64; 4], dv: [f64; 4]) {
         for (i, g) in grid.iter().enumerate() {
-            self.curve[i] = g[0] * bv[0] + g[1] * bv[1] + g[2] * bv[2] + g[3] * bv[3];
-            self.curve_dv[i] = g[0] * dv[0] + g[1] * dv[1] + g[2] * dv[2] + g[3] * dv[3];
+            self.curve[i] = padded(combine(*g, bv));
+            self.curve_dv[i] = padded(combine(*g, dv));
         }
     }
 
     /// The position of [`BsplineRow::eval`] alone (the same bits).
     #[inline]
     pub fn eval_position(&self, u: f64) -> DVec3 {
+        #[cfg(target_arch = "x86_64")]
+        if avx() {
+            // SAFETY: the CPU reported AVX.
+            return unsafe { self.position_avx(u) };
+        }
+        self.eval_position_portable(u)
+    }
+
+    #[inline(always)]
+    fn eval_position_portable(&self, u: f64) -> DVec3 {
         let (bu, _) = bspline(u);
-        let c = &self.curve;
-        c[0] * bu[0] + c[1] * bu[1] + c[2] * bu[2] + c[3] * bu[3]
+        combine(self.curve.each_ref().map(point), bu)
     }
 
     #[inline]
     pub fn eval(&self, u: f64) -> PatchSample {
+        #[cfg(target_arch = "x86_64")]
+        if avx() {
+            // SAFETY: the CPU reported AVX.
+            return unsafe { self.eval_avx(u) };
+        }
+        self.eval_portable(u)
+    }
+
+    #[inline(always)]
+    fn eval_portable(&self, u: f64) -> PatchSample {
         let (bu, du) = bspline(u);
-        let (c, d) = (&self.curve, &self.curve_dv);
+        let c = self.curve.each_ref().map(point);
+        let d = self.curve_dv.each_ref().map(point);
         PatchSample {
-            position: c[0] * bu[0] + c[1] * bu[1] + c[2] * bu[2] + c[3] * bu[3],
-            du: c[0] * du[0] + c[1] * du[1] + c[2] * du[2] + c[3] * du[3],
-            dv: d[0] * bu[0] + d[1] * bu[1] + d[2] * bu[2] + d[3] * bu[3],
+            position: combine(c, bu),
+            du: combine(c, du),
+            dv: combine(d, bu),
+        }
+    }
+
+    /// [`BsplineRow::eval`] at the u of every parameter (their v is the row's), appended
+    /// to `out`: one dispatch per run of samples.
+    pub fn eval_run(&self, uvs: &[[f32; 2]], out: &mut Vec<PatchSample>) {
+        #[cfg(target_arch = "x86_64")]
+        if avx() {
+            // SAFETY: the CPU reported AVX.
+            unsafe { self.eval_run_avx(uvs, out) };
+            return;
+        }
+        out.extend(uvs.iter().map(|uv| self.eval_portable(uv[0] as f64)));
+    }
+
+    /// [`BsplineRow::eval_position`] at the u of every parameter, appended to `out` in
+    /// single precision.
+    pub fn positions_run(&self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
+        #[cfg(target_arch = "x86_64")]
+        if avx() {
+            // SAFETY: the CPU reported AVX.
+            unsafe { self.positions_run_avx(uvs, out) };
+            return;
+        }
+        out.extend(
+            uvs.iter()
+                .map(|uv| self.eval_position_portable(uv[0] as f64).as_vec3()),
+        );
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    //! [`BsplineRow`]'s AVX path: a point (x, y, z, 0) per 256-bit vector.
+    use super::{bspline, BsplineRow, PatchSample};
+    use glam::DVec3;
+    use std::arch::x86_64::*;
+
+    /// `((p₀w₀ + p₁w₁) + p₂w₂) + p₃w₃` in every lane: [`super::combine`]'s order.
+    ///
+    /// SAFETY (of the intrinsics): only called from `#[target_feature(enable = "avx")]`
+    /// functions, which run after the CPU reported AVX.
+    #[inline(always)]
+    fn combine(p: [__m256d; 4], w: [f64; 4]) -> __m256d {
+        unsafe {
+            let t = |k: usize| _mm256_mul_pd(p[k], _mm256_set1_pd(w[k]));
+            _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(t(0), t(1)), t(2)), t(3))
+        }
+    }
+
+    #[inline(always)]
+    fn load(p: &[f64; 4]) -> __m256d {
+        // SAFETY: `p` is 32-byte aligned (`BsplineRow` is `align(32)`); see `combine`.
+        unsafe { _mm256_load_pd(p.as_ptr()) }
+    }
+
+    #[inline(always)]
+    fn to_dvec3(v: __m256d) -> DVec3 {
+        let mut a = [0.0f64; 4];
+        // SAFETY: see `combine`; `a` holds four f64.
+        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+        DVec3::new(a[0], a[1], a[2])
+    }
+
+    impl BsplineRow {
+        #[target_feature(enable = "avx")]
+        pub(super) fn set_avx(&mut self, grid: &[[DVec3; 4]; 4], bv: [f64; 4], dv: [f64; 4]) {
+            // x, y, z of a grid point and a zero: the fourth lane is not read (masked),
+            // so the last point's load stays inside the grid.
+            let mask = _mm256_setr_epi64x(-1, -1, -1, 0);
+            for (i, g) in grid.iter().enumerate() {
+                // SAFETY: a `DVec3` is three f64 (`repr(C)`); the masked lane is not read.
+                let p = g
+                    .each_ref()
+                    .map(|p| unsafe { _mm256_maskload_pd(p as *const DVec3 as *const f64, mask) });
+                // SAFETY: the rows' points are 32-byte aligned.
+                unsafe {
+                    _mm256_store_pd(self.curve[i].as_mut_ptr(), combine(p, bv));
+                    _mm256_store_pd(self.curve_dv[i].as_mut_ptr(), combine(p, dv));
+                }
+            }
+        }
+
+        #[inline(always)]
+        fn eval_in_avx(&self, u: f64) -> PatchSample {
+            let (bu, du) = bspline(u);
+            let c = self.curve.each_ref().map(load);
+            let d = self.curve_dv.each_ref().map(load);
+            PatchSample {
+                position: to_dvec3(combine(c, bu)),
+                du: to_dvec3(combine(c, du)),
+                dv: to_dvec3(combine(d, bu)),
+            }
+        }
+
+        #[inline(always)]
+        fn position_in_avx(&self, u: f64) -> DVec3 {
+            let (bu, _) = bspline(u);
+            to_dvec3(combine(self.curve.each_ref().map(load), bu))
+        }
+
+        #[target_feature(enable = "avx")]
+        pub(super) fn eval_avx(&self, u: f64) -> PatchSample {
+            self.eval_in_avx(u)
+        }
+
+        #[target_feature(enable = "avx")]
+        pub(super) fn position_avx(&self, u: f64) -> DVec3 {
+            self.position_in_avx(u)
+        }
+
+        #[target_feature(enable = "avx")]
+        pub(super) fn eval_run_avx(&self, uvs: &[[f32; 2]], out: &mut Vec<PatchSample>) {
+            out.reserve(uvs.len());
+            for uv in uvs {
+                out.push(self.eval_in_avx(uv[0] as f64));
+            }
+        }
+
+        #[target_feature(enable = "avx")]
+        pub(super) fn positions_run_avx(&self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
+            out.reserve(uvs.len());
+            for uv in uvs {
+                out.push(self.position_in_avx(uv[0] as f64).as_vec3());
+            }
         }
     }
 }
@@ -356,6 +550,72 @@ pub fn eval_loop(points: &[DVec3; 12], uv: DVec2) -> PatchSample {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The AVX path of [`BsplineRow`] gives the portable path's bits (set-up, samples,
+    /// positions, runs), on grids of mixed magnitudes and signs (cancellation, where a
+    /// different order of additions would show) at dyadic and other parameters. On a
+    /// CPU without AVX both sides are the portable path.
+    #[test]
+    fn bspline_row_avx_has_the_portable_bits() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let bits = |p: DVec3| p.to_array().map(f64::to_bits);
+        let params = [
+            0.0,
+            0.25,
+            0.5,
+            0.75,
+            1.0,
+            0.1,
+            1.0 / 3.0,
+            0.7,
+            1.0 / 64.0,
+            0.999,
+        ];
+        for _ in 0..50 {
+            let grid: [[DVec3; 4]; 4] = std::array::from_fn(|_| {
+                std::array::from_fn(|_| {
+                    let mut c = || (next() - 0.5) * 10f64.powi((next() * 12.0) as i32 - 6);
+                    DVec3::new(c(), c(), c())
+                })
+            });
+            for &v in &params {
+                let (bv, dv) = bspline(v);
+                let mut portable = BsplineRow::EMPTY;
+                portable.set_portable(&grid, bv, dv);
+                let row = BsplineRow::new(&grid, v);
+                for i in 0..4 {
+                    assert_eq!(bits(point(&row.curve[i])), bits(point(&portable.curve[i])));
+                    assert_eq!(
+                        bits(point(&row.curve_dv[i])),
+                        bits(point(&portable.curve_dv[i]))
+                    );
+                }
+                let uvs: Vec<[f32; 2]> = params.iter().map(|&u| [u as f32, v as f32]).collect();
+                let (mut run, mut positions) = (Vec::new(), Vec::new());
+                row.eval_run(&uvs, &mut run);
+                row.positions_run(&uvs, &mut positions);
+                for (k, uv) in uvs.iter().enumerate() {
+                    let u = uv[0] as f64;
+                    let want = portable.eval_portable(u);
+                    for got in [row.eval(u), run[k]] {
+                        assert_eq!(bits(got.position), bits(want.position), "u {u} v {v}");
+                        assert_eq!(bits(got.du), bits(want.du), "u {u} v {v}");
+                        assert_eq!(bits(got.dv), bits(want.dv), "u {u} v {v}");
+                    }
+                    assert_eq!(bits(row.eval_position(u)), bits(want.position));
+                    let p = want.position.as_vec3().to_array().map(f32::to_bits);
+                    assert_eq!(positions[k].to_array().map(f32::to_bits), p);
+                }
+            }
+        }
+        eprintln!("AVX path tested: {}", avx());
+    }
 
     #[test]
     fn the_dyadic_basis_table_has_the_run_time_bits() {
