@@ -1166,10 +1166,19 @@ impl<'a> FaceEvaluator<'a> {
     }
 
     /// [`Self::eval`] at every parameter; on a regular B-spline root patch (most faces)
-    /// without the per-sample dispatch, all samples evaluated first and normalised after:
-    /// the square roots and divisions of consecutive normals then overlap, instead of
-    /// each waiting for its own sample's evaluation (the same operations, the same bits).
+    /// without the per-sample dispatch. With AVX2 each run of one v is evaluated and
+    /// normalised in one pass ([`BsplineRow::limit_samples_run`]); without, all samples
+    /// are evaluated first and normalised after, so that the square roots and divisions
+    /// of consecutive normals overlap instead of each waiting for its own sample's
+    /// evaluation. The same operations either way, the same bits.
     fn eval_many(&mut self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
+        // With AVX2 each sample is normalised straight from its evaluation's registers.
+        if super::patch::avx2() {
+            if !self.bspline_many(uvs, out, |row, uvs, out| row.limit_samples_run(uvs, out)) {
+                out.extend(uvs.iter().map(|&uv| self.eval(uv)));
+            }
+            return;
+        }
         let done = PATCH_SAMPLES.with(|samples| {
             let mut samples = samples.borrow_mut();
             samples.clear();

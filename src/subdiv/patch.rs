@@ -109,12 +109,12 @@ pub fn eval_bspline(grid: &[[DVec3; 4]; 4], uv: DVec2) -> PatchSample {
 /// each sample of the row costs 12 point-weight products instead of 48.
 /// [`eval_bspline`] goes through it too, so a row and single samples agree bit for bit.
 ///
-/// Each point is kept as (x, y, z, 0), 32-byte aligned, so that on a CPU with AVX a point
-/// is one 4-lane vector: the set-up and the evaluation then take one multiply or add per
-/// point-weight product for all three coordinates (against two, x and y paired and z on
-/// its own, in the baseline x86-64 build). Both paths do the same IEEE operations in the
-/// same order per coordinate (no fused multiply-add), so they give the same bits; which
-/// one runs is decided at run time ([`avx`]).
+/// Each point is kept as (x, y, z, 0), 32-byte aligned, so that on a CPU with AVX2 a
+/// point is one 4-lane vector: the set-up and the evaluation then take one multiply or
+/// add per point-weight product for all three coordinates (against two, x and y paired
+/// and z on its own, in the baseline x86-64 build). Both paths do the same IEEE
+/// operations in the same order per coordinate (no fused multiply-add), so they give the
+/// same bits; which one runs is decided at run time ([`avx2`]).
 #[derive(Clone, Copy, Debug, Default)]
 #[repr(C, align(32))]
 pub struct BsplineRow {
@@ -123,12 +123,12 @@ pub struct BsplineRow {
     curve_dv: [[f64; 4]; 4],
 }
 
-/// Whether the running CPU has AVX (detected once, then a load and a test).
+/// Whether the running CPU has AVX2 (detected once, then a load and a test).
 #[inline]
-pub fn avx() -> bool {
+pub fn avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        std::is_x86_feature_detected!("avx")
+        std::is_x86_feature_detected!("avx2")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -170,8 +170,8 @@ impl BsplineRow {
     pub fn set(&mut self, grid: &[[DVec3; 4]; 4], v: f64) {
         let (bv, dv) = bspline(v);
         #[cfg(target_arch = "x86_64")]
-        if avx() {
-            // SAFETY: the CPU reported AVX.
+        if avx2() {
+            // SAFETY: the CPU reported AVX2.
             unsafe { self.set_avx(grid, bv, dv) };
             return;
         }
@@ -190,8 +190,8 @@ impl BsplineRow {
     #[inline]
     pub fn eval_position(&self, u: f64) -> DVec3 {
         #[cfg(target_arch = "x86_64")]
-        if avx() {
-            // SAFETY: the CPU reported AVX.
+        if avx2() {
+            // SAFETY: the CPU reported AVX2.
             return unsafe { self.position_avx(u) };
         }
         self.eval_position_portable(u)
@@ -206,8 +206,8 @@ impl BsplineRow {
     #[inline]
     pub fn eval(&self, u: f64) -> PatchSample {
         #[cfg(target_arch = "x86_64")]
-        if avx() {
-            // SAFETY: the CPU reported AVX.
+        if avx2() {
+            // SAFETY: the CPU reported AVX2.
             return unsafe { self.eval_avx(u) };
         }
         self.eval_portable(u)
@@ -229,20 +229,36 @@ impl BsplineRow {
     /// to `out`: one dispatch per run of samples.
     pub fn eval_run(&self, uvs: &[[f32; 2]], out: &mut Vec<PatchSample>) {
         #[cfg(target_arch = "x86_64")]
-        if avx() {
-            // SAFETY: the CPU reported AVX.
+        if avx2() {
+            // SAFETY: the CPU reported AVX2.
             unsafe { self.eval_run_avx(uvs, out) };
             return;
         }
         out.extend(uvs.iter().map(|uv| self.eval_portable(uv[0] as f64)));
     }
 
+    /// [`PatchSample::to_limit_sample`] (normals from the derivatives) of
+    /// [`BsplineRow::eval`] at the u of every parameter, appended to `out`: with AVX2 in
+    /// one pass, each sample's derivatives normalised while still in registers.
+    pub fn limit_samples_run(&self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
+        #[cfg(target_arch = "x86_64")]
+        if avx2() {
+            // SAFETY: the CPU reported AVX2.
+            unsafe { self.limit_samples_run_avx2(uvs, out) };
+            return;
+        }
+        out.extend(
+            uvs.iter()
+                .map(|uv| self.eval_portable(uv[0] as f64).to_limit_sample(None)),
+        );
+    }
+
     /// [`BsplineRow::eval_position`] at the u of every parameter, appended to `out` in
     /// single precision.
     pub fn positions_run(&self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
         #[cfg(target_arch = "x86_64")]
-        if avx() {
-            // SAFETY: the CPU reported AVX.
+        if avx2() {
+            // SAFETY: the CPU reported AVX2.
             unsafe { self.positions_run_avx(uvs, out) };
             return;
         }
@@ -255,14 +271,62 @@ impl BsplineRow {
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
-    //! [`BsplineRow`]'s AVX path: a point (x, y, z, 0) per 256-bit vector.
+    //! [`BsplineRow`]'s AVX2 path: a point (x, y, z, 0) per 256-bit vector.
     use super::{bspline, BsplineRow, PatchSample};
-    use glam::DVec3;
+    use crate::tess::LimitSample;
+    use glam::{DVec3, Vec3};
     use std::arch::x86_64::*;
+
+    /// [`PatchSample::to_limit_sample`] (`normal` None) of a sample in vectors (x, y, z,
+    /// 0): `du × dv` as glam's `cross` computes it (`a.y b.z − b.y a.z`, …), its length
+    /// as `dot` sums (`(x² + y²) + z²`), `try_normalize`'s test and product, and the
+    /// conversions to f32 as `as_vec3` (round to nearest). See `combine` for SAFETY.
+    #[inline(always)]
+    fn limit_sample(p: __m256d, du: __m256d, dv: __m256d) -> LimitSample {
+        unsafe {
+            // (y, z, x) and (z, x, y) of each.
+            const YZX: i32 = 0b11_00_10_01;
+            const ZXY: i32 = 0b11_01_00_10;
+            let n = _mm256_sub_pd(
+                _mm256_mul_pd(
+                    _mm256_permute4x64_pd::<YZX>(du),
+                    _mm256_permute4x64_pd::<ZXY>(dv),
+                ),
+                _mm256_mul_pd(
+                    _mm256_permute4x64_pd::<YZX>(dv),
+                    _mm256_permute4x64_pd::<ZXY>(du),
+                ),
+            );
+            let sq = _mm256_mul_pd(n, n);
+            let lo = _mm256_castpd256_pd128(sq);
+            let xy = _mm_add_sd(lo, _mm_unpackhi_pd(lo, lo));
+            let dot = _mm_cvtsd_f64(_mm_add_sd(xy, _mm256_extractf128_pd::<1>(sq)));
+            let rcp = 1.0 / dot.sqrt();
+            let normal = if rcp.is_finite() && rcp > 0.0 {
+                _mm256_mul_pd(n, _mm256_set1_pd(rcp))
+            } else {
+                _mm256_set1_pd(f64::NAN)
+            };
+            // Each triple as four f32 (the fourth unused), written overlapping.
+            let mut f = [0.0f32; 16];
+            // Every store writes four f32 inside `f`.
+            _mm_storeu_ps(f.as_mut_ptr(), _mm256_cvtpd_ps(p));
+            _mm_storeu_ps(f.as_mut_ptr().add(3), _mm256_cvtpd_ps(du));
+            _mm_storeu_ps(f.as_mut_ptr().add(6), _mm256_cvtpd_ps(dv));
+            _mm_storeu_ps(f.as_mut_ptr().add(9), _mm256_cvtpd_ps(normal));
+            let v = |k: usize| Vec3::new(f[k], f[k + 1], f[k + 2]);
+            LimitSample {
+                position: v(0),
+                du: v(3),
+                dv: v(6),
+                normal: v(9),
+            }
+        }
+    }
 
     /// `((p₀w₀ + p₁w₁) + p₂w₂) + p₃w₃` in every lane: [`super::combine`]'s order.
     ///
-    /// SAFETY (of the intrinsics): only called from `#[target_feature(enable = "avx")]`
+    /// SAFETY (of the intrinsics): only called from `#[target_feature(enable = "avx2")]`
     /// functions, which run after the CPU reported AVX.
     #[inline(always)]
     fn combine(p: [__m256d; 4], w: [f64; 4]) -> __m256d {
@@ -287,7 +351,7 @@ mod avx {
     }
 
     impl BsplineRow {
-        #[target_feature(enable = "avx")]
+        #[target_feature(enable = "avx2")]
         pub(super) fn set_avx(&mut self, grid: &[[DVec3; 4]; 4], bv: [f64; 4], dv: [f64; 4]) {
             // x, y, z of a grid point and a zero: the fourth lane is not read (masked),
             // so the last point's load stays inside the grid.
@@ -323,17 +387,17 @@ mod avx {
             to_dvec3(combine(self.curve.each_ref().map(load), bu))
         }
 
-        #[target_feature(enable = "avx")]
+        #[target_feature(enable = "avx2")]
         pub(super) fn eval_avx(&self, u: f64) -> PatchSample {
             self.eval_in_avx(u)
         }
 
-        #[target_feature(enable = "avx")]
+        #[target_feature(enable = "avx2")]
         pub(super) fn position_avx(&self, u: f64) -> DVec3 {
             self.position_in_avx(u)
         }
 
-        #[target_feature(enable = "avx")]
+        #[target_feature(enable = "avx2")]
         pub(super) fn eval_run_avx(&self, uvs: &[[f32; 2]], out: &mut Vec<PatchSample>) {
             out.reserve(uvs.len());
             for uv in uvs {
@@ -341,7 +405,18 @@ mod avx {
             }
         }
 
-        #[target_feature(enable = "avx")]
+        #[target_feature(enable = "avx2")]
+        pub(super) fn limit_samples_run_avx2(&self, uvs: &[[f32; 2]], out: &mut Vec<LimitSample>) {
+            out.reserve(uvs.len());
+            let c = self.curve.each_ref().map(load);
+            let d = self.curve_dv.each_ref().map(load);
+            for uv in uvs {
+                let (bu, du) = bspline(uv[0] as f64);
+                out.push(limit_sample(combine(c, bu), combine(c, du), combine(d, bu)));
+            }
+        }
+
+        #[target_feature(enable = "avx2")]
         pub(super) fn positions_run_avx(&self, uvs: &[[f32; 2]], out: &mut Vec<glam::Vec3>) {
             out.reserve(uvs.len());
             for uv in uvs {
@@ -551,10 +626,11 @@ pub fn eval_loop(points: &[DVec3; 12], uv: DVec2) -> PatchSample {
 mod tests {
     use super::*;
 
-    /// The AVX path of [`BsplineRow`] gives the portable path's bits (set-up, samples,
-    /// positions, runs), on grids of mixed magnitudes and signs (cancellation, where a
-    /// different order of additions would show) at dyadic and other parameters. On a
-    /// CPU without AVX both sides are the portable path.
+    /// The AVX2 path of [`BsplineRow`] gives the portable path's bits (set-up, samples,
+    /// positions, runs, and runs of limit samples against `to_limit_sample`), on grids of mixed magnitudes and signs (cancellation, where a
+    /// different order of additions would show) at dyadic and other parameters, and on
+    /// degenerate grids (no normal: NaN; parallel derivatives). On a CPU without AVX2
+    /// both sides are the portable path.
     #[test]
     fn bspline_row_avx_has_the_portable_bits() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
@@ -577,13 +653,26 @@ mod tests {
             1.0 / 64.0,
             0.999,
         ];
-        for _ in 0..50 {
-            let grid: [[DVec3; 4]; 4] = std::array::from_fn(|_| {
+        let mut grids: Vec<[[DVec3; 4]; 4]> = (0..50)
+            .map(|_| {
                 std::array::from_fn(|_| {
-                    let mut c = || (next() - 0.5) * 10f64.powi((next() * 12.0) as i32 - 6);
-                    DVec3::new(c(), c(), c())
+                    std::array::from_fn(|_| {
+                        let mut c = || (next() - 0.5) * 10f64.powi((next() * 12.0) as i32 - 6);
+                        DVec3::new(c(), c(), c())
+                    })
                 })
-            });
+            })
+            .collect();
+        // No normal anywhere (one point), and derivatives along one line.
+        let d = DVec3::new(1.0, -2.0, 3.0);
+        grids.push([[d; 4]; 4]);
+        grids.push(std::array::from_fn(|i| {
+            std::array::from_fn(|j| d * (i as f64 + 2.0 * j as f64))
+        }));
+        let sample_bits = |s: &LimitSample| {
+            [s.position, s.du, s.dv, s.normal].map(|v| v.to_array().map(f32::to_bits))
+        };
+        for grid in grids {
             for &v in &params {
                 let (bv, dv) = bspline(v);
                 let mut portable = BsplineRow::EMPTY;
@@ -597,9 +686,10 @@ mod tests {
                     );
                 }
                 let uvs: Vec<[f32; 2]> = params.iter().map(|&u| [u as f32, v as f32]).collect();
-                let (mut run, mut positions) = (Vec::new(), Vec::new());
+                let (mut run, mut positions, mut limit) = (Vec::new(), Vec::new(), Vec::new());
                 row.eval_run(&uvs, &mut run);
                 row.positions_run(&uvs, &mut positions);
+                row.limit_samples_run(&uvs, &mut limit);
                 for (k, uv) in uvs.iter().enumerate() {
                     let u = uv[0] as f64;
                     let want = portable.eval_portable(u);
@@ -611,10 +701,12 @@ mod tests {
                     assert_eq!(bits(row.eval_position(u)), bits(want.position));
                     let p = want.position.as_vec3().to_array().map(f32::to_bits);
                     assert_eq!(positions[k].to_array().map(f32::to_bits), p);
+                    let want = want.to_limit_sample(None);
+                    assert_eq!(sample_bits(&limit[k]), sample_bits(&want), "u {u} v {v}");
                 }
             }
         }
-        eprintln!("AVX path tested: {}", avx());
+        eprintln!("AVX2 path tested: {}", avx2());
     }
 
     #[test]
