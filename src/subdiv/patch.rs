@@ -168,13 +168,13 @@ impl BsplineRow {
 
     /// [`BsplineRow::new`] in place.
     pub fn set(&mut self, grid: &[[DVec3; 4]; 4], v: f64) {
-        let (bv, dv) = bspline(v);
         #[cfg(target_arch = "x86_64")]
         if avx2() {
             // SAFETY: the CPU reported AVX2.
-            unsafe { self.set_avx(grid, bv, dv) };
+            unsafe { self.set_avx2(grid, v) };
             return;
         }
+        let (bv, dv) = bspline(v);
         self.set_portable(grid, bv, dv);
     }
 
@@ -352,7 +352,9 @@ mod avx {
 
     impl BsplineRow {
         #[target_feature(enable = "avx2")]
-        pub(super) fn set_avx(&mut self, grid: &[[DVec3; 4]; 4], bv: [f64; 4], dv: [f64; 4]) {
+        pub(super) fn set_avx2(&mut self, grid: &[[DVec3; 4]; 4], v: f64) {
+            // The basis looked up here, its weights loaded straight into the broadcasts.
+            let (bv, dv) = bspline(v);
             // x, y, z of a grid point and a zero: the fourth lane is not read (masked),
             // so the last point's load stays inside the grid.
             let mask = _mm256_setr_epi64x(-1, -1, -1, 0);
