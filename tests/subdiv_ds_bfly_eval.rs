@@ -3602,3 +3602,46 @@ fn doo_sabin_cube_corner_chart_jumps_measured() {
         eprintln!("face {f}: {jumps} steps over 4x their prediction, worst {worst:.1}x at {at:?}");
     }
 }
+
+/// The crease one face from the boundary on grid_wavy (docs/tessellation.md, "The strip
+/// between two sharp lines"): along the second row and the second column.
+const CREASE_STRIPS: [(&str, &str); 2] = [
+    ("grid_wavy_strip_row", "t crease 5/1/0 5 6 7 8 9 inf\n"),
+    (
+        "grid_wavy_strip_column",
+        "t crease 5/1/0 1 6 11 16 21 inf\n",
+    ),
+];
+
+/// The strip's cages: exact everywhere; the limit points the level-2 and level-3
+/// refinements know lie on the surface; interior edges agree from both faces (tangent
+/// planes across smooth edges); the adaptive tessellations are watertight up to the
+/// boundary.
+#[test]
+fn doo_sabin_crease_strips_are_consistent() {
+    for (name, tags) in CREASE_STRIPS {
+        let s = with_tags("grid_wavy", tags);
+        assert!(s.has_exact_evaluation(), "{name}");
+        known_points_lie_on_the_surface(name, &s, 1e-7);
+        let sharp = |e: u32| s.base_level().edge_sharpness[e as usize] > 0.0;
+        assert_faces_agree_along_edges(name, &s, |e, _, _| !sharp(e));
+        let strip: Vec<usize> = if name.ends_with("row") {
+            vec![0, 1, 2, 3]
+        } else {
+            vec![0, 4, 8, 12]
+        };
+        let points = bit_identical_edge_points(name, &s, &strip);
+        eprintln!("{name}: {points} points on the strip's interior edges bit-identical");
+        assert_watertight_open(name, &s);
+    }
+}
+
+/// The crease strips render adaptively (through the scene, no uniform fallback) like
+/// their uniform level-6 limit mesh, which level 1 does not.
+#[test]
+fn adaptive_doo_sabin_crease_strip_renders_like_the_uniform_limit_mesh() {
+    let text = std::fs::read_to_string(format!("{CAGES}/grid_wavy.obj")).unwrap();
+    for (name, tags) in CREASE_STRIPS {
+        assert_written_cage_renders_adaptively(name, &(text.clone() + tags), [2.5, -6.0, 5.0], "");
+    }
+}

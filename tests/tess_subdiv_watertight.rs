@@ -755,6 +755,23 @@ fn sweep_of_crease_t_junctions_has_no_folds() {
     assert!(checked >= 60, "{checked}");
 }
 
+/// The one-face strip between a crease and the boundary on grid_quads and grid_wavy
+/// (docs/tessellation.md, "The strip between two sharp lines"): the crease along the
+/// second row and along the second column, boundary to boundary. No folds, T-junctions or
+/// cracks.
+#[test]
+fn sweep_of_crease_strips_has_no_folds() {
+    let row = "t crease 5/1/0 5 6 7 8 9 inf\n";
+    let column = "t crease 5/1/0 1 6 11 16 21 inf\n";
+    let checked = assert_tagged_sweeps_have_no_folds([
+        ("grid_quads", row, None),
+        ("grid_quads", column, None),
+        ("grid_wavy", row, None),
+        ("grid_wavy", column, None),
+    ]);
+    assert!(checked >= 80, "{checked}");
+}
+
 /// A corpus cage's name, OBJ tag lines to append, and a face line to replace by others.
 type TaggedCage = (
     &'static str,

@@ -13,6 +13,7 @@ use super::darts::{
 use super::one_face_sectors::{
     chain_corner, chain_triangle, ChainCorner, ChainTriangle, CHAIN_LEVELS,
 };
+use super::ruled::{ruled_face, RuledFace};
 use super::smooth::{centroid, corner_point, eval_node, pick_quadrant, to_start, CORNERS};
 use super::{Star, MAX_DEPTH};
 use crate::mesh::INVALID;
@@ -489,6 +490,9 @@ pub(super) struct FeatureCover {
     pub(super) chain: Option<ChainCorner>,
     /// The same for a triangle whose one corner is a one-face sector.
     pub(super) chain_triangle: Option<ChainTriangle>,
+    /// A quad between two sharp lines without a smooth corner: the ruled surface between
+    /// the lines' limit curves covers the whole chart.
+    pub(super) ruled: Option<RuledFace>,
     pub(super) nodes: Vec<FeatureNode>,
     pub(super) sectors: Vec<CreaseSector>,
     /// The radial reparameterizations around the face's corner vertices off creases.
@@ -791,6 +795,12 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
     if let Some(chain) = chain_triangle(surface, face, &charts, CHAIN_LEVELS) {
         return Some(FeatureCover {
             chain_triangle: Some(chain),
+            ..FeatureCover::default()
+        });
+    }
+    if let Some(ruled) = ruled_face(surface, face) {
+        return Some(FeatureCover {
+            ruled: Some(ruled),
             ..FeatureCover::default()
         });
     }
@@ -1402,6 +1412,9 @@ impl FeatureCover {
         if let Some(chain) = &self.chain_triangle {
             return Some(Region::ChainTriangle(chain));
         }
+        if self.ruled.is_some() {
+            return Some(Region::Ruled);
+        }
         // Next to a cone point (or a chain's end) node parameters are compressed far below
         // the slack: a point strictly inside a region is taken before one within the
         // slack of another.
@@ -1497,7 +1510,10 @@ impl FeatureCover {
                     .count();
                 let in_darts = self.darts.iter().filter(|d| strictly(d.inside(x))).count();
                 let whole = usize::from(
-                    self.flat.is_some() || self.chain.is_some() || self.chain_triangle.is_some(),
+                    self.flat.is_some()
+                        || self.chain.is_some()
+                        || self.chain_triangle.is_some()
+                        || self.ruled.is_some(),
                 );
                 if in_nodes + in_sectors + in_pairs + in_darts + whole != 1 {
                     return false;
@@ -1515,6 +1531,7 @@ enum Region<'a> {
     Flat(&'a FlatFace),
     Chain(&'a ChainCorner),
     ChainTriangle(&'a ChainTriangle),
+    Ruled,
     Pair(&'a PairNode, DVec2),
     Dart(&'a DartHalf, DVec2),
 }
@@ -1569,6 +1586,10 @@ pub(super) fn feature_sample(
     uv: DVec2,
 ) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
     let nodes = feature_cover_memo(surface, face).as_ref()?;
+    if let Some(ruled) = &nodes.ruled {
+        let (p, du, dv) = ruled.at(surface, uv)?;
+        return Some((p, du, dv, None));
+    }
     let n = surface.base_level().topo.face_size(face);
     let (x, chart_jac) = if n == 4 {
         (uv, DMat2::IDENTITY)
@@ -1655,6 +1676,9 @@ pub(super) fn cover_sample(
         }
         Region::Chain(chain) => chain.sample(x, chart_jac),
         Region::ChainTriangle(chain) => chain.sample(x, chart_jac),
+        // Evaluated by `feature_sample`, which has the surface (a ruled face reads its
+        // sides from the faces across them).
+        Region::Ruled => None,
         Region::Pair(pair, local) => {
             let mut node_jac = pair.node.jacobian(local);
             if node_jac.determinant().abs() < 1e-12 {
@@ -1885,25 +1909,24 @@ mod tests {
         }
     }
 
-    /// Why the one-face strip between a crease and the boundary has no feature cover
-    /// (docs/tessellation.md, "Not done": "A strip of faces between the boundary and a
-    /// crease"). On grid_quads and grid_wavy with a sharp crease along the second row
-    /// (`5 … 9`) or column (`1 6 … 21`), and for comparison the middle row and the boundary
-    /// row: per face whether [`evaluate`](super::super::evaluate) is exact and, per corner,
-    /// the branch [`feature_cover`] takes there (a smooth corner's node, a crease point with
-    /// its level-1 sector size, no child). The strip's faces have no smooth corner, and
-    /// their crease points have sectors of two faces, not the three a [`CreaseSector`]
-    /// needs: the cover has no region and fails its area check. Then the refinement of
-    /// grid_wavy's strip `5 … 9` over levels 1–5 (asserted): its faces (every vertex at
-    /// y ≤ −1) are quads with one sharp side on each row's Chaikin polygon, the cross edges
-    /// joining points of the same index, no corner off the two rows, no corner without a
-    /// sharp edge, the cross edges never shorter than 0.99 while the sharp sides halve: no
-    /// level has a smooth node there, and the strip's limit is the ruled surface between
-    /// the two rows' limit curves. Run with
-    /// `cargo test --release --lib crease_strip -- --ignored --nocapture`.
+    /// The one-face strip between a crease and the boundary (docs/tessellation.md, "The
+    /// strip between two sharp lines"). On grid_quads and grid_wavy with a sharp crease
+    /// along the second row (`5 … 9`) or column (`1 6 … 21`), and for comparison the middle
+    /// row and the boundary row: per face whether [`evaluate`](super::super::evaluate) is
+    /// exact and, per corner, the branch [`feature_cover`] takes there (a smooth corner's
+    /// node, a crease point with its level-1 sector size, no child). The strip's faces have
+    /// no smooth corner, and their crease points have sectors of two faces, not the three a
+    /// [`CreaseSector`] needs: no node or sector covers them; they are ruled faces
+    /// (`RuledFace`), and every face is exact (asserted). Then the refinement of grid_wavy's
+    /// strip `5 … 9` over levels 1–5 (asserted): its faces (every vertex at y ≤ −1) are
+    /// quads with one sharp side on each row's Chaikin polygon, the cross edges joining
+    /// points of the same index, no corner off the two rows, no corner without a sharp
+    /// edge, the cross edges never shorter than 0.99 while the sharp sides halve: no level
+    /// has a smooth node there, and the strip's limit is the ruled surface between the two
+    /// rows' limit curves (`ruled::tests` check the evaluation against it). Run with
+    /// `cargo test --release --lib crease_strip -- --nocapture`.
     #[test]
-    #[ignore = "measurement"]
-    fn crease_strip_measured() {
+    fn crease_strip_is_covered_by_ruled_faces() {
         use crate::subdiv::surface::corpus_surface_tagged;
         let cases = [
             ("second row", "t crease 5/1/0 5 6 7 8 9 inf\n"),
@@ -1982,14 +2005,19 @@ mod tests {
                             sharp(lead) as u8,
                         ));
                     }
-                    // Exact exactly where the face has a smooth corner.
-                    assert_eq!(exact, smooth_nodes > 0, "{name} {label} face {f}");
-                    if exact && smooth_nodes > 0 && !label.starts_with("second") {
+                    // Exact everywhere; a ruled face exactly where the face has no smooth
+                    // corner (the strip).
+                    let ruled = feature_cover_memo(&s, f)
+                        .as_ref()
+                        .is_some_and(|c| c.ruled.is_some());
+                    assert!(exact, "{name} {label} face {f}");
+                    assert_eq!(ruled, smooth_nodes == 0, "{name} {label} face {f}");
+                    if smooth_nodes > 0 && !label.starts_with("second") {
                         continue;
                     }
                     eprintln!(
-                        "  face {f}: exact {exact}, flat {}, chain {}, chain triangle {}, \
-                         cover {}, smooth corners {smooth_nodes}",
+                        "  face {f}: exact {exact}, ruled {ruled}, flat {}, chain {}, chain \
+                         triangle {}, cover {}, smooth corners {smooth_nodes}",
                         flat_face(&s, f).is_some(),
                         chain_corner(&s, f, &charts, CHAIN_LEVELS).is_some(),
                         chain_triangle(&s, f, &charts, CHAIN_LEVELS).is_some(),

@@ -33,7 +33,10 @@
 //! edge-only mode) is its chain node over an L-shaped part of the chart and a flat part
 //! at that corner ([`ChainCorner`](one_face_sectors::ChainCorner)); a triangle with such
 //! a corner, its two crease sectors and a flat part
-//! ([`ChainTriangle`](one_face_sectors::ChainTriangle)). Next to an isolated sharp edge
+//! ([`ChainTriangle`](one_face_sectors::ChainTriangle)). A quad between two sharp lines
+//! without a smooth corner (the strip between a crease and the boundary one face away)
+//! is the ruled surface between the lines' limit curves
+//! ([`RuledFace`](ruled::RuledFace)). Next to an isolated sharp edge
 //! with darts at both ends the edge's two faces contract to one point, and nodes holding
 //! them refine them as a pair ([`PairStar`](darts::PairStar)); a dart end is such a
 //! node, split between the two faces along its diagonal ([`DartHalf`](darts::DartHalf)).
@@ -57,13 +60,15 @@
 //! Files: [`smooth`] (smooth nodes, the biquadratic patch); [`features`] (feature stars
 //! and their anchors, the face's feature cover: nodes, crease sectors, cones, flat
 //! faces); [`darts`] (dart pairs, dart halves, a dart's edge onto a corner vertex);
-//! [`one_face_sectors`] (chain corners and chain triangles); `crease_fan` (test code: the
+//! [`one_face_sectors`] (chain corners and chain triangles); [`ruled`] (the strip between
+//! two sharp lines); `crease_fan` (test code: the
 //! exact descent of a face with one sharp edge of any size). The public entry points are
 //! here.
 
 mod darts;
 mod features;
 mod one_face_sectors;
+mod ruled;
 mod smooth;
 // A face with one sharp edge of any size: measured by its tests, not part of the evaluation.
 #[cfg(test)]
@@ -74,7 +79,7 @@ use glam::{DMat2, DVec2, DVec3};
 use super::patch::PatchSample;
 use super::surface::SubdivSurface;
 use crate::tess::LimitSample;
-use features::{evaluate_feature, feature_cover, feature_cover_memo, FeatureCover};
+use features::{evaluate_feature, feature_cover, feature_cover_memo, feature_sample, FeatureCover};
 pub use smooth::eval_biquadratic;
 use smooth::{eval_node, level_one_node, pick_quadrant, smooth_cage_star, to_start};
 
@@ -109,8 +114,21 @@ pub fn evaluate(
     subface: Option<u32>,
     uv: [f32; 2],
 ) -> Option<LimitSample> {
-    let n = surface.base_level().topo.face_size(face);
     let uv = DVec2::new(uv[0] as f64, uv[1] as f64).clamp(DVec2::ZERO, DVec2::ONE);
+    let (position, du, dv, normal) = sample(surface, face, subface, uv)?;
+    let sample = PatchSample { position, du, dv };
+    Some(sample.to_limit_sample(normal))
+}
+
+/// [`evaluate`] in double precision at `uv` (in [0,1]²): position, ∂u, ∂v and the exact
+/// normal where one is known.
+pub(super) fn sample(
+    surface: &SubdivSurface,
+    face: usize,
+    subface: Option<u32>,
+    uv: DVec2,
+) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    let n = surface.base_level().topo.face_size(face);
     // Quads: quadrant i is sub-face i ((0,0) at corner i, (1,0) towards corner i + 1).
     let (corner, sub_uv, jac) = if n == 4 {
         let (k, child_uv, step) = pick_quadrant(uv);
@@ -124,16 +142,11 @@ pub fn evaluate(
         )
     };
     let Some(node) = level_one_node(surface, face, corner) else {
-        return evaluate_feature(surface, face, subface, uv);
+        return feature_sample(surface, face, subface, uv);
     };
     let (p, pu, pv, normal) = eval_node(&node, sub_uv, 1);
     let (du, dv) = to_start(pu, pv, jac);
-    let sample = PatchSample {
-        position: p,
-        du,
-        dv,
-    };
-    Some(sample.to_limit_sample(normal))
+    Some((p, du, dv, normal))
 }
 
 /// The feature cover of every face and the cage-wide `features_supported` ([`features`]),
