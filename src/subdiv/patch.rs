@@ -109,19 +109,28 @@ pub fn eval_bspline(grid: &[[DVec3; 4]; 4], uv: DVec2) -> PatchSample {
 /// each sample of the row costs 12 point-weight products instead of 48.
 /// [`eval_bspline`] goes through it too, so a row and single samples agree bit for bit.
 ///
-/// Each point is kept as (x, y, z, 0), 32-byte aligned, so that on a CPU with AVX2 a
-/// point is one 4-lane vector: the set-up and the evaluation then take one multiply or
-/// add per point-weight product for all three coordinates (against two, x and y paired
+/// On x86-64 each point is kept as (x, y, z, 0), 32-byte aligned, so that on a CPU with
+/// AVX2 a point is one 4-lane vector: the set-up and the evaluation then take one multiply
+/// or add per point-weight product for all three coordinates (against two, x and y paired
 /// and z on its own, in the baseline x86-64 build). Both paths do the same IEEE
 /// operations in the same order per coordinate (no fused multiply-add), so they give the
-/// same bits; which one runs is decided at run time ([`avx2`]).
+/// same bits; which one runs is decided at run time ([`avx2`]). Other architectures have
+/// no AVX2 path and keep the plain points ([`RowPoint`]), which the portable code reads
+/// without copying the padding out.
 #[derive(Clone, Copy, Debug, Default)]
-#[repr(C, align(32))]
+#[cfg_attr(target_arch = "x86_64", repr(C, align(32)))]
 pub struct BsplineRow {
     /// Σ_j B_j(v) P_ij and Σ_j B'_j(v) P_ij, for i along u.
-    curve: [[f64; 4]; 4],
-    curve_dv: [[f64; 4]; 4],
+    curve: [RowPoint; 4],
+    curve_dv: [RowPoint; 4],
 }
+
+/// A point of a [`BsplineRow`]'s curves: (x, y, z, 0) where the AVX2 path exists.
+#[cfg(target_arch = "x86_64")]
+type RowPoint = [f64; 4];
+/// A point of a [`BsplineRow`]'s curves: the point itself (no AVX2 path here).
+#[cfg(not(target_arch = "x86_64"))]
+type RowPoint = DVec3;
 
 /// Whether the running CPU has AVX2 (detected once, then a load and a test).
 #[inline]
@@ -143,21 +152,40 @@ fn combine(p: [DVec3; 4], w: [f64; 4]) -> DVec3 {
     p[0] * w[0] + p[1] * w[1] + p[2] * w[2] + p[3] * w[3]
 }
 
+#[cfg(target_arch = "x86_64")]
+const ZERO_POINT: RowPoint = [0.0; 4];
+#[cfg(not(target_arch = "x86_64"))]
+const ZERO_POINT: RowPoint = DVec3::ZERO;
+
 #[inline(always)]
-fn point(p: &[f64; 4]) -> DVec3 {
+#[cfg(target_arch = "x86_64")]
+fn point(p: &RowPoint) -> DVec3 {
     DVec3::new(p[0], p[1], p[2])
 }
 
 #[inline(always)]
-fn padded(p: DVec3) -> [f64; 4] {
+#[cfg(not(target_arch = "x86_64"))]
+fn point(p: &RowPoint) -> DVec3 {
+    *p
+}
+
+#[inline(always)]
+#[cfg(target_arch = "x86_64")]
+fn padded(p: DVec3) -> RowPoint {
     [p.x, p.y, p.z, 0.0]
+}
+
+#[inline(always)]
+#[cfg(not(target_arch = "x86_64"))]
+fn padded(p: DVec3) -> RowPoint {
+    p
 }
 
 impl BsplineRow {
     /// All zero (a placeholder until [`BsplineRow::set`]).
     pub const EMPTY: BsplineRow = BsplineRow {
-        curve: [[0.0; 4]; 4],
-        curve_dv: [[0.0; 4]; 4],
+        curve: [ZERO_POINT; 4],
+        curve_dv: [ZERO_POINT; 4],
     };
 
     pub fn new(grid: &[[DVec3; 4]; 4], v: f64) -> BsplineRow {
