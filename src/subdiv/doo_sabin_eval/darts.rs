@@ -3730,28 +3730,7 @@ mod dart_boundary_tests {
     #[test]
     #[ignore = "measurement"]
     fn dart_boundary_strip_measured() {
-        let mut text = String::new();
-        for j in 0..3 {
-            for i in 0..5 {
-                let z = 0.1 * ((i * 7 + j * 3) % 5) as f64;
-                text += &format!("v {i} {j} {z}\n");
-            }
-        }
-        for j in 0..2 {
-            for i in 0..4 {
-                let v = |a: usize, b: usize| b * 5 + a + 1;
-                text += &format!(
-                    "f {} {} {} {}\n",
-                    v(i, j),
-                    v(i + 1, j),
-                    v(i + 1, j + 1),
-                    v(i, j + 1)
-                );
-            }
-        }
-        text += "t crease 2/1/0 6 7 inf\n";
-        let (cage, tags) = crate::mesh::obj::parse_obj("strip", &text).unwrap();
-        let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        let s = super::dart_survey::strip_cage("t crease 2/1/0 6 7 inf\n");
         let base = s.base_level();
         assert_eq!(base.rule[6], Rule::Dart);
         assert_eq!(base.rule[7], Rule::Dart);

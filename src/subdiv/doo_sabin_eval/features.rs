@@ -2039,22 +2039,7 @@ mod tests {
         let mut positions = s.base_positions().to_vec();
         // The boundary row and the crease row refined alone by the crease rule (¾–¼, the
         // midpoint next to a corner vertex, corner vertices kept): Chaikin with pinned ends.
-        let chaikin = |p: &[DVec3]| {
-            let n = p.len();
-            let mut out = vec![p[0]];
-            for i in 1..n - 1 {
-                let toward = |w: usize| {
-                    if w == 0 || w == n - 1 {
-                        (p[i] + p[w]) * 0.5
-                    } else {
-                        p[i] * 0.75 + p[w] * 0.25
-                    }
-                };
-                out.extend([toward(i - 1), toward(i + 1)]);
-            }
-            out.push(p[n - 1]);
-            out
-        };
+        let chaikin = super::super::ruled::tests::chaikin;
         let mut rows: [Vec<DVec3>; 2] = [
             (0..5).map(|i| positions[i]).collect(),
             (5..10).map(|i| positions[i]).collect(),

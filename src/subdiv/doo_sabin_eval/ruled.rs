@@ -276,7 +276,7 @@ impl RuledFace {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::subdiv::surface::corpus_surface_tagged;
     use crate::subdiv::{Options, Scheme};
@@ -313,7 +313,7 @@ mod tests {
 
     /// Chaikin with pinned ends (the crease rule along a chain between corner vertices:
     /// ¾–¼, the midpoint next to a corner vertex, corner vertices kept).
-    fn chaikin(p: &[DVec3]) -> Vec<DVec3> {
+    pub(in crate::subdiv::doo_sabin_eval) fn chaikin(p: &[DVec3]) -> Vec<DVec3> {
         let n = p.len();
         let mut out = vec![p[0]];
         for i in 1..n - 1 {
