@@ -2861,6 +2861,147 @@ mod dart_chain_tests {
             }
         }
     }
+
+    /// The partial crease loops on a cube (docs/tessellation.md, "Darts", *a chain end at
+    /// a dart of valence 3*). Run with `cargo test --release --lib
+    /// cube_chain_end_measured -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn cube_chain_end_measured() {
+        for (tags, crease_vertices) in [
+            ("t crease 3/1/0 4 5 6 inf\n", 1),
+            ("t crease 4/1/0 4 5 6 7 inf\n", 2),
+        ] {
+            let s = with_tags("cube", tags);
+            eprintln!("cube {}", tags.trim());
+            let diag = {
+                let p = &s.uniform_limit_mesh(2).positions;
+                let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
+                let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
+                (hi - lo).length() as f64
+            };
+            let base = s.base_level();
+            let t = &base.topo;
+            let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
+
+            // At a crease vertex of valence 3 the two sharp edges are two of its three
+            // edges, so they share a face: every chain on such a cage turns inside a face.
+            let creases: Vec<u32> = (0..t.vertex_count() as u32)
+                .filter(|&v| base.rule[v as usize] == Rule::Crease)
+                .collect();
+            assert_eq!(creases.len(), crease_vertices);
+            for &c in &creases {
+                assert_eq!(t.vertex_ring(c).len(), 3);
+                let shared = (0..t.face_count())
+                    .filter(|&f| {
+                        t.face(f).contains(&c)
+                            && t.face_edges(f)
+                                .filter(|&e| sharp(e) && t.edge_vertices(e).contains(&c))
+                                .count()
+                                == 2
+                    })
+                    .count();
+                eprintln!("  crease vertex {c}: its two sharp edges share {shared} face");
+                assert_eq!(shared, 1);
+            }
+
+            let darts: Vec<u32> = (0..t.vertex_count() as u32)
+                .filter(|&v| base.rule[v as usize] == Rule::Dart)
+                .collect();
+            assert_eq!(darts.len(), 2);
+            for &d in &darts {
+                assert_eq!(t.vertex_ring(d).len(), 3);
+                assert_eq!(dart_refusal(base, d), Some("chain end: dart of valence 3"));
+                let e = *t.vertex_edges(d).iter().find(|&&e| sharp(e)).unwrap();
+                let counts: Vec<usize> = t
+                    .edge_faces(e)
+                    .map(|f| t.face_edges(f as usize).filter(|&x| sharp(x)).count())
+                    .collect();
+                eprintln!("  dart {d}: sharp edges in the end edge's two faces {counts:?}");
+                // The top face holds the whole loop's sharp edges: the chain end is also
+                // the L-shaped case (*a chain end's face has another sharp edge*).
+                assert_eq!(counts.iter().max(), Some(&(crease_vertices + 1)));
+
+                // The chain's end pair (two quads, one sharp edge each, contracting by ¾
+                // onto the end) is not what `refine` makes here: the top face's F-face
+                // gains corners (Chaikin cuts its crease corners) and keeps its size, the
+                // side face's stays a quad.
+                let mut at = s.base_positions()[d as usize];
+                for level in 1..=6 {
+                    let (refined, positions) = s.refine(level);
+                    let dl = (0..refined.topo.vertex_count() as u32)
+                        .filter(|&v| refined.rule[v as usize] == Rule::Dart)
+                        .min_by(|&p, &q| {
+                            let dp = positions[p as usize].distance(at);
+                            let dq = positions[q as usize].distance(at);
+                            dp.total_cmp(&dq)
+                        })
+                        .unwrap();
+                    at = positions[dl as usize];
+                    let measured = end_pair(&refined, &positions, dl);
+                    let corners = [measured.a.len(), measured.b.len()];
+                    eprintln!("  level {level}: the end edge's faces have {corners:?} corners");
+                    let top = (1 << (level + crease_vertices - 1)) + 2 + (2 - crease_vertices);
+                    assert_eq!(corners.iter().max(), Some(&top));
+                    assert_eq!(corners.iter().min(), Some(&4));
+                }
+            }
+
+            // The refined faces with two or more sharp edges (the top face's F-faces):
+            // how many, how many corners, their size.
+            for level in 1..=6 {
+                let (refined, positions) = s.refine(level);
+                let rt = &refined.topo;
+                let many: Vec<(usize, f64)> = (0..rt.face_count())
+                    .filter(|&f| {
+                        rt.face_edges(f)
+                            .filter(|&e| refined.edge_sharpness[e as usize] > 0.0)
+                            .count()
+                            >= 2
+                    })
+                    .map(|f| {
+                        let vs = rt.face(f);
+                        let size = vs
+                            .iter()
+                            .flat_map(|&p| vs.iter().map(move |&q| (p, q)))
+                            .map(|(p, q)| positions[p as usize].distance(positions[q as usize]))
+                            .fold(0.0, f64::max);
+                        (vs.len(), size / diag)
+                    })
+                    .collect();
+                eprintln!("  level {level}: faces with ≥ 2 sharp edges (corners, size) {many:.4?}");
+                assert_eq!(many.len(), 1);
+            }
+        }
+
+        // The whole loop (no dart): is its top face, the same growing face, exact?
+        let full = with_tags("cube", "t crease 5/1/0 4 5 6 7 4 inf\n");
+        eprintln!(
+            "cube with its whole top loop sharp: exact {}",
+            full.has_exact_evaluation()
+        );
+
+        // The interior L on the grid (crease vertex 12 of valence 4, its two sharp edges
+        // in one face) grows the same face: the cube's chain ends are L-shaped ones.
+        let s = with_tags("grid_quads", "t crease 3/1/0 7 12 13 inf\n");
+        for level in 1..=6 {
+            let (refined, _) = s.refine(level);
+            let rt = &refined.topo;
+            let many: Vec<usize> = (0..rt.face_count())
+                .filter(|&f| {
+                    rt.face_edges(f)
+                        .filter(|&e| {
+                            refined.edge_sharpness[e as usize] > 0.0 && !rt.is_boundary_edge(e)
+                        })
+                        .count()
+                        >= 2
+                })
+                .map(|f| rt.face(f).len())
+                .collect();
+            eprintln!("grid_quads 7 12 13, level {level}: faces with ≥ 2 sharp edges have {many:?} corners");
+            assert_eq!(many, [(1 << level) + 3]);
+        }
+    }
 }
 
 /// A sharp edge from an interior dart to a boundary corner vertex between two quads
