@@ -1823,12 +1823,7 @@ fn assert_regions_meet_inside_their_faces(
     min_shared: usize,
 ) {
     use super::features::feature_cover_memo;
-    let diag = {
-        let p = &s.uniform_limit_mesh(2).positions;
-        let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
-        let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
-        (hi - lo).length() as f64
-    };
+    let diag = crate::subdiv::surface::level_two_diagonal(s);
     let (mut worst, mut shared) = (0.0f64, 0);
     for f in 0..s.base_level().topo.face_count() {
         let Some(cover) = feature_cover_memo(s, f).as_ref() else {
@@ -2692,12 +2687,7 @@ mod dart_chain_tests {
             let s = with_tags(name, tags);
             eprintln!("{name} {}", tags.trim());
             eprintln!("  exact: {}", s.has_exact_evaluation());
-            let diag = {
-                let p = &s.uniform_limit_mesh(2).positions;
-                let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
-                let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
-                (hi - lo).length() as f64
-            };
+            let diag = diagonal(&s);
             let base = s.base_level();
             let darts: Vec<u32> = (0..base.topo.vertex_count() as u32)
                 .filter(|&v| base.rule[v as usize] == Rule::Dart)
@@ -2874,12 +2864,7 @@ mod dart_chain_tests {
         ] {
             let s = with_tags("cube", tags);
             eprintln!("cube {}", tags.trim());
-            let diag = {
-                let p = &s.uniform_limit_mesh(2).positions;
-                let lo = p.iter().fold(glam::Vec3::INFINITY, |a, q| a.min(*q));
-                let hi = p.iter().fold(glam::Vec3::NEG_INFINITY, |a, q| a.max(*q));
-                (hi - lo).length() as f64
-            };
+            let diag = diagonal(&s);
             let base = s.base_level();
             let t = &base.topo;
             let sharp = |e: u32| base.edge_sharpness[e as usize] > 0.0;
