@@ -150,15 +150,17 @@ pub(super) fn ruled_face(surface: &SubdivSurface, face: usize) -> Option<RuledFa
             _ => None,
         }
     };
-    // The span control beside vertex v (away from `from`) and v's knot.
-    let outer = |v: u32, from: u32| -> Option<DVec3> {
-        let w = next(v, from)?;
-        Some(if pinned(w) {
+    // The span control between vertex v and its chain neighbour w: w itself where it is a
+    // corner vertex, else the edge's midpoint.
+    let control = |v: u32, w: u32| {
+        if pinned(w) {
             pos[w as usize]
         } else {
             (pos[v as usize] + pos[w as usize]) * 0.5
-        })
+        }
     };
+    // The span control beside vertex v (away from `from`) and v's knot.
+    let outer = |v: u32, from: u32| -> Option<DVec3> { Some(control(v, next(v, from)?)) };
     let knot = |v: u32, a: u32| -> Option<DVec3> {
         if pinned(v) {
             return Some(pos[v as usize]);
@@ -167,14 +169,7 @@ pub(super) fn ruled_face(surface: &SubdivSurface, face: usize) -> Option<RuledFa
         // Both neighbours' controls in the order of their ids: the same bits from both
         // edges of the chain at v.
         let (lo, hi) = (a.min(b), a.max(b));
-        let control = |w: u32| {
-            if pinned(w) {
-                pos[w as usize]
-            } else {
-                (pos[v as usize] + pos[w as usize]) * 0.5
-            }
-        };
-        Some(control(lo) * 0.25 + pos[v as usize] * 0.5 + control(hi) * 0.25)
+        Some(control(v, lo) * 0.25 + pos[v as usize] * 0.5 + control(v, hi) * 0.25)
     };
     // Across each interior cross edge another strip face: then the cross edge's E-face
     // joins a crease point (or a corner vertex) on each line, a strip face again. (Where
