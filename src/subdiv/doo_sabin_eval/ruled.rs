@@ -303,6 +303,42 @@ pub(super) mod tests {
                 out.push((format!("{name} {label}"), s, lines, faces));
             }
         }
+        // grid_wavy's row strip with heights 1e-12 beside heights near 1 on the boundary
+        // row (vertices 0–4): there a knot's three terms do not sum exactly in f64, so its
+        // bits depend on the order of the sum. Each knot is shared by two strip faces
+        // whose edges reach it from opposite sides; only a canonical order gives both the
+        // same bits (a sum in chain order differs at vertex 3).
+        let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
+        let mut text = String::new();
+        let heights = [
+            "1.139426827430725",
+            "0.0012415505480021238",
+            "7.232107274157684e-12",
+            "6.024951804822765e-12",
+            "0.13921795785427094",
+        ];
+        let mut vertex = 0;
+        for line in std::fs::read_to_string(path).unwrap().lines() {
+            match line
+                .strip_prefix("v ")
+                .map(|r| r.split_whitespace().collect::<Vec<_>>())
+            {
+                Some(xyz) if vertex < heights.len() => {
+                    text += &format!("v {} {} {}\n", xyz[0], xyz[1], heights[vertex]);
+                    vertex += 1;
+                }
+                _ => text += &format!("{line}\n"),
+            }
+        }
+        text += "t crease 5/1/0 5 6 7 8 9 inf\n";
+        let (cage, tags) = crate::mesh::obj::parse_obj("grid_wavy_rounding", &text).unwrap();
+        let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        out.push((
+            "grid_wavy row, rounding".into(),
+            s,
+            [vec![0, 1, 2, 3, 4], vec![5, 6, 7, 8, 9]],
+            vec![0, 1, 2, 3],
+        ));
         out
     }
 
