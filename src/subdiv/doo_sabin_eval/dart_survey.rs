@@ -493,3 +493,31 @@ fn pair_limits(s: &SubdivSurface) -> Vec<DVec3> {
     );
     limits
 }
+
+/// Whether evaluating a refined cage instead (as `into_exact` does with the decayed cage
+/// of semi-sharp creases) would rescue a refused cage: none of the survey's refused cages
+/// is exact at levels 1–3 of its refinement taken as a cage (`refined_cage`), and the
+/// faces refused grow about 2× per level (they lie along the sharp lines: once a dart is
+/// refused every face next to a feature falls back). `--nocapture` prints the counts.
+#[test]
+#[ignore = "measurement"]
+fn refined_cages_stay_refused_measured() {
+    for (what, s, expected) in survey_cages() {
+        if expected.is_empty() {
+            continue;
+        }
+        let mut line = format!("{what}:");
+        for k in 1..=3 {
+            let r = s.refined_cage(k);
+            let (_, refused) = survey(&r);
+            line += &format!(
+                " level {k}: {} of {} faces refused;",
+                refused.len(),
+                r.base_level().topo.face_count()
+            );
+            assert!(!r.has_exact_evaluation(), "{what} at level {k}");
+            assert!(!refused.is_empty(), "{what} at level {k}");
+        }
+        eprintln!("{line}");
+    }
+}
