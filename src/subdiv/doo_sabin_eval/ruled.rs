@@ -689,6 +689,40 @@ pub(super) mod tests {
                 t0.face(f)
             );
         }
+        // The same cage refined k levels and taken as a cage: still two faces refused at
+        // every level, the F-faces of faces 0 and 3 (the same corners' rules and sharp
+        // edges), which do not shrink across the strip (largest corner distance from the
+        // centroid > ½) but only along it: face 0's towards the pinned cross edge at
+        // x = −2, face 3's about its centroid at x = ½. So the refused part of the strip
+        // converges to two rulings; everything else is exact after a few levels.
+        for k in 1..=4 {
+            let r = s.refined_cage(k);
+            let (b, p) = (r.base_level(), r.base_positions());
+            let refused: Vec<usize> = (0..b.topo.face_count())
+                .filter(|&f| super::super::evaluate(&r, f, None, [0.3, 0.6]).is_none())
+                .collect();
+            assert_eq!(refused.len(), 2, "level {k}: {refused:?}");
+            for (&f, x) in refused.iter().zip([-2.0 + 0.5f64.powi(k as i32 + 1), 0.5]) {
+                let verts = b.topo.face(f);
+                let c = verts.iter().map(|&v| p[v as usize]).sum::<DVec3>() / 4.0;
+                let size = verts
+                    .iter()
+                    .map(|&v| (p[v as usize] - c).length())
+                    .fold(0.0, f64::max);
+                let sharp: Vec<bool> = b
+                    .topo
+                    .face_edges(f)
+                    .map(|e| b.edge_sharpness[e as usize] > 0.0)
+                    .collect();
+                eprintln!(
+                    "split strip, level {k}: face {f} refused, centroid {c:.4}, size {size:.4}, \
+                     sharp edges {sharp:?}"
+                );
+                assert_eq!(verts.len(), 4);
+                assert!((c.x - x).abs() < 1e-12 && (c.y + 1.5).abs() < 1e-12, "{c}");
+                assert!(size > 0.5, "{size}");
+            }
+        }
         let everywhere = super::super::exact_everywhere(&s);
         // Faces 0 and 3 border the triangles across a cross edge: refused (the cage falls
         // back); face 4 is still a ruled face, the triangles are covered by crease sectors.
