@@ -4040,3 +4040,593 @@ mod dart_boundary_tests {
         }
     }
 }
+
+/// A crease from the border next to the grid's corner and creases from the border side
+/// by side (docs/tessellation.md, "A dart to a corner beside a second corner vertex"):
+/// measured against `refine`, not evaluated (`dart_refusal` still refuses them).
+#[cfg(test)]
+mod dart_beside_corner_tests {
+    use super::*;
+    use crate::subdiv::level::Level;
+    use crate::subdiv::surface::{
+        corpus_surface_tagged, level_two_diagonal as diagonal, SubdivSurface,
+    };
+    use crate::subdiv::{Options, Scheme};
+
+    /// The faces of every interior sharp edge with a dart end, refined on their own: their
+    /// F-faces are again such faces (the corner vertices kept, crease points along their
+    /// sharp edges, the dart points shared by the two faces of a dart's edge, smooth
+    /// corner points elsewhere), so the faces are a fixed set of points and a linear map.
+    #[derive(Clone, Debug)]
+    struct Closed {
+        pts: Vec<DVec3>,
+        pinned: Vec<bool>,
+        /// Per point: the (face, corner) holding it; two for a dart point.
+        at: Vec<Vec<(usize, usize)>>,
+        /// Per face: its corners' points and the sharpness of the edge after each.
+        faces: Vec<(Vec<usize>, Vec<bool>)>,
+    }
+
+    impl Closed {
+        fn of(level: &Level, positions: &[DVec3]) -> Closed {
+            let t = &level.topo;
+            let sharp = |e: u32| level.edge_sharpness[e as usize] > 0.0;
+            let rule = |v: u32| level.rule[v as usize];
+            let dart_edges: Vec<u32> = (0..t.edge_count() as u32)
+                .filter(|&e| sharp(e) && !t.is_boundary_edge(e))
+                .filter(|&e| t.edge_vertices(e).iter().any(|&v| rule(v) == Rule::Dart))
+                .collect();
+            let mut faces: Vec<usize> = dart_edges
+                .iter()
+                .flat_map(|&e| t.edge_faces(e).map(|f| f as usize))
+                .collect();
+            faces.sort_unstable();
+            faces.dedup();
+            let mut closed = Closed {
+                pts: Vec::new(),
+                pinned: Vec::new(),
+                at: Vec::new(),
+                faces: Vec::new(),
+            };
+            let mut shared: Vec<(u32, usize)> = Vec::new();
+            for (fi, &f) in faces.iter().enumerate() {
+                let verts = t.face(f);
+                let edges: Vec<u32> = t.face_edges(f).collect();
+                let mut idx = Vec::new();
+                for (k, &v) in verts.iter().enumerate() {
+                    // Shared: a corner vertex, or a dart in a face of its sharp edge.
+                    let own_dart_edge = rule(v) == Rule::Dart
+                        && t.face_edges(f)
+                            .any(|e| dart_edges.contains(&e) && t.edge_vertices(e).contains(&v));
+                    let key = (rule(v) == Rule::Corner || own_dart_edge).then_some(v);
+                    let found = key.and_then(|v| shared.iter().find(|s| s.0 == v).map(|s| s.1));
+                    let i = found.unwrap_or_else(|| {
+                        closed.pts.push(positions[v as usize]);
+                        closed.pinned.push(rule(v) == Rule::Corner);
+                        closed.at.push(Vec::new());
+                        if let Some(v) = key {
+                            shared.push((v, closed.pts.len() - 1));
+                        }
+                        closed.pts.len() - 1
+                    });
+                    closed.at[i].push((fi, k));
+                    idx.push(i);
+                }
+                closed
+                    .faces
+                    .push((idx, edges.iter().map(|&e| sharp(e)).collect()));
+            }
+            closed
+        }
+
+        fn face(&self, fi: usize) -> FeatureFace {
+            let (idx, sharp) = &self.faces[fi];
+            FeatureFace {
+                p: idx.iter().map(|&i| self.pts[i]).collect(),
+                pinned: idx.iter().map(|&i| self.pinned[i]).collect(),
+                sharp: sharp.clone(),
+            }
+        }
+
+        fn child(&self) -> Closed {
+            let mut next = self.clone();
+            for i in 0..self.pts.len() {
+                if self.pinned[i] {
+                    continue;
+                }
+                next.pts[i] = match self.at[i].as_slice() {
+                    &[(f, k)] => feature_corner(&self.face(f), k).expect("one sharp edge").0,
+                    many => {
+                        let sum: DVec3 = many
+                            .iter()
+                            .map(|&(f, k)| corner_point(&self.face(f).p, k))
+                            .sum();
+                        sum / many.len() as f64
+                    }
+                };
+            }
+            next
+        }
+
+        /// The largest distance of the system's faces from the refined level's faces of
+        /// the same corners (nearest vertices), and whether those have the same sharp
+        /// edges and corner vertices.
+        fn against(&self, level: &Level, positions: &[DVec3]) -> (f64, bool) {
+            let t = &level.topo;
+            let mut gap = 0.0f64;
+            let mut same = true;
+            for fi in 0..self.faces.len() {
+                let face = self.face(fi);
+                let ids: Vec<u32> = face
+                    .p
+                    .iter()
+                    .map(|p| {
+                        (0..t.vertex_count() as u32)
+                            .min_by(|&a, &b| {
+                                positions[a as usize]
+                                    .distance(*p)
+                                    .total_cmp(&positions[b as usize].distance(*p))
+                            })
+                            .unwrap()
+                    })
+                    .collect();
+                for (p, &v) in face.p.iter().zip(&ids) {
+                    gap = gap.max(p.distance(positions[v as usize]));
+                }
+                let n = ids.len();
+                let found = t.vertex_faces(ids[0]).find_map(|g| {
+                    let verts = t.face(g as usize);
+                    let r = verts.iter().position(|&v| v == ids[0])?;
+                    (verts.len() == n && (0..n).all(|k| verts[(r + k) % n] == ids[k]))
+                        .then_some((g as usize, r))
+                });
+                let Some((g, r)) = found else {
+                    same = false;
+                    continue;
+                };
+                let edges: Vec<u32> = t.face_edges(g).collect();
+                for k in 0..n {
+                    same &=
+                        (level.edge_sharpness[edges[(r + k) % n] as usize] > 0.0) == face.sharp[k];
+                    same &= (level.rule[ids[k] as usize] == Rule::Corner) == face.pinned[k];
+                }
+            }
+            (gap, same)
+        }
+    }
+
+    fn surface(name: &str, tags: &str) -> SubdivSurface {
+        corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
+    }
+
+    /// The closed system's map of its points on one coordinate (columns by unit moves).
+    fn matrix(c: &Closed) -> Vec<Vec<f64>> {
+        let n = c.pts.len();
+        let from = c.child();
+        let columns: Vec<Vec<f64>> = (0..n)
+            .map(|k| {
+                let mut moved = c.clone();
+                moved.pts[k] += DVec3::X * 0.125;
+                moved
+                    .child()
+                    .pts
+                    .iter()
+                    .zip(&from.pts)
+                    .map(|(p, q)| (p.x - q.x) * 8.0)
+                    .collect()
+            })
+            .collect();
+        (0..n)
+            .map(|i| (0..n).map(|k| columns[k][i]).collect())
+            .collect()
+    }
+
+    /// The point of `c` nearest `x`.
+    fn nearest(c: &Closed, x: DVec3) -> usize {
+        (0..c.pts.len())
+            .min_by(|&a, &b| c.pts[a].distance(x).total_cmp(&c.pts[b].distance(x)))
+            .unwrap()
+    }
+
+    /// `t crease 2/1/0 1 6 inf` on grid_quads and grid_wavy: the sharp edge from the dart
+    /// 6 to the boundary vertex 1 (a corner vertex), whose face a = (6, 1, 0, 5) has the
+    /// grid's corner vertex 0 beside it and the boundary vertex 5 (a crease vertex) as its
+    /// fourth corner, b = (6, 7, 2, 1) the quad of "A dart to a corner between quads".
+    /// Measured: the pair refines as [`Closed`] says (`CornerPair::child`'s rule, the same
+    /// kind each level, to 1e-14 of the diagonal at levels 1–6); its map of (d, P, C₀,
+    /// x₂, y₁, y₂) has the spectrum 1, 1, (18 ± 3√2)/32, ½, ½ (P and C₀ pinned); and the
+    /// pair does not contract onto P: d and y₁ converge to the points X = (61 P + 28
+    /// C₀)/89 and Y = (77 P + 12 C₀)/89 of the boundary segment P–C₀ (by (18 + 3√2)/32 ≈
+    /// 0.695 per level), x₂ and y₂ to C₀ and P (by ½), so a's F-faces shrink onto the
+    /// segment P–C₀ and b's onto P–X, and the smooth faces at the level-L dart vertex
+    /// (limit points) approach X, not P. Run with `--ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn dart_beside_corner_measured() {
+        let tags = "t crease 2/1/0 1 6 inf\n";
+        let root = 2f64.sqrt();
+        let spectrum = [
+            1.0,
+            1.0,
+            (18.0 + 3.0 * root) / 32.0,
+            0.5,
+            0.5,
+            (18.0 - 3.0 * root) / 32.0,
+        ];
+        for name in ["grid_quads", "grid_wavy"] {
+            let s = surface(name, tags);
+            let diag = diagonal(&s);
+            let base = s.base_level();
+            let pos = s.base_positions();
+            assert_eq!(
+                dart_refusal(base, 6),
+                Some("dart to corner: the vertex beside the corner not a crease vertex")
+            );
+            let cage = Closed::of(base, pos);
+            assert_eq!(cage.faces.len(), 2, "{name}");
+            assert_eq!(cage.pts.len(), 6, "{name}");
+            let (p, c0) = (pos[1], pos[0]);
+            let (id_d, id_p, id_c, id_x2, id_y1, id_y2) = (
+                nearest(&cage, pos[6]),
+                nearest(&cage, p),
+                nearest(&cage, c0),
+                nearest(&cage, pos[5]),
+                nearest(&cage, pos[7]),
+                nearest(&cage, pos[2]),
+            );
+            // The pair as `CornerPair` builds it, a the face holding C₀.
+            let pair = super::dart_corner_quad_tests::pair_at(base, pos, pos[6]);
+            let (a, b) = if pair.a.p.contains(&c0) {
+                (&pair.a, &pair.b)
+            } else {
+                (&pair.b, &pair.a)
+            };
+            eprintln!(
+                "{name} {}: exact {}; a pinned {:?} sharp {:?}, b pinned {:?} sharp {:?}",
+                tags.trim(),
+                s.has_exact_evaluation(),
+                a.pinned,
+                a.sharp,
+                b.pinned,
+                b.sharp
+            );
+            let m = matrix(&cage);
+            for row in &m {
+                eprintln!("  {:?}", row.iter().map(|x| x * 32.0).collect::<Vec<_>>());
+            }
+            let worst = (0..9)
+                .map(|i| {
+                    let l = -0.3 + 0.21 * i as f64;
+                    let want: f64 = spectrum.iter().map(|&mu| mu - l).product();
+                    (super::dart_chain_tests::char_det(&m, l) - want).abs()
+                })
+                .fold(0.0, f64::max);
+            eprintln!("  characteristic polynomial vs 1, 1, (18 ± 3√2)/32, ½, ½: {worst:.1e}");
+            assert!(worst < 1e-14, "{name}");
+
+            let x = (p * 61.0 + c0 * 28.0) / 89.0;
+            let y = (p * 77.0 + c0 * 12.0) / 89.0;
+            let limits = [
+                (id_d, x),
+                (id_y1, y),
+                (id_x2, c0),
+                (id_y2, p),
+                (id_p, p),
+                (id_c, c0),
+            ];
+            let far = |c: &Closed| {
+                limits
+                    .iter()
+                    .map(|&(i, l)| c.pts[i].distance(l))
+                    .fold(0.0, f64::max)
+            };
+            let size = |c: &Closed, fi: usize| {
+                let f = c.face(fi);
+                let mut d = 0.0f64;
+                for q in &f.p {
+                    for r in &f.p {
+                        d = d.max(q.distance(*r));
+                    }
+                }
+                d
+            };
+            let fa = cage.at[id_c][0].0;
+            let fb = 1 - fa;
+            let mut c = cage.clone();
+            let mut last = far(&c);
+            let mut first = (0.0, 0.0);
+            for level in 1..=6 {
+                c = c.child();
+                let (refined, positions) = s.refine(level);
+                let (gap, same) = c.against(&refined, &positions);
+                // Limit points the refinement knows at the dart vertex and at y₁'s
+                // child: centroids of the faces there without a sharp edge, against X
+                // and Y.
+                let near = |x: DVec3| {
+                    (0..refined.topo.vertex_count() as u32)
+                        .min_by(|&a, &b| {
+                            positions[a as usize]
+                                .distance(x)
+                                .total_cmp(&positions[b as usize].distance(x))
+                        })
+                        .unwrap()
+                };
+                let centroids_to = |v: u32, target: DVec3| {
+                    refined
+                        .topo
+                        .vertex_faces(v)
+                        .filter(|&f| {
+                            !refined
+                                .topo
+                                .face_edges(f as usize)
+                                .any(|e| refined.edge_sharpness[e as usize] > 0.0)
+                        })
+                        .map(|f| {
+                            let pts: Vec<DVec3> = refined
+                                .topo
+                                .face(f as usize)
+                                .iter()
+                                .map(|&v| positions[v as usize])
+                                .collect();
+                            crate::subdiv::doo_sabin::face_limit(&pts)
+                                .0
+                                .distance(target)
+                        })
+                        .fold(0.0, f64::max)
+                };
+                let at_y1 = centroids_to(near(c.pts[id_y1]), y);
+                let dv = near(c.pts[id_d]);
+                assert_eq!(refined.rule[dv as usize], Rule::Dart);
+                let at_dart = refined
+                    .topo
+                    .vertex_faces(dv)
+                    .filter(|&f| {
+                        !refined
+                            .topo
+                            .face_edges(f as usize)
+                            .any(|e| refined.edge_sharpness[e as usize] > 0.0)
+                    })
+                    .map(|f| {
+                        let pts: Vec<DVec3> = refined
+                            .topo
+                            .face(f as usize)
+                            .iter()
+                            .map(|&v| positions[v as usize])
+                            .collect();
+                        crate::subdiv::doo_sabin::face_limit(&pts).0.distance(x)
+                    })
+                    .fold(0.0, f64::max);
+                let now = far(&c);
+                eprintln!(
+                    "  level {level}: rule vs refine {:.1e} of the diagonal, same kind {same}; \
+                     to the limits {:.3e} (×{:.4}); d to X {:.3e}, to P {:.3e}; \
+                     a {} corners, size {:.4}; b {} corners, size {:.4} (|PC₀| {:.4}, |PX| {:.4}); \
+                     smooth centroids at the dart to X ≤ {:.3e}, at y₁ to Y ≤ {:.3e}",
+                    gap / diag,
+                    now / diag,
+                    now / last,
+                    c.pts[id_d].distance(x) / diag,
+                    c.pts[id_d].distance(p) / diag,
+                    c.faces[fa].0.len(),
+                    size(&c, fa) / diag,
+                    c.faces[fb].0.len(),
+                    size(&c, fb) / diag,
+                    p.distance(c0) / diag,
+                    p.distance(x) / diag,
+                    at_dart / diag,
+                    at_y1 / diag,
+                );
+                assert!(gap < 1e-14 * diag && same, "{name} level {level}");
+                if level == 1 {
+                    first = (at_dart, at_y1);
+                }
+                if level == 6 {
+                    // The limit points at both approach X and Y, points of the
+                    // boundary segment P–C₀ other than P.
+                    assert!(at_dart < 0.3 * first.0 && at_y1 < 0.3 * first.1, "{name}");
+                }
+                last = now;
+            }
+            // The long run: every point to its limit, by the second eigenvalue.
+            let mut deep = c.clone();
+            for _ in 0..34 {
+                deep = deep.child();
+            }
+            // The contraction at level 40, then on to level 120.
+            let (before, after) = (far(&deep), far(&deep.child()));
+            let rate = after / before;
+            for _ in 0..80 {
+                deep = deep.child();
+            }
+            eprintln!(
+                "  after 120 levels: d to X {:.1e}, y₁ to Y {:.1e} of the diagonal; ×{rate:.6} per level at level 40",
+                deep.pts[id_d].distance(x) / diag,
+                deep.pts[id_y1].distance(y) / diag,
+            );
+            assert!(
+                deep.pts[id_d].distance(x) < 1e-12 * diag
+                    && deep.pts[id_y1].distance(y) < 1e-12 * diag
+            );
+            assert!((rate - spectrum[2]).abs() < 1e-3, "{name}");
+            // a's F-face keeps the segment P–C₀ (both pinned), b's shrinks onto P–X.
+            assert!((size(&deep, fa) - p.distance(c0)).abs() < 1e-9 * diag);
+            assert!((size(&deep, fb) - p.distance(x)).abs() < 1e-9 * diag);
+        }
+    }
+
+    /// The limit of every point of `c` as weights on its pinned points (the system's
+    /// eigenvalue 1; every other eigenvalue is below 1, so the limit does not depend on
+    /// the other points): the limit of the system with one pinned point at 1, the rest 0.
+    fn limit_weights(c: &Closed, levels: usize) -> Vec<Vec<(usize, f64)>> {
+        let pinned: Vec<usize> = (0..c.pts.len()).filter(|&i| c.pinned[i]).collect();
+        let mut out = vec![Vec::new(); c.pts.len()];
+        for &j in &pinned {
+            let mut unit = c.clone();
+            for (i, p) in unit.pts.iter_mut().enumerate() {
+                *p = DVec3::X * f64::from(u8::from(i == j));
+            }
+            for _ in 0..levels {
+                unit = unit.child();
+            }
+            for (i, w) in out.iter_mut().enumerate() {
+                w.push((j, unit.pts[i].x));
+            }
+        }
+        out
+    }
+
+    /// A limit as weights on cage vertices.
+    type Weights = Vec<(u32, f64)>;
+
+    /// The survey's other layouts refused for the vertex beside the corner (grid_quads
+    /// and grid_wavy): creases from the border side by side (2-7, 3-8), next to both
+    /// corners (1-6, 3-8), a crease whose quad's fourth corner is another's dart (2-7,
+    /// 5-6). Their dart edges' faces refine on their own too ([`Closed`], the same rule
+    /// as `refine` to 1e-14 of the diagonal at levels 1–5, the same kind each level);
+    /// every dart point converges to a fixed affine combination of the corner vertices
+    /// of those faces (the same weights on both grids), not onto one corner vertex but at
+    /// 2-7 with 5-6, whose dart 7 contracts onto its corner 2 as the plain pair does (in
+    /// the face (1, 2, 7, 6) the other dart's child is a smooth corner point). The
+    /// limits: 1-6 and 3-8 each X = (61 P + 28 C₀)/89, as `1 6` alone; at 2-7 with 3-8
+    /// the middle face (7, 2, 3, 8) keeps the segment 2-3 and the darts' limits are
+    /// (125·2 + 32·3 + 12·4)/169 and (272·2 + 555·3 + 356·4)/1183 (vertex ids for their
+    /// positions), on the boundary polygon of grid_quads but off grid_wavy's (4.7e-4 and
+    /// 1.5e-3 of the diagonal: vertex 4 is off the line of 2 and 3). Every other limit
+    /// lies on the boundary polygon. Run with `--ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn darts_beside_corners_measured() {
+        let mut weights_of: Vec<(String, Vec<Weights>)> = Vec::new();
+        for name in ["grid_quads", "grid_wavy"] {
+            for (tags, onto_corner, side_by_side) in [
+                (
+                    "t crease 2/1/0 2 7 inf\nt crease 2/1/0 3 8 inf\n",
+                    [false, false],
+                    true,
+                ),
+                (
+                    "t crease 2/1/0 1 6 inf\nt crease 2/1/0 3 8 inf\n",
+                    [false, false],
+                    false,
+                ),
+                (
+                    "t crease 2/1/0 2 7 inf\nt crease 2/1/0 5 6 inf\n",
+                    [false, true],
+                    false,
+                ),
+            ] {
+                let s = surface(name, tags);
+                let diag = diagonal(&s);
+                let base = s.base_level();
+                let pos = s.base_positions();
+                let darts: Vec<u32> = (0..base.topo.vertex_count() as u32)
+                    .filter(|&v| base.rule[v as usize] == Rule::Dart)
+                    .collect();
+                let reasons: Vec<_> = darts.iter().map(|&v| dart_refusal(base, v)).collect();
+                let cage = Closed::of(base, pos);
+                eprintln!(
+                    "{name} {}: exact {}, {} faces, {} points; darts {darts:?}: {reasons:?}",
+                    tags.trim().replace('\n', ", "),
+                    s.has_exact_evaluation(),
+                    cage.faces.len(),
+                    cage.pts.len()
+                );
+                let mut c = cage.clone();
+                for level in 1..=5 {
+                    c = c.child();
+                    let (refined, positions) = s.refine(level);
+                    let (gap, same) = c.against(&refined, &positions);
+                    eprintln!(
+                        "  level {level}: rule vs refine {:.1e} of the diagonal, same kind {same}",
+                        gap / diag
+                    );
+                    assert!(gap < 1e-14 * diag && same, "{name} {tags} level {level}");
+                }
+                // The contraction: the step at level 40 against level 39.
+                let mut deep = cage.clone();
+                for _ in 0..39 {
+                    deep = deep.child();
+                }
+                let step = |c: &Closed| {
+                    let next = c.child();
+                    c.pts
+                        .iter()
+                        .zip(&next.pts)
+                        .map(|(p, q)| p.distance(*q))
+                        .fold(0.0, f64::max)
+                };
+                let rate = step(&deep.child()) / step(&deep);
+                for _ in 0..160 {
+                    deep = deep.child();
+                }
+                let weights = limit_weights(&cage, 200);
+                let vertex_of = |i: usize| {
+                    (0..pos.len() as u32)
+                        .find(|&v| pos[v as usize] == cage.pts[i])
+                        .expect("a cage vertex")
+                };
+                let mut named = Vec::new();
+                for (k, &d) in darts.iter().enumerate() {
+                    let i = nearest(&cage, pos[d as usize]);
+                    let w: Vec<(u32, f64)> = weights[i]
+                        .iter()
+                        .filter(|w| w.1.abs() > 1e-15)
+                        .map(|&(j, w)| (vertex_of(j), w))
+                        .collect();
+                    let sum: DVec3 = w.iter().map(|&(v, x)| pos[v as usize] * x).sum();
+                    let nearest_corner = (0..pos.len())
+                        .filter(|&v| base.rule[v] == Rule::Corner)
+                        .map(|v| pos[v].distance(deep.pts[i]))
+                        .fold(f64::INFINITY, f64::min);
+                    // Its distance from the boundary polygon of the cage.
+                    let t0 = &base.topo;
+                    let off = (0..t0.edge_count() as u32)
+                        .filter(|&e| t0.is_boundary_edge(e))
+                        .map(|e| {
+                            let [u, v] = t0.edge_vertices(e);
+                            let (a, b) = (pos[u as usize], pos[v as usize]);
+                            let t = ((deep.pts[i] - a).dot(b - a) / (b - a).length_squared())
+                                .clamp(0.0, 1.0);
+                            deep.pts[i].distance(a + (b - a) * t)
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    // On the boundary but where the middle face of the creases side by side
+                    // mixes in a third corner vertex off the line of the other two.
+                    let on_boundary = name == "grid_quads" || !side_by_side;
+                    eprintln!(
+                        "  dart {d}: {:.1e} of the diagonal off the boundary polygon",
+                        off / diag
+                    );
+                    assert_eq!(off < 1e-12 * diag, on_boundary, "{name} {tags} {d}");
+                    eprintln!(
+                        "  dart {d}: limit = {}, to {:.1e} of the diagonal; {:.3e} from the \
+                         nearest corner vertex; ×{rate:.6} per level at level 40",
+                        w.iter()
+                            .map(|(v, x)| format!("{x:.6}·{v}"))
+                            .collect::<Vec<_>>()
+                            .join(" + "),
+                        deep.pts[i].distance(sum) / diag,
+                        nearest_corner / diag
+                    );
+                    assert!(deep.pts[i].distance(sum) < 1e-12 * diag, "{name} {tags}");
+                    assert!((w.iter().map(|x| x.1).sum::<f64>() - 1.0).abs() < 1e-12);
+                    assert_eq!(
+                        nearest_corner < 1e-12 * diag,
+                        onto_corner[k],
+                        "{name} {tags} {d}"
+                    );
+                    named.push(w);
+                }
+                let key = tags.to_string();
+                match weights_of.iter().find(|(t, _)| *t == key) {
+                    Some((_, w)) => {
+                        for (x, y) in w.iter().flatten().zip(named.iter().flatten()) {
+                            assert!(x.0 == y.0 && (x.1 - y.1).abs() < 1e-12, "{tags}");
+                        }
+                    }
+                    None => weights_of.push((key, named)),
+                }
+            }
+        }
+    }
+}
