@@ -4233,13 +4233,15 @@ mod dart_beside_corner_tests {
     /// grid's corner vertex 0 beside it and the boundary vertex 5 (a crease vertex) as its
     /// fourth corner, b = (6, 7, 2, 1) the quad of "A dart to a corner between quads".
     /// Measured: the pair refines as [`Closed`] says (`CornerPair::child`'s rule, the same
-    /// kind each level, to 1e-14 of the diagonal at levels 1–6); its map of (d, P, C₀,
+    /// kind each level, to 1e-14 of the diagonal at levels 1–8); its map of (d, P, C₀,
     /// x₂, y₁, y₂) has the spectrum 1, 1, (18 ± 3√2)/32, ½, ½ (P and C₀ pinned); and the
     /// pair does not contract onto P: d and y₁ converge to the points X = (61 P + 28
     /// C₀)/89 and Y = (77 P + 12 C₀)/89 of the boundary segment P–C₀ (by (18 + 3√2)/32 ≈
     /// 0.695 per level), x₂ and y₂ to C₀ and P (by ½), so a's F-faces shrink onto the
-    /// segment P–C₀ and b's onto P–X, and the smooth faces at the level-L dart vertex
-    /// (limit points) approach X, not P. Run with `--ignored --nocapture`.
+    /// segment P–C₀ and b's onto P–X; the centroids of the faces without a sharp edge at
+    /// the level-L dart vertex and at y₁'s child (limit points) approach that segment
+    /// and on it X and Y (not P: levels 1–8, by ≈ 0.70 per level), the centroid of the
+    /// E-face of d–y₁ the midpoint of X and Y. Run with `--ignored --nocapture`.
     #[test]
     #[ignore]
     fn dart_beside_corner_measured() {
@@ -4334,8 +4336,10 @@ mod dart_beside_corner_tests {
             let fb = 1 - fa;
             let mut c = cage.clone();
             let mut last = far(&c);
-            let mut first = (0.0, 0.0);
-            for level in 1..=6 {
+            let mut first = ((0.0, 0.0), (0.0, 0.0));
+            let mut previous = first;
+            let (mut first_mid, mut previous_mid) = (0.0, 0.0);
+            for level in 1..=8 {
                 c = c.child();
                 let (refined, positions) = s.refine(level);
                 let (gap, same) = c.against(&refined, &positions);
@@ -4351,6 +4355,8 @@ mod dart_beside_corner_tests {
                         })
                         .unwrap()
                 };
+                // At vertex v: the largest distance of those centroids from the
+                // segment P–C₀, and the smallest from `target`.
                 let centroids_to = |v: u32, target: DVec3| {
                     refined
                         .topo
@@ -4368,40 +4374,50 @@ mod dart_beside_corner_tests {
                                 .iter()
                                 .map(|&v| positions[v as usize])
                                 .collect();
-                            crate::subdiv::doo_sabin::face_limit(&pts)
-                                .0
-                                .distance(target)
+                            let q = crate::subdiv::doo_sabin::face_limit(&pts).0;
+                            let t =
+                                ((q - p).dot(c0 - p) / (c0 - p).length_squared()).clamp(0.0, 1.0);
+                            (q.distance(p + (c0 - p) * t), q.distance(target))
                         })
-                        .fold(0.0, f64::max)
+                        .fold((0.0f64, f64::INFINITY), |(a, b), (x, y)| {
+                            (a.max(x), b.min(y))
+                        })
                 };
                 let at_y1 = centroids_to(near(c.pts[id_y1]), y);
                 let dv = near(c.pts[id_d]);
                 assert_eq!(refined.rule[dv as usize], Rule::Dart);
-                let at_dart = refined
+                let at_dart = centroids_to(dv, x);
+                // The E-face of the edge d–y₁ (the face at both without a sharp edge):
+                // its centroid against the midpoint of X and Y.
+                let y1v = near(c.pts[id_y1]);
+                let e_face = refined
                     .topo
                     .vertex_faces(dv)
-                    .filter(|&f| {
-                        !refined
-                            .topo
-                            .face_edges(f as usize)
-                            .any(|e| refined.edge_sharpness[e as usize] > 0.0)
+                    .find(|&f| {
+                        refined.topo.face(f as usize).contains(&y1v)
+                            && !refined
+                                .topo
+                                .face_edges(f as usize)
+                                .any(|e| refined.edge_sharpness[e as usize] > 0.0)
                     })
-                    .map(|f| {
-                        let pts: Vec<DVec3> = refined
-                            .topo
-                            .face(f as usize)
-                            .iter()
-                            .map(|&v| positions[v as usize])
-                            .collect();
-                        crate::subdiv::doo_sabin::face_limit(&pts).0.distance(x)
-                    })
-                    .fold(0.0, f64::max);
+                    .expect("the E-face of d–y₁");
+                let e_pts: Vec<DVec3> = refined
+                    .topo
+                    .face(e_face as usize)
+                    .iter()
+                    .map(|&v| positions[v as usize])
+                    .collect();
+                let at_mid = crate::subdiv::doo_sabin::face_limit(&e_pts)
+                    .0
+                    .distance((x + y) * 0.5);
                 let now = far(&c);
                 eprintln!(
                     "  level {level}: rule vs refine {:.1e} of the diagonal, same kind {same}; \
                      to the limits {:.3e} (×{:.4}); d to X {:.3e}, to P {:.3e}; \
                      a {} corners, size {:.4}; b {} corners, size {:.4} (|PC₀| {:.4}, |PX| {:.4}); \
-                     smooth centroids at the dart to X ≤ {:.3e}, at y₁ to Y ≤ {:.3e}",
+                     centroids of smooth faces at the dart: to the segment ≤ {:.3e}, to X ≥ {:.3e}; \
+                     at y₁: to the segment ≤ {:.3e}, to Y ≥ {:.3e}; \
+                     the E-face of d–y₁ to (X + Y)/2 {:.3e}",
                     gap / diag,
                     now / diag,
                     now / last,
@@ -4413,18 +4429,34 @@ mod dart_beside_corner_tests {
                     size(&c, fb) / diag,
                     p.distance(c0) / diag,
                     p.distance(x) / diag,
-                    at_dart / diag,
-                    at_y1 / diag,
+                    at_dart.0 / diag,
+                    at_dart.1 / diag,
+                    at_y1.0 / diag,
+                    at_y1.1 / diag,
+                    at_mid / diag,
                 );
                 assert!(gap < 1e-14 * diag && same, "{name} level {level}");
                 if level == 1 {
                     first = (at_dart, at_y1);
+                    first_mid = at_mid;
                 }
-                if level == 6 {
-                    // The limit points at both approach X and Y, points of the
-                    // boundary segment P–C₀ other than P.
-                    assert!(at_dart < 0.3 * first.0 && at_y1 < 0.3 * first.1, "{name}");
+                if level == 8 {
+                    // The limit points at both approach the boundary segment P–C₀ and
+                    // on it X and Y, not P (by ≈ 0.70 per level).
+                    let ((s1, x1), (t1, y1)) = first;
+                    let ((s8, x8), (t8, y8)) = (at_dart, at_y1);
+                    assert!(s8 < 0.1 * s1 && x8 < 0.1 * x1, "{name}");
+                    assert!(t8 < 0.1 * t1 && y8 < 0.1 * y1, "{name}");
+                    let rate = s8 / previous.0 .0;
+                    assert!((0.6..0.8).contains(&rate), "{name}: {rate}");
+                    let mid_rate = at_mid / previous_mid;
+                    assert!(
+                        at_mid < 0.15 * first_mid && (0.6..0.8).contains(&mid_rate),
+                        "{name}"
+                    );
                 }
+                previous = (at_dart, at_y1);
+                previous_mid = at_mid;
                 last = now;
             }
             // The long run: every point to its limit, by the second eigenvalue.
