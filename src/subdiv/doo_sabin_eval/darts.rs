@@ -4510,43 +4510,93 @@ mod dart_beside_corner_tests {
     /// A limit as weights on cage vertices.
     type Weights = Vec<(u32, f64)>;
 
-    /// The survey's other layouts refused for the vertex beside the corner (grid_quads
-    /// and grid_wavy): creases from the border side by side (2-7, 3-8), next to both
+    /// The survey's other layouts refused for the vertex beside the corner: on grid_quads
+    /// and grid_wavy creases from the border side by side (2-7, 3-8), next to both
     /// corners (1-6, 3-8), a crease whose quad's fourth corner is another's dart (2-7,
-    /// 5-6). Their dart edges' faces refine on their own too ([`Closed`], the same rule
+    /// 5-6), two short creases meeting at an interior corner vertex (7-12, 12-13, `t
+    /// corner` at 12); on torus_quads two spurs side by side from the sharp equator (6-7,
+    /// 12-13). Their dart edges' faces refine on their own too ([`Closed`], the same rule
     /// as `refine` to 1e-14 of the diagonal at levels 1–5, the same kind each level);
-    /// every dart point converges to a fixed affine combination of the corner vertices
-    /// of those faces (the same weights on both grids), not onto one corner vertex but at
-    /// 2-7 with 5-6, whose dart 7 contracts onto its corner 2 as the plain pair does (in
-    /// the face (1, 2, 7, 6) the other dart's child is a smooth corner point). The
-    /// limits: 1-6 and 3-8 each X = (61 P + 28 C₀)/89, as `1 6` alone; at 2-7 with 3-8
-    /// the middle face (7, 2, 3, 8) keeps the segment 2-3 and the darts' limits are
-    /// (125·2 + 32·3 + 12·4)/169 and (272·2 + 555·3 + 356·4)/1183 (vertex ids for their
-    /// positions), on the boundary polygon of grid_quads but off grid_wavy's (4.7e-4 and
-    /// 1.5e-3 of the diagonal: vertex 4 is off the line of 2 and 3). Every other limit
-    /// lies on the boundary polygon. Run with `--ignored --nocapture`.
+    /// every dart point converges to a fixed affine combination of the corner vertices of
+    /// those faces (asserted as fractions, the same on both grids): 1-6 and 3-8 each
+    /// (61 P + 28 C₀)/89, as `1 6` alone, and so does 5-6 beside 2-7, whose dart 7
+    /// contracts onto its corner 2 as the plain pair does (in the face (1, 2, 7, 6) the
+    /// other dart's child is a smooth corner point); at 2-7 with 3-8 the middle face
+    /// (7, 2, 3, 8) keeps the segment 2-3 and the limits are (125·2 + 32·3 + 12·4)/169
+    /// and (272·2 + 555·3 + 356·4)/1183 (vertex ids for their positions), on the
+    /// boundary polygon of grid_quads but off grid_wavy's (4.7e-4 and 1.5e-3 of the
+    /// diagonal: vertex 4 is off the line of 2 and 3); at the interior corner both darts
+    /// contract onto it (the three faces around 12 are one pair, by ≈ 0.854 per level);
+    /// the torus spurs' darts go to (41·6 + 14·12)/55 and (14·6 + 41·12)/55, on the
+    /// straight equator edge 6-12 between the two corner vertices. Run with `--ignored
+    /// --nocapture`.
     #[test]
     #[ignore]
     fn darts_beside_corners_measured() {
         let mut weights_of: Vec<(String, Vec<Weights>)> = Vec::new();
+        let torus_t = "t crease 9/1/0 0 6 12 18 24 30 36 42 0 inf\n";
+        // (cage, tags, each dart onto a corner vertex, on the boundary polygon, the
+        // limits' weights, read off as fractions)
+        type Case<'a> = (&'a str, String, [bool; 2], bool, Vec<Weights>);
+        let mut cases: Vec<Case> = Vec::new();
+        let over =
+            |d: f64, w: &[(u32, f64)]| -> Weights { w.iter().map(|&(v, x)| (v, x / d)).collect() };
         for name in ["grid_quads", "grid_wavy"] {
-            for (tags, onto_corner, side_by_side) in [
+            for (tags, onto_corner, side_by_side, weights) in [
                 (
                     "t crease 2/1/0 2 7 inf\nt crease 2/1/0 3 8 inf\n",
                     [false, false],
                     true,
+                    vec![
+                        over(169.0, &[(2, 125.0), (3, 32.0), (4, 12.0)]),
+                        over(1183.0, &[(2, 272.0), (3, 555.0), (4, 356.0)]),
+                    ],
                 ),
                 (
                     "t crease 2/1/0 1 6 inf\nt crease 2/1/0 3 8 inf\n",
                     [false, false],
                     false,
+                    vec![
+                        over(89.0, &[(0, 28.0), (1, 61.0)]),
+                        over(89.0, &[(3, 61.0), (4, 28.0)]),
+                    ],
                 ),
                 (
                     "t crease 2/1/0 2 7 inf\nt crease 2/1/0 5 6 inf\n",
                     [false, true],
                     false,
+                    vec![over(89.0, &[(0, 28.0), (5, 61.0)]), vec![(2, 1.0)]],
                 ),
             ] {
+                // On the boundary but where the middle face of the creases side by side
+                // mixes in a third corner vertex off the line of the other two.
+                let on_boundary = name == "grid_quads" || !side_by_side;
+                cases.push((name, tags.to_string(), onto_corner, on_boundary, weights));
+            }
+            // Two short creases meeting at an interior corner vertex.
+            cases.push((
+                name,
+                "t crease 2/1/0 7 12 inf\nt crease 2/1/0 12 13 inf\nt corner 1/1/0 12 inf\n"
+                    .to_string(),
+                [true, true],
+                false,
+                vec![vec![(12, 1.0)], vec![(12, 1.0)]],
+            ));
+        }
+        // Two spurs side by side from the torus' sharp equator (corner vertices 6, 12).
+        cases.push((
+            "torus_quads",
+            format!("{torus_t}t crease 2/1/0 6 7 inf\nt crease 2/1/0 12 13 inf\n"),
+            [false, false],
+            false,
+            vec![
+                over(55.0, &[(6, 41.0), (12, 14.0)]),
+                over(55.0, &[(6, 14.0), (12, 41.0)]),
+            ],
+        ));
+        for (name, tags, onto_corner, on_boundary, expected) in &cases {
+            let (name, tags) = (*name, tags.as_str());
+            {
                 let s = surface(name, tags);
                 let diag = diagonal(&s);
                 let base = s.base_level();
@@ -4622,14 +4672,11 @@ mod dart_beside_corner_tests {
                             deep.pts[i].distance(a + (b - a) * t)
                         })
                         .fold(f64::INFINITY, f64::min);
-                    // On the boundary but where the middle face of the creases side by side
-                    // mixes in a third corner vertex off the line of the other two.
-                    let on_boundary = name == "grid_quads" || !side_by_side;
                     eprintln!(
                         "  dart {d}: {:.1e} of the diagonal off the boundary polygon",
                         off / diag
                     );
-                    assert_eq!(off < 1e-12 * diag, on_boundary, "{name} {tags} {d}");
+                    assert_eq!(off < 1e-12 * diag, *on_boundary, "{name} {tags} {d}");
                     eprintln!(
                         "  dart {d}: limit = {}, to {:.1e} of the diagonal; {:.3e} from the \
                          nearest corner vertex; ×{rate:.6} per level at level 40",
@@ -4647,6 +4694,11 @@ mod dart_beside_corner_tests {
                         onto_corner[k],
                         "{name} {tags} {d}"
                     );
+                    let want = &expected[k];
+                    assert_eq!(w.len(), want.len(), "{name} {tags} {d}");
+                    for (x, y) in w.iter().zip(want) {
+                        assert!(x.0 == y.0 && (x.1 - y.1).abs() < 1e-12, "{name} {tags} {d}");
+                    }
                     named.push(w);
                 }
                 let key = tags.to_string();
