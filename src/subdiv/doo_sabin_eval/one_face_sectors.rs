@@ -1975,3 +1975,463 @@ mod chain_triangle_measurements {
         }
     }
 }
+
+/// A sharp chain that turns inside a face and ends in darts (docs/tessellation.md,
+/// "L-shaped chain ends"): grid_quads and grid_wavy with `t crease 3/1/0 7 12 13 inf`
+/// (the corner face 6 = (7, 8, 13, 12): a one-face sector at 12, darts at 7 and 13, a
+/// smooth corner at 8), and the cube with two or three edges of its top loop sharp. What
+/// `SubdivSurface::refine` makes of the corner face, its darts' side faces and its smooth
+/// corner, levels 1–8.
+#[cfg(test)]
+mod l_shape_measurements {
+    use super::*;
+    use crate::subdiv::doo_sabin::FaceOrigin;
+    use crate::subdiv::doo_sabin_eval::features::{
+        f_face_corners, feature_face, CornerKind, FeatureFace,
+    };
+    use crate::subdiv::doo_sabin_eval::smooth::{centroid, corner_point};
+    use crate::subdiv::level::Level;
+    use crate::subdiv::{Options, Scheme};
+
+    fn with_tags(name: &str, tags: &str) -> SubdivSurface {
+        crate::subdiv::surface::corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
+    }
+
+    fn edge_between(level: &Level, f: usize, p: u32, q: u32) -> u32 {
+        level
+            .topo
+            .face_edges(f)
+            .find(|&e| {
+                let [a, b] = level.topo.edge_vertices(e);
+                (a, b) == (p, q) || (a, b) == (q, p)
+            })
+            .unwrap()
+    }
+
+    /// Face `f` of `level` as a feature face starting at its corner `start`.
+    fn feature_of(level: &Level, positions: &[DVec3], f: usize, start: usize) -> FeatureFace {
+        let vs = level.topo.face(f);
+        let n = vs.len();
+        let at = |i: usize| vs[(start + i) % n];
+        FeatureFace {
+            p: (0..n).map(|i| positions[at(i) as usize]).collect(),
+            pinned: (0..n)
+                .map(|i| level.rule[at(i) as usize] == Rule::Corner)
+                .collect(),
+            sharp: (0..n)
+                .map(|i| {
+                    let e = edge_between(level, f, at(i), at(i + 1));
+                    level.edge_sharpness[e as usize] > 0.0
+                })
+                .collect(),
+        }
+    }
+
+    /// The largest distance between two of `p`'s points (beyond 64 points, of every
+    /// (n/64)-th point and the corners of the chain's ends).
+    fn size(p: &[DVec3]) -> f64 {
+        let some: Vec<DVec3> = if p.len() > 64 {
+            let step = p.len() / 64;
+            p.iter()
+                .step_by(step)
+                .chain(&p[p.len() - 4..])
+                .copied()
+                .collect()
+        } else {
+            p.to_vec()
+        };
+        some.iter()
+            .flat_map(|a| some.iter().map(move |b| a.distance(*b)))
+            .fold(0.0, f64::max)
+    }
+
+    fn off_plane(p: &[DVec3]) -> f64 {
+        let c = centroid(p);
+        let n = newell_normal(p, c).normalize();
+        p.iter().map(|q| (*q - c).dot(n).abs()).fold(0.0, f64::max)
+    }
+
+    /// The faces of `level` holding vertex `v`, with `v`'s corner index in each.
+    fn faces_at(level: &Level, v: u32) -> Vec<(usize, usize)> {
+        let t = &level.topo;
+        (0..t.face_count())
+            .filter_map(|f| t.face(f).iter().position(|&w| w == v).map(|k| (f, k)))
+            .collect()
+    }
+
+    /// The corner face's child predicted from the corner face `f` and the side faces at
+    /// its dart corners (`sides[i]`: the side face at corner i starting at the dart):
+    /// the feature rules (`f_face_corners`) but at a dart corner, whose child is the dart
+    /// point, the mean of the corner face's and the side face's smooth corner points.
+    fn predicted_child(f: &FeatureFace, sides: &[(usize, Vec<DVec3>)]) -> FeatureFace {
+        let (mut corners, sharp) = f_face_corners(f);
+        // Map corner index of f to index in corners (one-face sectors add a corner).
+        let n = f.p.len();
+        let mut index = Vec::with_capacity(n);
+        let mut k = 0;
+        for t in 0..n {
+            let one_face = f.sharp[t] && f.sharp[(t + n - 1) % n] && !f.pinned[t];
+            index.push(if one_face { k + 1 } else { k });
+            k += if one_face { 2 } else { 1 };
+        }
+        for (i, side) in sides {
+            let dart = (corner_point(&f.p, *i) + corner_point(side, 0)) * 0.5;
+            corners[index[*i]] = (dart, CornerKind::Crease);
+        }
+        feature_face(&corners, &sharp)
+    }
+
+    fn same_cycle(a: &[DVec3], b: &[DVec3], tol: f64) -> bool {
+        a.len() == b.len()
+            && (0..a.len()).any(|k| (0..a.len()).all(|i| a[i].distance(b[(k + i) % b.len()]) < tol))
+    }
+
+    /// The corner face, its darts' indices and their side faces (each from the dart), one
+    /// level on: the corner face by [`predicted_child`], each side face by the feature rules
+    /// (the crease point ¾–¼ at the chain's next vertex) but at the dart, whose child is
+    /// the same dart point.
+    fn triple_child(
+        f: &FeatureFace,
+        sides: &[(usize, FeatureFace)],
+    ) -> (FeatureFace, Vec<(usize, FeatureFace)>) {
+        let plain: Vec<(usize, Vec<DVec3>)> =
+            sides.iter().map(|(i, b)| (*i, b.p.clone())).collect();
+        let child = predicted_child(f, &plain);
+        let n = f.p.len();
+        let mut index = Vec::with_capacity(n);
+        let mut k = 0;
+        for t in 0..n {
+            let one_face = f.sharp[t] && f.sharp[(t + n - 1) % n] && !f.pinned[t];
+            index.push(if one_face { k + 1 } else { k });
+            k += if one_face { 2 } else { 1 };
+        }
+        let new_sides = sides
+            .iter()
+            .map(|(i, b)| {
+                let (mut corners, sharp) = f_face_corners(b);
+                let dart = (corner_point(&f.p, *i) + corner_point(&b.p, 0)) * 0.5;
+                corners[0] = (dart, CornerKind::Crease);
+                (index[*i], feature_face(&corners, &sharp))
+            })
+            .collect();
+        (child, new_sides)
+    }
+
+    /// The side face at each dart corner of face `f` of `level` (the other face of the
+    /// dart's sharp edge, from the dart), as `(corner of f, side face)`.
+    fn sides_of(level: &Level, positions: &[DVec3], f: usize) -> Vec<(usize, FeatureFace)> {
+        let t = &level.topo;
+        let vs = t.face(f);
+        (0..vs.len())
+            .filter(|&i| level.rule[vs[i] as usize] == Rule::Dart)
+            .map(|i| {
+                let d = vs[i];
+                let e = *t
+                    .vertex_edges(d)
+                    .iter()
+                    .find(|&&e| level.edge_sharpness[e as usize] > 0.0)
+                    .unwrap();
+                let g = t.edge_faces(e).find(|&g| g as usize != f).unwrap() as usize;
+                let k = t.face(g).iter().position(|&w| w == d).unwrap();
+                (i, feature_of(level, positions, g, k))
+            })
+            .collect()
+    }
+
+    /// Run with `cargo test --release --lib l_shape_measured -- --ignored --nocapture`.
+    /// What it asserts is in docs/tessellation.md, "L-shaped chain ends".
+    #[test]
+    #[ignore = "measurement"]
+    fn l_shape_measured() {
+        for (name, tags, face, edges) in [
+            ("grid_quads", "t crease 3/1/0 7 12 13 inf\n", 6usize, 2usize),
+            ("grid_wavy", "t crease 3/1/0 7 12 13 inf\n", 6, 2),
+            ("cube", "t crease 3/1/0 4 5 6 inf\n", 1, 2),
+            ("cube", "t crease 4/1/0 4 5 6 7 inf\n", 1, 3),
+        ] {
+            let s = with_tags(name, tags);
+            let diag = {
+                let p = s.base_positions();
+                let (lo, hi) = p
+                    .iter()
+                    .fold((p[0], p[0]), |(lo, hi), q| (lo.min(*q), hi.max(*q)));
+                lo.distance(hi)
+            };
+            eprintln!("{name} {}: corner face {face}", tags.trim());
+            assert!(!s.has_exact_evaluation());
+            // Levels 1–7 by `refine`: the corner face's F-faces, the faces at its darts
+            // and at its smooth corner, and the closed recursion of the corner face with
+            // its two side faces against them.
+            let levels = 7;
+            let mut level = s.base_level().clone();
+            let mut positions = s.base_positions().to_vec();
+            let mut f = face;
+            let mut predicted: Option<FeatureFace> = None;
+            let mut near = (Vec::new(), Vec::new());
+            for l in 1..=levels {
+                let (child, stencils, origins) =
+                    crate::subdiv::doo_sabin::refine_traced(&level, s.crease_method(), "l")
+                        .unwrap();
+                positions = stencils.apply(&positions);
+                f = origins
+                    .iter()
+                    .position(|o| *o == FaceOrigin::Face(f as u32))
+                    .unwrap();
+                level = child;
+                let t = &level.topo;
+                let vs = t.face(f).to_vec();
+                let n = vs.len();
+                let ff = feature_of(&level, &positions, f, 0);
+                let corners = if edges == 2 {
+                    (1 << l) + 3
+                } else {
+                    (1 << (l + 1)) + 2
+                };
+                assert_eq!(n, corners, "level {l}");
+                if let Some(p) = &predicted {
+                    assert!(same_cycle(&p.p, &ff.p, 1e-12 * diag), "level {l}");
+                }
+                let sides = sides_of(&level, &positions, f);
+                assert_eq!(sides.len(), 2);
+                let largest = |v: u32| {
+                    faces_at(&level, v)
+                        .iter()
+                        .filter(|&&(g, _)| g != f)
+                        .map(|&(g, _)| {
+                            let p: Vec<DVec3> =
+                                t.face(g).iter().map(|&w| positions[w as usize]).collect();
+                            size(&p) / diag
+                        })
+                        .fold(0.0, f64::max)
+                };
+                let at_darts = largest(vs[sides[0].0]).max(largest(vs[sides[1].0]));
+                let xs: Vec<usize> = (0..n)
+                    .filter(|&i| !ff.sharp[i] && !ff.sharp[(i + n - 1) % n])
+                    .collect();
+                let at_x = xs.iter().map(|&i| largest(vs[i])).fold(0.0, f64::max);
+                eprintln!(
+                    "  L {l}: {n} corners, size {:.4}; largest face at the darts {at_darts:.4e}, at the smooth corner {at_x:.4e}",
+                    size(&ff.p) / diag
+                );
+                near.0.push(at_darts);
+                near.1.push(at_x);
+                predicted = Some(predicted_child(
+                    &ff,
+                    &sides
+                        .iter()
+                        .map(|(i, b)| (*i, b.p.clone()))
+                        .collect::<Vec<_>>(),
+                ));
+                if l == levels {
+                    // Everything at the darts (and at the smooth corner, where there is
+                    // one) shrinks, by about 0.87–0.89 per level at the end.
+                    for v in [&near.0, &near.1] {
+                        if v[levels - 1] > 0.0 {
+                            let ratio = v[levels - 1] / v[levels - 2];
+                            eprintln!("  shrink ratio at level {levels}: {ratio:.4}");
+                            assert!((0.8..0.95).contains(&ratio), "{ratio}");
+                        }
+                    }
+                }
+            }
+            // On by the closed recursion to level 20: the darts' approach to the
+            // smooth corner (or, without one, to each other).
+            let mut triple = (
+                feature_of(&level, &positions, f, 0),
+                sides_of(&level, &positions, f),
+            );
+            let mut gap = Vec::new();
+            let mut last = None;
+            for _ in levels + 1..=20 {
+                triple = triple_child(&triple.0, &triple.1);
+                let (fc, sides) = &triple;
+                let n = fc.p.len();
+                let x: Vec<DVec3> = (0..n)
+                    .filter(|&i| !fc.sharp[i] && !fc.sharp[(i + n - 1) % n])
+                    .map(|i| fc.p[i])
+                    .collect();
+                let (d0, d1) = (fc.p[sides[0].0], fc.p[sides[1].0]);
+                gap.push(
+                    match x.first() {
+                        Some(&x) => d0.distance(x).max(d1.distance(x)),
+                        None => d0.distance(d1),
+                    } / diag,
+                );
+                last = Some((
+                    d0,
+                    d1,
+                    x.first().copied(),
+                    off_plane(&fc.p) / diag,
+                    size(&fc.p) / diag,
+                    size(&sides[0].1.p) / diag,
+                ));
+            }
+            let (d0, d1, x, off, fsize, bsize) = last.unwrap();
+            let ratio = gap[gap.len() - 1] / gap[gap.len() - 2];
+            eprintln!(
+                "  L 20: darts {d0:.6?} {d1:.6?}, smooth corner {x:.6?}; dart gap {:.4e} (ratio {ratio:.4}; levels 8–20 {:?}), side face {bsize:.3e}, corner face size {fsize:.4} off its plane {off:.3e}",
+                gap[gap.len() - 1],
+                gap
+            );
+            assert!((0.884..0.892).contains(&ratio), "{ratio}");
+            assert!(gap.windows(2).all(|w| w[1] < w[0]));
+            if let Some(x) = x {
+                // The loop's kink at the smooth corner: the angle between the two darts'
+                // directions of approach.
+                let kink = (x - d0).angle_between(d1 - x).to_degrees();
+                eprintln!("  the darts' approach directions {kink:.2}° apart");
+            }
+            if name == "grid_quads" {
+                assert_eq!(off, 0.0);
+            } else {
+                assert!(off > 1e-3, "{off}: the corner face's limit is not flat");
+            }
+        }
+        // The uniform limit meshes of the planar grid: faces turned over, and where.
+        let s = with_tags("grid_quads", "t crease 3/1/0 7 12 13 inf\n");
+        for (l, count) in [(4, 0), (5, 4), (6, 8), (7, 26)] {
+            let (level, positions) = s.refine(l);
+            let t = &level.topo;
+            let flipped: Vec<DVec3> = (0..t.face_count())
+                .filter_map(|g| {
+                    let p: Vec<DVec3> = t.face(g).iter().map(|&w| positions[w as usize]).collect();
+                    let c = centroid(&p);
+                    (newell_normal(&p, c).z < 0.0).then_some(c)
+                })
+                .collect();
+            eprintln!(
+                "grid_quads level {l}: {} of {} faces turned over, at {:.3?}",
+                flipped.len(),
+                t.face_count(),
+                flipped
+            );
+            // All of them just beyond the crease, on the side faces' side, where the
+            // darts' paths leave the crease lines (mirrored across the diagonal).
+            assert_eq!(flipped.len(), count, "level {l}");
+            assert!(flipped
+                .iter()
+                .all(|c| (c.x < 0.0 && (-0.5..-0.35).contains(&c.y))
+                    || (c.y > 0.0 && (0.35..0.5).contains(&c.x))));
+        }
+    }
+
+    /// The survey's other refusals of the kind (docs/tessellation.md, "L-shaped chain
+    /// ends"): per cage, each face with a dart corner and two or more sharp edges (the
+    /// boundary's among them), its triple against `refine` at levels 2–6, then on by the
+    /// triple to level 16: how the darts' steps shrink. Run with `cargo test --release
+    /// --lib l_shape_survey_measured -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn l_shape_survey_measured() {
+        for (name, tags) in [
+            ("grid_quads", "t crease 3/1/0 7 12 13 inf\n"),
+            ("grid_wavy", "t crease 3/1/0 7 12 13 inf\n"),
+            ("grid_quads", "t crease 3/1/0 2 7 8 inf\n"),
+            ("grid_wavy", "t crease 3/1/0 2 7 8 inf\n"),
+            ("torus_quads", "t crease 3/1/0 0 6 7 inf\n"),
+            ("cube", "t crease 3/1/0 4 5 6 inf\n"),
+            ("cube", "t crease 4/1/0 4 5 6 7 inf\n"),
+            ("grid_quads", "t crease 3/1/0 1 6 11 inf\n"),
+            ("grid_wavy", "t crease 3/1/0 1 6 11 inf\n"),
+            ("grid_quads", "t crease 3/1/0 6 7 8 inf\n"),
+            ("grid_wavy", "t crease 3/1/0 6 7 8 inf\n"),
+        ] {
+            let s = with_tags(name, tags);
+            let diag = {
+                let p = s.base_positions();
+                let (lo, hi) = p
+                    .iter()
+                    .fold((p[0], p[0]), |(lo, hi), q| (lo.min(*q), hi.max(*q)));
+                lo.distance(hi)
+            };
+            let base = s.base_level();
+            let t = &base.topo;
+            let faces: Vec<usize> = (0..t.face_count())
+                .filter(|&f| {
+                    let sharp = t
+                        .face_edges(f)
+                        .filter(|&e| base.edge_sharpness[e as usize] > 0.0)
+                        .count();
+                    sharp >= 2
+                        && t.face(f).iter().any(|&v| {
+                            base.rule[v as usize] == Rule::Dart
+                                && t.face_edges(f).any(|e| {
+                                    base.edge_sharpness[e as usize] > 0.0
+                                        && t.edge_vertices(e).contains(&v)
+                                })
+                        })
+                })
+                .collect();
+            assert!(!faces.is_empty(), "{name} {tags}");
+            for face in faces {
+                let (mut level, mut positions, mut f) =
+                    (base.clone(), s.base_positions().to_vec(), face);
+                let mut predicted: Option<FeatureFace> = None;
+                for l in 1..=6 {
+                    let (child, stencils, origins) =
+                        crate::subdiv::doo_sabin::refine_traced(&level, s.crease_method(), "l")
+                            .unwrap();
+                    positions = stencils.apply(&positions);
+                    f = origins
+                        .iter()
+                        .position(|o| *o == FaceOrigin::Face(f as u32))
+                        .unwrap();
+                    level = child;
+                    let ff = feature_of(&level, &positions, f, 0);
+                    if let Some(p) = &predicted {
+                        assert!(
+                            same_cycle(&p.p, &ff.p, 1e-12 * diag),
+                            "{name} {tags} level {l}"
+                        );
+                    }
+                    let sides = sides_of(&level, &positions, f);
+                    predicted = Some(predicted_child(
+                        &ff,
+                        &sides
+                            .iter()
+                            .map(|(i, b)| (*i, b.p.clone()))
+                            .collect::<Vec<_>>(),
+                    ));
+                }
+                let corners6 = level.topo.face(f).len();
+                let mut triple = (
+                    feature_of(&level, &positions, f, 0),
+                    sides_of(&level, &positions, f),
+                );
+                let mut prev: Vec<DVec3> = triple.1.iter().map(|(i, _)| triple.0.p[*i]).collect();
+                let mut steps: Vec<Vec<f64>> = vec![Vec::new(); prev.len()];
+                for _ in 7..=16 {
+                    triple = triple_child(&triple.0, &triple.1);
+                    for (j, (i, _)) in triple.1.iter().enumerate() {
+                        let d = triple.0.p[*i];
+                        steps[j].push(d.distance(prev[j]) / diag);
+                        prev[j] = d;
+                    }
+                }
+                let ratios: Vec<f64> = steps
+                    .iter()
+                    .map(|st| st[st.len() - 1] / st[st.len() - 2])
+                    .collect();
+                let total: Vec<f64> = steps.iter().map(|st| st.iter().sum()).collect();
+                eprintln!(
+                    "{name} {}: face {face} {:?}, {corners6} corners at level 6, {} corners at 16; darts' last steps {:.3?}, ratios {ratios:.4?}, moved over levels 7–16 {total:.3?}",
+                    tags.trim(),
+                    t.face(face),
+                    triple.0.p.len(),
+                    steps.iter().map(|st| st[st.len() - 1]).collect::<Vec<_>>()
+                );
+                // The L-shaped ones: the corner face grows (Chaikin at its one-face
+                // corners) and its darts drift by ≈ 0.885 per level. The chain ends whose
+                // face has the boundary edge opposite the end edge: a pair of quads whose
+                // dart drifts by 0.9545 per level.
+                let grows = corners6 > 4;
+                assert_eq!(
+                    grows,
+                    !tags.contains(" 1 6 11 ") && !tags.contains(" 6 7 8 ")
+                );
+                let range = if grows { 0.875..0.895 } else { 0.954..0.955 };
+                assert!(ratios.iter().all(|r| range.contains(r)), "{ratios:?}");
+            }
+        }
+    }
+}
