@@ -2138,6 +2138,53 @@ mod l_shape_measurements {
             .collect()
     }
 
+    /// The largest eigenvalue of a non-negative 4 × 4 matrix (power iteration).
+    fn perron_root(m: [[f64; 4]; 4]) -> f64 {
+        let mut x = [1.0f64; 4];
+        let mut root = 0.0;
+        for _ in 0..2000 {
+            let y: Vec<f64> = (0..4)
+                .map(|i| (0..4).map(|j| m[i][j] * x[j]).sum())
+                .collect();
+            root = y.iter().sum::<f64>() / x.iter().sum::<f64>();
+            let norm: f64 = y.iter().sum();
+            x = [y[0] / norm, y[1] / norm, y[2] / norm, y[3] / norm];
+        }
+        root
+    }
+
+    /// The dart's local map once the corner face is large (docs/tessellation.md,
+    /// "L-shaped chain ends"): (d, c, y₁, y₂) − G, the side face (d, c, y₁, y₂); the dart
+    /// point ½(¼d + 9/16 d + 3/16 (c + y₂) + 1/16 y₁), the chain's next point ¾c + ¼d, the
+    /// side face's smooth corner points.
+    const L_DART_MAP: [[f64; 4]; 4] = [
+        [13.0 / 32.0, 3.0 / 32.0, 1.0 / 32.0, 3.0 / 32.0],
+        [0.25, 0.75, 0.0, 0.0],
+        [1.0 / 16.0, 3.0 / 16.0, 9.0 / 16.0, 3.0 / 16.0],
+        [3.0 / 16.0, 1.0 / 16.0, 3.0 / 16.0, 9.0 / 16.0],
+    ];
+
+    /// The same where the end face (d, q, p, c) has the boundary edge q–p opposite the
+    /// end edge: its d row takes 9/16 d + 3/16 c + 3/32 y₁ + 1/32 y₂ (and 3/32 q + 1/32 p,
+    /// which converge to the boundary edge's midpoint).
+    const BOUNDARY_DART_MAP: [[f64; 4]; 4] = [
+        [9.0 / 16.0, 3.0 / 16.0, 3.0 / 32.0, 1.0 / 32.0],
+        [0.25, 0.75, 0.0, 0.0],
+        [3.0 / 16.0, 1.0 / 16.0, 9.0 / 16.0, 3.0 / 16.0],
+        [1.0 / 16.0, 3.0 / 16.0, 3.0 / 16.0, 9.0 / 16.0],
+    ];
+
+    #[test]
+    fn l_shape_dart_maps_have_the_documented_rates() {
+        let poly = |c: [f64; 5], x: f64| c.iter().fold(0.0, |acc, &k| acc * x + k);
+        let l = perron_root(L_DART_MAP);
+        assert!((l - 0.888042).abs() < 1e-6, "{l}");
+        assert!(poly([1024.0, -2336.0, 1888.0, -636.0, 75.0], l).abs() < 1e-9);
+        let b = perron_root(BOUNDARY_DART_MAP);
+        assert!((b - 0.956154).abs() < 1e-6, "{b}");
+        assert!(poly([1024.0, -2496.0, 2164.0, -789.0, 102.0], b).abs() < 1e-9);
+    }
+
     /// Run with `cargo test --release --lib l_shape_measured -- --ignored --nocapture`.
     /// What it asserts is in docs/tessellation.md, "L-shaped chain ends".
     #[test]
@@ -2273,7 +2320,7 @@ mod l_shape_measurements {
                 gap[gap.len() - 1],
                 gap
             );
-            assert!((0.884..0.892).contains(&ratio), "{ratio}");
+            assert!((ratio - perron_root(L_DART_MAP)).abs() < 1e-3, "{ratio}");
             assert!(gap.windows(2).all(|w| w[1] < w[0]));
             if let Some(x) = x {
                 // The loop's kink at the smooth corner: the angle between the two darts'
@@ -2431,6 +2478,29 @@ mod l_shape_measurements {
                 );
                 let range = if grows { 0.875..0.895 } else { 0.954..0.955 };
                 assert!(ratios.iter().all(|r| range.contains(r)), "{ratios:?}");
+                if !grows {
+                    // A pair of fixed size: on to level 300. Its dart reaches the
+                    // midpoint of the end face's boundary edge (which Chaikin keeps) by
+                    // the derived rate.
+                    let (fc, sides) = &triple;
+                    let i = sides[0].0;
+                    let k = (0..4)
+                        .find(|&k| fc.sharp[k] && k != i && (k + 1) % 4 != i)
+                        .unwrap();
+                    let mid = (fc.p[k] + fc.p[(k + 1) % 4]) * 0.5;
+                    let mut gaps = Vec::new();
+                    for _ in 17..=300 {
+                        triple = triple_child(&triple.0, &triple.1);
+                        gaps.push(triple.0.p[triple.1[0].0].distance(mid) / diag);
+                    }
+                    let ratio = gaps[gaps.len() - 1] / gaps[gaps.len() - 2];
+                    eprintln!(
+                        "  the dart at level 300: {:.3e} from the boundary edge's midpoint (ratio {ratio:.6})",
+                        gaps[gaps.len() - 1]
+                    );
+                    assert!(gaps[gaps.len() - 1] < 1e-5);
+                    assert!((ratio - perron_root(BOUNDARY_DART_MAP)).abs() < 1e-5);
+                }
             }
         }
     }
