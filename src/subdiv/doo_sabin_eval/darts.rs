@@ -4150,49 +4150,55 @@ mod dart_beside_corner_tests {
 
         /// The largest distance of the system's faces from the refined level's faces of
         /// the same corners (nearest vertices), and whether those have the same sharp
-        /// edges and corner vertices.
+        /// edges and corner vertices ([`faces_against`]).
         fn against(&self, level: &Level, positions: &[DVec3]) -> (f64, bool) {
-            let t = &level.topo;
-            let mut gap = 0.0f64;
-            let mut same = true;
-            for fi in 0..self.faces.len() {
-                let face = self.face(fi);
-                let ids: Vec<u32> = face
-                    .p
-                    .iter()
-                    .map(|p| {
-                        (0..t.vertex_count() as u32)
-                            .min_by(|&a, &b| {
-                                positions[a as usize]
-                                    .distance(*p)
-                                    .total_cmp(&positions[b as usize].distance(*p))
-                            })
-                            .unwrap()
-                    })
-                    .collect();
-                for (p, &v) in face.p.iter().zip(&ids) {
-                    gap = gap.max(p.distance(positions[v as usize]));
-                }
-                let n = ids.len();
-                let found = t.vertex_faces(ids[0]).find_map(|g| {
-                    let verts = t.face(g as usize);
-                    let r = verts.iter().position(|&v| v == ids[0])?;
-                    (verts.len() == n && (0..n).all(|k| verts[(r + k) % n] == ids[k]))
-                        .then_some((g as usize, r))
-                });
-                let Some((g, r)) = found else {
-                    same = false;
-                    continue;
-                };
-                let edges: Vec<u32> = t.face_edges(g).collect();
-                for k in 0..n {
-                    same &=
-                        (level.edge_sharpness[edges[(r + k) % n] as usize] > 0.0) == face.sharp[k];
-                    same &= (level.rule[ids[k] as usize] == Rule::Corner) == face.pinned[k];
-                }
-            }
-            (gap, same)
+            let faces: Vec<FeatureFace> = (0..self.faces.len()).map(|fi| self.face(fi)).collect();
+            faces_against(&faces, level, positions)
         }
+    }
+
+    /// The largest distance of `faces` from the refined level's faces of the same corners
+    /// (nearest vertices), and whether those have the same sharp edges and corner
+    /// vertices.
+    fn faces_against(faces: &[FeatureFace], level: &Level, positions: &[DVec3]) -> (f64, bool) {
+        let t = &level.topo;
+        let mut gap = 0.0f64;
+        let mut same = true;
+        for face in faces {
+            let ids: Vec<u32> = face
+                .p
+                .iter()
+                .map(|p| {
+                    (0..t.vertex_count() as u32)
+                        .min_by(|&a, &b| {
+                            positions[a as usize]
+                                .distance(*p)
+                                .total_cmp(&positions[b as usize].distance(*p))
+                        })
+                        .unwrap()
+                })
+                .collect();
+            for (p, &v) in face.p.iter().zip(&ids) {
+                gap = gap.max(p.distance(positions[v as usize]));
+            }
+            let n = ids.len();
+            let found = t.vertex_faces(ids[0]).find_map(|g| {
+                let verts = t.face(g as usize);
+                let r = verts.iter().position(|&v| v == ids[0])?;
+                (verts.len() == n && (0..n).all(|k| verts[(r + k) % n] == ids[k]))
+                    .then_some((g as usize, r))
+            });
+            let Some((g, r)) = found else {
+                same = false;
+                continue;
+            };
+            let edges: Vec<u32> = t.face_edges(g).collect();
+            for k in 0..n {
+                same &= (level.edge_sharpness[edges[(r + k) % n] as usize] > 0.0) == face.sharp[k];
+                same &= (level.rule[ids[k] as usize] == Rule::Corner) == face.pinned[k];
+            }
+        }
+        (gap, same)
     }
 
     fn surface(name: &str, tags: &str) -> SubdivSurface {
@@ -4710,6 +4716,289 @@ mod dart_beside_corner_tests {
                     }
                     None => weights_of.push((key, named)),
                 }
+            }
+        }
+    }
+
+    /// The three faces round an interior corner vertex P between two short creases d₁–P
+    /// and d₂–P (d₁, d₂ darts): a = (d₁, P, a₁₁, a₆), b = (d₁, b₈, d₂, P) with both
+    /// darts, c = (d₂, c₁₈, c₁₇, P), named by the cage vertices of grid_quads' `7 12`,
+    /// `12 13`, `t corner` 12 (a₁₁ beside P in a, a₆ opposite it). Points in the order
+    /// P, d₁, d₂, a₆, a₁₁, b₈, c₁₇, c₁₈.
+    #[derive(Clone, Debug)]
+    struct CornerTriple {
+        pts: [DVec3; 8],
+    }
+
+    impl CornerTriple {
+        const P: usize = 0;
+        const D1: usize = 1;
+        const D2: usize = 2;
+        /// Each face's corners (indices into `pts`) and the sharpness of the edge after
+        /// each (d₁–P in a and b, P–d₂ in b and c).
+        const FACES: [([usize; 4], [bool; 4]); 3] = [
+            ([1, 0, 4, 3], [true, false, false, false]),
+            ([1, 5, 2, 0], [false, false, true, true]),
+            ([2, 7, 6, 0], [false, false, false, true]),
+        ];
+
+        fn face(&self, f: usize) -> FeatureFace {
+            let (idx, sharp) = Self::FACES[f];
+            FeatureFace {
+                p: idx.iter().map(|&i| self.pts[i]).collect(),
+                pinned: idx.iter().map(|&i| i == Self::P).collect(),
+                sharp: sharp.to_vec(),
+            }
+        }
+
+        fn faces(&self) -> Vec<FeatureFace> {
+            (0..3).map(|f| self.face(f)).collect()
+        }
+
+        /// The rule, as [`CornerPair::child`] for two faces: each face's F-face by the
+        /// feature rules (P kept, the other corners' smooth corner points: no corner but
+        /// P touches a sharp edge of its own face, except the darts), the dart points
+        /// the means of the two smooth corner points at each dart (d₁ in a and b, d₂ in
+        /// b and c).
+        fn child(&self) -> CornerTriple {
+            let (a, b, c) = (self.face(0), self.face(1), self.face(2));
+            let mut next = self.clone();
+            for (f, face) in [&a, &b, &c].into_iter().enumerate() {
+                let (corners, sharp) = f_face_corners(face);
+                assert_eq!(corners.len(), 4);
+                let child = feature_face(&corners, &sharp);
+                for (k, &i) in Self::FACES[f].0.iter().enumerate() {
+                    next.pts[i] = child.p[k];
+                }
+            }
+            next.pts[Self::D1] = (corner_point(&a.p, 0) + corner_point(&b.p, 0)) * 0.5;
+            next.pts[Self::D2] = (corner_point(&b.p, 2) + corner_point(&c.p, 0)) * 0.5;
+            next
+        }
+    }
+
+    /// Two short creases meeting at an interior corner vertex: grid_quads and grid_wavy
+    /// with `t crease 2/1/0 7 12 inf`, `t crease 2/1/0 12 13 inf`, `t corner 1/1/0 12
+    /// inf` (both darts refused: the vertex beside the corner, 11 in (6, 7, 12, 11), 17
+    /// in (12, 13, 18, 17), is smooth). Measured: the three faces round 12 between and
+    /// beside the two sharp edges refine on their own by [`CornerTriple::child`] (the
+    /// same points as `refine` at levels 1–6, three quads of the same kind each level);
+    /// its map of (P, d₁, d₂, a₆, a₁₁, b₈, c₁₇, c₁₈), in 32nds, is the closed form below,
+    /// spectrum 1, (19 ± √73)/32, (37 ± √217)/64, (35 ± √73)/64, ½; the leading
+    /// (19 + √73)/32 = 0.860750 is the cone rate of a plain quad with one corner pinned
+    /// (`cone_collapse_rate`, cube_corner's), its mode symmetric, d₁ = d₂ = a₁₁ = c₁₇ = v,
+    /// a₆ = b₈ = c₁₈ = (√73 − 1)/6 · v: all three faces collapse onto P along one
+    /// direction (the two sharp edges leave P alike in the limit), the next mode
+    /// (antisymmetric, (37 + √217)/64 = 0.808296) closing the angle between them by
+    /// 0.939 per level; on grid_quads that direction is P's diagonal towards 8 (b's
+    /// fourth corner), and the fourth face at P, (11, 12, 17, 16), a plain quad with P
+    /// pinned, collapses at the same rate towards 16. Run with `--ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn interior_corner_triple_measured() {
+        let tags = "t crease 2/1/0 7 12 inf\nt crease 2/1/0 12 13 inf\nt corner 1/1/0 12 inf\n";
+        let (r73, r217) = (73f64.sqrt(), 217f64.sqrt());
+        let lead = (19.0 + r73) / 32.0;
+        let second = (37.0 + r217) / 64.0;
+        let spectrum = [
+            1.0,
+            lead,
+            (19.0 - r73) / 32.0,
+            second,
+            (37.0 - r217) / 64.0,
+            (35.0 + r73) / 64.0,
+            (35.0 - r73) / 64.0,
+            0.5,
+        ];
+        // The map in 32nds, rows and columns P, d₁, d₂, a₆, a₁₁, b₈, c₁₇, c₁₈.
+        let closed: [[f64; 8]; 8] = [
+            [32.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [6.0, 18.0, 1.0, 3.0, 1.0, 3.0, 0.0, 0.0],
+            [6.0, 1.0, 18.0, 0.0, 0.0, 3.0, 1.0, 3.0],
+            [2.0, 6.0, 0.0, 18.0, 6.0, 0.0, 0.0, 0.0],
+            [6.0, 2.0, 0.0, 6.0, 18.0, 0.0, 0.0, 0.0],
+            [2.0, 6.0, 6.0, 0.0, 0.0, 18.0, 0.0, 0.0],
+            [6.0, 0.0, 2.0, 0.0, 0.0, 0.0, 18.0, 6.0],
+            [2.0, 0.0, 6.0, 0.0, 0.0, 0.0, 6.0, 18.0],
+        ];
+        assert!(
+            (super::super::features::cone_collapse_rate([4usize; 4].into_iter()) - lead).abs()
+                < 1e-12
+        );
+        for name in ["grid_quads", "grid_wavy"] {
+            let s = surface(name, tags);
+            let diag = diagonal(&s);
+            let base = s.base_level();
+            let pos = s.base_positions();
+            for d in [7, 13] {
+                assert_eq!(
+                    dart_refusal(base, d),
+                    Some("dart to corner: the vertex beside the corner not a crease vertex"),
+                    "{name} {d}"
+                );
+            }
+            assert!(!s.has_exact_evaluation(), "{name}");
+            let ids = [12usize, 7, 13, 6, 11, 8, 17, 18];
+            let cage = CornerTriple {
+                pts: ids.map(|v| pos[v]),
+            };
+            // The triple's faces are the cage's, with their sharp edges and corner.
+            assert_eq!(
+                faces_against(&cage.faces(), base, pos),
+                (0.0, true),
+                "{name}"
+            );
+            let angle = |c: &CornerTriple| {
+                let p = c.pts[CornerTriple::P];
+                (c.pts[CornerTriple::D1] - p).angle_between(c.pts[CornerTriple::D2] - p)
+            };
+            let mut c = cage.clone();
+            for level in 1..=6 {
+                c = c.child();
+                let (refined, positions) = s.refine(level);
+                let (gap, same) = faces_against(&c.faces(), &refined, &positions);
+                eprintln!(
+                    "{name} level {level}: rule vs refine {:.1e} of the diagonal, same kind {same}; \
+                     the sharp edges at P {:.4} rad apart",
+                    gap / diag,
+                    angle(&c)
+                );
+                assert!(gap < 1e-14 * diag && same, "{name} level {level}");
+            }
+            // The map, by unit moves of each point's x.
+            let from = cage.child();
+            let mut worst_row = 0.0f64;
+            let mut m = vec![vec![0.0; 8]; 8];
+            for k in 0..8 {
+                let mut moved = cage.clone();
+                moved.pts[k] += DVec3::X * 0.125;
+                let to = moved.child();
+                for i in 0..8 {
+                    m[i][k] = (to.pts[i].x - from.pts[i].x) * 8.0;
+                    worst_row = worst_row.max((m[i][k] * 32.0 - closed[i][k]).abs());
+                }
+            }
+            let worst = (0..9)
+                .map(|i| {
+                    let l = -0.3 + 0.21 * i as f64;
+                    let want: f64 = spectrum.iter().map(|&mu| mu - l).product();
+                    (super::dart_chain_tests::char_det(&m, l) - want).abs()
+                })
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{name}: map vs the closed form {worst_row:.1e} (32nds); characteristic \
+                 polynomial vs 1, (19 ± √73)/32, (37 ± √217)/64, (35 ± √73)/64, ½: {worst:.1e}"
+            );
+            assert!(worst_row < 1e-12 && worst < 1e-14, "{name}");
+
+            // The faces at P in the refinement, levels 1–8: the sizes (largest distance of
+            // a corner from P) of those with a sharp edge (the triple's F-faces) and of the
+            // others (the fourth face's F-face and the E-faces of the smooth edges at P).
+            let p = pos[12];
+            let mut previous = (0.0, 0.0);
+            let mut ring_rates = (0.0, 0.0);
+            for level in 1..=8 {
+                let (refined, positions) = s.refine(level);
+                let t = &refined.topo;
+                let pv = (0..t.vertex_count() as u32)
+                    .find(|&v| positions[v as usize] == p)
+                    .expect("P kept");
+                let (mut with_sharp, mut others, mut count) = (0.0f64, 0.0f64, 0);
+                for f in t.vertex_faces(pv) {
+                    let size = t
+                        .face(f as usize)
+                        .iter()
+                        .map(|&v| positions[v as usize].distance(p))
+                        .fold(0.0, f64::max);
+                    if t.face_edges(f as usize)
+                        .any(|e| refined.edge_sharpness[e as usize] > 0.0)
+                    {
+                        with_sharp = with_sharp.max(size);
+                    } else {
+                        others = others.max(size);
+                    }
+                    count += 1;
+                }
+                if level > 1 {
+                    ring_rates = (with_sharp / previous.0, others / previous.1);
+                }
+                eprintln!(
+                    "{name} level {level}: {count} faces at P; with a sharp edge {:.3e} of the \
+                     diagonal (×{:.4}), the others {:.3e} (×{:.4})",
+                    with_sharp / diag,
+                    ring_rates.0,
+                    others / diag,
+                    ring_rates.1
+                );
+                // P's valence doubles less two each level, as at a cone point.
+                assert_eq!(count, (2 << level) + 2, "{name} level {level}");
+                previous = (with_sharp, others);
+            }
+            assert!(
+                (0.80..lead).contains(&ring_rates.0),
+                "{name} {ring_rates:?}"
+            );
+            assert!(
+                (0.85..lead).contains(&ring_rates.1),
+                "{name} {ring_rates:?}"
+            );
+
+            // The long run about P (the rule is affine: P at the origin).
+            let p = cage.pts[CornerTriple::P];
+            let mut deep = CornerTriple {
+                pts: cage.pts.map(|q| q - p),
+            };
+            let size = |c: &CornerTriple| c.pts.iter().map(|q| q.length()).fold(0.0, f64::max);
+            // The fourth face at P, a plain quad with P pinned: (12, 17, 16, 11).
+            let mut fourth = FeatureFace {
+                p: [12, 17, 16, 11].iter().map(|&v| pos[v] - p).collect(),
+                pinned: vec![true, false, false, false],
+                sharp: vec![false; 4],
+            };
+            let fourth_size = |f: &FeatureFace| f.p.iter().map(|q| q.length()).fold(0.0, f64::max);
+            let (mut rate, mut fourth_rate, mut angle_rate) = (0.0, 0.0, 0.0);
+            for level in 1..=200 {
+                let next = deep.child();
+                let (corners, sharp) = f_face_corners(&fourth);
+                let fourth_next = feature_face(&corners, &sharp);
+                if level == 200 {
+                    rate = size(&next) / size(&deep);
+                    fourth_rate = fourth_size(&fourth_next) / fourth_size(&fourth);
+                    angle_rate = angle(&next) / angle(&deep);
+                }
+                deep = next;
+                fourth = fourth_next;
+            }
+            // All points on one ray from P: their largest angle from d₁'s direction.
+            let dir = deep.pts[CornerTriple::D1].normalize();
+            let spread = deep.pts[1..]
+                .iter()
+                .map(|q| q.angle_between(dir))
+                .fold(0.0, f64::max);
+            let ratio = deep.pts[3].length() / deep.pts[CornerTriple::D1].length();
+            let fourth_dir = fourth.p[2].normalize();
+            eprintln!(
+                "{name}: after 200 levels ×{rate:.6} per level (the fourth face ×{fourth_rate:.6}); \
+                 the points {spread:.1e} rad off one ray from P, the sharp edges {:.1e} rad apart \
+                 (×{angle_rate:.4} per level); |a₆|/|d₁| {ratio:.6}; direction {:.4?}, the fourth \
+                 face's {:.4?}",
+                angle(&deep),
+                dir,
+                fourth_dir
+            );
+            assert!(
+                (rate - lead).abs() < 1e-6 && (fourth_rate - lead).abs() < 1e-6,
+                "{name}"
+            );
+            assert!((angle_rate - second / lead).abs() < 1e-3, "{name}");
+            assert!(
+                spread < 1e-4 && (ratio - (r73 - 1.0) / 6.0).abs() < 1e-4,
+                "{name}"
+            );
+            if name == "grid_quads" {
+                let towards = |v: usize| (pos[v] - p).normalize();
+                assert!(dir.distance(towards(8)) < 1e-4, "{dir}");
+                assert!(fourth_dir.distance(towards(16)) < 1e-4, "{fourth_dir}");
             }
         }
     }

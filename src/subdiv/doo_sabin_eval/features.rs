@@ -600,7 +600,7 @@ fn chain_end_cone(base: &crate::subdiv::level::Level, face: usize) -> Option<Con
 /// The rate at which the faces at a corner vertex off creases collapse onto it: the
 /// largest spectral radius of the corner masks of an n-gon with that corner fixed, over
 /// the cage faces at the vertex and the E-triangles (n = 3) born at it each level.
-fn cone_collapse_rate(sizes: impl Iterator<Item = usize>) -> f64 {
+pub(super) fn cone_collapse_rate(sizes: impl Iterator<Item = usize>) -> f64 {
     let rate = |n: usize| {
         // Power iteration on the positive (n − 1)² matrix of the free corners' weights.
         let m = n - 1;
