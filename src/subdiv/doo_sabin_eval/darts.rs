@@ -2499,6 +2499,41 @@ mod dart_chain_tests {
         (centroids, others)
     }
 
+    /// The matrix of a linear refinement map on one coordinate, by columns: `child(None)`
+    /// the child's points, `child(Some(k))` those with point k moved by ⅛ along x (the
+    /// map is affine, so the difference over ⅛ is column k exactly where ⅛ and 8 are).
+    pub(super) fn map_matrix(
+        n: usize,
+        child: impl Fn(Option<usize>) -> Vec<DVec3>,
+    ) -> Vec<Vec<f64>> {
+        let from = child(None);
+        let columns: Vec<Vec<f64>> = (0..n)
+            .map(|k| {
+                child(Some(k))
+                    .iter()
+                    .zip(&from)
+                    .map(|(p, q)| (p.x - q.x) * 8.0)
+                    .collect()
+            })
+            .collect();
+        (0..n)
+            .map(|i| (0..n).map(|k| columns[k][i]).collect())
+            .collect()
+    }
+
+    /// How far det(m − λI) is from ∏(μ − λ) over `spectrum`, the largest difference at
+    /// nine λ from −0.3 to 1.38: m's characteristic polynomial against the one of the
+    /// spectrum written out.
+    pub(super) fn spectrum_error(m: &[Vec<f64>], spectrum: &[f64]) -> f64 {
+        (0..9)
+            .map(|i| {
+                let l = -0.3 + 0.21 * i as f64;
+                let want: f64 = spectrum.iter().map(|&mu| mu - l).product();
+                (char_det(m, l) - want).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// det(m − λI) by Gaussian elimination with partial pivoting.
     pub(super) fn char_det(m: &[Vec<f64>], lambda: f64) -> f64 {
         let n = m.len();
@@ -3249,37 +3284,20 @@ pub(super) mod dart_corner_quad_tests {
             let contraction = spectrum[1];
             let n = spectrum.len();
             assert_eq!(points(&cage_pair).len(), n, "{name}");
-            let m: Vec<Vec<f64>> = {
-                // Columns as differences about the cage's own points (distinct points:
-                // `feature_face` merges equal ones).
-                let at = points(&cage_pair);
-                let from = points(&cage_pair.child());
-                let columns: Vec<Vec<f64>> = (0..n)
-                    .map(|k| {
-                        let moved: Vec<DVec3> = (0..n)
-                            .map(|i| at[i] + DVec3::X * (0.125 * f64::from(u8::from(i == k))))
-                            .collect();
-                        points(&with_points(&cage_pair, &moved).child())
-                            .iter()
-                            .zip(&from)
-                            .map(|(p, q)| (p.x - q.x) * 8.0)
-                            .collect()
-                    })
-                    .collect();
-                (0..n)
-                    .map(|i| (0..n).map(|k| columns[k][i]).collect())
-                    .collect()
-            };
+            // Columns as differences about the cage's own points (distinct points:
+            // `feature_face` merges equal ones).
+            let at = points(&cage_pair);
+            let m = super::dart_chain_tests::map_matrix(n, |moved| {
+                let mut x = at.clone();
+                if let Some(k) = moved {
+                    x[k] += DVec3::X * 0.125;
+                }
+                points(&with_points(&cage_pair, &x).child())
+            });
             for row in &m {
                 eprintln!("  {:?}", row.iter().map(|x| x * 32.0).collect::<Vec<_>>());
             }
-            let worst = (0..9)
-                .map(|i| {
-                    let l = -0.3 + 0.21 * i as f64;
-                    let want: f64 = spectrum.iter().map(|&mu| mu - l).product();
-                    (super::dart_chain_tests::char_det(&m, l) - want).abs()
-                })
-                .fold(0.0, f64::max);
+            let worst = super::dart_chain_tests::spectrum_error(&m, &spectrum);
             eprintln!("  characteristic polynomial vs the spectrum: {worst:.1e}");
             assert!(worst < 1e-14);
 
@@ -4207,24 +4225,13 @@ mod dart_beside_corner_tests {
 
     /// The closed system's map of its points on one coordinate (columns by unit moves).
     fn matrix(c: &Closed) -> Vec<Vec<f64>> {
-        let n = c.pts.len();
-        let from = c.child();
-        let columns: Vec<Vec<f64>> = (0..n)
-            .map(|k| {
-                let mut moved = c.clone();
-                moved.pts[k] += DVec3::X * 0.125;
-                moved
-                    .child()
-                    .pts
-                    .iter()
-                    .zip(&from.pts)
-                    .map(|(p, q)| (p.x - q.x) * 8.0)
-                    .collect()
-            })
-            .collect();
-        (0..n)
-            .map(|i| (0..n).map(|k| columns[k][i]).collect())
-            .collect()
+        super::dart_chain_tests::map_matrix(c.pts.len(), |moved| {
+            let mut x = c.clone();
+            if let Some(k) = moved {
+                x.pts[k] += DVec3::X * 0.125;
+            }
+            x.child().pts
+        })
     }
 
     /// The point of `c` nearest `x`.
@@ -4302,13 +4309,7 @@ mod dart_beside_corner_tests {
             for row in &m {
                 eprintln!("  {:?}", row.iter().map(|x| x * 32.0).collect::<Vec<_>>());
             }
-            let worst = (0..9)
-                .map(|i| {
-                    let l = -0.3 + 0.21 * i as f64;
-                    let want: f64 = spectrum.iter().map(|&mu| mu - l).product();
-                    (super::dart_chain_tests::char_det(&m, l) - want).abs()
-                })
-                .fold(0.0, f64::max);
+            let worst = super::dart_chain_tests::spectrum_error(&m, &spectrum);
             eprintln!("  characteristic polynomial vs 1, 1, (18 ± 3√2)/32, ½, ½: {worst:.1e}");
             assert!(worst < 1e-14, "{name}");
 
@@ -4878,13 +4879,7 @@ mod dart_beside_corner_tests {
                     worst_row = worst_row.max((m[i][k] * 32.0 - closed[i][k]).abs());
                 }
             }
-            let worst = (0..9)
-                .map(|i| {
-                    let l = -0.3 + 0.21 * i as f64;
-                    let want: f64 = spectrum.iter().map(|&mu| mu - l).product();
-                    (super::dart_chain_tests::char_det(&m, l) - want).abs()
-                })
-                .fold(0.0, f64::max);
+            let worst = super::dart_chain_tests::spectrum_error(&m, &spectrum);
             eprintln!(
                 "{name}: map vs the closed form {worst_row:.1e} (32nds); characteristic \
                  polynomial vs 1, (19 ± √73)/32, (37 ± √217)/64, (35 ± √73)/64, ½: {worst:.1e}"

@@ -672,7 +672,7 @@ mod chain_tests {
 
     /// Levels 1..=levels of `s` with positions, and per level the F-face descended from
     /// cage face `face`.
-    fn f_face_chain(
+    pub(super) fn f_face_chain(
         s: &SubdivSurface,
         face: usize,
         levels: usize,
@@ -1985,13 +1985,21 @@ mod chain_triangle_measurements {
 #[cfg(test)]
 mod l_shape_measurements {
     use super::*;
-    use crate::subdiv::doo_sabin::FaceOrigin;
     use crate::subdiv::doo_sabin_eval::features::{
         f_face_corners, feature_face, CornerKind, FeatureFace,
     };
     use crate::subdiv::doo_sabin_eval::smooth::{centroid, corner_point};
     use crate::subdiv::level::Level;
     use crate::subdiv::{Options, Scheme};
+
+    /// The bounding-box diagonal of the cage's points: the scale of the distances here.
+    fn cage_diagonal(s: &SubdivSurface) -> f64 {
+        let p = s.base_positions();
+        let (lo, hi) = p
+            .iter()
+            .fold((p[0], p[0]), |(lo, hi), q| (lo.min(*q), hi.max(*q)));
+        lo.distance(hi)
+    }
 
     fn with_tags(name: &str, tags: &str) -> SubdivSurface {
         crate::subdiv::surface::corpus_surface_tagged(name, tags, Options::new(Scheme::DooSabin))
@@ -2059,13 +2067,9 @@ mod l_shape_measurements {
             .collect()
     }
 
-    /// The corner face's child predicted from the corner face `f` and the side faces at
-    /// its dart corners (`sides[i]`: the side face at corner i starting at the dart):
-    /// the feature rules (`f_face_corners`) but at a dart corner, whose child is the dart
-    /// point, the mean of the corner face's and the side face's smooth corner points.
-    fn predicted_child(f: &FeatureFace, sides: &[(usize, Vec<DVec3>)]) -> FeatureFace {
-        let (mut corners, sharp) = f_face_corners(f);
-        // Map corner index of f to index in corners (one-face sectors add a corner).
+    /// Where each corner of `f` lands among its F-face's corners (`f_face_corners`): a
+    /// one-face sector's corner adds one before it.
+    fn child_index(f: &FeatureFace) -> Vec<usize> {
         let n = f.p.len();
         let mut index = Vec::with_capacity(n);
         let mut k = 0;
@@ -2074,8 +2078,18 @@ mod l_shape_measurements {
             index.push(if one_face { k + 1 } else { k });
             k += if one_face { 2 } else { 1 };
         }
+        index
+    }
+
+    /// The corner face's child predicted from the corner face `f` and the side faces at
+    /// its dart corners (`sides[i]`: the side face at corner i starting at the dart):
+    /// the feature rules (`f_face_corners`) but at a dart corner, whose child is the dart
+    /// point, the mean of the corner face's and the side face's smooth corner points.
+    fn predicted_child(f: &FeatureFace, sides: &[(usize, FeatureFace)]) -> FeatureFace {
+        let (mut corners, sharp) = f_face_corners(f);
+        let index = child_index(f);
         for (i, side) in sides {
-            let dart = (corner_point(&f.p, *i) + corner_point(side, 0)) * 0.5;
+            let dart = (corner_point(&f.p, *i) + corner_point(&side.p, 0)) * 0.5;
             corners[index[*i]] = (dart, CornerKind::Crease);
         }
         feature_face(&corners, &sharp)
@@ -2094,17 +2108,8 @@ mod l_shape_measurements {
         f: &FeatureFace,
         sides: &[(usize, FeatureFace)],
     ) -> (FeatureFace, Vec<(usize, FeatureFace)>) {
-        let plain: Vec<(usize, Vec<DVec3>)> =
-            sides.iter().map(|(i, b)| (*i, b.p.clone())).collect();
-        let child = predicted_child(f, &plain);
-        let n = f.p.len();
-        let mut index = Vec::with_capacity(n);
-        let mut k = 0;
-        for t in 0..n {
-            let one_face = f.sharp[t] && f.sharp[(t + n - 1) % n] && !f.pinned[t];
-            index.push(if one_face { k + 1 } else { k });
-            k += if one_face { 2 } else { 1 };
-        }
+        let child = predicted_child(f, sides);
+        let index = child_index(f);
         let new_sides = sides
             .iter()
             .map(|(i, b)| {
@@ -2197,38 +2202,22 @@ mod l_shape_measurements {
             ("cube", "t crease 4/1/0 4 5 6 7 inf\n", 1, 3),
         ] {
             let s = with_tags(name, tags);
-            let diag = {
-                let p = s.base_positions();
-                let (lo, hi) = p
-                    .iter()
-                    .fold((p[0], p[0]), |(lo, hi), q| (lo.min(*q), hi.max(*q)));
-                lo.distance(hi)
-            };
+            let diag = cage_diagonal(&s);
             eprintln!("{name} {}: corner face {face}", tags.trim());
             assert!(!s.has_exact_evaluation());
             // Levels 1–7 by `refine`: the corner face's F-faces, the faces at its darts
             // and at its smooth corner, and the closed recursion of the corner face with
             // its two side faces against them.
             let levels = 7;
-            let mut level = s.base_level().clone();
-            let mut positions = s.base_positions().to_vec();
-            let mut f = face;
+            let chain = super::chain_tests::f_face_chain(&s, face, levels);
             let mut predicted: Option<FeatureFace> = None;
             let mut near = (Vec::new(), Vec::new());
-            for l in 1..=levels {
-                let (child, stencils, origins) =
-                    crate::subdiv::doo_sabin::refine_traced(&level, s.crease_method(), "l")
-                        .unwrap();
-                positions = stencils.apply(&positions);
-                f = origins
-                    .iter()
-                    .position(|o| *o == FaceOrigin::Face(f as u32))
-                    .unwrap();
-                level = child;
+            for (l, (level, positions, f)) in (1..=levels).zip(&chain) {
+                let (level, positions, f) = (level, positions.as_slice(), *f);
                 let t = &level.topo;
                 let vs = t.face(f).to_vec();
                 let n = vs.len();
-                let ff = feature_of(&level, &positions, f, 0);
+                let ff = feature_of(level, positions, f, 0);
                 let corners = if edges == 2 {
                     (1 << l) + 3
                 } else {
@@ -2238,10 +2227,10 @@ mod l_shape_measurements {
                 if let Some(p) = &predicted {
                     assert!(same_cycle(&p.p, &ff.p, 1e-12 * diag), "level {l}");
                 }
-                let sides = sides_of(&level, &positions, f);
+                let sides = sides_of(level, positions, f);
                 assert_eq!(sides.len(), 2);
                 let largest = |v: u32| {
-                    faces_at(&level, v)
+                    faces_at(level, v)
                         .iter()
                         .filter(|&&(g, _)| g != f)
                         .map(|&(g, _)| {
@@ -2262,13 +2251,7 @@ mod l_shape_measurements {
                 );
                 near.0.push(at_darts);
                 near.1.push(at_x);
-                predicted = Some(predicted_child(
-                    &ff,
-                    &sides
-                        .iter()
-                        .map(|(i, b)| (*i, b.p.clone()))
-                        .collect::<Vec<_>>(),
-                ));
+                predicted = Some(predicted_child(&ff, &sides));
                 if l == levels {
                     // Everything at the darts (and at the smooth corner, where there is
                     // one) shrinks, by about 0.87–0.89 per level at the end.
@@ -2281,11 +2264,13 @@ mod l_shape_measurements {
                     }
                 }
             }
+            let (level, positions, f) = chain.last().expect("levels ≥ 1");
+            let (positions, f) = (positions.as_slice(), *f);
             // On by the closed recursion to level 20: the darts' approach to the
             // smooth corner (or, without one, to each other).
             let mut triple = (
-                feature_of(&level, &positions, f, 0),
-                sides_of(&level, &positions, f),
+                feature_of(level, positions, f, 0),
+                sides_of(level, positions, f),
             );
             let mut gap = Vec::new();
             let mut last = None;
@@ -2384,13 +2369,7 @@ mod l_shape_measurements {
             ("grid_wavy", "t crease 3/1/0 6 7 8 inf\n"),
         ] {
             let s = with_tags(name, tags);
-            let diag = {
-                let p = s.base_positions();
-                let (lo, hi) = p
-                    .iter()
-                    .fold((p[0], p[0]), |(lo, hi), q| (lo.min(*q), hi.max(*q)));
-                lo.distance(hi)
-            };
+            let diag = cage_diagonal(&s);
             let base = s.base_level();
             let t = &base.topo;
             let faces: Vec<usize> = (0..t.face_count())
@@ -2411,39 +2390,26 @@ mod l_shape_measurements {
                 .collect();
             assert!(!faces.is_empty(), "{name} {tags}");
             for face in faces {
-                let (mut level, mut positions, mut f) =
-                    (base.clone(), s.base_positions().to_vec(), face);
+                let chain = super::chain_tests::f_face_chain(&s, face, 6);
                 let mut predicted: Option<FeatureFace> = None;
-                for l in 1..=6 {
-                    let (child, stencils, origins) =
-                        crate::subdiv::doo_sabin::refine_traced(&level, s.crease_method(), "l")
-                            .unwrap();
-                    positions = stencils.apply(&positions);
-                    f = origins
-                        .iter()
-                        .position(|o| *o == FaceOrigin::Face(f as u32))
-                        .unwrap();
-                    level = child;
-                    let ff = feature_of(&level, &positions, f, 0);
+                for (l, (level, positions, f)) in (1..=6).zip(&chain) {
+                    let (positions, f) = (positions.as_slice(), *f);
+                    let ff = feature_of(level, positions, f, 0);
                     if let Some(p) = &predicted {
                         assert!(
                             same_cycle(&p.p, &ff.p, 1e-12 * diag),
                             "{name} {tags} level {l}"
                         );
                     }
-                    let sides = sides_of(&level, &positions, f);
-                    predicted = Some(predicted_child(
-                        &ff,
-                        &sides
-                            .iter()
-                            .map(|(i, b)| (*i, b.p.clone()))
-                            .collect::<Vec<_>>(),
-                    ));
+                    let sides = sides_of(level, positions, f);
+                    predicted = Some(predicted_child(&ff, &sides));
                 }
+                let (level, positions, f) = chain.last().expect("six levels");
+                let (positions, f) = (positions.as_slice(), *f);
                 let corners6 = level.topo.face(f).len();
                 let mut triple = (
-                    feature_of(&level, &positions, f, 0),
-                    sides_of(&level, &positions, f),
+                    feature_of(level, positions, f, 0),
+                    sides_of(level, positions, f),
                 );
                 let mut prev: Vec<DVec3> = triple.1.iter().map(|(i, _)| triple.0.p[*i]).collect();
                 let mut steps: Vec<Vec<f64>> = vec![Vec::new(); prev.len()];
