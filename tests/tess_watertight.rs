@@ -525,3 +525,45 @@ fn repeated_vertex_ids_do_not_panic() {
     assert!(t.mesh.positions.iter().all(|p| p.is_finite()));
     assert!(t.stats.triangles > 0);
 }
+
+/// The vertex bound is the sum over all patches: two quads at rate 2^15 (32 769² ≈
+/// 1.07·10⁹ vertices each, so neither alone reaches 2^31) are refused before anything
+/// of their size is allocated, with the same error from `tessellate` and from a
+/// `Tessellator`.
+#[test]
+fn output_past_the_vertex_limit_is_refused_by_its_sum() {
+    let cage = PolygonCage::new(
+        vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(2.0, 1.0, 0.0),
+        ],
+        vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4]],
+    );
+    let surface = BilinearSurface { cage };
+    let mut opts = TessOptions::object_space(Some(1e-9), None);
+    opts.max_level = 15;
+    let refused = |result: limn::Result<usize>| match result {
+        Err(limn::Error::Usage(message)) => {
+            assert!(message.contains("limit 2^31"), "{message}");
+            // (32 769)² per quad, both counted.
+            assert!(message.contains("about 2147614722 vertices"), "{message}");
+        }
+        other => panic!("expected the vertex limit, got {:?}", other.map(|_| ())),
+    };
+    refused(tessellate(&surface, &opts).map(|t| t.stats.triangles));
+    let tessellator = Tessellator::new(&surface).unwrap();
+    let mut mesh = TriMesh::default();
+    refused(
+        tessellator
+            .tessellate_into(&opts, &mut mesh)
+            .map(|s| s.triangles),
+    );
+    assert!(
+        mesh.positions.is_empty(),
+        "a refused call leaves the mesh alone"
+    );
+}
