@@ -1226,10 +1226,12 @@ fn raise_patch_edges(
 /// pattern will use, and its (interior vertex, triangle) counts ([`pattern::sizes`];
 /// (0, 0) where the bound alone is past the vertex limit: the call fails then).
 fn patch_size(patch: &Patch, (iu, iv): (u32, u32), rates: &[u32]) -> (u64, (usize, usize)) {
-    let edge_rate = |k: usize| -> u64 {
-        let pieces = patch.edges()[k].pieces();
-        pieces.iter().map(|p| rates[p.curve as usize] as u64).sum()
-    };
+    // At most two pieces of at most `max_rate` (≤ 2^16) each: no overflow in u32.
+    let mut edge_rates = [0u32; 4];
+    for (r, e) in edge_rates.iter_mut().zip(patch.edges()) {
+        *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
+    }
+    let edge_rate = |k: usize| edge_rates[k] as u64;
     let bound = match patch.kind {
         PatchKind::Quad => {
             let nu = (iu as u64).max(edge_rate(0)).max(edge_rate(2));
@@ -1246,10 +1248,6 @@ fn patch_size(patch: &Patch, (iu, iv): (u32, u32), rates: &[u32]) -> (u64, (usiz
     };
     if bound >= INTERIOR as u64 {
         return (bound, (0, 0));
-    }
-    let mut edge_rates = [0u32; 4];
-    for (r, e) in edge_rates.iter_mut().zip(patch.edges()) {
-        *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
     }
     let counts = pattern::sizes(patch.kind, &edge_rates[..patch.edges().len()], (iu, iv));
     (bound, counts)
