@@ -1465,6 +1465,8 @@ fn tessellate_skeleton(
     let slot_values = MeasuredSlots::new(skeleton.curve_count(), slots as usize);
     let patch_count = skeleton.patches.len();
     let mut inner_rates = vec![(0u32, 0u32); patch_count];
+    // Per patch, the sine of the angle its surface makes at each corner (between the
+    // images of the two domain edges there; see `keep_rings_unfolded`).
     let mut corner_sines = vec![[0.0f32; 4]; patch_count];
     let measured: Vec<ChunkRates> = skeleton
         .patches
