@@ -3,7 +3,6 @@
 
 use std::mem::MaybeUninit;
 use std::ops::Range;
-use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 use std::time::{Duration, Instant};
 
 use glam::Vec3;
@@ -295,61 +294,26 @@ impl SharedVertices {
     }
 }
 
-/// What a chunk of patches measures besides what it writes in place
-/// ([`MeasuredSlots`], and per patch its inner rates and corner sines): the (curve,
-/// rate) of every curve its patches are the canonical incidence of, and those curves'
-/// points.
+/// What a chunk of patches measures: per patch its inner rates; the rate of every
+/// curve they are the canonical incidence of; their samples (position, normal) of the
+/// shared points they touch (corners and split-edge midpoints), with their index in
+/// the flat per-(point, slot) array; and the points of the curves they own.
 struct ChunkRates {
+    inner: Vec<(u32, u32)>,
     owned: Vec<(u32, u32)>,
+    /// The [`curve_bend`] of each owned curve (same order).
+    bends: Vec<f32>,
+    /// Per patch, the sine of the angle its surface makes at each corner (between the
+    /// images of the two domain edges there; see [`keep_rings_unfolded`]).
+    corner_sines: Vec<[f32; 4]>,
+    points: Vec<(u32, Vec3, Vec3)>,
     curve_points: CurvePoints,
-}
-
-/// What the measuring jobs write in place, each slot by its one writer (a curve's rate
-/// and bend by the patch that owns it, a point incidence's sample by its patch), so the
-/// values do not depend on which thread wrote them; relaxed stores, read after the
-/// jobs have joined (which orders them).
-struct MeasuredSlots {
-    rates: Vec<AtomicU32>,
-    /// Bits of each curve's [`curve_bend`] (0 where no patch asked for it).
-    bends: Vec<AtomicU32>,
-    /// Per point incidence (the flat per-(point, slot) numbering): the bits of its
-    /// patch's sample, position then normal.
-    point_samples: Vec<[AtomicU32; 6]>,
-}
-
-impl MeasuredSlots {
-    fn new(curves: usize, point_slots: usize) -> MeasuredSlots {
-        let words = |n: usize, v: u32| (0..n).map(|_| AtomicU32::new(v)).collect();
-        MeasuredSlots {
-            rates: words(curves, 1),
-            bends: words(curves, 0),
-            point_samples: (0..point_slots)
-                .map(|_| [const { AtomicU32::new(0) }; 6])
-                .collect(),
-        }
-    }
-
-    /// The rates, bends and point samples, as plain values.
-    #[allow(clippy::type_complexity)]
-    fn into_values(self) -> (Vec<u32>, Vec<f32>, Vec<(Vec3, Vec3)>) {
-        let rates = self.rates.into_iter().map(AtomicU32::into_inner).collect();
-        let bends = self
-            .bends
-            .into_iter()
-            .map(|b| f32::from_bits(b.into_inner()));
-        let samples = self.point_samples.into_iter().map(|words| {
-            let [x, y, z, nx, ny, nz] = words.map(|w| f32::from_bits(w.into_inner()));
-            (Vec3::new(x, y, z), Vec3::new(nx, ny, nz))
-        });
-        (rates, bends.collect(), samples.collect())
-    }
 }
 
 /// Measures a patch: the limit curves it owns (canonical incidence, [`CURVE_SAMPLES`]
 /// points each) and its shared points in one batch of evaluations, then the mid-lines
 /// whose rate can still matter in another (positions only). Then clusters the points
 /// of the curves it owns ([`owned_curve_points`]).
-#[allow(clippy::too_many_arguments)]
 fn measure_patch(
     surface: &dyn LimitSurface,
     skeleton: &Skeleton,
@@ -357,9 +321,8 @@ fn measure_patch(
     patch: &Patch,
     opts: &TessOptions,
     scratch: &mut EvalScratch,
-    slots: &MeasuredSlots,
     out: &mut ChunkRates,
-) -> ((u32, u32), [f32; 4]) {
+) {
     let max_rate = opts.max_rate();
     let t_of = |i: usize| i as f32 / (CURVE_SAMPLES - 1) as f32;
     // Taken for the call, so that the curve points can use the rest of the scratch.
@@ -392,11 +355,12 @@ fn measure_patch(
         .corners()
         .iter()
         .chain(patch.edges().iter().filter_map(|e| e.midpoint.as_ref()));
-    // Each point incidence's slot in the flat per-(point, slot) numbering.
-    let mut points = [0u32; 8];
-    for (at, r) in points.iter_mut().zip(point_refs) {
+    let mut points = [(0u32, Vec3::ZERO, Vec3::ZERO); 8];
+    let mut point_count = 0;
+    for r in point_refs {
         batch.sample(skeleton.point(r.point)[r.slot as usize].uv, true);
-        *at = point_slots[r.point as usize] + r.slot;
+        points[point_count].0 = point_slots[r.point as usize] + r.slot;
+        point_count += 1;
     }
     let at = patch.at;
     scratch.samples.clear();
@@ -411,12 +375,10 @@ fn measure_patch(
             std::array::from_fn(|i| samples[chunk[i] as usize].position);
         o.1 = to_rate(curve_segments(&points, opts), max_rate);
         // A curve at `max_rate` is never raised (`keep_rings_unfolded`): no bend needed.
-        let bend = match o.1 < max_rate {
+        out.bends.push(match o.1 < max_rate {
             true => curve_bend(&points),
             false => 0.0,
-        };
-        slots.rates[o.0 as usize].store(o.1, Relaxed);
-        slots.bends[o.0 as usize].store(bend.to_bits(), Relaxed);
+        });
     }
     // Lower bounds of the edge rates (curves owned elsewhere are at least 1): a patch
     // dices each direction at the larger of its inner rate and the rates of the edges
@@ -511,13 +473,9 @@ fn measure_patch(
     out.owned.extend_from_slice(&owned[..owned_count]);
     let samples = &scratch.samples;
     let point_index = &index[curve_samples..line_start];
-    for (&at, &i) in points.iter().zip(point_index) {
+    for (p, &i) in points.iter_mut().zip(point_index) {
         let sample = &samples[i as usize];
-        let (p, n) = (sample.position, sample.normal);
-        let words = [p.x, p.y, p.z, n.x, n.y, n.z];
-        for (slot, w) in slots.point_samples[at as usize].iter().zip(words) {
-            slot.store(w.to_bits(), Relaxed);
-        }
+        (p.1, p.2) = (sample.position, sample.normal);
     }
     let uvs = patch.kind.corner_uvs();
     let mut sines = [1.0f32; 4];
@@ -535,8 +493,10 @@ fn measure_patch(
         let sin = incoming.cross(outgoing).length() / (incoming.length() * outgoing.length());
         *sine = if sin.is_finite() { sin } else { 0.0 };
     }
+    out.corner_sines.push(sines);
     scratch.index = index;
-    (inner, sines)
+    out.inner.push(inner);
+    out.points.extend_from_slice(&points[..point_count]);
 }
 
 /// The sample indices of one patch's measuring batches, each distinct parameter at a
@@ -1222,35 +1182,52 @@ fn raise_patch_edges(
     }
 }
 
-/// An upper bound on a patch's vertices (its boundary included), from the rates its
-/// pattern will use, and its (interior vertex, triangle) counts ([`pattern::sizes`];
-/// (0, 0) where the bound alone is past the vertex limit: the call fails then).
-fn patch_size(patch: &Patch, (iu, iv): (u32, u32), rates: &[u32]) -> (u64, (usize, usize)) {
-    // At most two pieces of at most `max_rate` (≤ 2^16) each: no overflow in u32.
-    let mut edge_rates = [0u32; 4];
-    for (r, e) in edge_rates.iter_mut().zip(patch.edges()) {
-        *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
-    }
-    let edge_rate = |k: usize| edge_rates[k] as u64;
-    let bound = match patch.kind {
-        PatchKind::Quad => {
-            let nu = (iu as u64).max(edge_rate(0)).max(edge_rate(2));
-            let nv = (iv as u64).max(edge_rate(1)).max(edge_rate(3));
-            (nu + 1) * (nv + 1)
-        }
-        PatchKind::Triangle => {
-            let n = (iu as u64)
-                .max(edge_rate(0))
-                .max(edge_rate(1))
-                .max(edge_rate(2));
-            (n + 1) * (n + 2) / 2
-        }
-    };
-    if bound >= INTERIOR as u64 {
-        return (bound, (0, 0));
-    }
-    let counts = pattern::sizes(patch.kind, &edge_rates[..patch.edges().len()], (iu, iv));
-    (bound, counts)
+/// Upper bound on the vertices of all patches (boundaries included), from the rates
+/// the patterns will use.
+fn vertex_bound(patches: &[Patch], inner_rates: &[(u32, u32)], rates: &[u32]) -> u64 {
+    patches
+        .par_iter()
+        .zip(inner_rates)
+        .map(|(patch, &(iu, iv))| {
+            let edge_rate = |k: usize| -> u64 {
+                let pieces = patch.edges()[k].pieces();
+                pieces.iter().map(|p| rates[p.curve as usize] as u64).sum()
+            };
+            match patch.kind {
+                PatchKind::Quad => {
+                    let nu = (iu as u64).max(edge_rate(0)).max(edge_rate(2));
+                    let nv = (iv as u64).max(edge_rate(1)).max(edge_rate(3));
+                    (nu + 1) * (nv + 1)
+                }
+                PatchKind::Triangle => {
+                    let n = (iu as u64)
+                        .max(edge_rate(0))
+                        .max(edge_rate(1))
+                        .max(edge_rate(2));
+                    (n + 1) * (n + 2) / 2
+                }
+            }
+        })
+        .sum()
+}
+
+/// Each patch's (interior vertex, triangle) counts at these rates ([`pattern::sizes`]).
+fn patch_sizes(
+    patches: &[Patch],
+    inner_rates: &[(u32, u32)],
+    rates: &[u32],
+) -> Vec<(usize, usize)> {
+    patches
+        .par_iter()
+        .zip(inner_rates)
+        .map(|(patch, &inner)| {
+            let mut edge_rates = [0u32; 4];
+            for (r, e) in edge_rates.iter_mut().zip(patch.edges()) {
+                *r = e.pieces().iter().map(|p| rates[p.curve as usize]).sum();
+            }
+            pattern::sizes(patch.kind, &edge_rates[..patch.edges().len()], inner)
+        })
+        .collect()
 }
 
 /// `v` emptied with room for `n` elements, returned uninitialised: the output is written
@@ -1459,51 +1436,66 @@ fn tessellate_skeleton(
     //    also samples the patch's corners (and split-edge midpoints).
     let point_slots = skeleton.point_starts().to_vec();
     let slots = *point_slots.last().expect("starts end with the total");
-    //    The patch that owns a curve also evaluates and clusters its points. Curve
-    //    rates and bends and the point samples are written in place (each slot by its
-    //    one patch), as are each patch's inner rates and corner sines.
-    let slot_values = MeasuredSlots::new(skeleton.curve_count(), slots as usize);
-    let patch_count = skeleton.patches.len();
-    let mut inner_rates = vec![(0u32, 0u32); patch_count];
-    // Per patch, the sine of the angle its surface makes at each corner (between the
-    // images of the two domain edges there; see `keep_rings_unfolded`).
-    let mut corner_sines = vec![[0.0f32; 4]; patch_count];
+    //    The patch that owns a curve also evaluates and clusters its points.
     let measured: Vec<ChunkRates> = skeleton
         .patches
         .par_chunks(MEASURE_CHUNK)
-        .zip(inner_rates.par_chunks_mut(MEASURE_CHUNK))
-        .zip(corner_sines.par_chunks_mut(MEASURE_CHUNK))
-        .map_init(
-            EvalScratch::default,
-            |scratch, ((patches, inner), sines)| {
-                let n = patches.len();
-                // Curve points: about two owned curves per patch, two incidences each, at
-                // most `max_rate` − 1 points (reserved up to 8: no regrowth and copying at
-                // the usual rates, no large reserve for a high cap).
-                let owned = 2 * n + n / 4;
-                let curve_points = owned * (opts.max_rate() as usize - 1).min(8);
-                let mut out = ChunkRates {
-                    owned: Vec::with_capacity(owned),
-                    curve_points: CurvePoints {
-                        first_curve: 0,
-                        curves: 0,
-                        copies: Vec::with_capacity(curve_points),
-                        index: Vec::with_capacity(2 * curve_points),
-                    },
-                };
-                let outs = inner.iter_mut().zip(sines);
-                for (patch, (inner, sines)) in patches.iter().zip(outs) {
-                    let points = &point_slots;
-                    let slots = &slot_values;
-                    (*inner, *sines) = measure_patch(
-                        surface, skeleton, points, patch, opts, scratch, slots, &mut out,
-                    );
-                }
-                out
-            },
-        )
+        .map_init(EvalScratch::default, |scratch, patches| {
+            let n = patches.len();
+            // Curve points: about two owned curves per patch, two incidences each, at
+            // most `max_rate` − 1 points (reserved up to 8: no regrowth and copying at
+            // the usual rates, no large reserve for a high cap).
+            let owned = 2 * n + n / 4;
+            let curve_points = owned * (opts.max_rate() as usize - 1).min(8);
+            let mut out = ChunkRates {
+                inner: Vec::with_capacity(n),
+                owned: Vec::with_capacity(owned),
+                bends: Vec::with_capacity(owned),
+                corner_sines: Vec::with_capacity(n),
+                points: Vec::with_capacity(4 * n),
+                curve_points: CurvePoints {
+                    first_curve: 0,
+                    curves: 0,
+                    copies: Vec::with_capacity(curve_points),
+                    index: Vec::with_capacity(2 * curve_points),
+                },
+            };
+            for patch in patches {
+                let points = &point_slots;
+                measure_patch(surface, skeleton, points, patch, opts, scratch, &mut out);
+            }
+            out
+        })
         .collect();
-    let (mut rates, bends, point_samples) = slot_values.into_values();
+    // Gathered in order (the same for any thread count); the rates and the point
+    // samples at once.
+    let (point_samples, rates) = rayon::join(
+        || {
+            let mut point_samples = vec![(Vec3::ZERO, Vec3::ZERO); slots as usize];
+            for m in &measured {
+                for &(at, position, normal) in &m.points {
+                    point_samples[at as usize] = (position, normal);
+                }
+            }
+            point_samples
+        },
+        || {
+            let mut rates = vec![1u32; skeleton.curve_count()];
+            let mut bends = vec![0.0f32; skeleton.curve_count()];
+            let mut inner_rates = Vec::with_capacity(skeleton.patches.len());
+            let mut corner_sines = Vec::with_capacity(skeleton.patches.len());
+            for m in &measured {
+                inner_rates.extend_from_slice(&m.inner);
+                corner_sines.extend_from_slice(&m.corner_sines);
+                for (&(curve, rate), &bend) in m.owned.iter().zip(&m.bends) {
+                    rates[curve as usize] = rate;
+                    bends[curve as usize] = bend;
+                }
+            }
+            (rates, bends, inner_rates, corner_sines)
+        },
+    );
+    let (mut rates, bends, mut inner_rates, corner_sines) = rates;
     // A pinched mid-line is a grid line of its patch (an even inner rate across it).
     for &(p, lines) in &skeleton.pinches {
         let inner = &mut inner_rates[p as usize];
@@ -1529,36 +1521,21 @@ fn tessellate_skeleton(
             break;
         }
     }
-    // Curves raised since they were clustered are clustered again, chunk by chunk; in
-    // the same pass (the rates are final now) each patch's output sizes (step 3 below)
-    // and a bound on its vertices.
-    let mut sizes = vec![(0usize, 0usize); patch_count];
-    let (curve_points, bounds): (Vec<CurvePoints>, Vec<u64>) = measured
+    // Curves raised since they were clustered are clustered again, chunk by chunk.
+    let curve_points: Vec<CurvePoints> = measured
         .into_par_iter()
         .zip(skeleton.patches.par_chunks(MEASURE_CHUNK))
-        .zip(inner_rates.par_chunks(MEASURE_CHUNK))
-        .zip(sizes.par_chunks_mut(MEASURE_CHUNK))
-        .map_init(
-            EvalScratch::default,
-            |scratch, (((m, patches), inner), sizes)| {
-                let raised = m.owned.iter().any(|&(c, r)| rates[c as usize] != r);
-                let points = match raised {
-                    false => m.curve_points,
-                    true => recluster_curve_points(surface, skeleton, patches, &rates, scratch),
-                };
-                let mut bound = 0;
-                for ((patch, &inner), size) in patches.iter().zip(inner).zip(sizes) {
-                    let (vertices, counts) = patch_size(patch, inner, &rates);
-                    bound += vertices;
-                    *size = counts;
-                }
-                (points, bound)
-            },
-        )
-        .unzip();
+        .map_init(EvalScratch::default, |scratch, (m, patches)| {
+            let raised = m.owned.iter().any(|&(c, r)| rates[c as usize] != r);
+            match raised {
+                false => m.curve_points,
+                true => recluster_curve_points(surface, skeleton, patches, &rates, scratch),
+            }
+        })
+        .collect();
     // Bound the output before anything large is allocated: vertex indices (and the
     // interior flag bit) must fit in 31 bits.
-    let bound: u64 = bounds.iter().sum();
+    let bound = vertex_bound(&skeleton.patches, &inner_rates, &rates);
     if bound >= INTERIOR as u64 {
         return Err(crate::Error::Usage(format!(
             "tessellation would have about {bound} vertices (limit 2^31): lower max_level \
@@ -1569,11 +1546,14 @@ fn tessellate_skeleton(
     // 2. Shared vertices: each point clustered from its patches' samples, curve points
     //    already clustered in step 1; other faces index them (or, on a crease, copy
     //    their position bits).
-    // 3. With the exact output sizes per patch (above), every patch writes its own
-    //    range of pre-sized buffers: shared vertices first, then each patch's interior,
-    //    in face order (the same layout for any thread count).
-    let mut shared =
-        SharedVertices::assemble(skeleton, &rates, point_slots, &point_samples, curve_points);
+    // 3. Exact output sizes per patch, so every patch writes its own range of
+    //    pre-sized buffers: shared vertices first, then each patch's interior, in face
+    //    order (the same layout for any thread count). Independent of step 2, so beside
+    //    it: its sequential concatenations then overlap the sizes.
+    let (mut shared, sizes) = rayon::join(
+        || SharedVertices::assemble(skeleton, &rates, point_slots, &point_samples, curve_points),
+        || patch_sizes(&skeleton.patches, &inner_rates, &rates),
+    );
     drop(point_samples);
     let shared_count = shared.count() as usize;
     let vertex_total = shared_count + sizes.iter().map(|s| s.0).sum::<usize>();
