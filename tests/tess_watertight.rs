@@ -411,21 +411,21 @@ fn camera_on_the_surface_does_not_blow_up() {
     }
 }
 
+/// The six points of a 2 × 1 strip of unit quads in z = 0: (0..=2, 0) then (0..=2, 1).
+fn strip_points() -> Vec<Vec3> {
+    (0..2)
+        .flat_map(|y| (0..3).map(move |x| Vec3::new(x as f32, y as f32, 0.0)))
+        .collect()
+}
+
 #[test]
 fn zero_area_face_gets_minimal_rates_without_panic() {
     // A sliver quad (vertices 2, 6, 7, 5 with 6 = 2 and 7 = 5 in position) glued to a
     // normal strip: zero area, two zero-length edges.
+    let mut points = strip_points();
+    points.extend([Vec3::new(2.0, 0.0, 0.0), Vec3::new(2.0, 1.0, 0.0)]);
     let cage = PolygonCage::new(
-        vec![
-            Vec3::new(0.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(2.0, 0.0, 0.0),
-            Vec3::new(0.0, 1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(2.0, 1.0, 0.0),
-            Vec3::new(2.0, 0.0, 0.0),
-            Vec3::new(2.0, 1.0, 0.0),
-        ],
+        points,
         vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4], vec![2, 6, 7, 5]],
     );
     let mut segments = cage.boundary_edges();
@@ -532,17 +532,7 @@ fn repeated_vertex_ids_do_not_panic() {
 /// `Tessellator`.
 #[test]
 fn output_past_the_vertex_limit_is_refused_by_its_sum() {
-    let cage = PolygonCage::new(
-        vec![
-            Vec3::new(0.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(2.0, 0.0, 0.0),
-            Vec3::new(0.0, 1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(2.0, 1.0, 0.0),
-        ],
-        vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4]],
-    );
+    let cage = PolygonCage::new(strip_points(), vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4]]);
     let surface = BilinearSurface { cage };
     let mut opts = TessOptions::object_space(Some(1e-9), None);
     opts.max_level = 15;
