@@ -657,6 +657,18 @@ pub(super) mod tests {
         }
     }
 
+    /// grid_wavy with the row crease `5 … 9` and strip face 1 split into two triangles at
+    /// vertex 1: faces 0 (0, 1, 6, 5), 1 (1, 2, 7), 2 (1, 7, 6), 3 (2, 3, 8, 7), 4 (3, 4, 9, 8).
+    fn split_strip() -> SubdivSurface {
+        let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(path).unwrap();
+        assert!(text.contains("f 2 3 8 7\n"));
+        let split =
+            text.replace("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n") + "t crease 5/1/0 5 6 7 8 9 inf\n";
+        let (cage, tags) = crate::mesh::obj::parse_obj("split", &split).unwrap();
+        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+    }
+
     /// What happens to strips this does not cover (docs/tessellation.md, "The strip
     /// between two sharp lines"): grid_wavy with the row crease `5 … 9` and strip face 1
     /// split into two triangles at vertex 1 (the triangle (1, 7, 6) has its corner 1's
@@ -669,13 +681,7 @@ pub(super) mod tests {
     #[test]
     #[ignore = "measurement"]
     fn ruled_strip_variants_measured() {
-        let path = format!("{}/scenes/cages/grid_wavy.obj", env!("CARGO_MANIFEST_DIR"));
-        let text = std::fs::read_to_string(path).unwrap();
-        assert!(text.contains("f 2 3 8 7\n"));
-        let split =
-            text.replace("f 2 3 8 7\n", "f 2 3 8\nf 2 8 7\n") + "t crease 5/1/0 5 6 7 8 9 inf\n";
-        let (cage, tags) = crate::mesh::obj::parse_obj("split", &split).unwrap();
-        let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        let s = split_strip();
         let t0 = &s.base_level().topo;
         let mut exact_faces = 0;
         for f in 0..t0.face_count() {
@@ -751,5 +757,300 @@ pub(super) mod tests {
             decayed.has_exact_evaluation()
         );
         assert!(!semi.has_exact_evaluation());
+    }
+
+    /// Eigenvalues of a square matrix by unshifted QR iteration (modified Gram–Schmidt),
+    /// sorted from the largest, and the largest subdiagonal entry left (0 when the real
+    /// Schur form is triangular: the spectrum is real and the diagonal is it).
+    fn qr_eigenvalues(m: &[Vec<f64>]) -> (Vec<f64>, f64) {
+        let n = m.len();
+        let mut a = m.to_vec();
+        for _ in 0..3000 {
+            let mut q = vec![vec![0.0; n]; n];
+            let mut r = vec![vec![0.0; n]; n];
+            for j in 0..n {
+                let mut v: Vec<f64> = (0..n).map(|i| a[i][j]).collect();
+                for k in 0..j {
+                    let d: f64 = (0..n).map(|i| q[i][k] * v[i]).sum();
+                    r[k][j] = d;
+                    for (i, x) in v.iter_mut().enumerate() {
+                        *x -= d * q[i][k];
+                    }
+                }
+                let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                r[j][j] = norm;
+                for (i, x) in v.iter().enumerate() {
+                    q[i][j] = if norm > 1e-300 { x / norm } else { 0.0 };
+                }
+            }
+            a = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| (0..n).map(|k| r[i][k] * q[k][j]).sum())
+                        .collect()
+                })
+                .collect();
+        }
+        let sub = (1..n).map(|i| a[i][i - 1].abs()).fold(0.0, f64::max);
+        let mut d: Vec<f64> = (0..n).map(|i| a[i][i]).collect();
+        d.sort_by(|x, y| y.total_cmp(x));
+        (d, sub)
+    }
+
+    /// What the split strip's refused faces converge to (docs/tessellation.md, "Not done",
+    /// *A strip between two sharp lines that is not all quads of that shape*), under
+    /// `refine`, levels 1–8:
+    /// - the F-face of face 3 stays a quad with its corners on the two lines (y = −2, −1),
+    ///   x ∈ ½ ± 2^−(L+1), centroid invariant: its ruling is x = ½ (u = ½ of face 3), the
+    ///   segment between the midpoints of edges 2–3 and 7–8, the lines' limit points B(½),
+    ///   C(½) (the F-face's corners are on the lines at every level, the control net there
+    ///   converges to that segment); face 0's keeps the corner vertices 0 and 5 and ends at
+    ///   x = −2 + 2^−L: its ruling is the cage's boundary edge 0–5, a segment;
+    /// - the faces beside the rulings on the triangles' side are not strip faces: smooth
+    ///   vertices (inside the strip) come to c·2^−L of each ruling (c → 1.5 at x = ½, 3.0
+    ///   at x = −2; the F-face is 2^−L wide), so face 0 and face 3's half u < ½ are no ruled surface; their
+    ///   limit points (centroids of smooth faces, midpoints of the one sharp edge of the
+    ///   others) at level 8 are off the ruled surface between the lines (the unsplit
+    ///   strip's, at the same x and y) by ≈ 0.010 × the distance to the ruling in every
+    ///   dyadic band down to 2^−7: the bent side meets the ruling with another slope, a
+    ///   kink of the tangent plane across x = ½ (not C¹), while u > ½ of face 3 is ruled
+    ///   (the strip faces' centroids on the ruled surface to 1e-12 of the diagonal);
+    /// - the one-level map of the vertices within 4·2^−L of each ruling (closed: their
+    ///   children within 4·2^−(L+1) read no other vertex) has the spectrum
+    ///   1, 1, ½, ½, ¼ … , 3/16, 0 …: each line's Chaikin 1, ½, ¼ and, from the smooth
+    ///   vertices, ¼ (twice at x = ½) and 3/16. Nothing between ½ and 1 but the lines: the
+    ///   rulings are limits at rate ½; the bending is carried by the ½ modes (the lines'
+    ///   tangents), which is why the deviation is linear in the distance.
+    ///
+    /// Run with `cargo test --release --lib split_strip_rulings -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn split_strip_rulings_measured() {
+        let s = split_strip();
+        let d = diag(&s);
+        let plain = corpus_surface_tagged(
+            "grid_wavy",
+            "t crease 5/1/0 5 6 7 8 9 inf\n",
+            Options::new(Scheme::DooSabin),
+        );
+        let pos = s.base_positions();
+        let ruling_mid = (pos[2] + pos[3] + pos[7] + pos[8]) * 0.25;
+        // The lines' limit points at the ruling of face 3 are the edges' midpoints: the
+        // unsplit strip's ruled face 2 at u = ½.
+        let b = super::super::sample(&plain, 2, None, DVec2::new(0.5, 0.0))
+            .unwrap()
+            .0;
+        let c = super::super::sample(&plain, 2, None, DVec2::new(0.5, 1.0))
+            .unwrap()
+            .0;
+        eprintln!(
+            "ruling of face 3: B(1/2) {:e}, C(1/2) {:e} from the edges' midpoints",
+            b.distance((pos[2] + pos[3]) * 0.5),
+            c.distance((pos[7] + pos[8]) * 0.5)
+        );
+        assert!(b.distance((pos[2] + pos[3]) * 0.5) < 1e-15);
+        assert!(c.distance((pos[7] + pos[8]) * 0.5) < 1e-15);
+        // The ruled surface between the lines at (x, y): x is the same on both lines at a
+        // parameter (the grid's columns), y = −2 + w.
+        let ruled = |x: f64, y: f64| -> DVec3 {
+            let f = ((x + 2.0).floor() as usize).min(3);
+            let (mut lo, mut hi) = (0.0, 1.0);
+            let at = |u: f64| {
+                super::super::sample(&plain, f, None, DVec2::new(u, y + 2.0))
+                    .unwrap()
+                    .0
+            };
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if at(m).x < x {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            at(0.5 * (lo + hi))
+        };
+        let mut nearest_smooth = Vec::new();
+        for l in 1..=8usize {
+            let (level, p) = s.refine(l);
+            let t = &level.topo;
+            let h = 0.5f64.powi(l as i32);
+            let (mut f3, mut f0) = (0, 0);
+            for f in 0..t.face_count() {
+                let q: Vec<DVec3> = t.face(f).iter().map(|&v| p[v as usize]).collect();
+                let cen = q.iter().copied().sum::<DVec3>() / q.len() as f64;
+                if !q.iter().all(|a| a.y < -1.0 + 1e-9) || q.len() != 4 {
+                    continue;
+                }
+                let lines = q.iter().all(|a| a.y == -2.0 || a.y == -1.0);
+                if (cen.x - 0.5).abs() < 1e-12 && lines {
+                    // Face 3's F-face: its corners at x = ½ ± h/2 on the lines.
+                    assert!(q
+                        .iter()
+                        .all(|a| ((a.x - 0.5).abs() - 0.5 * h).abs() < 1e-15));
+                    assert!(cen.distance(ruling_mid) < 1e-15, "level {l}: {cen}");
+                    f3 += 1;
+                }
+                if q.iter().any(|a| *a == pos[0]) && q.iter().any(|a| *a == pos[5]) {
+                    assert!(lines);
+                    assert!(
+                        q.iter().all(|a| a.x == -2.0 || a.x == -2.0 + h),
+                        "level {l}"
+                    );
+                    f0 += 1;
+                }
+            }
+            assert_eq!((f3, f0), (1, 1), "level {l}");
+            let smooth_within = |x0: f64, side: f64| {
+                (0..t.vertex_count())
+                    .filter(|&v| level.rule[v] == Rule::Smooth)
+                    .map(|v| p[v])
+                    .filter(|a| a.y < -1.0 && (a.x - x0) * side > 0.0)
+                    .map(|a| (a.x - x0).abs())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let right_of_half = smooth_within(0.5, 1.0);
+            assert!(
+                right_of_half > 0.5,
+                "level {l}: a smooth vertex right of x = 1/2"
+            );
+            nearest_smooth.push([smooth_within(0.5, -1.0), smooth_within(-2.0, 1.0)]);
+            eprintln!(
+                "level {l}: F-faces of faces 3 and 0 {h:e} wide, on the lines; nearest smooth \
+                 vertex to x = 1/2 (left) {:e}, to x = -2 {:e}, right of x = 1/2 {right_of_half:e}",
+                nearest_smooth[l - 1][0],
+                nearest_smooth[l - 1][1]
+            );
+            if l > 3 {
+                let [now, before] = [nearest_smooth[l - 1], nearest_smooth[l - 2]];
+                for (a, b) in now.into_iter().zip(before) {
+                    assert!((a / b - 0.5).abs() < 0.02, "level {l}: {}", a / b);
+                }
+            }
+            if l < 8 {
+                continue;
+            }
+            // The limit points of the strip at level 8: centroids of faces without sharp
+            // edge or corner vertex, the midpoint of the one sharp edge of the others.
+            let mut limits = Vec::new();
+            let mut strip_centroids = Vec::new();
+            for f in 0..t.face_count() {
+                let vs = t.face(f);
+                let q: Vec<DVec3> = vs.iter().map(|&v| p[v as usize]).collect();
+                if !q.iter().all(|a| a.y < -1.0 + 1e-9 && a.x < 1.0 + 1e-9) {
+                    continue;
+                }
+                let n = vs.len();
+                let edges: Vec<u32> = t.face_edges(f).collect();
+                let sharp: Vec<usize> = (0..n)
+                    .filter(|&k| {
+                        level.edge_sharpness[edges[k] as usize] > 0.0
+                            || t.is_boundary_edge(edges[k])
+                    })
+                    .collect();
+                let pinned = vs.iter().any(|&v| level.rule[v as usize] == Rule::Corner);
+                let cen = q.iter().copied().sum::<DVec3>() / n as f64;
+                match (sharp.len(), pinned) {
+                    (0, false) => limits.push(cen),
+                    (1, false) => limits.push((q[sharp[0]] + q[(sharp[0] + 1) % n]) * 0.5),
+                    (2, false) if cen.x > 0.5 + 1e-9 => strip_centroids.push(cen),
+                    _ => {}
+                }
+            }
+            let worst_ruled = strip_centroids
+                .iter()
+                .map(|q| q.distance(ruled(q.x, q.y)) / d)
+                .fold(0.0, f64::max);
+            eprintln!(
+                "level 8: {} strip face centroids right of x = 1/2 (face 3's u > 1/2, face 4) \
+                 on the ruled surface to {worst_ruled:e} of the diagonal",
+                strip_centroids.len()
+            );
+            assert!(strip_centroids.len() > 100 && worst_ruled < 1e-12);
+            for (x0, side, name) in [(0.5, -1.0, "face 3, u < 1/2"), (-2.0, 1.0, "face 0")] {
+                for k in 1..=7 {
+                    let (a, bb) = (0.5f64.powi(k + 1), 0.5f64.powi(k));
+                    let (mut worst, mut slope, mut count) = (0.0f64, 0.0f64, 0);
+                    for q in &limits {
+                        let dist = (q.x - x0) * side;
+                        if dist > a && dist <= bb {
+                            let dz = q.distance(ruled(q.x, q.y));
+                            worst = worst.max(dz);
+                            slope = slope.max(dz / dist);
+                            count += 1;
+                        }
+                    }
+                    eprintln!(
+                        "level 8, {name}: distance to the ruling in ({a}, {bb}]: {count} limit \
+                         points, up to {worst:e} ({:e} of the diagonal) off the ruled surface, \
+                         {slope:e} x the distance",
+                        worst / d
+                    );
+                    // Down to 2^−6 (face 0's smooth faces start 3·2^−8 from x = −2).
+                    if (2..=5).contains(&k) {
+                        assert!(slope > 7e-3 && slope < 1.2e-2, "{name} {k}: {slope:e}");
+                    }
+                }
+            }
+        }
+        // The one-level map of the vertices within 4·2^−L of each ruling, L = 5 (their
+        // order: x scaled by 2^L, then y).
+        let l = 5;
+        let (level, p) = s.refine(l);
+        let (_, stencils) =
+            crate::subdiv::doo_sabin::refine(&level, s.crease_method(), "split").unwrap();
+        let q = stencils.apply(&p);
+        for (x0, want) in [
+            (
+                0.5,
+                vec![1.0, 1.0, 0.5, 0.5, 0.25, 0.25, 0.25, 0.25, 0.1875],
+            ),
+            (-2.0, vec![1.0, 1.0, 0.5, 0.5, 0.25, 0.25, 0.1875]),
+        ] {
+            let window = |pos: &[DVec3], l: usize| {
+                let scale = 2f64.powi(l as i32);
+                let mut w: Vec<(usize, f64, f64)> = (0..pos.len())
+                    .filter(|&v| pos[v].y < -1.0 + 1e-9 && (pos[v].x - x0).abs() * scale <= 4.0)
+                    .map(|v| (v, ((pos[v].x - x0) * scale * 1e3).round(), pos[v].y))
+                    .collect();
+                w.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.2.total_cmp(&b.2)));
+                w.into_iter().map(|x| x.0).collect::<Vec<usize>>()
+            };
+            let (from, to) = (window(&p, l), window(&q, l + 1));
+            assert_eq!(from.len(), to.len());
+            let inside: std::collections::HashSet<usize> = from.iter().copied().collect();
+            let outside: Vec<f64> = (0..p.len())
+                .map(|v| if inside.contains(&v) { 0.0 } else { 1.0 })
+                .collect();
+            let leak = to
+                .iter()
+                .map(|&c| stencils.apply(&outside)[c].abs())
+                .fold(0.0, f64::max);
+            assert_eq!(leak, 0.0, "the window's children read only the window");
+            let mut m = vec![vec![0.0; from.len()]; to.len()];
+            for (j, &v) in from.iter().enumerate() {
+                let mut e = vec![0.0f64; p.len()];
+                e[v] = 1.0;
+                let out = stencils.apply(&e);
+                for (i, &c) in to.iter().enumerate() {
+                    m[i][j] = out[c];
+                }
+            }
+            let (eig, sub) = qr_eigenvalues(&m);
+            eprintln!(
+                "ruling x = {x0}: one-level map of {} vertices, eigenvalues {:?} (Schur \
+                 subdiagonal {sub:e})",
+                m.len(),
+                eig.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>()
+            );
+            assert!(sub < 1e-12);
+            for (i, &e) in eig.iter().enumerate() {
+                let w = want.get(i).copied().unwrap_or(0.0);
+                assert!(
+                    (e - w).abs() < 1e-9,
+                    "x = {x0}: eigenvalue {i} {e}, want {w}"
+                );
+            }
+        }
     }
 }
