@@ -1053,4 +1053,80 @@ pub(super) mod tests {
             }
         }
     }
+
+    /// The kink at face 3's ruling through the exact evaluation of the refined cages
+    /// (levels 2–8, `SubdivSurface::refined_cage`): the refused F-face at x = ½ is 2^−k
+    /// wide; the faces across its two cross edges are exact (on the left a bent face with
+    /// a smooth corner, on the right a ruled face), and their normals where those edges
+    /// cross y = −1.5 (w = ½) do not converge while the points close in (2^−k·1.02 apart):
+    /// 6.6e-3, 7.3e-3, 8.9e-3, 9.9e-3, 1.05e-2 rad from level 4 to 8, towards ≈ 0.011. On
+    /// the unsplit strip the same two normals converge, by ½ per level (6.3e-4 at level 8).
+    /// Run with `cargo test --release --lib split_strip_kink -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "measurement"]
+    fn split_strip_kink_measured() {
+        let plain = corpus_surface_tagged(
+            "grid_wavy",
+            "t crease 5/1/0 5 6 7 8 9 inf\n",
+            Options::new(Scheme::DooSabin),
+        );
+        for (name, s) in [("split", split_strip()), ("unsplit", plain)] {
+            let mut angles = Vec::new();
+            for k in 2..=8 {
+                let r = s.refined_cage(k);
+                let (b, p) = (r.base_level(), r.base_positions());
+                let t = &b.topo;
+                let f = (0..t.face_count())
+                    .find(|&f| {
+                        let q: Vec<DVec3> = t.face(f).iter().map(|&v| p[v as usize]).collect();
+                        let c = q.iter().copied().sum::<DVec3>() / q.len() as f64;
+                        q.len() == 4 && (c.x - 0.5).abs() < 1e-12 && (c.y + 1.5).abs() < 1e-12
+                    })
+                    .unwrap();
+                let mut sides = Vec::new();
+                for e in t.face_edges(f) {
+                    if b.edge_sharpness[e as usize] > 0.0 || t.is_boundary_edge(e) {
+                        continue;
+                    }
+                    let g = t.edge_faces(e).find(|&g| g as usize != f).unwrap() as usize;
+                    let j = t.face_edges(g).position(|h| h == e).unwrap();
+                    // The point of the edge at y = −1.5 (w = ½; y is monotone along it).
+                    let at = |t: f64| {
+                        let uv = edge_uv(j, t as f32);
+                        let uv = DVec2::new(uv[0] as f64, uv[1] as f64);
+                        super::super::sample(&r, g, None, uv).unwrap()
+                    };
+                    let rising = at(1.0).0.y > at(0.0).0.y;
+                    let (mut lo, mut hi) = (0.0, 1.0);
+                    for _ in 0..24 {
+                        let m = 0.5 * (lo + hi);
+                        if (at(m).0.y < -1.5) == rising {
+                            lo = m;
+                        } else {
+                            hi = m;
+                        }
+                    }
+                    let (q, du, dv, _) = at(0.5 * (lo + hi));
+                    sides.push((q, du.cross(dv).normalize()));
+                }
+                assert_eq!(sides.len(), 2);
+                let (a, c) = (sides[0].1, sides[1].1);
+                let angle = a.cross(c).length().atan2(a.dot(c));
+                eprintln!(
+                    "{name}, level {k}: the faces across the F-face's cross edges at y = -1.5: \
+                     {:e} apart, normals {angle:e} rad apart",
+                    sides[0].0.distance(sides[1].0)
+                );
+                angles.push(angle);
+            }
+            if name == "split" {
+                // 6.6e-3, 7.3e-3, 8.9e-3, 9.9e-3, 1.05e-2 from level 4: towards ≈ 0.011.
+                assert!(angles[2..].windows(2).all(|w| w[1] > w[0]), "{angles:?}");
+                assert!(angles[6] > 1e-2 && angles[6] < 1.2e-2, "{angles:?}");
+            } else {
+                assert!(angles.windows(2).all(|w| (w[1] / w[0] - 0.5).abs() < 0.02));
+                assert!(angles[6] < 1e-3, "{angles:?}");
+            }
+        }
+    }
 }
