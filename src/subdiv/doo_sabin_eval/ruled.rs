@@ -807,20 +807,21 @@ pub(super) mod tests {
     ///   converges to that segment); face 0's keeps the corner vertices 0 and 5 and ends at
     ///   x = −2 + 2^−L: its ruling is the cage's boundary edge 0–5, a segment;
     /// - the faces beside the rulings on the triangles' side are not strip faces: smooth
-    ///   vertices (inside the strip) come to c·2^−L of each ruling (c → 1.5 at x = ½, 3.0
-    ///   at x = −2; the F-face is 2^−L wide), so face 0 and face 3's half u < ½ are no ruled surface; their
-    ///   limit points (centroids of smooth faces, midpoints of the one sharp edge of the
-    ///   others) at level 8 are off the ruled surface between the lines (the unsplit
-    ///   strip's, at the same x and y) by ≈ 0.010 × the distance to the ruling in every
-    ///   dyadic band down to 2^−7: the bent side meets the ruling with another slope, a
-    ///   kink of the tangent plane across x = ½ (not C¹), while u > ½ of face 3 is ruled
-    ///   (the strip faces' centroids on the ruled surface to 1e-12 of the diagonal);
+    ///   vertices (inside the strip) come to c·2^−L of each ruling (c → 1.5 at x = ½,
+    ///   3.0 at x = −2; the F-face is 2^−L wide), so face 0 and face 3's half u < ½ are
+    ///   no ruled surface; their limit points (centroids of smooth faces, midpoints of
+    ///   the one sharp edge of the others) at level 8 are off the ruled surface between
+    ///   the lines (the unsplit strip's, at the same x and y) by ≈ 0.010 × the distance
+    ///   to the ruling in every dyadic band (printed down to 2^−8, asserted to 2^−6): the
+    ///   bent side meets the ruling with another slope, a kink of the tangent plane
+    ///   across x = ½ (not C¹; `split_strip_kink_measured`), while u > ½ of face 3 is
+    ///   ruled (the strip faces' centroids on the ruled surface to 1e-12 of the diagonal);
     /// - the one-level map of the vertices within 4·2^−L of each ruling (closed: their
     ///   children within 4·2^−(L+1) read no other vertex) has the spectrum
     ///   1, 1, ½, ½, ¼ … , 3/16, 0 …: each line's Chaikin 1, ½, ¼ and, from the smooth
     ///   vertices, ¼ (twice at x = ½) and 3/16. Nothing between ½ and 1 but the lines: the
-    ///   rulings are limits at rate ½; the bending is carried by the ½ modes (the lines'
-    ///   tangents), which is why the deviation is linear in the distance.
+    ///   rulings are limits at rate ½, and the deviation decays like the ½ modes (the
+    ///   lines' tangents), not faster: linear in the distance.
     ///
     /// Run with `cargo test --release --lib split_strip_rulings -- --ignored --nocapture`.
     #[test]
@@ -962,7 +963,7 @@ pub(super) mod tests {
                 .map(|q| q.distance(ruled(q.x, q.y)) / d)
                 .fold(0.0, f64::max);
             eprintln!(
-                "level 8: {} strip face centroids right of x = 1/2 (face 3's u > 1/2, face 4) \
+                "level 8: {} strip face centroids right of x = 1/2 (face 3's u > 1/2) \
                  on the ruled surface to {worst_ruled:e} of the diagonal",
                 strip_centroids.len()
             );
