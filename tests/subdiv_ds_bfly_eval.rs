@@ -3246,6 +3246,74 @@ fn doo_sabin_dart_to_corner_between_quads_is_consistent() {
     }
 }
 
+/// Two short creases meeting at an interior corner vertex (docs/tessellation.md, "Two
+/// short creases meeting at an interior corner vertex"): grid_quads and grid_wavy with
+/// 7-12 and 12-13, 12 a corner vertex.
+const TWO_CREASES_AT_A_CORNER: &str =
+    "t crease 2/1/0 7 12 inf\nt crease 2/1/0 12 13 inf\nt corner 1/1/0 12 inf\n";
+
+/// The two creases at a corner vertex are exact on their cages (no decay); the limit
+/// points the level-2 and level-3 refinements know exactly lie on the surface; the two
+/// faces of every interior edge give the same points and, but at the corner vertex, the
+/// same tangent planes, the two sharp edges included (both contract onto the corner
+/// vertex: no crease is left across them); every face at the corner vertex evaluates its
+/// corner there to the vertex itself, with a finite normal; the feature evaluation agrees
+/// with the smooth one where that applies; the adaptive tessellations are watertight up
+/// to the boundary.
+#[test]
+fn doo_sabin_two_creases_at_a_corner_vertex_are_exact_and_consistent() {
+    for name in ["grid_quads", "grid_wavy"] {
+        let s = with_tags(name, TWO_CREASES_AT_A_CORNER);
+        assert!(s.has_exact_evaluation(), "{name}");
+        let s = s.into_exact().unwrap_or_else(|_| panic!("{name}"));
+        assert_eq!(s.cage_level(), 0, "{name}");
+        known_points_lie_on_the_surface(name, &s, 3e-8);
+        let base = s.base_level();
+        let t = &base.topo;
+        let diag = diagonal(&s.uniform_limit_mesh(1).positions);
+        let corner = 12u32;
+        assert_eq!(base.rule[corner as usize], Rule::Corner, "{name}");
+        let agreement = edge_agreement(&s, 64, |_, _, _| false);
+        eprintln!(
+            "{name}: {} interior edge points, {} bit for bit, worst {:e} of the diagonal",
+            agreement.points, agreement.bit_identical, agreement.worst
+        );
+        assert!(agreement.worst < 1e-8, "{name}: {:e}", agreement.worst);
+        let at = s.base_positions()[corner as usize].as_vec3();
+        for &h in t.vertex_ring(corner) {
+            let f = t.half_edge(h).face as usize;
+            let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.0);
+            let e = s.evaluate(f, sub, uv);
+            assert_eq!(e.position, at, "{name} face {f}");
+            assert!(e.normal.is_finite(), "{name} face {f}");
+        }
+        let off_the_corner = |_: u32, ends: [u32; 2], k: u32| {
+            !(ends[0] == corner && k == 0 || ends[1] == corner && k == 16)
+        };
+        assert_faces_agree_along_edges(name, &s, off_the_corner);
+        assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
+        assert_watertight_open(name, &s);
+    }
+}
+
+/// Through the scene (`limn render`'s path, the creases and the corner scene keys):
+/// grid_wavy with two short creases meeting at the interior corner vertex 12 renders
+/// adaptively like the uniform level-6 limit mesh, which level 1 does not.
+#[test]
+fn adaptive_doo_sabin_two_creases_at_a_corner_vertex_render_like_the_uniform_limit_mesh() {
+    let keys = "creases = [{ vertices = [7, 12], sharpness = inf }, \
+                { vertices = [12, 13], sharpness = inf }]\n\
+                corners = [{ vertex = 12, sharpness = inf }]";
+    let eye = [1.5f32, -4.5, 3.0];
+    let file = cage_scene("grid_wavy", "doo-sabin", eye, None, keys);
+    let built = limn::scene::build_scene(&file, &limn::scene::BuildOptions::default()).unwrap();
+    assert_eq!(built.objects[0].uniform_fallback, None);
+    assert_eq!(built.objects[0].face_level, 0);
+    let render = |level| render_cage_with("grid_wavy", "doo-sabin", eye, level, keys);
+    let (reference, adaptive, coarse) = (render(Some(6)), render(None), render(Some(1)));
+    assert_adaptive_matches_reference(&reference, &adaptive, &coarse);
+}
+
 /// Through the scene (`limn render`'s path, the crease a scene key): grid_wavy with the
 /// sharp edge from the dart 7 to the corner 2 renders adaptively like the uniform
 /// level-6 limit mesh, which level 1 does not.

@@ -772,6 +772,50 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
     assert!(checked >= 30, "{checked}");
 }
 
+/// [`wide_sweep_of_every_cage_and_scheme_has_no_folds`] over two short creases meeting at
+/// an interior corner vertex (no corpus cage; docs/tessellation.md, "Two short creases
+/// meeting at an interior corner vertex"): grid_quads and grid_wavy with 7-12 and 12-13,
+/// 12 a corner vertex. The three faces between and beside the creases collapse onto 12
+/// along one ray (the two sharp edges tangent there), in the cone reparameterization of
+/// all four faces at 12. No folds, T-junctions or cracks.
+#[test]
+fn sweep_of_two_creases_at_a_corner_vertex_has_no_folds() {
+    let tags = "t crease 2/1/0 7 12 inf\nt crease 2/1/0 12 13 inf\nt corner 1/1/0 12 inf\n";
+    let checked =
+        assert_tagged_sweeps_have_no_folds([("grid_quads", tags, None), ("grid_wavy", tags, None)]);
+    assert!(checked >= 30, "{checked}");
+    // And at the corpus outputs' dicing rates 1 and 4, from every camera.
+    for cage_name in ["grid_quads", "grid_wavy"] {
+        let path = format!(
+            "{}/scenes/cages/{cage_name}.obj",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(path).unwrap() + tags;
+        let (cage, cage_tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
+        let surface = SubdivSurface::new(cage, &cage_tags, Options::new(Scheme::DooSabin)).unwrap();
+        assert!(surface.has_exact_evaluation(), "{cage_name}");
+        let curves = boundary_curves(&surface);
+        let (lo, hi) = surface.cage().bounds();
+        let scale = (hi - lo).length();
+        for cam in cameras(lo, hi) {
+            for dicing_rate in [1.0, 4.0] {
+                let (name, t) = dice(&surface, cage_name, Scheme::DooSabin, &cam, dicing_rate, 8);
+                assert_eq!(folded_triangles(&t.mesh).0, 0, "{name}: folded");
+                assert!(
+                    t.mesh
+                        .normals
+                        .as_ref()
+                        .unwrap()
+                        .iter()
+                        .all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-3),
+                    "{name}: normals"
+                );
+                assert_crack_free(&name, &surface, &t.mesh, &curves, scale);
+            }
+        }
+    }
+}
+
 /// The wide sweep's cameras and rates over a T-junction of creases on torus_quads (its
 /// sharp outer equator with the spur 6-7 to the dart 7; docs/tessellation.md, "A dart
 /// to a corner between quads"): the crease vertex 0 beside the corner 6 with two faces

@@ -259,7 +259,7 @@ pub(super) fn survey_cages() -> Vec<(String, SubdivSurface, Vec<&'static str>)> 
         (
             "two short creases at a corner vertex",
             "t crease 2/1/0 7 12 inf\nt crease 2/1/0 12 13 inf\nt corner 1/1/0 12 inf\n",
-            &[BESIDE],
+            &[],
         ),
     ];
     for base in ["grid_quads", "grid_wavy"] {

@@ -547,6 +547,9 @@ fn dart_to_corner_refusal(
     if t.is_boundary_edge(e) {
         return Some("dart to corner: the sharp edge on the boundary");
     }
+    if let Some(refusal) = corner_triple_refusal(base, e, other) {
+        return refusal;
+    }
     if t.edge_faces(e)
         .any(|f| !(3..=4).contains(&t.face_size(f as usize)))
     {
@@ -588,6 +591,107 @@ fn dart_to_corner_refusal(
         }
     }
     None
+}
+
+/// Whether dart edge `e` is one of two short creases meeting at the interior corner vertex
+/// `other` (its only two sharp edges, both from darts, consecutive round it: a
+/// [`PairThird`]'s triple; docs/tessellation.md, "Two short creases meeting at an interior
+/// corner vertex"), and if so why it is refused (`Some(None)`: taken). Taken as measured:
+/// the corner vertex of valence 4 with quads round it, the darts interior of valence 4
+/// or more, the middle face (with both sharp edges) and the two faces beside it (one
+/// each) without other sharp edges or corner vertices and their other corners smooth
+/// vertices. The cover's tiling check and `CornerPairStar::supported` decide the rest.
+fn corner_triple_refusal(
+    base: &crate::subdiv::level::Level,
+    e: u32,
+    other: u32,
+) -> Option<Option<&'static str>> {
+    let t = &base.topo;
+    let sharp = |x: u32| base.edge_sharpness[x as usize] > 0.0;
+    let rule = |w: u32| base.rule[w as usize];
+    let far = |x: u32| {
+        let [p, q] = t.edge_vertices(x);
+        if p == other {
+            q
+        } else {
+            p
+        }
+    };
+    let at_corner: Vec<u32> = t
+        .vertex_edges(other)
+        .iter()
+        .copied()
+        .filter(|&x| sharp(x))
+        .collect();
+    let &[e1, e2] = at_corner.as_slice() else {
+        return None;
+    };
+    let e_other = if e1 == e { e2 } else { e1 };
+    if ![e1, e2].contains(&e) || rule(far(e_other)) != Rule::Dart {
+        return None;
+    }
+    let middle: Vec<usize> = t
+        .edge_faces(e)
+        .filter(|&f| t.face_edges(f as usize).any(|x| x == e_other))
+        .map(|f| f as usize)
+        .collect();
+    let &[middle] = middle.as_slice() else {
+        return None;
+    };
+    let refuse = |why: &'static str| Some(Some(why));
+    if t.is_boundary_vertex(other)
+        || t.vertex_ring(other).len() != 4
+        || t.vertex_faces(other).any(|f| t.face_size(f as usize) != 4)
+    {
+        return refuse("two creases at a corner vertex: not an interior quad vertex of valence 4");
+    }
+    for x in [e, e_other] {
+        let d = far(x);
+        if t.is_boundary_vertex(d) || t.vertex_ring(d).len() < 4 || t.is_boundary_edge(x) {
+            return refuse(
+                "two creases at a corner vertex: a dart of valence 3 or on the boundary",
+            );
+        }
+    }
+    let faces: Vec<usize> = t
+        .edge_faces(e)
+        .chain(t.edge_faces(e_other))
+        .map(|f| f as usize)
+        .collect();
+    for &f in &faces {
+        let sharp_edges = t.face_edges(f).filter(|&x| sharp(x)).count();
+        let want = if f == middle { 2 } else { 1 };
+        let darts = [far(e), far(e_other)];
+        let plain = t
+            .face(f)
+            .iter()
+            .all(|&w| w == other || darts.contains(&w) || rule(w) == Rule::Smooth);
+        if sharp_edges != want || !plain {
+            return refuse("two creases at a corner vertex: a face with another feature");
+        }
+    }
+    // The fourth face: no sharp edge, no other corner vertex.
+    let fourth_plain = t.vertex_faces(other).all(|f| {
+        let f = f as usize;
+        faces.contains(&f)
+            || (t.face_edges(f).all(|x| !sharp(x))
+                && t.face(f)
+                    .iter()
+                    .all(|&w| w == other || rule(w) != Rule::Corner))
+    });
+    if !fourth_plain {
+        return refuse("two creases at a corner vertex: a face with another feature");
+    }
+    Some(None)
+}
+
+/// Whether `v` is the interior corner vertex of two short creases that
+/// [`corner_triple_refusal`] takes (the faces round it get the cone reparameterization).
+pub(super) fn is_triple_corner(base: &crate::subdiv::level::Level, v: u32) -> bool {
+    base.rule[v as usize] == Rule::Corner
+        && base.topo.vertex_edges(v).iter().any(|&e| {
+            base.edge_sharpness[e as usize] > 0.0 && corner_triple_refusal(base, e, v) == Some(None)
+        })
 }
 
 /// The end edge `e` of a sharp chain at dart `v` (its other end a crease vertex): taken
@@ -650,7 +754,29 @@ struct CornerPair {
     /// The surface's normal there, at a chain's end (at a corner vertex there is none;
     /// with `far_dart` the face is pinched there, and it has none either).
     normal: Option<DVec3>,
+    /// Two short creases meeting at an interior corner vertex ([`PairThird`]): the face
+    /// across the second sharp edge, whose dart end is a corner of a or b.
+    third: Option<Box<PairThird>>,
 }
+
+/// The third face of a [`CornerPair`] round an interior corner vertex P between two
+/// short creases d₁–P and d₂–P (docs/tessellation.md, "Two short creases meeting at an
+/// interior corner vertex"): one of a, b (the middle face) holds both sharp edges, and
+/// its corner `at` (face b when `at.0`) is the second dart d₂, whose sharp edge to P is
+/// also an edge of `face`, seen from d₂ (its corner 0). The triple refines by
+/// [`CornerPair::child`]'s rule with the second dart point the mean of the middle face's
+/// and the third face's smooth corner points at d₂, and contracts onto P by
+/// (19 + √73)/32 = 0.860750 per level (`interior_corner_triple_measured`).
+#[derive(Clone, Debug)]
+struct PairThird {
+    face: FeatureFace,
+    at: (bool, usize),
+}
+
+/// How deep a [`CornerPairStar`] with a third face ([`PairThird`]) is refined: its faces
+/// contract onto the corner vertex by only 0.860750 per level, so to 1e-10 of their size
+/// after ⌈ln 10⁻¹⁰ / ln 0.860750⌉ = 154 levels, as at a cone point of quads.
+pub(super) const TRIPLE_DEPTH: usize = 154;
 
 impl CornerPair {
     /// The pair of faces `a`, `b` with their common limit: the corner vertex; at the end
@@ -670,6 +796,7 @@ impl CornerPair {
             far_dart,
             limit: DVec3::ZERO,
             normal: None,
+            third: None,
         };
         if pair.a.pinned[1] {
             pair.limit = pair.a.p[1];
@@ -716,20 +843,54 @@ impl CornerPair {
     fn child(&self) -> CornerPair {
         let dart = self.dart_point();
         let far = self.far_dart.then(|| self.far_dart_point());
-        let refine = |f: &FeatureFace, far_at: usize| {
+        let second = self.second_dart_point();
+        let refine = |f: &FeatureFace, far_at: usize, in_b: bool| {
             let (mut corners, sharp) = f_face_corners(f);
             corners[0] = (dart, CornerKind::Smooth);
             if let Some(far) = far {
                 corners[far_at] = (far, CornerKind::Smooth);
             }
+            if let (Some(third), Some(second)) = (&self.third, second) {
+                if third.at.0 == in_b {
+                    corners[third.at.1] = (second, CornerKind::Smooth);
+                }
+            }
             feature_face(&corners, &sharp)
         };
+        let third = self.third.as_ref().zip(second).map(|(third, second)| {
+            let (mut corners, sharp) = f_face_corners(&third.face);
+            corners[0] = (second, CornerKind::Smooth);
+            Box::new(PairThird {
+                face: feature_face(&corners, &sharp),
+                at: third.at,
+            })
+        });
         CornerPair {
-            a: refine(&self.a, 1),
-            b: refine(&self.b, self.b.p.len() - 1),
+            a: refine(&self.a, 1, false),
+            b: refine(&self.b, self.b.p.len() - 1, true),
             far_dart: self.far_dart,
             limit: self.limit,
             normal: self.normal,
+            third,
+        }
+    }
+
+    /// The second dart end's child when the pair has a third face ([`PairThird`]): the
+    /// mean of the middle face's and the third face's smooth corner points there.
+    fn second_dart_point(&self) -> Option<DVec3> {
+        let third = self.third.as_ref()?;
+        let (in_b, i) = third.at;
+        Some((corner_point(&self.face(in_b).p, i) + corner_point(&third.face.p, 0)) * 0.5)
+    }
+
+    /// How deep its stars are refined ([`eval_corner_pair_star`]).
+    fn depth(&self) -> usize {
+        if self.third.is_some() {
+            TRIPLE_DEPTH
+        } else if self.a.pinned[1] || self.far_dart {
+            MAX_DEPTH
+        } else {
+            CHAIN_END_DEPTH
         }
     }
 
@@ -802,6 +963,13 @@ impl CornerPair {
         };
         if t == 0 {
             return Some((self.dart_point(), CornerKind::Smooth));
+        }
+        if self
+            .third
+            .as_ref()
+            .is_some_and(|third| third.at == (in_b, t))
+        {
+            return Some((self.second_dart_point()?, CornerKind::Smooth));
         }
         let far_at = if in_b { n - 1 } else { 1 };
         if self.far_dart && t == far_at {
@@ -907,7 +1075,22 @@ impl CornerPairStar {
             f.pinned[1..].iter().filter(|&&p| p).count() <= 1
                 && (0..f.p.len()).all(|t| f.pinned[t] || feature_corner(f, t).is_some())
         };
+        let third_ok = self.pair.third.as_ref().is_none_or(|third| {
+            let (in_b, i) = third.at;
+            let (f, g) = (self.pair.face(in_b), &third.face);
+            let n = g.p.len();
+            // The second dart: a corner of the middle face with one sharp edge, to the
+            // corner vertex, and corner 0 of the third face, whose only sharp edge that is.
+            i != 0
+                && f.p.get(i) == g.p.first()
+                && !f.pinned[i]
+                && pair_ok(g)
+                && g.pinned.iter().filter(|&&p| p).count() == 1
+                && g.sharp.iter().filter(|&&s| s).count() == 1
+                && (g.sharp[0] && g.pinned[1] || g.sharp[n - 1] && g.pinned[n - 1])
+        });
         if self.anchors().is_none()
+            || !third_ok
             || !pair_ok(&self.pair.a)
             || !pair_ok(&self.pair.b)
             || self.pair.a.p[1] != self.pair.b.p[self.pair.b.p.len() - 1]
@@ -922,6 +1105,11 @@ impl CornerPairStar {
             let child = self.pair.child();
             let n = f.p.len();
             if o == 0
+                || self
+                    .pair
+                    .third
+                    .as_ref()
+                    .is_some_and(|third| third.at == (in_b, o))
                 || f.pinned[o]
                 || f.sharp[o]
                 || f.sharp[(o + n - 1) % n]
@@ -948,21 +1136,33 @@ impl CornerPairStar {
 /// bilinear between the anchors; the corner (1,1) itself is the pair's limit).
 pub(super) fn eval_corner_pair_star(
     root: &CornerPairStar,
-    mut uv: DVec2,
+    uv: DVec2,
 ) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
-    if (DVec2::ONE - uv).max_element() < 1e-12 {
+    eval_corner_pair_star_to(root, uv, root.pair.depth())
+}
+
+/// [`eval_corner_pair_star`] refined to `depth` at most.
+pub(super) fn eval_corner_pair_star_to(
+    root: &CornerPairStar,
+    mut uv: DVec2,
+    depth: usize,
+) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
+    // With a third face the cone reparameterization around the corner vertex puts chart
+    // points 10⁻⁴ of a side from it 1e-14 of the node from its corner: only the corner
+    // itself is the limit there.
+    let snap = if root.pair.third.is_some() {
+        0.0
+    } else {
+        1e-12
+    };
+    if (DVec2::ONE - uv).max_element() <= snap {
         // Derivatives 2⁻²¹ of the node towards its centre along the diagonal, as at the
         // pair's limit of [`eval_pair_star`], and the normal there at a corner vertex (a
         // chain's end has its own); the position is the pair's limit.
         let inside = DVec2::ONE - DVec2::splat(0.5f64.powi(21));
-        let (_, du, dv, normal) = eval_corner_pair_star(root, inside)?;
+        let (_, du, dv, normal) = eval_corner_pair_star_to(root, inside, depth)?;
         return Some((root.pair.limit, du, dv, root.pair.normal.or(normal)));
     }
-    let depth = if root.pair.a.pinned[1] || root.pair.far_dart {
-        MAX_DEPTH
-    } else {
-        CHAIN_END_DEPTH
-    };
     let mut jac = DMat2::IDENTITY;
     let mut owned: Option<CornerPairStar> = None;
     for d in 1..depth {
@@ -1243,7 +1443,48 @@ impl FaceLevelOne {
             _ => return None,
         };
         let (a, b) = (self.face_at(g_a, d).0, self.face_at(g_b, d).0);
-        Some((CornerPair::new(a, b, false), in_b))
+        let pair = CornerPair::new(a, b, false);
+        Some((self.with_third(pair, g_a, g_b, d), in_b))
+    }
+
+    /// `pair`, the level-1 faces `g_a`, `g_b` from dart `d`, with its third face
+    /// ([`PairThird`]) where a's edge after the corner vertex (b's before it) is a second
+    /// sharp edge from it to a dart: the face across that edge, from that dart.
+    fn with_third(&self, mut pair: CornerPair, g_a: usize, g_b: usize, d: u32) -> CornerPair {
+        let (l1, t1) = (&self.one.level, &self.one.level.topo);
+        for (in_b, g) in [(false, g_a), (true, g_b)] {
+            let verts = t1.face(g);
+            let n = verts.len();
+            let Some(start) = verts.iter().position(|&v| v == d) else {
+                continue;
+            };
+            if n < 4 {
+                continue;
+            }
+            let order: Vec<u32> = (0..n).map(|k| verts[(start + k) % n]).collect();
+            // The second dart's corner and the index of its sharp edge to the corner.
+            let (i, k) = if in_b { (n - 2, n - 2) } else { (2, 1) };
+            if !pair.face(in_b).sharp[k] || l1.rule[order[i] as usize] != Rule::Dart {
+                continue;
+            }
+            let Some(h) = t1
+                .face_half_edges(g)
+                .find(|&h| t1.half_edge(h).origin == order[k])
+            else {
+                continue;
+            };
+            let twin = t1.half_edge(h).twin;
+            if twin == INVALID {
+                continue;
+            }
+            let face = self.face_at(t1.half_edge(twin).face as usize, order[i]).0;
+            pair.third = Some(Box::new(PairThird {
+                face,
+                at: (in_b, i),
+            }));
+            return pair;
+        }
+        pair
     }
 
     /// The regions at cage corner `h0` of this face, whose vertex is a dart of valence 3
@@ -1489,7 +1730,7 @@ impl FaceLevelOne {
         let side = if lead { ring[3] } else { ring[1] };
         let star = CornerPairStar {
             faces: [face(ring[2]).0, face(ring[3]).0, face(ring[1]).0],
-            pair: CornerPair::new(a, b, false),
+            pair: self.with_third(CornerPair::new(a, b, false), g_a, g_b, c),
             corner: None,
         };
         if !star.supported(3) {
@@ -4780,8 +5021,9 @@ mod dart_beside_corner_tests {
 
     /// Two short creases meeting at an interior corner vertex: grid_quads and grid_wavy
     /// with `t crease 2/1/0 7 12 inf`, `t crease 2/1/0 12 13 inf`, `t corner 1/1/0 12
-    /// inf` (both darts refused: the vertex beside the corner, 11 in (6, 7, 12, 11), 17
-    /// in (12, 13, 18, 17), is smooth). Measured: the three faces round 12 between and
+    /// inf` (both darts refused until corner3b: the vertex beside the corner, 11 in (6, 7,
+    /// 12, 11), 17 in (12, 13, 18, 17), is smooth; now taken as a [`PairThird`]'s triple,
+    /// `corner_triple_tests`). Measured: the three faces round 12 between and
     /// beside the two sharp edges refine on their own by [`CornerTriple::child`] (the
     /// same points as `refine` at levels 1–6, three quads of the same kind each level);
     /// its map of (P, d₁, d₂, a₆, a₁₁, b₈, c₁₇, c₁₈), in 32nds, is the closed form below,
@@ -4831,14 +5073,11 @@ mod dart_beside_corner_tests {
             let diag = diagonal(&s);
             let base = s.base_level();
             let pos = s.base_positions();
+            // Taken since corner3b (`corner_triple_refusal`, `PairThird`).
             for d in [7, 13] {
-                assert_eq!(
-                    dart_refusal(base, d),
-                    Some("dart to corner: the vertex beside the corner not a crease vertex"),
-                    "{name} {d}"
-                );
+                assert_eq!(dart_refusal(base, d), None, "{name} {d}");
             }
-            assert!(!s.has_exact_evaluation(), "{name}");
+            assert!(s.has_exact_evaluation(), "{name}");
             let ids = [12usize, 7, 13, 6, 11, 8, 17, 18];
             let cage = CornerTriple {
                 pts: ids.map(|v| pos[v]),
@@ -4995,6 +5234,196 @@ mod dart_beside_corner_tests {
                 assert!(dir.distance(towards(8)) < 1e-4, "{dir}");
                 assert!(fourth_dir.distance(towards(16)) < 1e-4, "{fourth_dir}");
             }
+        }
+    }
+}
+
+#[cfg(test)]
+pub(super) mod corner_triple_tests {
+    use super::*;
+    use crate::subdiv::doo_sabin::face_limit;
+    use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
+    use crate::subdiv::surface::{
+        corpus_surface_tagged, level_two_diagonal as diagonal, SubdivSurface,
+    };
+    use crate::subdiv::{Options, Scheme};
+
+    /// Two short creases 7-12 and 12-13 meeting at the interior corner vertex 12 of
+    /// grid_quads and grid_wavy (docs/tessellation.md, "Two short creases meeting at an
+    /// interior corner vertex").
+    pub(in crate::subdiv::doo_sabin_eval) const TRIPLE_TAGS: &str =
+        "t crease 2/1/0 7 12 inf\nt crease 2/1/0 12 13 inf\nt corner 1/1/0 12 inf\n";
+
+    pub(in crate::subdiv::doo_sabin_eval) const TRIPLE_CAGES: [&str; 2] =
+        ["grid_quads", "grid_wavy"];
+
+    pub(in crate::subdiv::doo_sabin_eval) fn surface(name: &str) -> SubdivSurface {
+        corpus_surface_tagged(name, TRIPLE_TAGS, Options::new(Scheme::DooSabin))
+    }
+
+    /// The cage face with these corners (any order).
+    fn face_of(s: &SubdivSurface, corners: [u32; 4]) -> usize {
+        let t = &s.base_level().topo;
+        (0..t.face_count())
+            .find(|&f| {
+                let mut v = t.face(f).to_vec();
+                v.sort_unstable();
+                let mut c = corners;
+                c.sort_unstable();
+                v == c
+            })
+            .expect("a face")
+    }
+
+    /// The limit points level `level` knows exactly: centroids of faces without a sharp
+    /// edge or corner vertex (with their cos/sin-mask normals), midpoints of sharp edges
+    /// without a corner vertex, and the corner vertices.
+    fn known_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
+        let (refined, positions) = s.refine(level);
+        let t = &refined.topo;
+        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
+        let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
+        let mut points = Vec::new();
+        let mut centroids = Vec::new();
+        for f in 0..t.face_count() {
+            if !t.face_edges(f).any(sharp) && !t.face(f).iter().any(|&v| corner(v)) {
+                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
+                centroids.push(face_limit(&pts));
+            }
+        }
+        for e in (0..t.edge_count() as u32).filter(|&e| sharp(e)) {
+            let [a, b] = t.edge_vertices(e);
+            if !corner(a) && !corner(b) {
+                points.push((positions[a as usize] + positions[b as usize]) * 0.5);
+            }
+        }
+        points.extend(
+            (0..t.vertex_count() as u32)
+                .filter(|&v| corner(v))
+                .map(|v| positions[v as usize]),
+        );
+        points.extend(centroids.iter().map(|c| c.0));
+        (points, centroids)
+    }
+
+    /// Both darts are taken and the cages are exact; the faces round the corner vertex 12
+    /// are covered as docs/tessellation.md says: a = (7, 12, 11, 6) and c = (13, 18, 17,
+    /// 12) by a dart half and two pair nodes (the kite of 6 / 18, the triangle of 11 /
+    /// 17 pinched at 12), b = (7, 8, 13, 12) by the two dart halves and the pair node of
+    /// 8, the fourth face (12, 17, 16, 11) by three plain nodes (two triangles and a kite,
+    /// as at a cone point); all four with the cone reparameterization at 12, 154 levels
+    /// deep.
+    #[test]
+    fn corner_triple_faces_are_covered_by_halves_and_pair_nodes() {
+        for name in TRIPLE_CAGES {
+            let s = surface(name);
+            let base = s.base_level();
+            for d in [7, 13] {
+                assert_eq!(dart_refusal(base, d), None, "{name} {d}");
+            }
+            assert!(s.has_exact_evaluation(), "{name}");
+            let layouts = [
+                ([7, 12, 11, 6], 1, 2, 0),
+                ([7, 8, 13, 12], 2, 1, 0),
+                ([13, 18, 17, 12], 1, 2, 0),
+                ([12, 17, 16, 11], 0, 0, 3),
+            ];
+            for (corners, darts, pairs, nodes) in layouts {
+                let f = face_of(&s, corners);
+                let cover = feature_cover_memo(&s, f).as_ref().expect("a cover");
+                eprintln!(
+                    "{name} {corners:?}: {} halves, {} pair nodes, {} nodes, {} cones, depth {}",
+                    cover.darts.len(),
+                    cover.pairs.len(),
+                    cover.nodes.len(),
+                    cover.cones.len(),
+                    cover.depth
+                );
+                assert_eq!(
+                    (cover.darts.len(), cover.pairs.len(), cover.nodes.len()),
+                    (darts, pairs, nodes),
+                    "{name} {corners:?}"
+                );
+                assert_eq!(cover.cones.len(), 1, "{name} {corners:?}");
+                assert_eq!(cover.depth, TRIPLE_DEPTH, "{name} {corners:?}");
+                assert!(cover.tiles_chart_grid(4, 101), "{name} {corners:?}");
+            }
+        }
+    }
+
+    /// Every region of the faces at the corner vertex and at the darts, sampled at the
+    /// dyadic points i/2^m of its node parameter (m = 1…4) at the chart point its cover
+    /// gives it, is a limit point the level-(2 + m) refinement knows exactly: a centroid
+    /// (with its cos/sin-mask normal), a sharp-edge midpoint (the boundary), or the corner
+    /// vertex.
+    #[test]
+    fn corner_triple_dyadic_points_are_known_limit_points() {
+        for name in TRIPLE_CAGES {
+            let s = surface(name);
+            let diag = diagonal(&s);
+            let t = &s.base_level().topo;
+            let p12 = s.base_positions()[12];
+            for m in 1..=4usize {
+                let (known, centroids) = known_points(&s, 2 + m);
+                let (mut worst, mut worst_angle, mut count, mut at_corner) = (0.0f64, 0.0f64, 0, 0);
+                let (mut worst_other, mut others) = (0.0f64, 0);
+                for f in (0..t.face_count())
+                    .filter(|&f| t.face(f).iter().any(|&v| [7, 12, 13].contains(&v)))
+                {
+                    let cover = feature_cover_memo(&s, f).as_ref().expect("a cover");
+                    for x in dyadic_charts(cover, m, true) {
+                        let (p, du, dv, normal) =
+                            cover_sample(cover, x, DMat2::IDENTITY).expect("a region");
+                        count += 1;
+                        if p == p12 {
+                            at_corner += 1;
+                            continue;
+                        }
+                        let nearest = known
+                            .iter()
+                            .map(|q| q.distance(p))
+                            .fold(f64::INFINITY, f64::min);
+                        let centroid = centroids
+                            .iter()
+                            .map(|(c, n)| (c.distance(p), n))
+                            .min_by(|a, b| a.0.total_cmp(&b.0));
+                        match centroid {
+                            Some((d, n)) if d <= nearest => {
+                                worst = worst.max(d / diag);
+                                let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                                let turn = got.cross(*n).length().atan2(got.dot(*n));
+                                worst_angle = worst_angle.max(turn);
+                            }
+                            _ => {
+                                worst_other = worst_other.max(nearest / diag);
+                                others += 1;
+                            }
+                        }
+                    }
+                }
+                eprintln!(
+                    "{name} m = {m}: {count} dyadic points of level {}: {at_corner} at the \
+                     corner vertex, centroids to {worst:.1e} of the diagonal with normals to \
+                     {worst_angle:.1e} rad, {others} other known points to {worst_other:.1e}",
+                    2 + m
+                );
+                assert!(
+                    count > 100 && at_corner > 0,
+                    "m = {m}: {count}, {at_corner}"
+                );
+                assert!(worst < 1e-12, "{name} m = {m}: {worst:e}");
+                assert!(worst_other < 1e-12, "{name} m = {m}: {worst_other:e}");
+                assert!(worst_angle < 1e-9, "{name} m = {m}: {worst_angle:e} rad");
+            }
+        }
+    }
+
+    /// Inside each face at the darts every region holding a point of another region's
+    /// side gives it the same position.
+    #[test]
+    fn corner_triple_regions_meet_inside_their_faces() {
+        for name in TRIPLE_CAGES {
+            super::assert_regions_meet_inside_their_faces(name, &surface(name), 50);
         }
     }
 }

@@ -7,8 +7,8 @@ use std::rc::Rc;
 use glam::{DMat2, DVec2, DVec3};
 
 use super::darts::{
-    darts_supported_on, eval_corner_pair_star, eval_pair_star, DartHalf, HalfStar, PairNode,
-    PairNodeStar, SectorPair,
+    darts_supported_on, eval_corner_pair_star, eval_pair_star, is_triple_corner, DartHalf,
+    HalfStar, PairNode, PairNodeStar, SectorPair,
 };
 use super::one_face_sectors::{
     chain_corner, chain_triangle, ChainCorner, ChainTriangle, CHAIN_LEVELS,
@@ -820,7 +820,11 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
             .vertex_edges(v)
             .iter()
             .any(|&e| base.edge_sharpness[e as usize] > 0.0);
-        if base.rule[v as usize] != Rule::Corner || sharp_edge || t0.is_boundary_vertex(v) {
+        // A cone point; or the corner vertex of two short creases, whose faces collapse
+        // onto it by the same rate (docs/tessellation.md, "Two short creases meeting at
+        // an interior corner vertex").
+        let cone = base.rule[v as usize] == Rule::Corner && !sharp_edge;
+        if !(cone || is_triple_corner(base, v)) || t0.is_boundary_vertex(v) {
             continue;
         }
         let sizes: Vec<usize> = t0
@@ -932,7 +936,9 @@ pub(super) fn feature_cover(surface: &SubdivSurface, face: usize) -> Option<Feat
         };
         if let Some(pair) = pair {
             let q = [params[0], params[1], params[2], params[3]];
-            if !is_convex_quad(&q) {
+            // A triangle next to two creases at a corner vertex: the F-face and the E-face
+            // of the node vertex's edge to the corner vertex both collapse onto it.
+            if !(is_convex_quad(&q) || is_cone_triangle(&star, &q)) {
                 return None;
             }
             let shoelace: f64 = (0..4).map(|k| q[k].perp_dot(q[(k + 1) % 4])).sum::<f64>() * 0.5;
@@ -1729,6 +1735,70 @@ mod tests {
             let (cage, tags) = crate::mesh::obj::parse_obj(name, &text).unwrap();
             let s = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
             assert_eq!(cone_rays(&s), faces * 13 * 3, "{name}");
+        }
+    }
+
+    /// At the corner vertex of two short creases (docs/tessellation.md, "Two short creases
+    /// meeting at an interior corner vertex") the depths are enough too: in each of the
+    /// four faces at the vertex, 100 levels more (the cover's depth for its nodes,
+    /// `TRIPLE_DEPTH` for its pair nodes and dart halves) change no position by more than
+    /// 1e-12 at chart points 10⁻¹ … 10⁻⁴ of a side from the vertex on three rays, and
+    /// along each ray the points approach the vertex strictly.
+    #[test]
+    fn corner_triple_depth_is_converged() {
+        use super::super::darts::{corner_triple_tests, eval_corner_pair_star_to, TRIPLE_DEPTH};
+        for name in corner_triple_tests::TRIPLE_CAGES {
+            let s = corner_triple_tests::surface(name);
+            let t = &s.base_level().topo;
+            let mut checked = 0;
+            for face in (0..t.face_count()).filter(|&f| t.face(f).contains(&12)) {
+                let cover = feature_cover(&s, face).unwrap();
+                let cone = cover.cones[0];
+                let deeper = |x: DVec2| -> DVec3 {
+                    let y = cone.map(x).0;
+                    let more = TRIPLE_DEPTH + 100;
+                    match cover.locate(y).unwrap() {
+                        Region::Node(n, st) => eval_feature(&n.star, st, cover.depth + 100),
+                        Region::Pair(pair, st) => match &pair.star {
+                            PairNodeStar::Corner(star) => eval_corner_pair_star_to(star, st, more),
+                            _ => panic!("{name} face {face}: another pair"),
+                        },
+                        Region::Dart(half, st) => match &half.star {
+                            HalfStar::Corner(star) => eval_corner_pair_star_to(star, st, more),
+                            _ => panic!("{name} face {face}: another half"),
+                        },
+                        _ => panic!("{name} face {face}: another region"),
+                    }
+                    .unwrap()
+                    .0
+                };
+                let bisector = (DVec2::splat(0.5) - cone.apex).normalize();
+                let apex = cone_sample(&cover, cone.apex, DMat2::IDENTITY).unwrap().0;
+                assert_eq!(apex, s.base_positions()[12], "{name} face {face}");
+                for a in [0.1f64, 0.5, 0.9] {
+                    let inward =
+                        DVec2::from_angle((a - 0.5) * std::f64::consts::FRAC_PI_2).rotate(bisector);
+                    let mut previous = f64::INFINITY;
+                    for k in 0..=12 {
+                        let r = 10f64.powf(-1.0 - 3.0 * k as f64 / 12.0);
+                        let x = cone.apex + inward * r;
+                        let p = cone_sample(&cover, x, DMat2::IDENTITY).unwrap().0;
+                        let q = deeper(x);
+                        assert!(
+                            p.distance(q) < 1e-12,
+                            "{name} face {face} at {r:e}: {p:?} against {q:?}"
+                        );
+                        let d = p.distance(apex);
+                        assert!(
+                            d > 0.0 && d < previous,
+                            "{name} face {face} at {r:e}: {d:e}"
+                        );
+                        previous = d;
+                        checked += 1;
+                    }
+                }
+            }
+            assert_eq!(checked, 4 * 3 * 13, "{name}");
         }
     }
 
