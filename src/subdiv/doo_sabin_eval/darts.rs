@@ -5312,7 +5312,7 @@ pub(super) mod corner_triple_tests {
     /// 17 pinched at 12), b = (7, 8, 13, 12) by the two dart halves and the pair node of
     /// 8, the fourth face (12, 17, 16, 11) by three plain nodes (two triangles and a kite,
     /// as at a cone point); all four with the cone reparameterization at 12, 154 levels
-    /// deep.
+    /// deep. A third short crease at 12 stays refused.
     #[test]
     fn corner_triple_faces_are_covered_by_halves_and_pair_nodes() {
         for name in TRIPLE_CAGES {
@@ -5348,6 +5348,16 @@ pub(super) mod corner_triple_tests {
                 assert_eq!(cover.depth, TRIPLE_DEPTH, "{name} {corners:?}");
                 assert!(cover.tiles_chart_grid(4, 101), "{name} {corners:?}");
             }
+            // A third short crease at the corner (12-17) is not the triple: refused.
+            let three = corpus_surface_tagged(
+                name,
+                &format!("{TRIPLE_TAGS}t crease 2/1/0 12 17 inf\n"),
+                Options::new(Scheme::DooSabin),
+            );
+            assert!(
+                dart_refusal(three.base_level(), 7).is_some() && !three.has_exact_evaluation(),
+                "{name}: three creases"
+            );
         }
     }
 
