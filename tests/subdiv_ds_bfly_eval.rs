@@ -3260,10 +3260,29 @@ const TWO_CREASES_AT_A_CORNER: &str =
 /// corner there to the vertex itself, with a finite normal; the feature evaluation agrees
 /// with the smooth one where that applies; the adaptive tessellations are watertight up
 /// to the boundary.
+///
+/// Also with the fourth face at the corner vertex, (11, 12, 17, 16), split into two
+/// triangles at 12 (the corner vertex of valence 5).
 #[test]
 fn doo_sabin_two_creases_at_a_corner_vertex_are_exact_and_consistent() {
-    for name in ["grid_quads", "grid_wavy"] {
-        let s = with_tags(name, TWO_CREASES_AT_A_CORNER);
+    let split = |name: &str| {
+        let text = std::fs::read_to_string(format!("{CAGES}/{name}.obj")).unwrap();
+        assert!(text.contains("f 12 13 18 17\n"));
+        let text =
+            text.replace("f 12 13 18 17\n", "f 12 13 17\nf 13 18 17\n") + TWO_CREASES_AT_A_CORNER;
+        let (cage, tags) = limn::mesh::obj::parse_obj(name, &text).unwrap();
+        SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap()
+    };
+    let cages = [
+        (
+            "grid_quads",
+            with_tags("grid_quads", TWO_CREASES_AT_A_CORNER),
+        ),
+        ("grid_wavy", with_tags("grid_wavy", TWO_CREASES_AT_A_CORNER)),
+        ("grid_quads split at 12", split("grid_quads")),
+        ("grid_wavy split at 12", split("grid_wavy")),
+    ];
+    for (name, s) in cages {
         assert!(s.has_exact_evaluation(), "{name}");
         let s = s.into_exact().unwrap_or_else(|_| panic!("{name}"));
         assert_eq!(s.cage_level(), 0, "{name}");

@@ -777,20 +777,33 @@ fn sweep_of_dart_to_corner_edges_between_quads_has_no_folds() {
 /// meeting at an interior corner vertex"): grid_quads and grid_wavy with 7-12 and 12-13,
 /// 12 a corner vertex. The three faces between and beside the creases collapse onto 12
 /// along one ray (the two sharp edges tangent there), in the cone reparameterization of
-/// all four faces at 12. No folds, T-junctions or cracks.
+/// all four faces at 12; also with the fourth face at 12 split into two triangles there
+/// (valence 5). No folds, T-junctions or cracks.
 #[test]
 fn sweep_of_two_creases_at_a_corner_vertex_has_no_folds() {
     let tags = "t crease 2/1/0 7 12 inf\nt crease 2/1/0 12 13 inf\nt corner 1/1/0 12 inf\n";
-    let checked =
-        assert_tagged_sweeps_have_no_folds([("grid_quads", tags, None), ("grid_wavy", tags, None)]);
-    assert!(checked >= 30, "{checked}");
+    // The fourth face at 12, (11, 12, 17, 16), split into two triangles at 12: valence 5.
+    let split = Some(("f 12 13 18 17\n", "f 12 13 17\nf 13 18 17\n"));
+    let cages = [
+        ("grid_quads", tags, None),
+        ("grid_wavy", tags, None),
+        ("grid_quads", tags, split),
+        ("grid_wavy", tags, split),
+    ];
+    let checked = assert_tagged_sweeps_have_no_folds(cages);
+    assert!(checked >= 60, "{checked}");
     // And at the corpus outputs' dicing rates 1 and 4, from every camera.
-    for cage_name in ["grid_quads", "grid_wavy"] {
+    for (cage_name, _, replace) in cages {
         let path = format!(
             "{}/scenes/cages/{cage_name}.obj",
             env!("CARGO_MANIFEST_DIR")
         );
-        let text = std::fs::read_to_string(path).unwrap() + tags;
+        let mut text = std::fs::read_to_string(path).unwrap();
+        if let Some((face, faces)) = replace {
+            assert!(text.contains(face));
+            text = text.replace(face, faces);
+        }
+        let text = text + tags;
         let (cage, cage_tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
         let surface = SubdivSurface::new(cage, &cage_tags, Options::new(Scheme::DooSabin)).unwrap();
         assert!(surface.has_exact_evaluation(), "{cage_name}");

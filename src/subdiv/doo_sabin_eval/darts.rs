@@ -597,10 +597,12 @@ fn dart_to_corner_refusal(
 /// `other` (its only two sharp edges, both from darts, consecutive round it: a
 /// [`PairThird`]'s triple; docs/tessellation.md, "Two short creases meeting at an interior
 /// corner vertex"), and if so why it is refused (`Some(None)`: taken). Taken as measured:
-/// the corner vertex of valence 4 with quads round it, the darts interior of valence 4
-/// or more, the middle face (with both sharp edges) and the two faces beside it (one
-/// each) without other sharp edges or corner vertices and their other corners smooth
-/// vertices. The cover's tiling check and `CornerPairStar::supported` decide the rest.
+/// the corner vertex interior of valence 4 or 5, the three faces of the creases quads and
+/// the others at it quads or triangles (measured: one quad, or two triangles), the darts
+/// interior of valence 4 or more, the middle face (with both sharp edges) and the two
+/// faces beside it (one each) without other sharp edges or corner vertices and their other
+/// corners smooth vertices. The cover's tiling check and `CornerPairStar::supported`
+/// decide the rest.
 fn corner_triple_refusal(
     base: &crate::subdiv::level::Level,
     e: u32,
@@ -640,10 +642,17 @@ fn corner_triple_refusal(
     };
     let refuse = |why: &'static str| Some(Some(why));
     if t.is_boundary_vertex(other)
-        || t.vertex_ring(other).len() != 4
-        || t.vertex_faces(other).any(|f| t.face_size(f as usize) != 4)
+        || !(4..=5).contains(&t.vertex_ring(other).len())
+        || t.edge_faces(e)
+            .chain(t.edge_faces(e_other))
+            .any(|f| t.face_size(f as usize) != 4)
+        || t.vertex_faces(other)
+            .any(|f| !(3..=4).contains(&t.face_size(f as usize)))
     {
-        return refuse("two creases at a corner vertex: not an interior quad vertex of valence 4");
+        return refuse(
+            "two creases at a corner vertex: not an interior vertex of valence 4 or 5 with their \
+             faces quads, the others quads or triangles",
+        );
     }
     for x in [e, e_other] {
         let d = far(x);
@@ -5261,6 +5270,26 @@ pub(super) mod corner_triple_tests {
         corpus_surface_tagged(name, TRIPLE_TAGS, Options::new(Scheme::DooSabin))
     }
 
+    /// The fourth face at the corner vertex, (11, 12, 17, 16), split into the triangles
+    /// (11, 12, 16) and (12, 17, 16) at 12: the corner vertex of valence 5.
+    pub(in crate::subdiv::doo_sabin_eval) const SPLIT_FOURTH: (&str, &str) =
+        ("f 12 13 18 17\n", "f 12 13 17\nf 13 18 17\n");
+
+    /// The two cages, and each with [`SPLIT_FOURTH`].
+    pub(in crate::subdiv::doo_sabin_eval) fn surfaces() -> Vec<(String, SubdivSurface)> {
+        let mut all: Vec<(String, SubdivSurface)> = TRIPLE_CAGES
+            .iter()
+            .map(|&name| (name.to_string(), surface(name)))
+            .collect();
+        for name in TRIPLE_CAGES {
+            let label = format!("{name} split at 12");
+            let s =
+                super::dart_survey::survey_cage(&label, name, &[SPLIT_FOURTH], &[], TRIPLE_TAGS);
+            all.push((label, s));
+        }
+        all
+    }
+
     /// The cage face with these corners (any order).
     fn face_of(s: &SubdivSurface, corners: [u32; 4]) -> usize {
         let t = &s.base_level().topo;
@@ -5368,8 +5397,7 @@ pub(super) mod corner_triple_tests {
     /// vertex.
     #[test]
     fn corner_triple_dyadic_points_are_known_limit_points() {
-        for name in TRIPLE_CAGES {
-            let s = surface(name);
+        for (name, s) in surfaces() {
             let diag = diagonal(&s);
             let t = &s.base_level().topo;
             let p12 = s.base_positions()[12];
@@ -5432,8 +5460,8 @@ pub(super) mod corner_triple_tests {
     /// side gives it the same position.
     #[test]
     fn corner_triple_regions_meet_inside_their_faces() {
-        for name in TRIPLE_CAGES {
-            super::assert_regions_meet_inside_their_faces(name, &surface(name), 50);
+        for (name, s) in surfaces() {
+            super::assert_regions_meet_inside_their_faces(&name, &s, 50);
         }
     }
 }

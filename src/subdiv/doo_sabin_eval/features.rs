@@ -1747,8 +1747,7 @@ mod tests {
     #[test]
     fn corner_triple_depth_is_converged() {
         use super::super::darts::{corner_triple_tests, eval_corner_pair_star_to, TRIPLE_DEPTH};
-        for name in corner_triple_tests::TRIPLE_CAGES {
-            let s = corner_triple_tests::surface(name);
+        for (name, s) in corner_triple_tests::surfaces() {
             let t = &s.base_level().topo;
             let mut checked = 0;
             for face in (0..t.face_count()).filter(|&f| t.face(f).contains(&12)) {
@@ -1772,12 +1771,17 @@ mod tests {
                     .unwrap()
                     .0
                 };
-                let bisector = (DVec2::splat(0.5) - cone.apex).normalize();
+                let n = t.face_size(face);
+                let (centre, corner) = if n == 4 {
+                    (DVec2::splat(0.5), std::f64::consts::FRAC_PI_2)
+                } else {
+                    (DVec2::ZERO, std::f64::consts::PI * (1.0 - 2.0 / n as f64))
+                };
+                let bisector = (centre - cone.apex).normalize();
                 let apex = cone_sample(&cover, cone.apex, DMat2::IDENTITY).unwrap().0;
                 assert_eq!(apex, s.base_positions()[12], "{name} face {face}");
                 for a in [0.1f64, 0.5, 0.9] {
-                    let inward =
-                        DVec2::from_angle((a - 0.5) * std::f64::consts::FRAC_PI_2).rotate(bisector);
+                    let inward = DVec2::from_angle((a - 0.5) * corner).rotate(bisector);
                     let mut previous = f64::INFINITY;
                     for k in 0..=12 {
                         let r = 10f64.powf(-1.0 - 3.0 * k as f64 / 12.0);
@@ -1798,7 +1802,8 @@ mod tests {
                     }
                 }
             }
-            assert_eq!(checked, 4 * 3 * 13, "{name}");
+            let faces = t.vertex_ring(12).len();
+            assert_eq!(checked, faces * 3 * 13, "{name}");
         }
     }
 
