@@ -98,21 +98,39 @@ fn cluster(
 }
 
 /// All shared vertices, numbered globally: points first, then curve points, each in
-/// skeleton order with its crease copies together.
-struct SharedVertices {
+/// skeleton order with its crease copies together. The vertex indices stay in the
+/// chunks they were clustered in, numbered within the chunk (no array of them all is
+/// made: it would be built and its pages faulted in on one thread), each chunk with
+/// the number of vertices before its own.
+struct SharedVertices<'s> {
     /// The vertices, in order, in the pieces they were clustered in (copied straight
     /// into the output by [`SharedVertices::write`]).
     pieces: Vec<Vec<Vertex>>,
     count: usize,
-    /// Global vertex of point p as seen from incidence `slot`: `point_index[point_slots[p] + slot]`.
-    point_index: Vec<u32>,
-    point_slots: Vec<u32>,
-    /// Global vertex of point k (1 ≤ k < rate) of curve c from incidence `slot`:
-    /// `curve_index[curve_slots[c] + slot * (rate − 1) + k − 1]`.
-    curve_index: Vec<u32>,
-    curve_slots: Vec<u32>,
+    /// Per chunk of [`SHARED_CHUNK`] points: the vertex of point p as seen from
+    /// incidence `slot` is `base + index[point_slots[p] + slot − first]` of chunk
+    /// p / [`SHARED_CHUNK`] (`first`: the chunk's first slot).
+    points: Vec<LocalIndex>,
+    point_slots: &'s [u32],
+    /// Per chunk of curves (those a chunk of patches owns, in curve order, see
+    /// [`CurvePoints`]): point k (1 ≤ k < rate) of curve c from incidence `slot` is
+    /// `base + index[starts[c − first] + slot * (rate − 1) + k − 1]` of chunk
+    /// `curve_chunk[c]` (`first`: the chunk's first curve).
+    curves: Vec<LocalIndex>,
+    curve_chunk: Vec<u32>,
     /// Shared points and curve points without their crease copies.
     distinct: usize,
+}
+
+/// One chunk's vertex indices, chunk-local (see [`SharedVertices`]).
+struct LocalIndex {
+    /// Shared vertices before the chunk's.
+    base: u32,
+    /// The chunk's first point slot (points) or first curve (curves).
+    first: u32,
+    /// Curves: where each curve's points start in `index` (empty for points).
+    starts: Vec<u32>,
+    index: Vec<u32>,
 }
 
 /// Per-thread buffers for batches of evaluations.
@@ -133,12 +151,14 @@ struct EvalScratch {
 }
 
 /// The points of the curves a chunk of patches owns, clustered: vertex copies, and
-/// per curve (in curve order) their chunk-local copy index in the layout of
-/// [`SharedVertices::curve_index`].
+/// per curve (in curve order, from `first_curve`) their chunk-local copy index: curve
+/// `first_curve + i`'s point k (1 ≤ k < rate) from incidence `slot` is
+/// `index[starts[i] + slot * (rate − 1) + k − 1]`.
 struct CurvePoints {
     first_curve: u32,
     curves: u32,
     copies: Vec<Vertex>,
+    starts: Vec<u32>,
     index: Vec<u32>,
 }
 
@@ -148,35 +168,19 @@ const SHARED_CHUNK: usize = 1024;
 /// Patches per parallel job when measuring.
 const MEASURE_CHUNK: usize = 64;
 
-/// Concatenates per-chunk (copies, chunk-local index) in order, making indices global
-/// (`count` vertices before them).
-fn concatenate(
-    chunks: Vec<(Vec<Vertex>, Vec<u32>)>,
-    pieces: &mut Vec<Vec<Vertex>>,
-    count: &mut usize,
-    index: &mut Vec<u32>,
-) {
-    for (copies, local) in chunks {
-        let b = *count as u32;
-        index.extend(local.iter().map(|&i| b + i));
-        *count += copies.len();
-        pieces.push(copies);
-    }
-}
-
-impl SharedVertices {
+impl<'s> SharedVertices<'s> {
     /// Clusters every shared point from the samples the patches took of it
     /// (`point_samples[point_slots[p] + slot]`, position and normal), and appends the
     /// curve points the patches clustered while measuring (`curves`, in curve order).
     fn assemble(
-        skeleton: &Skeleton,
+        skeleton: &'s Skeleton,
         rates: &[u32],
-        point_slots: Vec<u32>,
         point_samples: &[(Vec3, Vec3)],
         curves: Vec<CurvePoints>,
-    ) -> SharedVertices {
+    ) -> SharedVertices<'s> {
+        let point_slots = skeleton.point_starts();
         let point_count = skeleton.point_count();
-        let point_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = (0..point_count.div_ceil(SHARED_CHUNK))
+        let point_chunks: Vec<(Vec<Vertex>, LocalIndex)> = (0..point_count.div_ceil(SHARED_CHUNK))
             .into_par_iter()
             .map(|chunk| {
                 let points = chunk * SHARED_CHUNK..((chunk + 1) * SHARED_CHUNK).min(point_count);
@@ -202,43 +206,56 @@ impl SharedVertices {
                         1,
                     );
                 }
+                let index = LocalIndex {
+                    base: 0,
+                    first: first as u32,
+                    starts: Vec::new(),
+                    index,
+                };
                 (copies, index)
             })
             .collect();
         let distinct = point_count + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
         let mut pieces = Vec::with_capacity(point_chunks.len() + curves.len());
         let mut count = 0;
-        let mut point_index = Vec::with_capacity(point_samples.len());
-        concatenate(point_chunks, &mut pieces, &mut count, &mut point_index);
-
-        let mut curve_slots = Vec::with_capacity(skeleton.curve_count() + 1);
-        let mut next = 0u32;
-        for (c, &rate) in rates.iter().enumerate() {
-            curve_slots.push(next);
-            next += skeleton.curve(c as u32).len() as u32 * (rate - 1);
+        let mut points = Vec::with_capacity(point_chunks.len());
+        for (copies, mut index) in point_chunks {
+            index.base = count as u32;
+            count += copies.len();
+            pieces.push(copies);
+            points.push(index);
         }
-        curve_slots.push(next);
-        let mut curve_index = Vec::with_capacity(next as usize);
-        let mut owned = 0;
-        for chunk in curves {
+        let mut curve_chunk = Vec::with_capacity(skeleton.curve_count());
+        let mut chunks = Vec::with_capacity(curves.len());
+        for chunk in curves.into_iter().filter(|c| c.curves > 0) {
             assert!(
-                chunk.curves == 0 || chunk.first_curve == owned,
+                chunk.first_curve as usize == curve_chunk.len(),
                 "curves are owned in patch order"
             );
-            owned += chunk.curves;
-            let b = count as u32;
-            curve_index.extend(chunk.index.iter().map(|&i| b + i));
+            assert_eq!(chunk.starts.len(), chunk.curves as usize);
+            let k = chunks.len() as u32;
+            curve_chunk.extend(std::iter::repeat_n(k, chunk.curves as usize));
+            chunks.push(LocalIndex {
+                base: count as u32,
+                first: chunk.first_curve,
+                starts: chunk.starts,
+                index: chunk.index,
+            });
             count += chunk.copies.len();
             pieces.push(chunk.copies);
         }
-        assert_eq!(curve_index.len(), next as usize);
+        assert_eq!(
+            curve_chunk.len(),
+            skeleton.curve_count(),
+            "every curve is owned"
+        );
         SharedVertices {
             pieces,
             count,
-            point_index,
+            points,
             point_slots,
-            curve_index,
-            curve_slots,
+            curves: chunks,
+            curve_chunk,
             distinct,
         }
     }
@@ -280,13 +297,17 @@ impl SharedVertices {
     }
 
     fn point_vertex(&self, r: PointRef) -> u32 {
-        self.point_index[(self.point_slots[r.point as usize] + r.slot) as usize]
+        let chunk = &self.points[r.point as usize / SHARED_CHUNK];
+        let at = self.point_slots[r.point as usize] + r.slot - chunk.first;
+        chunk.base + chunk.index[at as usize]
     }
 
-    /// Vertices of points 1..rate of a curve (in order), as seen from incidence `slot`.
-    fn curve_vertices(&self, curve: u32, rate: u32, slot: u32) -> &[u32] {
-        let at = (self.curve_slots[curve as usize] + slot * (rate - 1)) as usize;
-        &self.curve_index[at..at + rate as usize - 1]
+    /// Vertices of points 1..rate of a curve (in order), as seen from incidence `slot`:
+    /// the number to add and the chunk-local indices.
+    fn curve_vertices(&self, curve: u32, rate: u32, slot: u32) -> (u32, &[u32]) {
+        let chunk = &self.curves[self.curve_chunk[curve as usize] as usize];
+        let at = (chunk.starts[(curve - chunk.first) as usize] + slot * (rate - 1)) as usize;
+        (chunk.base, &chunk.index[at..at + rate as usize - 1])
     }
 
     fn crease_duplicates(&self) -> usize {
@@ -568,6 +589,12 @@ fn owned_curve_points(
         if out.curves == 0 {
             out.first_curve = curve;
         }
+        // The chunk's curves are one run of ids ([`SharedVertices::curve_vertices`]).
+        assert_eq!(
+            curve,
+            out.first_curve + out.curves,
+            "curves are owned in order"
+        );
         out.curves += 1;
         let canonical = &skeleton.curve(curve)[0];
         for k in 1..rate {
@@ -597,6 +624,7 @@ fn owned_curve_points(
         let inner = rate as usize - 1;
         let (mine, rest) = sources.split_at(inner);
         sources = rest;
+        out.starts.push(out.index.len() as u32);
         if inner == 0 {
             continue;
         }
@@ -681,6 +709,7 @@ fn recluster_curve_points(
         first_curve: 0,
         curves: 0,
         copies: Vec::new(),
+        starts: Vec::new(),
         index: Vec::new(),
     };
     let mut owned = Vec::new();
@@ -795,11 +824,11 @@ fn patch_boundary(
                         push(shared.point_vertex(m));
                     }
                     let rate = rates[piece.curve as usize];
-                    let vertices = shared.curve_vertices(piece.curve, rate, piece.slot);
+                    let (base, vertices) = shared.curve_vertices(piece.curve, rate, piece.slot);
                     if piece.reversed {
-                        vertices.iter().rev().for_each(|&v| push(v));
+                        vertices.iter().rev().for_each(|&v| push(base + v));
                     } else {
-                        vertices.iter().for_each(|&v| push(v));
+                        vertices.iter().for_each(|&v| push(base + v));
                     }
                 }
             }
@@ -850,9 +879,9 @@ fn patch_boundary(
                 uv0,
                 uv1,
             };
-            let vertices = shared.curve_vertices(piece.curve, rate, piece.slot);
+            let (base, vertices) = shared.curve_vertices(piece.curve, rate, piece.slot);
             let mut point = |k: u32| {
-                let vertex = vertices[k as usize - 1];
+                let vertex = base + vertices[k as usize - 1];
                 push(s, vertex, incidence.uv_at(k as f32 / rate as f32));
             };
             if piece.reversed {
@@ -1434,7 +1463,7 @@ fn tessellate_skeleton(
     // 1. Rates: each curve from its canonical incidence (so both sides agree), each
     //    patch interior from its mid-lines; one batch of evaluations per patch, which
     //    also samples the patch's corners (and split-edge midpoints).
-    let point_slots = skeleton.point_starts().to_vec();
+    let point_slots = skeleton.point_starts();
     let slots = *point_slots.last().expect("starts end with the total");
     //    The patch that owns a curve also evaluates and clusters its points.
     let measured: Vec<ChunkRates> = skeleton
@@ -1457,11 +1486,12 @@ fn tessellate_skeleton(
                     first_curve: 0,
                     curves: 0,
                     copies: Vec::with_capacity(curve_points),
+                    starts: Vec::with_capacity(owned),
                     index: Vec::with_capacity(2 * curve_points),
                 },
             };
             for patch in patches {
-                let points = &point_slots;
+                let points = point_slots;
                 measure_patch(surface, skeleton, points, patch, opts, scratch, &mut out);
             }
             out
@@ -1551,7 +1581,7 @@ fn tessellate_skeleton(
     //    order (the same layout for any thread count). Independent of step 2, so beside
     //    it: its sequential concatenations then overlap the sizes.
     let (mut shared, sizes) = rayon::join(
-        || SharedVertices::assemble(skeleton, &rates, point_slots, &point_samples, curve_points),
+        || SharedVertices::assemble(skeleton, &rates, &point_samples, curve_points),
         || patch_sizes(&skeleton.patches, &inner_rates, &rates),
     );
     drop(point_samples);
