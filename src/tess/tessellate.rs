@@ -98,39 +98,24 @@ fn cluster(
 }
 
 /// All shared vertices, numbered globally: points first, then curve points, each in
-/// skeleton order with its crease copies together. The vertex indices stay in the
-/// chunks they were clustered in, numbered within the chunk (no array of them all is
-/// made: it would be built and its pages faulted in on one thread), each chunk with
-/// the number of vertices before its own.
+/// skeleton order with its crease copies together.
 struct SharedVertices<'s> {
     /// The vertices, in order, in the pieces they were clustered in (copied straight
     /// into the output by [`SharedVertices::write`]).
     pieces: Vec<Vec<Vertex>>,
     count: usize,
-    /// Per chunk of [`SHARED_CHUNK`] points: the vertex of point p as seen from
-    /// incidence `slot` is `base + index[point_slots[p] + slot − first]` of chunk
-    /// p / [`SHARED_CHUNK`] (`first`: the chunk's first slot).
-    points: Vec<LocalIndex>,
+    /// Global vertex of point p as seen from incidence `slot`: `point_index[point_slots[p] + slot]`.
+    point_index: Vec<u32>,
     point_slots: &'s [u32],
-    /// Per chunk of curves (those a chunk of patches owns, in curve order, see
-    /// [`CurvePoints`]): point k (1 ≤ k < rate) of curve c from incidence `slot` is
-    /// `base + index[starts[c − first] + slot * (rate − 1) + k − 1]` of chunk
-    /// `curve_chunk[c]` (`first`: the chunk's first curve).
-    curves: Vec<LocalIndex>,
-    curve_chunk: Vec<u32>,
+    /// The curve points' global vertices, in the chunks they were clustered in (no
+    /// array of them all is made: it would be built, and its pages faulted in, on one
+    /// thread): point k (1 ≤ k < rate) of curve c from incidence `slot` is
+    /// `curve_index[chunk][start + slot * (rate − 1) + k − 1]`, where
+    /// `(chunk, start) = curve_at[c]`.
+    curve_index: Vec<Vec<u32>>,
+    curve_at: Vec<(u32, u32)>,
     /// Shared points and curve points without their crease copies.
     distinct: usize,
-}
-
-/// One chunk's vertex indices, chunk-local (see [`SharedVertices`]).
-struct LocalIndex {
-    /// Shared vertices before the chunk's.
-    base: u32,
-    /// The chunk's first point slot (points) or first curve (curves).
-    first: u32,
-    /// Curves: where each curve's points start in `index` (empty for points).
-    starts: Vec<u32>,
-    index: Vec<u32>,
 }
 
 /// Per-thread buffers for batches of evaluations.
@@ -150,10 +135,11 @@ struct EvalScratch {
     curve_samples: Vec<LimitSample>,
 }
 
-/// The points of the curves a chunk of patches owns, clustered: vertex copies, and
-/// per curve (in curve order, from `first_curve`) their chunk-local copy index: curve
-/// `first_curve + i`'s point k (1 ≤ k < rate) from incidence `slot` is
-/// `index[starts[i] + slot * (rate − 1) + k − 1]`.
+/// The points of the curves a chunk of patches owns (`curves` of them from
+/// `first_curve`, in curve order), clustered: vertex copies, and their chunk-local copy
+/// indices, curve after curve (curve `first_curve + i` from `starts[i]`), each in the
+/// layout of [`SharedVertices::curve_index`] (incidence after incidence, `rate − 1`
+/// points each).
 struct CurvePoints {
     first_curve: u32,
     curves: u32,
@@ -172,6 +158,8 @@ impl<'s> SharedVertices<'s> {
     /// Clusters every shared point from the samples the patches took of it
     /// (`point_samples[point_slots[p] + slot]`, position and normal), and appends the
     /// curve points the patches clustered while measuring (`curves`, in curve order).
+    /// Each chunk's indices are made global in place, all chunks in parallel (the
+    /// vertices before a chunk's are a prefix sum of the chunks' copy counts).
     fn assemble(
         skeleton: &'s Skeleton,
         rates: &[u32],
@@ -180,15 +168,23 @@ impl<'s> SharedVertices<'s> {
     ) -> SharedVertices<'s> {
         let point_slots = skeleton.point_starts();
         let point_count = skeleton.point_count();
-        let point_chunks: Vec<(Vec<Vertex>, LocalIndex)> = (0..point_count.div_ceil(SHARED_CHUNK))
-            .into_par_iter()
-            .map(|chunk| {
-                let points = chunk * SHARED_CHUNK..((chunk + 1) * SHARED_CHUNK).min(point_count);
+        // Each chunk of points fills its own range of the per-incidence index.
+        let mut point_index = vec![0u32; point_samples.len()];
+        let mut ranges = Vec::with_capacity(point_count.div_ceil(SHARED_CHUNK));
+        let mut rest = &mut point_index[..];
+        for first in (0..point_count).step_by(SHARED_CHUNK) {
+            let points = first..(first + SHARED_CHUNK).min(point_count);
+            let len = (point_slots[points.end] - point_slots[points.start]) as usize;
+            let range;
+            (range, rest) = std::mem::take(&mut rest).split_at_mut(len);
+            ranges.push((points, range));
+        }
+        let point_copies: Vec<Vec<Vertex>> = ranges
+            .par_iter_mut()
+            .map(|(points, index)| {
                 let mut copies = Vec::with_capacity(points.len());
                 let first = point_slots[points.start] as usize;
-                let end = point_slots[points.end] as usize;
-                let mut index = vec![0u32; end - first];
-                for p in points {
+                for p in points.clone() {
                     let at = point_slots[p] as usize;
                     let samples = &point_samples[at..];
                     let inc = skeleton.point(p as u32);
@@ -206,56 +202,65 @@ impl<'s> SharedVertices<'s> {
                         1,
                     );
                 }
-                let index = LocalIndex {
-                    base: 0,
-                    first: first as u32,
-                    starts: Vec::new(),
-                    index,
-                };
-                (copies, index)
+                copies
             })
             .collect();
         let distinct = point_count + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
-        let mut pieces = Vec::with_capacity(point_chunks.len() + curves.len());
+        // The vertices before each chunk's, points first.
+        let mut pieces = Vec::with_capacity(point_copies.len() + curves.len());
         let mut count = 0;
-        let mut points = Vec::with_capacity(point_chunks.len());
-        for (copies, mut index) in point_chunks {
-            index.base = count as u32;
+        let mut point_jobs = Vec::with_capacity(ranges.len());
+        for ((_, index), copies) in ranges.into_iter().zip(point_copies) {
+            point_jobs.push((count as u32, index));
             count += copies.len();
             pieces.push(copies);
-            points.push(index);
         }
-        let mut curve_chunk = Vec::with_capacity(skeleton.curve_count());
-        let mut chunks = Vec::with_capacity(curves.len());
+        let mut curve_at = vec![(0u32, 0u32); skeleton.curve_count()];
+        let mut curve_index = Vec::with_capacity(curves.len());
+        let mut curve_jobs = Vec::with_capacity(curves.len());
+        let mut rest = &mut curve_at[..];
         for chunk in curves.into_iter().filter(|c| c.curves > 0) {
+            let owned = skeleton.curve_count() - rest.len();
             assert!(
-                chunk.first_curve as usize == curve_chunk.len(),
+                chunk.first_curve as usize == owned,
                 "curves are owned in patch order"
             );
-            assert_eq!(chunk.starts.len(), chunk.curves as usize);
-            let k = chunks.len() as u32;
-            curve_chunk.extend(std::iter::repeat_n(k, chunk.curves as usize));
-            chunks.push(LocalIndex {
-                base: count as u32,
-                first: chunk.first_curve,
-                starts: chunk.starts,
-                index: chunk.index,
-            });
+            let at;
+            (at, rest) = std::mem::take(&mut rest).split_at_mut(chunk.curves as usize);
+            assert_eq!(chunk.starts.len(), at.len());
+            curve_jobs.push((count as u32, chunk.starts, at));
             count += chunk.copies.len();
             pieces.push(chunk.copies);
+            curve_index.push(chunk.index);
         }
-        assert_eq!(
-            curve_chunk.len(),
-            skeleton.curve_count(),
-            "every curve is owned"
+        assert!(rest.is_empty(), "every curve is owned");
+        let (points, curves) = (&mut point_jobs, &mut curve_jobs);
+        rayon::join(
+            || {
+                points.par_iter_mut().for_each(|(base, index)| {
+                    index.iter_mut().for_each(|i| *i += *base);
+                })
+            },
+            || {
+                let jobs = curves.par_iter_mut().zip(curve_index.par_iter_mut());
+                jobs.enumerate()
+                    .for_each(|(chunk, ((base, starts, at), index))| {
+                        for (at, &start) in at.iter_mut().zip(&*starts) {
+                            *at = (chunk as u32, start);
+                        }
+                        *starts = Vec::new();
+                        index.iter_mut().for_each(|i| *i += *base);
+                    })
+            },
         );
+        drop((point_jobs, curve_jobs));
         SharedVertices {
             pieces,
             count,
-            points,
+            point_index,
             point_slots,
-            curves: chunks,
-            curve_chunk,
+            curve_index,
+            curve_at,
             distinct,
         }
     }
@@ -297,17 +302,14 @@ impl<'s> SharedVertices<'s> {
     }
 
     fn point_vertex(&self, r: PointRef) -> u32 {
-        let chunk = &self.points[r.point as usize / SHARED_CHUNK];
-        let at = self.point_slots[r.point as usize] + r.slot - chunk.first;
-        chunk.base + chunk.index[at as usize]
+        self.point_index[(self.point_slots[r.point as usize] + r.slot) as usize]
     }
 
-    /// Vertices of points 1..rate of a curve (in order), as seen from incidence `slot`:
-    /// the number to add and the chunk-local indices.
-    fn curve_vertices(&self, curve: u32, rate: u32, slot: u32) -> (u32, &[u32]) {
-        let chunk = &self.curves[self.curve_chunk[curve as usize] as usize];
-        let at = (chunk.starts[(curve - chunk.first) as usize] + slot * (rate - 1)) as usize;
-        (chunk.base, &chunk.index[at..at + rate as usize - 1])
+    /// Vertices of points 1..rate of a curve (in order), as seen from incidence `slot`.
+    fn curve_vertices(&self, curve: u32, rate: u32, slot: u32) -> &[u32] {
+        let (chunk, start) = self.curve_at[curve as usize];
+        let at = (start + slot * (rate - 1)) as usize;
+        &self.curve_index[chunk as usize][at..at + rate as usize - 1]
     }
 
     fn crease_duplicates(&self) -> usize {
@@ -824,11 +826,11 @@ fn patch_boundary(
                         push(shared.point_vertex(m));
                     }
                     let rate = rates[piece.curve as usize];
-                    let (base, vertices) = shared.curve_vertices(piece.curve, rate, piece.slot);
+                    let vertices = shared.curve_vertices(piece.curve, rate, piece.slot);
                     if piece.reversed {
-                        vertices.iter().rev().for_each(|&v| push(base + v));
+                        vertices.iter().rev().for_each(|&v| push(v));
                     } else {
-                        vertices.iter().for_each(|&v| push(base + v));
+                        vertices.iter().for_each(|&v| push(v));
                     }
                 }
             }
@@ -879,9 +881,9 @@ fn patch_boundary(
                 uv0,
                 uv1,
             };
-            let (base, vertices) = shared.curve_vertices(piece.curve, rate, piece.slot);
+            let vertices = shared.curve_vertices(piece.curve, rate, piece.slot);
             let mut point = |k: u32| {
-                let vertex = base + vertices[k as usize - 1];
+                let vertex = vertices[k as usize - 1];
                 push(s, vertex, incidence.uv_at(k as f32 / rate as f32));
             };
             if piece.reversed {
