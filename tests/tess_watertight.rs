@@ -333,6 +333,100 @@ fn output_is_independent_of_thread_count() {
     }
 }
 
+/// The cube [−1, 1]³ with each side cut into n × n quads (wound as
+/// [`PolygonCage::cube`]'s sides), 6n² faces and 6n² + 2 vertices.
+fn subdivided_cube(n: i32) -> PolygonCage {
+    let corners = |i: u32| {
+        let at = |bit: u32| if i & bit != 0 { n } else { 0 };
+        [at(1), at(2), at(4)]
+    };
+    let mut ids = std::collections::HashMap::new();
+    let mut positions = Vec::new();
+    let mut faces = Vec::new();
+    for side in PolygonCage::cube().faces {
+        let [c0, c1, _, c3] = [0, 1, 2, 3].map(|k| corners(side[k]));
+        let step = |c: [i32; 3]| [0, 1, 2].map(|d| (c[d] - c0[d]) / n);
+        let (du, dv) = (step(c1), step(c3));
+        let mut vertex = |a: i32, b: i32| -> u32 {
+            let p = [0, 1, 2].map(|d| c0[d] + a * du[d] + b * dv[d]);
+            *ids.entry(p).or_insert_with(|| {
+                let x = p.map(|c| -1.0 + 2.0 * c as f32 / n as f32);
+                positions.push(Vec3::from_array(x));
+                (positions.len() - 1) as u32
+            })
+        };
+        for b in 0..n {
+            for a in 0..n {
+                let quad = [(a, b), (a + 1, b), (a + 1, b + 1), (a, b + 1)];
+                faces.push(quad.map(|(a, b)| vertex(a, b)).to_vec());
+            }
+        }
+    }
+    PolygonCage::new(positions, faces)
+}
+
+#[test]
+fn vertex_indices_across_chunks_join_their_own_neighbours() {
+    // 1 176 faces and 1 178 shared points: more than one chunk of points where they are
+    // clustered (1 024 a chunk) and 19 chunks of patches where curve points are (64 a
+    // chunk), so the shared vertices' indices are numbered across chunks. The sphere
+    // shares each point's vertex among its faces; the bilinear cube has a crease copy
+    // on every cube edge.
+    let cage = subdivided_cube(14);
+    assert_eq!((cage.faces.len(), cage.positions.len()), (1176, 1178));
+    let max_edge = 0.05;
+    let opts = TessOptions::object_space(Some(max_edge), None);
+    let surfaces: [(&str, Box<dyn LimitSurface>); 2] = [
+        (
+            "sphere of a subdivided cube",
+            Box::new(SphereSurface {
+                cage: cage.clone(),
+                radius: 1.0,
+            }),
+        ),
+        (
+            "subdivided bilinear cube",
+            Box::new(BilinearSurface { cage }),
+        ),
+    ];
+    for (name, surface) in surfaces {
+        let run = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| tessellate(&*surface, &opts).unwrap())
+        };
+        let (a, b) = (run(1), run(3));
+        assert_eq!(
+            mesh_bits(&a.mesh),
+            mesh_bits(&b.mesh),
+            "{name}: thread count"
+        );
+        let case = Case {
+            name,
+            surface,
+            on_boundary: Box::new(|_, _| false),
+            flat: false,
+        };
+        assert_watertight(&case, "object 0.05", &a.mesh);
+        // A vertex index into another chunk's vertices joins a far point: every edge is
+        // a short step on the surface (at most a cell's diagonal, a little stretched).
+        let longest = (0..a.mesh.triangle_count())
+            .flat_map(|t| {
+                let [p, q, r] = a.mesh.corners(t);
+                [p.distance(q), q.distance(r), r.distance(p)]
+            })
+            .fold(0.0f32, f32::max);
+        assert!(longest < 2.0 * max_edge, "{name}: an edge {longest} long");
+        if name.starts_with("sphere") {
+            assert_eq!(a.stats.crease_duplicates, 0, "{name}");
+        } else {
+            assert!(a.stats.crease_duplicates > 0, "{name}");
+        }
+    }
+}
+
 #[test]
 fn tessellating_into_a_used_mesh_gives_the_fresh_result() {
     // Finer, then coarser (buffers larger than needed), then finer again (too small).
