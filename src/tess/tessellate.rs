@@ -99,18 +99,21 @@ fn cluster(
 
 /// All shared vertices, numbered globally: points first, then curve points, each in
 /// skeleton order with its crease copies together.
-struct SharedVertices {
+struct SharedVertices<'s> {
     /// The vertices, in order, in the pieces they were clustered in (copied straight
     /// into the output by [`SharedVertices::write`]).
     pieces: Vec<Vec<Vertex>>,
     count: usize,
     /// Global vertex of point p as seen from incidence `slot`: `point_index[point_slots[p] + slot]`.
     point_index: Vec<u32>,
-    point_slots: Vec<u32>,
-    /// Global vertex of point k (1 ≤ k < rate) of curve c from incidence `slot`:
-    /// `curve_index[curve_slots[c] + slot * (rate − 1) + k − 1]`.
-    curve_index: Vec<u32>,
-    curve_slots: Vec<u32>,
+    point_slots: &'s [u32],
+    /// The curve points' global vertices, in the chunks they were clustered in (no
+    /// array of them all is made: it would be built, and its pages faulted in, on one
+    /// thread): point k (1 ≤ k < rate) of curve c from incidence `slot` is
+    /// `curve_index[chunk][start + slot * (rate − 1) + k − 1]`, where
+    /// `(chunk, start) = curve_at[c]`.
+    curve_index: Vec<Vec<u32>>,
+    curve_at: Vec<(u32, u32)>,
     /// Shared points and curve points without their crease copies.
     distinct: usize,
 }
@@ -132,13 +135,16 @@ struct EvalScratch {
     curve_samples: Vec<LimitSample>,
 }
 
-/// The points of the curves a chunk of patches owns, clustered: vertex copies, and
-/// per curve (in curve order) their chunk-local copy index in the layout of
-/// [`SharedVertices::curve_index`].
+/// The points of the curves a chunk of patches owns (`curves` of them from
+/// `first_curve`, in curve order), clustered: vertex copies, and their chunk-local copy
+/// indices, curve after curve (curve `first_curve + i` from `starts[i]`), each in the
+/// layout of [`SharedVertices::curve_index`] (incidence after incidence, `rate − 1`
+/// points each).
 struct CurvePoints {
     first_curve: u32,
     curves: u32,
     copies: Vec<Vertex>,
+    starts: Vec<u32>,
     index: Vec<u32>,
 }
 
@@ -148,43 +154,37 @@ const SHARED_CHUNK: usize = 1024;
 /// Patches per parallel job when measuring.
 const MEASURE_CHUNK: usize = 64;
 
-/// Concatenates per-chunk (copies, chunk-local index) in order, making indices global
-/// (`count` vertices before them).
-fn concatenate(
-    chunks: Vec<(Vec<Vertex>, Vec<u32>)>,
-    pieces: &mut Vec<Vec<Vertex>>,
-    count: &mut usize,
-    index: &mut Vec<u32>,
-) {
-    for (copies, local) in chunks {
-        let b = *count as u32;
-        index.extend(local.iter().map(|&i| b + i));
-        *count += copies.len();
-        pieces.push(copies);
-    }
-}
-
-impl SharedVertices {
+impl<'s> SharedVertices<'s> {
     /// Clusters every shared point from the samples the patches took of it
     /// (`point_samples[point_slots[p] + slot]`, position and normal), and appends the
     /// curve points the patches clustered while measuring (`curves`, in curve order).
+    /// Each chunk's indices are made global in place, all chunks in parallel (the
+    /// vertices before a chunk's are a prefix sum of the chunks' copy counts).
     fn assemble(
-        skeleton: &Skeleton,
+        skeleton: &'s Skeleton,
         rates: &[u32],
-        point_slots: Vec<u32>,
         point_samples: &[(Vec3, Vec3)],
         curves: Vec<CurvePoints>,
-    ) -> SharedVertices {
+    ) -> SharedVertices<'s> {
+        let point_slots = skeleton.point_starts();
         let point_count = skeleton.point_count();
-        let point_chunks: Vec<(Vec<Vertex>, Vec<u32>)> = (0..point_count.div_ceil(SHARED_CHUNK))
-            .into_par_iter()
-            .map(|chunk| {
-                let points = chunk * SHARED_CHUNK..((chunk + 1) * SHARED_CHUNK).min(point_count);
+        // Each chunk of points fills its own range of the per-incidence index.
+        let mut point_index = vec![0u32; point_samples.len()];
+        let mut ranges = Vec::with_capacity(point_count.div_ceil(SHARED_CHUNK));
+        let mut rest = &mut point_index[..];
+        for first in (0..point_count).step_by(SHARED_CHUNK) {
+            let points = first..(first + SHARED_CHUNK).min(point_count);
+            let len = (point_slots[points.end] - point_slots[points.start]) as usize;
+            let range;
+            (range, rest) = std::mem::take(&mut rest).split_at_mut(len);
+            ranges.push((points, range));
+        }
+        let point_copies: Vec<Vec<Vertex>> = ranges
+            .par_iter_mut()
+            .map(|(points, index)| {
                 let mut copies = Vec::with_capacity(points.len());
                 let first = point_slots[points.start] as usize;
-                let end = point_slots[points.end] as usize;
-                let mut index = vec![0u32; end - first];
-                for p in points {
+                for p in points.clone() {
                     let at = point_slots[p] as usize;
                     let samples = &point_samples[at..];
                     let inc = skeleton.point(p as u32);
@@ -202,43 +202,65 @@ impl SharedVertices {
                         1,
                     );
                 }
-                (copies, index)
+                copies
             })
             .collect();
         let distinct = point_count + rates.iter().map(|&r| r as usize - 1).sum::<usize>();
-        let mut pieces = Vec::with_capacity(point_chunks.len() + curves.len());
+        // The vertices before each chunk's, points first.
+        let mut pieces = Vec::with_capacity(point_copies.len() + curves.len());
         let mut count = 0;
-        let mut point_index = Vec::with_capacity(point_samples.len());
-        concatenate(point_chunks, &mut pieces, &mut count, &mut point_index);
-
-        let mut curve_slots = Vec::with_capacity(skeleton.curve_count() + 1);
-        let mut next = 0u32;
-        for (c, &rate) in rates.iter().enumerate() {
-            curve_slots.push(next);
-            next += skeleton.curve(c as u32).len() as u32 * (rate - 1);
+        let mut point_jobs = Vec::with_capacity(ranges.len());
+        for ((_, index), copies) in ranges.into_iter().zip(point_copies) {
+            point_jobs.push((count as u32, index));
+            count += copies.len();
+            pieces.push(copies);
         }
-        curve_slots.push(next);
-        let mut curve_index = Vec::with_capacity(next as usize);
-        let mut owned = 0;
-        for chunk in curves {
+        let mut curve_at = vec![(0u32, 0u32); skeleton.curve_count()];
+        let mut curve_index = Vec::with_capacity(curves.len());
+        let mut curve_jobs = Vec::with_capacity(curves.len());
+        let mut rest = &mut curve_at[..];
+        for chunk in curves.into_iter().filter(|c| c.curves > 0) {
+            let owned = skeleton.curve_count() - rest.len();
             assert!(
-                chunk.curves == 0 || chunk.first_curve == owned,
+                chunk.first_curve as usize == owned,
                 "curves are owned in patch order"
             );
-            owned += chunk.curves;
-            let b = count as u32;
-            curve_index.extend(chunk.index.iter().map(|&i| b + i));
+            let at;
+            (at, rest) = std::mem::take(&mut rest).split_at_mut(chunk.curves as usize);
+            assert_eq!(chunk.starts.len(), at.len());
+            curve_jobs.push((count as u32, chunk.starts, at));
             count += chunk.copies.len();
             pieces.push(chunk.copies);
+            curve_index.push(chunk.index);
         }
-        assert_eq!(curve_index.len(), next as usize);
+        assert!(rest.is_empty(), "every curve is owned");
+        let (points, curves) = (&mut point_jobs, &mut curve_jobs);
+        rayon::join(
+            || {
+                points.par_iter_mut().for_each(|(base, index)| {
+                    index.iter_mut().for_each(|i| *i += *base);
+                })
+            },
+            || {
+                let jobs = curves.par_iter_mut().zip(curve_index.par_iter_mut());
+                jobs.enumerate()
+                    .for_each(|(chunk, ((base, starts, at), index))| {
+                        for (at, &start) in at.iter_mut().zip(&*starts) {
+                            *at = (chunk as u32, start);
+                        }
+                        *starts = Vec::new();
+                        index.iter_mut().for_each(|i| *i += *base);
+                    })
+            },
+        );
+        drop((point_jobs, curve_jobs));
         SharedVertices {
             pieces,
             count,
             point_index,
             point_slots,
             curve_index,
-            curve_slots,
+            curve_at,
             distinct,
         }
     }
@@ -285,8 +307,9 @@ impl SharedVertices {
 
     /// Vertices of points 1..rate of a curve (in order), as seen from incidence `slot`.
     fn curve_vertices(&self, curve: u32, rate: u32, slot: u32) -> &[u32] {
-        let at = (self.curve_slots[curve as usize] + slot * (rate - 1)) as usize;
-        &self.curve_index[at..at + rate as usize - 1]
+        let (chunk, start) = self.curve_at[curve as usize];
+        let at = (start + slot * (rate - 1)) as usize;
+        &self.curve_index[chunk as usize][at..at + rate as usize - 1]
     }
 
     fn crease_duplicates(&self) -> usize {
@@ -568,6 +591,12 @@ fn owned_curve_points(
         if out.curves == 0 {
             out.first_curve = curve;
         }
+        // The chunk's curves are one run of ids ([`SharedVertices::curve_vertices`]).
+        assert_eq!(
+            curve,
+            out.first_curve + out.curves,
+            "curves are owned in order"
+        );
         out.curves += 1;
         let canonical = &skeleton.curve(curve)[0];
         for k in 1..rate {
@@ -597,6 +626,7 @@ fn owned_curve_points(
         let inner = rate as usize - 1;
         let (mine, rest) = sources.split_at(inner);
         sources = rest;
+        out.starts.push(out.index.len() as u32);
         if inner == 0 {
             continue;
         }
@@ -681,6 +711,7 @@ fn recluster_curve_points(
         first_curve: 0,
         curves: 0,
         copies: Vec::new(),
+        starts: Vec::new(),
         index: Vec::new(),
     };
     let mut owned = Vec::new();
@@ -1434,7 +1465,7 @@ fn tessellate_skeleton(
     // 1. Rates: each curve from its canonical incidence (so both sides agree), each
     //    patch interior from its mid-lines; one batch of evaluations per patch, which
     //    also samples the patch's corners (and split-edge midpoints).
-    let point_slots = skeleton.point_starts().to_vec();
+    let point_slots = skeleton.point_starts();
     let slots = *point_slots.last().expect("starts end with the total");
     //    The patch that owns a curve also evaluates and clusters its points.
     let measured: Vec<ChunkRates> = skeleton
@@ -1457,11 +1488,12 @@ fn tessellate_skeleton(
                     first_curve: 0,
                     curves: 0,
                     copies: Vec::with_capacity(curve_points),
+                    starts: Vec::with_capacity(owned),
                     index: Vec::with_capacity(2 * curve_points),
                 },
             };
             for patch in patches {
-                let points = &point_slots;
+                let points = point_slots;
                 measure_patch(surface, skeleton, points, patch, opts, scratch, &mut out);
             }
             out
@@ -1551,7 +1583,7 @@ fn tessellate_skeleton(
     //    order (the same layout for any thread count). Independent of step 2, so beside
     //    it: its sequential concatenations then overlap the sizes.
     let (mut shared, sizes) = rayon::join(
-        || SharedVertices::assemble(skeleton, &rates, point_slots, &point_samples, curve_points),
+        || SharedVertices::assemble(skeleton, &rates, &point_samples, curve_points),
         || patch_sizes(&skeleton.patches, &inner_rates, &rates),
     );
     drop(point_samples);
