@@ -3220,20 +3220,7 @@ fn doo_sabin_dart_to_corner_between_quads_is_consistent() {
         let [p, q] = t.edge_vertices(e);
         let corner = if p == d { q } else { p };
         assert_eq!(base.rule[corner as usize], Rule::Corner, "{name}");
-        let agreement = edge_agreement(&s, 64, |_, _, _| false);
-        eprintln!(
-            "{name}: {} interior edge points, {} bit for bit, worst {:e} of the diagonal",
-            agreement.points, agreement.bit_identical, agreement.worst
-        );
-        assert!(agreement.worst < 1e-8, "{name}: {:e}", agreement.worst);
-        let at = s.base_positions()[corner as usize].as_vec3();
-        for &h in t.vertex_ring(corner) {
-            let f = t.half_edge(h).face as usize;
-            let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.0);
-            let e = s.evaluate(f, sub, uv);
-            assert_eq!(e.position, at, "{name} face {f}");
-            assert!(e.normal.is_finite(), "{name} face {f}");
-        }
+        assert_edges_agree_and_corner_is_the_vertex(name, &s, corner);
         // Tangent planes across every edge but the other sharp edges (the T-junction's
         // loop, a crease), off the corner.
         let off_the_corner = |x: u32, ends: [u32; 2], k: u32| {
@@ -3243,6 +3230,27 @@ fn doo_sabin_dart_to_corner_between_quads_is_consistent() {
         assert_faces_agree_along_edges(name, &s, off_the_corner);
         assert_feature_nodes_match_the_smooth_evaluation(name, &s, diag);
         assert_watertight_open(name, &s);
+    }
+}
+
+/// The two faces of every interior edge of `s` give the same points (to 1e-8 of the
+/// diagonal), and every face at the corner vertex `corner` evaluates its corner there to
+/// the vertex itself, with a finite normal.
+fn assert_edges_agree_and_corner_is_the_vertex(name: &str, s: &SubdivSurface, corner: u32) {
+    let t = &s.base_level().topo;
+    let agreement = edge_agreement(s, 64, |_, _, _| false);
+    eprintln!(
+        "{name}: {} interior edge points, {} bit for bit, worst {:e} of the diagonal",
+        agreement.points, agreement.bit_identical, agreement.worst
+    );
+    assert!(agreement.worst < 1e-8, "{name}: {:e}", agreement.worst);
+    let at = s.base_positions()[corner as usize].as_vec3();
+    for &h in t.vertex_ring(corner) {
+        let f = t.half_edge(h).face as usize;
+        let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.0);
+        let e = s.evaluate(f, sub, uv);
+        assert_eq!(e.position, at, "{name} face {f}");
+        assert!(e.normal.is_finite(), "{name} face {f}");
     }
 }
 
@@ -3288,24 +3296,10 @@ fn doo_sabin_two_creases_at_a_corner_vertex_are_exact_and_consistent() {
         assert_eq!(s.cage_level(), 0, "{name}");
         known_points_lie_on_the_surface(name, &s, 3e-8);
         let base = s.base_level();
-        let t = &base.topo;
         let diag = diagonal(&s.uniform_limit_mesh(1).positions);
         let corner = 12u32;
         assert_eq!(base.rule[corner as usize], Rule::Corner, "{name}");
-        let agreement = edge_agreement(&s, 64, |_, _, _| false);
-        eprintln!(
-            "{name}: {} interior edge points, {} bit for bit, worst {:e} of the diagonal",
-            agreement.points, agreement.bit_identical, agreement.worst
-        );
-        assert!(agreement.worst < 1e-8, "{name}: {:e}", agreement.worst);
-        let at = s.base_positions()[corner as usize].as_vec3();
-        for &h in t.vertex_ring(corner) {
-            let f = t.half_edge(h).face as usize;
-            let (sub, uv) = edge_param(s.domain(f), t.corner(h), 0.0);
-            let e = s.evaluate(f, sub, uv);
-            assert_eq!(e.position, at, "{name} face {f}");
-            assert!(e.normal.is_finite(), "{name} face {f}");
-        }
+        assert_edges_agree_and_corner_is_the_vertex(name, &s, corner);
         let off_the_corner = |_: u32, ends: [u32; 2], k: u32| {
             !(ends[0] == corner && k == 0 || ends[1] == corner && k == 16)
         };

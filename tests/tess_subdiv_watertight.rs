@@ -793,19 +793,8 @@ fn sweep_of_two_creases_at_a_corner_vertex_has_no_folds() {
     let checked = assert_tagged_sweeps_have_no_folds(cages);
     assert!(checked >= 60, "{checked}");
     // And at the corpus outputs' dicing rates 1 and 4, from every camera.
-    for (cage_name, _, replace) in cages {
-        let path = format!(
-            "{}/scenes/cages/{cage_name}.obj",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let mut text = std::fs::read_to_string(path).unwrap();
-        if let Some((face, faces)) = replace {
-            assert!(text.contains(face));
-            text = text.replace(face, faces);
-        }
-        let text = text + tags;
-        let (cage, cage_tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
-        let surface = SubdivSurface::new(cage, &cage_tags, Options::new(Scheme::DooSabin)).unwrap();
+    for (cage_name, tags, replace) in cages {
+        let (surface, _) = tagged_surface(cage_name, tags, replace);
         assert!(surface.has_exact_evaluation(), "{cage_name}");
         let curves = boundary_curves(&surface);
         let (lo, hi) = surface.cage().bounds();
@@ -871,6 +860,29 @@ type TaggedCage = (
     Option<(&'static str, &'static str)>,
 );
 
+/// The Doo-Sabin surface of corpus cage `cage_name` with `tags` appended (and one face
+/// line replaced by others first, where given), and its last tag line (for messages).
+fn tagged_surface(
+    cage_name: &str,
+    tags: &str,
+    replace: Option<(&str, &str)>,
+) -> (SubdivSurface, String) {
+    let path = format!(
+        "{}/scenes/cages/{cage_name}.obj",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut text = std::fs::read_to_string(path).unwrap();
+    if let Some((face, faces)) = replace {
+        assert!(text.contains(face));
+        text = text.replace(face, faces);
+    }
+    let text = text + tags;
+    let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
+    let tags_line = text.lines().last().unwrap().trim().to_string();
+    let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+    (surface, tags_line)
+}
+
 /// The wide sweep's cameras and dicing rates over Doo-Sabin surfaces of corpus cages with
 /// `tags` appended (and one face line replaced by others first, where given), each
 /// asserted exact: no folds, no T-junctions, no cracks. Returns the tessellations checked.
@@ -878,19 +890,7 @@ fn assert_tagged_sweeps_have_no_folds<const N: usize>(cages: [TaggedCage; N]) ->
     let mut checked = 0;
     let mut failures = Vec::new();
     for (cage_name, tags, replace) in cages {
-        let path = format!(
-            "{}/scenes/cages/{cage_name}.obj",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let mut text = std::fs::read_to_string(path).unwrap();
-        if let Some((face, faces)) = replace {
-            assert!(text.contains(face));
-            text = text.replace(face, faces);
-        }
-        let text = text + tags;
-        let (cage, tags) = limn::mesh::obj::parse_obj(cage_name, &text).unwrap();
-        let tags_line = text.lines().last().unwrap().trim().to_string();
-        let surface = SubdivSurface::new(cage, &tags, Options::new(Scheme::DooSabin)).unwrap();
+        let (surface, tags_line) = tagged_surface(cage_name, tags, replace);
         assert!(surface.has_exact_evaluation(), "{cage_name} {tags_line}");
         let curves = boundary_curves(&surface);
         let (lo, hi) = surface.cage().bounds();

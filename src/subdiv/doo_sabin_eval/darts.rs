@@ -2214,7 +2214,7 @@ mod dart_measurements {
 /// A dart whose sharp edge ends at a corner vertex ([`CornerPair`]): fan_disk_crease over
 /// its decayed cage, whose centre spoke runs from a dart to a boundary corner.
 #[cfg(test)]
-mod dart_corner_tests {
+pub(super) mod dart_corner_tests {
     use super::*;
     use crate::subdiv::doo_sabin::face_limit;
     use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
@@ -2248,7 +2248,10 @@ mod dart_corner_tests {
     /// The limit points level `level` knows exactly: centroids of faces without sharp
     /// edges or corner vertices (with their cos/sin-mask normals), midpoints of sharp
     /// edges whose ends are no corner vertices (Chaikin keeps them), corner vertices.
-    fn known_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
+    pub(super) fn known_points(
+        s: &SubdivSurface,
+        level: usize,
+    ) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
         let (refined, positions) = s.refine(level);
         let t = &refined.topo;
         let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
@@ -2312,6 +2315,83 @@ mod dart_corner_tests {
         assert_eq!(halves, 2);
     }
 
+    /// Samples compared with the limit points of [`known_points`]: at `corner` (bit for
+    /// bit), nearest a centroid (its distance and the normals' angle), or nearest another
+    /// known point (a sharp-edge midpoint or a corner vertex; its distance).
+    #[derive(Clone, Copy, Default)]
+    pub(super) struct KnownTally {
+        pub(super) count: usize,
+        pub(super) at_corner: usize,
+        /// Centroids: the largest distance (of the diagonal) and normals' angle (rad).
+        pub(super) worst: f64,
+        pub(super) worst_angle: f64,
+        /// Other known points: how many, and the largest distance (of the diagonal).
+        pub(super) others: usize,
+        pub(super) worst_other: f64,
+    }
+
+    impl KnownTally {
+        /// Counts one sample (position, ∂u, ∂v, normal), with `known` and `centroids` as
+        /// [`known_points`] gives them and `diag` the diagonal.
+        pub(super) fn add(
+            &mut self,
+            (p, du, dv, normal): (DVec3, DVec3, DVec3, Option<DVec3>),
+            corner: DVec3,
+            known: &[DVec3],
+            centroids: &[(DVec3, DVec3)],
+            diag: f64,
+        ) {
+            self.count += 1;
+            if p == corner {
+                self.at_corner += 1;
+                return;
+            }
+            let nearest = known
+                .iter()
+                .map(|q| q.distance(p))
+                .fold(f64::INFINITY, f64::min);
+            let centroid = centroids
+                .iter()
+                .map(|(c, n)| (c.distance(p), n))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            match centroid {
+                Some((d, n)) if d <= nearest => {
+                    self.worst = self.worst.max(d / diag);
+                    let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
+                    let turn = got.cross(*n).length().atan2(got.dot(*n));
+                    self.worst_angle = self.worst_angle.max(turn);
+                }
+                _ => {
+                    self.worst_other = self.worst_other.max(nearest / diag);
+                    self.others += 1;
+                }
+            }
+        }
+
+        /// Prints the tally of `what` (samples known at `level`) and asserts more than 100
+        /// samples, some at the corner, and the worst centroid, other point (of the
+        /// diagonal) and normal angle (rad) below `limits`.
+        pub(super) fn assert_within(&self, what: &str, level: usize, limits: [f64; 3]) {
+            let Self {
+                count,
+                at_corner,
+                worst,
+                worst_angle,
+                others,
+                worst_other,
+            } = *self;
+            eprintln!(
+                "{what}: {count} dyadic points of level {level}: {at_corner} at the corner \
+                 vertex, centroids to {worst:.1e} of the diagonal with normals to \
+                 {worst_angle:.1e} rad, {others} other known points to {worst_other:.1e}"
+            );
+            assert!(count > 100 && at_corner > 0, "{what}: {count}, {at_corner}");
+            assert!(worst < limits[0], "{what}: {worst:e}");
+            assert!(worst_other < limits[1], "{what}: {worst_other:e}");
+            assert!(worst_angle < limits[2], "{what}: {worst_angle:e} rad");
+        }
+    }
+
     /// The dart end's node halves and the other regions of the faces at the dart, sampled
     /// at the dyadic points i/2^m of their node parameters (m = 1..4) at the chart points
     /// their covers give them, are limit points the refinement of level 2 + m knows
@@ -2334,8 +2414,7 @@ mod dart_corner_tests {
         let t = &s.base_level().topo;
         for m in 1..=4usize {
             let (known, centroids) = known_points(s, 2 + m);
-            let (mut worst, mut worst_angle, mut count, mut at_corner) = (0.0f64, 0.0f64, 0, 0);
-            let (mut worst_crease, mut on_crease) = (0.0f64, 0);
+            let mut tally = KnownTally::default();
             // The far end of the dart's sharp edge.
             let base = s.base_level();
             let [p, q] = t.edge_vertices(dart_edge(base));
@@ -2360,49 +2439,13 @@ mod dart_corner_tests {
                 let mut charts = dyadic_charts(cover, m, true);
                 charts.extend(sector_dyadic_charts(cover, m));
                 for x in charts {
-                    let (p, du, dv, normal) = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
-                    let nearest = known
-                        .iter()
-                        .map(|q| q.distance(p))
-                        .fold(f64::INFINITY, f64::min);
-                    count += 1;
-                    if p == corner {
-                        at_corner += 1;
-                        continue;
-                    }
-                    let centroid = centroids
-                        .iter()
-                        .map(|(c, n)| (c.distance(p), n))
-                        .min_by(|a, b| a.0.total_cmp(&b.0));
-                    match centroid {
-                        Some((d, n)) if d <= nearest => {
-                            worst = worst.max(d / diag);
-                            let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
-                            let turn = got.cross(*n).length().atan2(got.dot(*n));
-                            worst_angle = worst_angle.max(turn);
-                        }
-                        _ => {
-                            worst_crease = worst_crease.max(nearest / diag);
-                            on_crease += 1;
-                        }
-                    }
+                    let sample = cover_sample(cover, x, DMat2::IDENTITY).unwrap();
+                    tally.add(sample, corner, &known, &centroids, diag);
                 }
             }
-            eprintln!(
-                "{name} m = {m}: {count} dyadic points of level {}: {at_corner} at \
-                 the corner vertex, centroids to {worst:e} of the diagonal with normals to \
-                 {worst_angle:e} rad, {on_crease} sharp-edge midpoints to {worst_crease:e}",
-                2 + m
-            );
-            assert!(
-                count > 100 && at_corner > 0,
-                "m = {m}: {count}, {at_corner}"
-            );
-            assert!(worst < 1e-14, "m = {m}: {worst:e}");
             // Along the boundary the anchors are the depth-24 nodes' sharp-edge
             // midpoints (Chaikin keeps the midpoint, in rounding).
-            assert!(worst_crease < 1e-12, "m = {m}: {worst_crease:e}");
-            assert!(worst_angle < 1e-10, "m = {m}: {worst_angle:e} rad");
+            tally.assert_within(&format!("{name} m = {m}"), 2 + m, [1e-14, 1e-12, 1e-10]);
         }
     }
 
@@ -5249,8 +5292,8 @@ mod dart_beside_corner_tests {
 
 #[cfg(test)]
 pub(super) mod corner_triple_tests {
+    use super::dart_corner_tests::{known_points, KnownTally};
     use super::*;
-    use crate::subdiv::doo_sabin::face_limit;
     use crate::subdiv::doo_sabin_eval::features::{cover_sample, feature_cover_memo};
     use crate::subdiv::surface::{
         corpus_surface_tagged, level_two_diagonal as diagonal, SubdivSurface,
@@ -5302,37 +5345,6 @@ pub(super) mod corner_triple_tests {
                 v == c
             })
             .expect("a face")
-    }
-
-    /// The limit points level `level` knows exactly: centroids of faces without a sharp
-    /// edge or corner vertex (with their cos/sin-mask normals), midpoints of sharp edges
-    /// without a corner vertex, and the corner vertices.
-    fn known_points(s: &SubdivSurface, level: usize) -> (Vec<DVec3>, Vec<(DVec3, DVec3)>) {
-        let (refined, positions) = s.refine(level);
-        let t = &refined.topo;
-        let sharp = |e: u32| refined.edge_sharpness[e as usize] > 0.0;
-        let corner = |v: u32| refined.rule[v as usize] == Rule::Corner;
-        let mut points = Vec::new();
-        let mut centroids = Vec::new();
-        for f in 0..t.face_count() {
-            if !t.face_edges(f).any(sharp) && !t.face(f).iter().any(|&v| corner(v)) {
-                let pts: Vec<DVec3> = t.face(f).iter().map(|&v| positions[v as usize]).collect();
-                centroids.push(face_limit(&pts));
-            }
-        }
-        for e in (0..t.edge_count() as u32).filter(|&e| sharp(e)) {
-            let [a, b] = t.edge_vertices(e);
-            if !corner(a) && !corner(b) {
-                points.push((positions[a as usize] + positions[b as usize]) * 0.5);
-            }
-        }
-        points.extend(
-            (0..t.vertex_count() as u32)
-                .filter(|&v| corner(v))
-                .map(|v| positions[v as usize]),
-        );
-        points.extend(centroids.iter().map(|c| c.0));
-        (points, centroids)
     }
 
     /// Both darts are taken and the cages are exact; the faces round the corner vertex 12
@@ -5403,55 +5415,17 @@ pub(super) mod corner_triple_tests {
             let p12 = s.base_positions()[12];
             for m in 1..=4usize {
                 let (known, centroids) = known_points(&s, 2 + m);
-                let (mut worst, mut worst_angle, mut count, mut at_corner) = (0.0f64, 0.0f64, 0, 0);
-                let (mut worst_other, mut others) = (0.0f64, 0);
+                let mut tally = KnownTally::default();
                 for f in (0..t.face_count())
                     .filter(|&f| t.face(f).iter().any(|&v| [7, 12, 13].contains(&v)))
                 {
                     let cover = feature_cover_memo(&s, f).as_ref().expect("a cover");
                     for x in dyadic_charts(cover, m, true) {
-                        let (p, du, dv, normal) =
-                            cover_sample(cover, x, DMat2::IDENTITY).expect("a region");
-                        count += 1;
-                        if p == p12 {
-                            at_corner += 1;
-                            continue;
-                        }
-                        let nearest = known
-                            .iter()
-                            .map(|q| q.distance(p))
-                            .fold(f64::INFINITY, f64::min);
-                        let centroid = centroids
-                            .iter()
-                            .map(|(c, n)| (c.distance(p), n))
-                            .min_by(|a, b| a.0.total_cmp(&b.0));
-                        match centroid {
-                            Some((d, n)) if d <= nearest => {
-                                worst = worst.max(d / diag);
-                                let got = normal.unwrap_or_else(|| du.cross(dv)).normalize();
-                                let turn = got.cross(*n).length().atan2(got.dot(*n));
-                                worst_angle = worst_angle.max(turn);
-                            }
-                            _ => {
-                                worst_other = worst_other.max(nearest / diag);
-                                others += 1;
-                            }
-                        }
+                        let sample = cover_sample(cover, x, DMat2::IDENTITY).expect("a region");
+                        tally.add(sample, p12, &known, &centroids, diag);
                     }
                 }
-                eprintln!(
-                    "{name} m = {m}: {count} dyadic points of level {}: {at_corner} at the \
-                     corner vertex, centroids to {worst:.1e} of the diagonal with normals to \
-                     {worst_angle:.1e} rad, {others} other known points to {worst_other:.1e}",
-                    2 + m
-                );
-                assert!(
-                    count > 100 && at_corner > 0,
-                    "m = {m}: {count}, {at_corner}"
-                );
-                assert!(worst < 1e-12, "{name} m = {m}: {worst:e}");
-                assert!(worst_other < 1e-12, "{name} m = {m}: {worst_other:e}");
-                assert!(worst_angle < 1e-9, "{name} m = {m}: {worst_angle:e} rad");
+                tally.assert_within(&format!("{name} m = {m}"), 2 + m, [1e-12, 1e-12, 1e-9]);
             }
         }
     }

@@ -1771,21 +1771,11 @@ mod tests {
                     .unwrap()
                     .0
                 };
-                let n = t.face_size(face);
-                let (centre, corner) = if n == 4 {
-                    (DVec2::splat(0.5), std::f64::consts::FRAC_PI_2)
-                } else {
-                    (DVec2::ZERO, std::f64::consts::PI * (1.0 - 2.0 / n as f64))
-                };
-                let bisector = (centre - cone.apex).normalize();
                 let apex = cone_sample(&cover, cone.apex, DMat2::IDENTITY).unwrap().0;
                 assert_eq!(apex, s.base_positions()[12], "{name} face {face}");
-                for a in [0.1f64, 0.5, 0.9] {
-                    let inward = DVec2::from_angle((a - 0.5) * corner).rotate(bisector);
+                for ray in apex_rays(t.face_size(face), cone.apex) {
                     let mut previous = f64::INFINITY;
-                    for k in 0..=12 {
-                        let r = 10f64.powf(-1.0 - 3.0 * k as f64 / 12.0);
-                        let x = cone.apex + inward * r;
+                    for (r, x) in ray {
                         let p = cone_sample(&cover, x, DMat2::IDENTITY).unwrap().0;
                         let q = deeper(x);
                         assert!(
@@ -1807,6 +1797,31 @@ mod tests {
         }
     }
 
+    /// Three rays into the chart corner at a cone's `apex` of a face of `face_size`
+    /// corners, spread over the corner's angle: 13 chart points each, (r, x) at distance
+    /// r = 10⁻¹ … 10⁻⁴ of a side from the apex, outermost first.
+    fn apex_rays(face_size: usize, apex: DVec2) -> Vec<Vec<(f64, DVec2)>> {
+        let (centre, corner) = if face_size == 4 {
+            (DVec2::splat(0.5), std::f64::consts::FRAC_PI_2)
+        } else {
+            let n = face_size as f64;
+            (DVec2::ZERO, std::f64::consts::PI * (1.0 - 2.0 / n))
+        };
+        let bisector = (centre - apex).normalize();
+        [0.1f64, 0.5, 0.9]
+            .iter()
+            .map(|a| {
+                let inward = DVec2::from_angle((a - 0.5) * corner).rotate(bisector);
+                (0..=12)
+                    .map(|k| {
+                        let r = 10f64.powf(-1.0 - 3.0 * k as f64 / 12.0);
+                        (r, apex + inward * r)
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
     /// [`cone_depth_is_converged`] on every face of `s` at a cone point: the number of
     /// points checked.
     fn cone_rays(s: &SubdivSurface) -> usize {
@@ -1820,23 +1835,12 @@ mod tests {
                 depth: cover.depth + 100,
                 ..cover.clone()
             };
-            // Rays into the chart's corner at the apex, spread over its angle.
-            let n = s.base_level().topo.face_size(face);
-            let (centre, corner) = if n == 4 {
-                (DVec2::splat(0.5), std::f64::consts::FRAC_PI_2)
-            } else {
-                (DVec2::ZERO, std::f64::consts::PI * (1.0 - 2.0 / n as f64))
-            };
-            let bisector = (centre - cone.apex).normalize();
             let apex = cone_sample(&cover, cone.apex, DMat2::IDENTITY).unwrap().0;
-            for a in [0.1f64, 0.5, 0.9] {
-                let inward = DVec2::from_angle((a - 0.5) * corner).rotate(bisector);
+            for ray in apex_rays(s.base_level().topo.face_size(face), cone.apex) {
                 // Along each ray the points approach the apex strictly: the node
                 // parameters are still resolved 10⁻⁴ of a side away.
                 let mut previous = f64::INFINITY;
-                for k in 0..=12 {
-                    let r = 10f64.powf(-1.0 - 3.0 * k as f64 / 12.0);
-                    let x = cone.apex + inward * r;
+                for (r, x) in ray {
                     let p = cone_sample(&cover, x, DMat2::IDENTITY).unwrap().0;
                     let q = cone_sample(&deeper, x, DMat2::IDENTITY).unwrap().0;
                     assert!(
