@@ -411,8 +411,9 @@ fn dart_survey_measured() {
             assert!(tally.worst_centroid < 1e-14, "{what} m = {m}: {tally}");
             assert!(tally.worst_limit < 1e-14, "{what} m = {m}: {tally}");
             // The fans' triangles evaluate their boundary edge's midpoint (a node's F-face
-            // anchor) 1.2e-8 of the diagonal off, on the plain fan_disk too (no dart):
-            // not the dart's (docs/tessellation.md, "Not done", *Darts*).
+            // anchor) 1.2e-8 of the diagonal off, on the plain fan_disk too (no dart): the
+            // node's chart sides meet at 180° there, and `FeatureNode::locate` inverts
+            // the singular chart map only to √ε (docs/tessellation.md, "Not done", *Darts*).
             let other = if what.starts_with("fan") { 2e-8 } else { 1e-12 };
             assert!(tally.worst_other < other, "{what} m = {m}: {tally}");
             assert!(tally.worst_angle < 1e-10, "{what} m = {m}: {tally}");
