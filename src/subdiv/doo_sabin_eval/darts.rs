@@ -903,6 +903,18 @@ impl CornerPair {
         }
     }
 
+    /// How close to the node corner (1, 1), in each node parameter, a point is taken as
+    /// the pair's limit ([`eval_corner_pair_star`]): 1e-12, but 0 with a third face, whose
+    /// cone reparameterization around the corner vertex puts chart points 10⁻⁴ of a side
+    /// from it 1e-14 of the node from its corner (only the corner itself is the limit).
+    fn limit_snap(&self) -> f64 {
+        if self.third.is_some() {
+            0.0
+        } else {
+            1e-12
+        }
+    }
+
     /// The far end's child when it is a dart: the mean of a's and b's smooth corner
     /// points there.
     fn far_dart_point(&self) -> DVec3 {
@@ -1156,15 +1168,7 @@ pub(super) fn eval_corner_pair_star_to(
     mut uv: DVec2,
     depth: usize,
 ) -> Option<(DVec3, DVec3, DVec3, Option<DVec3>)> {
-    // With a third face the cone reparameterization around the corner vertex puts chart
-    // points 10⁻⁴ of a side from it 1e-14 of the node from its corner: only the corner
-    // itself is the limit there.
-    let snap = if root.pair.third.is_some() {
-        0.0
-    } else {
-        1e-12
-    };
-    if (DVec2::ONE - uv).max_element() <= snap {
+    if (DVec2::ONE - uv).max_element() <= root.pair.limit_snap() {
         // Derivatives 2⁻²¹ of the node towards its centre along the diagonal, as at the
         // pair's limit of [`eval_pair_star`], and the normal there at a corner vertex (a
         // chain's end has its own); the position is the pair's limit.
